@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.18)
+project(picgas VERSION 0.1.0 LANGUAGES C)
+
+# Release by default: the hot loops are the product.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+# PETSc's pkg-config file names mpicc as its compiler; use it unless the user chose one.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc>=3.18)
+# PETSc.pc does not carry HDF5's include path (petscviewerhdf5.h needs hdf5.h).
+pkg_check_modules(HDF5MPI REQUIRED IMPORTED_TARGET hdf5-openmpi)
+find_package(MPI REQUIRED COMPONENTS C)
+
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+add_library(picgas
+  src/pic.c
+  src/step.c
+  src/particles.c
+  src/tspic.c
+  src/io.c
+  src/riemann.c
+  src/scenes/scenereg.c
+  src/scenes/blastwave.c
+  src/scenes/shocktube.c
+  src/scenes/sod.c
+  src/scenes/vacuum.c)
+add_library(picgas::picgas ALIAS picgas)
+target_include_directories(picgas
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(picgas PUBLIC PkgConfig::PETSC PkgConfig::HDF5MPI MPI::MPI_C m)
+target_compile_options(picgas PRIVATE -Wall -Wextra -Wno-unused-parameter)
+set_target_properties(picgas PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+add_executable(picgas_cli src/cli/main.c)
+set_target_properties(picgas_cli PROPERTIES OUTPUT_NAME picgas)
+target_link_libraries(picgas_cli PRIVATE picgas)
+
+# STREAM-like triad used by the benchmark to measure the memory bandwidth in the same run.
+add_executable(picgas-triad bench/triad.c)
+target_compile_options(picgas-triad PRIVATE -O3)
+
+install(TARGETS picgas picgas_cli EXPORT picgasTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES include/picgas.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+include(CTest)
+if(BUILD_TESTING)
+  # Debian's petsc4py and h5py live in the system interpreter, not in whatever python3 is first on PATH.
+  set(PICGAS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with petsc4py, h5py, numpy and pytest")
+  file(GLOB PICGAS_TEST_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  foreach(tf ${PICGAS_TEST_FILES})
+    get_filename_component(tn ${tf} NAME_WE)
+    add_test(NAME ${tn}
+      COMMAND ${PICGAS_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/${tf})
+    set_tests_properties(${tn} PROPERTIES
+      ENVIRONMENT "PICGAS_BUILD_DIR=${CMAKE_BINARY_DIR};PICGAS_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}"
+      LABELS python TIMEOUT 900)
+  endforeach()
+endif()

@@ -1,0 +1,124 @@
+/*
+   picgas: Harlow's particle-in-cell method for 1D gas dynamics on PETSc, with the
+   individual-particle-density modification of Vydrin and Senchukov.
+
+   The grid lives in a 1D DMDA, the particles in a DMSwarm, time stepping in a TS of type
+   TSPIC. Every option carries the prefix "pic_" after the object's own prefix, so
+   PICSetOptionsPrefix(pic, "left_") gives -left_pic_cfl.
+*/
+#ifndef PICGAS_H
+#define PICGAS_H
+
+#include <petscdmda.h>
+#include <petscdmswarm.h>
+#include <petscts.h>
+
+#define PICGAS_VERSION_MAJOR 0
+#define PICGAS_VERSION_MINOR 1
+
+/*S
+   PIC - a particle-in-cell gas dynamics solver: grid, particles, scene and time stepper
+
+   Level: beginner
+S*/
+typedef struct _p_PIC *PIC;
+
+PETSC_EXTERN PetscClassId PIC_CLASSID;
+
+/*E
+   PICSchemeType - how the cell pressure is obtained
+
+$  PIC_SCHEME_CLASSIC    - Harlow: p_i = p(rho_i, e_i) from the cell density M_i/h_i and energy (22)
+$  PIC_SCHEME_INDIVIDUAL - each particle carries its density (25); p_i is the mass average of
+$                          the particle pressures (21), (26)
+E*/
+typedef enum {
+  PIC_SCHEME_CLASSIC,
+  PIC_SCHEME_INDIVIDUAL
+} PICSchemeType;
+PETSC_EXTERN const char *const PICSchemeTypes[];
+
+/*E
+   PICInterpType - interpolation of the face velocities to a particle's position
+
+$  PIC_INTERP_LINEAR    - between the two faces of the particle's cell
+$  PIC_INTERP_QUADRATIC - through the three faces nearest to the particle
+E*/
+typedef enum {
+  PIC_INTERP_LINEAR,
+  PIC_INTERP_QUADRATIC
+} PICInterpType;
+PETSC_EXTERN const char *const PICInterpTypes[];
+
+/*E
+   PICMoveVelocity - which face velocity moves the particles
+
+$  PIC_MOVE_AVERAGE - U_{i+1/2} of (10), the time and space average that also does the work in (7)
+$  PIC_MOVE_NEW     - (u_i^{n+1} + u_{i+1}^{n+1})/2, the new time level alone
+E*/
+typedef enum {
+  PIC_MOVE_AVERAGE,
+  PIC_MOVE_NEW
+} PICMoveVelocity;
+PETSC_EXTERN const char *const PICMoveVelocities[];
+
+/* Package */
+PETSC_EXTERN PetscErrorCode PICInitializePackage(void);
+PETSC_EXTERN PetscErrorCode PICFinalizePackage(void);
+
+/* Life cycle */
+PETSC_EXTERN PetscErrorCode PICCreate(MPI_Comm, PIC *);
+PETSC_EXTERN PetscErrorCode PICDestroy(PIC *);
+PETSC_EXTERN PetscErrorCode PICSetOptionsPrefix(PIC, const char[]);
+PETSC_EXTERN PetscErrorCode PICSetFromOptions(PIC);
+PETSC_EXTERN PetscErrorCode PICSetUp(PIC);
+PETSC_EXTERN PetscErrorCode PICSolve(PIC);
+PETSC_EXTERN PetscErrorCode PICView(PIC, PetscViewer);
+PETSC_EXTERN PetscErrorCode PICViewFromOptions(PIC, PetscObject, const char[]);
+
+/* Settings (each has an option, named after the setter) */
+PETSC_EXTERN PetscErrorCode PICSetScene(PIC, const char[]);
+PETSC_EXTERN PetscErrorCode PICSetScheme(PIC, PICSchemeType);
+PETSC_EXTERN PetscErrorCode PICSetInterpolation(PIC, PICInterpType);
+PETSC_EXTERN PetscErrorCode PICSetParticlesPerCell(PIC, PetscInt);
+PETSC_EXTERN PetscErrorCode PICSetCFL(PIC, PetscReal);
+PETSC_EXTERN PetscErrorCode PICSetViscosity(PIC, PetscReal, PetscReal);
+PETSC_EXTERN PetscErrorCode PICSetGamma(PIC, PetscReal);
+PETSC_EXTERN PetscErrorCode PICSetDomain(PIC, PetscReal, PetscReal);
+PETSC_EXTERN PetscErrorCode PICSetCells(PIC, PetscInt);
+PETSC_EXTERN PetscErrorCode PICSetFinalTime(PIC, PetscReal);
+PETSC_EXTERN PetscErrorCode PICSetOutputFile(PIC, const char[]);
+
+/* Access */
+PETSC_EXTERN PetscErrorCode PICGetTS(PIC, TS *);
+PETSC_EXTERN PetscErrorCode PICGetGridDM(PIC, DM *);
+PETSC_EXTERN PetscErrorCode PICGetSwarm(PIC, DM *);
+PETSC_EXTERN PetscErrorCode PICGetTime(PIC, PetscReal *, PetscInt *);
+PETSC_EXTERN PetscErrorCode PICGetTotals(PIC, PetscReal *, PetscReal *);
+PETSC_EXTERN PetscErrorCode PICGetInitialTotals(PIC, PetscReal *, PetscReal *);
+PETSC_EXTERN PetscErrorCode PICGetCellField(PIC, const char[], Vec *);
+PETSC_EXTERN PetscErrorCode PICComputeErrorL1(PIC, PetscBool *, PetscReal *);
+
+/* Output */
+PETSC_EXTERN PetscErrorCode PICWriteHDF5(PIC, const char[]);
+PETSC_EXTERN PetscErrorCode PICPrintSummary(PIC, PetscViewer);
+
+/* Scenes: initial state, defaults and (optionally) an exact solution. A scene's create
+   routine is called by PICSetFromOptions()/PICSetUp() before the other options are read, so
+   it sets defaults that the options then override. */
+typedef PetscErrorCode (*PICInitialFn)(PIC, PetscInt, const PetscReal[], PetscReal[], PetscReal[], PetscReal[], void *);
+typedef PetscErrorCode (*PICExactFn)(PIC, PetscReal, PetscInt, const PetscReal[], PetscReal[], PetscReal[], PetscReal[], void *);
+PETSC_EXTERN PetscErrorCode PICSceneRegister(const char[], PetscErrorCode (*)(PIC));
+PETSC_EXTERN PetscErrorCode PICSceneSetInitial(PIC, PICInitialFn, void *);
+PETSC_EXTERN PetscErrorCode PICSceneSetExact(PIC, PICExactFn, void *);
+PETSC_EXTERN PetscErrorCode PICSceneSetDestroy(PIC, PetscErrorCode (*)(void *));
+PETSC_EXTERN PetscErrorCode PICGetGamma(PIC, PetscReal *);
+
+/* Exact solution of the Riemann problem for an ideal gas, vacuum included (Toro, ch. 4) */
+typedef struct {
+  PetscReal rho, u, p;
+} PICPrimitive;
+PETSC_EXTERN PetscErrorCode PICRiemannStar(PetscReal, PICPrimitive, PICPrimitive, PetscReal *, PetscReal *);
+PETSC_EXTERN PetscErrorCode PICRiemannSample(PetscReal, PICPrimitive, PICPrimitive, PetscReal, PetscReal, PetscInt, const PetscReal[], PetscReal[], PetscReal[], PetscReal[]);
+
+#endif

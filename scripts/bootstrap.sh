@@ -1,0 +1,124 @@
+#!/usr/bin/env bash
+# picgas bootstrap for a fresh Debian 12 machine: install the Debian packages that are missing,
+# configure and build (Release), then either run the blast-wave example or the test suite.
+#
+#   bash scripts/bootstrap.sh run    # build, run the blast wave on 2 ranks, plot it into out/
+#   bash scripts/bootstrap.sh test   # build, run the tests with ctest
+#
+# Works from any current directory. Runs as root, or as a user with sudo for the install step.
+# Environment: BUILD_DIR (default build), JOBS (default 2) override the build directory and the
+# parallel build level.
+set -euo pipefail
+
+usage() {
+  cat <<EOF
+usage: bash scripts/bootstrap.sh run|test
+
+  run   install missing Debian packages, build, run the blast wave on 2 MPI ranks
+        (examples/blastwave.opts) into out/blastwave.h5 and plot it into out/blastwave.png
+  test  install missing Debian packages, build, run the test suite (ctest)
+EOF
+}
+
+if [[ $# -ne 1 ]]; then
+  usage >&2
+  exit 2
+fi
+case "$1" in
+  run | test) mode=$1 ;;
+  -h | --help | help)
+    usage
+    exit 0
+    ;;
+  *)
+    echo "bootstrap: unknown subcommand '$1'" >&2
+    usage >&2
+    exit 2
+    ;;
+esac
+
+# Repository root, from this script's location.
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+ROOT=$(pwd -P)
+BUILD_DIR=${BUILD_DIR:-build}
+JOBS=${JOBS:-2}
+# Debian's interpreter: petsc4py, h5py and pytest are installed for it, not for e.g. a pyenv python3.
+PYTHON=/usr/bin/python3
+
+phase() { printf '\n==> %s\n' "$*"; }
+die() {
+  echo "bootstrap: error: $*" >&2
+  exit 1
+}
+on_error() { echo "bootstrap: FAILED (exit status $1) running: $2" >&2; }
+trap 'on_error $? "$BASH_COMMAND"' ERR
+
+PACKAGES=(petsc-dev libhdf5-openmpi-dev python3-petsc4py python3-h5py-mpi python3-pytest
+  python3-numpy python3-matplotlib openmpi-bin pkg-config cmake gcc make)
+
+# ---------------------------------------------------------------------------------------------
+phase "[1/4] Checking Debian packages"
+command -v dpkg-query >/dev/null 2>&1 || die "dpkg-query not found: this script is for Debian 12"
+if [[ -r /etc/os-release ]]; then
+  # shellcheck disable=SC1091
+  . /etc/os-release
+  if [[ "${ID:-}" != debian || "${VERSION_ID:-}" != 12 ]]; then
+    echo "bootstrap: warning: written for Debian 12, this is ${PRETTY_NAME:-unknown}; trying anyway" >&2
+  fi
+fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  status=$(dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null || true)
+  [[ "$status" == installed* ]] || missing+=("$p")
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "all ${#PACKAGES[@]} packages are installed"
+else
+  echo "missing: ${missing[*]}"
+  if [[ $(id -u) -eq 0 ]]; then
+    SUDO=()
+  elif command -v sudo >/dev/null 2>&1; then
+    SUDO=(sudo)
+  else
+    die "not root and no sudo: install as root: apt-get install ${missing[*]}"
+  fi
+  echo "running apt-get update"
+  "${SUDO[@]}" apt-get update
+  echo "installing ${missing[*]}"
+  "${SUDO[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+
+# ---------------------------------------------------------------------------------------------
+# Open MPI: allow running as root (containers, CI) and more ranks than cores (the tests run 3, 4
+# and 8 ranks on small machines; timings are never taken oversubscribed, see bench/bench.py).
+if [[ $(id -u) -eq 0 ]]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+fi
+export OMPI_MCA_rmaps_base_oversubscribe=1
+
+phase "[2/4] Configuring (cmake, Release) in $ROOT/$BUILD_DIR"
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+
+phase "[3/4] Building"
+cmake --build "$BUILD_DIR" -j"$JOBS"
+[[ -x "$BUILD_DIR/bin/picgas" ]] || die "build finished but $BUILD_DIR/bin/picgas is missing"
+
+# ---------------------------------------------------------------------------------------------
+if [[ $mode == run ]]; then
+  phase "[4/4] Running the blast wave on 2 MPI ranks"
+  mkdir -p out
+  mpirun -n 2 "$BUILD_DIR/bin/picgas" -options_file examples/blastwave.opts -pic_output out/blastwave.h5
+  [[ -s out/blastwave.h5 ]] || die "picgas did not write out/blastwave.h5"
+  echo "plotting the profiles"
+  "$PYTHON" scripts/plot_profiles.py out/blastwave.h5 -o out/blastwave.png --particles
+  phase "Done"
+  echo "  results (HDF5): $ROOT/out/blastwave.h5"
+  echo "  profile plot:   $ROOT/out/blastwave.png"
+  echo "  program:        $ROOT/$BUILD_DIR/bin/picgas (-help lists the options; examples/*.opts are the scenes)"
+else
+  phase "[4/4] Running the tests (ctest)"
+  ctest --test-dir "$BUILD_DIR" --output-on-failure
+  phase "Done: all tests passed"
+fi

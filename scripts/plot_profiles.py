@@ -1,0 +1,280 @@
+#!/usr/bin/python3
+"""Plot picgas profiles: velocity, density, specific internal energy and pressure against x.
+
+    plot_profiles.py FILE.h5 [FILE2.h5 ...] -o OUT.png [--labels a,b] [--exact] [--particles]
+
+Reads /grid/x, /grid/u, /grid/rho, /grid/e, /grid/p of each picgas HDF5 file (and, with
+--particles, /particles/x and /particles/rho, drawn as small dots in the density panel) and the
+root attributes scene, scheme, interp, ppc, cells, time for the title and legend. --exact adds
+the exact solution of the scene's Riemann problem (sod, vacuum) at the file's time; the
+blastwave has none. Run with Debian's /usr/bin/python3 (h5py, numpy, matplotlib).
+"""
+import argparse
+import math
+import os
+import sys
+
+import numpy as np
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+# ---------------------------------------------------------------------------------------------
+# Attributes: h5py gives str, bytes, numpy scalars or 1-element arrays depending on how they
+# were written (PETSc writes strings as fixed-length byte strings, scalars sometimes as arrays).
+
+
+def _plain(v):
+    if isinstance(v, np.ndarray):
+        if v.size == 0:
+            return None
+        v = v.reshape(-1)[0] if v.size == 1 else v.tolist()
+    if isinstance(v, (bytes, np.bytes_)):
+        return bytes(v).decode("utf-8", "replace").rstrip("\x00").strip()
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, list):
+        return [_plain(x) for x in v]
+    if isinstance(v, str):
+        return v.rstrip("\x00").strip()
+    return v
+
+
+def attr(f, name, default=None):
+    try:
+        if name in f.attrs:
+            return _plain(f.attrs[name])
+    except (OSError, TypeError, ValueError):
+        pass
+    return default
+
+
+def as_float(v, default=float("nan")):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return default
+
+
+def as_int(v, default=None):
+    try:
+        return int(round(float(v)))
+    except (TypeError, ValueError):
+        return default
+
+
+# ---------------------------------------------------------------------------------------------
+# Exact Riemann solver for an ideal gas, vacuum included (Toro, Riemann Solvers, ch. 4).
+
+SCENE_RIEMANN = {
+    # name: (left (rho, u, p), right (rho, u, p), x0)
+    "sod": ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 0.5),
+    "vacuum": ((1.0, 0.0, 1.0), (0.0, 0.0, 0.0), 0.5),
+}
+
+
+def _fk(p, rk, pk, ck, g):
+    if p > pk:  # shock
+        a = 2.0 / ((g + 1.0) * rk)
+        b = (g - 1.0) / (g + 1.0) * pk
+        q = math.sqrt(a / (p + b))
+        return (p - pk) * q, q * (1.0 - 0.5 * (p - pk) / (b + p))
+    pr = p / pk  # rarefaction
+    return 2.0 * ck / (g - 1.0) * (pr ** ((g - 1.0) / (2.0 * g)) - 1.0), 1.0 / (rk * ck) * pr ** (-(g + 1.0) / (2.0 * g))
+
+
+def riemann_star(g, L, R):
+    rl, ul, pl = L
+    rr, ur, pr = R
+    cl, cr = math.sqrt(g * pl / rl), math.sqrt(g * pr / rr)
+    if 2.0 * (cl + cr) / (g - 1.0) <= ur - ul:
+        raise ValueError("the Riemann problem generates vacuum")
+    p = max(1e-12, 0.5 * (pl + pr) - 0.125 * (ur - ul) * (rl + rr) * (cl + cr))
+    for _ in range(100):
+        fl, dl = _fk(p, rl, pl, cl, g)
+        fr, dr = _fk(p, rr, pr, cr, g)
+        pn = max(1e-14, p - (fl + fr + ur - ul) / (dl + dr))
+        if abs(pn - p) <= 1e-14 * 0.5 * (pn + p):
+            p = pn
+            break
+        p = pn
+    fl, _ = _fk(p, rl, pl, cl, g)
+    fr, _ = _fk(p, rr, pr, cr, g)
+    return p, 0.5 * (ul + ur) + 0.5 * (fr - fl)
+
+
+def _sample_left(s, g, rl, ul, pl, cl, ps, us):
+    if ps > pl:  # left shock
+        sl = ul - cl * math.sqrt((g + 1.0) / (2.0 * g) * ps / pl + (g - 1.0) / (2.0 * g))
+        if s <= sl:
+            return rl, ul, pl
+        r = rl * (ps / pl + (g - 1.0) / (g + 1.0)) / ((g - 1.0) / (g + 1.0) * ps / pl + 1.0)
+        return r, us, ps
+    csl = cl * (ps / pl) ** ((g - 1.0) / (2.0 * g))  # left rarefaction
+    if s <= ul - cl:
+        return rl, ul, pl
+    if s >= us - csl:
+        return rl * (ps / pl) ** (1.0 / g), us, ps
+    u = 2.0 / (g + 1.0) * (cl + 0.5 * (g - 1.0) * ul + s)
+    c = 2.0 / (g + 1.0) * (cl + 0.5 * (g - 1.0) * (ul - s))
+    return rl * (c / cl) ** (2.0 / (g - 1.0)), u, pl * (c / cl) ** (2.0 * g / (g - 1.0))
+
+
+def riemann_sample(g, L, R, x0, t, x):
+    """rho, u, p, e at positions x and time t > 0; u and e are NaN in vacuum."""
+    rl, ul, pl = L
+    rr, ur, pr = R
+    rho, u, p = (np.empty_like(x) for _ in range(3))
+    if rr == 0.0 and rl > 0.0:  # right vacuum: a left rarefaction into vacuum
+        cl = math.sqrt(g * pl / rl)
+        front = ul + 2.0 * cl / (g - 1.0)
+        for i, xi in enumerate(x):
+            s = (xi - x0) / t
+            if s >= front:
+                rho[i], u[i], p[i] = 0.0, np.nan, 0.0
+            else:
+                rho[i], u[i], p[i] = _sample_left(s, g, rl, ul, pl, cl, 0.0, front) if s > ul - cl else (rl, ul, pl)
+    elif rl == 0.0 and rr > 0.0:  # left vacuum: mirror
+        r2, u2, p2 = riemann_sample(g, (rr, -ur, pr), (0.0, 0.0, 0.0), -x0, t, -x)[:3]
+        rho, u, p = r2, -u2, p2
+    else:
+        ps, us = riemann_star(g, L, R)
+        cl, cr = math.sqrt(g * pl / rl), math.sqrt(g * pr / rr)
+        for i, xi in enumerate(x):
+            s = (xi - x0) / t
+            if s <= us:
+                rho[i], u[i], p[i] = _sample_left(s, g, rl, ul, pl, cl, ps, us)
+            else:  # mirror the right side onto the left-side sampler
+                r, v, q = _sample_left(-s, g, rr, -ur, pr, cr, ps, -us)
+                rho[i], u[i], p[i] = r, -v, q
+    with np.errstate(invalid="ignore", divide="ignore"):
+        e = np.where(rho > 0, p / ((g - 1.0) * np.where(rho > 0, rho, 1.0)), np.nan)
+    return rho, u, p, e
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def read_file(path, want_particles):
+    d = {"path": path}
+    with h5py.File(path, "r") as f:
+        for k in ("x", "u", "rho", "e", "p"):
+            name = f"/grid/{k}"
+            if name not in f:
+                raise KeyError(f"{path}: no dataset {name}")
+            d[k] = np.asarray(f[name][...], dtype=float).reshape(-1)
+        for k in ("scene", "scheme", "interp"):
+            v = attr(f, k)
+            d[k] = str(v) if v is not None else "?"
+        d["time"] = as_float(attr(f, "time"))
+        d["ppc"] = as_int(attr(f, "ppc"))
+        d["cells"] = as_int(attr(f, "cells"), len(d["x"]))
+        d["steps"] = as_int(attr(f, "steps"))
+        d["gamma"] = as_float(attr(f, "gamma"))
+        if want_particles and "/particles/x" in f and "/particles/rho" in f:
+            d["px"] = np.asarray(f["/particles/x"][...], dtype=float).reshape(-1)
+            d["prho"] = np.asarray(f["/particles/rho"][...], dtype=float).reshape(-1)
+    return d
+
+
+def main():
+    ap = argparse.ArgumentParser(description="Plot picgas profiles (u, rho, e, p against x) from HDF5 files.")
+    ap.add_argument("files", nargs="+", metavar="FILE.h5")
+    ap.add_argument("-o", "--output", required=True, metavar="OUT.png")
+    ap.add_argument("--labels", default=None, help="comma-separated legend labels, one per file")
+    ap.add_argument("--exact", action="store_true", help="add the exact solution (sod, vacuum scenes)")
+    ap.add_argument("--particles", action="store_true", help="draw the particles' density /particles/rho as dots")
+    ap.add_argument("--max-particles", type=int, default=200000, help="subsample the particle dots to at most this many per file")
+    ap.add_argument("--gamma", type=float, default=None, help="gamma for --exact (default: file attribute gamma, else 1.4)")
+    ap.add_argument("--dpi", type=int, default=150)
+    args = ap.parse_args()
+
+    labels = None
+    if args.labels is not None:
+        labels = args.labels.split(",")
+        if len(labels) != len(args.files):
+            print(f"plot_profiles: error: {len(labels)} labels for {len(args.files)} files", file=sys.stderr)
+            return 2
+    try:
+        data = [read_file(p, args.particles) for p in args.files]
+    except (OSError, KeyError) as exc:
+        print(f"plot_profiles: error: {exc}", file=sys.stderr)
+        return 1
+
+    def common(key):
+        vals = {str(d[key]) for d in data}
+        return vals.pop() if len(vals) == 1 else None
+
+    if labels is None:
+        varying = [k for k in ("scheme", "interp", "ppc", "cells") if common(k) is None]
+        if len(data) == 1:
+            labels = ["picgas"]
+        elif varying:
+            labels = [" ".join(f"{k}={d[k]}" for k in varying) for d in data]
+        else:
+            labels = [os.path.splitext(os.path.basename(d["path"]))[0] for d in data]
+
+    title = []
+    for k, fmt in (("scene", "{}"), ("scheme", "{}"), ("interp", "{}"), ("ppc", "ppc={}"), ("cells", "cells={}")):
+        v = common(k)
+        if v is not None and v != "?" and v != "None":
+            title.append(fmt.format(v))
+    t = common("time")
+    if t is not None and not math.isnan(float(t)):
+        title.append(f"t={float(t):.4g}")
+
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8), sharex=True)
+    panels = [("u", "velocity u"), ("rho", "density ρ"), ("e", "specific internal energy e"), ("p", "pressure p")]
+    many = len(data) > 1
+    for j, d in enumerate(data):
+        style = dict(lw=1.2, label=labels[j])
+        if not many:
+            style.update(marker=".", ms=3)
+        for ax, (k, _) in zip(axes.flat, panels):
+            ax.plot(d["x"], d[k], **style)
+        if "prho" in d and d["px"].size:
+            step = max(1, d["px"].size // max(1, args.max_particles))
+            axes[0, 1].plot(d["px"][::step], d["prho"][::step], ".", ms=1, alpha=0.3, ls="none",
+                            color=axes[0, 1].lines[-1].get_color(), label=f"{labels[j]} particles", rasterized=True)
+
+    if args.exact:
+        done = set()
+        for d in data:
+            scene = d["scene"]
+            key = (scene, d["time"])
+            if key in done:
+                continue
+            done.add(key)
+            if scene not in SCENE_RIEMANN or not (d["time"] > 0):
+                print(f"plot_profiles: no exact solution for scene '{scene}' at t={d['time']}, --exact ignored",
+                      file=sys.stderr)
+                continue
+            g = args.gamma if args.gamma is not None else (d["gamma"] if d["gamma"] > 1 else 1.4)
+            L, R, x0 = SCENE_RIEMANN[scene]
+            h = (d["x"][-1] - d["x"][0]) / max(1, len(d["x"]) - 1)
+            xe = np.linspace(d["x"][0] - 0.5 * h, d["x"][-1] + 0.5 * h, 2001)
+            rho, u, p, e = riemann_sample(g, L, R, x0, d["time"], xe)
+            ex = {"rho": rho, "u": u, "p": p, "e": e}
+            for ax, (k, _) in zip(axes.flat, panels):
+                ax.plot(xe, ex[k], "k--", lw=0.9, alpha=0.8, zorder=3, label=f"exact t={d['time']:.4g}")
+
+    for ax, (_, name) in zip(axes.flat, panels):
+        ax.set_title(name, fontsize=10)
+        ax.grid(True, alpha=0.3)
+    for ax in axes[1]:
+        ax.set_xlabel("x")
+    axes[0, 1].legend(fontsize=8, loc="best", markerscale=4)
+    fig.suptitle("picgas: " + ", ".join(title) if title else "picgas")
+    fig.tight_layout()
+    out_dir = os.path.dirname(os.path.abspath(args.output))
+    os.makedirs(out_dir, exist_ok=True)
+    fig.savefig(args.output, dpi=args.dpi)
+    print(f"plot_profiles: wrote {args.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

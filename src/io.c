@@ -1,0 +1,112 @@
+/* HDF5 output through PETSc's viewer: one file, written under a temporary name and renamed
+   when complete, so that a failed run never leaves a partial file under the requested name. */
+#include "picimpl.h"
+#include <petscviewerhdf5.h>
+#include <errno.h>
+
+static PetscErrorCode WriteCellField(PIC pic, PetscViewer v, const char field[])
+{
+  Vec f;
+
+  PetscFunctionBegin;
+  PetscCall(PICGetCellField(pic, field, &f));
+  PetscCall(VecView(f, v));
+  PetscCall(VecDestroy(&f));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode WriteParticleField(PIC pic, PetscViewer v, const char field[], const char name[])
+{
+  Vec f;
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmCreateGlobalVectorFromField(pic->sw, field, &f));
+  PetscCall(PetscObjectSetName((PetscObject)f, name));
+  /* a swarm Vec viewed plainly asks for a time step; the native viewer writes a 1D dataset */
+  PetscCall(VecViewNative(f, v));
+  PetscCall(DMSwarmDestroyGlobalVectorFromField(pic->sw, field, &f));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+   PICWriteHDF5 - writes the grid fields, the particles and the run's attributes to an HDF5 file
+
+   Collective
+
+   Input Parameters:
++  pic - the object
+-  file - the file name; it appears only once complete (written as file.tmp, then renamed)
+
+   Layout:
+$  /grid/x /grid/rho /grid/u /grid/e /grid/p      cell centres, global cell order
+$  /particles/x /particles/m /particles/u /particles/e [/particles/rho]
+$  attributes of /: scene scheme interp time steps cells ppc ranks wall_time
+$                   mass_initial mass_final energy_initial energy_final
+
+   Level: beginner
+@*/
+PetscErrorCode PICWriteHDF5(PIC pic, const char file[])
+{
+  PetscViewer v;
+  char        tmp[PETSC_MAX_PATH_LEN + 32];
+  MPI_Comm    comm;
+  PetscMPIInt rank, size;
+  PetscReal   t, mass, energy;
+  PetscInt    steps, isize;
+  Vec         x;
+  int         err = 0;
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  comm = PetscObjectComm((PetscObject)pic);
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCall(PetscLogStagePush(PIC_StageOutput));
+  PetscCall(PetscLogEventBegin(PIC_Output, pic, 0, 0, 0));
+  PetscCall(PICGetTime(pic, &t, &steps));
+  PetscCall(PICComputeTotals(pic, &mass, &energy));
+  PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", file));
+  PetscCall(PetscViewerHDF5Open(comm, tmp, FILE_MODE_WRITE, &v));
+
+  PetscCall(PetscViewerHDF5PushGroup(v, "/grid"));
+  PetscCall(DMGetCoordinates(pic->da, &x));
+  PetscCall(PetscObjectSetName((PetscObject)x, "x"));
+  PetscCall(VecView(x, v));
+  PetscCall(WriteCellField(pic, v, "rho"));
+  PetscCall(WriteCellField(pic, v, "u"));
+  PetscCall(WriteCellField(pic, v, "e"));
+  PetscCall(WriteCellField(pic, v, "p"));
+  PetscCall(PetscViewerHDF5PopGroup(v));
+
+  PetscCall(PetscViewerHDF5PushGroup(v, "/particles"));
+  PetscCall(WriteParticleField(pic, v, DMSwarmPICField_coor, "x"));
+  PetscCall(WriteParticleField(pic, v, "m", "m"));
+  PetscCall(WriteParticleField(pic, v, "u", "u"));
+  PetscCall(WriteParticleField(pic, v, "e", "e"));
+  if (pic->scheme == PIC_SCHEME_INDIVIDUAL) PetscCall(WriteParticleField(pic, v, "rho", "rho"));
+  PetscCall(PetscViewerHDF5PopGroup(v));
+
+  isize = size;
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scene", PETSC_STRING, pic->scene.name));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scheme", PETSC_STRING, PICSchemeTypes[pic->scheme]));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "interp", PETSC_STRING, PICInterpTypes[pic->interp]));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "time", PETSC_REAL, &t));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "steps", PETSC_INT, &steps));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "cells", PETSC_INT, &pic->cells));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "ppc", PETSC_INT, &pic->ppc));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "ranks", PETSC_INT, &isize));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "gamma", PETSC_REAL, &pic->gamma));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "wall_time", PETSC_REAL, &pic->wall));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "mass_initial", PETSC_REAL, &pic->mass0));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "mass_final", PETSC_REAL, &mass));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_initial", PETSC_REAL, &pic->energy0));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_final", PETSC_REAL, &energy));
+  PetscCall(PetscViewerDestroy(&v));
+
+  if (!rank && rename(tmp, file)) err = errno ? errno : 1;
+  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
+  PetscCheck(!err, comm, PETSC_ERR_FILE_WRITE, "cannot rename '%s' to '%s': %s", tmp, file, strerror(err));
+  PetscCall(PetscLogEventEnd(PIC_Output, pic, 0, 0, 0));
+  PetscCall(PetscLogStagePop());
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,360 @@
+/*
+   Particles: creation, the fused particle stage (transfer, move, deposit), migration and the
+   conservation totals.
+
+   PETSc 3.18's DMSwarm PIC path does not work with a 1D DMDA (petsc-notes.md: point location,
+   insertion, sorting and projection all fail or lose particles in 1D). picgas therefore uses a
+   DMSWARM_BASIC swarm, locates particles itself on the uniform grid (one multiply), deposits
+   into a ghosted DMDA vector that DMLocalToGlobal sums, and migrates with the rank field.
+*/
+#include "picimpl.h"
+
+static const char *const PIC_FIELD_M = "m", *const PIC_FIELD_U = "u", *const PIC_FIELD_E = "e", *const PIC_FIELD_RHO = "rho";
+
+typedef struct {
+  PetscReal *x, *m, *u, *e, *rho;
+} PICFields;
+
+static PetscErrorCode GetFields(PIC pic, PICFields *f)
+{
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&f->x));
+  PetscCall(DMSwarmGetField(pic->sw, PIC_FIELD_M, NULL, NULL, (void **)&f->m));
+  PetscCall(DMSwarmGetField(pic->sw, PIC_FIELD_U, NULL, NULL, (void **)&f->u));
+  PetscCall(DMSwarmGetField(pic->sw, PIC_FIELD_E, NULL, NULL, (void **)&f->e));
+  f->rho = NULL;
+  if (pic->scheme == PIC_SCHEME_INDIVIDUAL) PetscCall(DMSwarmGetField(pic->sw, PIC_FIELD_RHO, NULL, NULL, (void **)&f->rho));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode RestoreFields(PIC pic, PICFields *f)
+{
+  PetscFunctionBegin;
+  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&f->x));
+  PetscCall(DMSwarmRestoreField(pic->sw, PIC_FIELD_M, NULL, NULL, (void **)&f->m));
+  PetscCall(DMSwarmRestoreField(pic->sw, PIC_FIELD_U, NULL, NULL, (void **)&f->u));
+  PetscCall(DMSwarmRestoreField(pic->sw, PIC_FIELD_E, NULL, NULL, (void **)&f->e));
+  if (f->rho) PetscCall(DMSwarmRestoreField(pic->sw, PIC_FIELD_RHO, NULL, NULL, (void **)&f->rho));
+  PetscFunctionReturn(0);
+}
+
+/* Create the swarm with the fields the scheme needs, and ppc particles per owned cell, evenly
+   spaced, carrying the scene's initial state at their positions. Cells where the scene's
+   density is zero get no particles (vacuum). */
+PetscErrorCode PICParticlesCreate(PIC pic)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PetscInt    nmax = pic->xm * pic->ppc, n = 0, *rank;
+  PetscReal  *x, *rho, *u, *e;
+  PICFields   f;
+  PetscMPIInt r;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &r));
+  PetscCall(DMCreate(comm, &pic->sw));
+  PetscCall(PetscObjectSetName((PetscObject)pic->sw, "particles"));
+  PetscCall(DMSetType(pic->sw, DMSWARM));
+  PetscCall(DMSetDimension(pic->sw, 1));
+  PetscCall(DMSwarmSetType(pic->sw, DMSWARM_BASIC));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, DMSwarmPICField_coor, 1, PETSC_REAL));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_M, 1, PETSC_REAL));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_U, 1, PETSC_REAL));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_E, 1, PETSC_REAL));
+  /* the classic scheme needs no particle density */
+  if (pic->scheme == PIC_SCHEME_INDIVIDUAL) PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_RHO, 1, PETSC_REAL));
+  PetscCall(DMSwarmFinalizeFieldRegister(pic->sw));
+
+  PetscCall(PetscMalloc4(nmax, &x, nmax, &rho, nmax, &u, nmax, &e));
+  for (PetscInt i = 0; i < pic->xm; i++)
+    for (PetscInt j = 0; j < pic->ppc; j++) x[i * pic->ppc + j] = pic->xmin + (pic->xs + i + (j + 0.5) / pic->ppc) * pic->h;
+  PetscCall((*pic->scene.initial)(pic, nmax, x, rho, u, e, pic->scene.initialctx));
+  for (PetscInt k = 0; k < nmax; k++) {
+    PetscCheck(rho[k] >= 0 && e[k] >= 0 && !PetscIsInfOrNanReal(u[k]), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "scene '%s' gave an invalid initial state at x = %g (rho %g, u %g, e %g): need rho >= 0, e >= 0, finite u", pic->scene.name, (double)x[k], (double)rho[k], (double)u[k], (double)e[k]);
+    if (rho[k] > 0) n++;
+  }
+  /* room for 10% more particles before the swarm has to grow on migration */
+  PetscCall(DMSwarmSetLocalSizes(pic->sw, n, PetscMax(16, n / 10)));
+  PetscCall(GetFields(pic, &f));
+  n = 0;
+  for (PetscInt k = 0; k < nmax; k++) {
+    if (!(rho[k] > 0)) continue;
+    f.x[n] = x[k];
+    f.m[n] = rho[k] * pic->h / pic->ppc;
+    f.u[n] = u[k];
+    f.e[n] = e[k];
+    if (f.rho) f.rho[n] = rho[k];
+    n++;
+  }
+  PetscCall(RestoreFields(pic, &f));
+  PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+  for (PetscInt k = 0; k < n; k++) rank[k] = r;
+  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+  PetscCall(PetscFree4(x, rho, u, e));
+  PetscFunctionReturn(0);
+}
+
+/* Sum the local accumulators over ranks into the owned cells. */
+static PetscErrorCode ReduceAccumulators(PIC pic)
+{
+  VecScatter gtol;
+
+  PetscFunctionBegin;
+  PetscCall(VecSet(pic->acc, 0.0));
+  PetscCall(DMLocalToGlobalBegin(pic->daacc, pic->lacc, ADD_VALUES, pic->acc));
+  PetscCall(DMLocalToGlobalEnd(pic->daacc, pic->lacc, ADD_VALUES, pic->acc));
+  /* DMLocalToGlobal of a DMDA knows only ADD and INSERT; the minimum goes through the DMDA's
+     own scatter in reverse */
+  PetscCall(DMDAGetScatter(pic->damin, &gtol, NULL));
+  PetscCall(VecSet(pic->emin, PETSC_MAX_REAL));
+  PetscCall(VecScatterBegin(gtol, pic->lemin, pic->emin, MIN_VALUES, SCATTER_REVERSE));
+  PetscCall(VecScatterEnd(gtol, pic->lemin, pic->emin, MIN_VALUES, SCATTER_REVERSE));
+  PetscFunctionReturn(0);
+}
+
+/* Deposit of all particles from scratch (set-up); the time loop deposits inside the particle
+   stage instead. */
+PetscErrorCode PICParticlesDeposit(PIC pic)
+{
+  PICFields       f;
+  PetscReal      *A, *Em;
+  PetscInt        n;
+  const PetscReal hinv = 1.0 / pic->h;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(PIC_Deposit, 0, 0, 0, 0));
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(GetFields(pic, &f));
+  PetscCall(VecSet(pic->lacc, 0.0));
+  PetscCall(VecSet(pic->lemin, PETSC_MAX_REAL));
+  PetscCall(VecGetArray(pic->lacc, &A));
+  PetscCall(VecGetArray(pic->lemin, &Em));
+  for (PetscInt k = 0; k < n; k++) {
+    const PetscInt  l  = PICCellOf(f.x[k], pic->xmin, hinv, pic->cells) - pic->gxs;
+    PetscReal      *a  = A + l * PIC_NA;
+    const PetscReal mk = f.m[k], uk = f.u[k], ek = f.e[k];
+    {
+      const PetscReal t = a[PIC_A_M] + mk;
+      a[PIC_A_MC] += (a[PIC_A_M] - t) + mk;
+      a[PIC_A_M] = t;
+    }
+    a[PIC_A_MU] += mk * uk;
+    a[PIC_A_MU2] += mk * uk * uk;
+    a[PIC_A_ME] += mk * ek;
+    a[PIC_A_MP] += f.rho ? mk * f.rho[k] * ek : 0.0;
+    Em[l] = PetscMin(Em[l], ek);
+  }
+  PetscCall(VecRestoreArray(pic->lacc, &A));
+  PetscCall(VecRestoreArray(pic->lemin, &Em));
+  PetscCall(RestoreFields(pic, &f));
+  PetscCall(ReduceAccumulators(pic));
+  PetscCall(PetscLogEventEnd(PIC_Deposit, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* Send every particle that left the owned cells to the rank that owns its cell. */
+PetscErrorCode PICParticlesMigrate(PIC pic)
+{
+  PetscInt       *rank, n;
+  PetscReal      *x;
+  PetscMPIInt     size;
+  const PetscReal hinv = 1.0 / pic->h;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(PIC_Migrate, 0, 0, 0, 0));
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)pic), &size));
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+  PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+  for (PetscInt k = 0; k < n; k++) {
+    const PetscInt c = PICCellOf(x[k], pic->xmin, hinv, pic->cells);
+    if (c >= pic->xs && c < pic->xs + pic->xm) continue;
+    {
+      PetscInt lo = 0, hi = size; /* ranges[lo] <= c < ranges[hi] */
+      while (hi - lo > 1) {
+        const PetscInt mid = (lo + hi) / 2;
+        if (c >= pic->ranges[mid]) lo = mid;
+        else hi = mid;
+      }
+      rank[k] = lo;
+    }
+  }
+  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+  PetscCall(DMSwarmMigrate(pic->sw, PETSC_TRUE));
+  pic->nmigrate++;
+  PetscCall(PetscLogEventEnd(PIC_Migrate, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/*
+   The particle stage of one step, in a single pass over the particles: energy increment (17)
+   with the normalisation (18), new velocity, density factor (25), the move with the
+   interpolated face velocity, and the deposit (19)-(22) of the moved particle for the next
+   step. quad and indiv are compile-time constants at each call site, so the compiler makes
+   four loops without branches on them.
+*/
+static inline PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, const PetscBool quad, const PetscBool indiv)
+{
+  PetscReal *restrict x = f->x, *restrict u = f->u, *restrict e = f->e, *restrict rho = f->rho;
+  const PetscReal *restrict m = f->m;
+  const PetscReal *restrict face = pic->face, *restrict cu1 = pic->cu1, *restrict cde = pic->cde;
+  const PetscReal *restrict ca = pic->ca, *restrict cb = pic->cb, *restrict crho = pic->crho;
+  const PetscReal xmin = pic->xmin, xmax = pic->xmax, hinv = 1.0 / pic->h;
+  const PetscInt  gxs = pic->gxs, N = pic->cells, lo = pic->xs - gxs, hi = pic->xs + pic->xm - gxs;
+  PetscInt        nleave = 0;
+
+  for (PetscInt k = 0; k < n; k++) {
+    const PetscReal s  = (x[k] - xmin) * hinv;
+    const PetscInt  c  = PICCellOf(x[k], xmin, hinv, N);
+    const PetscInt  l  = c - gxs;
+    const PetscReal xi = s - c;
+    const PetscReal ek = PetscMax(e[k] + cde[l], 0.0) * ca[l] + cb[l];
+    const PetscReal uk = cu1[l];
+    PetscReal       v, xn, rk = 0;
+    PetscInt        ln;
+    if (!quad) v = face[l - 1] + (face[l] - face[l - 1]) * xi;
+    else {
+      /* three nearest faces: c-3/2, c-1/2, c+1/2 in the left half, c-1/2, c+1/2, c+3/2 in the right */
+      const PetscInt  j  = xi < 0.5 ? l - 1 : l;
+      const PetscReal t  = xi < 0.5 ? xi : xi - 1.0;
+      const PetscReal fm = face[j - 1], f0 = face[j], fp = face[j + 1];
+      v = f0 + 0.5 * t * (fp - fm) + 0.5 * t * t * (fp - 2.0 * f0 + fm);
+    }
+    xn = x[k] + tau * v;
+    /* rigid walls reflect (the face velocity vanishes there, so this only catches round-off
+       and the quadratic interpolant's overshoot) */
+    if (xn < xmin) xn = 2.0 * xmin - xn;
+    else if (xn > xmax) xn = 2.0 * xmax - xn;
+    x[k] = xn;
+    u[k] = uk;
+    e[k] = ek;
+    if (indiv) rho[k] = rk = rho[k] * crho[l];
+    ln = PICCellOf(xn, xmin, hinv, N) - gxs;
+    nleave += (ln < lo || ln >= hi);
+    {
+      PetscReal      *a  = A + ln * PIC_NA;
+      const PetscReal mk = m[k];
+      {
+        const PetscReal t = a[PIC_A_M] + mk;
+        a[PIC_A_MC] += (a[PIC_A_M] - t) + mk;
+        a[PIC_A_M] = t;
+      }
+      a[PIC_A_MU] += mk * uk;
+      a[PIC_A_MU2] += mk * uk * uk;
+      a[PIC_A_ME] += mk * ek;
+      if (indiv) a[PIC_A_MP] += mk * rk * ek;
+      Em[ln] = PetscMin(Em[ln], ek);
+    }
+  }
+  return nleave;
+}
+
+/*
+   The Lagrangian stage after a successful PICEulerStage: (18) needs the sum of the floored
+   particle energies of a cell. Where no particle of a cell can go negative (the cell's lowest
+   particle energy plus the increment is >= 0) that sum is known from the deposit; only if
+   some cell needs the floor is there a first pass over the particles to sum it.
+*/
+PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
+{
+  PICFields f;
+  PetscInt  n, nleave, gleave, nflag = 0;
+  PetscReal *A, *Em;
+  const PetscInt gxs = pic->gxs;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(PIC_Particles, 0, 0, 0, 0));
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(GetFields(pic, &f));
+  for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) nflag += pic->cflag[i - gxs];
+  if (nflag) {
+    const PetscReal hinv = 1.0 / pic->h;
+    const PetscReal *sg;
+    for (PetscInt k = 0; k < n; k++) {
+      const PetscInt l = PICCellOf(f.x[k], pic->xmin, hinv, pic->cells) - gxs;
+      if (pic->cflag[l]) pic->cs[l] += f.m[k] * PetscMax(f.e[k] + pic->cde[l], 0.0);
+    }
+    PetscCall(VecGetArrayRead(pic->state, &sg));
+    for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) {
+      const PetscInt l = i - gxs;
+      if (!pic->cflag[l]) continue;
+      {
+        const PetscReal e1 = pic->cb[l], Q = sg[(i - pic->xs) * PIC_NF + PIC_F_M] * e1;
+        pic->ca[l] = pic->cs[l] > 0 ? Q / pic->cs[l] : 0.0;
+        pic->cb[l] = pic->cs[l] > 0 ? 0.0 : e1;
+      }
+    }
+    PetscCall(VecRestoreArrayRead(pic->state, &sg));
+    pic->nfloor += nflag;
+  }
+  PetscCall(VecSet(pic->lacc, 0.0));
+  PetscCall(VecSet(pic->lemin, PETSC_MAX_REAL));
+  PetscCall(VecGetArray(pic->lacc, &A));
+  PetscCall(VecGetArray(pic->lemin, &Em));
+  if (pic->interp == PIC_INTERP_LINEAR) {
+    if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, PETSC_FALSE, PETSC_TRUE);
+    else nleave = ParticleKernel(pic, tau, n, &f, A, Em, PETSC_FALSE, PETSC_FALSE);
+  } else {
+    if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, PETSC_TRUE, PETSC_TRUE);
+    else nleave = ParticleKernel(pic, tau, n, &f, A, Em, PETSC_TRUE, PETSC_FALSE);
+  }
+  PetscCall(VecRestoreArray(pic->lacc, &A));
+  PetscCall(VecRestoreArray(pic->lemin, &Em));
+  PetscCall(RestoreFields(pic, &f));
+  pic->particlesteps += n;
+  PetscCall(PetscLogEventEnd(PIC_Particles, 0, 0, 0, 0));
+
+  PetscCall(PetscLogEventBegin(PIC_Migrate, 0, 0, 0, 0));
+  PetscCall(ReduceAccumulators(pic));
+  PetscCall(MPIU_Allreduce(&nleave, &gleave, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)pic)));
+  PetscCall(PetscLogEventEnd(PIC_Migrate, 0, 0, 0, 0));
+  /* migrate only when some particle left its rank */
+  if (gleave) PetscCall(PICParticlesMigrate(pic));
+  PetscFunctionReturn(0);
+}
+
+/* Neumaier's compensated sum: the totals are then independent of the particle order (and of
+   the rank count) to the last bit in practice, so "mass is conserved exactly" is checkable. */
+static inline void NeumaierAdd(PetscReal *s, PetscReal *c, PetscReal v)
+{
+  const PetscReal t = *s + v;
+  if (PetscAbsReal(*s) >= PetscAbsReal(v)) *c += (*s - t) + v;
+  else *c += (v - t) + *s;
+  *s = t;
+}
+
+/* Total mass sum m_k and total energy sum m_k (e_k + u_k^2/2) over all particles. Collective. */
+PetscErrorCode PICComputeTotals(PIC pic, PetscReal *mass, PetscReal *energy)
+{
+  PICFields   f;
+  PetscInt    n;
+  PetscReal   loc[4] = {0, 0, 0, 0}, *all;
+  PetscMPIInt size;
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(GetFields(pic, &f));
+  for (PetscInt k = 0; k < n; k++) {
+    NeumaierAdd(&loc[0], &loc[1], f.m[k]);
+    NeumaierAdd(&loc[2], &loc[3], f.m[k] * (f.e[k] + 0.5 * f.u[k] * f.u[k]));
+  }
+  PetscCall(RestoreFields(pic, &f));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCall(PetscMalloc1(4 * size, &all));
+  PetscCallMPI(MPI_Allgather(loc, 4, MPIU_REAL, all, 4, MPIU_REAL, comm));
+  {
+    PetscReal ms = 0, mc = 0, es = 0, ec = 0;
+    for (PetscMPIInt r = 0; r < size; r++) {
+      NeumaierAdd(&ms, &mc, all[4 * r]);
+      NeumaierAdd(&ms, &mc, all[4 * r + 1]);
+      NeumaierAdd(&es, &ec, all[4 * r + 2]);
+      NeumaierAdd(&es, &ec, all[4 * r + 3]);
+    }
+    if (mass) *mass = ms + mc;
+    if (energy) *energy = es + ec;
+  }
+  PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,799 @@
+/* The PIC object: package registration, life cycle, options, set-up, solve, view. */
+#include "picimpl.h"
+#include <petsc/private/tsimpl.h>
+#include <errno.h>
+
+PetscClassId      PIC_CLASSID;
+PetscLogEvent     PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup;
+PetscLogStage     PIC_StageSolve, PIC_StageOutput;
+static PetscBool  PICPackageInitialized = PETSC_FALSE;
+
+const char *const PICSchemeTypes[]    = {"classic", "individual", "PICSchemeType", "PIC_SCHEME_", NULL};
+const char *const PICInterpTypes[]    = {"linear", "quadratic", "PICInterpType", "PIC_INTERP_", NULL};
+const char *const PICMoveVelocities[] = {"average", "new", "PICMoveVelocity", "PIC_MOVE_", NULL};
+
+/*@C
+   PICFinalizePackage - frees the registries; called by PetscFinalize()
+
+   Level: developer
+@*/
+PetscErrorCode PICFinalizePackage(void)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFunctionListDestroy(&PICSceneList));
+  PICSceneRegisterAllCalled = PETSC_FALSE;
+  PICPackageInitialized     = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
+/*@C
+   PICInitializePackage - registers the PIC class, its log events and stages, the TS type
+   "pic" and the built-in scenes; called by PICCreate(), safe to call more than once
+
+   Level: developer
+@*/
+PetscErrorCode PICInitializePackage(void)
+{
+  PetscFunctionBegin;
+  if (PICPackageInitialized) PetscFunctionReturn(0);
+  PICPackageInitialized = PETSC_TRUE;
+  PetscCall(PetscClassIdRegister("PIC gas dynamics", &PIC_CLASSID));
+  PetscCall(PetscLogEventRegister("PICSetUp", PIC_CLASSID, &PIC_Setup));
+  PetscCall(PetscLogEventRegister("PICDeposit", PIC_CLASSID, &PIC_Deposit));
+  PetscCall(PetscLogEventRegister("PICEulerStage", PIC_CLASSID, &PIC_Euler));
+  PetscCall(PetscLogEventRegister("PICParticles", PIC_CLASSID, &PIC_Particles));
+  PetscCall(PetscLogEventRegister("PICMigrate", PIC_CLASSID, &PIC_Migrate));
+  PetscCall(PetscLogEventRegister("PICOutput", PIC_CLASSID, &PIC_Output));
+  PetscCall(PetscLogStageRegister("PIC solve", &PIC_StageSolve));
+  PetscCall(PetscLogStageRegister("PIC output", &PIC_StageOutput));
+  PetscCall(TSRegister(TSPIC, TSCreate_PIC));
+  PetscCall(PICSceneRegisterAll());
+  PetscCall(PetscRegisterFinalize(PICFinalizePackage));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode PICSetDefaults(PIC pic)
+{
+  PetscFunctionBegin;
+  pic->xmin   = 0.0;
+  pic->xmax   = 1.0;
+  pic->tfinal = 1.0;
+  pic->gamma  = 1.4;
+  pic->cells  = 100;
+  pic->nu     = 0.0;
+  pic->mu     = 0.0;
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICCreate - creates a PIC gas dynamics solver
+
+   Collective
+
+   Input Parameter:
+.  comm - the communicator; the grid is split over its ranks
+
+   Output Parameter:
+.  pic - the new object
+
+   Level: beginner
+
+.seealso: PICSetFromOptions(), PICSetUp(), PICSolve(), PICDestroy()
+@*/
+PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
+{
+  PIC p;
+
+  PetscFunctionBegin;
+  PetscValidPointer(pic, 2);
+  PetscCall(PICInitializePackage());
+  PetscCall(PetscHeaderCreate(p, PIC_CLASSID, "PIC", "Particle-in-cell gas dynamics", "PIC", comm, PICDestroy, PICView));
+  p->scheme = PIC_SCHEME_INDIVIDUAL;
+  p->interp = PIC_INTERP_LINEAR;
+  p->move   = PIC_MOVE_AVERAGE;
+  p->ppc    = 100;
+  p->cfl    = 0.5;
+  PetscCall(PICSetDefaults(p));
+  *pic = p;
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICDestroy - destroys a PIC object and everything it owns
+
+   Collective
+
+   Input Parameter:
+.  pic - the object, set to NULL on return
+
+   Level: beginner
+@*/
+PetscErrorCode PICDestroy(PIC *pic)
+{
+  PIC p;
+
+  PetscFunctionBegin;
+  if (!*pic) PetscFunctionReturn(0);
+  p = *pic;
+  PetscValidHeaderSpecific(p, PIC_CLASSID, 1);
+  if (--((PetscObject)p)->refct > 0) {
+    *pic = NULL;
+    PetscFunctionReturn(0);
+  }
+  if (p->scene.destroy) PetscCall((*p->scene.destroy)(p->scene.destroyctx));
+  PetscCall(TSDestroy(&p->ts));
+  PetscCall(DMDestroy(&p->sw));
+  PetscCall(VecDestroy(&p->state));
+  PetscCall(VecDestroy(&p->lstate));
+  PetscCall(VecDestroy(&p->acc));
+  PetscCall(VecDestroy(&p->lacc));
+  PetscCall(VecDestroy(&p->emin));
+  PetscCall(VecDestroy(&p->lemin));
+  PetscCall(DMDestroy(&p->da));
+  PetscCall(DMDestroy(&p->da1));
+  PetscCall(DMDestroy(&p->daacc));
+  PetscCall(DMDestroy(&p->damin));
+  PetscCall(PetscFree(p->ranges));
+  PetscCall(PetscFree6(p->face, p->ufc, p->cu1, p->cde, p->ca, p->cb));
+  PetscCall(PetscFree3(p->crho, p->cs, p->cflag));
+  PetscCall(PetscHeaderDestroy(pic));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+   PICSetOptionsPrefix - sets the prefix put before the "pic_" of every option of this object
+
+   Logically Collective
+
+   Input Parameters:
++  pic - the object
+-  prefix - e.g. "left_" for options -left_pic_cfl, -left_pic_ts_max_time, ...
+
+   Level: intermediate
+@*/
+PetscErrorCode PICSetOptionsPrefix(PIC pic, const char prefix[])
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCall(PetscObjectSetOptionsPrefix((PetscObject)pic, prefix));
+  PetscFunctionReturn(0);
+}
+
+/* prefix of the sub-objects: the object's prefix followed by "pic_" */
+static PetscErrorCode PICGetSubPrefix(PIC pic, char sub[], size_t len)
+{
+  const char *pre;
+
+  PetscFunctionBegin;
+  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
+  PetscCall(PetscSNPrintf(sub, len, "%spic_", pre ? pre : ""));
+  PetscFunctionReturn(0);
+}
+
+/* Reads a choice among names, with an error that lists them on an unknown name. */
+static PetscErrorCode PICOptionsChoice(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], const char *const list[], PetscInt *value)
+{
+  char      buf[256], help[512];
+  PetscBool set, match;
+  PetscInt  n = 0;
+
+  PetscFunctionBegin;
+  while (list[n]) n++;
+  n -= 2; /* a PETSc enum list ends with the type name, the prefix and NULL */
+  {
+    size_t len = 0;
+    PetscCall(PetscSNPrintf(help, sizeof(help), "%s (one of:", text));
+    for (PetscInt i = 0; i < n; i++) {
+      PetscCall(PetscStrlen(help, &len));
+      PetscCall(PetscSNPrintf(help + len, sizeof(help) - len, " %s", list[i]));
+    }
+    PetscCall(PetscStrlen(help, &len));
+    PetscCall(PetscSNPrintf(help + len, sizeof(help) - len, ")"));
+  }
+  PetscCall(PetscOptionsString(opt, help, man, list[*value], buf, sizeof(buf), &set));
+  if (!set) PetscFunctionReturn(0);
+  for (PetscInt i = 0; i < n; i++) {
+    PetscCall(PetscStrcasecmp(buf, list[i], &match));
+    if (match) {
+      *value = i;
+      PetscFunctionReturn(0);
+    }
+  }
+  {
+    char   choices[256] = "";
+    size_t len;
+    for (PetscInt i = 0; i < n; i++) {
+      PetscCall(PetscStrlen(choices, &len));
+      PetscCall(PetscSNPrintf(choices + len, sizeof(choices) - len, "%s%s", i ? ", " : "", list[i]));
+    }
+    SETERRQ(PetscObjectComm((PetscObject)PetscOptionsObject->object), PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown value '%s' for %s: choose one of %s", buf, opt, choices);
+  }
+}
+
+/*@C
+   PICSetScene - chooses the scene (initial state, domain, final time, gamma, viscosity and
+   cell-count defaults) by its registered name
+
+   Collective
+
+   Input Parameters:
++  pic - the object
+-  name - "blastwave", "sod", "vacuum" or a name registered with PICSceneRegister()
+
+   Options Database Key:
+.  -pic_scene <name> - the scene
+
+   Notes:
+   Resets the scene defaults; set other parameters after this call.
+
+   Level: beginner
+@*/
+PetscErrorCode PICSetScene(PIC pic, const char name[])
+{
+  PetscErrorCode (*create)(PIC) = NULL;
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCheck(!pic->setupcalled, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "PICSetScene() must come before PICSetUp()");
+  PetscCall(PetscFunctionListFind(PICSceneList, name, &create));
+  if (!create) {
+    const char **names;
+    int          n;
+    char         choices[1024] = "";
+    size_t       len;
+    PetscCall(PetscFunctionListGet(PICSceneList, &names, &n));
+    for (int i = 0; i < n; i++) {
+      PetscCall(PetscStrlen(choices, &len));
+      PetscCall(PetscSNPrintf(choices + len, sizeof(choices) - len, "%s%s", i ? ", " : "", names[i]));
+    }
+    PetscCall(PetscFree(names));
+    SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown scene '%s' for -pic_scene: choose one of %s", name, choices);
+  }
+  if (pic->scene.destroy) PetscCall((*pic->scene.destroy)(pic->scene.destroyctx));
+  PetscCall(PetscMemzero(&pic->scene, sizeof(pic->scene)));
+  PetscCall(PetscStrncpy(pic->scene.name, name, sizeof(pic->scene.name)));
+  PetscCall(PICSetDefaults(pic));
+  PetscCall((*create)(pic));
+  PetscCheck(pic->scene.initial, PetscObjectComm((PetscObject)pic), PETSC_ERR_PLIB, "scene '%s' set no initial state (PICSceneSetInitial())", name);
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICSetFromOptions - reads the options of the object (all start with -pic_, after the
+   object's prefix) and of its grid DMDA and TS
+
+   Collective
+
+   Options Database Keys:
++  -pic_scene <blastwave>  - scene
+.  -pic_scheme <individual> - classic or individual
+.  -pic_interp <linear>    - linear or quadratic
+.  -pic_move_velocity <average> - average or new
+.  -pic_ppc <100>          - particles per cell
+.  -pic_da_grid_x <N>      - cells
+.  -pic_cfl <0.5>          - Courant factor alpha in (11), 0 < alpha < 1
+.  -pic_visc_linear <nu>   - linear viscosity coefficient (14)
+.  -pic_visc_quadratic <mu> - quadratic viscosity coefficient (15)
+.  -pic_gamma <g>          - ratio of specific heats
+.  -pic_output <file.h5>   - HDF5 output at the end of PICSolve()
+-  -pic_view               - view the object after set-up
+
+   Level: beginner
+@*/
+PetscErrorCode PICSetFromOptions(PIC pic)
+{
+  char        scene[64], sub[256];
+  PetscBool   flg;
+  PetscInt    v;
+  PetscMPIInt size;
+  MPI_Comm    comm;
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  comm = PetscObjectComm((PetscObject)pic);
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscObjectOptionsBegin((PetscObject)pic);
+  PetscCall(PetscOptionsFList("-pic_scene", "Scene: initial state, domain, final time, defaults", "PICSetScene", PICSceneList, pic->scene.name[0] ? pic->scene.name : "blastwave", scene, sizeof(scene), &flg));
+  if (flg || !pic->scene.name[0]) PetscCall(PICSetScene(pic, flg ? scene : "blastwave"));
+  v = pic->scheme;
+  PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_scheme", "Cell pressure: classic p(rho_i,e_i) or individual particle densities", "PICSetScheme", PICSchemeTypes, &v));
+  pic->scheme = (PICSchemeType)v;
+  v = pic->interp;
+  PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_interp", "Interpolation of face velocities to particles", "PICSetInterpolation", PICInterpTypes, &v));
+  pic->interp = (PICInterpType)v;
+  v = pic->move;
+  PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_move_velocity", "Face velocity that moves particles: (10) time average or new level", "PICSetFromOptions", PICMoveVelocities, &v));
+  pic->move = (PICMoveVelocity)v;
+  PetscCall(PetscOptionsInt("-pic_ppc", "Particles per cell (at least 1)", "PICSetParticlesPerCell", pic->ppc, &pic->ppc, NULL));
+  PetscCheck(pic->ppc >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc %" PetscInt_FMT " is out of range: particles per cell must be at least 1", pic->ppc);
+  PetscCall(PetscOptionsInt("-pic_da_grid_x", "Number of cells (at least 2 and at least the number of ranks)", "PICSetCells", pic->cells, &pic->cells, NULL));
+  PetscCheck(pic->cells >= 2, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_da_grid_x %" PetscInt_FMT " is out of range: need at least 2 cells", pic->cells);
+  PetscCheck(pic->cells >= size, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_da_grid_x %" PetscInt_FMT " is out of range: need at least one cell per rank (%d ranks)", pic->cells, size);
+  PetscCall(PetscOptionsReal("-pic_cfl", "Courant factor alpha of (11), 0 < alpha < 1", "PICSetCFL", pic->cfl, &pic->cfl, NULL));
+  PetscCheck(pic->cfl > 0 && pic->cfl < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_cfl %g is out of range: need 0 < cfl < 1", (double)pic->cfl);
+  PetscCall(PetscOptionsReal("-pic_visc_linear", "Linear artificial viscosity coefficient nu of (14), >= 0", "PICSetViscosity", pic->nu, &pic->nu, NULL));
+  PetscCall(PetscOptionsReal("-pic_visc_quadratic", "Quadratic artificial viscosity coefficient mu of (15), >= 0", "PICSetViscosity", pic->mu, &pic->mu, NULL));
+  PetscCheck(pic->nu >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_visc_linear %g is out of range: need >= 0", (double)pic->nu);
+  PetscCheck(pic->mu >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_visc_quadratic %g is out of range: need >= 0", (double)pic->mu);
+  PetscCall(PetscOptionsReal("-pic_gamma", "Ratio of specific heats of the ideal gas, > 1", "PICSetGamma", pic->gamma, &pic->gamma, NULL));
+  PetscCheck(pic->gamma > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_gamma %g is out of range: need gamma > 1", (double)pic->gamma);
+  PetscCall(PetscOptionsString("-pic_output", "HDF5 file written at the end of the run", "PICSetOutputFile", pic->output, pic->output, sizeof(pic->output), NULL));
+  PetscOptionsEnd();
+  pic->setfromoptionscalled = PETSC_TRUE;
+
+  /* the grid and the time stepper read their own options under the same prefix */
+  PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
+  if (!pic->ts) {
+    PetscCall(TSCreate(comm, &pic->ts));
+    PetscCall(TSSetType(pic->ts, TSPIC));
+  }
+  PetscCall(TSSetOptionsPrefix(pic->ts, sub));
+  PetscCall(TSSetApplicationContext(pic->ts, pic));
+  PetscCall(TSSetMaxTime(pic->ts, pic->tfinal));
+  PetscCall(TSSetExactFinalTime(pic->ts, TS_EXACTFINALTIME_MATCHSTEP));
+  {
+    TSAdapt adapt;
+    PetscCall(TSGetAdapt(pic->ts, &adapt));
+    PetscCall(TSAdaptSetType(adapt, TSADAPTCFL));
+    PetscCall(TSAdaptSetAlwaysAccept(adapt, PETSC_TRUE));
+    PetscCall(TSAdaptSetSafety(adapt, 1.0, 1.0));
+  }
+  PetscCall(TSSetFromOptions(pic->ts));
+  PetscCall(PetscObjectTypeCompare((PetscObject)pic->ts, TSPIC, &flg));
+  PetscCheck(flg, comm, PETSC_ERR_ARG_WRONG, "-pic_ts_type must be '%s': the PIC step is not an ODE right-hand side", TSPIC);
+  PetscFunctionReturn(0);
+}
+
+/* Rank 0 checks that the output can be created (and removes the probe), so a bad path fails
+   before the run, not after it. */
+static PetscErrorCode PICCheckOutputWritable(PIC pic)
+{
+  PetscMPIInt rank;
+  int         err = 0;
+  char        tmp[PETSC_MAX_PATH_LEN + 32];
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+
+  PetscFunctionBegin;
+  if (!pic->output[0]) PetscFunctionReturn(0);
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", pic->output));
+  if (!rank) {
+    FILE *fp = fopen(tmp, "w");
+    if (!fp) err = errno ? errno : 1;
+    else {
+      (void)fclose(fp);
+      (void)remove(tmp);
+    }
+  }
+  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
+  PetscCheck(!err, comm, PETSC_ERR_FILE_OPEN, "cannot write -pic_output '%s': %s", pic->output, strerror(err));
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICSetUp - builds the grid, the particles, the first deposit and the first time step
+
+   Collective
+
+   Level: beginner
+@*/
+PetscErrorCode PICSetUp(PIC pic)
+{
+  MPI_Comm        comm;
+  PetscMPIInt     size;
+  const PetscInt *lx;
+  PetscInt        M;
+  char            sub[256];
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  if (pic->setupcalled) PetscFunctionReturn(0);
+  if (!pic->setfromoptionscalled) PetscCall(PICSetFromOptions(pic));
+  comm = PetscObjectComm((PetscObject)pic);
+  PetscCall(PetscLogEventBegin(PIC_Setup, pic, 0, 0, 0));
+  PetscCall(PICCheckOutputWritable(pic));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
+
+  /* stencil width 2: the quadratic interpolation reaches the faces i-3/2 and i+3/2 */
+  PetscCall(DMDACreate1d(comm, DM_BOUNDARY_GHOSTED, pic->cells, PIC_NF, 2, NULL, &pic->da));
+  PetscCall(DMSetOptionsPrefix(pic->da, sub));
+  PetscCall(DMSetFromOptions(pic->da));
+  PetscCall(DMSetUp(pic->da));
+  PetscCall(DMDAGetInfo(pic->da, NULL, &M, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL));
+  PetscCheck(M >= 2 && M >= size, comm, PETSC_ERR_ARG_OUTOFRANGE, "the grid has %" PetscInt_FMT " cells: need at least 2 and at least one per rank (%d ranks)", M, size);
+  pic->cells = M;
+  pic->h     = (pic->xmax - pic->xmin) / M;
+  PetscCall(DMDASetUniformCoordinates(pic->da, pic->xmin + 0.5 * pic->h, pic->xmax - 0.5 * pic->h, 0, 0, 0, 0));
+  PetscCall(DMDASetFieldName(pic->da, PIC_F_M, "M"));
+  PetscCall(DMDASetFieldName(pic->da, PIC_F_RHO, "rho"));
+  PetscCall(DMDASetFieldName(pic->da, PIC_F_U, "u"));
+  PetscCall(DMDASetFieldName(pic->da, PIC_F_E, "e"));
+  PetscCall(DMDASetFieldName(pic->da, PIC_F_P, "p"));
+  PetscCall(DMDASetFieldName(pic->da, PIC_F_C, "c"));
+  PetscCall(DMDASetFieldName(pic->da, PIC_F_W, "w"));
+  PetscCall(DMDASetFieldName(pic->da, PIC_F_U1, "u_new"));
+  PetscCall(DMDAGetCorners(pic->da, &pic->xs, NULL, NULL, &pic->xm, NULL, NULL));
+  PetscCall(DMDAGetGhostCorners(pic->da, &pic->gxs, NULL, NULL, &pic->gxm, NULL, NULL));
+  PetscCheck(pic->gxs == pic->xs - 2 && pic->gxm == pic->xm + 4, PETSC_COMM_SELF, PETSC_ERR_PLIB, "unexpected ghost layout of the DMDA");
+  PetscCall(DMDAGetOwnershipRanges(pic->da, &lx, NULL, NULL));
+  PetscCall(PetscMalloc1(size + 1, &pic->ranges));
+  pic->ranges[0] = 0;
+  for (PetscMPIInt r = 0; r < size; r++) pic->ranges[r + 1] = pic->ranges[r] + lx[r];
+  PetscCall(DMDACreateCompatibleDMDA(pic->da, 1, &pic->da1));
+  PetscCall(DMDACreateCompatibleDMDA(pic->da, PIC_NA, &pic->daacc));
+  PetscCall(DMDACreateCompatibleDMDA(pic->da, 1, &pic->damin));
+  PetscCall(DMCreateGlobalVector(pic->da, &pic->state));
+  PetscCall(PetscObjectSetName((PetscObject)pic->state, "state"));
+  PetscCall(DMCreateLocalVector(pic->da, &pic->lstate));
+  PetscCall(DMCreateGlobalVector(pic->daacc, &pic->acc));
+  PetscCall(DMCreateLocalVector(pic->daacc, &pic->lacc));
+  PetscCall(DMCreateGlobalVector(pic->damin, &pic->emin));
+  PetscCall(DMCreateLocalVector(pic->damin, &pic->lemin));
+  {
+    const PetscInt n = pic->gxm;
+    PetscCall(PetscCalloc6(n, &pic->face, n, &pic->ufc, n, &pic->cu1, n, &pic->cde, n, &pic->ca, n, &pic->cb));
+    PetscCall(PetscCalloc3(n, &pic->crho, n, &pic->cs, n, &pic->cflag));
+  }
+
+  PetscCall(PICParticlesCreate(pic));
+  PetscCall(PICParticlesDeposit(pic));
+  PetscCall(PICStateFromAccumulators(pic));
+  PetscCall(PICComputeTotals(pic, &pic->mass0, &pic->energy0));
+
+  PetscCall(TSSetDM(pic->ts, pic->da));
+  PetscCall(TSSetSolution(pic->ts, pic->state));
+  {
+    PetscReal dt;
+    PetscCall(MPIU_Allreduce(&pic->dtcfl, &dt, 1, MPIU_REAL, MPIU_MIN, comm));
+    PetscCheck(dt < PETSC_MAX_REAL, comm, PETSC_ERR_ARG_WRONGSTATE, "scene '%s' has no gas: every cell is empty", pic->scene.name);
+    PetscCall(TSSetTimeStep(pic->ts, dt));
+  }
+  PetscCall(TSSetUp(pic->ts));
+  pic->setupcalled = PETSC_TRUE;
+  PetscCall(PetscLogEventEnd(PIC_Setup, pic, 0, 0, 0));
+  PetscCall(PICViewFromOptions(pic, NULL, "-pic_view"));
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICSolve - runs to the final time (or step limit) of the TS and writes -pic_output
+
+   Collective
+
+   Level: beginner
+@*/
+PetscErrorCode PICSolve(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCall(PICSetUp(pic));
+  PetscCall(PetscTime(&pic->wall0));
+  PetscCall(PetscLogStagePush(PIC_StageSolve));
+  PetscCall(TSSolve(pic->ts, pic->state));
+  PetscCall(PetscLogStagePop());
+  PetscCall(PetscTime(&pic->wall));
+  pic->wall -= pic->wall0;
+  {
+    TSConvergedReason reason;
+    PetscCall(TSGetConvergedReason(pic->ts, &reason));
+    PetscCheck(reason >= 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_NOT_CONVERGED, "time stepping failed: %s", TSConvergedReasons[reason]);
+  }
+  if (pic->output[0]) PetscCall(PICWriteHDF5(pic, pic->output));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+   PICView - prints the configuration: scene, scheme, grid, particles and their fields
+
+   Collective
+
+   Level: beginner
+@*/
+PetscErrorCode PICView(PIC pic, PetscViewer viewer)
+{
+  PetscBool iascii;
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PetscObjectComm((PetscObject)pic), &viewer));
+  PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &iascii));
+  if (!iascii) PetscFunctionReturn(0);
+  PetscCall(PetscObjectPrintClassNamePrefixType((PetscObject)pic, viewer));
+  PetscCall(PetscViewerASCIIPushTab(viewer));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "scene %s on [%g, %g], final time %g, gamma %g\n", pic->scene.name, (double)pic->xmin, (double)pic->xmax, (double)pic->tfinal, (double)pic->gamma));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation, particles moved with the %s face velocity\n", PICSchemeTypes[pic->scheme], PICInterpTypes[pic->interp], PICMoveVelocities[pic->move]));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g, viscosity linear %g quadratic %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl, (double)pic->nu, (double)pic->mu));
+  if (pic->sw) {
+    PetscInt n, nf = pic->scheme == PIC_SCHEME_INDIVIDUAL ? 5 : 4;
+    PetscCall(DMSwarmGetSize(pic->sw, &n));
+    PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " particles; fields x m u e%s: %" PetscInt_FMT " bytes per particle in the step (plus DMSwarm's rank and id fields)\n", n, pic->scheme == PIC_SCHEME_INDIVIDUAL ? " rho" : "", nf * (PetscInt)sizeof(PetscReal)));
+  }
+  if (pic->ts) PetscCall(TSView(pic->ts, viewer));
+  PetscCall(PetscViewerASCIIPopTab(viewer));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+   PICViewFromOptions - views the object if the named option is given
+
+   Collective
+
+   Level: intermediate
+@*/
+PetscErrorCode PICViewFromOptions(PIC pic, PetscObject obj, const char name[])
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCall(PetscObjectViewFromOptions((PetscObject)pic, obj, name));
+  PetscFunctionReturn(0);
+}
+
+#define PIC_SETTER_CHECK(pic) \
+  do { \
+    PetscValidHeaderSpecific(pic, PIC_CLASSID, 1); \
+    PetscCheck(!(pic)->setupcalled, PetscObjectComm((PetscObject)(pic)), PETSC_ERR_ORDER, "settings must come before PICSetUp()"); \
+  } while (0)
+
+/*@ PICSetScheme - classic or individual-density scheme (-pic_scheme). Logically Collective. Level: beginner @*/
+PetscErrorCode PICSetScheme(PIC pic, PICSchemeType s)
+{
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  pic->scheme = s;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICSetInterpolation - linear or quadratic face-velocity interpolation (-pic_interp). Level: beginner @*/
+PetscErrorCode PICSetInterpolation(PIC pic, PICInterpType t)
+{
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  pic->interp = t;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICSetParticlesPerCell - initial particles per cell, >= 1 (-pic_ppc). Level: beginner @*/
+PetscErrorCode PICSetParticlesPerCell(PIC pic, PetscInt n)
+{
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  PetscCheck(n >= 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "particles per cell %" PetscInt_FMT " is out of range: need at least 1", n);
+  pic->ppc = n;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICSetCFL - Courant factor alpha of (11), 0 < alpha < 1 (-pic_cfl). Level: beginner @*/
+PetscErrorCode PICSetCFL(PIC pic, PetscReal cfl)
+{
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  PetscCheck(cfl > 0 && cfl < 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "CFL %g is out of range: need 0 < cfl < 1", (double)cfl);
+  pic->cfl = cfl;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICSetViscosity - linear nu and quadratic mu coefficients of (14)-(15), >= 0 (-pic_visc_linear, -pic_visc_quadratic). Level: beginner @*/
+PetscErrorCode PICSetViscosity(PIC pic, PetscReal nu, PetscReal mu)
+{
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  PetscCheck(nu >= 0 && mu >= 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "viscosity coefficients %g, %g are out of range: need >= 0", (double)nu, (double)mu);
+  pic->nu = nu;
+  pic->mu = mu;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICSetGamma - ratio of specific heats, > 1 (-pic_gamma). Level: beginner @*/
+PetscErrorCode PICSetGamma(PIC pic, PetscReal g)
+{
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  PetscCheck(g > 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "gamma %g is out of range: need gamma > 1", (double)g);
+  pic->gamma = g;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetGamma - ratio of specific heats. Not Collective. Level: beginner @*/
+PetscErrorCode PICGetGamma(PIC pic, PetscReal *g)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  *g = pic->gamma;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICSetDomain - the interval [xmin, xmax], xmin < xmax; scenes call it. Level: intermediate @*/
+PetscErrorCode PICSetDomain(PIC pic, PetscReal xmin, PetscReal xmax)
+{
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  PetscCheck(xmin < xmax, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "domain [%g, %g] is empty: need xmin < xmax", (double)xmin, (double)xmax);
+  pic->xmin = xmin;
+  pic->xmax = xmax;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICSetCells - number of cells, >= 2 (-pic_da_grid_x). Level: beginner @*/
+PetscErrorCode PICSetCells(PIC pic, PetscInt n)
+{
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  PetscCheck(n >= 2, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%" PetscInt_FMT " cells is out of range: need at least 2", n);
+  pic->cells = n;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICSetFinalTime - default final time (-pic_ts_max_time overrides it). Level: beginner @*/
+PetscErrorCode PICSetFinalTime(PIC pic, PetscReal t)
+{
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  PetscCheck(t > 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "final time %g is out of range: need > 0", (double)t);
+  pic->tfinal = t;
+  if (pic->ts) PetscCall(TSSetMaxTime(pic->ts, t));
+  PetscFunctionReturn(0);
+}
+
+/*@C PICSetOutputFile - HDF5 file written at the end of PICSolve(), "" for none (-pic_output). Level: beginner @*/
+PetscErrorCode PICSetOutputFile(PIC pic, const char file[])
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCall(PetscStrncpy(pic->output, file ? file : "", sizeof(pic->output)));
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetTS - the time stepper (type TSPIC). Not Collective. Level: intermediate @*/
+PetscErrorCode PICGetTS(PIC pic, TS *ts)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  *ts = pic->ts;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetGridDM - the DMDA of the cell state (fields M rho u e p c w u_new). Not Collective. Level: intermediate @*/
+PetscErrorCode PICGetGridDM(PIC pic, DM *da)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  *da = pic->da;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetSwarm - the DMSwarm of the particles (fields DMSwarmPIC_coor m u e [rho]). Not Collective. Level: intermediate @*/
+PetscErrorCode PICGetSwarm(PIC pic, DM *sw)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  *sw = pic->sw;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetTime - current time and step number. Not Collective. Level: beginner @*/
+PetscErrorCode PICGetTime(PIC pic, PetscReal *t, PetscInt *step)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  if (t) PetscCall(TSGetTime(pic->ts, t));
+  if (step) PetscCall(TSGetStepNumber(pic->ts, step));
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetTotals - current total mass and total energy (internal plus kinetic) of all particles. Collective. Level: beginner @*/
+PetscErrorCode PICGetTotals(PIC pic, PetscReal *mass, PetscReal *energy)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCall(PICComputeTotals(pic, mass, energy));
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetInitialTotals - total mass and energy after set-up. Not Collective. Level: beginner @*/
+PetscErrorCode PICGetInitialTotals(PIC pic, PetscReal *mass, PetscReal *energy)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  if (mass) *mass = pic->mass0;
+  if (energy) *energy = pic->energy0;
+  PetscFunctionReturn(0);
+}
+
+/*@C
+   PICGetCellField - a new global Vec (one value per cell, on the DMDA with dof 1) holding one
+   field of the cell state: "M", "rho", "u", "e", "p", "c", "w", "u_new"
+
+   Collective; destroy the Vec with VecDestroy()
+
+   Level: intermediate
+@*/
+PetscErrorCode PICGetCellField(PIC pic, const char name[], Vec *v)
+{
+  const char *const names[PIC_NF] = {"M", "rho", "u", "e", "p", "c", "w", "u_new"};
+  PetscBool         match;
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  for (PetscInt f = 0; f < PIC_NF; f++) {
+    PetscCall(PetscStrcmp(name, names[f], &match));
+    if (!match) continue;
+    PetscCall(DMCreateGlobalVector(pic->da1, v));
+    PetscCall(PetscObjectSetName((PetscObject)*v, name));
+    PetscCall(VecStrideGather(pic->state, f, *v, INSERT_VALUES));
+    PetscFunctionReturn(0);
+  }
+  SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown cell field '%s': choose one of M, rho, u, e, p, c, w, u_new", name);
+}
+
+/*@
+   PICComputeErrorL1 - L1 norm of the density error against the scene's exact solution,
+   sum_i |rho_i - rho_exact_i| h, with rho_exact_i the average of the exact density over cell i
+   (midpoint rule on 16 sub-cells, so discontinuities inside a cell are weighted correctly)
+
+   Collective
+
+   Output Parameters:
++  has - whether the scene has an exact solution
+-  err - the error (0 if not)
+
+   Level: intermediate
+@*/
+PetscErrorCode PICComputeErrorL1(PIC pic, PetscBool *has, PetscReal *err)
+{
+  enum { NS = 16 };
+  PetscReal        t, loc = 0, xs[NS], r[NS], u[NS], p[NS];
+  const PetscReal *sg;
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  *has = (PetscBool)(pic->scene.exact != NULL);
+  *err = 0;
+  if (!*has) PetscFunctionReturn(0);
+  PetscCall(TSGetTime(pic->ts, &t));
+  PetscCall(VecGetArrayRead(pic->state, &sg));
+  for (PetscInt i = 0; i < pic->xm; i++) {
+    PetscReal avg = 0;
+    for (PetscInt s = 0; s < NS; s++) xs[s] = pic->xmin + (pic->xs + i + (s + 0.5) / NS) * pic->h;
+    PetscCall((*pic->scene.exact)(pic, t, NS, xs, r, u, p, pic->scene.exactctx));
+    for (PetscInt s = 0; s < NS; s++) avg += r[s] / NS;
+    loc += PetscAbsReal(sg[i * PIC_NF + PIC_F_RHO] - avg) * pic->h;
+  }
+  PetscCall(VecRestoreArrayRead(pic->state, &sg));
+  PetscCall(MPIU_Allreduce(&loc, err, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)pic)));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+   PICPrintSummary - prints the one-line summary of a finished run: scene, scheme, cells,
+   particles per cell, ranks, steps, final time, wall time, particle-steps per second, relative
+   change of total mass and energy, and the L1 density error where the scene has an exact
+   solution
+
+   Collective
+
+   Level: beginner
+@*/
+PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
+{
+  PetscReal   t, mass, energy, err;
+  PetscInt    steps;
+  PetscInt64  ps;
+  PetscMPIInt size;
+  PetscBool   has;
+  char        errstr[64] = "";
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PetscObjectComm((PetscObject)pic), &viewer));
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)pic), &size));
+  PetscCall(PICGetTime(pic, &t, &steps));
+  PetscCall(PICComputeTotals(pic, &mass, &energy));
+  PetscCall(PICComputeErrorL1(pic, &has, &err));
+  PetscCallMPI(MPI_Allreduce(&pic->particlesteps, &ps, 1, MPIU_INT64, MPI_SUM, PetscObjectComm((PetscObject)pic)));
+  if (has) PetscCall(PetscSNPrintf(errstr, sizeof(errstr), " l1_rho=%.6e", (double)err));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "picgas: scene=%s scheme=%s interp=%s cells=%" PetscInt_FMT " ppc=%" PetscInt_FMT " ranks=%d steps=%" PetscInt_FMT " time=%.10g wall=%.4f particle_steps_per_s=%.4e mass_rel_change=%.3e energy_rel_change=%.3e retries=%" PetscInt_FMT "%s\n",
+                                   pic->scene.name, PICSchemeTypes[pic->scheme], PICInterpTypes[pic->interp], pic->cells, pic->ppc, size, steps, (double)t, (double)pic->wall, pic->wall > 0 ? (double)ps / pic->wall : 0.0,
+                                   (double)((mass - pic->mass0) / pic->mass0), (double)((energy - pic->energy0) / pic->energy0), pic->nretry, errstr));
+  PetscFunctionReturn(0);
+}

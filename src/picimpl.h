@@ -1,0 +1,126 @@
+/* Private header of picgas: the PIC object and the kernels' shared data. Not installed. */
+#ifndef PICIMPL_H
+#define PICIMPL_H
+
+#include <picgas.h>
+#include <petsc/private/petscimpl.h>
+
+/* Fields of the cell-state vector (one DMDA, dof = PIC_NF, cell-centred).
+   U is the face velocity U_{i+1/2} of (10) on the right face of cell i. */
+enum {
+  PIC_F_M,   /* cell mass M_i (19) */
+  PIC_F_RHO, /* rho_i = M_i/h (8) */
+  PIC_F_U,   /* u_i (20) at the start of the step, after the step u_i^{n+1} */
+  PIC_F_E,   /* specific internal energy e_i (22) */
+  PIC_F_P,   /* pressure: classic p(rho_i, e_i), individual (21) */
+  PIC_F_C,   /* sound speed */
+  PIC_F_W,   /* artificial viscosity (13)-(15) */
+  PIC_F_U1,  /* u_i^{n+1} of (6) */
+  PIC_NF
+};
+
+/* Deposit accumulators (dof = PIC_NA), summed over the particles of a cell */
+enum {
+  PIC_A_M,   /* sum m */
+  PIC_A_MU,  /* sum m u */
+  PIC_A_MU2, /* sum m u^2 */
+  PIC_A_ME,  /* sum m e */
+  PIC_A_MP,  /* sum m rho_k e_k (individual scheme: (gamma-1) times this is sum m p_k) */
+  PIC_A_MC,  /* compensation of the sum m (see PICStateFromAccumulators) */
+  PIC_NA
+};
+
+typedef struct {
+  char         name[64];
+  PICInitialFn initial;
+  void        *initialctx;
+  PICExactFn   exact;
+  void        *exactctx;
+  PetscErrorCode (*destroy)(void *);
+  void *destroyctx;
+} PICScene;
+
+struct _p_PIC {
+  PETSCHEADER(int);
+  /* settings */
+  PICScene        scene;
+  PICSchemeType   scheme;
+  PICInterpType   interp;
+  PICMoveVelocity move;
+  PetscInt        ppc, cells;
+  PetscReal       cfl, nu, mu, gamma;
+  PetscReal       xmin, xmax, tfinal;
+  char            output[PETSC_MAX_PATH_LEN];
+  PetscBool       setfromoptionscalled;
+
+  /* grid */
+  DM        da, da1;       /* cell state (dof PIC_NF); one field (for output) */
+  DM        daacc;         /* deposit accumulators (dof PIC_NA) */
+  DM        damin;         /* minimum particle energy per cell (dof 1) */
+  Vec       state, lstate; /* global and ghosted local cell state */
+  Vec       acc, lacc;     /* global and local accumulators */
+  Vec       emin, lemin;
+  PetscReal h;
+  PetscInt  xs, xm, gxs, gxm; /* owned and ghosted cell ranges */
+  PetscInt *ranges;            /* ownership: rank r owns cells [ranges[r], ranges[r+1]) */
+
+  /* per-cell coefficients of the particle update, raw arrays over the ghosted range */
+  PetscReal *face;  /* face velocity used to move particles, face j+1/2 at index j - gxs */
+  PetscReal *ufc;   /* face velocity U of (10), same indexing */
+  PetscReal *cu1;   /* new cell velocity */
+  PetscReal *cde;   /* energy increment (17) */
+  PetscReal *ca;    /* normalisation factor (18) */
+  PetscReal *cb;    /* additive energy when a cell's particles all floored to zero */
+  PetscReal *crho;  /* exp(-tau div U) (25) */
+  PetscReal *cs;    /* sum m max(e + de, 0) of flagged cells */
+  PetscBool *cflag; /* cell needs the floor pass */
+
+  /* particles */
+  DM        sw;
+  PetscInt  nlocal;
+
+  /* time stepping */
+  TS        ts;
+  PetscReal dtcfl; /* local CFL bound of the current state */
+
+  /* diagnostics */
+  PetscReal      mass0, energy0;
+  PetscLogDouble wall0, wall;
+  PetscInt64     particlesteps;
+  PetscInt       nfloor, nretry, nmigrate, nempty;
+  PetscBool      setupcalled;
+};
+
+PETSC_INTERN PetscLogEvent PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup;
+PETSC_INTERN PetscLogStage PIC_StageSolve, PIC_StageOutput;
+PETSC_INTERN PetscFunctionList PICSceneList;
+PETSC_INTERN PetscBool         PICSceneRegisterAllCalled;
+PETSC_INTERN PetscErrorCode    PICSceneRegisterAll(void);
+
+PETSC_INTERN PetscErrorCode PICSceneCreate_Blastwave(PIC);
+PETSC_INTERN PetscErrorCode PICSceneCreate_Sod(PIC);
+PETSC_INTERN PetscErrorCode PICSceneCreate_Vacuum(PIC);
+
+/* particles.c */
+PETSC_INTERN PetscErrorCode PICParticlesCreate(PIC);
+PETSC_INTERN PetscErrorCode PICParticlesMigrate(PIC);
+PETSC_INTERN PetscErrorCode PICParticlesDeposit(PIC);
+
+/* step.c */
+PETSC_INTERN PetscErrorCode PICStateFromAccumulators(PIC);
+PETSC_INTERN PetscErrorCode PICEulerStage(PIC, PetscReal, PetscBool *, PetscInt *);
+PETSC_INTERN PetscErrorCode PICParticleStage(PIC, PetscReal);
+PETSC_INTERN PetscErrorCode PICComputeTotals(PIC, PetscReal *, PetscReal *);
+
+/* tspic.c */
+#define TSPIC "pic"
+PETSC_INTERN PetscErrorCode TSCreate_PIC(TS);
+
+/* Cell of a position on the uniform grid: floor((x - xmin)/h), clamped to the domain */
+static inline PetscInt PICCellOf(PetscReal x, PetscReal xmin, PetscReal hinv, PetscInt ncells)
+{
+  PetscInt c = (PetscInt)((x - xmin) * hinv);
+  return c < 0 ? 0 : (c >= ncells ? ncells - 1 : c);
+}
+
+#endif

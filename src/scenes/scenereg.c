@@ -1,0 +1,84 @@
+/* The scene registry: PetscFunctionList of scene constructors, in the manner of TSRegister. */
+#include "../picimpl.h"
+
+PetscFunctionList PICSceneList              = NULL;
+PetscBool         PICSceneRegisterAllCalled = PETSC_FALSE;
+
+/*@C
+   PICSceneRegister - adds a scene that -pic_scene can choose
+
+   Not Collective
+
+   Input Parameters:
++  name - the scene's name
+-  create - routine that sets the scene's defaults (PICSetDomain(), PICSetFinalTime(),
+            PICSetGamma(), PICSetViscosity(), PICSetCells()) and its initial state
+            (PICSceneSetInitial()), optionally PICSceneSetExact() and PICSceneSetDestroy()
+
+   Level: advanced
+@*/
+PetscErrorCode PICSceneRegister(const char name[], PetscErrorCode (*create)(PIC))
+{
+  PetscFunctionBegin;
+  PetscCall(PICInitializePackage());
+  PetscCall(PetscFunctionListAdd(&PICSceneList, name, create));
+  PetscFunctionReturn(0);
+}
+
+/* Registers the built-in scenes; called once by PICInitializePackage(). */
+PetscErrorCode PICSceneRegisterAll(void)
+{
+  PetscFunctionBegin;
+  if (PICSceneRegisterAllCalled) PetscFunctionReturn(0);
+  PICSceneRegisterAllCalled = PETSC_TRUE;
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "blastwave", PICSceneCreate_Blastwave));
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "sod", PICSceneCreate_Sod));
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "vacuum", PICSceneCreate_Vacuum));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+   PICSceneSetInitial - sets the scene's initial state: fn(pic, n, x[], rho[], u[], e[], ctx)
+   fills density, velocity and specific internal energy at the n positions x[]; rho = 0 marks
+   vacuum (no particle is made there)
+
+   Level: advanced
+@*/
+PetscErrorCode PICSceneSetInitial(PIC pic, PICInitialFn fn, void *ctx)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  pic->scene.initial    = fn;
+  pic->scene.initialctx = ctx;
+  PetscFunctionReturn(0);
+}
+
+/*@C
+   PICSceneSetExact - sets the scene's exact solution: fn(pic, t, n, x[], rho[], u[], p[], ctx);
+   the summary line then reports the L1 density error
+
+   Level: advanced
+@*/
+PetscErrorCode PICSceneSetExact(PIC pic, PICExactFn fn, void *ctx)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  pic->scene.exact    = fn;
+  pic->scene.exactctx = ctx;
+  PetscFunctionReturn(0);
+}
+
+/*@C
+   PICSceneSetDestroy - sets the routine that frees the scene's context when the scene changes
+   or the object is destroyed
+
+   Level: advanced
+@*/
+PetscErrorCode PICSceneSetDestroy(PIC pic, PetscErrorCode (*destroy)(void *))
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  pic->scene.destroy    = destroy;
+  pic->scene.destroyctx = pic->scene.initialctx;
+  PetscFunctionReturn(0);
+}

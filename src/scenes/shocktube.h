@@ -1,0 +1,11 @@
+#ifndef PIC_SHOCKTUBE_H
+#define PIC_SHOCKTUBE_H
+#include "../picimpl.h"
+
+typedef struct {
+  PICPrimitive L, R;
+  PetscReal    x0;
+} PICShockTube;
+
+PETSC_INTERN PetscErrorCode PICSceneSetShockTube(PIC, PICPrimitive, PICPrimitive, PetscReal);
+#endif

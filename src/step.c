@@ -1,0 +1,218 @@
+/*
+   The kernels of one PIC step (../shared/method.md, equation numbers of the paper):
+
+     PICStateFromAccumulators  cell state (19)-(22) from the deposited sums, viscosity (13)-(16),
+                               CFL bound (11)-(12)
+     PICEulerStage             momentum (6) and energy (7) with face velocities (10)
+     PICParticleStage          energy transfer (17)-(18), density (25), move, and the deposit
+                               for the next step, fused into one pass over the particles
+
+   Cell arrays are indexed by global cell number minus the ghosted start gxs; all loops run
+   over raw arrays, with the scheme and interpolation chosen once per call.
+*/
+#include "picimpl.h"
+
+#define ST(i, f) st[((i)-gxs) * PIC_NF + (f)]
+
+/* Mirror ghost cells at the rigid walls: every field copied, velocities negated. */
+static void FillWalls(PIC pic, PetscReal *st)
+{
+  const PetscInt gxs = pic->gxs, N = pic->cells;
+  if (pic->xs == 0) {
+    for (PetscInt g = 1; g <= 2; g++) {
+      for (PetscInt f = 0; f < PIC_NF; f++) ST(-g, f) = ST(g - 1, f);
+      ST(-g, PIC_F_U)  = -ST(g - 1, PIC_F_U);
+      ST(-g, PIC_F_U1) = -ST(g - 1, PIC_F_U1);
+    }
+  }
+  if (pic->xs + pic->xm == N) {
+    for (PetscInt g = 1; g <= 2; g++) {
+      for (PetscInt f = 0; f < PIC_NF; f++) ST(N - 1 + g, f) = ST(N - g, f);
+      ST(N - 1 + g, PIC_F_U)  = -ST(N - g, PIC_F_U);
+      ST(N - 1 + g, PIC_F_U1) = -ST(N - g, PIC_F_U1);
+    }
+  }
+}
+
+/* Ghost update of the whole cell state, then the wall mirrors. */
+static PetscErrorCode StateToLocal(PIC pic, PetscReal **st)
+{
+  PetscFunctionBegin;
+  PetscCall(DMGlobalToLocalBegin(pic->da, pic->state, INSERT_VALUES, pic->lstate));
+  PetscCall(DMGlobalToLocalEnd(pic->da, pic->state, INSERT_VALUES, pic->lstate));
+  PetscCall(VecGetArray(pic->lstate, st));
+  FillWalls(pic, *st);
+  PetscFunctionReturn(0);
+}
+
+/*
+   Cell state from the deposit sums of the owned cells, then ghost exchange, artificial
+   viscosity on owned cells and one ghost layer, and the local CFL bound.
+
+   Empty cells (no particles) are vacuum: M = rho = p = e = w = 0 and u = 0. u = 0 is what
+   keeps (6)-(7) exactly energy conserving next to them (a massless cell must not carry a
+   velocity that does work); the particles beside them move with the gas velocity instead
+   (see PICEulerStage).
+*/
+PetscErrorCode PICStateFromAccumulators(PIC pic)
+{
+  const PetscReal *acc;
+  PetscReal       *sg, *st;
+  const PetscInt   xm = pic->xm, gxs = pic->gxs, xs = pic->xs;
+  const PetscReal  g = pic->gamma, gm1 = pic->gamma - 1.0, hinv = 1.0 / pic->h;
+  const PetscReal  nu = pic->nu, mu = pic->mu;
+  const PetscBool  indiv = (PetscBool)(pic->scheme == PIC_SCHEME_INDIVIDUAL);
+  PetscReal        dt = PETSC_MAX_REAL;
+  PetscInt         nempty = 0;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(PIC_Deposit, 0, 0, 0, 0));
+  PetscCall(VecGetArrayRead(pic->acc, &acc));
+  PetscCall(VecGetArray(pic->state, &sg));
+  for (PetscInt i = 0; i < xm; i++) {
+    const PetscReal *a = acc + i * PIC_NA;
+    PetscReal       *s = sg + i * PIC_NF;
+    const PetscReal  M = a[PIC_A_M] + a[PIC_A_MC];
+    if (M > 0) {
+      const PetscReal u = a[PIC_A_MU] / M;
+      /* (22): the kinetic energy of the velocity spread inside the cell becomes internal
+         energy. The spread sum m u^2 - M u^2 is >= 0; clip the round-off below zero. */
+      const PetscReal spread = PetscMax(0.5 * (a[PIC_A_MU2] - a[PIC_A_MU] * u), 0.0);
+      const PetscReal e      = (a[PIC_A_ME] + spread) / M;
+      const PetscReal rho    = M * hinv;
+      const PetscReal p      = indiv ? gm1 * a[PIC_A_MP] / M : gm1 * rho * e;
+      s[PIC_F_M]   = M;
+      s[PIC_F_RHO] = rho;
+      s[PIC_F_U]   = u;
+      s[PIC_F_E]   = e;
+      s[PIC_F_P]   = p;
+      s[PIC_F_C]   = PetscSqrtReal(g * p / rho);
+    } else {
+      for (PetscInt f = 0; f < PIC_NF; f++) s[f] = 0;
+      nempty++;
+    }
+    s[PIC_F_W] = 0;
+    s[PIC_F_U1] = s[PIC_F_U];
+  }
+  PetscCall(VecRestoreArrayRead(pic->acc, &acc));
+  PetscCall(VecRestoreArray(pic->state, &sg));
+
+  PetscCall(StateToLocal(pic, &st));
+  /* (13)-(15) with D the velocity jump across the cell, on the owned cells and one ghost
+     layer so that (6) needs no second exchange of P */
+  for (PetscInt i = xs - 1; i <= xs + xm; i++) {
+    const PetscReal D = 0.5 * (ST(i + 1, PIC_F_U) - ST(i - 1, PIC_F_U));
+    const PetscReal r = ST(i, PIC_F_RHO), c = ST(i, PIC_F_C);
+    const PetscReal q = PetscAbsReal(D) - D;
+    ST(i, PIC_F_W)    = 0.5 * nu * r * c * q + 0.5 * mu * r * PetscAbsReal(D) * q;
+    if (i >= xs && i < xs + xm && ST(i, PIC_F_M) > 0) {
+      /* (11) with the signal speed of the viscous terms added: w acts as a diffusion of
+         momentum with coefficient (nu c + mu |D|) h in compression, whose explicit limit is
+         tau <= h / (2 (nu c + mu |D|)); the sum of speeds bounds both at once. */
+      const PetscReal visc = D < 0 ? 2.0 * (nu * c + mu * PetscAbsReal(D)) : 0.0;
+      const PetscReal sp   = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
+      if (sp > 0) dt = PetscMin(dt, pic->cfl * pic->h / sp);
+    }
+  }
+  {
+    PetscReal *sg2;
+    PetscCall(VecGetArray(pic->state, &sg2));
+    for (PetscInt i = 0; i < xm; i++) sg2[i * PIC_NF + PIC_F_W] = ST(xs + i, PIC_F_W);
+    PetscCall(VecRestoreArray(pic->state, &sg2));
+  }
+  PetscCall(VecRestoreArray(pic->lstate, &st));
+  pic->dtcfl  = dt;
+  pic->nempty = nempty;
+  PetscCall(PetscLogEventEnd(PIC_Deposit, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/*
+   Eulerian stage with time step tau: (6) for u^{n+1}, a ghost exchange of u^{n+1}, the face
+   velocities (10) and (7) for e^{n+1}. Nothing on the particles changes here, so a step that
+   would give a negative cell energy is reported (*ok = false, collectively) and can be retried
+   with a smaller tau at the cost of this grid pass only.
+
+   On success it leaves the per-cell coefficients of the particle update in pic->cu1, cde,
+   ca, cb, crho, cflag and the move velocities in pic->face.
+*/
+PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *badcell)
+{
+  PetscReal      *sg, *st;
+  const PetscReal *acc, *emin;
+  const PetscInt  xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
+  const PetscReal hinv = 1.0 / pic->h;
+  PetscInt        bad = -1, lbad[2], gbad[2];
+  PetscReal      *face = pic->face;
+  PetscBool       avg  = (PetscBool)(pic->move == PIC_MOVE_AVERAGE);
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(PIC_Euler, 0, 0, 0, 0));
+  PetscCall(VecGetArray(pic->lstate, &st));
+  PetscCall(VecGetArray(pic->state, &sg));
+  /* (6): rho_i h_i = M_i, P_{i+1/2} - P_{i-1/2} = (P_{i+1} - P_{i-1})/2 by (9) */
+  for (PetscInt i = xs; i < xs + xm; i++) {
+    const PetscReal M  = ST(i, PIC_F_M);
+    const PetscReal Pl = ST(i - 1, PIC_F_P) + ST(i - 1, PIC_F_W), Pr = ST(i + 1, PIC_F_P) + ST(i + 1, PIC_F_W);
+    sg[(i - xs) * PIC_NF + PIC_F_U1] = M > 0 ? ST(i, PIC_F_U) - tau * (Pr - Pl) / (2.0 * M) : 0.0;
+  }
+  PetscCall(VecRestoreArray(pic->state, &sg));
+  PetscCall(VecRestoreArray(pic->lstate, &st));
+  PetscCall(StateToLocal(pic, &st));
+
+  /* (10) on faces j+1/2, j = xs-2 .. xs+xm (index j - gxs): the work faces in U[], the move
+     faces in face[] */
+  {
+    PetscReal *U = pic->ufc;
+    for (PetscInt j = xs - 2; j <= xs + xm; j++) {
+      const PetscReal a0 = ST(j, PIC_F_U) + ST(j, PIC_F_U1), a1 = ST(j + 1, PIC_F_U) + ST(j + 1, PIC_F_U1);
+      const PetscReal M0 = ST(j, PIC_F_M), M1 = ST(j + 1, PIC_F_M);
+      const PetscReal v0 = avg ? 0.5 * a0 : ST(j, PIC_F_U1), v1 = avg ? 0.5 * a1 : ST(j + 1, PIC_F_U1);
+      U[j - gxs] = 0.25 * (a0 + a1);
+      /* next to an empty cell the particles move with the gas beside it */
+      face[j - gxs] = (M0 > 0 && M1 > 0) ? 0.5 * (v0 + v1) : (M0 > 0 ? v0 : (M1 > 0 ? v1 : 0.0));
+    }
+    /* (7), the transfer coefficients (17)-(18) and the density factor (25) */
+    PetscCall(VecGetArrayRead(pic->acc, &acc));
+    PetscCall(VecGetArrayRead(pic->emin, &emin));
+    for (PetscInt i = xs; i < xs + xm; i++) {
+      const PetscInt  l = i - gxs;
+      const PetscReal M = ST(i, PIC_F_M);
+      if (!(M > 0)) {
+        pic->cu1[l] = pic->cde[l] = pic->ca[l] = pic->cb[l] = 0;
+        pic->crho[l]  = 1;
+        pic->cflag[l] = PETSC_FALSE;
+        continue;
+      }
+      {
+        const PetscReal dU = U[l] - U[l - 1];
+        const PetscReal e  = ST(i, PIC_F_E);
+        const PetscReal e1 = e - tau * (ST(i, PIC_F_P) + ST(i, PIC_F_W)) * dU / M;
+        const PetscReal de = e1 - e;
+        const PetscReal Q  = M * e1;
+        const PetscReal S  = acc[(i - xs) * PIC_NA + PIC_A_ME] + M * de;
+        if (!(e1 >= 0) && bad < 0) bad = i;
+        pic->cu1[l]   = ST(i, PIC_F_U1);
+        pic->cde[l]   = de;
+        pic->crho[l]  = PetscExpReal(-tau * dU * hinv);
+        pic->cflag[l] = (PetscBool)(emin[i - xs] + de < 0);
+        pic->cs[l]    = 0;
+        if (!pic->cflag[l]) {
+          pic->ca[l] = S > 0 ? Q / S : 0.0;
+          pic->cb[l] = S > 0 ? 0.0 : e1;
+        } else pic->cb[l] = e1; /* finished by the floor pass in PICParticleStage */
+      }
+    }
+    PetscCall(VecRestoreArrayRead(pic->acc, &acc));
+    PetscCall(VecRestoreArrayRead(pic->emin, &emin));
+  }
+  PetscCall(VecRestoreArray(pic->lstate, &st));
+
+  lbad[0] = bad >= 0 ? 1 : 0;
+  lbad[1] = bad >= 0 ? bad : -1;
+  PetscCall(MPIU_Allreduce(lbad, gbad, 2, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)pic)));
+  *ok = (PetscBool)(gbad[0] == 0);
+  if (badcell) *badcell = gbad[1];
+  PetscCall(PetscLogEventEnd(PIC_Euler, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}

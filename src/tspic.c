@@ -1,0 +1,103 @@
+/*
+   TSPIC: a TS type whose step is one whole PIC step. It is a TS implementation rather than
+   a right-hand side because the PIC step is not an ODE right-hand side: particles move and are
+   re-binned. Using TS gives the options, monitors, -ts_view, max time/steps and TSAdapt's
+   matching of the final time; the step size comes from TSADAPTCFL with the CFL bound of the
+   new state (TSSetCFLTimeLocal), with safety 1 because -pic_cfl already is the Courant factor.
+
+   A step whose Eulerian stage would make a cell energy negative is retried with half the step,
+   up to -pic_ts_max_reject times, before any particle has changed.
+*/
+#include "picimpl.h"
+#include <petsc/private/tsimpl.h>
+
+static PetscErrorCode TSStep_PIC(TS ts)
+{
+  PIC       pic;
+  PetscReal h = ts->time_step, next_h;
+  PetscBool ok = PETSC_FALSE, accept;
+  PetscInt  bad = -1;
+
+  PetscFunctionBegin;
+  PetscCall(TSGetApplicationContext(ts, &pic));
+  /* TSAdapt matches the final time from the second step on; the first step is ours to clip */
+  if (ts->exact_final_time == TS_EXACTFINALTIME_MATCHSTEP && ts->ptime + h > ts->max_time) h = ts->max_time - ts->ptime;
+  for (PetscInt reject = 0;; reject++) {
+    PetscCall(PICEulerStage(pic, h, &ok, &bad));
+    if (ok) break;
+    ts->reject++;
+    pic->nretry++;
+    PetscCall(PetscInfo(ts, "step %" PetscInt_FMT ": internal energy of cell %" PetscInt_FMT " would go negative with dt %g; retrying with dt %g\n", ts->steps, bad, (double)h, (double)(0.5 * h)));
+    if (ts->adapt->monitor) PetscCall(PetscViewerASCIIPrintf(ts->adapt->monitor, "    TSPIC step %3" PetscInt_FMT " rejected: negative internal energy in cell %" PetscInt_FMT " at dt=%-10.3e, retry with dt=%-10.3e\n", ts->steps, bad, (double)h, (double)(0.5 * h)));
+    PetscCheck(reject < ts->max_reject, PetscObjectComm((PetscObject)ts), PETSC_ERR_NOT_CONVERGED,
+               "step %" PetscInt_FMT " at t = %g: internal energy of cell %" PetscInt_FMT " stays negative after %" PetscInt_FMT " halvings of the time step (dt %g); raise -pic_visc_linear/-pic_visc_quadratic, lower -pic_cfl or raise -pic_ts_max_reject",
+               ts->steps, (double)ts->ptime, bad, ts->max_reject, (double)h);
+    h *= 0.5;
+  }
+  ts->time_step = h;
+  PetscCall(PICParticleStage(pic, h));
+  PetscCall(PICStateFromAccumulators(pic));
+
+  PetscCall(TSSetCFLTimeLocal(ts, pic->dtcfl));
+  PetscCall(TSAdaptCandidatesClear(ts->adapt));
+  PetscCall(TSAdaptCandidateAdd(ts->adapt, "pic", 1, 1, 1.0, 1.0, PETSC_TRUE));
+  PetscCall(TSAdaptChoose(ts->adapt, ts, h, NULL, &next_h, &accept));
+  ts->ptime += h;
+  /* land exactly on the final time despite round-off in ptime + (max_time - ptime) */
+  if (ts->exact_final_time == TS_EXACTFINALTIME_MATCHSTEP && PetscAbsReal(ts->ptime - ts->max_time) <= 4 * PETSC_MACHINE_EPSILON * PetscAbsReal(ts->max_time)) ts->ptime = ts->max_time;
+  ts->time_step = next_h;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSView_PIC(TS ts, PetscViewer viewer)
+{
+  PIC       pic;
+  PetscBool iascii;
+
+  PetscFunctionBegin;
+  PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &iascii));
+  PetscCall(TSGetApplicationContext(ts, &pic));
+  if (iascii && pic) PetscCall(PetscViewerASCIIPrintf(viewer, "  PIC step: scheme %s, %s interpolation, CFL %g, retries so far %" PetscInt_FMT "\n", PICSchemeTypes[pic->scheme], PICInterpTypes[pic->interp], (double)pic->cfl, pic->nretry));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSSetUp_PIC(TS ts)
+{
+  PetscFunctionBegin;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSReset_PIC(TS ts)
+{
+  PetscFunctionBegin;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSDestroy_PIC(TS ts)
+{
+  PetscFunctionBegin;
+  PetscFunctionReturn(0);
+}
+
+/*MC
+   TSPIC - "pic": one particle-in-cell step of a PIC object per time step
+
+   The PIC object owns the TS and sets itself as its application context. The default
+   adaptor is TSADAPTCFL.
+
+   Level: intermediate
+
+.seealso: PICGetTS(), PICSolve()
+M*/
+PETSC_INTERN PetscErrorCode TSCreate_PIC(TS ts)
+{
+  PetscFunctionBegin;
+  ts->ops->step               = TSStep_PIC;
+  ts->ops->view               = TSView_PIC;
+  ts->ops->setup              = TSSetUp_PIC;
+  ts->ops->reset              = TSReset_PIC;
+  ts->ops->destroy            = TSDestroy_PIC;
+  ts->default_adapt_type      = TSADAPTCFL;
+  ts->usessnes                = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
