@@ -148,10 +148,16 @@ def main():
     ap.add_argument("--ranks", default="1,2", help="comma-separated rank counts (default 1,2)")
     ap.add_argument("--scheme", default="individual", choices=["individual", "classic"])
     ap.add_argument("--interp", default="linear", choices=["linear", "quadratic"])
-    ap.add_argument("--bytes-per-particle", type=float, default=56.0,
-                    help="bytes of stored particle data per particle; sizes the triad arrays (default 56)")
-    ap.add_argument("--bytes-per-step", type=float, default=72.0,
-                    help="bytes moved per particle step, counted as the triad counts (default 72)")
+    # Defaults from the data layout (src/particles.c): the step touches x, m, u, e and, for the
+    # individual scheme, rho (8 B each); DMSwarm adds its id (8 B) and rank (4 B) fields.
+    # Per particle step the fused pass reads x m e [rho] and writes x u e [rho]: counted as the
+    # triad counts (no write-allocate), individual 32 + 32 = 64 B, classic 24 + 24 = 48 B.
+    ap.add_argument("--bytes-per-particle", type=float, default=None,
+                    help="bytes of stored particle data per particle; sizes the triad arrays "
+                         "(default 52 individual, 44 classic)")
+    ap.add_argument("--bytes-per-step", type=float, default=None,
+                    help="bytes moved per particle step, counted as the triad counts "
+                         "(default 64 individual, 48 classic)")
     ap.add_argument("--triad-seconds", type=float, default=1.0, help="length of each triad timing window (default 1)")
     ap.add_argument("--repeat", type=int, default=1, help="picgas runs per rank count; the fastest is kept (default 1)")
     ap.add_argument("--csv", default=None, metavar="FILE", help="also write the table as CSV")
@@ -160,6 +166,10 @@ def main():
 
     if args.cells < 2 or args.ppc < 1 or (args.steps is not None and args.steps < 1) or args.repeat < 1:
         die("--cells must be >= 2, --ppc, --steps and --repeat >= 1", 2)
+    if args.bytes_per_particle is None:
+        args.bytes_per_particle = 52.0 if args.scheme == "individual" else 44.0
+    if args.bytes_per_step is None:
+        args.bytes_per_step = 64.0 if args.scheme == "individual" else 48.0
     if args.bytes_per_particle <= 0 or args.bytes_per_step <= 0 or args.triad_seconds <= 0:
         die("--bytes-per-particle, --bytes-per-step and --triad-seconds must be > 0", 2)
     try:

@@ -94,8 +94,35 @@ PetscErrorCode PICParticlesCreate(PIC pic)
   PetscFunctionReturn(0);
 }
 
-/* Sum the local accumulators over ranks into the owned cells. */
-static PetscErrorCode ReduceAccumulators(PIC pic)
+/* Deposit sums of a run of consecutive particles in one cell, kept in registers */
+typedef struct {
+  PetscReal M, C, MU, MU2, ME, MP, Em;
+} PICRun;
+
+/* Adds a run into the accumulators of local cell l; the mass with its compensation (TwoSum,
+   since the run may be larger than what the cell holds). */
+static inline void RunFlush(const PICRun *r, PetscReal *restrict A, PetscReal *restrict Em, PetscInt l)
+{
+  PetscReal      *a = A + l * PIC_NA;
+  const PetscReal s = a[PIC_A_M] + r->M, bb = s - a[PIC_A_M];
+  a[PIC_A_MC] += ((a[PIC_A_M] - (s - bb)) + (r->M - bb)) + r->C;
+  a[PIC_A_M] = s;
+  a[PIC_A_MU] += r->MU;
+  a[PIC_A_MU2] += r->MU2;
+  a[PIC_A_ME] += r->ME;
+  a[PIC_A_MP] += r->MP;
+  Em[l] = PetscMin(Em[l], r->Em);
+}
+
+static inline void RunReset(PICRun *r)
+{
+  r->M = r->C = r->MU = r->MU2 = r->ME = r->MP = 0;
+  r->Em = PETSC_MAX_REAL;
+}
+
+/* Sum the local accumulators (ghost cells hold the deposits of particles that left the rank)
+   over ranks into the owned cells. */
+PetscErrorCode PICParticlesReduce(PIC pic)
 {
   VecScatter gtol;
 
@@ -131,23 +158,21 @@ PetscErrorCode PICParticlesDeposit(PIC pic)
   PetscCall(VecGetArray(pic->lemin, &Em));
   for (PetscInt k = 0; k < n; k++) {
     const PetscInt  l  = PICCellOf(f.x[k], pic->xmin, hinv, pic->cells) - pic->gxs;
-    PetscReal      *a  = A + l * PIC_NA;
     const PetscReal mk = f.m[k], uk = f.u[k], ek = f.e[k];
-    {
-      const PetscReal t = a[PIC_A_M] + mk;
-      a[PIC_A_MC] += (a[PIC_A_M] - t) + mk;
-      a[PIC_A_M] = t;
-    }
-    a[PIC_A_MU] += mk * uk;
-    a[PIC_A_MU2] += mk * uk * uk;
-    a[PIC_A_ME] += mk * ek;
-    a[PIC_A_MP] += f.rho ? mk * f.rho[k] * ek : 0.0;
-    Em[l] = PetscMin(Em[l], ek);
+    PICRun          r;
+    RunReset(&r);
+    r.M   = mk;
+    r.MU  = mk * uk;
+    r.MU2 = mk * uk * uk;
+    r.ME  = mk * ek;
+    r.MP  = f.rho ? mk * f.rho[k] * ek : 0.0;
+    r.Em  = ek;
+    RunFlush(&r, A, Em, l);
   }
   PetscCall(VecRestoreArray(pic->lacc, &A));
   PetscCall(VecRestoreArray(pic->lemin, &Em));
   PetscCall(RestoreFields(pic, &f));
-  PetscCall(ReduceAccumulators(pic));
+  PetscCall(PICParticlesReduce(pic));
   PetscCall(PetscLogEventEnd(PIC_Deposit, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
@@ -161,6 +186,7 @@ PetscErrorCode PICParticlesMigrate(PIC pic)
   const PetscReal hinv = 1.0 / pic->h;
 
   PetscFunctionBegin;
+  PetscCall(PetscLogStagePush(PIC_StageMigrate));
   PetscCall(PetscLogEventBegin(PIC_Migrate, 0, 0, 0, 0));
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)pic), &size));
   PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
@@ -184,6 +210,7 @@ PetscErrorCode PICParticlesMigrate(PIC pic)
   PetscCall(DMSwarmMigrate(pic->sw, PETSC_TRUE));
   pic->nmigrate++;
   PetscCall(PetscLogEventEnd(PIC_Migrate, 0, 0, 0, 0));
+  PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
 }
 
@@ -193,6 +220,11 @@ PetscErrorCode PICParticlesMigrate(PIC pic)
    interpolated face velocity, and the deposit (19)-(22) of the moved particle for the next
    step. quad and indiv are compile-time constants at each call site, so the compiler makes
    four loops without branches on them.
+
+   In 1D the particles keep their order (the move x -> x + tau U(x) is monotone under the CFL
+   condition), so consecutive particles land in the same cell: the deposit sums a run of them
+   in registers and touches the cell's accumulators once per run, instead of a chain of
+   load-add-store on the same address per particle.
 */
 static inline PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, const PetscBool quad, const PetscBool indiv)
 {
@@ -202,15 +234,17 @@ static inline PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFie
   const PetscReal *restrict ca = pic->ca, *restrict cb = pic->cb, *restrict crho = pic->crho;
   const PetscReal xmin = pic->xmin, xmax = pic->xmax, hinv = 1.0 / pic->h;
   const PetscInt  gxs = pic->gxs, N = pic->cells, lo = pic->xs - gxs, hi = pic->xs + pic->xm - gxs;
-  PetscInt        nleave = 0;
+  PetscInt        nleave = 0, cur = -1;
+  PICRun          r;
 
+  RunReset(&r);
   for (PetscInt k = 0; k < n; k++) {
     const PetscReal s  = (x[k] - xmin) * hinv;
     const PetscInt  c  = PICCellOf(x[k], xmin, hinv, N);
     const PetscInt  l  = c - gxs;
     const PetscReal xi = s - c;
     const PetscReal ek = PetscMax(e[k] + cde[l], 0.0) * ca[l] + cb[l];
-    const PetscReal uk = cu1[l];
+    const PetscReal uk = cu1[l], mk = m[k];
     PetscReal       v, xn, rk = 0;
     PetscInt        ln;
     if (!quad) v = face[l - 1] + (face[l] - face[l - 1]) * xi;
@@ -232,21 +266,23 @@ static inline PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFie
     if (indiv) rho[k] = rk = rho[k] * crho[l];
     ln = PICCellOf(xn, xmin, hinv, N) - gxs;
     nleave += (ln < lo || ln >= hi);
-    {
-      PetscReal      *a  = A + ln * PIC_NA;
-      const PetscReal mk = m[k];
-      {
-        const PetscReal t = a[PIC_A_M] + mk;
-        a[PIC_A_MC] += (a[PIC_A_M] - t) + mk;
-        a[PIC_A_M] = t;
-      }
-      a[PIC_A_MU] += mk * uk;
-      a[PIC_A_MU2] += mk * uk * uk;
-      a[PIC_A_ME] += mk * ek;
-      if (indiv) a[PIC_A_MP] += mk * rk * ek;
-      Em[ln] = PetscMin(Em[ln], ek);
+    if (ln != cur) {
+      if (cur >= 0) RunFlush(&r, A, Em, cur);
+      RunReset(&r);
+      cur = ln;
     }
+    {
+      const PetscReal t = r.M + mk; /* Fast2Sum: the run's sum is never smaller than one mass */
+      r.C += (r.M - t) + mk;
+      r.M = t;
+    }
+    r.MU += mk * uk;
+    r.MU2 += mk * uk * uk;
+    r.ME += mk * ek;
+    if (indiv) r.MP += mk * rk * ek;
+    r.Em = PetscMin(r.Em, ek);
   }
+  if (cur >= 0) RunFlush(&r, A, Em, cur);
   return nleave;
 }
 
@@ -256,14 +292,15 @@ static inline PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFie
    particle energy plus the increment is >= 0) that sum is known from the deposit; only if
    some cell needs the floor is there a first pass over the particles to sum it.
 */
-PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
+PetscErrorCode PICParticleStage(PIC pic, PetscReal tau, PetscInt *leaving)
 {
   PICFields f;
-  PetscInt  n, nleave, gleave, nflag = 0;
+  PetscInt  n, nleave, nflag = 0;
   PetscReal *A, *Em;
   const PetscInt gxs = pic->gxs;
 
   PetscFunctionBegin;
+  PetscCall(PetscLogStagePush(PIC_StageParticles));
   PetscCall(PetscLogEventBegin(PIC_Particles, 0, 0, 0, 0));
   PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
   PetscCall(GetFields(pic, &f));
@@ -303,14 +340,9 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   PetscCall(VecRestoreArray(pic->lemin, &Em));
   PetscCall(RestoreFields(pic, &f));
   pic->particlesteps += n;
+  *leaving = nleave;
   PetscCall(PetscLogEventEnd(PIC_Particles, 0, 0, 0, 0));
-
-  PetscCall(PetscLogEventBegin(PIC_Migrate, 0, 0, 0, 0));
-  PetscCall(ReduceAccumulators(pic));
-  PetscCall(MPIU_Allreduce(&nleave, &gleave, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)pic)));
-  PetscCall(PetscLogEventEnd(PIC_Migrate, 0, 0, 0, 0));
-  /* migrate only when some particle left its rank */
-  if (gleave) PetscCall(PICParticlesMigrate(pic));
+  PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
 }
 

@@ -5,7 +5,7 @@
 
 PetscClassId      PIC_CLASSID;
 PetscLogEvent     PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup;
-PetscLogStage     PIC_StageSolve, PIC_StageOutput;
+PetscLogStage     PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageOutput;
 static PetscBool  PICPackageInitialized = PETSC_FALSE;
 
 const char *const PICSchemeTypes[]    = {"classic", "individual", "PICSchemeType", "PIC_SCHEME_", NULL};
@@ -45,6 +45,10 @@ PetscErrorCode PICInitializePackage(void)
   PetscCall(PetscLogEventRegister("PICMigrate", PIC_CLASSID, &PIC_Migrate));
   PetscCall(PetscLogEventRegister("PICOutput", PIC_CLASSID, &PIC_Output));
   PetscCall(PetscLogStageRegister("PIC solve", &PIC_StageSolve));
+  PetscCall(PetscLogStageRegister("PIC deposit", &PIC_StageDeposit));
+  PetscCall(PetscLogStageRegister("PIC Euler", &PIC_StageEuler));
+  PetscCall(PetscLogStageRegister("PIC particles", &PIC_StageParticles));
+  PetscCall(PetscLogStageRegister("PIC migrate", &PIC_StageMigrate));
   PetscCall(PetscLogStageRegister("PIC output", &PIC_StageOutput));
   PetscCall(TSRegister(TSPIC, TSCreate_PIC));
   PetscCall(PICSceneRegisterAll());
@@ -210,6 +214,31 @@ static PetscErrorCode PICOptionsChoice(PetscOptionItems *PetscOptionsObject, con
   }
 }
 
+/* PetscOptionsInt/Real with an error that names the option when the value is not a number */
+static PetscErrorCode PICOptionsNumberError(PetscOptionItems *PetscOptionsObject, const char opt[], const char what[], const char text[])
+{
+  char      raw[256] = "";
+  PetscBool set;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsGetString(PetscOptionsObject->options, PetscOptionsObject->prefix, opt, raw, sizeof(raw), &set));
+  SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s '%s' is not %s: %s", opt, raw, what, text);
+}
+
+static PetscErrorCode PICOptionsInt(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], PetscInt *value)
+{
+  PetscFunctionBegin;
+  if (PetscOptionsInt(opt, text, man, *value, value, NULL)) PetscCall(PICOptionsNumberError(PetscOptionsObject, opt, "an integer", text));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode PICOptionsReal(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], PetscReal *value)
+{
+  PetscFunctionBegin;
+  if (PetscOptionsReal(opt, text, man, *value, value, NULL)) PetscCall(PICOptionsNumberError(PetscOptionsObject, opt, "a number", text));
+  PetscFunctionReturn(0);
+}
+
 /*@C
    PICSetScene - chooses the scene (initial state, domain, final time, gamma, viscosity and
    cell-count defaults) by its registered name
@@ -242,7 +271,7 @@ PetscErrorCode PICSetScene(PIC pic, const char name[])
     char         choices[1024] = "";
     size_t       len;
     PetscCall(PetscFunctionListGet(PICSceneList, &names, &n));
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < n && names[i]; i++) {
       PetscCall(PetscStrlen(choices, &len));
       PetscCall(PetscSNPrintf(choices + len, sizeof(choices) - len, "%s%s", i ? ", " : "", names[i]));
     }
@@ -304,20 +333,21 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   v = pic->move;
   PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_move_velocity", "Face velocity that moves particles: (10) time average or new level", "PICSetFromOptions", PICMoveVelocities, &v));
   pic->move = (PICMoveVelocity)v;
-  PetscCall(PetscOptionsInt("-pic_ppc", "Particles per cell (at least 1)", "PICSetParticlesPerCell", pic->ppc, &pic->ppc, NULL));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc", "particles per cell, at least 1", "PICSetParticlesPerCell", &pic->ppc));
   PetscCheck(pic->ppc >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc %" PetscInt_FMT " is out of range: particles per cell must be at least 1", pic->ppc);
-  PetscCall(PetscOptionsInt("-pic_da_grid_x", "Number of cells (at least 2 and at least the number of ranks)", "PICSetCells", pic->cells, &pic->cells, NULL));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_da_grid_x", "number of cells, at least 2 and at least the number of ranks", "PICSetCells", &pic->cells));
   PetscCheck(pic->cells >= 2, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_da_grid_x %" PetscInt_FMT " is out of range: need at least 2 cells", pic->cells);
   PetscCheck(pic->cells >= size, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_da_grid_x %" PetscInt_FMT " is out of range: need at least one cell per rank (%d ranks)", pic->cells, size);
-  PetscCall(PetscOptionsReal("-pic_cfl", "Courant factor alpha of (11), 0 < alpha < 1", "PICSetCFL", pic->cfl, &pic->cfl, NULL));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_cfl", "Courant factor alpha of (11), 0 < alpha < 1", "PICSetCFL", &pic->cfl));
   PetscCheck(pic->cfl > 0 && pic->cfl < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_cfl %g is out of range: need 0 < cfl < 1", (double)pic->cfl);
-  PetscCall(PetscOptionsReal("-pic_visc_linear", "Linear artificial viscosity coefficient nu of (14), >= 0", "PICSetViscosity", pic->nu, &pic->nu, NULL));
-  PetscCall(PetscOptionsReal("-pic_visc_quadratic", "Quadratic artificial viscosity coefficient mu of (15), >= 0", "PICSetViscosity", pic->mu, &pic->mu, NULL));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_visc_linear", "linear artificial viscosity coefficient nu of (14), >= 0", "PICSetViscosity", &pic->nu));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_visc_quadratic", "quadratic artificial viscosity coefficient mu of (15), >= 0", "PICSetViscosity", &pic->mu));
   PetscCheck(pic->nu >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_visc_linear %g is out of range: need >= 0", (double)pic->nu);
   PetscCheck(pic->mu >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_visc_quadratic %g is out of range: need >= 0", (double)pic->mu);
-  PetscCall(PetscOptionsReal("-pic_gamma", "Ratio of specific heats of the ideal gas, > 1", "PICSetGamma", pic->gamma, &pic->gamma, NULL));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_gamma", "ratio of specific heats of the ideal gas, > 1", "PICSetGamma", &pic->gamma));
   PetscCheck(pic->gamma > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_gamma %g is out of range: need gamma > 1", (double)pic->gamma);
   PetscCall(PetscOptionsString("-pic_output", "HDF5 file written at the end of the run", "PICSetOutputFile", pic->output, pic->output, sizeof(pic->output), NULL));
+  PetscCall(PetscOptionsName("-pic_view", "View the object after set-up", "PICView", NULL));
   PetscOptionsEnd();
   pic->setfromoptionscalled = PETSC_TRUE;
 
@@ -451,6 +481,7 @@ PetscErrorCode PICSetUp(PIC pic)
   }
   PetscCall(TSSetUp(pic->ts));
   pic->setupcalled = PETSC_TRUE;
+  PetscCall(PetscObjectChangeTypeName((PetscObject)pic, PICSchemeTypes[pic->scheme]));
   PetscCall(PetscLogEventEnd(PIC_Setup, pic, 0, 0, 0));
   PetscCall(PICViewFromOptions(pic, NULL, "-pic_view"));
   PetscFunctionReturn(0);

@@ -92,7 +92,7 @@ struct _p_PIC {
 };
 
 PETSC_INTERN PetscLogEvent PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup;
-PETSC_INTERN PetscLogStage PIC_StageSolve, PIC_StageOutput;
+PETSC_INTERN PetscLogStage PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageOutput;
 PETSC_INTERN PetscFunctionList PICSceneList;
 PETSC_INTERN PetscBool         PICSceneRegisterAllCalled;
 PETSC_INTERN PetscErrorCode    PICSceneRegisterAll(void);
@@ -105,11 +105,12 @@ PETSC_INTERN PetscErrorCode PICSceneCreate_Vacuum(PIC);
 PETSC_INTERN PetscErrorCode PICParticlesCreate(PIC);
 PETSC_INTERN PetscErrorCode PICParticlesMigrate(PIC);
 PETSC_INTERN PetscErrorCode PICParticlesDeposit(PIC);
+PETSC_INTERN PetscErrorCode PICParticlesReduce(PIC);
 
 /* step.c */
 PETSC_INTERN PetscErrorCode PICStateFromAccumulators(PIC);
 PETSC_INTERN PetscErrorCode PICEulerStage(PIC, PetscReal, PetscBool *, PetscInt *);
-PETSC_INTERN PetscErrorCode PICParticleStage(PIC, PetscReal);
+PETSC_INTERN PetscErrorCode PICParticleStage(PIC, PetscReal, PetscInt *);
 PETSC_INTERN PetscErrorCode PICComputeTotals(PIC, PetscReal *, PetscReal *);
 
 /* tspic.c */

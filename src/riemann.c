@@ -43,7 +43,7 @@ static void PressureFunction(PetscReal g, PetscReal p, PICPrimitive K, PetscReal
   }
 }
 
-/* Toro (4.46)-(4.48) and section 9.5.1: adaptive PVRS / two-rarefaction (ptr) / two-shock guess */
+/* Toro sections 4.3 and 9.5: adaptive PVRS / two-rarefaction (ptr) / two-shock guess */
 static PetscReal InitialGuess(PetscReal g, PICPrimitive L, PICPrimitive R, PetscReal cL, PetscReal cR, PetscReal ptr)
 {
   const PetscReal du = R.u - L.u, pmin = PetscMin(L.p, R.p), pmax = PetscMax(L.p, R.p);
@@ -65,7 +65,7 @@ static PetscReal InitialGuess(PetscReal g, PICPrimitive L, PICPrimitive R, Petsc
 static PetscErrorCode StarState(PetscReal g, PICPrimitive L, PICPrimitive R, PetscReal *ps, PetscReal *us, PetscBool *vacuum)
 {
   const PetscReal cL = SoundSpeed(g, L), cR = SoundSpeed(g, R), du = R.u - L.u, z = (g - 1) / (2 * g);
-  PetscReal       p, pn, fL, fR, dfL, dfR, f, change = 1, ptr = 0;
+  PetscReal       p, pn, fL, fR, dfL, dfR, f, roundoff, change = 1, ptr = 0;
   PetscInt        it;
   PetscBool       done;
 
@@ -79,13 +79,13 @@ static PetscErrorCode StarState(PetscReal g, PICPrimitive L, PICPrimitive R, Pet
   else *vacuum = PETSC_FALSE;
   if (*vacuum) PetscFunctionReturn(0);
 
-  if (L.p > 0 && R.p > 0) { /* two-rarefaction solution (Toro 4.46), exact if it is <= min(pL, pR) */
+  if (L.p > 0 && R.p > 0) { /* two-rarefaction solution (Toro 4.3), exact if it is <= min(pL, pR) */
     const PetscReal yL = (cL + cR - 0.5 * (g - 1) * du) / (cL + cR * PetscPowReal(L.p / R.p, z)); /* (ptr / pL)^z */
 
     ptr = L.p * PetscPowReal(yL, 1 / z);
-    if (ptr <= PetscMin(L.p, R.p)) { /* u* from yL stays exact when ptr underflows */
+    if (ptr <= PetscMin(L.p, R.p)) { /* u* from yL, yR stays exact when ptr underflows */
       *ps = ptr;
-      *us = L.u + 2 * cL / (g - 1) * (1 - yL);
+      *us = 0.5 * (L.u + R.u) + (cL * (1 - yL) - cR * (1 - yL * PetscPowReal(L.p / R.p, z))) / (g - 1);
       PetscFunctionReturn(0);
     }
   }
@@ -101,8 +101,9 @@ static PetscErrorCode StarState(PetscReal g, PICPrimitive L, PICPrimitive R, Pet
     change = 2 * PetscAbsReal(pn - p) / (pn + p);
     /* stop on the relative change, when the residual is at round-off level and cannot improve, or
        when p* underflows (then p* = 0 to double precision, while u* is still accurate) */
-    done = (PetscBool)(!PetscIsInfOrNanReal(f) && (change <= RIEMANN_TOL || pn == 0 || PetscAbsReal(f) <= 8 * PETSC_MACHINE_EPSILON * (PetscAbsReal(fL) + PetscAbsReal(fR) + PetscAbsReal(du) + 2 * (cL + cR) / (g - 1))));
-    p    = pn;
+    roundoff = 8 * PETSC_MACHINE_EPSILON * (PetscAbsReal(fL) + PetscAbsReal(fR) + PetscAbsReal(du) + 2 * (cL + cR) / (g - 1));
+    done     = (PetscBool)(!PetscIsInfOrNanReal(f) && (change <= RIEMANN_TOL || pn == 0 || PetscAbsReal(f) <= roundoff));
+    p        = pn;
   }
   PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED, "Newton iteration for the star pressure did not converge in %d iterations (last p = %g, relative change %g) for L = (%g, %g, %g), R = (%g, %g, %g)", RIEMANN_MAX_ITS, (double)p, (double)change, (double)L.rho, (double)L.u, (double)L.p, (double)R.rho, (double)R.u, (double)R.p);
   PressureFunction(g, p, L, cL, &fL, &dfL);
@@ -165,9 +166,11 @@ static void SampleLeft(PetscReal g, PICPrimitive L, PetscReal ps, PetscReal us, 
 -  ustar - velocity of the contact
 
    Notes:
-   Newton's method on Toro's pressure function (4.5) from the adaptive PVRS / two-rarefaction /
-   two-shock guess, to a relative change of 1e-14 (or a residual at round-off level), at most 100
-   iterations; PETSC_ERR_NOT_CONVERGED otherwise. In the vacuum cases pstar = 0 and ustar is the
+   When both waves are rarefactions the closed form is used. Otherwise Newton's method on Toro's
+   pressure function (4.5) from the adaptive PVRS / two-rarefaction / two-shock guess, to a
+   relative change of 1e-14 (or a residual at round-off level), at most 100 iterations;
+   PETSC_ERR_NOT_CONVERGED otherwise. Close to vacuum p* is ill-conditioned and may underflow
+   to 0; ustar stays accurate. In the vacuum cases pstar = 0 and ustar is the
    speed of the vacuum front: uL + 2cL/(gamma-1) for a right vacuum, uR - 2cR/(gamma-1) for a left
    vacuum, the average of the two fronts for vacuum generated in the middle
    (2cL/(gamma-1) + 2cR/(gamma-1) <= uR - uL), and 0 if both states are vacuum.

@@ -66,6 +66,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   PetscInt         nempty = 0;
 
   PetscFunctionBegin;
+  PetscCall(PetscLogStagePush(PIC_StageDeposit));
   PetscCall(PetscLogEventBegin(PIC_Deposit, 0, 0, 0, 0));
   PetscCall(VecGetArrayRead(pic->acc, &acc));
   PetscCall(VecGetArray(pic->state, &sg));
@@ -124,6 +125,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   pic->dtcfl  = dt;
   pic->nempty = nempty;
   PetscCall(PetscLogEventEnd(PIC_Deposit, 0, 0, 0, 0));
+  PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
 }
 
@@ -147,6 +149,7 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
   PetscBool       avg  = (PetscBool)(pic->move == PIC_MOVE_AVERAGE);
 
   PetscFunctionBegin;
+  PetscCall(PetscLogStagePush(PIC_StageEuler));
   PetscCall(PetscLogEventBegin(PIC_Euler, 0, 0, 0, 0));
   PetscCall(VecGetArray(pic->lstate, &st));
   PetscCall(VecGetArray(pic->state, &sg));
@@ -214,5 +217,6 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
   *ok = (PetscBool)(gbad[0] == 0);
   if (badcell) *badcell = gbad[1];
   PetscCall(PetscLogEventEnd(PIC_Euler, 0, 0, 0, 0));
+  PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
 }

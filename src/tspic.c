@@ -16,7 +16,7 @@ static PetscErrorCode TSStep_PIC(TS ts)
   PIC       pic;
   PetscReal h = ts->time_step, next_h;
   PetscBool ok = PETSC_FALSE, accept;
-  PetscInt  bad = -1;
+  PetscInt  bad = -1, nleave, gleave;
 
   PetscFunctionBegin;
   PetscCall(TSGetApplicationContext(ts, &pic));
@@ -35,12 +35,18 @@ static PetscErrorCode TSStep_PIC(TS ts)
     h *= 0.5;
   }
   ts->time_step = h;
-  PetscCall(PICParticleStage(pic, h));
+  PetscCall(PICParticleStage(pic, h, &nleave));
+  /* the deposit was done inside the particle pass; sum the ghost deposits, then the state */
+  PetscCall(PetscLogStagePush(PIC_StageDeposit));
+  PetscCall(PICParticlesReduce(pic));
+  PetscCall(PetscLogStagePop());
   PetscCall(PICStateFromAccumulators(pic));
+  /* migrate only when some particle left its rank */
+  PetscCall(MPIU_Allreduce(&nleave, &gleave, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)ts)));
+  if (gleave) PetscCall(PICParticlesMigrate(pic));
 
+  /* no TSAdapt candidates: TSADAPTCFL then takes the scheme's CFL coefficient as 1 */
   PetscCall(TSSetCFLTimeLocal(ts, pic->dtcfl));
-  PetscCall(TSAdaptCandidatesClear(ts->adapt));
-  PetscCall(TSAdaptCandidateAdd(ts->adapt, "pic", 1, 1, 1.0, 1.0, PETSC_TRUE));
   PetscCall(TSAdaptChoose(ts->adapt, ts, h, NULL, &next_h, &accept));
   ts->ptime += h;
   /* land exactly on the final time despite round-off in ptime + (max_time - ptime) */

@@ -8,41 +8,67 @@
    is left: the output is written as FILE.tmp and renamed only when complete.
 */
 #include <picgas.h>
+#include <errno.h>
 
 static const char help[] = "picgas: particle-in-cell gas dynamics in 1D (Harlow's PIC with individual particle density)\n\n";
 
-/* Prints the first message of an error once (rank 0 of the communicator it was raised on) and
-   lets it return up the stack without PETSc's traceback. */
-static MPI_Comm  errcomm;
-static PetscBool errprinted = PETSC_FALSE;
-static PetscErrorCode OneLineHandler(MPI_Comm comm, int line, const char *fun, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
+/* Keeps the message of the most recent error raised (not the traceback frames above it), so
+   that a routine which catches an error and raises a clearer one is the one reported. main()
+   prints it once: on rank 0 of the communicator it was raised on. */
+static MPI_Comm errcomm = MPI_COMM_NULL;
+static char     errmsg[1024];
+static PetscErrorCode RecordError(MPI_Comm comm, int line, const char *fun, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
 {
-  if (!errprinted) {
-    int rank = 0;
-    errprinted = PETSC_TRUE;
-    errcomm    = comm;
-    if (comm != MPI_COMM_NULL) MPI_Comm_rank(comm, &rank);
-    if (!rank) {
-      if (mess && mess[0]) fprintf(stderr, "picgas: error: %s\n", mess);
-      else {
-        const char *text;
-        PetscErrorMessage(n, &text, NULL);
-        fprintf(stderr, "picgas: error: %s (in %s)\n", text ? text : "PETSc error", fun);
-      }
-      fflush(stderr);
+  if (p == PETSC_ERROR_INITIAL) {
+    errcomm = comm;
+    if (mess && mess[0]) snprintf(errmsg, sizeof(errmsg), "%s", mess);
+    else {
+      const char *text = NULL;
+      PetscErrorMessage(n, &text, NULL);
+      snprintf(errmsg, sizeof(errmsg), "%s (in %s)", text ? text : "PETSc error", fun);
     }
   }
   return n;
 }
 
+/* PetscInitialize() reports an unreadable -options_file with a full traceback before any
+   handler can be pushed; check the files first so the user gets one clear line. */
+static int CheckOptionsFiles(int argc, char **argv)
+{
+  for (int i = 1; i < argc; i++) {
+    if (strcmp(argv[i], "-options_file") && strcmp(argv[i], "-options_file_yaml")) continue;
+    if (i + 1 >= argc) {
+      fprintf(stderr, "picgas: error: %s needs a file name\n", argv[i]);
+      return 1;
+    }
+    {
+      FILE *fp = fopen(argv[i + 1], "r");
+      if (!fp) {
+        fprintf(stderr, "picgas: error: cannot read %s '%s': %s\n", argv[i], argv[i + 1], strerror(errno));
+        return 1;
+      }
+      fclose(fp);
+    }
+  }
+  return 0;
+}
+
 static PetscErrorCode Run(void)
 {
-  PIC pic;
+  PIC       pic;
+  PetscBool help;
 
   PetscFunctionBegin;
   PetscCall(PICCreate(PETSC_COMM_WORLD, &pic));
   PetscCall(PICSetFromOptions(pic));
   PetscCall(PICSetUp(pic));
+  PetscCall(PetscOptionsHasHelp(NULL, &help));
+  if (help) {
+    /* every option has been listed by now (the grid's by PICSetUp()) */
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "picgas: -help given: options listed above, not running\n"));
+    PetscCall(PICDestroy(&pic));
+    PetscFunctionReturn(0);
+  }
   PetscCall(PICSolve(pic));
   PetscCall(PICPrintSummary(pic, NULL));
   PetscCall(PICDestroy(&pic));
@@ -55,16 +81,22 @@ int main(int argc, char **argv)
   char           out[PETSC_MAX_PATH_LEN] = "";
   PetscBool      flg;
 
+  if (CheckOptionsFiles(argc, argv)) return 1;
   ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) {
-    fprintf(stderr, "picgas: error: PETSc initialisation failed (bad -options_file?)\n");
+    fprintf(stderr, "picgas: error: PETSc initialisation failed\n");
     return 1;
   }
-  PetscPushErrorHandler(OneLineHandler, NULL);
+  PetscPushErrorHandler(RecordError, NULL);
   ierr = Run();
   if (ierr) {
-    int size, esize = 0;
+    int size, esize = 0, erank = 0;
     MPI_Comm_size(PETSC_COMM_WORLD, &size);
+    if (errcomm != MPI_COMM_NULL) MPI_Comm_rank(errcomm, &erank);
+    if (!erank) {
+      fprintf(stderr, "picgas: error: %s\n", errmsg[0] ? errmsg : "unknown error");
+      fflush(stderr);
+    }
     /* a partial output never stays behind */
     if (!PetscOptionsGetString(NULL, NULL, "-pic_output", out, sizeof(out), &flg) && flg && out[0]) {
       char tmp[PETSC_MAX_PATH_LEN + 32];

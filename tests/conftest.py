@@ -1,0 +1,317 @@
+"""Shared helpers of the picgas test suite.
+
+Every test runs the real program (build/bin/picgas) on a small problem and checks its summary line,
+its HDF5 output or its error message. The helpers are plain functions, importable from the test
+modules (``from conftest import run, load``), plus a few fixtures.
+
+  run(args, ranks=1, cwd=None, check=True)  -> Result(returncode, stdout, stderr, summary)
+  load(h5file)                               -> Output(grid, particles, attrs)
+  sod_exact_cell_average(...) / riemann_sample(...): an exact Riemann solver written here,
+      independently of src/riemann.c, to check the program's l1_rho.
+
+Only /usr/bin/python3 (Debian's, with h5py and petsc4py) runs this suite.
+"""
+import math
+import os
+import re
+import shutil
+import subprocess
+from collections import namedtuple
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+SOURCE_DIR = Path(os.environ.get("PICGAS_SOURCE_DIR", Path(__file__).resolve().parent.parent))
+BUILD_DIR = Path(os.environ.get("PICGAS_BUILD_DIR", SOURCE_DIR / "build"))
+BINARY = BUILD_DIR / "bin" / "picgas"
+
+# one run of the small problems used here takes well under a second; the limit only catches hangs
+# (e.g. an error raised on some ranks only that leaves the others waiting in a collective call)
+DEFAULT_TIMEOUT = 120
+
+MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
+
+Result = namedtuple("Result", "returncode stdout stderr summary")
+Output = namedtuple("Output", "grid particles attrs")
+
+GRID_FIELDS = ("x", "rho", "u", "e", "p")
+PARTICLE_FIELDS = ("x", "m", "u", "e")  # plus "rho" for the individual scheme
+
+
+def _convert(value):
+    for conv in (int, float):
+        try:
+            return conv(value)
+        except ValueError:
+            pass
+    return value
+
+
+def parse_summary(stdout):
+    """The dict of key=value tokens of the single line starting with "picgas:" that has them.
+
+    Raises AssertionError unless there is exactly one such line."""
+    lines = [ln for ln in stdout.splitlines() if ln.startswith("picgas:") and "=" in ln]
+    assert len(lines) == 1, "expected exactly one 'picgas:' summary line, got %d:\n%s" % (len(lines), stdout)
+    summary = {}
+    for tok in lines[0].split()[1:]:
+        key, sep, value = tok.partition("=")
+        assert sep, "token %r of the summary line is not key=value" % tok
+        summary[key] = _convert(value)
+    return summary
+
+
+def command(args, ranks=1):
+    """The argv that runs picgas with the given options on the given number of MPI ranks."""
+    args = [str(a) for a in args]
+    if ranks == 1:
+        return [str(BINARY)] + args
+    mpirun = shutil.which("mpirun") or "mpirun"
+    return [mpirun, "--oversubscribe", "-n", str(ranks), str(BINARY)] + args
+
+
+def run(args, ranks=1, cwd=None, check=True, timeout=DEFAULT_TIMEOUT):
+    """Runs picgas and returns Result(returncode, stdout, stderr, summary).
+
+    summary is the parsed summary line (dict; values converted to int/float where possible), or
+    None when the run failed or check is False and there is no summary line. With check=True a
+    non-zero exit fails the test with the run's output. A run exceeding timeout fails the test."""
+    assert BINARY.exists(), "picgas binary not found at %s (set PICGAS_BUILD_DIR)" % BINARY
+    env = dict(os.environ)
+    env.update(MPI_ENV)
+    cmd = command(args, ranks)
+    try:
+        p = subprocess.run(cmd, cwd=str(cwd) if cwd else None, env=env, stdin=subprocess.DEVNULL,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired as exc:
+        pytest.fail("picgas did not finish within %ss: %s\nstdout: %s\nstderr: %s"
+                    % (timeout, " ".join(cmd), exc.stdout, exc.stderr))
+    if check:
+        assert p.returncode == 0, "picgas failed (%d): %s\nstdout:\n%s\nstderr:\n%s" % (
+            p.returncode, " ".join(cmd), p.stdout, p.stderr)
+        summary = parse_summary(p.stdout)
+    else:
+        lines = [ln for ln in p.stdout.splitlines() if ln.startswith("picgas:") and "=" in ln]
+        summary = parse_summary(p.stdout) if (p.returncode == 0 and lines) else None
+    return Result(p.returncode, p.stdout, p.stderr, summary)
+
+
+def _decode(v):
+    if isinstance(v, bytes):
+        return v.decode()
+    if isinstance(v, np.ndarray) and v.shape == (1,):
+        v = v[0]
+    if isinstance(v, np.generic):
+        v = v.item()
+    if isinstance(v, bytes):
+        return v.decode()
+    return v
+
+
+def load(h5file):
+    """Output(grid, particles, attrs) of a picgas HDF5 file: dicts of numpy arrays (every dataset of
+    /grid and /particles) and the root attributes (strings decoded, numpy scalars as Python)."""
+    import h5py
+    with h5py.File(str(h5file), "r") as f:
+        grid = {k: f["grid"][k][...] for k in f["grid"]} if "grid" in f else {}
+        particles = {k: f["particles"][k][...] for k in f["particles"]} if "particles" in f else {}
+        attrs = {k: _decode(v) for k, v in f.attrs.items()}
+    return Output(grid, particles, attrs)
+
+
+def run_and_load(args, tmpdir, name="out.h5", ranks=1):
+    """Runs picgas with -pic_output tmpdir/name; returns (summary, Output)."""
+    out = Path(tmpdir) / name
+    res = run(list(args) + ["-pic_output", out], ranks=ranks, cwd=tmpdir)
+    assert out.exists(), "no output file %s" % out
+    assert not Path(str(out) + ".tmp").exists(), "temporary file left behind"
+    return res.summary, load(out)
+
+
+def rel_change(final, initial):
+    return abs(final - initial) / abs(initial)
+
+
+def total_variation(values):
+    return float(np.sum(np.abs(np.diff(values))))
+
+
+# ---------------------------------------------------------------------------------------------
+# Exact Riemann solver for the 1D Euler equations of an ideal gas (Toro, ch. 4), with vacuum on
+# one side (the right side, as in the vacuum scene). Written independently of src/riemann.c.
+# ---------------------------------------------------------------------------------------------
+
+def _f_and_df(p, rho, pk, c, g):
+    if p > pk:  # shock
+        A = 2.0 / ((g + 1.0) * rho)
+        B = (g - 1.0) / (g + 1.0) * pk
+        s = math.sqrt(A / (p + B))
+        return (p - pk) * s, s * (1.0 - 0.5 * (p - pk) / (p + B))
+    # rarefaction
+    pr = p / pk
+    return (2.0 * c / (g - 1.0) * (pr ** ((g - 1.0) / (2.0 * g)) - 1.0),
+            1.0 / (rho * c) * pr ** (-(g + 1.0) / (2.0 * g)))
+
+
+def riemann_star(L, R, g):
+    """(p*, u*) of the Riemann problem with states L, R = (rho, u, p), both non-vacuum."""
+    rl, ul, pl = L
+    rr, ur, pr = R
+    cl, cr = math.sqrt(g * pl / rl), math.sqrt(g * pr / rr)
+    assert 2.0 * (cl + cr) / (g - 1.0) > ur - ul, "vacuum generated"
+    # two-rarefaction guess, then Newton
+    z = (g - 1.0) / (2.0 * g)
+    p = ((cl + cr - 0.5 * (g - 1.0) * (ur - ul)) / (cl / pl ** z + cr / pr ** z)) ** (1.0 / z)
+    for _ in range(100):
+        fl, dl = _f_and_df(p, rl, pl, cl, g)
+        fr, dr = _f_and_df(p, rr, pr, cr, g)
+        pnew = max(p - (fl + fr + ur - ul) / (dl + dr), 1e-14 * p)
+        if abs(pnew - p) <= 1e-15 * (pnew + p):
+            p = pnew
+            break
+        p = pnew
+    fl, _ = _f_and_df(p, rl, pl, cl, g)
+    fr, _ = _f_and_df(p, rr, pr, cr, g)
+    return p, 0.5 * (ul + ur) + 0.5 * (fr - fl)
+
+
+class RiemannSolution:
+    """Exact self-similar solution; sample(x, t) -> (rho, u, p); breakpoints(t) -> the x of the
+    wave fronts (where the solution or its derivative jumps)."""
+
+    def __init__(self, L, R, x0, g):
+        self.L, self.R, self.x0, self.g = tuple(map(float, L)), tuple(map(float, R)), float(x0), float(g)
+        self.vacuum_right = self.R[0] == 0.0
+        rl, ul, pl = self.L
+        g = self.g
+        self.cl = math.sqrt(g * pl / rl)
+        if self.vacuum_right:
+            return
+        rr, ur, pr = self.R
+        self.cr = math.sqrt(g * pr / rr)
+        self.ps, self.us = riemann_star(self.L, self.R, g)
+
+    def _left_wave(self, s):
+        rl, ul, pl = self.L
+        g, cl, ps, us = self.g, self.cl, self.ps, self.us
+        if ps > pl:  # left shock
+            sl = ul - cl * math.sqrt((g + 1.0) / (2.0 * g) * ps / pl + (g - 1.0) / (2.0 * g))
+            if s <= sl:
+                return self.L
+            rs = rl * (ps / pl + (g - 1.0) / (g + 1.0)) / ((g - 1.0) / (g + 1.0) * ps / pl + 1.0)
+            return (rs, us, ps)
+        cs = cl * (ps / pl) ** ((g - 1.0) / (2.0 * g))
+        if s <= ul - cl:
+            return self.L
+        if s >= us - cs:
+            return (rl * (ps / pl) ** (1.0 / g), us, ps)
+        return self._fan_left(s)
+
+    def _fan_left(self, s):
+        rl, ul, pl = self.L
+        g, cl = self.g, self.cl
+        c = 2.0 / (g + 1.0) * (cl + 0.5 * (g - 1.0) * (ul - s))
+        return (rl * (c / cl) ** (2.0 / (g - 1.0)), 2.0 / (g + 1.0) * (cl + 0.5 * (g - 1.0) * ul + s),
+                pl * (c / cl) ** (2.0 * g / (g - 1.0)))
+
+    def _right_wave(self, s):
+        rr, ur, pr = self.R
+        g, cr, ps, us = self.g, self.cr, self.ps, self.us
+        if ps > pr:  # right shock
+            sr = ur + cr * math.sqrt((g + 1.0) / (2.0 * g) * ps / pr + (g - 1.0) / (2.0 * g))
+            if s >= sr:
+                return self.R
+            rs = rr * (ps / pr + (g - 1.0) / (g + 1.0)) / ((g - 1.0) / (g + 1.0) * ps / pr + 1.0)
+            return (rs, us, ps)
+        cs = cr * (ps / pr) ** ((g - 1.0) / (2.0 * g))
+        if s >= ur + cr:
+            return self.R
+        if s <= us + cs:
+            return (rr * (ps / pr) ** (1.0 / g), us, ps)
+        c = 2.0 / (g + 1.0) * (cr - 0.5 * (g - 1.0) * (ur - s))
+        return (rr * (c / cr) ** (2.0 / (g - 1.0)), 2.0 / (g + 1.0) * (-cr + 0.5 * (g - 1.0) * ur + s),
+                pr * (c / cr) ** (2.0 * g / (g - 1.0)))
+
+    def sample_point(self, x, t):
+        s = (x - self.x0) / t
+        if self.vacuum_right:
+            rl, ul, pl = self.L
+            g, cl = self.g, self.cl
+            if s <= ul - cl:
+                return self.L
+            if s >= ul + 2.0 * cl / (g - 1.0):
+                return (0.0, 0.0, 0.0)
+            return self._fan_left(s)
+        return self._left_wave(s) if s <= self.us else self._right_wave(s)
+
+    def sample(self, x, t):
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        out = np.array([self.sample_point(xi, t) for xi in x])
+        return out[:, 0], out[:, 1], out[:, 2]
+
+    def breakpoints(self, t):
+        g = self.g
+        rl, ul, pl = self.L
+        cl = self.cl
+        if self.vacuum_right:
+            speeds = [ul - cl, ul + 2.0 * cl / (g - 1.0)]
+        else:
+            rr, ur, pr = self.R
+            ps, us, cr = self.ps, self.us, self.cr
+            speeds = [us]
+            if ps > pl:
+                speeds.append(ul - cl * math.sqrt((g + 1.0) / (2.0 * g) * ps / pl + (g - 1.0) / (2.0 * g)))
+            else:
+                speeds += [ul - cl, us - cl * (ps / pl) ** ((g - 1.0) / (2.0 * g))]
+            if ps > pr:
+                speeds.append(ur + cr * math.sqrt((g + 1.0) / (2.0 * g) * ps / pr + (g - 1.0) / (2.0 * g)))
+            else:
+                speeds += [ur + cr, us + cr * (ps / pr) ** ((g - 1.0) / (2.0 * g))]
+        return sorted(self.x0 + s * t for s in speeds)
+
+    def cell_average_density(self, xmin, xmax, ncells, t, order=8):
+        """Exact average of the density over each of ncells equal cells of [xmin, xmax]: each cell
+        is split at the wave fronts and each smooth piece integrated by Gauss-Legendre quadrature
+        (exact for the constant states, converged to round-off in the fans)."""
+        edges = np.linspace(xmin, xmax, ncells + 1)
+        bps = self.breakpoints(t)
+        gx, gw = np.polynomial.legendre.leggauss(order)
+        avg = np.empty(ncells)
+        for i in range(ncells):
+            a, b = edges[i], edges[i + 1]
+            pts = [a] + [q for q in bps if a < q < b] + [b]
+            total = 0.0
+            for lo, hi in zip(pts[:-1], pts[1:]):
+                xs = 0.5 * (hi - lo) * gx + 0.5 * (hi + lo)
+                total += 0.5 * (hi - lo) * sum(w * self.sample_point(xq, t)[0] for xq, w in zip(xs, gw))
+            avg[i] = total / (b - a)
+        return avg
+
+
+SOD = dict(L=(1.0, 0.0, 1.0), R=(0.125, 0.0, 0.1), x0=0.5, g=1.4, t=0.2)
+VACUUM = dict(L=(1.0, 0.0, 1.0), R=(0.0, 0.0, 0.0), x0=0.5, g=1.4, t=0.05)
+
+
+def exact_for(scene):
+    d = {"sod": SOD, "vacuum": VACUUM}[scene]
+    return RiemannSolution(d["L"], d["R"], d["x0"], d["g"]), d["t"]
+
+
+def l1_density_error(out, scene):
+    """sum_i |rho_i - exact cell average_i| h from an HDF5 output, computed here in Python."""
+    sol, _ = exact_for(scene)
+    rho = out.grid["rho"]
+    n = rho.size
+    exact = sol.cell_average_density(0.0, 1.0, n, out.attrs["time"])
+    return float(np.sum(np.abs(rho - exact)) / n)
+
+
+def assert_finite_fields(out):
+    for k, v in list(out.grid.items()) + list(out.particles.items()):
+        assert np.all(np.isfinite(v)), "non-finite values in %s" % k
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _binary_exists():
+    assert BINARY.exists(), "picgas binary not found at %s (build it, or set PICGAS_BUILD_DIR)" % BINARY
