@@ -197,7 +197,7 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
         if (!(e1 >= 0) && bad < 0) bad = i;
         pic->cu1[l]   = ST(i, PIC_F_U1);
         pic->cde[l]   = de;
-        pic->crho[l]  = PetscExpReal(-tau * dU * hinv);
+        pic->crho[l]  = PetscExpReal(-tau * (face[l] - face[l - 1]) * hinv);
         pic->cflag[l] = (PetscBool)(emin[i - xs] + de < 0);
         pic->cs[l]    = 0;
         if (!pic->cflag[l]) {
