@@ -267,6 +267,11 @@ static inline PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFie
     ln = PICCellOf(xn, xmin, hinv, N) - gxs;
     nleave += (ln < lo || ln >= hi);
     if (ln != cur) {
+      /* a particle may cross at most one face per step (CFL < 1); the ghost layer is two cells */
+      if (PetscUnlikely(ln < 0 || ln >= pic->gxm)) {
+        nleave = -1 - k;
+        break;
+      }
       if (cur >= 0) RunFlush(&r, A, Em, cur);
       RunReset(&r);
       cur = ln;
@@ -339,6 +344,7 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau, PetscInt *leaving)
   PetscCall(VecRestoreArray(pic->lacc, &A));
   PetscCall(VecRestoreArray(pic->lemin, &Em));
   PetscCall(RestoreFields(pic, &f));
+  PetscCheck(nleave >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " moved more than two cells in one step (dt %g): the CFL bound was violated", -1 - nleave, (double)tau);
   pic->particlesteps += n;
   *leaving = nleave;
   PetscCall(PetscLogEventEnd(PIC_Particles, 0, 0, 0, 0));
