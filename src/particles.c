@@ -101,7 +101,7 @@ typedef struct {
 
 /* Adds a run into the accumulators of local cell l; the mass with its compensation (TwoSum,
    since the run may be larger than what the cell holds). */
-static inline void RunFlush(const PICRun *r, PetscReal *restrict A, PetscReal *restrict Em, PetscInt l)
+static PIC_ALWAYS_INLINE void RunFlush(const PICRun *r, PetscReal *restrict A, PetscReal *restrict Em, PetscInt l)
 {
   PetscReal      *a = A + l * PIC_NA;
   const PetscReal s = a[PIC_A_M] + r->M, bb = s - a[PIC_A_M];
@@ -114,7 +114,7 @@ static inline void RunFlush(const PICRun *r, PetscReal *restrict A, PetscReal *r
   Em[l] = PetscMin(Em[l], r->Em);
 }
 
-static inline void RunReset(PICRun *r)
+static PIC_ALWAYS_INLINE void RunReset(PICRun *r)
 {
   r->M = r->C = r->MU = r->MU2 = r->ME = r->MP = 0;
   r->Em = PETSC_MAX_REAL;
@@ -226,33 +226,32 @@ PetscErrorCode PICParticlesMigrate(PIC pic)
    in registers and touches the cell's accumulators once per run, instead of a chain of
    load-add-store on the same address per particle.
 */
-static inline PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, const PetscBool quad, const PetscBool indiv)
+static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, const PetscBool quad, const PetscBool indiv)
 {
   PetscReal *restrict x = f->x, *restrict u = f->u, *restrict e = f->e, *restrict rho = f->rho;
   const PetscReal *restrict m = f->m;
-  const PetscReal *restrict face = pic->face, *restrict cu1 = pic->cu1, *restrict cde = pic->cde;
-  const PetscReal *restrict ca = pic->ca, *restrict cb = pic->cb, *restrict crho = pic->crho;
+  const PICCoef *restrict cf = pic->coef;
   const PetscReal xmin = pic->xmin, xmax = pic->xmax, hinv = 1.0 / pic->h;
   const PetscInt  gxs = pic->gxs, N = pic->cells, lo = pic->xs - gxs, hi = pic->xs + pic->xm - gxs;
   PetscInt        nleave = 0, cur = -1;
-  PICRun          r;
+  /* the run's sums live in scalars (registers), not in a struct the compiler may keep in memory */
+  PetscReal       rM = 0, rC = 0, rMU = 0, rMU2 = 0, rME = 0, rMP = 0, rEm = PETSC_MAX_REAL;
 
-  RunReset(&r);
   for (PetscInt k = 0; k < n; k++) {
     const PetscReal s  = (x[k] - xmin) * hinv;
     const PetscInt  c  = PICCellOf(x[k], xmin, hinv, N);
     const PetscInt  l  = c - gxs;
     const PetscReal xi = s - c;
-    const PetscReal ek = PetscMax(e[k] + cde[l], 0.0) * ca[l] + cb[l];
-    const PetscReal uk = cu1[l], mk = m[k];
+    const PetscReal ek = PetscMax(e[k] + cf[l].de, 0.0) * cf[l].a + cf[l].b;
+    const PetscReal uk = cf[l].u1, mk = m[k];
     PetscReal       v, xn, rk = 0;
     PetscInt        ln;
-    if (!quad) v = face[l - 1] + (face[l] - face[l - 1]) * xi;
+    if (!quad) v = cf[l - 1].face + (cf[l].face - cf[l - 1].face) * xi;
     else {
       /* three nearest faces: c-3/2, c-1/2, c+1/2 in the left half, c-1/2, c+1/2, c+3/2 in the right */
       const PetscInt  j  = xi < 0.5 ? l - 1 : l;
       const PetscReal t  = xi < 0.5 ? xi : xi - 1.0;
-      const PetscReal fm = face[j - 1], f0 = face[j], fp = face[j + 1];
+      const PetscReal fm = cf[j - 1].face, f0 = cf[j].face, fp = cf[j + 1].face;
       v = f0 + 0.5 * t * (fp - fm) + 0.5 * t * t * (fp - 2.0 * f0 + fm);
     }
     xn = x[k] + tau * v;
@@ -263,7 +262,7 @@ static inline PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFie
     x[k] = xn;
     u[k] = uk;
     e[k] = ek;
-    if (indiv) rho[k] = rk = rho[k] * crho[l];
+    if (indiv) rho[k] = rk = rho[k] * cf[l].rho;
     ln = PICCellOf(xn, xmin, hinv, N) - gxs;
     nleave += (ln < lo || ln >= hi);
     if (ln != cur) {
@@ -272,22 +271,29 @@ static inline PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFie
         nleave = -1 - k;
         break;
       }
-      if (cur >= 0) RunFlush(&r, A, Em, cur);
-      RunReset(&r);
+      if (cur >= 0) {
+        const PICRun r = {rM, rC, rMU, rMU2, rME, rMP, rEm};
+        RunFlush(&r, A, Em, cur);
+      }
+      rM = rC = rMU = rMU2 = rME = rMP = 0;
+      rEm = PETSC_MAX_REAL;
       cur = ln;
     }
     {
-      const PetscReal t = r.M + mk; /* Fast2Sum: the run's sum is never smaller than one mass */
-      r.C += (r.M - t) + mk;
-      r.M = t;
+      const PetscReal t = rM + mk; /* Fast2Sum: the run's sum is never smaller than one mass */
+      rC += (rM - t) + mk;
+      rM = t;
     }
-    r.MU += mk * uk;
-    r.MU2 += mk * uk * uk;
-    r.ME += mk * ek;
-    if (indiv) r.MP += mk * rk * ek;
-    r.Em = PetscMin(r.Em, ek);
+    rMU += mk * uk;
+    rMU2 += mk * uk * uk;
+    rME += mk * ek;
+    if (indiv) rMP += mk * rk * ek;
+    rEm = PetscMin(rEm, ek);
   }
-  if (cur >= 0) RunFlush(&r, A, Em, cur);
+  if (cur >= 0) {
+    const PICRun r = {rM, rC, rMU, rMU2, rME, rMP, rEm};
+    RunFlush(&r, A, Em, cur);
+  }
   return nleave;
 }
 
@@ -315,16 +321,16 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau, PetscInt *leaving)
     const PetscReal *sg;
     for (PetscInt k = 0; k < n; k++) {
       const PetscInt l = PICCellOf(f.x[k], pic->xmin, hinv, pic->cells) - gxs;
-      if (pic->cflag[l]) pic->cs[l] += f.m[k] * PetscMax(f.e[k] + pic->cde[l], 0.0);
+      if (pic->cflag[l]) pic->cs[l] += f.m[k] * PetscMax(f.e[k] + pic->coef[l].de, 0.0);
     }
     PetscCall(VecGetArrayRead(pic->state, &sg));
     for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) {
       const PetscInt l = i - gxs;
       if (!pic->cflag[l]) continue;
       {
-        const PetscReal e1 = pic->cb[l], Q = sg[(i - pic->xs) * PIC_NF + PIC_F_M] * e1;
-        pic->ca[l] = pic->cs[l] > 0 ? Q / pic->cs[l] : 0.0;
-        pic->cb[l] = pic->cs[l] > 0 ? 0.0 : e1;
+        const PetscReal e1 = pic->coef[l].b, Q = sg[(i - pic->xs) * PIC_NF + PIC_F_M] * e1;
+        pic->coef[l].a = pic->cs[l] > 0 ? Q / pic->cs[l] : 0.0;
+        pic->coef[l].b = pic->cs[l] > 0 ? 0.0 : e1;
       }
     }
     PetscCall(VecRestoreArrayRead(pic->state, &sg));

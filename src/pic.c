@@ -138,8 +138,7 @@ PetscErrorCode PICDestroy(PIC *pic)
   PetscCall(DMDestroy(&p->daacc));
   PetscCall(DMDestroy(&p->damin));
   PetscCall(PetscFree(p->ranges));
-  PetscCall(PetscFree6(p->face, p->ufc, p->cu1, p->cde, p->ca, p->cb));
-  PetscCall(PetscFree3(p->crho, p->cs, p->cflag));
+  PetscCall(PetscFree4(p->coef, p->ufc, p->cs, p->cflag));
   PetscCall(PetscHeaderDestroy(pic));
   PetscFunctionReturn(0);
 }
@@ -462,8 +461,7 @@ PetscErrorCode PICSetUp(PIC pic)
   PetscCall(DMCreateLocalVector(pic->damin, &pic->lemin));
   {
     const PetscInt n = pic->gxm;
-    PetscCall(PetscCalloc6(n, &pic->face, n, &pic->ufc, n, &pic->cu1, n, &pic->cde, n, &pic->ca, n, &pic->cb));
-    PetscCall(PetscCalloc3(n, &pic->crho, n, &pic->cs, n, &pic->cflag));
+    PetscCall(PetscCalloc4(n, &pic->coef, n, &pic->ufc, n, &pic->cs, n, &pic->cflag));
   }
 
   PetscCall(PICParticlesCreate(pic));

@@ -30,6 +30,16 @@ enum {
   PIC_NA
 };
 
+/* What the particle pass needs of a cell; face is the right face j+1/2 of cell j */
+typedef struct {
+  PetscReal face; /* face velocity that moves particles */
+  PetscReal u1;   /* new cell velocity */
+  PetscReal de;   /* energy increment (17) */
+  PetscReal a;    /* normalisation factor (18) */
+  PetscReal b;    /* additive energy when all of a cell's particles floored to zero */
+  PetscReal rho;  /* exp(-tau div u) (25) */
+} PICCoef;
+
 typedef struct {
   char         name[64];
   PICInitialFn initial;
@@ -64,14 +74,10 @@ struct _p_PIC {
   PetscInt  xs, xm, gxs, gxm; /* owned and ghosted cell ranges */
   PetscInt *ranges;            /* ownership: rank r owns cells [ranges[r], ranges[r+1]) */
 
-  /* per-cell coefficients of the particle update, raw arrays over the ghosted range */
-  PetscReal *face;  /* face velocity used to move particles, face j+1/2 at index j - gxs */
-  PetscReal *ufc;   /* face velocity U of (10), same indexing */
-  PetscReal *cu1;   /* new cell velocity */
-  PetscReal *cde;   /* energy increment (17) */
-  PetscReal *ca;    /* normalisation factor (18) */
-  PetscReal *cb;    /* additive energy when a cell's particles all floored to zero */
-  PetscReal *crho;  /* exp(-tau div U) (25) */
+  /* per-cell coefficients of the particle update over the ghosted range (local index
+     i - gxs), one struct per cell so that the particle loop follows one pointer */
+  PICCoef   *coef;
+  PetscReal *ufc;   /* face velocity U of (10), face j+1/2 at index j - gxs */
   PetscReal *cs;    /* sum m max(e + de, 0) of flagged cells */
   PetscBool *cflag; /* cell needs the floor pass */
 
@@ -116,6 +122,13 @@ PETSC_INTERN PetscErrorCode PICComputeTotals(PIC, PetscReal *, PetscReal *);
 /* tspic.c */
 #define TSPIC "pic"
 PETSC_INTERN PetscErrorCode TSCreate_PIC(TS);
+
+/* Kernels specialised by compile-time flags must be inlined into each call site */
+#if defined(__GNUC__)
+  #define PIC_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+  #define PIC_ALWAYS_INLINE inline
+#endif
 
 /* Cell of a position on the uniform grid: floor((x - xmin)/h), clamped to the domain */
 static inline PetscInt PICCellOf(PetscReal x, PetscReal xmin, PetscReal hinv, PetscInt ncells)

@@ -135,8 +135,8 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
    would give a negative cell energy is reported (*ok = false, collectively) and can be retried
    with a smaller tau at the cost of this grid pass only.
 
-   On success it leaves the per-cell coefficients of the particle update in pic->cu1, cde,
-   ca, cb, crho, cflag and the move velocities in pic->face.
+   On success it leaves the per-cell coefficients of the particle update, with the move
+   velocities, in pic->coef, and the cells that need the floor pass in pic->cflag.
 */
 PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *badcell)
 {
@@ -145,7 +145,7 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
   const PetscInt  xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
   const PetscReal hinv = 1.0 / pic->h;
   PetscInt        bad = -1, lbad[2], gbad[2];
-  PetscReal      *face = pic->face;
+  PICCoef        *cf = pic->coef;
   PetscBool       avg  = (PetscBool)(pic->move == PIC_MOVE_AVERAGE);
 
   PetscFunctionBegin;
@@ -173,7 +173,7 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
       const PetscReal v0 = avg ? 0.5 * a0 : ST(j, PIC_F_U1), v1 = avg ? 0.5 * a1 : ST(j + 1, PIC_F_U1);
       U[j - gxs] = 0.25 * (a0 + a1);
       /* next to an empty cell the particles move with the gas beside it */
-      face[j - gxs] = (M0 > 0 && M1 > 0) ? 0.5 * (v0 + v1) : (M0 > 0 ? v0 : (M1 > 0 ? v1 : 0.0));
+      cf[j - gxs].face = (M0 > 0 && M1 > 0) ? 0.5 * (v0 + v1) : (M0 > 0 ? v0 : (M1 > 0 ? v1 : 0.0));
     }
     /* (7), the transfer coefficients (17)-(18) and the density factor (25) */
     PetscCall(VecGetArrayRead(pic->acc, &acc));
@@ -182,8 +182,8 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
       const PetscInt  l = i - gxs;
       const PetscReal M = ST(i, PIC_F_M);
       if (!(M > 0)) {
-        pic->cu1[l] = pic->cde[l] = pic->ca[l] = pic->cb[l] = 0;
-        pic->crho[l]  = 1;
+        cf[l].u1 = cf[l].de = cf[l].a = cf[l].b = 0;
+        cf[l].rho     = 1;
         pic->cflag[l] = PETSC_FALSE;
         continue;
       }
@@ -195,15 +195,15 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
         const PetscReal Q  = M * e1;
         const PetscReal S  = acc[(i - xs) * PIC_NA + PIC_A_ME] + M * de;
         if (!(e1 >= 0) && bad < 0) bad = i;
-        pic->cu1[l]   = ST(i, PIC_F_U1);
-        pic->cde[l]   = de;
-        pic->crho[l]  = PetscExpReal(-tau * (face[l] - face[l - 1]) * hinv);
+        cf[l].u1      = ST(i, PIC_F_U1);
+        cf[l].de      = de;
+        cf[l].rho     = PetscExpReal(-tau * (cf[l].face - cf[l - 1].face) * hinv);
         pic->cflag[l] = (PetscBool)(emin[i - xs] + de < 0);
         pic->cs[l]    = 0;
         if (!pic->cflag[l]) {
-          pic->ca[l] = S > 0 ? Q / S : 0.0;
-          pic->cb[l] = S > 0 ? 0.0 : e1;
-        } else pic->cb[l] = e1; /* finished by the floor pass in PICParticleStage */
+          cf[l].a = S > 0 ? Q / S : 0.0;
+          cf[l].b = S > 0 ? 0.0 : e1;
+        } else cf[l].b = e1; /* finished by the floor pass in PICParticleStage */
       }
     }
     PetscCall(VecRestoreArrayRead(pic->acc, &acc));
