@@ -138,7 +138,7 @@ PetscErrorCode PICDestroy(PIC *pic)
   PetscCall(DMDestroy(&p->daacc));
   PetscCall(DMDestroy(&p->damin));
   PetscCall(PetscFree(p->ranges));
-  PetscCall(PetscFree4(p->coef, p->ufc, p->cs, p->cflag));
+  PetscCall(PetscFree4(p->coefmem, p->ufc, p->cs, p->cflag));
   PetscCall(PetscHeaderDestroy(pic));
   PetscFunctionReturn(0);
 }
@@ -424,8 +424,9 @@ PetscErrorCode PICSetUp(PIC pic)
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
 
-  /* stencil width 2: the quadratic interpolation reaches the faces i-3/2 and i+3/2 */
-  PetscCall(DMDACreate1d(comm, DM_BOUNDARY_GHOSTED, pic->cells, PIC_NF, 2, NULL, &pic->da));
+  /* stencil width 1, so that a rank may own a single cell; the faces i-3/2 and i+3/2 of the
+     quadratic interpolation come through an exchange of the cells' face values */
+  PetscCall(DMDACreate1d(comm, DM_BOUNDARY_GHOSTED, pic->cells, PIC_NF, 1, NULL, &pic->da));
   PetscCall(DMSetOptionsPrefix(pic->da, sub));
   PetscCall(DMSetFromOptions(pic->da));
   PetscCall(DMSetUp(pic->da));
@@ -442,9 +443,11 @@ PetscErrorCode PICSetUp(PIC pic)
   PetscCall(DMDASetFieldName(pic->da, PIC_F_C, "c"));
   PetscCall(DMDASetFieldName(pic->da, PIC_F_W, "w"));
   PetscCall(DMDASetFieldName(pic->da, PIC_F_U1, "u_new"));
+  PetscCall(DMDASetFieldName(pic->da, PIC_F_FL, "face_left"));
+  PetscCall(DMDASetFieldName(pic->da, PIC_F_FR, "face_right"));
   PetscCall(DMDAGetCorners(pic->da, &pic->xs, NULL, NULL, &pic->xm, NULL, NULL));
   PetscCall(DMDAGetGhostCorners(pic->da, &pic->gxs, NULL, NULL, &pic->gxm, NULL, NULL));
-  PetscCheck(pic->gxs == pic->xs - 2 && pic->gxm == pic->xm + 4, PETSC_COMM_SELF, PETSC_ERR_PLIB, "unexpected ghost layout of the DMDA");
+  PetscCheck(pic->gxs == pic->xs - 1 && pic->gxm == pic->xm + 2, PETSC_COMM_SELF, PETSC_ERR_PLIB, "unexpected ghost layout of the DMDA");
   PetscCall(DMDAGetOwnershipRanges(pic->da, &lx, NULL, NULL));
   PetscCall(PetscMalloc1(size + 1, &pic->ranges));
   pic->ranges[0] = 0;
@@ -461,7 +464,8 @@ PetscErrorCode PICSetUp(PIC pic)
   PetscCall(DMCreateLocalVector(pic->damin, &pic->lemin));
   {
     const PetscInt n = pic->gxm;
-    PetscCall(PetscCalloc4(n, &pic->coef, n, &pic->ufc, n, &pic->cs, n, &pic->cflag));
+    PetscCall(PetscCalloc4(n + 1, &pic->coefmem, n, &pic->ufc, n, &pic->cs, n, &pic->cflag));
+    pic->coef = pic->coefmem + 1;
   }
 
   PetscCall(PICParticlesCreate(pic));
@@ -739,7 +743,7 @@ PetscErrorCode PICGetInitialTotals(PIC pic, PetscReal *mass, PetscReal *energy)
 @*/
 PetscErrorCode PICGetCellField(PIC pic, const char name[], Vec *v)
 {
-  const char *const names[PIC_NF] = {"M", "rho", "u", "e", "p", "c", "w", "u_new"};
+  const char *const names[PIC_NF] = {"M", "rho", "u", "e", "p", "c", "w", "u_new", "face_left", "face_right"};
   PetscBool         match;
 
   PetscFunctionBegin;
@@ -752,7 +756,7 @@ PetscErrorCode PICGetCellField(PIC pic, const char name[], Vec *v)
     PetscCall(VecStrideGather(pic->state, f, *v, INSERT_VALUES));
     PetscFunctionReturn(0);
   }
-  SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown cell field '%s': choose one of M, rho, u, e, p, c, w, u_new", name);
+  SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown cell field '%s': choose one of M, rho, u, e, p, c, w, u_new, face_left, face_right", name);
 }
 
 /*@

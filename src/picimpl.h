@@ -16,6 +16,8 @@ enum {
   PIC_F_C,   /* sound speed */
   PIC_F_W,   /* artificial viscosity (13)-(15) */
   PIC_F_U1,  /* u_i^{n+1} of (6) */
+  PIC_F_FL,  /* velocity of the left face that moves the particles (quadratic interpolation) */
+  PIC_F_FR,  /* velocity of the right face that moves the particles */
   PIC_NF
 };
 
@@ -75,8 +77,9 @@ struct _p_PIC {
   PetscInt *ranges;            /* ownership: rank r owns cells [ranges[r], ranges[r+1]) */
 
   /* per-cell coefficients of the particle update over the ghosted range (local index
-     i - gxs), one struct per cell so that the particle loop follows one pointer */
-  PICCoef   *coef;
+     i - gxs, from -1: the quadratic interpolation reaches face xs-3/2, the left face of the
+     ghost cell), one struct per cell so that the particle loop follows one pointer */
+  PICCoef   *coefmem, *coef; /* coef = coefmem + 1 */
   PetscReal *ufc;   /* face velocity U of (10), face j+1/2 at index j - gxs */
   PetscReal *cs;    /* sum m max(e + de, 0) of flagged cells */
   PetscBool *cflag; /* cell needs the floor pass */

@@ -14,24 +14,22 @@
 
 #define ST(i, f) st[((i)-gxs) * PIC_NF + (f)]
 
-/* Mirror ghost cells at the rigid walls: every field copied, velocities negated. */
+/* Mirror a cell into a ghost cell beyond a rigid wall: every field copied, velocities negated,
+   left and right faces swapped. */
+static inline void Mirror(PetscReal *g, const PetscReal *s)
+{
+  for (PetscInt f = 0; f < PIC_NF; f++) g[f] = s[f];
+  g[PIC_F_U]  = -s[PIC_F_U];
+  g[PIC_F_U1] = -s[PIC_F_U1];
+  g[PIC_F_FL] = -s[PIC_F_FR];
+  g[PIC_F_FR] = -s[PIC_F_FL];
+}
+
 static void FillWalls(PIC pic, PetscReal *st)
 {
   const PetscInt gxs = pic->gxs, N = pic->cells;
-  if (pic->xs == 0) {
-    for (PetscInt g = 1; g <= 2; g++) {
-      for (PetscInt f = 0; f < PIC_NF; f++) ST(-g, f) = ST(g - 1, f);
-      ST(-g, PIC_F_U)  = -ST(g - 1, PIC_F_U);
-      ST(-g, PIC_F_U1) = -ST(g - 1, PIC_F_U1);
-    }
-  }
-  if (pic->xs + pic->xm == N) {
-    for (PetscInt g = 1; g <= 2; g++) {
-      for (PetscInt f = 0; f < PIC_NF; f++) ST(N - 1 + g, f) = ST(N - g, f);
-      ST(N - 1 + g, PIC_F_U)  = -ST(N - g, PIC_F_U);
-      ST(N - 1 + g, PIC_F_U1) = -ST(N - g, PIC_F_U1);
-    }
-  }
+  if (pic->xs == 0) Mirror(&ST(-1, 0), &ST(0, 0));
+  if (pic->xs + pic->xm == N) Mirror(&ST(N, 0), &ST(N - 1, 0));
 }
 
 /* Ghost update of the whole cell state, then the wall mirrors. */
@@ -46,8 +44,8 @@ static PetscErrorCode StateToLocal(PIC pic, PetscReal **st)
 }
 
 /*
-   Cell state from the deposit sums of the owned cells, then ghost exchange, artificial
-   viscosity on owned cells and one ghost layer, and the local CFL bound.
+   Cell state from the deposit sums of the owned cells, ghost exchange, artificial viscosity
+   and the local CFL bound on the owned cells, and a second exchange for the ghosts' viscosity.
 
    Empty cells (no particles) are vacuum: M = rho = p = e = w = 0 and u = 0. u = 0 is what
    keeps (6)-(7) exactly energy conserving next to them (a massless cell must not carry a
@@ -99,14 +97,13 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   PetscCall(VecRestoreArray(pic->state, &sg));
 
   PetscCall(StateToLocal(pic, &st));
-  /* (13)-(15) with D the velocity jump across the cell, on the owned cells and one ghost
-     layer so that (6) needs no second exchange of P */
-  for (PetscInt i = xs - 1; i <= xs + xm; i++) {
+  /* (13)-(15) with D the velocity jump across the cell */
+  for (PetscInt i = xs; i < xs + xm; i++) {
     const PetscReal D = 0.5 * (ST(i + 1, PIC_F_U) - ST(i - 1, PIC_F_U));
     const PetscReal r = ST(i, PIC_F_RHO), c = ST(i, PIC_F_C);
     const PetscReal q = PetscAbsReal(D) - D;
     ST(i, PIC_F_W)    = 0.5 * nu * r * c * q + 0.5 * mu * r * PetscAbsReal(D) * q;
-    if (i >= xs && i < xs + xm && ST(i, PIC_F_M) > 0) {
+    if (ST(i, PIC_F_M) > 0) {
       /* (11) with the signal speed of the viscous terms added: w acts as a diffusion of
          momentum with coefficient (nu c + mu |D|) h in compression, whose explicit limit is
          tau <= h / (2 (nu c + mu |D|)); the sum of speeds bounds both at once. */
@@ -121,6 +118,9 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
     for (PetscInt i = 0; i < xm; i++) sg2[i * PIC_NF + PIC_F_W] = ST(xs + i, PIC_F_W);
     PetscCall(VecRestoreArray(pic->state, &sg2));
   }
+  PetscCall(VecRestoreArray(pic->lstate, &st));
+  /* the momentum equation needs P = p + w of the neighbours */
+  PetscCall(StateToLocal(pic, &st));
   PetscCall(VecRestoreArray(pic->lstate, &st));
   pic->dtcfl  = dt;
   pic->nempty = nempty;
@@ -163,11 +163,11 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
   PetscCall(VecRestoreArray(pic->lstate, &st));
   PetscCall(StateToLocal(pic, &st));
 
-  /* (10) on faces j+1/2, j = xs-2 .. xs+xm (index j - gxs): the work faces in U[], the move
-     faces in face[] */
+  /* (10) on the faces j+1/2 of the owned cells, j = xs-1 .. xs+xm-1 (index j - gxs): the work
+     faces in U[], the move faces in cf[].face */
   {
     PetscReal *U = pic->ufc;
-    for (PetscInt j = xs - 2; j <= xs + xm; j++) {
+    for (PetscInt j = xs - 1; j < xs + xm; j++) {
       const PetscReal a0 = ST(j, PIC_F_U) + ST(j, PIC_F_U1), a1 = ST(j + 1, PIC_F_U) + ST(j + 1, PIC_F_U1);
       const PetscReal M0 = ST(j, PIC_F_M), M1 = ST(j + 1, PIC_F_M);
       const PetscReal v0 = avg ? 0.5 * a0 : ST(j, PIC_F_U1), v1 = avg ? 0.5 * a1 : ST(j + 1, PIC_F_U1);
@@ -210,6 +210,20 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
     PetscCall(VecRestoreArrayRead(pic->emin, &emin));
   }
   PetscCall(VecRestoreArray(pic->lstate, &st));
+  if (pic->interp == PIC_INTERP_QUADRATIC) {
+    /* the faces xs-3/2 and xs+xm+1/2 are the outer faces of the ghost cells: exchange the
+       cells' face velocities */
+    PetscCall(VecGetArray(pic->state, &sg));
+    for (PetscInt i = xs; i < xs + xm; i++) {
+      sg[(i - xs) * PIC_NF + PIC_F_FL] = cf[i - 1 - gxs].face;
+      sg[(i - xs) * PIC_NF + PIC_F_FR] = cf[i - gxs].face;
+    }
+    PetscCall(VecRestoreArray(pic->state, &sg));
+    PetscCall(StateToLocal(pic, &st));
+    cf[-1].face      = ST(xs - 1, PIC_F_FL);
+    cf[xm + 1].face  = ST(xs + xm, PIC_F_FR);
+    PetscCall(VecRestoreArray(pic->lstate, &st));
+  }
 
   lbad[0] = bad >= 0 ? 1 : 0;
   lbad[1] = bad >= 0 ? bad : -1;
