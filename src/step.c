@@ -32,6 +32,22 @@ static void FillWalls(PIC pic, PetscReal *st)
   if (pic->xs + pic->xm == N) Mirror(&ST(N, 0), &ST(N - 1, 0));
 }
 
+/*
+   Velocity of face j+1/2 from the cell velocities v0 (cell j) and v1 (cell j+1): the average
+   (9)-(10) between two gas cells; a face between a gas cell and an empty one is a free surface
+   that moves with the gas beside it; between two empty cells it is at rest.
+*/
+static inline PetscReal FaceVelocity(PetscReal M0, PetscReal M1, PetscReal v0, PetscReal v1)
+{
+  return (M0 > 0 && M1 > 0) ? 0.5 * (v0 + v1) : (M0 > 0 ? v0 : (M1 > 0 ? v1 : 0.0));
+}
+
+/* Face pressure (9), zero on a free surface (a face with an empty cell on either side). */
+static inline PetscReal FacePressure(PetscReal M0, PetscReal M1, PetscReal P0, PetscReal P1)
+{
+  return (M0 > 0 && M1 > 0) ? 0.5 * (P0 + P1) : 0.0;
+}
+
 /* Ghost update of the whole cell state, then the wall mirrors. */
 static PetscErrorCode StateToLocal(PIC pic, PetscReal **st)
 {
@@ -47,10 +63,8 @@ static PetscErrorCode StateToLocal(PIC pic, PetscReal **st)
    Cell state from the deposit sums of the owned cells, ghost exchange, artificial viscosity
    and the local CFL bound on the owned cells, and a second exchange for the ghosts' viscosity.
 
-   Empty cells (no particles) are vacuum: M = rho = p = e = w = 0 and u = 0. u = 0 is what
-   keeps (6)-(7) exactly energy conserving next to them (a massless cell must not carry a
-   velocity that does work); the particles beside them move with the gas velocity instead
-   (see PICEulerStage).
+   Empty cells (no particles) are vacuum: M = rho = p = e = w = 0 and u = 0; a face between a
+   gas cell and an empty one is a free surface (see FaceVelocity() and PICEulerStage()).
 */
 PetscErrorCode PICStateFromAccumulators(PIC pic)
 {
@@ -99,7 +113,8 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   PetscCall(StateToLocal(pic, &st));
   /* (13)-(15) with D the velocity jump across the cell */
   for (PetscInt i = xs; i < xs + xm; i++) {
-    const PetscReal D = 0.5 * (ST(i + 1, PIC_F_U) - ST(i - 1, PIC_F_U));
+    const PetscReal M = ST(i, PIC_F_M);
+    const PetscReal D = FaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - FaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
     const PetscReal r = ST(i, PIC_F_RHO), c = ST(i, PIC_F_C);
     const PetscReal q = PetscAbsReal(D) - D;
     ST(i, PIC_F_W)    = 0.5 * nu * r * c * q + 0.5 * mu * r * PetscAbsReal(D) * q;
@@ -131,7 +146,14 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
 
 /*
    Eulerian stage with time step tau: (6) for u^{n+1}, a ghost exchange of u^{n+1}, the face
-   velocities (10) and (7) for e^{n+1}. Nothing on the particles changes here, so a step that
+   velocities (10) and (7) for e^{n+1}.
+
+   Free surfaces (faces next to an empty cell) have zero pressure in (6) and move with the
+   time-averaged velocity of the gas cell beside them in (7). This is the one choice that keeps
+   the total energy exact: with it the energy flux (P_{i+1} ubar_i + P_i ubar_{i+1})/2 through
+   every face between gas cells is unchanged and no energy flows into the vacuum. (Treating the
+   empty cell as a cell at rest with P = 0 would also conserve energy, but pushes the gas back
+   with P_i/2 and heats the edge cell as if compressed.) Nothing on the particles changes here, so a step that
    would give a negative cell energy is reported (*ok = false, collectively) and can be retried
    with a smaller tau at the cost of this grid pass only.
 
@@ -153,11 +175,12 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
   PetscCall(PetscLogEventBegin(PIC_Euler, 0, 0, 0, 0));
   PetscCall(VecGetArray(pic->lstate, &st));
   PetscCall(VecGetArray(pic->state, &sg));
-  /* (6): rho_i h_i = M_i, P_{i+1/2} - P_{i-1/2} = (P_{i+1} - P_{i-1})/2 by (9) */
+  /* (6): rho_i h_i = M_i, face pressures (9) */
   for (PetscInt i = xs; i < xs + xm; i++) {
-    const PetscReal M  = ST(i, PIC_F_M);
-    const PetscReal Pl = ST(i - 1, PIC_F_P) + ST(i - 1, PIC_F_W), Pr = ST(i + 1, PIC_F_P) + ST(i + 1, PIC_F_W);
-    sg[(i - xs) * PIC_NF + PIC_F_U1] = M > 0 ? ST(i, PIC_F_U) - tau * (Pr - Pl) / (2.0 * M) : 0.0;
+    const PetscReal M  = ST(i, PIC_F_M), P = ST(i, PIC_F_P) + ST(i, PIC_F_W);
+    const PetscReal Pl = FacePressure(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_P) + ST(i - 1, PIC_F_W), P);
+    const PetscReal Pr = FacePressure(M, ST(i + 1, PIC_F_M), P, ST(i + 1, PIC_F_P) + ST(i + 1, PIC_F_W));
+    sg[(i - xs) * PIC_NF + PIC_F_U1] = M > 0 ? ST(i, PIC_F_U) - tau * (Pr - Pl) / M : 0.0;
   }
   PetscCall(VecRestoreArray(pic->state, &sg));
   PetscCall(VecRestoreArray(pic->lstate, &st));
@@ -171,9 +194,8 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
       const PetscReal a0 = ST(j, PIC_F_U) + ST(j, PIC_F_U1), a1 = ST(j + 1, PIC_F_U) + ST(j + 1, PIC_F_U1);
       const PetscReal M0 = ST(j, PIC_F_M), M1 = ST(j + 1, PIC_F_M);
       const PetscReal v0 = avg ? 0.5 * a0 : ST(j, PIC_F_U1), v1 = avg ? 0.5 * a1 : ST(j + 1, PIC_F_U1);
-      U[j - gxs] = 0.25 * (a0 + a1);
-      /* next to an empty cell the particles move with the gas beside it */
-      cf[j - gxs].face = (M0 > 0 && M1 > 0) ? 0.5 * (v0 + v1) : (M0 > 0 ? v0 : (M1 > 0 ? v1 : 0.0));
+      U[j - gxs]       = FaceVelocity(M0, M1, 0.5 * a0, 0.5 * a1);
+      cf[j - gxs].face = FaceVelocity(M0, M1, v0, v1);
     }
     /* (7), the transfer coefficients (17)-(18) and the density factor (25) */
     PetscCall(VecGetArrayRead(pic->acc, &acc));
