@@ -28,6 +28,7 @@ add_library(picgas
   src/tspic.c
   src/io.c
   src/riemann.c
+  src/lagrange.c
   src/scenes/scenereg.c
   src/scenes/blastwave.c
   src/scenes/shocktube.c

@@ -31,10 +31,13 @@ PETSC_EXTERN PetscClassId PIC_CLASSID;
 $  PIC_SCHEME_CLASSIC    - Harlow: p_i = p(rho_i, e_i) from the cell density M_i/h_i and energy (22)
 $  PIC_SCHEME_INDIVIDUAL - each particle carries its density (25); p_i is the mass average of
 $                          the particle pressures (21), (26)
+$  PIC_SCHEME_LAGRANGE   - no particles: a staggered Lagrangian scheme (Samarskii-Popov) on the
+$                          same grid, the reference of the paper's study
 E*/
 typedef enum {
   PIC_SCHEME_CLASSIC,
-  PIC_SCHEME_INDIVIDUAL
+  PIC_SCHEME_INDIVIDUAL,
+  PIC_SCHEME_LAGRANGE
 } PICSchemeType;
 PETSC_EXTERN const char *const PICSchemeTypes[];
 
@@ -62,6 +65,22 @@ typedef enum {
 } PICMoveVelocity;
 PETSC_EXTERN const char *const PICMoveVelocities[];
 
+/*E
+   PICBCType - boundary condition at one end of the domain
+
+$  PIC_BC_WALL     - rigid wall (the paper's): zero normal velocity, mirror ghost cell
+$  PIC_BC_OUTFLOW  - particles leave, zero-gradient ghost cell
+$  PIC_BC_INFLOW   - gas enters with a prescribed state (PICSetInflowState())
+$  PIC_BC_PERIODIC - both ends periodic
+E*/
+typedef enum {
+  PIC_BC_WALL,
+  PIC_BC_OUTFLOW,
+  PIC_BC_INFLOW,
+  PIC_BC_PERIODIC
+} PICBCType;
+PETSC_EXTERN const char *const PICBCTypes[];
+
 /* Package */
 PETSC_EXTERN PetscErrorCode PICInitializePackage(void);
 PETSC_EXTERN PetscErrorCode PICFinalizePackage(void);
@@ -88,6 +107,10 @@ PETSC_EXTERN PetscErrorCode PICSetDomain(PIC, PetscReal, PetscReal);
 PETSC_EXTERN PetscErrorCode PICSetCells(PIC, PetscInt);
 PETSC_EXTERN PetscErrorCode PICSetFinalTime(PIC, PetscReal);
 PETSC_EXTERN PetscErrorCode PICSetOutputFile(PIC, const char[]);
+PETSC_EXTERN PetscErrorCode PICSetBoundary(PIC, PICBCType, PICBCType);
+PETSC_EXTERN PetscErrorCode PICSetInflowState(PIC, PetscInt, const PetscReal[]);
+PETSC_EXTERN PetscErrorCode PICGetDomain(PIC, PetscReal *, PetscReal *);
+PETSC_EXTERN PetscErrorCode PICGetViscosity(PIC, PetscReal *, PetscReal *);
 
 /* Access */
 PETSC_EXTERN PetscErrorCode PICGetTS(PIC, TS *);
@@ -112,6 +135,7 @@ PETSC_EXTERN PetscErrorCode PICSceneRegister(const char[], PetscErrorCode (*)(PI
 PETSC_EXTERN PetscErrorCode PICSceneSetInitial(PIC, PICInitialFn, void *);
 PETSC_EXTERN PetscErrorCode PICSceneSetExact(PIC, PICExactFn, void *);
 PETSC_EXTERN PetscErrorCode PICSceneSetDestroy(PIC, PetscErrorCode (*)(void *));
+PETSC_EXTERN PetscErrorCode PICSceneSetSetFromOptions(PIC, PetscErrorCode (*)(PIC, PetscOptionItems *, void *), void *);
 PETSC_EXTERN PetscErrorCode PICGetGamma(PIC, PetscReal *);
 
 /* Exact solution of the Riemann problem for an ideal gas, vacuum included (Toro, ch. 4) */

@@ -78,13 +78,16 @@ PetscErrorCode PICWriteHDF5(PIC pic, const char file[])
   PetscCall(WriteCellField(pic, v, "p"));
   PetscCall(PetscViewerHDF5PopGroup(v));
 
-  PetscCall(PetscViewerHDF5PushGroup(v, "/particles"));
-  PetscCall(WriteParticleField(pic, v, DMSwarmPICField_coor, "x"));
-  PetscCall(WriteParticleField(pic, v, "m", "m"));
-  PetscCall(WriteParticleField(pic, v, "u", "u"));
-  PetscCall(WriteParticleField(pic, v, "e", "e"));
-  if (pic->scheme == PIC_SCHEME_INDIVIDUAL) PetscCall(WriteParticleField(pic, v, "rho", "rho"));
-  PetscCall(PetscViewerHDF5PopGroup(v));
+  if (pic->scheme == PIC_SCHEME_LAGRANGE) PetscCall(PICLagrangeView(pic, v));
+  else {
+    PetscCall(PetscViewerHDF5PushGroup(v, "/particles"));
+    PetscCall(WriteParticleField(pic, v, DMSwarmPICField_coor, "x"));
+    PetscCall(WriteParticleField(pic, v, "m", "m"));
+    PetscCall(WriteParticleField(pic, v, "u", "u"));
+    PetscCall(WriteParticleField(pic, v, "e", "e"));
+    if (pic->scheme == PIC_SCHEME_INDIVIDUAL) PetscCall(WriteParticleField(pic, v, "rho", "rho"));
+    PetscCall(PetscViewerHDF5PopGroup(v));
+  }
 
   isize = size;
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scene", PETSC_STRING, pic->scene.name));

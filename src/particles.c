@@ -378,6 +378,10 @@ PetscErrorCode PICComputeTotals(PIC pic, PetscReal *mass, PetscReal *energy)
   MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
 
   PetscFunctionBegin;
+  if (pic->scheme == PIC_SCHEME_LAGRANGE) {
+    PetscCall(PICLagrangeTotals(pic, mass, energy));
+    PetscFunctionReturn(0);
+  }
   PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
   PetscCall(GetFields(pic, &f));
   for (PetscInt k = 0; k < n; k++) {

@@ -8,7 +8,8 @@ PetscLogEvent     PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output
 PetscLogStage     PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageOutput;
 static PetscBool  PICPackageInitialized = PETSC_FALSE;
 
-const char *const PICSchemeTypes[]    = {"classic", "individual", "PICSchemeType", "PIC_SCHEME_", NULL};
+const char *const PICSchemeTypes[]    = {"classic", "individual", "lagrange", "PICSchemeType", "PIC_SCHEME_", NULL};
+const char *const PICBCTypes[]        = {"wall", "outflow", "inflow", "periodic", "PICBCType", "PIC_BC_", NULL};
 const char *const PICInterpTypes[]    = {"linear", "quadratic", "PICInterpType", "PIC_INTERP_", NULL};
 const char *const PICMoveVelocities[] = {"average", "new", "PICMoveVelocity", "PIC_MOVE_", NULL};
 
@@ -66,6 +67,8 @@ static PetscErrorCode PICSetDefaults(PIC pic)
   pic->cells  = 100;
   pic->nu     = 0.0;
   pic->mu     = 0.0;
+  pic->bc[0] = pic->bc[1] = PIC_BC_WALL;
+  PetscCall(PetscMemzero(pic->inflow, sizeof(pic->inflow)));
   PetscFunctionReturn(0);
 }
 
@@ -125,6 +128,7 @@ PetscErrorCode PICDestroy(PIC *pic)
     PetscFunctionReturn(0);
   }
   if (p->scene.destroy) PetscCall((*p->scene.destroy)(p->scene.destroyctx));
+  if (p->lag) PetscCall(PICLagrangeDestroy(p));
   PetscCall(TSDestroy(&p->ts));
   PetscCall(DMDestroy(&p->sw));
   PetscCall(VecDestroy(&p->state));
@@ -345,6 +349,35 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   PetscCheck(pic->mu >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_visc_quadratic %g is out of range: need >= 0", (double)pic->mu);
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_gamma", "ratio of specific heats of the ideal gas, > 1", "PICSetGamma", &pic->gamma));
   PetscCheck(pic->gamma > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_gamma %g is out of range: need gamma > 1", (double)pic->gamma);
+  {
+    PetscReal dom[2] = {pic->xmin, pic->xmax};
+    PetscInt  n      = 2;
+    PetscBool set;
+    PetscCall(PetscOptionsRealArray("-pic_domain", "Domain xmin,xmax", "PICSetDomain", dom, &n, &set));
+    PetscCheck(!set || n == 2, comm, PETSC_ERR_ARG_WRONG, "-pic_domain needs two numbers xmin,xmax (got %" PetscInt_FMT ")", n);
+    PetscCheck(!set || dom[0] < dom[1], comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_domain %g,%g is empty: need xmin < xmax", (double)dom[0], (double)dom[1]);
+    pic->xmin = dom[0];
+    pic->xmax = dom[1];
+  }
+  for (PetscInt side = 0; side < 2; side++) {
+    const char *opt[2] = {"-pic_bc_left", "-pic_bc_right"}, *iopt[2] = {"-pic_inflow_left", "-pic_inflow_right"};
+    PetscReal   w[3];
+    PetscInt    n = 3;
+    PetscBool   set;
+    v = pic->bc[side];
+    PetscCall(PICOptionsChoice(PetscOptionsObject, opt[side], side ? "Boundary condition at the right end" : "Boundary condition at the left end", "PICSetBoundary", PICBCTypes, &v));
+    pic->bc[side] = (PICBCType)v;
+    PetscCall(PetscArraycpy(w, pic->inflow[side], 3));
+    PetscCall(PetscOptionsRealArray(iopt[side], "Inflow state rho,u,p at this end (with -pic_bc_* inflow)", "PICSetInflowState", w, &n, &set));
+    if (set) {
+      PetscCheck(n == 3, comm, PETSC_ERR_ARG_WRONG, "%s needs three numbers rho,u,p (got %" PetscInt_FMT ")", iopt[side], n);
+      PetscCall(PICSetInflowState(pic, side, w));
+    }
+  }
+  PetscCheck((pic->bc[0] == PIC_BC_PERIODIC) == (pic->bc[1] == PIC_BC_PERIODIC), comm, PETSC_ERR_ARG_INCOMP, "-pic_bc_left %s with -pic_bc_right %s: periodic must be set at both ends", PICBCTypes[pic->bc[0]], PICBCTypes[pic->bc[1]]);
+  for (PetscInt side = 0; side < 2; side++)
+    PetscCheck(pic->bc[side] != PIC_BC_INFLOW || pic->inflow[side][0] > 0, comm, PETSC_ERR_ARG_WRONGSTATE, "%s inflow needs a state: give %s rho,u,p with rho > 0", side ? "-pic_bc_right" : "-pic_bc_left", side ? "-pic_inflow_right" : "-pic_inflow_left");
+  if (pic->scene.setfromoptions) PetscCall((*pic->scene.setfromoptions)(pic, PetscOptionsObject, pic->scene.setfromoptionsctx));
   PetscCall(PetscOptionsString("-pic_output", "HDF5 file written at the end of the run", "PICSetOutputFile", pic->output, pic->output, sizeof(pic->output), NULL));
   PetscCall(PetscOptionsName("-pic_view", "View the object after set-up", "PICView", NULL));
   PetscOptionsEnd();
@@ -426,7 +459,7 @@ PetscErrorCode PICSetUp(PIC pic)
 
   /* stencil width 1, so that a rank may own a single cell; the faces i-3/2 and i+3/2 of the
      quadratic interpolation come through an exchange of the cells' face values */
-  PetscCall(DMDACreate1d(comm, DM_BOUNDARY_GHOSTED, pic->cells, PIC_NF, 1, NULL, &pic->da));
+  PetscCall(DMDACreate1d(comm, pic->bc[0] == PIC_BC_PERIODIC ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED, pic->cells, PIC_NF, 1, NULL, &pic->da));
   PetscCall(DMSetOptionsPrefix(pic->da, sub));
   PetscCall(DMSetFromOptions(pic->da));
   PetscCall(DMSetUp(pic->da));
@@ -468,9 +501,14 @@ PetscErrorCode PICSetUp(PIC pic)
     pic->coef = pic->coefmem + 1;
   }
 
-  PetscCall(PICParticlesCreate(pic));
-  PetscCall(PICParticlesDeposit(pic));
-  PetscCall(PICStateFromAccumulators(pic));
+  if (pic->scheme == PIC_SCHEME_LAGRANGE) {
+    PetscCall(PICLagrangeSetUp(pic));
+    PetscCall(PICLagrangeToGrid(pic));
+  } else {
+    PetscCall(PICParticlesCreate(pic));
+    PetscCall(PICParticlesDeposit(pic));
+    PetscCall(PICStateFromAccumulators(pic));
+  }
   PetscCall(PICComputeTotals(pic, &pic->mass0, &pic->energy0));
 
   PetscCall(TSSetDM(pic->ts, pic->da));
@@ -507,6 +545,7 @@ PetscErrorCode PICSolve(PIC pic)
   PetscCall(PetscLogStagePop());
   PetscCall(PetscTime(&pic->wall));
   pic->wall -= pic->wall0;
+  if (pic->scheme == PIC_SCHEME_LAGRANGE) PetscCall(PICLagrangeToGrid(pic));
   {
     TSConvergedReason reason;
     PetscCall(TSGetConvergedReason(pic->ts, &reason));
@@ -674,6 +713,69 @@ PetscErrorCode PICSetOutputFile(PIC pic, const char file[])
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
   PetscCall(PetscStrncpy(pic->output, file ? file : "", sizeof(pic->output)));
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICSetBoundary - boundary conditions at the left and right end (-pic_bc_left, -pic_bc_right)
+
+   Logically Collective
+
+   Notes:
+   PIC_BC_PERIODIC must be given at both ends; PIC_BC_INFLOW needs PICSetInflowState().
+
+   Level: beginner
+@*/
+PetscErrorCode PICSetBoundary(PIC pic, PICBCType left, PICBCType right)
+{
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  PetscCheck((left == PIC_BC_PERIODIC) == (right == PIC_BC_PERIODIC), PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "boundaries %s and %s: periodic must be set at both ends", PICBCTypes[left], PICBCTypes[right]);
+  pic->bc[0] = left;
+  pic->bc[1] = right;
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICSetInflowState - the state (rho, u, p) that enters through an inflow end
+   (-pic_inflow_left, -pic_inflow_right)
+
+   Logically Collective
+
+   Input Parameters:
++  pic - the object
+.  side - 0 for the left end, 1 for the right end
+-  w - rho > 0, u, p >= 0
+
+   Level: intermediate
+@*/
+PetscErrorCode PICSetInflowState(PIC pic, PetscInt side, const PetscReal w[])
+{
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  PetscCheck(side == 0 || side == 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "side %" PetscInt_FMT " is out of range: 0 (left) or 1 (right)", side);
+  PetscCheck(w[0] > 0 && w[2] >= 0 && !PetscIsInfOrNanReal(w[1]), PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "inflow state %g,%g,%g is out of range: need rho > 0, p >= 0, finite u", (double)w[0], (double)w[1], (double)w[2]);
+  PetscCall(PetscArraycpy(pic->inflow[side], w, 3));
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetDomain - the interval [xmin, xmax]. Not Collective. Level: beginner @*/
+PetscErrorCode PICGetDomain(PIC pic, PetscReal *xmin, PetscReal *xmax)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  if (xmin) *xmin = pic->xmin;
+  if (xmax) *xmax = pic->xmax;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetViscosity - linear and quadratic viscosity coefficients. Not Collective. Level: beginner @*/
+PetscErrorCode PICGetViscosity(PIC pic, PetscReal *nu, PetscReal *mu)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  if (nu) *nu = pic->nu;
+  if (mu) *mu = pic->mu;
   PetscFunctionReturn(0);
 }
 

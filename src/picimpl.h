@@ -50,6 +50,8 @@ typedef struct {
   void        *exactctx;
   PetscErrorCode (*destroy)(void *);
   void *destroyctx;
+  PetscErrorCode (*setfromoptions)(PIC, PetscOptionItems *, void *); /* the scene's own options */
+  void *setfromoptionsctx;
 } PICScene;
 
 struct _p_PIC {
@@ -62,6 +64,8 @@ struct _p_PIC {
   PetscInt        ppc, cells;
   PetscReal       cfl, nu, mu, gamma;
   PetscReal       xmin, xmax, tfinal;
+  PICBCType       bc[2];        /* left, right */
+  PetscReal       inflow[2][3]; /* rho, u, p entering at the left and right end */
   char            output[PETSC_MAX_PATH_LEN];
   PetscBool       setfromoptionscalled;
 
@@ -83,6 +87,9 @@ struct _p_PIC {
   PetscReal *ufc;   /* face velocity U of (10), face j+1/2 at index j - gxs */
   PetscReal *cs;    /* sum m max(e + de, 0) of flagged cells */
   PetscBool *cflag; /* cell needs the floor pass */
+
+  /* the Lagrangian scheme's data (PIC_SCHEME_LAGRANGE: no swarm), see lagrange.c */
+  void *lag;
 
   /* particles */
   DM        sw;
@@ -121,6 +128,19 @@ PETSC_INTERN PetscErrorCode PICStateFromAccumulators(PIC);
 PETSC_INTERN PetscErrorCode PICEulerStage(PIC, PetscReal, PetscBool *, PetscInt *);
 PETSC_INTERN PetscErrorCode PICParticleStage(PIC, PetscReal, PetscInt *);
 PETSC_INTERN PetscErrorCode PICComputeTotals(PIC, PetscReal *, PetscReal *);
+
+/* lagrange.c: the staggered Lagrangian scheme on the same DMDA (cells are its zones at t = 0).
+   SetUp makes the zones from the scene; Step does one step with tau (ok = false, collectively,
+   if an energy or density would become negative; then nothing has changed) and leaves the CFL
+   bound of the new state in pic->dtcfl; ToGrid fills pic->state (fields M rho u e p c) with
+   the conservative remap of the zones onto the uniform grid; Totals gives mass and energy;
+   View writes /zones/... to an open HDF5 viewer. */
+PETSC_INTERN PetscErrorCode PICLagrangeSetUp(PIC);
+PETSC_INTERN PetscErrorCode PICLagrangeStep(PIC, PetscReal, PetscBool *, PetscInt *);
+PETSC_INTERN PetscErrorCode PICLagrangeToGrid(PIC);
+PETSC_INTERN PetscErrorCode PICLagrangeTotals(PIC, PetscReal *, PetscReal *);
+PETSC_INTERN PetscErrorCode PICLagrangeView(PIC, PetscViewer);
+PETSC_INTERN PetscErrorCode PICLagrangeDestroy(PIC);
 
 /* tspic.c */
 #define TSPIC "pic"

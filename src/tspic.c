@@ -23,7 +23,8 @@ static PetscErrorCode TSStep_PIC(TS ts)
   /* TSAdapt matches the final time from the second step on; the first step is ours to clip */
   if (ts->exact_final_time == TS_EXACTFINALTIME_MATCHSTEP && ts->ptime + h > ts->max_time) h = ts->max_time - ts->ptime;
   for (PetscInt reject = 0;; reject++) {
-    PetscCall(PICEulerStage(pic, h, &ok, &bad));
+    if (pic->scheme == PIC_SCHEME_LAGRANGE) PetscCall(PICLagrangeStep(pic, h, &ok, &bad));
+    else PetscCall(PICEulerStage(pic, h, &ok, &bad));
     if (ok) break;
     ts->reject++;
     pic->nretry++;
@@ -35,6 +36,7 @@ static PetscErrorCode TSStep_PIC(TS ts)
     h *= 0.5;
   }
   ts->time_step = h;
+  if (pic->scheme == PIC_SCHEME_LAGRANGE) goto adapt;
   PetscCall(PICParticleStage(pic, h, &nleave));
   /* the deposit was done inside the particle pass; sum the ghost deposits, then the state */
   PetscCall(PetscLogStagePush(PIC_StageDeposit));
@@ -45,6 +47,7 @@ static PetscErrorCode TSStep_PIC(TS ts)
   PetscCall(MPIU_Allreduce(&nleave, &gleave, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)ts)));
   if (gleave) PetscCall(PICParticlesMigrate(pic));
 
+adapt:
   /* no TSAdapt candidates: TSADAPTCFL then takes the scheme's CFL coefficient as 1 */
   PetscCall(TSSetCFLTimeLocal(ts, pic->dtcfl));
   PetscCall(TSAdaptChoose(ts->adapt, ts, h, NULL, &next_h, &accept));

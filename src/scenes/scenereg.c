@@ -69,6 +69,22 @@ PetscErrorCode PICSceneSetExact(PIC pic, PICExactFn fn, void *ctx)
 }
 
 /*@C
+   PICSceneSetSetFromOptions - sets the routine that reads the scene's own options; it is
+   called inside PICSetFromOptions()'s options block (so -help lists them), after the generic
+   options: fn(pic, PetscOptionsObject, ctx) uses PetscOptionsReal() etc.
+
+   Level: advanced
+@*/
+PetscErrorCode PICSceneSetSetFromOptions(PIC pic, PetscErrorCode (*fn)(PIC, PetscOptionItems *, void *), void *ctx)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  pic->scene.setfromoptions    = fn;
+  pic->scene.setfromoptionsctx = ctx;
+  PetscFunctionReturn(0);
+}
+
+/*@C
    PICSceneSetDestroy - sets the routine that frees the scene's context when the scene changes
    or the object is destroyed
 
