@@ -119,6 +119,9 @@ PETSC_EXTERN PetscErrorCode PICGetSwarm(PIC, DM *);
 PETSC_EXTERN PetscErrorCode PICGetTime(PIC, PetscReal *, PetscInt *);
 PETSC_EXTERN PetscErrorCode PICGetTotals(PIC, PetscReal *, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICGetInitialTotals(PIC, PetscReal *, PetscReal *);
+PETSC_EXTERN PetscErrorCode PICGetBoundaryTotals(PIC, PetscReal *, PetscReal *);
+PETSC_EXTERN PetscErrorCode PICGetCells(PIC, PetscInt *);
+PETSC_EXTERN PetscErrorCode PICGetCellWidth(PIC, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICGetCellField(PIC, const char[], Vec *);
 PETSC_EXTERN PetscErrorCode PICComputeErrorL1(PIC, PetscBool *, PetscReal *);
 

@@ -104,6 +104,14 @@ PetscErrorCode PICWriteHDF5(PIC pic, const char file[])
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "mass_final", PETSC_REAL, &mass));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_initial", PETSC_REAL, &pic->energy0));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_final", PETSC_REAL, &energy));
+  {
+    PetscReal in[2];
+    PetscCall(PICGetBoundaryTotals(pic, &in[0], &in[1]));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "mass_in", PETSC_REAL, &in[0]));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_in", PETSC_REAL, &in[1]));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "bc_left", PETSC_STRING, PICBCTypes[pic->bc[0]]));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "bc_right", PETSC_STRING, PICBCTypes[pic->bc[1]]));
+  }
   PetscCall(PetscViewerDestroy(&v));
 
   if (!rank && rename(tmp, file)) err = errno ? errno : 1;

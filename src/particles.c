@@ -11,6 +11,16 @@
 
 static const char *const PIC_FIELD_M = "m", *const PIC_FIELD_U = "u", *const PIC_FIELD_E = "e", *const PIC_FIELD_RHO = "rho";
 
+/* Neumaier's compensated sum: the totals are then independent of the particle order (and of
+   the rank count) to the last bit in practice, so "mass is conserved exactly" is checkable. */
+static inline void NeumaierAdd(PetscReal *s, PetscReal *c, PetscReal v)
+{
+  const PetscReal t = *s + v;
+  if (PetscAbsReal(*s) >= PetscAbsReal(v)) *c += (*s - t) + v;
+  else *c += (v - t) + *s;
+  *s = t;
+}
+
 typedef struct {
   PetscReal *x, *m, *u, *e, *rho;
 } PICFields;
@@ -226,7 +236,13 @@ PetscErrorCode PICParticlesMigrate(PIC pic)
    in registers and touches the cell's accumulators once per run, instead of a chain of
    load-add-store on the same address per particle.
 */
-static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, const PetscBool quad, const PetscBool indiv)
+/* What crosses an open end in the particle pass: particles to remove, their mass and energy */
+typedef struct {
+  PetscInt  n, overflow;
+  PetscReal m[2], e[2];
+} PICLeaving;
+
+static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, PICLeaving *out, const PetscBool quad, const PetscBool indiv)
 {
   PetscReal *restrict x = f->x, *restrict u = f->u, *restrict e = f->e, *restrict rho = f->rho;
   const PetscReal *restrict m = f->m;
@@ -255,15 +271,36 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       v = f0 + 0.5 * t * (fp - fm) + 0.5 * t * t * (fp - 2.0 * f0 + fm);
     }
     xn = x[k] + tau * v;
-    /* rigid walls reflect (the face velocity vanishes there, so this only catches round-off
-       and the quadratic interpolant's overshoot) */
-    if (xn < xmin) xn = 2.0 * xmin - xn;
-    else if (xn > xmax) xn = 2.0 * xmax - xn;
-    x[k] = xn;
     u[k] = uk;
     e[k] = ek;
     if (indiv) rho[k] = rk = rho[k] * cf[l].rho;
     ln = PICCellOf(xn, xmin, hinv, N) - gxs;
+    if (PetscUnlikely(xn < xmin || xn > xmax)) {
+      const PetscInt side = xn > xmax;
+      switch (pic->bc[side]) {
+      case PIC_BC_WALL:
+        /* the face velocity vanishes at a wall, so this only catches round-off and the
+           quadratic interpolant's overshoot */
+        xn = side ? 2.0 * xmax - xn : 2.0 * xmin - xn;
+        ln = PICCellOf(xn, xmin, hinv, N) - gxs;
+        break;
+      case PIC_BC_PERIODIC:
+        /* stored wrapped; deposited in the ghost cell beyond the end, which the periodic DMDA
+           sums into the cell at the other end */
+        ln = (side ? N : -1) - gxs;
+        xn = side ? xn - (xmax - xmin) : xn + (xmax - xmin);
+        break;
+      default: /* outflow, or an inflow end the gas leaves through: the particle is gone */
+        x[k] = xn;
+        out->m[side] += mk;
+        out->e[side] += mk * (ek + 0.5 * uk * uk);
+        if (out->n < pic->nremovedmax) pic->removed[out->n] = k;
+        else out->overflow = 1;
+        out->n++;
+        continue;
+      }
+    }
+    x[k] = xn;
     nleave += (ln < lo || ln >= hi);
     if (ln != cur) {
       /* a particle may cross at most one face per step (CFL < 1); the ghost layer is two cells */
@@ -298,6 +335,56 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
 }
 
 /*
+   Gas entering through an inflow end: a column of particles of the inflow state, spaced as at
+   the start (h/ppc), waits beyond the end and moves in with the end face's velocity; those that
+   have crossed it become particles (deposited here, before the accumulators are summed).
+*/
+static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, PetscReal *Em)
+{
+  const PetscReal spacing = pic->h / pic->ppc, hinv = 1.0 / pic->h;
+  PetscMPIInt     r;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &r));
+  for (PetscInt side = 0; side < 2; side++) {
+    const PetscReal *w = pic->inflow[side];
+    const PetscReal  d = tau * (side ? -pic->bvel[side] : pic->bvel[side]);
+    PetscInt         k = 0, n0, *rank;
+    PetscReal        s;
+    PICFields        f;
+    if (pic->bc[side] != PIC_BC_INFLOW || !(side ? pic->xs + pic->xm == pic->cells : pic->xs == 0) || !(d > 0)) continue;
+    for (s = pic->inshift[side]; s <= d; s += spacing) k++;
+    if (!k) {
+      pic->inshift[side] -= d;
+      continue;
+    }
+    PetscCall(DMSwarmGetLocalSize(pic->sw, &n0));
+    PetscCall(DMSwarmAddNPoints(pic->sw, k));
+    PetscCall(GetFields(pic, &f));
+    PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+    s = pic->inshift[side];
+    for (PetscInt j = n0; j < n0 + k; j++, s += spacing) {
+      const PetscReal mk = w[0] * spacing, ek = w[2] / ((pic->gamma - 1.0) * w[0]);
+      const PetscInt  l  = PICCellOf(side ? pic->xmax - (d - s) : pic->xmin + (d - s), pic->xmin, hinv, pic->cells) - pic->gxs;
+      PICRun          run = {mk, 0, mk * w[1], mk * w[1] * w[1], mk * ek, mk * w[0] * ek, ek};
+      f.x[j]             = side ? pic->xmax - (d - s) : pic->xmin + (d - s);
+      f.m[j]             = mk;
+      f.u[j]             = w[1];
+      f.e[j]             = ek;
+      if (f.rho) f.rho[j] = w[0];
+      rank[j] = r;
+      RunFlush(&run, A, Em, l);
+      NeumaierAdd(&pic->inmass[side], &pic->inmassc[side], mk);
+      NeumaierAdd(&pic->inenergy[side], &pic->inenergyc[side], mk * (ek + 0.5 * w[1] * w[1]));
+    }
+    pic->inshift[side] = s - d;
+    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+    PetscCall(RestoreFields(pic, &f));
+  }
+  PetscFunctionReturn(0);
+}
+
+/*
    The Lagrangian stage after a successful PICEulerStage: (18) needs the sum of the floored
    particle energies of a cell. Where no particle of a cell can go negative (the cell's lowest
    particle energy plus the increment is >= 0) that sum is known from the deposit; only if
@@ -305,8 +392,9 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
 */
 PetscErrorCode PICParticleStage(PIC pic, PetscReal tau, PetscInt *leaving)
 {
-  PICFields f;
-  PetscInt  n, nleave, nflag = 0;
+  PICFields  f;
+  PICLeaving out = {0, 0, {0, 0}, {0, 0}};
+  PetscInt   n, nleave, nflag = 0;
   PetscReal *A, *Em;
   const PetscInt gxs = pic->gxs;
 
@@ -341,31 +429,39 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau, PetscInt *leaving)
   PetscCall(VecGetArray(pic->lacc, &A));
   PetscCall(VecGetArray(pic->lemin, &Em));
   if (pic->interp == PIC_INTERP_LINEAR) {
-    if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, PETSC_FALSE, PETSC_TRUE);
-    else nleave = ParticleKernel(pic, tau, n, &f, A, Em, PETSC_FALSE, PETSC_FALSE);
+    if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_TRUE);
+    else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_FALSE);
   } else {
-    if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, PETSC_TRUE, PETSC_TRUE);
-    else nleave = ParticleKernel(pic, tau, n, &f, A, Em, PETSC_TRUE, PETSC_FALSE);
+    if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_TRUE);
+    else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_FALSE);
   }
+  PetscCheck(nleave >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " moved more than one cell in one step (dt %g): the CFL bound was violated", -1 - nleave, (double)tau);
+  pic->particlesteps += n;
+  /* the open ends: work through the end faces, particles that left, particles that enter */
+  for (PetscInt side = 0; side < 2; side++) {
+    NeumaierAdd(&pic->inenergy[side], &pic->inenergyc[side], pic->bwork[side] - out.e[side]);
+    NeumaierAdd(&pic->inmass[side], &pic->inmassc[side], -out.m[side]);
+  }
+  if (out.overflow) {
+    /* the list was too short: collect the particles that left again (they stay outside the
+       domain until removed), in a longer list */
+    PetscCall(PetscFree(pic->removed));
+    pic->nremovedmax = 2 * out.n;
+    PetscCall(PetscMalloc1(pic->nremovedmax, &pic->removed));
+    out.n = 0;
+    for (PetscInt k = 0; k < n; k++)
+      if (f.x[k] < pic->xmin || f.x[k] > pic->xmax) pic->removed[out.n++] = k;
+  }
+  PetscCall(RestoreFields(pic, &f));
+  /* removed from the highest index down: DMSwarm moves the last particle into the hole */
+  for (PetscInt r = out.n - 1; r >= 0; r--) PetscCall(DMSwarmRemovePointAtIndex(pic->sw, pic->removed[r]));
+  PetscCall(InflowParticles(pic, tau, A, Em));
   PetscCall(VecRestoreArray(pic->lacc, &A));
   PetscCall(VecRestoreArray(pic->lemin, &Em));
-  PetscCall(RestoreFields(pic, &f));
-  PetscCheck(nleave >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " moved more than two cells in one step (dt %g): the CFL bound was violated", -1 - nleave, (double)tau);
-  pic->particlesteps += n;
   *leaving = nleave;
   PetscCall(PetscLogEventEnd(PIC_Particles, 0, 0, 0, 0));
   PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
-}
-
-/* Neumaier's compensated sum: the totals are then independent of the particle order (and of
-   the rank count) to the last bit in practice, so "mass is conserved exactly" is checkable. */
-static inline void NeumaierAdd(PetscReal *s, PetscReal *c, PetscReal v)
-{
-  const PetscReal t = *s + v;
-  if (PetscAbsReal(*s) >= PetscAbsReal(v)) *c += (*s - t) + v;
-  else *c += (v - t) + *s;
-  *s = t;
 }
 
 /* Total mass sum m_k and total energy sum m_k (e_k + u_k^2/2) over all particles. Collective. */

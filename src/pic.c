@@ -142,6 +142,7 @@ PetscErrorCode PICDestroy(PIC *pic)
   PetscCall(DMDestroy(&p->daacc));
   PetscCall(DMDestroy(&p->damin));
   PetscCall(PetscFree(p->ranges));
+  PetscCall(PetscFree(p->removed));
   PetscCall(PetscFree4(p->coefmem, p->ufc, p->cs, p->cflag));
   PetscCall(PetscHeaderDestroy(pic));
   PetscFunctionReturn(0);
@@ -501,6 +502,14 @@ PetscErrorCode PICSetUp(PIC pic)
     pic->coef = pic->coefmem + 1;
   }
 
+  /* open ends only: the list of particles leaving in a step, the inflow column */
+  for (PetscInt side = 0; side < 2; side++) {
+    pic->inshift[side] = 0.5 * pic->h / pic->ppc;
+    if ((pic->bc[side] == PIC_BC_OUTFLOW || pic->bc[side] == PIC_BC_INFLOW) && !pic->removed && pic->scheme != PIC_SCHEME_LAGRANGE) {
+      pic->nremovedmax = 4 * pic->ppc;
+      PetscCall(PetscMalloc1(pic->nremovedmax, &pic->removed));
+    }
+  }
   if (pic->scheme == PIC_SCHEME_LAGRANGE) {
     PetscCall(PICLagrangeSetUp(pic));
     PetscCall(PICLagrangeToGrid(pic));
@@ -779,6 +788,24 @@ PetscErrorCode PICGetViscosity(PIC pic, PetscReal *nu, PetscReal *mu)
   PetscFunctionReturn(0);
 }
 
+/*@ PICGetCells - number of cells (the value after PICSetFromOptions(); final after PICSetUp()). Not Collective. Level: beginner @*/
+PetscErrorCode PICGetCells(PIC pic, PetscInt *n)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  *n = pic->cells;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetCellWidth - the cell width h = (xmax - xmin)/cells. Not Collective. Level: beginner @*/
+PetscErrorCode PICGetCellWidth(PIC pic, PetscReal *h)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  *h = (pic->xmax - pic->xmin) / pic->cells;
+  PetscFunctionReturn(0);
+}
+
 /*@ PICGetTS - the time stepper (type TSPIC). Not Collective. Level: intermediate @*/
 PetscErrorCode PICGetTS(PIC pic, TS *ts)
 {
@@ -899,6 +926,30 @@ PetscErrorCode PICComputeErrorL1(PIC pic, PetscBool *has, PetscReal *err)
   PetscFunctionReturn(0);
 }
 
+/*@
+   PICGetBoundaryTotals - mass and energy that have entered through the open ends since set-up
+   (negative for what left): particles in minus particles out, plus the work of the pressure
+   at the end faces; zero on a closed domain. Conservation reads
+   mass = mass_initial + mass_in, energy = energy_initial + energy_in.
+
+   Collective
+
+   Level: intermediate
+@*/
+PetscErrorCode PICGetBoundaryTotals(PIC pic, PetscReal *mass_in, PetscReal *energy_in)
+{
+  PetscReal loc[2], glob[2];
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  loc[0] = (pic->inmass[0] + pic->inmassc[0]) + (pic->inmass[1] + pic->inmassc[1]);
+  loc[1] = (pic->inenergy[0] + pic->inenergyc[0]) + (pic->inenergy[1] + pic->inenergyc[1]);
+  PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)pic)));
+  if (mass_in) *mass_in = glob[0];
+  if (energy_in) *energy_in = glob[1];
+  PetscFunctionReturn(0);
+}
+
 /*@C
    PICPrintSummary - prints the one-line summary of a finished run: scene, scheme, cells,
    particles per cell, ranks, steps, final time, wall time, particle-steps per second, relative
@@ -911,12 +962,12 @@ PetscErrorCode PICComputeErrorL1(PIC pic, PetscBool *has, PetscReal *err)
 @*/
 PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
 {
-  PetscReal   t, mass, energy, err;
+  PetscReal   t, mass, energy, err, in[2];
   PetscInt    steps;
   PetscInt64  ps;
   PetscMPIInt size;
   PetscBool   has;
-  char        errstr[64] = "";
+  char        errstr[160] = "";
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
@@ -927,8 +978,14 @@ PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
   PetscCall(PICComputeErrorL1(pic, &has, &err));
   PetscCallMPI(MPI_Allreduce(&pic->particlesteps, &ps, 1, MPIU_INT64, MPI_SUM, PetscObjectComm((PetscObject)pic)));
   if (has) PetscCall(PetscSNPrintf(errstr, sizeof(errstr), " l1_rho=%.6e", (double)err));
+  PetscCall(PICGetBoundaryTotals(pic, &in[0], &in[1]));
+  if (pic->bc[0] == PIC_BC_OUTFLOW || pic->bc[0] == PIC_BC_INFLOW || pic->bc[1] == PIC_BC_OUTFLOW || pic->bc[1] == PIC_BC_INFLOW) {
+    size_t len;
+    PetscCall(PetscStrlen(errstr, &len));
+    PetscCall(PetscSNPrintf(errstr + len, sizeof(errstr) - len, " mass_in=%.6e energy_in=%.6e", (double)in[0], (double)in[1]));
+  }
   PetscCall(PetscViewerASCIIPrintf(viewer, "picgas: scene=%s scheme=%s interp=%s cells=%" PetscInt_FMT " ppc=%" PetscInt_FMT " ranks=%d steps=%" PetscInt_FMT " time=%.10g wall=%.4f particle_steps_per_s=%.4e mass_rel_change=%.3e energy_rel_change=%.3e retries=%" PetscInt_FMT "%s\n",
                                    pic->scene.name, PICSchemeTypes[pic->scheme], PICInterpTypes[pic->interp], pic->cells, pic->ppc, size, steps, (double)t, (double)pic->wall, pic->wall > 0 ? (double)ps / pic->wall : 0.0,
-                                   (double)((mass - pic->mass0) / pic->mass0), (double)((energy - pic->energy0) / pic->energy0), pic->nretry, errstr));
+                                   (double)((mass - pic->mass0 - in[0]) / pic->mass0), (double)((energy - pic->energy0 - in[1]) / pic->energy0), pic->nretry, errstr));
   PetscFunctionReturn(0);
 }

@@ -99,6 +99,13 @@ struct _p_PIC {
   TS        ts;
   PetscReal dtcfl; /* local CFL bound of the current state */
 
+  /* open ends: per step, the work done on the gas through each end and the end face velocity;
+     over the run, what came in (mass, energy; negative for what went out) */
+  PetscReal bwork[2], bvel[2];
+  PetscReal inmass[2], inmassc[2], inenergy[2], inenergyc[2];
+  PetscReal inshift[2]; /* distance of the next inflow particle beyond the end */
+  PetscInt *removed, nremovedmax;
+
   /* diagnostics */
   PetscReal      mass0, energy0;
   PetscLogDouble wall0, wall;

@@ -25,11 +25,48 @@ static inline void Mirror(PetscReal *g, const PetscReal *s)
   g[PIC_F_FR] = -s[PIC_F_FL];
 }
 
-static void FillWalls(PIC pic, PetscReal *st)
+/* The ghost cell beyond an open end: a copy of the boundary cell (outflow, zero gradient) or
+   the prescribed state (inflow) */
+static inline void Copy(PetscReal *g, const PetscReal *s)
+{
+  for (PetscInt f = 0; f < PIC_NF; f++) g[f] = s[f];
+}
+
+static inline void Inflow(PIC pic, PetscReal *g, const PetscReal w[3])
+{
+  for (PetscInt f = 0; f < PIC_NF; f++) g[f] = 0;
+  g[PIC_F_M]   = w[0] * pic->h;
+  g[PIC_F_RHO] = w[0];
+  g[PIC_F_U] = g[PIC_F_U1] = g[PIC_F_FL] = g[PIC_F_FR] = w[1];
+  g[PIC_F_P]   = w[2];
+  g[PIC_F_E]   = w[2] / ((pic->gamma - 1.0) * w[0]);
+  g[PIC_F_C]   = PetscSqrtReal(pic->gamma * w[2] / w[0]);
+}
+
+/* Ghost cells beyond the ends of the domain (periodic ends are filled by the DMDA). */
+static void FillBoundaries(PIC pic, PetscReal *st)
 {
   const PetscInt gxs = pic->gxs, N = pic->cells;
-  if (pic->xs == 0) Mirror(&ST(-1, 0), &ST(0, 0));
-  if (pic->xs + pic->xm == N) Mirror(&ST(N, 0), &ST(N - 1, 0));
+  for (PetscInt side = 0; side < 2; side++) {
+    PetscReal *g, *s;
+    if (side == 0 && pic->xs != 0) continue;
+    if (side == 1 && pic->xs + pic->xm != N) continue;
+    g = side ? &ST(N, 0) : &ST(-1, 0);
+    s = side ? &ST(N - 1, 0) : &ST(0, 0);
+    switch (pic->bc[side]) {
+    case PIC_BC_WALL:
+      Mirror(g, s);
+      break;
+    case PIC_BC_OUTFLOW:
+      Copy(g, s);
+      break;
+    case PIC_BC_INFLOW:
+      Inflow(pic, g, pic->inflow[side]);
+      break;
+    case PIC_BC_PERIODIC:
+      break;
+    }
+  }
 }
 
 /*
@@ -55,7 +92,7 @@ static PetscErrorCode StateToLocal(PIC pic, PetscReal **st)
   PetscCall(DMGlobalToLocalBegin(pic->da, pic->state, INSERT_VALUES, pic->lstate));
   PetscCall(DMGlobalToLocalEnd(pic->da, pic->state, INSERT_VALUES, pic->lstate));
   PetscCall(VecGetArray(pic->lstate, st));
-  FillWalls(pic, *st);
+  FillBoundaries(pic, *st);
   PetscFunctionReturn(0);
 }
 
@@ -196,6 +233,23 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
       const PetscReal v0 = avg ? 0.5 * a0 : ST(j, PIC_F_U1), v1 = avg ? 0.5 * a1 : ST(j + 1, PIC_F_U1);
       U[j - gxs]       = FaceVelocity(M0, M1, 0.5 * a0, 0.5 * a1);
       cf[j - gxs].face = FaceVelocity(M0, M1, v0, v1);
+    }
+    /* energy that enters through the ends in this step: tau times the flux
+       (P_g ubar_0 + P_0 ubar_g)/2 of the flux form of (6)-(7) (zero at walls and free surfaces),
+       and the velocity of the end faces, with which gas enters at an inflow end */
+    for (PetscInt side = 0; side < 2; side++) {
+      const PetscInt b = side ? pic->cells - 1 : 0, g = side ? pic->cells : -1;
+      pic->bwork[side] = 0;
+      pic->bvel[side]  = 0;
+      if (pic->bc[side] == PIC_BC_PERIODIC || !(b >= xs && b < xs + xm)) continue;
+      {
+        const PetscReal Mb = ST(b, PIC_F_M), Mg = ST(g, PIC_F_M);
+        const PetscReal ub = 0.5 * (ST(b, PIC_F_U) + ST(b, PIC_F_U1)), ug = 0.5 * (ST(g, PIC_F_U) + ST(g, PIC_F_U1));
+        const PetscReal Pb = ST(b, PIC_F_P) + ST(b, PIC_F_W), Pg = ST(g, PIC_F_P) + ST(g, PIC_F_W);
+        const PetscReal flux = (Mb > 0 && Mg > 0) ? 0.5 * (Pb * ug + Pg * ub) : 0.0; /* in the +x direction */
+        pic->bwork[side] = side ? -tau * flux : tau * flux;
+        pic->bvel[side]  = side ? cf[b - gxs].face : cf[b - 1 - gxs].face;
+      }
     }
     /* (7), the transfer coefficients (17)-(18) and the density factor (25) */
     PetscCall(VecGetArrayRead(pic->acc, &acc));

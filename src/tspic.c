@@ -44,8 +44,14 @@ static PetscErrorCode TSStep_PIC(TS ts)
   PetscCall(PetscLogStagePop());
   PetscCall(PICStateFromAccumulators(pic));
   /* migrate only when some particle left its rank */
-  PetscCall(MPIU_Allreduce(&nleave, &gleave, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)ts)));
-  if (gleave) PetscCall(PICParticlesMigrate(pic));
+  {
+    PetscMPIInt size;
+    PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)ts), &size));
+    if (size > 1) {
+      PetscCall(MPIU_Allreduce(&nleave, &gleave, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)ts)));
+      if (gleave) PetscCall(PICParticlesMigrate(pic));
+    }
+  }
 
 adapt:
   /* no TSAdapt candidates: TSADAPTCFL then takes the scheme's CFL coefficient as 1 */

@@ -3,8 +3,9 @@ options.
 
 Documented layout (README "Output (HDF5)"): datasets /grid/{x,rho,u,e,p} of length cells and
 /particles/{x,m,u,e} (+ /particles/rho with the individual scheme only) of the particle count;
-root attributes scene, scheme, interp (strings), time, gamma, wall_time, mass_initial,
-mass_final, energy_initial, energy_final (reals), steps, cells, ppc, ranks (integers).
+root attributes scene, scheme, interp, bc_left, bc_right (strings), time, gamma, wall_time,
+mass_initial, mass_final, energy_initial, energy_final, mass_in, energy_in (reals), steps, cells,
+ppc, ranks (integers).
 """
 import re
 
@@ -16,8 +17,9 @@ from conftest import load, run, run_and_load
 
 GRID = {"x", "rho", "u", "e", "p"}
 PARTICLES = {"x", "m", "u", "e"}
-STRING_ATTRS = {"scene", "scheme", "interp"}
-REAL_ATTRS = {"time", "gamma", "wall_time", "mass_initial", "mass_final", "energy_initial", "energy_final"}
+STRING_ATTRS = {"scene", "scheme", "interp", "bc_left", "bc_right"}
+REAL_ATTRS = {"time", "gamma", "wall_time", "mass_initial", "mass_final", "energy_initial", "energy_final",
+              "mass_in", "energy_in"}
 INT_ATTRS = {"steps", "cells", "ppc", "ranks"}
 
 CELLS, PPC = 60, 10
@@ -89,6 +91,9 @@ def test_attribute_values_match_the_run(written):
     assert a["time"] == summary["time"] == {"sod": 0.2, "blastwave": 0.038}[opts["-pic_scene"]]
     assert a["gamma"] == float(opts.get("-pic_gamma", 1.4))
     assert a["wall_time"] >= 0
+    # closed domains (walls at both ends): nothing enters or leaves, exactly
+    assert a["bc_left"] == a["bc_right"] == "wall"
+    assert a["mass_in"] == 0.0 and a["energy_in"] == 0.0
 
 
 def test_grid_x_are_cell_centres(written):
