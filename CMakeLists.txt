@@ -28,12 +28,19 @@ add_library(picgas
   src/tspic.c
   src/io.c
   src/riemann.c
+  src/reference.c
   src/lagrange.c
   src/scenes/scenereg.c
   src/scenes/blastwave.c
   src/scenes/shocktube.c
   src/scenes/sod.c
-  src/scenes/vacuum.c)
+  src/scenes/vacuum.c
+  src/scenes/riemann.c
+  src/scenes/toro.c
+  src/scenes/leblanc.c
+  src/scenes/noh.c
+  src/scenes/sedov.c
+  src/scenes/shuosher.c)
 add_library(picgas::picgas ALIAS picgas)
 target_include_directories(picgas
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

@@ -124,6 +124,8 @@ PETSC_EXTERN PetscErrorCode PICGetCells(PIC, PetscInt *);
 PETSC_EXTERN PetscErrorCode PICGetCellWidth(PIC, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICGetCellField(PIC, const char[], Vec *);
 PETSC_EXTERN PetscErrorCode PICComputeErrorL1(PIC, PetscBool *, PetscReal *);
+PETSC_EXTERN PetscErrorCode PICComputeErrors(PIC, PetscBool *, PetscReal[4]);
+PETSC_EXTERN PetscErrorCode PICSetReference(PIC, const char[]);
 
 /* Output */
 PETSC_EXTERN PetscErrorCode PICWriteHDF5(PIC, const char[]);

@@ -112,6 +112,19 @@ PetscErrorCode PICWriteHDF5(PIC pic, const char file[])
     PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "bc_left", PETSC_STRING, PICBCTypes[pic->bc[0]]));
     PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "bc_right", PETSC_STRING, PICBCTypes[pic->bc[1]]));
   }
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "status", PETSC_STRING, pic->status[0] ? pic->status : "complete"));
+  {
+    PetscBool has;
+    PetscReal err[4];
+    PetscCall(PICComputeErrors(pic, &has, err));
+    if (has) {
+      PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "reference", PETSC_STRING, pic->reference));
+      PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "l1_rho", PETSC_REAL, &err[0]));
+      PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "l1_u", PETSC_REAL, &err[1]));
+      PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "l1_p", PETSC_REAL, &err[2]));
+      PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "l1_e", PETSC_REAL, &err[3]));
+    }
+  }
   PetscCall(PetscViewerDestroy(&v));
 
   if (!rank && rename(tmp, file)) err = errno ? errno : 1;

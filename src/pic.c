@@ -380,6 +380,8 @@ PetscErrorCode PICSetFromOptions(PIC pic)
     PetscCheck(pic->bc[side] != PIC_BC_INFLOW || pic->inflow[side][0] > 0, comm, PETSC_ERR_ARG_WRONGSTATE, "%s inflow needs a state: give %s rho,u,p with rho > 0", side ? "-pic_bc_right" : "-pic_bc_left", side ? "-pic_inflow_right" : "-pic_inflow_left");
   if (pic->scene.setfromoptions) PetscCall((*pic->scene.setfromoptions)(pic, PetscOptionsObject, pic->scene.setfromoptionsctx));
   PetscCall(PetscOptionsString("-pic_output", "HDF5 file written at the end of the run", "PICSetOutputFile", pic->output, pic->output, sizeof(pic->output), NULL));
+  if (!pic->reference[0]) PetscCall(PetscStrncpy(pic->reference, pic->scene.exact ? "exact" : "none", sizeof(pic->reference)));
+  PetscCall(PetscOptionsString("-pic_reference", "Reference for the L1 errors: exact, none or a picgas HDF5 file at the same time", "PICSetReference", pic->reference, pic->reference, sizeof(pic->reference), NULL));
   PetscCall(PetscOptionsName("-pic_view", "View the object after set-up", "PICView", NULL));
   PetscOptionsEnd();
   pic->setfromoptionscalled = PETSC_TRUE;
@@ -455,6 +457,7 @@ PetscErrorCode PICSetUp(PIC pic)
   comm = PetscObjectComm((PetscObject)pic);
   PetscCall(PetscLogEventBegin(PIC_Setup, pic, 0, 0, 0));
   PetscCall(PICCheckOutputWritable(pic));
+  PetscCall(PICReferenceCheck(pic));
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
 
@@ -549,8 +552,27 @@ PetscErrorCode PICSolve(PIC pic)
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
   PetscCall(PICSetUp(pic));
   PetscCall(PetscTime(&pic->wall0));
+  PetscCall(PetscStrncpy(pic->status, "complete", sizeof(pic->status)));
   PetscCall(PetscLogStagePush(PIC_StageSolve));
-  PetscCall(TSSolve(pic->ts, pic->state));
+  {
+    /* a step that fails for good leaves the last good state in place: write it (complete,
+       with the reason in its status attribute), then report the failure */
+    PetscErrorCode ierr = TSSolve(pic->ts, pic->state);
+    if (ierr) {
+      char       *specific = NULL, msg[768];
+      PetscReal   t;
+      PetscInt    step;
+      PetscCall(PetscLogStagePop());
+      (void)PetscErrorMessage(ierr, NULL, &specific);
+      PetscCall(PetscStrncpy(msg, specific ? specific : "time step failed", sizeof(msg)));
+      PetscCall(PetscSNPrintf(pic->status, sizeof(pic->status), "failed: %s", msg));
+      PetscCall(PICGetTime(pic, &t, &step));
+      if (!pic->output[0]) SETERRQ(PetscObjectComm((PetscObject)pic), ierr, "%s", msg);
+      if (pic->scheme == PIC_SCHEME_LAGRANGE) PetscCall(PICLagrangeToGrid(pic));
+      PetscCall(PICWriteHDF5(pic, pic->output));
+      SETERRQ(PetscObjectComm((PetscObject)pic), ierr, "%s; the last good state (step %" PetscInt_FMT ", t = %g) is in %s", msg, step, (double)t, pic->output);
+    }
+  }
   PetscCall(PetscLogStagePop());
   PetscCall(PetscTime(&pic->wall));
   pic->wall -= pic->wall0;
@@ -806,6 +828,23 @@ PetscErrorCode PICGetCellWidth(PIC pic, PetscReal *h)
   PetscFunctionReturn(0);
 }
 
+/*@C
+   PICSetReference - the reference of the L1 errors in the summary and the output: "exact" (the
+   scene's exact solution, the default where there is one), "none", or a picgas HDF5 output at
+   the same final time, remapped conservatively to this grid (-pic_reference)
+
+   Logically Collective
+
+   Level: intermediate
+@*/
+PetscErrorCode PICSetReference(PIC pic, const char ref[])
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCall(PetscStrncpy(pic->reference, ref ? ref : "none", sizeof(pic->reference)));
+  PetscFunctionReturn(0);
+}
+
 /*@ PICGetTS - the time stepper (type TSPIC). Not Collective. Level: intermediate @*/
 PetscErrorCode PICGetTS(PIC pic, TS *ts)
 {
@@ -889,44 +928,6 @@ PetscErrorCode PICGetCellField(PIC pic, const char name[], Vec *v)
 }
 
 /*@
-   PICComputeErrorL1 - L1 norm of the density error against the scene's exact solution,
-   sum_i |rho_i - rho_exact_i| h, with rho_exact_i the average of the exact density over cell i
-   (midpoint rule on 16 sub-cells, so discontinuities inside a cell are weighted correctly)
-
-   Collective
-
-   Output Parameters:
-+  has - whether the scene has an exact solution
--  err - the error (0 if not)
-
-   Level: intermediate
-@*/
-PetscErrorCode PICComputeErrorL1(PIC pic, PetscBool *has, PetscReal *err)
-{
-  enum { NS = 16 };
-  PetscReal        t, loc = 0, xs[NS], r[NS], u[NS], p[NS];
-  const PetscReal *sg;
-
-  PetscFunctionBegin;
-  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
-  *has = (PetscBool)(pic->scene.exact != NULL);
-  *err = 0;
-  if (!*has) PetscFunctionReturn(0);
-  PetscCall(TSGetTime(pic->ts, &t));
-  PetscCall(VecGetArrayRead(pic->state, &sg));
-  for (PetscInt i = 0; i < pic->xm; i++) {
-    PetscReal avg = 0;
-    for (PetscInt s = 0; s < NS; s++) xs[s] = pic->xmin + (pic->xs + i + (s + 0.5) / NS) * pic->h;
-    PetscCall((*pic->scene.exact)(pic, t, NS, xs, r, u, p, pic->scene.exactctx));
-    for (PetscInt s = 0; s < NS; s++) avg += r[s] / NS;
-    loc += PetscAbsReal(sg[i * PIC_NF + PIC_F_RHO] - avg) * pic->h;
-  }
-  PetscCall(VecRestoreArrayRead(pic->state, &sg));
-  PetscCall(MPIU_Allreduce(&loc, err, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)pic)));
-  PetscFunctionReturn(0);
-}
-
-/*@
    PICGetBoundaryTotals - mass and energy that have entered through the open ends since set-up
    (negative for what left): particles in minus particles out, plus the work of the pressure
    at the end faces; zero on a closed domain. Conservation reads
@@ -962,12 +963,12 @@ PetscErrorCode PICGetBoundaryTotals(PIC pic, PetscReal *mass_in, PetscReal *ener
 @*/
 PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
 {
-  PetscReal   t, mass, energy, err, in[2];
+  PetscReal   t, mass, energy, err[4], in[2];
   PetscInt    steps;
   PetscInt64  ps;
   PetscMPIInt size;
   PetscBool   has;
-  char        errstr[160] = "";
+  char        errstr[256] = "";
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
@@ -975,9 +976,9 @@ PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)pic), &size));
   PetscCall(PICGetTime(pic, &t, &steps));
   PetscCall(PICComputeTotals(pic, &mass, &energy));
-  PetscCall(PICComputeErrorL1(pic, &has, &err));
+  PetscCall(PICComputeErrors(pic, &has, err));
   PetscCallMPI(MPI_Allreduce(&pic->particlesteps, &ps, 1, MPIU_INT64, MPI_SUM, PetscObjectComm((PetscObject)pic)));
-  if (has) PetscCall(PetscSNPrintf(errstr, sizeof(errstr), " l1_rho=%.6e", (double)err));
+  if (has) PetscCall(PetscSNPrintf(errstr, sizeof(errstr), " l1_rho=%.6e l1_u=%.6e l1_p=%.6e l1_e=%.6e", (double)err[0], (double)err[1], (double)err[2], (double)err[3]));
   PetscCall(PICGetBoundaryTotals(pic, &in[0], &in[1]));
   if (pic->bc[0] == PIC_BC_OUTFLOW || pic->bc[0] == PIC_BC_INFLOW || pic->bc[1] == PIC_BC_OUTFLOW || pic->bc[1] == PIC_BC_INFLOW) {
     size_t len;

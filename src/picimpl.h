@@ -67,6 +67,8 @@ struct _p_PIC {
   PICBCType       bc[2];        /* left, right */
   PetscReal       inflow[2][3]; /* rho, u, p entering at the left and right end */
   char            output[PETSC_MAX_PATH_LEN];
+  char            reference[PETSC_MAX_PATH_LEN]; /* "exact", "none" or a picgas HDF5 file */
+  char            status[1024];                  /* "complete", or why the run stopped */
   PetscBool       setfromoptionscalled;
 
   /* grid */
@@ -123,6 +125,16 @@ PETSC_INTERN PetscErrorCode    PICSceneRegisterAll(void);
 PETSC_INTERN PetscErrorCode PICSceneCreate_Blastwave(PIC);
 PETSC_INTERN PetscErrorCode PICSceneCreate_Sod(PIC);
 PETSC_INTERN PetscErrorCode PICSceneCreate_Vacuum(PIC);
+PETSC_INTERN PetscErrorCode PICSceneCreate_Riemann(PIC);
+PETSC_INTERN PetscErrorCode PICSceneCreate_Toro1(PIC);
+PETSC_INTERN PetscErrorCode PICSceneCreate_Toro2(PIC);
+PETSC_INTERN PetscErrorCode PICSceneCreate_Toro3(PIC);
+PETSC_INTERN PetscErrorCode PICSceneCreate_Toro4(PIC);
+PETSC_INTERN PetscErrorCode PICSceneCreate_Toro5(PIC);
+PETSC_INTERN PetscErrorCode PICSceneCreate_Leblanc(PIC);
+PETSC_INTERN PetscErrorCode PICSceneCreate_Noh(PIC);
+PETSC_INTERN PetscErrorCode PICSceneCreate_Sedov(PIC);
+PETSC_INTERN PetscErrorCode PICSceneCreate_ShuOsher(PIC);
 
 /* particles.c */
 PETSC_INTERN PetscErrorCode PICParticlesCreate(PIC);
@@ -148,6 +160,9 @@ PETSC_INTERN PetscErrorCode PICLagrangeToGrid(PIC);
 PETSC_INTERN PetscErrorCode PICLagrangeTotals(PIC, PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode PICLagrangeView(PIC, PetscViewer);
 PETSC_INTERN PetscErrorCode PICLagrangeDestroy(PIC);
+
+/* reference.c */
+PETSC_INTERN PetscErrorCode PICReferenceCheck(PIC);
 
 /* tspic.c */
 #define TSPIC "pic"

@@ -17,7 +17,10 @@ from conftest import load, run, run_and_load
 
 GRID = {"x", "rho", "u", "e", "p"}
 PARTICLES = {"x", "m", "u", "e"}
-STRING_ATTRS = {"scene", "scheme", "interp", "bc_left", "bc_right"}
+STRING_ATTRS = {"scene", "scheme", "interp", "bc_left", "bc_right", "status"}
+# written when the run has a reference (-pic_reference; by default the exact solution where the
+# scene has one, as sod has)
+REFERENCE_ATTRS = {"reference", "l1_rho", "l1_u", "l1_p", "l1_e"}
 REAL_ATTRS = {"time", "gamma", "wall_time", "mass_initial", "mass_final", "energy_initial", "energy_final",
               "mass_in", "energy_in"}
 INT_ATTRS = {"steps", "cells", "ppc", "ranks"}
@@ -67,10 +70,17 @@ def test_particle_count(written):
 
 
 def test_attributes_exactly_as_documented(written):
-    _, _, _, path = written
+    opts, _, summary, path = written
     with h5py.File(path, "r") as f:
         raw = dict(f.attrs)
-    assert set(raw) == STRING_ATTRS | REAL_ATTRS | INT_ATTRS
+    expected = STRING_ATTRS | REAL_ATTRS | INT_ATTRS
+    if opts["-pic_scene"] == "sod":
+        expected |= REFERENCE_ATTRS
+        assert _decode_str(raw["reference"]) == "exact"
+        for k in ("l1_rho", "l1_u", "l1_p", "l1_e"):
+            assert float(raw[k]) == pytest.approx(summary[k], rel=1e-5)
+    assert set(raw) == expected
+    assert _decode_str(raw["status"]) == "complete"
     for k in STRING_ATTRS:
         v = raw[k]
         assert isinstance(v, (bytes, str)) or (isinstance(v, np.ndarray) and v.dtype.kind in "SUO"), (k, type(v))
@@ -78,6 +88,10 @@ def test_attributes_exactly_as_documented(written):
         assert np.asarray(raw[k]).dtype.kind == "f" and np.asarray(raw[k]).size == 1, (k, raw[k])
     for k in INT_ATTRS:
         assert np.asarray(raw[k]).dtype.kind in "iu" and np.asarray(raw[k]).size == 1, (k, raw[k])
+
+
+def _decode_str(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
 
 
 def test_attribute_values_match_the_run(written):

@@ -1,0 +1,195 @@
+/*
+   Errors against a reference: the scene's exact solution (-pic_reference exact) or another
+   picgas output (-pic_reference FILE.h5, e.g. a fine Lagrangian run), both turned into cell
+   averages on this run's grid before the L1 norms are taken.
+
+   Cell averages of the reference: density rho_ref = <rho>, velocity <rho u>/<rho>, specific
+   internal energy <rho e>/<rho> (conservative: mass, momentum and internal energy are
+   averaged) and pressure <p>. A reference file's grid is remapped by exact overlap
+   integration of its piecewise-constant cells, so it may be finer, coarser or shifted.
+*/
+#include "picimpl.h"
+#include <petscviewerhdf5.h>
+#include <errno.h>
+
+enum { NREF = 4 }; /* rho, u, p, e */
+
+/* Reference cell averages on the owned cells, ref[q * xm + i] */
+static PetscErrorCode ReferenceFromExact(PIC pic, PetscReal t, PetscReal *ref)
+{
+  enum { NS = 16 };
+  PetscReal xs[NS], r[NS], u[NS], p[NS];
+
+  PetscFunctionBegin;
+  for (PetscInt i = 0; i < pic->xm; i++) {
+    PetscReal m = 0, mom = 0, ie = 0, pa = 0;
+    for (PetscInt s = 0; s < NS; s++) xs[s] = pic->xmin + (pic->xs + i + (s + 0.5) / NS) * pic->h;
+    PetscCall((*pic->scene.exact)(pic, t, NS, xs, r, u, p, pic->scene.exactctx));
+    for (PetscInt s = 0; s < NS; s++) {
+      m += r[s] / NS;
+      mom += r[s] * u[s] / NS;
+      ie += p[s] / (pic->gamma - 1.0) / NS;
+      pa += p[s] / NS;
+    }
+    ref[0 * pic->xm + i] = m;
+    ref[1 * pic->xm + i] = m > 0 ? mom / m : 0;
+    ref[2 * pic->xm + i] = pa;
+    ref[3 * pic->xm + i] = m > 0 ? ie / m : 0;
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode LoadDataset(PetscViewer v, const char file[], const char name[], Vec *x)
+{
+  char      path[64];
+  PetscBool has;
+
+  PetscFunctionBegin;
+  PetscCall(PetscSNPrintf(path, sizeof(path), "/grid/%s", name));
+  PetscCall(PetscViewerHDF5HasDataset(v, path, &has));
+  PetscCheck(has, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "-pic_reference '%s' is not a picgas output: it has no dataset %s", file, path);
+  PetscCall(VecCreate(PETSC_COMM_SELF, x));
+  PetscCall(PetscObjectSetName((PetscObject)*x, name));
+  PetscCall(VecLoad(*x, v));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ReferenceFromFile(PIC pic, PetscReal t, PetscReal *ref)
+{
+  PetscViewer      v;
+  Vec              X[5];
+  const char      *names[5] = {"x", "rho", "u", "e", "p"};
+  const PetscReal *x, *rho, *u, *e, *p;
+  PetscInt         n;
+  PetscReal        tref, href, xl;
+
+  PetscFunctionBegin;
+  /* every rank reads the whole reference: it is used once, at the end, and is one grid long */
+  PetscCall(PetscViewerHDF5Open(PETSC_COMM_SELF, pic->reference, FILE_MODE_READ, &v));
+  PetscCall(PetscViewerHDF5ReadAttribute(v, "/", "time", PETSC_REAL, NULL, &tref));
+  PetscCheck(PetscAbsReal(tref - t) <= 1e-12 * PetscMax(1.0, PetscAbsReal(t)), PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-pic_reference '%s' is at t = %.10g, this run ends at t = %.10g: give a reference at the same time", pic->reference, (double)tref, (double)t);
+  PetscCall(PetscViewerHDF5PushGroup(v, "/grid"));
+  for (PetscInt q = 0; q < 5; q++) PetscCall(LoadDataset(v, pic->reference, names[q], &X[q]));
+  PetscCall(PetscViewerHDF5PopGroup(v));
+  PetscCall(PetscViewerDestroy(&v));
+  PetscCall(VecGetSize(X[0], &n));
+  PetscCheck(n >= 2, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "-pic_reference '%s' has %" PetscInt_FMT " cells: need at least 2", pic->reference, n);
+  PetscCall(VecGetArrayRead(X[0], &x));
+  PetscCall(VecGetArrayRead(X[1], &rho));
+  PetscCall(VecGetArrayRead(X[2], &u));
+  PetscCall(VecGetArrayRead(X[3], &e));
+  PetscCall(VecGetArrayRead(X[4], &p));
+  href = (x[n - 1] - x[0]) / (n - 1);
+  xl   = x[0] - 0.5 * href;
+  for (PetscInt i = 0; i < pic->xm; i++) {
+    const PetscReal a = pic->xmin + (pic->xs + i) * pic->h, b = a + pic->h;
+    PetscInt        j0 = (PetscInt)PetscFloorReal((a - xl) / href), j1 = (PetscInt)PetscFloorReal((b - xl) / href);
+    PetscReal       m = 0, mom = 0, ie = 0, pa = 0;
+    j0 = PetscMax(j0, 0);
+    j1 = PetscMin(j1, n - 1);
+    for (PetscInt j = j0; j <= j1; j++) {
+      const PetscReal lo = PetscMax(a, xl + j * href), hi = PetscMin(b, xl + (j + 1) * href);
+      const PetscReal w  = hi > lo ? (hi - lo) / pic->h : 0.0;
+      m += w * rho[j];
+      mom += w * rho[j] * u[j];
+      ie += w * rho[j] * e[j];
+      pa += w * p[j];
+    }
+    ref[0 * pic->xm + i] = m;
+    ref[1 * pic->xm + i] = m > 0 ? mom / m : 0;
+    ref[2 * pic->xm + i] = pa;
+    ref[3 * pic->xm + i] = m > 0 ? ie / m : 0;
+  }
+  PetscCall(VecRestoreArrayRead(X[0], &x));
+  PetscCall(VecRestoreArrayRead(X[1], &rho));
+  PetscCall(VecRestoreArrayRead(X[2], &u));
+  PetscCall(VecRestoreArrayRead(X[3], &e));
+  PetscCall(VecRestoreArrayRead(X[4], &p));
+  for (PetscInt q = 0; q < 5; q++) PetscCall(VecDestroy(&X[q]));
+  PetscFunctionReturn(0);
+}
+
+/* Checked at set-up, so that a bad reference fails before the run. Collective. */
+PetscErrorCode PICReferenceCheck(PIC pic)
+{
+  PetscBool   exact, none;
+  PetscMPIInt rank;
+  int         err = 0;
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+
+  PetscFunctionBegin;
+  PetscCall(PetscStrcmp(pic->reference, "exact", &exact));
+  PetscCall(PetscStrcmp(pic->reference, "none", &none));
+  if (none || !pic->reference[0]) PetscFunctionReturn(0);
+  if (exact) {
+    PetscCheck(pic->scene.exact, comm, PETSC_ERR_ARG_WRONGSTATE, "-pic_reference exact: scene '%s' has no exact solution; give a reference file (e.g. a fine -pic_scheme lagrange run) or none", pic->scene.name);
+    PetscFunctionReturn(0);
+  }
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (!rank) {
+    FILE *fp = fopen(pic->reference, "r");
+    if (!fp) err = errno ? errno : 1;
+    else (void)fclose(fp);
+  }
+  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
+  PetscCheck(!err, comm, PETSC_ERR_FILE_OPEN, "cannot read -pic_reference '%s': %s (give exact, none or a picgas HDF5 output)", pic->reference, strerror(err));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+   PICComputeErrors - L1 norms of the differences between the grid state and the reference
+   (-pic_reference): sum_i |q_i - q_ref_i| h for q = density, velocity, pressure and specific
+   internal energy, with the reference averaged over each cell
+
+   Collective
+
+   Output Parameters:
++  has - whether there is a reference
+-  err - the four norms, rho, u, p, e (zeros without a reference)
+
+   Level: intermediate
+@*/
+PetscErrorCode PICComputeErrors(PIC pic, PetscBool *has, PetscReal err[4])
+{
+  PetscBool        exact, none;
+  PetscReal        t, loc[NREF] = {0, 0, 0, 0}, *ref;
+  const PetscReal *sg;
+  const PetscInt   field[NREF] = {PIC_F_RHO, PIC_F_U, PIC_F_P, PIC_F_E};
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCall(PetscStrcmp(pic->reference, "exact", &exact));
+  PetscCall(PetscStrcmp(pic->reference, "none", &none));
+  *has = (PetscBool)(!none && pic->reference[0] && (!exact || pic->scene.exact));
+  for (PetscInt q = 0; q < NREF; q++) err[q] = 0;
+  if (!*has) PetscFunctionReturn(0);
+  PetscCall(TSGetTime(pic->ts, &t));
+  PetscCall(PetscMalloc1(NREF * pic->xm, &ref));
+  if (exact) PetscCall(ReferenceFromExact(pic, t, ref));
+  else PetscCall(ReferenceFromFile(pic, t, ref));
+  PetscCall(VecGetArrayRead(pic->state, &sg));
+  for (PetscInt i = 0; i < pic->xm; i++)
+    for (PetscInt q = 0; q < NREF; q++) loc[q] += PetscAbsReal(sg[i * PIC_NF + field[q]] - ref[q * pic->xm + i]) * pic->h;
+  PetscCall(VecRestoreArrayRead(pic->state, &sg));
+  PetscCall(PetscFree(ref));
+  PetscCall(MPIU_Allreduce(loc, err, NREF, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)pic)));
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICComputeErrorL1 - L1 norm of the density error against the reference (see
+   PICComputeErrors())
+
+   Collective
+
+   Level: intermediate
+@*/
+PetscErrorCode PICComputeErrorL1(PIC pic, PetscBool *has, PetscReal *err)
+{
+  PetscReal all[NREF];
+
+  PetscFunctionBegin;
+  PetscCall(PICComputeErrors(pic, has, all));
+  *err = all[0];
+  PetscFunctionReturn(0);
+}
