@@ -65,9 +65,17 @@ def test_bad_input(tmp_path, args, ranks, fragments):
 
 
 def test_unknown_name_lists_exactly_the_choices(tmp_path):
+    """The message lists the registered scenes, the same as -help does."""
     res = run(SMALL + ["-pic_scene", "foo"], cwd=tmp_path, check=False, timeout=TIMEOUT)
     line = check_failed_cleanly(res, ["-pic_scene"])
-    assert re.search(r"choose one of blastwave, sod, vacuum\s*$", line), line
+    m = re.search(r"choose one of (.*?)\s*$", line)
+    assert m, line
+    listed = m.group(1).split(", ")
+    helptext = run(SMALL + ["-help"], cwd=tmp_path, timeout=TIMEOUT).stdout
+    hm = re.search(r"-pic_scene <[^>]*>:.*\(one of\) (.*?) \(PICSetScene\)", helptext)
+    assert hm, "no -pic_scene line in -help"
+    assert listed == hm.group(1).split()
+    assert {"blastwave", "sod", "vacuum"} <= set(listed)
 
 
 def test_output_into_missing_directory(tmp_path):

@@ -34,6 +34,16 @@ PetscErrorCode PICSceneRegisterAll(void)
   PetscCall(PetscFunctionListAdd(&PICSceneList, "blastwave", PICSceneCreate_Blastwave));
   PetscCall(PetscFunctionListAdd(&PICSceneList, "sod", PICSceneCreate_Sod));
   PetscCall(PetscFunctionListAdd(&PICSceneList, "vacuum", PICSceneCreate_Vacuum));
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "riemann", PICSceneCreate_Riemann));
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "toro1", PICSceneCreate_Toro1));
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "toro2", PICSceneCreate_Toro2));
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "toro3", PICSceneCreate_Toro3));
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "toro4", PICSceneCreate_Toro4));
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "toro5", PICSceneCreate_Toro5));
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "leblanc", PICSceneCreate_Leblanc));
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "noh", PICSceneCreate_Noh));
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "sedov", PICSceneCreate_Sedov));
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "shuosher", PICSceneCreate_ShuOsher));
   PetscFunctionReturn(0);
 }
 
