@@ -71,7 +71,7 @@ def test_unknown_name_lists_exactly_the_choices(tmp_path):
     m = re.search(r"choose one of (.*?)\s*$", line)
     assert m, line
     listed = m.group(1).split(", ")
-    helptext = run(SMALL + ["-help"], cwd=tmp_path, timeout=TIMEOUT).stdout
+    helptext = run(SMALL + ["-help"], cwd=tmp_path, check=False, timeout=TIMEOUT).stdout
     hm = re.search(r"-pic_scene <[^>]*>:.*\(one of\) (.*?) \(PICSetScene\)", helptext)
     assert hm, "no -pic_scene line in -help"
     assert listed == hm.group(1).split()
