@@ -65,6 +65,9 @@ install(FILES include/picgas.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 include(CTest)
 if(BUILD_TESTING)
+  # a host program that registers its own scene through the public API
+  add_executable(picgas-test-scene tests/c/external_scene.c)
+  target_link_libraries(picgas-test-scene PRIVATE picgas)
   # Debian's petsc4py and h5py live in the system interpreter, not in whatever python3 is first on PATH.
   set(PICGAS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with petsc4py, h5py, numpy and pytest")
   file(GLOB PICGAS_TEST_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)

@@ -62,25 +62,28 @@ def parse_summary(stdout):
     return summary
 
 
-def command(args, ranks=1):
-    """The argv that runs picgas with the given options on the given number of MPI ranks."""
+def command(args, ranks=1, binary=None):
+    """The argv that runs picgas (or another program of the build, binary) with the given
+    options on the given number of MPI ranks."""
     args = [str(a) for a in args]
+    binary = str(binary or BINARY)
     if ranks == 1:
-        return [str(BINARY)] + args
+        return [binary] + args
     mpirun = shutil.which("mpirun") or "mpirun"
-    return [mpirun, "--oversubscribe", "-n", str(ranks), str(BINARY)] + args
+    return [mpirun, "--oversubscribe", "-n", str(ranks), binary] + args
 
 
-def run(args, ranks=1, cwd=None, check=True, timeout=DEFAULT_TIMEOUT):
+def run(args, ranks=1, cwd=None, check=True, timeout=DEFAULT_TIMEOUT, binary=None):
     """Runs picgas and returns Result(returncode, stdout, stderr, summary).
 
     summary is the parsed summary line (dict; values converted to int/float where possible), or
     None when the run failed or check is False and there is no summary line. With check=True a
     non-zero exit fails the test with the run's output. A run exceeding timeout fails the test."""
-    assert BINARY.exists(), "picgas binary not found at %s (set PICGAS_BUILD_DIR)" % BINARY
+    binary = Path(binary or BINARY)
+    assert binary.exists(), "program not found at %s (set PICGAS_BUILD_DIR)" % binary
     env = dict(os.environ)
     env.update(MPI_ENV)
-    cmd = command(args, ranks)
+    cmd = command(args, ranks, binary)
     try:
         p = subprocess.run(cmd, cwd=str(cwd) if cwd else None, env=env, stdin=subprocess.DEVNULL,
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=timeout)
@@ -120,10 +123,10 @@ def load(h5file):
     return Output(grid, particles, attrs)
 
 
-def run_and_load(args, tmpdir, name="out.h5", ranks=1):
+def run_and_load(args, tmpdir, name="out.h5", ranks=1, binary=None):
     """Runs picgas with -pic_output tmpdir/name; returns (summary, Output)."""
     out = Path(tmpdir) / name
-    res = run(list(args) + ["-pic_output", out], ranks=ranks, cwd=tmpdir)
+    res = run(list(args) + ["-pic_output", out], ranks=ranks, cwd=tmpdir, binary=binary)
     assert out.exists(), "no output file %s" % out
     assert not Path(str(out) + ".tmp").exists(), "temporary file left behind"
     return res.summary, load(out)
