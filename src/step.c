@@ -270,7 +270,8 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
         const PetscReal de = e1 - e;
         const PetscReal Q  = M * e1;
         const PetscReal S  = acc[(i - xs) * PIC_NA + PIC_A_ME] + M * de;
-        if (!(e1 >= 0) && bad < 0) bad = i;
+        /* a negative or non-finite energy, or a non-finite velocity, fails the step */
+        if ((!(e1 >= 0) || PetscIsInfOrNanReal(e1) || PetscIsInfOrNanReal(ST(i, PIC_F_U1))) && bad < 0) bad = i;
         cf[l].u1      = ST(i, PIC_F_U1);
         cf[l].de      = de;
         cf[l].rho     = PetscExpReal(-tau * (cf[l].face - cf[l - 1].face) * hinv);

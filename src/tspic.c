@@ -36,7 +36,10 @@ static PetscErrorCode TSStep_PIC(TS ts)
     h *= 0.5;
   }
   ts->time_step = h;
-  if (pic->scheme == PIC_SCHEME_LAGRANGE) goto adapt;
+  if (pic->scheme == PIC_SCHEME_LAGRANGE) {
+    pic->particlesteps += pic->xm; /* zone-steps: the throughput of the Lagrangian scheme */
+    goto adapt;
+  }
   PetscCall(PICParticleStage(pic, h, &nleave));
   /* the deposit was done inside the particle pass; sum the ghost deposits, then the state */
   PetscCall(PetscLogStagePush(PIC_StageDeposit));
