@@ -1,33 +1,614 @@
-/* The staggered Lagrangian scheme (PIC_SCHEME_LAGRANGE): being written. */
-#include "picimpl.h"
+/*
+   The staggered Lagrangian scheme (-pic_scheme lagrange), the reference ("etalon") against
+   which the paper measures the PIC runs: a Samarskii-Popov scheme on a grid that moves with
+   the gas, no particles.
 
+   Zones are the DMDA cells at t = 0 and keep their owner for ever (no migration): zone i has
+   a fixed mass m_i, a specific internal energy e_i and its right node i+1/2 (position X and
+   velocity v). With D_i = v_{i+1/2} - v_{i-1/2}, rho_i = m_i / (X_{i+1/2} - X_{i-1/2}),
+   p = (gamma - 1) rho e, c = sqrt(gamma p / rho) and the PIC scheme's viscosity (13)-(15)
+   w = 0.5 nu rho c (|D| - D) + 0.5 mu rho |D| (|D| - D), P = p + w, one step with tau is
+
+     v^{n+1}_{i+1/2} = v^n_{i+1/2} - tau (P*_{i+1} - P*_i) / M_{i+1/2},  M_{i+1/2} = (m_i + m_{i+1})/2
+     vbar = (v^n + v^{n+1}) / 2,   X^{n+1} = X^n + tau vbar
+     e^{n+1}_i = e^n_i - tau P*_i (vbar_{i+1/2} - vbar_{i-1/2}) / m_i
+
+   Summation by parts makes sum m_i e_i + sum M v^2/2 change only by the work done at the open
+   ends (BoundaryWork(); none at a wall or with periodic ends), for any P* used in both
+   equations, so the energy is exact to round-off.
+
+   P* = P^n (-pic_lagrange_predictor 0) is the one-stage scheme. It is linearly unstable for
+   sound waves: for a mode of frequency omega its amplification matrix has determinant
+   1 + (tau omega)^2 / 2 > 1, and only the viscosity (active in compression only) holds it
+   back. The default P* = P^{n+1/2} (predictor-corrector, as in compatible Lagrangian hydro) is
+   evaluated at X^n + tau/2 v^n, e^n - tau/2 P^n D^n / m (the viscosity with D^n); its
+   amplification matrix has determinant 1 and is stable for tau omega <= 2, i.e. tau <= h/c.
+   It costs one more ghost exchange per step.
+
+   Parallel: each rank owns the zones of its DMDA cells; the left node of its first zone is the
+   right node of the neighbour's last zone, whose update it repeats from the ghost zone with
+   the same operations, so every rank count gives bit-identical zones. One ghost exchange per
+   stage (all zone fields in one DMDA vector of dof LF_N).
+
+   Boundaries (non-periodic ends have a ghost zone filled by FillGhosts()):
+     wall     the boundary node has v = 0 always
+     outflow  a massless ghost with the characteristic pressure (non-reflecting), see Ghost()
+     inflow   the ghost zone has the inflow state; the node has mass rho_in h/2 + m_0/2
+     periodic the DMDA is periodic; node -1/2 is node N-1/2 shifted by the length
+   The left boundary node (not the right node of an owned zone) is kept by rank 0. Zones are
+   never created or removed: nodes and zones may leave [xmin, xmax] through an open end (the
+   remap counts what lies inside, the totals count every zone); an inflow end is right only
+   while the gas between it and its end node keeps the inflow state (no wave has reached the
+   end), and an outflow end through which the gas flows in leaves empty cells behind.
+*/
+#include "picimpl.h"
+#include <petscviewerhdf5.h>
+
+/* zone fields (dof of the zone DMDA) */
+enum {
+  LF_M,  /* mass m_i, fixed */
+  LF_E,  /* specific internal energy e_i */
+  LF_X,  /* right node position X_{i+1/2} */
+  LF_V,  /* right node velocity v_{i+1/2} */
+  LF_P,  /* P = p + w of the current state */
+  LF_PH, /* P at the predictor's half step */
+  LF_N
+};
+
+/* what the remap gathers of every zone */
+enum {
+  ZF_XL,
+  ZF_XR,
+  ZF_M,
+  ZF_E,
+  ZF_U,
+  ZF_N
+};
+
+typedef struct {
+  DM         dal, daz; /* zones (dof LF_N), remap gather (dof ZF_N); ownership of pic->da */
+  Vec        G, L;     /* global and ghosted local zone state */
+  PetscReal  XL, VL;   /* left boundary node -1/2 (rank 0, non-periodic) */
+  PetscReal *X1, *v1, *vb, *e1; /* scratch: nodes j+1/2, j = xs-1 .. xs+xm-1, at j - xs + 1 */
+  PetscReal *all;      /* totals of all ranks */
+  PetscReal  len;      /* xmax - xmin */
+  PetscInt   N;
+  PetscBool  periodic, predictor;
+} PICLag;
+
+#define LL(i, f) l[((i)-gxs) * LF_N + (f)]
+
+/* Compensated summation (Neumaier), as for the PIC totals */
+static inline void NeumaierAdd(PetscReal *s, PetscReal *c, PetscReal v)
+{
+  const PetscReal t = *s + v;
+  if (PetscAbsReal(*s) >= PetscAbsReal(v)) *c += (*s - t) + v;
+  else *c += (v - t) + *s;
+  *s = t;
+}
+
+/* Artificial viscosity (13)-(15) with D the velocity jump across the zone */
+static inline PetscReal Viscosity(PetscReal nu, PetscReal mu, PetscReal rho, PetscReal c, PetscReal D)
+{
+  const PetscReal q = PetscAbsReal(D) - D;
+  return 0.5 * nu * rho * c * q + 0.5 * mu * rho * PetscAbsReal(D) * q;
+}
+
+/*
+   Ghost zone beyond the end side (0 left, 1 right) from the boundary zone s, whose velocity
+   jump is D (its nodes are the end node, velocity vb, and its inner node); dx is its width.
+
+   wall     copies the zone, only so that nothing is undefined: the wall node never moves
+   inflow   the inflow state, with the viscosity of the jump between the inflow velocity and
+            the end node
+   outflow  a massless ghost whose pressure is the characteristic (non-reflecting) pressure at
+            the end node: the incoming Riemann invariant p -+ rho c u is taken constant across
+            the boundary zone's outer half, P_b = P_0 + rho_0 c_0 (u_0 - v_b) at the left,
+            P_b = P_0 + rho_0 c_0 (v_b - u_0) at the right, u_0 the zone's velocity; both read
+            P_b = P_0 + rho_0 c_0 D_0 / 2. The end node then has the zone's half mass and
+            relaxes towards the velocity of the zone's inner node at the rate c/dx, and an
+            outgoing wave passes. (A copy of the boundary zone, P_ghost = P_0, would leave the
+            end node at its initial velocity for ever: a wall for a gas initially at rest.)
+*/
+static void Ghost(PIC pic, PetscInt side, PetscReal *g, const PetscReal *s, PetscReal vb, PetscReal D, PetscReal dx)
+{
+  if (pic->bc[side] == PIC_BC_INFLOW) {
+    const PetscReal rho = pic->inflow[side][0], u = pic->inflow[side][1], p = pic->inflow[side][2];
+    const PetscReal c = PetscSqrtReal(pic->gamma * p / rho), Dg = side ? u - vb : vb - u;
+    g[LF_M]            = rho * pic->h;
+    g[LF_E]            = p / ((pic->gamma - 1.0) * rho);
+    g[LF_P] = g[LF_PH] = p + Viscosity(pic->nu, pic->mu, rho, c, Dg);
+  } else if (pic->bc[side] == PIC_BC_OUTFLOW) {
+    const PetscReal rho = s[LF_M] / dx, c = PetscSqrtReal(pic->gamma * (pic->gamma - 1.0) * s[LF_E]);
+    g[LF_M]  = 0;
+    g[LF_E]  = s[LF_E];
+    g[LF_P]  = s[LF_P] + 0.5 * rho * c * D;
+    g[LF_PH] = s[LF_PH] + 0.5 * rho * c * D;
+  } else {
+    g[LF_M]  = s[LF_M];
+    g[LF_E]  = s[LF_E];
+    g[LF_P]  = s[LF_P];
+    g[LF_PH] = s[LF_PH];
+  }
+}
+
+/* The ghost zones after a ghost exchange: boundary ghosts, or the periodic shift of the left
+   ghost's node (it is node N-1/2, one length to the right). */
+static void FillGhosts(PIC pic, PICLag *lag, PetscReal *l)
+{
+  const PetscInt gxs = pic->gxs, N = lag->N;
+
+  if (lag->periodic) {
+    if (pic->xs == 0) LL(-1, LF_X) -= lag->len;
+    if (pic->xs + pic->xm == N) LL(N, LF_X) += lag->len;
+    return;
+  }
+  if (pic->xs == 0) {
+    LL(-1, LF_X) = lag->XL;
+    LL(-1, LF_V) = lag->VL;
+    Ghost(pic, 0, &LL(-1, 0), &LL(0, 0), lag->VL, LL(0, LF_V) - lag->VL, LL(0, LF_X) - lag->XL);
+  }
+  if (pic->xs + pic->xm == N) {
+    LL(N, LF_X) = LL(N - 1, LF_X); /* not used: the ghost's right node is outside */
+    LL(N, LF_V) = LL(N - 1, LF_V);
+    Ghost(pic, 1, &LL(N, 0), &LL(N - 1, 0), LL(N - 1, LF_V), LL(N - 1, LF_V) - LL(N - 2, LF_V), LL(N - 1, LF_X) - LL(N - 2, LF_X));
+  }
+}
+
+/* Ghost exchange of the zone state and the ghost zones */
+static PetscErrorCode ZonesToLocal(PIC pic, PICLag *lag)
+{
+  PetscReal *l;
+
+  PetscFunctionBegin;
+  PetscCall(DMGlobalToLocalBegin(lag->dal, lag->G, INSERT_VALUES, lag->L));
+  PetscCall(DMGlobalToLocalEnd(lag->dal, lag->G, INSERT_VALUES, lag->L));
+  PetscCall(VecGetArray(lag->L, &l));
+  FillGhosts(pic, lag, l);
+  PetscCall(VecRestoreArray(lag->L, &l));
+  PetscFunctionReturn(0);
+}
+
+/* P = p + w of the owned zones into g (the owned part of G) from the node positions X and
+   velocities v (index j - xs + 1 for node j+1/2) and the energies in g; returns the local CFL
+   bound: the PIC's (11) with the zone width and the viscous signal speed. */
+static PetscReal ZonePressure(PIC pic, const PetscReal *X, const PetscReal *v, PetscReal *g)
+{
+  const PetscReal gam = pic->gamma, gm1 = pic->gamma - 1.0, nu = pic->nu, mu = pic->mu;
+  PetscReal       dt = PETSC_MAX_REAL;
+
+  for (PetscInt k = 1; k <= pic->xm; k++) {
+    PetscReal      *z   = g + (k - 1) * LF_N;
+    const PetscReal dx  = X[k] - X[k - 1], D = v[k] - v[k - 1];
+    const PetscReal rho = z[LF_M] / dx, p = gm1 * rho * z[LF_E], c = PetscSqrtReal(gam * p / rho);
+    const PetscReal visc = D < 0 ? 2.0 * (nu * c + mu * PetscAbsReal(D)) : 0.0;
+    const PetscReal sp   = PetscAbsReal(0.5 * (v[k] + v[k - 1])) + c + visc;
+    z[LF_P]              = p + Viscosity(nu, mu, rho, c, D);
+    if (sp > 0) dt = PetscMin(dt, pic->cfl * dx / sp);
+  }
+  return dt;
+}
+
+/*
+   Zones from the scene: NS sub-samples per zone at the midpoints of equal sub-intervals;
+   m_i = integral of rho, e_i = (integral of rho e) / m_i. The node velocity is the
+   mass-weighted average of u over the node's dual cell (right half of zone i and left half of
+   zone i+1): a uniform velocity stays exactly uniform, and the nodal momentum equals the
+   sampled momentum to the accuracy of the quadrature. A wall node has v = 0; an outflow or
+   inflow end node the average over the half zone inside. Zones without mass are refused: the
+   scheme needs gas everywhere.
+*/
 PetscErrorCode PICLagrangeSetUp(PIC pic)
 {
+  enum { NS = 16 };
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PICLag     *lag;
+  PetscMPIInt size;
+  PetscInt    xs = pic->xs, xm = pic->xm, N = pic->cells, n = NS * (xm + 1), nbad = PETSC_MAX_INT, gbad;
+  PetscReal  *xq, *rq, *uq, *eq, *g, *l;
+  const PetscReal h = pic->h;
+
   PetscFunctionBegin;
-  SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_SUP, "-pic_scheme lagrange is not available yet");
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCall(PetscNew(&lag));
+  pic->lag       = lag;
+  lag->N         = N;
+  lag->len       = pic->xmax - pic->xmin;
+  lag->periodic  = (PetscBool)(pic->bc[0] == PIC_BC_PERIODIC);
+  lag->predictor = PETSC_TRUE;
+  PetscOptionsBegin(comm, ((PetscObject)pic)->prefix, "PIC Lagrange scheme options", "PIC");
+  PetscCall(PetscOptionsBool("-pic_lagrange_predictor", "Lagrange scheme: pressure at the predicted half step (stable); 0 for the one-stage explicit scheme", "PICLagrangeSetUp", lag->predictor, &lag->predictor, NULL));
+  PetscOptionsEnd();
+
+  PetscCall(DMDACreateCompatibleDMDA(pic->da, LF_N, &lag->dal));
+  PetscCall(DMDACreateCompatibleDMDA(pic->da, ZF_N, &lag->daz));
+  PetscCall(DMCreateGlobalVector(lag->dal, &lag->G));
+  PetscCall(DMCreateLocalVector(lag->dal, &lag->L));
+  PetscCall(PetscMalloc4(xm + 1, &lag->X1, xm + 1, &lag->v1, xm + 1, &lag->vb, xm, &lag->e1));
+  PetscCall(PetscMalloc1(4 * size, &lag->all));
+
+  /* samples of the owned zones and of the zone after the last one (wrapped when periodic) */
+  PetscCall(PetscMalloc4(n, &xq, n, &rq, n, &uq, n, &eq));
+  for (PetscInt k = 0; k <= xm; k++) {
+    PetscInt z = xs + k;
+    if (z == N) z = lag->periodic ? 0 : N - 1;
+    for (PetscInt s = 0; s < NS; s++) xq[k * NS + s] = pic->xmin + (z + (s + 0.5) / NS) * h;
+  }
+  PetscCall((*pic->scene.initial)(pic, n, xq, rq, uq, eq, pic->scene.initialctx));
+  for (PetscInt k = 0; k < n; k++)
+    PetscCheck(rq[k] >= 0 && eq[k] >= 0 && !PetscIsInfOrNanReal(uq[k]), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "scene '%s' gave an invalid initial state at x = %g (rho %g, u %g, e %g): need rho >= 0, e >= 0, finite u", pic->scene.name, (double)xq[k],
+               (double)rq[k], (double)uq[k], (double)eq[k]);
+
+  PetscCall(VecGetArray(lag->G, &g));
+  for (PetscInt k = 0; k < xm; k++) {
+    const PetscInt   i = xs + k;
+    const PetscReal *r = rq + k * NS, *u = uq + k * NS, *e = eq + k * NS;
+    PetscReal        ms = 0, mes = 0, nm = 0, nmu = 0, *z = g + k * LF_N;
+    for (PetscInt s = 0; s < NS; s++) {
+      ms += r[s];
+      mes += r[s] * e[s];
+    }
+    /* dual cell of the right node: right half of this zone, left half of the next */
+    for (PetscInt s = NS / 2; s < NS; s++) {
+      nm += r[s];
+      nmu += r[s] * u[s];
+    }
+    if (i < N - 1 || lag->periodic)
+      for (PetscInt s = 0; s < NS / 2; s++) {
+        nm += r[NS + s];
+        nmu += r[NS + s] * u[NS + s];
+      }
+    if (!(ms > 0) && nbad == PETSC_MAX_INT) nbad = i;
+    z[LF_M]  = ms * h / NS;
+    z[LF_E]  = ms > 0 ? mes / ms : 0.0;
+    z[LF_X]  = pic->xmin + (i + 1) * h;
+    z[LF_V]  = (i == N - 1 && pic->bc[1] == PIC_BC_WALL) || !(nm > 0) ? 0.0 : nmu / nm;
+    z[LF_P]  = 0;
+    z[LF_PH] = 0;
+  }
+  if (xs == 0 && !lag->periodic) {
+    PetscReal nm = 0, nmu = 0;
+    for (PetscInt s = 0; s < NS / 2; s++) {
+      nm += rq[s];
+      nmu += rq[s] * uq[s];
+    }
+    lag->XL = pic->xmin;
+    lag->VL = pic->bc[0] == PIC_BC_WALL || !(nm > 0) ? 0.0 : nmu / nm;
+  }
+  PetscCall(VecRestoreArray(lag->G, &g));
+  PetscCall(PetscFree4(xq, rq, uq, eq));
+  PetscCall(MPIU_Allreduce(&nbad, &gbad, 1, MPIU_INT, MPI_MIN, comm));
+  PetscCheck(gbad == PETSC_MAX_INT, comm, PETSC_ERR_USER_INPUT, "-pic_scheme lagrange needs gas everywhere: zone %" PetscInt_FMT " [%g, %g] of scene '%s' has no mass (vacuum); use -pic_scheme classic or individual", gbad,
+             (double)(pic->xmin + gbad * h), (double)(pic->xmin + (gbad + 1) * h), pic->scene.name);
+
+  /* pressure and CFL bound of the initial state: the nodes with the left ghost's node */
+  PetscCall(ZonesToLocal(pic, lag));
+  {
+    const PetscInt gxs = pic->gxs;
+    PetscCall(VecGetArray(lag->L, &l));
+    for (PetscInt k = 0; k <= xm; k++) {
+      lag->X1[k] = LL(xs - 1 + k, LF_X);
+      lag->v1[k] = LL(xs - 1 + k, LF_V);
+    }
+    PetscCall(VecRestoreArray(lag->L, &l));
+  }
+  PetscCall(VecGetArray(lag->G, &g));
+  pic->dtcfl = ZonePressure(pic, lag->X1, lag->v1, g);
+  PetscCall(VecRestoreArray(lag->G, &g));
+  PetscCall(ZonesToLocal(pic, lag));
+  PetscFunctionReturn(0);
 }
+
+/*
+   Work done on the gas through the open ends in a step (before the ghost exchange: the local
+   vector still holds the P* of the step), added to pic->inenergy on the ranks of the ends.
+   With the kinetic energy of the end node counted with the zone's half mass m_0/2 only (see
+   PICLagrangeTotals()), the scheme's energy change is exactly tau vbar_b P_b with the node's
+   effective pressure P_b = P*_0 - f (P*_0 - P*_ghost), f = m_0 / (m_0 + m_ghost): the ghost's
+   pressure for outflow (massless ghost, f = 1), zero work at a wall (vbar_b = 0).
+*/
+static PetscErrorCode BoundaryWork(PIC pic, PetscReal tau, PetscInt pf)
+{
+  PICLag          *lag = (PICLag *)pic->lag;
+  const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs, N = lag->N;
+  const PetscReal *l;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArrayRead(lag->L, &l));
+  for (PetscInt side = 0; side < 2; side++) {
+    const PetscInt b = side ? N - 1 : 0, gh = side ? N : -1; /* boundary zone, ghost zone */
+    if (pic->bc[side] == PIC_BC_WALL || (side ? xs + xm != N : xs != 0)) continue;
+    {
+      const PetscReal P0 = LL(b, pf), Pg = LL(gh, pf), f = LL(b, LF_M) / (LL(b, LF_M) + LL(gh, LF_M));
+      const PetscReal vb = lag->vb[side ? xm : 0], W = tau * vb * (P0 - f * (P0 - Pg));
+      NeumaierAdd(&pic->inenergy[side], &pic->inenergyc[side], side ? -W : W);
+    }
+  }
+  PetscCall(VecRestoreArrayRead(lag->L, &l));
+  PetscFunctionReturn(0);
+}
+
+/*
+   One step with tau (see the top of the file): the predictor's half-step pressures and their
+   exchange (unless -pic_lagrange_predictor 0), node velocities and positions, zone energies,
+   all into scratch. If a zone would get e < 0 or width <= 0 (at the half step or the end),
+   *ok = false on every rank, *bad = the first such zone, and nothing has changed. Otherwise
+   commit, the new P = p + w, the CFL bound into pic->dtcfl and one ghost exchange.
+*/
 PetscErrorCode PICLagrangeStep(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *bad)
 {
+  PICLag         *lag = (PICLag *)pic->lag;
+  const PetscInt  xs = pic->xs, xm = pic->xm, gxs = pic->gxs, N = lag->N;
+  const PetscReal gam = pic->gamma, gm1 = pic->gamma - 1.0, nu = pic->nu, mu = pic->mu;
+  const PetscBool wl = (PetscBool)(!lag->periodic && pic->bc[0] == PIC_BC_WALL), wr = (PetscBool)(!lag->periodic && pic->bc[1] == PIC_BC_WALL);
+  PetscReal      *l, *g, *X1 = lag->X1, *v1 = lag->v1, *vb = lag->vb, *e1 = lag->e1;
+  PetscInt        lbad = PETSC_MAX_INT, gbad, pf = LF_P;
+
   PetscFunctionBegin;
-  SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_SUP, "-pic_scheme lagrange is not available yet");
+  PetscCall(PetscLogStagePush(PIC_StageEuler));
+  PetscCall(PetscLogEventBegin(PIC_Euler, 0, 0, 0, 0));
+  if (lag->predictor) {
+    /* P^{n+1/2} at X^n + tau/2 v^n, e^n - tau/2 P^n D^n / m, viscosity with D^n */
+    PetscCall(VecGetArray(lag->L, &l));
+    PetscCall(VecGetArray(lag->G, &g));
+    for (PetscInt i = xs; i < xs + xm; i++) {
+      const PetscReal *z = &LL(i, 0), *zl = &LL(i - 1, 0);
+      const PetscReal  D  = z[LF_V] - zl[LF_V];
+      const PetscReal  dx = (z[LF_X] + 0.5 * tau * z[LF_V]) - (zl[LF_X] + 0.5 * tau * zl[LF_V]);
+      const PetscReal  e  = z[LF_E] - 0.5 * tau * z[LF_P] * D / z[LF_M];
+      PetscReal        P  = 0;
+      if (e >= 0 && dx > 0) {
+        const PetscReal rho = z[LF_M] / dx, p = gm1 * rho * e, c = PetscSqrtReal(gam * p / rho);
+        P = p + Viscosity(nu, mu, rho, c, D);
+      } else if (lbad == PETSC_MAX_INT) lbad = i;
+      g[(i - xs) * LF_N + LF_PH] = P;
+    }
+    PetscCall(VecRestoreArray(lag->G, &g));
+    PetscCall(VecRestoreArray(lag->L, &l));
+    PetscCall(ZonesToLocal(pic, lag));
+    pf = LF_PH;
+  }
+
+  PetscCall(VecGetArray(lag->L, &l));
+  /* nodes j+1/2, j = xs-1 .. xs+xm-1: the first is the neighbour's (or the boundary node),
+     repeated here with the same operations */
+  for (PetscInt k = 0; k <= xm; k++) {
+    const PetscInt   j = xs - 1 + k;
+    const PetscReal *a = &LL(j, 0), *b = &LL(j + 1, 0);
+    const PetscReal  v = ((j == -1 && wl) || (j == N - 1 && wr)) ? 0.0 : a[LF_V] - tau * (b[pf] - a[pf]) / (0.5 * (a[LF_M] + b[LF_M]));
+    v1[k]              = v;
+    vb[k]              = 0.5 * (a[LF_V] + v);
+    X1[k]              = a[LF_X] + tau * vb[k];
+  }
+  for (PetscInt k = 1; k <= xm; k++) {
+    const PetscReal *z = &LL(xs - 1 + k, 0);
+    e1[k - 1]          = z[LF_E] - tau * z[pf] * (vb[k] - vb[k - 1]) / z[LF_M];
+    if (!(e1[k - 1] >= 0 && X1[k] - X1[k - 1] > 0) && lbad == PETSC_MAX_INT) lbad = xs - 1 + k;
+  }
+  PetscCall(VecRestoreArray(lag->L, &l));
+  PetscCall(MPIU_Allreduce(&lbad, &gbad, 1, MPIU_INT, MPI_MIN, PetscObjectComm((PetscObject)pic)));
+  *ok = (PetscBool)(gbad == PETSC_MAX_INT);
+  if (bad) *bad = *ok ? -1 : gbad;
+  if (*ok) {
+    PetscCall(VecGetArray(lag->G, &g));
+    for (PetscInt k = 1; k <= xm; k++) {
+      PetscReal *z = g + (k - 1) * LF_N;
+      z[LF_E]      = e1[k - 1];
+      z[LF_X]      = X1[k];
+      z[LF_V]      = v1[k];
+    }
+    if (xs == 0 && !lag->periodic) {
+      lag->XL = X1[0];
+      lag->VL = v1[0];
+    }
+    pic->dtcfl = ZonePressure(pic, X1, v1, g);
+    PetscCall(VecRestoreArray(lag->G, &g));
+    if (!lag->periodic) PetscCall(BoundaryWork(pic, tau, pf));
+    PetscCall(ZonesToLocal(pic, lag));
+    pic->particlesteps += xm; /* zone-steps: the summary's rate is zone updates per second */
+  }
+  PetscCall(PetscLogEventEnd(PIC_Euler, 0, 0, 0, 0));
+  PetscCall(PetscLogStagePop());
+  PetscFunctionReturn(0);
 }
+
+/* First zone z in [0, n) whose right node (plus shift s) is beyond a; n if none */
+static PetscInt FirstZone(const PetscReal *A, PetscInt n, PetscReal s, PetscReal a)
+{
+  PetscInt lo = 0, hi = n;
+  while (lo < hi) {
+    const PetscInt mid = lo + (hi - lo) / 2;
+    if (A[mid * ZF_N + ZF_XR] + s > a) hi = mid;
+    else lo = mid + 1;
+  }
+  return lo;
+}
+
+/*
+   Conservative remap of the zones onto the uniform grid into pic->state: per cell the overlap
+   integrals of the zone densities of mass, momentum and internal energy (piecewise constant
+   per zone); rho = M/h, u = mom/M, e = IE/M, p, c. The zone velocity is (v_{i-1/2} + v_{i+1/2})/2:
+   with the staggered partition (each zone gives half its mass to each node) the zone momenta
+   then sum exactly to the nodal momentum. The kinetic energy of the velocity differences is
+   not added to e (this is output, not a step). Cells that no zone overlaps are zero; an inflow
+   end counts the gas between the domain end and its boundary node as inflow gas.
+
+   Zones travel far from their initial cells, so every rank gathers all zones
+   (VecScatterCreateToAll, O(N) memory per rank, created and freed here): this is used only for
+   the output and the error evaluation, not by the step.
+*/
 PetscErrorCode PICLagrangeToGrid(PIC pic)
 {
+  PICLag          *lag = (PICLag *)pic->lag;
+  const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs, N = lag->N;
+  const PetscReal  h = pic->h, gm1 = pic->gamma - 1.0, len = lag->len;
+  Vec              Z, Zall;
+  VecScatter       sc;
+  const PetscReal *A, *l;
+  PetscReal       *zv, *sg;
+  PetscInt         kmin = 0, kmax = 0, nempty = 0;
+
   PetscFunctionBegin;
-  SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_SUP, "-pic_scheme lagrange is not available yet");
+  PetscCall(DMGetGlobalVector(lag->daz, &Z));
+  PetscCall(VecGetArrayRead(lag->L, &l));
+  PetscCall(VecGetArray(Z, &zv));
+  for (PetscInt i = xs; i < xs + xm; i++) {
+    PetscReal *z = zv + (i - xs) * ZF_N;
+    z[ZF_XL]     = LL(i - 1, LF_X);
+    z[ZF_XR]     = LL(i, LF_X);
+    z[ZF_M]      = LL(i, LF_M);
+    z[ZF_E]      = LL(i, LF_E);
+    z[ZF_U]      = 0.5 * (LL(i - 1, LF_V) + LL(i, LF_V));
+  }
+  PetscCall(VecRestoreArray(Z, &zv));
+  PetscCall(VecRestoreArrayRead(lag->L, &l));
+  PetscCall(VecScatterCreateToAll(Z, &sc, &Zall));
+  PetscCall(VecScatterBegin(sc, Z, Zall, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(sc, Z, Zall, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(DMRestoreGlobalVector(lag->daz, &Z));
+  PetscCall(VecGetArrayRead(Zall, &A));
+  if (lag->periodic) {
+    /* the zones cover one period [X_{-1/2}, X_{N-1/2}]; its images k len that meet the domain */
+    kmin = (PetscInt)PetscFloorReal((pic->xmin - A[(N - 1) * ZF_N + ZF_XR]) / len) - 1;
+    kmax = (PetscInt)PetscCeilReal((pic->xmax - A[ZF_XL]) / len) + 1;
+  }
+  PetscCall(VecGetArray(pic->state, &sg));
+  for (PetscInt c = xs; c < xs + xm; c++) {
+    const PetscReal a = pic->xmin + c * h, b = pic->xmin + (c + 1) * h;
+    PetscReal       M = 0, mom = 0, ie = 0, *s = sg + (c - xs) * PIC_NF;
+    for (PetscInt k = kmin; k <= kmax; k++) {
+      const PetscReal sh = k * len;
+      for (PetscInt z = FirstZone(A, N, sh, a); z < N && A[z * ZF_N + ZF_XL] + sh < b; z++) {
+        const PetscReal *q  = A + z * ZF_N;
+        const PetscReal  lo = PetscMax(a, q[ZF_XL] + sh), hi = PetscMin(b, q[ZF_XR] + sh);
+        if (hi > lo) {
+          const PetscReal dm = q[ZF_M] * (hi - lo) / (q[ZF_XR] - q[ZF_XL]);
+          M += dm;
+          mom += dm * q[ZF_U];
+          ie += dm * q[ZF_E];
+        }
+      }
+    }
+    for (PetscInt side = 0; side < 2 && !lag->periodic; side++) {
+      if (pic->bc[side] != PIC_BC_INFLOW) continue;
+      {
+        const PetscReal *w  = pic->inflow[side];
+        const PetscReal  lo = side ? PetscMax(a, A[(N - 1) * ZF_N + ZF_XR]) : a, hi = side ? b : PetscMin(b, A[ZF_XL]);
+        if (hi > lo) {
+          const PetscReal dm = w[0] * (hi - lo);
+          M += dm;
+          mom += dm * w[1];
+          ie += dm * w[2] / (gm1 * w[0]);
+        }
+      }
+    }
+    for (PetscInt f = 0; f < PIC_NF; f++) s[f] = 0;
+    if (M > 0) {
+      s[PIC_F_M]   = M;
+      s[PIC_F_RHO] = M / h;
+      s[PIC_F_U]   = mom / M;
+      s[PIC_F_E]   = ie / M;
+      s[PIC_F_P]   = gm1 * s[PIC_F_RHO] * s[PIC_F_E];
+      s[PIC_F_C]   = PetscSqrtReal(pic->gamma * s[PIC_F_P] / s[PIC_F_RHO]);
+    } else nempty++;
+  }
+  PetscCall(VecRestoreArray(pic->state, &sg));
+  PetscCall(VecRestoreArrayRead(Zall, &A));
+  PetscCall(VecScatterDestroy(&sc));
+  PetscCall(VecDestroy(&Zall));
+  pic->nempty = nempty;
+  PetscFunctionReturn(0);
 }
-PetscErrorCode PICLagrangeTotals(PIC pic, PetscReal *m, PetscReal *e)
+
+/* Total mass sum m_i and energy sum m_i (e_i + (v_{i-1/2}^2 + v_{i+1/2}^2)/4) (each zone's half
+   masses on its two nodes: the nodal kinetic energy sum M v^2/2), compensated sums per rank and
+   over the ranks, so that the mass is the same to the last bit at every call. */
+PetscErrorCode PICLagrangeTotals(PIC pic, PetscReal *mass, PetscReal *energy)
 {
+  PICLag          *lag = (PICLag *)pic->lag;
+  const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
+  const PetscReal *l;
+  PetscReal        loc[4] = {0, 0, 0, 0}, ms = 0, mc = 0, es = 0, ec = 0;
+  PetscMPIInt      size;
+  MPI_Comm         comm = PetscObjectComm((PetscObject)pic);
+
   PetscFunctionBegin;
-  SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_SUP, "-pic_scheme lagrange is not available yet");
+  PetscCall(VecGetArrayRead(lag->L, &l));
+  for (PetscInt i = xs; i < xs + xm; i++) {
+    const PetscReal m = LL(i, LF_M), vl = LL(i - 1, LF_V), vr = LL(i, LF_V);
+    NeumaierAdd(&loc[0], &loc[1], m);
+    NeumaierAdd(&loc[2], &loc[3], m * LL(i, LF_E) + 0.25 * m * (vl * vl + vr * vr));
+  }
+  PetscCall(VecRestoreArrayRead(lag->L, &l));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCallMPI(MPI_Allgather(loc, 4, MPIU_REAL, lag->all, 4, MPIU_REAL, comm));
+  for (PetscMPIInt r = 0; r < size; r++) {
+    NeumaierAdd(&ms, &mc, lag->all[4 * r]);
+    NeumaierAdd(&ms, &mc, lag->all[4 * r + 1]);
+    NeumaierAdd(&es, &ec, lag->all[4 * r + 2]);
+    NeumaierAdd(&es, &ec, lag->all[4 * r + 3]);
+  }
+  if (mass) *mass = ms + mc;
+  if (energy) *energy = es + ec;
+  PetscFunctionReturn(0);
 }
-PetscErrorCode PICLagrangeView(PIC pic, PetscViewer v)
+
+/* /zones/{x, xface, m, rho, u, v, e, p} in global zone order: centre, right node, mass,
+   density, zone velocity (v_{i-1/2} + v_{i+1/2})/2, right node velocity, energy, pressure
+   (without viscosity) */
+PetscErrorCode PICLagrangeView(PIC pic, PetscViewer viewer)
 {
+  PICLag          *lag = (PICLag *)pic->lag;
+  const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
+  const char *const names[] = {"x", "xface", "m", "rho", "u", "v", "e", "p"};
+  const PetscReal *l;
+  PetscReal       *f;
+  Vec              w;
+
   PetscFunctionBegin;
-  SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_SUP, "-pic_scheme lagrange is not available yet");
+  PetscCall(DMCreateGlobalVector(pic->da1, &w));
+  PetscCall(PetscViewerHDF5PushGroup(viewer, "/zones"));
+  for (PetscInt n = 0; n < (PetscInt)(sizeof(names) / sizeof(names[0])); n++) {
+    PetscCall(VecGetArrayRead(lag->L, &l));
+    PetscCall(VecGetArray(w, &f));
+    for (PetscInt i = xs; i < xs + xm; i++) {
+      const PetscReal xl = LL(i - 1, LF_X), xr = LL(i, LF_X), m = LL(i, LF_M), rho = m / (xr - xl);
+      PetscReal       val = 0;
+      switch (n) {
+      case 0: val = 0.5 * (xl + xr); break;
+      case 1: val = xr; break;
+      case 2: val = m; break;
+      case 3: val = rho; break;
+      case 4: val = 0.5 * (LL(i - 1, LF_V) + LL(i, LF_V)); break;
+      case 5: val = LL(i, LF_V); break;
+      case 6: val = LL(i, LF_E); break;
+      default: val = (pic->gamma - 1.0) * rho * LL(i, LF_E); break;
+      }
+      f[i - xs] = val;
+    }
+    PetscCall(VecRestoreArray(w, &f));
+    PetscCall(VecRestoreArrayRead(lag->L, &l));
+    PetscCall(PetscObjectSetName((PetscObject)w, names[n]));
+    PetscCall(VecView(w, viewer));
+  }
+  PetscCall(PetscViewerHDF5PopGroup(viewer));
+  PetscCall(VecDestroy(&w));
+  PetscFunctionReturn(0);
 }
+
+/* Frees the zones */
 PetscErrorCode PICLagrangeDestroy(PIC pic)
 {
+  PICLag *lag = (PICLag *)pic->lag;
+
   PetscFunctionBegin;
+  if (!lag) PetscFunctionReturn(0);
+  PetscCall(VecDestroy(&lag->G));
+  PetscCall(VecDestroy(&lag->L));
+  PetscCall(DMDestroy(&lag->dal));
+  PetscCall(DMDestroy(&lag->daz));
+  PetscCall(PetscFree4(lag->X1, lag->v1, lag->vb, lag->e1));
+  PetscCall(PetscFree(lag->all));
+  PetscCall(PetscFree(pic->lag));
   PetscFunctionReturn(0);
 }

@@ -187,43 +187,6 @@ PetscErrorCode PICParticlesDeposit(PIC pic)
   PetscFunctionReturn(0);
 }
 
-/* Send every particle that left the owned cells to the rank that owns its cell. */
-PetscErrorCode PICParticlesMigrate(PIC pic)
-{
-  PetscInt       *rank, n;
-  PetscReal      *x;
-  PetscMPIInt     size;
-  const PetscReal hinv = 1.0 / pic->h;
-
-  PetscFunctionBegin;
-  PetscCall(PetscLogStagePush(PIC_StageMigrate));
-  PetscCall(PetscLogEventBegin(PIC_Migrate, 0, 0, 0, 0));
-  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)pic), &size));
-  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-  PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
-  PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
-  for (PetscInt k = 0; k < n; k++) {
-    const PetscInt c = PICCellOf(x[k], pic->xmin, hinv, pic->cells);
-    if (c >= pic->xs && c < pic->xs + pic->xm) continue;
-    {
-      PetscInt lo = 0, hi = size; /* ranges[lo] <= c < ranges[hi] */
-      while (hi - lo > 1) {
-        const PetscInt mid = (lo + hi) / 2;
-        if (c >= pic->ranges[mid]) lo = mid;
-        else hi = mid;
-      }
-      rank[k] = lo;
-    }
-  }
-  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
-  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
-  PetscCall(DMSwarmMigrate(pic->sw, PETSC_TRUE));
-  pic->nmigrate++;
-  PetscCall(PetscLogEventEnd(PIC_Migrate, 0, 0, 0, 0));
-  PetscCall(PetscLogStagePop());
-  PetscFunctionReturn(0);
-}
-
 /*
    The particle stage of one step, in a single pass over the particles: energy increment (17)
    with the normalisation (18), new velocity, density factor (25), the move with the
@@ -301,7 +264,10 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       }
     }
     x[k] = xn;
-    nleave += (ln < lo || ln >= hi);
+    if (PetscUnlikely(ln < lo || ln >= hi)) { /* to a neighbour rank */
+      if (nleave < pic->nleaversmax) pic->leavers[nleave] = k;
+      nleave++;
+    }
     if (ln != cur) {
       /* a particle may cross at most one face per step (CFL < 1); the ghost layer is two cells */
       if (PetscUnlikely(ln < 0 || ln >= pic->gxm)) {
@@ -384,13 +350,121 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
   PetscFunctionReturn(0);
 }
 
+/* Number of doubles per particle sent to a neighbour: x m u e [rho] and DMSwarm's id */
+static inline PetscInt PackWidth(PIC pic)
+{
+  return pic->scheme == PIC_SCHEME_INDIVIDUAL ? 6 : 5;
+}
+
+static PetscErrorCode GrowBuffer(PetscReal **buf, PetscInt *max, PetscInt need)
+{
+  PetscFunctionBegin;
+  if (need <= *max) PetscFunctionReturn(0);
+  PetscCall(PetscFree(*buf));
+  *max = PetscMax(need, 2 * *max);
+  PetscCall(PetscMalloc1(*max, buf));
+  PetscFunctionReturn(0);
+}
+
+/*
+   Particle exchange with the neighbour ranks, in place of DMSwarmMigrate(): the particle pass
+   lists the particles that crossed into a ghost cell, and a particle moves less than a cell per
+   step, so it goes to the left or right neighbour. DMSwarmMigrate() would scan every particle
+   three times and build its communication pattern with collective calls on each call (about
+   1 ms per call at 2 x 200 000 particles, as long as the particle pass itself); this sends two
+   messages per neighbour and touches only the particles that move.
+
+   Part one, with the fields accessed: pack the leavers and exchange. Part two (PICUnpack),
+   after the leavers have been removed: append what arrived.
+*/
+static PetscErrorCode PICExchange(PIC pic, PICFields *f, PetscInt nleave)
+{
+  const PetscInt  w = PackWidth(pic), n = nleave;
+  const PetscReal hinv = 1.0 / pic->h;
+  MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
+  MPI_Request     req[8];
+  PetscInt        nreq = 0;
+  PetscInt64     *pid;
+  PetscDataType   type;
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, &type, (void **)&pid));
+  PetscCheck(type == PETSC_INT64, PETSC_COMM_SELF, PETSC_ERR_SUP, "DMSwarm's id field is not a 64-bit integer");
+  for (PetscInt q = 0; q < pic->nnbr; q++) pic->nsend[q] = 0;
+  for (PetscInt q = 0; q < pic->nnbr; q++) PetscCall(GrowBuffer(&pic->sendbuf[q], &pic->sendmax[q], w * n));
+  for (PetscInt j = 0; j < n; j++) {
+    const PetscInt k = pic->leavers[j], c = PICCellOf(f->x[k], pic->xmin, hinv, pic->cells);
+    PetscInt       q = (c < pic->ranges[pic->nbr[0]] || c >= pic->ranges[pic->nbr[0] + 1]) ? 1 : 0;
+    PetscReal     *b;
+    PetscCheck(q < pic->nnbr && c >= pic->ranges[pic->nbr[q]] && c < pic->ranges[pic->nbr[q] + 1], PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " in cell %" PetscInt_FMT " left for a rank that is not a neighbour", k, c);
+    b    = pic->sendbuf[q] + w * pic->nsend[q]++;
+    b[0] = f->x[k];
+    b[1] = f->m[k];
+    b[2] = f->u[k];
+    b[3] = f->e[k];
+    if (w == 6) b[4] = f->rho[k];
+    PetscCall(PetscMemcpy(&b[w - 1], &pid[k], sizeof(PetscReal)));
+  }
+  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
+  /* counts, then the particles; nonblocking, so a periodic ring cannot deadlock */
+  for (PetscInt q = 0; q < pic->nnbr; q++) {
+    PetscCallMPI(MPI_Irecv(&pic->nrecv[q], 1, MPIU_INT, pic->nbr[q], 71, comm, &req[nreq++]));
+    PetscCallMPI(MPI_Isend(&pic->nsend[q], 1, MPIU_INT, pic->nbr[q], 71, comm, &req[nreq++]));
+  }
+  PetscCallMPI(MPI_Waitall(nreq, req, MPI_STATUSES_IGNORE));
+  nreq = 0;
+  for (PetscInt q = 0; q < pic->nnbr; q++) {
+    PetscCall(GrowBuffer(&pic->recvbuf[q], &pic->recvmax[q], w * pic->nrecv[q]));
+    PetscCallMPI(MPI_Irecv(pic->recvbuf[q], (PetscMPIInt)(w * pic->nrecv[q]), MPIU_REAL, pic->nbr[q], 72, comm, &req[nreq++]));
+    PetscCallMPI(MPI_Isend(pic->sendbuf[q], (PetscMPIInt)(w * pic->nsend[q]), MPIU_REAL, pic->nbr[q], 72, comm, &req[nreq++]));
+  }
+  PetscCallMPI(MPI_Waitall(nreq, req, MPI_STATUSES_IGNORE));
+  PetscFunctionReturn(0);
+}
+
+/* Appends the particles received from the neighbours (their deposits were summed already). */
+static PetscErrorCode PICUnpack(PIC pic)
+{
+  const PetscInt w = PackWidth(pic);
+  PetscInt       n0, total = 0, *rank;
+  PetscInt64    *pid;
+  PetscMPIInt    r;
+  PICFields      f;
+
+  PetscFunctionBegin;
+  for (PetscInt q = 0; q < pic->nnbr; q++) total += pic->nrecv[q];
+  if (!total) PetscFunctionReturn(0);
+  PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &r));
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n0));
+  PetscCall(DMSwarmAddNPoints(pic->sw, total));
+  PetscCall(GetFields(pic, &f));
+  PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
+  PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+  for (PetscInt q = 0, k = n0; q < pic->nnbr; q++) {
+    for (PetscInt j = 0; j < pic->nrecv[q]; j++, k++) {
+      const PetscReal *b = pic->recvbuf[q] + w * j;
+      f.x[k]             = b[0];
+      f.m[k]             = b[1];
+      f.u[k]             = b[2];
+      f.e[k]             = b[3];
+      if (w == 6) f.rho[k] = b[4];
+      PetscCall(PetscMemcpy(&pid[k], &b[w - 1], sizeof(PetscReal)));
+      rank[k] = r;
+    }
+  }
+  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
+  PetscCall(RestoreFields(pic, &f));
+  PetscFunctionReturn(0);
+}
+
 /*
    The Lagrangian stage after a successful PICEulerStage: (18) needs the sum of the floored
    particle energies of a cell. Where no particle of a cell can go negative (the cell's lowest
    particle energy plus the increment is >= 0) that sum is known from the deposit; only if
    some cell needs the floor is there a first pass over the particles to sum it.
 */
-PetscErrorCode PICParticleStage(PIC pic, PetscReal tau, PetscInt *leaving)
+PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
 {
   PICFields  f;
   PICLeaving out = {0, 0, {0, 0}, {0, 0}};
@@ -452,13 +526,42 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau, PetscInt *leaving)
     for (PetscInt k = 0; k < n; k++)
       if (f.x[k] < pic->xmin || f.x[k] > pic->xmax) pic->removed[out.n++] = k;
   }
+  if (pic->nnbr) {
+    if (nleave > pic->nleaversmax) {
+      /* the list was too short: collect the leavers again, in a longer list */
+      const PetscReal hinv = 1.0 / pic->h;
+      PetscCall(PetscFree(pic->leavers));
+      pic->nleaversmax = 2 * nleave;
+      PetscCall(PetscMalloc1(pic->nleaversmax, &pic->leavers));
+      nleave = 0;
+      for (PetscInt k = 0; k < n; k++) {
+        const PetscInt c = PICCellOf(f.x[k], pic->xmin, hinv, pic->cells);
+        if (f.x[k] >= pic->xmin && f.x[k] <= pic->xmax && (c < pic->xs || c >= pic->xs + pic->xm)) pic->leavers[nleave++] = k;
+      }
+    }
+    PetscCall(PetscLogStagePush(PIC_StageMigrate));
+    PetscCall(PetscLogEventBegin(PIC_Migrate, 0, 0, 0, 0));
+    PetscCall(PICExchange(pic, &f, nleave));
+    PetscCall(PetscLogEventEnd(PIC_Migrate, 0, 0, 0, 0));
+    PetscCall(PetscLogStagePop());
+  } else nleave = 0;
   PetscCall(RestoreFields(pic, &f));
-  /* removed from the highest index down: DMSwarm moves the last particle into the hole */
-  for (PetscInt r = out.n - 1; r >= 0; r--) PetscCall(DMSwarmRemovePointAtIndex(pic->sw, pic->removed[r]));
+  /* removed from the highest index down (DMSwarm moves the last particle into the hole): the
+     particles that left the domain and those sent away, two ascending lists merged */
+  for (PetscInt i = out.n - 1, j = nleave - 1; i >= 0 || j >= 0;) {
+    const PetscInt a = i >= 0 ? pic->removed[i] : -1, b = j >= 0 ? pic->leavers[j] : -1;
+    if (a > b) {
+      PetscCall(DMSwarmRemovePointAtIndex(pic->sw, a));
+      i--;
+    } else {
+      PetscCall(DMSwarmRemovePointAtIndex(pic->sw, b));
+      j--;
+    }
+  }
+  if (pic->nnbr) PetscCall(PICUnpack(pic));
   PetscCall(InflowParticles(pic, tau, A, Em));
   PetscCall(VecRestoreArray(pic->lacc, &A));
   PetscCall(VecRestoreArray(pic->lemin, &Em));
-  *leaving = nleave;
   PetscCall(PetscLogEventEnd(PIC_Particles, 0, 0, 0, 0));
   PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);

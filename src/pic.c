@@ -143,6 +143,11 @@ PetscErrorCode PICDestroy(PIC *pic)
   PetscCall(DMDestroy(&p->damin));
   PetscCall(PetscFree(p->ranges));
   PetscCall(PetscFree(p->removed));
+  PetscCall(PetscFree(p->leavers));
+  for (PetscInt q = 0; q < 2; q++) {
+    PetscCall(PetscFree(p->sendbuf[q]));
+    PetscCall(PetscFree(p->recvbuf[q]));
+  }
   PetscCall(PetscFree4(p->coefmem, p->ufc, p->cs, p->cflag));
   PetscCall(PetscHeaderDestroy(pic));
   PetscFunctionReturn(0);
@@ -471,7 +476,10 @@ PetscErrorCode PICSetUp(PIC pic)
   PetscCheck(M >= 2 && M >= size, comm, PETSC_ERR_ARG_OUTOFRANGE, "the grid has %" PetscInt_FMT " cells: need at least 2 and at least one per rank (%d ranks)", M, size);
   pic->cells = M;
   pic->h     = (pic->xmax - pic->xmin) / M;
-  PetscCall(DMDASetUniformCoordinates(pic->da, pic->xmin + 0.5 * pic->h, pic->xmax - 0.5 * pic->h, 0, 0, 0, 0));
+  /* cell centres; a periodic DMDA spaces its points by (max - min)/M, a non-periodic one by
+     (max - min)/(M - 1) */
+  if (pic->bc[0] == PIC_BC_PERIODIC) PetscCall(DMDASetUniformCoordinates(pic->da, pic->xmin + 0.5 * pic->h, pic->xmax + 0.5 * pic->h, 0, 0, 0, 0));
+  else PetscCall(DMDASetUniformCoordinates(pic->da, pic->xmin + 0.5 * pic->h, pic->xmax - 0.5 * pic->h, 0, 0, 0, 0));
   PetscCall(DMDASetFieldName(pic->da, PIC_F_M, "M"));
   PetscCall(DMDASetFieldName(pic->da, PIC_F_RHO, "rho"));
   PetscCall(DMDASetFieldName(pic->da, PIC_F_U, "u"));
@@ -505,6 +513,18 @@ PetscErrorCode PICSetUp(PIC pic)
     pic->coef = pic->coefmem + 1;
   }
 
+  /* more than one rank: the neighbours that particles move to */
+  if (size > 1 && pic->scheme != PIC_SCHEME_LAGRANGE) {
+    PetscMPIInt rank, l, r;
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    l = rank > 0 ? rank - 1 : (pic->bc[0] == PIC_BC_PERIODIC ? size - 1 : MPI_PROC_NULL);
+    r = rank < size - 1 ? rank + 1 : (pic->bc[1] == PIC_BC_PERIODIC ? 0 : MPI_PROC_NULL);
+    pic->nnbr = 0;
+    if (l != MPI_PROC_NULL) pic->nbr[pic->nnbr++] = l;
+    if (r != MPI_PROC_NULL && r != l) pic->nbr[pic->nnbr++] = r;
+    pic->nleaversmax = 4 * pic->ppc;
+    PetscCall(PetscMalloc1(pic->nleaversmax, &pic->leavers));
+  }
   /* open ends only: the list of particles leaving in a step, the inflow column */
   for (PetscInt side = 0; side < 2; side++) {
     pic->inshift[side] = 0.5 * pic->h / pic->ppc;

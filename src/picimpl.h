@@ -108,6 +108,12 @@ struct _p_PIC {
   PetscReal inshift[2]; /* distance of the next inflow particle beyond the end */
   PetscInt *removed, nremovedmax;
 
+  /* particles that move to a neighbour rank in a step (see PICParticleStage) */
+  PetscInt    *leavers, nleaversmax;
+  PetscReal   *sendbuf[2], *recvbuf[2];
+  PetscInt     sendmax[2], recvmax[2], nsend[2], nrecv[2];
+  PetscMPIInt  nbr[2], nnbr; /* distinct neighbour ranks */
+
   /* diagnostics */
   PetscReal      mass0, energy0;
   PetscLogDouble wall0, wall;
@@ -138,14 +144,14 @@ PETSC_INTERN PetscErrorCode PICSceneCreate_ShuOsher(PIC);
 
 /* particles.c */
 PETSC_INTERN PetscErrorCode PICParticlesCreate(PIC);
-PETSC_INTERN PetscErrorCode PICParticlesMigrate(PIC);
+
 PETSC_INTERN PetscErrorCode PICParticlesDeposit(PIC);
 PETSC_INTERN PetscErrorCode PICParticlesReduce(PIC);
 
 /* step.c */
 PETSC_INTERN PetscErrorCode PICStateFromAccumulators(PIC);
 PETSC_INTERN PetscErrorCode PICEulerStage(PIC, PetscReal, PetscBool *, PetscInt *);
-PETSC_INTERN PetscErrorCode PICParticleStage(PIC, PetscReal, PetscInt *);
+PETSC_INTERN PetscErrorCode PICParticleStage(PIC, PetscReal);
 PETSC_INTERN PetscErrorCode PICComputeTotals(PIC, PetscReal *, PetscReal *);
 
 /* lagrange.c: the staggered Lagrangian scheme on the same DMDA (cells are its zones at t = 0).

@@ -16,7 +16,7 @@ static PetscErrorCode TSStep_PIC(TS ts)
   PIC       pic;
   PetscReal h = ts->time_step, next_h;
   PetscBool ok = PETSC_FALSE, accept;
-  PetscInt  bad = -1, nleave, gleave;
+  PetscInt  bad = -1;
 
   PetscFunctionBegin;
   PetscCall(TSGetApplicationContext(ts, &pic));
@@ -40,21 +40,12 @@ static PetscErrorCode TSStep_PIC(TS ts)
     pic->particlesteps += pic->xm; /* zone-steps: the throughput of the Lagrangian scheme */
     goto adapt;
   }
-  PetscCall(PICParticleStage(pic, h, &nleave));
+  PetscCall(PICParticleStage(pic, h));
   /* the deposit was done inside the particle pass; sum the ghost deposits, then the state */
   PetscCall(PetscLogStagePush(PIC_StageDeposit));
   PetscCall(PICParticlesReduce(pic));
   PetscCall(PetscLogStagePop());
   PetscCall(PICStateFromAccumulators(pic));
-  /* migrate only when some particle left its rank */
-  {
-    PetscMPIInt size;
-    PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)ts), &size));
-    if (size > 1) {
-      PetscCall(MPIU_Allreduce(&nleave, &gleave, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)ts)));
-      if (gleave) PetscCall(PICParticlesMigrate(pic));
-    }
-  }
 
 adapt:
   /* no TSAdapt candidates: TSADAPTCFL then takes the scheme's CFL coefficient as 1 */
