@@ -116,7 +116,10 @@ PetscErrorCode PICWriteHDF5(PIC pic, const char file[])
   {
     PetscBool has;
     PetscReal err[4];
-    PetscCall(PICComputeErrors(pic, &has, err));
+    /* a failed run stops before the reference's time: no errors then */
+    const PetscBool complete = (PetscBool)(strncmp(pic->status, "failed", 6) != 0);
+    has      = PETSC_FALSE;
+    if (complete) PetscCall(PICComputeErrors(pic, &has, err));
     if (has) {
       PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "reference", PETSC_STRING, pic->reference));
       PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "l1_rho", PETSC_REAL, &err[0]));

@@ -367,16 +367,18 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   }
   for (PetscInt side = 0; side < 2; side++) {
     const char *opt[2] = {"-pic_bc_left", "-pic_bc_right"}, *iopt[2] = {"-pic_inflow_left", "-pic_inflow_right"};
-    PetscReal   w[3];
-    PetscInt    n = 3;
+    PetscReal   w[4];
+    PetscInt    n = 4;
     PetscBool   set;
     v = pic->bc[side];
     PetscCall(PICOptionsChoice(PetscOptionsObject, opt[side], side ? "Boundary condition at the right end" : "Boundary condition at the left end", "PICSetBoundary", PICBCTypes, &v));
     pic->bc[side] = (PICBCType)v;
     PetscCall(PetscArraycpy(w, pic->inflow[side], 3));
-    PetscCall(PetscOptionsRealArray(iopt[side], "Inflow state rho,u,p at this end (with -pic_bc_* inflow)", "PICSetInflowState", w, &n, &set));
+    /* read one more than allowed, to tell "too many" from "three" */
+    if (PetscOptionsRealArray(iopt[side], "Inflow state rho,u,p at this end (with -pic_bc_* inflow)", "PICSetInflowState", w, &n, &set)) PetscCall(PICOptionsNumberError(PetscOptionsObject, iopt[side], "three numbers", "rho,u,p with rho > 0, p >= 0"));
     if (set) {
-      PetscCheck(n == 3, comm, PETSC_ERR_ARG_WRONG, "%s needs three numbers rho,u,p (got %" PetscInt_FMT ")", iopt[side], n);
+      PetscCheck(n == 3, comm, PETSC_ERR_ARG_WRONG, "%s needs three numbers rho,u,p (got %s%" PetscInt_FMT ")", iopt[side], n > 3 ? "more than " : "", n > 3 ? 3 : n);
+      PetscCheck(w[0] > 0 && w[2] >= 0 && !PetscIsInfOrNanReal(w[1]), comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: need rho > 0, p >= 0 and a finite u", iopt[side], (double)w[0], (double)w[1], (double)w[2]);
       PetscCall(PICSetInflowState(pic, side, w));
     }
   }

@@ -68,6 +68,7 @@ struct _p_PIC {
   PetscReal       inflow[2][3]; /* rho, u, p entering at the left and right end */
   char            output[PETSC_MAX_PATH_LEN];
   char            reference[PETSC_MAX_PATH_LEN]; /* "exact", "none" or a picgas HDF5 file */
+  PetscReal       reftime;                       /* the time of a reference file */
   char            status[1024];                  /* "complete", or why the run stopped */
   PetscBool       setfromoptionscalled;
 

@@ -10,6 +10,7 @@
 */
 #include "picimpl.h"
 #include <petscviewerhdf5.h>
+#include <hdf5.h>
 #include <errno.h>
 
 enum { NREF = 4 }; /* rho, u, p, e */
@@ -64,10 +65,11 @@ static PetscErrorCode ReferenceFromFile(PIC pic, PetscReal t, PetscReal *ref)
   PetscReal        tref, href, xl;
 
   PetscFunctionBegin;
+  /* checked collectively first (the file itself was checked at set-up) */
+  tref = pic->reftime;
+  PetscCheck(PetscAbsReal(tref - t) <= 1e-12 * PetscMax(1.0, PetscAbsReal(t)), PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_reference '%s' is at t = %.10g, this run ends at t = %.10g: give a reference at the same time", pic->reference, (double)tref, (double)t);
   /* every rank reads the whole reference: it is used once, at the end, and is one grid long */
   PetscCall(PetscViewerHDF5Open(PETSC_COMM_SELF, pic->reference, FILE_MODE_READ, &v));
-  PetscCall(PetscViewerHDF5ReadAttribute(v, "/", "time", PETSC_REAL, NULL, &tref));
-  PetscCheck(PetscAbsReal(tref - t) <= 1e-12 * PetscMax(1.0, PetscAbsReal(t)), PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-pic_reference '%s' is at t = %.10g, this run ends at t = %.10g: give a reference at the same time", pic->reference, (double)tref, (double)t);
   PetscCall(PetscViewerHDF5PushGroup(v, "/grid"));
   for (PetscInt q = 0; q < 5; q++) PetscCall(LoadDataset(v, pic->reference, names[q], &X[q]));
   PetscCall(PetscViewerHDF5PopGroup(v));
@@ -81,7 +83,16 @@ static PetscErrorCode ReferenceFromFile(PIC pic, PetscReal t, PetscReal *ref)
   PetscCall(VecGetArrayRead(X[4], &p));
   href = (x[n - 1] - x[0]) / (n - 1);
   xl   = x[0] - 0.5 * href;
-  for (PetscInt i = 0; i < pic->xm; i++) {
+  if (n == pic->cells && PetscAbsReal(href - pic->h) <= 1e-12 * pic->h && PetscAbsReal(xl - pic->xmin) <= 1e-12 * pic->h) {
+    /* the same grid: the cells themselves, without the round-off of overlap weights */
+    for (PetscInt i = 0; i < pic->xm; i++) {
+      const PetscInt j = pic->xs + i;
+      ref[0 * pic->xm + i] = rho[j];
+      ref[1 * pic->xm + i] = u[j];
+      ref[2 * pic->xm + i] = p[j];
+      ref[3 * pic->xm + i] = e[j];
+    }
+  } else for (PetscInt i = 0; i < pic->xm; i++) {
     const PetscReal a = pic->xmin + (pic->xs + i) * pic->h, b = a + pic->h;
     PetscInt        j0 = (PetscInt)PetscFloorReal((a - xl) / href), j1 = (PetscInt)PetscFloorReal((b - xl) / href);
     PetscReal       m = 0, mom = 0, ie = 0, pa = 0;
@@ -126,13 +137,56 @@ PetscErrorCode PICReferenceCheck(PIC pic)
     PetscFunctionReturn(0);
   }
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  if (!rank) {
-    FILE *fp = fopen(pic->reference, "r");
-    if (!fp) err = errno ? errno : 1;
-    else (void)fclose(fp);
+  {
+    /* rank 0 looks into the file with HDF5 directly (its error stack silenced), so that a bad
+       file gives one clear message on every rank before the run, not an HDF5 trace */
+    int         code = 0; /* 1 not HDF5, 2 missing dataset, 3 no time */
+    const char *need[6] = {"/grid", "/grid/x", "/grid/rho", "/grid/u", "/grid/e", "/grid/p"};
+    int         missing = 0;
+    double      tref = 0;
+    if (!rank) {
+      FILE *fp = fopen(pic->reference, "r");
+      if (!fp) err = errno ? errno : 1;
+      else (void)fclose(fp);
+      if (!err) {
+        H5E_auto2_t func;
+        void       *data;
+        hid_t       f;
+        H5Eget_auto2(H5E_DEFAULT, &func, &data);
+        H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+        if (H5Fis_hdf5(pic->reference) <= 0 || (f = H5Fopen(pic->reference, H5F_ACC_RDONLY, H5P_DEFAULT)) < 0) code = 1;
+        else {
+          for (int q = 0; q < 6 && !code; q++)
+            if (H5Lexists(f, need[q], H5P_DEFAULT) <= 0) {
+              code    = 2;
+              missing = q;
+            }
+          if (!code && H5Aexists(f, "time") <= 0) code = 3;
+          if (!code) {
+            hid_t a = H5Aopen(f, "time", H5P_DEFAULT);
+            if (a < 0 || H5Aread(a, H5T_NATIVE_DOUBLE, &tref) < 0) code = 3;
+            if (a >= 0) H5Aclose(a);
+          }
+          H5Fclose(f);
+        }
+        H5Eset_auto2(H5E_DEFAULT, func, data);
+      }
+    }
+    PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
+    PetscCheck(!err, comm, PETSC_ERR_FILE_OPEN, "cannot read -pic_reference '%s': %s (give exact, none or a picgas HDF5 output)", pic->reference, strerror(err));
+    PetscCallMPI(MPI_Bcast(&code, 1, MPI_INT, 0, comm));
+    PetscCallMPI(MPI_Bcast(&missing, 1, MPI_INT, 0, comm));
+    PetscCallMPI(MPI_Bcast(&tref, 1, MPI_DOUBLE, 0, comm));
+    PetscCheck(code != 1, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_reference '%s' is not an HDF5 file: give exact, none or a picgas HDF5 output", pic->reference);
+    PetscCheck(code != 2, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_reference '%s' is not a picgas output: it has no %s", pic->reference, need[missing]);
+    PetscCheck(code != 3, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_reference '%s' is not a picgas output: it has no time attribute", pic->reference);
+    pic->reftime = tref;
+    {
+      PetscReal tmax;
+      PetscCall(TSGetMaxTime(pic->ts, &tmax));
+      PetscCheck(PetscAbsReal(tref - tmax) <= 1e-12 * PetscMax(1.0, PetscAbsReal(tmax)), comm, PETSC_ERR_ARG_INCOMP, "-pic_reference '%s' is at t = %.10g, this run ends at t = %.10g: give a reference at the same time", pic->reference, tref, (double)tmax);
+    }
   }
-  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
-  PetscCheck(!err, comm, PETSC_ERR_FILE_OPEN, "cannot read -pic_reference '%s': %s (give exact, none or a picgas HDF5 output)", pic->reference, strerror(err));
   PetscFunctionReturn(0);
 }
 

@@ -159,7 +159,9 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
       /* (11) with the signal speed of the viscous terms added: w acts as a diffusion of
          momentum with coefficient (nu c + mu |D|) h in compression, whose explicit limit is
          tau <= h / (2 (nu c + mu |D|)); the sum of speeds bounds both at once. */
-      const PetscReal visc = D < 0 ? 2.0 * (nu * c + mu * PetscAbsReal(D)) : 0.0;
+      /* compression is D below a round-off threshold: the bound must not jump on a D of 1e-15
+         that differs between rank counts */
+      const PetscReal visc = D < -1e-10 * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? 2.0 * (nu * c + mu * PetscAbsReal(D)) : 0.0;
       const PetscReal sp   = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
       if (sp > 0) dt = PetscMin(dt, pic->cfl * pic->h / sp);
     }

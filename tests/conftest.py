@@ -318,3 +318,77 @@ def assert_finite_fields(out):
 @pytest.fixture(scope="session", autouse=True)
 def _binary_exists():
     assert BINARY.exists(), "picgas binary not found at %s (build it, or set PICGAS_BUILD_DIR)" % BINARY
+
+
+# ---------------------------------------------------------------------------------------------
+# Helpers of the issue-3 tests (scenes, open ends, references): the Riemann-type scenes' states
+# as their src/scenes/*.c comments give them, physical admissibility, boundary balance, fronts.
+# ---------------------------------------------------------------------------------------------
+
+EXAMPLES_DIR = SOURCE_DIR / "examples"
+
+# scene: (left state, right state, x0, gamma, (xmin, xmax), final time), each state (rho, u, p)
+RIEMANN_SCENES = {
+    "sod": ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 0.5, 1.4, (0.0, 1.0), 0.2),
+    "vacuum": ((1.0, 0.0, 1.0), (0.0, 0.0, 0.0), 0.5, 1.4, (0.0, 1.0), 0.05),
+    "toro1": ((1.0, 0.75, 1.0), (0.125, 0.0, 0.1), 0.3, 1.4, (0.0, 1.0), 0.2),
+    "toro2": ((1.0, -2.0, 0.4), (1.0, 2.0, 0.4), 0.5, 1.4, (0.0, 1.0), 0.15),
+    "toro3": ((1.0, 0.0, 1000.0), (1.0, 0.0, 0.01), 0.5, 1.4, (0.0, 1.0), 0.012),
+    "toro4": ((5.99924, 19.5975, 460.894), (5.99242, -6.19633, 46.0950), 0.4, 1.4, (0.0, 1.0), 0.035),
+    "toro5": ((1.0, -19.59745, 1000.0), (1.0, -19.59745, 0.01), 0.8, 1.4, (0.0, 1.0), 0.012),
+    # p = (gamma - 1) rho e with e = 0.1 and 1e-7
+    "leblanc": ((1.0, 0.0, 2.0 / 3.0 * 0.1), (1e-3, 0.0, 2.0 / 3.0 * 1e-3 * 1e-7), 3.0, 5.0 / 3.0, (0.0, 9.0), 6.0),
+    # examples/mach1000.opts (the riemann scene)
+    "mach1000": ((5.99997, 986.0123112, 1166666.5), (1.0, 0.0, 1.0), 0.2, 1.4, (0.0, 1.0), 4.2e-4),
+}
+
+
+def riemann_solution(name):
+    """(RiemannSolution, (xmin, xmax), final time) of a RIEMANN_SCENES entry."""
+    L, R, x0, g, dom, t = RIEMANN_SCENES[name]
+    return RiemannSolution(L, R, x0, g), dom, t
+
+
+def l1_python(out, sol, dom):
+    """sum_i |rho_i - exact cell average_i| h of an output on the domain dom, computed here."""
+    rho = out.grid["rho"]
+    exact = sol.cell_average_density(dom[0], dom[1], rho.size, out.attrs["time"])
+    return float(np.sum(np.abs(rho - exact)) * (dom[1] - dom[0]) / rho.size)
+
+
+def assert_physical(out):
+    """No NaN or Inf anywhere; density, specific internal energy and pressure >= 0 on the grid;
+    particle masses > 0, particle energies >= 0, individual densities > 0 (where written)."""
+    assert_finite_fields(out)
+    for k in ("rho", "e", "p"):
+        v = out.grid[k]
+        assert np.all(v >= 0), "negative /grid/%s: min %g in cell %d" % (k, v.min(), int(np.argmin(v)))
+    p = out.particles
+    assert p["m"].size > 0 and np.all(p["m"] > 0), "particle masses must be > 0"
+    assert np.all(p["e"] >= 0), "negative particle energy: min %g" % p["e"].min()
+    if "rho" in p:
+        assert np.all(p["rho"] > 0), "particle density <= 0: min %g" % p["rho"].min()
+
+
+def balance_residuals(attrs):
+    """(mass, energy) balance residuals from the HDF5 attributes: (final - initial - in)/initial."""
+    return ((attrs["mass_final"] - attrs["mass_initial"] - attrs["mass_in"]) / attrs["mass_initial"],
+            (attrs["energy_final"] - attrs["energy_initial"] - attrs["energy_in"]) / attrs["energy_initial"])
+
+
+def front(x, q, level):
+    """The right-most position where q crosses level from above (linear interpolation between
+    the two cells around the crossing; the last cell centre if q > level there)."""
+    above = np.nonzero(q > level)[0]
+    assert above.size, "nothing above %g" % level
+    i = above.max()
+    if i == q.size - 1:
+        return float(x[-1])
+    return float(x[i] + (level - q[i]) / (q[i + 1] - q[i]) * (x[i + 1] - x[i]))
+
+
+def relmax(a, b):
+    """max |a - b| relative to max |b| (absolute where b is all zero)."""
+    scale = np.max(np.abs(b))
+    d = np.max(np.abs(a - b))
+    return float(d / scale) if scale > 0 else float(d)
