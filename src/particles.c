@@ -301,9 +301,10 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
 }
 
 /*
-   Gas entering through an inflow end: a column of particles of the inflow state, spaced as at
-   the start (h/ppc), waits beyond the end and moves in with the end face's velocity; those that
-   have crossed it become particles (deposited here, before the accumulators are summed).
+   Gas entering through an inflow end (or an outflow end the flow has turned into): a column of
+   particles of the inflow state, spaced as at the start (h/ppc), waits beyond the end and moves
+   in with the end face's velocity; those that have crossed it become particles (deposited here,
+   before the accumulators are summed).
 */
 static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, PetscReal *Em)
 {
@@ -313,12 +314,27 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &r));
   for (PetscInt side = 0; side < 2; side++) {
-    const PetscReal *w = pic->inflow[side];
-    const PetscReal  d = tau * (side ? -pic->bvel[side] : pic->bvel[side]);
-    PetscInt         k = 0, n0, *rank;
-    PetscReal        s;
-    PICFields        f;
-    if (pic->bc[side] != PIC_BC_INFLOW || !(side ? pic->xs + pic->xm == pic->cells : pic->xs == 0) || !(d > 0)) continue;
+    const PetscReal d = tau * (side ? -pic->bvel[side] : pic->bvel[side]);
+    PetscReal       w[3], ek, s;
+    PetscInt        k = 0, n0, *rank;
+    PICFields       f;
+    if (!(pic->bc[side] == PIC_BC_INFLOW || pic->bc[side] == PIC_BC_OUTFLOW) || !(side ? pic->xs + pic->xm == pic->cells : pic->xs == 0) || !(d > 0)) continue;
+    if (pic->bc[side] == PIC_BC_INFLOW) {
+      PetscCall(PetscArraycpy(w, pic->inflow[side], 3));
+      ek = w[2] / ((pic->gamma - 1.0) * w[0]);
+    } else {
+      /* gas flowing in through an outflow end: the zero-gradient ghost is the boundary cell,
+         so what enters has that cell's density, new velocity and new specific energy */
+      const PetscInt   b = side ? pic->cells - 1 : 0;
+      const PetscReal *sg;
+      PetscCall(VecGetArrayRead(pic->state, &sg));
+      w[0] = sg[(b - pic->xs) * PIC_NF + PIC_F_RHO];
+      ek   = sg[(b - pic->xs) * PIC_NF + PIC_F_E] + pic->coef[b - pic->gxs].de;
+      PetscCall(VecRestoreArrayRead(pic->state, &sg));
+      w[1] = pic->coef[b - pic->gxs].u1;
+      w[2] = (pic->gamma - 1.0) * w[0] * ek;
+      if (!(w[0] > 0)) continue;
+    }
     for (s = pic->inshift[side]; s <= d; s += spacing) k++;
     if (!k) {
       pic->inshift[side] -= d;
@@ -330,7 +346,7 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
     s = pic->inshift[side];
     for (PetscInt j = n0; j < n0 + k; j++, s += spacing) {
-      const PetscReal mk = w[0] * spacing, ek = w[2] / ((pic->gamma - 1.0) * w[0]);
+      const PetscReal mk = w[0] * spacing;
       const PetscInt  l  = PICCellOf(side ? pic->xmax - (d - s) : pic->xmin + (d - s), pic->xmin, hinv, pic->cells) - pic->gxs;
       PICRun          run = {mk, 0, mk * w[1], mk * w[1] * w[1], mk * ek, mk * w[0] * ek, ek};
       f.x[j]             = side ? pic->xmax - (d - s) : pic->xmin + (d - s);

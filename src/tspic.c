@@ -29,7 +29,9 @@ static PetscErrorCode TSStep_PIC(TS ts)
     ts->reject++;
     pic->nretry++;
     PetscCall(PetscInfo(ts, "step %" PetscInt_FMT ": internal energy of cell %" PetscInt_FMT " would go negative with dt %g; retrying with dt %g\n", ts->steps, bad, (double)h, (double)(0.5 * h)));
+    /* said by -pic_ts_adapt_monitor, and by -pic_ts_monitor (or any other monitor) too */
     if (ts->adapt->monitor) PetscCall(PetscViewerASCIIPrintf(ts->adapt->monitor, "    TSPIC step %3" PetscInt_FMT " rejected: negative internal energy in cell %" PetscInt_FMT " at dt=%-10.3e, retry with dt=%-10.3e\n", ts->steps, bad, (double)h, (double)(0.5 * h)));
+    else if (ts->numbermonitors) PetscCall(PetscPrintf(PetscObjectComm((PetscObject)ts), "%" PetscInt_FMT " TS step rejected: negative internal energy in cell %" PetscInt_FMT " at dt %g, retried with dt %g\n", ts->steps, bad, (double)h, (double)(0.5 * h)));
     PetscCheck(reject < ts->max_reject, PetscObjectComm((PetscObject)ts), PETSC_ERR_NOT_CONVERGED,
                "step %" PetscInt_FMT " at t = %g: internal energy of cell %" PetscInt_FMT " stays negative after %" PetscInt_FMT " halvings of the time step (dt %g); raise -pic_visc_linear/-pic_visc_quadratic, lower -pic_cfl or raise -pic_ts_max_reject",
                ts->steps, (double)ts->ptime, bad, ts->max_reject, (double)h);

@@ -11,9 +11,10 @@ bc_right.
   left one. Measured: mass_in = -0.053675, exactly the mass of the 2147 right-state particles
   that are gone (2.5e-5 each); no left-state particle left (behind the head the gas moves right,
   u = 0.18 at the left end, so nothing crosses it); residuals 2.5e-17 and 4e-16; 1 and 2 ranks
-  agree to 1.2e-14. Not asserted, by design of the outflow end (particles leave, none enter):
-  gas should flow in at the left end once the head has passed, none does, and the first cell
-  empties (rho = 0.1 against the exact 0.81 at t = 0.5).
+  agree to 1.2e-14. Once the rarefaction's head has passed the left end the gas there flows in
+  (exact u > 0); an outflow end then lets gas of its boundary cell's state in, so the first cell
+  keeps its density: measured 0.838 against the exact 0.81 at t = 0.5 (it emptied to 0.1 before
+  the outflow end let gas in); test_outflow_end_lets_the_returning_gas_in asserts 6 %.
 - A uniform stream (1, 1, 1) through an inflow end and out of an outflow end, on 100 cells x 50
   to t = 1.23457 (the gas crosses the domain 1.2 times, a time that is not a whole number of
   particle spacings h/ppc/u): measured exactly 50 particles in every cell, rho exactly 1,
@@ -36,7 +37,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import balance_residuals, relmax, run, run_and_load
+from conftest import balance_residuals, exact_for, relmax, run, run_and_load
 from test_errors import check_failed_cleanly
 
 # --- outflow -----------------------------------------------------------------------------------
@@ -71,18 +72,29 @@ def test_outflow_balance(outflow):
 
 
 def test_outflow_mass_is_the_removed_particles(outflow):
-    """What left is a whole number of particles: the initial particles of the left state weigh
-    1 * h/ppc = 2e-4, those of the right state 0.125 * h/ppc = 2.5e-5; -mass_in is the mass of
-    the ones that are missing."""
+    """What crossed the ends is a whole number of particles: the initial particles of the left
+    state weigh 1 * h/ppc = 2e-4, those of the right state 0.125 * h/ppc = 2.5e-5; particles of
+    other masses entered through the left end once the rarefaction turned the flow there inward
+    (an outflow end lets gas in with its boundary cell's state). mass_in is the mass of those
+    that entered minus the mass of the initial ones that are missing, to round-off."""
     _, out = outflow[1]
     m = out.particles["m"]
     heavy, light = 1.0 * 0.01 / 50, 0.125 * 0.01 / 50
-    nh = int(np.sum(np.isclose(m, heavy, rtol=1e-12)))
-    nl = int(np.sum(np.isclose(m, light, rtol=1e-12)))
-    assert nh + nl == m.size
+    ish, isl = np.isclose(m, heavy, rtol=1e-12), np.isclose(m, light, rtol=1e-12)
+    nh, nl = int(np.sum(ish)), int(np.sum(isl))
+    entered = m[~(ish | isl)]
     assert nl < 2500  # the shocked gas has left through the right end
+    assert np.all(entered < heavy)  # what entered is the expanded gas of the left end
     removed = (2500 - nh) * heavy + (2500 - nl) * light
-    assert out.attrs["mass_in"] == pytest.approx(-removed, rel=1e-12)
+    assert out.attrs["mass_in"] == pytest.approx(math.fsum(entered) - removed, rel=1e-12)
+
+
+def test_outflow_end_lets_the_returning_gas_in(outflow):
+    """See the module docstring: the left cell at t = 0.5 within 6 % of the exact density."""
+    sol, _ = exact_for("sod")
+    _, out = outflow[1]
+    exact = sol.cell_average_density(0.0, 1.0, out.grid["rho"].size, 0.5)[0]
+    assert abs(out.grid["rho"][0] / exact - 1) < 0.06, (out.grid["rho"][0], exact)
 
 
 def test_outflow_ranks_agree(outflow):
