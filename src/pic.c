@@ -631,8 +631,13 @@ PetscErrorCode PICView(PIC pic, PetscViewer viewer)
     if (pic->ts) PetscCall(TSGetMaxTime(pic->ts, &tmax));
     PetscCall(PetscViewerASCIIPrintf(viewer, "scene %s on [%g, %g], final time %g, gamma %g, ends %s and %s\n", pic->scene.name, (double)pic->xmin, (double)pic->xmax, (double)tmax, (double)pic->gamma, PICBCTypes[pic->bc[0]], PICBCTypes[pic->bc[1]]));
   }
-  PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation, particles moved with the %s face velocity\n", PICSchemeTypes[pic->scheme], PICInterpTypes[pic->interp], PICMoveVelocities[pic->move]));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g, viscosity linear %g quadratic %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl, (double)pic->nu, (double)pic->mu));
+  if (pic->scheme == PIC_SCHEME_LAGRANGE) {
+    PetscCall(PetscViewerASCIIPrintf(viewer, "scheme lagrange: no particles, the %" PetscInt_FMT " cells are the zones at t = 0\n", pic->cells));
+    PetscCall(PetscViewerASCIIPrintf(viewer, "CFL %g, viscosity linear %g quadratic %g\n", (double)pic->cfl, (double)pic->nu, (double)pic->mu));
+  } else {
+    PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation, particles moved with the %s face velocity\n", PICSchemeTypes[pic->scheme], PICInterpTypes[pic->interp], PICMoveVelocities[pic->move]));
+    PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g, viscosity linear %g quadratic %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl, (double)pic->nu, (double)pic->mu));
+  }
   if (pic->sw) {
     PetscInt n, nf = pic->scheme == PIC_SCHEME_INDIVIDUAL ? 5 : 4;
     PetscCall(DMSwarmGetSize(pic->sw, &n));
