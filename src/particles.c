@@ -269,7 +269,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       nleave++;
     }
     if (ln != cur) {
-      /* a particle may cross at most one face per step (CFL < 1); the ghost layer is two cells */
+      /* a particle may cross at most one face per step (CFL < 1); the ghost layer is one cell */
       if (PetscUnlikely(ln < 0 || ln >= pic->gxm)) {
         nleave = -1 - k;
         break;

@@ -4,8 +4,8 @@
      PICStateFromAccumulators  cell state (19)-(22) from the deposited sums, viscosity (13)-(16),
                                CFL bound (11)-(12)
      PICEulerStage             momentum (6) and energy (7) with face velocities (10)
-     PICParticleStage          energy transfer (17)-(18), density (25), move, and the deposit
-                               for the next step, fused into one pass over the particles
+     (particles.c: PICParticleStage, energy transfer (17)-(18), density (25), move, and the
+      deposit for the next step, fused into one pass over the particles)
 
    Cell arrays are indexed by global cell number minus the ghosted start gxs; all loops run
    over raw arrays, with the scheme and interpolation chosen once per call.
