@@ -1,0 +1,104 @@
+"""Figures of the study (matplotlib, Agg backend): the paper's Figure 1 and 2 analogues, the
+reference's convergence, L1 error against wall time."""
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+# one colour per PIC configuration, one line style per kind of sweep
+COLORS = {("classic", "linear"): "tab:blue", ("classic", "quadratic"): "tab:cyan",
+          ("individual", "linear"): "tab:red", ("individual", "quadratic"): "tab:orange"}
+FAMILY_STYLE = {"fixed-grid": dict(ls="-", marker="o"), "refined": dict(ls="--", marker="s"),
+                "grid-only": dict(ls=":", marker="^")}
+PANELS = (("u", "velocity u"), ("rho", "density ρ"), ("e", "specific internal energy e"), ("p", "pressure p"))
+
+
+def _save(fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def profiles(path, columns, ref, title):
+    """Figure 1: rows u, rho, e, p; one column per (label, grid) in columns; the reference grid
+    drawn over each panel."""
+    fig, axes = plt.subplots(len(PANELS), len(columns), figsize=(6 * len(columns), 11), sharex=True, squeeze=False)
+    for j, (label, g) in enumerate(columns):
+        for i, (q, name) in enumerate(PANELS):
+            ax = axes[i, j]
+            ax.plot(g["x"], g[q], color=COLORS.get((g["attrs"].get("scheme"), "linear"), "tab:blue"), lw=1.0, label=label)
+            ax.plot(ref["x"], ref[q], color="k", lw=0.7, alpha=0.8, label="reference (lagrange %d)" % ref["x"].size)
+            ax.set_ylabel(name)
+            ax.grid(True, alpha=0.3)
+            if i == 0:
+                ax.set_title(label)
+            if i == len(PANELS) - 1:
+                ax.set_xlabel("x")
+        axes[1, j].legend(fontsize=8, loc="upper left")
+    fig.suptitle(title)
+    _save(fig, path)
+
+
+def _error_vs_ppc_axes(ax, series, title, ref_error=None):
+    for (scheme, interp), pts in sorted(series.items()):
+        ppc, err = zip(*pts)
+        ax.loglog(ppc, err, marker="o" if interp == "linear" else "s", ls="-" if interp == "linear" else "--",
+                  color=COLORS[(scheme, interp)], label="%s, %s" % (scheme, interp))
+    if ref_error:
+        ax.axhline(ref_error, color="k", ls=":", lw=1, label="reference's own error (estimate)")
+    ax.set_xlabel("particles per cell")
+    ax.set_ylabel("L1 density error ||ρ_k − ρ_0||")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+
+
+def error_vs_ppc(path, series, title, ref_error=None):
+    """Figure 2: L1 density error against particles per cell; series: {(scheme, interp): [(ppc, err)]}"""
+    fig, ax = plt.subplots(figsize=(7, 5))
+    _error_vs_ppc_axes(ax, series, title, ref_error)
+    _save(fig, path)
+
+
+def error_vs_ppc_panels(path, panels, suptitle):
+    """Figure 2 for several readings side by side, on the same error axis: panels [(title, series, ref_error)]"""
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.5 * len(panels), 5), sharey=True, squeeze=False)
+    for ax, (title, series, ref_error) in zip(axes[0], panels):
+        _error_vs_ppc_axes(ax, series, title, ref_error)
+    fig.suptitle(suptitle)
+    _save(fig, path)
+
+
+def reference_convergence(path, cells, dists, pic_errors, title):
+    """L1 distance of the lagrange runs to the reference against cells, with the PIC errors' range"""
+    fig, ax = plt.subplots(figsize=(7, 5))
+    ax.loglog(cells, dists, "ko-", label="lagrange N vs reference")
+    if pic_errors:
+        lo, hi = min(pic_errors), max(pic_errors)
+        ax.axhspan(lo, hi, color="tab:red", alpha=0.12, label="PIC errors of the sweeps")
+        ax.axhline(lo, color="tab:red", lw=0.8)
+    ax.set_xlabel("cells of the lagrange run")
+    ax.set_ylabel("L1 density distance to the reference")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    _save(fig, path)
+
+
+def error_vs_time(path, curves, lagrange, title):
+    """L1 error against wall time: curves {(scheme, interp, family): [(t, err)]}, lagrange [(t, err)]"""
+    fig, ax = plt.subplots(figsize=(9, 6))
+    for (scheme, interp, family), pts in sorted(curves.items()):
+        pts = sorted(pts)
+        t, e = zip(*pts)
+        ax.loglog(t, e, color=COLORS[(scheme, interp)], ms=4, lw=1, label="%s %s, %s" % (scheme, interp, family),
+                  **FAMILY_STYLE[family])
+    if lagrange:
+        t, e = zip(*sorted(lagrange))
+        ax.loglog(t, e, "k-D", ms=4, lw=1.5, label="lagrange (cells refined)")
+    ax.set_xlabel("wall time of the run, s (picgas's solve time, one core)")
+    ax.set_ylabel("L1 density error")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    _save(fig, path)

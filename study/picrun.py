@@ -1,0 +1,385 @@
+"""Runs of picgas for the study: what a run is, where its results are cached, and a scheduler that
+runs them on the machine's cores with a progress line and an estimate of the time left.
+
+A Run is one picgas invocation, named by a hash of its options, so that a run whose result file
+already exists is not redone (re-running the study after a crash resumes it). Each run writes
+
+    runs/NAME.json   the summary line (parsed), the command, the process time: the cache entry
+    runs/NAME.h5     /grid/* and the root attributes (PIC runs: the particles are dropped, they
+                     would be up to 200 MB a run; lagrange runs: the whole output, with /zones)
+
+Timing: each 1-rank run is pinned to its own core (taskset around `mpirun --bind-to none`).
+Open MPI binds rank 0 of every `mpirun -n 1` to core 0 by default, so two concurrent runs would
+share one core without this. A 2-rank run, or a run that must be alone on the machine, takes
+every core (a Unit with slots = all cores).
+"""
+import hashlib
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
+
+# --- cost model of the estimate of the time left -------------------------------------------------
+# seconds ~ work / throughput, work = particles x steps (PIC) or zones x steps (lagrange), steps ~
+# STEPS_PER_CELL x cells x (0.5 / cfl). Measured on this project's 2-core machine; the estimate is
+# refined from the finished runs of each class (scene, scheme, interp), see CostModel.
+STEPS_PER_CELL = {("blastwave", "pic"): 5.6, ("blastwave", "lagrange"): 18.1,
+                  ("sod", "pic"): 1.54, ("sod", "lagrange"): 2.95}
+THROUGHPUT = {"linear": 1.3e8, "quadratic": 1.05e8, "lagrange": 4.5e7}  # (particle|zone)-steps/s
+OVERHEAD_S = 0.35  # mpirun start-up, set-up, output
+
+
+@dataclass(frozen=True)
+class Run:
+    """One picgas run. reference: a (lagrange) Run whose output is the L1 reference of this run,
+    or None for the scene's default (the exact solution where there is one). tag: tells apart
+    repeats of the same options (the timing study)."""
+    scene: str
+    scheme: str  # classic | individual | lagrange
+    cells: int
+    ppc: int = 100
+    interp: str = "linear"
+    cfl: float = 0.5
+    ranks: int = 1
+    reference: "Run" = None
+    tag: str = ""
+
+    @property
+    def is_pic(self):
+        return self.scheme != "lagrange"
+
+    def options(self, runs_dir=None):
+        """picgas options (the reference file named in runs_dir; without runs_dir by its key, which
+        is what the hash sees, so that the cache does not depend on where the study writes)."""
+        opts = ["-pic_scene", self.scene, "-pic_scheme", self.scheme, "-pic_da_grid_x", str(self.cells),
+                "-pic_cfl", repr(self.cfl)]
+        if self.is_pic:  # lagrange has no particles and no interpolation
+            opts += ["-pic_interp", self.interp, "-pic_ppc", str(self.ppc)]
+        if self.reference is not None:
+            ref = str(self.reference.h5(runs_dir)) if runs_dir else "ref:" + self.reference.key
+            opts += ["-pic_reference", ref]
+        return opts
+
+    @property
+    def key(self):
+        blob = json.dumps({"options": self.options(), "ranks": self.ranks, "tag": self.tag}, sort_keys=True)
+        return hashlib.sha1(blob.encode()).hexdigest()[:10]
+
+    @property
+    def name(self):
+        what = "lagrange" if not self.is_pic else "%s-%s" % (self.scheme, self.interp)
+        size = "%d" % self.cells if not self.is_pic else "%dx%d" % (self.cells, self.ppc)
+        extra = "-r%d" % self.ranks if self.ranks != 1 else ""
+        extra += "-cfl%g" % self.cfl if self.cfl != 0.5 else ""
+        extra += "-" + self.tag if self.tag else ""
+        return "%s-%s-%s%s-%s" % (self.scene, what, size, extra, self.key)
+
+    def label(self):
+        if not self.is_pic:
+            return "%s lagrange %d" % (self.scene, self.cells)
+        s = "%s %s %s %dx%d" % (self.scene, self.scheme, self.interp, self.cells, self.ppc)
+        if self.cfl != 0.5:
+            s += " cfl=%g" % self.cfl
+        if self.ranks != 1:
+            s += " %d ranks" % self.ranks
+        return s + (" [%s]" % self.tag if self.tag else "")
+
+    def json(self, runs_dir):
+        return Path(runs_dir) / (self.name + ".json")
+
+    def h5(self, runs_dir):
+        return Path(runs_dir) / (self.name + ".h5")
+
+    def work(self):
+        """particle-steps (zone-steps for lagrange) expected, the unit of the cost model"""
+        kind = "pic" if self.is_pic else "lagrange"
+        steps = STEPS_PER_CELL.get((self.scene, kind), 5.0) * self.cells * 0.5 / self.cfl
+        return self.cells * (self.ppc if self.is_pic else 1) * steps
+
+    def cost_class(self):
+        return (self.scene, self.scheme, self.interp if self.is_pic else "-", self.ranks)
+
+
+@dataclass
+class Unit:
+    """What the scheduler starts at once: one run on one core, or runs that need every core (a run
+    alone on the machine, a 2-rank run, two runs started together to measure their pairing)."""
+    runs: list
+    exclusive: bool = False
+
+
+def load_result(run, runs_dir):
+    """The cached result of a run (dict from its JSON file), or None."""
+    p = run.json(runs_dir)
+    if not p.exists():
+        return None
+    try:
+        with open(p) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def parse_summary(stdout):
+    for line in stdout.splitlines():
+        if line.startswith("picgas:") and "=" in line:
+            d = {}
+            for tok in line.split()[1:]:
+                k, _, v = tok.partition("=")
+                try:
+                    d[k] = int(v)
+                except ValueError:
+                    try:
+                        d[k] = float(v)
+                    except ValueError:
+                        d[k] = v
+            return d
+    return None
+
+
+class CostModel:
+    """Predicted seconds of a run: work / throughput + overhead, times a correction factor per
+    class learned from the finished runs (the sum of their times over the sum of their
+    predictions; the factor over all classes for a class not seen yet)."""
+
+    def __init__(self):
+        self.actual, self.predicted = {}, {}
+
+    def base(self, run):
+        thr = THROUGHPUT[run.interp] if run.is_pic else THROUGHPUT["lagrange"]
+        return run.work() / thr / max(1, run.ranks) + OVERHEAD_S
+
+    def factor(self, run):
+        c = run.cost_class()
+        if self.predicted.get(c):
+            return self.actual[c] / self.predicted[c]
+        tp = sum(self.predicted.values())
+        return sum(self.actual.values()) / tp if tp > 0 else 1.0
+
+    def estimate(self, run):
+        return self.base(run) * self.factor(run)
+
+    def learn(self, run, seconds):
+        c = run.cost_class()
+        self.actual[c] = self.actual.get(c, 0.0) + seconds
+        self.predicted[c] = self.predicted.get(c, 0.0) + self.base(run)
+
+
+def fmt_time(s):
+    s = int(round(max(0.0, s)))
+    return "%d:%02d:%02d" % (s // 3600, s // 60 % 60, s % 60) if s >= 3600 else "%d:%02d" % (s // 60, s % 60)
+
+
+@dataclass
+class _Active:
+    run: Run
+    proc: subprocess.Popen
+    cores: str
+    start: float
+    tmp: Path
+    log: Path
+    est: float
+    exclusive: bool = False
+
+
+class Scheduler:
+    """Runs the units on `slots` cores, longest first (runs that others depend on before all
+    others), each 1-rank run pinned to its own core; units that need every core run first, alone.
+    Prints one line per finished run with the estimate of the time left."""
+
+    def __init__(self, binary, runs_dir, slots, log=print, heartbeat=60.0):
+        self.binary = str(binary)
+        self.runs_dir = Path(runs_dir)
+        self.runs_dir.mkdir(parents=True, exist_ok=True)
+        self.slots = slots
+        self.log = log
+        self.heartbeat = heartbeat
+        self.model = CostModel()
+        self.failed = {}  # run -> message
+        self.done_now = []  # runs done by this invocation
+        self.cached = []
+        self.mpirun = shutil.which("mpirun")
+        self.taskset = shutil.which("taskset")
+        if not self.mpirun:
+            raise SystemExit("study: mpirun not found (install Open MPI)")
+        if not self.taskset:
+            self.log("study: warning: taskset not found; runs are not pinned to cores, timings of concurrent runs may share a core")
+
+    def command(self, run, cores, out):
+        cmd = []
+        if self.taskset:
+            cmd += [self.taskset, "-c", cores]
+        # one rank: no binding by mpirun (taskset pins it); two ranks on every core: one per core
+        bind = "none" if run.ranks == 1 else "core"
+        cmd += [self.mpirun, "--bind-to", bind, "-n", str(run.ranks), self.binary]
+        return cmd + run.options(self.runs_dir) + ["-pic_output", str(out)]
+
+    def display_command(self, run):
+        """the command as the report shows it (no core pinning, the output named by the run)"""
+        opts = run.options(self.runs_dir) + ["-pic_output", str(run.h5(self.runs_dir))]
+        return " ".join(["mpirun", "-n", str(run.ranks), self.binary] + opts)
+
+    # -- one run ---------------------------------------------------------------------------------
+    def _start(self, run, cores, exclusive=False):
+        tmp = self.runs_dir / (run.name + ".part.h5")
+        logf = self.runs_dir / (run.name + ".log")
+        for p in (tmp, Path(str(tmp) + ".tmp")):
+            if p.exists():
+                p.unlink()
+        env = dict(os.environ)
+        env.update(MPI_ENV)
+        with open(logf, "w") as lf:
+            proc = subprocess.Popen(self.command(run, cores, tmp), stdin=subprocess.DEVNULL, stdout=lf,
+                                    stderr=subprocess.STDOUT, env=env)
+        return _Active(run, proc, cores, time.time(), tmp, logf, self.model.estimate(run), exclusive)
+
+    def _finish(self, a, concurrent):
+        """Turns a finished process into the cache entry; returns the result dict or None."""
+        seconds = time.time() - a.start
+        text = a.log.read_text(errors="replace") if a.log.exists() else ""
+        summary = parse_summary(text) if a.proc.returncode == 0 else None
+        if summary is None or not a.tmp.exists():
+            tail = "\n".join(text.strip().splitlines()[-5:])
+            self.failed[a.run] = "exit %s: %s" % (a.proc.returncode, tail)
+            return None
+        dst = a.run.h5(self.runs_dir)
+        if a.run.is_pic:
+            _copy_grid(a.tmp, dst)
+            a.tmp.unlink()
+        else:
+            os.replace(a.tmp, dst)
+        res = {"name": a.run.name, "key": a.run.key, "label": a.run.label(),
+               "command": self.display_command(a.run), "options": a.run.options(self.runs_dir),
+               "ranks": a.run.ranks, "cores": a.cores, "concurrent_runs": concurrent,
+               "process_s": seconds, "summary": summary, "finished": time.strftime("%Y-%m-%d %H:%M:%S")}
+        tmpj = self.runs_dir / (a.run.name + ".json.tmp")
+        with open(tmpj, "w") as f:
+            json.dump(res, f, indent=1)
+        os.replace(tmpj, a.run.json(self.runs_dir))  # the JSON last: its existence marks the run done
+        a.log.unlink()
+        return res
+
+    # -- all of them -----------------------------------------------------------------------------
+    def run_all(self, units):
+        """Runs every unit whose runs are not cached yet; returns {run: result}."""
+        results = {}
+        todo = []
+        for u in units:
+            missing = []
+            for r in u.runs:
+                res = load_result(r, self.runs_dir)
+                if res is not None:
+                    results[r] = res
+                    self.cached.append(r)
+                    self.model.learn(r, res["summary"].get("wall", res["process_s"]) + OVERHEAD_S)
+                else:
+                    missing.append(r)
+            if missing:
+                todo.append(Unit(missing, u.exclusive))
+        # dependencies: every reference of a pending run must be done (or pending) first
+        deps_pending = {r.reference for u in todo for r in u.runs if r.reference is not None}
+        for ref in deps_pending:
+            if ref not in results and not any(ref in u.runs for u in todo):
+                todo.append(Unit([ref]))
+        n_total = sum(len(u.runs) for u in todo)
+        if self.cached:
+            self.log("study: %d runs cached in %s, %d to do on %d cores" % (len(self.cached), self.runs_dir, n_total, self.slots))
+        else:
+            self.log("study: %d runs to do on %d cores" % (n_total, self.slots))
+        if not todo:
+            return results
+        t0 = time.time()
+        last_beat = t0
+        cores_all = [str(c) for c in range(self.slots)]
+        active = []
+        exclusive = [u for u in todo if u.exclusive]
+        single = [u.runs[0] for u in todo if not u.exclusive]
+        needed = {r.reference for r in single if r.reference is not None}
+        # runs others depend on first, then the longest (a longest-first list packs two cores well)
+        single.sort(key=lambda r: (r not in needed, -self.model.estimate(r)))
+        done_count = 0
+
+        def ready(r):
+            return r.reference is None or r.reference in results
+
+        def free_cores():
+            if any(a.exclusive for a in active):
+                return []
+            busy = {c for a in active for c in a.cores.split(",")}
+            return [c for c in cores_all if c not in busy]
+
+        def left():
+            pend = sum(self.model.estimate(r) for u in exclusive for r in u.runs) * self.slots
+            pend += sum(self.model.estimate(r) for r in single)
+            now = time.time()
+            rem = [max(0.05 * a.est, a.est - (now - a.start)) for a in active]
+            return max((pend + sum(rem)) / self.slots, max(rem + [0.0]))
+
+        def progress(msg):
+            self.log("[%4d/%d %3d%%] %s elapsed, ~%s left | %s" % (
+                done_count, n_total, 100 * done_count // max(1, n_total), fmt_time(time.time() - t0), fmt_time(left()), msg))
+
+        while exclusive or single or active:
+            if exclusive:  # units that need the whole machine: one at a time, nothing else beside
+                if not active:
+                    u = exclusive.pop(0)
+                    for i, r in enumerate(u.runs):
+                        cores = ",".join(cores_all) if r.ranks > 1 else cores_all[i % len(cores_all)]
+                        active.append(self._start(r, cores, exclusive=True))
+            else:
+                for r in [r for r in single if r.reference is not None and r.reference in self.failed]:
+                    single.remove(r)
+                    self.failed[r] = "its reference failed"
+                    done_count += 1
+                for core in free_cores():
+                    nxt = next((r for r in single if ready(r)), None)
+                    if nxt is None:
+                        break
+                    single.remove(nxt)
+                    active.append(self._start(nxt, core))
+                if not active:
+                    for r in single:  # nothing ready and nothing running: a reference is missing
+                        self.failed[r] = "reference not available"
+                    single = []
+                    continue
+            time.sleep(0.1)
+            for a in [a for a in active if a.proc.poll() is not None]:
+                active.remove(a)
+                res = self._finish(a, len(active))
+                done_count += 1
+                if res is None:
+                    progress("FAILED %s: %s" % (a.run.label(), self.failed[a.run]))
+                    continue
+                results[a.run] = res
+                self.done_now.append(a.run)
+                s = res["summary"]
+                self.model.learn(a.run, s.get("wall", res["process_s"]) + OVERHEAD_S)
+                err = " l1_rho=%.3e" % s["l1_rho"] if "l1_rho" in s else ""
+                progress("%s: %.2f s%s" % (a.run.label(), s.get("wall", float("nan")), err))
+            if time.time() - last_beat > self.heartbeat and active:
+                last_beat = time.time()
+                progress("running " + ", ".join("%s (%.0f of ~%.0f s)" % (a.run.label(), last_beat - a.start, a.est)
+                                                for a in active))
+        return results
+
+
+def _copy_grid(src, dst):
+    """Writes dst with the /grid datasets and the root attributes of the picgas output src."""
+    tmp = Path(str(dst) + ".tmp")
+    with h5py.File(src, "r") as f, h5py.File(tmp, "w") as g:
+        for k, v in f.attrs.items():
+            g.attrs[k] = v
+        grp = g.create_group("grid")
+        for k in f["grid"]:
+            grp.create_dataset(k, data=f["grid"][k][...])
+    os.replace(tmp, dst)

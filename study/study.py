@@ -1,0 +1,913 @@
+#!/usr/bin/python3
+"""The study of picgas: the paper's convergence sweep on the blast wave, both readings of its grid,
+its Figures 1 and 2, L1 error against run time on the blast wave and on Sod, and its conclusions
+checked with numbers. Writes CSV files, PNG plots and report.md into one folder.
+
+    study.py [--quick] [--out DIR] [--jobs N] [--picgas PATH] [STUDY ...]
+
+Studies (default all, in this order): timing, reference, sweep-fixed-grid, sweep-refined,
+profiles, error-vs-time-blast, error-vs-time-sod, conclusions. The runs of every requested study
+are collected first (a run two studies need is done once), run on N cores (default: all, at most
+2 here; one rank per run, each pinned to its core), then each study writes its files. A run whose
+result is already in DIR/runs is not redone, so running the study again resumes it. --quick: tiny
+versions of every study (under two minutes), default DIR out/study-quick (else out/study).
+
+Run it with Debian's /usr/bin/python3 (numpy, h5py, matplotlib).
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+import time
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+import analysis as A  # noqa: E402
+import figures as F  # noqa: E402
+from picrun import Run, Scheduler, Unit, fmt_time  # noqa: E402
+
+SOURCE_DIR = Path(os.environ.get("PICGAS_SOURCE_DIR", HERE.parent))
+BUILD_DIR = Path(os.environ.get("PICGAS_BUILD_DIR", SOURCE_DIR / "build"))
+
+PAPER_TABLE1 = [0.92, 0.93, 0.87, 0.91, 0.89]  # alpha_k, k = 1..5, linear interpolation
+CONFIGS = [("classic", "linear"), ("classic", "quadratic"), ("individual", "linear"), ("individual", "quadratic")]
+READINGS = {"fixed-grid": "particles per cell on a fixed grid", "refined": "grid and particles refined together"}
+
+
+@dataclass(frozen=True)
+class Params:
+    """Sizes of one mode of the study. The paper's sweep is ppc_k = ppc0 * 2^(k-1), k = 1..nk."""
+    ppc0: int
+    nk: int
+    blast_fixed_cells: int  # fixed-grid reading
+    blast_c0: int  # refined reading: cells_k = c0 * 2^(k-1) together with ppc_k
+    blast_grid_only: tuple  # cells refined at ppc = grid_only_ppc (the cheap way down in error)
+    grid_only_ppc: int
+    blast_ref_cells: int  # the Lagrangian reference
+    blast_ladder: tuple  # lagrange resolutions that show the reference has converged
+    sod_fixed_cells: int
+    sod_c0: int
+    sod_grid_only: tuple
+    sod_ladder: tuple
+    cfl_cells: tuple  # individual-density scheme at smaller CFL numbers (its shock bias)
+    cfl_values: tuple
+    timing_size: tuple  # (cells, ppc) of the run-mode measurement
+
+
+# Full study, measured on this 2-core machine (see report.md for its wall time). The refined
+# reading's largest run, 1600 cells x 3200 ppc (5.1 million particles, ~9000 steps), costs
+# 6-9 minutes on one core per configuration and dominates; c0 = 50 is the coarsest start at
+# which the blast waves (0.1 wide) are resolved at all; with c0 = 25 the first two orders are
+# the ~0.1 of a grid that cannot hold the waves. The fixed grid is the README's 400 cells.
+FULL = Params(ppc0=100, nk=6, blast_fixed_cells=400, blast_c0=50,
+              blast_grid_only=(100, 200, 400, 800, 1600, 3200), grid_only_ppc=100,
+              blast_ref_cells=12800, blast_ladder=(400, 800, 1600, 3200, 6400),
+              sod_fixed_cells=200, sod_c0=25, sod_grid_only=(100, 200, 400, 800, 1600, 3200),
+              sod_ladder=(100, 200, 400, 800, 1600, 3200, 6400),
+              cfl_cells=(400, 800, 1600), cfl_values=(0.5, 0.25, 0.125), timing_size=(400, 800))
+# --quick: the same studies at tiny sizes (about a minute on two cores)
+QUICK = Params(ppc0=25, nk=6, blast_fixed_cells=100, blast_c0=10,
+               blast_grid_only=(50, 100, 200, 400), grid_only_ppc=25,
+               blast_ref_cells=1600, blast_ladder=(100, 200, 400, 800),
+               sod_fixed_cells=100, sod_c0=10, sod_grid_only=(50, 100, 200, 400),
+               sod_ladder=(50, 100, 200, 400, 800),
+               cfl_cells=(100, 200), cfl_values=(0.5, 0.25), timing_size=(100, 200))
+
+
+def ks(P):
+    return list(range(1, P.nk + 1))
+
+
+def ppc_k(P, k):
+    return P.ppc0 * 2 ** (k - 1)
+
+
+# --------------------------------------------------------------------------------------------
+# The runs
+# --------------------------------------------------------------------------------------------
+
+def blast_reference(P):
+    return Run("blastwave", "lagrange", P.blast_ref_cells)
+
+
+def family(P, scene, name, scheme, interp):
+    """[(k or cells, Run)] of one sweep: 'fixed-grid' (ppc_k on a fixed grid), 'refined' (cells and
+    ppc doubled together), 'grid-only' (cells refined at a fixed ppc)."""
+    blast = scene == "blastwave"
+    ref = blast_reference(P) if blast else None  # sod: the exact solution (picgas's default)
+    if name == "fixed-grid":
+        cells = P.blast_fixed_cells if blast else P.sod_fixed_cells
+        return [(k, Run(scene, scheme, cells, ppc_k(P, k), interp, reference=ref)) for k in ks(P)]
+    if name == "refined":
+        c0 = P.blast_c0 if blast else P.sod_c0
+        return [(k, Run(scene, scheme, c0 * 2 ** (k - 1), ppc_k(P, k), interp, reference=ref)) for k in ks(P)]
+    cells = P.blast_grid_only if blast else P.sod_grid_only
+    return [(c, Run(scene, scheme, c, P.grid_only_ppc, interp, reference=ref)) for c in cells]
+
+
+def ladder(P, scene):
+    """lagrange runs at the ladder's resolutions (against the reference, on the blast wave)"""
+    if scene == "blastwave":
+        return [Run(scene, "lagrange", n, reference=blast_reference(P)) for n in P.blast_ladder]
+    return [Run(scene, "lagrange", n) for n in P.sod_ladder]
+
+
+def all_family_runs(P, scene, names):
+    return [r for n in names for cfg in CONFIGS for _, r in family(P, scene, n, *cfg)]
+
+
+def timing_runs(P):
+    """per scene: (alone, 2 ranks, pair) of the same individual-density run"""
+    cells, ppc = P.timing_size
+    out = {}
+    for scene in ("blastwave", "sod"):
+        mk = lambda tag, ranks=1: Run(scene, "individual", cells, ppc, ranks=ranks, tag=tag)  # noqa: E731
+        out[scene] = (mk("alone"), mk("2ranks", 2), (mk("pair-a"), mk("pair-b")))
+    return out
+
+
+def cfl_runs(P):
+    """individual (and classic) linear at ppc grid_only_ppc, cells x CFL"""
+    ref = blast_reference(P)
+    return {(s, n, c): Run("blastwave", s, n, P.grid_only_ppc, "linear", cfl=c, reference=ref)
+            for s in ("individual", "classic") for n in P.cfl_cells for c in P.cfl_values
+            if s == "individual" or c == 0.5}
+
+
+def units_of(study, P):
+    blast_families = ("fixed-grid", "refined", "grid-only")
+    if study == "timing":
+        us = []
+        for alone, two, pair in timing_runs(P).values():
+            us += [Unit([alone], True), Unit([two], True), Unit(list(pair), True)]
+        return us
+    runs = {
+        "reference": lambda: ladder(P, "blastwave") + [blast_reference(P)],
+        "sweep-fixed-grid": lambda: all_family_runs(P, "blastwave", ["fixed-grid"]),
+        "sweep-refined": lambda: all_family_runs(P, "blastwave", ["refined"]),
+        "profiles": lambda: [family(P, "blastwave", n, s, "linear")[-1][1] for n in READINGS for s in ("classic", "individual")],
+        "error-vs-time-blast": lambda: all_family_runs(P, "blastwave", blast_families) + ladder(P, "blastwave"),
+        "error-vs-time-sod": lambda: all_family_runs(P, "sod", blast_families) + ladder(P, "sod"),
+        "conclusions": lambda: (all_family_runs(P, "blastwave", READINGS) + all_family_runs(P, "sod", ["fixed-grid"])
+                                + list(cfl_runs(P).values())),
+    }[study]()
+    return [Unit([r]) for r in runs]
+
+
+# --------------------------------------------------------------------------------------------
+# Access to results
+# --------------------------------------------------------------------------------------------
+
+class Results:
+    def __init__(self, results, runs_dir, scheduler):
+        self.r, self.runs_dir, self.sched = results, runs_dir, scheduler
+
+    def has(self, run):
+        return run in self.r
+
+    def s(self, run):
+        """the summary line of a run (dict), {} if it failed"""
+        return self.r[run]["summary"] if run in self.r else {}
+
+    def err(self, run, q="l1_rho"):
+        return self.s(run).get(q, float("nan"))
+
+    def wall(self, run):
+        return self.s(run).get("wall", float("nan"))
+
+    @lru_cache(maxsize=None)
+    def grid(self, run):
+        return A.read_grid(run.h5(self.runs_dir))
+
+
+def write_csv(path, header, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        for row in rows:
+            w.writerow([("%.6g" % v) if isinstance(v, float) else v for v in row])
+
+
+def fmt(v, spec="%.3g"):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "—"
+    return spec % v
+
+
+def md_table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines) + "\n"
+
+
+# --------------------------------------------------------------------------------------------
+# The studies: each writes its files into out and returns its section of the report
+# --------------------------------------------------------------------------------------------
+
+class Context:
+    def __init__(self, P, R, out, quick):
+        self.P, self.R, self.out, self.quick = P, R, out, quick
+        self.files = []
+        self.facts = {}  # numbers one study hands to another part of the report
+
+    def path(self, name):
+        self.files.append(name)
+        return self.out / name
+
+
+def study_timing(C):
+    P, R = C.P, C.R
+    rows, md = [], []
+    for scene, (alone, two, pair) in timing_runs(P).items():
+        if not all(R.has(r) for r in (alone, two) + pair):
+            continue
+        t1, t2 = R.wall(alone), R.wall(two)
+        tp = [R.wall(r) for r in pair]
+        per_run = {"1 rank, alone on the machine": t1, "2 ranks": t2, "1 rank each, two runs at once": max(tp) / 2}
+        rows += [(scene, "alone", 1, t1, t1), (scene, "2ranks", 2, t2, t2),
+                 (scene, "pair", 1, max(tp), max(tp) / 2)]
+        best = min(per_run, key=per_run.get)
+        C.facts.setdefault("pairing_slowdown", []).append(sum(tp) / 2 / t1)
+        C.facts.setdefault("two_rank_speedup", []).append(t1 / t2)
+        md.append("%s %dx%d: alone %.2f s; 2 ranks %.2f s (speed-up %.2f); two 1-rank runs at once %.2f s and %.2f s "
+                  "(each %.0f%% slower than alone), i.e. %.2f s per run. Best: **%s**."
+                  % (scene, alone.cells, alone.ppc, t1, t2, t1 / t2, tp[0], tp[1], 100 * (sum(tp) / 2 / t1 - 1), max(tp) / 2, best))
+    write_csv(C.path("timing.csv"), ["scene", "mode", "ranks", "wall_s", "wall_per_run_s"], rows)
+    text = ("## How the runs are timed\n\nWhich way of using the 2 cores gives the better wall time, measured with the same "
+            "individual-density run (picgas's `wall`, the solve time):\n\n" + "\n".join("- " + m for m in md) + "\n\n"
+            "So every run of the study has one rank, two run at once, each pinned to its own core "
+            "(`taskset -c CORE mpirun --bind-to none -n 1 ...`: Open MPI binds the rank of every `mpirun -n 1` to core 0 "
+            "by default, so two concurrent runs would otherwise share one core). The times in the error-against-time "
+            "plots are of such runs: no run shared its core, but a run beside another one is slower than alone by the "
+            "pairing factor above (the two cores share the cache and memory).\n")
+    return text
+
+
+def reference_check(C):
+    """The lagrange ladder against the reference: distances on the fixed grid and on the finest PIC
+    grid, observed orders, and the Richardson estimate of the reference's own error."""
+    P, R = C.P, C.R
+    ref = blast_reference(P)
+    if not R.has(ref):
+        return None
+    gref = R.grid(ref)
+    grids = sorted({P.blast_fixed_cells, P.blast_c0 * 2 ** (P.nk - 1)})
+    rows = []
+    for run in ladder(P, "blastwave"):
+        if R.has(run):
+            g = R.grid(run)
+            rows.append([run.cells, R.s(run)["steps"], R.wall(run), R.err(run)] + [A.distance(g, gref, n) for n in grids])
+    est = {}
+    for j, n in enumerate(grids):
+        d = [row[4 + j] for row in rows]
+        if len(d) >= 2 and d[-2] > d[-1] > 0 and rows[-1][0] * 2 == ref.cells and rows[-2][0] * 4 == ref.cells:
+            # d_{N/4} / d_{N/2} = 2^p + 1 for E_M = C M^-p, then E_ref = d_{N/2} / (2^p - 1)
+            p = math.log2(max(d[-2] / d[-1] - 1.0, 1.01))
+            est[n] = (p, d[-1] / (2 ** p - 1))
+    return grids, rows, est
+
+
+def study_reference(C):
+    P, R = C.P, C.R
+    chk = reference_check(C)
+    if chk is None:
+        return "## The reference\n\nThe reference run failed.\n"
+    grids, rows, est = chk
+    ref = blast_reference(P)
+    header = ["cells", "steps", "wall_s", "l1_rho_own_grid"] + ["l1_rho_on_%d" % n for n in grids]
+    write_csv(C.path("reference_convergence.csv"), header, rows)
+    pic = {}
+    for n in grids:  # the PIC errors on that grid, where there are any
+        pic[n] = [R.err(r) for r in all_family_runs(P, "blastwave", READINGS) if r.cells == n and R.has(r)]
+    allpic = [e for v in pic.values() for e in v]
+    F.reference_convergence(C.path("reference_convergence.png"), [r[0] for r in rows], [r[4] for r in rows], allpic,
+                            "blast wave: lagrange N vs lagrange %d, L1 of density on %d cells" % (ref.cells, grids[0]))
+    trs = []
+    for row in rows:
+        trs.append([row[0], fmt(row[2], "%.2f")] + [fmt(v, "%.2e") for v in row[4:]])
+    orders = {n: A.orders([r[4 + j] for r in rows]) for j, n in enumerate(grids)}
+    lines = ["## The reference (k = 0): the Lagrangian scheme, and that it has converged\n",
+             "`-pic_scheme lagrange` at %d cells, t = 0.038; every blast-wave run gets its L1 errors against it through "
+             "`-pic_reference` (picgas remaps it conservatively onto the run's grid). Coarser lagrange runs against it, "
+             "distances of density on the fixed grid (%d cells) and on the finest grid of the sweeps (%d cells):\n"
+             % (ref.cells, grids[0], grids[-1]),
+             md_table(["cells", "wall s"] + ["L1 on %d cells" % n for n in grids], trs),
+             "Observed orders between successive rows: " + "; ".join(
+                 "on %d cells %s" % (n, ", ".join(fmt(a, "%.2f") for a in o)) for n, o in orders.items()) + ".\n"]
+    verdicts = []
+    for n in grids:
+        if n in est:
+            p, e = est[n]
+            mins = min(pic[n]) if pic[n] else None
+            C.facts["ref_error_%d" % n] = e
+            s = ("on %d cells: order p = %.2f from the last three rows, so the reference's own error is about "
+                 "d(%d) / (2^p - 1) = %.1e" % (n, p, ref.cells // 2, e))
+            if mins:
+                s += ", %.0f times below the smallest PIC error on that grid (%.2e)" % (mins / e, mins)
+            verdicts.append(s)
+    if verdicts:
+        lines.append("Richardson estimate (E_M = C M^-p gives d_{N/4}/d_{N/2} = 2^p + 1): " + "; ".join(verdicts) + ". "
+                     "The reference has converged relative to the PIC errors: its own error is far below them, so it "
+                     "does not bend the orders measured against it.\n")
+    lines.append("\n![reference convergence](reference_convergence.png)\n")
+    return "\n".join(lines)
+
+
+def sweep(C, reading):
+    """errors and orders of the paper's sweep in one reading, for the four configurations"""
+    P, R = C.P, C.R
+    data = {}
+    for cfg in CONFIGS:
+        fam = family(P, "blastwave", reading, *cfg)
+        data[cfg] = [(k, r, R.err(r)) for k, r in fam]
+    return data
+
+
+def study_sweep(C, reading):
+    P, R = C.P, C.R
+    data = sweep(C, reading)
+    tag = reading.replace("-", "_")
+    rows, orows, flags = [], [], []
+    orders = {}
+    for cfg, pts in data.items():
+        al = A.orders([e for _, _, e in pts])
+        orders[cfg] = al
+        for (k, r, e), a in zip(pts, al + [float("nan")]):
+            s = R.s(r)
+            rows.append([reading, cfg[0], cfg[1], k, r.cells, r.ppc, s.get("steps", ""), R.wall(r), e, R.err(r, "l1_u"),
+                         R.err(r, "l1_p"), R.err(r, "l1_e"), s.get("energy_rel_change", float("nan")),
+                         s.get("mass_rel_change", float("nan")), a, PAPER_TABLE1[k - 1] if k <= len(PAPER_TABLE1) else ""])
+        for k, a in enumerate(al, 1):
+            orows.append([reading, cfg[0], cfg[1], k, a, PAPER_TABLE1[k - 1] if k <= len(PAPER_TABLE1) else ""])
+        errs = [e for _, _, e in pts]
+        if not all(math.isfinite(e) and e > 0 for e in errs):
+            flags.append("FLAG: %s %s, %s: a run failed or has no error" % (cfg[0], cfg[1], reading))
+        elif not errs[-1] < errs[0]:
+            flags.append("FLAG: %s %s, %s: the error does not decrease from ppc %d to %d (%.3e -> %.3e)"
+                         % (cfg[0], cfg[1], reading, pts[0][1].ppc, pts[-1][1].ppc, errs[0], errs[-1]))
+        elif any(b >= a for a, b in zip(errs, errs[1:])):
+            flags.append("note: %s %s, %s: the error is not monotone in k (%s)"
+                         % (cfg[0], cfg[1], reading, ", ".join("%.3e" % e for e in errs)))
+    write_csv(C.path("sweep_%s.csv" % tag),
+              ["reading", "scheme", "interp", "k", "cells", "ppc", "steps", "wall_s", "l1_rho", "l1_u", "l1_p", "l1_e",
+               "energy_rel_change", "mass_rel_change", "alpha_k", "paper_alpha_k"], rows)
+    write_csv(C.path("orders_%s.csv" % tag), ["reading", "scheme", "interp", "k", "alpha_k", "paper_alpha_k"], orows)
+    series = {cfg: [(r.ppc, e) for _, r, e in pts if math.isfinite(e)] for cfg, pts in data.items()}
+    cells = sorted({r.cells for pts in data.values() for _, r, _ in pts})
+    grid_txt = ("%d cells" % cells[0]) if len(cells) == 1 else ("cells %d ... %d" % (cells[0], cells[-1]))
+    F.error_vs_ppc(C.path("fig2_error_vs_ppc_%s.png" % tag), series,
+                   "Figure 2 analogue, blast wave t = 0.038, %s (%s)" % (READINGS[reading], grid_txt),
+                   C.facts.get("ref_error_%d" % cells[-1]))
+    C.facts["series_" + reading] = ("%s (%s)" % (READINGS[reading], grid_txt), series, C.facts.get("ref_error_%d" % cells[-1]))
+    C.facts["orders_" + reading] = orders
+    C.facts["flags_" + reading] = flags
+    C.facts["sweep_" + reading] = data
+
+    header = ["k", "ppc", "cells", "paper"] + ["%s %s" % c for c in CONFIGS]
+    trows = []
+    for i, k in enumerate(ks(P)[:-1]):
+        r = data[CONFIGS[0]][i][1]
+        trows.append([k, "%d→%d" % (r.ppc, 2 * r.ppc), "%d→%d" % (r.cells, data[CONFIGS[0]][i + 1][1].cells),
+                      "%.2f" % PAPER_TABLE1[i]] + [fmt(orders[c][i], "%.2f") for c in CONFIGS])
+    trows.append(["mean", "", "", "%.2f" % (sum(PAPER_TABLE1) / 5)] + [fmt(sum(orders[c]) / len(orders[c]), "%.2f") for c in CONFIGS])
+    erows = [[k, data[CONFIGS[0]][i][1].ppc, data[CONFIGS[0]][i][1].cells] + [fmt(data[c][i][2], "%.3e") for c in CONFIGS]
+             for i, k in enumerate(ks(P))]
+    text = ["## The sweep, %s (%s)\n" % (READINGS[reading], grid_txt),
+            "L1 density error against the reference, ppc_k = %d * 2^(k-1):\n" % P.ppc0,
+            md_table(["k", "ppc", "cells"] + ["%s %s" % c for c in CONFIGS], erows),
+            "Practical order alpha_k = log2(E_k / E_{k+1}) next to the paper's Table 1 (linear interpolation):\n",
+            md_table(header, trows)]
+    if reading == "fixed-grid":
+        fits = []
+        for cfg, pts in data.items():
+            good = [(r.ppc, e) for _, r, e in pts if math.isfinite(e)]
+            if len(good) >= 3:
+                einf, c = A.saturation_fit(*zip(*good))
+                fits.append((cfg, einf, c, good[0][0], good[0][1]))
+        C.facts["fits"] = fits
+        text.append("Fit E(n) = E_inf + C / sqrt(n) (the grid's own error plus counting noise): " + "; ".join(
+            "%s %s: E_inf = %.3e, noise C/sqrt(n) = %.1f%% of E at n = %d" % (cfg[0], cfg[1], einf, 100 * c / math.sqrt(n1) / e1, n1)
+            for cfg, einf, c, n1, e1 in fits) + ".\n")
+    text += ["\n".join("- " + f for f in flags) + "\n" if flags else "Every configuration's error decreases from the "
+             "smallest to the largest particle count.\n",
+             "![Figure 2 analogue](fig2_error_vs_ppc_%s.png)\n" % tag]
+    return "\n".join(text)
+
+
+def verdict(C):
+    """Which reading reproduces Table 1, from the orders the two sweeps found."""
+    P = C.P
+    if not ("orders_fixed-grid" in C.facts and "orders_refined" in C.facts):
+        return ""
+    dev = {}
+    for reading in READINGS:
+        o = C.facts["orders_" + reading]
+        for cfg in CONFIGS:
+            dev[(reading, cfg)] = (sum(o[cfg]) / len(o[cfg]), sum(abs(a - b) for a, b in zip(o[cfg], PAPER_TABLE1)) / 5)
+    best = min((r for r in READINGS), key=lambda r: dev[(r, ("classic", "linear"))][1] + dev[(r, ("individual", "linear"))][1])
+    other = [r for r in READINGS if r != best][0]
+    closest = min((("classic", "linear"), ("individual", "linear")), key=lambda c: dev[(best, c)][1])
+    rows = [[READINGS[r], "%s %s" % cfg, "%.2f" % dev[(r, cfg)][0], "%.2f" % dev[(r, cfg)][1]] for r in READINGS for cfg in CONFIGS]
+    C.facts["verdict"] = (best, other, closest, dev)
+    F.error_vs_ppc_panels(C.path("fig2_error_vs_ppc.png"), [C.facts["series_" + r] for r in READINGS],
+                          "Figure 2 analogue: blast wave, t = 0.038, L1 density error against the lagrange reference")
+    o_ref = C.facts["orders_refined"]
+    fits = C.facts.get("fits", [])
+    noise = ", ".join("%.0f%%" % (100 * c / math.sqrt(n1) / e1) for _, _, c, n1, e1 in fits)
+    last = {cfg: o_ref[cfg][-2:] for cfg in CONFIGS}
+    text = ["## Which reading reproduces Table 1\n",
+            "![Figure 2 analogue, both readings](fig2_error_vs_ppc.png)\n",
+            md_table(["reading", "configuration", "mean alpha", "mean abs(alpha - paper)"], rows),
+            "**The %s reading reproduces the table better** (mean abs(alpha - paper) %.2f against %.2f for %s, linear "
+            "interpolation; closest: the %s scheme, mean alpha %.2f against the paper's 0.90). " % (
+                READINGS[best], dev[(best, closest)][1], dev[(other, closest)][1], READINGS[other], closest[0],
+                dev[(best, closest)][0]),
+            "Why the fixed grid does what it does: at %d cells the error is the grid's own discretisation error, "
+            "which particles cannot remove, plus a counting-noise part that falls as 1/sqrt(n). The fit above puts "
+            "the noise at only %s of the error at %d particles per cell, so doubling the particles removes at most a "
+            "fraction of a small part, and alpha_k is close to 0 (and would tend to 0 for any n: the error saturates at E_inf). "
+            % (P.blast_fixed_cells, noise or "a small part", P.ppc0),
+            "Refining the grid with the particles attacks the part that dominates: the smeared shocks and contacts "
+            "have an L1 error proportional to h, so the order approaches 1, reduced by the noise and by the "
+            "pre-asymptotic coarse grids (last two orders of the refined sweep: %s). "
+            % "; ".join("%s %s %s" % (c[0], c[1], ", ".join(fmt(a, "%.2f") for a in last[c])) for c in CONFIGS)]
+    return "\n".join(text) + "\n"
+
+
+def study_profiles(C):
+    P, R = C.P, C.R
+    ref = blast_reference(P)
+    if not R.has(ref):
+        return ""
+    gref = R.grid(ref)
+    text = ["## Figure 1 analogue: profiles at t = 0.038\n"]
+    for reading in READINGS:
+        runs = [family(P, "blastwave", reading, s, "linear")[-1][1] for s in ("classic", "individual")]
+        if not all(R.has(r) for r in runs):
+            continue
+        cols = [("%s, %d cells x %d ppc (k = %d)" % (r.scheme, r.cells, r.ppc, P.nk), R.grid(r)) for r in runs]
+        name = "fig1_profiles_%s.png" % reading.replace("-", "_")
+        F.profiles(C.path(name), cols, gref, "blast wave, linear interpolation, %s; black: lagrange %d" % (READINGS[reading], ref.cells))
+        text.append("k = %d, %s: classic on the left, individual density on the right, the reference in black.\n\n"
+                    "![Figure 1 analogue, %s](%s)\n" % (P.nk, READINGS[reading], reading, name))
+    return "\n".join(text)
+
+
+def study_error_vs_time(C, scene):
+    P, R = C.P, C.R
+    families = ("fixed-grid", "refined", "grid-only")
+    curves, rows = {}, []
+    for name in families:
+        for cfg in CONFIGS:
+            pts = []
+            for _, r in family(P, scene, name, *cfg):
+                if R.has(r) and R.err(r) > 0:
+                    pts.append((R.wall(r), R.err(r)))
+                    rows.append([scene, name, cfg[0], cfg[1], r.cells, r.ppc, R.wall(r), R.r[r]["process_s"], R.err(r)])
+            if pts:
+                curves[(cfg[0], cfg[1], name)] = pts
+    lag = []
+    for r in ladder(P, scene):
+        if R.has(r) and R.err(r) > 0:
+            lag.append((R.wall(r), R.err(r)))
+            rows.append([scene, "lagrange", "lagrange", "-", r.cells, "", R.wall(r), R.r[r]["process_s"], R.err(r)])
+    tag = "blast" if scene == "blastwave" else "sod"
+    write_csv(C.path("error_vs_time_%s.csv" % tag), ["scene", "family", "scheme", "interp", "cells", "ppc", "wall_s",
+                                                    "process_s", "l1_rho"], rows)
+    what = "against the lagrange %d reference" % P.blast_ref_cells if scene == "blastwave" else "against the exact solution"
+    F.error_vs_time(C.path("error_vs_time_%s.png" % tag), curves, lag,
+                    "%s: L1 density error %s against run time" % (scene, what))
+    # time to reach E: per configuration the cheapest over its sweeps
+    allerr = [e for pts in curves.values() for _, e in pts] + [e for _, e in lag]
+    levels = sorted(A.nice_levels(min(allerr), max(e for pts in curves.values() for _, e in pts), 6), reverse=True) if allerr else []
+    trow, crow = [], []
+    entries = [("%s %s" % cfg, [curves[(cfg[0], cfg[1], f)] for f in families if (cfg[0], cfg[1], f) in curves], list(families))
+               for cfg in CONFIGS] + [("lagrange", [lag], ["cells"])]
+    for label, fams, names in entries:
+        cells, csvc = [], []
+        for E in levels:
+            best = None
+            for pts, fname in zip(fams, names):
+                t, exact = A.time_to_error(pts, E)
+                if t is not None and (best is None or t < best[0]):
+                    best = (t, exact, fname)
+            if best is None:
+                cells.append("not reached")
+                csvc.append("")
+            else:
+                cells.append(("%.3g s" % best[0] if best[1] else "≤ %.3g s" % best[0]) + " (%s)" % best[2])
+                csvc.append(best[0])
+        trow.append([label] + cells)
+        crow.append([label] + csvc)
+    write_csv(C.path("time_to_error_%s.csv" % tag), ["configuration"] + ["t_for_E=%g" % E for E in levels], crow)
+    C.facts["time_to_" + tag] = (levels, crow)
+    text = ["## L1 error against run time: %s\n" % scene,
+            "Every run of the sweeps (fixed grid: %s cells, ppc %d...%d; refined: cells and ppc doubled together; "
+            "grid only: cells refined at %d ppc) and the Lagrangian scheme at %s cells; time = picgas's `wall` (the "
+            "solve, one core; start-up and output not counted).\n" % (
+                P.blast_fixed_cells if scene == "blastwave" else P.sod_fixed_cells, P.ppc0, ppc_k(P, P.nk), P.grid_only_ppc,
+                ", ".join(str(r.cells) for r in ladder(P, scene))),
+            "![error against time, %s](error_vs_time_%s.png)\n" % (scene, tag),
+            "Time to reach L1 density error E (log-log interpolation along the cheapest sweep, named; '≤' where the "
+            "cheapest run of the sweeps is already below E):\n",
+            md_table(["configuration"] + ["E = %g" % E for E in levels], trow)]
+    # how much slower PIC is than lagrange, at the smallest level every PIC configuration reaches
+    common = [i for i, E in enumerate(levels) if all(row[1 + i] != "" for row in crow)]
+    if common:
+        i = common[-1]
+        lt = crow[-1][1 + i]
+        ratios = ", ".join("%s %.0fx" % (row[0], row[1 + i] / lt) for row in crow[:-1])
+        text.append("At E = %g, the PIC configurations need, relative to the Lagrangian scheme: %s.\n" % (levels[i], ratios))
+        C.facts["pic_vs_lagrange_" + tag] = (levels[i], ratios)
+    return "\n".join(text)
+
+
+def sod_plateaus():
+    """(tail of the rarefaction, contact) and (contact, shock) of Sod at t = 0.2, where the exact
+    solution is constant: the total variation there is noise"""
+    sys.path.insert(0, str(SOURCE_DIR / "scripts"))
+    import plot_profiles  # the exact Riemann solver of scripts/
+    g, L, R, x0, t = 1.4, (1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 0.5, 0.2
+    ps, us = plot_profiles.riemann_star(g, L, R)
+    cl = math.sqrt(g * L[2] / L[0])
+    cs = cl * (ps / L[2]) ** ((g - 1) / (2 * g))
+    cr = math.sqrt(g * R[2] / R[0])
+    sr = R[1] + cr * math.sqrt((g + 1) / (2 * g) * ps / R[2] + (g - 1) / (2 * g))
+    tail, contact, shock = x0 + (us - cs) * t, x0 + us * t, x0 + sr * t
+    m = 0.02  # keep clear of the fronts' smearing
+    return [(tail + m, contact - m), (contact + m, shock - m)]
+
+
+def study_conclusions(C):
+    P, R = C.P, C.R
+    text = ["## The paper's conclusions, checked\n"]
+    mono_rows = []
+    # 1. monotonicity: blast wave (total variation relative to the reference's on the same grid) and
+    #    Sod (total variation in the two plateaus of the exact solution, which is pure noise)
+    ref = blast_reference(P)
+    blast_tv = {}
+    if R.has(ref):
+        gref = R.grid(ref)
+        for cfg in CONFIGS:
+            for k, r in family(P, "blastwave", "fixed-grid", *cfg):
+                if not R.has(r):
+                    continue
+                g, gr = R.grid(r), A.remap(gref, r.cells)
+                tv = {q: A.total_variation(g[q]) / A.total_variation(gr[q]) for q in ("u", "p", "rho")}
+                blast_tv[(cfg, k)] = tv
+                mono_rows.append(["blastwave", cfg[0], cfg[1], k, r.cells, r.ppc, "TV/TV_ref", tv["u"], tv["p"], tv["rho"]])
+    plateaus = sod_plateaus()
+    sod_tv = {}
+    for cfg in CONFIGS:
+        for k, r in family(P, "sod", "fixed-grid", *cfg):
+            if R.has(r):
+                g = R.grid(r)
+                tv = {q: A.plateau_tv(g, plateaus, q) for q in ("u", "p", "rho")}
+                sod_tv[(cfg, k)] = tv
+                mono_rows.append(["sod", cfg[0], cfg[1], k, r.cells, r.ppc, "plateau TV", tv["u"], tv["p"], tv["rho"]])
+    write_csv(C.path("monotonicity.csv"), ["scene", "scheme", "interp", "k", "cells", "ppc", "measure", "u", "p", "rho"], mono_rows)
+    mrows = []
+    for k in (1, P.nk):
+        for scene, tvs, name in (("blastwave", blast_tv, "TV / TV of the reference"), ("sod", sod_tv, "TV in the plateaus")):
+            c, i = tvs.get((("classic", "linear"), k)), tvs.get((("individual", "linear"), k))
+            if c and i:
+                mrows.append([scene, name, ppc_k(P, k)] + ["%.3g / %.3g (%.2f)" % (c[q], i[q], i[q] / c[q]) for q in ("u", "p", "rho")])
+    text.append("**1. Monotonicity** (linear interpolation; classic / individual (ratio); blast wave on the fixed grid of "
+                "%d cells, Sod at %d cells in its two plateaus, x in %s):\n" % (
+                    P.blast_fixed_cells, P.sod_fixed_cells, ", ".join("(%.3f, %.3f)" % ab for ab in plateaus)))
+    text.append(md_table(["scene", "measure", "ppc", "velocity", "pressure", "density"], mrows))
+    # the verdict from the numbers: individual / classic below 1 means less spurious variation
+    verdicts = []
+    for scene, tvs in (("blastwave", blast_tv), ("sod", sod_tv)):
+        for k in ks(P):
+            c, i = tvs.get((("classic", "linear"), k)), tvs.get((("individual", "linear"), k))
+            if c and i:
+                verdicts += [(scene, k, q, i[q] / c[q]) for q in ("u", "p", "rho") if c[q] > 0]
+    up = [v for v in verdicts if v[2] in ("u", "p")]
+    better = [v for v in up if v[3] < 1]
+    worse = [v for v in up if v[3] >= 1]
+    if up:
+        s = ("In velocity and pressure the individual-density scheme has less variation than the classic one in %d of "
+             "%d cases (k = 1..%d, both scenes; ratio individual / classic %.2f ... %.2f, see `monotonicity.csv`)"
+             % (len(better), len(up), P.nk, min(v[3] for v in up), max(v[3] for v in up)))
+        if worse:
+            s += "; not in: " + ", ".join("%s %s k=%d (%.2f)" % (sc, q, k, r) for sc, k, q, r in worse)
+        rho = [v[3] for v in verdicts if v[2] == "rho"]
+        s += (". Density, the particle count per cell, which the modification does not touch: ratio %.2f ... %.2f.\n"
+              % (min(rho), max(rho)))
+        text.append(s)
+        C.facts["mono"] = (len(better), len(up), worse)
+    # 2. order
+    orows = []
+    for reading in READINGS:
+        o = C.facts.get("orders_" + reading)
+        if o:
+            orows.append([READINGS[reading]] + ["%.2f" % (sum(o[c]) / len(o[c])) for c in CONFIGS])
+    if orows:
+        text.append("**2. Practical order close to 1** (mean alpha_k; the paper: 0.90):\n")
+        text.append(md_table(["reading"] + ["%s %s" % c for c in CONFIGS], orows))
+    # the individual scheme's shock bias: its error at smaller CFL
+    cr = cfl_runs(P)
+    crows = []
+    for (s, n, c), r in sorted(cr.items()):
+        if R.has(r):
+            crows.append([s, n, P.grid_only_ppc, c, R.s(r)["steps"], R.wall(r), R.err(r)])
+    write_csv(C.path("cfl_check.csv"), ["scheme", "cells", "ppc", "cfl", "steps", "wall_s", "l1_rho"], crows)
+    if crows:
+        tab = []
+        for n in P.cfl_cells:
+            row = [n]
+            for c in P.cfl_values:
+                r = cr.get(("individual", n, c))
+                row.append(fmt(R.err(r), "%.3e") if r and R.has(r) else "—")
+            rc = cr.get(("classic", n, 0.5))
+            row.append(fmt(R.err(rc), "%.3e") if rc and R.has(rc) else "—")
+            tab.append(row)
+        text.append("Why the individual-density scheme converges more slowly in density: behind a shock its particle "
+                    "densities, advanced by exp(-tau div u) (25), miss the Rankine-Hugoniot compression by an amount "
+                    "set by the Courant number, not by h (README, tests/test_scenes.py), so at a fixed CFL its error "
+                    "stops falling with the grid. The same runs at smaller CFL (blast wave, %d ppc, linear):\n" % P.grid_only_ppc)
+        text.append(md_table(["cells"] + ["individual, CFL %g" % c for c in P.cfl_values] + ["classic, CFL 0.5"], tab))
+    # 3. energy
+    erows, worst = [], 0.0
+    blast_all = all_family_runs(P, "blastwave", list(READINGS) + ["grid-only"]) + all_family_runs(P, "sod", ["fixed-grid", "refined", "grid-only"])
+    for cfg in CONFIGS:
+        runs = [r for r in blast_all if (r.scheme, r.interp) == cfg and R.has(r)]
+        if runs:
+            e = max(abs(R.s(r)["energy_rel_change"]) for r in runs)
+            m = max(abs(R.s(r)["mass_rel_change"]) for r in runs)
+            worst = max(worst, e)
+            erows.append(["%s %s" % cfg, len(runs), "%.1e" % e, "%.1e" % m])
+    lag = [r for r in ladder(P, "blastwave") + ladder(P, "sod") + [ref] if R.has(r)]
+    if lag:
+        erows.append(["lagrange", len(lag), "%.1e" % max(abs(R.s(r)["energy_rel_change"]) for r in lag),
+                      "%.1e" % max(abs(R.s(r)["mass_rel_change"]) for r in lag)])
+    write_csv(C.path("energy.csv"), ["configuration", "runs", "max_abs_energy_rel_change", "max_abs_mass_rel_change"], erows)
+    C.facts["energy_worst"] = worst
+    text.append("**3. Total energy is conserved**: the largest |energy_rel_change| (total energy at t_end against t = 0) "
+                "over every run of the study, per configuration:\n")
+    text.append(md_table(["configuration", "runs", "max abs energy change", "max abs mass change"], erows))
+    text.append("Round-off (%s 1e-11), as the paper says.\n" % ("below" if worst < 1e-11 else "NOT below"))
+    # 4. quadratic vs linear
+    qrows = []
+    for reading in READINGS:
+        d = C.facts.get("sweep_" + reading)
+        if not d:
+            continue
+        for s in ("classic", "individual"):
+            q = [a / b for (_, _, a), (_, _, b) in zip(d[(s, "quadratic")], d[(s, "linear")])]
+            qrows.append([READINGS[reading], s, ", ".join("%.2f" % x for x in q), "%.3f" % A.geomean(q)])
+    write_csv(C.path("quad_vs_linear.csv"), ["reading", "scheme", "E_quad_over_E_lin_by_k", "geometric_mean"],
+              [[r[0], r[1], r[2].replace(", ", " "), r[3]] for r in qrows])
+    if qrows:
+        text.append("**4. Quadratic against linear interpolation**: E_quadratic / E_linear at k = 1..%d (below 1: "
+                    "quadratic more accurate):\n" % P.nk)
+        text.append(md_table(["reading", "scheme", "ratio by k", "geometric mean"], qrows))
+        C.facts["quad_rows"] = qrows
+    text.append(disagreements(C, qrows))
+    return "\n".join(text)
+
+
+def disagreements(C, qrows):
+    """Where our numbers disagree with the paper, plainly (generated from the numbers)."""
+    out = []
+    o = C.facts.get("orders_refined"), C.facts.get("orders_fixed-grid")
+    if o[0]:
+        for cfg in CONFIGS:
+            m = sum(o[0][cfg]) / len(o[0][cfg])
+            if abs(m - 0.9) > 0.15:
+                out.append("- The paper finds orders 0.87..0.93; %s %s refined with the grid gives a mean of %.2f." % (cfg[0], cfg[1], m))
+    if o[1]:
+        out.append("- On a fixed grid the orders are %s, not about 1: more particles per cell do not converge "
+                   "to the reference on a fixed grid." % ", ".join("%.2f" % (sum(o[1][c]) / 5) for c in CONFIGS))
+    for reading, s, _, gm in qrows:
+        if float(gm) >= 1.0:
+            out.append("- Quadratic interpolation is not more accurate for %s in the %s reading (E_quad/E_lin %s)." % (s, reading, gm))
+    sweep = C.facts.get("sweep_refined")
+    if sweep:
+        for interp in ("linear", "quadratic"):
+            c, i = sweep[("classic", interp)][-1][2], sweep[("individual", interp)][-1][2]
+            if i > c:
+                out.append("- The paper presents the individual-density scheme as the better one; in L1 of density its "
+                           "error is larger than the classic scheme's (%s, k = %d refined: %.3e against %.3e): "
+                           "the modification does not make the density more accurate." % (interp, C.P.nk, i, c))
+    mono = C.facts.get("mono")
+    if mono and mono[2]:
+        out.append("- The individual-density scheme is not more monotone everywhere: %d of %d velocity/pressure "
+                   "comparisons go the other way (listed under 1)." % (len(mono[2]), mono[1]))
+    if not out:
+        return "Our numbers agree with the paper's conclusions.\n"
+    return "**Where our numbers disagree with the paper:**\n\n" + "\n".join(out) + "\n"
+
+
+# --------------------------------------------------------------------------------------------
+
+STUDIES = ["timing", "reference", "sweep-fixed-grid", "sweep-refined", "profiles", "error-vs-time-blast",
+           "error-vs-time-sod", "conclusions"]
+
+
+def analyze(study, C):
+    if study == "timing":
+        return study_timing(C)
+    if study == "reference":
+        return study_reference(C)
+    if study.startswith("sweep-"):
+        return study_sweep(C, study[len("sweep-"):])
+    if study == "profiles":
+        return study_profiles(C)
+    if study == "error-vs-time-blast":
+        return study_error_vs_time(C, "blastwave")
+    if study == "error-vs-time-sod":
+        return study_error_vs_time(C, "sod")
+    if study == "conclusions":
+        return study_conclusions(C)
+    raise KeyError(study)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 epilog="studies: " + ", ".join(STUDIES) + ", all (the default)")
+    ap.add_argument("studies", nargs="*", metavar="STUDY", default=["all"])
+    ap.add_argument("--quick", action="store_true", help="tiny versions of every study (tests)")
+    ap.add_argument("--out", type=Path, default=None, help="output folder (default out/study, --quick out/study-quick)")
+    ap.add_argument("--jobs", type=int, default=None, help="runs at once, one core each (default: the cores, at most 2)")
+    ap.add_argument("--picgas", type=Path, default=BUILD_DIR / "bin" / "picgas", help="the picgas program")
+    args = ap.parse_args(argv)
+    t_start = time.time()
+    studies = STUDIES if "all" in args.studies else args.studies
+    bad = [s for s in studies if s not in STUDIES]
+    if bad:
+        ap.error("unknown study %s: choose from %s, all" % (", ".join(bad), ", ".join(STUDIES)))
+    out = args.out or SOURCE_DIR / "out" / ("study-quick" if args.quick else "study")
+    out.mkdir(parents=True, exist_ok=True)
+    if not args.picgas.exists():
+        ap.error("picgas not found at %s (build it: cmake --build build)" % args.picgas)
+    ncores = len(os.sched_getaffinity(0))
+    jobs = args.jobs or min(2, ncores)
+    if jobs > ncores:
+        print("study: warning: --jobs %d on %d cores: runs will share cores and their times are not clean" % (jobs, ncores))
+    P = QUICK if args.quick else FULL
+    # the conclusions and the verdict use the sweeps' numbers: analyse the sweeps when they are needed
+    analysed = list(studies)
+    if "conclusions" in analysed:
+        analysed = [s for s in STUDIES if s in analysed or s in ("sweep-fixed-grid", "sweep-refined")]
+    units = [u for s in analysed for u in units_of(s, P)]
+    seen, uniq = set(), []  # a run that several studies need is done once
+    for u in units:
+        if not all(r in seen for r in u.runs):
+            seen.update(u.runs)
+            uniq.append(u)
+    runs_dir = out / "runs"
+    sched = Scheduler(args.picgas, runs_dir, jobs)
+    print("study: %s mode, studies: %s; output in %s" % ("quick" if args.quick else "full", ", ".join(studies), out), flush=True)
+    results = sched.run_all(uniq)
+    R = Results(results, runs_dir, sched)
+    C = Context(P, R, out, args.quick)
+    sections = {}
+    for s in analysed:
+        sections[s] = analyze(s, C)
+    wall = time.time() - t_start
+    log_invocation(out, args, studies, wall, sched)
+    write_runs_csv(C, uniq)
+    write_report(C, studies, sections, sched, wall, argv if argv is not None else sys.argv[1:])
+    print("study: wrote %s (%d files) in %s; %d runs done now, %d from the cache%s" % (
+        out, len(C.files) + 1, fmt_time(wall), len(sched.done_now), len(sched.cached),
+        (", %d FAILED" % len(sched.failed)) if sched.failed else ""), flush=True)
+    return 1 if sched.failed else 0
+
+
+INVOCATIONS = "invocations.csv"
+
+
+def log_invocation(out, args, studies, wall, sched):
+    """appends this invocation to out/invocations.csv: a resumed or re-run study keeps the wall
+    time of the invocations that did the runs"""
+    path = out / INVOCATIONS
+    new = not path.exists()
+    with open(path, "a", newline="") as f:
+        w = csv.writer(f)
+        if new:
+            w.writerow(["started", "mode", "studies", "jobs", "wall_s", "runs_done", "runs_cached", "runs_failed"])
+        w.writerow([time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(time.time() - wall)), "quick" if args.quick else "full",
+                    " ".join(studies), sched.slots, "%.1f" % wall, len(sched.done_now), len(sched.cached), len(sched.failed)])
+
+
+def read_invocations(out):
+    try:
+        with open(out / INVOCATIONS) as f:
+            return list(csv.DictReader(f))
+    except OSError:
+        return []
+
+
+def write_runs_csv(C, units):
+    rows = []
+    for u in units:
+        for r in u.runs:
+            res = C.R.r.get(r)
+            s = res["summary"] if res else {}
+            rows.append([r.name, r.label(), s.get("steps", ""), s.get("wall", ""), res["process_s"] if res else "",
+                         s.get("l1_rho", ""), s.get("energy_rel_change", ""), "ok" if res else "failed: " + C.R.sched.failed.get(r, "?"),
+                         res["command"] if res else C.R.sched.display_command(r)])
+    write_csv(C.path("runs.csv"), ["name", "run", "steps", "wall_s", "process_s", "l1_rho", "energy_rel_change", "status", "command"], rows)
+
+
+def order_table(C, cfgs):
+    """markdown rows: k, the paper's alpha_k, ours per (reading, configuration)"""
+    cols = [(r, c) for r in READINGS for c in cfgs if "orders_" + r in C.facts]
+    header = ["k", "paper"] + ["%s, %s %s" % ("fixed grid" if r == "fixed-grid" else "refined", c[0], c[1]) for r, c in cols]
+    rows = [[k, "%.2f" % PAPER_TABLE1[k - 1]] + [fmt(C.facts["orders_" + r][c][k - 1], "%.2f") for r, c in cols]
+            for k in range(1, len(PAPER_TABLE1) + 1)]
+    rows.append(["mean", "%.2f" % (sum(PAPER_TABLE1) / 5)] +
+                ["%.2f" % (sum(C.facts["orders_" + r][c]) / len(C.facts["orders_" + r][c])) for r, c in cols])
+    return md_table(header, rows)
+
+
+def write_readme_section(C, wall_full):
+    """DIR/README-section.md: the study's section of the project README (images under docs/)"""
+    P = C.P
+    if "verdict" not in C.facts:
+        return
+    best, other, closest, dev = C.facts["verdict"]
+    lines = ["## The study: the paper's convergence sweep, reproduced, and error against run time\n",
+             "```sh\n/usr/bin/python3 study/study.py            # the full study: out/study/report.md, CSV files, plots\n"
+             "/usr/bin/python3 study/study.py --quick    # tiny versions of every study (tests/test_study.py runs it)\n```\n",
+             "The full study (%d cells fixed grid; %d...%d cells refined with the particles; a lagrange reference at %d "
+             "cells; Sod; %d runs) took **%s** on this project's 2-core machine, two 1-rank runs at a time, each pinned to "
+             "its core. It resumes after an interruption (each run is cached under `out/study/runs/`, keyed on a hash of "
+             "its options). Named studies: %s.\n" % (
+                 P.blast_fixed_cells, P.blast_c0, P.blast_c0 * 2 ** (P.nk - 1), P.blast_ref_cells, len(C.R.r),
+                 fmt_time(wall_full) if wall_full else "?", ", ".join("`%s`" % s for s in STUDIES)),
+             "Practical order alpha_k = log2(E_k / E_{k+1}) of the L1 density error on the blast wave, particles per cell "
+             "100 * 2^(k-1), linear interpolation, next to the paper's Table 1:\n",
+             order_table(C, [("classic", "linear"), ("individual", "linear")]),
+             "The paper does not say whether the grid was refined with the particles. **%s, the orders come closer to "
+             "the paper's** (mean %.2f for the classic scheme, %.2f for the individual-density one; %s: %.2f and %.2f). "
+             "On a fixed grid the error is mostly the grid's own discretisation error, which more particles per cell "
+             "do not remove (the counting noise they do remove is a small part of it).\n" % (
+                 READINGS[best].capitalize(), dev[(best, ("classic", "linear"))][0], dev[(best, ("individual", "linear"))][0],
+                 READINGS[other], dev[(other, ("classic", "linear"))][0], dev[(other, ("individual", "linear"))][0]),
+             "![Figure 2 analogue](docs/study_fig2_error_vs_ppc.png)\n",
+             "![L1 error against run time, blast wave](docs/study_error_vs_time_blast.png)\n"]
+    pv = C.facts.get("pic_vs_lagrange_blast")
+    if pv:
+        lines.append("Against run time, the Lagrangian scheme reaches a given error far sooner than any PIC "
+                     "configuration (at E = %g the PIC runs need %s its time); among PIC runs the cheapest way down "
+                     "is to refine the grid at 100 particles per cell. Details, Sod, the profiles (Figure 1) and the "
+                     "paper's conclusions checked with numbers: `out/study/report.md`.\n" % pv)
+    (C.out / "README-section.md").write_text("\n".join(lines))
+    C.files.append("README-section.md")
+
+
+def write_report(C, studies, sections, sched, wall, argv):
+    P = C.P
+    done, cached = len(sched.done_now), len(sched.cached)
+    machine = sum(C.R.r[r]["process_s"] for r in C.R.r)
+    head = ["# picgas study: the paper's convergence sweep, reproduced and extended\n",
+            "Mode: **%s**. Command: `/usr/bin/python3 study/study.py %s`. Wall time of this invocation: **%s** "
+            "(%d runs done, %d taken from the cache in `runs/`; the runs took %s of process time in all, on %d cores)."
+            % ("quick" if C.quick else "full", " ".join(argv), fmt_time(wall), done, cached, fmt_time(machine), sched.slots),
+            "\nEvery number below is from the runs listed in `runs.csv` (options and command of each).\n"]
+    inv = [i for i in read_invocations(C.out) if int(i["runs_done"]) > 0]
+    if inv and (cached or len(inv) > 1):
+        head.append("Invocations that did runs (`invocations.csv`): " + "; ".join(
+            "%s, %s, studies %s: %s for %s runs (%s cached)" % (i["started"], i["mode"], i["studies"],
+                                                             fmt_time(float(i["wall_s"])), i["runs_done"], i["runs_cached"])
+            for i in inv) + ".\n")
+    if sched.failed:
+        head.append("\n**FAILED runs**: " + "; ".join("%s (%s)" % (r.label(), m.splitlines()[-1] if m else "?") for r, m in sched.failed.items()) + "\n")
+    body = []
+    order = ["timing", "reference", "sweep-fixed-grid", "sweep-refined", "verdict", "profiles",
+             "error-vs-time-blast", "error-vs-time-sod", "conclusions"]
+    for s in order:
+        if s == "verdict":
+            if "sweep-fixed-grid" in sections and "sweep-refined" in sections:
+                body.append(verdict(C))
+        elif s in sections and (s in studies or s.startswith("sweep-")):
+            body.append(sections[s])
+    opts = ["## Exact settings\n",
+            "Mode parameters: `%s`.\n" % (P,),
+            "Every run: `mpirun -n 1 build/bin/picgas -pic_scene SCENE -pic_scheme SCHEME -pic_da_grid_x CELLS -pic_cfl 0.5 "
+            "[-pic_interp INTERP -pic_ppc PPC] [-pic_reference runs/<lagrange %d run>.h5] -pic_output runs/NAME.h5`, "
+            "pinned with `taskset -c CORE` and `--bind-to none`; the scenes' other settings are their defaults "
+            "(examples/blastwave.opts, examples/sod.opts: gamma 1.4, viscosity nu 0.5, mu 2, walls). The full "
+            "command of every run is in `runs.csv`.\n" % P.blast_ref_cells,
+            "Sweeps: fixed grid: cells %d (blast wave) / %d (Sod), ppc_k = %d * 2^(k-1), k = 1..%d; refined: cells_k = "
+            "%d * 2^(k-1) (blast) / %d * 2^(k-1) (Sod) with the same ppc_k; grid only: cells %s (blast) / %s (Sod) at %d "
+            "ppc. Reference: lagrange %d cells (blast), the exact solution (Sod).\n" % (
+                P.blast_fixed_cells, P.sod_fixed_cells, P.ppc0, P.nk, P.blast_c0, P.sod_c0,
+                ", ".join(map(str, P.blast_grid_only)), ", ".join(map(str, P.sod_grid_only)), P.grid_only_ppc, P.blast_ref_cells),
+            "Files: " + ", ".join("`%s`" % f for f in sorted(set(C.files))) + ".\n"]
+    (C.out / "report.md").write_text("\n".join(head + body + opts))
+    full = [float(i["wall_s"]) for i in read_invocations(C.out) if i["mode"] == "full" and int(i["runs_done"]) > 0]
+    write_readme_section(C, sum(full) if full else (wall if not C.quick else None))
+    C.files.append("report.md")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

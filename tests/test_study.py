@@ -1,0 +1,155 @@
+"""The study driver (study/study.py) in its --quick mode: it runs every study at tiny sizes and
+writes its CSV files, plots and report; checked here: the files, the sweep's rows, finite and
+positive errors that fall with the particle count (or are flagged in the report), orders in a
+sane range, energy conservation, the paper's Table 1 in the report, and the study's own remap
+against picgas's -pic_reference errors."""
+import csv
+import math
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import pytest
+
+from conftest import BINARY, MPI_ENV, SOURCE_DIR
+
+STUDY = SOURCE_DIR / "study" / "study.py"
+TIMEOUT = 300  # --quick takes about a minute on the project's 2-core machine
+
+CSVS = ["timing", "reference_convergence", "sweep_fixed_grid", "sweep_refined", "orders_fixed_grid", "orders_refined",
+        "error_vs_time_blast", "error_vs_time_sod", "time_to_error_blast", "time_to_error_sod", "monotonicity",
+        "energy", "quad_vs_linear", "cfl_check", "runs"]
+PNGS = ["reference_convergence", "fig2_error_vs_ppc_fixed_grid", "fig2_error_vs_ppc_refined", "fig1_profiles_refined",
+        "fig1_profiles_fixed_grid", "error_vs_time_blast", "error_vs_time_sod"]
+CONFIGS = {("classic", "linear"), ("classic", "quadratic"), ("individual", "linear"), ("individual", "quadratic")}
+READINGS = {"fixed_grid": "fixed-grid", "refined": "refined"}
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    out = tmp_path_factory.mktemp("study")
+    env = dict(os.environ)
+    env.update(MPI_ENV)
+    t0 = time.time()
+    p = subprocess.run([sys.executable, str(STUDY), "--quick", "--out", str(out), "--picgas", str(BINARY)],
+                       env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                       text=True, timeout=TIMEOUT)
+    assert p.returncode == 0, "study.py --quick failed (%d):\n%s" % (p.returncode, p.stdout[-4000:])
+    return out, p.stdout, time.time() - t0
+
+
+def read(out, name):
+    with open(out / (name + ".csv")) as f:
+        return list(csv.DictReader(f))
+
+
+def test_files_exist(study):
+    out, log, _ = study
+    for name in [c + ".csv" for c in CSVS] + [p + ".png" for p in PNGS] + ["report.md"]:
+        assert (out / name).is_file() and (out / name).stat().st_size > 0, "missing or empty: %s" % name
+    assert "left" in log and "elapsed" in log  # the progress lines with the estimate of the time left
+
+
+def test_sweep_rows_and_errors(study):
+    out, _, _ = study
+    report = (out / "report.md").read_text()
+    for tag, reading in READINGS.items():
+        rows = read(out, "sweep_" + tag)
+        got = {(r["scheme"], r["interp"], int(r["k"])) for r in rows}
+        assert len(rows) == 24 and got == {(s, i, k) for s, i in CONFIGS for k in range(1, 7)}, got
+        for r in rows:
+            e = float(r["l1_rho"])
+            assert math.isfinite(e) and e > 0, r
+            assert int(r["ppc"]) == 25 * 2 ** (int(r["k"]) - 1)
+        if reading == "fixed-grid":
+            assert {int(r["cells"]) for r in rows} == {100}
+        else:
+            assert [int(r["cells"]) for r in rows if (r["scheme"], r["interp"]) == ("classic", "linear")] == [10 * 2 ** k for k in range(6)]
+        for s, i in CONFIGS:
+            e = [float(r["l1_rho"]) for r in sorted(rows, key=lambda r: int(r["k"])) if (r["scheme"], r["interp"]) == (s, i)]
+            assert e[-1] < e[0] or "FLAG: %s %s, %s" % (s, i, reading) in report, (s, i, reading, e)
+
+
+def test_other_errors_finite_positive(study):
+    out, _, _ = study
+    for name in ("error_vs_time_blast", "error_vs_time_sod"):
+        rows = read(out, name)
+        assert rows
+        for r in rows:
+            assert math.isfinite(float(r["l1_rho"])) and float(r["l1_rho"]) > 0 and float(r["wall_s"]) > 0, r
+    rows = read(out, "reference_convergence")
+    assert len(rows) >= 3
+    for r in rows:
+        for k, v in r.items():
+            if k.startswith("l1_"):
+                assert math.isfinite(float(v)) and float(v) > 0, r
+
+
+def test_orders_sane(study):
+    out, _, _ = study
+    allk = []
+    for tag in READINGS:
+        rows = read(out, "orders_" + tag)
+        assert len(rows) == 20
+        a = [float(r["alpha_k"]) for r in rows]
+        assert all(-0.5 < x < 2.5 for x in a), (tag, a)
+        allk += a
+    assert sum(allk) / len(allk) > 0
+    refined = [float(r["alpha_k"]) for r in read(out, "orders_refined")]
+    assert sum(refined) / len(refined) > 0.1  # refining the grid converges, even at these sizes
+
+
+def test_energy_conserved(study):
+    out, _, _ = study
+    rows = read(out, "energy")
+    assert {r["configuration"] for r in rows} >= {"%s %s" % c for c in CONFIGS} | {"lagrange"}
+    for r in rows:
+        assert float(r["max_abs_energy_rel_change"]) < 1e-11, r
+        assert float(r["max_abs_mass_rel_change"]) == 0.0, r
+    for tag in READINGS:
+        for r in read(out, "sweep_" + tag):
+            assert abs(float(r["energy_rel_change"])) < 1e-11, r
+
+
+def test_report_has_the_paper_table(study):
+    out, _, _ = study
+    report = (out / "report.md").read_text()
+    for v in ("0.92", "0.93", "0.87", "0.91", "0.89"):
+        assert v in report
+    for section in ("Which reading reproduces Table 1", "Figure 1 analogue", "L1 error against run time: blastwave",
+                    "L1 error against run time: sod", "conclusions, checked", "Exact settings"):
+        assert section in report, section
+    for png in PNGS:
+        assert "(%s.png)" % png in report, png
+
+
+def test_remap_matches_picgas(study):
+    """the study's own remap (reference convergence, monotonicity) gives picgas's l1_rho"""
+    sys.path.insert(0, str(SOURCE_DIR / "study"))
+    import analysis
+    import study as S
+    out, _, _ = study
+    runs = out / "runs"
+    ref = S.blast_reference(S.QUICK)
+    for _, run in S.family(S.QUICK, "blastwave", "refined", "classic", "linear")[1:4]:
+        g = analysis.read_grid(run.h5(runs))
+        mine = analysis.l1(g, analysis.remap(analysis.read_grid(ref.h5(runs)), run.cells))
+        theirs = json.loads(run.json(runs).read_text())["summary"]["l1_rho"]
+        assert abs(mine - theirs) <= 1e-6 * theirs, (run.cells, mine, theirs)
+
+
+def test_resume_uses_the_cache(study, tmp_path):
+    """a second invocation (here into a copy of the cache) finds every run there and does none"""
+    out, _, _ = study
+    shutil.copytree(out / "runs", tmp_path / "runs")
+    env = dict(os.environ)
+    env.update(MPI_ENV)
+    p = subprocess.run([sys.executable, str(STUDY), "--quick", "--out", str(tmp_path), "--picgas", str(BINARY), "sweep-fixed-grid"],
+                       env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                       text=True, timeout=120)
+    assert p.returncode == 0, p.stdout
+    assert "0 runs done now" in p.stdout, p.stdout
+    assert (tmp_path / "sweep_fixed_grid.csv").stat().st_size > 0
