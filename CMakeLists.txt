@@ -27,6 +27,7 @@ add_library(picgas
   src/particles.c
   src/tspic.c
   src/io.c
+  src/checkpoint.c
   src/riemann.c
   src/reference.c
   src/lagrange.c

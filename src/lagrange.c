@@ -360,7 +360,7 @@ PetscErrorCode PICLagrangeStep(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *
       if (e >= 0 && dx > 0) {
         const PetscReal rho = z[LF_M] / dx, p = gm1 * rho * e, c = PetscSqrtReal(gam * p / rho);
         P = p + Viscosity(nu, mu, rho, c, D);
-      } else if (lbad == PETSC_MAX_INT) lbad = i;
+      } else if (lbad == PETSC_MAX_INT) lbad = i * PIC_BAD_N + (PetscIsInfOrNanReal(e) ? PIC_BAD_ENERGY_NAN : (e >= 0 ? PIC_BAD_DENSITY : PIC_BAD_ENERGY_NEGATIVE));
       g[(i - xs) * LF_N + LF_PH] = P;
     }
     PetscCall(VecRestoreArray(lag->G, &g));
@@ -383,12 +383,14 @@ PetscErrorCode PICLagrangeStep(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *
   for (PetscInt k = 1; k <= xm; k++) {
     const PetscReal *z = &LL(xs - 1 + k, 0);
     e1[k - 1]          = z[LF_E] - tau * z[pf] * (vb[k] - vb[k - 1]) / z[LF_M];
-    if (!(e1[k - 1] >= 0 && X1[k] - X1[k - 1] > 0) && lbad == PETSC_MAX_INT) lbad = xs - 1 + k;
+    /* the zone and what failed there in one integer: zone * PIC_BAD_N + PIC_BAD_* */
+    if (!(e1[k - 1] >= 0 && X1[k] - X1[k - 1] > 0) && lbad == PETSC_MAX_INT) lbad = (xs - 1 + k) * PIC_BAD_N + (PetscIsInfOrNanReal(e1[k - 1]) ? PIC_BAD_ENERGY_NAN : (e1[k - 1] >= 0 ? PIC_BAD_DENSITY : PIC_BAD_ENERGY_NEGATIVE));
   }
   PetscCall(VecRestoreArray(lag->L, &l));
   PetscCall(MPIU_Allreduce(&lbad, &gbad, 1, MPIU_INT, MPI_MIN, PetscObjectComm((PetscObject)pic)));
   *ok = (PetscBool)(gbad == PETSC_MAX_INT);
-  if (bad) *bad = *ok ? -1 : gbad;
+  if (bad) *bad = *ok ? -1 : gbad / PIC_BAD_N;
+  pic->badwhat = *ok ? 0 : gbad % PIC_BAD_N;
   if (*ok) {
     PetscCall(VecGetArray(lag->G, &g));
     for (PetscInt k = 1; k <= xm; k++) {
@@ -610,5 +612,41 @@ PetscErrorCode PICLagrangeDestroy(PIC pic)
   PetscCall(PetscFree4(lag->X1, lag->v1, lag->vb, lag->e1));
   PetscCall(PetscFree(lag->all));
   PetscCall(PetscFree(pic->lag));
+  PetscFunctionReturn(0);
+}
+
+/* The zones in a checkpoint (checkpoint.c): the global zone vector with its dof, and rank 0's
+   left boundary node, which no zone vector holds */
+PetscInt PICLagrangeZoneDof(void)
+{
+  return LF_N;
+}
+
+PetscErrorCode PICLagrangeGetZones(PIC pic, Vec *G, PetscReal *xl, PetscReal *vl)
+{
+  PICLag   *lag = (PICLag *)pic->lag;
+  PetscReal b[2];
+
+  PetscFunctionBegin;
+  *G   = lag->G;
+  b[0] = lag->XL;
+  b[1] = lag->VL;
+  PetscCallMPI(MPI_Bcast(b, 2, MPIU_REAL, 0, PetscObjectComm((PetscObject)pic)));
+  if (xl) *xl = b[0];
+  if (vl) *vl = b[1];
+  PetscFunctionReturn(0);
+}
+
+/* after the zone vector has been loaded: the left boundary node and the ghost zones */
+PetscErrorCode PICLagrangeZonesLoaded(PIC pic, PetscReal xl, PetscReal vl)
+{
+  PICLag *lag = (PICLag *)pic->lag;
+
+  PetscFunctionBegin;
+  if (pic->xs == 0 && !lag->periodic) {
+    lag->XL = xl;
+    lag->VL = vl;
+  }
+  PetscCall(ZonesToLocal(pic, lag));
   PetscFunctionReturn(0);
 }

@@ -48,6 +48,28 @@ static PetscErrorCode RestoreFields(PIC pic, PICFields *f)
   PetscFunctionReturn(0);
 }
 
+/* The swarm with the fields the scheme needs (x m u e, and rho for the individual scheme), no
+   particles yet: PICParticlesCreate() fills it from the scene, a restart from a checkpoint. */
+PetscErrorCode PICParticlesCreateSwarm(PIC pic)
+{
+  MPI_Comm comm = PetscObjectComm((PetscObject)pic);
+
+  PetscFunctionBegin;
+  PetscCall(DMCreate(comm, &pic->sw));
+  PetscCall(PetscObjectSetName((PetscObject)pic->sw, "particles"));
+  PetscCall(DMSetType(pic->sw, DMSWARM));
+  PetscCall(DMSetDimension(pic->sw, 1));
+  PetscCall(DMSwarmSetType(pic->sw, DMSWARM_BASIC));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, DMSwarmPICField_coor, 1, PETSC_REAL));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_M, 1, PETSC_REAL));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_U, 1, PETSC_REAL));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_E, 1, PETSC_REAL));
+  /* the classic scheme needs no particle density */
+  if (pic->scheme == PIC_SCHEME_INDIVIDUAL) PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_RHO, 1, PETSC_REAL));
+  PetscCall(DMSwarmFinalizeFieldRegister(pic->sw));
+  PetscFunctionReturn(0);
+}
+
 /* Create the swarm with the fields the scheme needs, and ppc particles per owned cell, evenly
    spaced, carrying the scene's initial state at their positions. Cells where the scene's
    density is zero get no particles (vacuum). */
@@ -61,18 +83,7 @@ PetscErrorCode PICParticlesCreate(PIC pic)
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &r));
-  PetscCall(DMCreate(comm, &pic->sw));
-  PetscCall(PetscObjectSetName((PetscObject)pic->sw, "particles"));
-  PetscCall(DMSetType(pic->sw, DMSWARM));
-  PetscCall(DMSetDimension(pic->sw, 1));
-  PetscCall(DMSwarmSetType(pic->sw, DMSWARM_BASIC));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, DMSwarmPICField_coor, 1, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_M, 1, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_U, 1, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_E, 1, PETSC_REAL));
-  /* the classic scheme needs no particle density */
-  if (pic->scheme == PIC_SCHEME_INDIVIDUAL) PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_RHO, 1, PETSC_REAL));
-  PetscCall(DMSwarmFinalizeFieldRegister(pic->sw));
+  PetscCall(PICParticlesCreateSwarm(pic));
 
   PetscCall(PetscMalloc4(nmax, &x, nmax, &rho, nmax, &u, nmax, &e));
   for (PetscInt i = 0; i < pic->xm; i++)

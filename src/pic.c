@@ -2,6 +2,7 @@
 #include "picimpl.h"
 #include <petsc/private/tsimpl.h>
 #include <errno.h>
+#include <signal.h>
 
 PetscClassId      PIC_CLASSID;
 PetscLogEvent     PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup;
@@ -45,6 +46,8 @@ PetscErrorCode PICInitializePackage(void)
   PetscCall(PetscLogEventRegister("PICParticles", PIC_CLASSID, &PIC_Particles));
   PetscCall(PetscLogEventRegister("PICMigrate", PIC_CLASSID, &PIC_Migrate));
   PetscCall(PetscLogEventRegister("PICOutput", PIC_CLASSID, &PIC_Output));
+  PetscCall(PetscLogEventRegister("PICCheckpoint", PIC_CLASSID, &PIC_Checkpoint));
+  PetscCall(PetscLogEventRegister("PICRestart", PIC_CLASSID, &PIC_Restart));
   PetscCall(PetscLogStageRegister("PIC solve", &PIC_StageSolve));
   PetscCall(PetscLogStageRegister("PIC deposit", &PIC_StageDeposit));
   PetscCall(PetscLogStageRegister("PIC Euler", &PIC_StageEuler));
@@ -100,6 +103,7 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   p->move   = PIC_MOVE_AVERAGE;
   p->ppc    = 100;
   p->cfl    = 0.5;
+  p->restartstep = -1;
   PetscCall(PICSetDefaults(p));
   *pic = p;
   PetscFunctionReturn(0);
@@ -248,6 +252,36 @@ static PetscErrorCode PICOptionsReal(PetscOptionItems *PetscOptionsObject, const
   PetscFunctionReturn(0);
 }
 
+/* PETSc's own parse error of a numeric TS option names no option ("Input string x has no
+   numeric value"): check the numeric TS options first, with an error that names the option. */
+static PetscErrorCode PICCheckTSOptions(PIC pic, const char sub[])
+{
+  const char *names[4] = {"-ts_max_time", "-ts_max_steps", "-ts_max_reject", "-ts_dt"};
+  const char *what[4]  = {"a number: the final time, > 0", "an integer: the most steps, >= 0", "an integer: halvings of a failing step, >= 0", "a number: the first time step (the CFL bound replaces it)"};
+
+  PetscFunctionBegin;
+  for (PetscInt q = 0; q < 4; q++) {
+    char           raw[256];
+    PetscBool      set;
+    PetscErrorCode ierr;
+    PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, sub, names[q], raw, sizeof(raw), &set));
+    if (!set) continue;
+    PetscCheck(raw[0], PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_WRONG, "-%s%s needs a value: %s", sub, names[q] + 1, what[q]);
+    /* parsed quietly: only the message below is reported */
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    if (q == 1 || q == 2) {
+      PetscInt i;
+      ierr = PetscOptionsStringToInt(raw, &i);
+    } else {
+      PetscReal r;
+      ierr = PetscOptionsStringToReal(raw, &r);
+    }
+    PetscCall(PetscPopErrorHandler());
+    PetscCheck(!ierr, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_WRONG, "-%s%s '%s' is not %s", sub, names[q] + 1, raw, what[q]);
+  }
+  PetscFunctionReturn(0);
+}
+
 /*@C
    PICSetScene - chooses the scene (initial state, domain, final time, gamma, viscosity and
    cell-count defaults) by its registered name
@@ -330,6 +364,8 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
   comm = PetscObjectComm((PetscObject)pic);
   PetscCallMPI(MPI_Comm_size(comm, &size));
+  /* -pic_restart first: the checkpoint's options are the defaults of everything below */
+  PetscCall(PICRestartSetFromOptions(pic));
   PetscObjectOptionsBegin((PetscObject)pic);
   PetscCall(PetscOptionsFList("-pic_scene", "Scene: initial state, domain, final time, defaults", "PICSetScene", PICSceneList, pic->scene.name[0] ? pic->scene.name : "blastwave", scene, sizeof(scene), &flg));
   if (flg || !pic->scene.name[0]) PetscCall(PICSetScene(pic, flg ? scene : "blastwave"));
@@ -390,6 +426,7 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   if (!pic->reference[0]) PetscCall(PetscStrncpy(pic->reference, pic->scene.exact ? "exact" : "none", sizeof(pic->reference)));
   PetscCall(PetscOptionsString("-pic_reference", "Reference for the L1 errors: exact, none or a picgas HDF5 file at the same time", "PICSetReference", pic->reference, pic->reference, sizeof(pic->reference), NULL));
   PetscCall(PetscOptionsName("-pic_view", "View the object after set-up", "PICView", NULL));
+  PetscCall(PICCheckpointSetFromOptions(pic, PetscOptionsObject));
   PetscOptionsEnd();
   pic->setfromoptionscalled = PETSC_TRUE;
 
@@ -410,9 +447,19 @@ PetscErrorCode PICSetFromOptions(PIC pic)
     PetscCall(TSAdaptSetAlwaysAccept(adapt, PETSC_TRUE));
     PetscCall(TSAdaptSetSafety(adapt, 1.0, 1.0));
   }
+  PetscCall(PICCheckTSOptions(pic, sub));
   PetscCall(TSSetFromOptions(pic->ts));
   PetscCall(PetscObjectTypeCompare((PetscObject)pic->ts, TSPIC, &flg));
   PetscCheck(flg, comm, PETSC_ERR_ARG_WRONG, "-pic_ts_type must be '%s': the PIC step is not an ODE right-hand side", TSPIC);
+  {
+    PetscReal tmax;
+    PetscInt  smax;
+    PetscCall(TSGetMaxTime(pic->ts, &tmax));
+    PetscCall(TSGetMaxSteps(pic->ts, &smax));
+    PetscCheck(tmax > 0 && !PetscIsInfOrNanReal(tmax), comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sts_max_time %g is out of range: need a finite final time > 0", sub, (double)tmax);
+    PetscCheck(smax >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sts_max_steps %" PetscInt_FMT " is out of range: need >= 0", sub, smax);
+    PetscCheck(pic->ts->max_reject >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sts_max_reject %" PetscInt_FMT " is out of range: need >= 0 (halvings of a failing step)", sub, pic->ts->max_reject);
+  }
   PetscFunctionReturn(0);
 }
 
@@ -464,6 +511,7 @@ PetscErrorCode PICSetUp(PIC pic)
   comm = PetscObjectComm((PetscObject)pic);
   PetscCall(PetscLogEventBegin(PIC_Setup, pic, 0, 0, 0));
   PetscCall(PICCheckOutputWritable(pic));
+  PetscCall(PICCheckpointCheckWritable(pic));
   PetscCall(PICReferenceCheck(pic));
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
@@ -535,7 +583,8 @@ PetscErrorCode PICSetUp(PIC pic)
       PetscCall(PetscMalloc1(pic->nremovedmax, &pic->removed));
     }
   }
-  if (pic->scheme == PIC_SCHEME_LAGRANGE) {
+  if (pic->restart[0]) PetscCall(PICRestartLoad(pic)); /* the state and the run's totals of a checkpoint */
+  else if (pic->scheme == PIC_SCHEME_LAGRANGE) {
     PetscCall(PICLagrangeSetUp(pic));
     PetscCall(PICLagrangeToGrid(pic));
   } else {
@@ -543,7 +592,7 @@ PetscErrorCode PICSetUp(PIC pic)
     PetscCall(PICParticlesDeposit(pic));
     PetscCall(PICStateFromAccumulators(pic));
   }
-  PetscCall(PICComputeTotals(pic, &pic->mass0, &pic->energy0));
+  if (!pic->restart[0]) PetscCall(PICComputeTotals(pic, &pic->mass0, &pic->energy0));
 
   PetscCall(TSSetDM(pic->ts, pic->da));
   PetscCall(TSSetSolution(pic->ts, pic->state));
@@ -553,6 +602,7 @@ PetscErrorCode PICSetUp(PIC pic)
     PetscCheck(dt < PETSC_MAX_REAL, comm, PETSC_ERR_ARG_WRONGSTATE, "scene '%s' has no gas: every cell is empty", pic->scene.name);
     PetscCall(TSSetTimeStep(pic->ts, dt));
   }
+  PetscCall(PICRestartSetTS(pic));
   PetscCall(TSSetUp(pic->ts));
   pic->setupcalled = PETSC_TRUE;
   PetscCall(PetscObjectChangeTypeName((PetscObject)pic, PICSchemeTypes[pic->scheme]));
@@ -575,29 +625,48 @@ PetscErrorCode PICSolve(PIC pic)
   PetscCall(PICSetUp(pic));
   PetscCall(PetscTime(&pic->wall0));
   PetscCall(PetscStrncpy(pic->status, "complete", sizeof(pic->status)));
+  pic->stepfailed = PETSC_FALSE;
+  PetscCall(PICSolveBegin(pic)); /* checkpoints after steps, SIGINT/SIGTERM */
   PetscCall(PetscLogStagePush(PIC_StageSolve));
   {
     /* a step that fails for good leaves the last good state in place: write it (complete,
        with the reason in its status attribute), then report the failure */
     PetscErrorCode ierr = TSSolve(pic->ts, pic->state);
     if (ierr) {
-      char       *specific = NULL, msg[768];
+      char       *specific = NULL, msg[768], where[2 * PETSC_MAX_PATH_LEN + 64] = "";
       PetscReal   t;
       PetscInt    step;
       PetscCall(PetscLogStagePop());
+      PetscCall(PICSolveEnd(pic));
+      /* any other error may have been raised on some ranks only: no collective call here (the
+         program ends the others, see src/cli/main.c) */
+      if (!pic->stepfailed) PetscCall(ierr);
       (void)PetscErrorMessage(ierr, NULL, &specific);
       PetscCall(PetscStrncpy(msg, specific ? specific : "time step failed", sizeof(msg)));
       PetscCall(PetscSNPrintf(pic->status, sizeof(pic->status), "failed: %s", msg));
       PetscCall(PICGetTime(pic, &t, &step));
-      if (!pic->output[0]) SETERRQ(PetscObjectComm((PetscObject)pic), ierr, "%s", msg);
+      if (!pic->output[0] && !pic->ckrequested) SETERRQ(PetscObjectComm((PetscObject)pic), ierr, "%s", msg);
       if (pic->scheme == PIC_SCHEME_LAGRANGE) PetscCall(PICLagrangeToGrid(pic));
-      PetscCall(PICWriteHDF5(pic, pic->output));
-      SETERRQ(PetscObjectComm((PetscObject)pic), ierr, "%s; the last good state (step %" PetscInt_FMT ", t = %g) is in %s", msg, step, (double)t, pic->output);
+      if (pic->output[0]) PetscCall(PICWriteHDF5(pic, pic->output));
+      if (pic->ckrequested) PetscCall(PICCheckpointWrite(pic, pic->ckfile));
+      if (pic->output[0] && pic->ckrequested) PetscCall(PetscSNPrintf(where, sizeof(where), "%s and in the checkpoint %s", pic->output, pic->ckfile));
+      else if (pic->output[0]) PetscCall(PetscSNPrintf(where, sizeof(where), "%s", pic->output));
+      else PetscCall(PetscSNPrintf(where, sizeof(where), "the checkpoint %s", pic->ckfile));
+      SETERRQ(PetscObjectComm((PetscObject)pic), ierr, "%s; the last good state (step %" PetscInt_FMT ", t = %g) is in %s", msg, step, (double)t, where);
     }
   }
   PetscCall(PetscLogStagePop());
+  PetscCall(PICSolveEnd(pic));
   PetscCall(PetscTime(&pic->wall));
   pic->wall -= pic->wall0;
+  pic->wall += pic->wallprev; /* the runs before a restart */
+  if (pic->signalled) {
+    PetscReal t;
+    PetscInt  step;
+    PetscCall(PICGetTime(pic, &t, &step));
+    PetscCall(PetscSNPrintf(pic->status, sizeof(pic->status), "interrupted by signal %d", pic->signalled));
+    SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_SIG, "interrupted by %s after step %" PetscInt_FMT " (t = %g): the checkpoint is in %s; continue with -pic_restart %s", pic->signalled == SIGINT ? "SIGINT" : (pic->signalled == SIGTERM ? "SIGTERM" : "a signal"), step, (double)t, pic->ckfile, pic->ckfile);
+  }
   if (pic->scheme == PIC_SCHEME_LAGRANGE) PetscCall(PICLagrangeToGrid(pic));
   {
     TSConvergedReason reason;
@@ -1011,6 +1080,11 @@ PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
   PetscCallMPI(MPI_Allreduce(&pic->particlesteps, &ps, 1, MPIU_INT64, MPI_SUM, PetscObjectComm((PetscObject)pic)));
   if (has) PetscCall(PetscSNPrintf(errstr, sizeof(errstr), " l1_rho=%.6e l1_u=%.6e l1_p=%.6e l1_e=%.6e", (double)err[0], (double)err[1], (double)err[2], (double)err[3]));
   PetscCall(PICGetBoundaryTotals(pic, &in[0], &in[1]));
+  if (pic->restartstep >= 0) {
+    size_t len;
+    PetscCall(PetscStrlen(errstr, &len));
+    PetscCall(PetscSNPrintf(errstr + len, sizeof(errstr) - len, " restart_step=%" PetscInt_FMT, pic->restartstep));
+  }
   if (pic->bc[0] == PIC_BC_OUTFLOW || pic->bc[0] == PIC_BC_INFLOW || pic->bc[1] == PIC_BC_OUTFLOW || pic->bc[1] == PIC_BC_INFLOW) {
     size_t len;
     PetscCall(PetscStrlen(errstr, &len));

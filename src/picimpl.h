@@ -121,8 +121,41 @@ struct _p_PIC {
   PetscInt64     particlesteps;
   PetscInt       nfloor, nretry, nmigrate, nempty;
   PetscBool      setupcalled;
+
+  /* reliability (checkpoint.c): checkpoints, restart, signals, failed steps, test faults */
+  char           ckfile[PETSC_MAX_PATH_LEN]; /* -pic_checkpoint_file */
+  PetscBool      ckrequested;                /* a -pic_checkpoint_* option was given */
+  PetscInt       ckinterval;                 /* -pic_checkpoint_interval (steps), 0: off */
+  PetscReal      cktime, cknext;             /* -pic_checkpoint_time (simulated time), 0: off; next multiple */
+  PetscInt       ckcount;                    /* checkpoints written by this process */
+  char           restart[PETSC_MAX_PATH_LEN]; /* -pic_restart */
+  PetscInt       restartstep;                /* step of the checkpoint restarted from, -1: none */
+  PetscLogDouble wallprev;                   /* wall time of the runs before the restart */
+  PetscBool      catchsignals;               /* -pic_catch_signals */
+  int            signalled;                  /* the signal that stopped the run, 0: none */
+  PetscBool      stepfailed;                 /* a step failed for good (collectively) */
+  PetscInt       badwhat;                    /* what failed in the cell of the failed step (PIC_BAD_*) */
+  PetscErrorCode (*userpoststep)(TS);        /* a post-step set on the TS before PICSolve() */
+  struct {
+    PetscInt step, rank, retries, kind, killck; /* hidden -pic_test_fault_* options */
+  } testfault;
+  struct {
+    PetscReal time, dt;
+    PetscInt  step, reject;
+  } rst; /* the TS state of the checkpoint restarted from */
 };
 
+/* What made a step fail in a cell (pic->badwhat); PICBadNames[] says it in words */
+enum {
+  PIC_BAD_ENERGY_NEGATIVE,
+  PIC_BAD_ENERGY_NAN,
+  PIC_BAD_VELOCITY_NAN,
+  PIC_BAD_DENSITY,
+  PIC_BAD_N
+};
+PETSC_INTERN const char *const PICBadNames[];
+
+PETSC_INTERN PetscLogEvent PIC_Checkpoint, PIC_Restart;
 PETSC_INTERN PetscLogEvent PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup;
 PETSC_INTERN PetscLogStage PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageOutput;
 PETSC_INTERN PetscFunctionList PICSceneList;
@@ -167,6 +200,27 @@ PETSC_INTERN PetscErrorCode PICLagrangeToGrid(PIC);
 PETSC_INTERN PetscErrorCode PICLagrangeTotals(PIC, PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode PICLagrangeView(PIC, PetscViewer);
 PETSC_INTERN PetscErrorCode PICLagrangeDestroy(PIC);
+
+/* checkpoint.c */
+PETSC_INTERN PetscErrorCode PICRestartSetFromOptions(PIC);
+PETSC_INTERN PetscErrorCode PICCheckpointSetFromOptions(PIC, PetscOptionItems *);
+PETSC_INTERN PetscErrorCode PICCheckpointCheckWritable(PIC);
+PETSC_INTERN PetscErrorCode PICRestartLoad(PIC);
+PETSC_INTERN PetscErrorCode PICRestartSetTS(PIC);
+PETSC_INTERN PetscErrorCode PICCheckpointWrite(PIC, const char[]);
+PETSC_INTERN PetscErrorCode PICSolveBegin(PIC);
+PETSC_INTERN PetscErrorCode PICSolveEnd(PIC);
+PETSC_INTERN PetscErrorCode PICTestFaultStep(PIC, PetscInt, PetscBool *, PetscInt *);
+
+/* particles.c: the swarm and its fields, without particles */
+PETSC_INTERN PetscErrorCode PICParticlesCreateSwarm(PIC);
+
+/* lagrange.c: the zones in a checkpoint. GetZones gives the global zone vector (dof
+   PICLagrangeZoneDof()) and rank 0's left boundary node (on every rank); ZonesLoaded takes
+   them back after the vector has been overwritten. */
+PETSC_INTERN PetscInt       PICLagrangeZoneDof(void);
+PETSC_INTERN PetscErrorCode PICLagrangeGetZones(PIC, Vec *, PetscReal *, PetscReal *);
+PETSC_INTERN PetscErrorCode PICLagrangeZonesLoaded(PIC, PetscReal, PetscReal);
 
 /* reference.c */
 PETSC_INTERN PetscErrorCode PICReferenceCheck(PIC);

@@ -205,7 +205,7 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
   const PetscReal *acc, *emin;
   const PetscInt  xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
   const PetscReal hinv = 1.0 / pic->h;
-  PetscInt        bad = -1, lbad[2], gbad[2];
+  PetscInt        bad = -1, what = 0, lbad[2], gbad[2];
   PICCoef        *cf = pic->coef;
   PetscBool       avg  = (PetscBool)(pic->move == PIC_MOVE_AVERAGE);
 
@@ -272,11 +272,15 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
         const PetscReal de = e1 - e;
         const PetscReal Q  = M * e1;
         const PetscReal S  = acc[(i - xs) * PIC_NA + PIC_A_ME] + M * de;
-        /* a negative or non-finite energy, or a non-finite velocity, fails the step */
-        if ((!(e1 >= 0) || PetscIsInfOrNanReal(e1) || PetscIsInfOrNanReal(ST(i, PIC_F_U1))) && bad < 0) bad = i;
         cf[l].u1      = ST(i, PIC_F_U1);
         cf[l].de      = de;
         cf[l].rho     = PetscExpReal(-tau * (cf[l].face - cf[l - 1].face) * hinv);
+        /* a negative or non-finite energy, a non-finite velocity or particle density factor
+           fails the step; the first such cell and what failed there are reported */
+        if (PetscUnlikely(!(e1 >= 0) || PetscIsInfOrNanReal(e1) || PetscIsInfOrNanReal(ST(i, PIC_F_U1)) || !(cf[l].rho > 0) || PetscIsInfOrNanReal(cf[l].rho)) && bad < 0) {
+          bad  = i;
+          what = PetscIsInfOrNanReal(ST(i, PIC_F_U1)) ? PIC_BAD_VELOCITY_NAN : (PetscIsInfOrNanReal(e1) ? PIC_BAD_ENERGY_NAN : (!(e1 >= 0) ? PIC_BAD_ENERGY_NEGATIVE : PIC_BAD_DENSITY));
+        }
         pic->cflag[l] = (PetscBool)(emin[i - xs] + de < 0);
         pic->cs[l]    = 0;
         if (!pic->cflag[l]) {
@@ -304,11 +308,13 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
     PetscCall(VecRestoreArray(pic->lstate, &st));
   }
 
+  /* the cell and what failed there in one integer, so that one reduction agrees on both */
   lbad[0] = bad >= 0 ? 1 : 0;
-  lbad[1] = bad >= 0 ? bad : -1;
+  lbad[1] = bad >= 0 ? bad * PIC_BAD_N + what : -1;
   PetscCall(MPIU_Allreduce(lbad, gbad, 2, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)pic)));
   *ok = (PetscBool)(gbad[0] == 0);
-  if (badcell) *badcell = gbad[1];
+  if (badcell) *badcell = gbad[1] >= 0 ? gbad[1] / PIC_BAD_N : -1;
+  pic->badwhat = gbad[1] >= 0 ? gbad[1] % PIC_BAD_N : 0;
   PetscCall(PetscLogEventEnd(PIC_Euler, 0, 0, 0, 0));
   PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);

@@ -25,16 +25,20 @@ static PetscErrorCode TSStep_PIC(TS ts)
   for (PetscInt reject = 0;; reject++) {
     if (pic->scheme == PIC_SCHEME_LAGRANGE) PetscCall(PICLagrangeStep(pic, h, &ok, &bad));
     else PetscCall(PICEulerStage(pic, h, &ok, &bad));
+    PetscCall(PICTestFaultStep(pic, reject, &ok, &bad));
     if (ok) break;
     ts->reject++;
     pic->nretry++;
-    PetscCall(PetscInfo(ts, "step %" PetscInt_FMT ": internal energy of cell %" PetscInt_FMT " would go negative with dt %g; retrying with dt %g\n", ts->steps, bad, (double)h, (double)(0.5 * h)));
+    PetscCall(PetscInfo(ts, "step %" PetscInt_FMT ": %s in cell %" PetscInt_FMT " with dt %g; retrying with dt %g\n", ts->steps, PICBadNames[pic->badwhat], bad, (double)h, (double)(0.5 * h)));
     /* said by -pic_ts_adapt_monitor, and by -pic_ts_monitor (or any other monitor) too */
-    if (ts->adapt->monitor) PetscCall(PetscViewerASCIIPrintf(ts->adapt->monitor, "    TSPIC step %3" PetscInt_FMT " rejected: negative internal energy in cell %" PetscInt_FMT " at dt=%-10.3e, retry with dt=%-10.3e\n", ts->steps, bad, (double)h, (double)(0.5 * h)));
-    else if (ts->numbermonitors) PetscCall(PetscPrintf(PetscObjectComm((PetscObject)ts), "%" PetscInt_FMT " TS step rejected: negative internal energy in cell %" PetscInt_FMT " at dt %g, retried with dt %g\n", ts->steps, bad, (double)h, (double)(0.5 * h)));
-    PetscCheck(reject < ts->max_reject, PetscObjectComm((PetscObject)ts), PETSC_ERR_NOT_CONVERGED,
-               "step %" PetscInt_FMT " at t = %g: internal energy of cell %" PetscInt_FMT " stays negative after %" PetscInt_FMT " halvings of the time step (dt %g); raise -pic_visc_linear/-pic_visc_quadratic, lower -pic_cfl or raise -pic_ts_max_reject",
-               ts->steps, (double)ts->ptime, bad, ts->max_reject, (double)h);
+    if (ts->adapt->monitor) PetscCall(PetscViewerASCIIPrintf(ts->adapt->monitor, "    TSPIC step %3" PetscInt_FMT " rejected: %s in cell %" PetscInt_FMT " at dt=%-10.3e, retry with dt=%-10.3e\n", ts->steps, PICBadNames[pic->badwhat], bad, (double)h, (double)(0.5 * h)));
+    else if (ts->numbermonitors) PetscCall(PetscPrintf(PetscObjectComm((PetscObject)ts), "%" PetscInt_FMT " TS step rejected: %s in cell %" PetscInt_FMT " at dt %g, retried with dt %g\n", ts->steps, PICBadNames[pic->badwhat], bad, (double)h, (double)(0.5 * h)));
+    if (reject >= ts->max_reject) {
+      /* collective (ok is agreed by a reduction): PICSolve() may write the last good state */
+      pic->stepfailed = PETSC_TRUE;
+      SETERRQ(PetscObjectComm((PetscObject)ts), PETSC_ERR_NOT_CONVERGED, "step %" PetscInt_FMT " at t = %g: %s in cell %" PetscInt_FMT " after %" PetscInt_FMT " halvings of the time step (dt %g); raise -pic_visc_linear/-pic_visc_quadratic, lower -pic_cfl or raise -pic_ts_max_reject",
+              ts->steps, (double)ts->ptime, PICBadNames[pic->badwhat], bad, ts->max_reject, (double)h);
+    }
     h *= 0.5;
   }
   ts->time_step = h;

@@ -1,0 +1,1185 @@
+/*
+   Reliability: checkpoints and restart, signals, failed steps, and the hidden fault injection
+   of the tests.
+
+   A checkpoint (-pic_checkpoint_interval N steps, -pic_checkpoint_time T of simulated time, on
+   SIGINT/SIGTERM, and with the last good state of a failed step) is one HDF5 file written
+   through PETSc's viewer as FILE.tmp and renamed to FILE when complete, so the previous
+   checkpoint stays until the new one is whole. It holds everything that carries from one step
+   to the next, so that a restart on the same ranks continues bit for bit:
+
+     /particles/x m u e [rho]    every particle field, rank by rank in each rank's own order
+     /checkpoint/particle_counts particles per rank, /checkpoint/cell_starts first cell per rank
+     /checkpoint/acc, emin       the deposit sums and the minimum particle energy per cell (the
+                                 cell state is recomputed from them exactly as after a step)
+     /checkpoint/zones           -pic_scheme lagrange: the zones (instead of the above)
+     attributes of /             format "picgas-checkpoint", format_version, the settings (scene,
+                                 scheme, ..., cells, ppc, gamma, cfl, viscosity, domain, ends,
+                                 inflow states), the TS state (time, step, next dt, rejections),
+                                 the run's counters (initial totals, what entered through each
+                                 end with its compensation, inflow column shift, retries,
+                                 particle-steps, wall time) and the options used (a string)
+     checksum                    on every dataset: a 64-bit sum over its values of a hash of
+                                 (global index, bit pattern), independent of the rank count
+
+   -pic_restart FILE checks the file on rank 0 before anything else (raw HDF5 there, because
+   PETSc's viewer reports a truncated or foreign file as an HDF5 error trace and cannot tell the
+   user which of the two it is; its error stack is silenced): an HDF5 file, the format and its
+   version, every attribute and dataset with its size, the checksums, and particle values in
+   range. The checkpoint's options are then put into the options database under the options
+   given now (those win), so "picgas -pic_restart FILE" alone continues the run; settings that
+   define the state (scene, scheme, cells, ppc, gamma, domain, ends, inflow states) must agree
+   with the checkpoint or the restart stops with an error naming the option.
+
+   On a different number of ranks (or another decomposition) the particles are read in even
+   slices, sent to the owner of their cell (DMSwarmMigrate with the rank field) and sorted by
+   position on each rank; the deposit sums are global vectors, so the state is again exactly
+   the checkpoint's and the run continues to round-off.
+*/
+#include "picimpl.h"
+#include <petsc/private/tsimpl.h>
+#include <petscviewerhdf5.h>
+#include <hdf5.h>
+#include <errno.h>
+#include <float.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdint.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define PIC_CHECKPOINT_FORMAT  "picgas-checkpoint"
+#define PIC_CHECKPOINT_VERSION 1
+#define PIC_CHECKPOINT_DEFAULT "picgas-checkpoint.h5"
+
+PetscLogEvent PIC_Checkpoint, PIC_Restart;
+
+const char *const PICBadNames[] = {"negative internal energy", "non-finite internal energy (NaN or Inf)", "non-finite velocity (NaN or Inf)", "density out of range (non-positive or non-finite)"};
+
+/* ---------------------------------------------------------------------------------------- */
+/* checksums                                                                                 */
+
+/* splitmix64 finaliser */
+static inline uint64_t Mix64(uint64_t z)
+{
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+/* sum over values of Mix(bits + golden * (global index + 1)): the same for any split of the
+   dataset into slices, and any changed, moved or lost value changes it */
+static uint64_t ChecksumAdd(uint64_t sum, const double *a, PetscInt n, PetscInt64 offset)
+{
+  for (PetscInt i = 0; i < n; i++) {
+    uint64_t b;
+    memcpy(&b, &a[i], sizeof(b));
+    sum += Mix64(b + 0x9e3779b97f4a7c15ULL * (uint64_t)(offset + i + 1));
+  }
+  return sum;
+}
+
+static uint64_t ChecksumString(const char *s)
+{
+  uint64_t sum = 0;
+  for (size_t i = 0; s[i]; i++) sum += Mix64((uint64_t)(unsigned char)s[i] + 0x9e3779b97f4a7c15ULL * (uint64_t)(i + 1));
+  return sum;
+}
+
+/* Collective: the checksum of a parallel Vec in its global order */
+static PetscErrorCode VecChecksum(Vec v, char hex[32])
+{
+  const PetscReal *a;
+  PetscInt         lo, n;
+  uint64_t         loc, sum;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetOwnershipRange(v, &lo, NULL));
+  PetscCall(VecGetLocalSize(v, &n));
+  PetscCall(VecGetArrayRead(v, &a));
+  loc = ChecksumAdd(0, a, n, lo);
+  PetscCall(VecRestoreArrayRead(v, &a));
+  PetscCallMPI(MPI_Allreduce(&loc, &sum, 1, MPI_UINT64_T, MPI_SUM, PetscObjectComm((PetscObject)v)));
+  PetscCall(PetscSNPrintf(hex, 32, "%016llx", (unsigned long long)sum));
+  PetscFunctionReturn(0);
+}
+
+/* Writes v as group/name (native: a plain 1D dataset, for swarm Vecs) and its checksum */
+static PetscErrorCode WriteVec(PetscViewer viewer, Vec v, const char group[], const char name[], PetscBool native)
+{
+  char hex[32], path[PETSC_MAX_PATH_LEN];
+
+  PetscFunctionBegin;
+  PetscCall(PetscObjectSetName((PetscObject)v, name));
+  PetscCall(PetscViewerHDF5PushGroup(viewer, group));
+  if (native) PetscCall(VecViewNative(v, viewer));
+  else PetscCall(VecView(v, viewer));
+  PetscCall(PetscViewerHDF5PopGroup(viewer));
+  PetscCall(VecChecksum(v, hex));
+  PetscCall(PetscSNPrintf(path, sizeof(path), "%s/%s", group, name));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, path, "checksum", PETSC_STRING, hex));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode LoadVec(PetscViewer viewer, Vec v, const char group[], const char name[])
+{
+  PetscFunctionBegin;
+  PetscCall(PetscObjectSetName((PetscObject)v, name));
+  PetscCall(PetscViewerHDF5PushGroup(viewer, group));
+  PetscCall(VecLoad(v, viewer));
+  PetscCall(PetscViewerHDF5PopGroup(viewer));
+  PetscFunctionReturn(0);
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* the attributes of a checkpoint                                                            */
+
+typedef struct {
+  char      scene[64], scheme[32], interp[32], move[32], bcl[32], bcr[32];
+  PetscInt  version, cells, ppc, ranks, step, reject, retries;
+  long      particles, psteps, floors;
+  PetscReal gamma, cfl, nu, mu, xmin, xmax, inflow[2][3];
+  PetscReal time, dt, tmax, mass0, energy0, inm[2][2], ine[2][2], inshift[2], wall, lagxl, lagvl;
+} PICCheckpointHeader;
+
+typedef struct {
+  const char *name;
+  PetscReal  *v;
+} RealAttr;
+
+static PetscInt RealAttrs(PICCheckpointHeader *h, RealAttr a[])
+{
+  PetscInt n = 0;
+#define RA(s, p) (a[n].name = (s), a[n].v = (p), n++)
+  RA("gamma", &h->gamma);
+  RA("cfl", &h->cfl);
+  RA("visc_linear", &h->nu);
+  RA("visc_quadratic", &h->mu);
+  RA("xmin", &h->xmin);
+  RA("xmax", &h->xmax);
+  RA("inflow_left_rho", &h->inflow[0][0]);
+  RA("inflow_left_u", &h->inflow[0][1]);
+  RA("inflow_left_p", &h->inflow[0][2]);
+  RA("inflow_right_rho", &h->inflow[1][0]);
+  RA("inflow_right_u", &h->inflow[1][1]);
+  RA("inflow_right_p", &h->inflow[1][2]);
+  RA("time", &h->time);
+  RA("dt", &h->dt);
+  RA("max_time", &h->tmax);
+  RA("mass_initial", &h->mass0);
+  RA("energy_initial", &h->energy0);
+  RA("mass_in_left", &h->inm[0][0]);
+  RA("mass_in_left_c", &h->inm[0][1]);
+  RA("mass_in_right", &h->inm[1][0]);
+  RA("mass_in_right_c", &h->inm[1][1]);
+  RA("energy_in_left", &h->ine[0][0]);
+  RA("energy_in_left_c", &h->ine[0][1]);
+  RA("energy_in_right", &h->ine[1][0]);
+  RA("energy_in_right_c", &h->ine[1][1]);
+  RA("inflow_shift_left", &h->inshift[0]);
+  RA("inflow_shift_right", &h->inshift[1]);
+  RA("wall_time", &h->wall);
+  RA("lagrange_xl", &h->lagxl);
+  RA("lagrange_vl", &h->lagvl);
+#undef RA
+  return n;
+}
+
+typedef struct {
+  const char *name;
+  PetscInt   *v;
+} IntAttr;
+
+static PetscInt IntAttrs(PICCheckpointHeader *h, IntAttr a[])
+{
+  PetscInt n = 0;
+  a[n].name = "format_version", a[n++].v = &h->version;
+  a[n].name = "cells", a[n++].v = &h->cells;
+  a[n].name = "ppc", a[n++].v = &h->ppc;
+  a[n].name = "ranks", a[n++].v = &h->ranks;
+  a[n].name = "step", a[n++].v = &h->step;
+  a[n].name = "ts_reject", a[n++].v = &h->reject;
+  a[n].name = "retries", a[n++].v = &h->retries;
+  return n;
+}
+
+typedef struct {
+  const char *name;
+  long       *v;
+} LongAttr;
+
+static PetscInt LongAttrs(PICCheckpointHeader *h, LongAttr a[])
+{
+  PetscInt n = 0;
+  a[n].name = "particles", a[n++].v = &h->particles;
+  a[n].name = "particle_steps", a[n++].v = &h->psteps;
+  a[n].name = "floors", a[n++].v = &h->floors;
+  return n;
+}
+
+typedef struct {
+  const char *name;
+  char       *v;
+  size_t      len;
+} StrAttr;
+
+static PetscInt StrAttrs(PICCheckpointHeader *h, StrAttr a[])
+{
+  PetscInt n = 0;
+#define SA(s, p) (a[n].name = (s), a[n].v = (p), a[n].len = sizeof(p), n++)
+  SA("scene", h->scene);
+  SA("scheme", h->scheme);
+  SA("interp", h->interp);
+  SA("move_velocity", h->move);
+  SA("bc_left", h->bcl);
+  SA("bc_right", h->bcr);
+#undef SA
+  return n;
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* writing                                                                                   */
+
+/* wall time of the whole run so far (this process and the runs before a restart) */
+static PetscLogDouble RunWallTime(PIC pic)
+{
+  PetscLogDouble now = 0;
+  if (pic->wall0 > 0) (void)PetscTime(&now);
+  return pic->wallprev + (pic->wall0 > 0 ? now - pic->wall0 : 0);
+}
+
+/*
+   PICCheckpointWrite - writes the complete state to file (as file.tmp, renamed when complete).
+   Collective.
+*/
+PetscErrorCode PICCheckpointWrite(PIC pic, const char file[])
+{
+  MPI_Comm            comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt         rank, size;
+  PetscViewer         v;
+  char                tmp[PETSC_MAX_PATH_LEN + 32], *opts = NULL, hex[32];
+  PICCheckpointHeader h;
+  RealAttr            ra[64];
+  IntAttr             ia[16];
+  LongAttr            la[8];
+  StrAttr             sa[8];
+  PetscInt            nra, nia, nla, nsa;
+  int                 err = 0;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCall(PetscLogEventBegin(PIC_Checkpoint, pic, 0, 0, 0));
+  PetscCall(PetscMemzero(&h, sizeof(h)));
+  PetscCall(PetscStrncpy(h.scene, pic->scene.name, sizeof(h.scene)));
+  PetscCall(PetscStrncpy(h.scheme, PICSchemeTypes[pic->scheme], sizeof(h.scheme)));
+  PetscCall(PetscStrncpy(h.interp, PICInterpTypes[pic->interp], sizeof(h.interp)));
+  PetscCall(PetscStrncpy(h.move, PICMoveVelocities[pic->move], sizeof(h.move)));
+  PetscCall(PetscStrncpy(h.bcl, PICBCTypes[pic->bc[0]], sizeof(h.bcl)));
+  PetscCall(PetscStrncpy(h.bcr, PICBCTypes[pic->bc[1]], sizeof(h.bcr)));
+  h.version = PIC_CHECKPOINT_VERSION;
+  h.cells   = pic->cells;
+  h.ppc     = pic->ppc;
+  h.ranks   = size;
+  PetscCall(TSGetStepNumber(pic->ts, &h.step));
+  PetscCall(TSGetTime(pic->ts, &h.time));
+  PetscCall(TSGetTimeStep(pic->ts, &h.dt));
+  PetscCall(TSGetMaxTime(pic->ts, &h.tmax));
+  h.reject  = pic->ts->reject;
+  h.retries = pic->nretry;
+  h.gamma   = pic->gamma;
+  h.cfl     = pic->cfl;
+  h.nu      = pic->nu;
+  h.mu      = pic->mu;
+  h.xmin    = pic->xmin;
+  h.xmax    = pic->xmax;
+  PetscCall(PetscArraycpy(&h.inflow[0][0], &pic->inflow[0][0], 6));
+  h.mass0   = pic->mass0;
+  h.energy0 = pic->energy0;
+  h.wall    = RunWallTime(pic);
+  {
+    /* the open ends' counters live on the ranks of the ends: rank 0 (left), size-1 (right) */
+    PetscReal e[2][5];
+    for (PetscInt s = 0; s < 2; s++) {
+      e[s][0] = pic->inmass[s];
+      e[s][1] = pic->inmassc[s];
+      e[s][2] = pic->inenergy[s];
+      e[s][3] = pic->inenergyc[s];
+      e[s][4] = pic->inshift[s];
+    }
+    PetscCallMPI(MPI_Bcast(e[0], 5, MPIU_REAL, 0, comm));
+    PetscCallMPI(MPI_Bcast(e[1], 5, MPIU_REAL, size - 1, comm));
+    for (PetscInt s = 0; s < 2; s++) {
+      h.inm[s][0]  = e[s][0];
+      h.inm[s][1]  = e[s][1];
+      h.ine[s][0]  = e[s][2];
+      h.ine[s][1]  = e[s][3];
+      h.inshift[s] = e[s][4];
+    }
+  }
+  {
+    long loc[3] = {0, (long)pic->particlesteps, (long)pic->nfloor}, glob[3];
+    if (pic->sw) {
+      PetscInt n;
+      PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+      loc[0] = n;
+    }
+    PetscCallMPI(MPI_Allreduce(loc, glob, 3, MPI_LONG, MPI_SUM, comm));
+    h.particles = glob[0];
+    h.psteps    = glob[1];
+    h.floors    = glob[2];
+  }
+
+  PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", file));
+  PetscCall(PetscViewerHDF5Open(comm, tmp, FILE_MODE_WRITE, &v));
+  if (pic->scheme == PIC_SCHEME_LAGRANGE) {
+    Vec G;
+    PetscCall(PICLagrangeGetZones(pic, &G, &h.lagxl, &h.lagvl));
+    PetscCall(WriteVec(v, G, "/checkpoint", "zones", PETSC_FALSE));
+  } else {
+    Vec       c;
+    PetscInt  n;
+    PetscReal *a;
+    PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+    PetscCall(VecCreateMPI(comm, 1, PETSC_DETERMINE, &c));
+    PetscCall(VecGetArray(c, &a));
+    a[0] = (PetscReal)n;
+    PetscCall(VecRestoreArray(c, &a));
+    PetscCall(WriteVec(v, c, "/checkpoint", "particle_counts", PETSC_FALSE));
+    PetscCall(VecGetArray(c, &a));
+    a[0] = (PetscReal)pic->xs;
+    PetscCall(VecRestoreArray(c, &a));
+    PetscCall(WriteVec(v, c, "/checkpoint", "cell_starts", PETSC_FALSE));
+    PetscCall(VecDestroy(&c));
+    PetscCall(WriteVec(v, pic->acc, "/checkpoint", "acc", PETSC_FALSE));
+    PetscCall(WriteVec(v, pic->emin, "/checkpoint", "emin", PETSC_FALSE));
+    {
+      const char *fields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"}, *names[5] = {"x", "m", "u", "e", "rho"};
+      for (PetscInt q = 0; q < (pic->scheme == PIC_SCHEME_INDIVIDUAL ? 5 : 4); q++) {
+        Vec f;
+        PetscCall(DMSwarmCreateGlobalVectorFromField(pic->sw, fields[q], &f));
+        PetscCall(WriteVec(v, f, "/particles", names[q], PETSC_TRUE));
+        PetscCall(DMSwarmDestroyGlobalVectorFromField(pic->sw, fields[q], &f));
+      }
+    }
+  }
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "format", PETSC_STRING, PIC_CHECKPOINT_FORMAT));
+  nsa = StrAttrs(&h, sa);
+  for (PetscInt i = 0; i < nsa; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", sa[i].name, PETSC_STRING, sa[i].v));
+  nia = IntAttrs(&h, ia);
+  for (PetscInt i = 0; i < nia; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", ia[i].name, PETSC_INT, ia[i].v));
+  nla = LongAttrs(&h, la);
+  for (PetscInt i = 0; i < nla; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", la[i].name, PETSC_LONG, la[i].v));
+  nra = RealAttrs(&h, ra);
+  for (PetscInt i = 0; i < nra; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", ra[i].name, PETSC_REAL, ra[i].v));
+  PetscCall(PetscOptionsGetAll(((PetscObject)pic)->options, &opts));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "options", PETSC_STRING, opts));
+  PetscCall(PetscSNPrintf(hex, sizeof(hex), "%016llx", (unsigned long long)ChecksumString(opts)));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "options_checksum", PETSC_STRING, hex));
+  PetscCall(PetscFree(opts));
+  pic->ckcount++;
+  /* hidden test hook: die in the middle of the write of checkpoint number K, leaving a partial
+     FILE.tmp next to the previous complete checkpoint */
+  if (pic->testfault.killck > 0 && pic->ckcount == pic->testfault.killck && !rank) (void)raise(SIGKILL);
+  PetscCall(PetscViewerDestroy(&v));
+
+  if (!rank) {
+    /* on disk before it replaces the previous checkpoint, and the rename itself too */
+    int fd = open(tmp, O_RDONLY);
+    if (fd < 0 || fsync(fd)) err = errno ? errno : EIO;
+    if (fd >= 0) (void)close(fd);
+    if (!err && rename(tmp, file)) err = errno ? errno : EIO;
+    if (!err) {
+      char  dir[PETSC_MAX_PATH_LEN];
+      char *slash;
+      PetscCall(PetscStrncpy(dir, file, sizeof(dir)));
+      slash = strrchr(dir, '/');
+      if (slash) *(slash == dir ? slash + 1 : slash) = 0;
+      else PetscCall(PetscStrncpy(dir, ".", sizeof(dir)));
+      fd = open(dir, O_RDONLY);
+      if (fd >= 0) {
+        (void)fsync(fd);
+        (void)close(fd);
+      }
+    }
+  }
+  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
+  PetscCheck(!err, comm, PETSC_ERR_FILE_WRITE, "cannot write the checkpoint -pic_checkpoint_file '%s': %s", file, strerror(err));
+  PetscCall(PetscInfo(pic, "checkpoint of step %" PetscInt_FMT " (t = %g) written to %s\n", h.step, (double)h.time, file));
+  PetscCall(PetscLogEventEnd(PIC_Checkpoint, pic, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* checking a restart file on rank 0 (raw HDF5, error stack silenced)                        */
+
+static int H5ReadStr(hid_t f, const char *name, char *buf, size_t len)
+{
+  hid_t  a, ft, mt;
+  int    ok = -1;
+  size_t sz;
+
+  buf[0] = 0;
+  if (H5Aexists(f, name) <= 0) return -1;
+  if ((a = H5Aopen(f, name, H5P_DEFAULT)) < 0) return -1;
+  ft = H5Aget_type(a);
+  if (ft >= 0 && H5Tget_class(ft) == H5T_STRING) {
+    if (H5Tis_variable_str(ft) > 0) {
+      char *p = NULL;
+      mt      = H5Tcopy(H5T_C_S1);
+      H5Tset_size(mt, H5T_VARIABLE);
+      if (H5Aread(a, mt, &p) >= 0 && p) {
+        snprintf(buf, len, "%s", p);
+        H5free_memory(p);
+        ok = 0;
+      }
+      H5Tclose(mt);
+    } else if ((sz = H5Tget_size(ft)) > 0) {
+      char *p = (char *)calloc(sz + 1, 1);
+      mt      = H5Tcopy(H5T_C_S1);
+      H5Tset_size(mt, sz);
+      if (p && H5Aread(a, mt, p) >= 0) {
+        p[sz] = 0;
+        snprintf(buf, len, "%s", p);
+        ok = 0;
+      }
+      free(p);
+      H5Tclose(mt);
+    }
+  }
+  if (ft >= 0) H5Tclose(ft);
+  H5Aclose(a);
+  return ok;
+}
+
+/* the length of a string attribute plus one, 0 if it is not a fixed-length string */
+static size_t H5StrLen(hid_t f, const char *name)
+{
+  hid_t  a, ft;
+  size_t sz = 0;
+  if (H5Aexists(f, name) <= 0 || (a = H5Aopen(f, name, H5P_DEFAULT)) < 0) return 0;
+  ft = H5Aget_type(a);
+  if (ft >= 0 && H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) <= 0) sz = H5Tget_size(ft) + 1;
+  if (ft >= 0) H5Tclose(ft);
+  H5Aclose(a);
+  return sz;
+}
+
+static int H5ReadNum(hid_t obj, const char *name, hid_t memtype, void *val)
+{
+  hid_t a, s;
+  int   ok = -1;
+  if (H5Aexists(obj, name) <= 0 || (a = H5Aopen(obj, name, H5P_DEFAULT)) < 0) return -1;
+  s = H5Aget_space(a);
+  if (s >= 0 && H5Sget_simple_extent_npoints(s) == 1 && H5Aread(a, memtype, val) >= 0) ok = 0;
+  if (s >= 0) H5Sclose(s);
+  H5Aclose(a);
+  return ok;
+}
+
+typedef struct {
+  PetscBool check;   /* check the values against [lo, hi] (lo < v <= hi or lo <= v <= hi) */
+  double    lo, hi;
+  PetscBool openlo;  /* v > lo rather than v >= lo */
+  double   *keep;    /* copy the values here (may be NULL) */
+} ValueCheck;
+
+/* Reads dataset name (any shape, float64), n values expected; checksum against its attribute
+   and the values against vc. Returns a message in msg on failure. */
+static void H5CheckDataset(hid_t f, const char *file, const char *name, long n, const ValueCheck *vc, char *msg, size_t len)
+{
+  hid_t    d, s, ms, ft;
+  hssize_t np;
+  char     want[64];
+  uint64_t sum = 0;
+  double  *buf;
+  int      rank;
+  hsize_t  dims[2] = {0, 0};
+  const long chunk = 1 << 18;
+
+  if (msg[0]) return;
+  if (H5Lexists(f, name, H5P_DEFAULT) <= 0 || (d = H5Dopen2(f, name, H5P_DEFAULT)) < 0) {
+    snprintf(msg, len, "-pic_restart '%s' is damaged: it has no dataset %s (a complete checkpoint has it)", file, name);
+    return;
+  }
+  ft = H5Dget_type(d);
+  s  = H5Dget_space(d);
+  np = s >= 0 ? H5Sget_simple_extent_npoints(s) : -1;
+  rank = s >= 0 ? H5Sget_simple_extent_ndims(s) : -1;
+  if (rank >= 1 && rank <= 2) H5Sget_simple_extent_dims(s, dims, NULL);
+  if (ft < 0 || H5Tget_class(ft) != H5T_FLOAT || H5Tget_size(ft) != 8 || rank < 1 || rank > 2) {
+    snprintf(msg, len, "-pic_restart '%s' is damaged: dataset %s is not a 1D or 2D array of doubles", file, name);
+  } else if (np != (hssize_t)n) {
+    snprintf(msg, len, "-pic_restart '%s' is damaged: dataset %s has %lld values, expected %ld", file, name, (long long)np, n);
+  } else if (H5ReadStr(d, "checksum", want, sizeof(want))) {
+    snprintf(msg, len, "-pic_restart '%s' is damaged: dataset %s has no checksum attribute", file, name);
+  } else if (!(buf = (double *)malloc(sizeof(double) * (size_t)(chunk + dims[1] + 1)))) {
+    snprintf(msg, len, "-pic_restart '%s': out of memory reading %s", file, name);
+  } else {
+    const hsize_t cols = rank == 2 ? dims[1] : 1;
+    const hsize_t rows = dims[0], step = (hsize_t)chunk / cols > 0 ? (hsize_t)chunk / cols : 1;
+    for (hsize_t r0 = 0; r0 < rows && !msg[0]; r0 += step) {
+      hsize_t start[2] = {r0, 0}, count[2] = {r0 + step <= rows ? step : rows - r0, cols}, m = count[0] * cols;
+      H5Sselect_hyperslab(s, H5S_SELECT_SET, start, NULL, count, NULL);
+      ms = H5Screate_simple(1, &m, NULL);
+      if (H5Dread(d, H5T_NATIVE_DOUBLE, ms, s, H5P_DEFAULT, buf) < 0) {
+        snprintf(msg, len, "-pic_restart '%s' is damaged: dataset %s cannot be read (truncated or corrupted file)", file, name);
+      } else {
+        sum = ChecksumAdd(sum, buf, (PetscInt)m, (PetscInt64)(r0 * cols));
+        for (hsize_t i = 0; i < m && vc; i++) {
+          const double x = buf[i];
+          if (vc->keep) vc->keep[r0 * cols + i] = x;
+          if (vc->check && !(x == x && (vc->openlo ? x > vc->lo : x >= vc->lo) && x <= vc->hi)) {
+            snprintf(msg, len, "-pic_restart '%s' is damaged: %s[%llu] = %g is out of range (need %s %g and <= %g)", file, name, (unsigned long long)(r0 * cols + i), x, vc->openlo ? ">" : ">=", vc->lo, vc->hi);
+            break;
+          }
+        }
+      }
+      H5Sclose(ms);
+    }
+    free(buf);
+    if (!msg[0]) {
+      char got[32];
+      snprintf(got, sizeof(got), "%016llx", (unsigned long long)sum);
+      if (strcmp(got, want)) snprintf(msg, len, "-pic_restart '%s' is corrupted: the checksum of dataset %s does not match its values (written %s, read %s)", file, name, want, got);
+    }
+  }
+  if (ft >= 0) H5Tclose(ft);
+  if (s >= 0) H5Sclose(s);
+  H5Dclose(d);
+}
+
+/* Rank 0: everything about the file that can be checked without the options; msg empty if
+   fine. The options string is returned in *opts (malloc'ed). */
+static void CheckRestartFile(const char *file, PICCheckpointHeader *h, char **opts, char *msg, size_t len)
+{
+  struct stat st;
+  hid_t       f;
+  H5E_auto2_t func;
+  void       *data;
+  char        format[64];
+
+  *opts = NULL;
+  msg[0] = 0;
+  if (stat(file, &st)) {
+    snprintf(msg, len, "cannot read -pic_restart '%s': %s (give a checkpoint written with -pic_checkpoint_file)", file, strerror(errno));
+    return;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    snprintf(msg, len, "cannot read -pic_restart '%s': not a regular file (give a checkpoint written with -pic_checkpoint_file)", file);
+    return;
+  }
+  {
+    FILE *fp = fopen(file, "rb");
+    if (!fp) {
+      snprintf(msg, len, "cannot read -pic_restart '%s': %s", file, strerror(errno));
+      return;
+    }
+    (void)fclose(fp);
+  }
+  H5Eget_auto2(H5E_DEFAULT, &func, &data);
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+  if (H5Fis_hdf5(file) <= 0) {
+    snprintf(msg, len, "-pic_restart '%s' is not an HDF5 file: give a checkpoint written with -pic_checkpoint_file", file);
+    goto done;
+  }
+  if ((f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT)) < 0) {
+    snprintf(msg, len, "-pic_restart '%s' is damaged: HDF5 cannot open it (truncated or corrupted file); restart from an earlier checkpoint", file);
+    goto done;
+  }
+  if (H5ReadStr(f, "format", format, sizeof(format)) || strcmp(format, PIC_CHECKPOINT_FORMAT)) {
+    if (H5Aexists(f, "scene") > 0 && H5Lexists(f, "/grid", H5P_DEFAULT) > 0)
+      snprintf(msg, len, "-pic_restart '%s' is a picgas output, not a checkpoint: restart from a file written with -pic_checkpoint_file (-pic_checkpoint_interval N or -pic_checkpoint_time T)", file);
+    else snprintf(msg, len, "-pic_restart '%s' is not a picgas checkpoint (no format attribute '%s'): give a file written with -pic_checkpoint_file", file, PIC_CHECKPOINT_FORMAT);
+    goto close;
+  }
+  {
+    RealAttr ra[64];
+    IntAttr  ia[16];
+    LongAttr la[8];
+    StrAttr  sa[8];
+    PetscInt nra = RealAttrs(h, ra), nia = IntAttrs(h, ia), nla = LongAttrs(h, la), nsa = StrAttrs(h, sa);
+    if (H5ReadNum(f, "format_version", H5T_NATIVE_INT, &h->version) || h->version != PIC_CHECKPOINT_VERSION) {
+      snprintf(msg, len, "-pic_restart '%s' has checkpoint format version %d: this picgas reads version %d only", file, (int)h->version, PIC_CHECKPOINT_VERSION);
+      goto close;
+    }
+    for (PetscInt i = 0; i < nsa && !msg[0]; i++)
+      if (H5ReadStr(f, sa[i].name, sa[i].v, sa[i].len)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not a string", file, sa[i].name);
+    for (PetscInt i = 0; i < nia && !msg[0]; i++)
+      if (H5ReadNum(f, ia[i].name, H5T_NATIVE_INT, ia[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not an integer", file, ia[i].name);
+    for (PetscInt i = 0; i < nla && !msg[0]; i++)
+      if (H5ReadNum(f, la[i].name, H5T_NATIVE_LONG, la[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not an integer", file, la[i].name);
+    for (PetscInt i = 0; i < nra && !msg[0]; i++)
+      if (H5ReadNum(f, ra[i].name, H5T_NATIVE_DOUBLE, ra[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not a number", file, ra[i].name);
+    if (msg[0]) goto close;
+  }
+  {
+    PetscInt scheme = -1;
+    for (PetscInt s = 0; s < 3; s++)
+      if (!strcmp(h->scheme, PICSchemeTypes[s])) scheme = s;
+    if (scheme < 0 || h->cells < 2 || h->ranks < 1 || h->ranks > h->cells || h->ppc < 1 || h->particles < 0 || h->step < 0 || !(h->time >= 0) || !(h->dt > 0) || !(h->xmin < h->xmax) || !(h->gamma > 1)) {
+      snprintf(msg, len, "-pic_restart '%s' is damaged: its settings are out of range (scheme '%s', %d cells, %d ranks, ppc %d, step %d, t %g, dt %g)", file, h->scheme, (int)h->cells, (int)h->ranks, (int)h->ppc, (int)h->step, h->time, h->dt);
+      goto close;
+    }
+    if (scheme == PIC_SCHEME_LAGRANGE) {
+      const long nz = (long)h->cells * PICLagrangeZoneDof();
+      H5CheckDataset(f, file, "/checkpoint/zones", nz, NULL, msg, len);
+    } else {
+      double    *counts = (double *)malloc(sizeof(double) * (size_t)h->ranks), *starts = (double *)malloc(sizeof(double) * (size_t)h->ranks);
+      ValueCheck cnt = {PETSC_TRUE, 0, (double)h->particles, PETSC_FALSE, counts}, cst = {PETSC_TRUE, 0, (double)(h->cells - 1), PETSC_FALSE, starts};
+      ValueCheck pos = {PETSC_TRUE, h->xmin, h->xmax, PETSC_FALSE, NULL}, pos1 = {PETSC_TRUE, 0, DBL_MAX, PETSC_TRUE, NULL}, pos0 = {PETSC_TRUE, 0, DBL_MAX, PETSC_FALSE, NULL}, any = {PETSC_TRUE, -DBL_MAX, DBL_MAX, PETSC_FALSE, NULL};
+      H5CheckDataset(f, file, "/checkpoint/particle_counts", h->ranks, &cnt, msg, len);
+      H5CheckDataset(f, file, "/checkpoint/cell_starts", h->ranks, &cst, msg, len);
+      if (!msg[0]) {
+        double total = 0;
+        for (PetscInt r = 0; r < h->ranks; r++) {
+          total += counts[r];
+          if (counts[r] != (double)(long)counts[r] || starts[r] != (double)(long)starts[r] || (r > 0 && !(starts[r] > starts[r - 1])) || (r == 0 && starts[0] != 0)) {
+            snprintf(msg, len, "-pic_restart '%s' is damaged: the particle counts or cell ranges per rank are not valid", file);
+            break;
+          }
+        }
+        if (!msg[0] && total != (double)h->particles) snprintf(msg, len, "-pic_restart '%s' is damaged: the particle counts per rank add up to %.0f, its particles attribute says %ld", file, total, h->particles);
+      }
+      free(counts);
+      free(starts);
+      H5CheckDataset(f, file, "/checkpoint/acc", (long)h->cells * PIC_NA, &any, msg, len);
+      H5CheckDataset(f, file, "/checkpoint/emin", h->cells, NULL, msg, len);
+      H5CheckDataset(f, file, "/particles/x", h->particles, &pos, msg, len);
+      H5CheckDataset(f, file, "/particles/m", h->particles, &pos1, msg, len);
+      H5CheckDataset(f, file, "/particles/u", h->particles, &any, msg, len);
+      H5CheckDataset(f, file, "/particles/e", h->particles, &pos0, msg, len);
+      if (scheme == PIC_SCHEME_INDIVIDUAL) H5CheckDataset(f, file, "/particles/rho", h->particles, &pos1, msg, len);
+    }
+    if (msg[0]) goto close;
+  }
+  {
+    const size_t n = H5StrLen(f, "options");
+    char         want[64], got[32];
+    if (!n || !(*opts = (char *)calloc(n + 1, 1)) || H5ReadStr(f, "options", *opts, n + 1) || H5ReadStr(f, "options_checksum", want, sizeof(want))) {
+      snprintf(msg, len, "-pic_restart '%s' is damaged: the options attribute or its checksum is missing", file);
+    } else {
+      snprintf(got, sizeof(got), "%016llx", (unsigned long long)ChecksumString(*opts));
+      if (strcmp(got, want)) snprintf(msg, len, "-pic_restart '%s' is corrupted: the checksum of its options does not match", file);
+    }
+  }
+close:
+  H5Fclose(f);
+done:
+  H5Eset_auto2(H5E_DEFAULT, func, data);
+}
+
+/* skipped when a checkpoint's options are restored: the restart itself, test hooks, and
+   options that act on the program rather than the run */
+static PetscBool SkipRestoredOption(const char *name)
+{
+  const char *n = name[0] == '-' ? name + 1 : name;
+  size_t      l = strlen(n);
+  if (strstr(n, "pic_test_") || (l >= 11 && !strcmp(n + l - 11, "pic_restart"))) return PETSC_TRUE;
+  if (!strncmp(n, "options_file", 12) || !strcmp(n, "help") || !strcmp(n, "h") || !strcmp(n, "version")) return PETSC_TRUE;
+  return PETSC_FALSE;
+}
+
+/*
+   PICRestartSetFromOptions - reads -pic_restart; if given, checks the file (collectively, one
+   message on failure) and puts the checkpoint's options into the options database where the
+   current options do not set them. Called first thing by PICSetFromOptions().
+*/
+PetscErrorCode PICRestartSetFromOptions(PIC pic)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt rank;
+  PetscBool   set;
+  char        msg[PETSC_MAX_PATH_LEN + 1024] = "", *opts = NULL;
+  int         len = 0;
+  const char *pre;
+
+  PetscFunctionBegin;
+  pic->restartstep = -1;
+  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
+  PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, pre, "-pic_restart", pic->restart, sizeof(pic->restart), &set));
+  if (!set) pic->restart[0] = 0;
+  if (!pic->restart[0]) PetscFunctionReturn(0);
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCall(PetscLogEventBegin(PIC_Restart, pic, 0, 0, 0));
+  if (!rank) {
+    PICCheckpointHeader h;
+    PetscCall(PetscMemzero(&h, sizeof(h)));
+    CheckRestartFile(pic->restart, &h, &opts, msg, sizeof(msg));
+    if (!msg[0]) len = (int)strlen(opts) + 1;
+  }
+  PetscCallMPI(MPI_Bcast(msg, sizeof(msg), MPI_CHAR, 0, comm));
+  if (msg[0]) {
+    free(opts);
+    SETERRQ(comm, PETSC_ERR_FILE_UNEXPECTED, "%s", msg);
+  }
+  PetscCallMPI(MPI_Bcast(&len, 1, MPI_INT, 0, comm));
+  if (rank) opts = (char *)calloc((size_t)len, 1);
+  PetscCheck(opts, PETSC_COMM_SELF, PETSC_ERR_MEM, "out of memory reading the options of -pic_restart '%s'", pic->restart);
+  PetscCallMPI(MPI_Bcast(opts, len, MPI_CHAR, 0, comm));
+  {
+    /* the checkpoint's options go in below the current ones: a name already set now wins */
+    PetscOptions saved;
+    PetscInt     n;
+    char       **names, **values;
+    PetscCall(PetscOptionsCreate(&saved));
+    PetscCall(PetscOptionsInsertString(saved, opts));
+    PetscCall(PetscOptionsLeftGet(saved, &n, &names, &values));
+    for (PetscInt i = 0; i < n; i++) {
+      char      name[256];
+      PetscBool has;
+      PetscCall(PetscSNPrintf(name, sizeof(name), "%s%s", names[i][0] == '-' ? "" : "-", names[i]));
+      if (SkipRestoredOption(name)) continue;
+      PetscCall(PetscOptionsHasName(((PetscObject)pic)->options, NULL, name, &has));
+      if (!has) PetscCall(PetscOptionsSetValue(((PetscObject)pic)->options, name, values[i]));
+    }
+    PetscCall(PetscOptionsLeftRestore(saved, &n, &names, &values));
+    PetscCall(PetscOptionsDestroy(&saved));
+  }
+  free(opts);
+  PetscCall(PetscLogEventEnd(PIC_Restart, pic, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* options                                                                                   */
+
+static PetscErrorCode NumberError(PetscOptionItems *PetscOptionsObject, const char opt[], const char what[], const char text[])
+{
+  char      raw[256] = "";
+  PetscBool set;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsGetString(PetscOptionsObject->options, PetscOptionsObject->prefix, opt, raw, sizeof(raw), &set));
+  SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s '%s' is not %s: %s", opt, raw, what, text);
+}
+
+/*
+   PICCheckpointSetFromOptions - the options of checkpoints, restarts and signals, read inside
+   PICSetFromOptions()'s options block (so -help lists them with the others); the hidden test
+   options are read without help text.
+*/
+PetscErrorCode PICCheckpointSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
+{
+  MPI_Comm  comm = PetscObjectComm((PetscObject)pic);
+  PetscBool set, set1, set2, set3;
+  char      kind[32] = "";
+
+  PetscFunctionBegin;
+  if (!pic->ckfile[0]) PetscCall(PetscStrncpy(pic->ckfile, PIC_CHECKPOINT_DEFAULT, sizeof(pic->ckfile)));
+  pic->catchsignals = PETSC_TRUE;
+  PetscCall(PetscOptionsString("-pic_restart", "Continue the run of this checkpoint file (its options are the defaults)", "PICSetUp", pic->restart, pic->restart, sizeof(pic->restart), NULL));
+  PetscCall(PetscOptionsString("-pic_checkpoint_file", "Checkpoint file (HDF5), written as FILE.tmp and renamed when complete", "PICCheckpointWrite", pic->ckfile, pic->ckfile, sizeof(pic->ckfile), &set1));
+  PetscCheck(pic->ckfile[0], comm, PETSC_ERR_ARG_WRONG, "-pic_checkpoint_file needs a file name");
+  if (PetscOptionsInt("-pic_checkpoint_interval", "Write a checkpoint every N steps, N >= 1", "PICCheckpointWrite", pic->ckinterval, &pic->ckinterval, &set2)) PetscCall(NumberError(PetscOptionsObject, "-pic_checkpoint_interval", "an integer", "steps between checkpoints, >= 1"));
+  PetscCheck(!set2 || pic->ckinterval >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_checkpoint_interval %" PetscInt_FMT " is out of range: need at least 1 (steps between checkpoints)", pic->ckinterval);
+  if (PetscOptionsReal("-pic_checkpoint_time", "Write a checkpoint each time the simulated time passes a multiple of T, T > 0", "PICCheckpointWrite", pic->cktime, &pic->cktime, &set3)) PetscCall(NumberError(PetscOptionsObject, "-pic_checkpoint_time", "a number", "simulated time between checkpoints, > 0"));
+  PetscCheck(!set3 || (pic->cktime > 0 && !PetscIsInfOrNanReal(pic->cktime)), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_checkpoint_time %g is out of range: need a finite time > 0 (simulated time between checkpoints)", (double)pic->cktime);
+  pic->ckrequested = (PetscBool)(set1 || set2 || set3);
+  PetscCall(PetscOptionsBool("-pic_catch_signals", "On SIGINT or SIGTERM finish the step, write a checkpoint and stop (non-zero exit)", "PICSolve", pic->catchsignals, &pic->catchsignals, NULL));
+  {
+    const char *pre;
+    PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
+    pic->testfault.step = pic->testfault.rank = -1;
+    pic->testfault.retries = 1000000;
+    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_step", &pic->testfault.step, NULL));
+    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_rank", &pic->testfault.rank, NULL));
+    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_retries", &pic->testfault.retries, NULL));
+    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_kill_in_checkpoint", &pic->testfault.killck, NULL));
+    PetscCall(PetscOptionsGetString(PetscOptionsObject->options, pre, "-pic_test_fault_kind", kind, sizeof(kind), &set));
+    pic->testfault.kind = 0;
+    if (set) {
+      const char *kinds[] = {"nan", "error", "segv", "exit"};
+      for (PetscInt k = 0; k < 4; k++)
+        if (!strcmp(kind, kinds[k])) pic->testfault.kind = k + 1;
+      PetscCheck(pic->testfault.kind, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown value '%s' for -pic_test_fault_kind: choose one of nan, error, segv, exit", kind);
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+/* At set-up: the checkpoint file can be written (rank 0 creates and removes FILE.tmp) and is
+   not the output file. Collective. */
+PetscErrorCode PICCheckpointCheckWritable(PIC pic)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt rank;
+  int         err = 0;
+  char        tmp[PETSC_MAX_PATH_LEN + 32];
+  PetscBool   same;
+
+  PetscFunctionBegin;
+  if (!pic->ckrequested) PetscFunctionReturn(0);
+  PetscCall(PetscStrcmp(pic->ckfile, pic->output, &same));
+  PetscCheck(!same, comm, PETSC_ERR_ARG_INCOMP, "-pic_checkpoint_file '%s' is also the -pic_output file: give them different names", pic->ckfile);
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", pic->ckfile));
+  if (!rank) {
+    FILE *fp = fopen(tmp, "w");
+    if (!fp) err = errno ? errno : 1;
+    else {
+      (void)fclose(fp);
+      (void)remove(tmp);
+    }
+  }
+  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
+  PetscCheck(!err, comm, PETSC_ERR_FILE_OPEN, "cannot write -pic_checkpoint_file '%s': %s", pic->ckfile, strerror(err));
+  PetscFunctionReturn(0);
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* restart                                                                                   */
+
+static PetscErrorCode CheckSame(PIC pic, const char opt[], const char ck[], const char now[])
+{
+  PetscBool same;
+
+  PetscFunctionBegin;
+  PetscCall(PetscStrcmp(ck, now, &same));
+  PetscCheck(same, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with %s %s, this run has %s %s: a restart continues the same run; drop %s or give the checkpoint's value", pic->restart, opt, ck, opt, now, opt);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode CheckSameReal(PIC pic, const char opt[], PetscReal ck, PetscReal now)
+{
+  PetscFunctionBegin;
+  PetscCheck(ck == now, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with %s %.17g, this run has %s %.17g: a restart continues the same run; drop %s or give the checkpoint's value", pic->restart, opt, (double)ck, opt, (double)now, opt);
+  PetscFunctionReturn(0);
+}
+
+/* Sorts the local particles by position (the order the particle pass expects) */
+static PetscErrorCode SortParticles(PIC pic)
+{
+  const char *fields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"};
+  PetscInt    n, *perm, nf = pic->scheme == PIC_SCHEME_INDIVIDUAL ? 5 : 4;
+  PetscReal  *x, *tmp, *key;
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(PetscMalloc3(n, &perm, n, &tmp, n, &key));
+  PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+  for (PetscInt k = 0; k < n; k++) {
+    perm[k] = k;
+    key[k]  = x[k];
+  }
+  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+  PetscCall(PetscSortRealWithPermutation(n, key, perm));
+  for (PetscInt q = 0; q < nf; q++) {
+    PetscReal *a;
+    PetscCall(DMSwarmGetField(pic->sw, fields[q], NULL, NULL, (void **)&a));
+    for (PetscInt k = 0; k < n; k++) tmp[k] = a[perm[k]];
+    PetscCall(PetscArraycpy(a, tmp, n));
+    PetscCall(DMSwarmRestoreField(pic->sw, fields[q], NULL, NULL, (void **)&a));
+  }
+  PetscCall(PetscFree3(perm, tmp, key));
+  PetscFunctionReturn(0);
+}
+
+/* The particles of the checkpoint into a new swarm: each rank its own slice when the
+   decomposition is the checkpoint's, else even slices sent to the owners of their cells */
+static PetscErrorCode LoadParticles(PIC pic, PetscViewer viewer, const PICCheckpointHeader *h)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt rank, size;
+  PetscInt    n, N, *rk, same = 0, gsame;
+  const char *fields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"}, *names[5] = {"x", "m", "u", "e", "rho"};
+  PetscReal   hinv = 1.0 / pic->h;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  n = PETSC_DECIDE;
+  if (h->ranks == size) {
+    /* the same decomposition: every rank's first cell as in the checkpoint */
+    Vec              c, s;
+    const PetscReal *a, *b;
+    PetscCall(VecCreateMPI(comm, 1, PETSC_DETERMINE, &c));
+    PetscCall(VecDuplicate(c, &s));
+    PetscCall(LoadVec(viewer, c, "/checkpoint", "particle_counts"));
+    PetscCall(LoadVec(viewer, s, "/checkpoint", "cell_starts"));
+    PetscCall(VecGetArrayRead(c, &a));
+    PetscCall(VecGetArrayRead(s, &b));
+    same = (PetscInt)b[0] == pic->xs;
+    if (same) n = (PetscInt)a[0];
+    PetscCall(VecRestoreArrayRead(c, &a));
+    PetscCall(VecRestoreArrayRead(s, &b));
+    PetscCall(VecDestroy(&c));
+    PetscCall(VecDestroy(&s));
+  }
+  PetscCall(MPIU_Allreduce(&same, &gsame, 1, MPIU_INT, MPI_MIN, comm));
+  if (!gsame) n = PETSC_DECIDE;
+  N = (PetscInt)h->particles;
+  PetscCall(PetscSplitOwnership(comm, &n, &N));
+  PetscCall(PICParticlesCreateSwarm(pic));
+  PetscCall(DMSwarmSetLocalSizes(pic->sw, n, PetscMax(16, n / 10)));
+  for (PetscInt q = 0; q < (pic->scheme == PIC_SCHEME_INDIVIDUAL ? 5 : 4); q++) {
+    Vec              f;
+    const PetscReal *a;
+    PetscReal       *b;
+    PetscCall(VecCreateMPI(comm, n, N, &f));
+    PetscCall(LoadVec(viewer, f, "/particles", names[q]));
+    PetscCall(VecGetArrayRead(f, &a));
+    PetscCall(DMSwarmGetField(pic->sw, fields[q], NULL, NULL, (void **)&b));
+    PetscCall(PetscArraycpy(b, a, n));
+    PetscCall(DMSwarmRestoreField(pic->sw, fields[q], NULL, NULL, (void **)&b));
+    PetscCall(VecRestoreArrayRead(f, &a));
+    PetscCall(VecDestroy(&f));
+  }
+  {
+    PetscReal *x;
+    PetscInt   wrong = 0, gwrong;
+    PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+    PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
+    for (PetscInt k = 0; k < n; k++) {
+      const PetscInt c = PICCellOf(x[k], pic->xmin, hinv, pic->cells);
+      PetscMPIInt    r = 0;
+      while (r < size - 1 && c >= pic->ranges[r + 1]) r++;
+      rk[k] = r;
+      if (gsame && r != rank) wrong++;
+    }
+    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
+    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+    PetscCall(MPIU_Allreduce(&wrong, &gwrong, 1, MPIU_INT, MPI_SUM, comm));
+    PetscCheck(!gwrong, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' is damaged: %" PetscInt_FMT " particles lie outside the cells of the rank that wrote them", pic->restart, gwrong);
+  }
+  if (!gsame) {
+    PetscCall(DMSwarmMigrate(pic->sw, PETSC_TRUE));
+    PetscCall(SortParticles(pic));
+  }
+  PetscFunctionReturn(0);
+}
+
+/*
+   PICRestartLoad - in PICSetUp(), once the grid exists: the checkpoint's state instead of the
+   scene's initial state. Collective.
+*/
+PetscErrorCode PICRestartLoad(PIC pic)
+{
+  MPI_Comm            comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt         size;
+  PetscViewer         v;
+  PICCheckpointHeader h;
+  RealAttr            ra[64];
+  IntAttr             ia[16];
+  LongAttr            la[8];
+  StrAttr             sa[8];
+  PetscInt            nra, nia, nla, nsa;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(PIC_Restart, pic, 0, 0, 0));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCall(PetscMemzero(&h, sizeof(h)));
+  PetscCall(PetscViewerHDF5Open(comm, pic->restart, FILE_MODE_READ, &v));
+  nsa = StrAttrs(&h, sa);
+  for (PetscInt i = 0; i < nsa; i++) {
+    char *s = NULL;
+    PetscCall(PetscViewerHDF5ReadAttribute(v, "/", sa[i].name, PETSC_STRING, NULL, &s));
+    PetscCall(PetscStrncpy(sa[i].v, s, sa[i].len));
+    PetscCall(PetscFree(s));
+  }
+  nia = IntAttrs(&h, ia);
+  for (PetscInt i = 0; i < nia; i++) PetscCall(PetscViewerHDF5ReadAttribute(v, "/", ia[i].name, PETSC_INT, NULL, ia[i].v));
+  nla = LongAttrs(&h, la);
+  for (PetscInt i = 0; i < nla; i++) PetscCall(PetscViewerHDF5ReadAttribute(v, "/", la[i].name, PETSC_LONG, NULL, la[i].v));
+  nra = RealAttrs(&h, ra);
+  for (PetscInt i = 0; i < nra; i++) PetscCall(PetscViewerHDF5ReadAttribute(v, "/", ra[i].name, PETSC_REAL, NULL, ra[i].v));
+
+  /* what defines the state must be the checkpoint's */
+  PetscCall(CheckSame(pic, "-pic_scene", h.scene, pic->scene.name));
+  PetscCall(CheckSame(pic, "-pic_scheme", h.scheme, PICSchemeTypes[pic->scheme]));
+  PetscCall(CheckSame(pic, "-pic_bc_left", h.bcl, PICBCTypes[pic->bc[0]]));
+  PetscCall(CheckSame(pic, "-pic_bc_right", h.bcr, PICBCTypes[pic->bc[1]]));
+  PetscCheck(h.cells == pic->cells, comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -pic_da_grid_x %" PetscInt_FMT ", this run has -pic_da_grid_x %" PetscInt_FMT ": a restart continues the same run; drop -pic_da_grid_x or give the checkpoint's value", pic->restart, h.cells, pic->cells);
+  PetscCheck(h.ppc == pic->ppc, comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -pic_ppc %" PetscInt_FMT ", this run has -pic_ppc %" PetscInt_FMT ": a restart continues the same run; drop -pic_ppc or give the checkpoint's value", pic->restart, h.ppc, pic->ppc);
+  PetscCall(CheckSameReal(pic, "-pic_gamma", h.gamma, pic->gamma));
+  PetscCall(CheckSameReal(pic, "-pic_domain (xmin)", h.xmin, pic->xmin));
+  PetscCall(CheckSameReal(pic, "-pic_domain (xmax)", h.xmax, pic->xmax));
+  for (PetscInt s = 0; s < 2; s++)
+    for (PetscInt q = 0; q < 3; q++)
+      if (pic->bc[s] == PIC_BC_INFLOW) PetscCall(CheckSameReal(pic, s ? "-pic_inflow_right" : "-pic_inflow_left", h.inflow[s][q], pic->inflow[s][q]));
+  if (h.cfl != pic->cfl || h.nu != pic->nu || h.mu != pic->mu || strcmp(h.interp, PICInterpTypes[pic->interp]) || strcmp(h.move, PICMoveVelocities[pic->move]))
+    PetscCall(PetscInfo(pic, "restart with other numerical settings than the checkpoint's (cfl, viscosity, interpolation or move velocity): the run continues, but not as the uninterrupted run would\n"));
+
+  if (pic->scheme == PIC_SCHEME_LAGRANGE) {
+    Vec G;
+    PetscCall(PICLagrangeSetUp(pic));
+    PetscCall(PICLagrangeGetZones(pic, &G, NULL, NULL));
+    PetscCall(LoadVec(v, G, "/checkpoint", "zones"));
+    PetscCall(PICLagrangeZonesLoaded(pic, h.lagxl, h.lagvl));
+    PetscCall(PICLagrangeToGrid(pic));
+  } else {
+    PetscCall(LoadParticles(pic, v, &h));
+    PetscCall(LoadVec(v, pic->acc, "/checkpoint", "acc"));
+    PetscCall(LoadVec(v, pic->emin, "/checkpoint", "emin"));
+    PetscCall(PICStateFromAccumulators(pic));
+  }
+  PetscCall(PetscViewerDestroy(&v));
+
+  {
+    PetscMPIInt rank;
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    for (PetscInt s = 0; s < 2; s++) {
+      const PetscBool owner = (PetscBool)(s ? pic->xs + pic->xm == pic->cells : pic->xs == 0);
+      pic->inmass[s]    = owner ? h.inm[s][0] : 0;
+      pic->inmassc[s]   = owner ? h.inm[s][1] : 0;
+      pic->inenergy[s]  = owner ? h.ine[s][0] : 0;
+      pic->inenergyc[s] = owner ? h.ine[s][1] : 0;
+      if (owner) pic->inshift[s] = h.inshift[s];
+    }
+    /* run totals on rank 0: only their sums are reported */
+    pic->particlesteps = rank ? 0 : (PetscInt64)h.psteps;
+    pic->nfloor        = rank ? 0 : (PetscInt)h.floors;
+  }
+  pic->mass0       = h.mass0;
+  pic->energy0     = h.energy0;
+  pic->nretry      = h.retries;
+  pic->wallprev    = h.wall;
+  pic->restartstep = h.step;
+  pic->rst.time    = h.time;
+  pic->rst.dt      = h.dt;
+  pic->rst.step    = h.step;
+  pic->rst.reject  = h.reject;
+  PetscCall(PetscInfo(pic, "restarted from %s: step %" PetscInt_FMT ", t = %g, written on %" PetscInt_FMT " ranks, now %d\n", pic->restart, h.step, (double)h.time, h.ranks, size));
+  PetscCall(PetscLogEventEnd(PIC_Restart, pic, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* PICRestartSetTS - the TS state of the checkpoint (after PICSetUp() set the first step) */
+PetscErrorCode PICRestartSetTS(PIC pic)
+{
+  PetscFunctionBegin;
+  if (!pic->restart[0]) PetscFunctionReturn(0);
+  PetscCall(TSSetTime(pic->ts, pic->rst.time));
+  PetscCall(TSSetStepNumber(pic->ts, pic->rst.step));
+  PetscCall(TSSetTimeStep(pic->ts, pic->rst.dt));
+  pic->ts->reject = pic->rst.reject;
+  PetscFunctionReturn(0);
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* during the run: signals, checkpoints after a step, test faults                            */
+
+static volatile sig_atomic_t PICSignalCaught = 0;
+static struct sigaction      PICOldInt, PICOldTerm;
+static PetscBool             PICHandlersSet = PETSC_FALSE;
+
+/* only sets the flag; SA_RESETHAND: a second signal has the default effect (ends the program) */
+static void PICSignalHandler(int sig)
+{
+  PICSignalCaught = sig;
+}
+
+static PetscErrorCode PICPostStep(TS ts)
+{
+  PIC         pic;
+  PetscInt    step;
+  PetscReal   t;
+  PetscBool   due = PETSC_FALSE;
+  int         sig = 0, lsig;
+  PetscMPIInt size;
+
+  PetscFunctionBegin;
+  PetscCall(TSGetApplicationContext(ts, &pic));
+  if (pic->userpoststep) PetscCall((*pic->userpoststep)(ts));
+  PetscCall(TSGetStepNumber(ts, &step));
+  PetscCall(TSGetTime(ts, &t));
+  if (pic->ckinterval > 0 && step % pic->ckinterval == 0) due = PETSC_TRUE;
+  if (pic->cktime > 0 && t >= pic->cknext) {
+    due         = PETSC_TRUE;
+    pic->cknext = (PetscFloorReal(t / pic->cktime) + 1) * pic->cktime;
+  }
+  if (pic->catchsignals) {
+    /* every rank stops after the same step, whichever rank got the signal */
+    lsig = (int)PICSignalCaught;
+    PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)pic), &size));
+    if (size > 1) PetscCallMPI(MPI_Allreduce(&lsig, &sig, 1, MPI_INT, MPI_MAX, PetscObjectComm((PetscObject)pic)));
+    else sig = lsig;
+  }
+  if (due || sig) PetscCall(PICCheckpointWrite(pic, pic->ckfile));
+  if (sig) {
+    pic->signalled = sig;
+    PetscCall(TSSetConvergedReason(ts, TS_CONVERGED_USER));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* PICSolveBegin - before TSSolve(): the post-step (chained after one already set), the signal
+   handlers, the next checkpoint time */
+PetscErrorCode PICSolveBegin(PIC pic)
+{
+  PetscReal t;
+
+  PetscFunctionBegin;
+  if (pic->ts->poststep != PICPostStep) pic->userpoststep = pic->ts->poststep;
+  PetscCall(TSSetPostStep(pic->ts, PICPostStep));
+  PetscCall(TSGetTime(pic->ts, &t));
+  if (pic->cktime > 0) pic->cknext = (PetscFloorReal(t / pic->cktime) + 1) * pic->cktime;
+  pic->signalled = 0;
+  if (pic->catchsignals && !PICHandlersSet) {
+    struct sigaction sa;
+    memset(&sa, 0, sizeof(sa));
+    sa.sa_handler = PICSignalHandler;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags     = SA_RESETHAND | SA_RESTART;
+    PICSignalCaught = 0;
+    PetscCheck(!sigaction(SIGINT, &sa, &PICOldInt) && !sigaction(SIGTERM, &sa, &PICOldTerm), PETSC_COMM_SELF, PETSC_ERR_SYS, "cannot install the SIGINT/SIGTERM handlers: %s (run with -pic_catch_signals 0)", strerror(errno));
+    PICHandlersSet = PETSC_TRUE;
+  }
+  PetscFunctionReturn(0);
+}
+
+/* PICSolveEnd - after TSSolve(), also when it failed: the previous signal handlers back */
+PetscErrorCode PICSolveEnd(PIC pic)
+{
+  PetscFunctionBegin;
+  if (PICHandlersSet) {
+    (void)sigaction(SIGINT, &PICOldInt, NULL);
+    (void)sigaction(SIGTERM, &PICOldTerm, NULL);
+    PICHandlersSet = PETSC_FALSE;
+  }
+  PetscFunctionReturn(0);
+}
+
+/*
+   PICTestFaultStep - the hidden fault injection of the tests, called after each attempt of a
+   step (-pic_test_fault_step S, -pic_test_fault_kind nan|error|segv|exit, -pic_test_fault_rank R,
+   -pic_test_fault_retries K):
+     nan    the first K attempts of step S fail as if cell (first cell of rank R) had a NaN
+            energy, on every rank (as a real failure is agreed by a reduction)
+     error  rank R alone raises a PETSc error in step S (the others go on to the next
+            collective call)
+     segv   rank R alone dies of SIGSEGV in step S
+     exit   rank R alone exits (status 3) in step S without MPI_Finalize
+*/
+PetscErrorCode PICTestFaultStep(PIC pic, PetscInt reject, PetscBool *ok, PetscInt *bad)
+{
+  PetscInt    step;
+  PetscMPIInt rank, size;
+
+  PetscFunctionBegin;
+  if (PetscLikely(pic->testfault.kind == 0)) PetscFunctionReturn(0);
+  PetscCall(TSGetStepNumber(pic->ts, &step));
+  if (step != pic->testfault.step) PetscFunctionReturn(0);
+  PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &rank));
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)pic), &size));
+  switch (pic->testfault.kind) {
+  case 1: /* nan */
+    if (reject < pic->testfault.retries) {
+      const PetscMPIInt r = pic->testfault.rank >= 0 && pic->testfault.rank < size ? (PetscMPIInt)pic->testfault.rank : 0;
+      *ok                 = PETSC_FALSE;
+      *bad                = pic->ranges[r];
+      pic->badwhat        = PIC_BAD_ENERGY_NAN;
+    }
+    break;
+  case 2:
+    PetscCheck(rank != pic->testfault.rank || reject > 0, PETSC_COMM_SELF, PETSC_ERR_USER, "fault injected on rank %d in step %" PetscInt_FMT " (-pic_test_fault_kind error)", rank, step);
+    break;
+  case 3:
+    if (rank == pic->testfault.rank && !reject) (void)raise(SIGSEGV);
+    break;
+  case 4:
+    if (rank == pic->testfault.rank && !reject) exit(3);
+    break;
+  }
+  PetscFunctionReturn(0);
+}
