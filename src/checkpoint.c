@@ -786,6 +786,7 @@ PetscErrorCode PICCheckpointSetFromOptions(PIC pic, PetscOptionItems *PetscOptio
     PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_rank", &pic->testfault.rank, NULL));
     PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_retries", &pic->testfault.retries, NULL));
     PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_kill_in_checkpoint", &pic->testfault.killck, NULL));
+    PetscCall(PetscOptionsGetReal(PetscOptionsObject->options, pre, "-pic_test_sleep", &pic->testfault.sleep, NULL));
     PetscCall(PetscOptionsGetString(PetscOptionsObject->options, pre, "-pic_test_fault_kind", kind, sizeof(kind), &set));
     pic->testfault.kind = 0;
     if (set) {
@@ -1081,6 +1082,8 @@ static PetscErrorCode PICPostStep(TS ts)
   PetscFunctionBegin;
   PetscCall(TSGetApplicationContext(ts, &pic));
   if (pic->userpoststep) PetscCall((*pic->userpoststep)(ts));
+  /* hidden test hook: slow steps, so that a test can signal a run in the middle */
+  if (PetscUnlikely(pic->testfault.sleep > 0)) (void)usleep((useconds_t)(1e6 * pic->testfault.sleep));
   PetscCall(TSGetStepNumber(ts, &step));
   PetscCall(TSGetTime(ts, &t));
   if (pic->ckinterval > 0 && step % pic->ckinterval == 0) due = PETSC_TRUE;
@@ -1143,7 +1146,8 @@ PetscErrorCode PICSolveEnd(PIC pic)
 /*
    PICTestFaultStep - the hidden fault injection of the tests, called after each attempt of a
    step (-pic_test_fault_step S, -pic_test_fault_kind nan|error|segv|exit, -pic_test_fault_rank R,
-   -pic_test_fault_retries K):
+   -pic_test_fault_retries K; -pic_test_sleep S sleeps S seconds after each step, and
+   -pic_test_kill_in_checkpoint K kills the program inside its K-th checkpoint write):
      nan    the first K attempts of step S fail as if cell (first cell of rank R) had a NaN
             energy, on every rank (as a real failure is agreed by a reduction)
      error  rank R alone raises a PETSc error in step S (the others go on to the next

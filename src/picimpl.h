@@ -137,7 +137,8 @@ struct _p_PIC {
   PetscInt       badwhat;                    /* what failed in the cell of the failed step (PIC_BAD_*) */
   PetscErrorCode (*userpoststep)(TS);        /* a post-step set on the TS before PICSolve() */
   struct {
-    PetscInt step, rank, retries, kind, killck; /* hidden -pic_test_fault_* options */
+    PetscInt  step, rank, retries, kind, killck; /* hidden -pic_test_fault_* options */
+    PetscReal sleep;                             /* -pic_test_sleep: seconds after each step */
   } testfault;
   struct {
     PetscReal time, dt;

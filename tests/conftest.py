@@ -315,6 +315,10 @@ def assert_finite_fields(out):
         assert np.all(np.isfinite(v)), "non-finite values in %s" % k
 
 
+def pytest_configure(config):
+    config.addinivalue_line("markers", "no_valgrind: looks at process trees or signals; not run under valgrind")
+
+
 @pytest.fixture(scope="session", autouse=True)
 def _binary_exists():
     assert BINARY.exists(), "picgas binary not found at %s (build it, or set PICGAS_BUILD_DIR)" % BINARY

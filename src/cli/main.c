@@ -9,6 +9,7 @@
 */
 #include <picgas.h>
 #include <errno.h>
+#include <sys/stat.h>
 
 static const char help[] = "picgas: particle-in-cell gas dynamics in 1D (Harlow's PIC with individual particle density)\n\n";
 
@@ -42,15 +43,48 @@ static int CheckOptionsFiles(int argc, char **argv)
       return 1;
     }
     {
-      FILE *fp = fopen(argv[i + 1], "r");
+      struct stat st;
+      FILE       *fp = fopen(argv[i + 1], "r");
       if (!fp) {
-        fprintf(stderr, "picgas: error: cannot read %s '%s': %s\n", argv[i], argv[i + 1], strerror(errno));
+        fprintf(stderr, "picgas: error: cannot read %s '%s': %s (give a file of options, one per line)\n", argv[i], argv[i + 1], strerror(errno));
+        return 1;
+      }
+      if (fstat(fileno(fp), &st) || !S_ISREG(st.st_mode)) {
+        fprintf(stderr, "picgas: error: cannot read %s '%s': not a regular file (give a file of options, one per line)\n", argv[i], argv[i + 1]);
+        fclose(fp);
         return 1;
       }
       fclose(fp);
     }
   }
   return 0;
+}
+
+/* A -pic_ option that nothing has read by the end of the set-up is a typo or belongs to another
+   scene or scheme: refuse it rather than run without it. PETSc reads a few TS viewing options
+   only at the end of TSSolve(); they are looked up here first. */
+static PetscErrorCode CheckUnusedOptions(void)
+{
+  const char *late[] = {"-pic_ts_view", "-pic_ts_view_pre", "-pic_ts_view_solution", "-pic_ts_convergence_estimate", "-pic_ts_convergence_temporal", "-pic_ts_trajectory_type", "-pic_dm_view", "-pic_vec_view"};
+  PetscInt    n;
+  char      **names, **values;
+  PetscBool   has;
+
+  PetscFunctionBegin;
+  for (size_t i = 0; i < sizeof(late) / sizeof(late[0]); i++) PetscCall(PetscOptionsHasName(NULL, NULL, late[i], &has));
+  PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
+  for (PetscInt i = 0; i < n; i++) {
+    const char *nm = names[i][0] == '-' ? names[i] + 1 : names[i];
+    if (strncmp(nm, "pic_", 4)) continue;
+    {
+      char msg[512];
+      PetscCall(PetscSNPrintf(msg, sizeof(msg), "unknown option -%s: no part of this run (scene, scheme, grid, time stepper) reads it; -help lists the options", nm));
+      PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
+      SETERRQ(PETSC_COMM_WORLD, PETSC_ERR_ARG_WRONG, "%s", msg);
+    }
+  }
+  PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
+  PetscFunctionReturn(0);
 }
 
 static PetscErrorCode Run(void)
@@ -63,6 +97,7 @@ static PetscErrorCode Run(void)
   PetscCall(PICSetFromOptions(pic));
   PetscCall(PICSetUp(pic));
   PetscCall(PetscOptionsHasHelp(NULL, &help));
+  if (!help) PetscCall(CheckUnusedOptions());
   if (help) {
     /* every option has been listed by now (the grid's by PICSetUp()) */
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "picgas: -help given: options listed above, not running\n"));
@@ -97,8 +132,14 @@ int main(int argc, char **argv)
       fprintf(stderr, "picgas: error: %s\n", errmsg[0] ? errmsg : "unknown error");
       fflush(stderr);
     }
-    /* a partial output never stays behind */
+    /* a partial output or checkpoint never stays behind (the complete ones do) */
     if (!PetscOptionsGetString(NULL, NULL, "-pic_output", out, sizeof(out), &flg) && flg && out[0]) {
+      char tmp[PETSC_MAX_PATH_LEN + 32];
+      snprintf(tmp, sizeof(tmp), "%s.tmp", out);
+      (void)remove(tmp);
+    }
+    snprintf(out, sizeof(out), "picgas-checkpoint.h5");
+    if (!PetscOptionsGetString(NULL, NULL, "-pic_checkpoint_file", out, sizeof(out), &flg) && out[0]) {
       char tmp[PETSC_MAX_PATH_LEN + 32];
       snprintf(tmp, sizeof(tmp), "%s.tmp", out);
       (void)remove(tmp);
