@@ -435,11 +435,12 @@ static int H5ReadStr(hid_t f, const char *name, char *buf, size_t len)
       }
       H5Tclose(mt);
     } else if ((sz = H5Tget_size(ft)) > 0) {
-      char *p = (char *)calloc(sz + 1, 1);
+      /* one more byte than stored: a null-padded string of sz characters (h5py's) keeps all */
+      char *p = (char *)calloc(sz + 2, 1);
       mt      = H5Tcopy(H5T_C_S1);
-      H5Tset_size(mt, sz);
+      H5Tset_size(mt, sz + 1);
       if (p && H5Aread(a, mt, p) >= 0) {
-        p[sz] = 0;
+        p[sz + 1] = 0;
         snprintf(buf, len, "%s", p);
         ok = 0;
       }
@@ -816,8 +817,10 @@ PetscErrorCode PICCheckpointCheckWritable(PIC pic)
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", pic->ckfile));
   if (!rank) {
-    FILE *fp = fopen(tmp, "w");
-    if (!fp) err = errno ? errno : 1;
+    struct stat st;
+    FILE       *fp;
+    if (!stat(pic->ckfile, &st) && S_ISDIR(st.st_mode)) err = EISDIR;
+    else if (!(fp = fopen(tmp, "w"))) err = errno ? errno : 1;
     else {
       (void)fclose(fp);
       (void)remove(tmp);
@@ -843,9 +846,17 @@ static PetscErrorCode CheckSame(PIC pic, const char opt[], const char ck[], cons
 
 static PetscErrorCode CheckSameReal(PIC pic, const char opt[], PetscReal ck, PetscReal now)
 {
+  char a[64], b[64];
+  int  digits = 16;
+
   PetscFunctionBegin;
-  PetscCheck(ck == now, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with %s %.17g, this run has %s %.17g: a restart continues the same run; drop %s or give the checkpoint's value", pic->restart, opt, (double)ck, opt, (double)now, opt);
-  PetscFunctionReturn(0);
+  if (ck == now) PetscFunctionReturn(0);
+  /* as short as tells them apart */
+  do {
+    snprintf(a, sizeof(a), "%.*g", digits, (double)ck);
+    snprintf(b, sizeof(b), "%.*g", digits, (double)now);
+  } while (!strcmp(a, b) && ++digits <= 17);
+  SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with %s %s, this run has %s %s: a restart continues the same run; drop %s or give the checkpoint's value", pic->restart, opt, a, opt, b, opt);
 }
 
 /* Sorts the local particles by position (the order the particle pass expects) */

@@ -3,6 +3,7 @@
 #include <petsc/private/tsimpl.h>
 #include <errno.h>
 #include <signal.h>
+#include <sys/stat.h>
 
 PetscClassId      PIC_CLASSID;
 PetscLogEvent     PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup;
@@ -257,7 +258,7 @@ static PetscErrorCode PICOptionsReal(PetscOptionItems *PetscOptionsObject, const
 static PetscErrorCode PICCheckTSOptions(PIC pic, const char sub[])
 {
   const char *names[4] = {"-ts_max_time", "-ts_max_steps", "-ts_max_reject", "-ts_dt"};
-  const char *what[4]  = {"a number: the final time, > 0", "an integer: the most steps, >= 0", "an integer: halvings of a failing step, >= 0", "a number: the first time step (the CFL bound replaces it)"};
+  const char *what[4]  = {"a number (the final time, > 0)", "an integer (the most steps, >= 0)", "an integer (halvings of a failing step, >= 0)", "a number (the first time step; the CFL bound replaces it)"};
 
   PetscFunctionBegin;
   for (PetscInt q = 0; q < 4; q++) {
@@ -380,9 +381,13 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   pic->move = (PICMoveVelocity)v;
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc", "particles per cell, at least 1", "PICSetParticlesPerCell", &pic->ppc));
   PetscCheck(pic->ppc >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc %" PetscInt_FMT " is out of range: particles per cell must be at least 1", pic->ppc);
+  PetscCheck(pic->ppc <= PETSC_MAX_INT / 8, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc %" PetscInt_FMT " is out of range: at most %d particles per cell", pic->ppc, (int)(PETSC_MAX_INT / 8));
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_da_grid_x", "number of cells, at least 2 and at least the number of ranks", "PICSetCells", &pic->cells));
   PetscCheck(pic->cells >= 2, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_da_grid_x %" PetscInt_FMT " is out of range: need at least 2 cells", pic->cells);
   PetscCheck(pic->cells >= size, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_da_grid_x %" PetscInt_FMT " is out of range: need at least one cell per rank (%d ranks)", pic->cells, size);
+  /* with 32-bit indices a rank's particle count must fit (with room for those that arrive) */
+  PetscCheck((PetscInt64)pic->cells * pic->ppc <= (PetscInt64)size * (PETSC_MAX_INT / 8), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_da_grid_x %" PetscInt_FMT " with -pic_ppc %" PetscInt_FMT " is %lld particles: too many for %d ranks (at most %d per rank with this build's 32-bit indices)", pic->cells, pic->ppc,
+             (long long)pic->cells * pic->ppc, size, (int)(PETSC_MAX_INT / 8));
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_cfl", "Courant factor alpha of (11), 0 < alpha < 1", "PICSetCFL", &pic->cfl));
   PetscCheck(pic->cfl > 0 && pic->cfl < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_cfl %g is out of range: need 0 < cfl < 1", (double)pic->cfl);
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_visc_linear", "linear artificial viscosity coefficient nu of (14), >= 0", "PICSetViscosity", &pic->nu));
@@ -477,8 +482,10 @@ static PetscErrorCode PICCheckOutputWritable(PIC pic)
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", pic->output));
   if (!rank) {
-    FILE *fp = fopen(tmp, "w");
-    if (!fp) err = errno ? errno : 1;
+    struct stat st;
+    FILE       *fp;
+    if (!stat(pic->output, &st) && S_ISDIR(st.st_mode)) err = EISDIR;
+    else if (!(fp = fopen(tmp, "w"))) err = errno ? errno : 1;
     else {
       (void)fclose(fp);
       (void)remove(tmp);

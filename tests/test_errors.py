@@ -6,9 +6,19 @@ does so promptly (an error raised on some ranks only must not leave the others h
 Every case is given -pic_output out.h5 in its own temporary directory (except the missing
 directory case, which names its own path), and small valid sizes first so that a bad value that
 were silently accepted would still finish quickly and be reported as a failure, not a hang.
+
+The corpus (CASES and RESTART_CASES, 70 cases) covers unknown names (values and options),
+out-of-range and non-numeric values, contradictory options (more ranks than cells, inflow without
+a state, periodic at one end, a checkpoint named like the output, a restart with other settings
+than its checkpoint), missing or unreadable options, reference and restart files, truncated,
+foreign and corrupted restart files, and output or checkpoint paths in a missing directory.
 """
 import re
+import shutil
+from pathlib import Path
 
+import h5py
+import numpy as np
 import pytest
 
 from conftest import run
@@ -39,6 +49,43 @@ CASES = [
     ("options-file-missing", ["-options_file", "no-such-file.opts"], 1, ["-options_file", "no-such-file.opts"]),
     ("ts-type-euler", ["-pic_ts_type", "euler"], 1, ["-pic_ts_type"]),
     ("scene-unknown-on-2-ranks", ["-pic_scene", "foo"], 2, ["-pic_scene", "blastwave, sod, vacuum"]),
+    # unknown names
+    ("bc-unknown", ["-pic_bc_right", "open"], 1, ["'open'", "-pic_bc_right", "wall, outflow, inflow, periodic"]),
+    ("option-unknown", ["-pic_clf", 0.3], 1, ["-pic_clf", "-help lists the options"]),
+    ("option-of-another-scene", ["-pic_riemann_left", "1,0,1"], 1, ["-pic_riemann_left", "-help lists the options"]),
+    ("option-of-another-scheme", ["-pic_lagrange_predictor", 0], 2, ["-pic_lagrange_predictor"]),
+    # out of range
+    ("ppc-too-many-particles", ["-pic_ppc", 200000000], 1, ["-pic_da_grid_x 20", "-pic_ppc 200000000", "32-bit"]),
+    ("domain-empty", ["-pic_domain", "1,0"], 1, ["-pic_domain", "xmin < xmax"]),
+    ("domain-one-number", ["-pic_domain", "1"], 1, ["-pic_domain", "two numbers"]),
+    ("inflow-negative-density", ["-pic_bc_left", "inflow", "-pic_inflow_left", "-1,0,1"], 1, ["-pic_inflow_left", "rho > 0"]),
+    ("inflow-two-numbers", ["-pic_bc_left", "inflow", "-pic_inflow_left", "1,2"], 1, ["-pic_inflow_left", "three numbers"]),
+    ("max-time-negative", ["-pic_ts_max_time", -1], 1, ["-pic_ts_max_time", "> 0"]),
+    ("max-reject-negative", ["-pic_ts_max_reject", -1], 1, ["-pic_ts_max_reject", ">= 0"]),
+    ("checkpoint-interval-0", ["-pic_checkpoint_interval", 0], 1, ["-pic_checkpoint_interval", "at least 1"]),
+    ("checkpoint-time-negative", ["-pic_checkpoint_time", -0.1], 1, ["-pic_checkpoint_time", "> 0"]),
+    # not a number
+    ("cells-not-a-number", ["-pic_da_grid_x", "abc"], 1, ["-pic_da_grid_x", "'abc'", "not an integer"]),
+    ("gamma-not-a-number", ["-pic_gamma", "air"], 1, ["-pic_gamma", "'air'", "not a number"]),
+    ("inflow-not-numbers", ["-pic_bc_left", "inflow", "-pic_inflow_left", "1,x,1"], 1, ["-pic_inflow_left", "'1,x,1'"]),
+    ("max-time-not-a-number", ["-pic_ts_max_time", "soon"], 1, ["-pic_ts_max_time", "'soon'", "not a number"]),
+    ("max-steps-not-a-number", ["-pic_ts_max_steps", "many"], 1, ["-pic_ts_max_steps", "'many'", "not an integer"]),
+    ("max-time-no-value", ["-pic_ts_max_time"], 1, ["-pic_ts_max_time", "needs a value"]),
+    ("checkpoint-interval-not-a-number", ["-pic_checkpoint_interval", "often"], 2, ["-pic_checkpoint_interval", "'often'"]),
+    # contradictory
+    ("inflow-without-state", ["-pic_scene", "sod", "-pic_bc_left", "inflow"], 1, ["-pic_bc_left inflow", "-pic_inflow_left"]),
+    ("periodic-at-one-end", ["-pic_bc_left", "periodic"], 1, ["-pic_bc_left periodic", "both ends"]),
+    ("lagrange-with-vacuum", ["-pic_scene", "vacuum", "-pic_scheme", "lagrange"], 1, ["-pic_scheme lagrange", "vacuum"]),
+    ("checkpoint-file-is-the-output", ["-pic_checkpoint_file", "out.h5"], 1, ["-pic_checkpoint_file 'out.h5'", "-pic_output"]),
+    ("reference-exact-without-solution", ["-pic_scene", "blastwave", "-pic_reference", "exact"], 1, ["-pic_reference exact", "no exact solution"]),
+    # missing or unreadable files
+    ("options-file-is-a-directory", ["-options_file", "."], 1, ["-options_file", "'.'", "not a regular file"]),
+    ("reference-file-missing", ["-pic_scene", "sod", "-pic_reference", "nofile.h5"], 1, ["-pic_reference", "'nofile.h5'", "No such file"]),
+    ("restart-file-missing", ["-pic_restart", "nofile.h5"], 1, ["-pic_restart", "'nofile.h5'", "No such file"]),
+    ("restart-file-missing-on-2-ranks", ["-pic_restart", "nofile.h5"], 2, ["-pic_restart", "'nofile.h5'"]),
+    ("restart-file-is-a-directory", ["-pic_restart", "."], 1, ["-pic_restart", "'.'", "not a regular file"]),
+    ("output-is-a-directory", ["-pic_output", "."], 1, ["-pic_output", "'.'", "Is a directory"]),
+    ("checkpoint-into-missing-directory", ["-pic_checkpoint_file", "no-such-dir/ck.h5"], 1, ["-pic_checkpoint_file", "'no-such-dir/ck.h5'", "No such file"]),
 ]
 
 
@@ -54,14 +101,182 @@ def check_failed_cleanly(res, fragments):
     return lines[0]
 
 
+def listing(d):
+    return sorted(str(p.relative_to(d)) for p in Path(d).rglob("*"))
+
+
 @pytest.mark.parametrize("args,ranks,fragments", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
 def test_bad_input(tmp_path, args, ranks, fragments):
     out = tmp_path / "out.h5"
-    res = run(SMALL + args + ["-pic_output", "out.h5"], ranks=ranks, cwd=tmp_path, check=False, timeout=TIMEOUT)
+    res = run(SMALL + ["-pic_output", "out.h5"] + args, ranks=ranks, cwd=tmp_path, check=False, timeout=TIMEOUT)
     check_failed_cleanly(res, fragments)
     assert not out.exists()
     assert not (tmp_path / "out.h5.tmp").exists()
-    assert not list(tmp_path.glob("*.h5*")), list(tmp_path.iterdir())
+    assert listing(tmp_path) == [], listing(tmp_path)
+
+
+# ---------------------------------------------------------------------------------------------
+# Bad restart files. A valid checkpoint of the SMALL sod run (step 10) is made once; each case
+# makes its own bad copy as ck.h5 (or uses the valid one with options that contradict it). The
+# run must refuse it with one message naming -pic_restart, the file and what is wrong, and leave
+# the directory as it was (no output, no checkpoint, no temporary file).
+
+def _checksum(values):
+    """The checkpoint checksum (src/checkpoint.c): sum over values of splitmix64(bits + golden *
+    (index + 1)) mod 2^64, as 16 hex digits."""
+    b = np.ascontiguousarray(values, dtype=np.float64).ravel().view(np.uint64)
+    with np.errstate(over="ignore"):
+        z = b + np.uint64(0x9E3779B97F4A7C15) * (np.arange(b.size, dtype=np.uint64) + np.uint64(1))
+        z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+        z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+        z = z ^ (z >> np.uint64(31))
+        return "%016x" % int(np.sum(z, dtype=np.uint64))
+
+
+@pytest.fixture(scope="module")
+def checkpoint(tmp_path_factory):
+    """(checkpoint, output) of the SMALL sod run stopped after 10 steps."""
+    d = tmp_path_factory.mktemp("ck")
+    run(SMALL + ["-pic_scene", "sod", "-pic_checkpoint_interval", 10, "-pic_checkpoint_file", "ck.h5",
+                 "-pic_ts_max_steps", 10, "-pic_output", "out.h5"], cwd=d, timeout=TIMEOUT)
+    return d / "ck.h5", d / "out.h5"
+
+
+def _copy(src, d, name="ck.h5"):
+    shutil.copyfile(src, d / name)
+    return d / name
+
+
+def _truncated(ck, out, d):
+    data = Path(ck).read_bytes()
+    (d / "ck.h5").write_bytes(data[: len(data) // 2])
+
+
+def _text(ck, out, d):
+    (d / "ck.h5").write_text("-pic_scene sod\n")
+
+
+def _output(ck, out, d):
+    _copy(out, d)
+
+
+def _foreign(ck, out, d):
+    with h5py.File(d / "ck.h5", "w") as f:
+        f["data"] = np.arange(10.0)
+        f.attrs["format"] = "something else"
+
+
+def _flipped_value(ck, out, d):
+    """one bit of one particle energy flipped in the file's bytes (bit rot)"""
+    p = _copy(ck, d)
+    with h5py.File(p, "r") as f:
+        ds = f["particles/e"]
+        offset = ds.id.get_offset()
+        if offset is None:
+            offset = ds.id.get_chunk_info(0).byte_offset
+    with open(p, "r+b") as fh:
+        fh.seek(offset + 8 * 7 + 3)
+        b = fh.read(1)
+        fh.seek(offset + 8 * 7 + 3)
+        fh.write(bytes([b[0] ^ 0x10]))
+
+
+def _garbage_block(ck, out, d):
+    """4 kB of random bytes over the middle of the file"""
+    p = _copy(ck, d)
+    data = bytearray(p.read_bytes())
+    mid = len(data) // 2
+    data[mid:mid + 4096] = np.random.default_rng(7).integers(0, 256, 4096, dtype=np.uint8).tobytes()
+    p.write_bytes(bytes(data))
+
+
+def _newer_version(ck, out, d):
+    p = _copy(ck, d)
+    with h5py.File(p, "r+") as f:
+        f.attrs["format_version"] = np.int32(2)
+
+
+def _missing_dataset(ck, out, d):
+    p = _copy(ck, d)
+    with h5py.File(p, "r+") as f:
+        del f["checkpoint/acc"]
+
+
+def _counts_tampered(ck, out, d):
+    """particle counts that do not add up, with a matching checksum (so only the sum can tell)"""
+    p = _copy(ck, d)
+    with h5py.File(p, "r+") as f:
+        ds = f["checkpoint/particle_counts"]
+        v = ds[...] - 1
+        ds[...] = v
+        ds.attrs["checksum"] = np.bytes_(_checksum(v))
+
+
+def _particle_outside(ck, out, d):
+    """a particle beyond the domain, with a matching checksum"""
+    p = _copy(ck, d)
+    with h5py.File(p, "r+") as f:
+        ds = f["particles/x"]
+        v = ds[...]
+        v[5] = 2.0
+        ds[...] = v
+        ds.attrs["checksum"] = np.bytes_(_checksum(v))
+
+
+def _valid(ck, out, d):
+    _copy(ck, d)
+
+
+RESTART_CASES = [
+    # (id, make the file, options, ranks, fragments (a tuple: any one of them))
+    ("truncated", _truncated, [], 1, ["-pic_restart 'ck.h5'", "truncated"]),
+    ("truncated-on-2-ranks", _truncated, [], 2, ["-pic_restart 'ck.h5'", "truncated"]),
+    ("not-hdf5", _text, [], 1, ["-pic_restart 'ck.h5'", "not an HDF5 file"]),
+    ("an-output-file", _output, [], 1, ["-pic_restart 'ck.h5'", "a picgas output, not a checkpoint", "-pic_checkpoint_file"]),
+    ("foreign-hdf5", _foreign, [], 1, ["-pic_restart 'ck.h5'", "not a picgas checkpoint"]),
+    ("flipped-bit", _flipped_value, [], 1, ["-pic_restart 'ck.h5'", "corrupted", "/particles/e"]),
+    ("garbage-block", _garbage_block, [], 1, ["-pic_restart 'ck.h5'", ("corrupted", "damaged")]),
+    ("newer-format-version", _newer_version, [], 1, ["-pic_restart 'ck.h5'", "format version 2", "version 1 only"]),
+    ("missing-dataset", _missing_dataset, [], 2, ["-pic_restart 'ck.h5'", "no dataset /checkpoint/acc"]),
+    ("counts-do-not-add-up", _counts_tampered, [], 1, ["-pic_restart 'ck.h5'", "add up to"]),
+    ("particle-outside-domain", _particle_outside, [], 1, ["-pic_restart 'ck.h5'", "/particles/x[5] = 2", "out of range"]),
+    ("other-scheme", _valid, ["-pic_scheme", "classic"], 1, ["-pic_restart 'ck.h5'", "-pic_scheme individual", "-pic_scheme classic"]),
+    ("other-cells", _valid, ["-pic_da_grid_x", 30], 2, ["-pic_restart 'ck.h5'", "-pic_da_grid_x 20", "-pic_da_grid_x 30"]),
+    ("other-scene", _valid, ["-pic_scene", "blastwave"], 1, ["-pic_restart 'ck.h5'", "-pic_scene sod", "-pic_scene blastwave"]),
+    ("other-gamma", _valid, ["-pic_gamma", 1.6], 1, ["-pic_restart 'ck.h5'", "-pic_gamma 1.4", "-pic_gamma 1.6"]),
+]
+
+
+@pytest.mark.parametrize("make,args,ranks,fragments", [c[1:] for c in RESTART_CASES], ids=[c[0] for c in RESTART_CASES])
+def test_bad_restart(tmp_path, checkpoint, make, args, ranks, fragments):
+    make(*checkpoint, tmp_path)
+    before = listing(tmp_path)
+    res = run(SMALL + ["-pic_restart", "ck.h5"] + args + ["-pic_output", "new.h5", "-pic_checkpoint_file", "new-ck.h5"],
+              ranks=ranks, cwd=tmp_path, check=False, timeout=TIMEOUT)
+    line = check_failed_cleanly(res, [f for f in fragments if isinstance(f, str)])
+    for alt in [f for f in fragments if isinstance(f, tuple)]:
+        assert any(a in line for a in alt), (alt, line)
+    assert listing(tmp_path) == before
+
+
+def test_checkpoint_checksums_are_as_documented(checkpoint):
+    """Every dataset of a checkpoint carries the checksum of its values, as defined above; the
+    valid checkpoint restarts (so each case above fails because of its one defect)."""
+    ck, _ = checkpoint
+    with h5py.File(ck, "r") as f:
+        names = []
+        f.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)
+        assert sorted(names) == ["checkpoint/acc", "checkpoint/cell_starts", "checkpoint/emin",
+                                 "checkpoint/particle_counts", "particles/e", "particles/m", "particles/rho",
+                                 "particles/u", "particles/x"]
+        for n in names:
+            want = f[n].attrs["checksum"]
+            assert (want.decode() if isinstance(want, bytes) else str(want)) == _checksum(f[n][...]), n
+    d = ck.parent / "again"
+    d.mkdir()
+    res = run(["-pic_restart", ck, "-pic_output", d / "o.h5", "-pic_checkpoint_file", d / "c.h5"], cwd=d,
+              timeout=TIMEOUT)
+    assert res.summary["restart_step"] == 10 and res.summary["scene"] == "sod"
 
 
 def test_unknown_name_lists_exactly_the_choices(tmp_path):
