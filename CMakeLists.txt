@@ -17,6 +17,15 @@ pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc>=3.18)
 pkg_check_modules(HDF5MPI REQUIRED IMPORTED_TARGET hdf5-openmpi)
 find_package(MPI REQUIRED COMPONENTS C)
 
+# -DPICGAS_SANITIZE=ON: AddressSanitizer and UndefinedBehaviorSanitizer in everything built here
+# (a separate build directory; scripts/bootstrap.sh test runs the bad-input corpus and the
+# checkpoint tests with it). PETSc and Open MPI themselves are not instrumented.
+option(PICGAS_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(PICGAS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)

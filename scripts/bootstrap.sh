@@ -3,11 +3,12 @@
 # configure and build (Release), then either run the blast-wave example or the test suite.
 #
 #   bash scripts/bootstrap.sh run    # build, run the blast wave on 2 ranks, plot it into out/
-#   bash scripts/bootstrap.sh test   # build, run the tests with ctest
+#   bash scripts/bootstrap.sh test   # build, run the tests with ctest, then the bad-input corpus
+#                                    # and the checkpoint tests again with an ASan/UBSan build
 #
 # Works from any current directory. Runs as root, or as a user with sudo for the install step.
-# Environment: BUILD_DIR (default build), JOBS (default 2) override the build directory and the
-# parallel build level.
+# Environment: BUILD_DIR (default build), SANITIZE_DIR (default build-asan), JOBS (default 2)
+# override the build directories and the parallel build (and test) level.
 set -euo pipefail
 
 usage() {
@@ -16,7 +17,8 @@ usage: bash scripts/bootstrap.sh run|test
 
   run   install missing Debian packages, build, run the blast wave on 2 MPI ranks
         (examples/blastwave.opts) into out/blastwave.h5 and plot it into out/blastwave.png
-  test  install missing Debian packages, build, run the test suite (ctest)
+  test  install missing Debian packages, build, run the test suite (ctest), then the bad-input
+        corpus and the checkpoint tests under AddressSanitizer and UBSan (a second build)
 EOF
 }
 
@@ -41,10 +43,13 @@ esac
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ROOT=$(pwd -P)
 BUILD_DIR=${BUILD_DIR:-build}
+SANITIZE_DIR=${SANITIZE_DIR:-build-asan}
 JOBS=${JOBS:-2}
 # Debian's interpreter: petsc4py, h5py and pytest are installed for it, not for e.g. a pyenv python3.
 PYTHON=/usr/bin/python3
 
+NPHASES=4
+[[ $mode == test ]] && NPHASES=5
 phase() { printf '\n==> %s\n' "$*"; }
 die() {
   echo "bootstrap: error: $*" >&2
@@ -54,10 +59,10 @@ on_error() { echo "bootstrap: FAILED (exit status $1) running: $2" >&2; }
 trap 'on_error $? "$BASH_COMMAND"' ERR
 
 PACKAGES=(petsc-dev libhdf5-openmpi-dev python3-petsc4py python3-h5py-mpi python3-pytest
-  python3-numpy python3-matplotlib openmpi-bin pkg-config cmake gcc make)
+  python3-pytest-xdist python3-numpy python3-matplotlib openmpi-bin pkg-config cmake gcc make)
 
 # ---------------------------------------------------------------------------------------------
-phase "[1/4] Checking Debian packages"
+phase "[1/$NPHASES] Checking Debian packages"
 command -v dpkg-query >/dev/null 2>&1 || die "dpkg-query not found: this script is for Debian 12"
 if [[ -r /etc/os-release ]]; then
   # shellcheck disable=SC1091
@@ -98,16 +103,16 @@ if [[ $(id -u) -eq 0 ]]; then
 fi
 export OMPI_MCA_rmaps_base_oversubscribe=1
 
-phase "[2/4] Configuring (cmake, Release) in $ROOT/$BUILD_DIR"
+phase "[2/$NPHASES] Configuring (cmake, Release) in $ROOT/$BUILD_DIR"
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
 
-phase "[3/4] Building"
+phase "[3/$NPHASES] Building"
 cmake --build "$BUILD_DIR" -j"$JOBS"
 [[ -x "$BUILD_DIR/bin/picgas" ]] || die "build finished but $BUILD_DIR/bin/picgas is missing"
 
 # ---------------------------------------------------------------------------------------------
 if [[ $mode == run ]]; then
-  phase "[4/4] Running the blast wave on 2 MPI ranks"
+  phase "[4/$NPHASES] Running the blast wave on 2 MPI ranks"
   mkdir -p out
   mpirun -n 2 "$BUILD_DIR/bin/picgas" -options_file examples/blastwave.opts -pic_output out/blastwave.h5
   [[ -s out/blastwave.h5 ]] || die "picgas did not write out/blastwave.h5"
@@ -118,7 +123,17 @@ if [[ $mode == run ]]; then
   echo "  profile plot:   $ROOT/out/blastwave.png"
   echo "  program:        $ROOT/$BUILD_DIR/bin/picgas (-help lists the options; examples/*.opts are the scenes)"
 else
-  phase "[4/4] Running the tests (ctest)"
+  phase "[4/5] Running the tests (ctest)"
   ctest --test-dir "$BUILD_DIR" --output-on-failure
+  # The bad input must not crash and the checkpoint code must not touch memory it does not own:
+  # the corpus and the checkpoint tests again, built with -fsanitize=address,undefined; any report
+  # of either sanitizer fails the test that ran it (tests/conftest.py, PICGAS_SANITIZER).
+  phase "[5/5] Bad input and checkpoints under AddressSanitizer + UBSan ($SANITIZE_DIR)"
+  cmake -S . -B "$SANITIZE_DIR" -DCMAKE_BUILD_TYPE=Release -DPICGAS_SANITIZE=ON
+  cmake --build "$SANITIZE_DIR" -j"$JOBS" --target picgas_cli
+  xdist=()
+  if "$PYTHON" -c "import xdist" 2>/dev/null; then xdist=(-n "$JOBS"); fi
+  PICGAS_BUILD_DIR="$ROOT/$SANITIZE_DIR" PICGAS_SOURCE_DIR="$ROOT" PICGAS_SANITIZER=1 \
+    "$PYTHON" -m pytest -q -p no:cacheprovider "${xdist[@]}" tests/test_errors.py tests/test_checkpoint.py
   phase "Done: all tests passed"
 fi

@@ -16,6 +16,7 @@ import os
 import re
 import shutil
 import subprocess
+import tempfile
 from collections import namedtuple
 from pathlib import Path
 
@@ -73,6 +74,61 @@ def command(args, ranks=1, binary=None):
     return [mpirun, "--oversubscribe", "-n", str(ranks), binary] + args
 
 
+# PICGAS_VALGRIND=1 runs every picgas process under valgrind's memcheck (with Open MPI's
+# suppressions and tests/valgrind.supp) and fails the test on any error valgrind reports.
+VALGRIND = bool(os.environ.get("PICGAS_VALGRIND"))
+VALGRIND_SUPP = "/usr/share/openmpi/openmpi-valgrind.supp"
+if VALGRIND:
+    DEFAULT_TIMEOUT = 600
+
+
+def _valgrind_command(cmd, ranks, logdir):
+    """cmd with valgrind put before the program (after mpirun's own arguments)."""
+    vg = ["valgrind", "--tool=memcheck", "--log-file=%s/vg.%%p.log" % logdir, "--num-callers=20"]
+    for supp in (VALGRIND_SUPP, str(Path(__file__).resolve().parent / "valgrind.supp")):
+        if os.path.exists(supp):
+            vg.append("--suppressions=" + supp)
+    i = 0 if ranks == 1 else 4  # [mpirun, --oversubscribe, -n, N, program, ...]
+    return cmd[:i] + vg + cmd[i:]
+
+
+def check_valgrind_logs(logdir, cmd, ranks):
+    """Fails the test if a valgrind log of the run reports an error, or if fewer than one complete
+    log per rank was written. (Open MPI forks a helper that execs another program: its log ends
+    at the exec, with no summary, and is not counted.)"""
+    complete = 0
+    for log in sorted(Path(logdir).glob("vg.*.log")):
+        text = log.read_text(errors="replace")
+        m = re.search(r"ERROR SUMMARY: (\d+) errors", text)
+        if m is None:
+            continue
+        complete += 1
+        if int(m.group(1)) != 0:
+            pytest.fail("valgrind reports errors in %s:\n%s" % (" ".join(cmd), text[-8000:]))
+    assert complete >= ranks, "valgrind wrote %d complete logs for %d ranks: %s" % (complete, ranks, " ".join(cmd))
+    shutil.rmtree(logdir, ignore_errors=True)
+
+
+# PICGAS_SANITIZER=1 (with PICGAS_BUILD_DIR a -DPICGAS_SANITIZE=ON build): AddressSanitizer and
+# UndefinedBehaviorSanitizer write their reports into a directory per run, and any report fails
+# the test (leak reports are off: Open MPI and PETSc keep memory to the end on purpose).
+SANITIZER = bool(os.environ.get("PICGAS_SANITIZER"))
+
+
+def sanitizer_env(env, logdir):
+    env["ASAN_OPTIONS"] = "detect_leaks=0:abort_on_error=0:log_path=%s/asan" % logdir
+    env["UBSAN_OPTIONS"] = "print_stacktrace=1:halt_on_error=1:log_path=%s/ubsan" % logdir
+    return env
+
+
+def check_sanitizer_logs(logdir, cmd):
+    reports = sorted(Path(logdir).iterdir())
+    if reports:
+        pytest.fail("sanitizer reports for %s:\n%s" % (" ".join(cmd), "\n".join(
+            r.read_text(errors="replace")[-6000:] for r in reports)))
+    shutil.rmtree(logdir, ignore_errors=True)
+
+
 def run(args, ranks=1, cwd=None, check=True, timeout=DEFAULT_TIMEOUT, binary=None):
     """Runs picgas and returns Result(returncode, stdout, stderr, summary).
 
@@ -84,12 +140,24 @@ def run(args, ranks=1, cwd=None, check=True, timeout=DEFAULT_TIMEOUT, binary=Non
     env = dict(os.environ)
     env.update(MPI_ENV)
     cmd = command(args, ranks, binary)
+    logdir = None
+    if VALGRIND:
+        logdir = tempfile.mkdtemp(prefix="picgas-valgrind-")
+        cmd = _valgrind_command(cmd, ranks, logdir)
+        timeout = max(timeout, 600)
+    elif SANITIZER:
+        logdir = tempfile.mkdtemp(prefix="picgas-sanitizer-")
+        sanitizer_env(env, logdir)
     try:
         p = subprocess.run(cmd, cwd=str(cwd) if cwd else None, env=env, stdin=subprocess.DEVNULL,
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=timeout)
     except subprocess.TimeoutExpired as exc:
         pytest.fail("picgas did not finish within %ss: %s\nstdout: %s\nstderr: %s"
                     % (timeout, " ".join(cmd), exc.stdout, exc.stderr))
+    if logdir and VALGRIND:
+        check_valgrind_logs(logdir, cmd, ranks)
+    elif logdir:
+        check_sanitizer_logs(logdir, cmd)
     if check:
         assert p.returncode == 0, "picgas failed (%d): %s\nstdout:\n%s\nstderr:\n%s" % (
             p.returncode, " ".join(cmd), p.stdout, p.stderr)
@@ -317,6 +385,14 @@ def assert_finite_fields(out):
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "no_valgrind: looks at process trees or signals; not run under valgrind")
+
+
+def pytest_collection_modifyitems(config, items):
+    if VALGRIND:
+        skip = pytest.mark.skip(reason="not run under valgrind (PICGAS_VALGRIND)")
+        for item in items:
+            if "no_valgrind" in item.keywords:
+                item.add_marker(skip)
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -17,6 +17,7 @@ import os
 import re
 import signal
 import subprocess
+import tempfile
 import time
 from pathlib import Path
 
@@ -24,7 +25,8 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import BINARY, MPI_ENV, command, load, parse_summary, run, run_and_load
+from conftest import (MPI_ENV, SANITIZER, check_sanitizer_logs, command, load, run, run_and_load,
+                      sanitizer_env)
 
 TIMEOUT = 120
 VALGRIND = bool(os.environ.get("PICGAS_VALGRIND"))
@@ -186,10 +188,23 @@ def wait_for_step(proc, step, timeout=60):
 
 
 def start(args, ranks, cwd):
+    """Starts picgas in the background (under the sanitizers' logging, see conftest.run)."""
     env = dict(os.environ)
     env.update(MPI_ENV)
-    return subprocess.Popen(command(args, ranks), cwd=str(cwd), env=env, stdin=subprocess.DEVNULL,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    logdir = None
+    if SANITIZER:
+        logdir = tempfile.mkdtemp(prefix="picgas-sanitizer-")
+        sanitizer_env(env, logdir)
+    p = subprocess.Popen(command(args, ranks), cwd=str(cwd), env=env, stdin=subprocess.DEVNULL,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    p.logdir = logdir
+    return p
+
+
+def finished(p):
+    """After p has ended: no sanitizer reports."""
+    if p.logdir:
+        check_sanitizer_logs(p.logdir, p.args)
 
 
 # about 560 steps, slowed down by the hidden -pic_test_sleep (3 ms after each step, not restored on a
@@ -219,6 +234,7 @@ def test_sigkill_then_restart(tmp_path, ranks):
     assert p.returncode == -signal.SIGKILL
     for pid in victims:
         wait_gone(pid)
+    finished(p)
     assert not (tmp_path / "out.h5").exists(), "the killed run has no output"
     k = ck_attr(ck, "step")
     assert k % 100 == 0 and 100 <= k
@@ -314,6 +330,7 @@ def test_signal_finishes_the_step_and_writes_a_checkpoint(tmp_path, name):
             os.killpg(p.pid, signal.SIGKILL)
             p.wait()
     assert p.returncode != 0
+    finished(p)
     lines = [ln for ln in err.splitlines() if ln.startswith("picgas: error:")]
     assert len(lines) == 1, err
     m = re.search(r"interrupted by (SIG\w+) after step (\d+) \(t = [^)]*\): the checkpoint is in (\S+);", lines[0])
