@@ -45,7 +45,8 @@ PETSC_EXTERN const char *const PICSchemeTypes[];
    PICInterpType - interpolation of the face velocities to a particle's position
 
 $  PIC_INTERP_LINEAR    - between the two faces of the particle's cell
-$  PIC_INTERP_QUADRATIC - through the three faces nearest to the particle
+$  PIC_INTERP_QUADRATIC - in each cell the parabola through its two faces whose centre value is
+$                         the mean of the two three-nearest-face parabolas there (continuous)
 E*/
 typedef enum {
   PIC_INTERP_LINEAR,

@@ -227,11 +227,14 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
     PetscInt        ln;
     if (!quad) v = cf[l - 1].face + (cf[l].face - cf[l - 1].face) * xi;
     else {
-      /* three nearest faces: c-3/2, c-1/2, c+1/2 in the left half, c-1/2, c+1/2, c+3/2 in the right */
-      const PetscInt  j  = xi < 0.5 ? l - 1 : l;
-      const PetscReal t  = xi < 0.5 ? xi : xi - 1.0;
-      const PetscReal fm = cf[j - 1].face, f0 = cf[j].face, fp = cf[j + 1].face;
-      v = f0 + 0.5 * t * (fp - fm) + 0.5 * t * t * (fp - 2.0 * f0 + fm);
+      /* In each cell the parabola through its two faces and, at its centre, the mean of the
+         two three-face parabolas (c-3/2, c-1/2, c+1/2 and c-1/2, c+1/2, c+3/2) there. The
+         literal "three nearest faces" switches parabola at the cell centre and jumps there by
+         a third difference of the face velocities, O(jump) at a shock: particles then pile up
+         at the centres of shocked cells and the time step collapses on fine grids. This one is
+         continuous, interpolates the faces and is exact for quadratics. */
+      const PetscReal fll = cf[l - 2].face, fl = cf[l - 1].face, fr = cf[l].face, frr = cf[l + 1].face;
+      v = fl + (fr - fl) * xi + 0.25 * xi * (1.0 - xi) * (fl + fr - fll - frr);
     }
     xn = x[k] + tau * v;
     u[k] = uk;
