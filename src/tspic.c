@@ -38,10 +38,7 @@ static PetscErrorCode TSStep_PIC(TS ts)
     h *= 0.5;
   }
   ts->time_step = h;
-  if (pic->scheme == PIC_SCHEME_LAGRANGE) {
-    pic->particlesteps += pic->xm; /* zone-steps: the throughput of the Lagrangian scheme */
-    goto adapt;
-  }
+  if (pic->scheme == PIC_SCHEME_LAGRANGE) goto adapt; /* its zone-steps are counted in lagrange.c */
   PetscCall(PICParticleStage(pic, h));
   /* the deposit was done inside the particle pass; sum the ghost deposits, then the state */
   PetscCall(PetscLogStagePush(PIC_StageDeposit));
