@@ -103,11 +103,11 @@ def time_to_error(points, target):
 
 
 def nice_levels(lo, hi, count=5):
-    """'Round' error levels (1, 2, 5 x 10^k) between lo and hi, at most count of them, spread in log."""
+    """'Round' error levels (1, 2, 3, 5 x 10^k) between lo and hi, at most count of them, spread in log."""
     if not (lo > 0 and hi > lo):
         return []
     cands = [m * 10.0 ** k for k in range(int(math.floor(math.log10(lo))) - 1, int(math.ceil(math.log10(hi))) + 1)
-             for m in (1, 2, 5)]
+             for m in (1, 2, 3, 5)]
     cands = [c for c in cands if lo <= c <= hi]
     if len(cands) <= count:
         return cands
@@ -127,3 +127,9 @@ def plateau_tv(g, intervals, q):
 def geomean(v):
     v = [x for x in v if x > 0 and math.isfinite(x)]
     return math.exp(sum(math.log(x) for x in v) / len(v)) if v else float("nan")
+
+
+def mean(v):
+    """mean of the finite values (NaN if there are none)"""
+    v = [x for x in v if isinstance(x, (int, float)) and math.isfinite(x)]
+    return sum(v) / len(v) if v else float("nan")

@@ -27,7 +27,7 @@ def profiles(path, columns, ref, title):
         for i, (q, name) in enumerate(PANELS):
             ax = axes[i, j]
             ax.plot(g["x"], g[q], color=COLORS.get((g["attrs"].get("scheme"), "linear"), "tab:blue"), lw=1.0, label=label)
-            ax.plot(ref["x"], ref[q], color="k", lw=0.7, alpha=0.8, label="reference (lagrange %d)" % ref["x"].size)
+            ax.plot(ref["x"], ref[q], color="k", lw=0.5, alpha=0.7, label="reference (lagrange %d)" % ref["x"].size)
             ax.set_ylabel(name)
             ax.grid(True, alpha=0.3)
             if i == 0:

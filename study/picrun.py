@@ -2,11 +2,17 @@
 runs them on the machine's cores with a progress line and an estimate of the time left.
 
 A Run is one picgas invocation, named by a hash of its options, so that a run whose result file
-already exists is not redone (re-running the study after a crash resumes it). Each run writes
+already exists is not redone (re-running the study after a crash resumes it); an entry made by
+another build of picgas (build_id: a hash of the program and its library) is stale and redone.
+Each run writes
 
     runs/NAME.json   the summary line (parsed), the command, the process time: the cache entry
     runs/NAME.h5     /grid/* and the root attributes (PIC runs: the particles are dropped, they
                      would be up to 200 MB a run; lagrange runs: the whole output, with /zones)
+
+A refinement sweep is sequential (Unit.after): each run waits for the previous one of its sweep
+and is skipped when that one's time step collapsed (healthy_steps), as the next would cost
+several times more; a run past CAP_FACTOR times its predicted time is stopped.
 
 Timing: each 1-rank run is pinned to its own core (taskset around `mpirun --bind-to none`).
 Open MPI binds rank 0 of every `mpirun -n 1` to core 0 by default, so two concurrent runs would
@@ -113,21 +119,56 @@ class Run:
 @dataclass
 class Unit:
     """What the scheduler starts at once: one run on one core, or runs that need every core (a run
-    alone on the machine, a 2-rank run, two runs started together to measure their pairing)."""
+    alone on the machine, a 2-rank run, two runs started together to measure their pairing).
+    after: the previous run of a refinement sweep; this unit waits for it and is skipped unless
+    that run's time step stayed healthy (see healthy_steps)."""
     runs: list
     exclusive: bool = False
+    after: "Run" = None
 
 
-def load_result(run, runs_dir):
-    """The cached result of a run (dict from its JSON file), or None."""
+# A sweep is refined further only while its time step stays healthy: a run that needed more than
+# this many times the usual steps per cell had its time step collapse (the classic scheme with
+# quadratic interpolation on fine grids: particle clumps and holes, velocities and energies far
+# above the reference's), and the next, finer run of the sweep would cost several times more.
+HEALTHY_STEPS_FACTOR = 2.0
+# Safety net: a run is stopped after CAP_FACTOR x its predicted time (plus a minute).
+CAP_FACTOR = 8.0
+
+
+def healthy_steps(run, summary):
+    """(ok, steps per cell, the usual steps per cell) of a finished run"""
+    kind = "pic" if run.is_pic else "lagrange"
+    usual = STEPS_PER_CELL.get((run.scene, kind), 5.0) * 0.5 / run.cfl
+    spc = summary["steps"] / run.cells
+    return spc <= HEALTHY_STEPS_FACTOR * usual, spc, usual
+
+
+def build_id(binary):
+    """A hash of the picgas program and the libpicgas next to it (../lib): a cached run made by a
+    different build is stale, since its options hash cannot see a change in the code."""
+    h = hashlib.sha1()
+    binary = Path(binary).resolve()
+    for p in [binary] + sorted((binary.parent.parent / "lib").glob("libpicgas.so*")):
+        if p.is_file() and not p.is_symlink():
+            h.update(p.read_bytes())
+    return h.hexdigest()[:12]
+
+
+def load_result(run, runs_dir, build=None):
+    """The cached result of a run (dict from its JSON file), or None (also when it was made by
+    another build than `build`)."""
     p = run.json(runs_dir)
     if not p.exists():
         return None
     try:
         with open(p) as f:
-            return json.load(f)
+            res = json.load(f)
     except (OSError, ValueError):
         return None
+    if build is not None and res.get("build") != build:
+        return None
+    return res
 
 
 def parse_summary(stdout):
@@ -189,7 +230,9 @@ class _Active:
     tmp: Path
     log: Path
     est: float
+    base: float
     exclusive: bool = False
+    capped: bool = False
 
 
 class Scheduler:
@@ -199,6 +242,7 @@ class Scheduler:
 
     def __init__(self, binary, runs_dir, slots, log=print, heartbeat=60.0):
         self.binary = str(binary)
+        self.build = build_id(binary)
         self.runs_dir = Path(runs_dir)
         self.runs_dir.mkdir(parents=True, exist_ok=True)
         self.slots = slots
@@ -206,6 +250,7 @@ class Scheduler:
         self.heartbeat = heartbeat
         self.model = CostModel()
         self.failed = {}  # run -> message
+        self.skipped = {}  # run -> why (a sweep refined no further)
         self.done_now = []  # runs done by this invocation
         self.cached = []
         self.mpirun = shutil.which("mpirun")
@@ -241,7 +286,7 @@ class Scheduler:
         with open(logf, "w") as lf:
             proc = subprocess.Popen(self.command(run, cores, tmp), stdin=subprocess.DEVNULL, stdout=lf,
                                     stderr=subprocess.STDOUT, env=env)
-        return _Active(run, proc, cores, time.time(), tmp, logf, self.model.estimate(run), exclusive)
+        return _Active(run, proc, cores, time.time(), tmp, logf, self.model.estimate(run), self.model.base(run), exclusive)
 
     def _finish(self, a, concurrent):
         """Turns a finished process into the cache entry; returns the result dict or None."""
@@ -249,8 +294,10 @@ class Scheduler:
         text = a.log.read_text(errors="replace") if a.log.exists() else ""
         summary = parse_summary(text) if a.proc.returncode == 0 else None
         if summary is None or not a.tmp.exists():
-            tail = "\n".join(text.strip().splitlines()[-5:])
-            self.failed[a.run] = "exit %s: %s" % (a.proc.returncode, tail)
+            if a.capped:
+                self.failed[a.run] = "stopped after %.0f s, %.0fx its predicted time (the cap)" % (seconds, seconds / a.base)
+            else:
+                self.failed[a.run] = "exit %s: %s" % (a.proc.returncode, _reason(text))
             return None
         dst = a.run.h5(self.runs_dir)
         if a.run.is_pic:
@@ -260,7 +307,7 @@ class Scheduler:
             os.replace(a.tmp, dst)
         res = {"name": a.run.name, "key": a.run.key, "label": a.run.label(),
                "command": self.display_command(a.run), "options": a.run.options(self.runs_dir),
-               "ranks": a.run.ranks, "cores": a.cores, "concurrent_runs": concurrent,
+               "build": self.build, "ranks": a.run.ranks, "cores": a.cores, "concurrent_runs": concurrent,
                "process_s": seconds, "summary": summary, "finished": time.strftime("%Y-%m-%d %H:%M:%S")}
         tmpj = self.runs_dir / (a.run.name + ".json.tmp")
         with open(tmpj, "w") as f:
@@ -270,14 +317,14 @@ class Scheduler:
         return res
 
     # -- all of them -----------------------------------------------------------------------------
-    def run_all(self, units):
-        """Runs every unit whose runs are not cached yet; returns {run: result}."""
+    def run_all(self, units, dry=False):
+        """Runs every unit whose runs are not cached yet (dry: none); returns {run: result}."""
         results = {}
         todo = []
         for u in units:
             missing = []
             for r in u.runs:
-                res = load_result(r, self.runs_dir)
+                res = load_result(r, self.runs_dir, self.build)
                 if res is not None:
                     results[r] = res
                     self.cached.append(r)
@@ -285,7 +332,7 @@ class Scheduler:
                 else:
                     missing.append(r)
             if missing:
-                todo.append(Unit(missing, u.exclusive))
+                todo.append(Unit(missing, u.exclusive, u.after))
         # dependencies: every reference of a pending run must be done (or pending) first
         deps_pending = {r.reference for u in todo for r in u.runs if r.reference is not None}
         for ref in deps_pending:
@@ -303,14 +350,31 @@ class Scheduler:
         cores_all = [str(c) for c in range(self.slots)]
         active = []
         exclusive = [u for u in todo if u.exclusive]
-        single = [u.runs[0] for u in todo if not u.exclusive]
-        needed = {r.reference for r in single if r.reference is not None}
+        single = [u for u in todo if not u.exclusive]
+        needed = {r.reference for u in single for r in u.runs if r.reference is not None}
+        needed |= {u.after for u in single if u.after is not None}
         # runs others depend on first, then the longest (a longest-first list packs two cores well)
-        single.sort(key=lambda r: (r not in needed, -self.model.estimate(r)))
-        done_count = 0
+        single.sort(key=lambda u: (u.runs[0] not in needed, -self.model.estimate(u.runs[0])))
+        count = [0]
 
-        def ready(r):
-            return r.reference is None or r.reference in results
+        def blocked(u):
+            """why a unit cannot run any more (a run it needs failed or was skipped), or None"""
+            r = u.runs[0]
+            if r.reference is not None and (r.reference in self.failed or r.reference in self.skipped):
+                return "its reference %s did not run" % r.reference.label()
+            if u.after is not None:
+                if u.after in self.failed or u.after in self.skipped:
+                    return "the previous run of its sweep (%s) did not finish" % u.after.label()
+                if u.after in results:
+                    ok, spc, usual = healthy_steps(u.after, results[u.after]["summary"])
+                    if not ok:
+                        return ("the previous run of its sweep (%s) needed %.1f steps per cell, %.1fx the usual %.1f: "
+                                "its time step collapsed" % (u.after.label(), spc, spc / usual, usual))
+            return None
+
+        def ready(u):
+            r = u.runs[0]
+            return ((r.reference is None or r.reference in results) and (u.after is None or u.after in results))
 
         def free_cores():
             if any(a.exclusive for a in active):
@@ -320,57 +384,93 @@ class Scheduler:
 
         def left():
             pend = sum(self.model.estimate(r) for u in exclusive for r in u.runs) * self.slots
-            pend += sum(self.model.estimate(r) for r in single)
+            pend += sum(self.model.estimate(u.runs[0]) for u in single)
             now = time.time()
             rem = [max(0.05 * a.est, a.est - (now - a.start)) for a in active]
             return max((pend + sum(rem)) / self.slots, max(rem + [0.0]))
 
         def progress(msg):
             self.log("[%4d/%d %3d%%] %s elapsed, ~%s left | %s" % (
-                done_count, n_total, 100 * done_count // max(1, n_total), fmt_time(time.time() - t0), fmt_time(left()), msg))
+                count[0], n_total, 100 * count[0] // max(1, n_total), fmt_time(time.time() - t0), fmt_time(left()), msg))
 
-        while exclusive or single or active:
-            if exclusive:  # units that need the whole machine: one at a time, nothing else beside
-                if not active:
-                    u = exclusive.pop(0)
-                    for i, r in enumerate(u.runs):
-                        cores = ",".join(cores_all) if r.ranks > 1 else cores_all[i % len(cores_all)]
-                        active.append(self._start(r, cores, exclusive=True))
-            else:
-                for r in [r for r in single if r.reference is not None and r.reference in self.failed]:
-                    single.remove(r)
-                    self.failed[r] = "its reference failed"
-                    done_count += 1
-                for core in free_cores():
-                    nxt = next((r for r in single if ready(r)), None)
-                    if nxt is None:
-                        break
-                    single.remove(nxt)
-                    active.append(self._start(nxt, core))
-                if not active:
-                    for r in single:  # nothing ready and nothing running: a reference is missing
-                        self.failed[r] = "reference not available"
-                    single = []
-                    continue
-            time.sleep(0.1)
-            for a in [a for a in active if a.proc.poll() is not None]:
-                active.remove(a)
-                res = self._finish(a, len(active))
-                done_count += 1
-                if res is None:
-                    progress("FAILED %s: %s" % (a.run.label(), self.failed[a.run]))
-                    continue
-                results[a.run] = res
-                self.done_now.append(a.run)
-                s = res["summary"]
-                self.model.learn(a.run, s.get("wall", res["process_s"]) + OVERHEAD_S)
-                err = " l1_rho=%.3e" % s["l1_rho"] if "l1_rho" in s else ""
-                progress("%s: %.2f s%s" % (a.run.label(), s.get("wall", float("nan")), err))
-            if time.time() - last_beat > self.heartbeat and active:
-                last_beat = time.time()
-                progress("running " + ", ".join("%s (%.0f of ~%.0f s)" % (a.run.label(), last_beat - a.start, a.est)
-                                                for a in active))
+        if dry:  # nothing runs: what the gates skip is skipped, the rest is missing
+            for u in exclusive + single:
+                why = None if u.exclusive else blocked(u)
+                for r in u.runs:
+                    if why:
+                        self.skipped[r] = why
+                    else:
+                        self.failed[r] = "not run (--report-only)"
+            return results
+        try:
+            while exclusive or single or active:
+                if exclusive:  # units that need the whole machine: one at a time, nothing else beside
+                    if not active:
+                        u = exclusive.pop(0)
+                        for i, r in enumerate(u.runs):
+                            cores = ",".join(cores_all) if r.ranks > 1 else cores_all[i % len(cores_all)]
+                            active.append(self._start(r, cores, exclusive=True))
+                else:
+                    for u in list(single):
+                        why = blocked(u)
+                        if why:
+                            single.remove(u)
+                            self.skipped[u.runs[0]] = why
+                            count[0] += 1
+                            progress("skipped %s: %s" % (u.runs[0].label(), why))
+                    for core in free_cores():
+                        nxt = next((u for u in single if ready(u)), None)
+                        if nxt is None:
+                            break
+                        single.remove(nxt)
+                        active.append(self._start(nxt.runs[0], core))
+                    if not active:
+                        for u in single:  # nothing ready and nothing running: what it needs is missing
+                            self.failed[u.runs[0]] = "a run it needs is not available"
+                        single = []
+                        continue
+                time.sleep(0.1)
+                now = time.time()
+                for a in active:
+                    if a.proc.poll() is None and now - a.start > 60.0 + CAP_FACTOR * a.base:
+                        a.capped = True
+                        a.proc.terminate()
+                for a in [a for a in active if a.proc.poll() is not None]:
+                    active.remove(a)
+                    res = self._finish(a, len(active))
+                    count[0] += 1
+                    if res is None:
+                        progress("FAILED %s: %s" % (a.run.label(), self.failed[a.run]))
+                        continue
+                    results[a.run] = res
+                    self.done_now.append(a.run)
+                    s = res["summary"]
+                    self.model.learn(a.run, s.get("wall", res["process_s"]) + OVERHEAD_S)
+                    err = " l1_rho=%.3e" % s["l1_rho"] if "l1_rho" in s else ""
+                    progress("%s: %.2f s%s" % (a.run.label(), s.get("wall", float("nan")), err))
+                if time.time() - last_beat > self.heartbeat and active:
+                    last_beat = time.time()
+                    progress("running " + ", ".join("%s (%.0f of ~%.0f s)" % (a.run.label(), last_beat - a.start, a.est)
+                                                    for a in active))
+        except BaseException:  # interrupted (Ctrl-C, SIGTERM): stop the runs, keep what finished
+            for a in active:
+                a.proc.terminate()
+            for a in active:
+                try:
+                    a.proc.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    a.proc.kill()
+            raise
         return results
+
+
+def _reason(text):
+    """the line of a failed run's output that says why (picgas's error line, else the last line)"""
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip() and not ln.startswith("---")]
+    for ln in lines:
+        if ln.startswith("picgas: error") or "PETSC ERROR" in ln and "Error" in ln:
+            return ln
+    return lines[-1] if lines else "no output"
 
 
 def _copy_grid(src, dst):

@@ -18,6 +18,7 @@ import argparse
 import csv
 import math
 import os
+import signal
 import sys
 import time
 from dataclasses import dataclass
@@ -29,7 +30,7 @@ sys.path.insert(0, str(HERE))
 
 import analysis as A  # noqa: E402
 import figures as F  # noqa: E402
-from picrun import Run, Scheduler, Unit, fmt_time  # noqa: E402
+from picrun import HEALTHY_STEPS_FACTOR, STEPS_PER_CELL, Run, Scheduler, Unit, fmt_time, healthy_steps  # noqa: E402
 
 SOURCE_DIR = Path(os.environ.get("PICGAS_SOURCE_DIR", HERE.parent))
 BUILD_DIR = Path(os.environ.get("PICGAS_BUILD_DIR", SOURCE_DIR / "build"))
@@ -59,23 +60,27 @@ class Params:
     timing_size: tuple  # (cells, ppc) of the run-mode measurement
 
 
-# Full study, measured on this 2-core machine (see report.md for its wall time). The refined
-# reading's largest run, 1600 cells x 3200 ppc (5.1 million particles, ~9000 steps), costs
-# 6-9 minutes on one core per configuration and dominates; c0 = 50 is the coarsest start at
-# which the blast waves (0.1 wide) are resolved at all; with c0 = 25 the first two orders are
-# the ~0.1 of a grid that cannot hold the waves. The fixed grid is the README's 400 cells.
+# Full study: 157 runs, 20:55 wall on this 2-core machine (41 minutes of run time; report.md).
+# The refined reading's largest runs, 1600 cells x 3200 ppc (5.1 million particles, ~9000 steps),
+# take 5.5-8.5 minutes each on one core and dominate. c0 = 50 is the coarsest start whose later
+# orders are asymptotic (the blast waves' shells are ~0.01-0.05 wide; from 25 cells, as tried,
+# the first two orders are the ~0.1 of grids that cannot hold them). The classic scheme with
+# quadratic interpolation loses its time step on fine grids (800 cells x 1600 ppc: 6x the usual
+# steps, 344 s); its 1600 x 3200 run would take over an hour (stopped after 20 minutes when
+# tried), so the refinement sweeps stop where the time step collapses (picrun.healthy_steps).
+# The fixed grid is the README's 400 cells.
 FULL = Params(ppc0=100, nk=6, blast_fixed_cells=400, blast_c0=50,
               blast_grid_only=(100, 200, 400, 800, 1600, 3200), grid_only_ppc=100,
-              blast_ref_cells=12800, blast_ladder=(400, 800, 1600, 3200, 6400),
+              blast_ref_cells=12800, blast_ladder=(100, 200, 400, 800, 1600, 3200, 6400),
               sod_fixed_cells=200, sod_c0=25, sod_grid_only=(100, 200, 400, 800, 1600, 3200),
-              sod_ladder=(100, 200, 400, 800, 1600, 3200, 6400),
+              sod_ladder=(25, 50, 100, 200, 400, 800, 1600, 3200, 6400),
               cfl_cells=(400, 800, 1600), cfl_values=(0.5, 0.25, 0.125), timing_size=(400, 800))
 # --quick: the same studies at tiny sizes (about a minute on two cores)
 QUICK = Params(ppc0=25, nk=6, blast_fixed_cells=100, blast_c0=10,
                blast_grid_only=(50, 100, 200, 400), grid_only_ppc=25,
-               blast_ref_cells=1600, blast_ladder=(100, 200, 400, 800),
+               blast_ref_cells=1600, blast_ladder=(50, 100, 200, 400, 800),
                sod_fixed_cells=100, sod_c0=10, sod_grid_only=(50, 100, 200, 400),
-               sod_ladder=(50, 100, 200, 400, 800),
+               sod_ladder=(25, 50, 100, 200, 400, 800),
                cfl_cells=(100, 200), cfl_values=(0.5, 0.25), timing_size=(100, 200))
 
 
@@ -121,6 +126,19 @@ def all_family_runs(P, scene, names):
     return [r for n in names for cfg in CONFIGS for _, r in family(P, scene, n, *cfg)]
 
 
+def family_units(P, scene, names):
+    """the units of the sweeps: a refinement sweep (refined, grid-only) is sequential, each run
+    after the previous one, and stops where the time step collapses (picrun.healthy_steps)"""
+    units = []
+    for n in names:
+        for cfg in CONFIGS:
+            prev = None
+            for _, r in family(P, scene, n, *cfg):
+                units.append(Unit([r], after=prev if n != "fixed-grid" else None))
+                prev = r
+    return units
+
+
 def timing_runs(P):
     """per scene: (alone, 2 ranks, pair) of the same individual-density run"""
     cells, ppc = P.timing_size
@@ -146,17 +164,17 @@ def units_of(study, P):
         for alone, two, pair in timing_runs(P).values():
             us += [Unit([alone], True), Unit([two], True), Unit(list(pair), True)]
         return us
-    runs = {
-        "reference": lambda: ladder(P, "blastwave") + [blast_reference(P)],
-        "sweep-fixed-grid": lambda: all_family_runs(P, "blastwave", ["fixed-grid"]),
-        "sweep-refined": lambda: all_family_runs(P, "blastwave", ["refined"]),
-        "profiles": lambda: [family(P, "blastwave", n, s, "linear")[-1][1] for n in READINGS for s in ("classic", "individual")],
-        "error-vs-time-blast": lambda: all_family_runs(P, "blastwave", blast_families) + ladder(P, "blastwave"),
-        "error-vs-time-sod": lambda: all_family_runs(P, "sod", blast_families) + ladder(P, "sod"),
-        "conclusions": lambda: (all_family_runs(P, "blastwave", READINGS) + all_family_runs(P, "sod", ["fixed-grid"])
-                                + list(cfl_runs(P).values())),
+    single = lambda runs: [Unit([r]) for r in runs]  # noqa: E731
+    return {
+        "reference": lambda: single(ladder(P, "blastwave") + [blast_reference(P)]),
+        "sweep-fixed-grid": lambda: family_units(P, "blastwave", ["fixed-grid"]),
+        "sweep-refined": lambda: family_units(P, "blastwave", ["refined"]),
+        "profiles": lambda: family_units(P, "blastwave", list(READINGS)),
+        "error-vs-time-blast": lambda: family_units(P, "blastwave", blast_families) + single(ladder(P, "blastwave")),
+        "error-vs-time-sod": lambda: family_units(P, "sod", blast_families) + single(ladder(P, "sod")),
+        "conclusions": lambda: (family_units(P, "blastwave", list(READINGS)) + family_units(P, "sod", ["fixed-grid"])
+                                + single(cfl_runs(P).values())),
     }[study]()
-    return [Unit([r]) for r in runs]
 
 
 # --------------------------------------------------------------------------------------------
@@ -243,8 +261,10 @@ def study_timing(C):
             "So every run of the study has one rank, two run at once, each pinned to its own core "
             "(`taskset -c CORE mpirun --bind-to none -n 1 ...`: Open MPI binds the rank of every `mpirun -n 1` to core 0 "
             "by default, so two concurrent runs would otherwise share one core). The times in the error-against-time "
-            "plots are of such runs: no run shared its core, but a run beside another one is slower than alone by the "
-            "pairing factor above (the two cores share the cache and memory).\n")
+            "plots are of such runs: no run shared its core; a run beside another one was %s than alone (the two "
+            "cores share cache and memory).\n" % ("%.0f%% slower" % (100 * (max(C.facts["pairing_slowdown"]) - 1))
+                                                   if C.facts.get("pairing_slowdown") and max(C.facts["pairing_slowdown"]) > 1.02
+                                                   else "no slower (within 2%)"))
     return text
 
 
@@ -345,8 +365,14 @@ def study_sweep(C, reading):
         for k, a in enumerate(al, 1):
             orows.append([reading, cfg[0], cfg[1], k, a, PAPER_TABLE1[k - 1] if k <= len(PAPER_TABLE1) else ""])
         errs = [e for _, _, e in pts]
-        if not all(math.isfinite(e) and e > 0 for e in errs):
-            flags.append("FLAG: %s %s, %s: a run failed or has no error" % (cfg[0], cfg[1], reading))
+        missing = [r for _, r, e in pts if not (math.isfinite(e) and e > 0)]
+        if missing:
+            flags.append("FLAG: %s %s, %s: %s" % (cfg[0], cfg[1], reading, "; ".join(
+                "%s %s" % (r.label(), "skipped: " + R.sched.skipped[r] if r in R.sched.skipped
+                           else "failed: " + R.sched.failed.get(r, "no error")) for r in missing)))
+            errs = [e for e in errs if math.isfinite(e) and e > 0]
+            if len(errs) < 2:
+                continue
         elif not errs[-1] < errs[0]:
             flags.append("FLAG: %s %s, %s: the error does not decrease from ppc %d to %d (%.3e -> %.3e)"
                          % (cfg[0], cfg[1], reading, pts[0][1].ppc, pts[-1][1].ppc, errs[0], errs[-1]))
@@ -374,7 +400,7 @@ def study_sweep(C, reading):
         r = data[CONFIGS[0]][i][1]
         trows.append([k, "%d→%d" % (r.ppc, 2 * r.ppc), "%d→%d" % (r.cells, data[CONFIGS[0]][i + 1][1].cells),
                       "%.2f" % PAPER_TABLE1[i]] + [fmt(orders[c][i], "%.2f") for c in CONFIGS])
-    trows.append(["mean", "", "", "%.2f" % (sum(PAPER_TABLE1) / 5)] + [fmt(sum(orders[c]) / len(orders[c]), "%.2f") for c in CONFIGS])
+    trows.append(["mean", "", "", "%.2f" % (sum(PAPER_TABLE1) / 5)] + [fmt(A.mean(orders[c]), "%.2f") for c in CONFIGS])
     erows = [[k, data[CONFIGS[0]][i][1].ppc, data[CONFIGS[0]][i][1].cells] + [fmt(data[c][i][2], "%.3e") for c in CONFIGS]
              for i, k in enumerate(ks(P))]
     text = ["## The sweep, %s (%s)\n" % (READINGS[reading], grid_txt),
@@ -408,7 +434,7 @@ def verdict(C):
     for reading in READINGS:
         o = C.facts["orders_" + reading]
         for cfg in CONFIGS:
-            dev[(reading, cfg)] = (sum(o[cfg]) / len(o[cfg]), sum(abs(a - b) for a, b in zip(o[cfg], PAPER_TABLE1)) / 5)
+            dev[(reading, cfg)] = (A.mean(o[cfg]), A.mean([abs(a - b) for a, b in zip(o[cfg], PAPER_TABLE1)]))
     best = min((r for r in READINGS), key=lambda r: dev[(r, ("classic", "linear"))][1] + dev[(r, ("individual", "linear"))][1])
     other = [r for r in READINGS if r != best][0]
     closest = min((("classic", "linear"), ("individual", "linear")), key=lambda c: dev[(best, c)][1])
@@ -418,8 +444,8 @@ def verdict(C):
                           "Figure 2 analogue: blast wave, t = 0.038, L1 density error against the lagrange reference")
     o_ref = C.facts["orders_refined"]
     fits = C.facts.get("fits", [])
-    noise = ", ".join("%.0f%%" % (100 * c / math.sqrt(n1) / e1) for _, _, c, n1, e1 in fits)
-    last = {cfg: o_ref[cfg][-2:] for cfg in CONFIGS}
+    noise = ", ".join("%.0f%% (%s %s)" % (100 * c / math.sqrt(n1) / e1, cfg[0], cfg[1]) for cfg, _, c, n1, e1 in fits)
+    last = {cfg: o_ref[cfg][-3:] for cfg in CONFIGS}
     text = ["## Which reading reproduces Table 1\n",
             "![Figure 2 analogue, both readings](fig2_error_vs_ppc.png)\n",
             md_table(["reading", "configuration", "mean alpha", "mean abs(alpha - paper)"], rows),
@@ -433,9 +459,12 @@ def verdict(C):
             "fraction of a small part, and alpha_k is close to 0 (and would tend to 0 for any n: the error saturates at E_inf). "
             % (P.blast_fixed_cells, noise or "a small part", P.ppc0),
             "Refining the grid with the particles attacks the part that dominates: the smeared shocks and contacts "
-            "have an L1 error proportional to h, so the order approaches 1, reduced by the noise and by the "
-            "pre-asymptotic coarse grids (last two orders of the refined sweep: %s). "
-            % "; ".join("%s %s %s" % (c[0], c[1], ", ".join(fmt(a, "%.2f") for a in last[c])) for c in CONFIGS)]
+            "have an L1 error proportional to h, so the order approaches 1 once the grid resolves the waves (the "
+            "first orders, from %d cells on, are those of grids too coarse for the blast waves' thin shells; last "
+            "three orders of the refined sweep: %s). The individual-density scheme falls behind at fine grids "
+            "(its shock bias, see the CFL check under the conclusions), the classic scheme with quadratic "
+            "interpolation breaks down (see there too). "
+            % (P.blast_c0, "; ".join("%s %s %s" % (c[0], c[1], ", ".join(fmt(a, "%.2f") for a in last[c])) for c in CONFIGS))]
     return "\n".join(text) + "\n"
 
 
@@ -483,8 +512,16 @@ def study_error_vs_time(C, scene):
     F.error_vs_time(C.path("error_vs_time_%s.png" % tag), curves, lag,
                     "%s: L1 density error %s against run time" % (scene, what))
     # time to reach E: per configuration the cheapest over its sweeps
-    allerr = [e for pts in curves.values() for _, e in pts] + [e for _, e in lag]
-    levels = sorted(A.nice_levels(min(allerr), max(e for pts in curves.values() for _, e in pts), 6), reverse=True) if allerr else []
+    # error levels: round numbers where the PIC runs are (from their smallest error up to half
+    # their largest), and one below every PIC error that only the Lagrangian scheme reaches
+    pic_err = [e for pts in curves.values() for _, e in pts]
+    levels = []
+    if pic_err:
+        levels = A.nice_levels(min(pic_err), 0.5 * max(pic_err), 5)
+        below = [E for E in A.nice_levels(0.1 * min(pic_err), min(pic_err), 9) if E < min(pic_err)]
+        if below and lag and min(e for _, e in lag) <= below[-1]:
+            levels = [below[-1]] + levels
+    levels = sorted(set(levels), reverse=True)
     trow, crow = [], []
     entries = [("%s %s" % cfg, [curves[(cfg[0], cfg[1], f)] for f in families if (cfg[0], cfg[1], f) in curves], list(families))
                for cfg in CONFIGS] + [("lagrange", [lag], ["cells"])]
@@ -516,15 +553,26 @@ def study_error_vs_time(C, scene):
             "Time to reach L1 density error E (log-log interpolation along the cheapest sweep, named; '≤' where the "
             "cheapest run of the sweeps is already below E):\n",
             md_table(["configuration"] + ["E = %g" % E for E in levels], trow)]
-    # how much slower PIC is than lagrange, at the smallest level every PIC configuration reaches
-    common = [i for i, E in enumerate(levels) if all(row[1 + i] != "" for row in crow)]
-    if common:
-        i = common[-1]
-        lt = crow[-1][1 + i]
-        ratios = ", ".join("%s %.0fx" % (row[0], row[1 + i] / lt) for row in crow[:-1])
-        text.append("At E = %g, the PIC configurations need, relative to the Lagrangian scheme: %s.\n" % (levels[i], ratios))
-        C.facts["pic_vs_lagrange_" + tag] = (levels[i], ratios)
+    # how much slower PIC is than lagrange: each configuration at the smallest level it reaches
+    lag_row = crow[-1]
+    cmp = []
+    for row in crow[:-1]:
+        got = [i for i, t in enumerate(row[1:]) if t != ""]
+        if got and lag_row[1 + got[-1]] != "":
+            i = got[-1]
+            _, exact, _ = _lagrange_time(lag, levels[i])
+            cmp.append("%s reaches %g in %.3g s, the Lagrangian scheme in %s%.3g s (%s%.0fx)" % (
+                row[0], levels[i], row[1 + i], "" if exact else "at most ", lag_row[1 + i], "" if exact else "at least ",
+                row[1 + i] / lag_row[1 + i]))
+    if cmp:
+        text.append("Each PIC configuration at the smallest of these errors it reaches: " + "; ".join(cmp) + ".\n")
+        C.facts["pic_vs_lagrange_" + tag] = cmp
     return "\n".join(text)
+
+
+def _lagrange_time(lag, E):
+    t, exact = A.time_to_error(lag, E)
+    return t, exact, "cells"
 
 
 def sod_plateaus():
@@ -607,7 +655,7 @@ def study_conclusions(C):
     for reading in READINGS:
         o = C.facts.get("orders_" + reading)
         if o:
-            orows.append([READINGS[reading]] + ["%.2f" % (sum(o[c]) / len(o[c])) for c in CONFIGS])
+            orows.append([READINGS[reading]] + [fmt(A.mean(o[c]), "%.2f") for c in CONFIGS])
     if orows:
         text.append("**2. Practical order close to 1** (mean alpha_k; the paper: 0.90):\n")
         text.append(md_table(["reading"] + ["%s %s" % c for c in CONFIGS], orows))
@@ -652,7 +700,10 @@ def study_conclusions(C):
     text.append("**3. Total energy is conserved**: the largest |energy_rel_change| (total energy at t_end against t = 0) "
                 "over every run of the study, per configuration:\n")
     text.append(md_table(["configuration", "runs", "max abs energy change", "max abs mass change"], erows))
-    text.append("Round-off (%s 1e-11), as the paper says.\n" % ("below" if worst < 1e-11 else "NOT below"))
+    text.append("Round-off (%s 1e-11), as the paper says.%s\n" % (
+        "below" if worst < 1e-11 else "NOT below",
+        " The README's bound for a correct run, 1e-12, is exceeded by the largest runs (%.1e): round-off summed over "
+        "millions of particles and thousands of steps." % worst if worst > 1e-12 else ""))
     # 4. quadratic vs linear
     qrows = []
     for reading in READINGS:
@@ -669,8 +720,52 @@ def study_conclusions(C):
                     "quadratic more accurate):\n" % P.nk)
         text.append(md_table(["reading", "scheme", "ratio by k", "geometric mean"], qrows))
         C.facts["quad_rows"] = qrows
+    text.append(quadratic_breakdown(C))
     text.append(disagreements(C, qrows))
     return "\n".join(text)
+
+
+def quadratic_breakdown(C):
+    """5. The classic scheme with quadratic interpolation on fine grids: time steps and errors
+    against the same run with linear interpolation (and the individual scheme's quadratic run)."""
+    P, R = C.P, C.R
+    rows, bad = [], []
+    for scene in ("blastwave", "sod"):
+        for name in ("fixed-grid", "refined", "grid-only"):
+            cq, cl, iq = (family(P, scene, name, s, i) for s, i in (("classic", "quadratic"), ("classic", "linear"),
+                                                                    ("individual", "quadratic")))
+            for (_, a), (_, b), (_, c) in zip(cq, cl, iq):
+                if not (R.has(b) and R.has(c)):
+                    continue
+                usual = healthy_steps(b, R.s(b))[2]
+                row = [scene, name, a.cells, a.ppc, R.s(a)["steps"] / a.cells if R.has(a) else float("nan"),
+                       R.s(b)["steps"] / b.cells, usual, R.err(a), R.err(b), R.err(c)]
+                rows.append(row)
+                if not R.has(a) or row[4] > HEALTHY_STEPS_FACTOR * usual or row[7] > 1.5 * row[8]:
+                    bad.append(row)
+    write_csv(C.path("quad_breakdown.csv"), ["scene", "family", "cells", "ppc", "classic_quad_steps_per_cell",
+                                             "classic_lin_steps_per_cell", "usual_steps_per_cell", "l1_classic_quad",
+                                             "l1_classic_lin", "l1_individual_quad"], rows)
+    if not bad:
+        return ("**5. Classic scheme, quadratic interpolation**: no run's time step collapsed and none had more than "
+                "1.5x the linear run's error. (The paper's literal interpolant, the parabola through the three faces "
+                "nearest to the particle, which picgas used before, switches stencil at the cell centre and jumps there "
+                "by a third difference of the face velocities; it did break down here: the classic scheme at 800 cells x "
+                "1600 particles per cell needed 27619 steps instead of about 4400 and its energy error was about 570 "
+                "times the linear one. picgas's `quadratic` is now the continuous parabola of README, Interpolation.)\n")
+    tab = [[r[0], r[1], "%dx%d" % (r[2], r[3]), fmt(r[4], "%.1f") if math.isfinite(r[4]) else "not run (sweep stopped)",
+            "%.1f" % r[5], fmt(r[7], "%.2e"), "%.2e" % r[8], "%.2e" % r[9]] for r in bad]
+    C.facts["quad_breakdown"] = bad
+    return ("**5. The classic scheme with quadratic interpolation breaks down on fine grids**: its time step "
+            "collapses (steps per cell far above the usual %.1f) and its density error stops falling or grows, "
+            "while the same runs with linear interpolation, and the individual-density scheme with quadratic "
+            "interpolation, behave. The runs where it happens (steps per cell above %.0fx the usual, or an error "
+            "above 1.5x the linear one; all pairs in `quad_breakdown.csv`):\n\n" % (STEPS_PER_CELL[("blastwave", "pic")], HEALTHY_STEPS_FACTOR)
+            + md_table(["scene", "sweep", "cells x ppc", "steps/cell, classic quadratic", "steps/cell, classic linear",
+                        "L1 classic quadratic", "L1 classic linear", "L1 individual quadratic"], tab)
+            + "\nThe sweeps stop "
+            "refining a configuration whose time step has collapsed (`picrun.healthy_steps`), which is why some of "
+            "its finest runs are missing.\n")
 
 
 def disagreements(C, qrows):
@@ -679,12 +774,12 @@ def disagreements(C, qrows):
     o = C.facts.get("orders_refined"), C.facts.get("orders_fixed-grid")
     if o[0]:
         for cfg in CONFIGS:
-            m = sum(o[0][cfg]) / len(o[0][cfg])
+            m = A.mean(o[0][cfg])
             if abs(m - 0.9) > 0.15:
                 out.append("- The paper finds orders 0.87..0.93; %s %s refined with the grid gives a mean of %.2f." % (cfg[0], cfg[1], m))
     if o[1]:
         out.append("- On a fixed grid the orders are %s, not about 1: more particles per cell do not converge "
-                   "to the reference on a fixed grid." % ", ".join("%.2f" % (sum(o[1][c]) / 5) for c in CONFIGS))
+                   "to the reference on a fixed grid." % ", ".join(fmt(A.mean(o[1][c]), "%.2f") for c in CONFIGS))
     for reading, s, _, gm in qrows:
         if float(gm) >= 1.0:
             out.append("- Quadratic interpolation is not more accurate for %s in the %s reading (E_quad/E_lin %s)." % (s, reading, gm))
@@ -696,6 +791,10 @@ def disagreements(C, qrows):
                 out.append("- The paper presents the individual-density scheme as the better one; in L1 of density its "
                            "error is larger than the classic scheme's (%s, k = %d refined: %.3e against %.3e): "
                            "the modification does not make the density more accurate." % (interp, C.P.nk, i, c))
+    bq = C.facts.get("quad_breakdown")
+    if bq:
+        out.append("- The paper finds quadratic interpolation slightly more accurate; with the classic scheme it "
+                   "breaks down on fine grids here (at %d sizes, listed under 5)." % len(bq))
     mono = C.facts.get("mono")
     if mono and mono[2]:
         out.append("- The individual-density scheme is not more monotone everywhere: %d of %d velocity/pressure "
@@ -737,6 +836,7 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=None, help="output folder (default out/study, --quick out/study-quick)")
     ap.add_argument("--jobs", type=int, default=None, help="runs at once, one core each (default: the cores, at most 2)")
     ap.add_argument("--picgas", type=Path, default=BUILD_DIR / "bin" / "picgas", help="the picgas program")
+    ap.add_argument("--report-only", action="store_true", help="write the files from the cached runs, run nothing")
     args = ap.parse_args(argv)
     t_start = time.time()
     studies = STUDIES if "all" in args.studies else args.studies
@@ -757,15 +857,22 @@ def main(argv=None):
     if "conclusions" in analysed:
         analysed = [s for s in STUDIES if s in analysed or s in ("sweep-fixed-grid", "sweep-refined")]
     units = [u for s in analysed for u in units_of(s, P)]
-    seen, uniq = set(), []  # a run that several studies need is done once
+    # a run that several studies need is done once; ungated where any study wants it unconditionally
+    chosen, order = {}, []
     for u in units:
-        if not all(r in seen for r in u.runs):
-            seen.update(u.runs)
-            uniq.append(u)
+        key = tuple(u.runs)
+        if key not in chosen:
+            order.append(key)
+        elif not (chosen[key].after is not None and u.after is None):
+            continue
+        chosen[key] = u
+    uniq = [chosen[k] for k in order]
     runs_dir = out / "runs"
-    sched = Scheduler(args.picgas, runs_dir, jobs)
+    sched = Scheduler(args.picgas, runs_dir, jobs, log=lambda m: print(m, flush=True))
+    # SIGTERM like Ctrl-C: the scheduler stops its runs (the finished ones stay cached)
+    signal.signal(signal.SIGTERM, lambda *_: (_ for _ in ()).throw(KeyboardInterrupt()))
     print("study: %s mode, studies: %s; output in %s" % ("quick" if args.quick else "full", ", ".join(studies), out), flush=True)
-    results = sched.run_all(uniq)
+    results = sched.run_all(uniq, dry=args.report_only)
     R = Results(results, runs_dir, sched)
     C = Context(P, R, out, args.quick)
     sections = {}
@@ -775,8 +882,9 @@ def main(argv=None):
     log_invocation(out, args, studies, wall, sched)
     write_runs_csv(C, uniq)
     write_report(C, studies, sections, sched, wall, argv if argv is not None else sys.argv[1:])
-    print("study: wrote %s (%d files) in %s; %d runs done now, %d from the cache%s" % (
-        out, len(C.files) + 1, fmt_time(wall), len(sched.done_now), len(sched.cached),
+    print("study: wrote %s (%d files) in %s; %d runs done now, %d from the cache%s%s" % (
+        out, len(C.files), fmt_time(wall), len(sched.done_now), len(sched.cached),
+        (", %d skipped" % len(sched.skipped)) if sched.skipped else "",
         (", %d FAILED" % len(sched.failed)) if sched.failed else ""), flush=True)
     return 1 if sched.failed else 0
 
@@ -812,7 +920,7 @@ def write_runs_csv(C, units):
             res = C.R.r.get(r)
             s = res["summary"] if res else {}
             rows.append([r.name, r.label(), s.get("steps", ""), s.get("wall", ""), res["process_s"] if res else "",
-                         s.get("l1_rho", ""), s.get("energy_rel_change", ""), "ok" if res else "failed: " + C.R.sched.failed.get(r, "?"),
+                         s.get("l1_rho", ""), s.get("energy_rel_change", ""), "ok" if res else ("skipped: " + C.R.sched.skipped[r] if r in C.R.sched.skipped else "failed: " + C.R.sched.failed.get(r, "?")),
                          res["command"] if res else C.R.sched.display_command(r)])
     write_csv(C.path("runs.csv"), ["name", "run", "steps", "wall_s", "process_s", "l1_rho", "energy_rel_change", "status", "command"], rows)
 
@@ -824,7 +932,7 @@ def order_table(C, cfgs):
     rows = [[k, "%.2f" % PAPER_TABLE1[k - 1]] + [fmt(C.facts["orders_" + r][c][k - 1], "%.2f") for r, c in cols]
             for k in range(1, len(PAPER_TABLE1) + 1)]
     rows.append(["mean", "%.2f" % (sum(PAPER_TABLE1) / 5)] +
-                ["%.2f" % (sum(C.facts["orders_" + r][c]) / len(C.facts["orders_" + r][c])) for r, c in cols])
+                [fmt(A.mean(C.facts["orders_" + r][c]), "%.2f") for r, c in cols])
     return md_table(header, rows)
 
 
@@ -846,20 +954,31 @@ def write_readme_section(C, wall_full):
              "Practical order alpha_k = log2(E_k / E_{k+1}) of the L1 density error on the blast wave, particles per cell "
              "100 * 2^(k-1), linear interpolation, next to the paper's Table 1:\n",
              order_table(C, [("classic", "linear"), ("individual", "linear")]),
-             "The paper does not say whether the grid was refined with the particles. **%s, the orders come closer to "
+             "The paper does not say whether the grid was refined with the particles. **With %s, the orders come closer to "
              "the paper's** (mean %.2f for the classic scheme, %.2f for the individual-density one; %s: %.2f and %.2f). "
              "On a fixed grid the error is mostly the grid's own discretisation error, which more particles per cell "
              "do not remove (the counting noise they do remove is a small part of it).\n" % (
-                 READINGS[best].capitalize(), dev[(best, ("classic", "linear"))][0], dev[(best, ("individual", "linear"))][0],
+                 READINGS[best], dev[(best, ("classic", "linear"))][0], dev[(best, ("individual", "linear"))][0],
                  READINGS[other], dev[(other, ("classic", "linear"))][0], dev[(other, ("individual", "linear"))][0]),
              "![Figure 2 analogue](docs/study_fig2_error_vs_ppc.png)\n",
              "![L1 error against run time, blast wave](docs/study_error_vs_time_blast.png)\n"]
+    mono, bq = C.facts.get("mono"), C.facts.get("quad_breakdown")
+    ind = [float(r[3]) for r in C.facts.get("quad_rows", []) if r[1] == "individual"]
+    quad_txt = ("quadratic interpolation is %s accurate than linear with individual densities (E_quad / E_lin %s)"
+                % ("more" if ind and max(ind) < 1 else "not always more", ", ".join("%.2f" % x for x in ind)))
+    if mono:
+        lines.append("The paper's conclusions, checked (`out/study/report.md`): the individual-density scheme has less "
+                     "spurious variation in velocity and pressure in %d of %d comparisons (blast wave and Sod), but its "
+                     "density error is the larger one and falls more slowly on fine grids (the particle densities miss "
+                     "the shock compression by an amount set by the CFL number); total energy is conserved to "
+                     "%.0e; %s%s.\n" % (
+                         mono[0], mono[1], C.facts.get("energy_worst", float("nan")), quad_txt,
+                         "; with the classic scheme it breaks down on fine grids (time step collapse)" if bq else ""))
     pv = C.facts.get("pic_vs_lagrange_blast")
     if pv:
-        lines.append("Against run time, the Lagrangian scheme reaches a given error far sooner than any PIC "
-                     "configuration (at E = %g the PIC runs need %s its time); among PIC runs the cheapest way down "
-                     "is to refine the grid at 100 particles per cell. Details, Sod, the profiles (Figure 1) and the "
-                     "paper's conclusions checked with numbers: `out/study/report.md`.\n" % pv)
+        lines.append("Against run time the Lagrangian scheme is far ahead of every PIC configuration: " + "; ".join(pv) +
+                     ". Details, Sod, the profiles (Figure 1) and the paper's conclusions checked with numbers: "
+                     "`out/study/report.md`.\n")
     (C.out / "README-section.md").write_text("\n".join(lines))
     C.files.append("README-section.md")
 
@@ -869,9 +988,9 @@ def write_report(C, studies, sections, sched, wall, argv):
     done, cached = len(sched.done_now), len(sched.cached)
     machine = sum(C.R.r[r]["process_s"] for r in C.R.r)
     head = ["# picgas study: the paper's convergence sweep, reproduced and extended\n",
-            "Mode: **%s**. Command: `/usr/bin/python3 study/study.py %s`. Wall time of this invocation: **%s** "
+            "Mode: **%s**. Command: `/usr/bin/python3 study/study.py%s`. Wall time of this invocation: **%s** "
             "(%d runs done, %d taken from the cache in `runs/`; the runs took %s of process time in all, on %d cores)."
-            % ("quick" if C.quick else "full", " ".join(argv), fmt_time(wall), done, cached, fmt_time(machine), sched.slots),
+            % ("quick" if C.quick else "full", "".join(" " + a for a in argv), fmt_time(wall), done, cached, fmt_time(machine), sched.slots),
             "\nEvery number below is from the runs listed in `runs.csv` (options and command of each).\n"]
     inv = [i for i in read_invocations(C.out) if int(i["runs_done"]) > 0]
     if inv and (cached or len(inv) > 1):
@@ -880,7 +999,10 @@ def write_report(C, studies, sections, sched, wall, argv):
                                                              fmt_time(float(i["wall_s"])), i["runs_done"], i["runs_cached"])
             for i in inv) + ".\n")
     if sched.failed:
-        head.append("\n**FAILED runs**: " + "; ".join("%s (%s)" % (r.label(), m.splitlines()[-1] if m else "?") for r, m in sched.failed.items()) + "\n")
+        head.append("\n**FAILED runs**: " + "; ".join("%s (%s)" % (r.label(), m) for r, m in sched.failed.items()) + "\n")
+    if sched.skipped:
+        head.append("\nRuns not done because their sweep stopped refining (its time step had collapsed, see "
+                    "`picrun.healthy_steps`): " + "; ".join("%s (%s)" % (r.label(), m) for r, m in sched.skipped.items()) + "\n")
     body = []
     order = ["timing", "reference", "sweep-fixed-grid", "sweep-refined", "verdict", "profiles",
              "error-vs-time-blast", "error-vs-time-sod", "conclusions"]
