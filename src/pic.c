@@ -386,7 +386,12 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   for (PetscInt side = 0; side < 2; side++)
     PetscCheck(pic->bc[side] != PIC_BC_INFLOW || pic->inflow[side][0] > 0, comm, PETSC_ERR_ARG_WRONGSTATE, "%s inflow needs a state: give %s rho,u,p with rho > 0", side ? "-pic_bc_right" : "-pic_bc_left", side ? "-pic_inflow_right" : "-pic_inflow_left");
   if (pic->scene.setfromoptions) PetscCall((*pic->scene.setfromoptions)(pic, PetscOptionsObject, pic->scene.setfromoptionsctx));
-  PetscCall(PetscOptionsString("-pic_output", "HDF5 file written at the end of the run", "PICSetOutputFile", pic->output, pic->output, sizeof(pic->output), NULL));
+  PetscCall(PetscOptionsString("-pic_output", "HDF5 file written at the end of the run (none: no output)", "PICSetOutputFile", pic->output, pic->output, sizeof(pic->output), NULL));
+  {
+    PetscBool none;
+    PetscCall(PetscStrcasecmp(pic->output, "none", &none));
+    if (none) pic->output[0] = 0; /* as -pic_reference none: the word, not a file named "none" */
+  }
   if (!pic->reference[0]) PetscCall(PetscStrncpy(pic->reference, pic->scene.exact ? "exact" : "none", sizeof(pic->reference)));
   PetscCall(PetscOptionsString("-pic_reference", "Reference for the L1 errors: exact, none or a picgas HDF5 file at the same time", "PICSetReference", pic->reference, pic->reference, sizeof(pic->reference), NULL));
   PetscCall(PetscOptionsName("-pic_view", "View the object after set-up", "PICView", NULL));

@@ -266,3 +266,11 @@ def test_monitor_ends_on_final_time(tmp_path):
     lines = [ln for ln in res.stdout.splitlines() if re.match(r"\s*\d+ TS dt", ln)]
     assert len(lines) == res.summary["steps"] + 1  # step 0 and one line per step
     assert re.search(r"time 0\.05\b", lines[-1]), lines[-1]
+
+
+@pytest.mark.parametrize("word", ["none", "NONE"])
+def test_output_none_writes_no_file(tmp_path, word):
+    """-pic_output none (README's default) means no output, not a file named "none"."""
+    res = run(["-pic_da_grid_x", 20, "-pic_ppc", 5, "-pic_output", word], cwd=tmp_path)
+    assert res.summary["steps"] > 0
+    assert list(tmp_path.iterdir()) == [], list(tmp_path.iterdir())
