@@ -65,6 +65,17 @@ typedef enum {
   PIC_MOVE_NEW
 } PICMoveVelocity;
 PETSC_EXTERN const char *const PICMoveVelocities[];
+/*E
+   PICDensityUpdate - the factor that advances a particle's density in the individual scheme
+$  PIC_DENSITY_EXP    - exp(-tau div u), the paper's (25)
+$  PIC_DENSITY_VOLUME - 1/(1 + tau div u), the ratio of the cell's volume before the step to after
+$                       it (the discrete continuity equation): no O(tau) lag behind shocks
+E*/
+typedef enum {
+  PIC_DENSITY_EXP,
+  PIC_DENSITY_VOLUME
+} PICDensityUpdate;
+PETSC_EXTERN const char *const PICDensityUpdates[];
 
 /*E
    PICBCType - boundary condition at one end of the domain
@@ -100,6 +111,7 @@ PETSC_EXTERN PetscErrorCode PICViewFromOptions(PIC, PetscObject, const char[]);
 PETSC_EXTERN PetscErrorCode PICSetScene(PIC, const char[]);
 PETSC_EXTERN PetscErrorCode PICSetScheme(PIC, PICSchemeType);
 PETSC_EXTERN PetscErrorCode PICSetInterpolation(PIC, PICInterpType);
+PETSC_EXTERN PetscErrorCode PICSetDensityUpdate(PIC, PICDensityUpdate);
 PETSC_EXTERN PetscErrorCode PICSetParticlesPerCell(PIC, PetscInt);
 PETSC_EXTERN PetscErrorCode PICSetCFL(PIC, PetscReal);
 PETSC_EXTERN PetscErrorCode PICSetViscosity(PIC, PetscReal, PetscReal);

@@ -12,6 +12,7 @@ const char *const PICSchemeTypes[]    = {"classic", "individual", "lagrange", "P
 const char *const PICBCTypes[]        = {"wall", "outflow", "inflow", "periodic", "PICBCType", "PIC_BC_", NULL};
 const char *const PICInterpTypes[]    = {"linear", "quadratic", "PICInterpType", "PIC_INTERP_", NULL};
 const char *const PICMoveVelocities[] = {"average", "new", "PICMoveVelocity", "PIC_MOVE_", NULL};
+const char *const PICDensityUpdates[] = {"exp", "volume", "PICDensityUpdate", "PIC_DENSITY_", NULL};
 
 /*@C
    PICFinalizePackage - frees the registries; called by PetscFinalize()
@@ -98,6 +99,7 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   p->scheme = PIC_SCHEME_INDIVIDUAL;
   p->interp = PIC_INTERP_LINEAR;
   p->move   = PIC_MOVE_AVERAGE;
+  p->density = PIC_DENSITY_EXP;
   p->ppc    = 100;
   p->cfl    = 0.5;
   PetscCall(PICSetDefaults(p));
@@ -307,6 +309,7 @@ PetscErrorCode PICSetScene(PIC pic, const char name[])
 .  -pic_scheme <individual> - classic or individual
 .  -pic_interp <linear>    - linear or quadratic
 .  -pic_move_velocity <average> - average or new
+.  -pic_density_update <exp> - the individual scheme's density factor: exp (the paper's (25)) or volume
 .  -pic_ppc <100>          - particles per cell
 .  -pic_da_grid_x <N>      - cells
 .  -pic_cfl <0.5>          - Courant factor alpha in (11), 0 < alpha < 1
@@ -342,6 +345,9 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   v = pic->move;
   PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_move_velocity", "Face velocity that moves particles: (10) time average or new level", "PICSetFromOptions", PICMoveVelocities, &v));
   pic->move = (PICMoveVelocity)v;
+  v = pic->density;
+  PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_density_update", "Individual scheme's particle density factor: exp(-tau div u) of (25) or volume 1/(1 + tau div u)", "PICSetDensityUpdate", PICDensityUpdates, &v));
+  pic->density = (PICDensityUpdate)v;
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc", "particles per cell, at least 1", "PICSetParticlesPerCell", &pic->ppc));
   PetscCheck(pic->ppc >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc %" PetscInt_FMT " is out of range: particles per cell must be at least 1", pic->ppc);
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_da_grid_x", "number of cells, at least 2 and at least the number of ranks", "PICSetCells", &pic->cells));
@@ -641,6 +647,7 @@ PetscErrorCode PICView(PIC pic, PetscViewer viewer)
     PetscCall(PetscViewerASCIIPrintf(viewer, "CFL %g, viscosity linear %g quadratic %g\n", (double)pic->cfl, (double)pic->nu, (double)pic->mu));
   } else {
     PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation, particles moved with the %s face velocity\n", PICSchemeTypes[pic->scheme], PICInterpTypes[pic->interp], PICMoveVelocities[pic->move]));
+    if (pic->scheme == PIC_SCHEME_INDIVIDUAL) PetscCall(PetscViewerASCIIPrintf(viewer, "particle densities advanced by %s\n", pic->density == PIC_DENSITY_EXP ? "exp(-tau div u) (25)" : "1/(1 + tau div u), the cell's volume ratio"));
     PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g, viscosity linear %g quadratic %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl, (double)pic->nu, (double)pic->mu));
   }
   if (pic->sw) {
@@ -689,6 +696,16 @@ PetscErrorCode PICSetInterpolation(PIC pic, PICInterpType t)
   PetscFunctionBegin;
   PIC_SETTER_CHECK(pic);
   pic->interp = t;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICSetDensityUpdate - the individual scheme's particle density factor: PIC_DENSITY_EXP, exp(-tau div u) of (25), or PIC_DENSITY_VOLUME, 1/(1 + tau div u) (-pic_density_update). Not Collective. Level: intermediate @*/
+PetscErrorCode PICSetDensityUpdate(PIC pic, PICDensityUpdate d)
+{
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  PetscCheck(d == PIC_DENSITY_EXP || d == PIC_DENSITY_VOLUME, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "density update %d is out of range: PIC_DENSITY_EXP or PIC_DENSITY_VOLUME", (int)d);
+  pic->density = d;
   PetscFunctionReturn(0);
 }
 

@@ -61,6 +61,7 @@ struct _p_PIC {
   PICSchemeType   scheme;
   PICInterpType   interp;
   PICMoveVelocity move;
+  PICDensityUpdate density; /* the individual scheme's density factor */
   PetscInt        ppc, cells;
   PetscReal       cfl, nu, mu, gamma;
   PetscReal       xmin, xmax, tfinal;

@@ -276,7 +276,17 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
         if ((!(e1 >= 0) || PetscIsInfOrNanReal(e1) || PetscIsInfOrNanReal(ST(i, PIC_F_U1))) && bad < 0) bad = i;
         cf[l].u1      = ST(i, PIC_F_U1);
         cf[l].de      = de;
-        cf[l].rho     = PetscExpReal(-tau * (cf[l].face - cf[l - 1].face) * hinv);
+        {
+          /* (25), or the ratio of the cell's volume before the step to after it: the particles
+             move with these face velocities, so that is the density change of the gas they
+             carry, and it reaches the Rankine-Hugoniot jump where exp(-tau D) lags by O(tau) */
+          const PetscReal tD = tau * (cf[l].face - cf[l - 1].face) * hinv;
+          if (pic->density == PIC_DENSITY_EXP) cf[l].rho = PetscExpReal(-tD);
+          else {
+            cf[l].rho = 1.0 / (1.0 + tD);
+            if (!(1.0 + tD > 0) && bad < 0) bad = i; /* the cell would invert: a smaller step */
+          }
+        }
         pic->cflag[l] = (PetscBool)(emin[i - xs] + de < 0);
         pic->cs[l]    = 0;
         if (!pic->cflag[l]) {
