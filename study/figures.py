@@ -7,7 +7,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 # one colour per PIC configuration, one line style per kind of sweep
 COLORS = {("classic", "linear"): "tab:blue", ("classic", "quadratic"): "tab:cyan",
-          ("individual", "linear"): "tab:red", ("individual", "quadratic"): "tab:orange"}
+          ("individual", "linear"): "tab:red", ("individual", "quadratic"): "tab:orange",
+          ("individual+volume", "linear"): "tab:green"}
 FAMILY_STYLE = {"fixed-grid": dict(ls="-", marker="o"), "refined": dict(ls="--", marker="s"),
                 "grid-only": dict(ls=":", marker="^")}
 PANELS = (("u", "velocity u"), ("rho", "density ρ"), ("e", "specific internal energy e"), ("p", "pressure p"))

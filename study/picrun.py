@@ -67,8 +67,12 @@ class Run:
     def options(self, runs_dir=None):
         """picgas options (the reference file named in runs_dir; without runs_dir by its key, which
         is what the hash sees, so that the cache does not depend on where the study writes)."""
-        opts = ["-pic_scene", self.scene, "-pic_scheme", self.scheme, "-pic_da_grid_x", str(self.cells),
+        # "individual+volume": the individual scheme with -pic_density_update volume
+        scheme, _, density = self.scheme.partition("+")
+        opts = ["-pic_scene", self.scene, "-pic_scheme", scheme, "-pic_da_grid_x", str(self.cells),
                 "-pic_cfl", repr(self.cfl)]
+        if density:
+            opts += ["-pic_density_update", density]
         if self.is_pic:  # lagrange has no particles and no interpolation
             opts += ["-pic_interp", self.interp, "-pic_ppc", str(self.ppc)]
         if self.reference is not None:

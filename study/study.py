@@ -37,6 +37,15 @@ BUILD_DIR = Path(os.environ.get("PICGAS_BUILD_DIR", SOURCE_DIR / "build"))
 
 PAPER_TABLE1 = [0.92, 0.93, 0.87, 0.91, 0.89]  # alpha_k, k = 1..5, linear interpolation
 CONFIGS = [("classic", "linear"), ("classic", "quadratic"), ("individual", "linear"), ("individual", "quadratic")]
+# beyond the paper: the individual scheme with the density factor 1/(1 + tau div u) instead of
+# (25)'s exp(-tau div u) (-pic_density_update volume), in the refined reading and on its error
+# against time only (a fifth configuration everywhere would take the study past 30 minutes)
+VOLUME = ("individual+volume", "linear")
+
+
+def configs(name):
+    """the configurations of a sweep family ('fixed-grid', 'refined', 'grid-only')"""
+    return CONFIGS + [VOLUME] if name == "refined" else CONFIGS
 READINGS = {"fixed-grid": "particles per cell on a fixed grid", "refined": "grid and particles refined together"}
 
 
@@ -123,7 +132,7 @@ def ladder(P, scene):
 
 
 def all_family_runs(P, scene, names):
-    return [r for n in names for cfg in CONFIGS for _, r in family(P, scene, n, *cfg)]
+    return [r for n in names for cfg in configs(n) for _, r in family(P, scene, n, *cfg)]
 
 
 def family_units(P, scene, names):
@@ -131,7 +140,7 @@ def family_units(P, scene, names):
     after the previous one, and stops where the time step collapses (picrun.healthy_steps)"""
     units = []
     for n in names:
-        for cfg in CONFIGS:
+        for cfg in configs(n):
             prev = None
             for _, r in family(P, scene, n, *cfg):
                 units.append(Unit([r], after=prev if n != "fixed-grid" else None))
@@ -342,7 +351,7 @@ def sweep(C, reading):
     """errors and orders of the paper's sweep in one reading, for the four configurations"""
     P, R = C.P, C.R
     data = {}
-    for cfg in CONFIGS:
+    for cfg in configs(reading):
         fam = family(P, "blastwave", reading, *cfg)
         data[cfg] = [(k, r, R.err(r)) for k, r in fam]
     return data
@@ -394,18 +403,19 @@ def study_sweep(C, reading):
     C.facts["flags_" + reading] = flags
     C.facts["sweep_" + reading] = data
 
-    header = ["k", "ppc", "cells", "paper"] + ["%s %s" % c for c in CONFIGS]
+    cfgs = configs(reading)
+    header = ["k", "ppc", "cells", "paper"] + ["%s %s" % c for c in cfgs]
     trows = []
     for i, k in enumerate(ks(P)[:-1]):
         r = data[CONFIGS[0]][i][1]
         trows.append([k, "%d→%d" % (r.ppc, 2 * r.ppc), "%d→%d" % (r.cells, data[CONFIGS[0]][i + 1][1].cells),
-                      "%.2f" % PAPER_TABLE1[i]] + [fmt(orders[c][i], "%.2f") for c in CONFIGS])
-    trows.append(["mean", "", "", "%.2f" % (sum(PAPER_TABLE1) / 5)] + [fmt(A.mean(orders[c]), "%.2f") for c in CONFIGS])
-    erows = [[k, data[CONFIGS[0]][i][1].ppc, data[CONFIGS[0]][i][1].cells] + [fmt(data[c][i][2], "%.3e") for c in CONFIGS]
+                      "%.2f" % PAPER_TABLE1[i]] + [fmt(orders[c][i], "%.2f") for c in cfgs])
+    trows.append(["mean", "", "", "%.2f" % (sum(PAPER_TABLE1) / 5)] + [fmt(A.mean(orders[c]), "%.2f") for c in cfgs])
+    erows = [[k, data[CONFIGS[0]][i][1].ppc, data[CONFIGS[0]][i][1].cells] + [fmt(data[c][i][2], "%.3e") for c in cfgs]
              for i, k in enumerate(ks(P))]
     text = ["## The sweep, %s (%s)\n" % (READINGS[reading], grid_txt),
             "L1 density error against the reference, ppc_k = %d * 2^(k-1):\n" % P.ppc0,
-            md_table(["k", "ppc", "cells"] + ["%s %s" % c for c in CONFIGS], erows),
+            md_table(["k", "ppc", "cells"] + ["%s %s" % c for c in cfgs], erows),
             "Practical order alpha_k = log2(E_k / E_{k+1}) next to the paper's Table 1 (linear interpolation):\n",
             md_table(header, trows)]
     if reading == "fixed-grid":
@@ -445,7 +455,7 @@ def verdict(C):
     o_ref = C.facts["orders_refined"]
     fits = C.facts.get("fits", [])
     noise = ", ".join("%.0f%% (%s %s)" % (100 * c / math.sqrt(n1) / e1, cfg[0], cfg[1]) for cfg, _, c, n1, e1 in fits)
-    last = {cfg: o_ref[cfg][-3:] for cfg in CONFIGS}
+    last = {cfg: o_ref[cfg][-3:] for cfg in CONFIGS + [VOLUME] if cfg in o_ref}
     text = ["## Which reading reproduces Table 1\n",
             "![Figure 2 analogue, both readings](fig2_error_vs_ppc.png)\n",
             md_table(["reading", "configuration", "mean alpha", "mean abs(alpha - paper)"], rows),
@@ -462,9 +472,10 @@ def verdict(C):
             "have an L1 error proportional to h, so the order approaches 1 once the grid resolves the waves (the "
             "first orders, from %d cells on, are those of grids too coarse for the blast waves' thin shells; last "
             "three orders of the refined sweep: %s). The individual-density scheme falls behind at fine grids "
-            "(its shock bias, see the CFL check under the conclusions), the classic scheme with quadratic "
-            "interpolation breaks down (see there too). "
-            % (P.blast_c0, "; ".join("%s %s %s" % (c[0], c[1], ", ".join(fmt(a, "%.2f") for a in last[c])) for c in CONFIGS))]
+            "(its shock bias, see the CFL check under the conclusions); advancing the particle densities by the "
+            "cells' volume ratio 1/(1 + tau div u) instead of (25)'s exp(-tau div u) (individual+volume, beyond the "
+            "paper) removes that bias. "
+            % (P.blast_c0, "; ".join("%s %s %s" % (c[0], c[1], ", ".join(fmt(a, "%.2f") for a in last[c])) for c in last))]
     return "\n".join(text) + "\n"
 
 
@@ -492,7 +503,7 @@ def study_error_vs_time(C, scene):
     families = ("fixed-grid", "refined", "grid-only")
     curves, rows = {}, []
     for name in families:
-        for cfg in CONFIGS:
+        for cfg in configs(name):
             pts = []
             for _, r in family(P, scene, name, *cfg):
                 if R.has(r) and R.err(r) > 0:
@@ -523,8 +534,9 @@ def study_error_vs_time(C, scene):
             levels = [below[-1]] + levels
     levels = sorted(set(levels), reverse=True)
     trow, crow = [], []
-    entries = [("%s %s" % cfg, [curves[(cfg[0], cfg[1], f)] for f in families if (cfg[0], cfg[1], f) in curves], list(families))
-               for cfg in CONFIGS] + [("lagrange", [lag], ["cells"])]
+    have = lambda cfg: [f for f in families if (cfg[0], cfg[1], f) in curves]  # noqa: E731
+    entries = [("%s %s" % cfg, [curves[(cfg[0], cfg[1], f)] for f in have(cfg)], have(cfg))
+               for cfg in CONFIGS + [VOLUME]] + [("lagrange", [lag], ["cells"])]
     for label, fams, names in entries:
         cells, csvc = [], []
         for E in levels:
@@ -927,7 +939,7 @@ def write_runs_csv(C, units):
 
 def order_table(C, cfgs):
     """markdown rows: k, the paper's alpha_k, ours per (reading, configuration)"""
-    cols = [(r, c) for r in READINGS for c in cfgs if "orders_" + r in C.facts]
+    cols = [(r, c) for r in READINGS for c in cfgs if c in C.facts.get("orders_" + r, {})]
     header = ["k", "paper"] + ["%s, %s %s" % ("fixed grid" if r == "fixed-grid" else "refined", c[0], c[1]) for r, c in cols]
     rows = [[k, "%.2f" % PAPER_TABLE1[k - 1]] + [fmt(C.facts["orders_" + r][c][k - 1], "%.2f") for r, c in cols]
             for k in range(1, len(PAPER_TABLE1) + 1)]
@@ -948,12 +960,12 @@ def write_readme_section(C, wall_full):
              "The full study (%d cells fixed grid; %d...%d cells refined with the particles; a lagrange reference at %d "
              "cells; Sod; %d runs) took **%s** on this project's 2-core machine, two 1-rank runs at a time, each pinned to "
              "its core. It resumes after an interruption (each run is cached under `out/study/runs/`, keyed on a hash of "
-             "its options). Named studies: %s.\n" % (
+             "its options; a rebuilt picgas redoes them). Named studies: %s.\n" % (
                  P.blast_fixed_cells, P.blast_c0, P.blast_c0 * 2 ** (P.nk - 1), P.blast_ref_cells, len(C.R.r),
                  fmt_time(wall_full) if wall_full else "?", ", ".join("`%s`" % s for s in STUDIES)),
              "Practical order alpha_k = log2(E_k / E_{k+1}) of the L1 density error on the blast wave, particles per cell "
              "100 * 2^(k-1), linear interpolation, next to the paper's Table 1:\n",
-             order_table(C, [("classic", "linear"), ("individual", "linear")]),
+             order_table(C, [("classic", "linear"), ("individual", "linear"), VOLUME]),
              "The paper does not say whether the grid was refined with the particles. **With %s, the orders come closer to "
              "the paper's** (mean %.2f for the classic scheme, %.2f for the individual-density one; %s: %.2f and %.2f). "
              "On a fixed grid the error is mostly the grid's own discretisation error, which more particles per cell "
@@ -974,6 +986,15 @@ def write_readme_section(C, wall_full):
                      "%.0e; %s%s.\n" % (
                          mono[0], mono[1], C.facts.get("energy_worst", float("nan")), quad_txt,
                          "; with the classic scheme it breaks down on fine grids (time step collapse)" if bq else ""))
+    o = C.facts.get("orders_refined", {})
+    sw = C.facts.get("sweep_refined", {})
+    if VOLUME in o and ("individual", "linear") in o and sw:
+        ev, ei = sw[VOLUME][-1][2], sw[("individual", "linear")][-1][2]
+        ec = sw[("classic", "linear")][-1][2]
+        lines.append("Beyond the paper: advancing the particle densities by the cell's volume ratio 1/(1 + tau div u) "
+                     "(`-pic_density_update volume`) instead of (25)'s exp(-tau div u) gives the individual scheme a mean "
+                     "refined order of %.2f instead of %.2f, and at k = %d an L1 density error of %.3e against %.3e "
+                     "(classic: %.3e).\n" % (A.mean(o[VOLUME]), A.mean(o[("individual", "linear")]), C.P.nk, ev, ei, ec))
     pv = C.facts.get("pic_vs_lagrange_blast")
     if pv:
         lines.append("Against run time the Lagrangian scheme is far ahead of every PIC configuration: " + "; ".join(pv) +
