@@ -691,12 +691,14 @@ def study_conclusions(C):
         text.append("Why the individual-density scheme converges more slowly in density: behind a shock its particle "
                     "densities, advanced by exp(-tau div u) (25), miss the Rankine-Hugoniot compression by an amount "
                     "set by the Courant number, not by h (README, tests/test_scenes.py), so at a fixed CFL its error "
-                    "stops falling with the grid. The same runs at smaller CFL (blast wave, %d ppc, linear):\n" % P.grid_only_ppc)
+                    "stops falling with the grid (the volume factor 1/(1 + tau div u), `-pic_density_update volume`, does not "
+                    "have this lag: individual+volume in the refined sweep). The same runs at smaller CFL (blast wave, "
+                    "%d ppc, linear):\n" % P.grid_only_ppc)
         text.append(md_table(["cells"] + ["individual, CFL %g" % c for c in P.cfl_values] + ["classic, CFL 0.5"], tab))
     # 3. energy
     erows, worst = [], 0.0
     blast_all = all_family_runs(P, "blastwave", list(READINGS) + ["grid-only"]) + all_family_runs(P, "sod", ["fixed-grid", "refined", "grid-only"])
-    for cfg in CONFIGS:
+    for cfg in CONFIGS + [VOLUME]:
         runs = [r for r in blast_all if (r.scheme, r.interp) == cfg and R.has(r)]
         if runs:
             e = max(abs(R.s(r)["energy_rel_change"]) for r in runs)

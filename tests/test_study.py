@@ -25,6 +25,11 @@ CSVS = ["timing", "reference_convergence", "sweep_fixed_grid", "sweep_refined", 
 PNGS = ["reference_convergence", "fig2_error_vs_ppc_fixed_grid", "fig2_error_vs_ppc_refined", "fig1_profiles_refined",
         "fig1_profiles_fixed_grid", "error_vs_time_blast", "error_vs_time_sod"]
 CONFIGS = {("classic", "linear"), ("classic", "quadratic"), ("individual", "linear"), ("individual", "quadratic")}
+VOLUME = ("individual+volume", "linear")  # the refined reading only
+
+
+def configs(reading):
+    return CONFIGS | {VOLUME} if reading == "refined" else CONFIGS
 READINGS = {"fixed_grid": "fixed-grid", "refined": "refined"}
 
 
@@ -59,7 +64,8 @@ def test_sweep_rows_and_errors(study):
     for tag, reading in READINGS.items():
         rows = read(out, "sweep_" + tag)
         got = {(r["scheme"], r["interp"], int(r["k"])) for r in rows}
-        assert len(rows) == 24 and got == {(s, i, k) for s, i in CONFIGS for k in range(1, 7)}, got
+        cfgs = configs(reading)
+        assert len(rows) == 6 * len(cfgs) and got == {(s, i, k) for s, i in cfgs for k in range(1, 7)}, got
         for r in rows:
             e = float(r["l1_rho"])
             assert math.isfinite(e) and e > 0, r
@@ -68,7 +74,7 @@ def test_sweep_rows_and_errors(study):
             assert {int(r["cells"]) for r in rows} == {100}
         else:
             assert [int(r["cells"]) for r in rows if (r["scheme"], r["interp"]) == ("classic", "linear")] == [10 * 2 ** k for k in range(6)]
-        for s, i in CONFIGS:
+        for s, i in cfgs:
             e = [float(r["l1_rho"]) for r in sorted(rows, key=lambda r: int(r["k"])) if (r["scheme"], r["interp"]) == (s, i)]
             assert e[-1] < e[0] or "FLAG: %s %s, %s" % (s, i, reading) in report, (s, i, reading, e)
 
@@ -93,7 +99,7 @@ def test_orders_sane(study):
     allk = []
     for tag in READINGS:
         rows = read(out, "orders_" + tag)
-        assert len(rows) == 20
+        assert len(rows) == 5 * len(configs(READINGS[tag]))
         a = [float(r["alpha_k"]) for r in rows]
         assert all(-0.5 < x < 2.5 for x in a), (tag, a)
         allk += a
@@ -105,7 +111,7 @@ def test_orders_sane(study):
 def test_energy_conserved(study):
     out, _, _ = study
     rows = read(out, "energy")
-    assert {r["configuration"] for r in rows} >= {"%s %s" % c for c in CONFIGS} | {"lagrange"}
+    assert {r["configuration"] for r in rows} >= {"%s %s" % c for c in CONFIGS | {VOLUME}} | {"lagrange"}
     for r in rows:
         assert float(r["max_abs_energy_rel_change"]) < 1e-11, r
         assert float(r["max_abs_mass_rel_change"]) == 0.0, r
