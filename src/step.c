@@ -274,7 +274,14 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
         const PetscReal S  = acc[(i - xs) * PIC_NA + PIC_A_ME] + M * de;
         cf[l].u1      = ST(i, PIC_F_U1);
         cf[l].de      = de;
-        cf[l].rho     = PetscExpReal(-tau * (cf[l].face - cf[l - 1].face) * hinv);
+        {
+          /* (25), or the ratio of the cell's volume before the step to after it: the particles
+             move with these face velocities, so that is the density change of the gas they
+             carry, and it reaches the Rankine-Hugoniot jump where exp(-tau D) lags by O(tau) */
+          const PetscReal tD = tau * (cf[l].face - cf[l - 1].face) * hinv;
+          if (pic->density == PIC_DENSITY_EXP) cf[l].rho = PetscExpReal(-tD);
+          else cf[l].rho = 1.0 / (1.0 + tD); /* 1 + tD <= 0: the cell would invert, caught below */
+        }
         /* a negative or non-finite energy, a non-finite velocity or particle density factor
            fails the step; the first such cell and what failed there are reported */
         if (PetscUnlikely(!(e1 >= 0) || PetscIsInfOrNanReal(e1) || PetscIsInfOrNanReal(ST(i, PIC_F_U1)) || !(cf[l].rho > 0) || PetscIsInfOrNanReal(cf[l].rho)) && bad < 0) {
