@@ -10,8 +10,9 @@ a step that keeps failing stops with a message naming step, cell and quantity af
 last good state; a rank that fails alone under mpirun ends the job instead of leaving the others
 waiting (every run has a timeout).
 
-Tests marked no_valgrind look at process trees or signals and are left out of the valgrind run
-(test "valgrind" of ctest, see CMakeLists.txt).
+Tests marked no_valgrind look at process trees or signals and are left out of a valgrind run
+(PICGAS_VALGRIND=1); under valgrind or the sanitizers (PICGAS_SANITIZER=1, the second pass of
+scripts/bootstrap.sh test) the restart tests run one case.
 """
 import os
 import re
@@ -30,6 +31,8 @@ from conftest import (MPI_ENV, SANITIZER, check_sanitizer_logs, command, load, r
 
 TIMEOUT = 120
 VALGRIND = bool(os.environ.get("PICGAS_VALGRIND"))
+# under valgrind or the sanitizers (CI's second pass) one case of each kind is enough
+CHECKER = VALGRIND or SANITIZER
 
 # small runs with every kind of state that carries from one step to the next: particles leaving
 # ranks, quadratic interpolation (face exchange), open ends with inflow (boundary totals, the
@@ -108,8 +111,8 @@ def test_restart_same_ranks_is_bit_for_bit(tmp_path, tmp_path_factory, full_runs
     """Stop after 45 steps with a checkpoint every 20 (the last at step 40), restart from it with
     nothing but -pic_restart (its options are the defaults; the output name is the checkpoint's)
     and the remaining steps: the final file and summary are the uninterrupted run's."""
-    if VALGRIND and case != "blastwave-individual-linear":
-        pytest.skip("one case is enough under valgrind")
+    if CHECKER and case != "blastwave-individual-linear":
+        pytest.skip("one case is enough under valgrind or the sanitizers")
     s_full, f_full = full_run(full_runs, tmp_path_factory, case, ranks)
     ck = tmp_path / "ck.h5"
     run(CASES[case] + ["-pic_checkpoint_interval", 20, "-pic_checkpoint_file", ck, "-pic_ts_max_steps", 45,
@@ -130,8 +133,8 @@ def test_restart_on_other_rank_counts(tmp_path, tmp_path_factory, full_runs, cas
     """A checkpoint written on 2 ranks, continued on 1 and on 3: the same steps and final time, the
     fields to round-off, mass conserved exactly against the original initial mass, energy to
     round-off against the original initial energy."""
-    if VALGRIND and case != "blastwave-individual-linear":
-        pytest.skip("one case is enough under valgrind")
+    if CHECKER and case != "blastwave-individual-linear":
+        pytest.skip("one case is enough under valgrind or the sanitizers")
     s_full, f_full = full_run(full_runs, tmp_path_factory, case, 2)
     ck = tmp_path / "ck.h5"
     run(CASES[case] + ["-pic_checkpoint_interval", 30, "-pic_checkpoint_file", ck, "-pic_ts_max_steps", 30],
@@ -172,7 +175,7 @@ def test_restart_by_simulated_time(tmp_path):
     last = np.floor(t_end / 0.05) * 0.05
     assert 0 < last <= t_end
     assert t >= last - 1e-12 and times[k - 1] < last - 1e-12
-    assert abs(times[k] - t) <= 1e-6 * t  # the monitor prints 6 digits
+    assert abs(times[k] - t) <= 1e-5 * t  # the monitor prints 6 significant digits
 
 
 def wait_for_step(proc, step, timeout=60):
