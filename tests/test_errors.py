@@ -7,11 +7,12 @@ Every case is given -pic_output out.h5 in its own temporary directory (except th
 directory case, which names its own path), and small valid sizes first so that a bad value that
 were silently accepted would still finish quickly and be reported as a failure, not a hang.
 
-The corpus (CASES and RESTART_CASES, 70 cases) covers unknown names (values and options),
-out-of-range and non-numeric values, contradictory options (more ranks than cells, inflow without
-a state, periodic at one end, a checkpoint named like the output, a restart with other settings
-than its checkpoint), missing or unreadable options, reference and restart files, truncated,
-foreign and corrupted restart files, and output or checkpoint paths in a missing directory.
+The corpus (53 CASES, 15 RESTART_CASES and 4 cases of their own below: 72) covers unknown
+names (values and options), out-of-range and non-numeric values, contradictory options (more
+ranks than cells, inflow without a state, periodic at one end, a checkpoint named like the
+output, a restart with other settings than its checkpoint), missing or unreadable options,
+reference and restart files, truncated, foreign and corrupted restart files, and output or
+checkpoint paths in a missing directory.
 """
 import re
 import shutil
