@@ -40,7 +40,21 @@ add_library(picgas
   src/scenes/leblanc.c
   src/scenes/noh.c
   src/scenes/sedov.c
-  src/scenes/shuosher.c)
+  src/scenes/shuosher.c
+  src/scenes/water.c
+  src/monitor.c
+  src/schemes/schemereg.c
+  src/schemes/classic.c
+  src/schemes/individual.c
+  src/eos/eosreg.c
+  src/eos/ideal.c
+  src/eos/stiffened.c
+  src/interp/interpreg.c
+  src/interp/linear.c
+  src/interp/quadratic.c
+  src/viscosity/viscreg.c
+  src/viscosity/standard.c
+  src/viscosity/none.c)
 add_library(picgas::picgas ALIAS picgas)
 target_include_directories(picgas
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

@@ -14,7 +14,7 @@
 #include <petscts.h>
 
 #define PICGAS_VERSION_MAJOR 0
-#define PICGAS_VERSION_MINOR 1
+#define PICGAS_VERSION_MINOR 2
 
 /*S
    PIC - a particle-in-cell gas dynamics solver: grid, particles, scene and time stepper
@@ -26,7 +26,9 @@ typedef struct _p_PIC *PIC;
 PETSC_EXTERN PetscClassId PIC_CLASSID;
 
 /*E
-   PICSchemeType - how the cell pressure is obtained
+   PICSchemeType - the built-in schemes, by number (PICSetScheme()); the registered names
+   (PICSetSchemeType(), -pic_scheme) are the general way, and include schemes added with
+   PICSchemeRegister()
 
 $  PIC_SCHEME_CLASSIC    - Harlow: p_i = p(rho_i, e_i) from the cell density M_i/h_i and energy (22)
 $  PIC_SCHEME_INDIVIDUAL - each particle carries its density (25); p_i is the mass average of
@@ -42,7 +44,8 @@ typedef enum {
 PETSC_EXTERN const char *const PICSchemeTypes[];
 
 /*E
-   PICInterpType - interpolation of the face velocities to a particle's position
+   PICInterpType - the built-in interpolations of the face velocities to a particle's position,
+   by number (PICSetInterpolation()); see PICSetInterpolationType() and PICInterpolationRegister()
 
 $  PIC_INTERP_LINEAR    - between the two faces of the particle's cell
 $  PIC_INTERP_QUADRATIC - through the three faces nearest to the particle
@@ -92,6 +95,7 @@ PETSC_EXTERN PetscErrorCode PICSetOptionsPrefix(PIC, const char[]);
 PETSC_EXTERN PetscErrorCode PICSetFromOptions(PIC);
 PETSC_EXTERN PetscErrorCode PICSetUp(PIC);
 PETSC_EXTERN PetscErrorCode PICSolve(PIC);
+PETSC_EXTERN PetscErrorCode PICStep(PIC);
 PETSC_EXTERN PetscErrorCode PICView(PIC, PetscViewer);
 PETSC_EXTERN PetscErrorCode PICViewFromOptions(PIC, PetscObject, const char[]);
 
@@ -99,6 +103,18 @@ PETSC_EXTERN PetscErrorCode PICViewFromOptions(PIC, PetscObject, const char[]);
 PETSC_EXTERN PetscErrorCode PICSetScene(PIC, const char[]);
 PETSC_EXTERN PetscErrorCode PICSetScheme(PIC, PICSchemeType);
 PETSC_EXTERN PetscErrorCode PICSetInterpolation(PIC, PICInterpType);
+PETSC_EXTERN PetscErrorCode PICSetSchemeType(PIC, const char[]);
+PETSC_EXTERN PetscErrorCode PICSetInterpolationType(PIC, const char[]);
+PETSC_EXTERN PetscErrorCode PICSetEOSType(PIC, const char[]);
+PETSC_EXTERN PetscErrorCode PICSetViscosityType(PIC, const char[]);
+PETSC_EXTERN PetscErrorCode PICGetScene(PIC, const char *[]);
+PETSC_EXTERN PetscErrorCode PICGetSchemeType(PIC, const char *[]);
+PETSC_EXTERN PetscErrorCode PICGetInterpolationType(PIC, const char *[]);
+PETSC_EXTERN PetscErrorCode PICGetEOSType(PIC, const char *[]);
+PETSC_EXTERN PetscErrorCode PICGetViscosityType(PIC, const char *[]);
+PETSC_EXTERN PetscErrorCode PICGetParticlesPerCell(PIC, PetscInt *);
+PETSC_EXTERN PetscErrorCode PICGetCFL(PIC, PetscReal *);
+PETSC_EXTERN PetscErrorCode PICGetFinalTime(PIC, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICSetParticlesPerCell(PIC, PetscInt);
 PETSC_EXTERN PetscErrorCode PICSetCFL(PIC, PetscReal);
 PETSC_EXTERN PetscErrorCode PICSetViscosity(PIC, PetscReal, PetscReal);
@@ -123,6 +139,9 @@ PETSC_EXTERN PetscErrorCode PICGetBoundaryTotals(PIC, PetscReal *, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICGetCells(PIC, PetscInt *);
 PETSC_EXTERN PetscErrorCode PICGetCellWidth(PIC, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICGetCellField(PIC, const char[], Vec *);
+PETSC_EXTERN PetscErrorCode PICGetCellState(PIC, Vec *);
+PETSC_EXTERN PetscErrorCode PICGetFaceVelocities(PIC, PetscInt *, PetscInt *, const PetscReal *[]);
+PETSC_EXTERN PetscErrorCode PICGetNumberOfParticles(PIC, PetscInt *);
 PETSC_EXTERN PetscErrorCode PICComputeErrorL1(PIC, PetscBool *, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICComputeErrors(PIC, PetscBool *, PetscReal[4]);
 PETSC_EXTERN PetscErrorCode PICSetReference(PIC, const char[]);
@@ -142,6 +161,55 @@ PETSC_EXTERN PetscErrorCode PICSceneSetExact(PIC, PICExactFn, void *);
 PETSC_EXTERN PetscErrorCode PICSceneSetDestroy(PIC, PetscErrorCode (*)(void *));
 PETSC_EXTERN PetscErrorCode PICSceneSetSetFromOptions(PIC, PetscErrorCode (*)(PIC, PetscOptionItems *, void *), void *);
 PETSC_EXTERN PetscErrorCode PICGetGamma(PIC, PetscReal *);
+
+/* Monitors: called after set-up (step 0) and after every step, by PICSolve() and PICStep() */
+typedef PetscErrorCode (*PICMonitorFn)(PIC, PetscInt, PetscReal, void *);
+PETSC_EXTERN PetscErrorCode PICMonitorSet(PIC, PICMonitorFn, void *, PetscErrorCode (*)(void **));
+PETSC_EXTERN PetscErrorCode PICMonitorCancel(PIC);
+PETSC_EXTERN PetscErrorCode PICMonitorTotals(PIC, PetscInt, PetscReal, void *);
+PETSC_EXTERN PetscErrorCode PICMonitorExtrema(PIC, PetscInt, PetscReal, void *);
+
+/* Schemes (-pic_scheme): classic, individual, lagrange. A scheme's create routine fills the
+   scheme's operations of the private header src/picimpl.h (as a TS type fills tsimpl.h). */
+PETSC_EXTERN PetscErrorCode PICSchemeRegister(const char[], PetscErrorCode (*)(PIC));
+
+/* Equations of state (-pic_eos): ideal, stiffened. Routines work on arrays of n states (one
+   call per pass over the cells, never per particle):
+     pressure(pic, n, rho[], e[], p[], ctx)    p = p(rho, e)
+     soundspeed(pic, n, rho[], p[], c[], ctx)  c = sqrt(dp/drho at constant entropy) at (rho, p)
+     energy(pic, n, rho[], p[], e[], ctx)      e such that p(rho, e) = p
+   They are never called with rho <= 0 (vacuum: p = c = e = 0). An EOS that is a stiffened gas
+   p = (gamma - 1) rho e - gamma p_inf (ideal: p_inf = 0) says so with PICEOSSetStiffenedGas()
+   instead and is evaluated inline. */
+typedef PetscErrorCode (*PICEOSFn)(PIC, PetscInt, const PetscReal[], const PetscReal[], PetscReal[], void *);
+PETSC_EXTERN PetscErrorCode PICEOSRegister(const char[], PetscErrorCode (*)(PIC));
+PETSC_EXTERN PetscErrorCode PICEOSSetFunctions(PIC, PICEOSFn, PICEOSFn, PICEOSFn, void *);
+PETSC_EXTERN PetscErrorCode PICEOSSetStiffenedGas(PIC, PetscReal);
+PETSC_EXTERN PetscErrorCode PICEOSGetStiffenedGas(PIC, PetscBool *, PetscReal *, PetscReal *);
+PETSC_EXTERN PetscErrorCode PICEOSSetSetFromOptions(PIC, PetscErrorCode (*)(PIC, PetscOptionItems *, void *));
+PETSC_EXTERN PetscErrorCode PICEOSSetDestroy(PIC, PetscErrorCode (*)(void *));
+PETSC_EXTERN PetscErrorCode PICEOSGetContext(PIC, void *);
+PETSC_EXTERN PetscErrorCode PICEOSComputePressure(PIC, PetscInt, const PetscReal[], const PetscReal[], PetscReal[]);
+PETSC_EXTERN PetscErrorCode PICEOSComputeSoundSpeed(PIC, PetscInt, const PetscReal[], const PetscReal[], PetscReal[]);
+PETSC_EXTERN PetscErrorCode PICEOSComputeEnergy(PIC, PetscInt, const PetscReal[], const PetscReal[], PetscReal[]);
+
+/* Velocity interpolation kernels (-pic_interp): linear, quadratic (inlined into the fused
+   particle pass). A registered kernel is a whole-pass routine
+     interp(pic, n, x[], v[], ctx)   v[k] = face velocity interpolated to x[k], k < n
+   called once per step for all local particles (PICGetFaceVelocities() gives the faces). */
+typedef PetscErrorCode (*PICInterpFn)(PIC, PetscInt, const PetscReal[], PetscReal[], void *);
+PETSC_EXTERN PetscErrorCode PICInterpolationRegister(const char[], PetscErrorCode (*)(PIC));
+PETSC_EXTERN PetscErrorCode PICInterpolationSetKernel(PIC, PICInterpFn, void *);
+PETSC_EXTERN PetscErrorCode PICInterpolationSetDestroy(PIC, PetscErrorCode (*)(void *));
+
+/* Artificial viscosity (-pic_visc_type): standard (13)-(15), none. A registered one works on
+   the arrays of the n gas cells of a pass
+     visc(pic, n, rho[], c[], D[], w[], s[], ctx)   w = viscous pressure, s = its signal speed
+   (D is the velocity jump across the cell; s enters the time step in compressed cells). */
+typedef PetscErrorCode (*PICViscosityFn)(PIC, PetscInt, const PetscReal[], const PetscReal[], const PetscReal[], PetscReal[], PetscReal[], void *);
+PETSC_EXTERN PetscErrorCode PICViscosityRegister(const char[], PetscErrorCode (*)(PIC));
+PETSC_EXTERN PetscErrorCode PICViscositySetFunction(PIC, PICViscosityFn, void *);
+PETSC_EXTERN PetscErrorCode PICViscositySetDestroy(PIC, PetscErrorCode (*)(void *));
 
 /* Exact solution of the Riemann problem for an ideal gas, vacuum included (Toro, ch. 4) */
 typedef struct {

@@ -40,8 +40,8 @@ static PetscErrorCode WriteParticleField(PIC pic, PetscViewer v, const char fiel
    Layout:
 $  /grid/x /grid/rho /grid/u /grid/e /grid/p      cell centres, global cell order
 $  /particles/x /particles/m /particles/u /particles/e [/particles/rho]
-$  attributes of /: scene scheme interp time steps cells ppc ranks wall_time
-$                   mass_initial mass_final energy_initial energy_final
+$  attributes of /: scene scheme interp eos viscosity time steps cells ppc ranks
+$                   gamma [pinf] wall_time mass_initial mass_final energy_initial energy_final
 
    Level: beginner
 @*/
@@ -63,6 +63,7 @@ PetscErrorCode PICWriteHDF5(PIC pic, const char file[])
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(PetscLogStagePush(PIC_StageOutput));
   PetscCall(PetscLogEventBegin(PIC_Output, pic, 0, 0, 0));
+  PetscCall(PICUpdateCells(pic));
   PetscCall(PICGetTime(pic, &t, &steps));
   PetscCall(PICComputeTotals(pic, &mass, &energy));
   PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", file));
@@ -78,21 +79,24 @@ PetscErrorCode PICWriteHDF5(PIC pic, const char file[])
   PetscCall(WriteCellField(pic, v, "p"));
   PetscCall(PetscViewerHDF5PopGroup(v));
 
-  if (pic->scheme == PIC_SCHEME_LAGRANGE) PetscCall(PICLagrangeView(pic, v));
-  else {
+  if (pic->sw) {
     PetscCall(PetscViewerHDF5PushGroup(v, "/particles"));
     PetscCall(WriteParticleField(pic, v, DMSwarmPICField_coor, "x"));
     PetscCall(WriteParticleField(pic, v, "m", "m"));
     PetscCall(WriteParticleField(pic, v, "u", "u"));
     PetscCall(WriteParticleField(pic, v, "e", "e"));
-    if (pic->scheme == PIC_SCHEME_INDIVIDUAL) PetscCall(WriteParticleField(pic, v, "rho", "rho"));
+    if (pic->scheme.ops.individual) PetscCall(WriteParticleField(pic, v, "rho", "rho"));
     PetscCall(PetscViewerHDF5PopGroup(v));
   }
+  if (pic->scheme.ops.viewhdf5) PetscCall((*pic->scheme.ops.viewhdf5)(pic, v));
 
   isize = size;
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scene", PETSC_STRING, pic->scene.name));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scheme", PETSC_STRING, PICSchemeTypes[pic->scheme]));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "interp", PETSC_STRING, PICInterpTypes[pic->interp]));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scheme", PETSC_STRING, pic->scheme.name));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "interp", PETSC_STRING, pic->interp.name));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "eos", PETSC_STRING, pic->eos.name));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "viscosity", PETSC_STRING, pic->visc.name));
+  if (pic->eos.stiffened) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "pinf", PETSC_REAL, &pic->eos.pinf));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "time", PETSC_REAL, &t));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "steps", PETSC_INT, &steps));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "cells", PETSC_INT, &pic->cells));

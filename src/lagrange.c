@@ -71,6 +71,7 @@ typedef struct {
   PetscReal  XL, VL;   /* left boundary node -1/2 (rank 0, non-periodic) */
   PetscReal *X1, *v1, *vb, *e1; /* scratch: nodes j+1/2, j = xs-1 .. xs+xm-1, at j - xs + 1 */
   PetscReal *all;      /* totals of all ranks */
+  PetscReal *zr, *ze, *zD, *zp, *zc, *zw, *zs; /* scratch per owned zone: rho e D p c w s */
   PetscReal  len;      /* xmax - xmin */
   PetscInt   N;
   PetscBool  periodic, predictor;
@@ -87,11 +88,17 @@ static inline void NeumaierAdd(PetscReal *s, PetscReal *c, PetscReal v)
   *s = t;
 }
 
-/* Artificial viscosity (13)-(15) with D the velocity jump across the zone */
-static inline PetscReal Viscosity(PetscReal nu, PetscReal mu, PetscReal rho, PetscReal c, PetscReal D)
+/* P = p + w and the signal speed of the viscosity s of n zones from their density, specific
+   energy and velocity jump: one pass of the equation of state and one of the viscosity (the
+   built-in ones inline, registered ones as one call each). Zones with rho <= 0 get P = 0. */
+static PetscErrorCode ZoneStates(PIC pic, PICLag *lag, PetscInt n, const PetscReal *rho, const PetscReal *e, const PetscReal *D, PetscReal *P, PetscReal *c, PetscReal *s)
 {
-  const PetscReal q = PetscAbsReal(D) - D;
-  return 0.5 * nu * rho * c * q + 0.5 * mu * rho * PetscAbsReal(D) * q;
+  PetscFunctionBegin;
+  PetscCall(PICEOSPressureStrided(pic, n, 1, rho, e, lag->zp));
+  PetscCall(PICEOSSoundSpeedStrided(pic, n, 1, rho, lag->zp, c));
+  PetscCall(PICViscosityStrided(pic, n, 1, rho, c, 1, D, lag->zw, s));
+  for (PetscInt i = 0; i < n; i++) P[i] = lag->zp[i] + lag->zw[i];
+  PetscFunctionReturn(0);
 }
 
 /*
@@ -110,16 +117,29 @@ static inline PetscReal Viscosity(PetscReal nu, PetscReal mu, PetscReal rho, Pet
             outgoing wave passes. (A copy of the boundary zone, P_ghost = P_0, would leave the
             end node at its initial velocity for ever: a wall for a gas initially at rest.)
 */
-static void Ghost(PIC pic, PetscInt side, PetscReal *g, const PetscReal *s, PetscReal vb, PetscReal D, PetscReal dx)
+static PetscErrorCode Ghost(PIC pic, PetscInt side, PetscReal *g, const PetscReal *s, PetscReal vb, PetscReal D, PetscReal dx)
 {
+  PetscFunctionBegin;
   if (pic->bc[side] == PIC_BC_INFLOW) {
     const PetscReal rho = pic->inflow[side][0], u = pic->inflow[side][1], p = pic->inflow[side][2];
-    const PetscReal c = PetscSqrtReal(pic->gamma * p / rho), Dg = side ? u - vb : vb - u;
+    const PetscReal c = pic->inflowc[side], Dg = side ? u - vb : vb - u;
+    PetscReal       w, sg;
+    PetscCall(PICViscosityStrided(pic, 1, 1, &rho, &c, 1, &Dg, &w, &sg));
     g[LF_M]            = rho * pic->h;
-    g[LF_E]            = p / ((pic->gamma - 1.0) * rho);
-    g[LF_P] = g[LF_PH] = p + Viscosity(pic->nu, pic->mu, rho, c, Dg);
+    g[LF_E]            = pic->inflowe[side];
+    g[LF_P] = g[LF_PH] = p + w;
   } else if (pic->bc[side] == PIC_BC_OUTFLOW) {
-    const PetscReal rho = s[LF_M] / dx, c = PetscSqrtReal(pic->gamma * (pic->gamma - 1.0) * s[LF_E]);
+    const PetscReal rho = s[LF_M] / dx;
+    PetscReal       c;
+    if (pic->eos.stiffened) {
+      /* c^2 = gamma (p + p_inf)/rho = gamma (gamma - 1) (e - p_inf/rho) */
+      const PetscReal g1 = pic->gamma * (pic->gamma - 1.0);
+      c = PetscSqrtReal(PetscMax(g1 * s[LF_E] - g1 * pic->eos.pinf / rho, 0.0));
+    } else {
+      PetscReal p;
+      PetscCall(PICEOSPressureStrided(pic, 1, 1, &rho, &s[LF_E], &p));
+      PetscCall(PICEOSSoundSpeedStrided(pic, 1, 1, &rho, &p, &c));
+    }
     g[LF_M]  = 0;
     g[LF_E]  = s[LF_E];
     g[LF_P]  = s[LF_P] + 0.5 * rho * c * D;
@@ -130,29 +150,32 @@ static void Ghost(PIC pic, PetscInt side, PetscReal *g, const PetscReal *s, Pets
     g[LF_P]  = s[LF_P];
     g[LF_PH] = s[LF_PH];
   }
+  PetscFunctionReturn(0);
 }
 
 /* The ghost zones after a ghost exchange: boundary ghosts, or the periodic shift of the left
    ghost's node (it is node N-1/2, one length to the right). */
-static void FillGhosts(PIC pic, PICLag *lag, PetscReal *l)
+static PetscErrorCode FillGhosts(PIC pic, PICLag *lag, PetscReal *l)
 {
   const PetscInt gxs = pic->gxs, N = lag->N;
 
+  PetscFunctionBegin;
   if (lag->periodic) {
     if (pic->xs == 0) LL(-1, LF_X) -= lag->len;
     if (pic->xs + pic->xm == N) LL(N, LF_X) += lag->len;
-    return;
+    PetscFunctionReturn(0);
   }
   if (pic->xs == 0) {
     LL(-1, LF_X) = lag->XL;
     LL(-1, LF_V) = lag->VL;
-    Ghost(pic, 0, &LL(-1, 0), &LL(0, 0), lag->VL, LL(0, LF_V) - lag->VL, LL(0, LF_X) - lag->XL);
+    PetscCall(Ghost(pic, 0, &LL(-1, 0), &LL(0, 0), lag->VL, LL(0, LF_V) - lag->VL, LL(0, LF_X) - lag->XL));
   }
   if (pic->xs + pic->xm == N) {
     LL(N, LF_X) = LL(N - 1, LF_X); /* not used: the ghost's right node is outside */
     LL(N, LF_V) = LL(N - 1, LF_V);
-    Ghost(pic, 1, &LL(N, 0), &LL(N - 1, 0), LL(N - 1, LF_V), LL(N - 1, LF_V) - LL(N - 2, LF_V), LL(N - 1, LF_X) - LL(N - 2, LF_X));
+    PetscCall(Ghost(pic, 1, &LL(N, 0), &LL(N - 1, 0), LL(N - 1, LF_V), LL(N - 1, LF_V) - LL(N - 2, LF_V), LL(N - 1, LF_X) - LL(N - 2, LF_X)));
   }
+  PetscFunctionReturn(0);
 }
 
 /* Ghost exchange of the zone state and the ghost zones */
@@ -164,29 +187,37 @@ static PetscErrorCode ZonesToLocal(PIC pic, PICLag *lag)
   PetscCall(DMGlobalToLocalBegin(lag->dal, lag->G, INSERT_VALUES, lag->L));
   PetscCall(DMGlobalToLocalEnd(lag->dal, lag->G, INSERT_VALUES, lag->L));
   PetscCall(VecGetArray(lag->L, &l));
-  FillGhosts(pic, lag, l);
+  PetscCall(FillGhosts(pic, lag, l));
   PetscCall(VecRestoreArray(lag->L, &l));
   PetscFunctionReturn(0);
 }
 
 /* P = p + w of the owned zones into g (the owned part of G) from the node positions X and
-   velocities v (index j - xs + 1 for node j+1/2) and the energies in g; returns the local CFL
+   velocities v (index j - xs + 1 for node j+1/2) and the energies in g; *dtcfl = the local CFL
    bound: the PIC's (11) with the zone width and the viscous signal speed. */
-static PetscReal ZonePressure(PIC pic, const PetscReal *X, const PetscReal *v, PetscReal *g)
+static PetscErrorCode ZonePressure(PIC pic, PICLag *lag, const PetscReal *X, const PetscReal *v, PetscReal *g, PetscReal *dtcfl)
 {
-  const PetscReal gam = pic->gamma, gm1 = pic->gamma - 1.0, nu = pic->nu, mu = pic->mu;
-  PetscReal       dt = PETSC_MAX_REAL;
+  const PetscInt xm = pic->xm;
+  PetscReal      dt = PETSC_MAX_REAL, *P = lag->zp + xm; /* zp has room for 2 xm */
 
-  for (PetscInt k = 1; k <= pic->xm; k++) {
-    PetscReal      *z   = g + (k - 1) * LF_N;
-    const PetscReal dx  = X[k] - X[k - 1], D = v[k] - v[k - 1];
-    const PetscReal rho = z[LF_M] / dx, p = gm1 * rho * z[LF_E], c = PetscSqrtReal(gam * p / rho);
-    const PetscReal visc = D < 0 ? 2.0 * (nu * c + mu * PetscAbsReal(D)) : 0.0;
+  PetscFunctionBegin;
+  for (PetscInt k = 1; k <= xm; k++) {
+    const PetscReal *z = g + (k - 1) * LF_N;
+    lag->zr[k - 1]     = z[LF_M] / (X[k] - X[k - 1]);
+    lag->ze[k - 1]     = z[LF_E];
+    lag->zD[k - 1]     = v[k] - v[k - 1];
+  }
+  PetscCall(ZoneStates(pic, lag, xm, lag->zr, lag->ze, lag->zD, P, lag->zc, lag->zs));
+  for (PetscInt k = 1; k <= xm; k++) {
+    PetscReal      *z    = g + (k - 1) * LF_N;
+    const PetscReal dx   = X[k] - X[k - 1], D = lag->zD[k - 1], c = lag->zc[k - 1];
+    const PetscReal visc = D < 0 ? lag->zs[k - 1] : 0.0;
     const PetscReal sp   = PetscAbsReal(0.5 * (v[k] + v[k - 1])) + c + visc;
-    z[LF_P]              = p + Viscosity(nu, mu, rho, c, D);
+    z[LF_P]              = P[k - 1];
     if (sp > 0) dt = PetscMin(dt, pic->cfl * dx / sp);
   }
-  return dt;
+  *dtcfl = dt;
+  PetscFunctionReturn(0);
 }
 
 /*
@@ -226,6 +257,7 @@ PetscErrorCode PICLagrangeSetUp(PIC pic)
   PetscCall(DMCreateLocalVector(lag->dal, &lag->L));
   PetscCall(PetscMalloc4(xm + 1, &lag->X1, xm + 1, &lag->v1, xm + 1, &lag->vb, xm, &lag->e1));
   PetscCall(PetscMalloc1(4 * size, &lag->all));
+  PetscCall(PetscMalloc7(xm, &lag->zr, xm, &lag->ze, xm, &lag->zD, 2 * xm, &lag->zp, xm, &lag->zc, xm, &lag->zw, xm, &lag->zs));
 
   /* samples of the owned zones and of the zone after the last one (wrapped when periodic) */
   PetscCall(PetscMalloc4(n, &xq, n, &rq, n, &uq, n, &eq));
@@ -293,7 +325,7 @@ PetscErrorCode PICLagrangeSetUp(PIC pic)
     PetscCall(VecRestoreArray(lag->L, &l));
   }
   PetscCall(VecGetArray(lag->G, &g));
-  pic->dtcfl = ZonePressure(pic, lag->X1, lag->v1, g);
+  PetscCall(ZonePressure(pic, lag, lag->X1, lag->v1, g, &pic->dtcfl));
   PetscCall(VecRestoreArray(lag->G, &g));
   PetscCall(ZonesToLocal(pic, lag));
   PetscFunctionReturn(0);
@@ -339,7 +371,6 @@ PetscErrorCode PICLagrangeStep(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *
 {
   PICLag         *lag = (PICLag *)pic->lag;
   const PetscInt  xs = pic->xs, xm = pic->xm, gxs = pic->gxs, N = lag->N;
-  const PetscReal gam = pic->gamma, gm1 = pic->gamma - 1.0, nu = pic->nu, mu = pic->mu;
   const PetscBool wl = (PetscBool)(!lag->periodic && pic->bc[0] == PIC_BC_WALL), wr = (PetscBool)(!lag->periodic && pic->bc[1] == PIC_BC_WALL);
   PetscReal      *l, *g, *X1 = lag->X1, *v1 = lag->v1, *vb = lag->vb, *e1 = lag->e1;
   PetscInt        lbad = PETSC_MAX_INT, gbad, pf = LF_P;
@@ -349,6 +380,7 @@ PetscErrorCode PICLagrangeStep(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *
   PetscCall(PetscLogEventBegin(PIC_Euler, 0, 0, 0, 0));
   if (lag->predictor) {
     /* P^{n+1/2} at X^n + tau/2 v^n, e^n - tau/2 P^n D^n / m, viscosity with D^n */
+    PetscReal *P = lag->zp + xm;
     PetscCall(VecGetArray(lag->L, &l));
     PetscCall(VecGetArray(lag->G, &g));
     for (PetscInt i = xs; i < xs + xm; i++) {
@@ -356,13 +388,14 @@ PetscErrorCode PICLagrangeStep(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *
       const PetscReal  D  = z[LF_V] - zl[LF_V];
       const PetscReal  dx = (z[LF_X] + 0.5 * tau * z[LF_V]) - (zl[LF_X] + 0.5 * tau * zl[LF_V]);
       const PetscReal  e  = z[LF_E] - 0.5 * tau * z[LF_P] * D / z[LF_M];
-      PetscReal        P  = 0;
-      if (e >= 0 && dx > 0) {
-        const PetscReal rho = z[LF_M] / dx, p = gm1 * rho * e, c = PetscSqrtReal(gam * p / rho);
-        P = p + Viscosity(nu, mu, rho, c, D);
-      } else if (lbad == PETSC_MAX_INT) lbad = i;
-      g[(i - xs) * LF_N + LF_PH] = P;
+      const PetscBool  good = (PetscBool)(e >= 0 && dx > 0);
+      if (!good && lbad == PETSC_MAX_INT) lbad = i;
+      lag->zr[i - xs] = good ? z[LF_M] / dx : 0.0; /* a bad zone gets P = 0 (the step fails) */
+      lag->ze[i - xs] = good ? e : 0.0;
+      lag->zD[i - xs] = D;
     }
+    PetscCall(ZoneStates(pic, lag, xm, lag->zr, lag->ze, lag->zD, P, lag->zc, lag->zs));
+    for (PetscInt i = xs; i < xs + xm; i++) g[(i - xs) * LF_N + LF_PH] = P[i - xs];
     PetscCall(VecRestoreArray(lag->G, &g));
     PetscCall(VecRestoreArray(lag->L, &l));
     PetscCall(ZonesToLocal(pic, lag));
@@ -401,7 +434,7 @@ PetscErrorCode PICLagrangeStep(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *
       lag->XL = X1[0];
       lag->VL = v1[0];
     }
-    pic->dtcfl = ZonePressure(pic, X1, v1, g);
+    PetscCall(ZonePressure(pic, lag, X1, v1, g, &pic->dtcfl));
     PetscCall(VecRestoreArray(lag->G, &g));
     if (!lag->periodic) PetscCall(BoundaryWork(pic, tau, pf));
     PetscCall(ZonesToLocal(pic, lag));
@@ -441,7 +474,7 @@ PetscErrorCode PICLagrangeToGrid(PIC pic)
 {
   PICLag          *lag = (PICLag *)pic->lag;
   const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs, N = lag->N;
-  const PetscReal  h = pic->h, gm1 = pic->gamma - 1.0, len = lag->len;
+  const PetscReal  h = pic->h, len = lag->len;
   Vec              Z, Zall;
   VecScatter       sc;
   const PetscReal *A, *l;
@@ -498,7 +531,7 @@ PetscErrorCode PICLagrangeToGrid(PIC pic)
           const PetscReal dm = w[0] * (hi - lo);
           M += dm;
           mom += dm * w[1];
-          ie += dm * w[2] / (gm1 * w[0]);
+          ie += dm * pic->inflowe[side];
         }
       }
     }
@@ -508,10 +541,10 @@ PetscErrorCode PICLagrangeToGrid(PIC pic)
       s[PIC_F_RHO] = M / h;
       s[PIC_F_U]   = mom / M;
       s[PIC_F_E]   = ie / M;
-      s[PIC_F_P]   = gm1 * s[PIC_F_RHO] * s[PIC_F_E];
-      s[PIC_F_C]   = PetscSqrtReal(pic->gamma * s[PIC_F_P] / s[PIC_F_RHO]);
     } else nempty++;
   }
+  PetscCall(PICEOSPressureStrided(pic, xm, PIC_NF, sg + PIC_F_RHO, sg + PIC_F_E, sg + PIC_F_P));
+  PetscCall(PICEOSSoundSpeedStrided(pic, xm, PIC_NF, sg + PIC_F_RHO, sg + PIC_F_P, sg + PIC_F_C));
   PetscCall(VecRestoreArray(pic->state, &sg));
   PetscCall(VecRestoreArrayRead(Zall, &A));
   PetscCall(VecScatterDestroy(&sc));
@@ -582,10 +615,15 @@ PetscErrorCode PICLagrangeView(PIC pic, PetscViewer viewer)
       case 4: val = 0.5 * (LL(i - 1, LF_V) + LL(i, LF_V)); break;
       case 5: val = LL(i, LF_V); break;
       case 6: val = LL(i, LF_E); break;
-      default: val = (pic->gamma - 1.0) * rho * LL(i, LF_E); break;
+      default: val = 0; break; /* the pressure, by the EOS below */
       }
       f[i - xs] = val;
+      if (n == 7) {
+        lag->zr[i - xs] = rho;
+        lag->ze[i - xs] = LL(i, LF_E);
+      }
     }
+    if (n == 7) PetscCall(PICEOSPressureStrided(pic, xm, 1, lag->zr, lag->ze, f));
     PetscCall(VecRestoreArray(w, &f));
     PetscCall(VecRestoreArrayRead(lag->L, &l));
     PetscCall(PetscObjectSetName((PetscObject)w, names[n]));
@@ -609,6 +647,53 @@ PetscErrorCode PICLagrangeDestroy(PIC pic)
   PetscCall(DMDestroy(&lag->daz));
   PetscCall(PetscFree4(lag->X1, lag->v1, lag->vb, lag->e1));
   PetscCall(PetscFree(lag->all));
+  PetscCall(PetscFree7(lag->zr, lag->ze, lag->zD, lag->zp, lag->zc, lag->zw, lag->zs));
   PetscCall(PetscFree(pic->lag));
+  PetscFunctionReturn(0);
+}
+
+/* -pic_view of the Lagrangian scheme */
+static PetscErrorCode PICLagrangeViewASCII(PIC pic, PetscViewer viewer)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s: no particles, the %" PetscInt_FMT " cells are the zones at t = 0\n", pic->scheme.name, pic->cells));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "CFL %g\n", (double)pic->cfl));
+  PetscFunctionReturn(0);
+}
+
+/* Set-up of the scheme: the zones from the scene and their remap onto the grid */
+static PetscErrorCode PICLagrangeSchemeSetUp(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscCall(PICLagrangeSetUp(pic));
+  PetscCall(PICLagrangeToGrid(pic));
+  PetscFunctionReturn(0);
+}
+
+/* Frees the zones (the scheme's destroy) */
+static PetscErrorCode PICLagrangeSchemeDestroy(PIC pic)
+{
+  PetscFunctionBegin;
+  if (pic->lag) PetscCall(PICLagrangeDestroy(pic));
+  PetscFunctionReturn(0);
+}
+
+/*
+   lagrange - the staggered Lagrangian reference scheme (see the top of this file): no
+   particles; its zones are its state, and the grid state is their conservative remap, made
+   when asked for (output, errors, PICGetCellField()).
+*/
+PetscErrorCode PICSchemeCreate_Lagrange(PIC pic)
+{
+  PetscFunctionBegin;
+  pic->scheme.ops.particles  = PETSC_FALSE;
+  pic->scheme.ops.individual = PETSC_FALSE;
+  pic->scheme.ops.setup      = PICLagrangeSchemeSetUp;
+  pic->scheme.ops.trystep    = PICLagrangeStep;
+  pic->scheme.ops.tocells    = PICLagrangeToGrid;
+  pic->scheme.ops.totals     = PICLagrangeTotals;
+  pic->scheme.ops.viewhdf5   = PICLagrangeView;
+  pic->scheme.ops.view       = PICLagrangeViewASCII;
+  pic->scheme.ops.destroy    = PICLagrangeSchemeDestroy;
   PetscFunctionReturn(0);
 }

@@ -33,7 +33,7 @@ static PetscErrorCode GetFields(PIC pic, PICFields *f)
   PetscCall(DMSwarmGetField(pic->sw, PIC_FIELD_U, NULL, NULL, (void **)&f->u));
   PetscCall(DMSwarmGetField(pic->sw, PIC_FIELD_E, NULL, NULL, (void **)&f->e));
   f->rho = NULL;
-  if (pic->scheme == PIC_SCHEME_INDIVIDUAL) PetscCall(DMSwarmGetField(pic->sw, PIC_FIELD_RHO, NULL, NULL, (void **)&f->rho));
+  if (pic->scheme.ops.individual) PetscCall(DMSwarmGetField(pic->sw, PIC_FIELD_RHO, NULL, NULL, (void **)&f->rho));
   PetscFunctionReturn(0);
 }
 
@@ -71,7 +71,7 @@ PetscErrorCode PICParticlesCreate(PIC pic)
   PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_U, 1, PETSC_REAL));
   PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_E, 1, PETSC_REAL));
   /* the classic scheme needs no particle density */
-  if (pic->scheme == PIC_SCHEME_INDIVIDUAL) PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_RHO, 1, PETSC_REAL));
+  if (pic->scheme.ops.individual) PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_RHO, 1, PETSC_REAL));
   PetscCall(DMSwarmFinalizeFieldRegister(pic->sw));
 
   PetscCall(PetscMalloc4(nmax, &x, nmax, &rho, nmax, &u, nmax, &e));
@@ -149,6 +149,46 @@ PetscErrorCode PICParticlesReduce(PIC pic)
   PetscFunctionReturn(0);
 }
 
+/* Particle pressures p(rho_k, e_k) of the n local particles into pic->pbuf, by one call of a
+   registered (non-stiffened) equation of state: the individual scheme's (21) for such an EOS */
+static PetscErrorCode ParticlePressures(PIC pic, PetscInt n, PICFields *f)
+{
+  PetscFunctionBegin;
+  if (n > pic->npbuf) {
+    PetscCall(PetscFree(pic->pbuf));
+    pic->npbuf = PetscMax(n + n / 10, 2 * pic->npbuf);
+    PetscCall(PetscMalloc1(pic->npbuf, &pic->pbuf));
+  }
+  if (n) PetscCall((*pic->eos.pressure)(pic, n, f->rho, f->e, pic->pbuf, pic->eos.ctx));
+  PetscFunctionReturn(0);
+}
+
+/* The general-EOS path of the individual scheme after the particle pass: the fused pass
+   deposited sum m rho_k e_k (exact only for a stiffened gas); replace it by sum m p_k of the
+   moved particles, in their new cells. Particles that left through an open end (outside the
+   domain) are not deposited, as in the pass; a particle that crossed a periodic end is
+   deposited where its wrapped position is (the ghost cell beyond the end if its cell is not on
+   this rank), which after the ghost sum is the same cell. */
+static PetscErrorCode DepositParticlePressures(PIC pic, PetscInt n, PICFields *f, PetscReal *A)
+{
+  const PetscReal hinv = 1.0 / pic->h;
+  const PetscInt  gxs = pic->gxs, gxm = pic->gxm, N = pic->cells;
+
+  PetscFunctionBegin;
+  PetscCall(ParticlePressures(pic, n, f));
+  for (PetscInt l = 0; l < gxm; l++) A[l * PIC_NA + PIC_A_MP] = 0;
+  for (PetscInt k = 0; k < n; k++) {
+    PetscInt l;
+    if (f->x[k] < pic->xmin || f->x[k] > pic->xmax) continue;
+    l = PICCellOf(f->x[k], pic->xmin, hinv, N) - gxs;
+    if (l < 0) l += N;
+    else if (l >= gxm) l -= N;
+    PetscCheck(l >= 0 && l < gxm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a local cell", k, (double)f->x[k]);
+    A[l * PIC_NA + PIC_A_MP] += f->m[k] * pic->pbuf[k];
+  }
+  PetscFunctionReturn(0);
+}
+
 /* Deposit of all particles from scratch (set-up); the time loop deposits inside the particle
    stage instead. */
 PetscErrorCode PICParticlesDeposit(PIC pic)
@@ -166,6 +206,7 @@ PetscErrorCode PICParticlesDeposit(PIC pic)
   PetscCall(VecSet(pic->lemin, PETSC_MAX_REAL));
   PetscCall(VecGetArray(pic->lacc, &A));
   PetscCall(VecGetArray(pic->lemin, &Em));
+  if (f.rho && !pic->eos.stiffened) PetscCall(ParticlePressures(pic, n, &f));
   for (PetscInt k = 0; k < n; k++) {
     const PetscInt  l  = PICCellOf(f.x[k], pic->xmin, hinv, pic->cells) - pic->gxs;
     const PetscReal mk = f.m[k], uk = f.u[k], ek = f.e[k];
@@ -175,7 +216,7 @@ PetscErrorCode PICParticlesDeposit(PIC pic)
     r.MU  = mk * uk;
     r.MU2 = mk * uk * uk;
     r.ME  = mk * ek;
-    r.MP  = f.rho ? mk * f.rho[k] * ek : 0.0;
+    r.MP  = f.rho ? (pic->eos.stiffened ? mk * f.rho[k] * ek : mk * pic->pbuf[k]) : 0.0;
     r.Em  = ek;
     RunFlush(&r, A, Em, l);
   }
@@ -205,7 +246,7 @@ typedef struct {
   PetscReal m[2], e[2];
 } PICLeaving;
 
-static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, PICLeaving *out, const PetscBool quad, const PetscBool indiv)
+static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, PICLeaving *out, const PetscBool quad, const PetscBool indiv, const PetscReal *restrict vext)
 {
   PetscReal *restrict x = f->x, *restrict u = f->u, *restrict e = f->e, *restrict rho = f->rho;
   const PetscReal *restrict m = f->m;
@@ -225,7 +266,8 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
     const PetscReal uk = cf[l].u1, mk = m[k];
     PetscReal       v, xn, rk = 0;
     PetscInt        ln;
-    if (!quad) v = cf[l - 1].face + (cf[l].face - cf[l - 1].face) * xi;
+    if (vext) v = vext[k]; /* a registered whole-pass kernel filled them before the pass */
+    else if (!quad) v = cf[l - 1].face + (cf[l].face - cf[l - 1].face) * xi;
     else {
       /* three nearest faces: c-3/2, c-1/2, c+1/2 in the left half, c-1/2, c+1/2, c+3/2 in the right */
       const PetscInt  j  = xi < 0.5 ? l - 1 : l;
@@ -315,13 +357,14 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &r));
   for (PetscInt side = 0; side < 2; side++) {
     const PetscReal d = tau * (side ? -pic->bvel[side] : pic->bvel[side]);
-    PetscReal       w[3], ek, s;
+    const PetscBool f0rho = pic->scheme.ops.individual;
+    PetscReal       w[3], ek, s, pk;
     PetscInt        k = 0, n0, *rank;
     PICFields       f;
     if (!(pic->bc[side] == PIC_BC_INFLOW || pic->bc[side] == PIC_BC_OUTFLOW) || !(side ? pic->xs + pic->xm == pic->cells : pic->xs == 0) || !(d > 0)) continue;
     if (pic->bc[side] == PIC_BC_INFLOW) {
       PetscCall(PetscArraycpy(w, pic->inflow[side], 3));
-      ek = w[2] / ((pic->gamma - 1.0) * w[0]);
+      ek = pic->inflowe[side];
     } else {
       /* gas flowing in through an outflow end: the zero-gradient ghost is the boundary cell,
          so what enters has that cell's density, new velocity and new specific energy */
@@ -332,9 +375,12 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
       ek   = sg[(b - pic->xs) * PIC_NF + PIC_F_E] + pic->coef[b - pic->gxs].de;
       PetscCall(VecRestoreArrayRead(pic->state, &sg));
       w[1] = pic->coef[b - pic->gxs].u1;
-      w[2] = (pic->gamma - 1.0) * w[0] * ek;
       if (!(w[0] > 0)) continue;
     }
+    /* what the individual scheme deposits of these particles: m rho e for a stiffened gas, m p
+       for another EOS */
+    pk = 0;
+    if (f0rho && !pic->eos.stiffened) PetscCall(PICEOSPressureStrided(pic, 1, 1, &w[0], &ek, &pk));
     for (s = pic->inshift[side]; s <= d; s += spacing) k++;
     if (!k) {
       pic->inshift[side] -= d;
@@ -348,7 +394,7 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
     for (PetscInt j = n0; j < n0 + k; j++, s += spacing) {
       const PetscReal mk = w[0] * spacing;
       const PetscInt  l  = PICCellOf(side ? pic->xmax - (d - s) : pic->xmin + (d - s), pic->xmin, hinv, pic->cells) - pic->gxs;
-      PICRun          run = {mk, 0, mk * w[1], mk * w[1] * w[1], mk * ek, mk * w[0] * ek, ek};
+      PICRun          run = {mk, 0, mk * w[1], mk * w[1] * w[1], mk * ek, pic->eos.stiffened ? mk * w[0] * ek : mk * pk, ek};
       f.x[j]             = side ? pic->xmax - (d - s) : pic->xmin + (d - s);
       f.m[j]             = mk;
       f.u[j]             = w[1];
@@ -369,7 +415,7 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
 /* Number of doubles per particle sent to a neighbour: x m u e [rho] and DMSwarm's id */
 static inline PetscInt PackWidth(PIC pic)
 {
-  return pic->scheme == PIC_SCHEME_INDIVIDUAL ? 6 : 5;
+  return pic->scheme.ops.individual ? 6 : 5;
 }
 
 static PetscErrorCode GrowBuffer(PetscReal **buf, PetscInt *max, PetscInt need)
@@ -474,6 +520,21 @@ static PetscErrorCode PICUnpack(PIC pic)
   PetscFunctionReturn(0);
 }
 
+/* A registered interpolation kernel: the face velocities of the step, contiguous (faces
+   xs-3/2 ... xs+xm+1/2), then one call for the velocities of all n local particles */
+static PetscErrorCode ExternalVelocities(PIC pic, PetscInt n, PICFields *f)
+{
+  PetscFunctionBegin;
+  for (PetscInt l = -1; l < pic->gxm; l++) pic->faces[l + 1] = pic->coef[l].face;
+  if (n > pic->nvbuf) {
+    PetscCall(PetscFree(pic->vbuf));
+    pic->nvbuf = PetscMax(n + n / 10, 2 * pic->nvbuf);
+    PetscCall(PetscMalloc1(pic->nvbuf, &pic->vbuf));
+  }
+  if (n) PetscCall((*pic->interp.fn)(pic, n, f->x, pic->vbuf, pic->interp.ctx));
+  PetscFunctionReturn(0);
+}
+
 /*
    The Lagrangian stage after a successful PICEulerStage: (18) needs the sum of the floored
    particle energies of a cell. Where no particle of a cell can go negative (the cell's lowest
@@ -518,14 +579,21 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   PetscCall(VecSet(pic->lemin, PETSC_MAX_REAL));
   PetscCall(VecGetArray(pic->lacc, &A));
   PetscCall(VecGetArray(pic->lemin, &Em));
-  if (pic->interp == PIC_INTERP_LINEAR) {
-    if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_TRUE);
-    else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_FALSE);
+  /* the kernel is chosen once per pass: the built-in interpolations are instantiations of the
+     fused loop; a registered one fills the velocities of all particles first, in one call */
+  if (pic->interp.kind == PIC_KERNEL_LINEAR) {
+    if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_TRUE, NULL);
+    else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_FALSE, NULL);
+  } else if (pic->interp.kind == PIC_KERNEL_QUADRATIC) {
+    if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_TRUE, NULL);
+    else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_FALSE, NULL);
   } else {
-    if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_TRUE);
-    else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_FALSE);
+    PetscCall(ExternalVelocities(pic, n, &f));
+    if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_TRUE, pic->vbuf);
+    else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_FALSE, pic->vbuf);
   }
   PetscCheck(nleave >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " moved more than one cell in one step (dt %g): the CFL bound was violated", -1 - nleave, (double)tau);
+  if (f.rho && !pic->eos.stiffened) PetscCall(DepositParticlePressures(pic, n, &f, A));
   pic->particlesteps += n;
   /* the open ends: work through the end faces, particles that left, particles that enter */
   for (PetscInt side = 0; side < 2; side++) {
@@ -584,7 +652,7 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
 }
 
 /* Total mass sum m_k and total energy sum m_k (e_k + u_k^2/2) over all particles. Collective. */
-PetscErrorCode PICComputeTotals(PIC pic, PetscReal *mass, PetscReal *energy)
+PetscErrorCode PICParticlesTotals(PIC pic, PetscReal *mass, PetscReal *energy)
 {
   PICFields   f;
   PetscInt    n;
@@ -593,10 +661,6 @@ PetscErrorCode PICComputeTotals(PIC pic, PetscReal *mass, PetscReal *energy)
   MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
 
   PetscFunctionBegin;
-  if (pic->scheme == PIC_SCHEME_LAGRANGE) {
-    PetscCall(PICLagrangeTotals(pic, mass, energy));
-    PetscFunctionReturn(0);
-  }
   PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
   PetscCall(GetFields(pic, &f));
   for (PetscInt k = 0; k < n; k++) {
@@ -619,5 +683,42 @@ PetscErrorCode PICComputeTotals(PIC pic, PetscReal *mass, PetscReal *energy)
     if (energy) *energy = es + ec;
   }
   PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}
+
+/* The particle schemes' set-up: the swarm, the first deposit and cell state */
+PetscErrorCode PICParticleSchemeSetUp(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscCall(PICParticlesCreate(pic));
+  PetscCall(PICParticlesDeposit(pic));
+  PetscCall(PICStateFromAccumulators(pic));
+  PetscFunctionReturn(0);
+}
+
+/* The particle schemes' completion of a step: the particle pass (with the deposit for the
+   next step inside it), the sum of the ghost deposits, the new cell state */
+PetscErrorCode PICParticleSchemeFinish(PIC pic, PetscReal tau)
+{
+  PetscFunctionBegin;
+  PetscCall(PICParticleStage(pic, tau));
+  PetscCall(PetscLogStagePush(PIC_StageDeposit));
+  PetscCall(PICParticlesReduce(pic));
+  PetscCall(PetscLogStagePop());
+  PetscCall(PICStateFromAccumulators(pic));
+  PetscFunctionReturn(0);
+}
+
+/* Makes the scheme a particle method (the built-in classic and individual): Eulerian stage
+   (step.c), particle stage (this file); individual: particles carry their density */
+PetscErrorCode PICSchemeSetParticleMethod(PIC pic, PetscBool individual)
+{
+  PetscFunctionBegin;
+  pic->scheme.ops.particles  = PETSC_TRUE;
+  pic->scheme.ops.individual = individual;
+  pic->scheme.ops.setup      = PICParticleSchemeSetUp;
+  pic->scheme.ops.trystep    = PICEulerStage;
+  pic->scheme.ops.finish     = PICParticleSchemeFinish;
+  pic->scheme.ops.totals     = PICParticlesTotals;
   PetscFunctionReturn(0);
 }

@@ -22,14 +22,24 @@ PetscErrorCode PICFinalizePackage(void)
 {
   PetscFunctionBegin;
   PetscCall(PetscFunctionListDestroy(&PICSceneList));
-  PICSceneRegisterAllCalled = PETSC_FALSE;
+  PetscCall(PetscFunctionListDestroy(&PICSchemeList));
+  PetscCall(PetscFunctionListDestroy(&PICEOSList));
+  PetscCall(PetscFunctionListDestroy(&PICInterpList));
+  PetscCall(PetscFunctionListDestroy(&PICViscosityList));
+  PICSceneRegisterAllCalled     = PETSC_FALSE;
+  PICSchemeRegisterAllCalled    = PETSC_FALSE;
+  PICEOSRegisterAllCalled       = PETSC_FALSE;
+  PICInterpRegisterAllCalled    = PETSC_FALSE;
+  PICViscosityRegisterAllCalled = PETSC_FALSE;
   PICPackageInitialized     = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
 /*@C
    PICInitializePackage - registers the PIC class, its log events and stages, the TS type
-   "pic" and the built-in scenes; called by PICCreate(), safe to call more than once
+   "pic" and the built-in scenes, schemes, equations of state, interpolation kernels and
+   viscosities; called by PICCreate() and the register calls, safe to call more than once.
+   It does not initialize PETSc: the host program does (PetscInitialize()).
 
    Level: developer
 @*/
@@ -53,6 +63,10 @@ PetscErrorCode PICInitializePackage(void)
   PetscCall(PetscLogStageRegister("PIC output", &PIC_StageOutput));
   PetscCall(TSRegister(TSPIC, TSCreate_PIC));
   PetscCall(PICSceneRegisterAll());
+  PetscCall(PICSchemeRegisterAll());
+  PetscCall(PICEOSRegisterAll());
+  PetscCall(PICInterpolationRegisterAll());
+  PetscCall(PICViscosityRegisterAll());
   PetscCall(PetscRegisterFinalize(PICFinalizePackage));
   PetscFunctionReturn(0);
 }
@@ -69,6 +83,42 @@ static PetscErrorCode PICSetDefaults(PIC pic)
   pic->mu     = 0.0;
   pic->bc[0] = pic->bc[1] = PIC_BC_WALL;
   PetscCall(PetscMemzero(pic->inflow, sizeof(pic->inflow)));
+  /* gamma is the scene's, and so is the equation of state */
+  PetscCall(PICSetEOSType(pic, "ideal"));
+  PetscFunctionReturn(0);
+}
+
+/* The registered names of a list, "a, b, c" */
+static PetscErrorCode PICFunctionListNames(PetscFunctionList list, char names[], size_t len)
+{
+  const char **all;
+  int          n;
+  size_t       l;
+
+  PetscFunctionBegin;
+  names[0] = 0;
+  PetscCall(PetscFunctionListGet(list, &all, &n));
+  for (int i = 0; i < n && all[i]; i++) {
+    PetscCall(PetscStrlen(names, &l));
+    PetscCall(PetscSNPrintf(names + l, len - l, "%s%s", i ? ", " : "", all[i]));
+  }
+  PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}
+
+/* Finds a registered name, or fails with "unknown <what> 'x' for -<prefix>pic_opt: choose one
+   of <the registered names>" */
+PetscErrorCode PICFunctionListFindOrError(PIC pic, PetscFunctionList list, const char opt[], const char what[], const char name[], void (**fn)(void))
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFunctionListFind(list, name, fn));
+  if (!*fn) {
+    char        choices[1024];
+    const char *pre;
+    PetscCall(PICFunctionListNames(list, choices, sizeof(choices)));
+    PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
+    SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown %s '%s' for -%s%s: choose one of %s", what, name, pre ? pre : "", opt + 1, choices);
+  }
   PetscFunctionReturn(0);
 }
 
@@ -95,11 +145,13 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   PetscValidPointer(pic, 2);
   PetscCall(PICInitializePackage());
   PetscCall(PetscHeaderCreate(p, PIC_CLASSID, "PIC", "Particle-in-cell gas dynamics", "PIC", comm, PICDestroy, PICView));
-  p->scheme = PIC_SCHEME_INDIVIDUAL;
-  p->interp = PIC_INTERP_LINEAR;
-  p->move   = PIC_MOVE_AVERAGE;
-  p->ppc    = 100;
-  p->cfl    = 0.5;
+  p->move          = PIC_MOVE_AVERAGE;
+  p->ppc           = 100;
+  p->cfl           = 0.5;
+  p->lastmonitored = -1;
+  PetscCall(PICSetSchemeType(p, "individual"));
+  PetscCall(PICSetInterpolationType(p, "linear"));
+  PetscCall(PICSetViscosityType(p, "standard"));
   PetscCall(PICSetDefaults(p));
   *pic = p;
   PetscFunctionReturn(0);
@@ -128,7 +180,16 @@ PetscErrorCode PICDestroy(PIC *pic)
     PetscFunctionReturn(0);
   }
   if (p->scene.destroy) PetscCall((*p->scene.destroy)(p->scene.destroyctx));
-  if (p->lag) PetscCall(PICLagrangeDestroy(p));
+  if (p->scheme.ops.destroy) PetscCall((*p->scheme.ops.destroy)(p));
+  PetscCall(PICEOSReset(p));
+  if (p->interp.destroy) PetscCall((*p->interp.destroy)(p->interp.ctx));
+  if (p->visc.destroy) PetscCall((*p->visc.destroy)(p->visc.ctx));
+  PetscCall(PICMonitorDestroyAll(p));
+  PetscCall(PetscFree(p->cbuf));
+  PetscCall(PetscFree(p->vbuf));
+  PetscCall(PetscFree(p->pbuf));
+  PetscCall(PetscFree(p->faces));
+  PetscCall(PetscFree(p->cellscratch));
   PetscCall(TSDestroy(&p->ts));
   PetscCall(DMDestroy(&p->sw));
   PetscCall(VecDestroy(&p->state));
@@ -248,6 +309,24 @@ static PetscErrorCode PICOptionsReal(PetscOptionItems *PetscOptionsObject, const
   PetscFunctionReturn(0);
 }
 
+/* A registered type chosen by name with PetscOptionsFList (so -help lists the registered
+   names); an unknown name fails, listing them. The setter runs only if the name changes, so
+   that a type's settings made by the scene (e.g. p_inf of the stiffened gas) survive the option
+   naming the same type. */
+static PetscErrorCode PICOptionsType(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], PetscFunctionList list, const char current[], PetscErrorCode (*setter)(PIC, const char[]))
+{
+  char      buf[256];
+  PetscBool set, same;
+  PIC       pic = (PIC)PetscOptionsObject->object;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsFList(opt, text, man, list, current, buf, sizeof(buf), &set));
+  if (!set) PetscFunctionReturn(0);
+  PetscCall(PetscStrcmp(buf, current, &same));
+  if (!same) PetscCall((*setter)(pic, buf));
+  PetscFunctionReturn(0);
+}
+
 /*@C
    PICSetScene - chooses the scene (initial state, domain, final time, gamma, viscosity and
    cell-count defaults) by its registered name
@@ -275,16 +354,8 @@ PetscErrorCode PICSetScene(PIC pic, const char name[])
   PetscCheck(!pic->setupcalled, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "PICSetScene() must come before PICSetUp()");
   PetscCall(PetscFunctionListFind(PICSceneList, name, &create));
   if (!create) {
-    const char **names;
-    int          n;
-    char         choices[1024] = "";
-    size_t       len;
-    PetscCall(PetscFunctionListGet(PICSceneList, &names, &n));
-    for (int i = 0; i < n && names[i]; i++) {
-      PetscCall(PetscStrlen(choices, &len));
-      PetscCall(PetscSNPrintf(choices + len, sizeof(choices) - len, "%s%s", i ? ", " : "", names[i]));
-    }
-    PetscCall(PetscFree(names));
+    char choices[1024];
+    PetscCall(PICFunctionListNames(PICSceneList, choices, sizeof(choices)));
     SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown scene '%s' for -pic_scene: choose one of %s", name, choices);
   }
   if (pic->scene.destroy) PetscCall((*pic->scene.destroy)(pic->scene.destroyctx));
@@ -303,9 +374,11 @@ PetscErrorCode PICSetScene(PIC pic, const char name[])
    Collective
 
    Options Database Keys:
-+  -pic_scene <blastwave>  - scene
-.  -pic_scheme <individual> - classic or individual
-.  -pic_interp <linear>    - linear or quadratic
++  -pic_scene <blastwave>  - scene (PICSceneRegister())
+.  -pic_scheme <individual> - classic, individual, lagrange (PICSchemeRegister())
+.  -pic_interp <linear>    - linear or quadratic (PICInterpolationRegister())
+.  -pic_eos <ideal>        - ideal or stiffened (PICEOSRegister()); -pic_eos_pinf for stiffened
+.  -pic_visc_type <standard> - standard or none (PICViscosityRegister())
 .  -pic_move_velocity <average> - average or new
 .  -pic_ppc <100>          - particles per cell
 .  -pic_da_grid_x <N>      - cells
@@ -314,7 +387,14 @@ PetscErrorCode PICSetScene(PIC pic, const char name[])
 .  -pic_visc_quadratic <mu> - quadratic viscosity coefficient (15)
 .  -pic_gamma <g>          - ratio of specific heats
 .  -pic_output <file.h5>   - HDF5 output at the end of PICSolve()
+.  -pic_monitor_totals [viewer] - mass and energy balance after every step (PICMonitorTotals())
+.  -pic_monitor_extrema [viewer] - extrema of rho, u, p after every step (PICMonitorExtrema())
 -  -pic_view               - view the object after set-up
+
+   Notes:
+   The scene's create routine runs first (when -pic_scene names another scene), so that the
+   other options override its defaults. A registered type's own options (the scene's, the
+   EOS's) are read in the same block.
 
    Level: beginner
 @*/
@@ -333,12 +413,8 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   PetscObjectOptionsBegin((PetscObject)pic);
   PetscCall(PetscOptionsFList("-pic_scene", "Scene: initial state, domain, final time, defaults", "PICSetScene", PICSceneList, pic->scene.name[0] ? pic->scene.name : "blastwave", scene, sizeof(scene), &flg));
   if (flg || !pic->scene.name[0]) PetscCall(PICSetScene(pic, flg ? scene : "blastwave"));
-  v = pic->scheme;
-  PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_scheme", "Cell pressure: classic p(rho_i,e_i) or individual particle densities", "PICSetScheme", PICSchemeTypes, &v));
-  pic->scheme = (PICSchemeType)v;
-  v = pic->interp;
-  PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_interp", "Interpolation of face velocities to particles", "PICSetInterpolation", PICInterpTypes, &v));
-  pic->interp = (PICInterpType)v;
+  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_scheme", "Scheme: classic p(rho_i,e_i), individual particle densities, or lagrange", "PICSetSchemeType", PICSchemeList, pic->scheme.name, PICSetSchemeType));
+  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_interp", "Interpolation of face velocities to particles", "PICSetInterpolationType", PICInterpList, pic->interp.name, PICSetInterpolationType));
   v = pic->move;
   PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_move_velocity", "Face velocity that moves particles: (10) time average or new level", "PICSetFromOptions", PICMoveVelocities, &v));
   pic->move = (PICMoveVelocity)v;
@@ -353,8 +429,11 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_visc_quadratic", "quadratic artificial viscosity coefficient mu of (15), >= 0", "PICSetViscosity", &pic->mu));
   PetscCheck(pic->nu >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_visc_linear %g is out of range: need >= 0", (double)pic->nu);
   PetscCheck(pic->mu >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_visc_quadratic %g is out of range: need >= 0", (double)pic->mu);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_gamma", "ratio of specific heats of the ideal gas, > 1", "PICSetGamma", &pic->gamma));
+  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_visc_type", "Artificial viscosity", "PICSetViscosityType", PICViscosityList, pic->visc.name, PICSetViscosityType));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_gamma", "ratio of specific heats of the ideal and stiffened gas, > 1", "PICSetGamma", &pic->gamma));
   PetscCheck(pic->gamma > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_gamma %g is out of range: need gamma > 1", (double)pic->gamma);
+  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_eos", "Equation of state", "PICSetEOSType", PICEOSList, pic->eos.name, PICSetEOSType));
+  if (pic->eos.setfromoptions) PetscCall((*pic->eos.setfromoptions)(pic, PetscOptionsObject, pic->eos.ctx));
   {
     PetscReal dom[2] = {pic->xmin, pic->xmax};
     PetscInt  n      = 2;
@@ -387,8 +466,15 @@ PetscErrorCode PICSetFromOptions(PIC pic)
     PetscCheck(pic->bc[side] != PIC_BC_INFLOW || pic->inflow[side][0] > 0, comm, PETSC_ERR_ARG_WRONGSTATE, "%s inflow needs a state: give %s rho,u,p with rho > 0", side ? "-pic_bc_right" : "-pic_bc_left", side ? "-pic_inflow_right" : "-pic_inflow_left");
   if (pic->scene.setfromoptions) PetscCall((*pic->scene.setfromoptions)(pic, PetscOptionsObject, pic->scene.setfromoptionsctx));
   PetscCall(PetscOptionsString("-pic_output", "HDF5 file written at the end of the run", "PICSetOutputFile", pic->output, pic->output, sizeof(pic->output), NULL));
-  if (!pic->reference[0]) PetscCall(PetscStrncpy(pic->reference, pic->scene.exact ? "exact" : "none", sizeof(pic->reference)));
-  PetscCall(PetscOptionsString("-pic_reference", "Reference for the L1 errors: exact, none or a picgas HDF5 file at the same time", "PICSetReference", pic->reference, pic->reference, sizeof(pic->reference), NULL));
+  if (!pic->reference[0]) {
+    PetscCall(PetscStrncpy(pic->reference, pic->scene.exact ? "exact" : "none", sizeof(pic->reference)));
+    pic->refdefault = PETSC_TRUE;
+  }
+  {
+    PetscBool set;
+    PetscCall(PetscOptionsString("-pic_reference", "Reference for the L1 errors: exact, none or a picgas HDF5 file at the same time", "PICSetReference", pic->reference, pic->reference, sizeof(pic->reference), &set));
+    if (set) pic->refdefault = PETSC_FALSE;
+  }
   PetscCall(PetscOptionsName("-pic_view", "View the object after set-up", "PICView", NULL));
   PetscOptionsEnd();
   pic->setfromoptionscalled = PETSC_TRUE;
@@ -442,6 +528,24 @@ static PetscErrorCode PICCheckOutputWritable(PIC pic)
   PetscFunctionReturn(0);
 }
 
+/* the TS's monitor that calls the PIC's monitors (PICMonitorSet()) */
+static PetscErrorCode PICTSMonitor(TS ts, PetscInt step, PetscReal t, Vec u, void *ctx)
+{
+  PetscFunctionBegin;
+  PetscCall(PICMonitorCall((PIC)ctx));
+  PetscFunctionReturn(0);
+}
+
+/* Checks of the combination of scheme, EOS and settings that only set-up can make */
+static PetscErrorCode PICCheckCombination(PIC pic)
+{
+  MPI_Comm comm = PetscObjectComm((PetscObject)pic);
+
+  PetscFunctionBegin;
+  PetscCheck(pic->scheme.ops.particles || pic->interp.kind == PIC_KERNEL_LINEAR || pic->interp.kind == PIC_KERNEL_QUADRATIC, comm, PETSC_ERR_ARG_INCOMP, "-pic_interp %s is a particle interpolation: scheme '%s' has no particles", pic->interp.name, pic->scheme.name);
+  PetscFunctionReturn(0);
+}
+
 /*@
    PICSetUp - builds the grid, the particles, the first deposit and the first time step
 
@@ -464,6 +568,7 @@ PetscErrorCode PICSetUp(PIC pic)
   comm = PetscObjectComm((PetscObject)pic);
   PetscCall(PetscLogEventBegin(PIC_Setup, pic, 0, 0, 0));
   PetscCall(PICCheckOutputWritable(pic));
+  PetscCall(PICCheckCombination(pic));
   PetscCall(PICReferenceCheck(pic));
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
@@ -515,8 +620,16 @@ PetscErrorCode PICSetUp(PIC pic)
     pic->coef = pic->coefmem + 1;
   }
 
+  /* the inflow states' energies and sound speeds, by the EOS */
+  for (PetscInt side = 0; side < 2; side++) {
+    pic->inflowe[side] = pic->inflowc[side] = 0;
+    if (pic->inflow[side][0] > 0) {
+      PetscCall(PICEOSEnergyStrided(pic, 1, 1, &pic->inflow[side][0], &pic->inflow[side][2], &pic->inflowe[side]));
+      PetscCall(PICEOSSoundSpeedStrided(pic, 1, 1, &pic->inflow[side][0], &pic->inflow[side][2], &pic->inflowc[side]));
+    }
+  }
   /* more than one rank: the neighbours that particles move to */
-  if (size > 1 && pic->scheme != PIC_SCHEME_LAGRANGE) {
+  if (size > 1 && pic->scheme.ops.particles) {
     PetscMPIInt rank, l, r;
     PetscCallMPI(MPI_Comm_rank(comm, &rank));
     l = rank > 0 ? rank - 1 : (pic->bc[0] == PIC_BC_PERIODIC ? size - 1 : MPI_PROC_NULL);
@@ -530,19 +643,16 @@ PetscErrorCode PICSetUp(PIC pic)
   /* open ends only: the list of particles leaving in a step, the inflow column */
   for (PetscInt side = 0; side < 2; side++) {
     pic->inshift[side] = 0.5 * pic->h / pic->ppc;
-    if ((pic->bc[side] == PIC_BC_OUTFLOW || pic->bc[side] == PIC_BC_INFLOW) && !pic->removed && pic->scheme != PIC_SCHEME_LAGRANGE) {
+    if ((pic->bc[side] == PIC_BC_OUTFLOW || pic->bc[side] == PIC_BC_INFLOW) && !pic->removed && pic->scheme.ops.particles) {
       pic->nremovedmax = 4 * pic->ppc;
       PetscCall(PetscMalloc1(pic->nremovedmax, &pic->removed));
     }
   }
-  if (pic->scheme == PIC_SCHEME_LAGRANGE) {
-    PetscCall(PICLagrangeSetUp(pic));
-    PetscCall(PICLagrangeToGrid(pic));
-  } else {
-    PetscCall(PICParticlesCreate(pic));
-    PetscCall(PICParticlesDeposit(pic));
-    PetscCall(PICStateFromAccumulators(pic));
-  }
+  /* room for the face velocities of a registered interpolation kernel */
+  pic->nfaces = pic->gxm + 1;
+  PetscCall(PetscCalloc1(pic->nfaces, &pic->faces));
+  PetscCall(PetscCalloc1(3 * pic->gxm, &pic->cellscratch));
+  PetscCall((*pic->scheme.ops.setup)(pic));
   PetscCall(PICComputeTotals(pic, &pic->mass0, &pic->energy0));
 
   PetscCall(TSSetDM(pic->ts, pic->da));
@@ -554,10 +664,22 @@ PetscErrorCode PICSetUp(PIC pic)
     PetscCall(TSSetTimeStep(pic->ts, dt));
   }
   PetscCall(TSSetUp(pic->ts));
+  PetscCall(TSMonitorSet(pic->ts, PICTSMonitor, pic, NULL));
   pic->setupcalled = PETSC_TRUE;
-  PetscCall(PetscObjectChangeTypeName((PetscObject)pic, PICSchemeTypes[pic->scheme]));
+  PetscCall(PetscObjectChangeTypeName((PetscObject)pic, pic->scheme.name));
+  PetscCall(PICMonitorSetFromOptions(pic));
   PetscCall(PetscLogEventEnd(PIC_Setup, pic, 0, 0, 0));
   PetscCall(PICViewFromOptions(pic, NULL, "-pic_view"));
+  PetscFunctionReturn(0);
+}
+
+/* Brings pic->state up to date (a scheme without particles keeps its own state, e.g. the
+   Lagrangian zones, and remaps it to the grid only when asked). Collective. */
+PetscErrorCode PICUpdateCells(PIC pic)
+{
+  PetscFunctionBegin;
+  if (pic->cellsstale && pic->scheme.ops.tocells) PetscCall((*pic->scheme.ops.tocells)(pic));
+  pic->cellsstale = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
@@ -566,14 +688,24 @@ PetscErrorCode PICSetUp(PIC pic)
 
    Collective
 
+   Notes:
+   Continues from where PICStep() left the object, if it was stepped before. A step that fails
+   for good (a cell energy stays negative after -pic_ts_max_reject halvings) returns an error;
+   with -pic_output the last good state is written first, with the reason in its status
+   attribute.
+
    Level: beginner
+
+.seealso: PICStep(), PICSetUp(), PICMonitorSet()
 @*/
 PetscErrorCode PICSolve(PIC pic)
 {
+  PetscLogDouble t0, t1;
+
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
   PetscCall(PICSetUp(pic));
-  PetscCall(PetscTime(&pic->wall0));
+  PetscCall(PetscTime(&t0));
   PetscCall(PetscStrncpy(pic->status, "complete", sizeof(pic->status)));
   PetscCall(PetscLogStagePush(PIC_StageSolve));
   {
@@ -590,21 +722,77 @@ PetscErrorCode PICSolve(PIC pic)
       PetscCall(PetscSNPrintf(pic->status, sizeof(pic->status), "failed: %s", msg));
       PetscCall(PICGetTime(pic, &t, &step));
       if (!pic->output[0]) SETERRQ(PetscObjectComm((PetscObject)pic), ierr, "%s", msg);
-      if (pic->scheme == PIC_SCHEME_LAGRANGE) PetscCall(PICLagrangeToGrid(pic));
+      PetscCall(PICUpdateCells(pic));
       PetscCall(PICWriteHDF5(pic, pic->output));
       SETERRQ(PetscObjectComm((PetscObject)pic), ierr, "%s; the last good state (step %" PetscInt_FMT ", t = %g) is in %s", msg, step, (double)t, pic->output);
     }
   }
   PetscCall(PetscLogStagePop());
-  PetscCall(PetscTime(&pic->wall));
-  pic->wall -= pic->wall0;
-  if (pic->scheme == PIC_SCHEME_LAGRANGE) PetscCall(PICLagrangeToGrid(pic));
+  PetscCall(PetscTime(&t1));
+  pic->wall += t1 - t0;
+  PetscCall(PICUpdateCells(pic));
   {
     TSConvergedReason reason;
     PetscCall(TSGetConvergedReason(pic->ts, &reason));
     PetscCheck(reason >= 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_NOT_CONVERGED, "time stepping failed: %s", TSConvergedReasons[reason]);
   }
   if (pic->output[0]) PetscCall(PICWriteHDF5(pic, pic->output));
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICStep - advances the object by one time step: the CFL-bounded step (11), shortened to
+   land on the final time, retried with half the step where a cell energy would go negative
+
+   Collective
+
+   Input Parameter:
+.  pic - the object (set up by this call if it is not yet)
+
+   Notes:
+   For a host code that drives the time loop itself, e.g.
+$     PetscCall(PICGetFinalTime(pic, &tf));
+$     for (PetscCall(PICGetTime(pic, &t, NULL)); t < tf; PetscCall(PICGetTime(pic, &t, NULL))) PetscCall(PICStep(pic));
+   The monitors (PICMonitorSet(), -pic_monitor_*, -pic_ts_monitor) are called after the step
+   (and before the first). It is an error to step beyond the final time or the step limit
+   (-pic_ts_max_steps). PICStep() writes no output: call PICWriteHDF5() when wanted.
+
+   Level: beginner
+
+.seealso: PICSolve(), PICGetTime(), PICGetFinalTime()
+@*/
+PetscErrorCode PICStep(PIC pic)
+{
+  PetscReal      t, tmax;
+  PetscInt       step, maxsteps;
+  PetscLogDouble t0, t1;
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCall(PICSetUp(pic));
+  PetscCall(TSGetTime(pic->ts, &t));
+  PetscCall(TSGetStepNumber(pic->ts, &step));
+  PetscCall(TSGetMaxTime(pic->ts, &tmax));
+  PetscCall(TSGetMaxSteps(pic->ts, &maxsteps));
+  PetscCheck(t < tmax, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_WRONGSTATE, "PICStep(): the object is at its final time %g already (step %" PetscInt_FMT "); raise it with PICSetFinalTime() or -pic_ts_max_time", (double)tmax, step);
+  PetscCheck(step < maxsteps, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_WRONGSTATE, "PICStep(): the object has taken its %" PetscInt_FMT " steps (-pic_ts_max_steps) already", maxsteps);
+  PetscCall(PetscTime(&t0));
+  PetscCall(PetscStrncpy(pic->status, "complete", sizeof(pic->status)));
+  PetscCall(PetscLogStagePush(PIC_StageSolve));
+  if (!step) PetscCall(TSMonitor(pic->ts, 0, t, pic->state));
+  {
+    /* TSSolve() clips the first step to the final time; TSStep() leaves it to the step */
+    PetscReal dt;
+    PetscCall(TSGetTimeStep(pic->ts, &dt));
+    if (t + dt > tmax) PetscCall(TSSetTimeStep(pic->ts, tmax - t));
+  }
+  PetscCall(TSStep(pic->ts));
+  PetscCall(TSGetTime(pic->ts, &t));
+  PetscCall(TSGetStepNumber(pic->ts, &step));
+  PetscCall(TSMonitor(pic->ts, step, t, pic->state));
+  PetscCall(PetscLogStagePop());
+  PetscCall(PetscTime(&t1));
+  pic->wall += t1 - t0;
   PetscFunctionReturn(0);
 }
 
@@ -631,17 +819,18 @@ PetscErrorCode PICView(PIC pic, PetscViewer viewer)
     if (pic->ts) PetscCall(TSGetMaxTime(pic->ts, &tmax));
     PetscCall(PetscViewerASCIIPrintf(viewer, "scene %s on [%g, %g], final time %g, gamma %g, ends %s and %s\n", pic->scene.name, (double)pic->xmin, (double)pic->xmax, (double)tmax, (double)pic->gamma, PICBCTypes[pic->bc[0]], PICBCTypes[pic->bc[1]]));
   }
-  if (pic->scheme == PIC_SCHEME_LAGRANGE) {
-    PetscCall(PetscViewerASCIIPrintf(viewer, "scheme lagrange: no particles, the %" PetscInt_FMT " cells are the zones at t = 0\n", pic->cells));
-    PetscCall(PetscViewerASCIIPrintf(viewer, "CFL %g, viscosity linear %g quadratic %g\n", (double)pic->cfl, (double)pic->nu, (double)pic->mu));
-  } else {
-    PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation, particles moved with the %s face velocity\n", PICSchemeTypes[pic->scheme], PICInterpTypes[pic->interp], PICMoveVelocities[pic->move]));
-    PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g, viscosity linear %g quadratic %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl, (double)pic->nu, (double)pic->mu));
-  }
+  if (pic->eos.stiffened) PetscCall(PetscViewerASCIIPrintf(viewer, "equation of state %s: p = (gamma - 1) rho e - gamma p_inf, gamma %g, p_inf %g\n", pic->eos.name, (double)pic->gamma, (double)pic->eos.pinf));
+  else PetscCall(PetscViewerASCIIPrintf(viewer, "equation of state %s (registered routines on arrays)\n", pic->eos.name));
+  if (pic->scheme.ops.view) PetscCall((*pic->scheme.ops.view)(pic, viewer));
+  else if (pic->scheme.ops.particles) {
+    PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation%s, particles moved with the %s face velocity\n", pic->scheme.name, pic->interp.name, pic->interp.kind == PIC_KERNEL_ARRAY ? " (a registered whole-pass kernel)" : "", PICMoveVelocities[pic->move]));
+    PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl));
+  } else PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %" PetscInt_FMT " cells, CFL %g\n", pic->scheme.name, pic->cells, (double)pic->cfl));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "viscosity %s, linear %g quadratic %g\n", pic->visc.name, (double)pic->nu, (double)pic->mu));
   if (pic->sw) {
-    PetscInt n, nf = pic->scheme == PIC_SCHEME_INDIVIDUAL ? 5 : 4;
+    PetscInt n, nf = pic->scheme.ops.individual ? 5 : 4;
     PetscCall(DMSwarmGetSize(pic->sw, &n));
-    PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " particles; fields x m u e%s: %" PetscInt_FMT " bytes per particle in the step (plus DMSwarm's rank and id fields)\n", n, pic->scheme == PIC_SCHEME_INDIVIDUAL ? " rho" : "", nf * (PetscInt)sizeof(PetscReal)));
+    PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " particles; fields x m u e%s: %" PetscInt_FMT " bytes per particle in the step (plus DMSwarm's rank and id fields)\n", n, pic->scheme.ops.individual ? " rho" : "", nf * (PetscInt)sizeof(PetscReal)));
   }
   if (pic->ts) PetscCall(TSView(pic->ts, viewer));
   PetscCall(PetscViewerASCIIPopTab(viewer));
@@ -669,21 +858,58 @@ PetscErrorCode PICViewFromOptions(PIC pic, PetscObject obj, const char name[])
     PetscCheck(!(pic)->setupcalled, PetscObjectComm((PetscObject)(pic)), PETSC_ERR_ORDER, "settings must come before PICSetUp()"); \
   } while (0)
 
-/*@ PICSetScheme - classic or individual-density scheme (-pic_scheme). Logically Collective. Level: beginner @*/
-PetscErrorCode PICSetScheme(PIC pic, PICSchemeType s)
+/*@C PICGetScene - the name of the scene. Not Collective. Level: beginner @*/
+PetscErrorCode PICGetScene(PIC pic, const char *name[])
 {
   PetscFunctionBegin;
-  PIC_SETTER_CHECK(pic);
-  pic->scheme = s;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  *name = pic->scene.name;
   PetscFunctionReturn(0);
 }
 
-/*@ PICSetInterpolation - linear or quadratic face-velocity interpolation (-pic_interp). Level: beginner @*/
-PetscErrorCode PICSetInterpolation(PIC pic, PICInterpType t)
+/*@ PICGetParticlesPerCell - initial particles per cell (-pic_ppc). Not Collective. Level: beginner @*/
+PetscErrorCode PICGetParticlesPerCell(PIC pic, PetscInt *n)
 {
   PetscFunctionBegin;
-  PIC_SETTER_CHECK(pic);
-  pic->interp = t;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  *n = pic->ppc;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetCFL - the Courant factor (-pic_cfl). Not Collective. Level: beginner @*/
+PetscErrorCode PICGetCFL(PIC pic, PetscReal *cfl)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  *cfl = pic->cfl;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetFinalTime - the final time (the TS's, -pic_ts_max_time, once the options are read). Not Collective. Level: beginner @*/
+PetscErrorCode PICGetFinalTime(PIC pic, PetscReal *t)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  *t = pic->tfinal;
+  if (pic->ts) PetscCall(TSGetMaxTime(pic->ts, t));
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetNumberOfParticles - the global number of particles (0 for a scheme without particles). Collective. Level: intermediate @*/
+PetscErrorCode PICGetNumberOfParticles(PIC pic, PetscInt *n)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  *n = 0;
+  if (pic->sw) PetscCall(DMSwarmGetSize(pic->sw, n));
+  PetscFunctionReturn(0);
+}
+
+/* Total mass and energy by the scheme. Collective. */
+PetscErrorCode PICComputeTotals(PIC pic, PetscReal *mass, PetscReal *energy)
+{
+  PetscFunctionBegin;
+  PetscCall((*pic->scheme.ops.totals)(pic, mass, energy));
   PetscFunctionReturn(0);
 }
 
@@ -873,10 +1099,11 @@ PetscErrorCode PICSetReference(PIC pic, const char ref[])
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
   PetscCall(PetscStrncpy(pic->reference, ref ? ref : "none", sizeof(pic->reference)));
+  pic->refdefault = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
-/*@ PICGetTS - the time stepper (type TSPIC). Not Collective. Level: intermediate @*/
+/*@ PICGetTS - the time stepper (type TSPIC, options prefix "pic_" after the object's; created by PICSetFromOptions()). Not Collective. Level: intermediate @*/
 PetscErrorCode PICGetTS(PIC pic, TS *ts)
 {
   PetscFunctionBegin;
@@ -947,6 +1174,8 @@ PetscErrorCode PICGetCellField(PIC pic, const char name[], Vec *v)
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCheck(pic->setupcalled, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "PICGetCellField() needs PICSetUp() first");
+  PetscCall(PICUpdateCells(pic));
   for (PetscInt f = 0; f < PIC_NF; f++) {
     PetscCall(PetscStrcmp(name, names[f], &match));
     if (!match) continue;
@@ -956,6 +1185,30 @@ PetscErrorCode PICGetCellField(PIC pic, const char name[], Vec *v)
     PetscFunctionReturn(0);
   }
   SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown cell field '%s': choose one of M, rho, u, e, p, c, w, u_new, face_left, face_right", name);
+}
+
+/*@
+   PICGetCellState - the cell state: a global Vec on the grid DM (PICGetGridDM()) with dof
+   10 per cell, fields M rho u e p c w u_new face_left face_right (named with
+   DMDASetFieldName()), up to date with the last step
+
+   Collective (it may remap a scheme's own state onto the grid)
+
+   Output Parameter:
+.  state - the object's Vec (do not destroy; read only)
+
+   Level: intermediate
+
+.seealso: PICGetCellField(), PICGetGridDM()
+@*/
+PetscErrorCode PICGetCellState(PIC pic, Vec *state)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCheck(pic->setupcalled, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "PICGetCellState() needs PICSetUp() first");
+  PetscCall(PICUpdateCells(pic));
+  *state = pic->state;
+  PetscFunctionReturn(0);
 }
 
 /*@
@@ -1017,7 +1270,7 @@ PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
     PetscCall(PetscSNPrintf(errstr + len, sizeof(errstr) - len, " mass_in=%.6e energy_in=%.6e", (double)in[0], (double)in[1]));
   }
   PetscCall(PetscViewerASCIIPrintf(viewer, "picgas: scene=%s scheme=%s interp=%s cells=%" PetscInt_FMT " ppc=%" PetscInt_FMT " ranks=%d steps=%" PetscInt_FMT " time=%.10g wall=%.4f particle_steps_per_s=%.4e mass_rel_change=%.3e energy_rel_change=%.3e retries=%" PetscInt_FMT "%s\n",
-                                   pic->scene.name, PICSchemeTypes[pic->scheme], PICInterpTypes[pic->interp], pic->cells, pic->ppc, size, steps, (double)t, (double)pic->wall, pic->wall > 0 ? (double)ps / pic->wall : 0.0,
+                                   pic->scene.name, pic->scheme.name, pic->interp.name, pic->cells, pic->ppc, size, steps, (double)t, (double)pic->wall, pic->wall > 0 ? (double)ps / pic->wall : 0.0,
                                    (double)((mass - pic->mass0 - in[0]) / pic->mass0), (double)((energy - pic->energy0 - in[1]) / pic->energy0), pic->nretry, errstr));
   PetscFunctionReturn(0);
 }

@@ -54,20 +54,101 @@ typedef struct {
   void *setfromoptionsctx;
 } PICScene;
 
+/*
+   A scheme: what one time step does. The particle schemes (classic, individual) share the
+   Eulerian stage (step.c) and the particle stage (particles.c); their ops are set by
+   PICSchemeSetParticleMethod(). Another scheme (lagrange) provides its own.
+     setup      builds the scheme's data after the grid exists: the first cell state in
+                pic->state and the CFL bound in pic->dtcfl
+     trystep    one step of size dt; *ok = PETSC_FALSE (collectively, *bad = a cell) if the
+                step would fail, and then nothing has changed
+     finish     completes a successful trystep (the particle stage), may be NULL
+     tocells    brings pic->state up to date for output or access, may be NULL
+     totals     total mass and energy, collective
+     viewhdf5   writes the scheme's own datasets to an open HDF5 viewer, may be NULL
+     view       one or two lines for PICView(), may be NULL
+     destroy    frees the scheme's data, may be NULL
+*/
+typedef struct {
+  PetscBool particles;  /* a particle scheme: swarm, Euler stage, particle stage */
+  PetscBool individual; /* particles carry their own density (25); cell pressure (21) */
+  PetscErrorCode (*setup)(PIC);
+  PetscErrorCode (*trystep)(PIC, PetscReal, PetscBool *, PetscInt *);
+  PetscErrorCode (*finish)(PIC, PetscReal);
+  PetscErrorCode (*tocells)(PIC);
+  PetscErrorCode (*totals)(PIC, PetscReal *, PetscReal *);
+  PetscErrorCode (*viewhdf5)(PIC, PetscViewer);
+  PetscErrorCode (*view)(PIC, PetscViewer);
+  PetscErrorCode (*destroy)(PIC);
+} PICSchemeOps;
+
+typedef struct {
+  char         name[64];
+  PICSchemeOps ops;
+} PICScheme;
+
+/* The equation of state: a stiffened gas p = (gamma - 1) rho e - gamma pinf evaluated inline
+   (ideal: pinf = 0), or array routines of a registered EOS */
+typedef struct {
+  char      name[64];
+  PetscBool stiffened;
+  PetscReal pinf;
+  PICEOSFn  pressure, soundspeed, energy;
+  void     *ctx;
+  PetscErrorCode (*setfromoptions)(PIC, PetscOptionItems *, void *);
+  PetscErrorCode (*destroy)(void *);
+} PICEOS;
+
+/* Velocity interpolation: one of the kernels fused into the particle pass, or a registered
+   whole-pass routine that fills pic->vbuf before the pass */
+typedef enum {
+  PIC_KERNEL_LINEAR,
+  PIC_KERNEL_QUADRATIC,
+  PIC_KERNEL_ARRAY
+} PICKernelKind;
+
+typedef struct {
+  char          name[64];
+  PICKernelKind kind;
+  PICInterpFn   fn;
+  void         *ctx;
+  PetscErrorCode (*destroy)(void *);
+} PICInterp;
+
+/* Artificial viscosity: the standard (13)-(15), inline, or array routines */
+typedef struct {
+  char           name[64];
+  PetscBool      standard;
+  PICViscosityFn fn;
+  void          *ctx;
+  PetscErrorCode (*destroy)(void *);
+} PICVisc;
+
+typedef struct _PICMonitorLink {
+  PICMonitorFn fn;
+  void        *ctx;
+  PetscErrorCode (*destroy)(void **);
+} PICMonitorLink;
+#define PIC_MAX_MONITORS 16
+
 struct _p_PIC {
   PETSCHEADER(int);
   /* settings */
   PICScene        scene;
-  PICSchemeType   scheme;
-  PICInterpType   interp;
+  PICScheme       scheme;
+  PICEOS          eos;
+  PICInterp       interp;
+  PICVisc         visc;
   PICMoveVelocity move;
   PetscInt        ppc, cells;
   PetscReal       cfl, nu, mu, gamma;
   PetscReal       xmin, xmax, tfinal;
   PICBCType       bc[2];        /* left, right */
   PetscReal       inflow[2][3]; /* rho, u, p entering at the left and right end */
+  PetscReal       inflowe[2], inflowc[2]; /* their specific internal energy and sound speed (set-up) */
   char            output[PETSC_MAX_PATH_LEN];
   char            reference[PETSC_MAX_PATH_LEN]; /* "exact", "none" or a picgas HDF5 file */
+  PetscBool       refdefault;                    /* reference chosen by default, not by the user */
   PetscReal       reftime;                       /* the time of a reference file */
   char            status[1024];                  /* "complete", or why the run stopped */
   PetscBool       setfromoptionscalled;
@@ -91,8 +172,23 @@ struct _p_PIC {
   PetscReal *cs;    /* sum m max(e + de, 0) of flagged cells */
   PetscBool *cflag; /* cell needs the floor pass */
 
-  /* the Lagrangian scheme's data (PIC_SCHEME_LAGRANGE: no swarm), see lagrange.c */
+  /* the Lagrangian scheme's data (no swarm), see lagrange.c */
   void *lag;
+
+  /* scratch of the plugin paths (array EOS, viscosity and interpolation routines), grown on
+     demand and kept: no allocation in a step once the sizes have settled */
+  PetscReal *cbuf;          /* cell arrays, PIC_NCBUF of length ncbuf each */
+  PetscInt   ncbuf;
+  PetscReal *vbuf, *pbuf;   /* per particle: interpolated velocities; particle pressures */
+  PetscInt   nvbuf, npbuf;
+  PetscReal *faces;         /* contiguous face velocities for a registered kernel */
+  PetscReal *cellscratch;   /* 3 gxm: D, w, s of a registered viscosity */
+  PetscInt   nfaces;
+
+  /* monitors */
+  PICMonitorLink monitor[PIC_MAX_MONITORS];
+  PetscInt       nmonitors;
+  PetscInt       lastmonitored; /* step last given to the monitors (-1: none) */
 
   /* particles */
   DM        sw;
@@ -121,13 +217,46 @@ struct _p_PIC {
   PetscInt64     particlesteps;
   PetscInt       nfloor, nretry, nmigrate, nempty;
   PetscBool      setupcalled;
+  PetscBool      cellsstale; /* pic->state is behind the scheme's own state (PICUpdateCells()) */
 };
 
 PETSC_INTERN PetscLogEvent PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup;
 PETSC_INTERN PetscLogStage PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageOutput;
-PETSC_INTERN PetscFunctionList PICSceneList;
-PETSC_INTERN PetscBool         PICSceneRegisterAllCalled;
+PETSC_INTERN PetscFunctionList PICSceneList, PICSchemeList, PICEOSList, PICInterpList, PICViscosityList;
+PETSC_INTERN PetscBool         PICSceneRegisterAllCalled, PICSchemeRegisterAllCalled, PICEOSRegisterAllCalled, PICInterpRegisterAllCalled, PICViscosityRegisterAllCalled;
 PETSC_INTERN PetscErrorCode    PICSceneRegisterAll(void);
+PETSC_INTERN PetscErrorCode    PICSchemeRegisterAll(void);
+PETSC_INTERN PetscErrorCode    PICEOSRegisterAll(void);
+PETSC_INTERN PetscErrorCode    PICInterpolationRegisterAll(void);
+PETSC_INTERN PetscErrorCode    PICViscosityRegisterAll(void);
+/* finds name in list, or fails naming the option and listing the registered names */
+PETSC_INTERN PetscErrorCode    PICFunctionListFindOrError(PIC, PetscFunctionList, const char[], const char[], const char[], void (**)(void));
+
+/* schemes (src/schemes/, lagrange.c) */
+PETSC_INTERN PetscErrorCode PICSchemeCreate_Classic(PIC);
+PETSC_INTERN PetscErrorCode PICSchemeCreate_Individual(PIC);
+PETSC_INTERN PetscErrorCode PICSchemeCreate_Lagrange(PIC);
+PETSC_INTERN PetscErrorCode PICSchemeSetParticleMethod(PIC, PetscBool);
+/* equations of state (src/eos/) */
+PETSC_INTERN PetscErrorCode PICEOSCreate_Ideal(PIC);
+PETSC_INTERN PetscErrorCode PICEOSCreate_Stiffened(PIC);
+PETSC_INTERN PetscErrorCode PICEOSReset(PIC);
+PETSC_INTERN PetscErrorCode PICEOSPressureStrided(PIC, PetscInt, PetscInt, const PetscReal *, const PetscReal *, PetscReal *);
+PETSC_INTERN PetscErrorCode PICEOSSoundSpeedStrided(PIC, PetscInt, PetscInt, const PetscReal *, const PetscReal *, PetscReal *);
+PETSC_INTERN PetscErrorCode PICEOSEnergyStrided(PIC, PetscInt, PetscInt, const PetscReal *, const PetscReal *, PetscReal *);
+PETSC_INTERN PetscErrorCode PICGrowCellBuffers(PIC, PetscInt);
+#define PIC_NCBUF 6
+/* interpolation kernels (src/interp/) */
+PETSC_INTERN PetscErrorCode PICInterpolationCreate_Linear(PIC);
+PETSC_INTERN PetscErrorCode PICInterpolationCreate_Quadratic(PIC);
+/* viscosity (src/viscosity/) */
+PETSC_INTERN PetscErrorCode PICViscosityCreate_Standard(PIC);
+PETSC_INTERN PetscErrorCode PICViscosityCreate_None(PIC);
+PETSC_INTERN PetscErrorCode PICViscosityStrided(PIC, PetscInt, PetscInt, const PetscReal *, const PetscReal *, PetscInt, const PetscReal *, PetscReal *, PetscReal *);
+/* monitors (monitor.c) */
+PETSC_INTERN PetscErrorCode PICMonitorSetFromOptions(PIC);
+PETSC_INTERN PetscErrorCode PICMonitorCall(PIC);
+PETSC_INTERN PetscErrorCode PICMonitorDestroyAll(PIC);
 
 PETSC_INTERN PetscErrorCode PICSceneCreate_Blastwave(PIC);
 PETSC_INTERN PetscErrorCode PICSceneCreate_Sod(PIC);
@@ -142,9 +271,12 @@ PETSC_INTERN PetscErrorCode PICSceneCreate_Leblanc(PIC);
 PETSC_INTERN PetscErrorCode PICSceneCreate_Noh(PIC);
 PETSC_INTERN PetscErrorCode PICSceneCreate_Sedov(PIC);
 PETSC_INTERN PetscErrorCode PICSceneCreate_ShuOsher(PIC);
+PETSC_INTERN PetscErrorCode PICSceneCreate_Water(PIC);
 
 /* particles.c */
 PETSC_INTERN PetscErrorCode PICParticlesCreate(PIC);
+PETSC_INTERN PetscErrorCode PICParticleSchemeSetUp(PIC);
+PETSC_INTERN PetscErrorCode PICParticleSchemeFinish(PIC, PetscReal);
 
 PETSC_INTERN PetscErrorCode PICParticlesDeposit(PIC);
 PETSC_INTERN PetscErrorCode PICParticlesReduce(PIC);
@@ -154,6 +286,8 @@ PETSC_INTERN PetscErrorCode PICStateFromAccumulators(PIC);
 PETSC_INTERN PetscErrorCode PICEulerStage(PIC, PetscReal, PetscBool *, PetscInt *);
 PETSC_INTERN PetscErrorCode PICParticleStage(PIC, PetscReal);
 PETSC_INTERN PetscErrorCode PICComputeTotals(PIC, PetscReal *, PetscReal *);
+PETSC_INTERN PetscErrorCode PICParticlesTotals(PIC, PetscReal *, PetscReal *);
+PETSC_INTERN PetscErrorCode PICUpdateCells(PIC);
 
 /* lagrange.c: the staggered Lagrangian scheme on the same DMDA (cells are its zones at t = 0).
    SetUp makes the zones from the scene; Step does one step with tau (ok = false, collectively,

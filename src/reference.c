@@ -19,17 +19,22 @@ enum { NREF = 4 }; /* rho, u, p, e */
 static PetscErrorCode ReferenceFromExact(PIC pic, PetscReal t, PetscReal *ref)
 {
   enum { NS = 16 };
-  PetscReal xs[NS], r[NS], u[NS], p[NS];
+  PetscReal       xs[NS], r[NS], u[NS], p[NS], e[NS];
+  const PetscReal gm1 = pic->gamma - 1.0, gpinf = pic->gamma * pic->eos.pinf;
 
   PetscFunctionBegin;
   for (PetscInt i = 0; i < pic->xm; i++) {
     PetscReal m = 0, mom = 0, ie = 0, pa = 0;
     for (PetscInt s = 0; s < NS; s++) xs[s] = pic->xmin + (pic->xs + i + (s + 0.5) / NS) * pic->h;
     PetscCall((*pic->scene.exact)(pic, t, NS, xs, r, u, p, pic->scene.exactctx));
+    /* internal energy per volume rho e: (p + gamma p_inf)/(gamma - 1) for a stiffened gas,
+       otherwise by the EOS */
+    if (!pic->eos.stiffened) PetscCall(PICEOSComputeEnergy(pic, NS, r, p, e));
     for (PetscInt s = 0; s < NS; s++) {
       m += r[s] / NS;
       mom += r[s] * u[s] / NS;
-      ie += p[s] / (pic->gamma - 1.0) / NS;
+      if (pic->eos.stiffened) ie += r[s] > 0 ? (p[s] + gpinf) / gm1 / NS : 0.0;
+      else ie += r[s] * e[s] / NS;
       pa += p[s] / NS;
     }
     ref[0 * pic->xm + i] = m;
@@ -133,7 +138,21 @@ PetscErrorCode PICReferenceCheck(PIC pic)
   PetscCall(PetscStrcmp(pic->reference, "none", &none));
   if (none || !pic->reference[0]) PetscFunctionReturn(0);
   if (exact) {
+    PetscReal      tmax, x, r, u, p;
+    PetscErrorCode ierr;
     PetscCheck(pic->scene.exact, comm, PETSC_ERR_ARG_WRONGSTATE, "-pic_reference exact: scene '%s' has no exact solution; give a reference file (e.g. a fine -pic_scheme lagrange run) or none", pic->scene.name);
+    /* the exact solution may not hold with this equation of state (it says so with an error):
+       ask it once now, so that the run does not fail at its end. A default reference is then
+       dropped quietly; one asked for (-pic_reference exact) fails with the solution's message */
+    PetscCall(TSGetMaxTime(pic->ts, &tmax));
+    x = 0.5 * (pic->xmin + pic->xmax);
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    ierr = (*pic->scene.exact)(pic, tmax, 1, &x, &r, &u, &p, pic->scene.exactctx);
+    PetscCall(PetscPopErrorHandler());
+    if (ierr && pic->refdefault) {
+      PetscCall(PetscInfo(pic, "scene '%s' has no exact solution with equation of state '%s': no reference\n", pic->scene.name, pic->eos.name));
+      PetscCall(PetscStrncpy(pic->reference, "none", sizeof(pic->reference)));
+    } else if (ierr) PetscCall((*pic->scene.exact)(pic, tmax, 1, &x, &r, &u, &p, pic->scene.exactctx));
     PetscFunctionReturn(0);
   }
   PetscCallMPI(MPI_Comm_rank(comm, &rank));

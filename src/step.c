@@ -32,15 +32,17 @@ static inline void Copy(PetscReal *g, const PetscReal *s)
   for (PetscInt f = 0; f < PIC_NF; f++) g[f] = s[f];
 }
 
-static inline void Inflow(PIC pic, PetscReal *g, const PetscReal w[3])
+static inline void Inflow(PIC pic, PetscReal *g, PetscInt side)
 {
+  const PetscReal *w = pic->inflow[side];
+
   for (PetscInt f = 0; f < PIC_NF; f++) g[f] = 0;
   g[PIC_F_M]   = w[0] * pic->h;
   g[PIC_F_RHO] = w[0];
   g[PIC_F_U] = g[PIC_F_U1] = g[PIC_F_FL] = g[PIC_F_FR] = w[1];
   g[PIC_F_P]   = w[2];
-  g[PIC_F_E]   = w[2] / ((pic->gamma - 1.0) * w[0]);
-  g[PIC_F_C]   = PetscSqrtReal(pic->gamma * w[2] / w[0]);
+  g[PIC_F_E]   = pic->inflowe[side]; /* by the EOS, at set-up */
+  g[PIC_F_C]   = pic->inflowc[side];
 }
 
 /* Ghost cells beyond the ends of the domain (periodic ends are filled by the DMDA). */
@@ -61,7 +63,7 @@ static void FillBoundaries(PIC pic, PetscReal *st)
       Copy(g, s);
       break;
     case PIC_BC_INFLOW:
-      Inflow(pic, g, pic->inflow[side]);
+      Inflow(pic, g, side);
       break;
     case PIC_BC_PERIODIC:
       break;
@@ -108,9 +110,9 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   const PetscReal *acc;
   PetscReal       *sg, *st;
   const PetscInt   xm = pic->xm, gxs = pic->gxs, xs = pic->xs;
-  const PetscReal  g = pic->gamma, gm1 = pic->gamma - 1.0, hinv = 1.0 / pic->h;
+  const PetscReal  gm1 = pic->gamma - 1.0, gpinf = pic->gamma * pic->eos.pinf, hinv = 1.0 / pic->h;
   const PetscReal  nu = pic->nu, mu = pic->mu;
-  const PetscBool  indiv = (PetscBool)(pic->scheme == PIC_SCHEME_INDIVIDUAL);
+  const PetscBool  indiv = pic->scheme.ops.individual, stiff = pic->eos.stiffened;
   PetscReal        dt = PETSC_MAX_REAL;
   PetscInt         nempty = 0;
 
@@ -130,13 +132,13 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
       const PetscReal spread = PetscMax(0.5 * (a[PIC_A_MU2] - a[PIC_A_MU] * u), 0.0);
       const PetscReal e      = (a[PIC_A_ME] + spread) / M;
       const PetscReal rho    = M * hinv;
-      const PetscReal p      = indiv ? gm1 * a[PIC_A_MP] / M : gm1 * rho * e;
       s[PIC_F_M]   = M;
       s[PIC_F_RHO] = rho;
       s[PIC_F_U]   = u;
       s[PIC_F_E]   = e;
-      s[PIC_F_P]   = p;
-      s[PIC_F_C]   = PetscSqrtReal(g * p / rho);
+      /* (21): the mass average of the particle pressures; for a stiffened gas from the sum of
+         m rho_k e_k, otherwise the deposit holds the sum of m p_k itself (particles.c) */
+      s[PIC_F_P] = indiv ? (stiff ? gm1 * a[PIC_A_MP] / M - gpinf : a[PIC_A_MP] / M) : 0.0;
     } else {
       for (PetscInt f = 0; f < PIC_NF; f++) s[f] = 0;
       nempty++;
@@ -145,10 +147,31 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
     s[PIC_F_U1] = s[PIC_F_U];
   }
   PetscCall(VecRestoreArrayRead(pic->acc, &acc));
+  /* the equation of state over the owned cells, once: classic p(rho_i, e_i); the sound speed
+     c(rho_i, p_i) for both */
+  if (!indiv) PetscCall(PICEOSPressureStrided(pic, xm, PIC_NF, sg + PIC_F_RHO, sg + PIC_F_E, sg + PIC_F_P));
+  PetscCall(PICEOSSoundSpeedStrided(pic, xm, PIC_NF, sg + PIC_F_RHO, sg + PIC_F_P, sg + PIC_F_C));
   PetscCall(VecRestoreArray(pic->state, &sg));
 
   PetscCall(StateToLocal(pic, &st));
-  /* (13)-(15) with D the velocity jump across the cell */
+  if (!pic->visc.standard) {
+    /* a registered viscosity: D, rho and c of the owned cells into arrays, one call */
+    PetscReal *D = pic->cellscratch, *w = D + xm, *sp = w + xm;
+    for (PetscInt i = xs; i < xs + xm; i++) {
+      const PetscReal M = ST(i, PIC_F_M);
+      D[i - xs]         = FaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - FaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
+    }
+    PetscCall(PICViscosityStrided(pic, xm, PIC_NF, &ST(xs, PIC_F_RHO), &ST(xs, PIC_F_C), 1, D, w, sp));
+    for (PetscInt i = xs; i < xs + xm; i++) {
+      const PetscReal Di = D[i - xs], c = ST(i, PIC_F_C);
+      ST(i, PIC_F_W)     = w[i - xs];
+      if (ST(i, PIC_F_M) > 0) {
+        const PetscReal visc = Di < -1e-10 * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? sp[i - xs] : 0.0;
+        const PetscReal spd  = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
+        if (spd > 0) dt = PetscMin(dt, pic->cfl * pic->h / spd);
+      }
+    }
+  } else /* (13)-(15) with D the velocity jump across the cell */
   for (PetscInt i = xs; i < xs + xm; i++) {
     const PetscReal M = ST(i, PIC_F_M);
     const PetscReal D = FaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - FaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
@@ -289,7 +312,7 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
     PetscCall(VecRestoreArrayRead(pic->emin, &emin));
   }
   PetscCall(VecRestoreArray(pic->lstate, &st));
-  if (pic->interp == PIC_INTERP_QUADRATIC) {
+  if (pic->interp.kind != PIC_KERNEL_LINEAR) {
     /* the faces xs-3/2 and xs+xm+1/2 are the outer faces of the ghost cells: exchange the
        cells' face velocities */
     PetscCall(VecGetArray(pic->state, &sg));

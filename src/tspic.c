@@ -23,8 +23,7 @@ static PetscErrorCode TSStep_PIC(TS ts)
   /* TSAdapt matches the final time from the second step on; the first step is ours to clip */
   if (ts->exact_final_time == TS_EXACTFINALTIME_MATCHSTEP && ts->ptime + h > ts->max_time) h = ts->max_time - ts->ptime;
   for (PetscInt reject = 0;; reject++) {
-    if (pic->scheme == PIC_SCHEME_LAGRANGE) PetscCall(PICLagrangeStep(pic, h, &ok, &bad));
-    else PetscCall(PICEulerStage(pic, h, &ok, &bad));
+    PetscCall((*pic->scheme.ops.trystep)(pic, h, &ok, &bad));
     if (ok) break;
     ts->reject++;
     pic->nretry++;
@@ -38,18 +37,10 @@ static PetscErrorCode TSStep_PIC(TS ts)
     h *= 0.5;
   }
   ts->time_step = h;
-  if (pic->scheme == PIC_SCHEME_LAGRANGE) {
-    pic->particlesteps += pic->xm; /* zone-steps: the throughput of the Lagrangian scheme */
-    goto adapt;
-  }
-  PetscCall(PICParticleStage(pic, h));
-  /* the deposit was done inside the particle pass; sum the ghost deposits, then the state */
-  PetscCall(PetscLogStagePush(PIC_StageDeposit));
-  PetscCall(PICParticlesReduce(pic));
-  PetscCall(PetscLogStagePop());
-  PetscCall(PICStateFromAccumulators(pic));
+  if (pic->scheme.ops.finish) PetscCall((*pic->scheme.ops.finish)(pic, h));
+  else pic->particlesteps += pic->xm; /* zone-steps: the throughput of the Lagrangian scheme */
+  if (pic->scheme.ops.tocells) pic->cellsstale = PETSC_TRUE;
 
-adapt:
   /* no TSAdapt candidates: TSADAPTCFL then takes the scheme's CFL coefficient as 1 */
   PetscCall(TSSetCFLTimeLocal(ts, pic->dtcfl));
   PetscCall(TSAdaptChoose(ts->adapt, ts, h, NULL, &next_h, &accept));
@@ -68,7 +59,7 @@ static PetscErrorCode TSView_PIC(TS ts, PetscViewer viewer)
   PetscFunctionBegin;
   PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &iascii));
   PetscCall(TSGetApplicationContext(ts, &pic));
-  if (iascii && pic) PetscCall(PetscViewerASCIIPrintf(viewer, "  PIC step: scheme %s, %s interpolation, CFL %g, retries so far %" PetscInt_FMT "\n", PICSchemeTypes[pic->scheme], PICInterpTypes[pic->interp], (double)pic->cfl, pic->nretry));
+  if (iascii && pic) PetscCall(PetscViewerASCIIPrintf(viewer, "  PIC step: scheme %s, %s interpolation, CFL %g, retries so far %" PetscInt_FMT "\n", pic->scheme.name, pic->interp.name, (double)pic->cfl, pic->nretry));
   PetscFunctionReturn(0);
 }
 

@@ -5,16 +5,13 @@
 
 static PetscErrorCode BlastwaveInitial(PIC pic, PetscInt n, const PetscReal x[], PetscReal rho[], PetscReal u[], PetscReal e[], void *ctx)
 {
-  PetscReal g;
-
   PetscFunctionBegin;
-  PetscCall(PICGetGamma(pic, &g));
   for (PetscInt k = 0; k < n; k++) {
-    const PetscReal p = x[k] <= 0.1 ? 1000.0 : (x[k] >= 0.9 ? 100.0 : 0.01);
-    rho[k]            = 1.0;
-    u[k]              = 0.0;
-    e[k]              = p / ((g - 1.0) * rho[k]);
+    rho[k] = 1.0;
+    u[k]   = 0.0;
+    e[k]   = x[k] <= 0.1 ? 1000.0 : (x[k] >= 0.9 ? 100.0 : 0.01); /* the pressure, turned into e below */
   }
+  PetscCall(PICEOSComputeEnergy(pic, n, rho, e, e));
   PetscFunctionReturn(0);
 }
 

@@ -33,24 +33,24 @@ static const PetscReal NohRho0 = 1.0, NohU0 = -1.0, NohP0 = 1e-6;
 
 static PetscErrorCode NohInitial(PIC pic, PetscInt n, const PetscReal x[], PetscReal rho[], PetscReal u[], PetscReal e[], void *ctx)
 {
-  PetscReal g;
-
   PetscFunctionBegin;
-  PetscCall(PICGetGamma(pic, &g));
   for (PetscInt k = 0; k < n; k++) {
     rho[k] = NohRho0;
     u[k]   = NohU0;
-    e[k]   = NohP0 / ((g - 1.0) * NohRho0);
+    e[k]   = NohP0; /* the pressure, turned into e below */
   }
+  PetscCall(PICEOSComputeEnergy(pic, n, rho, e, e));
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode NohExact(PIC pic, PetscReal t, PetscInt n, const PetscReal x[], PetscReal rho[], PetscReal u[], PetscReal p[], void *ctx)
 {
-  PetscReal g, xmin, U = -NohU0, c2, b, D, rho1, p1;
+  PetscReal g, xmin, U = -NohU0, c2, b, D, rho1, p1, pinf;
+  PetscBool stiff;
 
   PetscFunctionBegin;
-  PetscCall(PICGetGamma(pic, &g));
+  PetscCall(PICEOSGetStiffenedGas(pic, &stiff, &g, &pinf));
+  PetscCheck(stiff && pinf == 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_SUP, "scene 'noh': the exact solution is the ideal gas's; use -pic_eos ideal, or -pic_reference none");
   PetscCall(PICGetDomain(pic, &xmin, NULL));
   c2   = g * NohP0 / NohRho0;
   b    = 0.5 * (3.0 - g) * U;

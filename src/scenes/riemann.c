@@ -20,7 +20,7 @@
    x0 is resolved, and checked against the domain, at set-up time: the domain may be changed by
    -pic_domain or PICSetDomain() after the scene is chosen.
 */
-#include "../picimpl.h"
+#include "shocktube.h"
 
 typedef struct {
   PICPrimitive L, R;
@@ -47,29 +47,28 @@ static PetscErrorCode RiemannGetX0(PIC pic, RiemannCtx *rc, PetscReal *x0)
 static PetscErrorCode RiemannInitial(PIC pic, PetscInt n, const PetscReal x[], PetscReal rho[], PetscReal u[], PetscReal e[], void *ctx)
 {
   RiemannCtx *rc = (RiemannCtx *)ctx;
-  PetscReal   g, x0 = 0;
+  PetscReal   x0 = 0;
 
   PetscFunctionBegin;
-  PetscCall(PICGetGamma(pic, &g));
   PetscCall(RiemannGetX0(pic, rc, &x0));
   for (PetscInt k = 0; k < n; k++) {
     const PICPrimitive *w = x[k] < x0 ? &rc->L : &rc->R;
     rho[k]                = w->rho;
     u[k]                  = w->rho > 0 ? w->u : 0.0;
-    e[k]                  = w->rho > 0 ? w->p / ((g - 1.0) * w->rho) : 0.0;
+    e[k]                  = w->rho > 0 ? w->p : 0.0; /* the pressure, turned into e below */
   }
+  PetscCall(PICEOSComputeEnergy(pic, n, rho, e, e));
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode RiemannExact(PIC pic, PetscReal t, PetscInt n, const PetscReal x[], PetscReal rho[], PetscReal u[], PetscReal p[], void *ctx)
 {
   RiemannCtx *rc = (RiemannCtx *)ctx;
-  PetscReal   g, x0 = 0;
+  PetscReal   x0 = 0;
 
   PetscFunctionBegin;
-  PetscCall(PICGetGamma(pic, &g));
   PetscCall(RiemannGetX0(pic, rc, &x0));
-  PetscCall(PICRiemannSample(g, rc->L, rc->R, x0, t, n, x, rho, u, p));
+  PetscCall(PICSceneRiemannSample(pic, rc->L, rc->R, x0, t, n, x, rho, u, p));
   PetscFunctionReturn(0);
 }
 

@@ -44,6 +44,7 @@ PetscErrorCode PICSceneRegisterAll(void)
   PetscCall(PetscFunctionListAdd(&PICSceneList, "noh", PICSceneCreate_Noh));
   PetscCall(PetscFunctionListAdd(&PICSceneList, "sedov", PICSceneCreate_Sedov));
   PetscCall(PetscFunctionListAdd(&PICSceneList, "shuosher", PICSceneCreate_ShuOsher));
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "water", PICSceneCreate_Water));
   PetscFunctionReturn(0);
 }
 

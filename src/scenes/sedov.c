@@ -139,10 +139,12 @@ static PetscErrorCode SedovInitial(PIC pic, PetscInt n, const PetscReal x[], Pet
 static PetscErrorCode SedovExact(PIC pic, PetscReal t, PetscInt n, const PetscReal x[], PetscReal rho[], PetscReal u[], PetscReal p[], void *ctx)
 {
   SedovCtx *sc = (SedovCtx *)ctx;
-  PetscReal gamma, xmin, eb = 0, R, Rdot;
+  PetscReal gamma, xmin, eb = 0, R, Rdot, pinf;
+  PetscBool stiff;
 
   PetscFunctionBegin;
-  PetscCall(PICGetGamma(pic, &gamma));
+  PetscCall(PICEOSGetStiffenedGas(pic, &stiff, &gamma, &pinf));
+  PetscCheck(stiff && pinf == 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_SUP, "scene 'sedov': the similarity solution is the ideal gas's; use -pic_eos ideal, or -pic_reference none");
   PetscCall(PICGetDomain(pic, &xmin, NULL));
   PetscCall(SedovBackground(pic, sc, &eb));
   PetscCall(SedovTabulate(pic, sc));

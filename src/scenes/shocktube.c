@@ -1,31 +1,56 @@
 /* Shared by the shock-tube scenes: a Riemann problem (left and right states, discontinuity at
-   x0) with its exact solution from PICRiemannSample(). */
+   x0) with its exact solution from PICRiemannSample(); the states are given as pressures and
+   turned into energies by the object's equation of state. */
 #include "shocktube.h"
 
 static PetscErrorCode ShockTubeInitial(PIC pic, PetscInt n, const PetscReal x[], PetscReal rho[], PetscReal u[], PetscReal e[], void *ctx)
 {
   PICShockTube *st = (PICShockTube *)ctx;
-  PetscReal     g;
 
   PetscFunctionBegin;
-  PetscCall(PICGetGamma(pic, &g));
   for (PetscInt k = 0; k < n; k++) {
     const PICPrimitive *w = x[k] < st->x0 ? &st->L : &st->R;
     rho[k]                = w->rho;
     u[k]                  = w->rho > 0 ? w->u : 0.0;
-    e[k]                  = w->rho > 0 ? w->p / ((g - 1.0) * w->rho) : 0.0;
+    e[k]                  = w->rho > 0 ? w->p : 0.0; /* the pressure, turned into e below */
   }
+  PetscCall(PICEOSComputeEnergy(pic, n, rho, e, e));
+  PetscFunctionReturn(0);
+}
+
+/* The exact Riemann solution with the object's EOS: an ideal gas as it is; a stiffened gas
+   p = (gamma - 1) rho e - gamma p_inf is an ideal gas in p + p_inf (the Euler equations in
+   rho, rho u and E - p_inf with the pressure p + p_inf are the ideal ones), so its solution is
+   the ideal one of the shifted states, shifted back. No other EOS. */
+PetscErrorCode PICSceneRiemannSample(PIC pic, PICPrimitive L, PICPrimitive R, PetscReal x0, PetscReal t, PetscInt n, const PetscReal x[], PetscReal rho[], PetscReal u[], PetscReal p[])
+{
+  PetscBool   stiff;
+  PetscReal   g, pinf;
+  const char *eos, *scene;
+
+  PetscFunctionBegin;
+  PetscCall(PICEOSGetStiffenedGas(pic, &stiff, &g, &pinf));
+  PetscCall(PICGetEOSType(pic, &eos));
+  PetscCall(PICGetScene(pic, &scene));
+  PetscCheck(stiff, PetscObjectComm((PetscObject)pic), PETSC_ERR_SUP, "scene '%s': the exact Riemann solution is known for the ideal and the stiffened gas only, not for the equation of state '%s'; use -pic_reference none or a reference file (e.g. a fine -pic_scheme lagrange run)", scene, eos);
+  if (pinf == 0) {
+    PetscCall(PICRiemannSample(g, L, R, x0, t, n, x, rho, u, p));
+    PetscFunctionReturn(0);
+  }
+  PetscCheck(L.rho > 0 && R.rho > 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_SUP, "scene '%s': a stiffened gas (p_inf %g > 0) next to vacuum has no exact solution here; use -pic_reference none", scene, (double)pinf);
+  L.p += pinf;
+  R.p += pinf;
+  PetscCall(PICRiemannSample(g, L, R, x0, t, n, x, rho, u, p));
+  for (PetscInt k = 0; k < n; k++) p[k] -= pinf;
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode ShockTubeExact(PIC pic, PetscReal t, PetscInt n, const PetscReal x[], PetscReal rho[], PetscReal u[], PetscReal p[], void *ctx)
 {
   PICShockTube *st = (PICShockTube *)ctx;
-  PetscReal     g;
 
   PetscFunctionBegin;
-  PetscCall(PICGetGamma(pic, &g));
-  PetscCall(PICRiemannSample(g, st->L, st->R, st->x0, t, n, x, rho, u, p));
+  PetscCall(PICSceneRiemannSample(pic, st->L, st->R, st->x0, t, n, x, rho, u, p));
   PetscFunctionReturn(0);
 }
 

@@ -8,4 +8,5 @@ typedef struct {
 } PICShockTube;
 
 PETSC_INTERN PetscErrorCode PICSceneSetShockTube(PIC, PICPrimitive, PICPrimitive, PetscReal);
+PETSC_INTERN PetscErrorCode PICSceneRiemannSample(PIC, PICPrimitive, PICPrimitive, PetscReal, PetscReal, PetscInt, const PetscReal[], PetscReal[], PetscReal[], PetscReal[]);
 #endif

@@ -17,17 +17,14 @@ static const PetscReal ShuOsherX0 = -4.0, ShuOsherL[3] = {3.857143, 2.629369, 10
 
 static PetscErrorCode ShuOsherInitial(PIC pic, PetscInt n, const PetscReal x[], PetscReal rho[], PetscReal u[], PetscReal e[], void *ctx)
 {
-  PetscReal g;
-
   PetscFunctionBegin;
-  PetscCall(PICGetGamma(pic, &g));
   for (PetscInt k = 0; k < n; k++) {
     const PetscBool left = (PetscBool)(x[k] < ShuOsherX0);
-    const PetscReal p    = left ? ShuOsherL[2] : 1.0;
     rho[k]               = left ? ShuOsherL[0] : 1.0 + 0.2 * PetscSinReal(5.0 * x[k]);
     u[k]                 = left ? ShuOsherL[1] : 0.0;
-    e[k]                 = p / ((g - 1.0) * rho[k]);
+    e[k]                 = left ? ShuOsherL[2] : 1.0; /* the pressure, turned into e below */
   }
+  PetscCall(PICEOSComputeEnergy(pic, n, rho, e, e));
   PetscFunctionReturn(0);
 }
 
