@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(picgas VERSION 0.1.0 LANGUAGES C)
+project(picgas VERSION 0.2.0 LANGUAGES C)
 
 # Release by default: the hot loops are the product.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -71,17 +71,39 @@ target_link_libraries(picgas_cli PRIVATE picgas)
 add_executable(picgas-triad bench/triad.c)
 target_compile_options(picgas-triad PRIVATE -O3)
 
-install(TARGETS picgas picgas_cli EXPORT picgasTargets
+# ---- install: library, header, program, CMake package (picgas::picgas), pkg-config file ----
+# the installed program finds the installed library
+set_target_properties(picgas_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS picgas EXPORT picgasTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS picgas_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES include/picgas.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(PICGAS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/picgas)
+install(EXPORT picgasTargets NAMESPACE picgas:: DESTINATION ${PICGAS_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/picgasConfig.cmake.in ${CMAKE_BINARY_DIR}/picgasConfig.cmake INSTALL_DESTINATION ${PICGAS_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/picgasConfigVersion.cmake VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/picgasConfig.cmake ${CMAKE_BINARY_DIR}/picgasConfigVersion.cmake DESTINATION ${PICGAS_CMAKE_DIR})
+# picgas.pc: the paths are resolved at install time, so that cmake --install --prefix works
+install(CODE "
+  set(PROJECT_VERSION ${PROJECT_VERSION})
+  set(CMAKE_INSTALL_PREFIX \"\${CMAKE_INSTALL_PREFIX}\")
+  set(PICGAS_PC_LIBDIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}\")
+  set(PICGAS_PC_INCLUDEDIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_INCLUDEDIR}\")
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/picgas.pc.in \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/pkgconfig/picgas.pc\" @ONLY)
+  message(STATUS \"Installing: \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/pkgconfig/picgas.pc\")
+")
 
 include(CTest)
 if(BUILD_TESTING)
   # a host program that registers its own scene through the public API
   add_executable(picgas-test-scene tests/c/external_scene.c)
   target_link_libraries(picgas-test-scene PRIVATE picgas)
+  # a host program that registers an EOS, interpolation kernels, a viscosity and a scheme
+  add_executable(picgas-test-plugins tests/c/plugins.c)
+  target_link_libraries(picgas-test-plugins PRIVATE picgas)
   # Debian's petsc4py and h5py live in the system interpreter, not in whatever python3 is first on PATH.
   set(PICGAS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with petsc4py, h5py, numpy and pytest")
   file(GLOB PICGAS_TEST_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)

@@ -169,9 +169,11 @@ PETSC_EXTERN PetscErrorCode PICMonitorCancel(PIC);
 PETSC_EXTERN PetscErrorCode PICMonitorTotals(PIC, PetscInt, PetscReal, void *);
 PETSC_EXTERN PetscErrorCode PICMonitorExtrema(PIC, PetscInt, PetscReal, void *);
 
-/* Schemes (-pic_scheme): classic, individual, lagrange. A scheme's create routine fills the
-   scheme's operations of the private header src/picimpl.h (as a TS type fills tsimpl.h). */
+/* Schemes (-pic_scheme): classic, individual, lagrange. A scheme's create routine either makes
+   it the particle method (PICSchemeSetParticleMethod()) or fills the scheme's operations of the
+   private header src/picimpl.h (as a TS type fills tsimpl.h). */
 PETSC_EXTERN PetscErrorCode PICSchemeRegister(const char[], PetscErrorCode (*)(PIC));
+PETSC_EXTERN PetscErrorCode PICSchemeSetParticleMethod(PIC, PetscBool);
 
 /* Equations of state (-pic_eos): ideal, stiffened. Routines work on arrays of n states (one
    call per pass over the cells, never per particle):

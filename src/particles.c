@@ -709,11 +709,27 @@ PetscErrorCode PICParticleSchemeFinish(PIC pic, PetscReal tau)
   PetscFunctionReturn(0);
 }
 
-/* Makes the scheme a particle method (the built-in classic and individual): Eulerian stage
-   (step.c), particle stage (this file); individual: particles carry their density */
+/*@
+   PICSchemeSetParticleMethod - makes the scheme the particle-in-cell method (what the built-in
+   classic and individual schemes are): the Eulerian stage (6)-(10) on the grid, then one fused
+   pass over the particles (17), (18), (25), the move and the deposit (19)-(22); called by a
+   scheme's create routine
+
+   Logically Collective
+
+   Input Parameters:
++  pic - the object
+-  individual - PETSC_TRUE: particles carry their own density (25) and the cell pressure is the
+                mass average of the particle pressures (21); PETSC_FALSE: p_i = p(rho_i, e_i)
+
+   Level: advanced
+
+.seealso: PICSchemeRegister(), PICSetSchemeType()
+@*/
 PetscErrorCode PICSchemeSetParticleMethod(PIC pic, PetscBool individual)
 {
   PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
   pic->scheme.ops.particles  = PETSC_TRUE;
   pic->scheme.ops.individual = individual;
   pic->scheme.ops.setup      = PICParticleSchemeSetUp;

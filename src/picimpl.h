@@ -236,7 +236,6 @@ PETSC_INTERN PetscErrorCode    PICFunctionListFindOrError(PIC, PetscFunctionList
 PETSC_INTERN PetscErrorCode PICSchemeCreate_Classic(PIC);
 PETSC_INTERN PetscErrorCode PICSchemeCreate_Individual(PIC);
 PETSC_INTERN PetscErrorCode PICSchemeCreate_Lagrange(PIC);
-PETSC_INTERN PetscErrorCode PICSchemeSetParticleMethod(PIC, PetscBool);
 /* equations of state (src/eos/) */
 PETSC_INTERN PetscErrorCode PICEOSCreate_Ideal(PIC);
 PETSC_INTERN PetscErrorCode PICEOSCreate_Stiffened(PIC);

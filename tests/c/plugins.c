@@ -1,0 +1,209 @@
+/*
+   Plug-ins registered from outside the library, through the public API only, each a second
+   implementation of something built in, so that the tests can check that the plug-in path (the
+   array routines called once per pass) gives the built-in's numbers; and one that differs, so
+   that the checks are not vacuous. Used by tests/test_plugins.py.
+
+     picgas-test-plugins [-pic_... options]
+
+   Registered:
+     -pic_eos stiffened_arrays      the stiffened gas as three array routines (a general EOS to
+                                    the library), p_inf from -pic_eos_arrays_pinf
+     -pic_interp linear_arrays      linear interpolation as a whole-pass kernel
+     -pic_interp cell_average       the cell's mean face velocity (U_{i-1/2} + U_{i+1/2})/2 for
+                                    every particle of cell i (a different kernel)
+     -pic_visc_type standard_arrays the standard viscosity (13)-(15) as an array routine
+     -pic_scheme harlow             the particle method without particle densities, i.e. classic
+*/
+#include <picgas.h>
+
+/* ---------------- equation of state: p = (gamma - 1) rho e - gamma pinf on arrays ---------- */
+typedef struct {
+  PetscReal pinf;
+} StiffCtx;
+
+static PetscErrorCode StiffPressure(PIC pic, PetscInt n, const PetscReal rho[], const PetscReal e[], PetscReal p[], void *ctx)
+{
+  StiffCtx *sc = (StiffCtx *)ctx;
+  PetscReal g;
+
+  PetscFunctionBegin;
+  PetscCall(PICGetGamma(pic, &g));
+  for (PetscInt i = 0; i < n; i++) {
+    PetscCheck(rho[i] > 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "the library called the EOS with rho = %g", (double)rho[i]);
+    p[i] = (g - 1.0) * rho[i] * e[i] - g * sc->pinf;
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode StiffSoundSpeed(PIC pic, PetscInt n, const PetscReal rho[], const PetscReal p[], PetscReal c[], void *ctx)
+{
+  StiffCtx *sc = (StiffCtx *)ctx;
+  PetscReal g;
+
+  PetscFunctionBegin;
+  PetscCall(PICGetGamma(pic, &g));
+  for (PetscInt i = 0; i < n; i++) c[i] = PetscSqrtReal(PetscMax(g * (p[i] + sc->pinf) / rho[i], 0.0));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode StiffEnergy(PIC pic, PetscInt n, const PetscReal rho[], const PetscReal p[], PetscReal e[], void *ctx)
+{
+  StiffCtx *sc = (StiffCtx *)ctx;
+  PetscReal g;
+
+  PetscFunctionBegin;
+  PetscCall(PICGetGamma(pic, &g));
+  for (PetscInt i = 0; i < n; i++) e[i] = (p[i] + g * sc->pinf) / ((g - 1.0) * rho[i]);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode StiffOptions(PIC pic, PetscOptionItems *PetscOptionsObject, void *ctx)
+{
+  StiffCtx *sc = (StiffCtx *)ctx;
+
+  PetscFunctionBegin;
+  PetscOptionsHeadBegin(PetscOptionsObject, "Stiffened gas on arrays (test plug-in)");
+  PetscCall(PetscOptionsReal("-pic_eos_arrays_pinf", "p_inf", "", sc->pinf, &sc->pinf, NULL));
+  PetscOptionsHeadEnd();
+  PetscCheck(sc->pinf >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-pic_eos_arrays_pinf %g is out of range: need >= 0", (double)sc->pinf);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode StiffDestroy(void *ctx)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree(ctx));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode StiffCreate(PIC pic)
+{
+  StiffCtx *sc;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&sc));
+  PetscCall(PICEOSSetFunctions(pic, StiffPressure, StiffSoundSpeed, StiffEnergy, sc));
+  PetscCall(PICEOSSetSetFromOptions(pic, StiffOptions));
+  PetscCall(PICEOSSetDestroy(pic, StiffDestroy));
+  PetscFunctionReturn(0);
+}
+
+/* ---------------- interpolation kernels ---------------------------------------------------- */
+/* the face velocities of the particle's cell c: U[c - first - 1] (left), U[c - first] (right) */
+static PetscErrorCode CellOf(PIC pic, PetscReal x, PetscReal *s, PetscInt *c)
+{
+  PetscReal xmin, xmax, h;
+  PetscInt  N;
+
+  PetscFunctionBegin;
+  PetscCall(PICGetDomain(pic, &xmin, &xmax));
+  PetscCall(PICGetCellWidth(pic, &h));
+  PetscCall(PICGetCells(pic, &N));
+  *s = (x - xmin) * (1.0 / h);
+  *c = (PetscInt)*s;
+  *c = *c < 0 ? 0 : (*c >= N ? N - 1 : *c);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode LinearArrays(PIC pic, PetscInt n, const PetscReal x[], PetscReal v[], void *ctx)
+{
+  const PetscReal *U;
+  PetscInt         first, nf;
+
+  PetscFunctionBegin;
+  PetscCall(PICGetFaceVelocities(pic, &first, &nf, &U));
+  for (PetscInt k = 0; k < n; k++) {
+    PetscReal s;
+    PetscInt  c, j;
+    PetscCall(CellOf(pic, x[k], &s, &c));
+    j = c - first; /* right face of cell c */
+    PetscCheck(j >= 1 && j < nf, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle at %g: face %" PetscInt_FMT " outside the %" PetscInt_FMT " local faces", (double)x[k], j, nf);
+    v[k] = U[j - 1] + (U[j] - U[j - 1]) * (s - c);
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode CellAverage(PIC pic, PetscInt n, const PetscReal x[], PetscReal v[], void *ctx)
+{
+  const PetscReal *U;
+  PetscInt         first;
+
+  PetscFunctionBegin;
+  PetscCall(PICGetFaceVelocities(pic, &first, NULL, &U));
+  for (PetscInt k = 0; k < n; k++) {
+    PetscReal s;
+    PetscInt  c;
+    PetscCall(CellOf(pic, x[k], &s, &c));
+    v[k] = 0.5 * (U[c - first - 1] + U[c - first]);
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode LinearArraysCreate(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscCall(PICInterpolationSetKernel(pic, LinearArrays, NULL));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode CellAverageCreate(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscCall(PICInterpolationSetKernel(pic, CellAverage, NULL));
+  PetscFunctionReturn(0);
+}
+
+/* ---------------- viscosity ---------------------------------------------------------------- */
+static PetscErrorCode StandardArrays(PIC pic, PetscInt n, const PetscReal rho[], const PetscReal c[], const PetscReal D[], PetscReal w[], PetscReal s[], void *ctx)
+{
+  PetscReal nu, mu;
+
+  PetscFunctionBegin;
+  PetscCall(PICGetViscosity(pic, &nu, &mu));
+  for (PetscInt i = 0; i < n; i++) {
+    const PetscReal q = PetscAbsReal(D[i]) - D[i];
+    w[i]              = 0.5 * nu * rho[i] * c[i] * q + 0.5 * mu * rho[i] * PetscAbsReal(D[i]) * q;
+    s[i]              = 2.0 * (nu * c[i] + mu * PetscAbsReal(D[i]));
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode StandardArraysCreate(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscCall(PICViscositySetFunction(pic, StandardArrays, NULL));
+  PetscFunctionReturn(0);
+}
+
+/* ---------------- scheme ------------------------------------------------------------------- */
+static PetscErrorCode HarlowCreate(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscCall(PICSchemeSetParticleMethod(pic, PETSC_FALSE));
+  PetscFunctionReturn(0);
+}
+
+int main(int argc, char **argv)
+{
+  PIC       pic;
+  PetscBool help;
+
+  PetscCall(PetscInitialize(&argc, &argv, NULL, "picgas test: plug-ins registered by the host program\n"));
+  PetscCall(PICEOSRegister("stiffened_arrays", StiffCreate));
+  PetscCall(PICInterpolationRegister("linear_arrays", LinearArraysCreate));
+  PetscCall(PICInterpolationRegister("cell_average", CellAverageCreate));
+  PetscCall(PICViscosityRegister("standard_arrays", StandardArraysCreate));
+  PetscCall(PICSchemeRegister("harlow", HarlowCreate));
+  PetscCall(PICCreate(PETSC_COMM_WORLD, &pic));
+  PetscCall(PICSetFromOptions(pic));
+  PetscCall(PICSetUp(pic));
+  PetscCall(PetscOptionsHasHelp(NULL, &help));
+  if (!help) {
+    PetscCall(PICSolve(pic));
+    PetscCall(PICPrintSummary(pic, NULL));
+  }
+  PetscCall(PICDestroy(&pic));
+  PetscCall(PetscFinalize());
+  return 0;
+}
