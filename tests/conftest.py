@@ -392,3 +392,42 @@ def relmax(a, b):
     scale = np.max(np.abs(b))
     d = np.max(np.abs(a - b))
     return float(d / scale) if scale > 0 else float(d)
+
+
+# ---------------------------------------------------------------------------------------------
+# The installed library (issue 5): a fresh "cmake --install" of the build tree
+# ---------------------------------------------------------------------------------------------
+
+CMAKE = os.environ.get("PICGAS_CMAKE") or shutil.which("cmake") or "cmake"
+
+
+def cmake_install(prefix):
+    """Installs the build tree into prefix (cmake --install BUILD --prefix prefix); returns prefix."""
+    p = subprocess.run([CMAKE, "--install", str(BUILD_DIR), "--prefix", str(prefix)], stdout=subprocess.PIPE,
+                       stderr=subprocess.STDOUT, text=True, timeout=120)
+    assert p.returncode == 0, "cmake --install failed:\n" + p.stdout
+    return Path(prefix)
+
+
+@pytest.fixture(scope="module")
+def install_prefix(tmp_path_factory):
+    """A fresh install prefix holding this build (library, header, CMake package, picgas.pc)."""
+    return cmake_install(tmp_path_factory.mktemp("prefix"))
+
+
+def petsc_load_grid(h5file, names=("x", "rho", "u", "e", "p")):
+    """The /grid datasets of a picgas output read with petsc4py (Viewer HDF5 + Vec.load, the
+    dataset named by the Vec's full path), as numpy arrays."""
+    from petsc4py import PETSc
+    out = {}
+    viewer = PETSc.Viewer().createHDF5(str(h5file), "r", comm=PETSc.COMM_SELF)
+    try:
+        for k in names:
+            v = PETSc.Vec().create(comm=PETSc.COMM_SELF)
+            v.setName("/grid/" + k)
+            v.load(viewer)
+            out[k] = v.getArray().copy()
+            v.destroy()
+    finally:
+        viewer.destroy()
+    return out

@@ -39,6 +39,12 @@ CASES = [
     ("options-file-missing", ["-options_file", "no-such-file.opts"], 1, ["-options_file", "no-such-file.opts"]),
     ("ts-type-euler", ["-pic_ts_type", "euler"], 1, ["-pic_ts_type"]),
     ("scene-unknown-on-2-ranks", ["-pic_scene", "foo"], 2, ["-pic_scene", "blastwave, sod, vacuum"]),
+    ("eos-unknown", ["-pic_eos", "vdw"], 1, ["'vdw'", "-pic_eos", "ideal, stiffened"]),
+    ("visc-type-unknown", ["-pic_visc_type", "foo"], 1, ["'foo'", "-pic_visc_type", "standard, none"]),
+    ("pinf-negative", ["-pic_eos", "stiffened", "-pic_eos_pinf", -1], 1, ["-pic_eos_pinf", ">= 0"]),
+    ("pinf-not-a-number", ["-pic_eos", "stiffened", "-pic_eos_pinf", "abc"], 1, ["-pic_eos_pinf", "'abc'"]),
+    ("stiffened-vacuum-exact", ["-pic_scene", "vacuum", "-pic_eos", "stiffened", "-pic_eos_pinf", 1, "-pic_reference", "exact"], 1,
+     ["vacuum", "-pic_reference none"]),
 ]
 
 

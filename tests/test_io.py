@@ -3,7 +3,7 @@ options.
 
 Documented layout (README "Output (HDF5)"): datasets /grid/{x,rho,u,e,p} of length cells and
 /particles/{x,m,u,e} (+ /particles/rho with the individual scheme only) of the particle count;
-root attributes scene, scheme, interp, bc_left, bc_right (strings), time, gamma, wall_time,
+root attributes scene, scheme, interp, eos, viscosity, bc_left, bc_right (strings), time, gamma, pinf, wall_time,
 mass_initial, mass_final, energy_initial, energy_final, mass_in, energy_in (reals), steps, cells,
 ppc, ranks (integers).
 """
@@ -17,12 +17,12 @@ from conftest import load, run, run_and_load
 
 GRID = {"x", "rho", "u", "e", "p"}
 PARTICLES = {"x", "m", "u", "e"}
-STRING_ATTRS = {"scene", "scheme", "interp", "bc_left", "bc_right", "status"}
+STRING_ATTRS = {"scene", "scheme", "interp", "eos", "viscosity", "bc_left", "bc_right", "status"}
 # written when the run has a reference (-pic_reference; by default the exact solution where the
 # scene has one, as sod has)
 REFERENCE_ATTRS = {"reference", "l1_rho", "l1_u", "l1_p", "l1_e"}
-REAL_ATTRS = {"time", "gamma", "wall_time", "mass_initial", "mass_final", "energy_initial", "energy_final",
-              "mass_in", "energy_in"}
+REAL_ATTRS = {"time", "gamma", "pinf", "wall_time", "mass_initial", "mass_final", "energy_initial", "energy_final",
+              "mass_in", "energy_in"}  # pinf: with a stiffened-gas EOS (the default ideal gas has pinf 0)
 INT_ATTRS = {"steps", "cells", "ppc", "ranks"}
 
 CELLS, PPC = 60, 10
@@ -104,6 +104,7 @@ def test_attribute_values_match_the_run(written):
     assert a["steps"] == summary["steps"]
     assert a["time"] == summary["time"] == {"sod": 0.2, "blastwave": 0.038}[opts["-pic_scene"]]
     assert a["gamma"] == float(opts.get("-pic_gamma", 1.4))
+    assert a["eos"] == "ideal" and a["pinf"] == 0.0 and a["viscosity"] == "standard"
     assert a["wall_time"] >= 0
     # closed domains (walls at both ends): nothing enters or leaves, exactly
     assert a["bc_left"] == a["bc_right"] == "wall"

@@ -1,0 +1,107 @@
+"""Plug-ins of every family registered by a host program through the public API
+(tests/c/plugins.c, built as build/bin/picgas-test-plugins). Each plug-in is a second
+implementation of a built-in, written as the array routine a host would write (called once per
+pass, never per particle), so the plug-in path must reproduce the built-in's numbers:
+
+  stiffened_arrays  the stiffened gas as three array routines: a general EOS to the library
+  linear_arrays     linear interpolation as a whole-pass kernel (PICInterpolationSetKernel())
+  standard_arrays   the standard viscosity (13)-(15) on arrays
+  harlow            a scheme made with PICSchemeSetParticleMethod(pic, PETSC_FALSE)
+
+and cell_average, a different kernel, shows that a registered kernel really moves the particles.
+"""
+import re
+
+import numpy as np
+import pytest
+
+from conftest import BUILD_DIR, run, run_and_load
+
+HOST = BUILD_DIR / "bin" / "picgas-test-plugins"
+SMALL = ["-pic_da_grid_x", 100, "-pic_ppc", 20]
+FIELDS = ("rho", "u", "e", "p")
+
+
+def maxrel(a, b):
+    return max(float(np.max(np.abs(a.grid[k] - b.grid[k])) / np.max(np.abs(b.grid[k]))) for k in FIELDS)
+
+
+def pair(tmp_path, plugin_args, builtin_args, ranks=1):
+    s1, o1 = run_and_load(SMALL + plugin_args, tmp_path, name="plugin.h5", ranks=ranks, binary=HOST)
+    s2, o2 = run_and_load(SMALL + builtin_args, tmp_path, name="builtin.h5", ranks=ranks)
+    return s1, o1, s2, o2
+
+
+@pytest.mark.parametrize("case", [
+    ("linear-kernel", ["-pic_scene", "sod", "-pic_interp", "linear_arrays"], ["-pic_scene", "sod"]),
+    ("linear-kernel-periodic-2-ranks", ["-pic_scene", "riemann", "-pic_bc_left", "periodic", "-pic_bc_right", "periodic",
+                                        "-pic_interp", "linear_arrays", "-pic_reference", "none"],
+     ["-pic_scene", "riemann", "-pic_bc_left", "periodic", "-pic_bc_right", "periodic", "-pic_reference", "none"]),
+    ("viscosity", ["-pic_scene", "blastwave", "-pic_visc_type", "standard_arrays"], ["-pic_scene", "blastwave"]),
+    ("scheme", ["-pic_scene", "toro1", "-pic_scheme", "harlow"], ["-pic_scene", "toro1", "-pic_scheme", "classic"]),
+    ("eos-classic", ["-pic_scene", "water", "-pic_scheme", "classic", "-pic_eos", "stiffened_arrays", "-pic_eos_arrays_pinf", 0.6],
+     ["-pic_scene", "water", "-pic_scheme", "classic"]),
+], ids=lambda c: c[0])
+def test_plugin_reproduces_the_builtin_bit_for_bit(tmp_path, case):
+    """The plug-in does the built-in's arithmetic in the same order, so every field and the step
+    count are identical to the last bit."""
+    _, plugin, builtin = case
+    ranks = 2 if "2-ranks" in case[0] else 1
+    s1, o1, s2, o2 = pair(tmp_path, plugin, builtin, ranks)
+    assert s1["steps"] == s2["steps"]
+    for k in FIELDS:
+        assert np.array_equal(o1.grid[k], o2.grid[k]), k
+    assert np.array_equal(np.sort(o1.particles["x"]), np.sort(o2.particles["x"]))
+
+
+@pytest.mark.parametrize("scene,ranks", [("water", 1), ("toro1", 1), ("toro1", 2)])
+def test_general_eos_in_the_individual_scheme(tmp_path, scene, ranks):
+    """A registered EOS with the individual scheme: the particle pressures come from one call of
+    the EOS over all particles and sum m_k p_k is deposited in a second pass (for the built-in
+    stiffened gas the fused pass deposits sum m_k rho_k e_k instead). Same cell pressures up to
+    the rounding of the two sums, through inflow, outflow and rank boundaries (toro1); mass
+    exact, energy to round-off."""
+    pinf = ["-pic_eos_arrays_pinf", 0.6] if scene == "water" else []
+    s1, o1, s2, o2 = pair(tmp_path, ["-pic_scene", scene, "-pic_eos", "stiffened_arrays"] + pinf, ["-pic_scene", scene], ranks)
+    assert s1["steps"] == s2["steps"]
+    assert maxrel(o1, o2) < 1e-10, maxrel(o1, o2)
+    assert maxrel(o1, o2) > 0  # the second pass really ran: the sums round differently
+    assert abs(s1["mass_rel_change"]) < 1e-15 and abs(s1["energy_rel_change"]) < 1e-13
+    assert o1.attrs["eos"] == "stiffened_arrays" and "pinf" not in o1.attrs
+
+
+def test_a_different_kernel_moves_the_particles_differently(tmp_path):
+    """cell_average gives every particle of a cell the same velocity: the density differs from
+    the linear kernel's by far more than round-off, and is worse against the exact solution;
+    the plug-in still conserves mass exactly and energy to round-off."""
+    s1, o1 = run_and_load(SMALL + ["-pic_scene", "sod", "-pic_interp", "cell_average"], tmp_path, name="c.h5", binary=HOST)
+    s2, o2 = run_and_load(SMALL + ["-pic_scene", "sod"], tmp_path, name="l.h5")
+    assert np.mean(np.abs(o1.grid["rho"] - o2.grid["rho"])) > 5e-3
+    assert s1["l1_rho"] > 1.2 * s2["l1_rho"]
+    assert s1["mass_rel_change"] == 0.0 and abs(s1["energy_rel_change"]) < 1e-13
+    assert s1["interp"] == "cell_average"
+
+
+def test_exact_reference_needs_a_stiffened_gas(tmp_path):
+    """With a registered EOS the shock tube's exact Riemann solution does not hold: by default
+    there is then no reference (no l1_* in the summary), and asking for it fails up front with
+    a message that names the EOS and the way out."""
+    s, _ = run_and_load(SMALL + ["-pic_scene", "sod", "-pic_eos", "stiffened_arrays"], tmp_path, binary=HOST)
+    assert "l1_rho" not in s
+    res = run(SMALL + ["-pic_scene", "sod", "-pic_eos", "stiffened_arrays", "-pic_reference", "exact"], cwd=tmp_path,
+              check=False, binary=HOST)
+    assert res.returncode != 0 and "steps=" not in res.stdout
+    assert "stiffened_arrays" in res.stderr and "-pic_reference none" in res.stderr
+
+
+def test_help_and_errors_list_the_plugins(tmp_path):
+    res = run(["-help", "-pic_eos", "stiffened_arrays"], cwd=tmp_path, check=False, binary=HOST)
+    assert res.returncode == 0
+    for opt, names in (("-pic_scheme", "classic individual lagrange harlow"), ("-pic_interp", "linear quadratic linear_arrays cell_average"),
+                       ("-pic_eos", "ideal stiffened stiffened_arrays"), ("-pic_visc_type", "standard none standard_arrays")):
+        line = [ln for ln in res.stdout.splitlines() if re.match(r"\s*%s <" % opt, ln)]
+        assert line and "(one of) %s (" % names in line[0], (opt, line)
+    assert "-pic_eos_arrays_pinf" in res.stdout  # the plug-in's own option
+    bad = run(SMALL + ["-pic_interp", "cubic"], cwd=tmp_path, check=False, binary=HOST)
+    assert bad.returncode != 0
+    assert "unknown interpolation 'cubic' for -pic_interp: choose one of linear, quadratic, linear_arrays, cell_average" in bad.stderr
