@@ -774,19 +774,13 @@ PetscErrorCode PICStep(PIC pic)
   PetscCall(TSGetStepNumber(pic->ts, &step));
   PetscCall(TSGetMaxTime(pic->ts, &tmax));
   PetscCall(TSGetMaxSteps(pic->ts, &maxsteps));
-  PetscCheck(t < tmax, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_WRONGSTATE, "PICStep(): the object is at its final time %g already (step %" PetscInt_FMT "); raise it with PICSetFinalTime() or -pic_ts_max_time", (double)tmax, step);
+  PetscCheck(t < tmax, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_WRONGSTATE, "PICStep(): the object is at its final time %g already (step %" PetscInt_FMT "); set a later one with -pic_ts_max_time or TSSetMaxTime() on PICGetTS()", (double)tmax, step);
   PetscCheck(step < maxsteps, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_WRONGSTATE, "PICStep(): the object has taken its %" PetscInt_FMT " steps (-pic_ts_max_steps) already", maxsteps);
   PetscCall(PetscTime(&t0));
   PetscCall(PetscStrncpy(pic->status, "complete", sizeof(pic->status)));
   PetscCall(PetscLogStagePush(PIC_StageSolve));
   if (!step) PetscCall(TSMonitor(pic->ts, 0, t, pic->state));
-  {
-    /* TSSolve() clips the first step to the final time; TSStep() leaves it to the step */
-    PetscReal dt;
-    PetscCall(TSGetTimeStep(pic->ts, &dt));
-    if (t + dt > tmax) PetscCall(TSSetTimeStep(pic->ts, tmax - t));
-  }
-  PetscCall(TSStep(pic->ts));
+  PetscCall(TSStep(pic->ts)); /* TSStep_PIC() shortens the step to land on the final time */
   PetscCall(TSGetTime(pic->ts, &t));
   PetscCall(TSGetStepNumber(pic->ts, &step));
   PetscCall(TSMonitor(pic->ts, step, t, pic->state));

@@ -270,12 +270,18 @@ static PetscErrorCode EOSGeneral(PIC pic, PICEOSFn fn, PetscInt n, PetscInt stri
 {
   PetscReal *ga, *gb, *go;
   PetscInt   m = 0;
+  /* before set-up the arrays are the scenes' (one per particle): scratch of their own, freed
+     here; in the steps they are cell arrays, kept */
+  const PetscBool temp = (PetscBool)!pic->setupcalled;
 
   PetscFunctionBegin;
-  PetscCall(PICGrowCellBuffers(pic, n));
-  ga = pic->cbuf;
-  gb = ga + pic->ncbuf;
-  go = gb + pic->ncbuf;
+  if (temp) PetscCall(PetscMalloc3(n, &ga, n, &gb, n, &go));
+  else {
+    PetscCall(PICGrowCellBuffers(pic, n));
+    ga = pic->cbuf;
+    gb = ga + pic->ncbuf;
+    go = gb + pic->ncbuf;
+  }
   for (PetscInt i = 0; i < n; i++)
     if (a[i * stride] > 0) {
       ga[m]   = a[i * stride];
@@ -284,6 +290,7 @@ static PetscErrorCode EOSGeneral(PIC pic, PICEOSFn fn, PetscInt n, PetscInt stri
   if (m) PetscCall((*fn)(pic, m, ga, gb, go, pic->eos.ctx));
   m = 0;
   for (PetscInt i = 0; i < n; i++) out[i * stride] = a[i * stride] > 0 ? go[m++] : 0.0;
+  if (temp) PetscCall(PetscFree3(ga, gb, go));
   PetscFunctionReturn(0);
 }
 
