@@ -48,7 +48,8 @@ PETSC_EXTERN const char *const PICSchemeTypes[];
    by number (PICSetInterpolation()); see PICSetInterpolationType() and PICInterpolationRegister()
 
 $  PIC_INTERP_LINEAR    - between the two faces of the particle's cell
-$  PIC_INTERP_QUADRATIC - through the three faces nearest to the particle
+$  PIC_INTERP_QUADRATIC - in each cell the parabola through its two faces whose centre value is
+$                         the mean of the two three-nearest-face parabolas there (continuous)
 E*/
 typedef enum {
   PIC_INTERP_LINEAR,
@@ -67,6 +68,17 @@ typedef enum {
   PIC_MOVE_NEW
 } PICMoveVelocity;
 PETSC_EXTERN const char *const PICMoveVelocities[];
+/*E
+   PICDensityUpdate - the factor that advances a particle's density in the individual scheme
+$  PIC_DENSITY_EXP    - exp(-tau div u), the paper's (25)
+$  PIC_DENSITY_VOLUME - 1/(1 + tau div u), the ratio of the cell's volume before the step to after
+$                       it (the discrete continuity equation): no O(tau) lag behind shocks
+E*/
+typedef enum {
+  PIC_DENSITY_EXP,
+  PIC_DENSITY_VOLUME
+} PICDensityUpdate;
+PETSC_EXTERN const char *const PICDensityUpdates[];
 
 /*E
    PICBCType - boundary condition at one end of the domain
@@ -115,6 +127,7 @@ PETSC_EXTERN PetscErrorCode PICGetViscosityType(PIC, const char *[]);
 PETSC_EXTERN PetscErrorCode PICGetParticlesPerCell(PIC, PetscInt *);
 PETSC_EXTERN PetscErrorCode PICGetCFL(PIC, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICGetFinalTime(PIC, PetscReal *);
+PETSC_EXTERN PetscErrorCode PICSetDensityUpdate(PIC, PICDensityUpdate);
 PETSC_EXTERN PetscErrorCode PICSetParticlesPerCell(PIC, PetscInt);
 PETSC_EXTERN PetscErrorCode PICSetCFL(PIC, PetscReal);
 PETSC_EXTERN PetscErrorCode PICSetViscosity(PIC, PetscReal, PetscReal);

@@ -12,6 +12,7 @@ const char *const PICSchemeTypes[]    = {"classic", "individual", "lagrange", "P
 const char *const PICBCTypes[]        = {"wall", "outflow", "inflow", "periodic", "PICBCType", "PIC_BC_", NULL};
 const char *const PICInterpTypes[]    = {"linear", "quadratic", "PICInterpType", "PIC_INTERP_", NULL};
 const char *const PICMoveVelocities[] = {"average", "new", "PICMoveVelocity", "PIC_MOVE_", NULL};
+const char *const PICDensityUpdates[] = {"exp", "volume", "PICDensityUpdate", "PIC_DENSITY_", NULL};
 
 /*@C
    PICFinalizePackage - frees the registries; called by PetscFinalize()
@@ -148,6 +149,7 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   p->move          = PIC_MOVE_AVERAGE;
   p->ppc           = 100;
   p->cfl           = 0.5;
+  p->density       = PIC_DENSITY_EXP;
   p->lastmonitored = -1;
   PetscCall(PICSetSchemeType(p, "individual"));
   PetscCall(PICSetInterpolationType(p, "linear"));
@@ -380,6 +382,7 @@ PetscErrorCode PICSetScene(PIC pic, const char name[])
 .  -pic_eos <ideal>        - ideal or stiffened (PICEOSRegister()); -pic_eos_pinf for stiffened
 .  -pic_visc_type <standard> - standard or none (PICViscosityRegister())
 .  -pic_move_velocity <average> - average or new
+.  -pic_density_update <exp> - the individual scheme's density factor: exp (the paper's (25)) or volume
 .  -pic_ppc <100>          - particles per cell
 .  -pic_da_grid_x <N>      - cells
 .  -pic_cfl <0.5>          - Courant factor alpha in (11), 0 < alpha < 1
@@ -418,6 +421,9 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   v = pic->move;
   PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_move_velocity", "Face velocity that moves particles: (10) time average or new level", "PICSetFromOptions", PICMoveVelocities, &v));
   pic->move = (PICMoveVelocity)v;
+  v = pic->density;
+  PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_density_update", "Individual scheme's particle density factor: exp(-tau div u) of (25) or volume 1/(1 + tau div u)", "PICSetDensityUpdate", PICDensityUpdates, &v));
+  pic->density = (PICDensityUpdate)v;
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc", "particles per cell, at least 1", "PICSetParticlesPerCell", &pic->ppc));
   PetscCheck(pic->ppc >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc %" PetscInt_FMT " is out of range: particles per cell must be at least 1", pic->ppc);
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_da_grid_x", "number of cells, at least 2 and at least the number of ranks", "PICSetCells", &pic->cells));
@@ -465,7 +471,12 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   for (PetscInt side = 0; side < 2; side++)
     PetscCheck(pic->bc[side] != PIC_BC_INFLOW || pic->inflow[side][0] > 0, comm, PETSC_ERR_ARG_WRONGSTATE, "%s inflow needs a state: give %s rho,u,p with rho > 0", side ? "-pic_bc_right" : "-pic_bc_left", side ? "-pic_inflow_right" : "-pic_inflow_left");
   if (pic->scene.setfromoptions) PetscCall((*pic->scene.setfromoptions)(pic, PetscOptionsObject, pic->scene.setfromoptionsctx));
-  PetscCall(PetscOptionsString("-pic_output", "HDF5 file written at the end of the run", "PICSetOutputFile", pic->output, pic->output, sizeof(pic->output), NULL));
+  PetscCall(PetscOptionsString("-pic_output", "HDF5 file written at the end of the run (none: no output)", "PICSetOutputFile", pic->output, pic->output, sizeof(pic->output), NULL));
+  {
+    PetscBool none;
+    PetscCall(PetscStrcasecmp(pic->output, "none", &none));
+    if (none) pic->output[0] = 0; /* as -pic_reference none: the word, not a file named "none" */
+  }
   if (!pic->reference[0]) {
     PetscCall(PetscStrncpy(pic->reference, pic->scene.exact ? "exact" : "none", sizeof(pic->reference)));
     pic->refdefault = PETSC_TRUE;
@@ -818,6 +829,7 @@ PetscErrorCode PICView(PIC pic, PetscViewer viewer)
   if (pic->scheme.ops.view) PetscCall((*pic->scheme.ops.view)(pic, viewer));
   else if (pic->scheme.ops.particles) {
     PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation%s, particles moved with the %s face velocity\n", pic->scheme.name, pic->interp.name, pic->interp.kind == PIC_KERNEL_ARRAY ? " (a registered whole-pass kernel)" : "", PICMoveVelocities[pic->move]));
+    if (pic->scheme.ops.individual) PetscCall(PetscViewerASCIIPrintf(viewer, "particle densities advanced by %s\n", pic->density == PIC_DENSITY_EXP ? "exp(-tau div u) (25)" : "1/(1 + tau div u), the cell's volume ratio"));
     PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl));
   } else PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %" PetscInt_FMT " cells, CFL %g\n", pic->scheme.name, pic->cells, (double)pic->cfl));
   PetscCall(PetscViewerASCIIPrintf(viewer, "viscosity %s, linear %g quadratic %g\n", pic->visc.name, (double)pic->nu, (double)pic->mu));
@@ -904,6 +916,16 @@ PetscErrorCode PICComputeTotals(PIC pic, PetscReal *mass, PetscReal *energy)
 {
   PetscFunctionBegin;
   PetscCall((*pic->scheme.ops.totals)(pic, mass, energy));
+  PetscFunctionReturn(0);
+}
+
+/*@ PICSetDensityUpdate - the individual scheme's particle density factor: PIC_DENSITY_EXP, exp(-tau div u) of (25), or PIC_DENSITY_VOLUME, 1/(1 + tau div u) (-pic_density_update). Not Collective. Level: intermediate @*/
+PetscErrorCode PICSetDensityUpdate(PIC pic, PICDensityUpdate d)
+{
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  PetscCheck(d == PIC_DENSITY_EXP || d == PIC_DENSITY_VOLUME, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "density update %d is out of range: PIC_DENSITY_EXP or PIC_DENSITY_VOLUME", (int)d);
+  pic->density = d;
   PetscFunctionReturn(0);
 }
 

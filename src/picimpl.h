@@ -140,6 +140,7 @@ struct _p_PIC {
   PICInterp       interp;
   PICVisc         visc;
   PICMoveVelocity move;
+  PICDensityUpdate density; /* the individual scheme's density factor */
   PetscInt        ppc, cells;
   PetscReal       cfl, nu, mu, gamma;
   PetscReal       xmin, xmax, tfinal;

@@ -37,8 +37,7 @@ static PetscErrorCode TSStep_PIC(TS ts)
     h *= 0.5;
   }
   ts->time_step = h;
-  if (pic->scheme.ops.finish) PetscCall((*pic->scheme.ops.finish)(pic, h));
-  else pic->particlesteps += pic->xm; /* zone-steps: the throughput of the Lagrangian scheme */
+  if (pic->scheme.ops.finish) PetscCall((*pic->scheme.ops.finish)(pic, h)); /* a scheme without one (lagrange) counts its zone-steps itself */
   if (pic->scheme.ops.tocells) pic->cellsstale = PETSC_TRUE;
 
   /* no TSAdapt candidates: TSADAPTCFL then takes the scheme's CFL coefficient as 1 */

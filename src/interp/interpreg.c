@@ -53,7 +53,7 @@ PetscErrorCode PICInterpolationRegisterAll(void)
 
    Input Parameters:
 +  pic - the object
--  name - "linear" (the two faces of the particle's cell), "quadratic" (the three nearest
+-  name - "linear" (the two faces of the particle's cell), "quadratic" (a continuous parabola from the four nearest
           faces) or a name registered with PICInterpolationRegister()
 
    Options Database Key:

@@ -1,8 +1,9 @@
 /*
-   quadratic - the face velocity at a particle interpolated by the parabola through the three
-   faces nearest to it (c-3/2, c-1/2, c+1/2 in the left half of cell c, c-1/2, c+1/2, c+3/2 in
-   the right half; the paper's second variant, slightly more accurate). Inlined into the fused
-   particle pass (particles.c, ParticleKernel() with quad = PETSC_TRUE); the faces one cell
+   quadratic - the paper's second variant, quadratic interpolation of the face velocities: in
+   each cell c the parabola through its two faces whose value at the centre is the mean of the
+   two three-face parabolas (c-3/2, c-1/2, c+1/2 and c-1/2, c+1/2, c+3/2) there, so that it is
+   continuous (see particles.c for why not the literal three nearest faces). Inlined into the
+   fused particle pass (particles.c, ParticleKernel() with quad = PETSC_TRUE); the faces one cell
    beyond the owned ones come through a ghost exchange in PICEulerStage().
 */
 #include "../picimpl.h"
