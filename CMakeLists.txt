@@ -21,6 +21,15 @@ include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
+# one file per implementation in the plug-in directories: a new scene, scheme, equation of
+# state, interpolation kernel or viscosity is a file there plus its line in the family's
+# ...RegisterAll(), found here without editing this list
+file(GLOB PICGAS_PLUGIN_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/scenes/*.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/schemes/*.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/eos/*.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/interp/*.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/viscosity/*.c)
 add_library(picgas
   src/pic.c
   src/step.c
@@ -30,31 +39,8 @@ add_library(picgas
   src/riemann.c
   src/reference.c
   src/lagrange.c
-  src/scenes/scenereg.c
-  src/scenes/blastwave.c
-  src/scenes/shocktube.c
-  src/scenes/sod.c
-  src/scenes/vacuum.c
-  src/scenes/riemann.c
-  src/scenes/toro.c
-  src/scenes/leblanc.c
-  src/scenes/noh.c
-  src/scenes/sedov.c
-  src/scenes/shuosher.c
-  src/scenes/water.c
   src/monitor.c
-  src/schemes/schemereg.c
-  src/schemes/classic.c
-  src/schemes/individual.c
-  src/eos/eosreg.c
-  src/eos/ideal.c
-  src/eos/stiffened.c
-  src/interp/interpreg.c
-  src/interp/linear.c
-  src/interp/quadratic.c
-  src/viscosity/viscreg.c
-  src/viscosity/standard.c
-  src/viscosity/none.c)
+  ${PICGAS_PLUGIN_SOURCES})
 add_library(picgas::picgas ALIAS picgas)
 target_include_directories(picgas
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

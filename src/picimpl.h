@@ -233,25 +233,14 @@ PETSC_INTERN PetscErrorCode    PICViscosityRegisterAll(void);
 /* finds name in list, or fails naming the option and listing the registered names */
 PETSC_INTERN PetscErrorCode    PICFunctionListFindOrError(PIC, PetscFunctionList, const char[], const char[], const char[], void (**)(void));
 
-/* schemes (src/schemes/, lagrange.c) */
-PETSC_INTERN PetscErrorCode PICSchemeCreate_Classic(PIC);
-PETSC_INTERN PetscErrorCode PICSchemeCreate_Individual(PIC);
-PETSC_INTERN PetscErrorCode PICSchemeCreate_Lagrange(PIC);
 /* equations of state (src/eos/) */
-PETSC_INTERN PetscErrorCode PICEOSCreate_Ideal(PIC);
-PETSC_INTERN PetscErrorCode PICEOSCreate_Stiffened(PIC);
 PETSC_INTERN PetscErrorCode PICEOSReset(PIC);
 PETSC_INTERN PetscErrorCode PICEOSPressureStrided(PIC, PetscInt, PetscInt, const PetscReal *, const PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode PICEOSSoundSpeedStrided(PIC, PetscInt, PetscInt, const PetscReal *, const PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode PICEOSEnergyStrided(PIC, PetscInt, PetscInt, const PetscReal *, const PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode PICGrowCellBuffers(PIC, PetscInt);
 #define PIC_NCBUF 6
-/* interpolation kernels (src/interp/) */
-PETSC_INTERN PetscErrorCode PICInterpolationCreate_Linear(PIC);
-PETSC_INTERN PetscErrorCode PICInterpolationCreate_Quadratic(PIC);
 /* viscosity (src/viscosity/) */
-PETSC_INTERN PetscErrorCode PICViscosityCreate_Standard(PIC);
-PETSC_INTERN PetscErrorCode PICViscosityCreate_None(PIC);
 PETSC_INTERN PetscErrorCode PICViscosityStrided(PIC, PetscInt, PetscInt, const PetscReal *, const PetscReal *, PetscInt, const PetscReal *, PetscReal *, PetscReal *);
 /* monitors (monitor.c) */
 PETSC_INTERN PetscErrorCode PICMonitorSetFromOptions(PIC);

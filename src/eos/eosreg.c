@@ -40,6 +40,10 @@ PetscErrorCode PICEOSRegister(const char name[], PetscErrorCode (*create)(PIC))
   PetscFunctionReturn(0);
 }
 
+/* the built-ins: one file each (adding one is a file, its prototype here and its line below) */
+PETSC_INTERN PetscErrorCode PICEOSCreate_Ideal(PIC);
+PETSC_INTERN PetscErrorCode PICEOSCreate_Stiffened(PIC);
+
 PetscErrorCode PICEOSRegisterAll(void)
 {
   PetscFunctionBegin;

@@ -35,6 +35,10 @@ PetscErrorCode PICInterpolationRegister(const char name[], PetscErrorCode (*crea
   PetscFunctionReturn(0);
 }
 
+/* the built-ins: one file each (adding one is a file, its prototype here and its line below) */
+PETSC_INTERN PetscErrorCode PICInterpolationCreate_Linear(PIC);
+PETSC_INTERN PetscErrorCode PICInterpolationCreate_Quadratic(PIC);
+
 PetscErrorCode PICInterpolationRegisterAll(void)
 {
   PetscFunctionBegin;

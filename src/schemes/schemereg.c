@@ -32,6 +32,11 @@ PetscErrorCode PICSchemeRegister(const char name[], PetscErrorCode (*create)(PIC
   PetscFunctionReturn(0);
 }
 
+/* the built-ins: one file each (adding one is a file, its prototype here and its line below) */
+PETSC_INTERN PetscErrorCode PICSchemeCreate_Classic(PIC);
+PETSC_INTERN PetscErrorCode PICSchemeCreate_Individual(PIC);
+PETSC_INTERN PetscErrorCode PICSchemeCreate_Lagrange(PIC);
+
 /* Registers the built-in schemes; called once by PICInitializePackage(). */
 PetscErrorCode PICSchemeRegisterAll(void)
 {

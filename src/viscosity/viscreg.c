@@ -30,6 +30,10 @@ PetscErrorCode PICViscosityRegister(const char name[], PetscErrorCode (*create)(
   PetscFunctionReturn(0);
 }
 
+/* the built-ins: one file each (adding one is a file, its prototype here and its line below) */
+PETSC_INTERN PetscErrorCode PICViscosityCreate_Standard(PIC);
+PETSC_INTERN PetscErrorCode PICViscosityCreate_None(PIC);
+
 PetscErrorCode PICViscosityRegisterAll(void)
 {
   PetscFunctionBegin;
