@@ -135,11 +135,11 @@ static PetscErrorCode LoadVec(PetscViewer viewer, Vec v, const char group[], con
 /* the attributes of a checkpoint                                                            */
 
 typedef struct {
-  char      scene[64], scheme[32], interp[32], move[32], bcl[32], bcr[32];
-  PetscInt  version, cells, ppc, ranks, step, reject, retries;
+  char      scene[64], scheme[64], interp[64], move[32], bcl[32], bcr[32], eos[64];
+  PetscInt  version, cells, ppc, ranks, step, reject, retries, particles_scheme, individual;
   long      particles, psteps, floors;
   PetscReal gamma, cfl, nu, mu, xmin, xmax, inflow[2][3];
-  PetscReal time, dt, tmax, mass0, energy0, inm[2][2], ine[2][2], inshift[2], wall, lagxl, lagvl;
+  PetscReal time, dt, tmax, mass0, energy0, inm[2][2], ine[2][2], inshift[2], wall, lagxl, lagvl, pinf;
 } PICCheckpointHeader;
 
 typedef struct {
@@ -181,6 +181,7 @@ static PetscInt RealAttrs(PICCheckpointHeader *h, RealAttr a[])
   RA("wall_time", &h->wall);
   RA("lagrange_xl", &h->lagxl);
   RA("lagrange_vl", &h->lagvl);
+  RA("eos_pinf", &h->pinf);
 #undef RA
   return n;
 }
@@ -200,6 +201,8 @@ static PetscInt IntAttrs(PICCheckpointHeader *h, IntAttr a[])
   a[n].name = "step", a[n++].v = &h->step;
   a[n].name = "ts_reject", a[n++].v = &h->reject;
   a[n].name = "retries", a[n++].v = &h->retries;
+  a[n].name = "particle_scheme", a[n++].v = &h->particles_scheme;
+  a[n].name = "individual_density", a[n++].v = &h->individual;
   return n;
 }
 
@@ -233,6 +236,7 @@ static PetscInt StrAttrs(PICCheckpointHeader *h, StrAttr a[])
   SA("move_velocity", h->move);
   SA("bc_left", h->bcl);
   SA("bc_right", h->bcr);
+  SA("eos", h->eos);
 #undef SA
   return n;
 }
@@ -245,7 +249,7 @@ static PetscLogDouble RunWallTime(PIC pic)
 {
   PetscLogDouble now = 0;
   if (pic->wall0 > 0) (void)PetscTime(&now);
-  return pic->wallprev + (pic->wall0 > 0 ? now - pic->wall0 : 0);
+  return pic->wall + (pic->wall0 > 0 ? now - pic->wall0 : 0);
 }
 
 /*
@@ -272,12 +276,17 @@ PetscErrorCode PICCheckpointWrite(PIC pic, const char file[])
   PetscCall(PetscLogEventBegin(PIC_Checkpoint, pic, 0, 0, 0));
   PetscCall(PetscMemzero(&h, sizeof(h)));
   PetscCall(PetscStrncpy(h.scene, pic->scene.name, sizeof(h.scene)));
-  PetscCall(PetscStrncpy(h.scheme, PICSchemeTypes[pic->scheme], sizeof(h.scheme)));
-  PetscCall(PetscStrncpy(h.interp, PICInterpTypes[pic->interp], sizeof(h.interp)));
+  PetscCall(PetscStrncpy(h.scheme, pic->scheme.name, sizeof(h.scheme)));
+  PetscCall(PetscStrncpy(h.interp, pic->interp.name, sizeof(h.interp)));
   PetscCall(PetscStrncpy(h.move, PICMoveVelocities[pic->move], sizeof(h.move)));
   PetscCall(PetscStrncpy(h.bcl, PICBCTypes[pic->bc[0]], sizeof(h.bcl)));
   PetscCall(PetscStrncpy(h.bcr, PICBCTypes[pic->bc[1]], sizeof(h.bcr)));
-  h.version = PIC_CHECKPOINT_VERSION;
+  PetscCall(PetscStrncpy(h.eos, pic->eos.name, sizeof(h.eos)));
+  PetscCheck(pic->scheme.ops.particles || !strcmp(pic->scheme.name, "lagrange"), comm, PETSC_ERR_SUP, "checkpoints of -pic_scheme %s are not available: only the particle schemes and lagrange write them", pic->scheme.name);
+  h.version          = PIC_CHECKPOINT_VERSION;
+  h.particles_scheme = pic->scheme.ops.particles;
+  h.individual       = pic->scheme.ops.individual;
+  h.pinf             = pic->eos.pinf;
   h.cells   = pic->cells;
   h.ppc     = pic->ppc;
   h.ranks   = size;
@@ -332,7 +341,7 @@ PetscErrorCode PICCheckpointWrite(PIC pic, const char file[])
 
   PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", file));
   PetscCall(PetscViewerHDF5Open(comm, tmp, FILE_MODE_WRITE, &v));
-  if (pic->scheme == PIC_SCHEME_LAGRANGE) {
+  if (!pic->scheme.ops.particles) {
     Vec G;
     PetscCall(PICLagrangeGetZones(pic, &G, &h.lagxl, &h.lagvl));
     PetscCall(WriteVec(v, G, "/checkpoint", "zones", PETSC_FALSE));
@@ -355,7 +364,7 @@ PetscErrorCode PICCheckpointWrite(PIC pic, const char file[])
     PetscCall(WriteVec(v, pic->emin, "/checkpoint", "emin", PETSC_FALSE));
     {
       const char *fields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"}, *names[5] = {"x", "m", "u", "e", "rho"};
-      for (PetscInt q = 0; q < (pic->scheme == PIC_SCHEME_INDIVIDUAL ? 5 : 4); q++) {
+      for (PetscInt q = 0; q < (pic->scheme.ops.individual ? 5 : 4); q++) {
         Vec f;
         PetscCall(DMSwarmCreateGlobalVectorFromField(pic->sw, fields[q], &f));
         PetscCall(WriteVec(v, f, "/particles", names[q], PETSC_TRUE));
@@ -615,14 +624,11 @@ static void CheckRestartFile(const char *file, PICCheckpointHeader *h, char **op
     if (msg[0]) goto close;
   }
   {
-    PetscInt scheme = -1;
-    for (PetscInt s = 0; s < 3; s++)
-      if (!strcmp(h->scheme, PICSchemeTypes[s])) scheme = s;
-    if (scheme < 0 || h->cells < 2 || h->ranks < 1 || h->ranks > h->cells || h->ppc < 1 || h->particles < 0 || h->step < 0 || !(h->time >= 0) || !(h->dt > 0) || !(h->xmin < h->xmax) || !(h->gamma > 1)) {
+    if (h->scheme[0] == 0 || h->cells < 2 || h->ranks < 1 || h->ranks > h->cells || h->ppc < 1 || h->particles < 0 || h->step < 0 || !(h->time >= 0) || !(h->dt > 0) || !(h->xmin < h->xmax) || !(h->gamma > 1)) {
       snprintf(msg, len, "-pic_restart '%s' is damaged: its settings are out of range (scheme '%s', %d cells, %d ranks, ppc %d, step %d, t %g, dt %g)", file, h->scheme, (int)h->cells, (int)h->ranks, (int)h->ppc, (int)h->step, h->time, h->dt);
       goto close;
     }
-    if (scheme == PIC_SCHEME_LAGRANGE) {
+    if (!h->particles_scheme) {
       const long nz = (long)h->cells * PICLagrangeZoneDof();
       H5CheckDataset(f, file, "/checkpoint/zones", nz, NULL, msg, len);
     } else {
@@ -650,7 +656,7 @@ static void CheckRestartFile(const char *file, PICCheckpointHeader *h, char **op
       H5CheckDataset(f, file, "/particles/m", h->particles, &pos1, msg, len);
       H5CheckDataset(f, file, "/particles/u", h->particles, &any, msg, len);
       H5CheckDataset(f, file, "/particles/e", h->particles, &pos0, msg, len);
-      if (scheme == PIC_SCHEME_INDIVIDUAL) H5CheckDataset(f, file, "/particles/rho", h->particles, &pos1, msg, len);
+      if (h->individual) H5CheckDataset(f, file, "/particles/rho", h->particles, &pos1, msg, len);
     }
     if (msg[0]) goto close;
   }
@@ -863,7 +869,7 @@ static PetscErrorCode CheckSameReal(PIC pic, const char opt[], PetscReal ck, Pet
 static PetscErrorCode SortParticles(PIC pic)
 {
   const char *fields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"};
-  PetscInt    n, *perm, nf = pic->scheme == PIC_SCHEME_INDIVIDUAL ? 5 : 4;
+  PetscInt    n, *perm, nf = pic->scheme.ops.individual ? 5 : 4;
   PetscReal  *x, *tmp, *key;
 
   PetscFunctionBegin;
@@ -924,7 +930,7 @@ static PetscErrorCode LoadParticles(PIC pic, PetscViewer viewer, const PICCheckp
   PetscCall(PetscSplitOwnership(comm, &n, &N));
   PetscCall(PICParticlesCreateSwarm(pic));
   PetscCall(DMSwarmSetLocalSizes(pic->sw, n, PetscMax(16, n / 10)));
-  for (PetscInt q = 0; q < (pic->scheme == PIC_SCHEME_INDIVIDUAL ? 5 : 4); q++) {
+  for (PetscInt q = 0; q < (pic->scheme.ops.individual ? 5 : 4); q++) {
     Vec              f;
     const PetscReal *a;
     PetscReal       *b;
@@ -998,9 +1004,11 @@ PetscErrorCode PICRestartLoad(PIC pic)
 
   /* what defines the state must be the checkpoint's */
   PetscCall(CheckSame(pic, "-pic_scene", h.scene, pic->scene.name));
-  PetscCall(CheckSame(pic, "-pic_scheme", h.scheme, PICSchemeTypes[pic->scheme]));
+  PetscCall(CheckSame(pic, "-pic_scheme", h.scheme, pic->scheme.name));
   PetscCall(CheckSame(pic, "-pic_bc_left", h.bcl, PICBCTypes[pic->bc[0]]));
   PetscCall(CheckSame(pic, "-pic_bc_right", h.bcr, PICBCTypes[pic->bc[1]]));
+  PetscCall(CheckSame(pic, "-pic_eos", h.eos, pic->eos.name));
+  PetscCall(CheckSameReal(pic, "the equation of state's p_inf", h.pinf, pic->eos.pinf));
   PetscCheck(h.cells == pic->cells, comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -pic_da_grid_x %" PetscInt_FMT ", this run has -pic_da_grid_x %" PetscInt_FMT ": a restart continues the same run; drop -pic_da_grid_x or give the checkpoint's value", pic->restart, h.cells, pic->cells);
   PetscCheck(h.ppc == pic->ppc, comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -pic_ppc %" PetscInt_FMT ", this run has -pic_ppc %" PetscInt_FMT ": a restart continues the same run; drop -pic_ppc or give the checkpoint's value", pic->restart, h.ppc, pic->ppc);
   PetscCall(CheckSameReal(pic, "-pic_gamma", h.gamma, pic->gamma));
@@ -1009,12 +1017,12 @@ PetscErrorCode PICRestartLoad(PIC pic)
   for (PetscInt s = 0; s < 2; s++)
     for (PetscInt q = 0; q < 3; q++)
       if (pic->bc[s] == PIC_BC_INFLOW) PetscCall(CheckSameReal(pic, s ? "-pic_inflow_right" : "-pic_inflow_left", h.inflow[s][q], pic->inflow[s][q]));
-  if (h.cfl != pic->cfl || h.nu != pic->nu || h.mu != pic->mu || strcmp(h.interp, PICInterpTypes[pic->interp]) || strcmp(h.move, PICMoveVelocities[pic->move]))
+  if (h.cfl != pic->cfl || h.nu != pic->nu || h.mu != pic->mu || strcmp(h.interp, pic->interp.name) || strcmp(h.move, PICMoveVelocities[pic->move]))
     PetscCall(PetscInfo(pic, "restart with other numerical settings than the checkpoint's (cfl, viscosity, interpolation or move velocity): the run continues, but not as the uninterrupted run would\n"));
 
-  if (pic->scheme == PIC_SCHEME_LAGRANGE) {
+  if (!pic->scheme.ops.particles) {
     Vec G;
-    PetscCall(PICLagrangeSetUp(pic));
+    PetscCall((*pic->scheme.ops.setup)(pic)); /* the zones from the scene, then overwritten */
     PetscCall(PICLagrangeGetZones(pic, &G, NULL, NULL));
     PetscCall(LoadVec(v, G, "/checkpoint", "zones"));
     PetscCall(PICLagrangeZonesLoaded(pic, h.lagxl, h.lagvl));
@@ -1045,7 +1053,7 @@ PetscErrorCode PICRestartLoad(PIC pic)
   pic->mass0       = h.mass0;
   pic->energy0     = h.energy0;
   pic->nretry      = h.retries;
-  pic->wallprev    = h.wall;
+  pic->wall        = h.wall; /* PICSolve() adds this run's */
   pic->restartstep = h.step;
   pic->rst.time    = h.time;
   pic->rst.dt      = h.dt;
