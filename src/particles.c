@@ -48,6 +48,14 @@ static PetscErrorCode RestoreFields(PIC pic, PICFields *f)
   PetscFunctionReturn(0);
 }
 
+/* Spare room of the swarm beyond its particles: DMSwarm zeroes all of it on every change of the
+   local size, so it is kept to a few cells' worth of particles (it was a tenth of the particles,
+   zeroed twice per step: about 10 % of the particle pass's memory traffic) */
+static inline PetscInt SwarmBuffer(PIC pic)
+{
+  return PetscMax(64, 4 * pic->ppc);
+}
+
 /* The swarm with the fields the scheme needs (x m u e, and rho for the individual scheme), no
    particles yet: PICParticlesCreate() fills it from the scene, a restart from a checkpoint. */
 PetscErrorCode PICParticlesCreateSwarm(PIC pic)
@@ -94,8 +102,7 @@ PetscErrorCode PICParticlesCreate(PIC pic)
                "scene '%s' gave an invalid initial state at x = %g (rho %g, u %g, e %g): need rho >= 0, e >= 0, finite u", pic->scene.name, (double)x[k], (double)rho[k], (double)u[k], (double)e[k]);
     if (rho[k] > 0) n++;
   }
-  /* room for 10% more particles before the swarm has to grow on migration */
-  PetscCall(DMSwarmSetLocalSizes(pic->sw, n, PetscMax(16, n / 10)));
+  PetscCall(DMSwarmSetLocalSizes(pic->sw, n, SwarmBuffer(pic)));
   PetscCall(GetFields(pic, &f));
   n = 0;
   for (PetscInt k = 0; k < nmax; k++) {
@@ -247,14 +254,28 @@ PetscErrorCode PICParticlesDeposit(PIC pic)
    four loops without branches on them.
 
    In 1D the particles keep their order (the move x -> x + tau U(x) is monotone under the CFL
-   condition), so consecutive particles land in the same cell: the deposit sums a run of them
-   in registers and touches the cell's accumulators once per run, instead of a chain of
-   load-add-store on the same address per particle.
+   condition), and they are kept sorted by cell (PICParticlesSort() when migration has broken
+   the order up), so consecutive particles come from one cell and land in one cell. The pass
+   keeps two runs in registers:
+   - the source run: the coefficients of the cell the particle is in (energy increment,
+     normalisation, new velocity, density factor, face velocities). A particle whose
+     s = (x - xmin)/h lies in [c, c+1) of the current source cell c uses them as they are;
+     only a particle of another cell looks its cell up (the same floor and the same
+     coefficients as a lookup per particle would give, so the arithmetic is unchanged);
+   - the destination run: the deposit sums of consecutive particles that land in one owned
+     interior cell, added to that cell's accumulators once per run instead of a chain of
+     load-add-store on the same address per particle. A particle whose new s lies in the
+     run's cell continues it with no further test (it cannot have left the domain or the
+     rank); any other takes the full path: the ends of the domain, a neighbour rank, a new run.
+   The counts of source and destination run changes are returned (out->nsrc, out->ndst): they
+   tell when the particles need sorting again.
 */
-/* What crosses an open end in the particle pass: particles to remove, their mass and energy */
+/* What crosses an open end in the particle pass: particles to remove, their mass and energy;
+   and how often the pass changed source cell and destination run */
 typedef struct {
   PetscInt  n, overflow;
   PetscReal m[2], e[2];
+  PetscInt  nsrc, ndst;
 } PICLeaving;
 
 static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, PICLeaving *out, const PetscBool quad, const PetscBool indiv, const PetscReal *restrict vext)
@@ -264,80 +285,103 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
   const PICCoef *restrict cf = pic->coef;
   const PetscReal xmin = pic->xmin, xmax = pic->xmax, hinv = 1.0 / pic->h;
   const PetscInt  gxs = pic->gxs, N = pic->cells, lo = pic->xs - gxs, hi = pic->xs + pic->xm - gxs;
-  PetscInt        nleave = 0, cur = -1;
+  /* a destination run may take the short path if its cell is owned and not at an end of the
+     domain: then a particle that lands in it has neither left the domain nor the rank */
+  const PetscInt  flo = PetscMax(lo, 1 - gxs), fhi = PetscMin(hi, N - 1 - gxs);
+  PetscInt        nleave = 0, cur = -1, nsrc = 0, ndst = 0;
   /* the run's sums live in scalars (registers), not in a struct the compiler may keep in memory */
   PetscReal       rM = 0, rC = 0, rMU = 0, rMU2 = 0, rME = 0, rMP = 0, rEm = PETSC_MAX_REAL;
+  /* the destination run's cell as a real (a huge negative value: no short path), and the
+     source cell with its coefficients; the face terms are formed as the lookup would form them */
+  PetscReal       curd = -PETSC_MAX_REAL, cd = -PETSC_MAX_REAL;
+  PetscReal       sde = 0, sa = 0, sb = 0, su1 = 0, srho = 0, sfl = 0, sdf = 0, sq = 0;
 
   for (PetscInt k = 0; k < n; k++) {
-    const PetscReal s  = (x[k] - xmin) * hinv;
-    const PetscInt  c  = PICCellOf(x[k], xmin, hinv, N);
-    const PetscInt  l  = c - gxs;
-    const PetscReal xi = s - c;
-    const PetscReal ek = PetscMax(e[k] + cf[l].de, 0.0) * cf[l].a + cf[l].b;
-    const PetscReal uk = cf[l].u1, mk = m[k];
-    PetscReal       v, xn, rk = 0;
+    const PetscReal xk = x[k], mk = m[k];
+    const PetscReal s  = (xk - xmin) * hinv;
+    PetscReal       xi = s - cd, v, xn, sn, ek, uk, rk = 0;
     PetscInt        ln;
-    if (vext) v = vext[k]; /* a registered whole-pass kernel filled them before the pass */
-    else if (!quad) v = cf[l - 1].face + (cf[l].face - cf[l - 1].face) * xi;
-    else {
+    if (PetscUnlikely(!(xi >= 0 && xi < 1))) {
+      /* another source cell: s - c is exact for s in [c, c+1), so a particle of the current
+         cell gets the xi that the lookup would give */
+      const PetscInt c = PICCellOf(xk, xmin, hinv, N), l = c - gxs;
+      cd   = (PetscReal)c;
+      xi   = s - cd;
+      sde  = cf[l].de;
+      sa   = cf[l].a;
+      sb   = cf[l].b;
+      su1  = cf[l].u1;
+      srho = cf[l].rho;
+      sfl  = cf[l - 1].face;
+      sdf  = cf[l].face - cf[l - 1].face;
       /* In each cell the parabola through its two faces and, at its centre, the mean of the
          two three-face parabolas (c-3/2, c-1/2, c+1/2 and c-1/2, c+1/2, c+3/2) there. The
          literal "three nearest faces" switches parabola at the cell centre and jumps there by
          a third difference of the face velocities, O(jump) at a shock: particles then pile up
          at the centres of shocked cells and the time step collapses on fine grids. This one is
          continuous, interpolates the faces and is exact for quadratics. */
-      const PetscReal fll = cf[l - 2].face, fl = cf[l - 1].face, fr = cf[l].face, frr = cf[l + 1].face;
-      v = fl + (fr - fl) * xi + 0.25 * xi * (1.0 - xi) * (fl + fr - fll - frr);
+      if (quad) sq = cf[l - 1].face + cf[l].face - cf[l - 2].face - cf[l + 1].face;
+      nsrc++;
     }
-    xn = x[k] + tau * v;
+    ek = PetscMax(e[k] + sde, 0.0) * sa + sb;
+    uk = su1;
+    if (vext) v = vext[k]; /* a registered whole-pass kernel filled them before the pass */
+    else if (!quad) v = sfl + sdf * xi;
+    else v = sfl + sdf * xi + 0.25 * xi * (1.0 - xi) * sq;
+    xn   = xk + tau * v;
     u[k] = uk;
     e[k] = ek;
-    if (indiv) rho[k] = rk = rho[k] * cf[l].rho;
-    ln = PICCellOf(xn, xmin, hinv, N) - gxs;
-    if (PetscUnlikely(xn < xmin || xn > xmax)) {
-      const PetscInt side = xn > xmax;
-      switch (pic->bc[side]) {
-      case PIC_BC_WALL:
-        /* the face velocity vanishes at a wall, so this only catches round-off and the
-           quadratic interpolant's overshoot */
-        xn = side ? 2.0 * xmax - xn : 2.0 * xmin - xn;
-        ln = PICCellOf(xn, xmin, hinv, N) - gxs;
-        break;
-      case PIC_BC_PERIODIC:
-        /* stored wrapped; deposited in the ghost cell beyond the end, which the periodic DMDA
-           sums into the cell at the other end */
-        ln = (side ? N : -1) - gxs;
-        xn = side ? xn - (xmax - xmin) : xn + (xmax - xmin);
-        break;
-      default: /* outflow, or an inflow end the gas leaves through: the particle is gone */
-        x[k] = xn;
-        out->m[side] += mk;
-        out->e[side] += mk * (ek + 0.5 * uk * uk);
-        if (out->n < pic->nremovedmax) pic->removed[out->n] = k;
-        else out->overflow = 1;
-        out->n++;
-        continue;
+    if (indiv) rho[k] = rk = rho[k] * srho;
+    sn = (xn - xmin) * hinv - curd;
+    if (PetscUnlikely(!(sn >= 0 && sn < 1))) {
+      ln = PICCellOf(xn, xmin, hinv, N) - gxs;
+      if (PetscUnlikely(xn < xmin || xn > xmax)) {
+        const PetscInt side = xn > xmax;
+        switch (pic->bc[side]) {
+        case PIC_BC_WALL:
+          /* the face velocity vanishes at a wall, so this only catches round-off and the
+             quadratic interpolant's overshoot */
+          xn = side ? 2.0 * xmax - xn : 2.0 * xmin - xn;
+          ln = PICCellOf(xn, xmin, hinv, N) - gxs;
+          break;
+        case PIC_BC_PERIODIC:
+          /* stored wrapped; deposited in the ghost cell beyond the end, which the periodic DMDA
+             sums into the cell at the other end */
+          ln = (side ? N : -1) - gxs;
+          xn = side ? xn - (xmax - xmin) : xn + (xmax - xmin);
+          break;
+        default: /* outflow, or an inflow end the gas leaves through: the particle is gone */
+          x[k] = xn;
+          out->m[side] += mk;
+          out->e[side] += mk * (ek + 0.5 * uk * uk);
+          if (out->n < pic->nremovedmax) pic->removed[out->n] = k;
+          else out->overflow = 1;
+          out->n++;
+          continue;
+        }
+      }
+      if (PetscUnlikely(ln < lo || ln >= hi)) { /* to a neighbour rank */
+        if (nleave < pic->nleaversmax) pic->leavers[nleave] = k;
+        nleave++;
+      }
+      if (ln != cur) {
+        /* a particle may cross at most one face per step (CFL < 1); the ghost layer is one cell */
+        if (PetscUnlikely(ln < 0 || ln >= pic->gxm)) {
+          nleave = -1 - k;
+          break;
+        }
+        if (cur >= 0) {
+          const PICRun r = {rM, rC, rMU, rMU2, rME, rMP, rEm};
+          RunFlush(&r, A, Em, cur);
+        }
+        rM = rC = rMU = rMU2 = rME = rMP = 0;
+        rEm  = PETSC_MAX_REAL;
+        cur  = ln;
+        curd = (ln >= flo && ln < fhi) ? (PetscReal)(ln + gxs) : -PETSC_MAX_REAL;
+        ndst++;
       }
     }
     x[k] = xn;
-    if (PetscUnlikely(ln < lo || ln >= hi)) { /* to a neighbour rank */
-      if (nleave < pic->nleaversmax) pic->leavers[nleave] = k;
-      nleave++;
-    }
-    if (ln != cur) {
-      /* a particle may cross at most one face per step (CFL < 1); the ghost layer is one cell */
-      if (PetscUnlikely(ln < 0 || ln >= pic->gxm)) {
-        nleave = -1 - k;
-        break;
-      }
-      if (cur >= 0) {
-        const PICRun r = {rM, rC, rMU, rMU2, rME, rMP, rEm};
-        RunFlush(&r, A, Em, cur);
-      }
-      rM = rC = rMU = rMU2 = rME = rMP = 0;
-      rEm = PETSC_MAX_REAL;
-      cur = ln;
-    }
     {
       const PetscReal t = rM + mk; /* Fast2Sum: the run's sum is never smaller than one mass */
       rC += (rM - t) + mk;
@@ -353,6 +397,8 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
     const PICRun r = {rM, rC, rMU, rMU2, rME, rMP, rEm};
     RunFlush(&r, A, Em, cur);
   }
+  out->nsrc = nsrc;
+  out->ndst = ndst;
   return nleave;
 }
 
@@ -498,11 +544,12 @@ static PetscErrorCode PICExchange(PIC pic, PICFields *f, PetscInt nleave)
   PetscFunctionReturn(0);
 }
 
-/* Appends the particles received from the neighbours (their deposits were summed already). */
-static PetscErrorCode PICUnpack(PIC pic)
+/* Writes the particles received from the neighbours (their deposits were summed already) into
+   the slots [first, first + their number), made by PICParticlesCompact(). */
+static PetscErrorCode PICUnpack(PIC pic, PetscInt first)
 {
   const PetscInt w = PackWidth(pic);
-  PetscInt       n0, total = 0, *rank;
+  PetscInt       total = 0, *rank;
   PetscInt64    *pid;
   PetscMPIInt    r;
   PICFields      f;
@@ -511,12 +558,10 @@ static PetscErrorCode PICUnpack(PIC pic)
   for (PetscInt q = 0; q < pic->nnbr; q++) total += pic->nrecv[q];
   if (!total) PetscFunctionReturn(0);
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &r));
-  PetscCall(DMSwarmGetLocalSize(pic->sw, &n0));
-  PetscCall(DMSwarmAddNPoints(pic->sw, total));
   PetscCall(GetFields(pic, &f));
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
-  for (PetscInt q = 0, k = n0; q < pic->nnbr; q++) {
+  for (PetscInt q = 0, k = first; q < pic->nnbr; q++) {
     for (PetscInt j = 0; j < pic->nrecv[q]; j++, k++) {
       const PetscReal *b = pic->recvbuf[q] + w * j;
       f.x[k]             = b[0];
@@ -531,6 +576,130 @@ static PetscErrorCode PICUnpack(PIC pic)
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
   PetscCall(RestoreFields(pic, &f));
+  PetscFunctionReturn(0);
+}
+
+/*
+   Removes the particles of two ascending index lists (those that left the domain, those sent to
+   a neighbour) and makes room for nadd more at the end, whose first index is returned in first.
+
+   The holes are filled as DMSwarmRemovePointAtIndex() from the highest index down fills them
+   (each gets the current last particle, so the particles keep the order they had before), but on
+   the raw arrays of every field of the swarm and with one change of the swarm's size.
+   DMSwarmRemovePointAtIndex() zeroes the swarm's whole spare buffer and may reallocate every
+   field on every call.
+*/
+PetscErrorCode PICParticlesCompact(PIC pic, PetscInt na, const PetscInt a[], PetscInt nb, const PetscInt b[], PetscInt nadd, PetscInt *first)
+{
+  PetscInt n, L;
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  L = n;
+  if (na || nb) {
+    PICFields   f;
+    PetscInt64 *pid;
+    PetscInt   *rank;
+    PetscCall(GetFields(pic, &f));
+    PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
+    PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+    for (PetscInt i = na - 1, j = nb - 1; i >= 0 || j >= 0;) {
+      const PetscInt ia = i >= 0 ? a[i] : -1, ib = j >= 0 ? b[j] : -1, idx = ia > ib ? ia : ib;
+      if (ia > ib) i--;
+      else j--;
+      PetscCheck(idx >= 0 && idx < L, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " to remove is not among the %" PetscInt_FMT " left", idx, L);
+      L--;
+      if (idx == L) continue;
+      f.x[idx] = f.x[L];
+      f.m[idx] = f.m[L];
+      f.u[idx] = f.u[L];
+      f.e[idx] = f.e[L];
+      if (f.rho) f.rho[idx] = f.rho[L];
+      pid[idx]  = pid[L];
+      rank[idx] = rank[L];
+    }
+    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
+    PetscCall(RestoreFields(pic, &f));
+  }
+  if (L + nadd != n) PetscCall(DMSwarmSetLocalSizes(pic->sw, L + nadd, SwarmBuffer(pic)));
+  *first = L;
+  PetscFunctionReturn(0);
+}
+
+/*
+   Sorts the local particles by cell, and inside a cell by position where they are not in order
+   already: a counting sort over the cells, then every field of the swarm permuted through one
+   scratch array. The particle pass keeps sorted particles sorted (the 1D move is monotone), but
+   the exchange with the neighbours and the open ends append particles at the end and fill holes
+   from the end; PICParticleStage() calls this when the out-of-order runs it met since the last
+   sort add up to -pic_sort_threshold times the particle count. Not collective.
+*/
+PetscErrorCode PICParticlesSort(PIC pic)
+{
+  const PetscReal hinv = 1.0 / pic->h;
+  const PetscInt  xs = pic->xs, xm = pic->xm;
+  PetscInt        n, *perm, *start, *rank;
+  PetscReal      *tmp, *key, *fld[5];
+  PetscInt64     *pid;
+  PICFields       f;
+  PetscMPIInt     r;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(PIC_Sort, 0, 0, 0, 0));
+  PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &r));
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(PetscMalloc4(n, &perm, n, &tmp, n, &key, xm + 1, &start));
+  PetscCall(PetscArrayzero(start, xm + 1));
+  PetscCall(GetFields(pic, &f));
+  for (PetscInt k = 0; k < n; k++) {
+    const PetscInt c = PICCellOf(f.x[k], pic->xmin, hinv, pic->cells) - xs;
+    PetscCheck(c >= 0 && c < xm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a cell of this rank", k, (double)f.x[k]);
+    start[c + 1]++;
+  }
+  for (PetscInt c = 0; c < xm; c++) start[c + 1] += start[c];
+  /* perm[j] = the particle that goes to place j; a stable counting sort, so each cell's
+     particles keep their relative order */
+  {
+    PetscInt *next = (PetscInt *)key; /* scratch: the next free place of each cell */
+    PetscCheck(sizeof(PetscReal) >= sizeof(PetscInt), PETSC_COMM_SELF, PETSC_ERR_SUP, "PetscReal narrower than PetscInt");
+    for (PetscInt c = 0; c < xm; c++) next[c] = start[c];
+    for (PetscInt k = 0; k < n; k++) perm[next[PICCellOf(f.x[k], pic->xmin, hinv, pic->cells) - xs]++] = k;
+  }
+  /* inside each cell by position, only where needed */
+  for (PetscInt c = 0; c < xm; c++) {
+    PetscBool sorted = PETSC_TRUE;
+    for (PetscInt j = start[c] + 1; j < start[c + 1] && sorted; j++) sorted = (PetscBool)(f.x[perm[j - 1]] <= f.x[perm[j]]);
+    if (sorted) continue;
+    for (PetscInt j = start[c]; j < start[c + 1]; j++) key[j] = f.x[perm[j]];
+    PetscCall(PetscSortRealWithArrayInt(start[c + 1] - start[c], key + start[c], perm + start[c]));
+  }
+  fld[0] = f.x;
+  fld[1] = f.m;
+  fld[2] = f.u;
+  fld[3] = f.e;
+  fld[4] = f.rho;
+  for (PetscInt q = 0; q < 5; q++) {
+    PetscReal *a = fld[q];
+    if (!a) continue;
+    for (PetscInt j = 0; j < n; j++) tmp[j] = a[perm[j]];
+    PetscCall(PetscArraycpy(a, tmp, n));
+  }
+  PetscCall(RestoreFields(pic, &f));
+  PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
+  {
+    PetscInt64 *t = (PetscInt64 *)tmp;
+    PetscCheck(sizeof(PetscReal) == sizeof(PetscInt64), PETSC_COMM_SELF, PETSC_ERR_SUP, "PetscReal is not 8 bytes");
+    for (PetscInt j = 0; j < n; j++) t[j] = pid[perm[j]];
+    PetscCall(PetscArraycpy(pid, t, n));
+  }
+  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
+  PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+  for (PetscInt j = 0; j < n; j++) rank[j] = r;
+  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+  PetscCall(PetscFree4(perm, tmp, key, start));
+  pic->nsort++;
+  PetscCall(PetscLogEventEnd(PIC_Sort, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 
@@ -558,7 +727,7 @@ static PetscErrorCode ExternalVelocities(PIC pic, PetscInt n, PICFields *f)
 PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
 {
   PICFields  f;
-  PICLeaving out = {0, 0, {0, 0}, {0, 0}};
+  PICLeaving out = {0, 0, {0, 0}, {0, 0}, 0, 0};
   PetscInt   n, nleave, nflag = 0;
   PetscReal *A, *Em;
   const PetscInt gxs = pic->gxs;
@@ -637,29 +806,42 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
         if (f.x[k] >= pic->xmin && f.x[k] <= pic->xmax && (c < pic->xs || c >= pic->xs + pic->xm)) pic->leavers[nleave++] = k;
       }
     }
+    /* the migration: the exchange, the removal of what left, the arrivals */
     PetscCall(PetscLogStagePush(PIC_StageMigrate));
     PetscCall(PetscLogEventBegin(PIC_Migrate, 0, 0, 0, 0));
     PetscCall(PICExchange(pic, &f, nleave));
-    PetscCall(PetscLogEventEnd(PIC_Migrate, 0, 0, 0, 0));
-    PetscCall(PetscLogStagePop());
   } else nleave = 0;
   PetscCall(RestoreFields(pic, &f));
-  /* removed from the highest index down (DMSwarm moves the last particle into the hole): the
-     particles that left the domain and those sent away, two ascending lists merged */
-  for (PetscInt i = out.n - 1, j = nleave - 1; i >= 0 || j >= 0;) {
-    const PetscInt a = i >= 0 ? pic->removed[i] : -1, b = j >= 0 ? pic->leavers[j] : -1;
-    if (a > b) {
-      PetscCall(DMSwarmRemovePointAtIndex(pic->sw, a));
-      i--;
-    } else {
-      PetscCall(DMSwarmRemovePointAtIndex(pic->sw, b));
-      j--;
+  /* the particles that left the domain and those sent away out, what arrived in */
+  {
+    PetscInt nin = 0, first;
+    for (PetscInt q = 0; q < pic->nnbr; q++) nin += pic->nrecv[q];
+    PetscCall(PICParticlesCompact(pic, out.n, pic->removed, nleave, pic->leavers, nin, &first));
+    if (pic->nnbr) {
+      PetscCall(PICUnpack(pic, first));
+      PetscCall(PetscLogEventEnd(PIC_Migrate, 0, 0, 0, 0));
+      PetscCall(PetscLogStagePop());
     }
   }
-  if (pic->nnbr) PetscCall(PICUnpack(pic));
   PetscCall(InflowParticles(pic, tau, A, Em));
   PetscCall(VecRestoreArray(pic->lacc, &A));
   PetscCall(VecRestoreArray(pic->lemin, &Em));
+  /* Sorted particles change source cell once per gas cell and destination run about once per
+     cell; what the pass met beyond that is the disorder that the exchange and the open ends
+     left. Sort again when it costs more per step than a sort amortised over about 1/threshold
+     steps would. The decision depends on this step's order only (no history), so that a
+     restart from a checkpoint takes it at the same steps. */
+  pic->nsrcruns += out.nsrc;
+  pic->ndstruns += out.ndst;
+  if (pic->sortthreshold > 0) {
+    const PetscInt excess = out.nsrc + out.ndst - 2 * (pic->xm + 2);
+    PetscInt       nn;
+    PetscCall(DMSwarmGetLocalSize(pic->sw, &nn));
+    if (excess > 0 && (PetscReal)excess >= pic->sortthreshold * (PetscReal)nn) {
+      PetscCall(PetscInfo(pic, "sorting %" PetscInt_FMT " particles: %" PetscInt_FMT " source and %" PetscInt_FMT " destination runs in %" PetscInt_FMT " cells\n", nn, out.nsrc, out.ndst, pic->xm));
+      PetscCall(PICParticlesSort(pic));
+    }
+  }
   PetscCall(PetscLogEventEnd(PIC_Particles, 0, 0, 0, 0));
   PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
