@@ -50,6 +50,7 @@ add_library(picgas
   src/reference.c
   src/lagrange.c
   src/monitor.c
+  src/balance.c
   ${PICGAS_PLUGIN_SOURCES})
 add_library(picgas::picgas ALIAS picgas)
 target_include_directories(picgas

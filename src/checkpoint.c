@@ -917,6 +917,23 @@ static PetscErrorCode LoadParticles(PIC pic, PetscViewer viewer, const PICCheckp
     PetscCall(LoadVec(viewer, s, "/checkpoint", "cell_starts"));
     PetscCall(VecGetArrayRead(c, &a));
     PetscCall(VecGetArrayRead(s, &b));
+    {
+      /* a load-balanced run wrote another partition than the default one: take it over, so
+         that the run continues bit for bit */
+      PetscInt  mine = (PetscInt)b[0], *starts, *lx;
+      PetscBool differ = PETSC_FALSE;
+      PetscCall(PetscMalloc2(size, &starts, size, &lx));
+      PetscCallMPI(MPI_Allgather(&mine, 1, MPIU_INT, starts, 1, MPIU_INT, comm));
+      for (PetscMPIInt r = 0; r < size; r++) {
+        lx[r] = (r + 1 < size ? starts[r + 1] : pic->cells) - starts[r];
+        if (starts[r] != pic->ranges[r]) differ = PETSC_TRUE;
+      }
+      if (differ) {
+        PetscCall(PetscInfo(pic, "restart: the checkpoint's partition of the cells differs from the default one; repartitioning to it\n"));
+        PetscCall(PICRepartition(pic, lx));
+      }
+      PetscCall(PetscFree2(starts, lx));
+    }
     same = (PetscInt)b[0] == pic->xs;
     if (same) n = (PetscInt)a[0];
     PetscCall(VecRestoreArrayRead(c, &a));

@@ -4,10 +4,11 @@
 #include <errno.h>
 #include <signal.h>
 #include <sys/stat.h>
+#include <sys/resource.h>
 
 PetscClassId      PIC_CLASSID;
-PetscLogEvent     PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup;
-PetscLogStage     PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageOutput;
+PetscLogEvent     PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup, PIC_Sort, PIC_Balance;
+PetscLogStage     PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageBalance, PIC_StageOutput;
 static PetscBool  PICPackageInitialized = PETSC_FALSE;
 
 const char *const PICSchemeTypes[]    = {"classic", "individual", "lagrange", "PICSchemeType", "PIC_SCHEME_", NULL};
@@ -57,6 +58,8 @@ PetscErrorCode PICInitializePackage(void)
   PetscCall(PetscLogEventRegister("PICEulerStage", PIC_CLASSID, &PIC_Euler));
   PetscCall(PetscLogEventRegister("PICParticles", PIC_CLASSID, &PIC_Particles));
   PetscCall(PetscLogEventRegister("PICMigrate", PIC_CLASSID, &PIC_Migrate));
+  PetscCall(PetscLogEventRegister("PICSort", PIC_CLASSID, &PIC_Sort));
+  PetscCall(PetscLogEventRegister("PICBalance", PIC_CLASSID, &PIC_Balance));
   PetscCall(PetscLogEventRegister("PICOutput", PIC_CLASSID, &PIC_Output));
   PetscCall(PetscLogEventRegister("PICCheckpoint", PIC_CLASSID, &PIC_Checkpoint));
   PetscCall(PetscLogEventRegister("PICRestart", PIC_CLASSID, &PIC_Restart));
@@ -65,6 +68,7 @@ PetscErrorCode PICInitializePackage(void)
   PetscCall(PetscLogStageRegister("PIC Euler", &PIC_StageEuler));
   PetscCall(PetscLogStageRegister("PIC particles", &PIC_StageParticles));
   PetscCall(PetscLogStageRegister("PIC migrate", &PIC_StageMigrate));
+  PetscCall(PetscLogStageRegister("PIC balance", &PIC_StageBalance));
   PetscCall(PetscLogStageRegister("PIC output", &PIC_StageOutput));
   PetscCall(TSRegister(TSPIC, TSCreate_PIC));
   PetscCall(PICSceneRegisterAll());
@@ -159,6 +163,9 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   PetscCall(PICSetInterpolationType(p, "linear"));
   PetscCall(PICSetViscosityType(p, "standard"));
   p->restartstep   = -1;
+  p->sortthreshold = 1.0 / 256;
+  p->balinterval   = 0;
+  p->balthreshold  = 1.05;
   PetscCall(PICSetDefaults(p));
   *pic = p;
   PetscFunctionReturn(0);
@@ -195,28 +202,15 @@ PetscErrorCode PICDestroy(PIC *pic)
   PetscCall(PetscFree(p->cbuf));
   PetscCall(PetscFree(p->vbuf));
   PetscCall(PetscFree(p->pbuf));
-  PetscCall(PetscFree(p->faces));
-  PetscCall(PetscFree(p->cellscratch));
   PetscCall(TSDestroy(&p->ts));
   PetscCall(DMDestroy(&p->sw));
-  PetscCall(VecDestroy(&p->state));
-  PetscCall(VecDestroy(&p->lstate));
-  PetscCall(VecDestroy(&p->acc));
-  PetscCall(VecDestroy(&p->lacc));
-  PetscCall(VecDestroy(&p->emin));
-  PetscCall(VecDestroy(&p->lemin));
-  PetscCall(DMDestroy(&p->da));
-  PetscCall(DMDestroy(&p->da1));
-  PetscCall(DMDestroy(&p->daacc));
-  PetscCall(DMDestroy(&p->damin));
-  PetscCall(PetscFree(p->ranges));
+  PetscCall(PICGridDestroy(p));
   PetscCall(PetscFree(p->removed));
   PetscCall(PetscFree(p->leavers));
   for (PetscInt q = 0; q < 2; q++) {
     PetscCall(PetscFree(p->sendbuf[q]));
     PetscCall(PetscFree(p->recvbuf[q]));
   }
-  PetscCall(PetscFree4(p->coefmem, p->ufc, p->cs, p->cflag));
   PetscCall(PetscHeaderDestroy(pic));
   PetscFunctionReturn(0);
 }
@@ -528,6 +522,12 @@ PetscErrorCode PICSetFromOptions(PIC pic)
     if (set) pic->refdefault = PETSC_FALSE;
   }
   PetscCall(PetscOptionsName("-pic_view", "View the object after set-up", "PICView", NULL));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_sort_threshold", "re-sort a rank's particles by cell when the out-of-order runs of one particle pass reach this fraction of its particles (0: never)", "PICSetFromOptions", &pic->sortthreshold));
+  PetscCheck(pic->sortthreshold >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_sort_threshold %g is out of range: need >= 0 (0: never re-sort)", (double)pic->sortthreshold);
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_balance_interval", "every this many steps, repartition the cells by particle count if the ranks are out of balance (0: never)", "PICSetLoadBalance", &pic->balinterval));
+  PetscCheck(pic->balinterval >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_balance_interval %" PetscInt_FMT " is out of range: need >= 0 steps (0: no load balancing)", pic->balinterval);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_balance_threshold", "repartition when the most particles on a rank exceed the mean by this factor", "PICSetLoadBalance", &pic->balthreshold));
+  PetscCheck(pic->balthreshold >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_balance_threshold %g is out of range: need >= 1 (the largest rank's particles over the mean)", (double)pic->balthreshold);
   PetscCall(PICCheckpointSetFromOptions(pic, PetscOptionsObject));
   PetscOptionsEnd();
   pic->setfromoptionscalled = PETSC_TRUE;
@@ -611,39 +611,29 @@ static PetscErrorCode PICCheckCombination(PIC pic)
   PetscFunctionReturn(0);
 }
 
-/*@
-   PICSetUp - builds the grid, the particles, the first deposit and the first time step
-
-   Collective
-
-   Level: beginner
-@*/
-PetscErrorCode PICSetUp(PIC pic)
+/*
+   PICGridCreate - the grid: the cell-state DMDA with ownership lx[] (NULL: PETSc's split and the
+   -pic_da_ options, at set-up), its companions of one field, of the accumulators and of the
+   minimum particle energy, their vectors, the ownership ranges and the per-cell arrays of the
+   kernels. PICSetUp() calls it once, the load balancer for every repartition (after
+   PICGridDestroy()). Collective.
+*/
+PetscErrorCode PICGridCreate(PIC pic, const PetscInt lx[])
 {
-  MPI_Comm        comm;
+  MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
   PetscMPIInt     size;
-  const PetscInt *lx;
+  const PetscInt *own;
   PetscInt        M;
   char            sub[256];
 
   PetscFunctionBegin;
-  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
-  if (pic->setupcalled) PetscFunctionReturn(0);
-  if (!pic->setfromoptionscalled) PetscCall(PICSetFromOptions(pic));
-  comm = PetscObjectComm((PetscObject)pic);
-  PetscCall(PetscLogEventBegin(PIC_Setup, pic, 0, 0, 0));
-  PetscCall(PICCheckOutputWritable(pic));
-  PetscCall(PICCheckCombination(pic));
-  PetscCall(PICCheckpointCheckWritable(pic));
-  PetscCall(PICReferenceCheck(pic));
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
-
   /* stencil width 1, so that a rank may own a single cell; the faces i-3/2 and i+3/2 of the
      quadratic interpolation come through an exchange of the cells' face values */
-  PetscCall(DMDACreate1d(comm, pic->bc[0] == PIC_BC_PERIODIC ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED, pic->cells, PIC_NF, 1, NULL, &pic->da));
+  PetscCall(DMDACreate1d(comm, pic->bc[0] == PIC_BC_PERIODIC ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED, pic->cells, PIC_NF, 1, lx, &pic->da));
   PetscCall(DMSetOptionsPrefix(pic->da, sub));
-  PetscCall(DMSetFromOptions(pic->da));
+  if (!lx) PetscCall(DMSetFromOptions(pic->da));
   PetscCall(DMSetUp(pic->da));
   PetscCall(DMDAGetInfo(pic->da, NULL, &M, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL));
   PetscCheck(M >= 2 && M >= size, comm, PETSC_ERR_ARG_OUTOFRANGE, "the grid has %" PetscInt_FMT " cells: need at least 2 and at least one per rank (%d ranks)", M, size);
@@ -666,10 +656,10 @@ PetscErrorCode PICSetUp(PIC pic)
   PetscCall(DMDAGetCorners(pic->da, &pic->xs, NULL, NULL, &pic->xm, NULL, NULL));
   PetscCall(DMDAGetGhostCorners(pic->da, &pic->gxs, NULL, NULL, &pic->gxm, NULL, NULL));
   PetscCheck(pic->gxs == pic->xs - 1 && pic->gxm == pic->xm + 2, PETSC_COMM_SELF, PETSC_ERR_PLIB, "unexpected ghost layout of the DMDA");
-  PetscCall(DMDAGetOwnershipRanges(pic->da, &lx, NULL, NULL));
+  PetscCall(DMDAGetOwnershipRanges(pic->da, &own, NULL, NULL));
   PetscCall(PetscMalloc1(size + 1, &pic->ranges));
   pic->ranges[0] = 0;
-  for (PetscMPIInt r = 0; r < size; r++) pic->ranges[r + 1] = pic->ranges[r] + lx[r];
+  for (PetscMPIInt r = 0; r < size; r++) pic->ranges[r + 1] = pic->ranges[r] + own[r];
   PetscCall(DMDACreateCompatibleDMDA(pic->da, 1, &pic->da1));
   PetscCall(DMDACreateCompatibleDMDA(pic->da, PIC_NA, &pic->daacc));
   PetscCall(DMDACreateCompatibleDMDA(pic->da, 1, &pic->damin));
@@ -685,6 +675,62 @@ PetscErrorCode PICSetUp(PIC pic)
     PetscCall(PetscCalloc4(n + 1, &pic->coefmem, n, &pic->ufc, n, &pic->cs, n, &pic->cflag));
     pic->coef = pic->coefmem + 1;
   }
+  /* room for the face velocities of a registered interpolation kernel */
+  pic->nfaces = pic->gxm + 1;
+  PetscCall(PetscCalloc1(pic->nfaces, &pic->faces));
+  PetscCall(PetscCalloc1(3 * pic->gxm, &pic->cellscratch));
+  PetscFunctionReturn(0);
+}
+
+/* PICGridDestroy - frees what PICGridCreate() made. Collective. */
+PetscErrorCode PICGridDestroy(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscCall(VecDestroy(&pic->state));
+  PetscCall(VecDestroy(&pic->lstate));
+  PetscCall(VecDestroy(&pic->acc));
+  PetscCall(VecDestroy(&pic->lacc));
+  PetscCall(VecDestroy(&pic->emin));
+  PetscCall(VecDestroy(&pic->lemin));
+  PetscCall(DMDestroy(&pic->da));
+  PetscCall(DMDestroy(&pic->da1));
+  PetscCall(DMDestroy(&pic->daacc));
+  PetscCall(DMDestroy(&pic->damin));
+  PetscCall(PetscFree(pic->ranges));
+  PetscCall(PetscFree4(pic->coefmem, pic->ufc, pic->cs, pic->cflag));
+  pic->coef = NULL;
+  PetscCall(PetscFree(pic->faces));
+  PetscCall(PetscFree(pic->cellscratch));
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICSetUp - builds the grid, the particles, the first deposit and the first time step
+
+   Collective
+
+   Level: beginner
+@*/
+PetscErrorCode PICSetUp(PIC pic)
+{
+  MPI_Comm        comm;
+  PetscMPIInt     size;
+  char            sub[256];
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  if (pic->setupcalled) PetscFunctionReturn(0);
+  if (!pic->setfromoptionscalled) PetscCall(PICSetFromOptions(pic));
+  comm = PetscObjectComm((PetscObject)pic);
+  PetscCall(PetscLogEventBegin(PIC_Setup, pic, 0, 0, 0));
+  PetscCall(PICCheckOutputWritable(pic));
+  PetscCall(PICCheckCombination(pic));
+  PetscCall(PICCheckpointCheckWritable(pic));
+  PetscCall(PICReferenceCheck(pic));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
+
+  PetscCall(PICGridCreate(pic, NULL));
 
   /* the inflow states' energies and sound speeds, by the EOS */
   for (PetscInt side = 0; side < 2; side++) {
@@ -714,10 +760,6 @@ PetscErrorCode PICSetUp(PIC pic)
       PetscCall(PetscMalloc1(pic->nremovedmax, &pic->removed));
     }
   }
-  /* room for the face velocities of a registered interpolation kernel */
-  pic->nfaces = pic->gxm + 1;
-  PetscCall(PetscCalloc1(pic->nfaces, &pic->faces));
-  PetscCall(PetscCalloc1(3 * pic->gxm, &pic->cellscratch));
   if (pic->restart[0]) PetscCall(PICRestartLoad(pic)); /* the state and the run's totals of a checkpoint */
   else {
     PetscCall((*pic->scheme.ops.setup)(pic));
@@ -784,7 +826,7 @@ PetscErrorCode PICSolve(PIC pic)
   {
     /* a step that fails for good leaves the last good state in place: write it (complete,
        with the reason in its status attribute), then report the failure */
-    PetscErrorCode ierr = TSSolve(pic->ts, pic->state);
+    PetscErrorCode ierr = TSSolve(pic->ts, NULL); /* the solution is pic->state, which a repartition replaces */
     if (ierr) {
       char       *specific = NULL, msg[768], where[2 * PETSC_MAX_PATH_LEN + 64] = "";
       PetscReal   t;
@@ -913,9 +955,26 @@ PetscErrorCode PICView(PIC pic, PetscViewer viewer)
   } else PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %" PetscInt_FMT " cells, CFL %g\n", pic->scheme.name, pic->cells, (double)pic->cfl));
   PetscCall(PetscViewerASCIIPrintf(viewer, "viscosity %s, linear %g quadratic %g\n", pic->visc.name, (double)pic->nu, (double)pic->mu));
   if (pic->sw) {
-    PetscInt n, nf = pic->scheme.ops.individual ? 5 : 4;
+    /* the swarm's fields as registered: ours and DMSwarm's id and rank */
+    const char *names[7] = {DMSwarmPICField_coor, "m", "u", "e", "rho", DMSwarmField_pid, DMSwarmField_rank}, *label[7] = {"x", "m", "u", "e", "rho", "id", "rank"};
+    PetscInt    n, stored = 0, nf = pic->scheme.ops.individual ? 5 : 4;
+    char        list[256] = "";
     PetscCall(DMSwarmGetSize(pic->sw, &n));
-    PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " particles; fields x m u e%s: %" PetscInt_FMT " bytes per particle in the step (plus DMSwarm's rank and id fields)\n", n, pic->scheme.ops.individual ? " rho" : "", nf * (PetscInt)sizeof(PetscReal)));
+    for (PetscInt q = 0; q < 7; q++) {
+      PetscInt      bs;
+      PetscDataType type;
+      size_t        sz, len;
+      void         *a;
+      if (q == 4 && !pic->scheme.ops.individual) continue;
+      PetscCall(DMSwarmGetField(pic->sw, names[q], &bs, &type, &a));
+      PetscCall(DMSwarmRestoreField(pic->sw, names[q], &bs, &type, &a));
+      PetscCall(PetscDataTypeGetSize(type, &sz));
+      stored += bs * (PetscInt)sz;
+      PetscCall(PetscStrlen(list, &len));
+      PetscCall(PetscSNPrintf(list + len, sizeof(list) - len, "%s%s %d", len ? ", " : "", label[q], (int)(bs * sz)));
+    }
+    PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " particles; bytes per particle: %" PetscInt_FMT " stored (%s), %" PetscInt_FMT " moved per step (reads x m e%s, writes x u e%s)\n", n, stored, list, 2 * (nf - 1) * (PetscInt)sizeof(PetscReal), pic->scheme.ops.individual ? " rho" : "", pic->scheme.ops.individual ? " rho" : ""));
+    if (pic->balinterval > 0) PetscCall(PetscViewerASCIIPrintf(viewer, "load balance: every %" PetscInt_FMT " steps, repartition the cells by particle count when the largest rank exceeds the mean by %g\n", pic->balinterval, (double)pic->balthreshold));
   }
   if (pic->ts) PetscCall(TSView(pic->ts, viewer));
   PetscCall(PetscViewerASCIIPopTab(viewer));
@@ -1347,7 +1406,7 @@ PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
   PetscInt64  ps;
   PetscMPIInt size;
   PetscBool   has;
-  char        errstr[256] = "";
+  char        errstr[256] = "", rss[128] = "";
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
@@ -1369,8 +1428,40 @@ PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
     PetscCall(PetscStrlen(errstr, &len));
     PetscCall(PetscSNPrintf(errstr + len, sizeof(errstr) - len, " mass_in=%.6e energy_in=%.6e", (double)in[0], (double)in[1]));
   }
-  PetscCall(PetscViewerASCIIPrintf(viewer, "picgas: scene=%s scheme=%s interp=%s cells=%" PetscInt_FMT " ppc=%" PetscInt_FMT " ranks=%d steps=%" PetscInt_FMT " time=%.10g wall=%.4f particle_steps_per_s=%.4e mass_rel_change=%.3e energy_rel_change=%.3e retries=%" PetscInt_FMT "%s\n",
-                                   pic->scene.name, pic->scheme.name, pic->interp.name, pic->cells, pic->ppc, size, steps, (double)t, (double)pic->wall, pic->wall > 0 ? (double)ps / pic->wall : 0.0,
+  {
+    /* peak resident memory of the process (ru_maxrss is in KiB on Linux), the largest rank's */
+    struct rusage ru;
+    double        mine = 0, most;
+    if (!getrusage(RUSAGE_SELF, &ru)) mine = (double)ru.ru_maxrss / 1024.0;
+    PetscCallMPI(MPI_Allreduce(&mine, &most, 1, MPI_DOUBLE, MPI_MAX, PetscObjectComm((PetscObject)pic)));
+    PetscCall(PetscSNPrintf(rss, sizeof(rss), " peak_rss_mb=%.1f", most));
+  }
+  if (pic->sw && size > 1) {
+    /* the particles of the fullest rank over the mean, now */
+    PetscInt   n;
+    PetscInt64 loc, most, sum;
+    size_t     len;
+    PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+    loc = n;
+    PetscCall(MPIU_Allreduce(&loc, &most, 1, MPIU_INT64, MPI_MAX, PetscObjectComm((PetscObject)pic)));
+    PetscCall(MPIU_Allreduce(&loc, &sum, 1, MPIU_INT64, MPI_SUM, PetscObjectComm((PetscObject)pic)));
+    PetscCall(PetscStrlen(rss, &len));
+    PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " imbalance=%.3f", sum > 0 ? (double)most * size / (double)sum : 1.0));
+  }
+  if (pic->nbalance) {
+    size_t len;
+    PetscCall(PetscStrlen(rss, &len));
+    PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " repartitions=%" PetscInt_FMT, pic->nbalance));
+  }
+  {
+    PetscInt loc = pic->nsort, sum;
+    size_t   len;
+    PetscCall(MPIU_Allreduce(&loc, &sum, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)pic)));
+    PetscCall(PetscStrlen(rss, &len));
+    if (sum) PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " sorts=%" PetscInt_FMT, sum));
+  }
+  PetscCall(PetscViewerASCIIPrintf(viewer, "picgas: scene=%s scheme=%s interp=%s cells=%" PetscInt_FMT " ppc=%" PetscInt_FMT " ranks=%d steps=%" PetscInt_FMT " time=%.10g wall=%.4f particle_steps_per_s=%.4e%s mass_rel_change=%.3e energy_rel_change=%.3e retries=%" PetscInt_FMT "%s\n",
+                                   pic->scene.name, pic->scheme.name, pic->interp.name, pic->cells, pic->ppc, size, steps, (double)t, (double)pic->wall, pic->wall > 0 ? (double)ps / pic->wall : 0.0, rss,
                                    (double)((mass - pic->mass0 - in[0]) / pic->mass0), (double)((energy - pic->energy0 - in[1]) / pic->energy0), pic->nretry, errstr));
   PetscFunctionReturn(0);
 }

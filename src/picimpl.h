@@ -217,6 +217,13 @@ struct _p_PIC {
   PetscLogDouble wall0, wall;
   PetscInt64     particlesteps;
   PetscInt       nfloor, nretry, nmigrate, nempty;
+  PetscInt64     nsrcruns, ndstruns; /* source-cell and destination-run changes of the particle pass */
+  PetscInt       nsort;              /* local re-sorts of the particles (PICParticlesSort()) */
+  PetscReal      sortthreshold;      /* -pic_sort_threshold */
+  PetscInt       balinterval;        /* -pic_balance_interval: steps between balance checks, 0: off */
+  PetscReal      balthreshold;       /* -pic_balance_threshold: max/mean particles per rank that triggers */
+  PetscInt       nbalance;           /* repartitions done */
+  PetscLogDouble baltime;            /* seconds spent in them */
   PetscBool      setupcalled;
   PetscBool      cellsstale; /* pic->state is behind the scheme's own state (PICUpdateCells()) */
 
@@ -254,8 +261,8 @@ enum {
 PETSC_INTERN const char *const PICBadNames[];
 
 PETSC_INTERN PetscLogEvent PIC_Checkpoint, PIC_Restart;
-PETSC_INTERN PetscLogEvent PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup;
-PETSC_INTERN PetscLogStage PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageOutput;
+PETSC_INTERN PetscLogEvent PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup, PIC_Sort, PIC_Balance;
+PETSC_INTERN PetscLogStage PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageBalance, PIC_StageOutput;
 PETSC_INTERN PetscFunctionList PICSceneList, PICSchemeList, PICEOSList, PICInterpList, PICViscosityList;
 PETSC_INTERN PetscBool         PICSceneRegisterAllCalled, PICSchemeRegisterAllCalled, PICEOSRegisterAllCalled, PICInterpRegisterAllCalled, PICViscosityRegisterAllCalled;
 PETSC_INTERN PetscErrorCode    PICSceneRegisterAll(void);
@@ -302,9 +309,17 @@ PETSC_INTERN PetscErrorCode PICParticleSchemeFinish(PIC, PetscReal);
 
 PETSC_INTERN PetscErrorCode PICParticlesDeposit(PIC);
 PETSC_INTERN PetscErrorCode PICParticlesReduce(PIC);
+PETSC_INTERN PetscErrorCode PICParticlesSort(PIC);
+PETSC_INTERN PetscErrorCode PICParticlesCompact(PIC, PetscInt, const PetscInt[], PetscInt, const PetscInt[], PetscInt, PetscInt *);
 
 /* step.c */
 PETSC_INTERN PetscErrorCode PICStateFromAccumulators(PIC);
+PETSC_INTERN PetscErrorCode PICStateGhostUpdate(PIC);
+/* pic.c: the grid and its vectors; balance.c: load balancing by repartition of the cells */
+PETSC_INTERN PetscErrorCode PICGridCreate(PIC, const PetscInt[]);
+PETSC_INTERN PetscErrorCode PICGridDestroy(PIC);
+PETSC_INTERN PetscErrorCode PICRepartition(PIC, const PetscInt[]);
+PETSC_INTERN PetscErrorCode PICBalanceStep(PIC, PetscInt);
 PETSC_INTERN PetscErrorCode PICEulerStage(PIC, PetscReal, PetscBool *, PetscInt *);
 PETSC_INTERN PetscErrorCode PICParticleStage(PIC, PetscReal);
 PETSC_INTERN PetscErrorCode PICComputeTotals(PIC, PetscReal *, PetscReal *);

@@ -98,6 +98,18 @@ static PetscErrorCode StateToLocal(PIC pic, PetscReal **st)
   PetscFunctionReturn(0);
 }
 
+/* The ghost cells of the local cell state brought up to date from the global one (after a
+   repartition of the grid). Collective. */
+PetscErrorCode PICStateGhostUpdate(PIC pic)
+{
+  PetscReal *st;
+
+  PetscFunctionBegin;
+  PetscCall(StateToLocal(pic, &st));
+  PetscCall(VecRestoreArray(pic->lstate, &st));
+  PetscFunctionReturn(0);
+}
+
 /*
    Cell state from the deposit sums of the owned cells, ghost exchange, artificial viscosity
    and the local CFL bound on the owned cells, and a second exchange for the ghosts' viscosity.

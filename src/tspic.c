@@ -42,6 +42,9 @@ static PetscErrorCode TSStep_PIC(TS ts)
   }
   ts->time_step = h;
   if (pic->scheme.ops.finish) PetscCall((*pic->scheme.ops.finish)(pic, h)); /* a scheme without one (lagrange) counts its zone-steps itself */
+  /* every -pic_balance_interval steps: repartition the cells by particle count; the local CFL
+     bounds stay, so their minimum (the next step) is the same */
+  if (pic->scheme.ops.particles) PetscCall(PICBalanceStep(pic, ts->steps + 1));
   if (pic->scheme.ops.tocells) pic->cellsstale = PETSC_TRUE;
 
   /* no TSAdapt candidates: TSADAPTCFL then takes the scheme's CFL coefficient as 1 */
