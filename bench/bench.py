@@ -1,20 +1,29 @@
 #!/usr/bin/python3
 """picgas benchmark: particle throughput against the memory-bandwidth bound, in one run.
 
-For each rank count (default 1 and 2) this runs
+For each case CELLSxPPC[:STEPS] (default: 400x3200 to the final time t = 0.038, and 4000x3200
+for 100 steps) and each rank count (default 1 and 2) this runs
 
     mpirun -n P build/bin/picgas -pic_scene blastwave -pic_da_grid_x CELLS -pic_ppc PPC
            -pic_scheme individual -pic_interp linear [-pic_ts_max_steps STEPS]
+           -pic_balance_interval K -pic_balance_threshold T -log_view :LOGFILE
 
-reads the summary line ("picgas: key=value ..."), and right after it measures the memory
-bandwidth with build/bin/picgas-triad on arrays as large as one rank's particle data
-(particles / P x --bytes-per-particle). For P ranks it runs P triads at once, one per core
-(mpirun -n P, all started at the same instant and timed in the same window) and sums them.
-The bound on the throughput is that bandwidth divided by --bytes-per-step (the bytes a
-particle step moves), and the table shows which fraction of it picgas reached.
+reads the summary line ("picgas: key=value ...") and the -log_view file, and right after it
+measures the memory bandwidth with build/bin/picgas-triad on arrays as large as one rank's
+particle data (particles / P x --bytes-per-particle). For P ranks it runs P triads at once, one
+per core (mpirun -n P, all started at the same instant and timed in the same window) and sums
+them. The bound on the throughput is that bandwidth divided by --bytes-per-step (the bytes a
+particle step moves), and the table shows which fraction of it picgas reached, the speed-up
+over one rank, the peak resident memory (the largest rank's) and, from -log_view, the share of
+the step spent in migration (the neighbour exchange and the bookkeeping of the particles that
+move, stage "PIC migrate"), in load balancing (stage "PIC balance") and in ghost exchanges of
+the grid (events VecScatterBegin + VecScatterEnd, largest rank).
+
+--weak CELLSxPPC:STEPS adds a weak-scaling pair: CELLS cells on one rank and 2 x CELLS cells
+on two, the same particles per rank and the same number of steps.
 
 The triad counts 24 bytes per element (no write-allocate), as STREAM does; --bytes-per-step
-should be counted the same way.
+is counted the same way.
 
 Timings are never run oversubscribed: a rank count larger than the number of cores this
 process may use is skipped, and Open MPI's oversubscribe setting is removed from the
@@ -27,9 +36,11 @@ import argparse
 import csv
 import math
 import os
+import re
 import shlex
 import subprocess
 import sys
+import tempfile
 import time
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -73,6 +84,42 @@ def parse_kv(line, prefix):
     return out
 
 
+def parse_case(text, what):
+    m = re.fullmatch(r"\s*(\d+)x(\d+)(?::(\d+))?\s*", text)
+    if not m:
+        die(f"bad {what} '{text}': expected CELLSxPPC or CELLSxPPC:STEPS", 2)
+    cells, ppc, steps = int(m.group(1)), int(m.group(2)), (int(m.group(3)) if m.group(3) else None)
+    if cells < 2 or ppc < 1 or (steps is not None and steps < 1):
+        die(f"bad {what} '{text}': need cells >= 2, ppc >= 1, steps >= 1", 2)
+    return cells, ppc, steps
+
+
+def parse_log_view(path):
+    """From a PETSc -log_view file: {stage name: average time} from "Summary of Stages" and
+    {event name: summed max time over the stages}."""
+    stages, events = {}, {}
+    with open(path) as f:
+        text = f.read()
+    part = text.split("Summary of Stages:", 1)
+    if len(part) == 2:
+        for ln in part[1].splitlines()[2:]:
+            m = re.match(r"^\s*\d+:\s+(.+?):\s+([0-9.eE+-]+)\s+[0-9.]+%", ln)
+            if not m:
+                if ln.strip() == "":
+                    break
+                continue
+            stages[m.group(1).strip()] = float(m.group(2))
+    for ln in text.splitlines():
+        tok = ln.split()
+        if len(tok) > 5 and re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", tok[0]) and re.fullmatch(r"\d+", tok[1]):
+            try:
+                t = float(tok[3])
+            except ValueError:
+                continue
+            events[tok[0]] = events.get(tok[0], 0.0) + t
+    return stages, events
+
+
 def run(cmd, env, what):
     print("bench: running " + " ".join(shlex.quote(c) for c in cmd), file=sys.stderr, flush=True)
     t0 = time.monotonic()
@@ -85,17 +132,20 @@ def run(cmd, env, what):
     return p, elapsed
 
 
-def run_picgas(args, picgas, nranks, env):
+def run_picgas(args, picgas, nranks, cells, ppc, steps, env, logfile):
     cmd = mpirun(nranks) + [
         picgas,
         "-pic_scene", "blastwave",
         "-pic_scheme", args.scheme,
         "-pic_interp", args.interp,
-        "-pic_da_grid_x", str(args.cells),
-        "-pic_ppc", str(args.ppc),
+        "-pic_da_grid_x", str(cells),
+        "-pic_ppc", str(ppc),
+        "-pic_balance_interval", str(args.balance_interval),
+        "-pic_balance_threshold", str(args.balance_threshold),
+        "-log_view", ":" + logfile,
     ]
-    if args.steps is not None:
-        cmd += ["-pic_ts_max_steps", str(args.steps)]
+    if steps is not None:
+        cmd += ["-pic_ts_max_steps", str(steps)]
     cmd += args.picgas_options
     p, elapsed = run(cmd, env, "picgas")
     lines = [ln for ln in p.stdout.splitlines() if ln.startswith("picgas:")]
@@ -104,7 +154,7 @@ def run_picgas(args, picgas, nranks, env):
         sys.stderr.write(p.stderr)
         die(f"picgas printed {len(lines)} summary lines, expected exactly one")
     kv = parse_kv(lines[0], "picgas:")
-    for k in ("cells", "ppc", "ranks", "steps", "wall"):
+    for k in ("cells", "ppc", "ranks", "steps", "wall", "peak_rss_mb"):
         if k not in kv:
             die(f"summary line lacks {k}=: {lines[0]}")
     return kv, lines[0], elapsed
@@ -138,16 +188,30 @@ def run_triad(triad, nranks, bytes_per_rank, seconds, env):
     return sum(rates), rates
 
 
+def shares(stages, events):
+    """Percent of the time stepping (the PIC stages) in migration, balancing and ghost exchange."""
+    step_stages = [s for s in stages if s.startswith("PIC ") and s != "PIC output"]
+    total = sum(stages[s] for s in step_stages)
+    if total <= 0:
+        return float("nan"), float("nan"), float("nan"), {}
+    ghost = events.get("VecScatterBegin", 0.0) + events.get("VecScatterEnd", 0.0)
+    pct = {s: 100.0 * stages[s] / total for s in step_stages}
+    return pct.get("PIC migrate", 0.0), pct.get("PIC balance", 0.0), 100.0 * ghost / total, pct
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  epilog="Extra picgas options may follow '--'.")
     ap.add_argument("--build", default="build", help="build directory with bin/picgas and bin/picgas-triad (default: build)")
-    ap.add_argument("--cells", type=int, default=400, help="cells, -pic_da_grid_x (default 400)")
-    ap.add_argument("--ppc", type=int, default=1000, help="particles per cell, -pic_ppc (default 1000)")
-    ap.add_argument("--steps", type=int, default=None, help="stop after this many steps (-pic_ts_max_steps); default: run to t=0.038")
+    ap.add_argument("--cases", default="400x3200,4000x3200:100",
+                    help="comma-separated CELLSxPPC[:STEPS] (no STEPS: run to t = 0.038); default 400x3200,4000x3200:100")
     ap.add_argument("--ranks", default="1,2", help="comma-separated rank counts (default 1,2)")
+    ap.add_argument("--weak", default=None, metavar="CELLSxPPC:STEPS",
+                    help="also a weak-scaling pair: CELLS cells on 1 rank, 2 x CELLS on 2 (e.g. 400x3200:300)")
     ap.add_argument("--scheme", default="individual", choices=["individual", "classic"])
     ap.add_argument("--interp", default="linear", choices=["linear", "quadratic"])
+    ap.add_argument("--balance-interval", type=int, default=10, help="-pic_balance_interval of the runs (default 10; 0: off)")
+    ap.add_argument("--balance-threshold", type=float, default=1.02, help="-pic_balance_threshold of the runs (default 1.02)")
     # Defaults from the data layout (src/particles.c): the step touches x, m, u, e and, for the
     # individual scheme, rho (8 B each); DMSwarm adds its id (8 B) and rank (4 B) fields.
     # Per particle step the fused pass reads x m e [rho] and writes x u e [rho]: counted as the
@@ -159,13 +223,14 @@ def main():
                     help="bytes moved per particle step, counted as the triad counts "
                          "(default 64 individual, 48 classic)")
     ap.add_argument("--triad-seconds", type=float, default=1.0, help="length of each triad timing window (default 1)")
-    ap.add_argument("--repeat", type=int, default=1, help="picgas runs per rank count; the fastest is kept (default 1)")
+    ap.add_argument("--repeat", type=int, default=1, help="picgas runs per case and rank count; the fastest is kept (default 1)")
     ap.add_argument("--csv", default=None, metavar="FILE", help="also write the table as CSV")
+    ap.add_argument("--log-dir", default=None, metavar="DIR", help="keep the -log_view files here (default: a temporary directory)")
     ap.add_argument("picgas_options", nargs="*", help=argparse.SUPPRESS)
     args = ap.parse_args()
 
-    if args.cells < 2 or args.ppc < 1 or (args.steps is not None and args.steps < 1) or args.repeat < 1:
-        die("--cells must be >= 2, --ppc, --steps and --repeat >= 1", 2)
+    if args.repeat < 1 or args.balance_interval < 0 or args.balance_threshold < 1:
+        die("--repeat must be >= 1, --balance-interval >= 0, --balance-threshold >= 1", 2)
     if args.bytes_per_particle is None:
         args.bytes_per_particle = 52.0 if args.scheme == "individual" else 44.0
     if args.bytes_per_step is None:
@@ -178,6 +243,16 @@ def main():
         die(f"bad --ranks '{args.ranks}'", 2)
     if not ranks or min(ranks) < 1:
         die(f"bad --ranks '{args.ranks}'", 2)
+    runs = []  # (label, cells, ppc, steps, ranks)
+    for c in args.cases.split(","):
+        if c.strip():
+            cells, ppc, steps = parse_case(c, "--cases entry")
+            runs += [("strong", cells, ppc, steps, P) for P in ranks]
+    if args.weak:
+        cells, ppc, steps = parse_case(args.weak, "--weak")
+        if steps is None:
+            die("--weak needs a fixed number of steps: CELLSxPPC:STEPS", 2)
+        runs += [("weak", cells, ppc, steps, 1), ("weak", 2 * cells, ppc, steps, 2)]
 
     build = resolve_build(args.build)
     picgas = os.path.join(build, "bin", "picgas")
@@ -191,56 +266,84 @@ def main():
     except AttributeError:
         ncores = os.cpu_count() or 1
     env = mpi_env()
+    logdir = args.log_dir or tempfile.mkdtemp(prefix="picgas-bench-")
+    os.makedirs(logdir, exist_ok=True)
 
-    rows = []
-    for P in ranks:
+    rows, stage_tables = [], []
+    for label, cells, ppc, steps, P in runs:
         if P > ncores:
             print(f"bench: skipping ranks={P}: only {ncores} cores here and timings are never oversubscribed", file=sys.stderr)
             continue
-        if P > args.cells:
+        if P > cells:
             print(f"bench: skipping ranks={P}: more ranks than cells", file=sys.stderr)
             continue
         best = None
-        for _ in range(args.repeat):
-            kv, line, _elapsed = run_picgas(args, picgas, P, env)
+        for i in range(args.repeat):
+            logfile = os.path.join(logdir, f"log_{label}_{cells}x{ppc}_{steps or 'full'}_np{P}_{i}.txt")
+            kv, line, _elapsed = run_picgas(args, picgas, P, cells, ppc, steps, env, logfile)
             print(line, flush=True)
-            if best is None or float(kv["wall"]) < float(best["wall"]):
-                best = kv
-        kv = best
-        cells, ppc, steps, wall = int(kv["cells"]), int(kv["ppc"]), int(kv["steps"]), float(kv["wall"])
+            if best is None or float(kv["wall"]) < float(best[0]["wall"]):
+                best = (kv, logfile)
+        kv, logfile = best
+        nsteps, wall = int(kv["steps"]), float(kv["wall"])
         if int(kv["ranks"]) != P:
             die(f"picgas reports ranks={kv['ranks']}, expected {P}")
         particles = cells * ppc
-        if "particle_steps_per_s" in kv:
-            rate = float(kv["particle_steps_per_s"])
-        else:
-            rate = particles * steps / wall if wall > 0 else float("nan")
+        rate = float(kv["particle_steps_per_s"]) if "particle_steps_per_s" in kv else particles * nsteps / wall
         bytes_per_rank = math.ceil(particles / P) * args.bytes_per_particle
         gbs, parts = run_triad(triad, P, bytes_per_rank, args.triad_seconds, env)
         bound = gbs * 1e9 / args.bytes_per_step
+        stages, events = parse_log_view(logfile)
+        mig, bal, ghost, pct = shares(stages, events)
+        stage_tables.append((label, cells, ppc, nsteps, P, pct, ghost))
         rows.append({
-            "ranks": P, "cells": cells, "ppc": ppc, "particles": particles, "steps": steps,
+            "kind": label, "ranks": P, "cells": cells, "ppc": ppc, "particles": particles, "steps": nsteps,
             "wall_s": wall, "particle_steps_per_s": rate, "triad_bytes_per_rank": int(bytes_per_rank),
             "triad_GBps": gbs, "triad_GBps_per_rank": " ".join(f"{g:.2f}" for g in parts),
             "bound_particle_steps_per_s": bound, "fraction_of_bound": rate / bound,
+            "speedup_vs_1_rank": float("nan"), "peak_rss_mb_per_rank": float(kv["peak_rss_mb"]),
+            "migrate_pct": mig, "balance_pct": bal, "ghost_pct": ghost,
+            "repartitions": int(kv.get("repartitions", 0)),
         })
 
     if not rows:
         die("nothing was run")
+    for r in rows:
+        if r["kind"] != "strong":
+            continue
+        one = [q for q in rows if q["kind"] == "strong" and q["ranks"] == 1 and q["cells"] == r["cells"] and q["ppc"] == r["ppc"] and q["steps"] == r["steps"]]
+        if one:
+            r["speedup_vs_1_rank"] = r["particle_steps_per_s"] / one[0]["particle_steps_per_s"]
+    weak = [r for r in rows if r["kind"] == "weak"]
+    if len(weak) == 2:
+        # weak scaling: the same particles per rank; efficiency = rate per rank on 2 over rate on 1
+        weak[1]["speedup_vs_1_rank"] = weak[1]["particle_steps_per_s"] / weak[0]["particle_steps_per_s"]
 
     print()
-    sizes = ", ".join(f"{r['triad_bytes_per_rank'] / 1e6:.1f} MB x {r['ranks']}" for r in rows)
-    print(f"bytes per particle (stored) = {args.bytes_per_particle:g}, bytes per particle step = {args.bytes_per_step:g}; "
-          f"triad arrays per rank: {sizes} (24 B/element, write-allocate not counted)")
-    hdr = ["ranks", "cells", "ppc", "particles", "steps", "wall s", "particle-steps/s", "triad GB/s", "bound p-steps/s", "fraction"]
-    fmt = "{:>5} {:>6} {:>6} {:>10} {:>7} {:>9} {:>16} {:>10} {:>16} {:>8}"
+    print(f"bytes per particle (stored) = {args.bytes_per_particle:g}, bytes per particle step = {args.bytes_per_step:g} "
+          f"(triad: 24 B/element, write-allocate not counted); load balance: -pic_balance_interval {args.balance_interval} "
+          f"-pic_balance_threshold {args.balance_threshold:g}")
+    hdr = ["kind", "ranks", "cells", "ppc", "particles", "steps", "wall s", "p-steps/s", "triad GB/s", "bound p-st/s",
+           "fraction", "speedup", "peak MB/rank", "migr %", "bal %", "ghost %"]
+    fmt = "{:>6} {:>5} {:>5} {:>5} {:>9} {:>6} {:>8} {:>10} {:>10} {:>12} {:>8} {:>7} {:>12} {:>6} {:>6} {:>7}"
     print(fmt.format(*hdr))
     for r in rows:
-        print(fmt.format(r["ranks"], r["cells"], r["ppc"], r["particles"], r["steps"], f"{r['wall_s']:.3f}",
+        sp = r["speedup_vs_1_rank"]
+        print(fmt.format(r["kind"], r["ranks"], r["cells"], r["ppc"], r["particles"], r["steps"], f"{r['wall_s']:.3f}",
                          f"{r['particle_steps_per_s']:.3e}", f"{r['triad_GBps']:.2f}",
-                         f"{r['bound_particle_steps_per_s']:.3e}", f"{r['fraction_of_bound']:.3f}"))
+                         f"{r['bound_particle_steps_per_s']:.3e}", f"{r['fraction_of_bound']:.3f}",
+                         "-" if math.isnan(sp) else f"{sp:.2f}", f"{r['peak_rss_mb_per_rank']:.0f}",
+                         f"{r['migrate_pct']:.1f}", f"{r['balance_pct']:.1f}", f"{r['ghost_pct']:.1f}"))
+    print()
+    print("time per stage, percent of the time stepping (-log_view, average over ranks; ghost = VecScatterBegin+End, largest rank):")
+    for label, cells, ppc, nsteps, P, pct, ghost in stage_tables:
+        body = "  ".join(f"{s[4:]} {v:.1f}" for s, v in sorted(pct.items(), key=lambda kv: -kv[1]))
+        print(f"  {label} {cells}x{ppc} {nsteps} steps, {P} rank{'s' if P > 1 else ''}: {body}; ghost {ghost:.1f}")
+    print(f"bench: -log_view files in {logdir}", file=sys.stderr)
 
     if args.csv:
+        d = os.path.dirname(os.path.abspath(args.csv))
+        os.makedirs(d, exist_ok=True)
         with open(args.csv, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
             w.writeheader()

@@ -45,7 +45,7 @@ CASES = {
     "sod-lagrange": ["-pic_scene", "sod", "-pic_scheme", "lagrange", "-pic_da_grid_x", 50],
 }
 # keys of the summary line that depend on the machine or say where the run came from
-VOLATILE = {"wall", "particle_steps_per_s", "restart_step"}
+VOLATILE = {"wall", "particle_steps_per_s", "restart_step", "peak_rss_mb", "repartitions", "sorts"}
 
 
 def datasets(path):

@@ -40,6 +40,8 @@ CASES = {
     # reach beyond the neighbour)
     "blastwave-one-cell-per-rank": (["-pic_scene", "blastwave", "-pic_da_grid_x", 3, "-pic_ppc", 10], (1, 3)),
     "blastwave-4ranks-small": (["-pic_scene", "blastwave", "-pic_da_grid_x", 40, "-pic_ppc", 20], (1, 4)),
+    # 8 ranks on 2 cores (oversubscribed): 10 cells per rank
+    "blastwave-8ranks-small": (["-pic_scene", "blastwave", "-pic_da_grid_x", 80, "-pic_ppc", 20], (1, 8)),
 }
 
 
