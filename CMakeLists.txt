@@ -58,6 +58,13 @@ target_include_directories(picgas
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(picgas PUBLIC PkgConfig::PETSC PkgConfig::HDF5MPI MPI::MPI_C m)
 target_compile_options(picgas PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# "#pragma omp simd" (no OpenMP runtime): lets the particle pass's phase A vectorise with its
+# count of particles in the cell (a sum of ones and zeros, exact in any order)
+include(CheckCCompilerFlag)
+check_c_compiler_flag(-fopenmp-simd PICGAS_HAVE_OPENMP_SIMD)
+if(PICGAS_HAVE_OPENMP_SIMD)
+  target_compile_options(picgas PRIVATE -fopenmp-simd)
+endif()
 set_target_properties(picgas PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 add_executable(picgas_cli src/cli/main.c)

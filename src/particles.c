@@ -278,6 +278,77 @@ typedef struct {
   PetscInt  nsrc, ndst;
 } PICLeaving;
 
+/* Particles of a chunk: phase A computes the update of up to PIC_CHUNK particles at once (a loop
+   without branches, vectorised), phase B commits and deposits them in order */
+#define PIC_CHUNK 128
+
+/*
+   The destination of a moved particle k (xn, with ek, uk, rk, mk) and its deposit: the short
+   path when it lands in the current run's cell, else the ends of the domain, a neighbour rank, a
+   new run. A particle gone through an open end is not deposited (the break leaves the
+   do-while); a particle that moved more than a cell ends the pass (FAIL).
+*/
+#define PIC_DEPOSIT(SN, FAIL) \
+  do { \
+    PetscReal sn = SN - curd; \
+    if (PetscUnlikely(!(sn >= 0 && sn < 1))) { \
+      PetscInt ln = PICCellOf(xn, xmin, hinv, N) - gxs; \
+      if (PetscUnlikely(xn < xmin || xn > xmax)) { \
+        const PetscInt side = xn > xmax; \
+        if (pic->bc[side] == PIC_BC_WALL) { \
+          /* the face velocity vanishes at a wall, so this only catches round-off and the \
+             quadratic interpolant's overshoot */ \
+          xn = side ? 2.0 * xmax - xn : 2.0 * xmin - xn; \
+          ln = PICCellOf(xn, xmin, hinv, N) - gxs; \
+        } else if (pic->bc[side] == PIC_BC_PERIODIC) { \
+          /* stored wrapped; deposited in the ghost cell beyond the end, which the periodic \
+             DMDA sums into the cell at the other end */ \
+          ln = (side ? N : -1) - gxs; \
+          xn = side ? xn - (xmax - xmin) : xn + (xmax - xmin); \
+        } else { /* outflow, or an inflow end the gas leaves through: the particle is gone */ \
+          x[k] = xn; \
+          out->m[side] += mk; \
+          out->e[side] += mk * (ek + 0.5 * uk * uk); \
+          if (out->n < pic->nremovedmax) pic->removed[out->n] = k; \
+          else out->overflow = 1; \
+          out->n++; \
+          break; \
+        } \
+      } \
+      if (PetscUnlikely(ln < lo || ln >= hi)) { /* to a neighbour rank */ \
+        if (nleave < pic->nleaversmax) pic->leavers[nleave] = k; \
+        nleave++; \
+      } \
+      if (ln != cur) { \
+        /* a particle may cross at most one face per step (CFL < 1); the ghost layer is one cell */ \
+        if (PetscUnlikely(ln < 0 || ln >= pic->gxm)) { \
+          nleave = -1 - k; \
+          FAIL; \
+        } \
+        if (cur >= 0) { \
+          const PICRun r = {rM, rC, rMU, rMU2, rME, rMP, rEm}; \
+          RunFlush(&r, A, Em, cur); \
+        } \
+        rM = rC = rMU = rMU2 = rME = rMP = 0; \
+        rEm  = PETSC_MAX_REAL; \
+        cur  = ln; \
+        curd = (ln >= flo && ln < fhi) ? (PetscReal)(ln + gxs) : -PETSC_MAX_REAL; \
+        ndst++; \
+      } \
+    } \
+    x[k] = xn; \
+    { \
+      const PetscReal t = rM + mk; /* Fast2Sum: the run's sum is never smaller than one mass */ \
+      rC += (rM - t) + mk; \
+      rM = t; \
+    } \
+    rMU += mk * uk; \
+    rMU2 += mk * uk * uk; \
+    rME += mk * ek; \
+    if (indiv) rMP += mk * rk * ek; \
+    rEm = PetscMin(rEm, ek); \
+  } while (0)
+
 static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, PICLeaving *out, const PetscBool quad, const PetscBool indiv, const PetscReal *restrict vext)
 {
   PetscReal *restrict x = f->x, *restrict u = f->u, *restrict e = f->e, *restrict rho = f->rho;
@@ -288,23 +359,24 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
   /* a destination run may take the short path if its cell is owned and not at an end of the
      domain: then a particle that lands in it has neither left the domain nor the rank */
   const PetscInt  flo = PetscMax(lo, 1 - gxs), fhi = PetscMin(hi, N - 1 - gxs);
-  PetscInt        nleave = 0, cur = -1, nsrc = 0, ndst = 0;
+  PetscInt        nleave = 0, cur = -1, nsrc = 0, ndst = 0, k = 0;
   /* the run's sums live in scalars (registers), not in a struct the compiler may keep in memory */
   PetscReal       rM = 0, rC = 0, rMU = 0, rMU2 = 0, rME = 0, rMP = 0, rEm = PETSC_MAX_REAL;
   /* the destination run's cell as a real (a huge negative value: no short path), and the
      source cell with its coefficients; the face terms are formed as the lookup would form them */
   PetscReal       curd = -PETSC_MAX_REAL, cd = -PETSC_MAX_REAL;
   PetscReal       sde = 0, sa = 0, sb = 0, su1 = 0, srho = 0, sfl = 0, sdf = 0, sq = 0;
+  /* phase A's results: in the source cell (1) or not (0), new position, energy, density */
+  PetscReal       tok[PIC_CHUNK], txn[PIC_CHUNK], tsn[PIC_CHUNK], tek[PIC_CHUNK], trk[PIC_CHUNK];
 
-  for (PetscInt k = 0; k < n; k++) {
-    const PetscReal xk = x[k], mk = m[k];
-    const PetscReal s  = (xk - xmin) * hinv;
-    PetscReal       xi = s - cd, v, xn, sn, ek, uk, rk = 0;
-    PetscInt        ln;
+  while (k < n) {
+    const PetscReal s  = (x[k] - xmin) * hinv;
+    PetscReal       xi = s - cd;
+    PetscInt        len, j;
     if (PetscUnlikely(!(xi >= 0 && xi < 1))) {
       /* another source cell: s - c is exact for s in [c, c+1), so a particle of the current
          cell gets the xi that the lookup would give */
-      const PetscInt c = PICCellOf(xk, xmin, hinv, N), l = c - gxs;
+      const PetscInt c = PICCellOf(x[k], xmin, hinv, N), l = c - gxs;
       cd   = (PetscReal)c;
       xi   = s - cd;
       sde  = cf[l].de;
@@ -322,77 +394,59 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
          continuous, interpolates the faces and is exact for quadratics. */
       if (quad) sq = cf[l - 1].face + cf[l].face - cf[l - 2].face - cf[l + 1].face;
       nsrc++;
-    }
-    ek = PetscMax(e[k] + sde, 0.0) * sa + sb;
-    uk = su1;
-    if (vext) v = vext[k]; /* a registered whole-pass kernel filled them before the pass */
-    else if (!quad) v = sfl + sdf * xi;
-    else v = sfl + sdf * xi + 0.25 * xi * (1.0 - xi) * sq;
-    xn   = xk + tau * v;
-    u[k] = uk;
-    e[k] = ek;
-    if (indiv) rho[k] = rk = rho[k] * srho;
-    sn = (xn - xmin) * hinv - curd;
-    if (PetscUnlikely(!(sn >= 0 && sn < 1))) {
-      ln = PICCellOf(xn, xmin, hinv, N) - gxs;
-      if (PetscUnlikely(xn < xmin || xn > xmax)) {
-        const PetscInt side = xn > xmax;
-        switch (pic->bc[side]) {
-        case PIC_BC_WALL:
-          /* the face velocity vanishes at a wall, so this only catches round-off and the
-             quadratic interpolant's overshoot */
-          xn = side ? 2.0 * xmax - xn : 2.0 * xmin - xn;
-          ln = PICCellOf(xn, xmin, hinv, N) - gxs;
-          break;
-        case PIC_BC_PERIODIC:
-          /* stored wrapped; deposited in the ghost cell beyond the end, which the periodic DMDA
-             sums into the cell at the other end */
-          ln = (side ? N : -1) - gxs;
-          xn = side ? xn - (xmax - xmin) : xn + (xmax - xmin);
-          break;
-        default: /* outflow, or an inflow end the gas leaves through: the particle is gone */
-          x[k] = xn;
-          out->m[side] += mk;
-          out->e[side] += mk * (ek + 0.5 * uk * uk);
-          if (out->n < pic->nremovedmax) pic->removed[out->n] = k;
-          else out->overflow = 1;
-          out->n++;
-          continue;
-        }
-      }
-      if (PetscUnlikely(ln < lo || ln >= hi)) { /* to a neighbour rank */
-        if (nleave < pic->nleaversmax) pic->leavers[nleave] = k;
-        nleave++;
-      }
-      if (ln != cur) {
-        /* a particle may cross at most one face per step (CFL < 1); the ghost layer is one cell */
-        if (PetscUnlikely(ln < 0 || ln >= pic->gxm)) {
-          nleave = -1 - k;
-          break;
-        }
-        if (cur >= 0) {
-          const PICRun r = {rM, rC, rMU, rMU2, rME, rMP, rEm};
-          RunFlush(&r, A, Em, cur);
-        }
-        rM = rC = rMU = rMU2 = rME = rMP = 0;
-        rEm  = PETSC_MAX_REAL;
-        cur  = ln;
-        curd = (ln >= flo && ln < fhi) ? (PetscReal)(ln + gxs) : -PETSC_MAX_REAL;
-        ndst++;
+      if (PetscUnlikely(!(xi >= 0 && xi < 1))) {
+        /* a particle at the right end of the last cell (s = N, xi = 1): on its own */
+        const PetscReal mk = m[k], ek = PetscMax(e[k] + sde, 0.0) * sa + sb, uk = su1;
+        PetscReal       rk = 0, v, xn;
+        if (vext) v = vext[k];
+        else if (!quad) v = sfl + sdf * xi;
+        else v = sfl + sdf * xi + 0.25 * xi * (1.0 - xi) * sq;
+        xn   = x[k] + tau * v;
+        u[k] = uk;
+        e[k] = ek;
+        if (indiv) rho[k] = rk = rho[k] * srho;
+        PIC_DEPOSIT((xn - xmin) * hinv, goto done);
+        k++;
+        continue;
       }
     }
-    x[k] = xn;
+    /* phase A: the chunk from k computed as if all its particles were in this source cell */
+    len = PetscMin(PIC_CHUNK, n - k);
+    PetscReal in = 0; /* how many are in this cell: a sum of ones and zeros, exact in any order */
+#pragma omp simd reduction(+ : in)
+    for (j = 0; j < len; j++) {
+      const PetscReal xk = x[k + j];
+      const PetscReal xj = (xk - xmin) * hinv - cd;
+      PetscReal       v;
+      tok[j] = (xj >= 0 && xj < 1) ? 1.0 : 0.0;
+      in += tok[j];
+      tek[j] = PetscMax(e[k + j] + sde, 0.0) * sa + sb;
+      if (indiv) trk[j] = rho[k + j] * srho;
+      if (vext) v = vext[k + j]; /* a registered whole-pass kernel filled them before the pass */
+      else if (!quad) v = sfl + sdf * xj;
+      else v = sfl + sdf * xj + 0.25 * xj * (1.0 - xj) * sq;
+      txn[j] = xk + tau * v;
+      tsn[j] = (txn[j] - xmin) * hinv;
+    }
+    /* phase B: in order, the particles of this source cell: the whole chunk (the usual case)
+       or up to the first particle of another cell (the first is of this one) */
     {
-      const PetscReal t = rM + mk; /* Fast2Sum: the run's sum is never smaller than one mass */
-      rC += (rM - t) + mk;
-      rM = t;
+      PetscInt mm = len, k0 = k;
+      if (in != len)
+        for (mm = 1; mm < len && tok[mm] != 0;) mm++;
+      for (j = 0; j < mm; j++) {
+        const PetscReal mk = m[k0 + j], ek = tek[j], uk = su1, rk = indiv ? trk[j] : 0;
+        PetscReal       xn = txn[j];
+        k       = k0 + j;
+        u[k]    = uk;
+        e[k]    = ek;
+        if (indiv) rho[k] = rk;
+        PIC_DEPOSIT(tsn[j], goto done);
+      }
+      k = k0 + mm;
     }
-    rMU += mk * uk;
-    rMU2 += mk * uk * uk;
-    rME += mk * ek;
-    if (indiv) rMP += mk * rk * ek;
-    rEm = PetscMin(rEm, ek);
   }
+done:
   if (cur >= 0) {
     const PICRun r = {rM, rC, rMU, rMU2, rME, rMP, rEm};
     RunFlush(&r, A, Em, cur);
@@ -401,6 +455,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
   out->ndst = ndst;
   return nleave;
 }
+#undef PIC_DEPOSIT
 
 /*
    Gas entering through an inflow end (or an outflow end the flow has turned into): a column of
@@ -533,7 +588,14 @@ static PetscErrorCode PICExchange(PIC pic, PICFields *f, PetscInt nleave)
     PetscCallMPI(MPI_Irecv(&pic->nrecv[q], 1, MPIU_INT, pic->nbr[q], 71, comm, &req[nreq++]));
     PetscCallMPI(MPI_Isend(&pic->nsend[q], 1, MPIU_INT, pic->nbr[q], 71, comm, &req[nreq++]));
   }
+  /* the first point where a rank meets its neighbours after the particle pass: the time spent
+     here is mostly waiting for a neighbour whose pass took longer (load imbalance), logged
+     apart from the migration itself */
+  PetscCall(PetscLogStagePush(PIC_StageWait));
+  PetscCall(PetscLogEventBegin(PIC_Wait, 0, 0, 0, 0));
   PetscCallMPI(MPI_Waitall(nreq, req, MPI_STATUSES_IGNORE));
+  PetscCall(PetscLogEventEnd(PIC_Wait, 0, 0, 0, 0));
+  PetscCall(PetscLogStagePop());
   nreq = 0;
   for (PetscInt q = 0; q < pic->nnbr; q++) {
     PetscCall(GrowBuffer(&pic->recvbuf[q], &pic->recvmax[q], w * pic->nrecv[q]));

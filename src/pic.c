@@ -7,8 +7,8 @@
 #include <sys/resource.h>
 
 PetscClassId      PIC_CLASSID;
-PetscLogEvent     PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup, PIC_Sort, PIC_Balance;
-PetscLogStage     PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageBalance, PIC_StageOutput;
+PetscLogEvent     PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup, PIC_Sort, PIC_Balance, PIC_Wait;
+PetscLogStage     PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageWait, PIC_StageBalance, PIC_StageOutput;
 static PetscBool  PICPackageInitialized = PETSC_FALSE;
 
 const char *const PICSchemeTypes[]    = {"classic", "individual", "lagrange", "PICSchemeType", "PIC_SCHEME_", NULL};
@@ -60,6 +60,7 @@ PetscErrorCode PICInitializePackage(void)
   PetscCall(PetscLogEventRegister("PICMigrate", PIC_CLASSID, &PIC_Migrate));
   PetscCall(PetscLogEventRegister("PICSort", PIC_CLASSID, &PIC_Sort));
   PetscCall(PetscLogEventRegister("PICBalance", PIC_CLASSID, &PIC_Balance));
+  PetscCall(PetscLogEventRegister("PICWait", PIC_CLASSID, &PIC_Wait));
   PetscCall(PetscLogEventRegister("PICOutput", PIC_CLASSID, &PIC_Output));
   PetscCall(PetscLogEventRegister("PICCheckpoint", PIC_CLASSID, &PIC_Checkpoint));
   PetscCall(PetscLogEventRegister("PICRestart", PIC_CLASSID, &PIC_Restart));
@@ -68,6 +69,7 @@ PetscErrorCode PICInitializePackage(void)
   PetscCall(PetscLogStageRegister("PIC Euler", &PIC_StageEuler));
   PetscCall(PetscLogStageRegister("PIC particles", &PIC_StageParticles));
   PetscCall(PetscLogStageRegister("PIC migrate", &PIC_StageMigrate));
+  PetscCall(PetscLogStageRegister("PIC wait", &PIC_StageWait));
   PetscCall(PetscLogStageRegister("PIC balance", &PIC_StageBalance));
   PetscCall(PetscLogStageRegister("PIC output", &PIC_StageOutput));
   PetscCall(TSRegister(TSPIC, TSCreate_PIC));

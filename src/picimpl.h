@@ -261,8 +261,8 @@ enum {
 PETSC_INTERN const char *const PICBadNames[];
 
 PETSC_INTERN PetscLogEvent PIC_Checkpoint, PIC_Restart;
-PETSC_INTERN PetscLogEvent PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup, PIC_Sort, PIC_Balance;
-PETSC_INTERN PetscLogStage PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageBalance, PIC_StageOutput;
+PETSC_INTERN PetscLogEvent PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup, PIC_Sort, PIC_Balance, PIC_Wait;
+PETSC_INTERN PetscLogStage PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageWait, PIC_StageBalance, PIC_StageOutput;
 PETSC_INTERN PetscFunctionList PICSceneList, PICSchemeList, PICEOSList, PICInterpList, PICViscosityList;
 PETSC_INTERN PetscBool         PICSceneRegisterAllCalled, PICSchemeRegisterAllCalled, PICEOSRegisterAllCalled, PICInterpRegisterAllCalled, PICViscosityRegisterAllCalled;
 PETSC_INTERN PetscErrorCode    PICSceneRegisterAll(void);
