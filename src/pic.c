@@ -166,7 +166,7 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   PetscCall(PICSetViscosityType(p, "standard"));
   p->restartstep   = -1;
   p->sortthreshold = 1.0 / 256;
-  p->balinterval   = 0;
+  p->balinterval   = 20;
   p->balthreshold  = 1.05;
   PetscCall(PICSetDefaults(p));
   *pic = p;

@@ -1,7 +1,8 @@
 """Load balancing, re-sorting of the particles, and what -pic_view and the summary say about memory.
 
-The load balancer (-pic_balance_interval K -pic_balance_threshold T) repartitions the cells by
-particle count every K steps when the largest rank holds more than T times the mean. It changes
+The load balancer (-pic_balance_interval K -pic_balance_threshold T, default 20 and 1.05, 0 turns
+it off) repartitions the cells by particle count every K steps when the largest rank holds more
+than T times the mean. It changes
 which rank owns which cells and where particles sit in memory, never the state: the balanced run
 must equal the unbalanced one (and the one-rank run) to round-off, with mass exact. The blast
 wave piles the gas up in the right half, so the balancer does act there (the summary's
@@ -20,6 +21,7 @@ from conftest import run, run_and_load, load
 TOL = 1e-10
 BLAST = ["-pic_scene", "blastwave", "-pic_da_grid_x", 100, "-pic_ppc", 40]
 BALANCE = ["-pic_balance_interval", 5, "-pic_balance_threshold", 1.01]
+NOBALANCE = ["-pic_balance_interval", 0]
 
 
 def relmax(a, b):
@@ -61,7 +63,7 @@ def test_balanced_run_equals_one_rank(tmp_path, reference, ranks):
 def test_balanced_equals_unbalanced(tmp_path):
     """The same two-rank run with and without the balancer, and the balancer as often as it
     goes (every step, any imbalance): equal to round-off, mass exact after every repartition."""
-    s0, o0 = run_and_load(BLAST, tmp_path, name="plain.h5", ranks=2)
+    s0, o0 = run_and_load(BLAST + NOBALANCE, tmp_path, name="plain.h5", ranks=2)
     assert "repartitions" not in s0
     for opts in (BALANCE, ["-pic_balance_interval", 1, "-pic_balance_threshold", 1]):
         s, o = run_and_load(BLAST + opts, tmp_path, name="bal.h5", ranks=2)
@@ -74,10 +76,13 @@ def test_balancing_evens_out_the_particles(tmp_path):
     (imbalance = the fullest rank's particles over the mean); the balancer keeps it near 1, to
     within a few cells' worth of particles."""
     args = ["-pic_scene", "blastwave", "-pic_da_grid_x", 200, "-pic_ppc", 50]
-    plain = run(args, ranks=2, cwd=tmp_path).summary
+    plain = run(args + NOBALANCE, ranks=2, cwd=tmp_path).summary
     bal = run(args + BALANCE, ranks=2, cwd=tmp_path).summary
     assert plain["imbalance"] > 1.3, plain
     assert bal["imbalance"] < 1.1 and bal["repartitions"] >= 1, bal
+    # and so does the default (-pic_balance_interval 20 -pic_balance_threshold 1.05)
+    dflt = run(args, ranks=2, cwd=tmp_path).summary
+    assert dflt["imbalance"] < 1.15 and dflt["repartitions"] >= 1, dflt
 
 
 def test_restart_of_a_balanced_run_is_bit_for_bit(tmp_path):
