@@ -16,8 +16,9 @@ them. The bound on the throughput is that bandwidth divided by --bytes-per-step 
 particle step moves), and the table shows which fraction of it picgas reached, the speed-up
 over one rank, the peak resident memory (the largest rank's) and, from -log_view, the share of
 the step spent in migration (the neighbour exchange and the bookkeeping of the particles that
-move, stage "PIC migrate"), in load balancing (stage "PIC balance") and in ghost exchanges of
-the grid (events VecScatterBegin + VecScatterEnd, largest rank).
+move, stage "PIC migrate"), in load balancing (stage "PIC balance"), in ghost exchanges of the
+grid (events VecScatterBegin + VecScatterEnd, largest rank) and waiting at the exchange for a
+neighbour whose particle pass took longer (stage "PIC wait": the load imbalance in time).
 
 --weak CELLSxPPC:STEPS adds a weak-scaling pair: CELLS cells on one rank and 2 x CELLS cells
 on two, the same particles per rank and the same number of steps.
@@ -222,6 +223,9 @@ def main():
     ap.add_argument("--bytes-per-step", type=float, default=None,
                     help="bytes moved per particle step, counted as the triad counts "
                          "(default 64 individual, 48 classic)")
+    ap.add_argument("--write-allocate-bytes", type=float, default=8.0,
+                    help="bytes per particle step that a write-back cache also reads because a field is "
+                         "written without being read (u: 8); used only for the bus-traffic fraction")
     ap.add_argument("--triad-seconds", type=float, default=1.0, help="length of each triad timing window (default 1)")
     ap.add_argument("--repeat", type=int, default=1, help="picgas runs per case and rank count; the fastest is kept (default 1)")
     ap.add_argument("--csv", default=None, metavar="FILE", help="also write the table as CSV")
@@ -295,14 +299,18 @@ def main():
         bound = gbs * 1e9 / args.bytes_per_step
         stages, events = parse_log_view(logfile)
         mig, bal, ghost, pct = shares(stages, events)
+        wait = pct.get("PIC wait", 0.0)
         stage_tables.append((label, cells, ppc, nsteps, P, pct, ghost))
         rows.append({
             "kind": label, "ranks": P, "cells": cells, "ppc": ppc, "particles": particles, "steps": nsteps,
             "wall_s": wall, "particle_steps_per_s": rate, "triad_bytes_per_rank": int(bytes_per_rank),
             "triad_GBps": gbs, "triad_GBps_per_rank": " ".join(f"{g:.2f}" for g in parts),
             "bound_particle_steps_per_s": bound, "fraction_of_bound": rate / bound,
+            # the same with what the memory bus really carries: the triad's write-allocated
+            # array (32 B per 24 counted) and the particle field written without being read
+            "fraction_bus": rate * (args.bytes_per_step + args.write_allocate_bytes) / (gbs * 1e9 * 32.0 / 24.0),
             "speedup_vs_1_rank": float("nan"), "peak_rss_mb_per_rank": float(kv["peak_rss_mb"]),
-            "migrate_pct": mig, "balance_pct": bal, "ghost_pct": ghost,
+            "migrate_pct": mig, "balance_pct": bal, "ghost_pct": ghost, "wait_pct": wait,
             "repartitions": int(kv.get("repartitions", 0)),
         })
 
@@ -324,16 +332,16 @@ def main():
           f"(triad: 24 B/element, write-allocate not counted); load balance: -pic_balance_interval {args.balance_interval} "
           f"-pic_balance_threshold {args.balance_threshold:g}")
     hdr = ["kind", "ranks", "cells", "ppc", "particles", "steps", "wall s", "p-steps/s", "triad GB/s", "bound p-st/s",
-           "fraction", "speedup", "peak MB/rank", "migr %", "bal %", "ghost %"]
-    fmt = "{:>6} {:>5} {:>5} {:>5} {:>9} {:>6} {:>8} {:>10} {:>10} {:>12} {:>8} {:>7} {:>12} {:>6} {:>6} {:>7}"
+           "fraction", "bus frac", "speedup", "peak MB/rank", "migr %", "bal %", "ghost %", "wait %"]
+    fmt = "{:>6} {:>5} {:>5} {:>5} {:>9} {:>6} {:>8} {:>10} {:>10} {:>12} {:>8} {:>8} {:>7} {:>12} {:>6} {:>6} {:>7} {:>6}"
     print(fmt.format(*hdr))
     for r in rows:
         sp = r["speedup_vs_1_rank"]
         print(fmt.format(r["kind"], r["ranks"], r["cells"], r["ppc"], r["particles"], r["steps"], f"{r['wall_s']:.3f}",
                          f"{r['particle_steps_per_s']:.3e}", f"{r['triad_GBps']:.2f}",
-                         f"{r['bound_particle_steps_per_s']:.3e}", f"{r['fraction_of_bound']:.3f}",
+                         f"{r['bound_particle_steps_per_s']:.3e}", f"{r['fraction_of_bound']:.3f}", f"{r['fraction_bus']:.3f}",
                          "-" if math.isnan(sp) else f"{sp:.2f}", f"{r['peak_rss_mb_per_rank']:.0f}",
-                         f"{r['migrate_pct']:.1f}", f"{r['balance_pct']:.1f}", f"{r['ghost_pct']:.1f}"))
+                         f"{r['migrate_pct']:.1f}", f"{r['balance_pct']:.1f}", f"{r['ghost_pct']:.1f}", f"{r['wait_pct']:.1f}"))
     print()
     print("time per stage, percent of the time stepping (-log_view, average over ranks; ghost = VecScatterBegin+End, largest rank):")
     for label, cells, ppc, nsteps, P, pct, ghost in stage_tables:
