@@ -69,14 +69,14 @@ class Params:
     timing_size: tuple  # (cells, ppc) of the run-mode measurement
 
 
-# Full study: 157 runs, 20:55 wall on this 2-core machine (41 minutes of run time; report.md).
+# Full study: 171 runs, 25:25 wall on this 2-core machine with nothing else running (report.md).
 # The refined reading's largest runs, 1600 cells x 3200 ppc (5.1 million particles, ~9000 steps),
 # take 5.5-8.5 minutes each on one core and dominate. c0 = 50 is the coarsest start whose later
 # orders are asymptotic (the blast waves' shells are ~0.01-0.05 wide; from 25 cells, as tried,
 # the first two orders are the ~0.1 of grids that cannot hold them). The classic scheme with
-# quadratic interpolation loses its time step on fine grids (800 cells x 1600 ppc: 6x the usual
-# steps, 344 s); its 1600 x 3200 run would take over an hour (stopped after 20 minutes when
-# tried), so the refinement sweeps stop where the time step collapses (picrun.healthy_steps).
+# the paper's literal quadratic interpolation lost its time step on fine grids (800 cells x 1600
+# ppc: 6x the usual steps); picgas's continuous quadratic does not, but the refinement sweeps
+# still stop where a time step collapses (picrun.healthy_steps).
 # The fixed grid is the README's 400 cells.
 FULL = Params(ppc0=100, nk=6, blast_fixed_cells=400, blast_c0=50,
               blast_grid_only=(100, 200, 400, 800, 1600, 3200), grid_only_ppc=100,
@@ -574,7 +574,7 @@ def study_error_vs_time(C, scene):
             i = got[-1]
             _, exact, _ = _lagrange_time(lag, levels[i])
             cmp.append("%s reaches %g in %.3g s, the Lagrangian scheme in %s%.3g s (%s%.0fx)" % (
-                row[0], levels[i], row[1 + i], "" if exact else "at most ", lag_row[1 + i], "" if exact else "at least ",
+                row[0] + (" (run in the refined sweep only, the costly way down)" if row[0] == "%s %s" % VOLUME else ""), levels[i], row[1 + i], "" if exact else "at most ", lag_row[1 + i], "" if exact else "at least ",
                 row[1 + i] / lag_row[1 + i]))
     if cmp:
         text.append("Each PIC configuration at the smallest of these errors it reaches: " + "; ".join(cmp) + ".\n")
@@ -978,8 +978,12 @@ def write_readme_section(C, wall_full):
              "![L1 error against run time, blast wave](docs/study_error_vs_time_blast.png)\n"]
     mono, bq = C.facts.get("mono"), C.facts.get("quad_breakdown")
     ind = [float(r[3]) for r in C.facts.get("quad_rows", []) if r[1] == "individual"]
-    quad_txt = ("quadratic interpolation is %s accurate than linear with individual densities (E_quad / E_lin %s)"
-                % ("more" if ind and max(ind) < 1 else "not always more", ", ".join("%.2f" % x for x in ind)))
+    cla = [float(r[3]) for r in C.facts.get("quad_rows", []) if r[1] == "classic"]
+    quad_txt = ("quadratic interpolation is %s accurate than linear with individual densities (E_quad / E_lin %s, "
+                "geometric means of the two readings) and %s with the classic scheme (%s)"
+                % ("more" if ind and max(ind) < 1 else "not always more", ", ".join("%.2f" % x for x in ind),
+                   "about as accurate" if cla and max(abs(x - 1) for x in cla) < 0.05 else
+                   ("more accurate" if cla and max(cla) < 1 else "not more accurate"), ", ".join("%.2f" % x for x in cla)))
     if mono:
         lines.append("The paper's conclusions, checked (`out/study/report.md`): the individual-density scheme has less "
                      "spurious variation in velocity and pressure in %d of %d comparisons (blast wave and Sod), but its "
