@@ -167,7 +167,7 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   p->restartstep   = -1;
   p->sortthreshold = 1.0 / 256;
   p->balinterval   = 20;
-  p->balthreshold  = 1.05;
+  p->balthreshold  = 1.03;
   PetscCall(PICSetDefaults(p));
   *pic = p;
   PetscFunctionReturn(0);

@@ -1,6 +1,6 @@
 """Load balancing, re-sorting of the particles, and what -pic_view and the summary say about memory.
 
-The load balancer (-pic_balance_interval K -pic_balance_threshold T, default 20 and 1.05, 0 turns
+The load balancer (-pic_balance_interval K -pic_balance_threshold T, default 20 and 1.03, 0 turns
 it off) repartitions the cells by particle count every K steps when the largest rank holds more
 than T times the mean. It changes
 which rank owns which cells and where particles sit in memory, never the state: the balanced run
@@ -80,7 +80,7 @@ def test_balancing_evens_out_the_particles(tmp_path):
     bal = run(args + BALANCE, ranks=2, cwd=tmp_path).summary
     assert plain["imbalance"] > 1.3, plain
     assert bal["imbalance"] < 1.1 and bal["repartitions"] >= 1, bal
-    # and so does the default (-pic_balance_interval 20 -pic_balance_threshold 1.05)
+    # and so does the default (-pic_balance_interval 20 -pic_balance_threshold 1.03)
     dflt = run(args, ranks=2, cwd=tmp_path).summary
     assert dflt["imbalance"] < 1.15 and dflt["repartitions"] >= 1, dflt
 
