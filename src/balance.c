@@ -150,14 +150,15 @@ static PetscErrorCode CopyToNewLayout(Vec from, Vec to)
 }
 
 /*
-   The particles to the owners of their cells in the new partition (pic->ranges): counts by
+   PICParticlesMoveToOwners - the particles to the owners of their cells in the partition
+   pic->ranges (after a repartition, or a restart on another number of ranks): counts by
    MPI_Alltoall, the particles by MPI_Alltoallv, packed as the neighbour exchange packs them.
    DMSwarmMigrate() would remove each sent particle on its own, and DMSwarm zeroes the
    swarm's spare buffer on every removal. The particles that stay keep their order; those that
    arrive are appended in the order of their old ranks, so the array is three sorted pieces.
    Collective.
 */
-static PetscErrorCode MoveParticles(PIC pic)
+PetscErrorCode PICParticlesMoveToOwners(PIC pic)
 {
   MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
   const PetscReal hinv = 1.0 / pic->h;
@@ -291,7 +292,7 @@ PetscErrorCode PICRepartition(PIC pic, const PetscInt lx[])
   PetscCall(VecDestroy(&oa));
   PetscCall(VecDestroy(&oe));
   PetscCall(PICStateGhostUpdate(pic));
-  if (pic->sw) PetscCall(MoveParticles(pic));
+  if (pic->sw) PetscCall(PICParticlesMoveToOwners(pic));
   if (pic->setupcalled) {
     PetscCall(TSSetDM(pic->ts, pic->da));
     PetscCall(TSSetSolution(pic->ts, pic->state));

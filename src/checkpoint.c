@@ -32,7 +32,7 @@
    with the checkpoint or the restart stops with an error naming the option.
 
    On a different number of ranks (or another decomposition) the particles are read in even
-   slices, sent to the owner of their cell (DMSwarmMigrate with the rank field) and sorted by
+   slices, sent to the owner of their cell (PICParticlesMoveToOwners(), MPI_Alltoallv) and sorted by
    position on each rank; the deposit sums are global vectors, so the state is again exactly
    the checkpoint's and the run continues to round-off.
 */
@@ -978,7 +978,9 @@ static PetscErrorCode LoadParticles(PIC pic, PetscViewer viewer, const PICCheckp
     PetscCheck(!gwrong, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' is damaged: %" PetscInt_FMT " particles lie outside the cells of the rank that wrote them", pic->restart, gwrong);
   }
   if (!gsame) {
-    PetscCall(DMSwarmMigrate(pic->sw, PETSC_TRUE));
+    /* not DMSwarmMigrate(): it removes every sent particle on its own, and DMSwarm zeroes its
+       spare buffer on each removal */
+    PetscCall(PICParticlesMoveToOwners(pic));
     PetscCall(SortParticles(pic));
   }
   PetscFunctionReturn(0);

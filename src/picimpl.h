@@ -319,6 +319,7 @@ PETSC_INTERN PetscErrorCode PICStateGhostUpdate(PIC);
 PETSC_INTERN PetscErrorCode PICGridCreate(PIC, const PetscInt[]);
 PETSC_INTERN PetscErrorCode PICGridDestroy(PIC);
 PETSC_INTERN PetscErrorCode PICRepartition(PIC, const PetscInt[]);
+PETSC_INTERN PetscErrorCode PICParticlesMoveToOwners(PIC);
 PETSC_INTERN PetscErrorCode PICBalanceStep(PIC, PetscInt);
 PETSC_INTERN PetscErrorCode PICEulerStage(PIC, PetscReal, PetscBool *, PetscInt *);
 PETSC_INTERN PetscErrorCode PICParticleStage(PIC, PetscReal);
