@@ -97,7 +97,8 @@ def parse_case(text, what):
 
 def parse_log_view(path):
     """From a PETSc -log_view file: {stage name: average time} from "Summary of Stages" and
-    {event name: summed max time over the stages}."""
+    {event name: summed max time over the time-stepping stages} (the "PIC ..." stages but
+    output; set-up and output, in other stages, are not part of a step)."""
     stages, events = {}, {}
     with open(path) as f:
         text = f.read()
@@ -110,7 +111,14 @@ def parse_log_view(path):
                     break
                 continue
             stages[m.group(1).strip()] = float(m.group(2))
+    stage = None
     for ln in text.splitlines():
+        m = re.match(r"^--- Event Stage \d+: (.+?)\s*$", ln)
+        if m:
+            stage = m.group(1)
+            continue
+        if not stage or not stage.startswith("PIC ") or stage == "PIC output":
+            continue
         tok = ln.split()
         if len(tok) > 5 and re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", tok[0]) and re.fullmatch(r"\d+", tok[1]):
             try:

@@ -125,7 +125,7 @@ if [[ $mode == run ]]; then
 else
   phase "[4/5] Running the tests (ctest)"
   ctest --test-dir "$BUILD_DIR" --output-on-failure
-  # The bad input must not crash and the checkpoint code must not touch memory it does not own:
+  # The bad input must not crash, and the checkpoint and load-balancing code must not touch memory it does not own:
   # the corpus and the checkpoint tests again, built with -fsanitize=address,undefined; any report
   # of either sanitizer fails the test that ran it (tests/conftest.py, PICGAS_SANITIZER).
   phase "[5/5] Bad input and checkpoints under AddressSanitizer + UBSan ($SANITIZE_DIR)"
@@ -134,6 +134,6 @@ else
   xdist=()
   if "$PYTHON" -c "import xdist" 2>/dev/null; then xdist=(-n "$JOBS"); fi
   PICGAS_BUILD_DIR="$ROOT/$SANITIZE_DIR" PICGAS_SOURCE_DIR="$ROOT" PICGAS_SANITIZER=1 \
-    "$PYTHON" -m pytest -q -p no:cacheprovider "${xdist[@]}" tests/test_errors.py tests/test_checkpoint.py
+    "$PYTHON" -m pytest -q -p no:cacheprovider "${xdist[@]}" tests/test_errors.py tests/test_checkpoint.py tests/test_balance.py
   phase "Done: all tests passed"
 fi
