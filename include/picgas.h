@@ -128,6 +128,8 @@ PETSC_EXTERN PetscErrorCode PICGetParticlesPerCell(PIC, PetscInt *);
 PETSC_EXTERN PetscErrorCode PICGetCFL(PIC, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICGetFinalTime(PIC, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICSetDensityUpdate(PIC, PICDensityUpdate);
+PETSC_EXTERN PetscErrorCode PICSetLoadBalance(PIC, PetscInt, PetscReal);
+PETSC_EXTERN PetscErrorCode PICGetLoadBalance(PIC, PetscInt *, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICSetParticlesPerCell(PIC, PetscInt);
 PETSC_EXTERN PetscErrorCode PICSetCFL(PIC, PetscReal);
 PETSC_EXTERN PetscErrorCode PICSetViscosity(PIC, PetscReal, PetscReal);

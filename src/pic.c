@@ -1268,7 +1268,53 @@ PetscErrorCode PICGetTS(PIC pic, TS *ts)
   PetscFunctionReturn(0);
 }
 
-/*@ PICGetGridDM - the DMDA of the cell state (fields M rho u e p c w u_new). Not Collective. Level: intermediate @*/
+/*@
+   PICSetLoadBalance - every interval steps compare the ranks' particle counts and, if the
+   fullest rank holds more than threshold times the mean, repartition the cells by particle
+   count (a new grid DM and cell-state Vec, the particles sent to their new owners); the state
+   does not change, the results equal an unbalanced run to round-off
+
+   Logically Collective
+
+   Input Parameters:
++  pic - the object
+.  interval - steps between the checks, 0 for no load balancing (default 20)
+-  threshold - >= 1 (default 1.03)
+
+   Options Database Keys:
++  -pic_balance_interval <20> - the interval
+-  -pic_balance_threshold <1.03> - the threshold
+
+   Notes:
+   A repartition replaces the objects that PICGetGridDM() and PICGetCellState() return: get them
+   again after each step rather than keeping them.
+
+   Level: intermediate
+
+.seealso: PICGetLoadBalance(), PICStep()
+@*/
+PetscErrorCode PICSetLoadBalance(PIC pic, PetscInt interval, PetscReal threshold)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCheck(interval >= 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "load balance interval %" PetscInt_FMT " is out of range: need >= 0 steps (0: no load balancing)", interval);
+  PetscCheck(threshold >= 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "load balance threshold %g is out of range: need >= 1 (the fullest rank's particles over the mean)", (double)threshold);
+  pic->balinterval  = interval;
+  pic->balthreshold = threshold;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetLoadBalance - the load balancer's interval and threshold (PICSetLoadBalance()). Not Collective. Level: intermediate @*/
+PetscErrorCode PICGetLoadBalance(PIC pic, PetscInt *interval, PetscReal *threshold)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  if (interval) *interval = pic->balinterval;
+  if (threshold) *threshold = pic->balthreshold;
+  PetscFunctionReturn(0);
+}
+
+/*@ PICGetGridDM - the DMDA of the cell state (fields M rho u e p c w u_new); replaced when the load balancer repartitions (PICSetLoadBalance()), so get it again after a step. Not Collective. Level: intermediate @*/
 PetscErrorCode PICGetGridDM(PIC pic, DM *da)
 {
   PetscFunctionBegin;
@@ -1351,7 +1397,8 @@ PetscErrorCode PICGetCellField(PIC pic, const char name[], Vec *v)
    Collective (it may remap a scheme's own state onto the grid)
 
    Output Parameter:
-.  state - the object's Vec (do not destroy; read only)
+.  state - the object's Vec (do not destroy; read only; replaced when the load balancer
+           repartitions the cells, see PICSetLoadBalance(), so get it again after a step)
 
    Level: intermediate
 

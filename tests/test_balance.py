@@ -142,3 +142,16 @@ def test_summary_reports_peak_memory(tmp_path):
     big = run(["-pic_scene", "sod", "-pic_da_grid_x", 100, "-pic_ppc", 10000, "-pic_ts_max_steps", 2], cwd=tmp_path)
     assert 10 < small.summary["peak_rss_mb"] < big.summary["peak_rss_mb"]
     assert big.summary["peak_rss_mb"] - small.summary["peak_rss_mb"] > 45
+
+
+@pytest.mark.parametrize("opt,value,message", [
+    ("-pic_balance_interval", -1, "-pic_balance_interval -1 is out of range: need >= 0 steps"),
+    ("-pic_balance_threshold", 0.5, "-pic_balance_threshold 0.5 is out of range: need >= 1"),
+    ("-pic_sort_threshold", -1, "is out of range: need >= 0 (0: never re-sort)"),
+    ("-pic_balance_interval", "often", "-pic_balance_interval 'often' is not an integer"),
+])
+def test_bad_balance_options_are_refused(tmp_path, opt, value, message):
+    """Out-of-range or non-numeric values stop the run up front, naming the option."""
+    res = run(["-pic_scene", "sod", "-pic_da_grid_x", 20, "-pic_ppc", 5, opt, value], cwd=tmp_path, check=False)
+    assert res.returncode != 0
+    assert opt in res.stderr and message in res.stderr, res.stderr
