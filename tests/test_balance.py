@@ -155,3 +155,22 @@ def test_bad_balance_options_are_refused(tmp_path, opt, value, message):
     res = run(["-pic_scene", "sod", "-pic_da_grid_x", 20, "-pic_ppc", 5, opt, value], cwd=tmp_path, check=False)
     assert res.returncode != 0
     assert opt in res.stderr and message in res.stderr, res.stderr
+
+
+@pytest.mark.parametrize("name,args,ranks", [
+    ("periodic", ["-pic_scene", "sod", "-pic_bc_left", "periodic", "-pic_bc_right", "periodic", "-pic_ts_max_time", 0.5,
+                  "-pic_da_grid_x", 100, "-pic_ppc", 50], 4),
+    ("open-quadratic", ["-pic_scene", "toro1", "-pic_interp", "quadratic", "-pic_da_grid_x", 100, "-pic_ppc", 50], 3),
+])
+def test_balancing_with_periodic_and_open_ends(tmp_path, name, args, ranks):
+    """The balancer as often as it goes on a periodic ring (the end ranks are neighbours) and with
+    open ends and the quadratic kernel (whose faces reach two cells): the one-rank fields to
+    round-off, the same steps, the balance residuals at round-off."""
+    s1, o1 = run_and_load(args, tmp_path, name="one.h5", ranks=1)
+    s, o = run_and_load(args + ["-pic_balance_interval", 1, "-pic_balance_threshold", 1], tmp_path, name="bal.h5", ranks=ranks)
+    assert s["repartitions"] >= 1, s
+    assert s["steps"] == s1["steps"] and s["time"] == s1["time"]
+    for k in ("rho", "u", "e", "p"):
+        assert relmax(o.grid[k], o1.grid[k]) < TOL, k
+    assert o.particles["x"].size == o1.particles["x"].size
+    assert abs(s["mass_rel_change"]) < 1e-13 and abs(s["energy_rel_change"]) < 1e-12
