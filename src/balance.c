@@ -61,10 +61,22 @@ static PetscErrorCode BalancedOwnership(PIC pic, PetscInt lx[], PetscInt64 *newm
   PetscCall(PetscCalloc1(xm, &cnt));
   PetscCall(PetscMalloc1(size + 1, &gstart));
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
-  for (PetscInt k = 0; k < n; k++) {
-    const PetscInt c = PICCellOf(x[k], pic->xmin, hinv, N) - xs;
-    PetscCheck(c >= 0 && c < xm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a cell of this rank", k, (double)x[k]);
-    cnt[c]++;
+  {
+    /* counted in runs of one cell (the particles are sorted by cell, mostly): an increment of
+       the same counter in memory per particle would be a chain of dependent stores and loads */
+    PetscInt   cc = -1;
+    PetscInt64 run = 0;
+    for (PetscInt k = 0; k < n; k++) {
+      const PetscInt c = PICCellOf(x[k], pic->xmin, hinv, N) - xs;
+      if (c != cc) {
+        PetscCheck(c >= 0 && c < xm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a cell of this rank", k, (double)x[k]);
+        if (cc >= 0) cnt[cc] += run;
+        cc  = c;
+        run = 0;
+      }
+      run++;
+    }
+    if (cc >= 0) cnt[cc] += run;
   }
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
   mine = n;
@@ -163,7 +175,7 @@ PetscErrorCode PICParticlesMoveToOwners(PIC pic)
   MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
   const PetscReal hinv = 1.0 / pic->h;
   const PetscInt  w    = BalancePackWidth(pic);
-  PetscMPIInt     size, rank, *scnt, *rcnt, *sdsp, *rdsp;
+  PetscMPIInt     size, rank, *scnt, *rcnt, *sdsp, *rdsp, *dst;
   PetscInt        n, nsend = 0, nrecv = 0, *sent, *pos, first, *rk;
   PetscReal      *sbuf, *rbuf, *fx, *fm, *fu, *fe, *frho = NULL;
   PetscInt64     *pid;
@@ -173,13 +185,15 @@ PetscErrorCode PICParticlesMoveToOwners(PIC pic)
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
   PetscCall(PetscCalloc4(size, &scnt, size, &rcnt, size + 1, &sdsp, size + 1, &rdsp));
-  PetscCall(PetscMalloc1(size, &pos));
+  PetscCall(PetscMalloc3(size, &pos, PetscMax(1, n), &sent, PetscMax(1, n), &dst));
+  /* one pass over the positions: the particles that leave, and where to */
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&fx));
   for (PetscInt k = 0; k < n; k++) {
     const PetscInt c = PICCellOf(fx[k], pic->xmin, hinv, pic->cells);
     if (c >= pic->xs && c < pic->xs + pic->xm) continue;
-    scnt[OwnerOf(pic->ranges, size, c)]++;
-    nsend++;
+    dst[nsend] = OwnerOf(pic->ranges, size, c);
+    scnt[dst[nsend]]++;
+    sent[nsend++] = k;
   }
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&fx));
   PetscCallMPI(MPI_Alltoall(scnt, 1, MPI_INT, rcnt, 1, MPI_INT, comm));
@@ -191,7 +205,7 @@ PetscErrorCode PICParticlesMoveToOwners(PIC pic)
     scnt[r] *= w;
     rcnt[r] *= w;
   }
-  PetscCall(PetscMalloc3(PetscMax(1, (PetscInt)sdsp[size]), &sbuf, PetscMax(1, (PetscInt)rdsp[size]), &rbuf, PetscMax(1, nsend), &sent));
+  PetscCall(PetscMalloc2(PetscMax(1, (PetscInt)sdsp[size]), &sbuf, PetscMax(1, (PetscInt)rdsp[size]), &rbuf));
   for (PetscMPIInt r = 0; r < size; r++) pos[r] = sdsp[r];
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&fx));
   PetscCall(DMSwarmGetField(pic->sw, "m", NULL, NULL, (void **)&fm));
@@ -199,20 +213,16 @@ PetscErrorCode PICParticlesMoveToOwners(PIC pic)
   PetscCall(DMSwarmGetField(pic->sw, "e", NULL, NULL, (void **)&fe));
   if (w == 6) PetscCall(DMSwarmGetField(pic->sw, "rho", NULL, NULL, (void **)&frho));
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
-  nsend = 0;
-  for (PetscInt k = 0; k < n; k++) {
-    const PetscInt c = PICCellOf(fx[k], pic->xmin, hinv, pic->cells);
-    PetscReal     *b;
-    if (c >= pic->xs && c < pic->xs + pic->xm) continue;
-    b = sbuf + pos[OwnerOf(pic->ranges, size, c)];
-    pos[OwnerOf(pic->ranges, size, c)] += w;
+  for (PetscInt j = 0; j < nsend; j++) {
+    const PetscInt k = sent[j];
+    PetscReal     *b = sbuf + pos[dst[j]];
+    pos[dst[j]] += w;
     b[0] = fx[k];
     b[1] = fm[k];
     b[2] = fu[k];
     b[3] = fe[k];
     if (w == 6) b[4] = frho[k];
     PetscCall(PetscMemcpy(&b[w - 1], &pid[k], sizeof(PetscReal)));
-    sent[nsend++] = k;
   }
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
   if (w == 6) PetscCall(DMSwarmRestoreField(pic->sw, "rho", NULL, NULL, (void **)&frho));
@@ -247,9 +257,9 @@ PetscErrorCode PICParticlesMoveToOwners(PIC pic)
   PetscCall(DMSwarmRestoreField(pic->sw, "u", NULL, NULL, (void **)&fu));
   PetscCall(DMSwarmRestoreField(pic->sw, "m", NULL, NULL, (void **)&fm));
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&fx));
-  PetscCall(PetscFree3(sbuf, rbuf, sent));
+  PetscCall(PetscFree2(sbuf, rbuf));
+  PetscCall(PetscFree3(pos, sent, dst));
   PetscCall(PetscFree4(scnt, rcnt, sdsp, rdsp));
-  PetscCall(PetscFree(pos));
   PetscFunctionReturn(0);
 }
 
