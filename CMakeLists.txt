@@ -51,6 +51,7 @@ add_library(picgas
   src/lagrange.c
   src/monitor.c
   src/balance.c
+  src/grid.c
   ${PICGAS_PLUGIN_SOURCES})
 add_library(picgas::picgas ALIAS picgas)
 target_include_directories(picgas

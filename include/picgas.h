@@ -96,6 +96,23 @@ typedef enum {
 } PICBCType;
 PETSC_EXTERN const char *const PICBCTypes[];
 
+/*E
+   PICGridType - how the faces of the grid are placed (-pic_grid)
+
+$  PIC_GRID_UNIFORM   - equal cells h = (xmax - xmin)/cells
+$  PIC_GRID_STRETCHED - fixed unequal cells: widths in geometric progression (-pic_grid_stretch)
+$                       or the face positions of a file (-pic_grid_faces)
+$  PIC_GRID_ADAPTIVE  - the faces move every -pic_grid_interval steps to concentrate cells where
+$                       density or pressure change fast; the particles keep their state, so a
+$                       regrid is a re-binning and conserves mass, momentum and energy exactly
+E*/
+typedef enum {
+  PIC_GRID_UNIFORM,
+  PIC_GRID_STRETCHED,
+  PIC_GRID_ADAPTIVE
+} PICGridType;
+PETSC_EXTERN const char *const PICGridTypes[];
+
 /* Package */
 PETSC_EXTERN PetscErrorCode PICInitializePackage(void);
 PETSC_EXTERN PetscErrorCode PICFinalizePackage(void);
@@ -129,6 +146,8 @@ PETSC_EXTERN PetscErrorCode PICGetCFL(PIC, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICGetFinalTime(PIC, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICSetDensityUpdate(PIC, PICDensityUpdate);
 PETSC_EXTERN PetscErrorCode PICSetLoadBalance(PIC, PetscInt, PetscReal);
+PETSC_EXTERN PetscErrorCode PICSetGridType(PIC, PICGridType);
+PETSC_EXTERN PetscErrorCode PICSetGridFaces(PIC, PetscInt, const PetscReal[]);
 PETSC_EXTERN PetscErrorCode PICGetLoadBalance(PIC, PetscInt *, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICSetParticlesPerCell(PIC, PetscInt);
 PETSC_EXTERN PetscErrorCode PICSetCFL(PIC, PetscReal);
@@ -153,6 +172,9 @@ PETSC_EXTERN PetscErrorCode PICGetInitialTotals(PIC, PetscReal *, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICGetBoundaryTotals(PIC, PetscReal *, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICGetCells(PIC, PetscInt *);
 PETSC_EXTERN PetscErrorCode PICGetCellWidth(PIC, PetscReal *);
+PETSC_EXTERN PetscErrorCode PICGetGridType(PIC, PICGridType *);
+PETSC_EXTERN PetscErrorCode PICGetGridFaces(PIC, PetscInt *, const PetscReal *[]);
+PETSC_EXTERN PetscErrorCode PICGetGridCounts(PIC, PetscInt *, PetscInt64 *, PetscInt64 *);
 PETSC_EXTERN PetscErrorCode PICGetCellField(PIC, const char[], Vec *);
 PETSC_EXTERN PetscErrorCode PICGetCellState(PIC, Vec *);
 PETSC_EXTERN PetscErrorCode PICGetFaceVelocities(PIC, PetscInt *, PetscInt *, const PetscReal *[]);

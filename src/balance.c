@@ -48,7 +48,6 @@ static inline PetscMPIInt OwnerOf(const PetscInt ranges[], PetscMPIInt size, Pet
 static PetscErrorCode BalancedOwnership(PIC pic, PetscInt lx[], PetscInt64 *newmax)
 {
   MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
-  const PetscReal hinv = 1.0 / pic->h;
   const PetscInt  xs = pic->xs, xm = pic->xm, N = pic->cells;
   PetscMPIInt     size;
   PetscInt        n, *gstart;
@@ -67,7 +66,7 @@ static PetscErrorCode BalancedOwnership(PIC pic, PetscInt lx[], PetscInt64 *newm
     PetscInt   cc = -1;
     PetscInt64 run = 0;
     for (PetscInt k = 0; k < n; k++) {
-      const PetscInt c = PICCellOf(x[k], pic->xmin, hinv, N) - xs;
+      const PetscInt c = PICCellOfGrid(pic, x[k]) - xs;
       if (c != cc) {
         PetscCheck(c >= 0 && c < xm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a cell of this rank", k, (double)x[k]);
         if (cc >= 0) cnt[cc] += run;
@@ -173,7 +172,6 @@ static PetscErrorCode CopyToNewLayout(Vec from, Vec to)
 PetscErrorCode PICParticlesMoveToOwners(PIC pic)
 {
   MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
-  const PetscReal hinv = 1.0 / pic->h;
   const PetscInt  w    = BalancePackWidth(pic);
   PetscMPIInt     size, rank, *scnt, *rcnt, *sdsp, *rdsp, *dst;
   PetscInt        n, nsend = 0, nrecv = 0, *sent, *pos, first, *rk;
@@ -189,7 +187,7 @@ PetscErrorCode PICParticlesMoveToOwners(PIC pic)
   /* one pass over the positions: the particles that leave, and where to */
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&fx));
   for (PetscInt k = 0; k < n; k++) {
-    const PetscInt c = PICCellOf(fx[k], pic->xmin, hinv, pic->cells);
+    const PetscInt c = PICCellOfGrid(pic, fx[k]);
     if (c >= pic->xs && c < pic->xs + pic->xm) continue;
     dst[nsend] = OwnerOf(pic->ranges, size, c);
     scnt[dst[nsend]]++;

@@ -901,7 +901,6 @@ static PetscErrorCode LoadParticles(PIC pic, PetscViewer viewer, const PICCheckp
   PetscMPIInt rank, size;
   PetscInt    n, N, *rk, same = 0, gsame;
   const char *fields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"}, *names[5] = {"x", "m", "u", "e", "rho"};
-  PetscReal   hinv = 1.0 / pic->h;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -966,7 +965,7 @@ static PetscErrorCode LoadParticles(PIC pic, PetscViewer viewer, const PICCheckp
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
     for (PetscInt k = 0; k < n; k++) {
-      const PetscInt c = PICCellOf(x[k], pic->xmin, hinv, pic->cells);
+      const PetscInt c = PICCellOfGrid(pic, x[k]);
       PetscMPIInt    r = 0;
       while (r < size - 1 && c >= pic->ranges[r + 1]) r++;
       rk[k] = r;

@@ -39,6 +39,7 @@ static PetscErrorCode WriteParticleField(PIC pic, PetscViewer v, const char fiel
 
    Layout:
 $  /grid/x /grid/rho /grid/u /grid/e /grid/p      cell centres, global cell order
+$  /grid/faces                                    the cells+1 face positions
 $  /particles/x /particles/m /particles/u /particles/e [/particles/rho]
 $  attributes of /: scene scheme interp eos viscosity time steps cells ppc ranks
 $                   gamma [pinf] wall_time mass_initial mass_final energy_initial energy_final
@@ -77,6 +78,19 @@ PetscErrorCode PICWriteHDF5(PIC pic, const char file[])
   PetscCall(WriteCellField(pic, v, "u"));
   PetscCall(WriteCellField(pic, v, "e"));
   PetscCall(WriteCellField(pic, v, "p"));
+  {
+    /* the faces: the owned cells' left faces, and xmax on the last rank */
+    Vec        F;
+    PetscReal *f;
+    PetscInt   nl = pic->xm + (pic->xs + pic->xm == pic->cells ? 1 : 0);
+    PetscCall(VecCreateMPI(comm, nl, pic->cells + 1, &F));
+    PetscCall(PetscObjectSetName((PetscObject)F, "faces"));
+    PetscCall(VecGetArray(F, &f));
+    for (PetscInt i = 0; i < nl; i++) f[i] = pic->xf[pic->xs + i];
+    PetscCall(VecRestoreArray(F, &f));
+    PetscCall(VecView(F, v));
+    PetscCall(VecDestroy(&F));
+  }
   PetscCall(PetscViewerHDF5PopGroup(v));
 
   if (pic->sw) {
@@ -100,6 +114,8 @@ PetscErrorCode PICWriteHDF5(PIC pic, const char file[])
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "time", PETSC_REAL, &t));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "steps", PETSC_INT, &steps));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "cells", PETSC_INT, &pic->cells));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "grid", PETSC_STRING, PICGridTypes[pic->gridtype]));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "regrids", PETSC_INT, &pic->nregrid));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "ppc", PETSC_INT, &pic->ppc));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "ranks", PETSC_INT, &isize));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "gamma", PETSC_REAL, &pic->gamma));

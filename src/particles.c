@@ -95,7 +95,7 @@ PetscErrorCode PICParticlesCreate(PIC pic)
 
   PetscCall(PetscMalloc4(nmax, &x, nmax, &rho, nmax, &u, nmax, &e));
   for (PetscInt i = 0; i < pic->xm; i++)
-    for (PetscInt j = 0; j < pic->ppc; j++) x[i * pic->ppc + j] = pic->xmin + (pic->xs + i + (j + 0.5) / pic->ppc) * pic->h;
+    for (PetscInt j = 0; j < pic->ppc; j++) x[i * pic->ppc + j] = PICCellPoint(pic, pic->xs + i, (j + 0.5) / pic->ppc);
   PetscCall((*pic->scene.initial)(pic, nmax, x, rho, u, e, pic->scene.initialctx));
   for (PetscInt k = 0; k < nmax; k++) {
     PetscCheck(rho[k] >= 0 && e[k] >= 0 && !PetscIsInfOrNanReal(u[k]), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
@@ -108,7 +108,7 @@ PetscErrorCode PICParticlesCreate(PIC pic)
   for (PetscInt k = 0; k < nmax; k++) {
     if (!(rho[k] > 0)) continue;
     f.x[n] = x[k];
-    f.m[n] = rho[k] * pic->h / pic->ppc;
+    f.m[n] = rho[k] * pic->hw[pic->xs + k / pic->ppc] / pic->ppc;
     f.u[n] = u[k];
     f.e[n] = e[k];
     if (f.rho) f.rho[n] = rho[k];
@@ -189,8 +189,7 @@ static PetscErrorCode ParticlePressures(PIC pic, PetscInt n, PICFields *f)
    this rank), which after the ghost sum is the same cell. */
 static PetscErrorCode DepositParticlePressures(PIC pic, PetscInt n, PICFields *f, PetscReal *A)
 {
-  const PetscReal hinv = 1.0 / pic->h;
-  const PetscInt  gxs = pic->gxs, gxm = pic->gxm, N = pic->cells;
+  const PetscInt gxs = pic->gxs, gxm = pic->gxm, N = pic->cells;
 
   PetscFunctionBegin;
   PetscCall(ParticlePressures(pic, n, f));
@@ -198,7 +197,7 @@ static PetscErrorCode DepositParticlePressures(PIC pic, PetscInt n, PICFields *f
   for (PetscInt k = 0; k < n; k++) {
     PetscInt l;
     if (f->x[k] < pic->xmin || f->x[k] > pic->xmax) continue;
-    l = PICCellOf(f->x[k], pic->xmin, hinv, N) - gxs;
+    l = PICCellOfGrid(pic, f->x[k]) - gxs;
     if (l < 0) l += N;
     else if (l >= gxm) l -= N;
     PetscCheck(l >= 0 && l < gxm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a local cell", k, (double)f->x[k]);
@@ -214,7 +213,6 @@ PetscErrorCode PICParticlesDeposit(PIC pic)
   PICFields       f;
   PetscReal      *A, *Em;
   PetscInt        n;
-  const PetscReal hinv = 1.0 / pic->h;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(PIC_Deposit, 0, 0, 0, 0));
@@ -226,7 +224,7 @@ PetscErrorCode PICParticlesDeposit(PIC pic)
   PetscCall(VecGetArray(pic->lemin, &Em));
   if (f.rho && !pic->eos.stiffened) PetscCall(ParticlePressures(pic, n, &f));
   for (PetscInt k = 0; k < n; k++) {
-    const PetscInt  l  = PICCellOf(f.x[k], pic->xmin, hinv, pic->cells) - pic->gxs;
+    const PetscInt  l  = PICCellOfGrid(pic, f.x[k]) - pic->gxs;
     const PetscReal mk = f.m[k], uk = f.u[k], ek = f.e[k];
     PICRun          r;
     RunReset(&r);
@@ -290,16 +288,16 @@ typedef struct {
 */
 #define PIC_DEPOSIT(SN, FAIL) \
   do { \
-    PetscReal sn = SN - curd; \
-    if (PetscUnlikely(!(sn >= 0 && sn < 1))) { \
-      PetscInt ln = PICCellOf(xn, xmin, hinv, N) - gxs; \
+    PetscReal sn = nonu ? 0.0 : SN - curd; \
+    if (PetscUnlikely(nonu ? !(xn >= dxl && xn < dxr) : !(sn >= 0 && sn < 1))) { \
+      PetscInt ln = (nonu ? PICCellOfFaces(xn, xf, N) : PICCellOf(xn, xmin, hinv, N)) - gxs; \
       if (PetscUnlikely(xn < xmin || xn > xmax)) { \
         const PetscInt side = xn > xmax; \
         if (pic->bc[side] == PIC_BC_WALL) { \
           /* the face velocity vanishes at a wall, so this only catches round-off and the \
              quadratic interpolant's overshoot */ \
           xn = side ? 2.0 * xmax - xn : 2.0 * xmin - xn; \
-          ln = PICCellOf(xn, xmin, hinv, N) - gxs; \
+          ln = (nonu ? PICCellOfFaces(xn, xf, N) : PICCellOf(xn, xmin, hinv, N)) - gxs; \
         } else if (pic->bc[side] == PIC_BC_PERIODIC) { \
           /* stored wrapped; deposited in the ghost cell beyond the end, which the periodic \
              DMDA sums into the cell at the other end */ \
@@ -332,7 +330,17 @@ typedef struct {
         rM = rC = rMU = rMU2 = rME = rMP = 0; \
         rEm  = PETSC_MAX_REAL; \
         cur  = ln; \
-        curd = (ln >= flo && ln < fhi) ? (PetscReal)(ln + gxs) : -PETSC_MAX_REAL; \
+        if (ln >= flo && ln < fhi) { \
+          curd = (PetscReal)(ln + gxs); \
+          if (nonu) { \
+            dxl = xf[ln + gxs]; \
+            dxr = xf[ln + gxs + 1]; \
+          } \
+        } else { \
+          curd = -PETSC_MAX_REAL; \
+          dxl  = PETSC_MAX_REAL; \
+          dxr  = -PETSC_MAX_REAL; \
+        } \
         ndst++; \
       } \
     } \
@@ -349,11 +357,23 @@ typedef struct {
     rEm = PetscMin(rEm, ek); \
   } while (0)
 
-static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, PICLeaving *out, const PetscBool quad, const PetscBool indiv, const PetscReal *restrict vext)
+/* The interpolated face velocity at xi in the source cell: linear; the uniform grid's
+   quadratic with the centre term sq/4; the non-uniform grid's with sq = 4 (v(m) - (fl + fr)/2)
+   from the weights of grid.c */
+#define PIC_VELOCITY(XI) (!quad ? sfl + sdf * (XI) : (nonu ? sfl + sdf * (XI) + (XI) * (1.0 - (XI)) * sq : sfl + sdf * (XI) + 0.25 * (XI) * (1.0 - (XI)) * sq))
+
+/*
+   nonu: a non-uniform grid. A particle is then in the cell whose faces enclose it, tested by
+   comparison with the two faces (the same test as PICCellOfFaces(), so that every part of the
+   code puts it in the same cell), and xi = (x - x_{c-1/2})/h_c. On the uniform grid the cell
+   is floor((x - xmin)/h) and xi its fraction, as before.
+*/
+static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, PICLeaving *out, const PetscBool quad, const PetscBool indiv, const PetscReal *restrict vext, const PetscBool nonu)
 {
   PetscReal *restrict x = f->x, *restrict u = f->u, *restrict e = f->e, *restrict rho = f->rho;
   const PetscReal *restrict m = f->m;
   const PICCoef *restrict cf = pic->coef;
+  const PetscReal *restrict xf = pic->xf, *restrict hiw = pic->hiw, *restrict qw = pic->qw;
   const PetscReal xmin = pic->xmin, xmax = pic->xmax, hinv = 1.0 / pic->h;
   const PetscInt  gxs = pic->gxs, N = pic->cells, lo = pic->xs - gxs, hi = pic->xs + pic->xm - gxs;
   /* a destination run may take the short path if its cell is owned and not at an end of the
@@ -363,22 +383,29 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
   /* the run's sums live in scalars (registers), not in a struct the compiler may keep in memory */
   PetscReal       rM = 0, rC = 0, rMU = 0, rMU2 = 0, rME = 0, rMP = 0, rEm = PETSC_MAX_REAL;
   /* the destination run's cell as a real (a huge negative value: no short path), and the
-     source cell with its coefficients; the face terms are formed as the lookup would form them */
+     source cell with its coefficients; the face terms are formed as the lookup would form them.
+     On a non-uniform grid the two cells are given by their faces (an empty interval: none). */
   PetscReal       curd = -PETSC_MAX_REAL, cd = -PETSC_MAX_REAL;
+  PetscReal       dxl = PETSC_MAX_REAL, dxr = -PETSC_MAX_REAL, sxl = PETSC_MAX_REAL, sxr = -PETSC_MAX_REAL, shi = 0;
   PetscReal       sde = 0, sa = 0, sb = 0, su1 = 0, srho = 0, sfl = 0, sdf = 0, sq = 0;
   /* phase A's results: in the source cell (1) or not (0), new position, energy, density */
   PetscReal       tok[PIC_CHUNK], txn[PIC_CHUNK], tsn[PIC_CHUNK], tek[PIC_CHUNK], trk[PIC_CHUNK];
 
   while (k < n) {
-    const PetscReal s  = (x[k] - xmin) * hinv;
-    PetscReal       xi = s - cd;
+    const PetscReal s  = nonu ? 0.0 : (x[k] - xmin) * hinv;
+    PetscReal       xi = nonu ? (x[k] - sxl) * shi : s - cd;
     PetscInt        len, j;
-    if (PetscUnlikely(!(xi >= 0 && xi < 1))) {
+    if (PetscUnlikely(nonu ? !(x[k] >= sxl && x[k] < sxr) : !(xi >= 0 && xi < 1))) {
       /* another source cell: s - c is exact for s in [c, c+1), so a particle of the current
          cell gets the xi that the lookup would give */
-      const PetscInt c = PICCellOf(x[k], xmin, hinv, N), l = c - gxs;
+      const PetscInt c = nonu ? PICCellOfFaces(x[k], xf, N) : PICCellOf(x[k], xmin, hinv, N), l = c - gxs;
       cd   = (PetscReal)c;
-      xi   = s - cd;
+      if (nonu) {
+        sxl = xf[c];
+        sxr = xf[c + 1];
+        shi = hiw[c];
+        xi  = (x[k] - sxl) * shi;
+      } else xi = s - cd;
       sde  = cf[l].de;
       sa   = cf[l].a;
       sb   = cf[l].b;
@@ -392,15 +419,15 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
          a third difference of the face velocities, O(jump) at a shock: particles then pile up
          at the centres of shocked cells and the time step collapses on fine grids. This one is
          continuous, interpolates the faces and is exact for quadratics. */
-      if (quad) sq = cf[l - 1].face + cf[l].face - cf[l - 2].face - cf[l + 1].face;
+      if (quad && !nonu) sq = cf[l - 1].face + cf[l].face - cf[l - 2].face - cf[l + 1].face;
+      if (quad && nonu) sq = qw[4 * c] * cf[l - 2].face + qw[4 * c + 1] * cf[l - 1].face + qw[4 * c + 2] * cf[l].face + qw[4 * c + 3] * cf[l + 1].face;
       nsrc++;
-      if (PetscUnlikely(!(xi >= 0 && xi < 1))) {
+      if (PetscUnlikely(nonu ? !(x[k] >= sxl && x[k] < sxr) : !(xi >= 0 && xi < 1))) {
         /* a particle at the right end of the last cell (s = N, xi = 1): on its own */
         const PetscReal mk = m[k], ek = PetscMax(e[k] + sde, 0.0) * sa + sb, uk = su1;
         PetscReal       rk = 0, v, xn;
         if (vext) v = vext[k];
-        else if (!quad) v = sfl + sdf * xi;
-        else v = sfl + sdf * xi + 0.25 * xi * (1.0 - xi) * sq;
+        else v = PIC_VELOCITY(xi);
         xn   = x[k] + tau * v;
         u[k] = uk;
         e[k] = ek;
@@ -416,17 +443,17 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
 #pragma omp simd reduction(+ : in)
     for (j = 0; j < len; j++) {
       const PetscReal xk = x[k + j];
-      const PetscReal xj = (xk - xmin) * hinv - cd;
+      const PetscReal xj = nonu ? (xk - sxl) * shi : (xk - xmin) * hinv - cd;
       PetscReal       v;
-      tok[j] = (xj >= 0 && xj < 1) ? 1.0 : 0.0;
+      if (nonu) tok[j] = (xk >= sxl && xk < sxr) ? 1.0 : 0.0;
+      else tok[j] = (xj >= 0 && xj < 1) ? 1.0 : 0.0;
       in += tok[j];
       tek[j] = PetscMax(e[k + j] + sde, 0.0) * sa + sb;
       if (indiv) trk[j] = rho[k + j] * srho;
       if (vext) v = vext[k + j]; /* a registered whole-pass kernel filled them before the pass */
-      else if (!quad) v = sfl + sdf * xj;
-      else v = sfl + sdf * xj + 0.25 * xj * (1.0 - xj) * sq;
+      else v = PIC_VELOCITY(xj);
       txn[j] = xk + tau * v;
-      tsn[j] = (txn[j] - xmin) * hinv;
+      if (!nonu) tsn[j] = (txn[j] - xmin) * hinv;
     }
     /* phase B: in order, the particles of this source cell: the whole chunk (the usual case)
        or up to the first particle of another cell (the first is of this one) */
@@ -456,6 +483,7 @@ done:
   return nleave;
 }
 #undef PIC_DEPOSIT
+#undef PIC_VELOCITY
 
 /*
    Gas entering through an inflow end (or an outflow end the flow has turned into): a column of
@@ -465,13 +493,13 @@ done:
 */
 static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, PetscReal *Em)
 {
-  const PetscReal spacing = pic->h / pic->ppc, hinv = 1.0 / pic->h;
-  PetscMPIInt     r;
+  PetscMPIInt r;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &r));
   for (PetscInt side = 0; side < 2; side++) {
     const PetscReal d = tau * (side ? -pic->bvel[side] : pic->bvel[side]);
+    const PetscReal spacing = pic->hw[side ? pic->cells - 1 : 0] / pic->ppc; /* as at the start */
     const PetscBool f0rho = pic->scheme.ops.individual;
     PetscReal       w[3], ek, s, pk;
     PetscInt        k = 0, n0, *rank;
@@ -508,7 +536,7 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
     s = pic->inshift[side];
     for (PetscInt j = n0; j < n0 + k; j++, s += spacing) {
       const PetscReal mk = w[0] * spacing;
-      const PetscInt  l  = PICCellOf(side ? pic->xmax - (d - s) : pic->xmin + (d - s), pic->xmin, hinv, pic->cells) - pic->gxs;
+      const PetscInt  l  = PICCellOfGrid(pic, side ? pic->xmax - (d - s) : pic->xmin + (d - s)) - pic->gxs;
       PICRun          run = {mk, 0, mk * w[1], mk * w[1] * w[1], mk * ek, pic->eos.stiffened ? mk * w[0] * ek : mk * pk, ek};
       f.x[j]             = side ? pic->xmax - (d - s) : pic->xmin + (d - s);
       f.m[j]             = mk;
@@ -557,7 +585,6 @@ static PetscErrorCode GrowBuffer(PetscReal **buf, PetscInt *max, PetscInt need)
 static PetscErrorCode PICExchange(PIC pic, PICFields *f, PetscInt nleave)
 {
   const PetscInt  w = PackWidth(pic), n = nleave;
-  const PetscReal hinv = 1.0 / pic->h;
   MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
   MPI_Request     req[8];
   PetscInt        nreq = 0;
@@ -570,7 +597,7 @@ static PetscErrorCode PICExchange(PIC pic, PICFields *f, PetscInt nleave)
   for (PetscInt q = 0; q < pic->nnbr; q++) pic->nsend[q] = 0;
   for (PetscInt q = 0; q < pic->nnbr; q++) PetscCall(GrowBuffer(&pic->sendbuf[q], &pic->sendmax[q], w * n));
   for (PetscInt j = 0; j < n; j++) {
-    const PetscInt k = pic->leavers[j], c = PICCellOf(f->x[k], pic->xmin, hinv, pic->cells);
+    const PetscInt k = pic->leavers[j], c = PICCellOfGrid(pic, f->x[k]);
     PetscInt       q = (c < pic->ranges[pic->nbr[0]] || c >= pic->ranges[pic->nbr[0] + 1]) ? 1 : 0;
     PetscReal     *b;
     PetscCheck(q < pic->nnbr && c >= pic->ranges[pic->nbr[q]] && c < pic->ranges[pic->nbr[q] + 1], PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " in cell %" PetscInt_FMT " left for a rank that is not a neighbour", k, c);
@@ -699,7 +726,6 @@ PetscErrorCode PICParticlesCompact(PIC pic, PetscInt na, const PetscInt a[], Pet
 */
 PetscErrorCode PICParticlesSort(PIC pic)
 {
-  const PetscReal hinv = 1.0 / pic->h;
   const PetscInt  xs = pic->xs, xm = pic->xm;
   PetscInt        n, *perm, *start, *rank;
   PetscReal      *tmp, *key, *fld[5];
@@ -715,7 +741,7 @@ PetscErrorCode PICParticlesSort(PIC pic)
   PetscCall(PetscArrayzero(start, xm + 1));
   PetscCall(GetFields(pic, &f));
   for (PetscInt k = 0; k < n; k++) {
-    const PetscInt c = PICCellOf(f.x[k], pic->xmin, hinv, pic->cells) - xs;
+    const PetscInt c = PICCellOfGrid(pic, f.x[k]) - xs;
     PetscCheck(c >= 0 && c < xm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a cell of this rank", k, (double)f.x[k]);
     start[c + 1]++;
   }
@@ -726,7 +752,7 @@ PetscErrorCode PICParticlesSort(PIC pic)
     PetscInt *next = (PetscInt *)key; /* scratch: the next free place of each cell */
     PetscCheck(sizeof(PetscReal) >= sizeof(PetscInt), PETSC_COMM_SELF, PETSC_ERR_SUP, "PetscReal narrower than PetscInt");
     for (PetscInt c = 0; c < xm; c++) next[c] = start[c];
-    for (PetscInt k = 0; k < n; k++) perm[next[PICCellOf(f.x[k], pic->xmin, hinv, pic->cells) - xs]++] = k;
+    for (PetscInt k = 0; k < n; k++) perm[next[PICCellOfGrid(pic, f.x[k]) - xs]++] = k;
   }
   /* inside each cell by position, only where needed */
   for (PetscInt c = 0; c < xm; c++) {
@@ -801,10 +827,9 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   PetscCall(GetFields(pic, &f));
   for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) nflag += pic->cflag[i - gxs];
   if (nflag) {
-    const PetscReal hinv = 1.0 / pic->h;
     const PetscReal *sg;
     for (PetscInt k = 0; k < n; k++) {
-      const PetscInt l = PICCellOf(f.x[k], pic->xmin, hinv, pic->cells) - gxs;
+      const PetscInt l = PICCellOfGrid(pic, f.x[k]) - gxs;
       if (pic->cflag[l]) pic->cs[l] += f.m[k] * PetscMax(f.e[k] + pic->coef[l].de, 0.0);
     }
     PetscCall(VecGetArrayRead(pic->state, &sg));
@@ -826,16 +851,30 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   PetscCall(VecGetArray(pic->lemin, &Em));
   /* the kernel is chosen once per pass: the built-in interpolations are instantiations of the
      fused loop; a registered one fills the velocities of all particles first, in one call */
-  if (pic->interp.kind == PIC_KERNEL_LINEAR) {
-    if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_TRUE, NULL);
-    else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_FALSE, NULL);
-  } else if (pic->interp.kind == PIC_KERNEL_QUADRATIC) {
-    if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_TRUE, NULL);
-    else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_FALSE, NULL);
-  } else {
-    PetscCall(ExternalVelocities(pic, n, &f));
-    if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_TRUE, pic->vbuf);
-    else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_FALSE, pic->vbuf);
+  if (pic->uniform) {
+    if (pic->interp.kind == PIC_KERNEL_LINEAR) {
+      if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_TRUE, NULL, PETSC_FALSE);
+      else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_FALSE, NULL, PETSC_FALSE);
+    } else if (pic->interp.kind == PIC_KERNEL_QUADRATIC) {
+      if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_TRUE, NULL, PETSC_FALSE);
+      else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_FALSE, NULL, PETSC_FALSE);
+    } else {
+      PetscCall(ExternalVelocities(pic, n, &f));
+      if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_TRUE, pic->vbuf, PETSC_FALSE);
+      else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_FALSE, pic->vbuf, PETSC_FALSE);
+    }
+  } else { /* the same on a non-uniform grid */
+    if (pic->interp.kind == PIC_KERNEL_LINEAR) {
+      if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_TRUE, NULL, PETSC_TRUE);
+      else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_FALSE, NULL, PETSC_TRUE);
+    } else if (pic->interp.kind == PIC_KERNEL_QUADRATIC) {
+      if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_TRUE, NULL, PETSC_TRUE);
+      else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_FALSE, NULL, PETSC_TRUE);
+    } else {
+      PetscCall(ExternalVelocities(pic, n, &f));
+      if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_TRUE, pic->vbuf, PETSC_TRUE);
+      else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_FALSE, pic->vbuf, PETSC_TRUE);
+    }
   }
   PetscCheck(nleave >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " moved more than one cell in one step (dt %g): the CFL bound was violated", -1 - nleave, (double)tau);
   if (f.rho && !pic->eos.stiffened) PetscCall(DepositParticlePressures(pic, n, &f, A));
@@ -858,13 +897,12 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   if (pic->nnbr) {
     if (nleave > pic->nleaversmax) {
       /* the list was too short: collect the leavers again, in a longer list */
-      const PetscReal hinv = 1.0 / pic->h;
       PetscCall(PetscFree(pic->leavers));
       pic->nleaversmax = 2 * nleave;
       PetscCall(PetscMalloc1(pic->nleaversmax, &pic->leavers));
       nleave = 0;
       for (PetscInt k = 0; k < n; k++) {
-        const PetscInt c = PICCellOf(f.x[k], pic->xmin, hinv, pic->cells);
+        const PetscInt c = PICCellOfGrid(pic, f.x[k]);
         if (f.x[k] >= pic->xmin && f.x[k] <= pic->xmax && (c < pic->xs || c >= pic->xs + pic->xm)) pic->leavers[nleave++] = k;
       }
     }
@@ -941,6 +979,216 @@ PetscErrorCode PICParticlesTotals(PIC pic, PetscReal *mass, PetscReal *energy)
     if (energy) *energy = es + ec;
   }
   PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}
+
+/* Sorts the local particles (PICParticlesSort()) unless their positions already increase.
+   Not collective. */
+PetscErrorCode PICParticlesSortIfNeeded(PIC pic)
+{
+  PetscInt   n;
+  PetscReal *x;
+  PetscBool  sorted = PETSC_TRUE;
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+  for (PetscInt k = 1; k < n && sorted; k++) sorted = (PetscBool)(x[k - 1] <= x[k]);
+  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+  if (!sorted) PetscCall(PICParticlesSort(pic));
+  PetscFunctionReturn(0);
+}
+
+/*
+   PICParticlesResample - keeps the particles per cell within [-pic_ppc_min, -pic_ppc_max]:
+   on a non-uniform or adaptive grid the particles follow the mass, so a small cell holds few of
+   them and its cell values are noisy; a cell the gas has piled into holds many.
+
+   Split: each particle of a cell with fewer than ppc_min particles becomes 2^d equal pieces
+   (the smallest d that reaches ppc_min) with its velocity, energy and density, spread evenly
+   and symmetrically about its position over the room to its neighbours' midpoints (inside its
+   cell, in order). Mass m/2^d is exact in binary, so mass, momentum and energy of the cell are
+   unchanged to the last bit, and so is every deposit sum.
+   Merge: in a cell with more than ppc_max particles, neighbouring pairs (evenly spread over the
+   cell) become one particle at their centre of mass with m = m1 + m2, the momentum m u =
+   m1 u1 + m2 u2 and the energy m (e + u^2/2) = sum m_i (e_i + u_i^2/2), i.e.
+   e = (m1 e1 + m2 e2)/m + m1 m2 (u1 - u2)^2 / (2 m^2) >= 0, and the volume m/rho = m1/rho1 +
+   m2/rho2 (individual densities): conserved to round-off.
+
+   The particles are sorted first if they are not. *did says whether any rank changed any.
+   Collective.
+*/
+PetscErrorCode PICParticlesResample(PIC pic, PetscBool *did)
+{
+  MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
+  const PetscInt  pmin = pic->ppcmin, pmax = pic->ppcmax, xs = pic->xs, xm = pic->xm;
+  PetscInt        n, nnew = 0, *start, nwork = 0;
+  PetscInt64      cnt[2] = {0, 0}, gcnt[2];
+  PICFields       f;
+  PetscMPIInt     rank;
+
+  PetscFunctionBegin;
+  *did = PETSC_FALSE;
+  PetscCall(PetscLogEventBegin(PIC_Resample, 0, 0, 0, 0));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCall(PICParticlesSortIfNeeded(pic));
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(PetscMalloc1(xm + 1, &start));
+  PetscCall(GetFields(pic, &f));
+  /* the first particle of each owned cell (sorted: cells in order) and the new count */
+  {
+    PetscInt k = 0;
+    for (PetscInt c = 0; c < xm; c++) {
+      start[c] = k;
+      while (k < n && PICCellOfGrid(pic, f.x[k]) - xs == c) k++;
+    }
+    start[xm] = k;
+    PetscCheck(k == n, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a cell of this rank", k, (double)f.x[k]);
+  }
+  for (PetscInt c = 0; c < xm; c++) {
+    PetscInt nc = start[c + 1] - start[c], mult = 1, merges = 0;
+    if (nc > 0 && nc < pmin)
+      while (nc * mult < pmin) mult *= 2;
+    if (pmax && nc > pmax)
+      for (PetscInt t = nc; t > pmax;) {
+        const PetscInt q = PetscMin(t - pmax, t / 2);
+        merges += q;
+        t -= q;
+      }
+    if (mult > 1 || merges) nwork++;
+    nnew += nc * mult - merges;
+  }
+  if (nwork) {
+    PetscInt    nf = f.rho ? 5 : 4, o = 0, *rk;
+    PetscReal  *nx, *nm, *nu, *ne, *nr, *src[5], *dst[5];
+    PetscInt64 *pid, *npid;
+    PetscCall(PetscMalloc6(nnew, &nx, nnew, &nm, nnew, &nu, nnew, &ne, f.rho ? nnew : 0, &nr, nnew, &npid));
+    PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
+    for (PetscInt c = 0; c < xm; c++) {
+      const PetscInt  k0 = start[c], k1 = start[c + 1], nc = k1 - k0;
+      const PetscReal a = PICCellPoint(pic, xs + c, 0.0), b = PICCellPoint(pic, xs + c, 1.0);
+      PetscInt        mult = 1;
+      if (nc > 0 && nc < pmin)
+        while (nc * mult < pmin) mult *= 2;
+      if (mult > 1) {
+        const PetscReal frac = 1.0 / mult; /* exact: a power of two */
+        for (PetscInt k = k0; k < k1; k++) {
+          const PetscReal lk = k > k0 ? 0.5 * (f.x[k - 1] + f.x[k]) : a, rr = k + 1 < k1 ? 0.5 * (f.x[k] + f.x[k + 1]) : b;
+          const PetscReal r  = PetscMax(PetscMin(f.x[k] - lk, rr - f.x[k]), 0.0);
+          for (PetscInt j = 0; j < mult; j++, o++) {
+            /* evenly in [x - r, x + r], inside the cell; a piece that round-off puts in
+               another cell stays at x */
+            nx[o] = f.x[k] - r + (j + 0.5) * (2 * r * frac);
+            if (PICCellOfGrid(pic, nx[o]) != xs + c) nx[o] = f.x[k];
+            nm[o] = f.m[k] * frac;
+            nu[o] = f.u[k];
+            ne[o] = f.e[k];
+            if (f.rho) nr[o] = f.rho[k];
+            npid[o] = pid[k];
+          }
+        }
+        cnt[0] += nc;
+        continue;
+      }
+      if (pmax && nc > pmax) {
+        /* merges in passes of at most one per pair, pairs spread evenly over the cell */
+        PetscInt t = nc;
+        for (PetscInt k = k0; k < k1; k++, o++) {
+          nx[o] = f.x[k];
+          nm[o] = f.m[k];
+          nu[o] = f.u[k];
+          ne[o] = f.e[k];
+          if (f.rho) nr[o] = f.rho[k];
+          npid[o] = pid[k];
+        }
+        o -= nc;
+        while (t > pmax) {
+          const PetscInt q = PetscMin(t - pmax, t / 2), pairs = t / 2;
+          PetscInt       w = o, next = 0, done = 0;
+          for (PetscInt i = 0; i < pairs; i++) {
+            /* pair i = particles o + 2i, o + 2i + 1, merged if it is the next of the q chosen */
+            const PetscInt  p0 = o + 2 * i, p1 = p0 + 1;
+            const PetscBool merge = (PetscBool)(done < q && i == next);
+            if (merge) {
+              const PetscReal m1 = nm[p0], m2 = nm[p1], mt = m1 + m2, du = nu[p0] - nu[p1];
+              const PetscReal xm1 = (m1 * nx[p0] + m2 * nx[p1]) / mt;
+              nx[w] = PetscMin(PetscMax(xm1, nx[p0]), nx[p1]);
+              nu[w] = (m1 * nu[p0] + m2 * nu[p1]) / mt;
+              ne[w] = (m1 * ne[p0] + m2 * ne[p1]) / mt + 0.5 * (m1 / mt) * (m2 / mt) * du * du;
+              if (f.rho) nr[w] = mt / (m1 / nr[p0] + m2 / nr[p1]);
+              nm[w]   = mt;
+              npid[w] = npid[p0];
+              w++;
+              done++;
+              next = (done * pairs) / q;
+            } else {
+              for (PetscInt pp = p0; pp <= p1; pp++, w++) {
+                nx[w] = nx[pp];
+                nm[w] = nm[pp];
+                nu[w] = nu[pp];
+                ne[w] = ne[pp];
+                if (f.rho) nr[w] = nr[pp];
+                npid[w] = npid[pp];
+              }
+            }
+          }
+          if (t % 2) { /* the odd last one */
+            const PetscInt pp = o + t - 1;
+            nx[w] = nx[pp];
+            nm[w] = nm[pp];
+            nu[w] = nu[pp];
+            ne[w] = ne[pp];
+            if (f.rho) nr[w] = nr[pp];
+            npid[w] = npid[pp];
+            w++;
+          }
+          cnt[1] += q;
+          t -= q;
+          PetscCheck(w - o == t, PETSC_COMM_SELF, PETSC_ERR_PLIB, "merge left %" PetscInt_FMT " particles, expected %" PetscInt_FMT, w - o, t);
+        }
+        o += t;
+        continue;
+      }
+      for (PetscInt k = k0; k < k1; k++, o++) {
+        nx[o] = f.x[k];
+        nm[o] = f.m[k];
+        nu[o] = f.u[k];
+        ne[o] = f.e[k];
+        if (f.rho) nr[o] = f.rho[k];
+        npid[o] = pid[k];
+      }
+    }
+    PetscCheck(o == nnew, PETSC_COMM_SELF, PETSC_ERR_PLIB, "resampling made %" PetscInt_FMT " particles, expected %" PetscInt_FMT, o, nnew);
+    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
+    PetscCall(RestoreFields(pic, &f));
+    PetscCall(DMSwarmSetLocalSizes(pic->sw, nnew, SwarmBuffer(pic)));
+    PetscCall(GetFields(pic, &f));
+    src[0] = nx;
+    src[1] = nm;
+    src[2] = nu;
+    src[3] = ne;
+    src[4] = nr;
+    dst[0] = f.x;
+    dst[1] = f.m;
+    dst[2] = f.u;
+    dst[3] = f.e;
+    dst[4] = f.rho;
+    for (PetscInt q = 0; q < nf; q++) PetscCall(PetscArraycpy(dst[q], src[q], nnew));
+    PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
+    PetscCall(PetscArraycpy(pid, npid, nnew));
+    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
+    PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
+    for (PetscInt k = 0; k < nnew; k++) rk[k] = rank;
+    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
+    PetscCall(PetscFree6(nx, nm, nu, ne, nr, npid));
+  }
+  PetscCall(RestoreFields(pic, &f));
+  PetscCall(PetscFree(start));
+  PetscCall(MPIU_Allreduce(cnt, gcnt, 2, MPIU_INT64, MPI_SUM, comm));
+  pic->nsplit += gcnt[0];
+  pic->nmerge += gcnt[1];
+  *did = (PetscBool)(gcnt[0] + gcnt[1] > 0);
+  PetscCall(PetscLogEventEnd(PIC_Resample, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 

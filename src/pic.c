@@ -7,14 +7,16 @@
 #include <sys/resource.h>
 
 PetscClassId      PIC_CLASSID;
+PetscLogEvent     PIC_Regrid, PIC_Resample;
 PetscLogEvent     PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup, PIC_Sort, PIC_Balance, PIC_Wait;
-PetscLogStage     PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageWait, PIC_StageBalance, PIC_StageOutput;
+PetscLogStage     PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageWait, PIC_StageBalance, PIC_StageRegrid, PIC_StageOutput;
 static PetscBool  PICPackageInitialized = PETSC_FALSE;
 
 const char *const PICSchemeTypes[]    = {"classic", "individual", "lagrange", "PICSchemeType", "PIC_SCHEME_", NULL};
 const char *const PICBCTypes[]        = {"wall", "outflow", "inflow", "periodic", "PICBCType", "PIC_BC_", NULL};
 const char *const PICInterpTypes[]    = {"linear", "quadratic", "PICInterpType", "PIC_INTERP_", NULL};
 const char *const PICMoveVelocities[] = {"average", "new", "PICMoveVelocity", "PIC_MOVE_", NULL};
+const char *const PICGridTypes[]      = {"uniform", "stretched", "adaptive", "PICGridType", "PIC_GRID_", NULL};
 const char *const PICDensityUpdates[] = {"exp", "volume", "PICDensityUpdate", "PIC_DENSITY_", NULL};
 
 /*@C
@@ -61,6 +63,8 @@ PetscErrorCode PICInitializePackage(void)
   PetscCall(PetscLogEventRegister("PICSort", PIC_CLASSID, &PIC_Sort));
   PetscCall(PetscLogEventRegister("PICBalance", PIC_CLASSID, &PIC_Balance));
   PetscCall(PetscLogEventRegister("PICWait", PIC_CLASSID, &PIC_Wait));
+  PetscCall(PetscLogEventRegister("PICRegrid", PIC_CLASSID, &PIC_Regrid));
+  PetscCall(PetscLogEventRegister("PICResample", PIC_CLASSID, &PIC_Resample));
   PetscCall(PetscLogEventRegister("PICOutput", PIC_CLASSID, &PIC_Output));
   PetscCall(PetscLogEventRegister("PICCheckpoint", PIC_CLASSID, &PIC_Checkpoint));
   PetscCall(PetscLogEventRegister("PICRestart", PIC_CLASSID, &PIC_Restart));
@@ -71,6 +75,7 @@ PetscErrorCode PICInitializePackage(void)
   PetscCall(PetscLogStageRegister("PIC migrate", &PIC_StageMigrate));
   PetscCall(PetscLogStageRegister("PIC wait", &PIC_StageWait));
   PetscCall(PetscLogStageRegister("PIC balance", &PIC_StageBalance));
+  PetscCall(PetscLogStageRegister("PIC regrid", &PIC_StageRegrid));
   PetscCall(PetscLogStageRegister("PIC output", &PIC_StageOutput));
   PetscCall(TSRegister(TSPIC, TSCreate_PIC));
   PetscCall(PICSceneRegisterAll());
@@ -168,6 +173,14 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   p->sortthreshold = 1.0 / 256;
   p->balinterval   = 20;
   p->balthreshold  = 1.03;
+  p->gridtype      = PIC_GRID_UNIFORM;
+  p->gridstretch   = 1.0;
+  p->gridinterval  = 5;
+  p->gridsmooth    = 2;
+  p->gridalpha     = 1.0;
+  p->gridratio     = 1.2;
+  p->gridminwidth  = 0.2;
+  p->gridrelax     = 1.0;
   PetscCall(PICSetDefaults(p));
   *pic = p;
   PetscFunctionReturn(0);
@@ -207,6 +220,8 @@ PetscErrorCode PICDestroy(PIC *pic)
   PetscCall(TSDestroy(&p->ts));
   PetscCall(DMDestroy(&p->sw));
   PetscCall(PICGridDestroy(p));
+  PetscCall(PICGridFreeFaces(p));
+  PetscCall(PetscFree(p->userfaces));
   PetscCall(PetscFree(p->removed));
   PetscCall(PetscFree(p->leavers));
   for (PetscInt q = 0; q < 2; q++) {
@@ -342,6 +357,95 @@ static PetscErrorCode PICCheckTSOptions(PIC pic, const char sub[])
   PetscFunctionReturn(0);
 }
 
+/* The grid's options: -pic_grid and its parameters, -pic_ppc_min/max */
+static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC pic)
+{
+  MPI_Comm  comm = PetscOptionsObject->comm;
+  PetscInt  v    = pic->gridtype;
+  PetscBool set;
+
+  PetscFunctionBegin;
+  PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_grid", "Grid: uniform, stretched (-pic_grid_stretch or -pic_grid_faces) or adaptive (faces moved every -pic_grid_interval steps)", "PICSetGridType", PICGridTypes, &v));
+  pic->gridtype = (PICGridType)v;
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_stretch", "stretched grid: ratio h_{i+1}/h_i of neighbour widths (geometric progression), > 0", "PICSetGridType", &pic->gridstretch));
+  PetscCheck(pic->gridstretch > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range: need a ratio of neighbour widths > 0", (double)pic->gridstretch);
+  PetscCheck((pic->cells - 1) * PetscAbsReal(PetscLogReal(pic->gridstretch)) <= PetscLogReal(1e12), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range for %" PetscInt_FMT " cells: the widest cell would be %g times the narrowest; at most 1e12", (double)pic->gridstretch, pic->cells,
+             (double)PetscPowReal(PetscMax(pic->gridstretch, 1.0 / pic->gridstretch), (PetscReal)(pic->cells - 1)));
+  PetscCall(PetscOptionsString("-pic_grid_faces", "stretched grid: a text file of the face positions, xmin first and xmax last, increasing", "PICSetGridFaces", pic->gridfile, pic->gridfile, sizeof(pic->gridfile), &set));
+  if (set && pic->gridfile[0]) {
+    PetscInt    n = 0, cap = 1024;
+    PetscReal  *f;
+    PetscMPIInt rank;
+    int         err = 0, line = 0;
+    char        bad[64] = "";
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    PetscCall(PetscMalloc1(cap, &f));
+    /* rank 0 reads the numbers (white space separated, '#' starts a comment) and sends them */
+    if (!rank) {
+      FILE *fp = fopen(pic->gridfile, "r");
+      char  buf[4096];
+      if (!fp) err = errno ? errno : 1;
+      while (fp && !err && fgets(buf, sizeof(buf), fp)) {
+        char *t, *save = NULL;
+        line++;
+        if ((t = strchr(buf, '#'))) *t = 0;
+        for (t = strtok_r(buf, " \t\r\n,", &save); t; t = strtok_r(NULL, " \t\r\n,", &save)) {
+          char *end;
+          double d = strtod(t, &end);
+          if (*end || !isfinite(d)) {
+            err = -1;
+            PetscCall(PetscStrncpy(bad, t, sizeof(bad)));
+            break;
+          }
+          if (n == cap) {
+            PetscReal *g;
+            PetscCall(PetscMalloc1(2 * cap, &g));
+            PetscCall(PetscArraycpy(g, f, n));
+            PetscCall(PetscFree(f));
+            f = g;
+            cap *= 2;
+          }
+          f[n++] = (PetscReal)d;
+        }
+      }
+      if (fp) fclose(fp);
+    }
+    PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
+    PetscCallMPI(MPI_Bcast(&line, 1, MPI_INT, 0, comm));
+    PetscCallMPI(MPI_Bcast(bad, sizeof(bad), MPI_CHAR, 0, comm));
+    PetscCheck(err <= 0, comm, PETSC_ERR_FILE_OPEN, "-pic_grid_faces '%s' cannot be read: %s", pic->gridfile, strerror(err));
+    PetscCheck(!err, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' line %d: '%s' is not a number (the file holds the face positions, white space separated)", pic->gridfile, line, bad);
+    PetscCallMPI(MPI_Bcast(&n, 1, MPIU_INT, 0, comm));
+    PetscCheck(n >= 3, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' has %" PetscInt_FMT " face positions: need at least 3 (2 cells)", pic->gridfile, n);
+    if (rank) {
+      PetscCall(PetscFree(f));
+      PetscCall(PetscMalloc1(n, &f));
+    }
+    PetscCallMPI(MPI_Bcast(f, (PetscMPIInt)n, MPIU_REAL, 0, comm));
+    PetscCall(PICSetGridFaces(pic, n - 1, f));
+    PetscCall(PetscFree(f));
+  }
+  PetscCheck(!pic->nuserfaces || pic->gridtype == PIC_GRID_STRETCHED, comm, PETSC_ERR_ARG_INCOMP, "-pic_grid %s with a face table (-pic_grid_faces): the table is a stretched grid, give -pic_grid stretched", PICGridTypes[pic->gridtype]);
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_interval", "adaptive grid, and -pic_ppc_min/max: steps between regrids (resampling)", "PICSetGridType", &pic->gridinterval));
+  PetscCheck(pic->gridinterval >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_interval %" PetscInt_FMT " is out of range: need at least 1 step", pic->gridinterval);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_alpha", "adaptive grid: weight of the relative gradients of density and pressure in the monitor function, >= 0", "PICSetGridType", &pic->gridalpha));
+  PetscCheck(pic->gridalpha >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_alpha %g is out of range: need >= 0 (0: a uniform grid)", (double)pic->gridalpha);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_ratio", "adaptive grid: largest ratio of neighbour widths, > 1", "PICSetGridType", &pic->gridratio));
+  PetscCheck(pic->gridratio > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_ratio %g is out of range: need a ratio of neighbour widths > 1", (double)pic->gridratio);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_min_width", "adaptive grid: smallest width over the uniform width (xmax - xmin)/cells, 0 < f < 1", "PICSetGridType", &pic->gridminwidth));
+  PetscCheck(pic->gridminwidth > 0 && pic->gridminwidth < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_min_width %g is out of range: need 0 < f < 1 (a fraction of the uniform width)", (double)pic->gridminwidth);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_relax", "adaptive grid: fraction of the way to the new position each face moves per regrid, 0 < f <= 1", "PICSetGridType", &pic->gridrelax));
+  PetscCheck(pic->gridrelax > 0 && pic->gridrelax <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_relax %g is out of range: need 0 < f <= 1", (double)pic->gridrelax);
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_smooth", "adaptive grid: smoothing passes of the monitor function, >= 0", "PICSetGridType", &pic->gridsmooth));
+  PetscCheck(pic->gridsmooth >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_smooth %" PetscInt_FMT " is out of range: need >= 0 passes", pic->gridsmooth);
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_min", "split particles of cells with fewer than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &pic->ppcmin));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_max", "merge particles of cells with more than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &pic->ppcmax));
+  PetscCheck(pic->ppcmin >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc_min %" PetscInt_FMT " is out of range: need >= 0 (0: no splitting)", pic->ppcmin);
+  PetscCheck(pic->ppcmax >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc_max %" PetscInt_FMT " is out of range: need >= 0 (0: no merging)", pic->ppcmax);
+  PetscCheck(!pic->ppcmax || pic->ppcmax >= 2 * PetscMax(pic->ppcmin, 1), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc_max %" PetscInt_FMT " is out of range: need at least twice -pic_ppc_min (%" PetscInt_FMT "), so that a merge cannot undo a split", pic->ppcmax, pic->ppcmin);
+  PetscFunctionReturn(0);
+}
+
 /* A registered type chosen by name with PetscOptionsFList (so -help lists the registered
    names); an unknown name fails, listing them. The setter runs only if the name changes, so
    that a type's settings made by the scene (e.g. p_inf of the stiffened gas) survive the option
@@ -466,6 +570,7 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   /* with 32-bit indices a rank's particle count must fit (with room for those that arrive) */
   PetscCheck((PetscInt64)pic->cells * pic->ppc <= (PetscInt64)size * (PETSC_MAX_INT / 8), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_da_grid_x %" PetscInt_FMT " with -pic_ppc %" PetscInt_FMT " is %lld particles: too many for %d ranks (at most %d per rank with this build's 32-bit indices)", pic->cells, pic->ppc,
              (long long)pic->cells * pic->ppc, size, (int)(PETSC_MAX_INT / 8));
+  PetscCall(PICGridOptions(PetscOptionsObject, pic));
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_cfl", "Courant factor alpha of (11), 0 < alpha < 1", "PICSetCFL", &pic->cfl));
   PetscCheck(pic->cfl > 0 && pic->cfl < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_cfl %g is out of range: need 0 < cfl < 1", (double)pic->cfl);
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_visc_linear", "linear artificial viscosity coefficient nu of (14), >= 0", "PICSetViscosity", &pic->nu));
@@ -609,6 +714,7 @@ static PetscErrorCode PICCheckCombination(PIC pic)
   MPI_Comm comm = PetscObjectComm((PetscObject)pic);
 
   PetscFunctionBegin;
+  PetscCall(PICGridCheckOptions(pic));
   PetscCheck(pic->scheme.ops.particles || pic->interp.kind == PIC_KERNEL_LINEAR || pic->interp.kind == PIC_KERNEL_QUADRATIC, comm, PETSC_ERR_ARG_INCOMP, "-pic_interp %s is a particle interpolation: scheme '%s' has no particles", pic->interp.name, pic->scheme.name);
   PetscFunctionReturn(0);
 }
@@ -639,12 +745,10 @@ PetscErrorCode PICGridCreate(PIC pic, const PetscInt lx[])
   PetscCall(DMSetUp(pic->da));
   PetscCall(DMDAGetInfo(pic->da, NULL, &M, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL));
   PetscCheck(M >= 2 && M >= size, comm, PETSC_ERR_ARG_OUTOFRANGE, "the grid has %" PetscInt_FMT " cells: need at least 2 and at least one per rank (%d ranks)", M, size);
+  PetscCheck(!pic->xf || M == pic->cells, comm, PETSC_ERR_PLIB, "the grid changed its cell count from %" PetscInt_FMT " to %" PetscInt_FMT, pic->cells, M);
   pic->cells = M;
-  pic->h     = (pic->xmax - pic->xmin) / M;
-  /* cell centres; a periodic DMDA spaces its points by (max - min)/M, a non-periodic one by
-     (max - min)/(M - 1) */
-  if (pic->bc[0] == PIC_BC_PERIODIC) PetscCall(DMDASetUniformCoordinates(pic->da, pic->xmin + 0.5 * pic->h, pic->xmax + 0.5 * pic->h, 0, 0, 0, 0));
-  else PetscCall(DMDASetUniformCoordinates(pic->da, pic->xmin + 0.5 * pic->h, pic->xmax - 0.5 * pic->h, 0, 0, 0, 0));
+  /* the faces, once: a repartition keeps them */
+  if (!pic->xf) PetscCall(PICGridBuildFaces(pic));
   PetscCall(DMDASetFieldName(pic->da, PIC_F_M, "M"));
   PetscCall(DMDASetFieldName(pic->da, PIC_F_RHO, "rho"));
   PetscCall(DMDASetFieldName(pic->da, PIC_F_U, "u"));
@@ -658,6 +762,7 @@ PetscErrorCode PICGridCreate(PIC pic, const PetscInt lx[])
   PetscCall(DMDAGetCorners(pic->da, &pic->xs, NULL, NULL, &pic->xm, NULL, NULL));
   PetscCall(DMDAGetGhostCorners(pic->da, &pic->gxs, NULL, NULL, &pic->gxm, NULL, NULL));
   PetscCheck(pic->gxs == pic->xs - 1 && pic->gxm == pic->xm + 2, PETSC_COMM_SELF, PETSC_ERR_PLIB, "unexpected ghost layout of the DMDA");
+  PetscCall(PICGridSetCoordinates(pic)); /* the cell centres */
   PetscCall(DMDAGetOwnershipRanges(pic->da, &own, NULL, NULL));
   PetscCall(PetscMalloc1(size + 1, &pic->ranges));
   pic->ranges[0] = 0;
@@ -756,7 +861,7 @@ PetscErrorCode PICSetUp(PIC pic)
   }
   /* open ends only: the list of particles leaving in a step, the inflow column */
   for (PetscInt side = 0; side < 2; side++) {
-    pic->inshift[side] = 0.5 * pic->h / pic->ppc;
+    pic->inshift[side] = 0.5 * pic->hw[side ? pic->cells - 1 : 0] / pic->ppc;
     if ((pic->bc[side] == PIC_BC_OUTFLOW || pic->bc[side] == PIC_BC_INFLOW) && !pic->removed && pic->scheme.ops.particles) {
       pic->nremovedmax = 4 * pic->ppc;
       PetscCall(PetscMalloc1(pic->nremovedmax, &pic->removed));
@@ -953,7 +1058,18 @@ PetscErrorCode PICView(PIC pic, PetscViewer viewer)
   else if (pic->scheme.ops.particles) {
     PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation%s, particles moved with the %s face velocity\n", pic->scheme.name, pic->interp.name, pic->interp.kind == PIC_KERNEL_ARRAY ? " (a registered whole-pass kernel)" : "", PICMoveVelocities[pic->move]));
     if (pic->scheme.ops.individual) PetscCall(PetscViewerASCIIPrintf(viewer, "particle densities advanced by %s\n", pic->density == PIC_DENSITY_EXP ? "exp(-tau div u) (25)" : "1/(1 + tau div u), the cell's volume ratio"));
-    PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl));
+    if (pic->uniform) PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl));
+    else {
+      PetscReal lo = PETSC_MAX_REAL, hi = 0;
+      for (PetscInt c = 0; pic->hw && c < pic->cells; c++) {
+        lo = PetscMin(lo, pic->hw[c]);
+        hi = PetscMax(hi, pic->hw[c]);
+      }
+      PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells on a %s grid, widths %g to %g (uniform %g), %" PetscInt_FMT " particles per cell at the start, CFL %g\n", pic->cells, PICGridTypes[pic->gridtype], (double)lo, (double)hi, (double)pic->h, pic->ppc, (double)pic->cfl));
+      if (pic->gridtype == PIC_GRID_ADAPTIVE)
+        PetscCall(PetscViewerASCIIPrintf(viewer, "adaptive grid: regrid every %" PetscInt_FMT " steps, monitor 1 + %g L |grad q|/q (q = rho, p) smoothed %" PetscInt_FMT " times, widths >= %g of uniform, neighbour ratio <= %g\n", pic->gridinterval, (double)pic->gridalpha, pic->gridsmooth, (double)pic->gridminwidth, (double)pic->gridratio));
+    }
+    if (pic->ppcmin || pic->ppcmax) PetscCall(PetscViewerASCIIPrintf(viewer, "particles per cell kept within [%" PetscInt_FMT ", %" PetscInt_FMT "] by splitting and merging every %" PetscInt_FMT " steps\n", pic->ppcmin, pic->ppcmax, pic->gridinterval));
   } else PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %" PetscInt_FMT " cells, CFL %g\n", pic->scheme.name, pic->cells, (double)pic->cfl));
   PetscCall(PetscViewerASCIIPrintf(viewer, "viscosity %s, linear %g quadratic %g\n", pic->visc.name, (double)pic->nu, (double)pic->mu));
   if (pic->sw) {
@@ -1232,7 +1348,7 @@ PetscErrorCode PICGetCells(PIC pic, PetscInt *n)
   PetscFunctionReturn(0);
 }
 
-/*@ PICGetCellWidth - the cell width h = (xmax - xmin)/cells. Not Collective. Level: beginner @*/
+/*@ PICGetCellWidth - the uniform cell width h = (xmax - xmin)/cells (the mean width on a non-uniform grid: PICGetGridFaces() gives the faces). Not Collective. Level: beginner @*/
 PetscErrorCode PICGetCellWidth(PIC pic, PetscReal *h)
 {
   PetscFunctionBegin;
@@ -1455,7 +1571,7 @@ PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
   PetscInt64  ps;
   PetscMPIInt size;
   PetscBool   has;
-  char        errstr[256] = "", rss[128] = "";
+  char        errstr[256] = "", rss[256] = "";
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
@@ -1508,6 +1624,19 @@ PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
     PetscCall(MPIU_Allreduce(&loc, &sum, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)pic)));
     PetscCall(PetscStrlen(rss, &len));
     if (sum) PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " sorts=%" PetscInt_FMT, sum));
+  }
+  if (pic->gridtype != PIC_GRID_UNIFORM || pic->nsplit || pic->nmerge) {
+    size_t len;
+    PetscCall(PetscStrlen(rss, &len));
+    PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " grid=%s", PICGridTypes[pic->gridtype]));
+    if (pic->nregrid) {
+      PetscCall(PetscStrlen(rss, &len));
+      PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " regrids=%" PetscInt_FMT, pic->nregrid));
+    }
+    if (pic->nsplit || pic->nmerge) {
+      PetscCall(PetscStrlen(rss, &len));
+      PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " splits=%" PetscInt64_FMT " merges=%" PetscInt64_FMT, pic->nsplit, pic->nmerge));
+    }
   }
   PetscCall(PetscViewerASCIIPrintf(viewer, "picgas: scene=%s scheme=%s interp=%s cells=%" PetscInt_FMT " ppc=%" PetscInt_FMT " ranks=%d steps=%" PetscInt_FMT " time=%.10g wall=%.4f particle_steps_per_s=%.4e%s mass_rel_change=%.3e energy_rel_change=%.3e retries=%" PetscInt_FMT "%s\n",
                                    pic->scene.name, pic->scheme.name, pic->interp.name, pic->cells, pic->ppc, size, steps, (double)t, (double)pic->wall, pic->wall > 0 ? (double)ps / pic->wall : 0.0, rss,

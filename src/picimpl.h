@@ -161,8 +161,34 @@ struct _p_PIC {
   Vec       state, lstate; /* global and ghosted local cell state */
   Vec       acc, lacc;     /* global and local accumulators */
   Vec       emin, lemin;
-  PetscReal h;
+  PetscReal h;                /* the uniform grid's width; (xmax - xmin)/cells on any grid */
   PetscInt  xs, xm, gxs, gxm; /* owned and ghosted cell ranges */
+
+  /* the faces (grid.c), the same on every rank and independent of the partition: cell c is
+     [xf[c], xf[c+1]) for c = 0 .. N-1, and c = -2, -1, N, N+1 are the ghost cells beyond the
+     ends (mirrored, or wrapped when periodic). On a uniform grid hw[c] = h and hiw[c] = 1/h
+     exactly, so the cell loops give the same bits as with h itself. */
+  PICGridType gridtype;
+  PetscBool   uniform;         /* equal cells: particles are located by one multiply */
+  PetscReal   hinv;            /* 1/h */
+  PetscReal  *xfmem, *xf;      /* N + 5 faces, xf = xfmem + 2 */
+  PetscReal  *hwmem, *hw, *hiw; /* widths and inverse widths of cells -2 .. N+1 */
+  PetscReal  *qw;              /* cells 0 .. N-1: 4 weights each of the quadratic kernel's centre term */
+  PetscReal   gridstretch;     /* -pic_grid_stretch: h_{c+1}/h_c */
+  char        gridfile[PETSC_MAX_PATH_LEN]; /* -pic_grid_faces */
+  PetscReal  *userfaces;       /* faces given by PICSetGridFaces() or the file */
+  PetscInt    nuserfaces;
+  PetscInt    gridinterval;    /* -pic_grid_interval: steps between regrids (adaptive) and resampling */
+  PetscInt    gridsmooth;      /* -pic_grid_smooth: smoothing passes of the monitor function */
+  PetscReal   gridalpha;       /* -pic_grid_alpha: weight of the gradients in the monitor */
+  PetscReal   gridratio;       /* -pic_grid_ratio: largest width ratio of neighbour cells */
+  PetscReal   gridminwidth;    /* -pic_grid_min_width: smallest width over the uniform width */
+  PetscReal   gridrelax;       /* -pic_grid_relax: fraction of the way each face moves per regrid */
+  PetscInt    nregrid;         /* regrids done */
+  PetscReal  *gridwork;        /* scratch of the regrid, 8 (N + 1) */
+  PetscLogDouble gridtime;     /* seconds spent in regrids and resampling */
+  PetscInt    ppcmin, ppcmax;  /* -pic_ppc_min, -pic_ppc_max: split below, merge above (0: off) */
+  PetscInt64  nsplit, nmerge;  /* particles split and merges done (over all ranks) */
   PetscInt *ranges;            /* ownership: rank r owns cells [ranges[r], ranges[r+1]) */
 
   /* per-cell coefficients of the particle update over the ghosted range (local index
@@ -261,8 +287,9 @@ enum {
 PETSC_INTERN const char *const PICBadNames[];
 
 PETSC_INTERN PetscLogEvent PIC_Checkpoint, PIC_Restart;
+PETSC_INTERN PetscLogEvent PIC_Regrid, PIC_Resample;
 PETSC_INTERN PetscLogEvent PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup, PIC_Sort, PIC_Balance, PIC_Wait;
-PETSC_INTERN PetscLogStage PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageWait, PIC_StageBalance, PIC_StageOutput;
+PETSC_INTERN PetscLogStage PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageWait, PIC_StageBalance, PIC_StageRegrid, PIC_StageOutput;
 PETSC_INTERN PetscFunctionList PICSceneList, PICSchemeList, PICEOSList, PICInterpList, PICViscosityList;
 PETSC_INTERN PetscBool         PICSceneRegisterAllCalled, PICSchemeRegisterAllCalled, PICEOSRegisterAllCalled, PICInterpRegisterAllCalled, PICViscosityRegisterAllCalled;
 PETSC_INTERN PetscErrorCode    PICSceneRegisterAll(void);
@@ -331,7 +358,7 @@ PETSC_INTERN PetscErrorCode PICUpdateCells(PIC);
    SetUp makes the zones from the scene; Step does one step with tau (ok = false, collectively,
    if an energy or density would become negative; then nothing has changed) and leaves the CFL
    bound of the new state in pic->dtcfl; ToGrid fills pic->state (fields M rho u e p c) with
-   the conservative remap of the zones onto the uniform grid; Totals gives mass and energy;
+   the conservative remap of the zones onto the grid; Totals gives mass and energy;
    View writes /zones/... to an open HDF5 viewer. */
 PETSC_INTERN PetscErrorCode PICLagrangeSetUp(PIC);
 PETSC_INTERN PetscErrorCode PICLagrangeStep(PIC, PetscReal, PetscBool *, PetscInt *);
@@ -361,6 +388,17 @@ PETSC_INTERN PetscInt       PICLagrangeZoneDof(void);
 PETSC_INTERN PetscErrorCode PICLagrangeGetZones(PIC, Vec *, PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode PICLagrangeZonesLoaded(PIC, PetscReal, PetscReal);
 
+/* grid.c: the faces of the grid */
+PETSC_INTERN PetscErrorCode PICGridBuildFaces(PIC);
+PETSC_INTERN PetscErrorCode PICGridSetFacesInternal(PIC, const PetscReal[]);
+PETSC_INTERN PetscErrorCode PICGridSetCoordinates(PIC);
+PETSC_INTERN PetscErrorCode PICGridFreeFaces(PIC);
+PETSC_INTERN PetscErrorCode PICGridAdaptStep(PIC, PetscInt);
+PETSC_INTERN PetscErrorCode PICGridCheckOptions(PIC);
+/* particles.c: split and merge to keep the particles per cell within -pic_ppc_min/max */
+PETSC_INTERN PetscErrorCode PICParticlesResample(PIC, PetscBool *);
+PETSC_INTERN PetscErrorCode PICParticlesSortIfNeeded(PIC);
+
 /* reference.c */
 PETSC_INTERN PetscErrorCode PICReferenceCheck(PIC);
 
@@ -380,6 +418,34 @@ static inline PetscInt PICCellOf(PetscReal x, PetscReal xmin, PetscReal hinv, Pe
 {
   PetscInt c = (PetscInt)((x - xmin) * hinv);
   return c < 0 ? 0 : (c >= ncells ? ncells - 1 : c);
+}
+
+/* Cell of a position on the face table xf[0..N]: the c with xf[c] <= x < xf[c+1], clamped to
+   the domain. The comparison with the faces themselves is the definition of a cell on a
+   non-uniform grid: the particle pass tests the same inequalities, so a particle is in the
+   same cell for every part of the code. */
+static inline PetscInt PICCellOfFaces(PetscReal x, const PetscReal *xf, PetscInt ncells)
+{
+  PetscInt lo = 0, hi = ncells - 1;
+  while (lo < hi) {
+    const PetscInt mid = (lo + hi + 1) / 2;
+    if (xf[mid] <= x) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+
+/* Cell of a position on the grid of pic */
+static inline PetscInt PICCellOfGrid(PIC pic, PetscReal x)
+{
+  return pic->uniform ? PICCellOf(x, pic->xmin, pic->hinv, pic->cells) : PICCellOfFaces(x, pic->xf, pic->cells);
+}
+
+/* The point a fraction t of the way through cell c (c may be a ghost cell): on the uniform
+   grid as xmin + (c + t) h, the formula of the uniform code */
+static inline PetscReal PICCellPoint(PIC pic, PetscInt c, PetscReal t)
+{
+  return pic->uniform ? pic->xmin + (c + t) * pic->h : pic->xf[c] + t * pic->hw[c];
 }
 
 #endif

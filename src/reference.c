@@ -25,7 +25,7 @@ static PetscErrorCode ReferenceFromExact(PIC pic, PetscReal t, PetscReal *ref)
   PetscFunctionBegin;
   for (PetscInt i = 0; i < pic->xm; i++) {
     PetscReal m = 0, mom = 0, ie = 0, pa = 0;
-    for (PetscInt s = 0; s < NS; s++) xs[s] = pic->xmin + (pic->xs + i + (s + 0.5) / NS) * pic->h;
+    for (PetscInt s = 0; s < NS; s++) xs[s] = PICCellPoint(pic, pic->xs + i, (s + 0.5) / NS);
     PetscCall((*pic->scene.exact)(pic, t, NS, xs, r, u, p, pic->scene.exactctx));
     /* internal energy per volume rho e: (p + gamma p_inf)/(gamma - 1) for a stiffened gas,
        otherwise by the EOS */
@@ -88,7 +88,7 @@ static PetscErrorCode ReferenceFromFile(PIC pic, PetscReal t, PetscReal *ref)
   PetscCall(VecGetArrayRead(X[4], &p));
   href = (x[n - 1] - x[0]) / (n - 1);
   xl   = x[0] - 0.5 * href;
-  if (n == pic->cells && PetscAbsReal(href - pic->h) <= 1e-12 * pic->h && PetscAbsReal(xl - pic->xmin) <= 1e-12 * pic->h) {
+  if (pic->uniform && n == pic->cells && PetscAbsReal(href - pic->h) <= 1e-12 * pic->h && PetscAbsReal(xl - pic->xmin) <= 1e-12 * pic->h) {
     /* the same grid: the cells themselves, without the round-off of overlap weights */
     for (PetscInt i = 0; i < pic->xm; i++) {
       const PetscInt j = pic->xs + i;
@@ -98,14 +98,14 @@ static PetscErrorCode ReferenceFromFile(PIC pic, PetscReal t, PetscReal *ref)
       ref[3 * pic->xm + i] = e[j];
     }
   } else for (PetscInt i = 0; i < pic->xm; i++) {
-    const PetscReal a = pic->xmin + (pic->xs + i) * pic->h, b = a + pic->h;
+    const PetscReal a = PICCellPoint(pic, pic->xs + i, 0.0), b = pic->uniform ? a + pic->h : pic->xf[pic->xs + i + 1];
     PetscInt        j0 = (PetscInt)PetscFloorReal((a - xl) / href), j1 = (PetscInt)PetscFloorReal((b - xl) / href);
     PetscReal       m = 0, mom = 0, ie = 0, pa = 0;
     j0 = PetscMax(j0, 0);
     j1 = PetscMin(j1, n - 1);
     for (PetscInt j = j0; j <= j1; j++) {
       const PetscReal lo = PetscMax(a, xl + j * href), hi = PetscMin(b, xl + (j + 1) * href);
-      const PetscReal w  = hi > lo ? (hi - lo) / pic->h : 0.0;
+      const PetscReal w  = hi > lo ? (hi - lo) / (pic->uniform ? pic->h : b - a) : 0.0;
       m += w * rho[j];
       mom += w * rho[j] * u[j];
       ie += w * rho[j] * e[j];
@@ -211,7 +211,7 @@ PetscErrorCode PICReferenceCheck(PIC pic)
 
 /*@C
    PICComputeErrors - L1 norms of the differences between the grid state and the reference
-   (-pic_reference): sum_i |q_i - q_ref_i| h for q = density, velocity, pressure and specific
+   (-pic_reference): sum_i |q_i - q_ref_i| h_i for q = density, velocity, pressure and specific
    internal energy, with the reference averaged over each cell
 
    Collective
@@ -242,7 +242,7 @@ PetscErrorCode PICComputeErrors(PIC pic, PetscBool *has, PetscReal err[4])
   else PetscCall(ReferenceFromFile(pic, t, ref));
   PetscCall(VecGetArrayRead(pic->state, &sg));
   for (PetscInt i = 0; i < pic->xm; i++)
-    for (PetscInt q = 0; q < NREF; q++) loc[q] += PetscAbsReal(sg[i * PIC_NF + field[q]] - ref[q * pic->xm + i]) * pic->h;
+    for (PetscInt q = 0; q < NREF; q++) loc[q] += PetscAbsReal(sg[i * PIC_NF + field[q]] - ref[q * pic->xm + i]) * pic->hw[pic->xs + i];
   PetscCall(VecRestoreArrayRead(pic->state, &sg));
   PetscCall(PetscFree(ref));
   PetscCall(MPIU_Allreduce(loc, err, NREF, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)pic)));

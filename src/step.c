@@ -37,7 +37,7 @@ static inline void Inflow(PIC pic, PetscReal *g, PetscInt side)
   const PetscReal *w = pic->inflow[side];
 
   for (PetscInt f = 0; f < PIC_NF; f++) g[f] = 0;
-  g[PIC_F_M]   = w[0] * pic->h;
+  g[PIC_F_M]   = w[0] * pic->hw[side ? pic->cells : -1];
   g[PIC_F_RHO] = w[0];
   g[PIC_F_U] = g[PIC_F_U1] = g[PIC_F_FL] = g[PIC_F_FR] = w[1];
   g[PIC_F_P]   = w[2];
@@ -122,7 +122,8 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   const PetscReal *acc;
   PetscReal       *sg, *st;
   const PetscInt   xm = pic->xm, gxs = pic->gxs, xs = pic->xs;
-  const PetscReal  gm1 = pic->gamma - 1.0, gpinf = pic->gamma * pic->eos.pinf, hinv = 1.0 / pic->h;
+  const PetscReal  gm1 = pic->gamma - 1.0, gpinf = pic->gamma * pic->eos.pinf;
+  const PetscReal *hw = pic->hw, *hiw = pic->hiw; /* local widths (h and 1/h on a uniform grid) */
   const PetscReal  nu = pic->nu, mu = pic->mu;
   const PetscBool  indiv = pic->scheme.ops.individual, stiff = pic->eos.stiffened;
   PetscReal        dt = PETSC_MAX_REAL;
@@ -143,7 +144,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
          energy. The spread sum m u^2 - M u^2 is >= 0; clip the round-off below zero. */
       const PetscReal spread = PetscMax(0.5 * (a[PIC_A_MU2] - a[PIC_A_MU] * u), 0.0);
       const PetscReal e      = (a[PIC_A_ME] + spread) / M;
-      const PetscReal rho    = M * hinv;
+      const PetscReal rho    = M * hiw[xs + i]; /* (8): rho_i = M_i/h_i */
       s[PIC_F_M]   = M;
       s[PIC_F_RHO] = rho;
       s[PIC_F_U]   = u;
@@ -180,7 +181,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
       if (ST(i, PIC_F_M) > 0) {
         const PetscReal visc = Di < -1e-10 * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? sp[i - xs] : 0.0;
         const PetscReal spd  = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
-        if (spd > 0) dt = PetscMin(dt, pic->cfl * pic->h / spd);
+        if (spd > 0) dt = PetscMin(dt, pic->cfl * hw[i] / spd);
       }
     }
   } else /* (13)-(15) with D the velocity jump across the cell */
@@ -198,7 +199,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
          that differs between rank counts */
       const PetscReal visc = D < -1e-10 * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? 2.0 * (nu * c + mu * PetscAbsReal(D)) : 0.0;
       const PetscReal sp   = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
-      if (sp > 0) dt = PetscMin(dt, pic->cfl * pic->h / sp);
+      if (sp > 0) dt = PetscMin(dt, pic->cfl * hw[i] / sp);
     }
   }
   {
@@ -239,7 +240,7 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
   PetscReal      *sg, *st;
   const PetscReal *acc, *emin;
   const PetscInt  xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
-  const PetscReal hinv = 1.0 / pic->h;
+  const PetscReal *hiw = pic->hiw;
   PetscInt        bad = -1, what = 0, lbad[2], gbad[2];
   PICCoef        *cf = pic->coef;
   PetscBool       avg  = (PetscBool)(pic->move == PIC_MOVE_AVERAGE);
@@ -313,7 +314,7 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
           /* (25), or the ratio of the cell's volume before the step to after it: the particles
              move with these face velocities, so that is the density change of the gas they
              carry, and it reaches the Rankine-Hugoniot jump where exp(-tau D) lags by O(tau) */
-          const PetscReal tD = tau * (cf[l].face - cf[l - 1].face) * hinv;
+          const PetscReal tD = tau * (cf[l].face - cf[l - 1].face) * hiw[i];
           if (pic->density == PIC_DENSITY_EXP) cf[l].rho = PetscExpReal(-tD);
           else cf[l].rho = 1.0 / (1.0 + tD); /* 1 + tD <= 0: the cell would invert, caught below */
         }
