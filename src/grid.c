@@ -140,8 +140,8 @@ PetscErrorCode PICGridSetFacesInternal(PIC pic, const PetscReal f[])
    New faces Y[0..N] that equidistribute the monitor w[] (piecewise constant on the cells of
    X[]), then the limits: widths >= hmin, and neighbour widths within the ratio r. The limits
    are met by raising the widths below hmin, capping every width at r times its neighbours
-   (one sweep each way suffices) and scaling all widths to fill the domain, repeated until
-   the scaling is 1 to round-off. W is scratch of N + 1.
+   (one sweep each way suffices) and scaling all widths to fill the domain, repeated a fixed
+   number of times. W is scratch of N + 1.
 */
 static void Equidistribute(PetscInt N, const PetscReal X[], const PetscReal w[], PetscReal hmin, PetscReal r, PetscReal W[], PetscReal h[], PetscReal Y[])
 {
@@ -158,7 +158,10 @@ static void Equidistribute(PetscInt N, const PetscReal X[], const PetscReal w[],
     Y[k] = X[c] + (W[c + 1] > W[c] ? (t - W[c]) / (W[c + 1] - W[c]) : 0.0) * (X[c + 1] - X[c]);
   }
   for (PetscInt i = 0; i < N; i++) h[i] = Y[i + 1] - Y[i];
-  for (PetscInt it = 0; it < 100; it++) {
+  /* a fixed number of rounds, not "until converged": a test on the round-off of the scaling
+     would make the faces jump with the last bits of the cell state (and differ between rank
+     counts); the minimum then holds to about (1 - hmin N/L)^rounds */
+  for (PetscInt it = 0; it < 32; it++) {
     PetscReal S = 0, s;
     for (PetscInt i = 0; i < N; i++) h[i] = PetscMax(h[i], hmin);
     for (PetscInt i = 0; i + 1 < N; i++) h[i + 1] = PetscMin(h[i + 1], r * h[i]);
@@ -166,7 +169,6 @@ static void Equidistribute(PetscInt N, const PetscReal X[], const PetscReal w[],
     for (PetscInt i = 0; i < N; i++) S += h[i];
     s = L / S;
     for (PetscInt i = 0; i < N; i++) h[i] *= s;
-    if (s >= 1 - 1e-12) break; /* scaled up (or not at all): the minimum holds, the ratios are kept */
   }
   for (PetscInt i = 0; i + 1 < N; i++) Y[i + 1] = Y[i] + h[i];
   /* the round-off of the sum goes into the last cell */
@@ -179,7 +181,7 @@ static void Equidistribute(PetscInt N, const PetscReal X[], const PetscReal w[],
 */
 static void Monitor(PIC pic, PetscInt N, const PetscReal X[], const PetscReal rho[], const PetscReal p[], PetscReal w[], PetscReal tmp[])
 {
-  const PetscReal  L = X[N] - X[0];
+  const PetscReal  L = X[N] - X[0], noise = pic->gridnoise / pic->ppc;
   const PetscReal *q[2] = {rho, p};
 
   for (PetscInt c = 0; c < N; c++) {
@@ -188,7 +190,12 @@ static void Monitor(PIC pic, PetscInt N, const PetscReal X[], const PetscReal rh
     PetscReal       g = 0;
     for (PetscInt j = 0; j < 2; j++) {
       const PetscReal a = q[j][l], b = q[j][r], s = 0.5 * (PetscAbsReal(a) + PetscAbsReal(b));
-      if (s > 0) g = PetscMax(g, PetscAbsReal(b - a) / (s * dx));
+      /* the relative jump less the counting noise of the particles: a cell's mass is a whole
+         number of particle masses, so its density varies by about 1/ppc from cell to cell in a
+         uniform gas, and by more when a face moves past a particle; a monitor that saw this
+         noise would place faces by it, and a face moved by eps would move the next faces by
+         more (rho = M/h): the grid would amplify round-off from regrid to regrid */
+      if (s > 0) g = PetscMax(g, PetscMax(PetscAbsReal(b - a) / s - noise, 0.0) / dx);
     }
     w[c] = 1 + pic->gridalpha * L * g;
   }

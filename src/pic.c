@@ -175,12 +175,13 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   p->balthreshold  = 1.03;
   p->gridtype      = PIC_GRID_UNIFORM;
   p->gridstretch   = 1.0;
-  p->gridinterval  = 5;
+  p->gridinterval  = 20;
   p->gridsmooth    = 2;
   p->gridalpha     = 1.0;
   p->gridratio     = 1.2;
-  p->gridminwidth  = 0.2;
-  p->gridrelax     = 1.0;
+  p->gridminwidth  = 0.5;
+  p->gridrelax     = 0.3;
+  p->gridnoise     = 4.0;
   PetscCall(PICSetDefaults(p));
   *pic = p;
   PetscFunctionReturn(0);
@@ -436,6 +437,8 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
   PetscCheck(pic->gridminwidth > 0 && pic->gridminwidth < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_min_width %g is out of range: need 0 < f < 1 (a fraction of the uniform width)", (double)pic->gridminwidth);
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_relax", "adaptive grid: fraction of the way to the new position each face moves per regrid, 0 < f <= 1", "PICSetGridType", &pic->gridrelax));
   PetscCheck(pic->gridrelax > 0 && pic->gridrelax <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_relax %g is out of range: need 0 < f <= 1", (double)pic->gridrelax);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_noise", "adaptive grid: relative jumps of density and pressure between neighbour cells below this over -pic_ppc are counting noise, not seen by the monitor, >= 0", "PICSetGridType", &pic->gridnoise));
+  PetscCheck(pic->gridnoise >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_noise %g is out of range: need >= 0", (double)pic->gridnoise);
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_smooth", "adaptive grid: smoothing passes of the monitor function, >= 0", "PICSetGridType", &pic->gridsmooth));
   PetscCheck(pic->gridsmooth >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_smooth %" PetscInt_FMT " is out of range: need >= 0 passes", pic->gridsmooth);
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_min", "split particles of cells with fewer than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &pic->ppcmin));
