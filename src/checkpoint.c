@@ -49,7 +49,7 @@
 #include <unistd.h>
 
 #define PIC_CHECKPOINT_FORMAT  "picgas-checkpoint"
-#define PIC_CHECKPOINT_VERSION 1
+#define PIC_CHECKPOINT_VERSION 2 /* 2: the grid's faces, its type and regrid counters */
 #define PIC_CHECKPOINT_DEFAULT "picgas-checkpoint.h5"
 
 PetscLogEvent PIC_Checkpoint, PIC_Restart;
@@ -136,8 +136,8 @@ static PetscErrorCode LoadVec(PetscViewer viewer, Vec v, const char group[], con
 
 typedef struct {
   char      scene[64], scheme[64], interp[64], move[32], bcl[32], bcr[32], eos[64];
-  PetscInt  version, cells, ppc, ranks, step, reject, retries, particles_scheme, individual;
-  long      particles, psteps, floors;
+  PetscInt  version, cells, ppc, ranks, step, reject, retries, particles_scheme, individual, gridtype, regrids;
+  long      particles, psteps, floors, splits, merges;
   PetscReal gamma, cfl, nu, mu, xmin, xmax, inflow[2][3];
   PetscReal time, dt, tmax, mass0, energy0, inm[2][2], ine[2][2], inshift[2], wall, lagxl, lagvl, pinf;
 } PICCheckpointHeader;
@@ -203,6 +203,8 @@ static PetscInt IntAttrs(PICCheckpointHeader *h, IntAttr a[])
   a[n].name = "retries", a[n++].v = &h->retries;
   a[n].name = "particle_scheme", a[n++].v = &h->particles_scheme;
   a[n].name = "individual_density", a[n++].v = &h->individual;
+  a[n].name = "grid_type", a[n++].v = &h->gridtype;
+  a[n].name = "regrids", a[n++].v = &h->regrids;
   return n;
 }
 
@@ -217,6 +219,8 @@ static PetscInt LongAttrs(PICCheckpointHeader *h, LongAttr a[])
   a[n].name = "particles", a[n++].v = &h->particles;
   a[n].name = "particle_steps", a[n++].v = &h->psteps;
   a[n].name = "floors", a[n++].v = &h->floors;
+  a[n].name = "splits", a[n++].v = &h->splits;
+  a[n].name = "merges", a[n++].v = &h->merges;
   return n;
 }
 
@@ -289,6 +293,10 @@ PetscErrorCode PICCheckpointWrite(PIC pic, const char file[])
   h.pinf             = pic->eos.pinf;
   h.cells   = pic->cells;
   h.ppc     = pic->ppc;
+  h.gridtype = pic->gridtype;
+  h.regrids  = pic->nregrid;
+  h.splits   = (long)pic->nsplit;
+  h.merges   = (long)pic->nmerge;
   h.ranks   = size;
   PetscCall(TSGetStepNumber(pic->ts, &h.step));
   PetscCall(TSGetTime(pic->ts, &h.time));
@@ -341,6 +349,12 @@ PetscErrorCode PICCheckpointWrite(PIC pic, const char file[])
 
   PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", file));
   PetscCall(PetscViewerHDF5Open(comm, tmp, FILE_MODE_WRITE, &v));
+  {
+    Vec F;
+    PetscCall(PICGridGetFacesVec(pic, &F));
+    PetscCall(WriteVec(v, F, "/checkpoint", "faces", PETSC_FALSE));
+    PetscCall(VecDestroy(&F));
+  }
   if (!pic->scheme.ops.particles) {
     Vec G;
     PetscCall(PICLagrangeGetZones(pic, &G, &h.lagxl, &h.lagvl));
@@ -628,6 +642,11 @@ static void CheckRestartFile(const char *file, PICCheckpointHeader *h, char **op
       snprintf(msg, len, "-pic_restart '%s' is damaged: its settings are out of range (scheme '%s', %d cells, %d ranks, ppc %d, step %d, t %g, dt %g)", file, h->scheme, (int)h->cells, (int)h->ranks, (int)h->ppc, (int)h->step, h->time, h->dt);
       goto close;
     }
+    {
+      ValueCheck fc = {PETSC_TRUE, h->xmin, h->xmax, PETSC_FALSE, NULL};
+      H5CheckDataset(f, file, "/checkpoint/faces", h->cells + 1, &fc, msg, len);
+    }
+    if (!msg[0] && !(h->gridtype >= PIC_GRID_UNIFORM && h->gridtype <= PIC_GRID_ADAPTIVE)) snprintf(msg, len, "-pic_restart '%s' is damaged: its grid type %d is not one of 0 (uniform), 1 (stretched), 2 (adaptive)", file, (int)h->gridtype);
     if (!h->particles_scheme) {
       const long nz = (long)h->cells * PICLagrangeZoneDof();
       H5CheckDataset(f, file, "/checkpoint/zones", nz, NULL, msg, len);
@@ -1035,6 +1054,18 @@ PetscErrorCode PICRestartLoad(PIC pic)
   for (PetscInt s = 0; s < 2; s++)
     for (PetscInt q = 0; q < 3; q++)
       if (pic->bc[s] == PIC_BC_INFLOW) PetscCall(CheckSameReal(pic, s ? "-pic_inflow_right" : "-pic_inflow_left", h.inflow[s][q], pic->inflow[s][q]));
+  PetscCall(CheckSame(pic, "-pic_grid", PICGridTypes[h.gridtype], PICGridTypes[pic->gridtype]));
+  {
+    /* the faces of the checkpoint (an adaptive grid's of that step, a stretched grid's table) */
+    Vec F;
+    PetscCall(VecCreateMPI(comm, PETSC_DECIDE, pic->cells + 1, &F));
+    PetscCall(LoadVec(v, F, "/checkpoint", "faces"));
+    PetscCall(PICGridSetFacesFromVec(pic, F));
+    PetscCall(VecDestroy(&F));
+  }
+  pic->nregrid = h.regrids;
+  pic->nsplit  = h.splits;
+  pic->nmerge  = h.merges;
   if (h.cfl != pic->cfl || h.nu != pic->nu || h.mu != pic->mu || strcmp(h.interp, pic->interp.name) || strcmp(h.move, PICMoveVelocities[pic->move]))
     PetscCall(PetscInfo(pic, "restart with other numerical settings than the checkpoint's (cfl, viscosity, interpolation or move velocity): the run continues, but not as the uninterrupted run would\n"));
 

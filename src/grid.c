@@ -123,6 +123,43 @@ PetscErrorCode PICGridSetCoordinates(PIC pic)
   PetscFunctionReturn(0);
 }
 
+/* The faces as a parallel Vec of cells + 1 entries (each rank the left faces of its cells, the
+   last rank also xmax), for the output and the checkpoint. Collective. */
+PetscErrorCode PICGridGetFacesVec(PIC pic, Vec *F)
+{
+  PetscReal *f;
+  PetscInt   nl = pic->xm + (pic->xs + pic->xm == pic->cells ? 1 : 0);
+
+  PetscFunctionBegin;
+  PetscCall(VecCreateMPI(PetscObjectComm((PetscObject)pic), nl, pic->cells + 1, F));
+  PetscCall(PetscObjectSetName((PetscObject)*F, "faces"));
+  PetscCall(VecGetArray(*F, &f));
+  for (PetscInt i = 0; i < nl; i++) f[i] = pic->xf[pic->xs + i];
+  PetscCall(VecRestoreArray(*F, &f));
+  PetscFunctionReturn(0);
+}
+
+/* The faces from a parallel Vec of cells + 1 entries (a checkpoint's), onto every rank.
+   Collective. */
+PetscErrorCode PICGridSetFacesFromVec(PIC pic, Vec F)
+{
+  VecScatter       sc;
+  Vec              all;
+  const PetscReal *f;
+
+  PetscFunctionBegin;
+  PetscCall(VecScatterCreateToAll(F, &sc, &all));
+  PetscCall(VecScatterBegin(sc, F, all, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(sc, F, all, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecGetArrayRead(all, &f));
+  if (!pic->uniform) PetscCall(PICGridSetFacesInternal(pic, f)); /* a uniform grid's faces are xmin + c h */
+  PetscCall(VecRestoreArrayRead(all, &f));
+  PetscCall(VecScatterDestroy(&sc));
+  PetscCall(VecDestroy(&all));
+  PetscCall(PICGridSetCoordinates(pic));
+  PetscFunctionReturn(0);
+}
+
 /* Takes the faces f[0..N] (f[0] = xmin, f[N] = xmax) as the grid's. Not collective: every rank
    must give the same faces. */
 PetscErrorCode PICGridSetFacesInternal(PIC pic, const PetscReal f[])

@@ -80,14 +80,8 @@ PetscErrorCode PICWriteHDF5(PIC pic, const char file[])
   PetscCall(WriteCellField(pic, v, "p"));
   {
     /* the faces: the owned cells' left faces, and xmax on the last rank */
-    Vec        F;
-    PetscReal *f;
-    PetscInt   nl = pic->xm + (pic->xs + pic->xm == pic->cells ? 1 : 0);
-    PetscCall(VecCreateMPI(comm, nl, pic->cells + 1, &F));
-    PetscCall(PetscObjectSetName((PetscObject)F, "faces"));
-    PetscCall(VecGetArray(F, &f));
-    for (PetscInt i = 0; i < nl; i++) f[i] = pic->xf[pic->xs + i];
-    PetscCall(VecRestoreArray(F, &f));
+    Vec F;
+    PetscCall(PICGridGetFacesVec(pic, &F));
     PetscCall(VecView(F, v));
     PetscCall(VecDestroy(&F));
   }

@@ -1022,7 +1022,7 @@ PetscErrorCode PICParticlesResample(PIC pic, PetscBool *did)
 {
   MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
   const PetscInt  pmin = pic->ppcmin, pmax = pic->ppcmax, xs = pic->xs, xm = pic->xm;
-  PetscInt        n, nnew = 0, *start, nwork = 0;
+  PetscInt        n, nnew = 0, *start, nwork = 0, ncmax = 0;
   PetscInt64      cnt[2] = {0, 0}, gcnt[2];
   PICFields       f;
   PetscMPIInt     rank;
@@ -1057,12 +1057,15 @@ PetscErrorCode PICParticlesResample(PIC pic, PetscBool *did)
       }
     if (mult > 1 || merges) nwork++;
     nnew += nc * mult - merges;
+    ncmax = PetscMax(ncmax, nc);
   }
   if (nwork) {
     PetscInt    nf = f.rho ? 5 : 4, o = 0, *rk;
     PetscReal  *nx, *nm, *nu, *ne, *nr, *src[5], *dst[5];
     PetscInt64 *pid, *npid;
-    PetscCall(PetscMalloc6(nnew, &nx, nnew, &nm, nnew, &nu, nnew, &ne, f.rho ? nnew : 0, &nr, nnew, &npid));
+    /* room for nnew, and for a merged cell's particles before its merges */
+    const PetscInt na = nnew + ncmax;
+    PetscCall(PetscMalloc6(na, &nx, na, &nm, na, &nu, na, &ne, f.rho ? na : 0, &nr, na, &npid));
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
     for (PetscInt c = 0; c < xm; c++) {
       const PetscInt  k0 = start[c], k1 = start[c + 1], nc = k1 - k0;

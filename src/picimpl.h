@@ -393,6 +393,8 @@ PETSC_INTERN PetscErrorCode PICLagrangeZonesLoaded(PIC, PetscReal, PetscReal);
 PETSC_INTERN PetscErrorCode PICGridBuildFaces(PIC);
 PETSC_INTERN PetscErrorCode PICGridSetFacesInternal(PIC, const PetscReal[]);
 PETSC_INTERN PetscErrorCode PICGridSetCoordinates(PIC);
+PETSC_INTERN PetscErrorCode PICGridGetFacesVec(PIC, Vec *);
+PETSC_INTERN PetscErrorCode PICGridSetFacesFromVec(PIC, Vec);
 PETSC_INTERN PetscErrorCode PICGridFreeFaces(PIC);
 PETSC_INTERN PetscErrorCode PICGridAdaptStep(PIC, PetscInt);
 PETSC_INTERN PetscErrorCode PICGridCheckOptions(PIC);
