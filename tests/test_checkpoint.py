@@ -43,6 +43,10 @@ CASES = {
                               "-pic_da_grid_x", 40, "-pic_ppc", 10],
     "toro1-inflow-outflow": ["-pic_scene", "toro1", "-pic_da_grid_x", 40, "-pic_ppc", 10],
     "sod-lagrange": ["-pic_scene", "sod", "-pic_scheme", "lagrange", "-pic_da_grid_x", 50],
+    # the faces of step 40 come from the checkpoint; regrids (every 7 steps) and splitting and
+    # merging continue after the restart
+    "blastwave-adaptive-resample": ["-pic_scene", "blastwave", "-pic_grid", "adaptive", "-pic_grid_interval", 7,
+                                    "-pic_ppc_min", 6, "-pic_ppc_max", 24, "-pic_da_grid_x", 60, "-pic_ppc", 10],
 }
 # keys of the summary line that depend on the machine or say where the run came from
 VOLATILE = {"wall", "particle_steps_per_s", "restart_step", "peak_rss_mb", "repartitions", "sorts"}
@@ -118,7 +122,7 @@ def test_restart_same_ranks_is_bit_for_bit(tmp_path, tmp_path_factory, full_runs
     run(CASES[case] + ["-pic_checkpoint_interval", 20, "-pic_checkpoint_file", ck, "-pic_ts_max_steps", 45,
                        "-pic_output", tmp_path / "part.h5"], ranks=ranks, cwd=tmp_path, timeout=TIMEOUT)
     assert ck_attr(ck, "step") == 40 and ck_attr(ck, "ranks") == ranks
-    assert ck_attr(ck, "format") == "picgas-checkpoint" and ck_attr(ck, "format_version") == 1
+    assert ck_attr(ck, "format") == "picgas-checkpoint" and ck_attr(ck, "format_version") == 2
     assert not Path(str(ck) + ".tmp").exists()
     res = run(["-pic_restart", ck, "-pic_ts_max_steps", 100000, "-pic_output", tmp_path / "rest.h5"], ranks=ranks,
               cwd=tmp_path, timeout=TIMEOUT)
@@ -128,7 +132,7 @@ def test_restart_same_ranks_is_bit_for_bit(tmp_path, tmp_path_factory, full_runs
     assert_identical_files(tmp_path / "rest.h5", f_full)
 
 
-@pytest.mark.parametrize("case", ["blastwave-individual-linear", "toro1-inflow-outflow", "sod-lagrange"])
+@pytest.mark.parametrize("case", ["blastwave-individual-linear", "toro1-inflow-outflow", "sod-lagrange", "blastwave-adaptive-resample"])
 def test_restart_on_other_rank_counts(tmp_path, tmp_path_factory, full_runs, case):
     """A checkpoint written on 2 ranks, continued on 1 and on 3: the same steps and final time, the
     fields to round-off, mass conserved exactly against the original initial mass, energy to

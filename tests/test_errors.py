@@ -200,7 +200,7 @@ def _garbage_block(ck, out, d):
 def _newer_version(ck, out, d):
     p = _copy(ck, d)
     with h5py.File(p, "r+") as f:
-        f.attrs["format_version"] = np.int32(2)
+        f.attrs["format_version"] = np.int32(3)
 
 
 def _missing_dataset(ck, out, d):
@@ -243,7 +243,7 @@ RESTART_CASES = [
     ("foreign-hdf5", _foreign, [], 1, ["-pic_restart 'ck.h5'", "not a picgas checkpoint"]),
     ("flipped-bit", _flipped_value, [], 1, ["-pic_restart 'ck.h5'", "corrupted", "/particles/e"]),
     ("garbage-block", _garbage_block, [], 1, ["-pic_restart 'ck.h5'", ("corrupted", "damaged")]),
-    ("newer-format-version", _newer_version, [], 1, ["-pic_restart 'ck.h5'", "format version 2", "version 1 only"]),
+    ("newer-format-version", _newer_version, [], 1, ["-pic_restart 'ck.h5'", "format version 3", "version 2 only"]),
     ("missing-dataset", _missing_dataset, [], 2, ["-pic_restart 'ck.h5'", "no dataset /checkpoint/acc"]),
     ("counts-do-not-add-up", _counts_tampered, [], 1, ["-pic_restart 'ck.h5'", "add up to"]),
     ("particle-outside-domain", _particle_outside, [], 1, ["-pic_restart 'ck.h5'", "/particles/x[5] = 2", "out of range"]),

@@ -1,11 +1,11 @@
 """Output layout, reading it back with petsc4py, options files, -help, and the TS stopping
 options.
 
-Documented layout (README "Output (HDF5)"): datasets /grid/{x,rho,u,e,p} of length cells and
-/particles/{x,m,u,e} (+ /particles/rho with the individual scheme only) of the particle count;
+Documented layout (README "Output (HDF5)"): datasets /grid/{x,rho,u,e,p} of length cells,
+/grid/faces of length cells + 1 and /particles/{x,m,u,e} (+ /particles/rho with the individual scheme only) of the particle count;
 root attributes scene, scheme, interp, eos, viscosity, bc_left, bc_right (strings), time, gamma, pinf, wall_time,
 mass_initial, mass_final, energy_initial, energy_final, mass_in, energy_in (reals), steps, cells,
-ppc, ranks (integers).
+ppc, ranks, regrids (integers), grid (string).
 """
 import re
 
@@ -17,13 +17,13 @@ from conftest import load, run, run_and_load
 
 GRID = {"x", "rho", "u", "e", "p"}
 PARTICLES = {"x", "m", "u", "e"}
-STRING_ATTRS = {"scene", "scheme", "interp", "eos", "viscosity", "bc_left", "bc_right", "status"}
+STRING_ATTRS = {"scene", "scheme", "interp", "eos", "viscosity", "bc_left", "bc_right", "status", "grid"}
 # written when the run has a reference (-pic_reference; by default the exact solution where the
 # scene has one, as sod has)
 REFERENCE_ATTRS = {"reference", "l1_rho", "l1_u", "l1_p", "l1_e"}
 REAL_ATTRS = {"time", "gamma", "pinf", "wall_time", "mass_initial", "mass_final", "energy_initial", "energy_final",
               "mass_in", "energy_in"}  # pinf: with a stiffened-gas EOS (the default ideal gas has pinf 0)
-INT_ATTRS = {"steps", "cells", "ppc", "ranks"}
+INT_ATTRS = {"steps", "cells", "ppc", "ranks", "regrids"}
 
 CELLS, PPC = 60, 10
 
@@ -48,7 +48,11 @@ def test_datasets_exactly_as_documented(written):
     individual = opts["-pic_scheme"] == "individual"
     with h5py.File(path, "r") as f:
         assert set(f.keys()) == {"grid", "particles"}
-        assert set(f["grid"].keys()) == GRID
+        assert set(f["grid"].keys()) == GRID | {"faces"}
+        faces = f["grid"]["faces"][()]
+        assert faces.shape == (CELLS + 1,) and np.all(np.diff(faces) > 0)
+        # the cell centres are the midpoints of the faces
+        assert np.allclose(f["grid"]["x"][()], 0.5 * (faces[1:] + faces[:-1]), rtol=0, atol=1e-14)
         assert set(f["particles"].keys()) == (PARTICLES | {"rho"} if individual else PARTICLES)
         for k in GRID:
             ds = f["grid"][k]
