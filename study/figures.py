@@ -86,6 +86,25 @@ def reference_convergence(path, cells, dists, pic_errors, title):
     _save(fig, path)
 
 
+GRID_STYLE = {"uniform": dict(ls="-", marker="o"), "adaptive": dict(ls="--", marker="s"),
+              "adaptive+split": dict(ls=":", marker="^"), "adaptive-strong": dict(ls="-.", marker="v")}
+
+
+def grid_error_vs_time(path, curves, title):
+    """L1 error against wall time per grid variant: curves {(variant, scheme, interp): [(t, err)]}"""
+    fig, ax = plt.subplots(figsize=(9, 6))
+    for (variant, scheme, interp), pts in sorted(curves.items()):
+        t, e = zip(*sorted(pts))
+        ax.loglog(t, e, color=COLORS[(scheme, interp)], ms=4, lw=1, label="%s %s, %s" % (scheme, interp, variant),
+                  **GRID_STYLE.get(variant, dict(ls="-", marker="x")))
+    ax.set_xlabel("wall time of the run, s (picgas's solve time, one core)")
+    ax.set_ylabel("L1 density error")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    _save(fig, path)
+
+
 def error_vs_time(path, curves, lagrange, title):
     """L1 error against wall time: curves {(scheme, interp, family): [(t, err)]}, lagrange [(t, err)]"""
     fig, ax = plt.subplots(figsize=(9, 6))

@@ -59,6 +59,9 @@ class Run:
     ranks: int = 1
     reference: "Run" = None
     tag: str = ""
+    # extra picgas options, e.g. ("-pic_grid", "adaptive"); named in the run's name by gridtag
+    extra: tuple = ()
+    gridtag: str = ""
 
     @property
     def is_pic(self):
@@ -78,7 +81,7 @@ class Run:
         if self.reference is not None:
             ref = str(self.reference.h5(runs_dir)) if runs_dir else "ref:" + self.reference.key
             opts += ["-pic_reference", ref]
-        return opts
+        return opts + [str(o) for o in self.extra]
 
     @property
     def key(self):
@@ -92,6 +95,7 @@ class Run:
         extra = "-r%d" % self.ranks if self.ranks != 1 else ""
         extra += "-cfl%g" % self.cfl if self.cfl != 0.5 else ""
         extra += "-" + self.tag if self.tag else ""
+        extra += "-" + self.gridtag if self.gridtag else ""
         return "%s-%s-%s%s-%s" % (self.scene, what, size, extra, self.key)
 
     def label(self):
@@ -102,6 +106,8 @@ class Run:
             s += " cfl=%g" % self.cfl
         if self.ranks != 1:
             s += " %d ranks" % self.ranks
+        if self.gridtag:
+            s += " grid %s" % self.gridtag
         return s + (" [%s]" % self.tag if self.tag else "")
 
     def json(self, runs_dir):

@@ -166,6 +166,35 @@ def cfl_runs(P):
             if s == "individual" or c == 0.5}
 
 
+# The adaptive grid against the uniform one at the same cell counts (the grid-only family's
+# cells at its ppc; the uniform runs are the grid-only family's own). Variants: the defaults;
+# the defaults with particle splitting (-pic_ppc_min, half the start's ppc) so that the small
+# cells keep enough particles; a stronger concentration (smallest width 0.3 of uniform).
+GRID_VARIANTS = {
+    "adaptive": ("-pic_grid", "adaptive"),
+    "adaptive+split": ("-pic_grid", "adaptive", "-pic_ppc_min", "HALF"),
+    "adaptive-strong": ("-pic_grid", "adaptive", "-pic_grid_min_width", "0.3"),
+}
+GRID_SCHEMES = (("individual", "linear"), ("classic", "linear"))
+
+
+def grid_runs(P):
+    """{(variant, scheme, interp): [(cells, Run)]}, variant "uniform" the grid-only family"""
+    ref = blast_reference(P)
+    # adaptive up to the second largest grid-only size; the uniform sweep one size further, so that
+    # the adaptive runs' times lie inside it
+    cells = P.blast_grid_only[:-1]
+    out = {}
+    for scheme, interp in GRID_SCHEMES:
+        out[("uniform", scheme, interp)] = [(c, Run("blastwave", scheme, c, P.grid_only_ppc, interp, reference=ref))
+                                            for c in P.blast_grid_only]
+        for name, opts in GRID_VARIANTS.items():
+            extra = tuple(str(P.grid_only_ppc // 2) if o == "HALF" else o for o in opts)
+            out[(name, scheme, interp)] = [(c, Run("blastwave", scheme, c, P.grid_only_ppc, interp, reference=ref,
+                                                   extra=extra, gridtag=name)) for c in cells]
+    return out
+
+
 def units_of(study, P):
     blast_families = ("fixed-grid", "refined", "grid-only")
     if study == "timing":
@@ -181,6 +210,7 @@ def units_of(study, P):
         "profiles": lambda: family_units(P, "blastwave", list(READINGS)),
         "error-vs-time-blast": lambda: family_units(P, "blastwave", blast_families) + single(ladder(P, "blastwave")),
         "error-vs-time-sod": lambda: family_units(P, "sod", blast_families) + single(ladder(P, "sod")),
+        "adaptive-grid": lambda: single([r for runs in grid_runs(P).values() for _, r in runs] + [blast_reference(P)]),
         "conclusions": lambda: (family_units(P, "blastwave", list(READINGS)) + family_units(P, "sod", ["fixed-grid"])
                                 + single(cfl_runs(P).values())),
     }[study]()
@@ -496,6 +526,75 @@ def study_profiles(C):
         text.append("k = %d, %s: classic on the left, individual density on the right, the reference in black.\n\n"
                     "![Figure 1 analogue, %s](%s)\n" % (P.nk, READINGS[reading], reading, name))
     return "\n".join(text)
+
+
+def study_adaptive_grid(C):
+    """The adaptive grid against the uniform grid on the blast wave: L1 density error and run time
+    at the same cell count, and the uniform grid's error at the adaptive run's time (log-log
+    interpolation along the uniform cells sweep)."""
+    P, R = C.P, C.R
+    runs = grid_runs(P)
+    rows, curves, cmp = [], {}, []
+    for (variant, scheme, interp), lst in runs.items():
+        pts = []
+        for c, r in lst:
+            if R.has(r) and R.err(r) > 0:
+                s = R.s(r)
+                pts.append((R.wall(r), R.err(r)))
+                rows.append([variant, scheme, interp, c, r.ppc, int(s.get("steps", 0)), int(s.get("regrids", 0) or 0),
+                             int(s.get("splits", 0) or 0), R.wall(r), R.err(r), s.get("energy_rel_change", "")])
+        if pts:
+            curves[(variant, scheme, interp)] = pts
+    write_csv(C.path("adaptive_grid.csv"), ["grid", "scheme", "interp", "cells", "ppc", "steps", "regrids", "splits",
+                                           "wall_s", "l1_rho", "energy_rel_change"], rows)
+    F.grid_error_vs_time(C.path("adaptive_grid.png"), curves,
+                         "blastwave: L1 density error against run time, uniform and adaptive grids (ppc %d, cells %d...%d)" % (
+                             P.grid_only_ppc, P.blast_grid_only[0], P.blast_grid_only[-2]))
+
+    def err_at(pts, t):
+        """the uniform sweep's error at time t (log-log between its runs), None outside it"""
+        pts = sorted(pts)
+        for (t0, e0), (t1, e1) in zip(pts, pts[1:]):
+            if t0 <= t <= t1:
+                w = math.log(t / t0) / math.log(t1 / t0) if t1 > t0 else 0.0
+                return math.exp(math.log(e0) + w * math.log(e1 / e0))
+        return None
+    table = []
+    for (variant, scheme, interp), lst in runs.items():
+        if variant == "uniform":
+            continue
+        uni = dict(runs[("uniform", scheme, interp)])
+        upts = curves.get(("uniform", scheme, interp), [])
+        for c, r in lst:
+            u = uni.get(c)
+            if not (R.has(r) and u is not None and R.has(u) and R.err(r) > 0 and R.err(u) > 0):
+                continue
+            same_t = err_at(upts, R.wall(r))
+            ratio_t = R.err(r) / same_t if same_t else None
+            cmp.append((variant, scheme, c, R.err(r) / R.err(u), R.wall(r) / R.wall(u), ratio_t))
+            table.append(["%s %s" % (scheme, interp), variant, c, "%.3g" % R.err(u), "%.3g" % R.err(r),
+                          "%.2f" % (R.err(r) / R.err(u)), "%.3g s" % R.wall(u), "%.3g s" % R.wall(r),
+                          "%.2f" % ratio_t if ratio_t else "outside the sweep"])
+    C.facts["adaptive"] = cmp
+    text = ["## Adaptive grid against the uniform grid (blast wave)\n",
+            "Every grid-only cell count (ppc %d) on a uniform grid and with `-pic_grid adaptive` (its defaults: regrid every "
+            "20 steps, faces moved 0.3 of the way, smallest width 0.5 of uniform, neighbour ratio 1.2), also with particle "
+            "splitting `-pic_ppc_min %d` and with the stronger concentration `-pic_grid_min_width 0.3`. Error against the "
+            "lagrange %d reference; time = picgas's `wall`. *E ratio* is adaptive over uniform at the same cells; *at equal "
+            "time* is adaptive over the uniform sweep's error interpolated to the adaptive run's time (below 1: the "
+            "adaptive grid is the cheaper way to that error).\n" % (P.grid_only_ppc, P.grid_only_ppc // 2, P.blast_ref_cells),
+            md_table(["scheme", "grid", "cells", "E uniform", "E adaptive", "E ratio", "t uniform", "t adaptive",
+                      "E ratio at equal time"], table),
+            "\n![adaptive grid](adaptive_grid.png)\n"]
+    if cmp:
+        same = sorted(x[3] for x in cmp)
+        eqt = sorted(x[5] for x in cmp if x[5])
+        text.append("Over these %d comparisons the adaptive grid's error at the same cell count is %.2f...%.2f of the "
+                    "uniform grid's (median %.2f) at %.1f...%.1f times the run time; at equal run time the ratio is "
+                    "%s.\n" % (len(cmp), same[0], same[-1], same[len(same) // 2], min(x[4] for x in cmp),
+                               max(x[4] for x in cmp),
+                               ("%.2f...%.2f (median %.2f)" % (eqt[0], eqt[-1], eqt[len(eqt) // 2])) if eqt else "not measurable"))
+    return "\n".join(text) + "\n"
 
 
 def study_error_vs_time(C, scene):
@@ -821,7 +920,7 @@ def disagreements(C, qrows):
 # --------------------------------------------------------------------------------------------
 
 STUDIES = ["timing", "reference", "sweep-fixed-grid", "sweep-refined", "profiles", "error-vs-time-blast",
-           "error-vs-time-sod", "conclusions"]
+           "error-vs-time-sod", "adaptive-grid", "conclusions"]
 
 
 def analyze(study, C):
@@ -837,6 +936,8 @@ def analyze(study, C):
         return study_error_vs_time(C, "blastwave")
     if study == "error-vs-time-sod":
         return study_error_vs_time(C, "sod")
+    if study == "adaptive-grid":
+        return study_adaptive_grid(C)
     if study == "conclusions":
         return study_conclusions(C)
     raise KeyError(study)
@@ -1032,7 +1133,7 @@ def write_report(C, studies, sections, sched, wall, argv):
                     "`picrun.healthy_steps`): " + "; ".join("%s (%s)" % (r.label(), m) for r, m in sched.skipped.items()) + "\n")
     body = []
     order = ["timing", "reference", "sweep-fixed-grid", "sweep-refined", "verdict", "profiles",
-             "error-vs-time-blast", "error-vs-time-sod", "conclusions"]
+             "error-vs-time-blast", "error-vs-time-sod", "adaptive-grid", "conclusions"]
     for s in order:
         if s == "verdict":
             if "sweep-fixed-grid" in sections and "sweep-refined" in sections:
