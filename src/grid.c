@@ -15,9 +15,11 @@
    Adaptive grid: every -pic_grid_interval steps the faces are placed anew so that each cell
    holds the same integral of a monitor function
        w = 1 + alpha L max(|d rho/dx| / rho, |d p/dx| / p)
-   (relative gradients of density and pressure of the cell state, L the domain length),
-   smoothed by -pic_grid_smooth passes of (1 2 1)/4; the widths are then kept above
-   -pic_grid_min_width times the uniform width and within -pic_grid_ratio of their neighbours.
+   (relative gradients of density and pressure of the cell state, L the domain length; jumps
+   between neighbour cells below -pic_grid_noise over their particle counts are counting noise
+   and left out), smoothed by -pic_grid_smooth passes of (1 2 1)/4; the widths are then kept
+   between -pic_grid_min_width and -pic_grid_max_width times the uniform width and within
+   -pic_grid_ratio of their neighbours, and each face moves -pic_grid_relax of the way.
    The particles carry the whole state and are not touched: a regrid is a re-binning of the
    particles into the new cells and a new deposit, so mass, momentum and total energy (sums
    over the particles) are unchanged to the last bit.
@@ -175,12 +177,12 @@ PetscErrorCode PICGridSetFacesInternal(PIC pic, const PetscReal f[])
 
 /*
    New faces Y[0..N] that equidistribute the monitor w[] (piecewise constant on the cells of
-   X[]), then the limits: widths >= hmin, and neighbour widths within the ratio r. The limits
-   are met by raising the widths below hmin, capping every width at r times its neighbours
+   X[]), then the limits: hmin <= widths <= hmax, and neighbour widths within the ratio r. The
+   limits are met by clipping the widths to [hmin, hmax], capping every width at r times its neighbours
    (one sweep each way suffices) and scaling all widths to fill the domain, repeated a fixed
    number of times. W is scratch of N + 1.
 */
-static void Equidistribute(PetscInt N, const PetscReal X[], const PetscReal w[], PetscReal hmin, PetscReal r, PetscReal W[], PetscReal h[], PetscReal Y[])
+static void Equidistribute(PetscInt N, const PetscReal X[], const PetscReal w[], PetscReal hmin, PetscReal hmax, PetscReal r, PetscReal W[], PetscReal h[], PetscReal Y[])
 {
   const PetscReal L = X[N] - X[0];
   PetscInt        c = 0;
@@ -200,7 +202,7 @@ static void Equidistribute(PetscInt N, const PetscReal X[], const PetscReal w[],
      counts); the minimum then holds to about (1 - hmin N/L)^rounds */
   for (PetscInt it = 0; it < 32; it++) {
     PetscReal S = 0, s;
-    for (PetscInt i = 0; i < N; i++) h[i] = PetscMax(h[i], hmin);
+    for (PetscInt i = 0; i < N; i++) h[i] = PetscMin(PetscMax(h[i], hmin), hmax);
     for (PetscInt i = 0; i + 1 < N; i++) h[i + 1] = PetscMin(h[i + 1], r * h[i]);
     for (PetscInt i = N - 2; i >= 0; i--) h[i] = PetscMin(h[i], r * h[i + 1]);
     for (PetscInt i = 0; i < N; i++) S += h[i];
@@ -216,22 +218,26 @@ static void Equidistribute(PetscInt N, const PetscReal X[], const PetscReal w[],
    The monitor function of the adaptive grid on the cells of X[] with cell values rho[] and
    p[] (see the top of this file), into w[]; tmp is scratch of N.
 */
-static void Monitor(PIC pic, PetscInt N, const PetscReal X[], const PetscReal rho[], const PetscReal p[], PetscReal w[], PetscReal tmp[])
+static void Monitor(PIC pic, PetscInt N, const PetscReal X[], const PetscReal rho[], const PetscReal p[], const PetscReal cnt[], PetscReal w[], PetscReal tmp[])
 {
-  const PetscReal  L = X[N] - X[0], noise = pic->gridnoise / pic->ppc;
+  const PetscReal  L = X[N] - X[0];
   const PetscReal *q[2] = {rho, p};
 
   for (PetscInt c = 0; c < N; c++) {
     const PetscInt  l = c > 0 ? c - 1 : 0, r = c < N - 1 ? c + 1 : N - 1;
     const PetscReal dx = 0.5 * (X[r] + X[r + 1]) - 0.5 * (X[l] + X[l + 1]);
+    /* the counting noise of the two cells' particle counts (the start's ppc without counts) */
+    const PetscReal nl = cnt ? cnt[l] : (PetscReal)pic->ppc, nr = cnt ? cnt[r] : (PetscReal)pic->ppc;
+    const PetscReal noise = (nl > 0 && nr > 0) ? 0.5 * pic->gridnoise * (1.0 / nl + 1.0 / nr) : PETSC_MAX_REAL;
     PetscReal       g = 0;
     for (PetscInt j = 0; j < 2; j++) {
       const PetscReal a = q[j][l], b = q[j][r], s = 0.5 * (PetscAbsReal(a) + PetscAbsReal(b));
       /* the relative jump less the counting noise of the particles: a cell's mass is a whole
-         number of particle masses, so its density varies by about 1/ppc from cell to cell in a
-         uniform gas, and by more when a face moves past a particle; a monitor that saw this
-         noise would place faces by it, and a face moved by eps would move the next faces by
-         more (rho = M/h): the grid would amplify round-off from regrid to regrid */
+         number of particle masses, so its density varies by about 1/n from cell to cell in a
+         uniform gas of n particles per cell, and by more when a face moves past a particle; a
+         monitor that saw this noise would place faces by it (refining a rarefied gas, whose
+         cells hold few particles), and a face moved by eps would move the next faces by more
+         (rho = M/h): the grid would amplify round-off from regrid to regrid */
       if (s > 0) g = PetscMax(g, PetscMax(PetscAbsReal(b - a) / s - noise, 0.0) / dx);
     }
     w[c] = 1 + pic->gridalpha * L * g;
@@ -243,15 +249,15 @@ static void Monitor(PIC pic, PetscInt N, const PetscReal X[], const PetscReal rh
 }
 
 /* New faces into pic->xf from the cell values rho[], p[] of all N cells on the present faces */
-static PetscErrorCode Regrid(PIC pic, const PetscReal rho[], const PetscReal p[])
+static PetscErrorCode Regrid(PIC pic, const PetscReal rho[], const PetscReal p[], const PetscReal cnt[])
 {
   const PetscInt N = pic->cells;
   PetscReal     *w = pic->gridwork, *tmp = w + (N + 1), *W = tmp + (N + 1), *h = W + (N + 1), *Y = h + (N + 1), *X = Y + (N + 1);
 
   PetscFunctionBegin;
   PetscCall(PetscArraycpy(X, pic->xf, N + 1));
-  Monitor(pic, N, X, rho, p, w, tmp);
-  Equidistribute(N, X, w, pic->gridminwidth * pic->h, pic->gridratio, W, h, Y);
+  Monitor(pic, N, X, rho, p, cnt, w, tmp);
+  Equidistribute(N, X, w, pic->gridminwidth * pic->h, pic->gridmaxwidth * pic->h, pic->gridratio, W, h, Y);
   /* relaxation: each face goes part of the way (a convex combination of two increasing face
      sets increases) */
   if (pic->gridrelax < 1)
@@ -277,7 +283,7 @@ static PetscErrorCode AdaptToInitialState(PIC pic)
     {
       const PetscReal relax = pic->gridrelax;
       pic->gridrelax        = 1.0; /* the start is adapted all the way */
-      PetscCall(Regrid(pic, rho, p));
+      PetscCall(Regrid(pic, rho, p, NULL));
       pic->gridrelax = relax;
     }
   }
@@ -355,7 +361,8 @@ PetscErrorCode PICGridAdaptStep(PIC pic, PetscInt step)
     PetscReal       *loc, *rho, *p;
     PetscCall(PetscLogEventBegin(PIC_Regrid, 0, 0, 0, 0));
     PetscCallMPI(MPI_Comm_size(comm, &size));
-    PetscCall(PetscMalloc5(size, &cnt, size, &dsp, 2 * pic->xm + 1, &loc, N, &rho, N, &p));
+    PetscReal *np;
+    PetscCall(PetscMalloc6(size, &cnt, size, &dsp, 3 * pic->xm + 1, &loc, N, &rho, N, &p, N, &np));
     for (PetscMPIInt r = 0; r < size; r++) {
       cnt[r] = (PetscMPIInt)(pic->ranges[r + 1] - pic->ranges[r]);
       dsp[r] = (PetscMPIInt)pic->ranges[r];
@@ -367,10 +374,30 @@ PetscErrorCode PICGridAdaptStep(PIC pic, PetscInt step)
       loc[pic->xm + i] = sg[i * PIC_NF + PIC_F_P];
     }
     PetscCall(VecRestoreArrayRead(pic->state, &sg));
+    {
+      /* the particles per owned cell, counted in runs of one cell (mostly sorted) */
+      PetscReal *x, *nc = loc + 2 * pic->xm;
+      PetscInt   n, cc = -1, run = 0;
+      PetscCall(PetscArrayzero(nc, pic->xm));
+      PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+      PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+      for (PetscInt k = 0; k < n; k++) {
+        const PetscInt c = PICCellOfGrid(pic, x[k]) - pic->xs;
+        if (c != cc) {
+          if (cc >= 0 && cc < pic->xm) nc[cc] += run;
+          cc  = c;
+          run = 0;
+        }
+        run++;
+      }
+      if (cc >= 0 && cc < pic->xm) nc[cc] += run;
+      PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+    }
     PetscCallMPI(MPI_Allgatherv(loc, (PetscMPIInt)pic->xm, MPIU_REAL, rho, cnt, dsp, MPIU_REAL, comm));
     PetscCallMPI(MPI_Allgatherv(loc + pic->xm, (PetscMPIInt)pic->xm, MPIU_REAL, p, cnt, dsp, MPIU_REAL, comm));
-    PetscCall(Regrid(pic, rho, p));
-    PetscCall(PetscFree5(cnt, dsp, loc, rho, p));
+    PetscCallMPI(MPI_Allgatherv(loc + 2 * pic->xm, (PetscMPIInt)pic->xm, MPIU_REAL, np, cnt, dsp, MPIU_REAL, comm));
+    PetscCall(Regrid(pic, rho, p, np));
+    PetscCall(PetscFree6(cnt, dsp, loc, rho, p, np));
     PetscCall(PICGridSetCoordinates(pic));
     /* particles whose new cell another rank owns go there; the arrivals are sorted in */
     if (size > 1) {

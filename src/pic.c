@@ -180,6 +180,7 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   p->gridalpha     = 1.0;
   p->gridratio     = 1.2;
   p->gridminwidth  = 0.5;
+  p->gridmaxwidth  = 2.0;
   p->gridrelax     = 0.3;
   p->gridnoise     = 4.0;
   PetscCall(PICSetDefaults(p));
@@ -435,6 +436,8 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
   PetscCheck(pic->gridratio > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_ratio %g is out of range: need a ratio of neighbour widths > 1", (double)pic->gridratio);
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_min_width", "adaptive grid: smallest width over the uniform width (xmax - xmin)/cells, 0 < f < 1", "PICSetGridType", &pic->gridminwidth));
   PetscCheck(pic->gridminwidth > 0 && pic->gridminwidth < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_min_width %g is out of range: need 0 < f < 1 (a fraction of the uniform width)", (double)pic->gridminwidth);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_max_width", "adaptive grid: largest width over the uniform width (xmax - xmin)/cells, > 1", "PICSetGridType", &pic->gridmaxwidth));
+  PetscCheck(pic->gridmaxwidth > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_max_width %g is out of range: need > 1 (a multiple of the uniform width)", (double)pic->gridmaxwidth);
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_relax", "adaptive grid: fraction of the way to the new position each face moves per regrid, 0 < f <= 1", "PICSetGridType", &pic->gridrelax));
   PetscCheck(pic->gridrelax > 0 && pic->gridrelax <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_relax %g is out of range: need 0 < f <= 1", (double)pic->gridrelax);
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_noise", "adaptive grid: relative jumps of density and pressure between neighbour cells below this over -pic_ppc are counting noise, not seen by the monitor, >= 0", "PICSetGridType", &pic->gridnoise));
@@ -1070,7 +1073,7 @@ PetscErrorCode PICView(PIC pic, PetscViewer viewer)
       }
       PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells on a %s grid, widths %g to %g (uniform %g), %" PetscInt_FMT " particles per cell at the start, CFL %g\n", pic->cells, PICGridTypes[pic->gridtype], (double)lo, (double)hi, (double)pic->h, pic->ppc, (double)pic->cfl));
       if (pic->gridtype == PIC_GRID_ADAPTIVE)
-        PetscCall(PetscViewerASCIIPrintf(viewer, "adaptive grid: regrid every %" PetscInt_FMT " steps, monitor 1 + %g L |grad q|/q (q = rho, p) smoothed %" PetscInt_FMT " times, widths >= %g of uniform, neighbour ratio <= %g\n", pic->gridinterval, (double)pic->gridalpha, pic->gridsmooth, (double)pic->gridminwidth, (double)pic->gridratio));
+        PetscCall(PetscViewerASCIIPrintf(viewer, "adaptive grid: regrid every %" PetscInt_FMT " steps, monitor 1 + %g L |grad q|/q (q = rho, p) smoothed %" PetscInt_FMT " times, widths %g to %g of uniform, neighbour ratio <= %g, faces moved %g of the way\n", pic->gridinterval, (double)pic->gridalpha, pic->gridsmooth, (double)pic->gridminwidth, (double)pic->gridmaxwidth, (double)pic->gridratio, (double)pic->gridrelax));
     }
     if (pic->ppcmin || pic->ppcmax) PetscCall(PetscViewerASCIIPrintf(viewer, "particles per cell kept within [%" PetscInt_FMT ", %" PetscInt_FMT "] by splitting and merging every %" PetscInt_FMT " steps\n", pic->ppcmin, pic->ppcmax, pic->gridinterval));
   } else PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %" PetscInt_FMT " cells, CFL %g\n", pic->scheme.name, pic->cells, (double)pic->cfl));

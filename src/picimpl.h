@@ -183,6 +183,7 @@ struct _p_PIC {
   PetscReal   gridalpha;       /* -pic_grid_alpha: weight of the gradients in the monitor */
   PetscReal   gridratio;       /* -pic_grid_ratio: largest width ratio of neighbour cells */
   PetscReal   gridminwidth;    /* -pic_grid_min_width: smallest width over the uniform width */
+  PetscReal   gridmaxwidth;    /* -pic_grid_max_width: largest width over the uniform width */
   PetscReal   gridnoise;       /* -pic_grid_noise: relative jumps below this over ppc are noise */
   PetscReal   gridrelax;       /* -pic_grid_relax: fraction of the way each face moves per regrid */
   PetscInt    nregrid;         /* regrids done */
