@@ -97,11 +97,31 @@ def test_exact_reference_needs_a_stiffened_gas(tmp_path):
 def test_help_and_errors_list_the_plugins(tmp_path):
     res = run(["-help", "-pic_eos", "stiffened_arrays"], cwd=tmp_path, check=False, binary=HOST)
     assert res.returncode == 0
-    for opt, names in (("-pic_scheme", "classic individual lagrange harlow"), ("-pic_interp", "linear quadratic linear_arrays cell_average"),
+    for opt, names in (("-pic_scheme", "classic individual lagrange harlow"), ("-pic_interp", "linear quadratic linear_arrays cell_average quadratic_faces"),
                        ("-pic_eos", "ideal stiffened stiffened_arrays"), ("-pic_visc_type", "standard none standard_arrays")):
         line = [ln for ln in res.stdout.splitlines() if re.match(r"\s*%s <" % opt, ln)]
         assert line and "(one of) %s (" % names in line[0], (opt, line)
     assert "-pic_eos_arrays_pinf" in res.stdout  # the plug-in's own option
     bad = run(SMALL + ["-pic_interp", "cubic"], cwd=tmp_path, check=False, binary=HOST)
     assert bad.returncode != 0
-    assert "unknown interpolation 'cubic' for -pic_interp: choose one of linear, quadratic, linear_arrays, cell_average" in bad.stderr
+    assert "unknown interpolation 'cubic' for -pic_interp: choose one of linear, quadratic, linear_arrays, cell_average, quadratic_faces" in bad.stderr
+
+
+@pytest.mark.parametrize("grid", [[], ["-pic_grid", "stretched", "-pic_grid_stretch", 1.01], ["-pic_grid", "adaptive"]],
+                         ids=["uniform", "stretched", "adaptive"])
+def test_quadratic_on_any_grid_matches_an_independent_implementation(tmp_path, grid):
+    """The fused kernel's continuous quadratic with the weights for unequal widths (src/grid.c)
+    against the same interpolant written out with Lagrange parabolas on the faces
+    (tests/c/plugins.c quadratic_faces): the particles end where the independent version puts
+    them, to round-off; linear interpolation puts them elsewhere (the check is not vacuous).
+    linear_arrays (which locates particles by the face table) reproduces the built-in linear."""
+    base = ["-pic_scene", "sod", "-pic_da_grid_x", 100, "-pic_ppc", 20] + grid
+    s1, o1 = run_and_load(base + ["-pic_interp", "quadratic_faces"], tmp_path, name="indep.h5", binary=HOST)
+    s2, o2 = run_and_load(base + ["-pic_interp", "quadratic"], tmp_path, name="builtin.h5")
+    s3, o3 = run_and_load(base + ["-pic_interp", "linear"], tmp_path, name="linear.h5")
+    s4, o4 = run_and_load(base + ["-pic_interp", "linear_arrays"], tmp_path, name="linarr.h5", binary=HOST)
+    x1, x2, x3, x4 = (np.sort(o.particles["x"]) for o in (o1, o2, o3, o4))
+    assert s1["steps"] == s2["steps"]
+    assert np.abs(x1 - x2).max() < 1e-13, np.abs(x1 - x2).max()
+    assert np.abs(x2 - x3).max() > 1e-5
+    assert np.abs(x3 - x4).max() < 1e-13, np.abs(x3 - x4).max()

@@ -12,6 +12,9 @@
      -pic_interp linear_arrays      linear interpolation as a whole-pass kernel
      -pic_interp cell_average       the cell's mean face velocity (U_{i-1/2} + U_{i+1/2})/2 for
                                     every particle of cell i (a different kernel)
+     -pic_interp quadratic_faces    the continuous quadratic written out with Lagrange parabolas
+                                    on the grid's faces (an independent check of the built-in
+                                    quadratic on non-uniform grids)
      -pic_visc_type standard_arrays the standard viscosity (13)-(15) as an array routine
      -pic_scheme harlow             the particle method without particle densities, i.e. classic
 */
@@ -90,19 +93,94 @@ static PetscErrorCode StiffCreate(PIC pic)
 }
 
 /* ---------------- interpolation kernels ---------------------------------------------------- */
-/* the face velocities of the particle's cell c: U[c - first - 1] (left), U[c - first] (right) */
+/* the face velocities of the particle's cell c: U[c - first - 1] (left), U[c - first] (right);
+   s - c is the particle's fraction of its cell (on a non-uniform grid from the faces) */
 static PetscErrorCode CellOf(PIC pic, PetscReal x, PetscReal *s, PetscInt *c)
 {
-  PetscReal xmin, xmax, h;
-  PetscInt  N;
+  PetscReal   xmin, xmax, h;
+  PetscInt    N;
+  PICGridType type;
 
   PetscFunctionBegin;
   PetscCall(PICGetDomain(pic, &xmin, &xmax));
   PetscCall(PICGetCellWidth(pic, &h));
   PetscCall(PICGetCells(pic, &N));
-  *s = (x - xmin) * (1.0 / h);
-  *c = (PetscInt)*s;
-  *c = *c < 0 ? 0 : (*c >= N ? N - 1 : *c);
+  PetscCall(PICGetGridType(pic, &type));
+  if (type == PIC_GRID_UNIFORM) {
+    *s = (x - xmin) * (1.0 / h);
+    *c = (PetscInt)*s;
+    *c = *c < 0 ? 0 : (*c >= N ? N - 1 : *c);
+  } else {
+    const PetscReal *f;
+    PetscInt         lo = 0, hi = N - 1;
+    PetscCall(PICGetGridFaces(pic, NULL, &f));
+    while (lo < hi) {
+      const PetscInt mid = (lo + hi + 1) / 2;
+      if (f[mid] <= x) lo = mid;
+      else hi = mid - 1;
+    }
+    *c = lo;
+    *s = lo + (x - f[lo]) / (f[lo + 1] - f[lo]);
+  }
+  PetscFunctionReturn(0);
+}
+
+/*
+   The continuous quadratic interpolation written out independently of the library, on any
+   grid: in cell c with faces a < b (c -/+ 1/2) and the outer faces a' (c - 3/2) and b'
+   (c + 3/2), the parabola through (a, U_l) and (b, U_r) whose value at the centre m is the mean
+   of the Lagrange parabolas through a', a, b and a, b, b' evaluated at m. Ghost faces beyond a
+   wall mirror the end cells. Used by tests/test_plugins.py to check the built-in kernel on
+   non-uniform grids.
+*/
+static PetscReal Lagrange3(PetscReal x, const PetscReal p[3], const PetscReal v[3])
+{
+  PetscReal r = 0;
+  for (int i = 0; i < 3; i++) {
+    PetscReal w = 1;
+    for (int j = 0; j < 3; j++)
+      if (j != i) w *= (x - p[j]) / (p[i] - p[j]);
+    r += w * v[i];
+  }
+  return r;
+}
+
+static PetscErrorCode QuadraticFaces(PIC pic, PetscInt n, const PetscReal x[], PetscReal v[], void *ctx)
+{
+  const PetscReal *U, *f;
+  PetscInt         first, nf, N;
+
+  PetscFunctionBegin;
+  PetscCall(PICGetFaceVelocities(pic, &first, &nf, &U));
+  PetscCall(PICGetGridFaces(pic, &N, &f));
+  for (PetscInt k = 0; k < n; k++) {
+    PetscReal s, pos[4], val[4], m, lm, rm, xi;
+    PetscInt  c, j;
+    PetscCall(CellOf(pic, x[k], &s, &c));
+    j = c - first;
+    PetscCheck(j >= 2 && j + 1 < nf, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle at %g: faces outside the local ones", (double)x[k]);
+    pos[0] = c >= 1 ? f[c - 1] : f[0] - (f[1] - f[0]); /* a wall's mirror image */
+    pos[1] = f[c];
+    pos[2] = f[c + 1];
+    pos[3] = c + 2 <= N ? f[c + 2] : f[N] + (f[N] - f[N - 1]);
+    for (int q = 0; q < 4; q++) val[q] = U[j - 2 + q];
+    m  = 0.5 * (pos[1] + pos[2]);
+    lm = Lagrange3(m, pos, val);
+    rm = Lagrange3(m, pos + 1, val + 1);
+    {
+      /* the parabola through (a, U_l), (m, (lm + rm)/2), (b, U_r) at x */
+      const PetscReal p3[3] = {pos[1], m, pos[2]}, v3[3] = {val[1], 0.5 * (lm + rm), val[2]};
+      xi   = s - c;
+      v[k] = Lagrange3(pos[1] + xi * (pos[2] - pos[1]), p3, v3);
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode QuadraticFacesCreate(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscCall(PICInterpolationSetKernel(pic, QuadraticFaces, NULL));
   PetscFunctionReturn(0);
 }
 
@@ -193,6 +271,7 @@ int main(int argc, char **argv)
   PetscCall(PICEOSRegister("stiffened_arrays", StiffCreate));
   PetscCall(PICInterpolationRegister("linear_arrays", LinearArraysCreate));
   PetscCall(PICInterpolationRegister("cell_average", CellAverageCreate));
+  PetscCall(PICInterpolationRegister("quadratic_faces", QuadraticFacesCreate));
   PetscCall(PICViscosityRegister("standard_arrays", StandardArraysCreate));
   PetscCall(PICSchemeRegister("harlow", HarlowCreate));
   PetscCall(PICCreate(PETSC_COMM_WORLD, &pic));
