@@ -65,8 +65,8 @@ static PetscErrorCode BalancedOwnership(PIC pic, PetscInt lx[], PetscInt64 *newm
        the same counter in memory per particle would be a chain of dependent stores and loads */
     PetscInt   cc = -1;
     PetscInt64 run = 0;
-    for (PetscInt k = 0; k < n; k++) {
-      const PetscInt c = PICCellOfGrid(pic, x[k]) - xs;
+    for (PetscInt k = 0, g = 0; k < n; k++) {
+      const PetscInt c = (g = PICCellOfGridNear(pic, x[k], g)) - xs;
       if (c != cc) {
         PetscCheck(c >= 0 && c < xm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a cell of this rank", k, (double)x[k]);
         if (cc >= 0) cnt[cc] += run;

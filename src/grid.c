@@ -381,8 +381,8 @@ PetscErrorCode PICGridAdaptStep(PIC pic, PetscInt step)
       PetscCall(PetscArrayzero(nc, pic->xm));
       PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
       PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
-      for (PetscInt k = 0; k < n; k++) {
-        const PetscInt c = PICCellOfGrid(pic, x[k]) - pic->xs;
+      for (PetscInt k = 0, g = 0; k < n; k++) {
+        const PetscInt c = (g = PICCellOfGridNear(pic, x[k], g)) - pic->xs;
         if (c != cc) {
           if (cc >= 0 && cc < pic->xm) nc[cc] += run;
           cc  = c;

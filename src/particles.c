@@ -194,10 +194,10 @@ static PetscErrorCode DepositParticlePressures(PIC pic, PetscInt n, PICFields *f
   PetscFunctionBegin;
   PetscCall(ParticlePressures(pic, n, f));
   for (PetscInt l = 0; l < gxm; l++) A[l * PIC_NA + PIC_A_MP] = 0;
-  for (PetscInt k = 0; k < n; k++) {
+  for (PetscInt k = 0, g = 0; k < n; k++) {
     PetscInt l;
     if (f->x[k] < pic->xmin || f->x[k] > pic->xmax) continue;
-    l = PICCellOfGrid(pic, f->x[k]) - gxs;
+    l = (g = PICCellOfGridNear(pic, f->x[k], g)) - gxs;
     if (l < 0) l += N;
     else if (l >= gxm) l -= N;
     PetscCheck(l >= 0 && l < gxm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a local cell", k, (double)f->x[k]);
@@ -223,8 +223,8 @@ PetscErrorCode PICParticlesDeposit(PIC pic)
   PetscCall(VecGetArray(pic->lacc, &A));
   PetscCall(VecGetArray(pic->lemin, &Em));
   if (f.rho && !pic->eos.stiffened) PetscCall(ParticlePressures(pic, n, &f));
-  for (PetscInt k = 0; k < n; k++) {
-    const PetscInt  l  = PICCellOfGrid(pic, f.x[k]) - pic->gxs;
+  for (PetscInt k = 0, g = 0; k < n; k++) {
+    const PetscInt  l  = (g = PICCellOfGridNear(pic, f.x[k], g)) - pic->gxs;
     const PetscReal mk = f.m[k], uk = f.u[k], ek = f.e[k];
     PICRun          r;
     RunReset(&r);
@@ -290,14 +290,14 @@ typedef struct {
   do { \
     PetscReal sn = nonu ? 0.0 : SN - curd; \
     if (PetscUnlikely(nonu ? !(xn >= dxl && xn < dxr) : !(sn >= 0 && sn < 1))) { \
-      PetscInt ln = (nonu ? PICCellOfFaces(xn, xf, N) : PICCellOf(xn, xmin, hinv, N)) - gxs; \
+      PetscInt ln = (nonu ? PICCellOfFacesNear(xn, xf, N, (PetscInt)cd) : PICCellOf(xn, xmin, hinv, N)) - gxs; \
       if (PetscUnlikely(xn < xmin || xn > xmax)) { \
         const PetscInt side = xn > xmax; \
         if (pic->bc[side] == PIC_BC_WALL) { \
           /* the face velocity vanishes at a wall, so this only catches round-off and the \
              quadratic interpolant's overshoot */ \
           xn = side ? 2.0 * xmax - xn : 2.0 * xmin - xn; \
-          ln = (nonu ? PICCellOfFaces(xn, xf, N) : PICCellOf(xn, xmin, hinv, N)) - gxs; \
+          ln = (nonu ? PICCellOfFacesNear(xn, xf, N, (PetscInt)cd) : PICCellOf(xn, xmin, hinv, N)) - gxs; \
         } else if (pic->bc[side] == PIC_BC_PERIODIC) { \
           /* stored wrapped; deposited in the ghost cell beyond the end, which the periodic \
              DMDA sums into the cell at the other end */ \
@@ -398,7 +398,8 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
     if (PetscUnlikely(nonu ? !(x[k] >= sxl && x[k] < sxr) : !(xi >= 0 && xi < 1))) {
       /* another source cell: s - c is exact for s in [c, c+1), so a particle of the current
          cell gets the xi that the lookup would give */
-      const PetscInt c = nonu ? PICCellOfFaces(x[k], xf, N) : PICCellOf(x[k], xmin, hinv, N), l = c - gxs;
+      /* sorted particles: the next source cell is usually the one after the last */
+      const PetscInt c = nonu ? PICCellOfFacesNear(x[k], xf, N, cd >= 0 ? (PetscInt)cd + 1 : 0) : PICCellOf(x[k], xmin, hinv, N), l = c - gxs;
       cd   = (PetscReal)c;
       if (nonu) {
         sxl = xf[c];
@@ -740,8 +741,8 @@ PetscErrorCode PICParticlesSort(PIC pic)
   PetscCall(PetscMalloc4(n, &perm, n, &tmp, n, &key, xm + 1, &start));
   PetscCall(PetscArrayzero(start, xm + 1));
   PetscCall(GetFields(pic, &f));
-  for (PetscInt k = 0; k < n; k++) {
-    const PetscInt c = PICCellOfGrid(pic, f.x[k]) - xs;
+  for (PetscInt k = 0, g = 0; k < n; k++) {
+    const PetscInt c = (g = PICCellOfGridNear(pic, f.x[k], g)) - xs;
     PetscCheck(c >= 0 && c < xm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a cell of this rank", k, (double)f.x[k]);
     start[c + 1]++;
   }
@@ -752,7 +753,7 @@ PetscErrorCode PICParticlesSort(PIC pic)
     PetscInt *next = (PetscInt *)key; /* scratch: the next free place of each cell */
     PetscCheck(sizeof(PetscReal) >= sizeof(PetscInt), PETSC_COMM_SELF, PETSC_ERR_SUP, "PetscReal narrower than PetscInt");
     for (PetscInt c = 0; c < xm; c++) next[c] = start[c];
-    for (PetscInt k = 0; k < n; k++) perm[next[PICCellOfGrid(pic, f.x[k]) - xs]++] = k;
+    for (PetscInt k = 0, g = 0; k < n; k++) perm[next[(g = PICCellOfGridNear(pic, f.x[k], g)) - xs]++] = k;
   }
   /* inside each cell by position, only where needed */
   for (PetscInt c = 0; c < xm; c++) {
@@ -828,8 +829,8 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) nflag += pic->cflag[i - gxs];
   if (nflag) {
     const PetscReal *sg;
-    for (PetscInt k = 0; k < n; k++) {
-      const PetscInt l = PICCellOfGrid(pic, f.x[k]) - gxs;
+    for (PetscInt k = 0, g = 0; k < n; k++) {
+      const PetscInt l = (g = PICCellOfGridNear(pic, f.x[k], g)) - gxs;
       if (pic->cflag[l]) pic->cs[l] += f.m[k] * PetscMax(f.e[k] + pic->coef[l].de, 0.0);
     }
     PetscCall(VecGetArrayRead(pic->state, &sg));
@@ -1040,7 +1041,7 @@ PetscErrorCode PICParticlesResample(PIC pic, PetscBool *did)
     PetscInt k = 0;
     for (PetscInt c = 0; c < xm; c++) {
       start[c] = k;
-      while (k < n && PICCellOfGrid(pic, f.x[k]) - xs == c) k++;
+      while (k < n && PICCellOfGridNear(pic, f.x[k], xs + c) - xs == c) k++;
     }
     start[xm] = k;
     PetscCheck(k == n, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a cell of this rank", k, (double)f.x[k]);

@@ -367,8 +367,10 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
   PetscBool set;
 
   PetscFunctionBegin;
+  PetscBool given;
   PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_grid", "Grid: uniform, stretched (-pic_grid_stretch or -pic_grid_faces) or adaptive (faces moved every -pic_grid_interval steps)", "PICSetGridType", PICGridTypes, &v));
   pic->gridtype = (PICGridType)v;
+  PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_grid", &given));
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_stretch", "stretched grid: ratio h_{i+1}/h_i of neighbour widths (geometric progression), > 0", "PICSetGridType", &pic->gridstretch));
   PetscCheck(pic->gridstretch > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range: need a ratio of neighbour widths > 0", (double)pic->gridstretch);
   PetscCheck((pic->cells - 1) * PetscAbsReal(PetscLogReal(pic->gridstretch)) <= PetscLogReal(1e12), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range for %" PetscInt_FMT " cells: the widest cell would be %g times the narrowest; at most 1e12", (double)pic->gridstretch, pic->cells,
@@ -424,10 +426,11 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
       PetscCall(PetscMalloc1(n, &f));
     }
     PetscCallMPI(MPI_Bcast(f, (PetscMPIInt)n, MPIU_REAL, 0, comm));
+    /* a face table is a stretched grid: -pic_grid may say so or be left out */
+    PetscCheck(!given || pic->gridtype == PIC_GRID_STRETCHED, comm, PETSC_ERR_ARG_INCOMP, "-pic_grid %s with -pic_grid_faces '%s': a face table is a stretched grid; give -pic_grid stretched or leave -pic_grid out", PICGridTypes[pic->gridtype], pic->gridfile);
     PetscCall(PICSetGridFaces(pic, n - 1, f));
     PetscCall(PetscFree(f));
   }
-  PetscCheck(!pic->nuserfaces || pic->gridtype == PIC_GRID_STRETCHED, comm, PETSC_ERR_ARG_INCOMP, "-pic_grid %s with a face table (-pic_grid_faces): the table is a stretched grid, give -pic_grid stretched", PICGridTypes[pic->gridtype]);
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_interval", "adaptive grid, and -pic_ppc_min/max: steps between regrids (resampling)", "PICSetGridType", &pic->gridinterval));
   PetscCheck(pic->gridinterval >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_interval %" PetscInt_FMT " is out of range: need at least 1 step", pic->gridinterval);
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_alpha", "adaptive grid: weight of the relative gradients of density and pressure in the monitor function, >= 0", "PICSetGridType", &pic->gridalpha));
@@ -440,7 +443,7 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
   PetscCheck(pic->gridmaxwidth > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_max_width %g is out of range: need > 1 (a multiple of the uniform width)", (double)pic->gridmaxwidth);
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_relax", "adaptive grid: fraction of the way to the new position each face moves per regrid, 0 < f <= 1", "PICSetGridType", &pic->gridrelax));
   PetscCheck(pic->gridrelax > 0 && pic->gridrelax <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_relax %g is out of range: need 0 < f <= 1", (double)pic->gridrelax);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_noise", "adaptive grid: relative jumps of density and pressure between neighbour cells below this over -pic_ppc are counting noise, not seen by the monitor, >= 0", "PICSetGridType", &pic->gridnoise));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_noise", "adaptive grid: relative jumps of density and pressure between neighbour cells below this times the mean of 1/(particle count) of the two cells are counting noise, not seen by the monitor, >= 0", "PICSetGridType", &pic->gridnoise));
   PetscCheck(pic->gridnoise >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_noise %g is out of range: need >= 0", (double)pic->gridnoise);
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_smooth", "adaptive grid: smoothing passes of the monitor function, >= 0", "PICSetGridType", &pic->gridsmooth));
   PetscCheck(pic->gridsmooth >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_smooth %" PetscInt_FMT " is out of range: need >= 0 passes", pic->gridsmooth);

@@ -439,10 +439,32 @@ static inline PetscInt PICCellOfFaces(PetscReal x, const PetscReal *xf, PetscInt
   return lo;
 }
 
+/* PICCellOfFaces() with a guess g (the previous particle's cell, or the cell a particle moved
+   from): g and its neighbours are tried first, then bisection; the result is the same. */
+static inline PetscInt PICCellOfFacesNear(PetscReal x, const PetscReal *xf, PetscInt ncells, PetscInt g)
+{
+  if (g >= 0 && g < ncells) {
+    if (x >= xf[g]) {
+      if (g == ncells - 1 || x < xf[g + 1]) return g;
+      if (g + 1 == ncells - 1 || x < xf[g + 2]) return g + 1;
+    } else {
+      if (g == 0) return 0;
+      if (x >= xf[g - 1]) return g - 1;
+    }
+  }
+  return PICCellOfFaces(x, xf, ncells);
+}
+
 /* Cell of a position on the grid of pic */
 static inline PetscInt PICCellOfGrid(PIC pic, PetscReal x)
 {
   return pic->uniform ? PICCellOf(x, pic->xmin, pic->hinv, pic->cells) : PICCellOfFaces(x, pic->xf, pic->cells);
+}
+
+/* The same with a guess (see PICCellOfFacesNear()) */
+static inline PetscInt PICCellOfGridNear(PIC pic, PetscReal x, PetscInt g)
+{
+  return pic->uniform ? PICCellOf(x, pic->xmin, pic->hinv, pic->cells) : PICCellOfFacesNear(x, pic->xf, pic->cells, g);
 }
 
 /* The point a fraction t of the way through cell c (c may be a ghost cell): on the uniform
