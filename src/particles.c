@@ -1022,7 +1022,7 @@ PetscErrorCode PICParticlesResample(PIC pic, PetscBool *did)
 {
   MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
   const PetscInt  pmin = pic->ppcmin, pmax = pic->ppcmax, xs = pic->xs, xm = pic->xm;
-  PetscInt        n, nnew = 0, *start, nwork = 0;
+  PetscInt        n, nnew = 0, *start, nwork = 0, mmax = 0;
   PetscInt64      cnt[2] = {0, 0}, gcnt[2];
   PICFields       f;
   PetscMPIInt     rank;
@@ -1056,13 +1056,17 @@ PetscErrorCode PICParticlesResample(PIC pic, PetscBool *did)
         t -= q;
       }
     if (mult > 1 || merges) nwork++;
+    mmax = PetscMax(mmax, merges);
     nnew += nc * mult - merges;
   }
   if (nwork) {
-    PetscInt    nf = f.rho ? 5 : 4, o = 0, *rk;
-    PetscReal  *nx, *nm, *nu, *ne, *nr, *src[5], *dst[5];
-    PetscInt64 *pid, *npid;
-    PetscCall(PetscMalloc6(nnew, &nx, nnew, &nm, nnew, &nu, nnew, &ne, f.rho ? nnew : 0, &nr, nnew, &npid));
+    /* a merged cell is first copied whole (nc particles) into its slot of nc - merges: the
+       arrays hold the largest merge count more than the new particles */
+    const PetscInt nalloc = nnew + mmax;
+    PetscInt       nf = f.rho ? 5 : 4, o = 0, *rk;
+    PetscReal     *nx, *nm, *nu, *ne, *nr, *src[5], *dst[5];
+    PetscInt64    *pid, *npid;
+    PetscCall(PetscMalloc6(nalloc, &nx, nalloc, &nm, nalloc, &nu, nalloc, &ne, f.rho ? nalloc : 0, &nr, nalloc, &npid));
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
     for (PetscInt c = 0; c < xm; c++) {
       const PetscInt  k0 = start[c], k1 = start[c + 1], nc = k1 - k0;
