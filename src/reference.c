@@ -63,11 +63,12 @@ static PetscErrorCode LoadDataset(PetscViewer v, const char file[], const char n
 static PetscErrorCode ReferenceFromFile(PIC pic, PetscReal t, PetscReal *ref)
 {
   PetscViewer      v;
-  Vec              X[5];
+  Vec              X[5], XF = NULL;
   const char      *names[5] = {"x", "rho", "u", "e", "p"};
-  const PetscReal *x, *rho, *u, *e, *p;
+  const PetscReal *x, *rho, *u, *e, *p, *rf = NULL;
   PetscInt         n;
   PetscReal        tref, href, xl;
+  PetscBool        hasfaces, same;
 
   PetscFunctionBegin;
   /* checked collectively first (the file itself was checked at set-up) */
@@ -77,6 +78,9 @@ static PetscErrorCode ReferenceFromFile(PIC pic, PetscReal t, PetscReal *ref)
   PetscCall(PetscViewerHDF5Open(PETSC_COMM_SELF, pic->reference, FILE_MODE_READ, &v));
   PetscCall(PetscViewerHDF5PushGroup(v, "/grid"));
   for (PetscInt q = 0; q < 5; q++) PetscCall(LoadDataset(v, pic->reference, names[q], &X[q]));
+  /* the reference's faces (outputs of a non-uniform grid; an older file has none: uniform) */
+  PetscCall(PetscViewerHDF5HasDataset(v, "/grid/faces", &hasfaces));
+  if (hasfaces) PetscCall(LoadDataset(v, pic->reference, "faces", &XF));
   PetscCall(PetscViewerHDF5PopGroup(v));
   PetscCall(PetscViewerDestroy(&v));
   PetscCall(VecGetSize(X[0], &n));
@@ -88,7 +92,16 @@ static PetscErrorCode ReferenceFromFile(PIC pic, PetscReal t, PetscReal *ref)
   PetscCall(VecGetArrayRead(X[4], &p));
   href = (x[n - 1] - x[0]) / (n - 1);
   xl   = x[0] - 0.5 * href;
-  if (pic->uniform && n == pic->cells && PetscAbsReal(href - pic->h) <= 1e-12 * pic->h && PetscAbsReal(xl - pic->xmin) <= 1e-12 * pic->h) {
+  if (XF) {
+    PetscInt nf;
+    PetscCall(VecGetSize(XF, &nf));
+    PetscCheck(nf == n + 1, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "-pic_reference '%s' has %" PetscInt_FMT " cells but %" PetscInt_FMT " faces in /grid/faces", pic->reference, n, nf);
+    PetscCall(VecGetArrayRead(XF, &rf));
+  }
+  same = (PetscBool)(pic->uniform && n == pic->cells && PetscAbsReal(href - pic->h) <= 1e-12 * pic->h && PetscAbsReal(xl - pic->xmin) <= 1e-12 * pic->h);
+  /* a non-uniform reference is the same grid only if its faces are */
+  for (PetscInt j = 0; rf && same && j <= n; j++) same = (PetscBool)(PetscAbsReal(rf[j] - (pic->xmin + j * pic->h)) <= 1e-12 * pic->h);
+  if (same) {
     /* the same grid: the cells themselves, without the round-off of overlap weights */
     for (PetscInt i = 0; i < pic->xm; i++) {
       const PetscInt j = pic->xs + i;
@@ -99,12 +112,19 @@ static PetscErrorCode ReferenceFromFile(PIC pic, PetscReal t, PetscReal *ref)
     }
   } else for (PetscInt i = 0; i < pic->xm; i++) {
     const PetscReal a = PICCellPoint(pic, pic->xs + i, 0.0), b = pic->uniform ? a + pic->h : pic->xf[pic->xs + i + 1];
-    PetscInt        j0 = (PetscInt)PetscFloorReal((a - xl) / href), j1 = (PetscInt)PetscFloorReal((b - xl) / href);
+    PetscInt        j0, j1;
     PetscReal       m = 0, mom = 0, ie = 0, pa = 0;
+    if (rf) { /* the reference cells [rf[j], rf[j+1]) that overlap [a, b] */
+      j0 = PICCellOfFaces(a, rf, n);
+      j1 = PICCellOfFaces(b, rf, n);
+    } else {
+      j0 = (PetscInt)PetscFloorReal((a - xl) / href);
+      j1 = (PetscInt)PetscFloorReal((b - xl) / href);
+    }
     j0 = PetscMax(j0, 0);
     j1 = PetscMin(j1, n - 1);
     for (PetscInt j = j0; j <= j1; j++) {
-      const PetscReal lo = PetscMax(a, xl + j * href), hi = PetscMin(b, xl + (j + 1) * href);
+      const PetscReal lo = PetscMax(a, rf ? rf[j] : xl + j * href), hi = PetscMin(b, rf ? rf[j + 1] : xl + (j + 1) * href);
       const PetscReal w  = hi > lo ? (hi - lo) / (pic->uniform ? pic->h : b - a) : 0.0;
       m += w * rho[j];
       mom += w * rho[j] * u[j];
@@ -122,6 +142,8 @@ static PetscErrorCode ReferenceFromFile(PIC pic, PetscReal t, PetscReal *ref)
   PetscCall(VecRestoreArrayRead(X[3], &e));
   PetscCall(VecRestoreArrayRead(X[4], &p));
   for (PetscInt q = 0; q < 5; q++) PetscCall(VecDestroy(&X[q]));
+  if (XF) PetscCall(VecRestoreArrayRead(XF, &rf));
+  PetscCall(VecDestroy(&XF));
   PetscFunctionReturn(0);
 }
 
