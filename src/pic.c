@@ -379,6 +379,11 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
     PetscMPIInt rank;
     int         err = 0, line = 0;
     char        bad[64] = "";
+    PetscBool   typeset;
+    /* the table makes the grid stretched (PICSetGridFaces()): another type asked for with it is
+       a contradiction, not to be overridden quietly */
+    PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_grid", &typeset));
+    PetscCheck(pic->gridtype == PIC_GRID_STRETCHED || (!typeset && pic->gridtype == PIC_GRID_UNIFORM), comm, PETSC_ERR_ARG_INCOMP, "-pic_grid %s with -pic_grid_faces '%s': the table is a stretched grid, give -pic_grid stretched", PICGridTypes[pic->gridtype], pic->gridfile);
     PetscCallMPI(MPI_Comm_rank(comm, &rank));
     PetscCall(PetscMalloc1(cap, &f));
     /* rank 0 reads the numbers (white space separated, '#' starts a comment) and sends them */
