@@ -7,12 +7,14 @@ Every case is given -pic_output out.h5 in its own temporary directory (except th
 directory case, which names its own path), and small valid sizes first so that a bad value that
 were silently accepted would still finish quickly and be reported as a failure, not a hang.
 
-The corpus (53 CASES, 15 RESTART_CASES and 4 cases of their own below: 72) covers unknown
-names (values and options), out-of-range and non-numeric values, contradictory options (more
-ranks than cells, inflow without a state, periodic at one end, a checkpoint named like the
-output, a restart with other settings than its checkpoint), missing or unreadable options,
-reference and restart files, truncated, foreign and corrupted restart files, and output or
-checkpoint paths in a missing directory.
+The corpus (74 CASES, 14 FACE_CASES, 15 RESTART_CASES and the cases of their own below)
+covers unknown names (values and options), out-of-range and non-numeric values, contradictory
+options (more ranks than cells, inflow without a state, periodic at one end, a checkpoint named
+like the output, a restart with other settings than its checkpoint, an adaptive grid or
+resampling with the Lagrangian scheme, a face table with another grid type or cell count),
+missing or unreadable options, reference and restart files, bad face tables (-pic_grid_faces:
+missing, not numbers, not increasing, not spanning the domain, too short), truncated, foreign
+and corrupted restart files, and output or checkpoint paths in a missing directory.
 """
 import re
 import shutil
@@ -93,6 +95,25 @@ CASES = [
     ("restart-file-is-a-directory", ["-pic_restart", "."], 1, ["-pic_restart", "'.'", "not a regular file"]),
     ("output-is-a-directory", ["-pic_output", "."], 1, ["-pic_output", "'.'", "Is a directory"]),
     ("checkpoint-into-missing-directory", ["-pic_checkpoint_file", "no-such-dir/ck.h5"], 1, ["-pic_checkpoint_file", "'no-such-dir/ck.h5'", "No such file"]),
+    # grids (src/grid.c, PICGridOptions in src/pic.c); the face tables are FACE_CASES below
+    ("grid-unknown", ["-pic_grid", "fancy"], 1, ["'fancy'", "-pic_grid", "uniform, stretched, adaptive"]),
+    ("grid-unknown-on-2-ranks", ["-pic_grid", "fancy"], 2, ["'fancy'", "-pic_grid", "uniform, stretched, adaptive"]),
+    ("grid-ratio-1", ["-pic_grid", "adaptive", "-pic_grid_ratio", 1], 1, ["-pic_grid_ratio", "> 1"]),
+    ("grid-min-width-1.5", ["-pic_grid", "adaptive", "-pic_grid_min_width", 1.5], 1, ["-pic_grid_min_width 1.5", "0 < f < 1"]),
+    ("grid-min-width-0", ["-pic_grid", "adaptive", "-pic_grid_min_width", 0], 1, ["-pic_grid_min_width", "0 < f < 1"]),
+    ("grid-stretch-negative", ["-pic_grid", "stretched", "-pic_grid_stretch", -2], 1, ["-pic_grid_stretch", "> 0"]),
+    ("grid-stretch-too-strong", ["-pic_grid", "stretched", "-pic_grid_stretch", 10], 1, ["-pic_grid_stretch", "20 cells", "at most 1e12"]),
+    ("grid-stretch-not-a-number", ["-pic_grid", "stretched", "-pic_grid_stretch", "wide"], 1, ["-pic_grid_stretch", "'wide'"]),
+    ("grid-interval-0", ["-pic_grid", "adaptive", "-pic_grid_interval", 0], 1, ["-pic_grid_interval", "at least 1"]),
+    ("grid-relax-0", ["-pic_grid", "adaptive", "-pic_grid_relax", 0], 1, ["-pic_grid_relax", "0 < f <= 1"]),
+    ("grid-alpha-negative", ["-pic_grid", "adaptive", "-pic_grid_alpha", -1], 1, ["-pic_grid_alpha", ">= 0"]),
+    ("grid-smooth-negative", ["-pic_grid", "adaptive", "-pic_grid_smooth", -1], 1, ["-pic_grid_smooth", ">= 0"]),
+    ("grid-adaptive-with-lagrange", ["-pic_scene", "sod", "-pic_grid", "adaptive", "-pic_scheme", "lagrange"], 1,
+     ["-pic_grid adaptive", "particle scheme", "'lagrange'"]),
+    ("ppc-max-below-twice-min", ["-pic_ppc_max", 3, "-pic_ppc_min", 2], 1, ["-pic_ppc_max 3", "twice -pic_ppc_min (2)"]),
+    ("ppc-min-negative", ["-pic_ppc_min", -1], 1, ["-pic_ppc_min", ">= 0"]),
+    ("ppc-min-with-lagrange", ["-pic_scene", "sod", "-pic_scheme", "lagrange", "-pic_ppc_min", 2], 2,
+     ["-pic_ppc_min", "'lagrange'"]),
 ]
 
 
@@ -120,6 +141,43 @@ def test_bad_input(tmp_path, args, ranks, fragments):
     assert not out.exists()
     assert not (tmp_path / "out.h5.tmp").exists()
     assert listing(tmp_path) == [], listing(tmp_path)
+
+
+# ---------------------------------------------------------------------------------------------
+# Bad face tables (-pic_grid_faces FILE). The table is written to a directory of its own (the run's
+# directory must stay empty); FILE in the options and fragments stands for its path.
+
+FACE_CASES = [
+    # (id, the file's text (None: no file), options, ranks, fragments)
+    ("faces-missing-file", None, [], 1, ["-pic_grid_faces", "FILE", "cannot be read", "No such file"]),
+    ("faces-missing-file-on-2-ranks", None, [], 2, ["-pic_grid_faces", "FILE", "No such file"]),
+    ("faces-not-a-number", "0 0.25\n0.5 abc 1\n", [], 1, ["-pic_grid_faces", "FILE", "line 2", "'abc' is not a number"]),
+    ("faces-not-a-number-on-2-ranks", "0 0.25\n0.5 abc 1\n", [], 2, ["-pic_grid_faces", "FILE", "'abc' is not a number"]),
+    ("faces-nan", "0 0.5 nan 1\n", [], 1, ["-pic_grid_faces", "'nan' is not a number"]),
+    ("faces-decreasing", "0 0.5 0.4 1\n", [], 1, ["face 2", "face 1", "faces must increase"]),
+    ("faces-repeated", "0 0.5 0.5 1\n", [], 2, ["face 2", "faces must increase"]),
+    ("faces-short-of-the-domain", "0 0.3 0.6 0.9\n", [], 1, ["face table spans [0, 0.9", "domain is [0, 1]", "-pic_domain"]),
+    ("faces-beyond-the-domain", "-0.5 0.5 1\n", [], 1, ["face table spans [-0.5, 1]", "domain is [0, 1]"]),
+    ("faces-too-few", "0 1\n", [], 1, ["-pic_grid_faces", "FILE", "2 face positions", "at least 3"]),
+    ("faces-empty", "# nothing\n", [], 1, ["-pic_grid_faces", "FILE", "0 face positions"]),
+    ("faces-and-another-cell-count", "0 0.25 0.5 0.75 1\n", ["-pic_da_grid_x", 20], 1, ["5 faces (4 cells)", "20 cells", "-pic_da_grid_x"]),
+    ("faces-with-grid-adaptive", "0 0.25 0.5 0.75 1\n", ["-pic_grid", "adaptive"], 1, ["-pic_grid adaptive", "-pic_grid_faces", "FILE", "-pic_grid stretched"]),
+    ("faces-with-grid-uniform", "0 0.25 0.5 0.75 1\n", ["-pic_grid", "uniform"], 1, ["-pic_grid uniform", "-pic_grid_faces", "-pic_grid stretched"]),
+]
+
+
+@pytest.mark.parametrize("text,args,ranks,fragments", [c[1:] for c in FACE_CASES], ids=[c[0] for c in FACE_CASES])
+def test_bad_face_table(tmp_path_factory, tmp_path, text, args, ranks, fragments):
+    table = tmp_path_factory.mktemp("faces") / "faces.txt"
+    if text is not None:
+        table.write_text(text)
+    sub = lambda a: str(table) if a == "FILE" else a  # noqa: E731
+    # no -pic_da_grid_x of SMALL: the table gives the cell count (a case may add one)
+    res = run(["-pic_ppc", 5, "-pic_output", "out.h5", "-pic_grid", "stretched", "-pic_grid_faces", table] + [sub(a) for a in args],
+              ranks=ranks, cwd=tmp_path, check=False, timeout=TIMEOUT)
+    check_failed_cleanly(res, [f.replace("FILE", "'%s'" % table) for f in fragments])
+    assert listing(tmp_path) == [], listing(tmp_path)
+    assert listing(table.parent) == ([] if text is None else ["faces.txt"])
 
 
 # ---------------------------------------------------------------------------------------------
