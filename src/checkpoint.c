@@ -13,6 +13,7 @@
      /checkpoint/acc, emin       the deposit sums and the minimum particle energy per cell (the
                                  cell state is recomputed from them exactly as after a step)
      /checkpoint/zones           -pic_scheme lagrange: the zones (instead of the above)
+     /checkpoint/faces           the grid's cells + 1 faces (an adaptive grid's of that step)
      attributes of /             format "picgas-checkpoint", format_version, the settings (scene,
                                  scheme, ..., cells, ppc, gamma, cfl, viscosity, domain, ends,
                                  inflow states), the TS state (time, step, next dt, rejections),

@@ -367,10 +367,8 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
   PetscBool set;
 
   PetscFunctionBegin;
-  PetscBool given;
   PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_grid", "Grid: uniform, stretched (-pic_grid_stretch or -pic_grid_faces) or adaptive (faces moved every -pic_grid_interval steps)", "PICSetGridType", PICGridTypes, &v));
   pic->gridtype = (PICGridType)v;
-  PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_grid", &given));
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_stretch", "stretched grid: ratio h_{i+1}/h_i of neighbour widths (geometric progression), > 0", "PICSetGridType", &pic->gridstretch));
   PetscCheck(pic->gridstretch > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range: need a ratio of neighbour widths > 0", (double)pic->gridstretch);
   PetscCheck((pic->cells - 1) * PetscAbsReal(PetscLogReal(pic->gridstretch)) <= PetscLogReal(1e12), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range for %" PetscInt_FMT " cells: the widest cell would be %g times the narrowest; at most 1e12", (double)pic->gridstretch, pic->cells,
@@ -382,6 +380,11 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
     PetscMPIInt rank;
     int         err = 0, line = 0;
     char        bad[64] = "";
+    PetscBool   typeset;
+    /* the table makes the grid stretched (PICSetGridFaces()): another type asked for with it is
+       a contradiction, not to be overridden quietly */
+    PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_grid", &typeset));
+    PetscCheck(pic->gridtype == PIC_GRID_STRETCHED || (!typeset && pic->gridtype == PIC_GRID_UNIFORM), comm, PETSC_ERR_ARG_INCOMP, "-pic_grid %s with -pic_grid_faces '%s': the table is a stretched grid, give -pic_grid stretched", PICGridTypes[pic->gridtype], pic->gridfile);
     PetscCallMPI(MPI_Comm_rank(comm, &rank));
     PetscCall(PetscMalloc1(cap, &f));
     /* rank 0 reads the numbers (white space separated, '#' starts a comment) and sends them */
@@ -426,8 +429,6 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
       PetscCall(PetscMalloc1(n, &f));
     }
     PetscCallMPI(MPI_Bcast(f, (PetscMPIInt)n, MPIU_REAL, 0, comm));
-    /* a face table is a stretched grid: -pic_grid may say so or be left out */
-    PetscCheck(!given || pic->gridtype == PIC_GRID_STRETCHED, comm, PETSC_ERR_ARG_INCOMP, "-pic_grid %s with -pic_grid_faces '%s': a face table is a stretched grid; give -pic_grid stretched or leave -pic_grid out", PICGridTypes[pic->gridtype], pic->gridfile);
     PetscCall(PICSetGridFaces(pic, n - 1, f));
     PetscCall(PetscFree(f));
   }
