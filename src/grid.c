@@ -306,7 +306,14 @@ PetscErrorCode PICGridBuildFaces(PIC pic)
     PetscCheck(pic->nuserfaces == N + 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_SIZ, "the grid's face table has %" PetscInt_FMT " faces (%" PetscInt_FMT " cells), but the grid has %" PetscInt_FMT " cells (-pic_da_grid_x): give one or the other", pic->nuserfaces, pic->nuserfaces - 1, N);
     {
       const PetscReal f0 = pic->userfaces[0], fN = pic->userfaces[N], tol = 1e-12 * L;
-      PetscCheck(PetscAbsReal(f0 - pic->xmin) <= tol && PetscAbsReal(fN - pic->xmax) <= tol, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "the grid's face table spans [%.17g, %.17g] but the domain is [%.17g, %.17g]: give faces from xmin to xmax, or -pic_domain %.17g,%.17g", (double)f0, (double)fN, (double)pic->xmin, (double)pic->xmax, (double)f0, (double)fN);
+      PetscReal       hmin = PETSC_MAX_REAL, hmax = 0;
+      PetscCheck(PetscAbsReal(f0 - pic->xmin) <= tol && PetscAbsReal(fN - pic->xmax) <= tol, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "the grid's face table spans [%.10g, %.10g] but the domain is [%.10g, %.10g]: give faces from xmin to xmax, or -pic_domain %.10g,%.10g", (double)f0, (double)fN, (double)pic->xmin, (double)pic->xmax, (double)f0, (double)fN);
+      for (PetscInt c = 0; c < N; c++) {
+        hmin = PetscMin(hmin, pic->userfaces[c + 1] - pic->userfaces[c]);
+        hmax = PetscMax(hmax, pic->userfaces[c + 1] - pic->userfaces[c]);
+      }
+      /* as for -pic_grid_stretch: beyond this the narrowest cell's time step is round-off */
+      PetscCheck(hmax <= 1e12 * hmin, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "the grid's face table has cells from %g to %g wide: the widest may be at most 1e12 times the narrowest", (double)hmin, (double)hmax);
     }
     PetscCall(PICGridSetFacesInternal(pic, pic->userfaces));
   } else if (pic->gridtype == PIC_GRID_STRETCHED) {
@@ -462,7 +469,7 @@ PetscErrorCode PICSetGridFaces(PIC pic, PetscInt n, const PetscReal faces[])
   comm = PetscObjectComm((PetscObject)pic);
   PetscCheck(!pic->setupcalled, comm, PETSC_ERR_ORDER, "PICSetGridFaces() must come before PICSetUp()");
   PetscCheck(n >= 2, comm, PETSC_ERR_ARG_OUTOFRANGE, "the grid's face table gives %" PetscInt_FMT " cells: need at least 2 (3 faces)", n);
-  for (PetscInt i = 0; i < n; i++) PetscCheck(faces[i + 1] > faces[i], comm, PETSC_ERR_ARG_OUTOFRANGE, "the grid's face %" PetscInt_FMT " (x = %.17g) is not to the right of face %" PetscInt_FMT " (x = %.17g): faces must increase", i + 1, (double)faces[i + 1], i, (double)faces[i]);
+  for (PetscInt i = 0; i < n; i++) PetscCheck(faces[i + 1] > faces[i], comm, PETSC_ERR_ARG_OUTOFRANGE, "the grid's face %" PetscInt_FMT " (x = %.10g) is not to the right of face %" PetscInt_FMT " (x = %.10g): faces must increase", i + 1, (double)faces[i + 1], i, (double)faces[i]);
   PetscCall(PetscFree(pic->userfaces));
   PetscCall(PetscMalloc1(n + 1, &pic->userfaces));
   PetscCall(PetscArraycpy(pic->userfaces, faces, n + 1));

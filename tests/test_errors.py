@@ -7,7 +7,7 @@ Every case is given -pic_output out.h5 in its own temporary directory (except th
 directory case, which names its own path), and small valid sizes first so that a bad value that
 were silently accepted would still finish quickly and be reported as a failure, not a hang.
 
-The corpus (74 CASES, 14 FACE_CASES, 15 RESTART_CASES and the cases of their own below)
+The corpus (74 CASES, 15 FACE_CASES, 15 RESTART_CASES and the cases of their own below)
 covers unknown names (values and options), out-of-range and non-numeric values, contradictory
 options (more ranks than cells, inflow without a state, periodic at one end, a checkpoint named
 like the output, a restart with other settings than its checkpoint, an adaptive grid or
@@ -154,7 +154,8 @@ FACE_CASES = [
     ("faces-not-a-number", "0 0.25\n0.5 abc 1\n", [], 1, ["-pic_grid_faces", "FILE", "line 2", "'abc' is not a number"]),
     ("faces-not-a-number-on-2-ranks", "0 0.25\n0.5 abc 1\n", [], 2, ["-pic_grid_faces", "FILE", "'abc' is not a number"]),
     ("faces-nan", "0 0.5 nan 1\n", [], 1, ["-pic_grid_faces", "'nan' is not a number"]),
-    ("faces-decreasing", "0 0.5 0.4 1\n", [], 1, ["face 2", "face 1", "faces must increase"]),
+    ("faces-decreasing", "0 0.5 0.4 1\n", [], 1, ["-pic_grid_faces", "FILE", "face 2 (x = 0.4)", "face 1 (x = 0.5)", "faces must increase"]),
+    ("faces-cell-too-narrow", "0 0.5 0.5000000000000001 1\n", [], 1, ["face table", "at most 1e12 times the narrowest"]),
     ("faces-repeated", "0 0.5 0.5 1\n", [], 2, ["face 2", "faces must increase"]),
     ("faces-short-of-the-domain", "0 0.3 0.6 0.9\n", [], 1, ["face table spans [0, 0.9", "domain is [0, 1]", "-pic_domain"]),
     ("faces-beyond-the-domain", "-0.5 0.5 1\n", [], 1, ["face table spans [-0.5, 1]", "domain is [0, 1]"]),
