@@ -475,3 +475,22 @@ def test_restart_with_another_grid_is_refused(tmp_path):
               cwd=tmp_path, check=False)
     assert res.returncode != 0
     assert "-pic_grid" in res.stderr
+
+
+def test_momentum_through_regrids_and_resampling(tmp_path):
+    """On a periodic domain the scheme conserves momentum (the face pressures telescope). With
+    regrids every 3 steps and splitting and merging, the particles' total momentum stays at its
+    initial value (0: the riemann scene starts at rest) to round-off of the momentum that moves,
+    and the cells' momentum sum rho_i u_i h_i over the final faces is the particles'."""
+    args = ["-pic_scene", "riemann", "-pic_bc_left", "periodic", "-pic_bc_right", "periodic", "-pic_reference", "none",
+            "-pic_da_grid_x", 100, "-pic_ppc", 20, "-pic_grid", "adaptive", "-pic_grid_interval", 3,
+            "-pic_ppc_min", 15, "-pic_ppc_max", 40, "-pic_ts_max_steps", 300]
+    s, out = run_and_load(args, tmp_path)
+    assert s["regrids"] > 50 and s["splits"] > 0 and s["merges"] > 0
+    m, u = out.particles["m"], out.particles["u"]
+    scale = np.sum(m * np.abs(u))
+    assert scale > 0.01  # the gas moves
+    assert abs(np.sum(m * u)) < 1e-13 * scale, (np.sum(m * u), scale)
+    h = np.diff(out.grid["faces"])
+    assert abs(np.sum(out.grid["rho"] * out.grid["u"] * h) - np.sum(m * u)) < 1e-13 * scale
+    assert s["mass_rel_change"] == 0 and abs(s["energy_rel_change"]) < 1e-12
