@@ -178,19 +178,21 @@ GRID_VARIANTS = {
 GRID_SCHEMES = (("individual", "linear"), ("classic", "linear"))
 
 
-def grid_runs(P):
-    """{(variant, scheme, interp): [(cells, Run)]}, variant "uniform" the grid-only family"""
-    ref = blast_reference(P)
+def grid_runs(P, scene):
+    """{(variant, scheme, interp): [(cells, Run)]} of one scene, variant "uniform" the grid-only
+    family's runs"""
+    blast = scene == "blastwave"
+    ref = blast_reference(P) if blast else None  # sod: the exact solution
+    allcells = P.blast_grid_only if blast else P.sod_grid_only
     # adaptive up to the second largest grid-only size; the uniform sweep one size further, so that
     # the adaptive runs' times lie inside it
-    cells = P.blast_grid_only[:-1]
+    cells = allcells[:-1]
     out = {}
     for scheme, interp in GRID_SCHEMES:
-        out[("uniform", scheme, interp)] = [(c, Run("blastwave", scheme, c, P.grid_only_ppc, interp, reference=ref))
-                                            for c in P.blast_grid_only]
+        out[("uniform", scheme, interp)] = [(c, Run(scene, scheme, c, P.grid_only_ppc, interp, reference=ref)) for c in allcells]
         for name, opts in GRID_VARIANTS.items():
             extra = tuple(str(P.grid_only_ppc // 2) if o == "HALF" else o for o in opts)
-            out[(name, scheme, interp)] = [(c, Run("blastwave", scheme, c, P.grid_only_ppc, interp, reference=ref,
+            out[(name, scheme, interp)] = [(c, Run(scene, scheme, c, P.grid_only_ppc, interp, reference=ref,
                                                    extra=extra, gridtag=name)) for c in cells]
     return out
 
@@ -210,7 +212,8 @@ def units_of(study, P):
         "profiles": lambda: family_units(P, "blastwave", list(READINGS)),
         "error-vs-time-blast": lambda: family_units(P, "blastwave", blast_families) + single(ladder(P, "blastwave")),
         "error-vs-time-sod": lambda: family_units(P, "sod", blast_families) + single(ladder(P, "sod")),
-        "adaptive-grid": lambda: single([r for runs in grid_runs(P).values() for _, r in runs] + [blast_reference(P)]),
+        "adaptive-grid": lambda: single([r for sc in ("blastwave", "sod") for runs in grid_runs(P, sc).values() for _, r in runs]
+                                        + [blast_reference(P)]),
         "conclusions": lambda: (family_units(P, "blastwave", list(READINGS)) + family_units(P, "sod", ["fixed-grid"])
                                 + single(cfl_runs(P).values())),
     }[study]()
@@ -529,11 +532,16 @@ def study_profiles(C):
 
 
 def study_adaptive_grid(C):
-    """The adaptive grid against the uniform grid on the blast wave: L1 density error and run time
-    at the same cell count, and the uniform grid's error at the adaptive run's time (log-log
+    return adaptive_grid_scene(C, "blastwave") + adaptive_grid_scene(C, "sod")
+
+
+def adaptive_grid_scene(C, scene):
+    """The adaptive grid against the uniform grid on one scene: L1 density error and run time at
+    the same cell count, and the uniform grid's error at the adaptive run's time (log-log
     interpolation along the uniform cells sweep)."""
     P, R = C.P, C.R
-    runs = grid_runs(P)
+    runs = grid_runs(P, scene)
+    tag = "blast" if scene == "blastwave" else "sod"
     rows, curves, cmp = [], {}, []
     for (variant, scheme, interp), lst in runs.items():
         pts = []
@@ -545,11 +553,12 @@ def study_adaptive_grid(C):
                              int(s.get("splits", 0) or 0), R.wall(r), R.err(r), s.get("energy_rel_change", "")])
         if pts:
             curves[(variant, scheme, interp)] = pts
-    write_csv(C.path("adaptive_grid.csv"), ["grid", "scheme", "interp", "cells", "ppc", "steps", "regrids", "splits",
-                                           "wall_s", "l1_rho", "energy_rel_change"], rows)
-    F.grid_error_vs_time(C.path("adaptive_grid.png"), curves,
-                         "blastwave: L1 density error against run time, uniform and adaptive grids (ppc %d, cells %d...%d)" % (
-                             P.grid_only_ppc, P.blast_grid_only[0], P.blast_grid_only[-2]))
+    write_csv(C.path("adaptive_grid_%s.csv" % tag), ["grid", "scheme", "interp", "cells", "ppc", "steps", "regrids", "splits",
+                                                    "wall_s", "l1_rho", "energy_rel_change"], rows)
+    allcells = P.blast_grid_only if scene == "blastwave" else P.sod_grid_only
+    F.grid_error_vs_time(C.path("adaptive_grid_%s.png" % tag), curves,
+                         "%s: L1 density error against run time, uniform and adaptive grids (ppc %d, cells %d...%d)" % (
+                             scene, P.grid_only_ppc, allcells[0], allcells[-1]))
 
     def err_at(pts, t):
         """the uniform sweep's error at time t (log-log between its runs), None outside it"""
@@ -575,25 +584,26 @@ def study_adaptive_grid(C):
             table.append(["%s %s" % (scheme, interp), variant, c, "%.3g" % R.err(u), "%.3g" % R.err(r),
                           "%.2f" % (R.err(r) / R.err(u)), "%.3g s" % R.wall(u), "%.3g s" % R.wall(r),
                           "%.2f" % ratio_t if ratio_t else "outside the sweep"])
-    C.facts["adaptive"] = cmp
-    text = ["## Adaptive grid against the uniform grid (blast wave)\n",
+    C.facts["adaptive_" + tag] = cmp
+    what = "the lagrange %d reference" % P.blast_ref_cells if scene == "blastwave" else "the exact solution"
+    text = ["## Adaptive grid against the uniform grid: %s\n" % scene,
             "Every grid-only cell count (ppc %d) on a uniform grid and with `-pic_grid adaptive` (its defaults: regrid every "
-            "20 steps, faces moved 0.3 of the way, smallest width 0.5 of uniform, neighbour ratio 1.2), also with particle "
-            "splitting `-pic_ppc_min %d` and with the stronger concentration `-pic_grid_min_width 0.3`. Error against the "
-            "lagrange %d reference; time = picgas's `wall`. *E ratio* is adaptive over uniform at the same cells; *at equal "
-            "time* is adaptive over the uniform sweep's error interpolated to the adaptive run's time (below 1: the "
-            "adaptive grid is the cheaper way to that error).\n" % (P.grid_only_ppc, P.grid_only_ppc // 2, P.blast_ref_cells),
+            "20 steps, faces moved 0.3 of the way, widths 0.5...2 of uniform, neighbour ratio 1.2), also with particle "
+            "splitting `-pic_ppc_min %d` (adaptive+split) and with the stronger concentration `-pic_grid_min_width 0.3` "
+            "(adaptive-strong). Error against %s; time = picgas's `wall`. *E ratio* is adaptive over uniform at the "
+            "same cells; *at equal time* is adaptive over the uniform sweep's error interpolated to the adaptive run's "
+            "time (below 1: the adaptive grid is the cheaper way to that error).\n" % (P.grid_only_ppc, P.grid_only_ppc // 2, what),
             md_table(["scheme", "grid", "cells", "E uniform", "E adaptive", "E ratio", "t uniform", "t adaptive",
                       "E ratio at equal time"], table),
-            "\n![adaptive grid](adaptive_grid.png)\n"]
+            "\n![adaptive grid, %s](adaptive_grid_%s.png)\n" % (scene, tag)]
     if cmp:
         same = sorted(x[3] for x in cmp)
         eqt = sorted(x[5] for x in cmp if x[5])
-        text.append("Over these %d comparisons the adaptive grid's error at the same cell count is %.2f...%.2f of the "
+        text.append("%s: over these %d comparisons the adaptive grid's error at the same cell count is %.2f...%.2f of the "
                     "uniform grid's (median %.2f) at %.1f...%.1f times the run time; at equal run time the ratio is "
-                    "%s.\n" % (len(cmp), same[0], same[-1], same[len(same) // 2], min(x[4] for x in cmp),
-                               max(x[4] for x in cmp),
-                               ("%.2f...%.2f (median %.2f)" % (eqt[0], eqt[-1], eqt[len(eqt) // 2])) if eqt else "not measurable"))
+                    "%s.\n" % (scene, len(cmp), same[0], same[-1], same[len(same) // 2], min(x[4] for x in cmp),
+                                max(x[4] for x in cmp),
+                                ("%.2f...%.2f (median %.2f)" % (eqt[0], eqt[-1], eqt[len(eqt) // 2])) if eqt else "not measurable"))
     return "\n".join(text) + "\n"
 
 
