@@ -386,6 +386,11 @@ def test_ranks_agree(tmp_path, case):
             assert d < tol, "ranks=%d: /grid/%s differs by %.3g (relative)" % (r, k, d)
         assert o.particles["x"].size == o1.particles["x"].size
         assert_conserved(s, o, mass_tol=1e-14)
+        if "adaptive" in case:
+            # the partition follows the particles as the faces move (without the balancer the
+            # fullest rank ends with 1.6-1.8 times the mean here); the last check was at most 19
+            # steps before the end
+            assert s["repartitions"] > 0 and s["imbalance"] < 1.15, (s.get("repartitions"), s["imbalance"])
 
 
 # ---------------------------------------------------------------------------------------------
