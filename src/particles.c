@@ -807,6 +807,15 @@ static PetscErrorCode ExternalVelocities(PIC pic, PetscInt n, PICFields *f)
   PetscFunctionReturn(0);
 }
 
+/* The instantiation of the particle pass for the interpolation and scheme (a registered kernel's
+   velocities are in pic->vbuf already), on a uniform or a non-uniform grid (nonu constant) */
+static PIC_ALWAYS_INLINE PetscInt KernelOfGrid(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out, const PetscBool nonu)
+{
+  if (pic->interp.kind == PIC_KERNEL_LINEAR) return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_TRUE, NULL, nonu) : ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_FALSE, NULL, nonu);
+  if (pic->interp.kind == PIC_KERNEL_QUADRATIC) return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_TRUE, PETSC_TRUE, NULL, nonu) : ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_TRUE, PETSC_FALSE, NULL, nonu);
+  return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_TRUE, pic->vbuf, nonu) : ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_FALSE, pic->vbuf, nonu);
+}
+
 /*
    The Lagrangian stage after a successful PICEulerStage: (18) needs the sum of the floored
    particle energies of a cell. Where no particle of a cell can go negative (the cell's lowest
@@ -852,31 +861,9 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   PetscCall(VecGetArray(pic->lemin, &Em));
   /* the kernel is chosen once per pass: the built-in interpolations are instantiations of the
      fused loop; a registered one fills the velocities of all particles first, in one call */
-  if (pic->uniform) {
-    if (pic->interp.kind == PIC_KERNEL_LINEAR) {
-      if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_TRUE, NULL, PETSC_FALSE);
-      else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_FALSE, NULL, PETSC_FALSE);
-    } else if (pic->interp.kind == PIC_KERNEL_QUADRATIC) {
-      if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_TRUE, NULL, PETSC_FALSE);
-      else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_FALSE, NULL, PETSC_FALSE);
-    } else {
-      PetscCall(ExternalVelocities(pic, n, &f));
-      if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_TRUE, pic->vbuf, PETSC_FALSE);
-      else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_FALSE, pic->vbuf, PETSC_FALSE);
-    }
-  } else { /* the same on a non-uniform grid */
-    if (pic->interp.kind == PIC_KERNEL_LINEAR) {
-      if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_TRUE, NULL, PETSC_TRUE);
-      else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_FALSE, NULL, PETSC_TRUE);
-    } else if (pic->interp.kind == PIC_KERNEL_QUADRATIC) {
-      if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_TRUE, NULL, PETSC_TRUE);
-      else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_TRUE, PETSC_FALSE, NULL, PETSC_TRUE);
-    } else {
-      PetscCall(ExternalVelocities(pic, n, &f));
-      if (f.rho) nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_TRUE, pic->vbuf, PETSC_TRUE);
-      else nleave = ParticleKernel(pic, tau, n, &f, A, Em, &out, PETSC_FALSE, PETSC_FALSE, pic->vbuf, PETSC_TRUE);
-    }
-  }
+  if (pic->interp.kind == PIC_KERNEL_ARRAY) PetscCall(ExternalVelocities(pic, n, &f));
+  if (pic->uniform) nleave = KernelOfGrid(pic, tau, n, &f, A, Em, &out, PETSC_FALSE);
+  else nleave = KernelOfGrid(pic, tau, n, &f, A, Em, &out, PETSC_TRUE);
   PetscCheck(nleave >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " moved more than one cell in one step (dt %g): the CFL bound was violated", -1 - nleave, (double)tau);
   if (f.rho && !pic->eos.stiffened) PetscCall(DepositParticlePressures(pic, n, &f, A));
   pic->particlesteps += n;
