@@ -19,12 +19,6 @@
 #include "picimpl.h"
 #include <petsc/private/tsimpl.h>
 
-/* Packed particle: x m u e [rho] and DMSwarm's id, as the neighbour exchange packs it */
-static inline PetscInt BalancePackWidth(PIC pic)
-{
-  return pic->scheme.ops.individual ? 6 : 5;
-}
-
 /* The rank that owns cell c in the partition ranges[0..size] */
 static inline PetscMPIInt OwnerOf(const PetscInt ranges[], PetscMPIInt size, PetscInt c)
 {
@@ -52,32 +46,13 @@ static PetscErrorCode BalancedOwnership(PIC pic, PetscInt lx[], PetscInt64 *newm
   PetscMPIInt     size;
   PetscInt        n, *gstart;
   PetscInt64     *cnt, mine, before = 0, total;
-  PetscReal      *x;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-  PetscCall(PetscCalloc1(xm, &cnt));
+  PetscCall(PetscMalloc1(xm, &cnt));
   PetscCall(PetscMalloc1(size + 1, &gstart));
-  PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
-  {
-    /* counted in runs of one cell (the particles are sorted by cell, mostly): an increment of
-       the same counter in memory per particle would be a chain of dependent stores and loads */
-    PetscInt   cc = -1;
-    PetscInt64 run = 0;
-    for (PetscInt k = 0, g = 0; k < n; k++) {
-      const PetscInt c = (g = PICCellOfGridNear(pic, x[k], g)) - xs;
-      if (c != cc) {
-        PetscCheck(c >= 0 && c < xm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a cell of this rank", k, (double)x[k]);
-        if (cc >= 0) cnt[cc] += run;
-        cc  = c;
-        run = 0;
-      }
-      run++;
-    }
-    if (cc >= 0) cnt[cc] += run;
-  }
-  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+  PetscCall(PICParticlesCountPerCell(pic, cnt));
   mine = n;
   PetscCallMPI(MPI_Exscan(&mine, &before, 1, MPIU_INT64, MPI_SUM, comm));
   {
@@ -172,11 +147,12 @@ static PetscErrorCode CopyToNewLayout(Vec from, Vec to)
 PetscErrorCode PICParticlesMoveToOwners(PIC pic)
 {
   MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
-  const PetscInt  w    = BalancePackWidth(pic);
+  const PetscInt  w    = PICPackWidth(pic);
   PetscMPIInt     size, rank, *scnt, *rcnt, *sdsp, *rdsp, *dst;
   PetscInt        n, nsend = 0, nrecv = 0, *sent, *pos, first, *rk;
-  PetscReal      *sbuf, *rbuf, *fx, *fm, *fu, *fe, *frho = NULL;
+  PetscReal      *sbuf, *rbuf, *fx;
   PetscInt64     *pid;
+  PICFields       f;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_size(comm, &size));
@@ -205,56 +181,26 @@ PetscErrorCode PICParticlesMoveToOwners(PIC pic)
   }
   PetscCall(PetscMalloc2(PetscMax(1, (PetscInt)sdsp[size]), &sbuf, PetscMax(1, (PetscInt)rdsp[size]), &rbuf));
   for (PetscMPIInt r = 0; r < size; r++) pos[r] = sdsp[r];
-  PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&fx));
-  PetscCall(DMSwarmGetField(pic->sw, "m", NULL, NULL, (void **)&fm));
-  PetscCall(DMSwarmGetField(pic->sw, "u", NULL, NULL, (void **)&fu));
-  PetscCall(DMSwarmGetField(pic->sw, "e", NULL, NULL, (void **)&fe));
-  if (w == 6) PetscCall(DMSwarmGetField(pic->sw, "rho", NULL, NULL, (void **)&frho));
+  PetscCall(PICParticlesGetFields(pic, &f));
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
   for (PetscInt j = 0; j < nsend; j++) {
-    const PetscInt k = sent[j];
-    PetscReal     *b = sbuf + pos[dst[j]];
+    PICParticlePack(&f, pid, sent[j], sbuf + pos[dst[j]]);
     pos[dst[j]] += w;
-    b[0] = fx[k];
-    b[1] = fm[k];
-    b[2] = fu[k];
-    b[3] = fe[k];
-    if (w == 6) b[4] = frho[k];
-    PetscCall(PetscMemcpy(&b[w - 1], &pid[k], sizeof(PetscReal)));
   }
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
-  if (w == 6) PetscCall(DMSwarmRestoreField(pic->sw, "rho", NULL, NULL, (void **)&frho));
-  PetscCall(DMSwarmRestoreField(pic->sw, "e", NULL, NULL, (void **)&fe));
-  PetscCall(DMSwarmRestoreField(pic->sw, "u", NULL, NULL, (void **)&fu));
-  PetscCall(DMSwarmRestoreField(pic->sw, "m", NULL, NULL, (void **)&fm));
-  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&fx));
+  PetscCall(PICParticlesRestoreFields(pic, &f));
   PetscCallMPI(MPI_Alltoallv(sbuf, scnt, sdsp, MPIU_REAL, rbuf, rcnt, rdsp, MPIU_REAL, comm));
   PetscCall(PICParticlesCompact(pic, nsend, sent, 0, NULL, nrecv, &first));
-  PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&fx));
-  PetscCall(DMSwarmGetField(pic->sw, "m", NULL, NULL, (void **)&fm));
-  PetscCall(DMSwarmGetField(pic->sw, "u", NULL, NULL, (void **)&fu));
-  PetscCall(DMSwarmGetField(pic->sw, "e", NULL, NULL, (void **)&fe));
-  if (w == 6) PetscCall(DMSwarmGetField(pic->sw, "rho", NULL, NULL, (void **)&frho));
+  PetscCall(PICParticlesGetFields(pic, &f));
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
   for (PetscInt j = 0; j < nrecv; j++) {
-    const PetscReal *b = rbuf + w * j;
-    const PetscInt   k = first + j;
-    fx[k]              = b[0];
-    fm[k]              = b[1];
-    fu[k]              = b[2];
-    fe[k]              = b[3];
-    if (w == 6) frho[k] = b[4];
-    PetscCall(PetscMemcpy(&pid[k], &b[w - 1], sizeof(PetscReal)));
-    rk[k] = rank;
+    PICParticleUnpack(rbuf + w * j, &f, pid, first + j);
+    rk[first + j] = rank;
   }
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
-  if (w == 6) PetscCall(DMSwarmRestoreField(pic->sw, "rho", NULL, NULL, (void **)&frho));
-  PetscCall(DMSwarmRestoreField(pic->sw, "e", NULL, NULL, (void **)&fe));
-  PetscCall(DMSwarmRestoreField(pic->sw, "u", NULL, NULL, (void **)&fu));
-  PetscCall(DMSwarmRestoreField(pic->sw, "m", NULL, NULL, (void **)&fm));
-  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&fx));
+  PetscCall(PICParticlesRestoreFields(pic, &f));
   PetscCall(PetscFree2(sbuf, rbuf));
   PetscCall(PetscFree3(pos, sent, dst));
   PetscCall(PetscFree4(scnt, rcnt, sdsp, rdsp));

@@ -87,7 +87,7 @@ static PetscErrorCode GridAlloc(PIC pic)
 
   PetscFunctionBegin;
   if (pic->xfmem) PetscFunctionReturn(0);
-  PetscCall(PetscMalloc4(N + 5, &pic->xfmem, 2 * (N + 4), &pic->hwmem, 4 * N, &pic->qw, 8 * (N + 1), &pic->gridwork));
+  PetscCall(PetscMalloc4(N + 5, &pic->xfmem, 2 * (N + 4), &pic->hwmem, 4 * N, &pic->qw, 6 * (N + 1), &pic->gridwork));
   pic->xf  = pic->xfmem + 2;
   pic->hw  = pic->hwmem + 2;
   pic->hiw = pic->hwmem + (N + 4) + 2;
@@ -382,23 +382,12 @@ PetscErrorCode PICGridAdaptStep(PIC pic, PetscInt step)
     }
     PetscCall(VecRestoreArrayRead(pic->state, &sg));
     {
-      /* the particles per owned cell, counted in runs of one cell (mostly sorted) */
-      PetscReal *x, *nc = loc + 2 * pic->xm;
-      PetscInt   n, cc = -1, run = 0;
-      PetscCall(PetscArrayzero(nc, pic->xm));
-      PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-      PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
-      for (PetscInt k = 0, g = 0; k < n; k++) {
-        const PetscInt c = (g = PICCellOfGridNear(pic, x[k], g)) - pic->xs;
-        if (c != cc) {
-          if (cc >= 0 && cc < pic->xm) nc[cc] += run;
-          cc  = c;
-          run = 0;
-        }
-        run++;
-      }
-      if (cc >= 0 && cc < pic->xm) nc[cc] += run;
-      PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+      /* the particles per owned cell */
+      PetscInt64 *nc;
+      PetscCall(PetscMalloc1(pic->xm, &nc));
+      PetscCall(PICParticlesCountPerCell(pic, nc));
+      for (PetscInt i = 0; i < pic->xm; i++) loc[2 * pic->xm + i] = (PetscReal)nc[i];
+      PetscCall(PetscFree(nc));
     }
     PetscCallMPI(MPI_Allgatherv(loc, (PetscMPIInt)pic->xm, MPIU_REAL, rho, cnt, dsp, MPIU_REAL, comm));
     PetscCallMPI(MPI_Allgatherv(loc + pic->xm, (PetscMPIInt)pic->xm, MPIU_REAL, p, cnt, dsp, MPIU_REAL, comm));

@@ -292,7 +292,7 @@ PetscErrorCode PICLagrangeSetUp(PIC pic)
     if (!(ms > 0) && nbad == PETSC_MAX_INT) nbad = i;
     z[LF_M]  = ms * pic->hw[i] / NS;
     z[LF_E]  = ms > 0 ? mes / ms : 0.0;
-    z[LF_X]  = pic->uniform ? pic->xmin + (i + 1) * pic->h : pic->xf[i + 1];
+    z[LF_X]  = PICFace(pic, i + 1);
     z[LF_V]  = (i == N - 1 && pic->bc[1] == PIC_BC_WALL) || !(nm > 0) ? 0.0 : nmu / nm;
     z[LF_P]  = 0;
     z[LF_PH] = 0;
@@ -310,7 +310,7 @@ PetscErrorCode PICLagrangeSetUp(PIC pic)
   PetscCall(PetscFree4(xq, rq, uq, eq));
   PetscCall(MPIU_Allreduce(&nbad, &gbad, 1, MPIU_INT, MPI_MIN, comm));
   PetscCheck(gbad == PETSC_MAX_INT, comm, PETSC_ERR_USER_INPUT, "-pic_scheme lagrange needs gas everywhere: zone %" PetscInt_FMT " [%g, %g] of scene '%s' has no mass (vacuum); use -pic_scheme classic or individual", gbad,
-             (double)PICCellPoint(pic, gbad, 0.0), (double)PICCellPoint(pic, gbad, 1.0), pic->scene.name);
+             (double)PICFace(pic, gbad), (double)PICFace(pic, gbad + 1), pic->scene.name);
 
   /* pressure and CFL bound of the initial state: the nodes with the left ghost's node */
   PetscCall(ZonesToLocal(pic, lag));
@@ -461,7 +461,7 @@ static PetscInt FirstZone(const PetscReal *A, PetscInt n, PetscReal s, PetscReal
 /*
    Conservative remap of the zones onto the grid (its cells [xf_c, xf_{c+1}]) into pic->state: per cell the overlap
    integrals of the zone densities of mass, momentum and internal energy (piecewise constant
-   per zone); rho = M/h, u = mom/M, e = IE/M, p, c. The zone velocity is (v_{i-1/2} + v_{i+1/2})/2:
+   per zone); rho = M/h_c, u = mom/M, e = IE/M, p, c. The zone velocity is (v_{i-1/2} + v_{i+1/2})/2:
    with the staggered partition (each zone gives half its mass to each node) the zone momenta
    then sum exactly to the nodal momentum. The kinetic energy of the velocity differences is
    not added to e (this is output, not a step). Cells that no zone overlaps are zero; an inflow
@@ -475,7 +475,7 @@ PetscErrorCode PICLagrangeToGrid(PIC pic)
 {
   PICLag          *lag = (PICLag *)pic->lag;
   const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs, N = lag->N;
-  const PetscReal  h = pic->h, len = lag->len; /* h: the uniform grid's width */
+  const PetscReal  len = lag->len;
   Vec              Z, Zall;
   VecScatter       sc;
   const PetscReal *A, *l;
@@ -508,7 +508,7 @@ PetscErrorCode PICLagrangeToGrid(PIC pic)
   }
   PetscCall(VecGetArray(pic->state, &sg));
   for (PetscInt c = xs; c < xs + xm; c++) {
-    const PetscReal a = pic->uniform ? pic->xmin + c * h : pic->xf[c], b = pic->uniform ? pic->xmin + (c + 1) * h : pic->xf[c + 1];
+    const PetscReal a = PICFace(pic, c), b = PICFace(pic, c + 1);
     PetscReal       M = 0, mom = 0, ie = 0, *s = sg + (c - xs) * PIC_NF;
     for (PetscInt k = kmin; k <= kmax; k++) {
       const PetscReal sh = k * len;
@@ -539,7 +539,7 @@ PetscErrorCode PICLagrangeToGrid(PIC pic)
     for (PetscInt f = 0; f < PIC_NF; f++) s[f] = 0;
     if (M > 0) {
       s[PIC_F_M]   = M;
-      s[PIC_F_RHO] = M / (pic->uniform ? h : pic->hw[c]);
+      s[PIC_F_RHO] = M / pic->hw[c];
       s[PIC_F_U]   = mom / M;
       s[PIC_F_E]   = ie / M;
     } else nempty++;

@@ -21,11 +21,7 @@ static inline void NeumaierAdd(PetscReal *s, PetscReal *c, PetscReal v)
   *s = t;
 }
 
-typedef struct {
-  PetscReal *x, *m, *u, *e, *rho;
-} PICFields;
-
-static PetscErrorCode GetFields(PIC pic, PICFields *f)
+PetscErrorCode PICParticlesGetFields(PIC pic, PICFields *f)
 {
   PetscFunctionBegin;
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&f->x));
@@ -37,7 +33,7 @@ static PetscErrorCode GetFields(PIC pic, PICFields *f)
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode RestoreFields(PIC pic, PICFields *f)
+PetscErrorCode PICParticlesRestoreFields(PIC pic, PICFields *f)
 {
   PetscFunctionBegin;
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&f->x));
@@ -103,7 +99,7 @@ PetscErrorCode PICParticlesCreate(PIC pic)
     if (rho[k] > 0) n++;
   }
   PetscCall(DMSwarmSetLocalSizes(pic->sw, n, SwarmBuffer(pic)));
-  PetscCall(GetFields(pic, &f));
+  PetscCall(PICParticlesGetFields(pic, &f));
   n = 0;
   for (PetscInt k = 0; k < nmax; k++) {
     if (!(rho[k] > 0)) continue;
@@ -114,7 +110,7 @@ PetscErrorCode PICParticlesCreate(PIC pic)
     if (f.rho) f.rho[n] = rho[k];
     n++;
   }
-  PetscCall(RestoreFields(pic, &f));
+  PetscCall(PICParticlesRestoreFields(pic, &f));
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
   for (PetscInt k = 0; k < n; k++) rank[k] = r;
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
@@ -217,7 +213,7 @@ PetscErrorCode PICParticlesDeposit(PIC pic)
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(PIC_Deposit, 0, 0, 0, 0));
   PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-  PetscCall(GetFields(pic, &f));
+  PetscCall(PICParticlesGetFields(pic, &f));
   PetscCall(VecSet(pic->lacc, 0.0));
   PetscCall(VecSet(pic->lemin, PETSC_MAX_REAL));
   PetscCall(VecGetArray(pic->lacc, &A));
@@ -238,7 +234,7 @@ PetscErrorCode PICParticlesDeposit(PIC pic)
   }
   PetscCall(VecRestoreArray(pic->lacc, &A));
   PetscCall(VecRestoreArray(pic->lemin, &Em));
-  PetscCall(RestoreFields(pic, &f));
+  PetscCall(PICParticlesRestoreFields(pic, &f));
   PetscCall(PICParticlesReduce(pic));
   PetscCall(PetscLogEventEnd(PIC_Deposit, 0, 0, 0, 0));
   PetscFunctionReturn(0);
@@ -532,7 +528,7 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
     }
     PetscCall(DMSwarmGetLocalSize(pic->sw, &n0));
     PetscCall(DMSwarmAddNPoints(pic->sw, k));
-    PetscCall(GetFields(pic, &f));
+    PetscCall(PICParticlesGetFields(pic, &f));
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
     s = pic->inshift[side];
     for (PetscInt j = n0; j < n0 + k; j++, s += spacing) {
@@ -551,15 +547,9 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
     }
     pic->inshift[side] = s - d;
     PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
-    PetscCall(RestoreFields(pic, &f));
+    PetscCall(PICParticlesRestoreFields(pic, &f));
   }
   PetscFunctionReturn(0);
-}
-
-/* Number of doubles per particle sent to a neighbour: x m u e [rho] and DMSwarm's id */
-static inline PetscInt PackWidth(PIC pic)
-{
-  return pic->scheme.ops.individual ? 6 : 5;
 }
 
 static PetscErrorCode GrowBuffer(PetscReal **buf, PetscInt *max, PetscInt need)
@@ -585,7 +575,7 @@ static PetscErrorCode GrowBuffer(PetscReal **buf, PetscInt *max, PetscInt need)
 */
 static PetscErrorCode PICExchange(PIC pic, PICFields *f, PetscInt nleave)
 {
-  const PetscInt  w = PackWidth(pic), n = nleave;
+  const PetscInt  w = PICPackWidth(pic), n = nleave;
   MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
   MPI_Request     req[8];
   PetscInt        nreq = 0;
@@ -602,13 +592,8 @@ static PetscErrorCode PICExchange(PIC pic, PICFields *f, PetscInt nleave)
     PetscInt       q = (c < pic->ranges[pic->nbr[0]] || c >= pic->ranges[pic->nbr[0] + 1]) ? 1 : 0;
     PetscReal     *b;
     PetscCheck(q < pic->nnbr && c >= pic->ranges[pic->nbr[q]] && c < pic->ranges[pic->nbr[q] + 1], PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " in cell %" PetscInt_FMT " left for a rank that is not a neighbour", k, c);
-    b    = pic->sendbuf[q] + w * pic->nsend[q]++;
-    b[0] = f->x[k];
-    b[1] = f->m[k];
-    b[2] = f->u[k];
-    b[3] = f->e[k];
-    if (w == 6) b[4] = f->rho[k];
-    PetscCall(PetscMemcpy(&b[w - 1], &pid[k], sizeof(PetscReal)));
+    b = pic->sendbuf[q] + w * pic->nsend[q]++;
+    PICParticlePack(f, pid, k, b);
   }
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
   /* counts, then the particles; nonblocking, so a periodic ring cannot deadlock */
@@ -638,7 +623,7 @@ static PetscErrorCode PICExchange(PIC pic, PICFields *f, PetscInt nleave)
    the slots [first, first + their number), made by PICParticlesCompact(). */
 static PetscErrorCode PICUnpack(PIC pic, PetscInt first)
 {
-  const PetscInt w = PackWidth(pic);
+  const PetscInt w = PICPackWidth(pic);
   PetscInt       total = 0, *rank;
   PetscInt64    *pid;
   PetscMPIInt    r;
@@ -648,24 +633,18 @@ static PetscErrorCode PICUnpack(PIC pic, PetscInt first)
   for (PetscInt q = 0; q < pic->nnbr; q++) total += pic->nrecv[q];
   if (!total) PetscFunctionReturn(0);
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &r));
-  PetscCall(GetFields(pic, &f));
+  PetscCall(PICParticlesGetFields(pic, &f));
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
   for (PetscInt q = 0, k = first; q < pic->nnbr; q++) {
     for (PetscInt j = 0; j < pic->nrecv[q]; j++, k++) {
-      const PetscReal *b = pic->recvbuf[q] + w * j;
-      f.x[k]             = b[0];
-      f.m[k]             = b[1];
-      f.u[k]             = b[2];
-      f.e[k]             = b[3];
-      if (w == 6) f.rho[k] = b[4];
-      PetscCall(PetscMemcpy(&pid[k], &b[w - 1], sizeof(PetscReal)));
+      PICParticleUnpack(pic->recvbuf[q] + w * j, &f, pid, k);
       rank[k] = r;
     }
   }
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
-  PetscCall(RestoreFields(pic, &f));
+  PetscCall(PICParticlesRestoreFields(pic, &f));
   PetscFunctionReturn(0);
 }
 
@@ -690,7 +669,7 @@ PetscErrorCode PICParticlesCompact(PIC pic, PetscInt na, const PetscInt a[], Pet
     PICFields   f;
     PetscInt64 *pid;
     PetscInt   *rank;
-    PetscCall(GetFields(pic, &f));
+    PetscCall(PICParticlesGetFields(pic, &f));
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
     for (PetscInt i = na - 1, j = nb - 1; i >= 0 || j >= 0;) {
@@ -700,17 +679,12 @@ PetscErrorCode PICParticlesCompact(PIC pic, PetscInt na, const PetscInt a[], Pet
       PetscCheck(idx >= 0 && idx < L, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " to remove is not among the %" PetscInt_FMT " left", idx, L);
       L--;
       if (idx == L) continue;
-      f.x[idx] = f.x[L];
-      f.m[idx] = f.m[L];
-      f.u[idx] = f.u[L];
-      f.e[idx] = f.e[L];
-      if (f.rho) f.rho[idx] = f.rho[L];
-      pid[idx]  = pid[L];
+      PICParticleCopy(&f, pid, L, &f, pid, idx);
       rank[idx] = rank[L];
     }
     PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
     PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
-    PetscCall(RestoreFields(pic, &f));
+    PetscCall(PICParticlesRestoreFields(pic, &f));
   }
   if (L + nadd != n) PetscCall(DMSwarmSetLocalSizes(pic->sw, L + nadd, SwarmBuffer(pic)));
   *first = L;
@@ -740,7 +714,7 @@ PetscErrorCode PICParticlesSort(PIC pic)
   PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
   PetscCall(PetscMalloc4(n, &perm, n, &tmp, n, &key, xm + 1, &start));
   PetscCall(PetscArrayzero(start, xm + 1));
-  PetscCall(GetFields(pic, &f));
+  PetscCall(PICParticlesGetFields(pic, &f));
   for (PetscInt k = 0, g = 0; k < n; k++) {
     const PetscInt c = (g = PICCellOfGridNear(pic, f.x[k], g)) - xs;
     PetscCheck(c >= 0 && c < xm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a cell of this rank", k, (double)f.x[k]);
@@ -774,7 +748,7 @@ PetscErrorCode PICParticlesSort(PIC pic)
     for (PetscInt j = 0; j < n; j++) tmp[j] = a[perm[j]];
     PetscCall(PetscArraycpy(a, tmp, n));
   }
-  PetscCall(RestoreFields(pic, &f));
+  PetscCall(PICParticlesRestoreFields(pic, &f));
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
   {
     PetscInt64 *t = (PetscInt64 *)tmp;
@@ -834,7 +808,7 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   PetscCall(PetscLogStagePush(PIC_StageParticles));
   PetscCall(PetscLogEventBegin(PIC_Particles, 0, 0, 0, 0));
   PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-  PetscCall(GetFields(pic, &f));
+  PetscCall(PICParticlesGetFields(pic, &f));
   for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) nflag += pic->cflag[i - gxs];
   if (nflag) {
     const PetscReal *sg;
@@ -899,7 +873,7 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
     PetscCall(PetscLogEventBegin(PIC_Migrate, 0, 0, 0, 0));
     PetscCall(PICExchange(pic, &f, nleave));
   } else nleave = 0;
-  PetscCall(RestoreFields(pic, &f));
+  PetscCall(PICParticlesRestoreFields(pic, &f));
   /* the particles that left the domain and those sent away out, what arrived in */
   {
     PetscInt nin = 0, first;
@@ -946,12 +920,12 @@ PetscErrorCode PICParticlesTotals(PIC pic, PetscReal *mass, PetscReal *energy)
 
   PetscFunctionBegin;
   PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-  PetscCall(GetFields(pic, &f));
+  PetscCall(PICParticlesGetFields(pic, &f));
   for (PetscInt k = 0; k < n; k++) {
     NeumaierAdd(&loc[0], &loc[1], f.m[k]);
     NeumaierAdd(&loc[2], &loc[3], f.m[k] * (f.e[k] + 0.5 * f.u[k] * f.u[k]));
   }
-  PetscCall(RestoreFields(pic, &f));
+  PetscCall(PICParticlesRestoreFields(pic, &f));
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(PetscMalloc1(4 * size, &all));
   PetscCallMPI(MPI_Allgather(loc, 4, MPIU_REAL, all, 4, MPIU_REAL, comm));
@@ -1008,33 +982,25 @@ PetscErrorCode PICParticlesSortIfNeeded(PIC pic)
 */
 PetscErrorCode PICParticlesResample(PIC pic, PetscBool *did)
 {
-  MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
-  const PetscInt  pmin = pic->ppcmin, pmax = pic->ppcmax, xs = pic->xs, xm = pic->xm;
-  PetscInt        n, nnew = 0, *start, nwork = 0, ncmax = 0;
-  PetscInt64      cnt[2] = {0, 0}, gcnt[2];
-  PICFields       f;
-  PetscMPIInt     rank;
+  MPI_Comm       comm = PetscObjectComm((PetscObject)pic);
+  const PetscInt pmin = pic->ppcmin, pmax = pic->ppcmax, xs = pic->xs, xm = pic->xm;
+  PetscInt       nnew = 0, *start, nwork = 0, ncmax = 0;
+  PetscInt64     cnt[2] = {0, 0}, gcnt[2], *count;
+  PetscMPIInt    rank;
 
   PetscFunctionBegin;
   *did = PETSC_FALSE;
   PetscCall(PetscLogEventBegin(PIC_Resample, 0, 0, 0, 0));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(PICParticlesSortIfNeeded(pic));
-  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-  PetscCall(PetscMalloc1(xm + 1, &start));
-  PetscCall(GetFields(pic, &f));
-  /* the first particle of each owned cell (sorted: cells in order) and the new count */
-  {
-    PetscInt k = 0;
-    for (PetscInt c = 0; c < xm; c++) {
-      start[c] = k;
-      while (k < n && PICCellOfGridNear(pic, f.x[k], xs + c) - xs == c) k++;
-    }
-    start[xm] = k;
-    PetscCheck(k == n, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a cell of this rank", k, (double)f.x[k]);
-  }
+  /* the first particle of each owned cell (sorted: the cells in order), the new count */
+  PetscCall(PetscMalloc2(xm + 1, &start, xm, &count));
+  PetscCall(PICParticlesCountPerCell(pic, count));
+  start[0] = 0;
   for (PetscInt c = 0; c < xm; c++) {
-    PetscInt nc = start[c + 1] - start[c], mult = 1, merges = 0;
+    const PetscInt nc = (PetscInt)count[c];
+    PetscInt       mult = 1, merges = 0;
+    start[c + 1] = start[c] + nc;
     if (nc > 0 && nc < pmin)
       while (nc * mult < pmin) mult *= 2;
     if (pmax && nc > pmax)
@@ -1048,16 +1014,19 @@ PetscErrorCode PICParticlesResample(PIC pic, PetscBool *did)
     ncmax = PetscMax(ncmax, nc);
   }
   if (nwork) {
-    PetscInt    nf = f.rho ? 5 : 4, o = 0, *rk;
-    PetscReal  *nx, *nm, *nu, *ne, *nr, *src[5], *dst[5];
-    PetscInt64 *pid, *npid;
     /* room for nnew, and for a merged cell's particles before its merges */
     const PetscInt na = nnew + ncmax;
-    PetscCall(PetscMalloc6(na, &nx, na, &nm, na, &nu, na, &ne, f.rho ? na : 0, &nr, na, &npid));
+    PICFields      f, d;
+    PetscInt64    *pid, *dpid;
+    PetscReal     *drho;
+    PetscInt       o = 0, *rk;
+    PetscCall(PICParticlesGetFields(pic, &f));
+    PetscCall(PetscMalloc6(na, &d.x, na, &d.m, na, &d.u, na, &d.e, f.rho ? na : 0, &drho, na, &dpid));
+    d.rho = f.rho ? drho : NULL;
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
     for (PetscInt c = 0; c < xm; c++) {
       const PetscInt  k0 = start[c], k1 = start[c + 1], nc = k1 - k0;
-      const PetscReal a = PICCellPoint(pic, xs + c, 0.0), b = PICCellPoint(pic, xs + c, 1.0);
+      const PetscReal a = PICFace(pic, xs + c), b = PICFace(pic, xs + c + 1);
       PetscInt        mult = 1;
       if (nc > 0 && nc < pmin)
         while (nc * mult < pmin) mult *= 2;
@@ -1067,119 +1036,99 @@ PetscErrorCode PICParticlesResample(PIC pic, PetscBool *did)
           const PetscReal lk = k > k0 ? 0.5 * (f.x[k - 1] + f.x[k]) : a, rr = k + 1 < k1 ? 0.5 * (f.x[k] + f.x[k + 1]) : b;
           const PetscReal r  = PetscMax(PetscMin(f.x[k] - lk, rr - f.x[k]), 0.0);
           for (PetscInt j = 0; j < mult; j++, o++) {
+            PICParticleCopy(&f, pid, k, &d, dpid, o);
+            d.m[o] = f.m[k] * frac;
             /* evenly in [x - r, x + r], inside the cell; a piece that round-off puts in
                another cell stays at x */
-            nx[o] = f.x[k] - r + (j + 0.5) * (2 * r * frac);
-            if (PICCellOfGrid(pic, nx[o]) != xs + c) nx[o] = f.x[k];
-            nm[o] = f.m[k] * frac;
-            nu[o] = f.u[k];
-            ne[o] = f.e[k];
-            if (f.rho) nr[o] = f.rho[k];
-            npid[o] = pid[k];
+            d.x[o] = f.x[k] - r + (j + 0.5) * (2 * r * frac);
+            if (PICCellOfGrid(pic, d.x[o]) != xs + c) d.x[o] = f.x[k];
           }
         }
         cnt[0] += nc;
         continue;
       }
+      for (PetscInt k = k0; k < k1; k++) PICParticleCopy(&f, pid, k, &d, dpid, o + k - k0);
       if (pmax && nc > pmax) {
-        /* merges in passes of at most one per pair, pairs spread evenly over the cell */
+        /* merges in passes of at most one per pair, pairs spread evenly over the cell, in place */
         PetscInt t = nc;
-        for (PetscInt k = k0; k < k1; k++, o++) {
-          nx[o] = f.x[k];
-          nm[o] = f.m[k];
-          nu[o] = f.u[k];
-          ne[o] = f.e[k];
-          if (f.rho) nr[o] = f.rho[k];
-          npid[o] = pid[k];
-        }
-        o -= nc;
         while (t > pmax) {
           const PetscInt q = PetscMin(t - pmax, t / 2), pairs = t / 2;
           PetscInt       w = o, next = 0, done = 0;
           for (PetscInt i = 0; i < pairs; i++) {
             /* pair i = particles o + 2i, o + 2i + 1, merged if it is the next of the q chosen */
-            const PetscInt  p0 = o + 2 * i, p1 = p0 + 1;
-            const PetscBool merge = (PetscBool)(done < q && i == next);
-            if (merge) {
-              const PetscReal m1 = nm[p0], m2 = nm[p1], mt = m1 + m2, du = nu[p0] - nu[p1];
-              const PetscReal xm1 = (m1 * nx[p0] + m2 * nx[p1]) / mt;
-              nx[w] = PetscMin(PetscMax(xm1, nx[p0]), nx[p1]);
-              nu[w] = (m1 * nu[p0] + m2 * nu[p1]) / mt;
-              ne[w] = (m1 * ne[p0] + m2 * ne[p1]) / mt + 0.5 * (m1 / mt) * (m2 / mt) * du * du;
-              if (f.rho) nr[w] = mt / (m1 / nr[p0] + m2 / nr[p1]);
-              nm[w]   = mt;
-              npid[w] = npid[p0];
+            const PetscInt p0 = o + 2 * i, p1 = p0 + 1;
+            if (done < q && i == next) {
+              const PetscReal m1 = d.m[p0], m2 = d.m[p1], mt = m1 + m2, du = d.u[p0] - d.u[p1];
+              const PetscReal xm1 = (m1 * d.x[p0] + m2 * d.x[p1]) / mt;
+              d.x[w] = PetscMin(PetscMax(xm1, d.x[p0]), d.x[p1]);
+              d.u[w] = (m1 * d.u[p0] + m2 * d.u[p1]) / mt;
+              d.e[w] = (m1 * d.e[p0] + m2 * d.e[p1]) / mt + 0.5 * (m1 / mt) * (m2 / mt) * du * du;
+              if (d.rho) d.rho[w] = mt / (m1 / d.rho[p0] + m2 / d.rho[p1]);
+              d.m[w]  = mt;
+              dpid[w] = dpid[p0];
               w++;
               done++;
               next = (done * pairs) / q;
-            } else {
-              for (PetscInt pp = p0; pp <= p1; pp++, w++) {
-                nx[w] = nx[pp];
-                nm[w] = nm[pp];
-                nu[w] = nu[pp];
-                ne[w] = ne[pp];
-                if (f.rho) nr[w] = nr[pp];
-                npid[w] = npid[pp];
-              }
-            }
+            } else
+              for (PetscInt pp = p0; pp <= p1; pp++, w++) PICParticleCopy(&d, dpid, pp, &d, dpid, w);
           }
-          if (t % 2) { /* the odd last one */
-            const PetscInt pp = o + t - 1;
-            nx[w] = nx[pp];
-            nm[w] = nm[pp];
-            nu[w] = nu[pp];
-            ne[w] = ne[pp];
-            if (f.rho) nr[w] = nr[pp];
-            npid[w] = npid[pp];
-            w++;
-          }
+          if (t % 2) PICParticleCopy(&d, dpid, o + t - 1, &d, dpid, w++); /* the odd last one */
           cnt[1] += q;
           t -= q;
           PetscCheck(w - o == t, PETSC_COMM_SELF, PETSC_ERR_PLIB, "merge left %" PetscInt_FMT " particles, expected %" PetscInt_FMT, w - o, t);
         }
         o += t;
-        continue;
-      }
-      for (PetscInt k = k0; k < k1; k++, o++) {
-        nx[o] = f.x[k];
-        nm[o] = f.m[k];
-        nu[o] = f.u[k];
-        ne[o] = f.e[k];
-        if (f.rho) nr[o] = f.rho[k];
-        npid[o] = pid[k];
-      }
+      } else o += nc;
     }
     PetscCheck(o == nnew, PETSC_COMM_SELF, PETSC_ERR_PLIB, "resampling made %" PetscInt_FMT " particles, expected %" PetscInt_FMT, o, nnew);
     PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
-    PetscCall(RestoreFields(pic, &f));
+    PetscCall(PICParticlesRestoreFields(pic, &f));
     PetscCall(DMSwarmSetLocalSizes(pic->sw, nnew, SwarmBuffer(pic)));
-    PetscCall(GetFields(pic, &f));
-    src[0] = nx;
-    src[1] = nm;
-    src[2] = nu;
-    src[3] = ne;
-    src[4] = nr;
-    dst[0] = f.x;
-    dst[1] = f.m;
-    dst[2] = f.u;
-    dst[3] = f.e;
-    dst[4] = f.rho;
-    for (PetscInt q = 0; q < nf; q++) PetscCall(PetscArraycpy(dst[q], src[q], nnew));
+    PetscCall(PICParticlesGetFields(pic, &f));
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
-    PetscCall(PetscArraycpy(pid, npid, nnew));
+    for (PetscInt k = 0; k < nnew; k++) PICParticleCopy(&d, dpid, k, &f, pid, k);
     PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
+    PetscCall(PICParticlesRestoreFields(pic, &f));
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
     for (PetscInt k = 0; k < nnew; k++) rk[k] = rank;
     PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
-    PetscCall(PetscFree6(nx, nm, nu, ne, nr, npid));
+    PetscCall(PetscFree6(d.x, d.m, d.u, d.e, drho, dpid));
   }
-  PetscCall(RestoreFields(pic, &f));
-  PetscCall(PetscFree(start));
+  PetscCall(PetscFree2(start, count));
   PetscCall(MPIU_Allreduce(cnt, gcnt, 2, MPIU_INT64, MPI_SUM, comm));
   pic->nsplit += gcnt[0];
   pic->nmerge += gcnt[1];
   *did = (PetscBool)(gcnt[0] + gcnt[1] > 0);
   PetscCall(PetscLogEventEnd(PIC_Resample, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* Particles per owned cell (see picimpl.h), counted in runs of one cell: the particles are
+   sorted by cell, mostly, and an increment of the same counter in memory per particle would be
+   a chain of dependent stores and loads. Not collective. */
+PetscErrorCode PICParticlesCountPerCell(PIC pic, PetscInt64 cnt[])
+{
+  const PetscInt xs = pic->xs, xm = pic->xm;
+  PetscInt       n, cc = -1;
+  PetscInt64     run = 0;
+  PetscReal     *x;
+
+  PetscFunctionBegin;
+  PetscCall(PetscArrayzero(cnt, xm));
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+  for (PetscInt k = 0, g = 0; k < n; k++) {
+    const PetscInt c = (g = PICCellOfGridNear(pic, x[k], g)) - xs;
+    if (c != cc) {
+      PetscCheck(c >= 0 && c < xm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a cell of this rank", k, (double)x[k]);
+      if (cc >= 0) cnt[cc] += run;
+      cc  = c;
+      run = 0;
+    }
+    run++;
+  }
+  if (cc >= 0) cnt[cc] += run;
+  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
   PetscFunctionReturn(0);
 }
 

@@ -187,7 +187,7 @@ struct _p_PIC {
   PetscReal   gridnoise;       /* -pic_grid_noise: relative jumps below this over ppc are noise */
   PetscReal   gridrelax;       /* -pic_grid_relax: fraction of the way each face moves per regrid */
   PetscInt    nregrid;         /* regrids done */
-  PetscReal  *gridwork;        /* scratch of the regrid, 8 (N + 1) */
+  PetscReal  *gridwork;        /* scratch of the regrid, 6 (N + 1) */
   PetscLogDouble gridtime;     /* seconds spent in regrids and resampling */
   PetscInt    ppcmin, ppcmax;  /* -pic_ppc_min, -pic_ppc_max: split below, merge above (0: off) */
   PetscInt64  nsplit, nmerge;  /* particles split and merges done (over all ranks) */
@@ -383,6 +383,55 @@ PETSC_INTERN PetscErrorCode PICTestFaultStep(PIC, PetscInt, PetscBool *, PetscIn
 /* particles.c: the swarm and its fields, without particles */
 PETSC_INTERN PetscErrorCode PICParticlesCreateSwarm(PIC);
 
+/* The particle fields of the swarm (rho NULL without the individual scheme) */
+typedef struct {
+  PetscReal *x, *m, *u, *e, *rho;
+} PICFields;
+PETSC_INTERN PetscErrorCode PICParticlesGetFields(PIC, PICFields *);
+PETSC_INTERN PetscErrorCode PICParticlesRestoreFields(PIC, PICFields *);
+/* particles per owned cell, cnt[i] of cell xs + i (every particle must be in an owned cell) */
+PETSC_INTERN PetscErrorCode PICParticlesCountPerCell(PIC, PetscInt64[]);
+
+/* A particle packed for another rank: x m u e [rho] and DMSwarm's 64-bit id in the bits of a
+   real; PICPackWidth() reals each */
+static inline PetscInt PICPackWidth(PIC pic)
+{
+  return pic->scheme.ops.individual ? 6 : 5;
+}
+
+static inline void PICParticlePack(const PICFields *f, const PetscInt64 *pid, PetscInt k, PetscReal *b)
+{
+  const PetscInt w = f->rho ? 6 : 5;
+  b[0]             = f->x[k];
+  b[1]             = f->m[k];
+  b[2]             = f->u[k];
+  b[3]             = f->e[k];
+  if (f->rho) b[4] = f->rho[k];
+  memcpy(&b[w - 1], &pid[k], sizeof(PetscReal));
+}
+
+static inline void PICParticleUnpack(const PetscReal *b, PICFields *f, PetscInt64 *pid, PetscInt k)
+{
+  const PetscInt w = f->rho ? 6 : 5;
+  f->x[k]          = b[0];
+  f->m[k]          = b[1];
+  f->u[k]          = b[2];
+  f->e[k]          = b[3];
+  if (f->rho) f->rho[k] = b[4];
+  memcpy(&pid[k], &b[w - 1], sizeof(PetscReal));
+}
+
+/* Particle k of (s, spid) into place o of (d, dpid) */
+static inline void PICParticleCopy(const PICFields *s, const PetscInt64 *spid, PetscInt k, PICFields *d, PetscInt64 *dpid, PetscInt o)
+{
+  d->x[o] = s->x[k];
+  d->m[o] = s->m[k];
+  d->u[o] = s->u[k];
+  d->e[o] = s->e[k];
+  if (s->rho) d->rho[o] = s->rho[k];
+  dpid[o] = spid[k];
+}
+
 /* lagrange.c: the zones in a checkpoint. GetZones gives the global zone vector (dof
    PICLagrangeZoneDof()) and rank 0's left boundary node (on every rank); ZonesLoaded takes
    them back after the vector has been overwritten. */
@@ -465,6 +514,12 @@ static inline PetscInt PICCellOfGrid(PIC pic, PetscReal x)
 static inline PetscInt PICCellOfGridNear(PIC pic, PetscReal x, PetscInt g)
 {
   return pic->uniform ? PICCellOf(x, pic->xmin, pic->hinv, pic->cells) : PICCellOfFacesNear(x, pic->xf, pic->cells, g);
+}
+
+/* Face c (the left face of cell c, c = -2 .. N+2): on the uniform grid xmin + c h */
+static inline PetscReal PICFace(PIC pic, PetscInt c)
+{
+  return pic->uniform ? pic->xmin + c * pic->h : pic->xf[c];
 }
 
 /* The point a fraction t of the way through cell c (c may be a ghost cell): on the uniform

@@ -121,7 +121,7 @@ static PetscErrorCode ReferenceFromFile(PIC pic, PetscReal t, PetscReal *ref)
       ref[3 * pic->xm + i] = e[j];
     }
   } else for (PetscInt i = 0; i < pic->xm; i++) {
-    const PetscReal a = PICCellPoint(pic, pic->xs + i, 0.0), b = pic->uniform ? a + pic->h : pic->xf[pic->xs + i + 1];
+    const PetscReal a = PICFace(pic, pic->xs + i), b = pic->uniform ? a + pic->h : PICFace(pic, pic->xs + i + 1);
     PetscInt        j0, j1;
     PetscReal       m = 0, mom = 0, ie = 0, pa = 0;
     if (rf) { /* the reference cells [rf[j], rf[j+1]) that overlap [a, b] */
@@ -135,7 +135,7 @@ static PetscErrorCode ReferenceFromFile(PIC pic, PetscReal t, PetscReal *ref)
     j1 = PetscMin(j1, n - 1);
     for (PetscInt j = j0; j <= j1; j++) {
       const PetscReal lo = PetscMax(a, rf ? rf[j] : xl + j * href), hi = PetscMin(b, rf ? rf[j + 1] : xl + (j + 1) * href);
-      const PetscReal w  = hi > lo ? (hi - lo) / (pic->uniform ? pic->h : b - a) : 0.0;
+      const PetscReal w  = hi > lo ? (hi - lo) / pic->hw[pic->xs + i] : 0.0;
       m += w * rho[j];
       mom += w * rho[j] * u[j];
       ie += w * rho[j] * e[j];
