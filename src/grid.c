@@ -458,7 +458,13 @@ PetscErrorCode PICSetGridFaces(PIC pic, PetscInt n, const PetscReal faces[])
   comm = PetscObjectComm((PetscObject)pic);
   PetscCheck(!pic->setupcalled, comm, PETSC_ERR_ORDER, "PICSetGridFaces() must come before PICSetUp()");
   PetscCheck(n >= 2, comm, PETSC_ERR_ARG_OUTOFRANGE, "the grid's face table gives %" PetscInt_FMT " cells: need at least 2 (3 faces)", n);
-  for (PetscInt i = 0; i < n; i++) PetscCheck(faces[i + 1] > faces[i], comm, PETSC_ERR_ARG_OUTOFRANGE, "the grid's face %" PetscInt_FMT " (x = %.10g) is not to the right of face %" PetscInt_FMT " (x = %.10g): faces must increase", i + 1, (double)faces[i + 1], i, (double)faces[i]);
+  {
+    /* a table read for -pic_grid_faces is named by its file */
+    char what[PETSC_MAX_PATH_LEN + 32] = "the grid's";
+    if (pic->gridfile[0]) PetscCall(PetscSNPrintf(what, sizeof(what), "-pic_grid_faces '%s':", pic->gridfile));
+    for (PetscInt i = 0; i < n; i++)
+      PetscCheck(faces[i + 1] > faces[i], comm, pic->gridfile[0] ? PETSC_ERR_FILE_UNEXPECTED : PETSC_ERR_ARG_OUTOFRANGE, "%s face %" PetscInt_FMT " (x = %.10g) is not to the right of face %" PetscInt_FMT " (x = %.10g): the faces must increase", what, i + 1, (double)faces[i + 1], i, (double)faces[i]);
+  }
   PetscCall(PetscFree(pic->userfaces));
   PetscCall(PetscMalloc1(n + 1, &pic->userfaces));
   PetscCall(PetscArraycpy(pic->userfaces, faces, n + 1));

@@ -429,7 +429,6 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
       PetscCall(PetscMalloc1(n, &f));
     }
     PetscCallMPI(MPI_Bcast(f, (PetscMPIInt)n, MPIU_REAL, 0, comm));
-    for (PetscInt i = 0; i + 1 < n; i++) PetscCheck(f[i + 1] > f[i], comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s': face %" PetscInt_FMT " (x = %.10g) is not to the right of face %" PetscInt_FMT " (x = %.10g): the faces must increase", pic->gridfile, i + 1, (double)f[i + 1], i, (double)f[i]);
     PetscCall(PICSetGridFaces(pic, n - 1, f));
     PetscCall(PetscFree(f));
   }
