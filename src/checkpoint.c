@@ -885,34 +885,6 @@ static PetscErrorCode CheckSameReal(PIC pic, const char opt[], PetscReal ck, Pet
   SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with %s %s, this run has %s %s: a restart continues the same run; drop %s or give the checkpoint's value", pic->restart, opt, a, opt, b, opt);
 }
 
-/* Sorts the local particles by position (the order the particle pass expects) */
-static PetscErrorCode SortParticles(PIC pic)
-{
-  const char *fields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"};
-  PetscInt    n, *perm, nf = pic->scheme.ops.individual ? 5 : 4;
-  PetscReal  *x, *tmp, *key;
-
-  PetscFunctionBegin;
-  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-  PetscCall(PetscMalloc3(n, &perm, n, &tmp, n, &key));
-  PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
-  for (PetscInt k = 0; k < n; k++) {
-    perm[k] = k;
-    key[k]  = x[k];
-  }
-  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
-  PetscCall(PetscSortRealWithPermutation(n, key, perm));
-  for (PetscInt q = 0; q < nf; q++) {
-    PetscReal *a;
-    PetscCall(DMSwarmGetField(pic->sw, fields[q], NULL, NULL, (void **)&a));
-    for (PetscInt k = 0; k < n; k++) tmp[k] = a[perm[k]];
-    PetscCall(PetscArraycpy(a, tmp, n));
-    PetscCall(DMSwarmRestoreField(pic->sw, fields[q], NULL, NULL, (void **)&a));
-  }
-  PetscCall(PetscFree3(perm, tmp, key));
-  PetscFunctionReturn(0);
-}
-
 /* The particles of the checkpoint into a new swarm: each rank its own slice when the
    decomposition is the checkpoint's, else even slices sent to the owners of their cells */
 static PetscErrorCode LoadParticles(PIC pic, PetscViewer viewer, const PICCheckpointHeader *h)
@@ -1000,7 +972,7 @@ static PetscErrorCode LoadParticles(PIC pic, PetscViewer viewer, const PICCheckp
     /* not DMSwarmMigrate(): it removes every sent particle on its own, and DMSwarm zeroes its
        spare buffer on each removal */
     PetscCall(PICParticlesMoveToOwners(pic));
-    PetscCall(SortParticles(pic));
+    PetscCall(PICParticlesSort(pic)); /* by cell and position, the order the particle pass expects */
   }
   PetscFunctionReturn(0);
 }
