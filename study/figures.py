@@ -86,6 +86,16 @@ def reference_convergence(path, cells, dists, pic_errors, title):
     _save(fig, path)
 
 
+def _finish_error_vs_time(fig, ax, path, title):
+    """axes, title and legend of an error-against-run-time plot, and the file"""
+    ax.set_xlabel("wall time of the run, s (picgas's solve time, one core)")
+    ax.set_ylabel("L1 density error")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    _save(fig, path)
+
+
 GRID_STYLE = {"uniform": dict(ls="-", marker="o"), "adaptive": dict(ls="--", marker="s"),
               "adaptive+split": dict(ls=":", marker="^"), "adaptive-strong": dict(ls="-.", marker="v")}
 
@@ -97,12 +107,7 @@ def grid_error_vs_time(path, curves, title):
         t, e = zip(*sorted(pts))
         ax.loglog(t, e, color=COLORS[(scheme, interp)], ms=4, lw=1, label="%s %s, %s" % (scheme, interp, variant),
                   **GRID_STYLE.get(variant, dict(ls="-", marker="x")))
-    ax.set_xlabel("wall time of the run, s (picgas's solve time, one core)")
-    ax.set_ylabel("L1 density error")
-    ax.set_title(title, fontsize=10)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
-    _save(fig, path)
+    _finish_error_vs_time(fig, ax, path, title)
 
 
 def error_vs_time(path, curves, lagrange, title):
@@ -116,9 +121,4 @@ def error_vs_time(path, curves, lagrange, title):
     if lagrange:
         t, e = zip(*sorted(lagrange))
         ax.loglog(t, e, "k-D", ms=4, lw=1.5, label="lagrange (cells refined)")
-    ax.set_xlabel("wall time of the run, s (picgas's solve time, one core)")
-    ax.set_ylabel("L1 density error")
-    ax.set_title(title, fontsize=10)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
-    _save(fig, path)
+    _finish_error_vs_time(fig, ax, path, title)

@@ -21,7 +21,7 @@ import os
 import signal
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from pathlib import Path
 
@@ -179,21 +179,17 @@ GRID_SCHEMES = (("individual", "linear"), ("classic", "linear"))
 
 
 def grid_runs(P, scene):
-    """{(variant, scheme, interp): [(cells, Run)]} of one scene, variant "uniform" the grid-only
-    family's runs"""
-    blast = scene == "blastwave"
-    ref = blast_reference(P) if blast else None  # sod: the exact solution
-    allcells = P.blast_grid_only if blast else P.sod_grid_only
-    # adaptive up to the second largest grid-only size; the uniform sweep one size further, so that
-    # the adaptive runs' times lie inside it
-    cells = allcells[:-1]
+    """{(variant, scheme, interp): [(cells, Run)]} of one scene: variant "uniform" is the
+    grid-only family; each adaptive variant the same runs with its options, up to the second
+    largest cell count (the uniform sweep one size further, so that the adaptive runs' times lie
+    inside it)"""
     out = {}
     for scheme, interp in GRID_SCHEMES:
-        out[("uniform", scheme, interp)] = [(c, Run(scene, scheme, c, P.grid_only_ppc, interp, reference=ref)) for c in allcells]
+        uniform = family(P, scene, "grid-only", scheme, interp)
+        out[("uniform", scheme, interp)] = uniform
         for name, opts in GRID_VARIANTS.items():
             extra = tuple(str(P.grid_only_ppc // 2) if o == "HALF" else o for o in opts)
-            out[(name, scheme, interp)] = [(c, Run(scene, scheme, c, P.grid_only_ppc, interp, reference=ref,
-                                                   extra=extra, gridtag=name)) for c in cells]
+            out[(name, scheme, interp)] = [(c, replace(r, extra=extra, gridtag=name)) for c, r in uniform[:-1]]
     return out
 
 

@@ -345,11 +345,15 @@ class RiemannSolution:
         """Exact average of the density over each of ncells equal cells of [xmin, xmax]: each cell
         is split at the wave fronts and each smooth piece integrated by Gauss-Legendre quadrature
         (exact for the constant states, converged to round-off in the fans)."""
-        edges = np.linspace(xmin, xmax, ncells + 1)
+        return self.average_density_over(np.linspace(xmin, xmax, ncells + 1), t, order)
+
+    def average_density_over(self, edges, t, order=8):
+        """Exact average of the density over each cell [edges[i], edges[i+1]] (any widths), as
+        cell_average_density."""
         bps = self.breakpoints(t)
         gx, gw = np.polynomial.legendre.leggauss(order)
-        avg = np.empty(ncells)
-        for i in range(ncells):
+        avg = np.empty(edges.size - 1)
+        for i in range(avg.size):
             a, b = edges[i], edges[i + 1]
             pts = [a] + [q for q in bps if a < q < b] + [b]
             total = 0.0

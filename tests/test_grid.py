@@ -62,30 +62,13 @@ def cell_of(faces, x):
     return np.clip(np.searchsorted(faces, x, side="right") - 1, 0, faces.size - 2)
 
 
-def exact_density_averages(sol, edges, t, order=8):
-    """Exact cell averages of the density over the cells [edges[i], edges[i+1]] (split at the
-    wave fronts, Gauss-Legendre on each piece), as conftest's cell_average_density for equal cells."""
-    bps = sol.breakpoints(t)
-    gx, gw = np.polynomial.legendre.leggauss(order)
-    avg = np.empty(edges.size - 1)
-    for i in range(avg.size):
-        a, b = edges[i], edges[i + 1]
-        pts = [a] + [q for q in bps if a < q < b] + [b]
-        total = 0.0
-        for lo, hi in zip(pts[:-1], pts[1:]):
-            xs = 0.5 * (hi - lo) * gx + 0.5 * (hi + lo)
-            total += 0.5 * (hi - lo) * sum(w * sol.sample_point(xq, t)[0] for xq, w in zip(xs, gw))
-        avg[i] = total / (b - a)
-    return avg
-
-
 SOD_SOLUTION = RiemannSolution(SOD["L"], SOD["R"], SOD["x0"], SOD["g"])
 
 
 def python_l1_rho(out):
     """sum_i |rho_i - exact average_i| h_i on the output's own faces, computed here."""
     f = out.grid["faces"]
-    exact = exact_density_averages(SOD_SOLUTION, f, out.attrs["time"])
+    exact = SOD_SOLUTION.average_density_over(f, out.attrs["time"])
     return float(np.sum(np.abs(out.grid["rho"] - exact) * np.diff(f)))
 
 
