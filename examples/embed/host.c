@@ -90,7 +90,8 @@ static PetscErrorCode NobleAbelOptions(PIC pic, PetscOptionItems *PetscOptionsOb
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode NobleAbelDestroy(void *ctx)
+/* the destroy routine of the host's contexts (the EOS's and the scene's): plain PetscNew() */
+static PetscErrorCode FreeContext(void *ctx)
 {
   PetscFunctionBegin;
   PetscCall(PetscFree(ctx));
@@ -106,7 +107,7 @@ static PetscErrorCode NobleAbelCreate(PIC pic)
   na->b = 0.1;
   PetscCall(PICEOSSetFunctions(pic, NobleAbelPressure, NobleAbelSoundSpeed, NobleAbelEnergy, na));
   PetscCall(PICEOSSetSetFromOptions(pic, NobleAbelOptions));
-  PetscCall(PICEOSSetDestroy(pic, NobleAbelDestroy));
+  PetscCall(PICEOSSetDestroy(pic, FreeContext));
   PetscFunctionReturn(0);
 }
 
@@ -142,13 +143,6 @@ static PetscErrorCode HostSodOptions(PIC pic, PetscOptionItems *PetscOptionsObje
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode HostSodDestroy(void *ctx)
-{
-  PetscFunctionBegin;
-  PetscCall(PetscFree(ctx));
-  PetscFunctionReturn(0);
-}
-
 static PetscErrorCode HostSodCreate(PIC pic)
 {
   HostSod *hs;
@@ -163,7 +157,7 @@ static PetscErrorCode HostSodCreate(PIC pic)
   PetscCall(PICSetViscosity(pic, 0.5, 2.0));
   PetscCall(PICSceneSetInitial(pic, HostSodInitial, hs));
   PetscCall(PICSceneSetSetFromOptions(pic, HostSodOptions, hs));
-  PetscCall(PICSceneSetDestroy(pic, HostSodDestroy));
+  PetscCall(PICSceneSetDestroy(pic, FreeContext));
   PetscFunctionReturn(0);
 }
 
