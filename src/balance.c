@@ -265,13 +265,11 @@ PetscErrorCode PICBalanceStep(PIC pic, PetscInt step)
   PetscMPIInt    size;
   PetscInt       n, *lx;
   PetscInt64     loc[2], glob[2];
-  PetscLogDouble t0, t1;
 
   PetscFunctionBegin;
   if (pic->balinterval <= 0 || !pic->sw || step % pic->balinterval) PetscFunctionReturn(0);
   PetscCallMPI(MPI_Comm_size(comm, &size));
   if (size == 1) PetscFunctionReturn(0);
-  PetscCall(PetscTime(&t0));
   PetscCall(PetscLogStagePush(PIC_StageBalance));
   PetscCall(PetscLogEventBegin(PIC_Balance, 0, 0, 0, 0));
   PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
@@ -297,7 +295,5 @@ PetscErrorCode PICBalanceStep(PIC pic, PetscInt step)
   }
   PetscCall(PetscLogEventEnd(PIC_Balance, 0, 0, 0, 0));
   PetscCall(PetscLogStagePop());
-  PetscCall(PetscTime(&t1));
-  pic->baltime += t1 - t0;
   PetscFunctionReturn(0);
 }

@@ -354,46 +354,46 @@ PetscErrorCode PICGridAdaptStep(PIC pic, PetscInt step)
   MPI_Comm       comm = PetscObjectComm((PetscObject)pic);
   const PetscInt N    = pic->cells;
   PetscBool      regrid, resample, changed = PETSC_FALSE;
-  PetscLogDouble t0, t1;
 
   PetscFunctionBegin;
   regrid   = (PetscBool)(pic->gridtype == PIC_GRID_ADAPTIVE);
   resample = (PetscBool)(pic->ppcmin > 0 || pic->ppcmax > 0);
-  if (!pic->sw || !(regrid || resample) || pic->gridinterval <= 0 || step % pic->gridinterval) PetscFunctionReturn(0);
-  PetscCall(PetscTime(&t0));
+  if (!pic->sw || !(regrid || resample) || step % pic->gridinterval) PetscFunctionReturn(0);
   PetscCall(PetscLogStagePush(PIC_StageRegrid));
   if (regrid) {
+    const PetscInt   xm = pic->xm;
     PetscMPIInt      size, *cnt, *dsp;
     const PetscReal *sg;
-    PetscReal       *loc, *rho, *p;
+    PetscReal       *loc, *all, *rho, *p, *np;
+    PetscInt64      *nc;
     PetscCall(PetscLogEventBegin(PIC_Regrid, 0, 0, 0, 0));
     PetscCallMPI(MPI_Comm_size(comm, &size));
-    PetscReal *np;
-    PetscCall(PetscMalloc6(size, &cnt, size, &dsp, 3 * pic->xm + 1, &loc, N, &rho, N, &p, N, &np));
+    PetscCall(PetscMalloc5(size, &cnt, size, &dsp, 3 * xm, &loc, 6 * N, &all, xm, &nc));
+    rho = all + 3 * N; /* the gathered triples, then the three arrays of them */
+    p   = rho + N;
+    np  = p + N;
     for (PetscMPIInt r = 0; r < size; r++) {
-      cnt[r] = (PetscMPIInt)(pic->ranges[r + 1] - pic->ranges[r]);
-      dsp[r] = (PetscMPIInt)pic->ranges[r];
+      cnt[r] = (PetscMPIInt)(3 * (pic->ranges[r + 1] - pic->ranges[r]));
+      dsp[r] = (PetscMPIInt)(3 * pic->ranges[r]);
     }
-    /* density and pressure of all cells on every rank: every rank places the same faces */
+    /* density, pressure and particle count of all cells on every rank, in one message: every
+       rank places the same faces */
+    PetscCall(PICParticlesCountPerCell(pic, nc));
     PetscCall(VecGetArrayRead(pic->state, &sg));
-    for (PetscInt i = 0; i < pic->xm; i++) {
-      loc[i]           = sg[i * PIC_NF + PIC_F_RHO];
-      loc[pic->xm + i] = sg[i * PIC_NF + PIC_F_P];
+    for (PetscInt i = 0; i < xm; i++) {
+      loc[3 * i]     = sg[i * PIC_NF + PIC_F_RHO];
+      loc[3 * i + 1] = sg[i * PIC_NF + PIC_F_P];
+      loc[3 * i + 2] = (PetscReal)nc[i];
     }
     PetscCall(VecRestoreArrayRead(pic->state, &sg));
-    {
-      /* the particles per owned cell */
-      PetscInt64 *nc;
-      PetscCall(PetscMalloc1(pic->xm, &nc));
-      PetscCall(PICParticlesCountPerCell(pic, nc));
-      for (PetscInt i = 0; i < pic->xm; i++) loc[2 * pic->xm + i] = (PetscReal)nc[i];
-      PetscCall(PetscFree(nc));
+    PetscCallMPI(MPI_Allgatherv(loc, (PetscMPIInt)(3 * xm), MPIU_REAL, all, cnt, dsp, MPIU_REAL, comm));
+    for (PetscInt c = 0; c < N; c++) {
+      rho[c] = all[3 * c];
+      p[c]   = all[3 * c + 1];
+      np[c]  = all[3 * c + 2];
     }
-    PetscCallMPI(MPI_Allgatherv(loc, (PetscMPIInt)pic->xm, MPIU_REAL, rho, cnt, dsp, MPIU_REAL, comm));
-    PetscCallMPI(MPI_Allgatherv(loc + pic->xm, (PetscMPIInt)pic->xm, MPIU_REAL, p, cnt, dsp, MPIU_REAL, comm));
-    PetscCallMPI(MPI_Allgatherv(loc + 2 * pic->xm, (PetscMPIInt)pic->xm, MPIU_REAL, np, cnt, dsp, MPIU_REAL, comm));
     PetscCall(Regrid(pic, rho, p, np));
-    PetscCall(PetscFree6(cnt, dsp, loc, rho, p, np));
+    PetscCall(PetscFree5(cnt, dsp, loc, all, nc));
     PetscCall(PICGridSetCoordinates(pic));
     /* particles whose new cell another rank owns go there; the arrivals are sorted in */
     if (size > 1) {
@@ -415,8 +415,6 @@ PetscErrorCode PICGridAdaptStep(PIC pic, PetscInt step)
     PetscCall(PICStateFromAccumulators(pic));
   }
   PetscCall(PetscLogStagePop());
-  PetscCall(PetscTime(&t1));
-  pic->gridtime += t1 - t0;
   PetscFunctionReturn(0);
 }
 

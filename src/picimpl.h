@@ -188,7 +188,6 @@ struct _p_PIC {
   PetscReal   gridrelax;       /* -pic_grid_relax: fraction of the way each face moves per regrid */
   PetscInt    nregrid;         /* regrids done */
   PetscReal  *gridwork;        /* scratch of the regrid, 6 (N + 1) */
-  PetscLogDouble gridtime;     /* seconds spent in regrids and resampling */
   PetscInt    ppcmin, ppcmax;  /* -pic_ppc_min, -pic_ppc_max: split below, merge above (0: off) */
   PetscInt64  nsplit, nmerge;  /* particles split and merges done (over all ranks) */
   PetscInt *ranges;            /* ownership: rank r owns cells [ranges[r], ranges[r+1]) */
@@ -251,7 +250,6 @@ struct _p_PIC {
   PetscInt       balinterval;        /* -pic_balance_interval: steps between balance checks, 0: off */
   PetscReal      balthreshold;       /* -pic_balance_threshold: max/mean particles per rank that triggers */
   PetscInt       nbalance;           /* repartitions done */
-  PetscLogDouble baltime;            /* seconds spent in them */
   PetscBool      setupcalled;
   PetscBool      cellsstale; /* pic->state is behind the scheme's own state (PICUpdateCells()) */
 
