@@ -128,8 +128,10 @@ static PetscErrorCode SedovInitial(PIC pic, PetscInt n, const PetscReal x[], Pet
     /* one cell: the first cell (the grid may not be uniform) */
     const PetscReal *f;
     PetscInt         nc;
+    PICGridType      type;
+    PetscCall(PICGetGridType(pic, &type));
     PetscCall(PICGetGridFaces(pic, &nc, &f));
-    if (nc) w = f[1] - f[0];
+    if (type != PIC_GRID_UNIFORM && nc) w = f[1] - f[0];
     else PetscCall(PICGetCellWidth(pic, &w));
   }
   PetscCheck(w > 0 && w <= xmax - xmin, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "-pic_sedov_width %g is out of range: need 0 < width <= xmax - xmin = %g (0: one cell)", (double)w, (double)(xmax - xmin));
