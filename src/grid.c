@@ -248,8 +248,9 @@ static void Monitor(PIC pic, PetscInt N, const PetscReal X[], const PetscReal rh
   }
 }
 
-/* New faces into pic->xf from the cell values rho[], p[] of all N cells on the present faces */
-static PetscErrorCode Regrid(PIC pic, const PetscReal rho[], const PetscReal p[], const PetscReal cnt[])
+/* New faces into pic->xf from the cell values rho[], p[] and particle counts cnt[] (NULL: the
+   start's ppc) of all N cells on the present faces, each face moved the fraction relax of the way */
+static PetscErrorCode Regrid(PIC pic, const PetscReal rho[], const PetscReal p[], const PetscReal cnt[], PetscReal relax)
 {
   const PetscInt N = pic->cells;
   PetscReal     *w = pic->gridwork, *tmp = w + (N + 1), *W = tmp + (N + 1), *h = W + (N + 1), *Y = h + (N + 1), *X = Y + (N + 1);
@@ -260,8 +261,8 @@ static PetscErrorCode Regrid(PIC pic, const PetscReal rho[], const PetscReal p[]
   Equidistribute(N, X, w, pic->gridminwidth * pic->h, pic->gridmaxwidth * pic->h, pic->gridratio, W, h, Y);
   /* relaxation: each face goes part of the way (a convex combination of two increasing face
      sets increases) */
-  if (pic->gridrelax < 1)
-    for (PetscInt i = 1; i < N; i++) Y[i] = X[i] + pic->gridrelax * (Y[i] - X[i]);
+  if (relax < 1)
+    for (PetscInt i = 1; i < N; i++) Y[i] = X[i] + relax * (Y[i] - X[i]);
   PetscCall(PICGridSetFacesInternal(pic, Y));
   PetscFunctionReturn(0);
 }
@@ -280,12 +281,7 @@ static PetscErrorCode AdaptToInitialState(PIC pic)
     PetscCall((*pic->scene.initial)(pic, N, x, rho, u, e, pic->scene.initialctx));
     /* rho e stands for the pressure (the EOS is not needed before set-up) */
     for (PetscInt c = 0; c < N; c++) p[c] = rho[c] * e[c];
-    {
-      const PetscReal relax = pic->gridrelax;
-      pic->gridrelax        = 1.0; /* the start is adapted all the way */
-      PetscCall(Regrid(pic, rho, p, NULL));
-      pic->gridrelax = relax;
-    }
+    PetscCall(Regrid(pic, rho, p, NULL, 1.0)); /* the start is adapted all the way */
   }
   PetscCall(PetscFree5(x, rho, u, e, p));
   PetscFunctionReturn(0);
@@ -392,7 +388,7 @@ PetscErrorCode PICGridAdaptStep(PIC pic, PetscInt step)
       p[c]   = all[3 * c + 1];
       np[c]  = all[3 * c + 2];
     }
-    PetscCall(Regrid(pic, rho, p, np));
+    PetscCall(Regrid(pic, rho, p, np, pic->gridrelax));
     PetscCall(PetscFree5(cnt, dsp, loc, all, nc));
     PetscCall(PICGridSetCoordinates(pic));
     /* particles whose new cell another rank owns go there; the arrivals are sorted in */
