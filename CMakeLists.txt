@@ -41,11 +41,14 @@ file(GLOB PICGAS_PLUGIN_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/viscosity/*.c)
 add_library(picgas
   src/pic.c
+  src/options.c
   src/step.c
   src/particles.c
   src/tspic.c
   src/io.c
   src/checkpoint.c
+  src/restart.c
+  src/signals.c
   src/riemann.c
   src/reference.c
   src/lagrange.c

@@ -344,6 +344,7 @@ PETSC_INTERN PetscErrorCode PICStateFromAccumulators(PIC);
 PETSC_INTERN PetscErrorCode PICStateGhostUpdate(PIC);
 /* pic.c: the grid and its vectors; balance.c: load balancing by repartition of the cells */
 PETSC_INTERN PetscErrorCode PICGridCreate(PIC, const PetscInt[]);
+PETSC_INTERN PetscErrorCode PICGetSubPrefix(PIC, char[], size_t);
 PETSC_INTERN PetscErrorCode PICGridDestroy(PIC);
 PETSC_INTERN PetscErrorCode PICRepartition(PIC, const PetscInt[]);
 PETSC_INTERN PetscErrorCode PICParticlesMoveToOwners(PIC);

@@ -1,0 +1,395 @@
+/* The options of the PIC object: PICSetFromOptions() and the readers it and the plug-ins use
+   (one error message per kind of bad value, naming the option). */
+#include "picimpl.h"
+#include <petsc/private/tsimpl.h>
+#include <errno.h>
+#include <math.h>
+
+/* prefix of the sub-objects: the object's prefix followed by "pic_" */
+PetscErrorCode PICGetSubPrefix(PIC pic, char sub[], size_t len)
+{
+  const char *pre;
+
+  PetscFunctionBegin;
+  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
+  PetscCall(PetscSNPrintf(sub, len, "%spic_", pre ? pre : ""));
+  PetscFunctionReturn(0);
+}
+
+/* Reads a choice among names, with an error that lists them on an unknown name. */
+static PetscErrorCode PICOptionsChoice(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], const char *const list[], PetscInt *value)
+{
+  char      buf[256], help[512];
+  PetscBool set, match;
+  PetscInt  n = 0;
+
+  PetscFunctionBegin;
+  while (list[n]) n++;
+  n -= 2; /* a PETSc enum list ends with the type name, the prefix and NULL */
+  {
+    size_t len = 0;
+    PetscCall(PetscSNPrintf(help, sizeof(help), "%s (one of:", text));
+    for (PetscInt i = 0; i < n; i++) {
+      PetscCall(PetscStrlen(help, &len));
+      PetscCall(PetscSNPrintf(help + len, sizeof(help) - len, " %s", list[i]));
+    }
+    PetscCall(PetscStrlen(help, &len));
+    PetscCall(PetscSNPrintf(help + len, sizeof(help) - len, ")"));
+  }
+  PetscCall(PetscOptionsString(opt, help, man, list[*value], buf, sizeof(buf), &set));
+  if (!set) PetscFunctionReturn(0);
+  for (PetscInt i = 0; i < n; i++) {
+    PetscCall(PetscStrcasecmp(buf, list[i], &match));
+    if (match) {
+      *value = i;
+      PetscFunctionReturn(0);
+    }
+  }
+  {
+    char   choices[256] = "";
+    size_t len;
+    for (PetscInt i = 0; i < n; i++) {
+      PetscCall(PetscStrlen(choices, &len));
+      PetscCall(PetscSNPrintf(choices + len, sizeof(choices) - len, "%s%s", i ? ", " : "", list[i]));
+    }
+    SETERRQ(PetscObjectComm((PetscObject)PetscOptionsObject->object), PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown value '%s' for %s: choose one of %s", buf, opt, choices);
+  }
+}
+
+/* PetscOptionsInt/Real with an error that names the option when the value is not a number */
+static PetscErrorCode PICOptionsNumberError(PetscOptionItems *PetscOptionsObject, const char opt[], const char what[], const char text[])
+{
+  char      raw[256] = "";
+  PetscBool set;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsGetString(PetscOptionsObject->options, PetscOptionsObject->prefix, opt, raw, sizeof(raw), &set));
+  SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s '%s' is not %s: %s", opt, raw, what, text);
+}
+
+static PetscErrorCode PICOptionsInt(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], PetscInt *value)
+{
+  PetscFunctionBegin;
+  if (PetscOptionsInt(opt, text, man, *value, value, NULL)) PetscCall(PICOptionsNumberError(PetscOptionsObject, opt, "an integer", text));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode PICOptionsReal(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], PetscReal *value)
+{
+  PetscFunctionBegin;
+  if (PetscOptionsReal(opt, text, man, *value, value, NULL)) PetscCall(PICOptionsNumberError(PetscOptionsObject, opt, "a number", text));
+  PetscFunctionReturn(0);
+}
+
+/* PETSc's own parse error of a numeric TS option names no option ("Input string x has no
+   numeric value"): check the numeric TS options first, with an error that names the option. */
+static PetscErrorCode PICCheckTSOptions(PIC pic, const char sub[])
+{
+  const char *names[4] = {"-ts_max_time", "-ts_max_steps", "-ts_max_reject", "-ts_dt"};
+  const char *what[4]  = {"a number (the final time, > 0)", "an integer (the most steps, >= 0)", "an integer (halvings of a failing step, >= 0)", "a number (the first time step; the CFL bound replaces it)"};
+
+  PetscFunctionBegin;
+  for (PetscInt q = 0; q < 4; q++) {
+    char           raw[256];
+    PetscBool      set;
+    PetscErrorCode ierr;
+    PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, sub, names[q], raw, sizeof(raw), &set));
+    if (!set) continue;
+    PetscCheck(raw[0], PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_WRONG, "-%s%s needs a value: %s", sub, names[q] + 1, what[q]);
+    /* parsed quietly: only the message below is reported */
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    if (q == 1 || q == 2) {
+      PetscInt i;
+      ierr = PetscOptionsStringToInt(raw, &i);
+    } else {
+      PetscReal r;
+      ierr = PetscOptionsStringToReal(raw, &r);
+    }
+    PetscCall(PetscPopErrorHandler());
+    PetscCheck(!ierr, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_WRONG, "-%s%s '%s' is not %s", sub, names[q] + 1, raw, what[q]);
+  }
+  PetscFunctionReturn(0);
+}
+
+/* The grid's options: -pic_grid and its parameters, -pic_ppc_min/max */
+static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC pic)
+{
+  MPI_Comm  comm = PetscOptionsObject->comm;
+  PetscInt  v    = pic->gridtype;
+  PetscBool set;
+
+  PetscFunctionBegin;
+  PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_grid", "Grid: uniform, stretched (-pic_grid_stretch or -pic_grid_faces) or adaptive (faces moved every -pic_grid_interval steps)", "PICSetGridType", PICGridTypes, &v));
+  pic->gridtype = (PICGridType)v;
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_stretch", "stretched grid: ratio h_{i+1}/h_i of neighbour widths (geometric progression), > 0", "PICSetGridType", &pic->gridstretch));
+  PetscCheck(pic->gridstretch > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range: need a ratio of neighbour widths > 0", (double)pic->gridstretch);
+  PetscCheck((pic->cells - 1) * PetscAbsReal(PetscLogReal(pic->gridstretch)) <= PetscLogReal(1e12), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range for %" PetscInt_FMT " cells: the widest cell would be %g times the narrowest; at most 1e12", (double)pic->gridstretch, pic->cells,
+             (double)PetscPowReal(PetscMax(pic->gridstretch, 1.0 / pic->gridstretch), (PetscReal)(pic->cells - 1)));
+  PetscCall(PetscOptionsString("-pic_grid_faces", "stretched grid: a text file of the face positions, xmin first and xmax last, increasing", "PICSetGridFaces", pic->gridfile, pic->gridfile, sizeof(pic->gridfile), &set));
+  if (set && pic->gridfile[0]) {
+    PetscInt    n = 0, cap = 1024;
+    PetscReal  *f;
+    PetscMPIInt rank;
+    int         err = 0, line = 0;
+    char        bad[64] = "";
+    PetscBool   typeset;
+    /* the table makes the grid stretched (PICSetGridFaces()): another type asked for with it is
+       a contradiction, not to be overridden quietly */
+    PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_grid", &typeset));
+    PetscCheck(pic->gridtype == PIC_GRID_STRETCHED || (!typeset && pic->gridtype == PIC_GRID_UNIFORM), comm, PETSC_ERR_ARG_INCOMP, "-pic_grid %s with -pic_grid_faces '%s': the table is a stretched grid, give -pic_grid stretched", PICGridTypes[pic->gridtype], pic->gridfile);
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    PetscCall(PetscMalloc1(cap, &f));
+    /* rank 0 reads the numbers (white space separated, '#' starts a comment) and sends them */
+    if (!rank) {
+      FILE *fp = fopen(pic->gridfile, "r");
+      char  buf[4096];
+      if (!fp) err = errno ? errno : 1;
+      while (fp && !err && fgets(buf, sizeof(buf), fp)) {
+        char *t, *save = NULL;
+        line++;
+        if ((t = strchr(buf, '#'))) *t = 0;
+        for (t = strtok_r(buf, " \t\r\n,", &save); t; t = strtok_r(NULL, " \t\r\n,", &save)) {
+          char *end;
+          double d = strtod(t, &end);
+          if (*end || !isfinite(d)) {
+            err = -1;
+            PetscCall(PetscStrncpy(bad, t, sizeof(bad)));
+            break;
+          }
+          if (n == cap) {
+            PetscReal *g;
+            PetscCall(PetscMalloc1(2 * cap, &g));
+            PetscCall(PetscArraycpy(g, f, n));
+            PetscCall(PetscFree(f));
+            f = g;
+            cap *= 2;
+          }
+          f[n++] = (PetscReal)d;
+        }
+      }
+      if (fp) fclose(fp);
+    }
+    PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
+    PetscCallMPI(MPI_Bcast(&line, 1, MPI_INT, 0, comm));
+    PetscCallMPI(MPI_Bcast(bad, sizeof(bad), MPI_CHAR, 0, comm));
+    PetscCheck(err <= 0, comm, PETSC_ERR_FILE_OPEN, "-pic_grid_faces '%s' cannot be read: %s", pic->gridfile, strerror(err));
+    PetscCheck(!err, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' line %d: '%s' is not a number (the file holds the face positions, white space separated)", pic->gridfile, line, bad);
+    PetscCallMPI(MPI_Bcast(&n, 1, MPIU_INT, 0, comm));
+    PetscCheck(n >= 3, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' has %" PetscInt_FMT " face positions: need at least 3 (2 cells)", pic->gridfile, n);
+    if (rank) {
+      PetscCall(PetscFree(f));
+      PetscCall(PetscMalloc1(n, &f));
+    }
+    PetscCallMPI(MPI_Bcast(f, (PetscMPIInt)n, MPIU_REAL, 0, comm));
+    PetscCall(PICSetGridFaces(pic, n - 1, f));
+    PetscCall(PetscFree(f));
+  }
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_interval", "adaptive grid, and -pic_ppc_min/max: steps between regrids (resampling)", "PICSetGridType", &pic->gridinterval));
+  PetscCheck(pic->gridinterval >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_interval %" PetscInt_FMT " is out of range: need at least 1 step", pic->gridinterval);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_alpha", "adaptive grid: weight of the relative gradients of density and pressure in the monitor function, >= 0", "PICSetGridType", &pic->gridalpha));
+  PetscCheck(pic->gridalpha >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_alpha %g is out of range: need >= 0 (0: a uniform grid)", (double)pic->gridalpha);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_ratio", "adaptive grid: largest ratio of neighbour widths, > 1", "PICSetGridType", &pic->gridratio));
+  PetscCheck(pic->gridratio > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_ratio %g is out of range: need a ratio of neighbour widths > 1", (double)pic->gridratio);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_min_width", "adaptive grid: smallest width over the uniform width (xmax - xmin)/cells, 0 < f < 1", "PICSetGridType", &pic->gridminwidth));
+  PetscCheck(pic->gridminwidth > 0 && pic->gridminwidth < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_min_width %g is out of range: need 0 < f < 1 (a fraction of the uniform width)", (double)pic->gridminwidth);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_max_width", "adaptive grid: largest width over the uniform width (xmax - xmin)/cells, > 1", "PICSetGridType", &pic->gridmaxwidth));
+  PetscCheck(pic->gridmaxwidth > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_max_width %g is out of range: need > 1 (a multiple of the uniform width)", (double)pic->gridmaxwidth);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_relax", "adaptive grid: fraction of the way to the new position each face moves per regrid, 0 < f <= 1", "PICSetGridType", &pic->gridrelax));
+  PetscCheck(pic->gridrelax > 0 && pic->gridrelax <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_relax %g is out of range: need 0 < f <= 1", (double)pic->gridrelax);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_noise", "adaptive grid: relative jumps of density and pressure between neighbour cells below this times the mean of 1/(particle count) of the two cells are counting noise, not seen by the monitor, >= 0", "PICSetGridType", &pic->gridnoise));
+  PetscCheck(pic->gridnoise >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_noise %g is out of range: need >= 0", (double)pic->gridnoise);
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_smooth", "adaptive grid: smoothing passes of the monitor function, >= 0", "PICSetGridType", &pic->gridsmooth));
+  PetscCheck(pic->gridsmooth >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_smooth %" PetscInt_FMT " is out of range: need >= 0 passes", pic->gridsmooth);
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_min", "split particles of cells with fewer than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &pic->ppcmin));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_max", "merge particles of cells with more than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &pic->ppcmax));
+  PetscCheck(pic->ppcmin >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc_min %" PetscInt_FMT " is out of range: need >= 0 (0: no splitting)", pic->ppcmin);
+  PetscCheck(pic->ppcmax >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc_max %" PetscInt_FMT " is out of range: need >= 0 (0: no merging)", pic->ppcmax);
+  PetscCheck(!pic->ppcmax || pic->ppcmax >= 2 * PetscMax(pic->ppcmin, 1), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc_max %" PetscInt_FMT " is out of range: need at least twice -pic_ppc_min (%" PetscInt_FMT "), so that a merge cannot undo a split", pic->ppcmax, pic->ppcmin);
+  PetscFunctionReturn(0);
+}
+
+/* A registered type chosen by name with PetscOptionsFList (so -help lists the registered
+   names); an unknown name fails, listing them. The setter runs only if the name changes, so
+   that a type's settings made by the scene (e.g. p_inf of the stiffened gas) survive the option
+   naming the same type. */
+static PetscErrorCode PICOptionsType(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], PetscFunctionList list, const char current[], PetscErrorCode (*setter)(PIC, const char[]))
+{
+  char      buf[256];
+  PetscBool set, same;
+  PIC       pic = (PIC)PetscOptionsObject->object;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsFList(opt, text, man, list, current, buf, sizeof(buf), &set));
+  if (!set) PetscFunctionReturn(0);
+  PetscCall(PetscStrcmp(buf, current, &same));
+  if (!same) PetscCall((*setter)(pic, buf));
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICSetFromOptions - reads the options of the object (all start with -pic_, after the
+   object's prefix) and of its grid DMDA and TS
+
+   Collective
+
+   Options Database Keys:
++  -pic_scene <blastwave>  - scene (PICSceneRegister())
+.  -pic_scheme <individual> - classic, individual, lagrange (PICSchemeRegister())
+.  -pic_interp <linear>    - linear or quadratic (PICInterpolationRegister())
+.  -pic_eos <ideal>        - ideal or stiffened (PICEOSRegister()); -pic_eos_pinf for stiffened
+.  -pic_visc_type <standard> - standard or none (PICViscosityRegister())
+.  -pic_move_velocity <average> - average or new
+.  -pic_density_update <exp> - the individual scheme's density factor: exp (the paper's (25)) or volume
+.  -pic_ppc <100>          - particles per cell
+.  -pic_da_grid_x <N>      - cells
+.  -pic_cfl <0.5>          - Courant factor alpha in (11), 0 < alpha < 1
+.  -pic_visc_linear <nu>   - linear viscosity coefficient (14)
+.  -pic_visc_quadratic <mu> - quadratic viscosity coefficient (15)
+.  -pic_gamma <g>          - ratio of specific heats
+.  -pic_output <file.h5>   - HDF5 output at the end of PICSolve()
+.  -pic_monitor_totals [viewer] - mass and energy balance after every step (PICMonitorTotals())
+.  -pic_monitor_extrema [viewer] - extrema of rho, u, p after every step (PICMonitorExtrema())
+-  -pic_view               - view the object after set-up
+
+   Notes:
+   The scene's create routine runs first (when -pic_scene names another scene), so that the
+   other options override its defaults. A registered type's own options (the scene's, the
+   EOS's) are read in the same block.
+
+   Level: beginner
+@*/
+PetscErrorCode PICSetFromOptions(PIC pic)
+{
+  char        scene[64], sub[256];
+  PetscBool   flg;
+  PetscInt    v;
+  PetscMPIInt size;
+  MPI_Comm    comm;
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  comm = PetscObjectComm((PetscObject)pic);
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  /* -pic_restart first: the checkpoint's options are the defaults of everything below */
+  PetscCall(PICRestartSetFromOptions(pic));
+  PetscObjectOptionsBegin((PetscObject)pic);
+  PetscCall(PetscOptionsFList("-pic_scene", "Scene: initial state, domain, final time, defaults", "PICSetScene", PICSceneList, pic->scene.name[0] ? pic->scene.name : "blastwave", scene, sizeof(scene), &flg));
+  if (flg || !pic->scene.name[0]) PetscCall(PICSetScene(pic, flg ? scene : "blastwave"));
+  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_scheme", "Scheme: classic p(rho_i,e_i), individual particle densities, or lagrange", "PICSetSchemeType", PICSchemeList, pic->scheme.name, PICSetSchemeType));
+  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_interp", "Interpolation of face velocities to particles", "PICSetInterpolationType", PICInterpList, pic->interp.name, PICSetInterpolationType));
+  v = pic->move;
+  PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_move_velocity", "Face velocity that moves particles: (10) time average or new level", "PICSetFromOptions", PICMoveVelocities, &v));
+  pic->move = (PICMoveVelocity)v;
+  v = pic->density;
+  PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_density_update", "Individual scheme's particle density factor: exp(-tau div u) of (25) or volume 1/(1 + tau div u)", "PICSetDensityUpdate", PICDensityUpdates, &v));
+  pic->density = (PICDensityUpdate)v;
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc", "particles per cell, at least 1", "PICSetParticlesPerCell", &pic->ppc));
+  PetscCheck(pic->ppc >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc %" PetscInt_FMT " is out of range: particles per cell must be at least 1", pic->ppc);
+  PetscCheck(pic->ppc <= PETSC_MAX_INT / 8, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc %" PetscInt_FMT " is out of range: at most %d particles per cell", pic->ppc, (int)(PETSC_MAX_INT / 8));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_da_grid_x", "number of cells, at least 2 and at least the number of ranks", "PICSetCells", &pic->cells));
+  PetscCheck(pic->cells >= 2, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_da_grid_x %" PetscInt_FMT " is out of range: need at least 2 cells", pic->cells);
+  PetscCheck(pic->cells >= size, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_da_grid_x %" PetscInt_FMT " is out of range: need at least one cell per rank (%d ranks)", pic->cells, size);
+  /* with 32-bit indices a rank's particle count must fit (with room for those that arrive) */
+  PetscCheck((PetscInt64)pic->cells * pic->ppc <= (PetscInt64)size * (PETSC_MAX_INT / 8), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_da_grid_x %" PetscInt_FMT " with -pic_ppc %" PetscInt_FMT " is %lld particles: too many for %d ranks (at most %d per rank with this build's 32-bit indices)", pic->cells, pic->ppc,
+             (long long)pic->cells * pic->ppc, size, (int)(PETSC_MAX_INT / 8));
+  PetscCall(PICGridOptions(PetscOptionsObject, pic));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_cfl", "Courant factor alpha of (11), 0 < alpha < 1", "PICSetCFL", &pic->cfl));
+  PetscCheck(pic->cfl > 0 && pic->cfl < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_cfl %g is out of range: need 0 < cfl < 1", (double)pic->cfl);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_visc_linear", "linear artificial viscosity coefficient nu of (14), >= 0", "PICSetViscosity", &pic->nu));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_visc_quadratic", "quadratic artificial viscosity coefficient mu of (15), >= 0", "PICSetViscosity", &pic->mu));
+  PetscCheck(pic->nu >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_visc_linear %g is out of range: need >= 0", (double)pic->nu);
+  PetscCheck(pic->mu >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_visc_quadratic %g is out of range: need >= 0", (double)pic->mu);
+  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_visc_type", "Artificial viscosity", "PICSetViscosityType", PICViscosityList, pic->visc.name, PICSetViscosityType));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_gamma", "ratio of specific heats of the ideal and stiffened gas, > 1", "PICSetGamma", &pic->gamma));
+  PetscCheck(pic->gamma > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_gamma %g is out of range: need gamma > 1", (double)pic->gamma);
+  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_eos", "Equation of state", "PICSetEOSType", PICEOSList, pic->eos.name, PICSetEOSType));
+  if (pic->eos.setfromoptions) PetscCall((*pic->eos.setfromoptions)(pic, PetscOptionsObject, pic->eos.ctx));
+  {
+    PetscReal dom[2] = {pic->xmin, pic->xmax};
+    PetscInt  n      = 2;
+    PetscBool set;
+    PetscCall(PetscOptionsRealArray("-pic_domain", "Domain xmin,xmax", "PICSetDomain", dom, &n, &set));
+    PetscCheck(!set || n == 2, comm, PETSC_ERR_ARG_WRONG, "-pic_domain needs two numbers xmin,xmax (got %" PetscInt_FMT ")", n);
+    PetscCheck(!set || dom[0] < dom[1], comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_domain %g,%g is empty: need xmin < xmax", (double)dom[0], (double)dom[1]);
+    pic->xmin = dom[0];
+    pic->xmax = dom[1];
+  }
+  for (PetscInt side = 0; side < 2; side++) {
+    const char *opt[2] = {"-pic_bc_left", "-pic_bc_right"}, *iopt[2] = {"-pic_inflow_left", "-pic_inflow_right"};
+    PetscReal   w[4];
+    PetscInt    n = 4;
+    PetscBool   set;
+    v = pic->bc[side];
+    PetscCall(PICOptionsChoice(PetscOptionsObject, opt[side], side ? "Boundary condition at the right end" : "Boundary condition at the left end", "PICSetBoundary", PICBCTypes, &v));
+    pic->bc[side] = (PICBCType)v;
+    PetscCall(PetscArraycpy(w, pic->inflow[side], 3));
+    /* read one more than allowed, to tell "too many" from "three" */
+    if (PetscOptionsRealArray(iopt[side], "Inflow state rho,u,p at this end (with -pic_bc_* inflow)", "PICSetInflowState", w, &n, &set)) PetscCall(PICOptionsNumberError(PetscOptionsObject, iopt[side], "three numbers", "rho,u,p with rho > 0, p >= 0"));
+    if (set) {
+      PetscCheck(n == 3, comm, PETSC_ERR_ARG_WRONG, "%s needs three numbers rho,u,p (got %s%" PetscInt_FMT ")", iopt[side], n > 3 ? "more than " : "", n > 3 ? 3 : n);
+      PetscCheck(w[0] > 0 && w[2] >= 0 && !PetscIsInfOrNanReal(w[1]), comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: need rho > 0, p >= 0 and a finite u", iopt[side], (double)w[0], (double)w[1], (double)w[2]);
+      PetscCall(PICSetInflowState(pic, side, w));
+    }
+  }
+  PetscCheck((pic->bc[0] == PIC_BC_PERIODIC) == (pic->bc[1] == PIC_BC_PERIODIC), comm, PETSC_ERR_ARG_INCOMP, "-pic_bc_left %s with -pic_bc_right %s: periodic must be set at both ends", PICBCTypes[pic->bc[0]], PICBCTypes[pic->bc[1]]);
+  for (PetscInt side = 0; side < 2; side++)
+    PetscCheck(pic->bc[side] != PIC_BC_INFLOW || pic->inflow[side][0] > 0, comm, PETSC_ERR_ARG_WRONGSTATE, "%s inflow needs a state: give %s rho,u,p with rho > 0", side ? "-pic_bc_right" : "-pic_bc_left", side ? "-pic_inflow_right" : "-pic_inflow_left");
+  if (pic->scene.setfromoptions) PetscCall((*pic->scene.setfromoptions)(pic, PetscOptionsObject, pic->scene.setfromoptionsctx));
+  PetscCall(PetscOptionsString("-pic_output", "HDF5 file written at the end of the run (none: no output)", "PICSetOutputFile", pic->output, pic->output, sizeof(pic->output), NULL));
+  {
+    PetscBool none;
+    PetscCall(PetscStrcasecmp(pic->output, "none", &none));
+    if (none) pic->output[0] = 0; /* as -pic_reference none: the word, not a file named "none" */
+  }
+  if (!pic->reference[0]) {
+    PetscCall(PetscStrncpy(pic->reference, pic->scene.exact ? "exact" : "none", sizeof(pic->reference)));
+    pic->refdefault = PETSC_TRUE;
+  }
+  {
+    PetscBool set;
+    PetscCall(PetscOptionsString("-pic_reference", "Reference for the L1 errors: exact, none or a picgas HDF5 file at the same time", "PICSetReference", pic->reference, pic->reference, sizeof(pic->reference), &set));
+    if (set) pic->refdefault = PETSC_FALSE;
+  }
+  PetscCall(PetscOptionsName("-pic_view", "View the object after set-up", "PICView", NULL));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_sort_threshold", "re-sort a rank's particles by cell when the out-of-order runs of one particle pass reach this fraction of its particles (0: never)", "PICSetFromOptions", &pic->sortthreshold));
+  PetscCheck(pic->sortthreshold >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_sort_threshold %g is out of range: need >= 0 (0: never re-sort)", (double)pic->sortthreshold);
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_balance_interval", "every this many steps, repartition the cells by particle count if the ranks are out of balance (0: never)", "PICSetLoadBalance", &pic->balinterval));
+  PetscCheck(pic->balinterval >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_balance_interval %" PetscInt_FMT " is out of range: need >= 0 steps (0: no load balancing)", pic->balinterval);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_balance_threshold", "repartition when the most particles on a rank exceed the mean by this factor", "PICSetLoadBalance", &pic->balthreshold));
+  PetscCheck(pic->balthreshold >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_balance_threshold %g is out of range: need >= 1 (the largest rank's particles over the mean)", (double)pic->balthreshold);
+  PetscCall(PICCheckpointSetFromOptions(pic, PetscOptionsObject));
+  PetscOptionsEnd();
+  pic->setfromoptionscalled = PETSC_TRUE;
+
+  /* the grid and the time stepper read their own options under the same prefix */
+  PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
+  if (!pic->ts) {
+    PetscCall(TSCreate(comm, &pic->ts));
+    PetscCall(TSSetType(pic->ts, TSPIC));
+  }
+  PetscCall(TSSetOptionsPrefix(pic->ts, sub));
+  PetscCall(TSSetApplicationContext(pic->ts, pic));
+  PetscCall(TSSetMaxTime(pic->ts, pic->tfinal));
+  PetscCall(TSSetExactFinalTime(pic->ts, TS_EXACTFINALTIME_MATCHSTEP));
+  {
+    TSAdapt adapt;
+    PetscCall(TSGetAdapt(pic->ts, &adapt));
+    PetscCall(TSAdaptSetType(adapt, TSADAPTCFL));
+    PetscCall(TSAdaptSetAlwaysAccept(adapt, PETSC_TRUE));
+    PetscCall(TSAdaptSetSafety(adapt, 1.0, 1.0));
+  }
+  PetscCall(PICCheckTSOptions(pic, sub));
+  PetscCall(TSSetFromOptions(pic->ts));
+  PetscCall(PetscObjectTypeCompare((PetscObject)pic->ts, TSPIC, &flg));
+  PetscCheck(flg, comm, PETSC_ERR_ARG_WRONG, "-pic_ts_type must be '%s': the PIC step is not an ODE right-hand side", TSPIC);
+  {
+    PetscReal tmax;
+    PetscInt  smax;
+    PetscCall(TSGetMaxTime(pic->ts, &tmax));
+    PetscCall(TSGetMaxSteps(pic->ts, &smax));
+    PetscCheck(tmax > 0 && !PetscIsInfOrNanReal(tmax), comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sts_max_time %g is out of range: need a finite final time > 0", sub, (double)tmax);
+    PetscCheck(smax >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sts_max_steps %" PetscInt_FMT " is out of range: need >= 0", sub, smax);
+    PetscCheck(pic->ts->max_reject >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sts_max_reject %" PetscInt_FMT " is out of range: need >= 0 (halvings of a failing step)", sub, pic->ts->max_reject);
+  }
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,586 @@
+/*
+   Restart: -pic_restart FILE, checked on rank 0 with raw HDF5 before anything else (see
+   checkpoint.c for the file's layout), its options restored under the current ones, then the
+   state loaded into the set-up object.
+*/
+#include "checkpoint.h"
+#include <petsc/private/tsimpl.h>
+#include <hdf5.h>
+#include <errno.h>
+#include <float.h>
+#include <sys/stat.h>
+
+/* ---------------------------------------------------------------------------------------- */
+/* checking a restart file on rank 0 (raw HDF5, error stack silenced)                        */
+
+static int H5ReadStr(hid_t f, const char *name, char *buf, size_t len)
+{
+  hid_t  a, ft, mt;
+  int    ok = -1;
+  size_t sz;
+
+  buf[0] = 0;
+  if (H5Aexists(f, name) <= 0) return -1;
+  if ((a = H5Aopen(f, name, H5P_DEFAULT)) < 0) return -1;
+  ft = H5Aget_type(a);
+  if (ft >= 0 && H5Tget_class(ft) == H5T_STRING) {
+    if (H5Tis_variable_str(ft) > 0) {
+      char *p = NULL;
+      mt      = H5Tcopy(H5T_C_S1);
+      H5Tset_size(mt, H5T_VARIABLE);
+      if (H5Aread(a, mt, &p) >= 0 && p) {
+        snprintf(buf, len, "%s", p);
+        H5free_memory(p);
+        ok = 0;
+      }
+      H5Tclose(mt);
+    } else if ((sz = H5Tget_size(ft)) > 0) {
+      /* one more byte than stored: a null-padded string of sz characters (h5py's) keeps all */
+      char *p = (char *)calloc(sz + 2, 1);
+      mt      = H5Tcopy(H5T_C_S1);
+      H5Tset_size(mt, sz + 1);
+      if (p && H5Aread(a, mt, p) >= 0) {
+        p[sz + 1] = 0;
+        snprintf(buf, len, "%s", p);
+        ok = 0;
+      }
+      free(p);
+      H5Tclose(mt);
+    }
+  }
+  if (ft >= 0) H5Tclose(ft);
+  H5Aclose(a);
+  return ok;
+}
+
+/* the length of a string attribute plus one, 0 if it is not a fixed-length string */
+static size_t H5StrLen(hid_t f, const char *name)
+{
+  hid_t  a, ft;
+  size_t sz = 0;
+  if (H5Aexists(f, name) <= 0 || (a = H5Aopen(f, name, H5P_DEFAULT)) < 0) return 0;
+  ft = H5Aget_type(a);
+  if (ft >= 0 && H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) <= 0) sz = H5Tget_size(ft) + 1;
+  if (ft >= 0) H5Tclose(ft);
+  H5Aclose(a);
+  return sz;
+}
+
+static int H5ReadNum(hid_t obj, const char *name, hid_t memtype, void *val)
+{
+  hid_t a, s;
+  int   ok = -1;
+  if (H5Aexists(obj, name) <= 0 || (a = H5Aopen(obj, name, H5P_DEFAULT)) < 0) return -1;
+  s = H5Aget_space(a);
+  if (s >= 0 && H5Sget_simple_extent_npoints(s) == 1 && H5Aread(a, memtype, val) >= 0) ok = 0;
+  if (s >= 0) H5Sclose(s);
+  H5Aclose(a);
+  return ok;
+}
+
+typedef struct {
+  PetscBool check;   /* check the values against [lo, hi] (lo < v <= hi or lo <= v <= hi) */
+  double    lo, hi;
+  PetscBool openlo;  /* v > lo rather than v >= lo */
+  double   *keep;    /* copy the values here (may be NULL) */
+} ValueCheck;
+
+/* Reads dataset name (any shape, float64), n values expected; checksum against its attribute
+   and the values against vc. Returns a message in msg on failure. */
+static void H5CheckDataset(hid_t f, const char *file, const char *name, long n, const ValueCheck *vc, char *msg, size_t len)
+{
+  hid_t    d, s, ms, ft;
+  hssize_t np;
+  char     want[64];
+  uint64_t sum = 0;
+  double  *buf;
+  int      rank;
+  hsize_t  dims[2] = {0, 0};
+  const long chunk = 1 << 18;
+
+  if (msg[0]) return;
+  if (H5Lexists(f, name, H5P_DEFAULT) <= 0 || (d = H5Dopen2(f, name, H5P_DEFAULT)) < 0) {
+    snprintf(msg, len, "-pic_restart '%s' is damaged: it has no dataset %s (a complete checkpoint has it)", file, name);
+    return;
+  }
+  ft = H5Dget_type(d);
+  s  = H5Dget_space(d);
+  np = s >= 0 ? H5Sget_simple_extent_npoints(s) : -1;
+  rank = s >= 0 ? H5Sget_simple_extent_ndims(s) : -1;
+  if (rank >= 1 && rank <= 2) H5Sget_simple_extent_dims(s, dims, NULL);
+  if (ft < 0 || H5Tget_class(ft) != H5T_FLOAT || H5Tget_size(ft) != 8 || rank < 1 || rank > 2) {
+    snprintf(msg, len, "-pic_restart '%s' is damaged: dataset %s is not a 1D or 2D array of doubles", file, name);
+  } else if (np != (hssize_t)n) {
+    snprintf(msg, len, "-pic_restart '%s' is damaged: dataset %s has %lld values, expected %ld", file, name, (long long)np, n);
+  } else if (H5ReadStr(d, "checksum", want, sizeof(want))) {
+    snprintf(msg, len, "-pic_restart '%s' is damaged: dataset %s has no checksum attribute", file, name);
+  } else if (!(buf = (double *)malloc(sizeof(double) * (size_t)(chunk + dims[1] + 1)))) {
+    snprintf(msg, len, "-pic_restart '%s': out of memory reading %s", file, name);
+  } else {
+    const hsize_t cols = rank == 2 ? dims[1] : 1;
+    const hsize_t rows = dims[0], step = (hsize_t)chunk / cols > 0 ? (hsize_t)chunk / cols : 1;
+    for (hsize_t r0 = 0; r0 < rows && !msg[0]; r0 += step) {
+      hsize_t start[2] = {r0, 0}, count[2] = {r0 + step <= rows ? step : rows - r0, cols}, m = count[0] * cols;
+      H5Sselect_hyperslab(s, H5S_SELECT_SET, start, NULL, count, NULL);
+      ms = H5Screate_simple(1, &m, NULL);
+      if (H5Dread(d, H5T_NATIVE_DOUBLE, ms, s, H5P_DEFAULT, buf) < 0) {
+        snprintf(msg, len, "-pic_restart '%s' is damaged: dataset %s cannot be read (truncated or corrupted file)", file, name);
+      } else {
+        sum = ChecksumAdd(sum, buf, (PetscInt)m, (PetscInt64)(r0 * cols));
+        for (hsize_t i = 0; i < m && vc; i++) {
+          const double x = buf[i];
+          if (vc->keep) vc->keep[r0 * cols + i] = x;
+          if (vc->check && !(x == x && (vc->openlo ? x > vc->lo : x >= vc->lo) && x <= vc->hi)) {
+            snprintf(msg, len, "-pic_restart '%s' is damaged: %s[%llu] = %g is out of range (need %s %g and <= %g)", file, name, (unsigned long long)(r0 * cols + i), x, vc->openlo ? ">" : ">=", vc->lo, vc->hi);
+            break;
+          }
+        }
+      }
+      H5Sclose(ms);
+    }
+    free(buf);
+    if (!msg[0]) {
+      char got[32];
+      snprintf(got, sizeof(got), "%016llx", (unsigned long long)sum);
+      if (strcmp(got, want)) snprintf(msg, len, "-pic_restart '%s' is corrupted: the checksum of dataset %s does not match its values (written %s, read %s)", file, name, want, got);
+    }
+  }
+  if (ft >= 0) H5Tclose(ft);
+  if (s >= 0) H5Sclose(s);
+  H5Dclose(d);
+}
+
+/* Rank 0: everything about the file that can be checked without the options; msg empty if
+   fine. The options string is returned in *opts (malloc'ed). */
+static void CheckRestartFile(const char *file, PICCheckpointHeader *h, char **opts, char *msg, size_t len)
+{
+  struct stat st;
+  hid_t       f;
+  H5E_auto2_t func;
+  void       *data;
+  char        format[64];
+
+  *opts = NULL;
+  msg[0] = 0;
+  if (stat(file, &st)) {
+    snprintf(msg, len, "cannot read -pic_restart '%s': %s (give a checkpoint written with -pic_checkpoint_file)", file, strerror(errno));
+    return;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    snprintf(msg, len, "cannot read -pic_restart '%s': not a regular file (give a checkpoint written with -pic_checkpoint_file)", file);
+    return;
+  }
+  {
+    FILE *fp = fopen(file, "rb");
+    if (!fp) {
+      snprintf(msg, len, "cannot read -pic_restart '%s': %s", file, strerror(errno));
+      return;
+    }
+    (void)fclose(fp);
+  }
+  H5Eget_auto2(H5E_DEFAULT, &func, &data);
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+  if (H5Fis_hdf5(file) <= 0) {
+    snprintf(msg, len, "-pic_restart '%s' is not an HDF5 file: give a checkpoint written with -pic_checkpoint_file", file);
+    goto done;
+  }
+  if ((f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT)) < 0) {
+    snprintf(msg, len, "-pic_restart '%s' is damaged: HDF5 cannot open it (truncated or corrupted file); restart from an earlier checkpoint", file);
+    goto done;
+  }
+  if (H5ReadStr(f, "format", format, sizeof(format)) || strcmp(format, PIC_CHECKPOINT_FORMAT)) {
+    if (H5Aexists(f, "scene") > 0 && H5Lexists(f, "/grid", H5P_DEFAULT) > 0)
+      snprintf(msg, len, "-pic_restart '%s' is a picgas output, not a checkpoint: restart from a file written with -pic_checkpoint_file (-pic_checkpoint_interval N or -pic_checkpoint_time T)", file);
+    else snprintf(msg, len, "-pic_restart '%s' is not a picgas checkpoint (no format attribute '%s'): give a file written with -pic_checkpoint_file", file, PIC_CHECKPOINT_FORMAT);
+    goto close;
+  }
+  {
+    RealAttr ra[64];
+    IntAttr  ia[16];
+    LongAttr la[8];
+    StrAttr  sa[8];
+    PetscInt nra = RealAttrs(h, ra), nia = IntAttrs(h, ia), nla = LongAttrs(h, la), nsa = StrAttrs(h, sa);
+    if (H5ReadNum(f, "format_version", H5T_NATIVE_INT, &h->version) || h->version != PIC_CHECKPOINT_VERSION) {
+      snprintf(msg, len, "-pic_restart '%s' has checkpoint format version %d: this picgas reads version %d only", file, (int)h->version, PIC_CHECKPOINT_VERSION);
+      goto close;
+    }
+    for (PetscInt i = 0; i < nsa && !msg[0]; i++)
+      if (H5ReadStr(f, sa[i].name, sa[i].v, sa[i].len)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not a string", file, sa[i].name);
+    for (PetscInt i = 0; i < nia && !msg[0]; i++)
+      if (H5ReadNum(f, ia[i].name, H5T_NATIVE_INT, ia[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not an integer", file, ia[i].name);
+    for (PetscInt i = 0; i < nla && !msg[0]; i++)
+      if (H5ReadNum(f, la[i].name, H5T_NATIVE_LONG, la[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not an integer", file, la[i].name);
+    for (PetscInt i = 0; i < nra && !msg[0]; i++)
+      if (H5ReadNum(f, ra[i].name, H5T_NATIVE_DOUBLE, ra[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not a number", file, ra[i].name);
+    if (msg[0]) goto close;
+  }
+  {
+    if (h->scheme[0] == 0 || h->cells < 2 || h->ranks < 1 || h->ranks > h->cells || h->ppc < 1 || h->particles < 0 || h->step < 0 || !(h->time >= 0) || !(h->dt > 0) || !(h->xmin < h->xmax) || !(h->gamma > 1)) {
+      snprintf(msg, len, "-pic_restart '%s' is damaged: its settings are out of range (scheme '%s', %d cells, %d ranks, ppc %d, step %d, t %g, dt %g)", file, h->scheme, (int)h->cells, (int)h->ranks, (int)h->ppc, (int)h->step, h->time, h->dt);
+      goto close;
+    }
+    {
+      ValueCheck fc = {PETSC_TRUE, h->xmin, h->xmax, PETSC_FALSE, NULL};
+      H5CheckDataset(f, file, "/checkpoint/faces", h->cells + 1, &fc, msg, len);
+    }
+    if (!msg[0] && !(h->gridtype >= PIC_GRID_UNIFORM && h->gridtype <= PIC_GRID_ADAPTIVE)) snprintf(msg, len, "-pic_restart '%s' is damaged: its grid type %d is not one of 0 (uniform), 1 (stretched), 2 (adaptive)", file, (int)h->gridtype);
+    if (!h->particles_scheme) {
+      const long nz = (long)h->cells * PICLagrangeZoneDof();
+      H5CheckDataset(f, file, "/checkpoint/zones", nz, NULL, msg, len);
+    } else {
+      double    *counts = (double *)malloc(sizeof(double) * (size_t)h->ranks), *starts = (double *)malloc(sizeof(double) * (size_t)h->ranks);
+      ValueCheck cnt = {PETSC_TRUE, 0, (double)h->particles, PETSC_FALSE, counts}, cst = {PETSC_TRUE, 0, (double)(h->cells - 1), PETSC_FALSE, starts};
+      ValueCheck pos = {PETSC_TRUE, h->xmin, h->xmax, PETSC_FALSE, NULL}, pos1 = {PETSC_TRUE, 0, DBL_MAX, PETSC_TRUE, NULL}, pos0 = {PETSC_TRUE, 0, DBL_MAX, PETSC_FALSE, NULL}, any = {PETSC_TRUE, -DBL_MAX, DBL_MAX, PETSC_FALSE, NULL};
+      H5CheckDataset(f, file, "/checkpoint/particle_counts", h->ranks, &cnt, msg, len);
+      H5CheckDataset(f, file, "/checkpoint/cell_starts", h->ranks, &cst, msg, len);
+      if (!msg[0]) {
+        double total = 0;
+        for (PetscInt r = 0; r < h->ranks; r++) {
+          total += counts[r];
+          if (counts[r] != (double)(long)counts[r] || starts[r] != (double)(long)starts[r] || (r > 0 && !(starts[r] > starts[r - 1])) || (r == 0 && starts[0] != 0)) {
+            snprintf(msg, len, "-pic_restart '%s' is damaged: the particle counts or cell ranges per rank are not valid", file);
+            break;
+          }
+        }
+        if (!msg[0] && total != (double)h->particles) snprintf(msg, len, "-pic_restart '%s' is damaged: the particle counts per rank add up to %.0f, its particles attribute says %ld", file, total, h->particles);
+      }
+      free(counts);
+      free(starts);
+      H5CheckDataset(f, file, "/checkpoint/acc", (long)h->cells * PIC_NA, &any, msg, len);
+      H5CheckDataset(f, file, "/checkpoint/emin", h->cells, NULL, msg, len);
+      H5CheckDataset(f, file, "/particles/x", h->particles, &pos, msg, len);
+      H5CheckDataset(f, file, "/particles/m", h->particles, &pos1, msg, len);
+      H5CheckDataset(f, file, "/particles/u", h->particles, &any, msg, len);
+      H5CheckDataset(f, file, "/particles/e", h->particles, &pos0, msg, len);
+      if (h->individual) H5CheckDataset(f, file, "/particles/rho", h->particles, &pos1, msg, len);
+    }
+    if (msg[0]) goto close;
+  }
+  {
+    const size_t n = H5StrLen(f, "options");
+    char         want[64], got[32];
+    if (!n || !(*opts = (char *)calloc(n + 1, 1)) || H5ReadStr(f, "options", *opts, n + 1) || H5ReadStr(f, "options_checksum", want, sizeof(want))) {
+      snprintf(msg, len, "-pic_restart '%s' is damaged: the options attribute or its checksum is missing", file);
+    } else {
+      snprintf(got, sizeof(got), "%016llx", (unsigned long long)ChecksumString(*opts));
+      if (strcmp(got, want)) snprintf(msg, len, "-pic_restart '%s' is corrupted: the checksum of its options does not match", file);
+    }
+  }
+close:
+  H5Fclose(f);
+done:
+  H5Eset_auto2(H5E_DEFAULT, func, data);
+}
+
+/* skipped when a checkpoint's options are restored: the restart itself, test hooks, and
+   options that act on the program rather than the run */
+static PetscBool SkipRestoredOption(const char *name)
+{
+  const char *n = name[0] == '-' ? name + 1 : name;
+  size_t      l = strlen(n);
+  if (strstr(n, "pic_test_") || (l >= 11 && !strcmp(n + l - 11, "pic_restart"))) return PETSC_TRUE;
+  if (!strncmp(n, "options_file", 12) || !strcmp(n, "help") || !strcmp(n, "h") || !strcmp(n, "version")) return PETSC_TRUE;
+  return PETSC_FALSE;
+}
+
+/*
+   PICRestartSetFromOptions - reads -pic_restart; if given, checks the file (collectively, one
+   message on failure) and puts the checkpoint's options into the options database where the
+   current options do not set them. Called first thing by PICSetFromOptions().
+*/
+PetscErrorCode PICRestartSetFromOptions(PIC pic)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt rank;
+  PetscBool   set;
+  char        msg[PETSC_MAX_PATH_LEN + 1024] = "", *opts = NULL;
+  int         len = 0;
+  const char *pre;
+
+  PetscFunctionBegin;
+  pic->restartstep = -1;
+  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
+  PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, pre, "-pic_restart", pic->restart, sizeof(pic->restart), &set));
+  if (!set) pic->restart[0] = 0;
+  if (!pic->restart[0]) PetscFunctionReturn(0);
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCall(PetscLogEventBegin(PIC_Restart, pic, 0, 0, 0));
+  if (!rank) {
+    PICCheckpointHeader h;
+    PetscCall(PetscMemzero(&h, sizeof(h)));
+    CheckRestartFile(pic->restart, &h, &opts, msg, sizeof(msg));
+    if (!msg[0]) len = (int)strlen(opts) + 1;
+  }
+  PetscCallMPI(MPI_Bcast(msg, sizeof(msg), MPI_CHAR, 0, comm));
+  if (msg[0]) {
+    free(opts);
+    SETERRQ(comm, PETSC_ERR_FILE_UNEXPECTED, "%s", msg);
+  }
+  PetscCallMPI(MPI_Bcast(&len, 1, MPI_INT, 0, comm));
+  if (rank) opts = (char *)calloc((size_t)len, 1);
+  PetscCheck(opts, PETSC_COMM_SELF, PETSC_ERR_MEM, "out of memory reading the options of -pic_restart '%s'", pic->restart);
+  PetscCallMPI(MPI_Bcast(opts, len, MPI_CHAR, 0, comm));
+  {
+    /* the checkpoint's options go in below the current ones: a name already set now wins */
+    PetscOptions saved;
+    PetscInt     n;
+    char       **names, **values;
+    PetscCall(PetscOptionsCreate(&saved));
+    PetscCall(PetscOptionsInsertString(saved, opts));
+    PetscCall(PetscOptionsLeftGet(saved, &n, &names, &values));
+    for (PetscInt i = 0; i < n; i++) {
+      char      name[256];
+      PetscBool has;
+      PetscCall(PetscSNPrintf(name, sizeof(name), "%s%s", names[i][0] == '-' ? "" : "-", names[i]));
+      if (SkipRestoredOption(name)) continue;
+      PetscCall(PetscOptionsHasName(((PetscObject)pic)->options, NULL, name, &has));
+      if (!has) PetscCall(PetscOptionsSetValue(((PetscObject)pic)->options, name, values[i]));
+    }
+    PetscCall(PetscOptionsLeftRestore(saved, &n, &names, &values));
+    PetscCall(PetscOptionsDestroy(&saved));
+  }
+  free(opts);
+  PetscCall(PetscLogEventEnd(PIC_Restart, pic, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* restart                                                                                   */
+
+static PetscErrorCode CheckSame(PIC pic, const char opt[], const char ck[], const char now[])
+{
+  PetscBool same;
+
+  PetscFunctionBegin;
+  PetscCall(PetscStrcmp(ck, now, &same));
+  PetscCheck(same, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with %s %s, this run has %s %s: a restart continues the same run; drop %s or give the checkpoint's value", pic->restart, opt, ck, opt, now, opt);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode CheckSameReal(PIC pic, const char opt[], PetscReal ck, PetscReal now)
+{
+  char a[64], b[64];
+  int  digits = 16;
+
+  PetscFunctionBegin;
+  if (ck == now) PetscFunctionReturn(0);
+  /* as short as tells them apart */
+  do {
+    snprintf(a, sizeof(a), "%.*g", digits, (double)ck);
+    snprintf(b, sizeof(b), "%.*g", digits, (double)now);
+  } while (!strcmp(a, b) && ++digits <= 17);
+  SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with %s %s, this run has %s %s: a restart continues the same run; drop %s or give the checkpoint's value", pic->restart, opt, a, opt, b, opt);
+}
+
+/* The particles of the checkpoint into a new swarm: each rank its own slice when the
+   decomposition is the checkpoint's, else even slices sent to the owners of their cells */
+static PetscErrorCode LoadParticles(PIC pic, PetscViewer viewer, const PICCheckpointHeader *h)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt rank, size;
+  PetscInt    n, N, *rk, same = 0, gsame;
+  const char *fields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"}, *names[5] = {"x", "m", "u", "e", "rho"};
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  n = PETSC_DECIDE;
+  if (h->ranks == size) {
+    /* the same decomposition: every rank's first cell as in the checkpoint */
+    Vec              c, s;
+    const PetscReal *a, *b;
+    PetscCall(VecCreateMPI(comm, 1, PETSC_DETERMINE, &c));
+    PetscCall(VecDuplicate(c, &s));
+    PetscCall(LoadVec(viewer, c, "/checkpoint", "particle_counts"));
+    PetscCall(LoadVec(viewer, s, "/checkpoint", "cell_starts"));
+    PetscCall(VecGetArrayRead(c, &a));
+    PetscCall(VecGetArrayRead(s, &b));
+    {
+      /* a load-balanced run wrote another partition than the default one: take it over, so
+         that the run continues bit for bit */
+      PetscInt  mine = (PetscInt)b[0], *starts, *lx;
+      PetscBool differ = PETSC_FALSE;
+      PetscCall(PetscMalloc2(size, &starts, size, &lx));
+      PetscCallMPI(MPI_Allgather(&mine, 1, MPIU_INT, starts, 1, MPIU_INT, comm));
+      for (PetscMPIInt r = 0; r < size; r++) {
+        lx[r] = (r + 1 < size ? starts[r + 1] : pic->cells) - starts[r];
+        if (starts[r] != pic->ranges[r]) differ = PETSC_TRUE;
+      }
+      if (differ) {
+        PetscCall(PetscInfo(pic, "restart: the checkpoint's partition of the cells differs from the default one; repartitioning to it\n"));
+        PetscCall(PICRepartition(pic, lx));
+      }
+      PetscCall(PetscFree2(starts, lx));
+    }
+    same = (PetscInt)b[0] == pic->xs;
+    if (same) n = (PetscInt)a[0];
+    PetscCall(VecRestoreArrayRead(c, &a));
+    PetscCall(VecRestoreArrayRead(s, &b));
+    PetscCall(VecDestroy(&c));
+    PetscCall(VecDestroy(&s));
+  }
+  PetscCall(MPIU_Allreduce(&same, &gsame, 1, MPIU_INT, MPI_MIN, comm));
+  if (!gsame) n = PETSC_DECIDE;
+  N = (PetscInt)h->particles;
+  PetscCall(PetscSplitOwnership(comm, &n, &N));
+  PetscCall(PICParticlesCreateSwarm(pic));
+  PetscCall(DMSwarmSetLocalSizes(pic->sw, n, PetscMax(16, n / 10)));
+  for (PetscInt q = 0; q < (pic->scheme.ops.individual ? 5 : 4); q++) {
+    Vec              f;
+    const PetscReal *a;
+    PetscReal       *b;
+    PetscCall(VecCreateMPI(comm, n, N, &f));
+    PetscCall(LoadVec(viewer, f, "/particles", names[q]));
+    PetscCall(VecGetArrayRead(f, &a));
+    PetscCall(DMSwarmGetField(pic->sw, fields[q], NULL, NULL, (void **)&b));
+    PetscCall(PetscArraycpy(b, a, n));
+    PetscCall(DMSwarmRestoreField(pic->sw, fields[q], NULL, NULL, (void **)&b));
+    PetscCall(VecRestoreArrayRead(f, &a));
+    PetscCall(VecDestroy(&f));
+  }
+  {
+    PetscReal *x;
+    PetscInt   wrong = 0, gwrong;
+    PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+    PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
+    for (PetscInt k = 0; k < n; k++) {
+      const PetscInt c = PICCellOfGrid(pic, x[k]);
+      PetscMPIInt    r = 0;
+      while (r < size - 1 && c >= pic->ranges[r + 1]) r++;
+      rk[k] = r;
+      if (gsame && r != rank) wrong++;
+    }
+    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
+    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+    PetscCall(MPIU_Allreduce(&wrong, &gwrong, 1, MPIU_INT, MPI_SUM, comm));
+    PetscCheck(!gwrong, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' is damaged: %" PetscInt_FMT " particles lie outside the cells of the rank that wrote them", pic->restart, gwrong);
+  }
+  if (!gsame) {
+    /* not DMSwarmMigrate(): it removes every sent particle on its own, and DMSwarm zeroes its
+       spare buffer on each removal */
+    PetscCall(PICParticlesMoveToOwners(pic));
+    PetscCall(PICParticlesSort(pic)); /* by cell and position, the order the particle pass expects */
+  }
+  PetscFunctionReturn(0);
+}
+
+/*
+   PICRestartLoad - in PICSetUp(), once the grid exists: the checkpoint's state instead of the
+   scene's initial state. Collective.
+*/
+PetscErrorCode PICRestartLoad(PIC pic)
+{
+  MPI_Comm            comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt         size;
+  PetscViewer         v;
+  PICCheckpointHeader h;
+  RealAttr            ra[64];
+  IntAttr             ia[16];
+  LongAttr            la[8];
+  StrAttr             sa[8];
+  PetscInt            nra, nia, nla, nsa;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(PIC_Restart, pic, 0, 0, 0));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCall(PetscMemzero(&h, sizeof(h)));
+  PetscCall(PetscViewerHDF5Open(comm, pic->restart, FILE_MODE_READ, &v));
+  nsa = StrAttrs(&h, sa);
+  for (PetscInt i = 0; i < nsa; i++) {
+    char *s = NULL;
+    PetscCall(PetscViewerHDF5ReadAttribute(v, "/", sa[i].name, PETSC_STRING, NULL, &s));
+    PetscCall(PetscStrncpy(sa[i].v, s, sa[i].len));
+    PetscCall(PetscFree(s));
+  }
+  nia = IntAttrs(&h, ia);
+  for (PetscInt i = 0; i < nia; i++) PetscCall(PetscViewerHDF5ReadAttribute(v, "/", ia[i].name, PETSC_INT, NULL, ia[i].v));
+  nla = LongAttrs(&h, la);
+  for (PetscInt i = 0; i < nla; i++) PetscCall(PetscViewerHDF5ReadAttribute(v, "/", la[i].name, PETSC_LONG, NULL, la[i].v));
+  nra = RealAttrs(&h, ra);
+  for (PetscInt i = 0; i < nra; i++) PetscCall(PetscViewerHDF5ReadAttribute(v, "/", ra[i].name, PETSC_REAL, NULL, ra[i].v));
+
+  /* what defines the state must be the checkpoint's */
+  PetscCall(CheckSame(pic, "-pic_scene", h.scene, pic->scene.name));
+  PetscCall(CheckSame(pic, "-pic_scheme", h.scheme, pic->scheme.name));
+  PetscCall(CheckSame(pic, "-pic_bc_left", h.bcl, PICBCTypes[pic->bc[0]]));
+  PetscCall(CheckSame(pic, "-pic_bc_right", h.bcr, PICBCTypes[pic->bc[1]]));
+  PetscCall(CheckSame(pic, "-pic_eos", h.eos, pic->eos.name));
+  PetscCall(CheckSameReal(pic, "the equation of state's p_inf", h.pinf, pic->eos.pinf));
+  PetscCheck(h.cells == pic->cells, comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -pic_da_grid_x %" PetscInt_FMT ", this run has -pic_da_grid_x %" PetscInt_FMT ": a restart continues the same run; drop -pic_da_grid_x or give the checkpoint's value", pic->restart, h.cells, pic->cells);
+  PetscCheck(h.ppc == pic->ppc, comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -pic_ppc %" PetscInt_FMT ", this run has -pic_ppc %" PetscInt_FMT ": a restart continues the same run; drop -pic_ppc or give the checkpoint's value", pic->restart, h.ppc, pic->ppc);
+  PetscCall(CheckSameReal(pic, "-pic_gamma", h.gamma, pic->gamma));
+  PetscCall(CheckSameReal(pic, "-pic_domain (xmin)", h.xmin, pic->xmin));
+  PetscCall(CheckSameReal(pic, "-pic_domain (xmax)", h.xmax, pic->xmax));
+  for (PetscInt s = 0; s < 2; s++)
+    for (PetscInt q = 0; q < 3; q++)
+      if (pic->bc[s] == PIC_BC_INFLOW) PetscCall(CheckSameReal(pic, s ? "-pic_inflow_right" : "-pic_inflow_left", h.inflow[s][q], pic->inflow[s][q]));
+  PetscCall(CheckSame(pic, "-pic_grid", PICGridTypes[h.gridtype], PICGridTypes[pic->gridtype]));
+  {
+    /* the faces of the checkpoint (an adaptive grid's of that step, a stretched grid's table) */
+    Vec F;
+    PetscCall(VecCreateMPI(comm, PETSC_DECIDE, pic->cells + 1, &F));
+    PetscCall(LoadVec(v, F, "/checkpoint", "faces"));
+    PetscCall(PICGridSetFacesFromVec(pic, F));
+    PetscCall(VecDestroy(&F));
+  }
+  pic->nregrid = h.regrids;
+  pic->nsplit  = h.splits;
+  pic->nmerge  = h.merges;
+  if (h.cfl != pic->cfl || h.nu != pic->nu || h.mu != pic->mu || strcmp(h.interp, pic->interp.name) || strcmp(h.move, PICMoveVelocities[pic->move]))
+    PetscCall(PetscInfo(pic, "restart with other numerical settings than the checkpoint's (cfl, viscosity, interpolation or move velocity): the run continues, but not as the uninterrupted run would\n"));
+
+  if (!pic->scheme.ops.particles) {
+    Vec G;
+    PetscCall((*pic->scheme.ops.setup)(pic)); /* the zones from the scene, then overwritten */
+    PetscCall(PICLagrangeGetZones(pic, &G, NULL, NULL));
+    PetscCall(LoadVec(v, G, "/checkpoint", "zones"));
+    PetscCall(PICLagrangeZonesLoaded(pic, h.lagxl, h.lagvl));
+    PetscCall(PICLagrangeToGrid(pic));
+  } else {
+    PetscCall(LoadParticles(pic, v, &h));
+    PetscCall(LoadVec(v, pic->acc, "/checkpoint", "acc"));
+    PetscCall(LoadVec(v, pic->emin, "/checkpoint", "emin"));
+    PetscCall(PICStateFromAccumulators(pic));
+  }
+  PetscCall(PetscViewerDestroy(&v));
+
+  {
+    PetscMPIInt rank;
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    for (PetscInt s = 0; s < 2; s++) {
+      const PetscBool owner = (PetscBool)(s ? pic->xs + pic->xm == pic->cells : pic->xs == 0);
+      pic->inmass[s]    = owner ? h.inm[s][0] : 0;
+      pic->inmassc[s]   = owner ? h.inm[s][1] : 0;
+      pic->inenergy[s]  = owner ? h.ine[s][0] : 0;
+      pic->inenergyc[s] = owner ? h.ine[s][1] : 0;
+      if (owner) pic->inshift[s] = h.inshift[s];
+    }
+    /* run totals on rank 0: only their sums are reported */
+    pic->particlesteps = rank ? 0 : (PetscInt64)h.psteps;
+    pic->nfloor        = rank ? 0 : (PetscInt)h.floors;
+  }
+  pic->mass0       = h.mass0;
+  pic->energy0     = h.energy0;
+  pic->nretry      = h.retries;
+  pic->wall        = h.wall; /* PICSolve() adds this run's */
+  pic->restartstep = h.step;
+  pic->rst.time    = h.time;
+  pic->rst.dt      = h.dt;
+  pic->rst.step    = h.step;
+  pic->rst.reject  = h.reject;
+  PetscCall(PetscInfo(pic, "restarted from %s: step %" PetscInt_FMT ", t = %g, written on %" PetscInt_FMT " ranks, now %d\n", pic->restart, h.step, (double)h.time, h.ranks, size));
+  PetscCall(PetscLogEventEnd(PIC_Restart, pic, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* PICRestartSetTS - the TS state of the checkpoint (after PICSetUp() set the first step) */
+PetscErrorCode PICRestartSetTS(PIC pic)
+{
+  PetscFunctionBegin;
+  if (!pic->restart[0]) PetscFunctionReturn(0);
+  PetscCall(TSSetTime(pic->ts, pic->rst.time));
+  PetscCall(TSSetStepNumber(pic->ts, pic->rst.step));
+  PetscCall(TSSetTimeStep(pic->ts, pic->rst.dt));
+  pic->ts->reject = pic->rst.reject;
+  PetscFunctionReturn(0);
+}
