@@ -274,6 +274,12 @@ struct _p_PIC {
     PetscReal time, dt;
     PetscInt  step, reject;
   } rst; /* the TS state of the checkpoint restarted from */
+  /* -- files (io.c, checkpoint.c, fileio.c): members of the safe-write code -- */
+  /* -- end files -- */
+  /* -- run bounds and signals (tspic.c, signals.c, PICSolve): members -- */
+  /* -- end run bounds and signals -- */
+  /* -- option checks (options.c, restart.c): members -- */
+  /* -- end option checks -- */
 };
 
 /* What made a step fail in a cell (pic->badwhat); PICBadNames[] says it in words */
@@ -285,6 +291,17 @@ enum {
   PIC_BAD_N
 };
 PETSC_INTERN const char *const PICBadNames[];
+
+/* -- files (io.c, checkpoint.c, fileio.c): prototypes -- */
+/* -- end files -- */
+/* -- run bounds and signals (tspic.c, signals.c): prototypes -- */
+/* A test hook in the middle of each output and checkpoint write (what: "output" or
+   "checkpoint"), after the datasets and before the file is closed: with the hidden
+   -pic_test_raise_in_write output|checkpoint it raises SIGTERM there (signals.c). */
+PETSC_INTERN PetscErrorCode PICTestWriteHook(PIC, const char[]);
+/* -- end run bounds and signals -- */
+/* -- option checks (options.c, restart.c): prototypes -- */
+/* -- end option checks -- */
 
 PETSC_INTERN PetscLogEvent PIC_Checkpoint, PIC_Restart;
 PETSC_INTERN PetscLogEvent PIC_Regrid, PIC_Resample;

@@ -140,3 +140,10 @@ PetscErrorCode PICTestFaultStep(PIC pic, PetscInt reject, PetscBool *ok, PetscIn
   }
   PetscFunctionReturn(0);
 }
+
+/* PICTestWriteHook - see picimpl.h (a no-op unless the hidden -pic_test_raise_in_write is given) */
+PetscErrorCode PICTestWriteHook(PIC pic, const char what[])
+{
+  PetscFunctionBegin;
+  PetscFunctionReturn(0);
+}
