@@ -394,61 +394,6 @@ PetscErrorCode PICCheckpointWrite(PIC pic, const char file[])
 /* ---------------------------------------------------------------------------------------- */
 /* options                                                                                   */
 
-static PetscErrorCode NumberError(PetscOptionItems *PetscOptionsObject, const char opt[], const char what[], const char text[])
-{
-  char      raw[256] = "";
-  PetscBool set;
-
-  PetscFunctionBegin;
-  PetscCall(PetscOptionsGetString(PetscOptionsObject->options, PetscOptionsObject->prefix, opt, raw, sizeof(raw), &set));
-  SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s '%s' is not %s: %s", opt, raw, what, text);
-}
-
-/*
-   PICCheckpointSetFromOptions - the options of checkpoints, restarts and signals, read inside
-   PICSetFromOptions()'s options block (so -help lists them with the others); the hidden test
-   options are read without help text.
-*/
-PetscErrorCode PICCheckpointSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
-{
-  MPI_Comm  comm = PetscObjectComm((PetscObject)pic);
-  PetscBool set, set1, set2, set3;
-  char      kind[32] = "";
-
-  PetscFunctionBegin;
-  if (!pic->ckfile[0]) PetscCall(PetscStrncpy(pic->ckfile, PIC_CHECKPOINT_DEFAULT, sizeof(pic->ckfile)));
-  pic->catchsignals = PETSC_TRUE;
-  PetscCall(PetscOptionsString("-pic_restart", "Continue the run of this checkpoint file (its options are the defaults)", "PICSetUp", pic->restart, pic->restart, sizeof(pic->restart), NULL));
-  PetscCall(PetscOptionsString("-pic_checkpoint_file", "Checkpoint file (HDF5), written as FILE.tmp and renamed when complete", "PICCheckpointWrite", pic->ckfile, pic->ckfile, sizeof(pic->ckfile), &set1));
-  PetscCheck(pic->ckfile[0], comm, PETSC_ERR_ARG_WRONG, "-pic_checkpoint_file needs a file name");
-  if (PetscOptionsInt("-pic_checkpoint_interval", "Write a checkpoint every N steps, N >= 1", "PICCheckpointWrite", pic->ckinterval, &pic->ckinterval, &set2)) PetscCall(NumberError(PetscOptionsObject, "-pic_checkpoint_interval", "an integer", "steps between checkpoints, >= 1"));
-  PetscCheck(!set2 || pic->ckinterval >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_checkpoint_interval %" PetscInt_FMT " is out of range: need at least 1 (steps between checkpoints)", pic->ckinterval);
-  if (PetscOptionsReal("-pic_checkpoint_time", "Write a checkpoint each time the simulated time passes a multiple of T, T > 0", "PICCheckpointWrite", pic->cktime, &pic->cktime, &set3)) PetscCall(NumberError(PetscOptionsObject, "-pic_checkpoint_time", "a number", "simulated time between checkpoints, > 0"));
-  PetscCheck(!set3 || (pic->cktime > 0 && !PetscIsInfOrNanReal(pic->cktime)), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_checkpoint_time %g is out of range: need a finite time > 0 (simulated time between checkpoints)", (double)pic->cktime);
-  pic->ckrequested = (PetscBool)(set1 || set2 || set3);
-  PetscCall(PetscOptionsBool("-pic_catch_signals", "On SIGINT or SIGTERM finish the step, write a checkpoint and stop (non-zero exit)", "PICSolve", pic->catchsignals, &pic->catchsignals, NULL));
-  {
-    const char *pre;
-    PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
-    pic->testfault.step = pic->testfault.rank = -1;
-    pic->testfault.retries = 1000000;
-    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_step", &pic->testfault.step, NULL));
-    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_rank", &pic->testfault.rank, NULL));
-    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_retries", &pic->testfault.retries, NULL));
-    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_kill_in_checkpoint", &pic->testfault.killck, NULL));
-    PetscCall(PetscOptionsGetReal(PetscOptionsObject->options, pre, "-pic_test_sleep", &pic->testfault.sleep, NULL));
-    PetscCall(PetscOptionsGetString(PetscOptionsObject->options, pre, "-pic_test_fault_kind", kind, sizeof(kind), &set));
-    pic->testfault.kind = 0;
-    if (set) {
-      const char *kinds[] = {"nan", "error", "segv", "exit"};
-      for (PetscInt k = 0; k < 4; k++)
-        if (!strcmp(kind, kinds[k])) pic->testfault.kind = k + 1;
-      PetscCheck(pic->testfault.kind, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown value '%s' for -pic_test_fault_kind: choose one of nan, error, segv, exit", kind);
-    }
-  }
-  PetscFunctionReturn(0);
-}
-
 /* At set-up: the checkpoint file can be written (rank 0 creates and removes FILE.tmp) and is
    not the output file. Collective. */
 PetscErrorCode PICCheckpointCheckWritable(PIC pic)

@@ -358,6 +358,7 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_balance_threshold", "repartition when the most particles on a rank exceed the mean by this factor", "PICSetLoadBalance", &pic->balthreshold));
   PetscCheck(pic->balthreshold >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_balance_threshold %g is out of range: need >= 1 (the largest rank's particles over the mean)", (double)pic->balthreshold);
   PetscCall(PICCheckpointSetFromOptions(pic, PetscOptionsObject));
+  PetscCall(PICBoundsSetFromOptions(pic, PetscOptionsObject));
   PetscOptionsEnd();
   pic->setfromoptionscalled = PETSC_TRUE;
 

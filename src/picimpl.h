@@ -299,6 +299,7 @@ PETSC_INTERN const char *const PICBadNames[];
    "checkpoint"), after the datasets and before the file is closed: with the hidden
    -pic_test_raise_in_write output|checkpoint it raises SIGTERM there (signals.c). */
 PETSC_INTERN PetscErrorCode PICTestWriteHook(PIC, const char[]);
+PETSC_INTERN PetscErrorCode PICBoundsSetFromOptions(PIC, PetscOptionItems *);
 /* -- end run bounds and signals -- */
 /* -- option checks (options.c, restart.c): prototypes -- */
 /* -- end option checks -- */

@@ -147,3 +147,10 @@ PetscErrorCode PICTestWriteHook(PIC pic, const char what[])
   PetscFunctionBegin;
   PetscFunctionReturn(0);
 }
+
+/* PICBoundsSetFromOptions - the run bounds' options, read inside PICSetFromOptions()'s block (stub) */
+PetscErrorCode PICBoundsSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
+{
+  PetscFunctionBegin;
+  PetscFunctionReturn(0);
+}
