@@ -4,6 +4,8 @@
 #include <petsc/private/tsimpl.h>
 #include <errno.h>
 #include <math.h>
+#include <ctype.h>
+#include <limits.h>
 
 /* prefix of the sub-objects: the object's prefix followed by "pic_" */
 PetscErrorCode PICGetSubPrefix(PIC pic, char sub[], size_t len)
@@ -36,7 +38,7 @@ static PetscErrorCode PICOptionsChoice(PetscOptionItems *PetscOptionsObject, con
     PetscCall(PetscStrlen(help, &len));
     PetscCall(PetscSNPrintf(help + len, sizeof(help) - len, ")"));
   }
-  PetscCall(PetscOptionsString(opt, help, man, list[*value], buf, sizeof(buf), &set));
+  PetscCall(PICOptionsString(PetscOptionsObject, opt, help, man, list[*value], buf, sizeof(buf), &set, help));
   if (!set) PetscFunctionReturn(0);
   for (PetscInt i = 0; i < n; i++) {
     PetscCall(PetscStrcasecmp(buf, list[i], &match));
@@ -56,57 +58,191 @@ static PetscErrorCode PICOptionsChoice(PetscOptionItems *PetscOptionsObject, con
   }
 }
 
-/* PetscOptionsInt/Real with an error that names the option when the value is not a number */
-static PetscErrorCode PICOptionsNumberError(PetscOptionItems *PetscOptionsObject, const char opt[], const char what[], const char text[])
+/*
+   The readers of picgas's options. Every value goes through one of them, so that each kind of
+   bad value gets one message that names the option:
+     - an option given without a value (the last argument, "-pic_ppc ''", "-pic_cfl -pic_ppc 5")
+       is an error, never ignored;
+     - integers are read as 64-bit and range-checked before PETSc's 32-bit parsing sees them
+       (which wraps 4294967299 to 3);
+     - a list of numbers must have exactly its count ("-pic_domain 0,1,2" is an error);
+     - a string may not be cut: a value longer than its buffer is an error.
+*/
+
+/* The value of option opt as given, NULL when the option is not set; an error when it is set
+   without a value. what says what the value should be. */
+PetscErrorCode PICOptionsGetValue(PetscOptionItems *PetscOptionsObject, const char opt[], const char what[], const char **value)
 {
-  char      raw[256] = "";
   PetscBool set;
+  char      name[256];
 
   PetscFunctionBegin;
-  PetscCall(PetscOptionsGetString(PetscOptionsObject->options, PetscOptionsObject->prefix, opt, raw, sizeof(raw), &set));
-  SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s '%s' is not %s: %s", opt, raw, what, text);
-}
-
-static PetscErrorCode PICOptionsInt(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], PetscInt *value)
-{
-  PetscFunctionBegin;
-  if (PetscOptionsInt(opt, text, man, *value, value, NULL)) PetscCall(PICOptionsNumberError(PetscOptionsObject, opt, "an integer", text));
+  *value = NULL;
+  PetscCall(PetscOptionsFindPair(PetscOptionsObject->options, PetscOptionsObject->prefix, opt, value, &set));
+  if (!set) {
+    *value = NULL;
+    PetscFunctionReturn(0);
+  }
+  PetscCall(PICOptionName(PetscOptionsObject->prefix, opt, name, sizeof(name)));
+  PetscCheck(*value && (*value)[0], PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s needs a value: %s", name, what);
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode PICOptionsReal(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], PetscReal *value)
+/* The option's name as the user writes it: -<prefix><opt without its dash> */
+PetscErrorCode PICOptionName(const char pre[], const char opt[], char name[], size_t len)
 {
   PetscFunctionBegin;
-  if (PetscOptionsReal(opt, text, man, *value, value, NULL)) PetscCall(PICOptionsNumberError(PetscOptionsObject, opt, "a number", text));
+  PetscCall(PetscSNPrintf(name, len, "-%s%s", pre ? pre : "", opt[0] == '-' ? opt + 1 : opt));
   PetscFunctionReturn(0);
 }
 
-/* PETSc's own parse error of a numeric TS option names no option ("Input string x has no
-   numeric value"): check the numeric TS options first, with an error that names the option. */
-static PetscErrorCode PICCheckTSOptions(PIC pic, const char sub[])
+/* A decimal integer (optional sign, no other characters) that fits 64 bits */
+static PetscBool PICParseInt64(const char text[], PetscInt64 *v)
 {
-  const char *names[4] = {"-ts_max_time", "-ts_max_steps", "-ts_max_reject", "-ts_dt"};
-  const char *what[4]  = {"a number (the final time, > 0)", "an integer (the most steps, >= 0)", "an integer (halvings of a failing step, >= 0)", "a number (the first time step; the CFL bound replaces it)"};
+  char     *end;
+  long long l;
+
+  errno = 0;
+  while (isspace((unsigned char)*text)) text++;
+  if (!isdigit((unsigned char)text[0]) && !((text[0] == '-' || text[0] == '+') && isdigit((unsigned char)text[1]))) return PETSC_FALSE;
+  l = strtoll(text, &end, 10);
+  while (isspace((unsigned char)*end)) end++;
+  if (*end) return PETSC_FALSE;
+  if (errno == ERANGE) l = text[0] == '-' ? LLONG_MIN : LLONG_MAX;
+  *v = (PetscInt64)l;
+  return PETSC_TRUE;
+}
+
+/* Checks the text of an integer option: a decimal integer in lo..hi (allowed says so in words) */
+static PetscErrorCode PICCheckIntText(MPI_Comm comm, const char pre[], const char opt[], const char text[], PetscInt64 lo, PetscInt64 hi, const char allowed[])
+{
+  PetscInt64 v;
+  char       name[256];
 
   PetscFunctionBegin;
-  for (PetscInt q = 0; q < 4; q++) {
-    char           raw[256];
+  PetscCall(PICOptionName(pre, opt, name, sizeof(name)));
+  PetscCheck(PICParseInt64(text, &v), comm, PETSC_ERR_ARG_WRONG, "%s '%s' is not an integer: %s", name, text, allowed);
+  PetscCheck(v >= lo && v <= hi, comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %s is out of range: %s", name, text, allowed);
+  PetscFunctionReturn(0);
+}
+
+/* An integer option in lo..hi (and within this build's PetscInt); allowed says the range in words */
+PetscErrorCode PICOptionsInt(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], PetscInt *value, PetscInt64 lo, PetscInt64 hi, const char allowed[])
+{
+  const char *raw;
+
+  PetscFunctionBegin;
+  if (!allowed) allowed = text;
+  PetscCall(PICOptionsGetValue(PetscOptionsObject, opt, allowed, &raw));
+  if (raw) PetscCall(PICCheckIntText(PetscOptionsObject->comm, PetscOptionsObject->prefix, opt, raw, PetscMax(lo, (PetscInt64)PETSC_MIN_INT), PetscMin(hi, (PetscInt64)PETSC_MAX_INT), allowed));
+  PetscCall(PetscOptionsInt(opt, text, man, *value, value, NULL));
+  PetscFunctionReturn(0);
+}
+
+/* A real option; allowed says what is allowed (the caller checks the range) */
+PetscErrorCode PICOptionsReal(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], PetscReal *value, PetscBool *set, const char allowed[])
+{
+  const char *raw;
+
+  PetscFunctionBegin;
+  if (!allowed) allowed = text;
+  PetscCall(PICOptionsGetValue(PetscOptionsObject, opt, allowed, &raw));
+  if (set) *set = raw ? PETSC_TRUE : PETSC_FALSE;
+  if (PetscOptionsReal(opt, text, man, *value, value, NULL)) SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s '%s' is not a number: %s", opt, raw ? raw : "", allowed);
+  PetscFunctionReturn(0);
+}
+
+/* Exactly n numbers, separated by commas */
+PetscErrorCode PICOptionsRealArray(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], PetscReal v[], PetscInt n, PetscBool *set, const char allowed[])
+{
+  const char *raw;
+  PetscInt    got = 1, m = n;
+  PetscReal   w[16];
+
+  PetscFunctionBegin;
+  PetscCheck(n <= 16, PETSC_COMM_SELF, PETSC_ERR_PLIB, "PICOptionsRealArray() reads at most 16 numbers");
+  PetscCall(PICOptionsGetValue(PetscOptionsObject, opt, allowed, &raw));
+  *set = PETSC_FALSE;
+  if (!raw) {
+    /* listed by -help */
+    PetscCall(PetscOptionsRealArray(opt, text, man, v, &m, NULL));
+    PetscFunctionReturn(0);
+  }
+  for (const char *c = raw; *c; c++) got += *c == ',';
+  PetscCheck(got == n, PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s '%s' has %" PetscInt_FMT " number%s: need %s", opt, raw, got, got == 1 ? "" : "s", allowed);
+  PetscCall(PetscArraycpy(w, v, n));
+  if (PetscOptionsRealArray(opt, text, man, w, &m, set) || m != n) SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s '%s' is not %" PetscInt_FMT " numbers: %s", opt, raw, n, allowed);
+  PetscCall(PetscArraycpy(v, w, n));
+  PetscFunctionReturn(0);
+}
+
+/* A string option that must have a value, at most len - 1 characters (never cut) */
+PetscErrorCode PICOptionsString(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], const char def[], char buf[], size_t len, PetscBool *set, const char what[])
+{
+  const char *raw;
+  size_t      l;
+
+  PetscFunctionBegin;
+  PetscCall(PICOptionsGetValue(PetscOptionsObject, opt, what, &raw));
+  if (raw) {
+    PetscCall(PetscStrlen(raw, &l));
+    PetscCheck(l < len, PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "%s: the value is %zu characters long, at most %zu are allowed (%s)", opt, l, len - 1, what);
+  }
+  PetscCall(PetscOptionsString(opt, text, man, def, buf, len, set));
+  PetscFunctionReturn(0);
+}
+
+/* A file name option: PICOptionsString() with at most PIC_PATH_MAX characters, so that every
+   message that names the file says it whole */
+PetscErrorCode PICOptionsPath(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], const char def[], char buf[], size_t len, PetscBool *set, const char what[])
+{
+  PetscFunctionBegin;
+  PetscCall(PICOptionsString(PetscOptionsObject, opt, text, man, def, buf, PetscMin(len, (size_t)PIC_PATH_MAX + 1), set, what));
+  PetscFunctionReturn(0);
+}
+
+/* The options PETSc's TS and DMDA read themselves under the object's prefix (pic_): their values
+   are checked here first, so that an error names the option and an integer is never wrapped to
+   32 bits by PETSc's parser (4294967306 steps would be 10). */
+static PetscErrorCode PICCheckPETScOptions(PIC pic, const char sub[])
+{
+  static const struct {
+    const char *name;
+    PetscBool   isint;
+    PetscInt64  lo, hi;
+    const char *what;
+  } opts[] = {
+    {"-ts_max_time", PETSC_FALSE, 0, 0, "a number (the final time, > 0)"},
+    {"-ts_dt", PETSC_FALSE, 0, 0, "a number (the first time step; the CFL bound replaces it)"},
+    {"-ts_max_steps", PETSC_TRUE, 0, PETSC_MAX_INT, "an integer, the most steps, 0 <= N <= 2147483647"},
+    {"-ts_max_reject", PETSC_TRUE, 0, PETSC_MAX_INT, "an integer, halvings of a failing step, >= 0"},
+    {"-ts_max_snes_failures", PETSC_TRUE, -1, PETSC_MAX_INT, "an integer, >= -1"},
+    {"-da_grid_x", PETSC_TRUE, 2, PETSC_MAX_INT, "an integer, the number of cells, 2 <= N <= 2147483647"},
+    {"-da_refine", PETSC_TRUE, 0, 30, "an integer, 0 <= N <= 30 refinements"},
+    {"-da_refine_x", PETSC_TRUE, 1, 1024, "an integer, the refinement factor, 1 <= N <= 1024"},
+    {"-da_overlap", PETSC_TRUE, 0, PETSC_MAX_INT, "an integer, >= 0"},
+    {"-da_processors_x", PETSC_TRUE, 1, PETSC_MAX_INT, "an integer, the number of ranks along x"},
+  };
+  MPI_Comm comm = PetscObjectComm((PetscObject)pic);
+
+  PetscFunctionBegin;
+  for (size_t q = 0; q < sizeof(opts) / sizeof(opts[0]); q++) {
+    const char    *raw;
     PetscBool      set;
     PetscErrorCode ierr;
-    PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, sub, names[q], raw, sizeof(raw), &set));
+    PetscReal      r;
+    PetscCall(PetscOptionsFindPair(((PetscObject)pic)->options, sub, opts[q].name, &raw, &set));
     if (!set) continue;
-    PetscCheck(raw[0], PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_WRONG, "-%s%s needs a value: %s", sub, names[q] + 1, what[q]);
+    PetscCheck(raw && raw[0], comm, PETSC_ERR_ARG_WRONG, "-%s%s needs a value: %s", sub, opts[q].name + 1, opts[q].what);
+    if (opts[q].isint) {
+      PetscCall(PICCheckIntText(comm, sub, opts[q].name, raw, opts[q].lo, opts[q].hi, opts[q].what));
+      continue;
+    }
     /* parsed quietly: only the message below is reported */
     PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
-    if (q == 1 || q == 2) {
-      PetscInt i;
-      ierr = PetscOptionsStringToInt(raw, &i);
-    } else {
-      PetscReal r;
-      ierr = PetscOptionsStringToReal(raw, &r);
-    }
+    ierr = PetscOptionsStringToReal(raw, &r);
     PetscCall(PetscPopErrorHandler());
-    PetscCheck(!ierr, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_WRONG, "-%s%s '%s' is not %s", sub, names[q] + 1, raw, what[q]);
+    PetscCheck(!ierr, comm, PETSC_ERR_ARG_WRONG, "-%s%s '%s' is not %s", sub, opts[q].name + 1, raw, opts[q].what);
   }
   PetscFunctionReturn(0);
 }
@@ -121,11 +257,11 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
   PetscFunctionBegin;
   PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_grid", "Grid: uniform, stretched (-pic_grid_stretch or -pic_grid_faces) or adaptive (faces moved every -pic_grid_interval steps)", "PICSetGridType", PICGridTypes, &v));
   pic->gridtype = (PICGridType)v;
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_stretch", "stretched grid: ratio h_{i+1}/h_i of neighbour widths (geometric progression), > 0", "PICSetGridType", &pic->gridstretch));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_stretch", "stretched grid: ratio h_{i+1}/h_i of neighbour widths (geometric progression), > 0", "PICSetGridType", &pic->gridstretch, NULL, NULL));
   PetscCheck(pic->gridstretch > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range: need a ratio of neighbour widths > 0", (double)pic->gridstretch);
   PetscCheck((pic->cells - 1) * PetscAbsReal(PetscLogReal(pic->gridstretch)) <= PetscLogReal(1e12), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range for %" PetscInt_FMT " cells: the widest cell would be %g times the narrowest; at most 1e12", (double)pic->gridstretch, pic->cells,
              (double)PetscPowReal(PetscMax(pic->gridstretch, 1.0 / pic->gridstretch), (PetscReal)(pic->cells - 1)));
-  PetscCall(PetscOptionsString("-pic_grid_faces", "stretched grid: a text file of the face positions, xmin first and xmax last, increasing", "PICSetGridFaces", pic->gridfile, pic->gridfile, sizeof(pic->gridfile), &set));
+  PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_grid_faces", "stretched grid: a text file of the face positions, xmin first and xmax last, increasing", "PICSetGridFaces", pic->gridfile, pic->gridfile, sizeof(pic->gridfile), &set, "a text file of the cells + 1 face positions"));
   if (set && pic->gridfile[0]) {
     PetscInt    n = 0, cap = 1024;
     PetscReal  *f;
@@ -184,24 +320,24 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
     PetscCall(PICSetGridFaces(pic, n - 1, f));
     PetscCall(PetscFree(f));
   }
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_interval", "adaptive grid, and -pic_ppc_min/max: steps between regrids (resampling)", "PICSetGridType", &pic->gridinterval));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_interval", "adaptive grid, and -pic_ppc_min/max: steps between regrids (resampling)", "PICSetGridType", &pic->gridinterval, 1, PETSC_MAX_INT, "need at least 1 step"));
   PetscCheck(pic->gridinterval >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_interval %" PetscInt_FMT " is out of range: need at least 1 step", pic->gridinterval);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_alpha", "adaptive grid: weight of the relative gradients of density and pressure in the monitor function, >= 0", "PICSetGridType", &pic->gridalpha));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_alpha", "adaptive grid: weight of the relative gradients of density and pressure in the monitor function, >= 0", "PICSetGridType", &pic->gridalpha, NULL, NULL));
   PetscCheck(pic->gridalpha >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_alpha %g is out of range: need >= 0 (0: a uniform grid)", (double)pic->gridalpha);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_ratio", "adaptive grid: largest ratio of neighbour widths, > 1", "PICSetGridType", &pic->gridratio));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_ratio", "adaptive grid: largest ratio of neighbour widths, > 1", "PICSetGridType", &pic->gridratio, NULL, NULL));
   PetscCheck(pic->gridratio > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_ratio %g is out of range: need a ratio of neighbour widths > 1", (double)pic->gridratio);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_min_width", "adaptive grid: smallest width over the uniform width (xmax - xmin)/cells, 0 < f < 1", "PICSetGridType", &pic->gridminwidth));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_min_width", "adaptive grid: smallest width over the uniform width (xmax - xmin)/cells, 0 < f < 1", "PICSetGridType", &pic->gridminwidth, NULL, NULL));
   PetscCheck(pic->gridminwidth > 0 && pic->gridminwidth < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_min_width %g is out of range: need 0 < f < 1 (a fraction of the uniform width)", (double)pic->gridminwidth);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_max_width", "adaptive grid: largest width over the uniform width (xmax - xmin)/cells, > 1", "PICSetGridType", &pic->gridmaxwidth));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_max_width", "adaptive grid: largest width over the uniform width (xmax - xmin)/cells, > 1", "PICSetGridType", &pic->gridmaxwidth, NULL, NULL));
   PetscCheck(pic->gridmaxwidth > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_max_width %g is out of range: need > 1 (a multiple of the uniform width)", (double)pic->gridmaxwidth);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_relax", "adaptive grid: fraction of the way to the new position each face moves per regrid, 0 < f <= 1", "PICSetGridType", &pic->gridrelax));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_relax", "adaptive grid: fraction of the way to the new position each face moves per regrid, 0 < f <= 1", "PICSetGridType", &pic->gridrelax, NULL, NULL));
   PetscCheck(pic->gridrelax > 0 && pic->gridrelax <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_relax %g is out of range: need 0 < f <= 1", (double)pic->gridrelax);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_noise", "adaptive grid: relative jumps of density and pressure between neighbour cells below this times the mean of 1/(particle count) of the two cells are counting noise, not seen by the monitor, >= 0", "PICSetGridType", &pic->gridnoise));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_noise", "adaptive grid: relative jumps of density and pressure between neighbour cells below this times the mean of 1/(particle count) of the two cells are counting noise, not seen by the monitor, >= 0", "PICSetGridType", &pic->gridnoise, NULL, NULL));
   PetscCheck(pic->gridnoise >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_noise %g is out of range: need >= 0", (double)pic->gridnoise);
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_smooth", "adaptive grid: smoothing passes of the monitor function, >= 0", "PICSetGridType", &pic->gridsmooth));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_smooth", "adaptive grid: smoothing passes of the monitor function, >= 0", "PICSetGridType", &pic->gridsmooth, 0, PETSC_MAX_INT, "need >= 0 passes"));
   PetscCheck(pic->gridsmooth >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_smooth %" PetscInt_FMT " is out of range: need >= 0 passes", pic->gridsmooth);
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_min", "split particles of cells with fewer than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &pic->ppcmin));
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_max", "merge particles of cells with more than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &pic->ppcmax));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_min", "split particles of cells with fewer than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &pic->ppcmin, 0, PETSC_MAX_INT, "need >= 0 (0: no splitting)"));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_max", "merge particles of cells with more than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &pic->ppcmax, 0, PETSC_MAX_INT, "need >= 0 (0: no merging)"));
   PetscCheck(pic->ppcmin >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc_min %" PetscInt_FMT " is out of range: need >= 0 (0: no splitting)", pic->ppcmin);
   PetscCheck(pic->ppcmax >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc_max %" PetscInt_FMT " is out of range: need >= 0 (0: no merging)", pic->ppcmax);
   PetscCheck(!pic->ppcmax || pic->ppcmax >= 2 * PetscMax(pic->ppcmin, 1), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc_max %" PetscInt_FMT " is out of range: need at least twice -pic_ppc_min (%" PetscInt_FMT "), so that a merge cannot undo a split", pic->ppcmax, pic->ppcmin);
@@ -219,6 +355,10 @@ static PetscErrorCode PICOptionsType(PetscOptionItems *PetscOptionsObject, const
   PIC       pic = (PIC)PetscOptionsObject->object;
 
   PetscFunctionBegin;
+  {
+    const char *raw;
+    PetscCall(PICOptionsGetValue(PetscOptionsObject, opt, "the name of a registered type (-help lists them)", &raw));
+  }
   PetscCall(PetscOptionsFList(opt, text, man, list, current, buf, sizeof(buf), &set));
   if (!set) PetscFunctionReturn(0);
   PetscCall(PetscStrcmp(buf, current, &same));
@@ -273,6 +413,10 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   /* -pic_restart first: the checkpoint's options are the defaults of everything below */
   PetscCall(PICRestartSetFromOptions(pic));
   PetscObjectOptionsBegin((PetscObject)pic);
+  {
+    const char *raw;
+    PetscCall(PICOptionsGetValue(PetscOptionsObject, "-pic_scene", "the name of a scene (-help lists them)", &raw));
+  }
   PetscCall(PetscOptionsFList("-pic_scene", "Scene: initial state, domain, final time, defaults", "PICSetScene", PICSceneList, pic->scene.name[0] ? pic->scene.name : "blastwave", scene, sizeof(scene), &flg));
   if (flg || !pic->scene.name[0]) PetscCall(PICSetScene(pic, flg ? scene : "blastwave"));
   PetscCall(PICOptionsType(PetscOptionsObject, "-pic_scheme", "Scheme: classic p(rho_i,e_i), individual particle densities, or lagrange", "PICSetSchemeType", PICSchemeList, pic->scheme.name, PICSetSchemeType));
@@ -283,24 +427,24 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   v = pic->density;
   PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_density_update", "Individual scheme's particle density factor: exp(-tau div u) of (25) or volume 1/(1 + tau div u)", "PICSetDensityUpdate", PICDensityUpdates, &v));
   pic->density = (PICDensityUpdate)v;
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc", "particles per cell, at least 1", "PICSetParticlesPerCell", &pic->ppc));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc", "particles per cell, at least 1", "PICSetParticlesPerCell", &pic->ppc, 1, PETSC_MAX_INT / 8, "particles per cell must be at least 1 and at most 268435455"));
   PetscCheck(pic->ppc >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc %" PetscInt_FMT " is out of range: particles per cell must be at least 1", pic->ppc);
   PetscCheck(pic->ppc <= PETSC_MAX_INT / 8, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc %" PetscInt_FMT " is out of range: at most %d particles per cell", pic->ppc, (int)(PETSC_MAX_INT / 8));
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_da_grid_x", "number of cells, at least 2 and at least the number of ranks", "PICSetCells", &pic->cells));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_da_grid_x", "number of cells, at least 2 and at least the number of ranks", "PICSetCells", &pic->cells, 2, PETSC_MAX_INT, "need at least 2 cells (and at most 2147483647)"));
   PetscCheck(pic->cells >= 2, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_da_grid_x %" PetscInt_FMT " is out of range: need at least 2 cells", pic->cells);
   PetscCheck(pic->cells >= size, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_da_grid_x %" PetscInt_FMT " is out of range: need at least one cell per rank (%d ranks)", pic->cells, size);
   /* with 32-bit indices a rank's particle count must fit (with room for those that arrive) */
   PetscCheck((PetscInt64)pic->cells * pic->ppc <= (PetscInt64)size * (PETSC_MAX_INT / 8), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_da_grid_x %" PetscInt_FMT " with -pic_ppc %" PetscInt_FMT " is %lld particles: too many for %d ranks (at most %d per rank with this build's 32-bit indices)", pic->cells, pic->ppc,
              (long long)pic->cells * pic->ppc, size, (int)(PETSC_MAX_INT / 8));
   PetscCall(PICGridOptions(PetscOptionsObject, pic));
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_cfl", "Courant factor alpha of (11), 0 < alpha < 1", "PICSetCFL", &pic->cfl));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_cfl", "Courant factor alpha of (11), 0 < alpha < 1", "PICSetCFL", &pic->cfl, NULL, NULL));
   PetscCheck(pic->cfl > 0 && pic->cfl < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_cfl %g is out of range: need 0 < cfl < 1", (double)pic->cfl);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_visc_linear", "linear artificial viscosity coefficient nu of (14), >= 0", "PICSetViscosity", &pic->nu));
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_visc_quadratic", "quadratic artificial viscosity coefficient mu of (15), >= 0", "PICSetViscosity", &pic->mu));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_visc_linear", "linear artificial viscosity coefficient nu of (14), >= 0", "PICSetViscosity", &pic->nu, NULL, NULL));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_visc_quadratic", "quadratic artificial viscosity coefficient mu of (15), >= 0", "PICSetViscosity", &pic->mu, NULL, NULL));
   PetscCheck(pic->nu >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_visc_linear %g is out of range: need >= 0", (double)pic->nu);
   PetscCheck(pic->mu >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_visc_quadratic %g is out of range: need >= 0", (double)pic->mu);
   PetscCall(PICOptionsType(PetscOptionsObject, "-pic_visc_type", "Artificial viscosity", "PICSetViscosityType", PICViscosityList, pic->visc.name, PICSetViscosityType));
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_gamma", "ratio of specific heats of the ideal and stiffened gas, > 1", "PICSetGamma", &pic->gamma));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_gamma", "ratio of specific heats of the ideal and stiffened gas, > 1", "PICSetGamma", &pic->gamma, NULL, NULL));
   PetscCheck(pic->gamma > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_gamma %g is out of range: need gamma > 1", (double)pic->gamma);
   PetscCall(PICOptionsType(PetscOptionsObject, "-pic_eos", "Equation of state", "PICSetEOSType", PICEOSList, pic->eos.name, PICSetEOSType));
   if (pic->eos.setfromoptions) PetscCall((*pic->eos.setfromoptions)(pic, PetscOptionsObject, pic->eos.ctx));
@@ -308,8 +452,7 @@ PetscErrorCode PICSetFromOptions(PIC pic)
     PetscReal dom[2] = {pic->xmin, pic->xmax};
     PetscInt  n      = 2;
     PetscBool set;
-    PetscCall(PetscOptionsRealArray("-pic_domain", "Domain xmin,xmax", "PICSetDomain", dom, &n, &set));
-    PetscCheck(!set || n == 2, comm, PETSC_ERR_ARG_WRONG, "-pic_domain needs two numbers xmin,xmax (got %" PetscInt_FMT ")", n);
+    PetscCall(PICOptionsRealArray(PetscOptionsObject, "-pic_domain", "Domain xmin,xmax", "PICSetDomain", dom, n, &set, "two numbers xmin,xmax with xmin < xmax"));
     PetscCheck(!set || dom[0] < dom[1], comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_domain %g,%g is empty: need xmin < xmax", (double)dom[0], (double)dom[1]);
     pic->xmin = dom[0];
     pic->xmax = dom[1];
@@ -317,16 +460,15 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   for (PetscInt side = 0; side < 2; side++) {
     const char *opt[2] = {"-pic_bc_left", "-pic_bc_right"}, *iopt[2] = {"-pic_inflow_left", "-pic_inflow_right"};
     PetscReal   w[4];
-    PetscInt    n = 4;
+    PetscInt    n = 3;
     PetscBool   set;
     v = pic->bc[side];
     PetscCall(PICOptionsChoice(PetscOptionsObject, opt[side], side ? "Boundary condition at the right end" : "Boundary condition at the left end", "PICSetBoundary", PICBCTypes, &v));
     pic->bc[side] = (PICBCType)v;
     PetscCall(PetscArraycpy(w, pic->inflow[side], 3));
     /* read one more than allowed, to tell "too many" from "three" */
-    if (PetscOptionsRealArray(iopt[side], "Inflow state rho,u,p at this end (with -pic_bc_* inflow)", "PICSetInflowState", w, &n, &set)) PetscCall(PICOptionsNumberError(PetscOptionsObject, iopt[side], "three numbers", "rho,u,p with rho > 0, p >= 0"));
+    PetscCall(PICOptionsRealArray(PetscOptionsObject, iopt[side], "Inflow state rho,u,p at this end (with -pic_bc_* inflow)", "PICSetInflowState", w, n, &set, "three numbers rho,u,p with rho > 0, p >= 0"));
     if (set) {
-      PetscCheck(n == 3, comm, PETSC_ERR_ARG_WRONG, "%s needs three numbers rho,u,p (got %s%" PetscInt_FMT ")", iopt[side], n > 3 ? "more than " : "", n > 3 ? 3 : n);
       PetscCheck(w[0] > 0 && w[2] >= 0 && !PetscIsInfOrNanReal(w[1]), comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: need rho > 0, p >= 0 and a finite u", iopt[side], (double)w[0], (double)w[1], (double)w[2]);
       PetscCall(PICSetInflowState(pic, side, w));
     }
@@ -335,7 +477,7 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   for (PetscInt side = 0; side < 2; side++)
     PetscCheck(pic->bc[side] != PIC_BC_INFLOW || pic->inflow[side][0] > 0, comm, PETSC_ERR_ARG_WRONGSTATE, "%s inflow needs a state: give %s rho,u,p with rho > 0", side ? "-pic_bc_right" : "-pic_bc_left", side ? "-pic_inflow_right" : "-pic_inflow_left");
   if (pic->scene.setfromoptions) PetscCall((*pic->scene.setfromoptions)(pic, PetscOptionsObject, pic->scene.setfromoptionsctx));
-  PetscCall(PetscOptionsString("-pic_output", "HDF5 file written at the end of the run (none: no output)", "PICSetOutputFile", pic->output, pic->output, sizeof(pic->output), NULL));
+  PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_output", "HDF5 file written at the end of the run (none: no output)", "PICSetOutputFile", pic->output, pic->output, sizeof(pic->output), NULL, "an HDF5 file name, or none for no output"));
   {
     PetscBool none;
     PetscCall(PetscStrcasecmp(pic->output, "none", &none));
@@ -347,15 +489,15 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   }
   {
     PetscBool set;
-    PetscCall(PetscOptionsString("-pic_reference", "Reference for the L1 errors: exact, none or a picgas HDF5 file at the same time", "PICSetReference", pic->reference, pic->reference, sizeof(pic->reference), &set));
+    PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_reference", "Reference for the L1 errors: exact, none or a picgas HDF5 file at the same time", "PICSetReference", pic->reference, pic->reference, sizeof(pic->reference), &set, "exact, none or a picgas HDF5 output at the same time"));
     if (set) pic->refdefault = PETSC_FALSE;
   }
   PetscCall(PetscOptionsName("-pic_view", "View the object after set-up", "PICView", NULL));
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_sort_threshold", "re-sort a rank's particles by cell when the out-of-order runs of one particle pass reach this fraction of its particles (0: never)", "PICSetFromOptions", &pic->sortthreshold));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_sort_threshold", "re-sort a rank's particles by cell when the out-of-order runs of one particle pass reach this fraction of its particles (0: never)", "PICSetFromOptions", &pic->sortthreshold, NULL, NULL));
   PetscCheck(pic->sortthreshold >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_sort_threshold %g is out of range: need >= 0 (0: never re-sort)", (double)pic->sortthreshold);
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_balance_interval", "every this many steps, repartition the cells by particle count if the ranks are out of balance (0: never)", "PICSetLoadBalance", &pic->balinterval));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_balance_interval", "every this many steps, repartition the cells by particle count if the ranks are out of balance (0: never)", "PICSetLoadBalance", &pic->balinterval, 0, PETSC_MAX_INT, "need >= 0 steps (0: no load balancing)"));
   PetscCheck(pic->balinterval >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_balance_interval %" PetscInt_FMT " is out of range: need >= 0 steps (0: no load balancing)", pic->balinterval);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_balance_threshold", "repartition when the most particles on a rank exceed the mean by this factor", "PICSetLoadBalance", &pic->balthreshold));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_balance_threshold", "repartition when the most particles on a rank exceed the mean by this factor", "PICSetLoadBalance", &pic->balthreshold, NULL, NULL));
   PetscCheck(pic->balthreshold >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_balance_threshold %g is out of range: need >= 1 (the largest rank's particles over the mean)", (double)pic->balthreshold);
   PetscCall(PICCheckpointSetFromOptions(pic, PetscOptionsObject));
   PetscCall(PICBoundsSetFromOptions(pic, PetscOptionsObject));
@@ -379,7 +521,7 @@ PetscErrorCode PICSetFromOptions(PIC pic)
     PetscCall(TSAdaptSetAlwaysAccept(adapt, PETSC_TRUE));
     PetscCall(TSAdaptSetSafety(adapt, 1.0, 1.0));
   }
-  PetscCall(PICCheckTSOptions(pic, sub));
+  PetscCall(PICCheckPETScOptions(pic, sub));
   PetscCall(TSSetFromOptions(pic->ts));
   PetscCall(PetscObjectTypeCompare((PetscObject)pic->ts, TSPIC, &flg));
   PetscCheck(flg, comm, PETSC_ERR_ARG_WRONG, "-pic_ts_type must be '%s': the PIC step is not an ODE right-hand side", TSPIC);

@@ -302,6 +302,17 @@ PETSC_INTERN PetscErrorCode PICTestWriteHook(PIC, const char[]);
 PETSC_INTERN PetscErrorCode PICBoundsSetFromOptions(PIC, PetscOptionItems *);
 /* -- end run bounds and signals -- */
 /* -- option checks (options.c, restart.c): prototypes -- */
+/* The readers of picgas's options (options.c): a value that is missing, not a number, out of
+   range (integers read as 64-bit), of the wrong count or too long is one error naming the option.
+   allowed (NULL: the help text) says what is allowed. */
+#define PIC_PATH_MAX 1000 /* longest file name accepted, so that every message says it whole */
+PETSC_INTERN PetscErrorCode PICOptionName(const char[], const char[], char[], size_t);
+PETSC_INTERN PetscErrorCode PICOptionsGetValue(PetscOptionItems *, const char[], const char[], const char **);
+PETSC_INTERN PetscErrorCode PICOptionsInt(PetscOptionItems *, const char[], const char[], const char[], PetscInt *, PetscInt64, PetscInt64, const char[]);
+PETSC_INTERN PetscErrorCode PICOptionsReal(PetscOptionItems *, const char[], const char[], const char[], PetscReal *, PetscBool *, const char[]);
+PETSC_INTERN PetscErrorCode PICOptionsRealArray(PetscOptionItems *, const char[], const char[], const char[], PetscReal[], PetscInt, PetscBool *, const char[]);
+PETSC_INTERN PetscErrorCode PICOptionsString(PetscOptionItems *, const char[], const char[], const char[], const char[], char[], size_t, PetscBool *, const char[]);
+PETSC_INTERN PetscErrorCode PICOptionsPath(PetscOptionItems *, const char[], const char[], const char[], const char[], char[], size_t, PetscBool *, const char[]);
 /* -- end option checks -- */
 
 PETSC_INTERN PetscLogEvent PIC_Checkpoint, PIC_Restart;

@@ -300,9 +300,23 @@ PetscErrorCode PICRestartSetFromOptions(PIC pic)
   PetscFunctionBegin;
   pic->restartstep = -1;
   PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
-  PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, pre, "-pic_restart", pic->restart, sizeof(pic->restart), &set));
-  if (!set) pic->restart[0] = 0;
-  if (!pic->restart[0]) PetscFunctionReturn(0);
+  {
+    /* given without a name (or an empty one) is an error, not a fresh run that would overwrite
+       the checkpoint */
+    const char *raw;
+    char        name[256];
+    size_t      len;
+    PetscCall(PetscOptionsFindPair(((PetscObject)pic)->options, pre, "-pic_restart", &raw, &set));
+    PetscCall(PICOptionName(pre, "-pic_restart", name, sizeof(name)));
+    if (!set) {
+      pic->restart[0] = 0;
+      PetscFunctionReturn(0);
+    }
+    PetscCheck(raw && raw[0], comm, PETSC_ERR_ARG_WRONG, "%s needs a value: the name of a checkpoint file written with -pic_checkpoint_file", name);
+    PetscCall(PetscStrlen(raw, &len));
+    PetscCheck(len <= PIC_PATH_MAX, comm, PETSC_ERR_ARG_OUTOFRANGE, "%s: the file name is %zu characters long, at most %d are allowed", name, len, PIC_PATH_MAX);
+    PetscCall(PetscStrncpy(pic->restart, raw, sizeof(pic->restart)));
+  }
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(PetscLogEventBegin(PIC_Restart, pic, 0, 0, 0));
   if (!rank) {
@@ -588,16 +602,6 @@ PetscErrorCode PICRestartSetTS(PIC pic)
 /* ---------------------------------------------------------------------------------------- */
 /* options                                                                                   */
 
-static PetscErrorCode NumberError(PetscOptionItems *PetscOptionsObject, const char opt[], const char what[], const char text[])
-{
-  char      raw[256] = "";
-  PetscBool set;
-
-  PetscFunctionBegin;
-  PetscCall(PetscOptionsGetString(PetscOptionsObject->options, PetscOptionsObject->prefix, opt, raw, sizeof(raw), &set));
-  SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s '%s' is not %s: %s", opt, raw, what, text);
-}
-
 /*
    PICCheckpointSetFromOptions - the options of checkpoints, restarts and signals, read inside
    PICSetFromOptions()'s options block (so -help lists them with the others); the hidden test
@@ -612,12 +616,11 @@ PetscErrorCode PICCheckpointSetFromOptions(PIC pic, PetscOptionItems *PetscOptio
   PetscFunctionBegin;
   if (!pic->ckfile[0]) PetscCall(PetscStrncpy(pic->ckfile, PIC_CHECKPOINT_DEFAULT, sizeof(pic->ckfile)));
   pic->catchsignals = PETSC_TRUE;
-  PetscCall(PetscOptionsString("-pic_restart", "Continue the run of this checkpoint file (its options are the defaults)", "PICSetUp", pic->restart, pic->restart, sizeof(pic->restart), NULL));
-  PetscCall(PetscOptionsString("-pic_checkpoint_file", "Checkpoint file (HDF5), written as FILE.tmp and renamed when complete", "PICCheckpointWrite", pic->ckfile, pic->ckfile, sizeof(pic->ckfile), &set1));
-  PetscCheck(pic->ckfile[0], comm, PETSC_ERR_ARG_WRONG, "-pic_checkpoint_file needs a file name");
-  if (PetscOptionsInt("-pic_checkpoint_interval", "Write a checkpoint every N steps, N >= 1", "PICCheckpointWrite", pic->ckinterval, &pic->ckinterval, &set2)) PetscCall(NumberError(PetscOptionsObject, "-pic_checkpoint_interval", "an integer", "steps between checkpoints, >= 1"));
-  PetscCheck(!set2 || pic->ckinterval >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_checkpoint_interval %" PetscInt_FMT " is out of range: need at least 1 (steps between checkpoints)", pic->ckinterval);
-  if (PetscOptionsReal("-pic_checkpoint_time", "Write a checkpoint each time the simulated time passes a multiple of T, T > 0", "PICCheckpointWrite", pic->cktime, &pic->cktime, &set3)) PetscCall(NumberError(PetscOptionsObject, "-pic_checkpoint_time", "a number", "simulated time between checkpoints, > 0"));
+  PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_restart", "Continue the run of this checkpoint file (its options are the defaults)", "PICSetUp", pic->restart, pic->restart, sizeof(pic->restart), NULL, "the name of a checkpoint file written with -pic_checkpoint_file"));
+  PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_checkpoint_file", "Checkpoint file (HDF5), written under a temporary name and renamed when complete", "PICCheckpointWrite", pic->ckfile, pic->ckfile, sizeof(pic->ckfile), &set1, "a file name"));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_checkpoint_interval", "Write a checkpoint every N steps, N >= 1", "PICCheckpointWrite", &pic->ckinterval, 1, PETSC_MAX_INT, "need at least 1 (steps between checkpoints)"));
+  PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_checkpoint_interval", &set2));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_checkpoint_time", "Write a checkpoint each time the simulated time passes a multiple of T, T > 0", "PICCheckpointWrite", &pic->cktime, &set3, "simulated time between checkpoints, > 0"));
   PetscCheck(!set3 || (pic->cktime > 0 && !PetscIsInfOrNanReal(pic->cktime)), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_checkpoint_time %g is out of range: need a finite time > 0 (simulated time between checkpoints)", (double)pic->cktime);
   pic->ckrequested = (PetscBool)(set1 || set2 || set3);
   PetscCall(PetscOptionsBool("-pic_catch_signals", "On SIGINT or SIGTERM finish the step, write a checkpoint and stop (non-zero exit)", "PICSolve", pic->catchsignals, &pic->catchsignals, NULL));

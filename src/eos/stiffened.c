@@ -17,14 +17,10 @@ static PetscErrorCode StiffenedSetFromOptions(PIC pic, PetscOptionItems *PetscOp
 {
   PetscReal pinf = pic->eos.pinf;
   PetscBool set;
-  char      raw[64] = "";
 
   PetscFunctionBegin;
   PetscOptionsHeadBegin(PetscOptionsObject, "Stiffened gas equation of state");
-  if (PetscOptionsReal("-pic_eos_pinf", "p_inf of the stiffened gas p = (gamma-1) rho e - gamma p_inf, >= 0", "PICEOSSetStiffenedGas", pinf, &pinf, &set)) {
-    PetscCall(PetscOptionsGetString(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_eos_pinf", raw, sizeof(raw), NULL));
-    SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "-pic_eos_pinf '%s' is not a number: p_inf >= 0", raw);
-  }
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_eos_pinf", "p_inf of the stiffened gas p = (gamma-1) rho e - gamma p_inf, >= 0", "PICEOSSetStiffenedGas", &pinf, &set, "p_inf >= 0"));
   PetscOptionsHeadEnd();
   PetscCheck(pinf >= 0 && !PetscIsInfOrNanReal(pinf), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_eos_pinf %g is out of range: need a finite p_inf >= 0", (double)pinf);
   if (set) PetscCall(PICEOSSetStiffenedGas(pic, pinf));

@@ -107,30 +107,17 @@ static PetscErrorCode RiemannSetEnds(PIC pic, RiemannCtx *rc, PetscOptionItems *
   PetscFunctionReturn(0);
 }
 
-/* PETSc's error for a value that is not a number does not name the option: this one does */
-static PetscErrorCode RiemannNumberError(PetscOptionItems *PetscOptionsObject, const char opt[], const char what[])
-{
-  char      raw[256] = "";
-  PetscBool set;
-
-  PetscFunctionBegin;
-  PetscCall(PetscOptionsGetString(PetscOptionsObject->options, PetscOptionsObject->prefix, opt, raw, sizeof(raw), &set));
-  SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s '%s' is not %s", opt, raw, what);
-}
-
 /* One state option: exactly three numbers rho,u,p with rho >= 0, p >= 0, finite u, p = 0 in a vacuum */
 static PetscErrorCode RiemannStateOption(PetscOptionItems *PetscOptionsObject, const char opt[], const char side[], PICPrimitive *w)
 {
-  PetscReal v[4] = {w->rho, w->u, w->p, 0};
-  PetscInt  n    = 4; /* room for a fourth number, so that one too many is noticed */
+  PetscReal v[3] = {w->rho, w->u, w->p};
   PetscBool set;
   char      text[256];
 
   PetscFunctionBegin;
   PetscCall(PetscSNPrintf(text, sizeof(text), "%s state rho,u,p (default %g,%g,%g): rho >= 0 (0 is vacuum, then p = 0), p >= 0", side, (double)w->rho, (double)w->u, (double)w->p));
-  if (PetscOptionsRealArray(opt, text, "PICSetScene", v, &n, &set)) PetscCall(RiemannNumberError(PetscOptionsObject, opt, "three numbers rho,u,p"));
+  PetscCall(PICOptionsRealArray(PetscOptionsObject, opt, text, "PICSetScene", v, 3, &set, "three numbers rho,u,p"));
   if (!set) PetscFunctionReturn(0);
-  PetscCheck(n == 3, PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s needs three numbers rho,u,p (got %" PetscInt_FMT ")", opt, n);
   PetscCheck(v[0] >= 0 && !PetscIsInfOrNanReal(v[0]), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: need a finite density rho >= 0 (0 is vacuum)", opt, (double)v[0], (double)v[1], (double)v[2]);
   PetscCheck(!PetscIsInfOrNanReal(v[1]), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: need a finite velocity u", opt, (double)v[0], (double)v[1], (double)v[2]);
   PetscCheck(v[2] >= 0 && !PetscIsInfOrNanReal(v[2]), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: need a finite pressure p >= 0", opt, (double)v[0], (double)v[1], (double)v[2]);
@@ -155,7 +142,7 @@ static PetscErrorCode RiemannSetFromOptions(PIC pic, PetscOptionItems *PetscOpti
   /* the default shown is the middle of the domain as it stands now; it is resolved at set-up */
   PetscCall(PICGetDomain(pic, &xmin, &xmax));
   x0 = rc->x0set ? rc->x0 : 0.5 * (xmin + xmax);
-  if (PetscOptionsReal("-pic_riemann_x0", "Initial position of the discontinuity, xmin < x0 < xmax (default: the middle of the domain)", "PICSetScene", x0, &x0, &set)) PetscCall(RiemannNumberError(PetscOptionsObject, "-pic_riemann_x0", "a number (a position inside the domain)"));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_riemann_x0", "Initial position of the discontinuity, xmin < x0 < xmax (default: the middle of the domain)", "PICSetScene", &x0, &set, "a number (a position inside the domain)"));
   if (set) {
     PetscCheck(!PetscIsInfOrNanReal(x0), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_riemann_x0 %g is out of range: need a finite position inside the domain", (double)x0);
     rc->x0    = x0;

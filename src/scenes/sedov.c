@@ -195,26 +195,15 @@ static PetscErrorCode SedovDestroy(void *ctx)
   PetscFunctionReturn(0);
 }
 
-/* PETSc's error for a value that is not a number does not name the option: this one does */
-static PetscErrorCode SedovNumberError(PetscOptionItems *PetscOptionsObject, const char opt[])
-{
-  char      raw[256] = "";
-  PetscBool set;
-
-  PetscFunctionBegin;
-  PetscCall(PetscOptionsGetString(PetscOptionsObject->options, PetscOptionsObject->prefix, opt, raw, sizeof(raw), &set));
-  SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s '%s' is not a number", opt, raw);
-}
-
 static PetscErrorCode SedovSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject, void *ctx)
 {
   SedovCtx *sc = (SedovCtx *)ctx;
 
   PetscFunctionBegin;
   PetscOptionsHeadBegin(PetscOptionsObject, "Planar Sedov blast scene options");
-  if (PetscOptionsReal("-pic_sedov_energy", "Blast energy E0 per unit area, > 0", "PICSetScene", sc->E0, &sc->E0, NULL)) PetscCall(SedovNumberError(PetscOptionsObject, "-pic_sedov_energy"));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_sedov_energy", "Blast energy E0 per unit area, > 0", "PICSetScene", &sc->E0, NULL, "a finite energy > 0"));
   PetscCheck(sc->E0 > 0 && !PetscIsInfOrNanReal(sc->E0), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_sedov_energy %g is out of range: need a finite energy > 0", (double)sc->E0);
-  if (PetscOptionsReal("-pic_sedov_width", "Width of the heated layer at the wall, 0 < w <= xmax - xmin (0: one cell)", "PICSetScene", sc->width, &sc->width, NULL)) PetscCall(SedovNumberError(PetscOptionsObject, "-pic_sedov_width"));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_sedov_width", "Width of the heated layer at the wall, 0 < w <= xmax - xmin (0: one cell)", "PICSetScene", &sc->width, NULL, "0 < width <= xmax - xmin (0: one cell)"));
   PetscCheck(sc->width >= 0 && !PetscIsInfOrNanReal(sc->width), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_sedov_width %g is out of range: need 0 < width <= xmax - xmin (0: one cell)", (double)sc->width);
   PetscOptionsHeadEnd();
   PetscFunctionReturn(0);
