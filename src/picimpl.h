@@ -277,8 +277,22 @@ struct _p_PIC {
   /* -- files (io.c, checkpoint.c, fileio.c): members of the safe-write code -- */
   /* -- end files -- */
   /* -- run bounds and signals (tspic.c, signals.c, PICSolve): members -- */
+  struct {
+    PetscReal maxsteps;  /* -pic_max_steps_needed: most steps a run may need (at the current dt) */
+    PetscReal dtminfrac; /* -pic_dt_min_fraction: no step (nor retry) below this times the final time */
+    PetscReal hcfl;      /* the CFL bound of the state after the last step (global), < 0: unknown */
+  } bnd;
+  struct {
+    PetscInt write;             /* -pic_test_raise_in_write: 1 output, 2 checkpoint, 3 both, 0 off */
+    PetscInt count;             /* -pic_test_raise_in_write_count K: only in the K-th checkpoint write */
+    PetscInt retry;             /* -pic_test_raise_in_retry K: in the K-th retry of the run */
+    PetscInt rank;              /* -pic_test_raise_rank R: only rank R raises (-1: every rank) */
+    int      sig;               /* -pic_test_raise_signal INT|TERM|HUP */
+    PetscInt ncheckpoint, nretry; /* checkpoint writes and retries seen by the hooks so far */
+  } testraise;
   /* -- end run bounds and signals -- */
   /* -- option checks (options.c, restart.c): members -- */
+  char restartnotice[1024]; /* the settings a restart changed (allowed ones), said once */
   /* -- end option checks -- */
 };
 
@@ -300,6 +314,12 @@ PETSC_INTERN const char *const PICBadNames[];
    -pic_test_raise_in_write output|checkpoint it raises SIGTERM there (signals.c). */
 PETSC_INTERN PetscErrorCode PICTestWriteHook(PIC, const char[]);
 PETSC_INTERN PetscErrorCode PICBoundsSetFromOptions(PIC, PetscOptionItems *);
+/* PICSolve()'s run with the signal handlers installed (signals.c): TSSolve(), a failed step or
+   a signal, the final output */
+PETSC_INTERN PetscErrorCode PICSolveRun(PIC);
+/* after a failed attempt of a step (tspic.c): the signal flag agreed by every rank, 0: none */
+PETSC_INTERN PetscErrorCode PICSignalAgreed(PIC, int *);
+PETSC_INTERN PetscErrorCode PICTestRetryHook(PIC);
 /* -- end run bounds and signals -- */
 /* -- option checks (options.c, restart.c): prototypes -- */
 /* The readers of picgas's options (options.c): a value that is missing, not a number, out of

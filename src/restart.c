@@ -284,6 +284,128 @@ static PetscBool SkipRestoredOption(const char *name)
 }
 
 /*
+   What a restart may do with each option of the checkpoint's run (the name after the object's
+   prefix and its dash). A restart continues the same run: every option that defines the problem
+   (the scene and its states, the domain, cells, particles, scheme, interpolation, EOS, ends,
+   grid, and any plug-in's options) must be the checkpoint's. The settings that get a run past a
+   failed step (CFL, viscosity) and where it ends (final time, step limits) may change, with a
+   notice. Output, monitoring, checkpointing, load balancing and test options are free.
+*/
+typedef enum {
+  RESTART_SAME,
+  RESTART_MAY_CHANGE,
+  RESTART_FREE
+} RestartKind;
+
+static RestartKind RestartOptionKind(const char *n)
+{
+  static const char *change[] = {"pic_cfl", "pic_visc_linear", "pic_visc_quadratic", "pic_ts_max_time", "pic_ts_max_steps", "pic_ts_max_reject", "pic_max_steps_needed", "pic_dt_min_fraction", NULL};
+  static const char *free_[]  = {"pic_output", "pic_reference", "pic_view", "pic_restart", "pic_checkpoint_file", "pic_checkpoint_interval", "pic_checkpoint_time", "pic_catch_signals", "pic_balance_interval", "pic_balance_threshold", "pic_sort_threshold", "pic_da_processors_x", "pic_ts_type", NULL};
+  static const char *freepre[] = {"pic_test_", "pic_monitor_", "pic_ts_monitor", "pic_ts_view", "pic_ts_adapt_monitor", "pic_dm_view", "pic_vec_view", "pic_da_view", "pic_progress", "pic_output_", NULL};
+
+  for (PetscInt i = 0; change[i]; i++)
+    if (!strcmp(n, change[i])) return RESTART_MAY_CHANGE;
+  for (PetscInt i = 0; free_[i]; i++)
+    if (!strcmp(n, free_[i])) return RESTART_FREE;
+  for (PetscInt i = 0; freepre[i]; i++)
+    if (!strncmp(n, freepre[i], strlen(freepre[i]))) return RESTART_FREE;
+  return RESTART_SAME;
+}
+
+/* The options whose values PICRestartLoad() compares with the checkpoint's settings (so that a
+   default given explicitly is accepted): the others must appear in the checkpoint's options */
+static PetscBool RestartValueChecked(const char *n)
+{
+  static const char *checked[] = {"pic_scene", "pic_scheme", "pic_interp", "pic_move_velocity", "pic_bc_left", "pic_bc_right", "pic_eos", "pic_eos_pinf", "pic_da_grid_x", "pic_ppc", "pic_gamma", "pic_domain", "pic_inflow_left", "pic_inflow_right", "pic_grid", NULL};
+  for (PetscInt i = 0; checked[i]; i++)
+    if (!strcmp(n, checked[i])) return PETSC_TRUE;
+  return PETSC_FALSE;
+}
+
+/* Two option values are the same: the same text (any case), or the same list of numbers */
+static PetscBool SameOptionValue(const char *a, const char *b)
+{
+  a = a ? a : "";
+  b = b ? b : "";
+  if (!strcasecmp(a, b)) return PETSC_TRUE;
+  while (*a && *b) {
+    char  *ea, *eb;
+    double x = strtod(a, &ea), y = strtod(b, &eb);
+    if (ea == a || eb == b || x != y) return PETSC_FALSE;
+    a = ea;
+    b = eb;
+    if (*a != *b || (*a && *a != ',')) return PETSC_FALSE;
+    if (*a) a++, b++;
+  }
+  return (PetscBool)(!*a && !*b);
+}
+
+/* The options of opts (a PetscOptionsGetAll() string) as a database of their own */
+static PetscErrorCode OptionsFromString(const char opts[], PetscOptions *db, PetscInt *n, char ***names, char ***values)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsCreate(db));
+  PetscCall(PetscOptionsInsertString(*db, opts));
+  PetscCall(PetscOptionsLeftGet(*db, n, names, values));
+  PetscFunctionReturn(0);
+}
+
+/*
+   Compares the options of this run with the checkpoint's (ck, a PetscOptionsGetAll() string):
+   a problem-defining option that differs, or that this run sets and the checkpoint's run did
+   not, is an error naming it; the changes that are allowed are collected into notice.
+*/
+static PetscErrorCode RestartCompareOptions(PIC pic, const char ck[], char notice[], size_t len)
+{
+  MPI_Comm     comm = PetscObjectComm((PetscObject)pic);
+  const char  *pre;
+  char        *now;
+  size_t       lpre;
+  PetscOptions dbck, dbnow;
+  PetscInt     nck, nnow;
+  char       **nameck, **valck, **namenow, **valnow;
+
+  PetscFunctionBegin;
+  notice[0] = 0;
+  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
+  lpre = pre ? strlen(pre) : 0;
+  PetscCall(PetscOptionsGetAll(((PetscObject)pic)->options, &now));
+  PetscCall(OptionsFromString(ck, &dbck, &nck, &nameck, &valck));
+  PetscCall(OptionsFromString(now, &dbnow, &nnow, &namenow, &valnow));
+  PetscCall(PetscFree(now));
+  for (PetscInt i = 0; i < nnow; i++) {
+    const char *full = namenow[i][0] == '-' ? namenow[i] + 1 : namenow[i], *n = full + lpre, *old = NULL;
+    PetscBool   inck = PETSC_FALSE;
+    RestartKind kind;
+    if (lpre && strncmp(full, pre, lpre)) continue;
+    if (strncmp(n, "pic_", 4)) continue;
+    kind = RestartOptionKind(n);
+    if (kind == RESTART_FREE) continue;
+    for (PetscInt j = 0; j < nck; j++) {
+      const char *c = nameck[j][0] == '-' ? nameck[j] + 1 : nameck[j];
+      if (!strcasecmp(c, full)) {
+        inck = PETSC_TRUE;
+        old  = valck[j];
+        break;
+      }
+    }
+    if (inck && SameOptionValue(old, valnow[i])) continue;
+    if (kind == RESTART_MAY_CHANGE) {
+      size_t l = strlen(notice);
+      PetscCall(PetscSNPrintf(notice + l, len - l, "%s-%s %s (was %s)", l ? ", " : "", full, valnow[i] ? valnow[i] : "", inck ? (old && old[0] ? old : "set") : "the default"));
+      continue;
+    }
+    if (inck) SETERRQ(comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -%s %s, this run has -%s %s: a restart continues the same run; drop -%s or give the checkpoint's value", pic->restart, full, old && old[0] ? old : "(no value)", full, valnow[i] ? valnow[i] : "(no value)", full);
+    PetscCheck(RestartValueChecked(n), comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written without -%s (its run used the default), this run has -%s %s: a restart continues the same run; drop -%s", pic->restart, full, full, valnow[i] ? valnow[i] : "", full);
+  }
+  PetscCall(PetscOptionsLeftRestore(dbck, &nck, &nameck, &valck));
+  PetscCall(PetscOptionsLeftRestore(dbnow, &nnow, &namenow, &valnow));
+  PetscCall(PetscOptionsDestroy(&dbck));
+  PetscCall(PetscOptionsDestroy(&dbnow));
+  PetscFunctionReturn(0);
+}
+
+/*
    PICRestartSetFromOptions - reads -pic_restart; if given, checks the file (collectively, one
    message on failure) and puts the checkpoint's options into the options database where the
    current options do not set them. Called first thing by PICSetFromOptions().
@@ -334,6 +456,7 @@ PetscErrorCode PICRestartSetFromOptions(PIC pic)
   if (rank) opts = (char *)calloc((size_t)len, 1);
   PetscCheck(opts, PETSC_COMM_SELF, PETSC_ERR_MEM, "out of memory reading the options of -pic_restart '%s'", pic->restart);
   PetscCallMPI(MPI_Bcast(opts, len, MPI_CHAR, 0, comm));
+  PetscCall(RestartCompareOptions(pic, opts, pic->restartnotice, sizeof(pic->restartnotice)));
   {
     /* the checkpoint's options go in below the current ones: a name already set now wins */
     PetscOptions saved;
@@ -540,8 +663,14 @@ PetscErrorCode PICRestartLoad(PIC pic)
   pic->nregrid = h.regrids;
   pic->nsplit  = h.splits;
   pic->nmerge  = h.merges;
-  if (h.cfl != pic->cfl || h.nu != pic->nu || h.mu != pic->mu || strcmp(h.interp, pic->interp.name) || strcmp(h.move, PICMoveVelocities[pic->move]))
-    PetscCall(PetscInfo(pic, "restart with other numerical settings than the checkpoint's (cfl, viscosity, interpolation or move velocity): the run continues, but not as the uninterrupted run would\n"));
+  PetscCall(CheckSame(pic, "-pic_interp", h.interp, pic->interp.name));
+  PetscCall(CheckSame(pic, "-pic_move_velocity", h.move, PICMoveVelocities[pic->move]));
+  {
+    PetscReal tmax;
+    PetscCall(TSGetMaxTime(pic->ts, &tmax));
+    PetscCheck(tmax >= h.time, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ts_max_time %g is before the time of -pic_restart '%s' (t = %.17g, step %" PetscInt_FMT "): give a final time at or after it", (double)tmax, pic->restart, (double)h.time, h.step);
+  }
+  if (pic->restartnotice[0]) PetscCall(PetscPrintf(comm, "picgas: notice: restarting from '%s' (step %" PetscInt_FMT ") with other settings than its run: %s\n", pic->restart, h.step, pic->restartnotice));
 
   if (!pic->scheme.ops.particles) {
     Vec G;
