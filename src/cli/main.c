@@ -5,59 +5,116 @@
      mpirun -n 2 picgas -options_file examples/blastwave.opts -pic_output blast.h5
 
    Errors print one line "picgas: error: ..." and exit with status 1. No partial output file
-   is left: the output is written as FILE.tmp and renamed only when complete.
+   is left: the output and the checkpoints are written under a temporary name beside the target
+   and renamed only when complete (src/fileio.c). The options PETSc
+   reads at start-up (the command line, PETSC_OPTIONS, ~/.petscrc, ./.petscrc, ./petscrc and the
+   -options_file they name) are checked before PetscInitialize() (optfile.c): PETSc would crash
+   on some bad options files, wait on a FIFO, or print a traceback.
 */
 #include <picgas.h>
-#include <errno.h>
-#include <sys/stat.h>
+#include <signal.h>
+#include <stdlib.h>
+#include "optfile.h"
 
 static const char help[] = "picgas: particle-in-cell gas dynamics in 1D (Harlow's PIC with individual particle density)\n\n";
 
 /* Keeps the message of the most recent error raised (not the traceback frames above it), so
    that a routine which catches an error and raises a clearer one is the one reported. main()
-   prints it once: on rank 0 of the communicator it was raised on. */
-static MPI_Comm errcomm = MPI_COMM_NULL;
-static char     errmsg[1024];
+   prints it once: on rank 0 of the communicator it was raised on. The buffer holds a whole
+   PETSc message (PetscError() formats into 2048 bytes). A failed allocation is recorded apart
+   (ErrorMessage() words it): its size, the function that asked for the memory and the call
+   made by Run() that it failed in. */
+static MPI_Comm        errcomm = MPI_COMM_NULL;
+static char            errmsg[4096];
+static PetscBool       erroom;          /* the error is a failed allocation */
+static double          erroombytes;     /* of this many bytes (0: not known) */
+static char            erroomfun[256];  /* asked for by this function */
+static char            erroomcall[256]; /* in this call made by Run() */
+static volatile size_t lastrequest;     /* the size of the allocation being made (AllocationWatch) */
+
+/* PETSc's allocation routines: not the function that asked for the memory */
+static PetscBool IsAllocator(const char *fun)
+{
+  return (PetscBool)(fun && (!strncmp(fun, "PetscMalloc", 11) || !strncmp(fun, "PetscRealloc", 12) || !strncmp(fun, "PetscCalloc", 11) || !strncmp(fun, "PetscTrMalloc", 13) || !strncmp(fun, "PetscTrRealloc", 14)));
+}
+
 static PetscErrorCode RecordError(MPI_Comm comm, int line, const char *fun, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
 {
   if (p == PETSC_ERROR_INITIAL) {
-    errcomm = comm;
+    /* PETSc >= 3.19: PETSC_ERR_MEM "Memory requested N". PETSc 3.18 raises a failed allocation
+       in PetscMallocAlign()/PetscReallocAlign() with the caller's line number as the error code
+       and the caller's name as the message (mal.c passes its arguments to PetscCheck() in the
+       wrong places), so the size is the one AllocationWatch saw. */
+    PetscBool memreq = (PetscBool)(n == PETSC_ERR_MEM && mess && !strncmp(mess, "Memory requested ", 17));
+
+    errcomm      = comm;
+    erroom       = (PetscBool)(memreq || (fun && (!strcmp(fun, "PetscMallocAlign") || !strcmp(fun, "PetscReallocAlign"))));
+    erroombytes  = memreq ? atof(mess + 17) : (double)lastrequest;
+    erroomfun[0] = erroomcall[0] = 0;
+    if (erroom && !memreq && mess && mess[0] && !IsAllocator(mess)) snprintf(erroomfun, sizeof(erroomfun), "%s", mess);
     if (mess && mess[0]) snprintf(errmsg, sizeof(errmsg), "%s", mess);
     else {
       const char *text = NULL;
       PetscErrorMessage(n, &text, NULL);
       snprintf(errmsg, sizeof(errmsg), "%s (in %s)", text ? text : "PETSc error", fun);
     }
+  } else if (erroom && fun && !IsAllocator(fun)) {
+    if (!erroomfun[0]) snprintf(erroomfun, sizeof(erroomfun), "%s", fun);
+    if (strcmp(fun, "Run") && strcmp(fun, "main")) snprintf(erroomcall, sizeof(erroomcall), "%s", fun);
   }
   return n;
 }
 
-/* PetscInitialize() reports an unreadable -options_file with a full traceback before any
-   handler can be pushed; check the files first so the user gets one clear line. */
-static int CheckOptionsFiles(int argc, char **argv)
+/* the one line for the error recorded */
+static const char *ErrorMessage(void)
 {
-  for (int i = 1; i < argc; i++) {
-    if (strcmp(argv[i], "-options_file") && strcmp(argv[i], "-options_file_yaml")) continue;
-    if (i + 1 >= argc) {
-      fprintf(stderr, "picgas: error: %s needs a file name\n", argv[i]);
-      return 1;
-    }
-    {
-      struct stat st;
-      FILE       *fp = fopen(argv[i + 1], "r");
-      if (!fp) {
-        fprintf(stderr, "picgas: error: cannot read %s '%s': %s (give a file of options, one per line)\n", argv[i], argv[i + 1], strerror(errno));
-        return 1;
-      }
-      if (fstat(fileno(fp), &st) || !S_ISREG(st.st_mode)) {
-        fprintf(stderr, "picgas: error: cannot read %s '%s': not a regular file (give a file of options, one per line)\n", argv[i], argv[i + 1]);
-        fclose(fp);
-        return 1;
-      }
-      fclose(fp);
-    }
+  static char line[1024];
+  char        size[128] = "an allocation", where[600] = "";
+
+  if (!erroom) return errmsg[0] ? errmsg : "unknown error";
+  if (erroombytes > 0) {
+    double mib = erroombytes / (1024.0 * 1024.0);
+    if (mib >= 1024) snprintf(size, sizeof(size), "a request for %.0f bytes (%.1f GiB)", erroombytes, mib / 1024);
+    else snprintf(size, sizeof(size), "a request for %.0f bytes (%.1f MiB)", erroombytes, mib);
   }
-  return 0;
+  if (erroomfun[0]) snprintf(where, sizeof(where), " in %s", erroomfun);
+  if (erroomcall[0] && strcmp(erroomcall, erroomfun)) snprintf(where + strlen(where), sizeof(where) - strlen(where), " (during %s)", erroomcall);
+  snprintf(line, sizeof(line), "out of memory: %s failed%s: use fewer particles or cells (-pic_ppc, -pic_da_grid_x) or more MPI ranks", size, where);
+  return line;
+}
+
+/* Around PETSc's allocation routines: notes the size of each request, for the message of a
+   failed one (see RecordError). No frame of its own in the traceback (no PetscCall). */
+static PetscErrorCode (*basemalloc)(size_t, PetscBool, int, const char[], const char[], void **);
+static PetscErrorCode (*baserealloc)(size_t, int, const char[], const char[], void **);
+
+static PetscErrorCode WatchedMalloc(size_t mem, PetscBool clear, int line, const char fun[], const char file[], void **result)
+{
+  lastrequest = mem;
+  return (*basemalloc)(mem, clear, line, fun, file, result);
+}
+
+static PetscErrorCode WatchedRealloc(size_t mem, int line, const char fun[], const char file[], void **result)
+{
+  lastrequest = mem;
+  return (*baserealloc)(mem, line, fun, file, result);
+}
+
+/* After PetscInitialize() (which installs -malloc_debug's routines): wraps PETSc's plain
+   routines only (PetscMallocSet() refuses to replace the debugging ones, whose failures are then
+   reported without their size). Memory allocated before stays valid: the same routines
+   allocate and free it. */
+static PetscErrorCode AllocationWatch(void)
+{
+  PetscBool debug;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMallocGetDebug(&debug, NULL, NULL));
+  if (debug) PetscFunctionReturn(0);
+  basemalloc  = PetscTrMalloc;
+  baserealloc = PetscTrRealloc;
+  PetscCall(PetscMallocSet(WatchedMalloc, PetscTrFree, WatchedRealloc));
+  PetscFunctionReturn(0);
 }
 
 /* A -pic_ option that nothing has read by the end of the set-up is a typo or belongs to another
@@ -77,7 +134,7 @@ static PetscErrorCode CheckUnusedOptions(void)
     const char *nm = names[i][0] == '-' ? names[i] + 1 : names[i];
     if (strncmp(nm, "pic_", 4)) continue;
     {
-      char msg[512];
+      char msg[PETSC_MAX_OPTION_NAME + 256];
       PetscCall(PetscSNPrintf(msg, sizeof(msg), "unknown option -%s: no part of this run (scene, scheme, grid, time stepper) reads it; -help lists the options", nm));
       PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
       SETERRQ(PETSC_COMM_WORLD, PETSC_ERR_ARG_WRONG, "%s", msg);
@@ -87,15 +144,56 @@ static PetscErrorCode CheckUnusedOptions(void)
   PetscFunctionReturn(0);
 }
 
+/* Signals outside PICSolve(), which has handlers of its own (src/signals.c) for the run and its
+   writes: a SIGINT, SIGTERM or SIGHUP during the set-up is noted and stops the program before
+   the first step, one after the run is noted and said (the output is complete then). Without
+   these PETSc's own handler would print a stack dump. Off with -pic_catch_signals 0. */
+static volatile sig_atomic_t CLISignal = 0;
+
+static void CLISignalHandler(int sig)
+{
+  if (!CLISignal) CLISignal = sig;
+}
+
+static void CLICatchSignals(void)
+{
+  const int        sigs[3] = {SIGINT, SIGTERM, SIGHUP};
+  struct sigaction sa;
+
+  memset(&sa, 0, sizeof(sa));
+  sa.sa_handler = CLISignalHandler;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  for (int i = 0; i < 3; i++) (void)sigaction(sigs[i], &sa, NULL);
+}
+
+static const char *CLISignalName(int sig)
+{
+  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : sig == SIGHUP ? "SIGHUP" : "a signal";
+}
+
+/* the first signal any rank noted, agreed by all */
+static PetscErrorCode CLISignalAgreed(int *sig)
+{
+  int mine = (int)CLISignal;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Allreduce(&mine, sig, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode Run(void)
 {
   PIC       pic;
   PetscBool help;
+  int       sig;
 
   PetscFunctionBegin;
   PetscCall(PICCreate(PETSC_COMM_WORLD, &pic));
   PetscCall(PICSetFromOptions(pic));
   PetscCall(PICSetUp(pic));
+  PetscCall(CLISignalAgreed(&sig));
+  PetscCheck(!sig, PETSC_COMM_WORLD, PETSC_ERR_SIG, "interrupted by %s during the set-up, before the first step: nothing was written", CLISignalName(sig));
   PetscCall(PetscOptionsHasHelp(NULL, &help));
   if (!help) PetscCall(CheckUnusedOptions());
   if (help) {
@@ -106,6 +204,8 @@ static PetscErrorCode Run(void)
   }
   PetscCall(PICSolve(pic));
   PetscCall(PICPrintSummary(pic, NULL));
+  PetscCall(CLISignalAgreed(&sig));
+  if (sig) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "picgas: notice: %s received after the run had finished: its output is complete\n", CLISignalName(sig)));
   PetscCall(PICDestroy(&pic));
   PetscFunctionReturn(0);
 }
@@ -113,45 +213,69 @@ static PetscErrorCode Run(void)
 int main(int argc, char **argv)
 {
   PetscErrorCode ierr;
-  char           out[PETSC_MAX_PATH_LEN] = "";
-  PetscBool      flg;
+  int            provided, rank, size, bad = 0;
 
-  if (CheckOptionsFiles(argc, argv)) return 1;
-  ierr = PetscInitialize(&argc, &argv, NULL, help);
-  if (ierr) {
-    fprintf(stderr, "picgas: error: PETSc initialisation failed\n");
+  /* MPI first, so that the options are checked on rank 0 (where PETSc reads the files) and the
+     verdict reaches every rank; PetscFinalize() then leaves MPI to main(). The same thread
+     level as PetscInitialize() asks for. */
+  if (MPI_Init_thread(&argc, &argv, PETSC_MPI_THREAD_REQUIRED, &provided) != MPI_SUCCESS) {
+    fprintf(stderr, "picgas: error: MPI initialisation failed\n");
     return 1;
   }
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  {
+    static char msg[CLI_OPTIONS_MESSAGE_LEN];
+    if (!rank) bad = CLICheckOptionSources(argc, argv, msg, sizeof(msg));
+    (void)MPI_Bcast(&bad, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (bad) {
+      if (!rank) fprintf(stderr, "picgas: error: %s\n", msg);
+      MPI_Finalize();
+      return 1;
+    }
+  }
+  /* pushed before PetscInitialize(): what it refuses beyond the check above is one line too */
   PetscPushErrorHandler(RecordError, NULL);
-  ierr = Run();
+  ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) {
-    int size, esize = 0, erank = 0;
-    MPI_Comm_size(PETSC_COMM_WORLD, &size);
+    int erank = 0;
     if (errcomm != MPI_COMM_NULL) MPI_Comm_rank(errcomm, &erank);
     if (!erank) {
-      fprintf(stderr, "picgas: error: %s\n", errmsg[0] ? errmsg : "unknown error");
+      if (errmsg[0]) fprintf(stderr, "picgas: error: PETSc initialisation: %s\n", ErrorMessage());
+      else fprintf(stderr, "picgas: error: PETSc initialisation failed\n");
+    }
+    fflush(stderr);
+    /* PETSc reads the options files on rank 0: the other ranks may be waiting for it */
+    if (size > 1) MPI_Abort(MPI_COMM_WORLD, 1);
+    MPI_Finalize();
+    return 1;
+  }
+  {
+    PetscBool catchsignals = PETSC_TRUE;
+    (void)PetscOptionsGetBool(NULL, NULL, "-pic_catch_signals", &catchsignals, NULL);
+    if (catchsignals) CLICatchSignals();
+  }
+  ierr = AllocationWatch();
+  if (!ierr) ierr = Run();
+  if (ierr) {
+    int esize = 0, erank = 0;
+    if (errcomm != MPI_COMM_NULL) MPI_Comm_rank(errcomm, &erank);
+    if (!erank) {
+      fprintf(stderr, "picgas: error: %s\n", ErrorMessage());
       fflush(stderr);
     }
     /* a partial output or checkpoint never stays behind (the complete ones do) */
-    if (!PetscOptionsGetString(NULL, NULL, "-pic_output", out, sizeof(out), &flg) && flg && out[0]) {
-      char tmp[PETSC_MAX_PATH_LEN + 32];
-      snprintf(tmp, sizeof(tmp), "%s.tmp", out);
-      (void)remove(tmp);
-    }
-    snprintf(out, sizeof(out), "picgas-checkpoint.h5");
-    if (!PetscOptionsGetString(NULL, NULL, "-pic_checkpoint_file", out, sizeof(out), &flg) && out[0]) {
-      char tmp[PETSC_MAX_PATH_LEN + 32];
-      snprintf(tmp, sizeof(tmp), "%s.tmp", out);
-      (void)remove(tmp);
-    }
+    (void)PICRemoveTemporaryFiles();
     if (errcomm != MPI_COMM_NULL) MPI_Comm_size(errcomm, &esize);
     /* an error raised on every rank ends cleanly; one raised on some ranks only must not leave
        the others waiting in a collective call */
     if (size > 1 && esize != size) MPI_Abort(PETSC_COMM_WORLD, 1);
     PetscPopErrorHandler();
     (void)PetscFinalize();
+    MPI_Finalize();
     return 1;
   }
   ierr = PetscFinalize();
+  MPI_Finalize();
   return ierr ? 1 : 0;
 }
