@@ -185,6 +185,9 @@ PETSC_EXTERN PetscErrorCode PICSetReference(PIC, const char[]);
 
 /* Output */
 PETSC_EXTERN PetscErrorCode PICWriteHDF5(PIC, const char[]);
+/* removes the temporaries of the output and checkpoint writes in progress (a host calls it on
+   its error path before MPI_Abort(); picgas removes them itself on every error it returns) */
+PETSC_EXTERN PetscErrorCode PICRemoveTemporaryFiles(void);
 PETSC_EXTERN PetscErrorCode PICPrintSummary(PIC, PetscViewer);
 
 /* Scenes: initial state, defaults and (optionally) an exact solution. A scene's create

@@ -4,9 +4,11 @@
 
    A checkpoint (-pic_checkpoint_interval N steps, -pic_checkpoint_time T of simulated time, on
    SIGINT/SIGTERM, and with the last good state of a failed step) is one HDF5 file written
-   through PETSc's viewer as FILE.tmp and renamed to FILE when complete, so the previous
-   checkpoint stays until the new one is whole. It holds everything that carries from one step
-   to the next, so that a restart on the same ranks continues bit for bit:
+   through PETSc's viewer under a temporary name of its own (FILE.XXXXXX.tmp, src/fileio.c) and
+   renamed to FILE when complete and on disk, so the previous checkpoint stays until the new one
+   is whole (also when the write fails: a full disk, a file-size limit). It holds everything
+   that carries from one step to the next, so that a restart on the same ranks continues bit
+   for bit:
 
      /particles/x m u e [rho]    every particle field, rank by rank in each rank's own order
      /checkpoint/particle_counts particles per rank, /checkpoint/cell_starts first cell per rank
@@ -19,7 +21,8 @@
                                  inflow states), the TS state (time, step, next dt, rejections),
                                  the run's counters (initial totals, what entered through each
                                  end with its compensation, inflow column shift, retries,
-                                 particle-steps, wall time) and the options used (a string)
+                                 particle-steps, wall time), the options used (a string) and
+                                 run_id (the run that wrote it; not read by a restart)
      checksum                    on every dataset: a 64-bit sum over its values of a hash of
                                  (global index, bit pattern), independent of the rank count
 
@@ -214,64 +217,61 @@ static PetscLogDouble RunWallTime(PIC pic)
   return pic->wall + (pic->wall0 > 0 ? now - pic->wall0 : 0);
 }
 
-/*
-   PICCheckpointWrite - writes the complete state to file (as file.tmp, renamed when complete).
-   Collective.
-*/
-PetscErrorCode PICCheckpointWrite(PIC pic, const char file[])
+/* the datasets of a checkpoint, made before its file is opened (with their checksums) */
+typedef struct {
+  Vec      faces, zones, counts, starts;
+  char     hfaces[32], hzones[32], hcounts[32], hstarts[32], hacc[32], hemin[32], hpart[5][32];
+  PetscInt npart;
+  char    *opts;
+} PICCheckpointData;
+
+static const char *const PICCkFields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"};
+static const char *const PICCkNames[5]  = {"x", "m", "u", "e", "rho"};
+
+/* the header of the checkpoint of the current state (collective) */
+static PetscErrorCode CheckpointHeader(PIC pic, PICCheckpointHeader *h)
 {
-  MPI_Comm            comm = PetscObjectComm((PetscObject)pic);
-  PetscMPIInt         rank, size;
-  PetscViewer         v;
-  char                tmp[PETSC_MAX_PATH_LEN + 32], *opts = NULL, hex[32];
-  PICCheckpointHeader h;
-  RealAttr            ra[64];
-  IntAttr             ia[16];
-  LongAttr            la[8];
-  StrAttr             sa[8];
-  PetscInt            nra, nia, nla, nsa;
-  int                 err = 0;
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt size;
 
   PetscFunctionBegin;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCall(PetscLogEventBegin(PIC_Checkpoint, pic, 0, 0, 0));
-  PetscCall(PetscMemzero(&h, sizeof(h)));
-  PetscCall(PetscStrncpy(h.scene, pic->scene.name, sizeof(h.scene)));
-  PetscCall(PetscStrncpy(h.scheme, pic->scheme.name, sizeof(h.scheme)));
-  PetscCall(PetscStrncpy(h.interp, pic->interp.name, sizeof(h.interp)));
-  PetscCall(PetscStrncpy(h.move, PICMoveVelocities[pic->move], sizeof(h.move)));
-  PetscCall(PetscStrncpy(h.bcl, PICBCTypes[pic->bc[0]], sizeof(h.bcl)));
-  PetscCall(PetscStrncpy(h.bcr, PICBCTypes[pic->bc[1]], sizeof(h.bcr)));
-  PetscCall(PetscStrncpy(h.eos, pic->eos.name, sizeof(h.eos)));
+  PetscCall(PetscMemzero(h, sizeof(*h)));
+  PetscCall(PetscStrncpy(h->scene, pic->scene.name, sizeof(h->scene)));
+  PetscCall(PetscStrncpy(h->scheme, pic->scheme.name, sizeof(h->scheme)));
+  PetscCall(PetscStrncpy(h->interp, pic->interp.name, sizeof(h->interp)));
+  PetscCall(PetscStrncpy(h->move, PICMoveVelocities[pic->move], sizeof(h->move)));
+  PetscCall(PetscStrncpy(h->bcl, PICBCTypes[pic->bc[0]], sizeof(h->bcl)));
+  PetscCall(PetscStrncpy(h->bcr, PICBCTypes[pic->bc[1]], sizeof(h->bcr)));
+  PetscCall(PetscStrncpy(h->eos, pic->eos.name, sizeof(h->eos)));
   PetscCheck(pic->scheme.ops.particles || !strcmp(pic->scheme.name, "lagrange"), comm, PETSC_ERR_SUP, "checkpoints of -pic_scheme %s are not available: only the particle schemes and lagrange write them", pic->scheme.name);
-  h.version          = PIC_CHECKPOINT_VERSION;
-  h.particles_scheme = pic->scheme.ops.particles;
-  h.individual       = pic->scheme.ops.individual;
-  h.pinf             = pic->eos.pinf;
-  h.cells   = pic->cells;
-  h.ppc     = pic->ppc;
-  h.gridtype = pic->gridtype;
-  h.regrids  = pic->nregrid;
-  h.splits   = (long)pic->nsplit;
-  h.merges   = (long)pic->nmerge;
-  h.ranks   = size;
-  PetscCall(TSGetStepNumber(pic->ts, &h.step));
-  PetscCall(TSGetTime(pic->ts, &h.time));
-  PetscCall(TSGetTimeStep(pic->ts, &h.dt));
-  PetscCall(TSGetMaxTime(pic->ts, &h.tmax));
-  h.reject  = pic->ts->reject;
-  h.retries = pic->nretry;
-  h.gamma   = pic->gamma;
-  h.cfl     = pic->cfl;
-  h.nu      = pic->nu;
-  h.mu      = pic->mu;
-  h.xmin    = pic->xmin;
-  h.xmax    = pic->xmax;
-  PetscCall(PetscArraycpy(&h.inflow[0][0], &pic->inflow[0][0], 6));
-  h.mass0   = pic->mass0;
-  h.energy0 = pic->energy0;
-  h.wall    = RunWallTime(pic);
+  h->version          = PIC_CHECKPOINT_VERSION;
+  h->particles_scheme = pic->scheme.ops.particles;
+  h->individual       = pic->scheme.ops.individual;
+  h->pinf             = pic->eos.pinf;
+  h->cells            = pic->cells;
+  h->ppc              = pic->ppc;
+  h->gridtype         = pic->gridtype;
+  h->regrids          = pic->nregrid;
+  h->splits           = (long)pic->nsplit;
+  h->merges           = (long)pic->nmerge;
+  h->ranks            = size;
+  PetscCall(TSGetStepNumber(pic->ts, &h->step));
+  PetscCall(TSGetTime(pic->ts, &h->time));
+  PetscCall(TSGetTimeStep(pic->ts, &h->dt));
+  PetscCall(TSGetMaxTime(pic->ts, &h->tmax));
+  h->reject  = pic->ts->reject;
+  h->retries = pic->nretry;
+  h->gamma   = pic->gamma;
+  h->cfl     = pic->cfl;
+  h->nu      = pic->nu;
+  h->mu      = pic->mu;
+  h->xmin    = pic->xmin;
+  h->xmax    = pic->xmax;
+  PetscCall(PetscArraycpy(&h->inflow[0][0], &pic->inflow[0][0], 6));
+  h->mass0   = pic->mass0;
+  h->energy0 = pic->energy0;
+  h->wall    = RunWallTime(pic);
   {
     /* the open ends' counters live on the ranks of the ends: rank 0 (left), size-1 (right) */
     PetscReal e[2][5];
@@ -285,11 +285,11 @@ PetscErrorCode PICCheckpointWrite(PIC pic, const char file[])
     PetscCallMPI(MPI_Bcast(e[0], 5, MPIU_REAL, 0, comm));
     PetscCallMPI(MPI_Bcast(e[1], 5, MPIU_REAL, size - 1, comm));
     for (PetscInt s = 0; s < 2; s++) {
-      h.inm[s][0]  = e[s][0];
-      h.inm[s][1]  = e[s][1];
-      h.ine[s][0]  = e[s][2];
-      h.ine[s][1]  = e[s][3];
-      h.inshift[s] = e[s][4];
+      h->inm[s][0]  = e[s][0];
+      h->inm[s][1]  = e[s][1];
+      h->ine[s][0]  = e[s][2];
+      h->ine[s][1]  = e[s][3];
+      h->inshift[s] = e[s][4];
     }
   }
   {
@@ -300,127 +300,231 @@ PetscErrorCode PICCheckpointWrite(PIC pic, const char file[])
       loc[0] = n;
     }
     PetscCallMPI(MPI_Allreduce(loc, glob, 3, MPI_LONG, MPI_SUM, comm));
-    h.particles = glob[0];
-    h.psteps    = glob[1];
-    h.floors    = glob[2];
+    h->particles = glob[0];
+    h->psteps    = glob[1];
+    h->floors    = glob[2];
   }
+  PetscFunctionReturn(0);
+}
 
-  PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", file));
-  PetscCall(PetscViewerHDF5Open(comm, tmp, FILE_MODE_WRITE, &v));
-  {
-    Vec F;
-    PetscCall(PICGridGetFacesVec(pic, &F));
-    PetscCall(WriteVec(v, F, "/checkpoint", "faces", PETSC_FALSE));
-    PetscCall(VecDestroy(&F));
-  }
+/* the vectors and checksums of the datasets (collective), the size of the datasets (bytes)
+   and their number */
+static PetscErrorCode CheckpointPrepare(PIC pic, PICCheckpointHeader *h, PICCheckpointData *d, PetscInt64 *bytes, PetscInt *nd)
+{
+  MPI_Comm comm = PetscObjectComm((PetscObject)pic);
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(d, sizeof(*d)));
+  PetscCall(PICGridGetFacesVec(pic, &d->faces));
+  PetscCall(VecChecksum(d->faces, d->hfaces));
+  *nd    = 1;
+  *bytes = 8 * ((PetscInt64)pic->cells + 1);
   if (!pic->scheme.ops.particles) {
-    Vec G;
-    PetscCall(PICLagrangeGetZones(pic, &G, &h.lagxl, &h.lagvl));
-    PetscCall(WriteVec(v, G, "/checkpoint", "zones", PETSC_FALSE));
+    PetscCall(PICLagrangeGetZones(pic, &d->zones, &h->lagxl, &h->lagvl));
+    PetscCall(VecChecksum(d->zones, d->hzones));
+    *nd += 1;
+    *bytes += 8 * (PetscInt64)PICLagrangeZoneDof() * pic->cells;
   } else {
-    Vec       c;
-    PetscInt  n;
-    PetscReal *a;
+    PetscInt    n, lo = 0, loc, np;
+    PetscReal  *a;
+    PetscMPIInt size, rank;
     PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-    PetscCall(VecCreateMPI(comm, 1, PETSC_DETERMINE, &c));
-    PetscCall(VecGetArray(c, &a));
+    PetscCall(VecCreateMPI(comm, 1, PETSC_DETERMINE, &d->counts));
+    PetscCall(VecGetArray(d->counts, &a));
     a[0] = (PetscReal)n;
-    PetscCall(VecRestoreArray(c, &a));
-    PetscCall(WriteVec(v, c, "/checkpoint", "particle_counts", PETSC_FALSE));
-    PetscCall(VecGetArray(c, &a));
+    PetscCall(VecRestoreArray(d->counts, &a));
+    PetscCall(VecChecksum(d->counts, d->hcounts));
+    PetscCall(VecCreateMPI(comm, 1, PETSC_DETERMINE, &d->starts));
+    PetscCall(VecGetArray(d->starts, &a));
     a[0] = (PetscReal)pic->xs;
-    PetscCall(VecRestoreArray(c, &a));
-    PetscCall(WriteVec(v, c, "/checkpoint", "cell_starts", PETSC_FALSE));
-    PetscCall(VecDestroy(&c));
-    PetscCall(WriteVec(v, pic->acc, "/checkpoint", "acc", PETSC_FALSE));
-    PetscCall(WriteVec(v, pic->emin, "/checkpoint", "emin", PETSC_FALSE));
-    {
-      const char *fields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"}, *names[5] = {"x", "m", "u", "e", "rho"};
-      for (PetscInt q = 0; q < (pic->scheme.ops.individual ? 5 : 4); q++) {
-        Vec f;
-        PetscCall(DMSwarmCreateGlobalVectorFromField(pic->sw, fields[q], &f));
-        PetscCall(WriteVec(v, f, "/particles", names[q], PETSC_TRUE));
-        PetscCall(DMSwarmDestroyGlobalVectorFromField(pic->sw, fields[q], &f));
-      }
+    PetscCall(VecRestoreArray(d->starts, &a));
+    PetscCall(VecChecksum(d->starts, d->hstarts));
+    PetscCall(VecChecksum(pic->acc, d->hacc));
+    PetscCall(VecChecksum(pic->emin, d->hemin));
+    /* the particle fields' checksums from the fields themselves, in the global order of their
+       Vecs (rank by rank) */
+    loc = n;
+    PetscCallMPI(MPI_Exscan(&loc, &lo, 1, MPIU_INT, MPI_SUM, comm));
+    PetscCallMPI(MPI_Allreduce(&loc, &np, 1, MPIU_INT, MPI_SUM, comm));
+    PetscCallMPI(MPI_Comm_size(comm, &size));
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    if (!rank) lo = 0; /* MPI_Exscan leaves rank 0's undefined */
+    d->npart = pic->scheme.ops.individual ? 5 : 4;
+    for (PetscInt q = 0; q < d->npart; q++) {
+      PetscInt      bs;
+      PetscDataType type;
+      PetscReal    *x;
+      uint64_t      s, sum;
+      PetscCall(DMSwarmGetField(pic->sw, PICCkFields[q], &bs, &type, (void **)&x));
+      s = ChecksumAdd(0, x, n * bs, (PetscInt64)lo * bs);
+      PetscCall(DMSwarmRestoreField(pic->sw, PICCkFields[q], &bs, &type, (void **)&x));
+      PetscCallMPI(MPI_Allreduce(&s, &sum, 1, MPI_UINT64_T, MPI_SUM, comm));
+      PetscCall(PetscSNPrintf(d->hpart[q], 32, "%016llx", (unsigned long long)sum));
+    }
+    *nd += 4 + d->npart;
+    *bytes += 8 * ((PetscInt64)2 * size + (PetscInt64)(PIC_NA + 1) * pic->cells + (PetscInt64)d->npart * np);
+  }
+  PetscCall(PetscOptionsGetAll(((PetscObject)pic)->options, &d->opts));
+  *bytes += (PetscInt64)strlen(d->opts) + 8192; /* the attributes */
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode CheckpointRelease(PICCheckpointData *d)
+{
+  PetscFunctionBegin;
+  PetscCall(VecDestroy(&d->faces));
+  PetscCall(VecDestroy(&d->counts));
+  PetscCall(VecDestroy(&d->starts));
+  PetscCall(PetscFree(d->opts));
+  PetscFunctionReturn(0);
+}
+
+/* v as group/name (native: a plain 1D dataset, for swarm Vecs) with its checksum hex */
+static PetscErrorCode ViewWithChecksum(PetscViewer viewer, Vec v, const char group[], const char name[], PetscBool native, const char hex[])
+{
+  char path[PETSC_MAX_PATH_LEN];
+
+  PetscFunctionBegin;
+  PetscCall(PetscObjectSetName((PetscObject)v, name));
+  PetscCall(PetscViewerHDF5PushGroup(viewer, group));
+  if (native) PetscCall(VecViewNative(v, viewer));
+  else PetscCall(VecView(v, viewer));
+  PetscCall(PetscViewerHDF5PopGroup(viewer));
+  PetscCall(PetscSNPrintf(path, sizeof(path), "%s/%s", group, name));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, path, "checksum", PETSC_STRING, hex));
+  PetscFunctionReturn(0);
+}
+
+/* the writes into the open viewer */
+static PetscErrorCode CheckpointWriteData(PIC pic, PICCheckpointHeader *h, PICCheckpointData *d, PetscViewer v)
+{
+  PetscMPIInt rank;
+  char        hex[32];
+  RealAttr    ra[64];
+  IntAttr     ia[16];
+  LongAttr    la[8];
+  StrAttr     sa[8];
+  PetscInt    nra, nia, nla, nsa;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &rank));
+  PetscCall(ViewWithChecksum(v, d->faces, "/checkpoint", "faces", PETSC_FALSE, d->hfaces));
+  if (!pic->scheme.ops.particles) PetscCall(ViewWithChecksum(v, d->zones, "/checkpoint", "zones", PETSC_FALSE, d->hzones));
+  else {
+    PetscCall(ViewWithChecksum(v, d->counts, "/checkpoint", "particle_counts", PETSC_FALSE, d->hcounts));
+    PetscCall(ViewWithChecksum(v, d->starts, "/checkpoint", "cell_starts", PETSC_FALSE, d->hstarts));
+    PetscCall(ViewWithChecksum(v, pic->acc, "/checkpoint", "acc", PETSC_FALSE, d->hacc));
+    PetscCall(ViewWithChecksum(v, pic->emin, "/checkpoint", "emin", PETSC_FALSE, d->hemin));
+    for (PetscInt q = 0; q < d->npart; q++) {
+      /* the field is given back to the swarm even if the write fails */
+      Vec            f;
+      PetscErrorCode ierr;
+      PetscCall(DMSwarmCreateGlobalVectorFromField(pic->sw, PICCkFields[q], &f));
+      ierr = ViewWithChecksum(v, f, "/particles", PICCkNames[q], PETSC_TRUE, d->hpart[q]);
+      PetscCall(DMSwarmDestroyGlobalVectorFromField(pic->sw, PICCkFields[q], &f));
+      PetscCall(ierr);
     }
   }
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "format", PETSC_STRING, PIC_CHECKPOINT_FORMAT));
-  nsa = StrAttrs(&h, sa);
+  nsa = StrAttrs(h, sa);
   for (PetscInt i = 0; i < nsa; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", sa[i].name, PETSC_STRING, sa[i].v));
-  nia = IntAttrs(&h, ia);
+  nia = IntAttrs(h, ia);
   for (PetscInt i = 0; i < nia; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", ia[i].name, PETSC_INT, ia[i].v));
-  nla = LongAttrs(&h, la);
+  nla = LongAttrs(h, la);
   for (PetscInt i = 0; i < nla; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", la[i].name, PETSC_LONG, la[i].v));
-  nra = RealAttrs(&h, ra);
+  nra = RealAttrs(h, ra);
   for (PetscInt i = 0; i < nra; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", ra[i].name, PETSC_REAL, ra[i].v));
-  PetscCall(PetscOptionsGetAll(((PetscObject)pic)->options, &opts));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "options", PETSC_STRING, opts));
-  PetscCall(PetscSNPrintf(hex, sizeof(hex), "%016llx", (unsigned long long)ChecksumString(opts)));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "options", PETSC_STRING, d->opts));
+  PetscCall(PetscSNPrintf(hex, sizeof(hex), "%016llx", (unsigned long long)ChecksumString(d->opts)));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "options_checksum", PETSC_STRING, hex));
-  PetscCall(PetscFree(opts));
+  PetscCall(PetscSNPrintf(hex, sizeof(hex), "%016llx", (unsigned long long)PICHeaderChecksum(h)));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "attributes_checksum", PETSC_STRING, hex));
+  /* which run wrote the file (not read by a restart) */
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "run_id", PETSC_STRING, pic->runid));
   pic->ckcount++;
   /* hidden test hook: die in the middle of the write of checkpoint number K, leaving a partial
-     FILE.tmp next to the previous complete checkpoint */
+     temporary FILE.XXXXXX.tmp next to the previous complete checkpoint */
   if (pic->testfault.killck > 0 && pic->ckcount == pic->testfault.killck && !rank) (void)raise(SIGKILL);
-  PetscCall(PetscViewerDestroy(&v));
+  PetscCall(PICTestWriteHook(pic, "checkpoint"));
+  PetscFunctionReturn(0);
+}
 
-  if (!rank) {
-    /* on disk before it replaces the previous checkpoint, and the rename itself too */
-    int fd = open(tmp, O_RDONLY);
-    if (fd < 0 || fsync(fd)) err = errno ? errno : EIO;
-    if (fd >= 0) (void)close(fd);
-    if (!err && rename(tmp, file)) err = errno ? errno : EIO;
-    if (!err) {
-      char  dir[PETSC_MAX_PATH_LEN];
-      char *slash;
-      PetscCall(PetscStrncpy(dir, file, sizeof(dir)));
-      slash = strrchr(dir, '/');
-      if (slash) *(slash == dir ? slash + 1 : slash) = 0;
-      else PetscCall(PetscStrncpy(dir, ".", sizeof(dir)));
-      fd = open(dir, O_RDONLY);
-      if (fd >= 0) {
-        (void)fsync(fd);
-        (void)close(fd);
-      }
-    }
-  }
-  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
-  PetscCheck(!err, comm, PETSC_ERR_FILE_WRITE, "cannot write the checkpoint -pic_checkpoint_file '%s': %s", file, strerror(err));
-  PetscCall(PetscInfo(pic, "checkpoint of step %" PetscInt_FMT " (t = %g) written to %s\n", h.step, (double)h.time, file));
+/*
+   PICCheckpointWriteFile - writes the complete state to file (a temporary beside it, renamed over
+   it when complete and on disk; fileio.c), named by option opt (NULL: none); the result in f
+   (f->ok false: the previous file is unchanged, f->why says why). Collective.
+*/
+PetscErrorCode PICCheckpointWriteFile(PIC pic, const char file[], const char opt[], PICFile *f)
+{
+  PICCheckpointHeader h;
+  PICCheckpointData   d;
+  PetscInt64          bytes = 0;
+  PetscInt            nd    = 0;
+  PetscErrorCode      ierr;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(PIC_Checkpoint, pic, 0, 0, 0));
+  PetscCall(CheckpointHeader(pic, &h));
+  PetscCall(CheckpointPrepare(pic, &h, &d, &bytes, &nd));
+  PetscCall(PICFileOpen(pic, opt, file, bytes, nd, f));
+  ierr = PICFileWritable(f) ? CheckpointWriteData(pic, &h, &d, f->viewer) : 0;
+  PetscCall(PICFileClose(f, ierr));
+  PetscCall(CheckpointRelease(&d));
+  if (f->ok) PetscCall(PetscInfo(pic, "checkpoint of step %" PetscInt_FMT " (t = %g) written to %s\n", h.step, (double)h.time, file));
   PetscCall(PetscLogEventEnd(PIC_Checkpoint, pic, 0, 0, 0));
   PetscFunctionReturn(0);
+}
+
+/*
+   PICCheckpointWrite - writes the complete state to file (a temporary beside it, renamed over it
+   when complete). If the write fails the previous checkpoint stays as it was, and the error says
+   why, which checkpoint is left and how to continue. Collective.
+*/
+PetscErrorCode PICCheckpointWrite(PIC pic, const char file[])
+{
+  MPI_Comm  comm = PetscObjectComm((PetscObject)pic);
+  PICFile   f;
+  PetscInt  step, prev;
+  PetscBool has, complete;
+  char      subject[PETSC_MAX_PATH_LEN + 64], head[3 * PETSC_MAX_PATH_LEN], advice[64];
+
+  PetscFunctionBegin;
+  PetscCall(PICCheckpointWriteFile(pic, file, strcmp(file, pic->ckfile) ? NULL : "-pic_checkpoint_file", &f));
+  if (f.ok) PetscFunctionReturn(0);
+  PetscCall(TSGetStepNumber(pic->ts, &step));
+  PetscCall(PetscSNPrintf(subject, sizeof(subject), "the checkpoint '%s' at step %" PetscInt_FMT, file, step));
+  PetscCall(PICFileFailure(&f, subject, head, sizeof(head), &complete));
+  PetscCheck(!complete, comm, PETSC_ERR_FILE_WRITE, "%s", head);
+  if (!f.existed) SETERRQ(comm, PETSC_ERR_FILE_WRITE, "%s: no checkpoint was written before", head);
+  PetscCall(PICFileReadIntAttribute(comm, f.target, "step", &prev, &has));
+  if (PICFileSpaceRelated(&f)) PetscCall(PetscStrncpy(advice, "free space and continue", sizeof(advice)));
+  else if (strstr(f.why, "file-size limit")) PetscCall(PetscStrncpy(advice, "raise the file-size limit and continue", sizeof(advice)));
+  else PetscCall(PetscStrncpy(advice, "continue", sizeof(advice)));
+  if (has) SETERRQ(comm, PETSC_ERR_FILE_WRITE, "%s: the previous checkpoint (step %" PetscInt_FMT ") is unchanged; %s with -pic_restart %s", head, prev, advice, file);
+  SETERRQ(comm, PETSC_ERR_FILE_WRITE, "%s: the previous file '%s' is unchanged", head, file);
 }
 
 /* ---------------------------------------------------------------------------------------- */
 /* options                                                                                   */
 
-/* At set-up: the checkpoint file can be written (rank 0 creates and removes FILE.tmp) and is
-   not the output file. Collective. */
+/* At set-up: the checkpoint file can be written (a temporary is created and removed beside
+   it), is a regular file if it exists (symbolic links followed) and is not the output file.
+   Collective. */
 PetscErrorCode PICCheckpointCheckWritable(PIC pic)
 {
-  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
-  PetscMPIInt rank;
-  int         err = 0;
-  char        tmp[PETSC_MAX_PATH_LEN + 32];
-  PetscBool   same;
+  MPI_Comm  comm = PetscObjectComm((PetscObject)pic);
+  char      ck[PETSC_MAX_PATH_LEN], out[PETSC_MAX_PATH_LEN];
+  PetscBool same;
 
   PetscFunctionBegin;
   if (!pic->ckrequested) PetscFunctionReturn(0);
   PetscCall(PetscStrcmp(pic->ckfile, pic->output, &same));
   PetscCheck(!same, comm, PETSC_ERR_ARG_INCOMP, "-pic_checkpoint_file '%s' is also the -pic_output file: give them different names", pic->ckfile);
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", pic->ckfile));
-  if (!rank) {
-    struct stat st;
-    FILE       *fp;
-    if (!stat(pic->ckfile, &st) && S_ISDIR(st.st_mode)) err = EISDIR;
-    else if (!(fp = fopen(tmp, "w"))) err = errno ? errno : 1;
-    else {
-      (void)fclose(fp);
-      (void)remove(tmp);
-    }
+  PetscCall(PICFileCheckWritable(pic, "-pic_checkpoint_file", pic->ckfile, ck, sizeof(ck)));
+  if (pic->output[0]) {
+    PetscCall(PICFileCheckWritable(pic, "-pic_output", pic->output, out, sizeof(out)));
+    PetscCall(PetscStrcmp(strrchr(ck, '/') ? strrchr(ck, '/') + 1 : ck, strrchr(out, '/') ? strrchr(out, '/') + 1 : out, &same));
+    PetscCheck(!same || !PICFileSameDirectory(ck, out, PETSC_FALSE), comm, PETSC_ERR_ARG_INCOMP, "-pic_checkpoint_file '%s' is also the -pic_output file '%s' (the same file through a symbolic link or another path): give them different names", pic->ckfile, pic->output);
   }
-  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
-  PetscCheck(!err, comm, PETSC_ERR_FILE_OPEN, "cannot write -pic_checkpoint_file '%s': %s", pic->ckfile, strerror(err));
   PetscFunctionReturn(0);
 }

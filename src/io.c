@@ -1,30 +1,182 @@
-/* HDF5 output through PETSc's viewer: one file, written under a temporary name and renamed
-   when complete, so that a failed run never leaves a partial file under the requested name. */
+/* HDF5 output through PETSc's viewer: one file, written under a temporary name of its own and
+   renamed over the file when complete (fileio.c), so that a failed run never leaves a partial
+   file under the requested name and never replaces anything but a regular file. */
 #include "picimpl.h"
 #include <petscviewerhdf5.h>
-#include <errno.h>
+#include <stdlib.h>
 
-static PetscErrorCode WriteCellField(PIC pic, PetscViewer v, const char field[])
+/* Everything the output holds, made before the file is opened: the collective work (vectors of
+   the fields, totals, errors) is done while nothing can fail half-way on some ranks only. */
+typedef struct {
+  Vec       x, cell[4], faces;
+  PetscInt  npart;
+  PetscReal t, mass, energy, in[2], err[4];
+  PetscInt  steps, isize;
+  PetscBool has;
+  char     *opts;
+} PICOutputData;
+
+static const char *const PICOutputCellFields[4]     = {"rho", "u", "e", "p"};
+static const char *const PICOutputParticleFields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"};
+static const char *const PICOutputParticleNames[5]  = {"x", "m", "u", "e", "rho"};
+
+/* the data of the output, and the size of its datasets (bytes) and their number */
+static PetscErrorCode PICOutputPrepare(PIC pic, PICOutputData *d, PetscInt64 *bytes, PetscInt *nd)
 {
-  Vec f;
+  PetscMPIInt size;
+  PetscInt    np = 0;
 
   PetscFunctionBegin;
-  PetscCall(PICGetCellField(pic, field, &f));
-  PetscCall(VecView(f, v));
-  PetscCall(VecDestroy(&f));
+  PetscCall(PetscMemzero(d, sizeof(*d)));
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)pic), &size));
+  d->isize = size;
+  PetscCall(PICUpdateCells(pic));
+  PetscCall(PICGetTime(pic, &d->t, &d->steps));
+  PetscCall(PICComputeTotals(pic, &d->mass, &d->energy));
+  PetscCall(PICGetBoundaryTotals(pic, &d->in[0], &d->in[1]));
+  {
+    /* a failed run stops before the reference's time: no errors then */
+    const PetscBool complete = (PetscBool)(strncmp(pic->status, "failed", 6) != 0);
+    d->has                   = PETSC_FALSE;
+    if (complete) PetscCall(PICComputeErrors(pic, &d->has, d->err));
+  }
+  PetscCall(DMGetCoordinates(pic->da, &d->x));
+  PetscCall(PetscObjectReference((PetscObject)d->x));
+  PetscCall(PetscObjectSetName((PetscObject)d->x, "x"));
+  for (PetscInt q = 0; q < 4; q++) PetscCall(PICGetCellField(pic, PICOutputCellFields[q], &d->cell[q]));
+  /* the faces: the owned cells' left faces, and xmax on the last rank */
+  PetscCall(PICGridGetFacesVec(pic, &d->faces));
+  if (pic->sw) {
+    d->npart = pic->scheme.ops.individual ? 5 : 4;
+    PetscCall(DMSwarmGetSize(pic->sw, &np));
+  }
+  PetscCall(PetscOptionsGetAll(((PetscObject)pic)->options, &d->opts));
+  *nd    = 6 + d->npart;
+  *bytes = 8 * ((PetscInt64)6 * pic->cells + 1 + (PetscInt64)d->npart * np);
+  /* the Lagrangian scheme's zones: 8 fields of the cells */
+  if (pic->scheme.ops.viewhdf5 == PICLagrangeView) {
+    *nd += 8;
+    *bytes += 8 * (PetscInt64)8 * pic->cells;
+  }
+  *bytes += (PetscInt64)strlen(d->opts) + 4096; /* the attributes */
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode WriteParticleField(PIC pic, PetscViewer v, const char field[], const char name[])
+static PetscErrorCode PICOutputRelease(PIC pic, PICOutputData *d)
 {
-  Vec f;
+  PetscFunctionBegin;
+  PetscCall(VecDestroy(&d->x));
+  for (PetscInt q = 0; q < 4; q++) PetscCall(VecDestroy(&d->cell[q]));
+  PetscCall(VecDestroy(&d->faces));
+  PetscCall(PetscFree(d->opts));
+  PetscFunctionReturn(0);
+}
+
+/* the writes into the open viewer */
+static PetscErrorCode PICOutputWrite(PIC pic, PICOutputData *d, PetscViewer v)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscViewerHDF5PushGroup(v, "/grid"));
+  PetscCall(VecView(d->x, v));
+  for (PetscInt q = 0; q < 4; q++) PetscCall(VecView(d->cell[q], v));
+  PetscCall(VecView(d->faces, v));
+  PetscCall(PetscViewerHDF5PopGroup(v));
+
+  if (pic->sw) {
+    PetscCall(PetscViewerHDF5PushGroup(v, "/particles"));
+    for (PetscInt q = 0; q < d->npart; q++) {
+      /* one field at a time (each Vec has an array of its own besides the field's); the field
+         is given back to the swarm even if the write fails */
+      Vec            f;
+      PetscErrorCode ierr;
+      PetscCall(DMSwarmCreateGlobalVectorFromField(pic->sw, PICOutputParticleFields[q], &f));
+      PetscCall(PetscObjectSetName((PetscObject)f, PICOutputParticleNames[q]));
+      /* a swarm Vec viewed plainly asks for a time step; the native viewer writes a 1D dataset */
+      ierr = VecViewNative(f, v);
+      PetscCall(DMSwarmDestroyGlobalVectorFromField(pic->sw, PICOutputParticleFields[q], &f));
+      PetscCall(ierr);
+    }
+    PetscCall(PetscViewerHDF5PopGroup(v));
+  }
+  if (pic->scheme.ops.viewhdf5) PetscCall((*pic->scheme.ops.viewhdf5)(pic, v));
+
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scene", PETSC_STRING, pic->scene.name));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scheme", PETSC_STRING, pic->scheme.name));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "interp", PETSC_STRING, pic->interp.name));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "eos", PETSC_STRING, pic->eos.name));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "viscosity", PETSC_STRING, pic->visc.name));
+  if (pic->eos.stiffened) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "pinf", PETSC_REAL, &pic->eos.pinf));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "time", PETSC_REAL, &d->t));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "steps", PETSC_INT, &d->steps));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "cells", PETSC_INT, &pic->cells));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "grid", PETSC_STRING, PICGridTypes[pic->gridtype]));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "regrids", PETSC_INT, &pic->nregrid));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "ppc", PETSC_INT, &pic->ppc));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "ranks", PETSC_INT, &d->isize));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "gamma", PETSC_REAL, &pic->gamma));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "wall_time", PETSC_REAL, &pic->wall));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "mass_initial", PETSC_REAL, &pic->mass0));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "mass_final", PETSC_REAL, &d->mass));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_initial", PETSC_REAL, &pic->energy0));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_final", PETSC_REAL, &d->energy));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "mass_in", PETSC_REAL, &d->in[0]));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_in", PETSC_REAL, &d->in[1]));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "bc_left", PETSC_STRING, PICBCTypes[pic->bc[0]]));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "bc_right", PETSC_STRING, PICBCTypes[pic->bc[1]]));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "status", PETSC_STRING, pic->status[0] ? pic->status : "complete"));
+  if (d->has) {
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "reference", PETSC_STRING, pic->reference));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "l1_rho", PETSC_REAL, &d->err[0]));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "l1_u", PETSC_REAL, &d->err[1]));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "l1_p", PETSC_REAL, &d->err[2]));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "l1_e", PETSC_REAL, &d->err[3]));
+  }
+  /* which run wrote the file */
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "run_id", PETSC_STRING, pic->runid));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "options", PETSC_STRING, d->opts));
+  PetscCall(PICTestWriteHook(pic, "output"));
+  PetscFunctionReturn(0);
+}
+
+/* the subject of the messages about the output file: "-pic_output 'FILE'" or "the output 'FILE'" */
+static const char *OutputOption(PIC pic, const char file[])
+{
+  return strcmp(file, pic->output) ? NULL : "-pic_output";
+}
+
+/* writes the output into file; the result in f (f->ok) */
+static PetscErrorCode PICWriteOutputFile(PIC pic, const char file[], PICFile *f)
+{
+  PICOutputData  d;
+  PetscInt64     bytes = 0;
+  PetscInt       nd    = 0;
+  PetscErrorCode ierr;
 
   PetscFunctionBegin;
-  PetscCall(DMSwarmCreateGlobalVectorFromField(pic->sw, field, &f));
-  PetscCall(PetscObjectSetName((PetscObject)f, name));
-  /* a swarm Vec viewed plainly asks for a time step; the native viewer writes a 1D dataset */
-  PetscCall(VecViewNative(f, v));
-  PetscCall(DMSwarmDestroyGlobalVectorFromField(pic->sw, field, &f));
+  PetscCall(PetscLogStagePush(PIC_StageOutput));
+  PetscCall(PetscLogEventBegin(PIC_Output, pic, 0, 0, 0));
+  PetscCall(PICOutputPrepare(pic, &d, &bytes, &nd));
+  PetscCall(PICFileOpen(pic, OutputOption(pic, file), file, bytes, nd, f));
+  ierr = PICFileWritable(f) ? PICOutputWrite(pic, &d, f->viewer) : 0;
+  PetscCall(PICFileClose(f, ierr));
+  PetscCall(PICOutputRelease(pic, &d));
+  PetscCall(PetscLogEventEnd(PIC_Output, pic, 0, 0, 0));
+  PetscCall(PetscLogStagePop());
+  PetscFunctionReturn(0);
+}
+
+/* the beginning of the message of a failed output write: cause, file, what was kept */
+static PetscErrorCode OutputFailure(PIC pic, const char file[], PICFile *f, char msg[], size_t len)
+{
+  char      subject[PETSC_MAX_PATH_LEN + 32], head[3 * PETSC_MAX_PATH_LEN];
+  PetscBool complete;
+
+  PetscFunctionBegin;
+  PetscCall(PetscSNPrintf(subject, sizeof(subject), "%s '%s'", OutputOption(pic, file) ? "-pic_output" : "the output", file));
+  PetscCall(PICFileFailure(f, subject, head, sizeof(head), &complete));
+  if (complete) PetscCall(PetscStrncpy(msg, head, len));
+  else if (f->existed) PetscCall(PetscSNPrintf(msg, len, "%s: the previous %s is unchanged", head, file));
+  else PetscCall(PetscSNPrintf(msg, len, "%s: no output was written", head));
   PetscFunctionReturn(0);
 }
 
@@ -35,7 +187,10 @@ static PetscErrorCode WriteParticleField(PIC pic, PetscViewer v, const char fiel
 
    Input Parameters:
 +  pic - the object
--  file - the file name; it appears only once complete (written as file.tmp, then renamed)
+-  file - the file name; it appears only once complete (written as a temporary FILE.XXXXXX.tmp
+          beside it, then renamed; a symbolic link is written through; anything else that is not
+          a regular file is refused). If the write fails (e.g. no space left on device, a
+          file-size limit), the previous file is left as it was and no temporary remains.
 
    Layout:
 $  /grid/x /grid/rho /grid/u /grid/e /grid/p      cell centres, global cell order
@@ -43,111 +198,62 @@ $  /grid/faces                                    the cells+1 face positions
 $  /particles/x /particles/m /particles/u /particles/e [/particles/rho]
 $  attributes of /: scene scheme interp eos viscosity time steps cells ppc ranks
 $                   gamma [pinf] wall_time mass_initial mass_final energy_initial energy_final
+$                   run_id (16 hex digits, one per run) options (the options of the run)
 
    Level: beginner
 @*/
 PetscErrorCode PICWriteHDF5(PIC pic, const char file[])
 {
-  PetscViewer v;
-  char        tmp[PETSC_MAX_PATH_LEN + 32];
-  MPI_Comm    comm;
-  PetscMPIInt rank, size;
-  PetscReal   t, mass, energy;
-  PetscInt    steps, isize;
-  Vec         x;
-  int         err = 0;
+  PICFile f;
+  char    msg[4 * PETSC_MAX_PATH_LEN];
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
-  comm = PetscObjectComm((PetscObject)pic);
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCall(PetscLogStagePush(PIC_StageOutput));
-  PetscCall(PetscLogEventBegin(PIC_Output, pic, 0, 0, 0));
-  PetscCall(PICUpdateCells(pic));
-  PetscCall(PICGetTime(pic, &t, &steps));
-  PetscCall(PICComputeTotals(pic, &mass, &energy));
-  PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", file));
-  PetscCall(PetscViewerHDF5Open(comm, tmp, FILE_MODE_WRITE, &v));
-
-  PetscCall(PetscViewerHDF5PushGroup(v, "/grid"));
-  PetscCall(DMGetCoordinates(pic->da, &x));
-  PetscCall(PetscObjectSetName((PetscObject)x, "x"));
-  PetscCall(VecView(x, v));
-  PetscCall(WriteCellField(pic, v, "rho"));
-  PetscCall(WriteCellField(pic, v, "u"));
-  PetscCall(WriteCellField(pic, v, "e"));
-  PetscCall(WriteCellField(pic, v, "p"));
-  {
-    /* the faces: the owned cells' left faces, and xmax on the last rank */
-    Vec F;
-    PetscCall(PICGridGetFacesVec(pic, &F));
-    PetscCall(VecView(F, v));
-    PetscCall(VecDestroy(&F));
+  PetscCall(PICWriteOutputFile(pic, file, &f));
+  if (!f.ok) {
+    PetscCall(OutputFailure(pic, file, &f, msg, sizeof(msg)));
+    SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_FILE_WRITE, "%s", msg);
   }
-  PetscCall(PetscViewerHDF5PopGroup(v));
+  PetscFunctionReturn(0);
+}
 
-  if (pic->sw) {
-    PetscCall(PetscViewerHDF5PushGroup(v, "/particles"));
-    PetscCall(WriteParticleField(pic, v, DMSwarmPICField_coor, "x"));
-    PetscCall(WriteParticleField(pic, v, "m", "m"));
-    PetscCall(WriteParticleField(pic, v, "u", "u"));
-    PetscCall(WriteParticleField(pic, v, "e", "e"));
-    if (pic->scheme.ops.individual) PetscCall(WriteParticleField(pic, v, "rho", "rho"));
-    PetscCall(PetscViewerHDF5PopGroup(v));
-  }
-  if (pic->scheme.ops.viewhdf5) PetscCall((*pic->scheme.ops.viewhdf5)(pic, v));
+/*
+   PICWriteFinalOutput - the final output of a run: writes pic->output as PICWriteHDF5() does.
+   If that fails, the state is kept in a checkpoint: -pic_checkpoint_file if checkpoints were
+   asked for and it is not where the output failed (the same directory; for a full disk or a
+   quota, the same file system), else $TMPDIR/picgas-rescue-RUNID.h5 (TMPDIR unset: /tmp); then
+   one error: the cause and the file, what was kept, and where the final state is with the
+   command that writes the output from it (or that no checkpoint could be written).
+   Nothing if pic->output is empty. Collective.
+*/
+PetscErrorCode PICWriteFinalOutput(PIC pic)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PICFile     f, g;
+  char        msg[4 * PETSC_MAX_PATH_LEN], cand[2][PETSC_MAX_PATH_LEN], last[3 * PETSC_MAX_PATH_LEN] = "";
+  PetscInt    ncand = 0;
+  const char *tmpdir;
 
-  isize = size;
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scene", PETSC_STRING, pic->scene.name));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scheme", PETSC_STRING, pic->scheme.name));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "interp", PETSC_STRING, pic->interp.name));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "eos", PETSC_STRING, pic->eos.name));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "viscosity", PETSC_STRING, pic->visc.name));
-  if (pic->eos.stiffened) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "pinf", PETSC_REAL, &pic->eos.pinf));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "time", PETSC_REAL, &t));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "steps", PETSC_INT, &steps));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "cells", PETSC_INT, &pic->cells));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "grid", PETSC_STRING, PICGridTypes[pic->gridtype]));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "regrids", PETSC_INT, &pic->nregrid));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "ppc", PETSC_INT, &pic->ppc));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "ranks", PETSC_INT, &isize));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "gamma", PETSC_REAL, &pic->gamma));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "wall_time", PETSC_REAL, &pic->wall));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "mass_initial", PETSC_REAL, &pic->mass0));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "mass_final", PETSC_REAL, &mass));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_initial", PETSC_REAL, &pic->energy0));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_final", PETSC_REAL, &energy));
-  {
-    PetscReal in[2];
-    PetscCall(PICGetBoundaryTotals(pic, &in[0], &in[1]));
-    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "mass_in", PETSC_REAL, &in[0]));
-    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_in", PETSC_REAL, &in[1]));
-    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "bc_left", PETSC_STRING, PICBCTypes[pic->bc[0]]));
-    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "bc_right", PETSC_STRING, PICBCTypes[pic->bc[1]]));
-  }
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "status", PETSC_STRING, pic->status[0] ? pic->status : "complete"));
-  {
-    PetscBool has;
-    PetscReal err[4];
-    /* a failed run stops before the reference's time: no errors then */
-    const PetscBool complete = (PetscBool)(strncmp(pic->status, "failed", 6) != 0);
-    has      = PETSC_FALSE;
-    if (complete) PetscCall(PICComputeErrors(pic, &has, err));
-    if (has) {
-      PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "reference", PETSC_STRING, pic->reference));
-      PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "l1_rho", PETSC_REAL, &err[0]));
-      PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "l1_u", PETSC_REAL, &err[1]));
-      PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "l1_p", PETSC_REAL, &err[2]));
-      PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "l1_e", PETSC_REAL, &err[3]));
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  if (!pic->output[0]) PetscFunctionReturn(0);
+  PetscCall(PICWriteOutputFile(pic, pic->output, &f));
+  if (f.ok) PetscFunctionReturn(0);
+  PetscCall(OutputFailure(pic, pic->output, &f, msg, sizeof(msg)));
+  /* where the state can go */
+  if (pic->ckrequested && pic->ckfile[0] && !PICFileSameDirectory(pic->ckfile, f.target, PICFileSpaceRelated(&f))) PetscCall(PetscStrncpy(cand[ncand++], pic->ckfile, sizeof(cand[0])));
+  tmpdir = getenv("TMPDIR");
+  if (!tmpdir || !tmpdir[0]) tmpdir = "/tmp";
+  PetscCall(PetscSNPrintf(cand[ncand++], sizeof(cand[0]), "%s/picgas-rescue-%s.h5", tmpdir, pic->runid));
+  for (PetscInt c = 0; c < ncand; c++) {
+    PetscCall(PICCheckpointWriteFile(pic, cand[c], c == 0 && pic->ckrequested && !strcmp(cand[c], pic->ckfile) ? "-pic_checkpoint_file" : NULL, &g));
+    if (g.ok) SETERRQ(comm, PETSC_ERR_FILE_WRITE, "%s; the final state is in the checkpoint '%s': write the output with picgas -pic_restart %s -pic_output %s", msg, cand[c], cand[c], pic->output);
+    {
+      char subject[PETSC_MAX_PATH_LEN + 32];
+      PetscCall(PetscSNPrintf(subject, sizeof(subject), "'%s'", cand[c]));
+      PetscBool complete;
+      PetscCall(PICFileFailure(&g, subject, last, sizeof(last), &complete));
     }
   }
-  PetscCall(PetscViewerDestroy(&v));
-
-  if (!rank && rename(tmp, file)) err = errno ? errno : 1;
-  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
-  PetscCheck(!err, comm, PETSC_ERR_FILE_WRITE, "cannot rename '%s' to '%s': %s", tmp, file, strerror(err));
-  PetscCall(PetscLogEventEnd(PIC_Output, pic, 0, 0, 0));
-  PetscCall(PetscLogStagePop());
-  PetscFunctionReturn(0);
+  SETERRQ(comm, PETSC_ERR_FILE_WRITE, "%s; no checkpoint of the final state could be written either (%s)", msg, last);
 }

@@ -196,7 +196,8 @@ def run_and_load(args, tmpdir, name="out.h5", ranks=1, binary=None):
     out = Path(tmpdir) / name
     res = run(list(args) + ["-pic_output", out], ranks=ranks, cwd=tmpdir, binary=binary)
     assert out.exists(), "no output file %s" % out
-    assert not Path(str(out) + ".tmp").exists(), "temporary file left behind"
+    left = list(Path(tmpdir).glob(name + ".*.tmp"))  # the output's temporaries (src/fileio.c)
+    assert not left, "temporary file left behind: %s" % left
     return res.summary, load(out)
 
 

@@ -63,7 +63,7 @@ def datasets(path):
     return out, attrs
 
 
-def assert_identical_files(a, b, skip_attrs=("wall_time",)):
+def assert_identical_files(a, b, skip_attrs=("wall_time", "run_id", "options")):
     """Every dataset of a and b byte for byte, every root attribute (but skip_attrs) equal."""
     da, aa = datasets(a)
     db, ab = datasets(b)
@@ -122,8 +122,8 @@ def test_restart_same_ranks_is_bit_for_bit(tmp_path, tmp_path_factory, full_runs
     run(CASES[case] + ["-pic_checkpoint_interval", 20, "-pic_checkpoint_file", ck, "-pic_ts_max_steps", 45,
                        "-pic_output", tmp_path / "part.h5"], ranks=ranks, cwd=tmp_path, timeout=TIMEOUT)
     assert ck_attr(ck, "step") == 40 and ck_attr(ck, "ranks") == ranks
-    assert ck_attr(ck, "format") == "picgas-checkpoint" and ck_attr(ck, "format_version") == 2
-    assert not Path(str(ck) + ".tmp").exists()
+    assert ck_attr(ck, "format") == "picgas-checkpoint" and ck_attr(ck, "format_version") == 3
+    assert not list(tmp_path.glob("*.tmp")), list(tmp_path.glob("*.tmp"))
     res = run(["-pic_restart", ck, "-pic_ts_max_steps", 100000, "-pic_output", tmp_path / "rest.h5"], ranks=ranks,
               cwd=tmp_path, timeout=TIMEOUT)
     assert res.summary["restart_step"] == 40
@@ -255,14 +255,14 @@ def test_sigkill_then_restart(tmp_path, ranks):
 @pytest.mark.no_valgrind
 def test_killed_inside_a_checkpoint_write_keeps_the_previous_one(tmp_path):
     """A run killed while it writes its third checkpoint (hidden -pic_test_kill_in_checkpoint 3)
-    leaves the second, complete, under the name and the partial one as FILE.tmp; the second
+    leaves the second, complete, under the name and the partial one as FILE.XXXXXX.tmp; the second
     restarts to the uninterrupted result."""
     args = CASES["blastwave-individual-linear"]
     ck = tmp_path / "ck.h5"
     res = run(args + ["-pic_checkpoint_interval", 20, "-pic_checkpoint_file", ck, "-pic_test_kill_in_checkpoint", 3,
                       "-pic_output", "out.h5"], cwd=tmp_path, check=False, timeout=TIMEOUT)
     assert res.returncode == -signal.SIGKILL
-    assert Path(str(ck) + ".tmp").exists()
+    assert len(list(tmp_path.glob("ck.h5.*.tmp"))) == 1, list(tmp_path.iterdir())
     assert ck_attr(ck, "step") == 40
     assert not (tmp_path / "out.h5").exists()
     run(["-pic_restart", ck], cwd=tmp_path, timeout=TIMEOUT)
@@ -385,7 +385,7 @@ def test_failed_step_names_the_quantity_and_leaves_a_restartable_checkpoint(tmp_
     run(NOH_NO_VISC + ["-pic_ts_max_steps", 16, "-pic_checkpoint_interval", 16, "-pic_checkpoint_file", good],
         ranks=ranks, cwd=tmp_path, timeout=TIMEOUT)
     # the same state; the options and the counters of retries differ
-    assert_identical_files(ck, good, skip_attrs=("wall_time", "options", "options_checksum", "retries", "ts_reject"))
+    assert_identical_files(ck, good, skip_attrs=("wall_time", "run_id", "options", "options_checksum", "attributes_checksum", "retries", "ts_reject"))
     res = run(["-pic_restart", ck, "-pic_visc_linear", 0.5, "-pic_visc_quadratic", 2, "-pic_ts_max_reject", 10,
                "-pic_output", "fixed.h5"],
               ranks=ranks, cwd=tmp_path, timeout=TIMEOUT)
@@ -462,4 +462,4 @@ def test_one_rank_failing_ends_the_job(tmp_path, name):
     if kind == "error":
         assert len([ln for ln in res.stderr.splitlines() if ln.startswith("picgas: error:")]) == 1, res.stderr
     assert "steps=" not in res.stdout
-    assert not (tmp_path / "out.h5").exists() and not (tmp_path / "out.h5.tmp").exists()
+    assert not (tmp_path / "out.h5").exists() and not list(tmp_path.glob("*.tmp"))

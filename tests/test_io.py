@@ -17,7 +17,7 @@ from conftest import load, run, run_and_load
 
 GRID = {"x", "rho", "u", "e", "p"}
 PARTICLES = {"x", "m", "u", "e"}
-STRING_ATTRS = {"scene", "scheme", "interp", "eos", "viscosity", "bc_left", "bc_right", "status", "grid"}
+STRING_ATTRS = {"scene", "scheme", "interp", "eos", "viscosity", "bc_left", "bc_right", "status", "grid", "run_id", "options"}
 # written when the run has a reference (-pic_reference; by default the exact solution where the
 # scene has one, as sod has)
 REFERENCE_ATTRS = {"reference", "l1_rho", "l1_u", "l1_p", "l1_e"}
