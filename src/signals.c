@@ -1,6 +1,18 @@
 /*
-   During a run: the signal handlers (SIGINT, SIGTERM), the checkpoints after a step, and the
-   hidden fault injection of the tests.
+   During a run: the signal handlers (SIGINT, SIGTERM, SIGHUP), the checkpoints after a step,
+   PICSolve()'s run with its failed-step and signal paths and the final output, the options of
+   the run bounds (tspic.c), and the hidden fault injection of the tests.
+
+   Signals. While picgas catches signals (-pic_catch_signals, the default) the handlers are
+   installed from the start of PICSolve() to after its final write, and only set a flag (a
+   signal again while the first is being handled prints one line, then nothing: it never ends
+   the program). The flag is looked at, by every rank together (a reduction), after each step
+   (PICPostStep()), after each failed attempt of a step (the retries, tspic.c), after a periodic
+   checkpoint and after the final output. So a signal at any moment leaves one of
+     - the checkpoint of the last complete step (during the steps, their retries, or the
+       checkpoint write a signal started): "continue with -pic_restart FILE";
+     - the complete output (during or after the final write): nothing to continue;
+   and the run then stops with one error line that says which, with a non-zero exit status.
 */
 #include "picimpl.h"
 #include <petsc/private/tsimpl.h>
@@ -13,24 +25,70 @@ const char *const PICBadNames[] = {"negative internal energy", "non-finite inter
 /* ---------------------------------------------------------------------------------------- */
 /* during the run: signals, checkpoints after a step, test faults                            */
 
-static volatile sig_atomic_t PICSignalCaught = 0;
-static struct sigaction      PICOldInt, PICOldTerm;
-static PetscBool             PICHandlersSet = PETSC_FALSE;
+#define PIC_NSIG 3
+static const int             PICSignals[PIC_NSIG] = {SIGINT, SIGTERM, SIGHUP};
+static struct sigaction      PICOld[PIC_NSIG];
+static PetscBool             PICHandlersSet  = PETSC_FALSE;
+static volatile sig_atomic_t PICSignalCaught = 0; /* the first signal, 0: none */
+static volatile sig_atomic_t PICSignalAgain  = 0; /* signals after the first */
+static volatile sig_atomic_t PICSignalPhase  = 0; /* 0 stepping, 1 writing a checkpoint, 2 the output */
 
-/* only sets the flag; SA_RESETHAND: a second signal has the default effect (ends the program) */
+/* async-signal-safe: the flag, and on the second signal one line by write(2) */
 static void PICSignalHandler(int sig)
 {
-  PICSignalCaught = sig;
+  static const char again[3][96] = {"picgas: signal received again: finishing the step and its checkpoint, then stopping\n", "picgas: signal received again: finishing the checkpoint, then stopping\n",
+                                    "picgas: signal received again: finishing the output, then stopping\n"};
+  const int         phase        = (int)PICSignalPhase;
+  if (!PICSignalCaught) {
+    PICSignalCaught = sig;
+    return;
+  }
+  if (PICSignalAgain++ == 0) {
+    const char *m = again[phase >= 0 && phase < 3 ? phase : 0];
+    size_t      n = 0;
+    while (m[n]) n++;
+    if (write(STDERR_FILENO, m, n) < 0) PICSignalAgain = 1; /* nothing else to do */
+  }
+}
+
+static const char *PICSignalName(int sig)
+{
+  return sig == SIGINT ? "SIGINT" : (sig == SIGTERM ? "SIGTERM" : (sig == SIGHUP ? "SIGHUP" : "a signal"));
+}
+
+/* PICSignalAgreed - the signal caught on any rank (the largest number if several), 0: none, or
+   signals not caught (-pic_catch_signals 0, or outside PICSolve()). Collective. */
+PetscErrorCode PICSignalAgreed(PIC pic, int *sig)
+{
+  int         lsig = PICHandlersSet ? (int)PICSignalCaught : 0; /* PICStep() catches none */
+  PetscMPIInt size;
+
+  PetscFunctionBegin;
+  *sig = 0;
+  if (!pic->catchsignals) PetscFunctionReturn(0);
+  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)pic), &size));
+  if (size > 1) PetscCallMPI(MPI_Allreduce(&lsig, sig, 1, MPI_INT, MPI_MAX, PetscObjectComm((PetscObject)pic)));
+  else *sig = lsig;
+  PetscFunctionReturn(0);
+}
+
+/* a checkpoint, with the second-signal message saying so */
+static PetscErrorCode PICCheckpointWritePhase(PIC pic)
+{
+  PetscFunctionBegin;
+  PICSignalPhase = 1;
+  PetscCall(PICCheckpointWrite(pic, pic->ckfile));
+  PICSignalPhase = 0;
+  PetscFunctionReturn(0);
 }
 
 static PetscErrorCode PICPostStep(TS ts)
 {
-  PIC         pic;
-  PetscInt    step;
-  PetscReal   t;
-  PetscBool   due = PETSC_FALSE;
-  int         sig = 0, lsig;
-  PetscMPIInt size;
+  PIC       pic;
+  PetscInt  step;
+  PetscReal t;
+  PetscBool due = PETSC_FALSE;
+  int       sig = 0;
 
   PetscFunctionBegin;
   PetscCall(TSGetApplicationContext(ts, &pic));
@@ -44,14 +102,15 @@ static PetscErrorCode PICPostStep(TS ts)
     due         = PETSC_TRUE;
     pic->cknext = (PetscFloorReal(t / pic->cktime) + 1) * pic->cktime;
   }
-  if (pic->catchsignals) {
-    /* every rank stops after the same step, whichever rank got the signal */
-    lsig = (int)PICSignalCaught;
-    PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)pic), &size));
-    if (size > 1) PetscCallMPI(MPI_Allreduce(&lsig, &sig, 1, MPI_INT, MPI_MAX, PetscObjectComm((PetscObject)pic)));
-    else sig = lsig;
+  /* every rank stops after the same step, whichever rank got the signal */
+  PetscCall(PICSignalAgreed(pic, &sig));
+  pic->bnd.sigwhere = 0;
+  if (due || sig) PetscCall(PICCheckpointWritePhase(pic));
+  if (due && !sig) {
+    /* a signal during the periodic checkpoint: that checkpoint is the step's, stop on it */
+    PetscCall(PICSignalAgreed(pic, &sig));
+    if (sig) pic->bnd.sigwhere = 1;
   }
-  if (due || sig) PetscCall(PICCheckpointWrite(pic, pic->ckfile));
   if (sig) {
     pic->signalled = sig;
     PetscCall(TSSetConvergedReason(ts, TS_CONVERGED_USER));
@@ -70,28 +129,129 @@ PetscErrorCode PICSolveBegin(PIC pic)
   PetscCall(TSSetPostStep(pic->ts, PICPostStep));
   PetscCall(TSGetTime(pic->ts, &t));
   if (pic->cktime > 0) pic->cknext = (PetscFloorReal(t / pic->cktime) + 1) * pic->cktime;
-  pic->signalled = 0;
+  pic->signalled    = 0;
+  pic->bnd.sigwhere = 0;
   if (pic->catchsignals && !PICHandlersSet) {
     struct sigaction sa;
     memset(&sa, 0, sizeof(sa));
     sa.sa_handler = PICSignalHandler;
     sigemptyset(&sa.sa_mask);
-    sa.sa_flags     = SA_RESETHAND | SA_RESTART;
+    for (int i = 0; i < PIC_NSIG; i++) sigaddset(&sa.sa_mask, PICSignals[i]); /* one handler at a time */
+    sa.sa_flags     = SA_RESTART; /* no SA_RESETHAND: a second signal must not end the program */
     PICSignalCaught = 0;
-    PetscCheck(!sigaction(SIGINT, &sa, &PICOldInt) && !sigaction(SIGTERM, &sa, &PICOldTerm), PETSC_COMM_SELF, PETSC_ERR_SYS, "cannot install the SIGINT/SIGTERM handlers: %s (run with -pic_catch_signals 0)", strerror(errno));
+    PICSignalAgain  = 0;
+    PICSignalPhase  = 0;
+    for (int i = 0; i < PIC_NSIG; i++) {
+      if (sigaction(PICSignals[i], &sa, &PICOld[i])) {
+        const int err = errno;
+        for (int j = 0; j < i; j++) (void)sigaction(PICSignals[j], &PICOld[j], NULL);
+        SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SYS, "cannot install the %s handler: %s (run with -pic_catch_signals 0)", PICSignalName(PICSignals[i]), strerror(err));
+      }
+    }
     PICHandlersSet = PETSC_TRUE;
   }
   PetscFunctionReturn(0);
 }
 
-/* PICSolveEnd - after TSSolve(), also when it failed: the previous signal handlers back */
+/* PICSolveEnd - at the end of PICSolve(), after its final write, also when it failed: the
+   previous signal handlers back */
 PetscErrorCode PICSolveEnd(PIC pic)
 {
   PetscFunctionBegin;
   if (PICHandlersSet) {
-    (void)sigaction(SIGINT, &PICOldInt, NULL);
-    (void)sigaction(SIGTERM, &PICOldTerm, NULL);
+    for (int i = 0; i < PIC_NSIG; i++) (void)sigaction(PICSignals[i], &PICOld[i], NULL);
     PICHandlersSet = PETSC_FALSE;
+  }
+  PetscFunctionReturn(0);
+}
+
+/*
+   PICSolveRun - PICSolve() between PICSolveBegin() and PICSolveEnd(): TSSolve(), then
+     - a step that failed for good (also a run bound, tspic.c): the last good state is written
+       to the output (complete, with the reason in its status attribute) and to the checkpoint
+       when asked for, then the failure is reported saying where that state is;
+     - a signal during the retries of a step: the state is the last step's (nothing changed):
+       it is written to the checkpoint, and the message says where;
+     - a signal after a step (PICPostStep() wrote the checkpoint of that step): the message;
+     - else the final output; a signal seen after it (it arrived during the write or after the
+       last step) stops the run with the output complete, and says so. Without -pic_output such
+       a signal leaves the checkpoint of the final state.
+   Any other error may have been raised on some ranks only: it is passed on with no collective
+   call (the program ends the others, see src/cli/main.c). Collective.
+*/
+PetscErrorCode PICSolveRun(PIC pic)
+{
+  MPI_Comm       comm = PetscObjectComm((PetscObject)pic);
+  PetscLogDouble t0, t1;
+  PetscErrorCode ierr;
+  PetscReal      t;
+  PetscInt       step;
+  int            sig;
+
+  PetscFunctionBegin;
+  PetscCall(PetscTime(&t0));
+  PetscCall(PetscStrncpy(pic->status, "complete", sizeof(pic->status)));
+  pic->stepfailed = PETSC_FALSE;
+  pic->wall0      = t0; /* the checkpoints' wall time so far: wall + (now - wall0) */
+  PetscCall(PetscLogStagePush(PIC_StageSolve));
+  ierr = TSSolve(pic->ts, NULL); /* the solution is pic->state, which a repartition replaces */
+  PetscCall(PetscLogStagePop());
+  if (ierr && pic->signalled) {
+    /* collective: the flag was agreed by a reduction in the retries */
+    PetscCall(PICGetTime(pic, &t, &step));
+    PetscCall(PetscSNPrintf(pic->status, sizeof(pic->status), "interrupted by signal %d", pic->signalled));
+    PetscCall(PICCheckpointWritePhase(pic));
+    SETERRQ(comm, PETSC_ERR_SIG, "interrupted by %s while retrying a failed step after step %" PetscInt_FMT " (t = %g): the checkpoint is in %s; continue with -pic_restart %s", PICSignalName(pic->signalled), step, (double)t, pic->ckfile, pic->ckfile);
+  }
+  if (ierr) {
+    /* a step that fails for good leaves the last good state in place: write it (complete,
+       with the reason in its status attribute), then report the failure */
+    char *specific = NULL, msg[768], where[2 * PETSC_MAX_PATH_LEN + 64] = "";
+
+    if (!pic->stepfailed) PetscCall(ierr);
+    (void)PetscErrorMessage(ierr, NULL, &specific);
+    PetscCall(PetscStrncpy(msg, specific ? specific : "time step failed", sizeof(msg)));
+    PetscCall(PetscSNPrintf(pic->status, sizeof(pic->status), "failed: %s", msg));
+    PetscCall(PICGetTime(pic, &t, &step));
+    if (!pic->output[0] && !pic->ckrequested) SETERRQ(comm, ierr, "%s", msg);
+    PetscCall(PICUpdateCells(pic));
+    if (pic->output[0]) {
+      PICSignalPhase = 2;
+      PetscCall(PICWriteHDF5(pic, pic->output));
+      PICSignalPhase = 0;
+    }
+    if (pic->ckrequested) PetscCall(PICCheckpointWritePhase(pic));
+    if (pic->output[0] && pic->ckrequested) PetscCall(PetscSNPrintf(where, sizeof(where), "%s and in the checkpoint %s", pic->output, pic->ckfile));
+    else if (pic->output[0]) PetscCall(PetscSNPrintf(where, sizeof(where), "%s", pic->output));
+    else PetscCall(PetscSNPrintf(where, sizeof(where), "the checkpoint %s", pic->ckfile));
+    SETERRQ(comm, ierr, "%s; the last good state (step %" PetscInt_FMT ", t = %g) is in %s", msg, step, (double)t, where);
+  }
+  PetscCall(PetscTime(&t1));
+  pic->wall += t1 - t0;
+  pic->wall0 = 0;
+  PetscCall(PICGetTime(pic, &t, &step));
+  if (pic->signalled) {
+    PetscCall(PetscSNPrintf(pic->status, sizeof(pic->status), "interrupted by signal %d", pic->signalled));
+    SETERRQ(comm, PETSC_ERR_SIG, "interrupted by %s %safter step %" PetscInt_FMT " (t = %g): the checkpoint is in %s; continue with -pic_restart %s", PICSignalName(pic->signalled), pic->bnd.sigwhere == 1 ? "while writing the checkpoint " : "", step, (double)t, pic->ckfile, pic->ckfile);
+  }
+  PetscCall(PICUpdateCells(pic));
+  {
+    TSConvergedReason reason;
+    PetscCall(TSGetConvergedReason(pic->ts, &reason));
+    PetscCheck(reason >= 0, comm, PETSC_ERR_NOT_CONVERGED, "time stepping failed: %s", TSConvergedReasons[reason]);
+  }
+  if (pic->output[0]) {
+    PICSignalPhase = 2;
+    PetscCall(PICWriteFinalOutput(pic)); /* on failure: a rescue checkpoint and one error (io.c) */
+    PICSignalPhase = 0;
+    PetscCall(PICSignalAgreed(pic, &sig));
+    PetscCheck(!sig, comm, PETSC_ERR_SIG, "interrupted by %s while writing the output after step %" PetscInt_FMT " (t = %g): the output '%s' is complete", PICSignalName(sig), step, (double)t, pic->output);
+  } else {
+    PetscCall(PICSignalAgreed(pic, &sig));
+    if (sig) {
+      PetscCall(PICCheckpointWritePhase(pic));
+      SETERRQ(comm, PETSC_ERR_SIG, "interrupted by %s after the last step %" PetscInt_FMT " (t = %g), with no -pic_output: the checkpoint is in %s; continue with -pic_restart %s", PICSignalName(sig), step, (double)t, pic->ckfile, pic->ckfile);
+    }
   }
   PetscFunctionReturn(0);
 }
@@ -99,8 +259,9 @@ PetscErrorCode PICSolveEnd(PIC pic)
 /*
    PICTestFaultStep - the hidden fault injection of the tests, called after each attempt of a
    step (-pic_test_fault_step S, -pic_test_fault_kind nan|error|segv|exit, -pic_test_fault_rank R,
-   -pic_test_fault_retries K; -pic_test_sleep S sleeps S seconds after each step, and
-   -pic_test_kill_in_checkpoint K kills the program inside its K-th checkpoint write):
+   -pic_test_fault_retries K; -pic_test_sleep S sleeps S seconds after each step, and after each
+   injected nan, and -pic_test_kill_in_checkpoint K kills the program inside its K-th checkpoint
+   write):
      nan    the first K attempts of step S fail as if cell (first cell of rank R) had a NaN
             energy, on every rank (as a real failure is agreed by a reduction)
      error  rank R alone raises a PETSc error in step S (the others go on to the next
@@ -126,6 +287,8 @@ PetscErrorCode PICTestFaultStep(PIC pic, PetscInt reject, PetscBool *ok, PetscIn
       *ok                 = PETSC_FALSE;
       *bad                = pic->ranges[r];
       pic->badwhat        = PIC_BAD_ENERGY_NAN;
+      /* slow retries, so that a test can signal a run inside them */
+      if (pic->testfault.sleep > 0) (void)usleep((useconds_t)(1e6 * pic->testfault.sleep));
     }
     break;
   case 2:
@@ -141,16 +304,94 @@ PetscErrorCode PICTestFaultStep(PIC pic, PetscInt reject, PetscBool *ok, PetscIn
   PetscFunctionReturn(0);
 }
 
-/* PICTestWriteHook - see picimpl.h (a no-op unless the hidden -pic_test_raise_in_write is given) */
-PetscErrorCode PICTestWriteHook(PIC pic, const char what[])
+/* the hooks raise the test signal on rank -pic_test_raise_rank (every rank if not given) */
+static PetscErrorCode PICTestRaise(PIC pic)
 {
+  PetscMPIInt rank;
+
   PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &rank));
+  if (pic->testraise.rank < 0 || pic->testraise.rank == rank) (void)raise(pic->testraise.sig);
   PetscFunctionReturn(0);
 }
 
-/* PICBoundsSetFromOptions - the run bounds' options, read inside PICSetFromOptions()'s block (stub) */
-PetscErrorCode PICBoundsSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
+/* PICTestWriteHook - see picimpl.h (a no-op unless the hidden -pic_test_raise_in_write is given):
+   what "output" raises with -pic_test_raise_in_write output|both, "checkpoint" with
+   checkpoint|both in every checkpoint write or only in the K-th (-pic_test_raise_in_write_count K) */
+PetscErrorCode PICTestWriteHook(PIC pic, const char what[])
+{
+  PetscBool isout, isck;
+
+  PetscFunctionBegin;
+  if (PetscLikely(!pic->testraise.write)) PetscFunctionReturn(0);
+  PetscCall(PetscStrcmp(what, "output", &isout));
+  PetscCall(PetscStrcmp(what, "checkpoint", &isck));
+  if (isout && (pic->testraise.write & 1)) PetscCall(PICTestRaise(pic));
+  if (isck) {
+    pic->testraise.ncheckpoint++;
+    if ((pic->testraise.write & 2) && (pic->testraise.count <= 0 || pic->testraise.ncheckpoint == pic->testraise.count)) PetscCall(PICTestRaise(pic));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* PICTestRetryHook - after each failed attempt of a step: the hidden -pic_test_raise_in_retry K
+   raises the test signal in the K-th retry of the run */
+PetscErrorCode PICTestRetryHook(PIC pic)
 {
   PetscFunctionBegin;
+  if (PetscLikely(pic->testraise.retry <= 0)) PetscFunctionReturn(0);
+  if (++pic->testraise.nretry == pic->testraise.retry) PetscCall(PICTestRaise(pic));
+  PetscFunctionReturn(0);
+}
+
+/*
+   PICBoundsSetFromOptions - the options of the run bounds (see src/tspic.c), read inside
+   PICSetFromOptions()'s options block, and the hidden options of the signal tests (no help text):
+     -pic_test_raise_in_write output|checkpoint|both, -pic_test_raise_in_write_count K,
+     -pic_test_raise_in_retry K, -pic_test_raise_signal INT|TERM|HUP, -pic_test_raise_rank R
+*/
+PetscErrorCode PICBoundsSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  const char *pre;
+  char        buf[32];
+  PetscBool   set;
+
+  PetscFunctionBegin;
+  if (pic->bnd.maxsteps <= 0) {
+    pic->bnd.maxsteps  = 1e8;
+    pic->bnd.dtminfrac = 1e-12;
+  }
+  pic->bnd.hcfl = -1;
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_max_steps_needed", "Stop a run (with a message) that would need more than this many steps to reach the final time at its current time step, >= 1", "PICSolve", &pic->bnd.maxsteps, NULL, "a number of steps >= 1"));
+  PetscCheck(pic->bnd.maxsteps >= 1 && !PetscIsInfOrNanReal(pic->bnd.maxsteps), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_max_steps_needed %g is out of range: need a finite number of steps >= 1", (double)pic->bnd.maxsteps);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_dt_min_fraction", "Stop a run (with a message) whose time step, or a halved retry, would go below this fraction of the final time, 0 <= f < 1 (0: no floor; dt = 0 always stops)", "PICSolve", &pic->bnd.dtminfrac, NULL, "a fraction 0 <= f < 1"));
+  PetscCheck(pic->bnd.dtminfrac >= 0 && pic->bnd.dtminfrac < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_dt_min_fraction %g is out of range: need 0 <= f < 1 (a fraction of the final time; 0: no floor)", (double)pic->bnd.dtminfrac);
+
+  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
+  pic->testraise.write = pic->testraise.count = pic->testraise.retry = 0;
+  pic->testraise.ncheckpoint = pic->testraise.nretry = 0;
+  pic->testraise.rank                                = -1;
+  pic->testraise.sig                                 = SIGTERM;
+  PetscCall(PetscOptionsGetString(PetscOptionsObject->options, pre, "-pic_test_raise_in_write", buf, sizeof(buf), &set));
+  if (set) {
+    const char *kinds[] = {"output", "checkpoint", "both"};
+    for (PetscInt k = 0; k < 3; k++)
+      if (!strcmp(buf, kinds[k])) pic->testraise.write = k + 1;
+    PetscCheck(pic->testraise.write, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown value '%s' for -pic_test_raise_in_write: choose one of output, checkpoint, both", buf);
+  }
+  PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_raise_in_write_count", &pic->testraise.count, NULL));
+  PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_raise_in_retry", &pic->testraise.retry, NULL));
+  PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_raise_rank", &pic->testraise.rank, NULL));
+  PetscCall(PetscOptionsGetString(PetscOptionsObject->options, pre, "-pic_test_raise_signal", buf, sizeof(buf), &set));
+  if (set) {
+    const char *names[] = {"INT", "TERM", "HUP"};
+    const int   sigs[]  = {SIGINT, SIGTERM, SIGHUP};
+    const char *b       = strncmp(buf, "SIG", 3) ? buf : buf + 3;
+    pic->testraise.sig  = 0;
+    for (PetscInt k = 0; k < 3; k++)
+      if (!strcmp(b, names[k])) pic->testraise.sig = sigs[k];
+    PetscCheck(pic->testraise.sig, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown value '%s' for -pic_test_raise_signal: choose one of INT, TERM, HUP", buf);
+  }
   PetscFunctionReturn(0);
 }
