@@ -42,11 +42,13 @@ file(GLOB PICGAS_PLUGIN_SOURCES CONFIGURE_DEPENDS
 add_library(picgas
   src/pic.c
   src/options.c
+  src/memory.c
   src/step.c
   src/particles.c
   src/tspic.c
   src/io.c
   src/checkpoint.c
+  src/fileio.c
   src/restart.c
   src/signals.c
   src/riemann.c
@@ -86,7 +88,7 @@ if(PICGAS_AVX2)
 endif()
 set_target_properties(picgas PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
-add_executable(picgas_cli src/cli/main.c)
+add_executable(picgas_cli src/cli/main.c src/cli/optfile.c)
 set_target_properties(picgas_cli PROPERTIES OUTPUT_NAME picgas)
 target_link_libraries(picgas_cli PRIVATE picgas)
 

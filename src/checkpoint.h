@@ -6,7 +6,8 @@
 #include <stdint.h>
 
 #define PIC_CHECKPOINT_FORMAT  "picgas-checkpoint"
-#define PIC_CHECKPOINT_VERSION 2 /* 2: the grid's faces, its type and regrid counters */
+#define PIC_CHECKPOINT_VERSION 3 /* 2: the grid's faces, its type and regrid counters; 3: attributes_checksum */
+#define PIC_CHECKPOINT_VERSION_MIN 2 /* the oldest version read (without the attributes' checksum) */
 #define PIC_CHECKPOINT_DEFAULT "picgas-checkpoint.h5"
 
 /* splitmix64 finaliser */
@@ -55,3 +56,26 @@ PETSC_INTERN PetscInt       RealAttrs(PICCheckpointHeader *, RealAttr[]);
 PETSC_INTERN PetscInt       IntAttrs(PICCheckpointHeader *, IntAttr[]);
 PETSC_INTERN PetscInt       LongAttrs(PICCheckpointHeader *, LongAttr[]);
 PETSC_INTERN PetscInt       StrAttrs(PICCheckpointHeader *, StrAttr[]);
+
+/* The checksum of the root attributes of the header (name and value of each: the bit pattern of a
+   number, the characters of a string), written as attributes_checksum: a changed attribute is
+   found as a changed dataset value is */
+static inline uint64_t PICHeaderChecksum(PICCheckpointHeader *h)
+{
+  RealAttr ra[64];
+  IntAttr  ia[16];
+  LongAttr la[8];
+  StrAttr  sa[8];
+  PetscInt nra = RealAttrs(h, ra), nia = IntAttrs(h, ia), nla = LongAttrs(h, la), nsa = StrAttrs(h, sa);
+  uint64_t sum = 0, b;
+
+  for (PetscInt i = 0; i < nra; i++) {
+    double d = (double)*ra[i].v;
+    memcpy(&b, &d, sizeof(b));
+    sum += Mix64(ChecksumString(ra[i].name) ^ Mix64(b));
+  }
+  for (PetscInt i = 0; i < nia; i++) sum += Mix64(ChecksumString(ia[i].name) ^ Mix64((uint64_t)(int64_t)*ia[i].v + 1));
+  for (PetscInt i = 0; i < nla; i++) sum += Mix64(ChecksumString(la[i].name) ^ Mix64((uint64_t)(int64_t)*la[i].v + 2));
+  for (PetscInt i = 0; i < nsa; i++) sum += Mix64(ChecksumString(sa[i].name) ^ Mix64(ChecksumString(sa[i].v) + 3));
+  return sum;
+}

@@ -215,7 +215,7 @@ static PetscErrorCode PICCheckPETScOptions(PIC pic, const char sub[])
     {"-ts_max_time", PETSC_FALSE, 0, 0, "a number (the final time, > 0)"},
     {"-ts_dt", PETSC_FALSE, 0, 0, "a number (the first time step; the CFL bound replaces it)"},
     {"-ts_max_steps", PETSC_TRUE, 0, PETSC_MAX_INT, "an integer, the most steps, 0 <= N <= 2147483647"},
-    {"-ts_max_reject", PETSC_TRUE, 0, PETSC_MAX_INT, "an integer, halvings of a failing step, >= 0"},
+    {"-ts_max_reject", PETSC_TRUE, 0, 60, "an integer, halvings of a failing step, 0 <= N <= 60"},
     {"-ts_max_snes_failures", PETSC_TRUE, -1, PETSC_MAX_INT, "an integer, >= -1"},
     {"-da_grid_x", PETSC_TRUE, 2, PETSC_MAX_INT, "an integer, the number of cells, 2 <= N <= 2147483647"},
     {"-da_refine", PETSC_TRUE, 0, 30, "an integer, 0 <= N <= 30 refinements"},

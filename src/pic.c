@@ -293,31 +293,14 @@ PetscErrorCode PICSetScene(PIC pic, const char name[])
   PetscFunctionReturn(0);
 }
 
-/* Rank 0 checks that the output can be created (and removes the probe), so a bad path fails
-   before the run, not after it. */
+/* At set-up (fileio.c): the run id, SIGXFSZ ignored, and the output can be created (a
+   temporary is created and removed beside it) and is a regular file if it exists (symbolic
+   links followed), so that a bad path fails before the run, not after it. */
 static PetscErrorCode PICCheckOutputWritable(PIC pic)
 {
-  PetscMPIInt rank;
-  int         err = 0;
-  char        tmp[PETSC_MAX_PATH_LEN + 32];
-  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
-
   PetscFunctionBegin;
-  if (!pic->output[0]) PetscFunctionReturn(0);
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", pic->output));
-  if (!rank) {
-    struct stat st;
-    FILE       *fp;
-    if (!stat(pic->output, &st) && S_ISDIR(st.st_mode)) err = EISDIR;
-    else if (!(fp = fopen(tmp, "w"))) err = errno ? errno : 1;
-    else {
-      (void)fclose(fp);
-      (void)remove(tmp);
-    }
-  }
-  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
-  PetscCheck(!err, comm, PETSC_ERR_FILE_OPEN, "cannot write -pic_output '%s': %s", pic->output, strerror(err));
+  PetscCall(PICFileSetUp(pic));
+  if (pic->output[0]) PetscCall(PICFileCheckWritable(pic, "-pic_output", pic->output, NULL, 0));
   PetscFunctionReturn(0);
 }
 
@@ -453,6 +436,7 @@ PetscErrorCode PICSetUp(PIC pic)
   PetscCall(PetscLogEventBegin(PIC_Setup, pic, 0, 0, 0));
   PetscCall(PICCheckOutputWritable(pic));
   PetscCall(PICCheckCombination(pic));
+  PetscCall(PICCheckMemory(pic));
   PetscCall(PICCheckpointCheckWritable(pic));
   PetscCall(PICReferenceCheck(pic));
   PetscCallMPI(MPI_Comm_size(comm, &size));
@@ -530,9 +514,15 @@ PetscErrorCode PICUpdateCells(PIC pic)
 
    Notes:
    Continues from where PICStep() left the object, if it was stepped before. A step that fails
-   for good (a cell energy stays negative after -pic_ts_max_reject halvings) returns an error;
-   with -pic_output the last good state is written first, with the reason in its status
-   attribute.
+   for good (a cell energy stays negative after -pic_ts_max_reject halvings, or a run bound of
+   src/tspic.c: more than -pic_max_steps_needed steps needed, a step below -pic_dt_min_fraction
+   of the final time) returns an error; with -pic_output the last good state is written first,
+   with the reason in its status attribute.
+
+   While signals are caught (-pic_catch_signals, the default), SIGINT, SIGTERM and SIGHUP are
+   caught from the start to after the final write: the run stops after the step (or the attempt
+   of a step) it is in and writes the checkpoint, or finishes the output it is writing, and
+   returns an error that says which file holds what (src/signals.c).
 
    Level: beginner
 
@@ -540,63 +530,15 @@ PetscErrorCode PICUpdateCells(PIC pic)
 @*/
 PetscErrorCode PICSolve(PIC pic)
 {
-  PetscLogDouble t0, t1;
+  PetscErrorCode ierr;
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
   PetscCall(PICSetUp(pic));
-  PetscCall(PetscTime(&t0));
-  PetscCall(PetscStrncpy(pic->status, "complete", sizeof(pic->status)));
-  pic->stepfailed = PETSC_FALSE;
-  pic->wall0 = t0;               /* the checkpoints' wall time so far: wall + (now - wall0) */
-  PetscCall(PICSolveBegin(pic)); /* checkpoints after steps, SIGINT/SIGTERM */
-  PetscCall(PetscLogStagePush(PIC_StageSolve));
-  {
-    /* a step that fails for good leaves the last good state in place: write it (complete,
-       with the reason in its status attribute), then report the failure */
-    PetscErrorCode ierr = TSSolve(pic->ts, NULL); /* the solution is pic->state, which a repartition replaces */
-    if (ierr) {
-      char       *specific = NULL, msg[768], where[2 * PETSC_MAX_PATH_LEN + 64] = "";
-      PetscReal   t;
-      PetscInt    step;
-      PetscCall(PetscLogStagePop());
-      PetscCall(PICSolveEnd(pic));
-      /* any other error may have been raised on some ranks only: no collective call here (the
-         program ends the others, see src/cli/main.c) */
-      if (!pic->stepfailed) PetscCall(ierr);
-      (void)PetscErrorMessage(ierr, NULL, &specific);
-      PetscCall(PetscStrncpy(msg, specific ? specific : "time step failed", sizeof(msg)));
-      PetscCall(PetscSNPrintf(pic->status, sizeof(pic->status), "failed: %s", msg));
-      PetscCall(PICGetTime(pic, &t, &step));
-      if (!pic->output[0] && !pic->ckrequested) SETERRQ(PetscObjectComm((PetscObject)pic), ierr, "%s", msg);
-      PetscCall(PICUpdateCells(pic));
-      if (pic->output[0]) PetscCall(PICWriteHDF5(pic, pic->output));
-      if (pic->ckrequested) PetscCall(PICCheckpointWrite(pic, pic->ckfile));
-      if (pic->output[0] && pic->ckrequested) PetscCall(PetscSNPrintf(where, sizeof(where), "%s and in the checkpoint %s", pic->output, pic->ckfile));
-      else if (pic->output[0]) PetscCall(PetscSNPrintf(where, sizeof(where), "%s", pic->output));
-      else PetscCall(PetscSNPrintf(where, sizeof(where), "the checkpoint %s", pic->ckfile));
-      SETERRQ(PetscObjectComm((PetscObject)pic), ierr, "%s; the last good state (step %" PetscInt_FMT ", t = %g) is in %s", msg, step, (double)t, where);
-    }
-  }
-  PetscCall(PetscLogStagePop());
-  PetscCall(PICSolveEnd(pic));
-  PetscCall(PetscTime(&t1));
-  pic->wall += t1 - t0;
-  pic->wall0 = 0;
-  if (pic->signalled) {
-    PetscReal t;
-    PetscInt  step;
-    PetscCall(PICGetTime(pic, &t, &step));
-    PetscCall(PetscSNPrintf(pic->status, sizeof(pic->status), "interrupted by signal %d", pic->signalled));
-    SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_SIG, "interrupted by %s after step %" PetscInt_FMT " (t = %g): the checkpoint is in %s; continue with -pic_restart %s", pic->signalled == SIGINT ? "SIGINT" : (pic->signalled == SIGTERM ? "SIGTERM" : "a signal"), step, (double)t, pic->ckfile, pic->ckfile);
-  }
-  PetscCall(PICUpdateCells(pic));
-  {
-    TSConvergedReason reason;
-    PetscCall(TSGetConvergedReason(pic->ts, &reason));
-    PetscCheck(reason >= 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_NOT_CONVERGED, "time stepping failed: %s", TSConvergedReasons[reason]);
-  }
-  if (pic->output[0]) PetscCall(PICWriteHDF5(pic, pic->output));
+  PetscCall(PICSolveBegin(pic)); /* checkpoints after steps; the signal handlers */
+  ierr = PICSolveRun(pic);       /* TSSolve(), a failed step or a signal, the final output */
+  PetscCall(PICSolveEnd(pic));   /* the previous handlers back, also after an error */
+  PetscCall(ierr);
   PetscFunctionReturn(0);
 }
 
@@ -615,7 +557,11 @@ $     PetscCall(PICGetFinalTime(pic, &tf));
 $     for (PetscCall(PICGetTime(pic, &t, NULL)); t < tf; PetscCall(PICGetTime(pic, &t, NULL))) PetscCall(PICStep(pic));
    The monitors (PICMonitorSet(), -pic_monitor_*, -pic_ts_monitor) are called after the step
    (and before the first). It is an error to step beyond the final time or the step limit
-   (-pic_ts_max_steps). PICStep() writes no output: call PICWriteHDF5() when wanted.
+   (-pic_ts_max_steps). PICStep() writes no output: call PICWriteHDF5() when wanted. The run
+   bounds of PICSolve() apply to each step (src/tspic.c): a step that would leave more than
+   -pic_max_steps_needed steps to the final time, or a dt (or halved retry) below
+   -pic_dt_min_fraction of the final time, is an error that names the option to change; the
+   state is then the one before the step. PICStep() installs no signal handlers.
 
    Level: beginner
 
@@ -638,6 +584,7 @@ PetscErrorCode PICStep(PIC pic)
   PetscCheck(step < maxsteps, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_WRONGSTATE, "PICStep(): the object has taken its %" PetscInt_FMT " steps (-pic_ts_max_steps) already", maxsteps);
   PetscCall(PetscTime(&t0));
   PetscCall(PetscStrncpy(pic->status, "complete", sizeof(pic->status)));
+  pic->stepfailed = PETSC_FALSE;
   PetscCall(PetscLogStagePush(PIC_StageSolve));
   if (!step) PetscCall(TSMonitor(pic->ts, 0, t, pic->state));
   PetscCall(TSStep(pic->ts)); /* TSStep_PIC() shortens the step to land on the final time */

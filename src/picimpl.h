@@ -275,12 +275,16 @@ struct _p_PIC {
     PetscInt  step, reject;
   } rst; /* the TS state of the checkpoint restarted from */
   /* -- files (io.c, checkpoint.c, fileio.c): members of the safe-write code -- */
+  char      runid[20];        /* 16 hex digits drawn at set-up: which run wrote a file (attribute run_id) */
+  PetscBool testnospacecheck; /* hidden -pic_test_no_space_check: no size check before a write */
   /* -- end files -- */
   /* -- run bounds and signals (tspic.c, signals.c, PICSolve): members -- */
   struct {
     PetscReal maxsteps;  /* -pic_max_steps_needed: most steps a run may need (at the current dt) */
     PetscReal dtminfrac; /* -pic_dt_min_fraction: no step (nor retry) below this times the final time */
     PetscReal hcfl;      /* the CFL bound of the state after the last step (global), < 0: unknown */
+    PetscInt  sigwhere;  /* where the signal that stopped the run was seen: 0 after a step, 1 during
+                            the periodic checkpoint write after it */
   } bnd;
   struct {
     PetscInt write;             /* -pic_test_raise_in_write: 1 output, 2 checkpoint, 3 both, 0 off */
@@ -307,11 +311,64 @@ enum {
 PETSC_INTERN const char *const PICBadNames[];
 
 /* -- files (io.c, checkpoint.c, fileio.c): prototypes -- */
+/* A safe write (fileio.c): PICFileOpen() checks the target (symbolic links followed; anything
+   but a regular file refused), refuses a file that cannot fit (file-size limit, free space),
+   creates a unique temporary NAME.XXXXXX.tmp beside the target and opens f->viewer on it; from
+   there to PICFileClose() nothing is printed on an error. PICFileClose(f, ierr) takes this rank's
+   result of the writes and either renames the complete, fsync'ed file over the target or removes
+   the temporary; f->ok is the result on every rank, f->why (f->cause) the reason. Use:
+     PetscCall(PICFileOpen(pic, opt, file, bytes, ndatasets, &f));
+     ierr = PICFileWritable(&f) ? writes(f.viewer) : 0;
+     PetscCall(PICFileClose(&f, ierr));
+     if (!f.ok) { PICFileFailure(&f, subject, msg, len, &complete) ... } */
+typedef struct {
+  MPI_Comm    comm; /* a duplicate of the object's communicator */
+  PetscMPIInt rank, size;
+  const char *opt;                          /* the option naming the file, NULL: none */
+  char        file[PETSC_MAX_PATH_LEN];     /* the name given */
+  char        target[PETSC_MAX_PATH_LEN];   /* the file replaced: symbolic links followed */
+  char        tmp[PETSC_MAX_PATH_LEN];      /* the temporary beside it */
+  PetscBool   existed;                      /* the target was a regular file before */
+  PetscBool   ok, openfailed, reserved;
+  PetscViewer viewer;
+  PetscInt64  bytes; /* the estimated size of the file, 0: not known */
+  int         slot, cause;
+  char        why[2048];  /* the cause in words: "no space left on device", ... */
+  char        detail[256]; /* more about it: " (N bytes free, the file needs about M)" or "" */
+  char        inner[512];  /* the first error message raised inside the writes */
+  void       *priv;
+} PICFile;
+PETSC_INTERN PetscErrorCode PICFileSetUp(PIC);
+PETSC_INTERN PetscErrorCode PICFileCheckWritable(PIC, const char[], const char[], char[], size_t);
+PETSC_INTERN PetscErrorCode PICFileOpen(PIC, const char[], const char[], PetscInt64, PetscInt, PICFile *);
+PETSC_INTERN PetscErrorCode PICFileClose(PICFile *, PetscErrorCode);
+PETSC_INTERN PetscErrorCode PICFileFailure(PICFile *, const char[], char[], size_t, PetscBool *);
+PETSC_INTERN PetscBool      PICFileSpaceRelated(PICFile *);
+PETSC_INTERN PetscBool      PICFileSameDirectory(const char[], const char[], PetscBool);
+PETSC_INTERN PetscErrorCode PICFileReadIntAttribute(MPI_Comm, const char[], const char[], PetscInt *, PetscBool *);
+static inline PetscBool PICFileWritable(PICFile *f)
+{
+  return (PetscBool)(f->ok && f->viewer && !f->openfailed);
+}
+/* removes the temporaries of the writes in flight of this process (an error path that skips
+   PICFileClose(), e.g. before MPI_Abort()); the second one only calls unlink(): for a signal
+   handler. Not collective. The first is exported from the library (PETSC_EXTERN, not in
+   picgas.h) so that the program (src/cli/main.c) can call it. */
+PETSC_INTERN void           PICRemoveTemporaryFilesSignalSafe(void);
+/* io.c: the final output of PICSolve(): PICWriteHDF5(pic, pic->output), and if that fails a
+   checkpoint of the state (-pic_checkpoint_file if it is elsewhere, else
+   $TMPDIR/picgas-rescue-RUNID.h5) and one error saying what failed, what was kept and where the
+   state is. Collective. */
+PETSC_INTERN PetscErrorCode PICWriteFinalOutput(PIC);
+/* checkpoint.c: the checkpoint writer without its error (the result in f) */
+PETSC_INTERN PetscErrorCode PICCheckpointWriteFile(PIC, const char[], const char[], PICFile *);
 /* -- end files -- */
 /* -- run bounds and signals (tspic.c, signals.c): prototypes -- */
 /* A test hook in the middle of each output and checkpoint write (what: "output" or
    "checkpoint"), after the datasets and before the file is closed: with the hidden
-   -pic_test_raise_in_write output|checkpoint it raises SIGTERM there (signals.c). */
+   -pic_test_raise_in_write output|checkpoint|both it raises SIGTERM there (or the signal of
+   -pic_test_raise_signal INT|TERM|HUP; only in the K-th checkpoint write with
+   -pic_test_raise_in_write_count K; only on rank R with -pic_test_raise_rank R) (signals.c). */
 PETSC_INTERN PetscErrorCode PICTestWriteHook(PIC, const char[]);
 PETSC_INTERN PetscErrorCode PICBoundsSetFromOptions(PIC, PetscOptionItems *);
 /* PICSolve()'s run with the signal handlers installed (signals.c): TSSolve(), a failed step or
@@ -333,6 +390,7 @@ PETSC_INTERN PetscErrorCode PICOptionsReal(PetscOptionItems *, const char[], con
 PETSC_INTERN PetscErrorCode PICOptionsRealArray(PetscOptionItems *, const char[], const char[], const char[], PetscReal[], PetscInt, PetscBool *, const char[]);
 PETSC_INTERN PetscErrorCode PICOptionsString(PetscOptionItems *, const char[], const char[], const char[], const char[], char[], size_t, PetscBool *, const char[]);
 PETSC_INTERN PetscErrorCode PICOptionsPath(PetscOptionItems *, const char[], const char[], const char[], const char[], char[], size_t, PetscBool *, const char[]);
+PETSC_INTERN PetscErrorCode PICCheckMemory(PIC);
 /* -- end option checks -- */
 
 PETSC_INTERN PetscLogEvent PIC_Checkpoint, PIC_Restart;

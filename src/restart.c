@@ -200,8 +200,8 @@ static void CheckRestartFile(const char *file, PICCheckpointHeader *h, char **op
     LongAttr la[8];
     StrAttr  sa[8];
     PetscInt nra = RealAttrs(h, ra), nia = IntAttrs(h, ia), nla = LongAttrs(h, la), nsa = StrAttrs(h, sa);
-    if (H5ReadNum(f, "format_version", H5T_NATIVE_INT, &h->version) || h->version != PIC_CHECKPOINT_VERSION) {
-      snprintf(msg, len, "-pic_restart '%s' has checkpoint format version %d: this picgas reads version %d only", file, (int)h->version, PIC_CHECKPOINT_VERSION);
+    if (H5ReadNum(f, "format_version", H5T_NATIVE_INT, &h->version) || h->version < PIC_CHECKPOINT_VERSION_MIN || h->version > PIC_CHECKPOINT_VERSION) {
+      snprintf(msg, len, "-pic_restart '%s' has checkpoint format version %d: this picgas reads versions %d to %d", file, (int)h->version, PIC_CHECKPOINT_VERSION_MIN, PIC_CHECKPOINT_VERSION);
       goto close;
     }
     for (PetscInt i = 0; i < nsa && !msg[0]; i++)
@@ -213,6 +213,19 @@ static void CheckRestartFile(const char *file, PICCheckpointHeader *h, char **op
     for (PetscInt i = 0; i < nra && !msg[0]; i++)
       if (H5ReadNum(f, ra[i].name, H5T_NATIVE_DOUBLE, ra[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not a number", file, ra[i].name);
     if (msg[0]) goto close;
+    if (h->version >= 3) {
+      /* format 3 on: the root attributes are covered by a checksum too */
+      char want[64], got[32];
+      if (H5ReadStr(f, "attributes_checksum", want, sizeof(want))) {
+        snprintf(msg, len, "-pic_restart '%s' is damaged: the attributes_checksum attribute is missing", file);
+        goto close;
+      }
+      snprintf(got, sizeof(got), "%016llx", (unsigned long long)PICHeaderChecksum(h));
+      if (strcmp(got, want)) {
+        snprintf(msg, len, "-pic_restart '%s' is corrupted: the checksum of its root attributes (time, step, settings, counters) does not match", file);
+        goto close;
+      }
+    }
   }
   {
     if (h->scheme[0] == 0 || h->cells < 2 || h->ranks < 1 || h->ranks > h->cells || h->ppc < 1 || h->particles < 0 || h->step < 0 || !(h->time >= 0) || !(h->dt > 0) || !(h->xmin < h->xmax) || !(h->gamma > 1)) {

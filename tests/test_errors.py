@@ -1,6 +1,6 @@
 """Bad input: the run stops before it starts with exit status != 0 and exactly one line
 "picgas: error: <message>" on standard error that names the option (and the valid choices or
-range), no PETSc traceback, no summary line, no output file (nor FILE.tmp) left behind, and it
+range), no PETSc traceback, no summary line, no output file (nor a temporary) left behind, and it
 does so promptly (an error raised on some ranks only must not leave the others hanging).
 
 Every case is given -pic_output out.h5 in its own temporary directory (except the missing
@@ -16,6 +16,7 @@ missing or unreadable options, reference and restart files, bad face tables (-pi
 missing, not numbers, not increasing, not spanning the domain, too short), truncated, foreign
 and corrupted restart files, and output or checkpoint paths in a missing directory.
 """
+import os
 import re
 import shutil
 from pathlib import Path
@@ -24,7 +25,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import run
+from conftest import MPI_ENV, SANITIZER, VALGRIND, Result, command, run
 
 TIMEOUT = 60
 SMALL = ["-pic_da_grid_x", 20, "-pic_ppc", 5]  # later occurrences of an option override these
@@ -70,7 +71,7 @@ CASES = [
     ("inflow-negative-density", ["-pic_bc_left", "inflow", "-pic_inflow_left", "-1,0,1"], 1, ["-pic_inflow_left", "rho > 0"]),
     ("inflow-two-numbers", ["-pic_bc_left", "inflow", "-pic_inflow_left", "1,2"], 1, ["-pic_inflow_left", "three numbers"]),
     ("max-time-negative", ["-pic_ts_max_time", -1], 1, ["-pic_ts_max_time", "> 0"]),
-    ("max-reject-negative", ["-pic_ts_max_reject", -1], 1, ["-pic_ts_max_reject", ">= 0"]),
+    ("max-reject-negative", ["-pic_ts_max_reject", -1], 1, ["-pic_ts_max_reject", "0 <= N <= 60"]),
     ("checkpoint-interval-0", ["-pic_checkpoint_interval", 0], 1, ["-pic_checkpoint_interval", "at least 1"]),
     ("checkpoint-time-negative", ["-pic_checkpoint_time", -0.1], 1, ["-pic_checkpoint_time", "> 0"]),
     # not a number
@@ -93,7 +94,7 @@ CASES = [
     ("restart-file-missing", ["-pic_restart", "nofile.h5"], 1, ["-pic_restart", "'nofile.h5'", "No such file"]),
     ("restart-file-missing-on-2-ranks", ["-pic_restart", "nofile.h5"], 2, ["-pic_restart", "'nofile.h5'"]),
     ("restart-file-is-a-directory", ["-pic_restart", "."], 1, ["-pic_restart", "'.'", "not a regular file"]),
-    ("output-is-a-directory", ["-pic_output", "."], 1, ["-pic_output", "'.'", "Is a directory"]),
+    ("output-is-a-directory", ["-pic_output", "."], 1, ["-pic_output", "'.'", "is a directory, not a regular file"]),
     ("checkpoint-into-missing-directory", ["-pic_checkpoint_file", "no-such-dir/ck.h5"], 1, ["-pic_checkpoint_file", "'no-such-dir/ck.h5'", "No such file"]),
     # grids (src/grid.c, PICGridOptions in src/pic.c); the face tables are FACE_CASES below
     ("grid-unknown", ["-pic_grid", "fancy"], 1, ["'fancy'", "-pic_grid", "uniform, stretched, adaptive"]),
@@ -112,6 +113,43 @@ CASES = [
      ["-pic_grid adaptive", "particle scheme", "'lagrange'"]),
     ("ppc-max-below-twice-min", ["-pic_ppc_max", 3, "-pic_ppc_min", 2], 1, ["-pic_ppc_max 3", "twice -pic_ppc_min (2)"]),
     ("ppc-min-negative", ["-pic_ppc_min", -1], 1, ["-pic_ppc_min", ">= 0"]),
+    ("sedov-width-below-first-particle", ["-pic_scene", "sedov", "-pic_sedov_width", 1e-9], 1, ["-pic_sedov_width 1e-09", "first particle"]),
+    ("sedov-width-below-first-particle-on-2-ranks", ["-pic_scene", "sedov", "-pic_sedov_width", 1e-9], 2, ["-pic_sedov_width 1e-09", "first particle"]),
+    # values missing, too large for 64-bit or 32-bit integers, of the wrong count
+    ("cfl-no-value-last", ["-pic_cfl"], 1, ["-pic_cfl needs a value", "0 < alpha < 1"]),
+    ("cfl-no-value-before-option", ["-pic_cfl", "-pic_ppc", 5], 1, ["-pic_cfl needs a value"]),
+    ("ppc-empty", ["-pic_ppc", ""], 1, ["-pic_ppc needs a value"]),
+    ("ppc-wraps-32-bit", ["-pic_ppc", 4294967299], 1, ["-pic_ppc 4294967299 is out of range", "at most 268435455"]),
+    ("ppc-ten-digits", ["-pic_ppc", 9999999999], 1, ["-pic_ppc 9999999999 is out of range"]),
+    ("ppc-beyond-64-bit", ["-pic_ppc", "99999999999999999999999"], 1, ["-pic_ppc 99999999999999999999999 is out of range"]),
+    ("cells-wraps-32-bit", ["-pic_da_grid_x", 4294967298], 1, ["-pic_da_grid_x 4294967298 is out of range"]),
+    ("cells-wraps-on-2-ranks", ["-pic_da_grid_x", 4294967298], 2, ["-pic_da_grid_x 4294967298 is out of range"]),
+    ("max-steps-wraps-32-bit", ["-pic_ts_max_steps", 4294967306], 1, ["-pic_ts_max_steps 4294967306 is out of range", "2147483647"]),
+    ("max-reject-wraps-32-bit", ["-pic_ts_max_reject", 2147483648], 1, ["-pic_ts_max_reject 2147483648 is out of range", "0 <= N <= 60"]),
+    ("checkpoint-interval-wraps", ["-pic_checkpoint_interval", 4294967297], 1, ["-pic_checkpoint_interval 4294967297 is out of range"]),
+    ("checkpoint-interval-exponent", ["-pic_checkpoint_interval", "1e3"], 1, ["-pic_checkpoint_interval '1e3' is not an integer"]),
+    ("balance-interval-wraps", ["-pic_balance_interval", -4294967295], 1, ["-pic_balance_interval -4294967295 is out of range"]),
+    ("grid-smooth-wraps", ["-pic_grid", "adaptive", "-pic_grid_smooth", 4294967296], 1, ["-pic_grid_smooth 4294967296 is out of range"]),
+    ("da-refine-wraps", ["-pic_da_refine", 4294967296], 1, ["-pic_da_refine 4294967296 is out of range"]),
+    ("domain-three-numbers", ["-pic_domain", "0,1,2"], 1, ["-pic_domain '0,1,2' has 3 numbers", "two numbers"]),
+    ("domain-no-value", ["-pic_domain"], 1, ["-pic_domain needs a value"]),
+    ("inflow-four-numbers", ["-pic_bc_left", "inflow", "-pic_inflow_left", "1,0,1,2"], 1, ["-pic_inflow_left '1,0,1,2' has 4 numbers"]),
+    ("riemann-state-four-numbers", ["-pic_scene", "riemann", "-pic_riemann_left", "1,0,1,5"], 1, ["-pic_riemann_left '1,0,1,5' has 4 numbers"]),
+    ("riemann-x0-no-value", ["-pic_scene", "riemann", "-pic_riemann_x0"], 1, ["-pic_riemann_x0 needs a value"]),
+    ("pinf-no-value", ["-pic_eos", "stiffened", "-pic_eos_pinf"], 1, ["-pic_eos_pinf needs a value"]),
+    ("sedov-energy-no-value", ["-pic_scene", "sedov", "-pic_sedov_energy", ""], 1, ["-pic_sedov_energy needs a value"]),
+    ("scene-empty", ["-pic_scene", ""], 1, ["-pic_scene needs a value"]),
+    ("scheme-empty", ["-pic_scheme", ""], 1, ["-pic_scheme needs a value"]),
+    ("bc-empty", ["-pic_bc_left", ""], 1, ["-pic_bc_left needs a value"]),
+    ("output-empty", ["-pic_output", ""], 1, ["-pic_output needs a value", "none"]),
+    ("reference-empty", ["-pic_reference", ""], 1, ["-pic_reference needs a value"]),
+    ("restart-empty", ["-pic_restart", ""], 1, ["-pic_restart needs a value"]),
+    ("restart-no-value-on-2-ranks", ["-pic_restart"], 2, ["-pic_restart needs a value"]),
+    ("checkpoint-file-empty", ["-pic_checkpoint_file", ""], 1, ["-pic_checkpoint_file needs a value"]),
+    ("grid-faces-empty", ["-pic_grid", "stretched", "-pic_grid_faces", ""], 1, ["-pic_grid_faces needs a value"]),
+    ("max-time-empty", ["-pic_ts_max_time", ""], 1, ["-pic_ts_max_time needs a value"]),
+    ("output-path-too-long", ["-pic_output", "x" * 1001], 1, ["-pic_output", "1001 characters long", "at most 1000"]),
+    ("restart-path-too-long", ["-pic_restart", "y" * 5000], 1, ["-pic_restart", "5000 characters long", "at most 1000"]),
     ("ppc-min-with-lagrange", ["-pic_scene", "sod", "-pic_scheme", "lagrange", "-pic_ppc_min", 2], 2,
      ["-pic_ppc_min", "'lagrange'"]),
 ]
@@ -139,7 +177,7 @@ def test_bad_input(tmp_path, args, ranks, fragments):
     res = run(SMALL + ["-pic_output", "out.h5"] + args, ranks=ranks, cwd=tmp_path, check=False, timeout=TIMEOUT)
     check_failed_cleanly(res, fragments)
     assert not out.exists()
-    assert not (tmp_path / "out.h5.tmp").exists()
+    assert not list(tmp_path.glob("*.tmp"))
     assert listing(tmp_path) == [], listing(tmp_path)
 
 
@@ -259,7 +297,23 @@ def _garbage_block(ck, out, d):
 def _newer_version(ck, out, d):
     p = _copy(ck, d)
     with h5py.File(p, "r+") as f:
-        f.attrs["format_version"] = np.int32(3)
+        f.attrs["format_version"] = np.int32(4)
+
+
+def _attribute(name, value):
+    """a root attribute changed, everything else (the datasets' checksums) intact"""
+    def make(ck, out, d):
+        p = _copy(ck, d)
+        with h5py.File(p, "r+") as f:
+            old = f.attrs[name]
+            f.attrs[name] = np.asarray(value, dtype=np.asarray(old).dtype) if not isinstance(value, bytes) else value
+    return make
+
+
+def _no_attribute_checksum(ck, out, d):
+    p = _copy(ck, d)
+    with h5py.File(p, "r+") as f:
+        del f.attrs["attributes_checksum"]
 
 
 def _missing_dataset(ck, out, d):
@@ -302,7 +356,13 @@ RESTART_CASES = [
     ("foreign-hdf5", _foreign, [], 1, ["-pic_restart 'ck.h5'", "not a picgas checkpoint"]),
     ("flipped-bit", _flipped_value, [], 1, ["-pic_restart 'ck.h5'", "corrupted", "/particles/e"]),
     ("garbage-block", _garbage_block, [], 1, ["-pic_restart 'ck.h5'", ("corrupted", "damaged")]),
-    ("newer-format-version", _newer_version, [], 1, ["-pic_restart 'ck.h5'", "format version 3", "version 2 only"]),
+    ("newer-format-version", _newer_version, [], 1, ["-pic_restart 'ck.h5'", "format version 4", "versions 2 to 3"]),
+    # root attributes: covered by attributes_checksum
+    ("attribute-time-changed", _attribute("time", 0.5), [], 1, ["-pic_restart 'ck.h5'", "corrupted", "root attributes"]),
+    ("attribute-step-changed", _attribute("step", 3), [], 2, ["-pic_restart 'ck.h5'", "corrupted", "root attributes"]),
+    ("attribute-gamma-changed", _attribute("gamma", 1.6), ["-pic_gamma", 1.6], 1, ["-pic_restart 'ck.h5'", "corrupted", "root attributes"]),
+    ("attribute-scheme-changed", _attribute("scheme", b"classic"), [], 1, ["-pic_restart 'ck.h5'", "corrupted", "root attributes"]),
+    ("attribute-checksum-missing", _no_attribute_checksum, [], 1, ["-pic_restart 'ck.h5'", "attributes_checksum", "missing"]),
     ("missing-dataset", _missing_dataset, [], 2, ["-pic_restart 'ck.h5'", "no dataset /checkpoint/acc"]),
     ("counts-do-not-add-up", _counts_tampered, [], 1, ["-pic_restart 'ck.h5'", "add up to"]),
     ("particle-outside-domain", _particle_outside, [], 1, ["-pic_restart 'ck.h5'", "/particles/x[5] = 2", "out of range"]),
@@ -310,6 +370,17 @@ RESTART_CASES = [
     ("other-cells", _valid, ["-pic_da_grid_x", 30], 2, ["-pic_restart 'ck.h5'", "-pic_da_grid_x 20", "-pic_da_grid_x 30"]),
     ("other-scene", _valid, ["-pic_scene", "blastwave"], 1, ["-pic_restart 'ck.h5'", "-pic_scene sod", "-pic_scene blastwave"]),
     ("other-gamma", _valid, ["-pic_gamma", 1.6], 1, ["-pic_restart 'ck.h5'", "-pic_gamma 1.4", "-pic_gamma 1.6"]),
+    # every option that defines the problem must be the checkpoint's (it ran with -pic_scene sod,
+    # -pic_da_grid_x 20, -pic_ppc 5 and the defaults)
+    ("other-interp", _valid, ["-pic_interp", "quadratic"], 1, ["-pic_restart 'ck.h5'", "-pic_interp linear", "-pic_interp quadratic"]),
+    ("other-move-velocity", _valid, ["-pic_move_velocity", "new"], 1, ["-pic_restart 'ck.h5'", "-pic_move_velocity average", "-pic_move_velocity new"]),
+    ("other-density-update", _valid, ["-pic_density_update", "volume"], 1, ["-pic_restart 'ck.h5'", "without -pic_density_update", "drop -pic_density_update"]),
+    ("other-domain", _valid, ["-pic_domain", "0,2"], 1, ["-pic_restart 'ck.h5'", "-pic_domain"]),
+    ("other-ends", _valid, ["-pic_bc_right", "outflow"], 1, ["-pic_restart 'ck.h5'", "-pic_bc_right wall", "-pic_bc_right outflow"]),
+    ("other-eos", _valid, ["-pic_eos", "stiffened"], 1, ["-pic_restart 'ck.h5'", "-pic_eos ideal", "-pic_eos stiffened"]),
+    ("other-grid", _valid, ["-pic_grid", "stretched", "-pic_grid_stretch", 1.01], 1, ["-pic_restart 'ck.h5'", "-pic_grid"]),
+    ("other-ppc-given-on-2-ranks", _valid, ["-pic_ppc", 6], 2, ["-pic_restart 'ck.h5'", "-pic_ppc 5", "-pic_ppc 6"]),
+    ("final-time-before-checkpoint", _valid, ["-pic_ts_max_time", 1e-6], 1, ["-pic_ts_max_time 1e-06", "before the time of -pic_restart 'ck.h5'"]),
 ]
 
 
@@ -381,7 +452,7 @@ def test_existing_output_is_not_clobbered_by_a_failed_run(tmp_path):
     res = run(SMALL + ["-pic_cfl", 2, "-pic_output", out], cwd=tmp_path, check=False, timeout=TIMEOUT)
     check_failed_cleanly(res, ["-pic_cfl"])
     assert out.read_bytes() == b"previous result"
-    assert not (tmp_path / "out.h5.tmp").exists()
+    assert not list(tmp_path.glob("*.tmp"))
 
 
 def test_valid_small_run_succeeds(tmp_path):
@@ -390,3 +461,27 @@ def test_valid_small_run_succeeds(tmp_path):
     res = run(SMALL + ["-pic_output", "out.h5"], cwd=tmp_path, timeout=TIMEOUT)
     assert res.returncode == 0 and res.summary["cells"] == 20
     assert (tmp_path / "out.h5").exists()
+
+
+@pytest.mark.skipif(SANITIZER or VALGRIND, reason="AddressSanitizer and valgrind need more address space than the limit this test sets")
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_too_many_particles_for_the_memory_is_one_line(tmp_path, ranks):
+    """Particles that do not fit the memory the process can get (here an address-space limit,
+    ulimit -v) stop the set-up with one line that says how much is needed and how much there is,
+    instead of the kernel's out-of-memory killer or an error deep inside DMSwarm."""
+    import resource
+    import subprocess
+    limit = 3 << 30
+
+    def lower():
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+    env = dict(os.environ, **MPI_ENV)
+    cmd = command(["-pic_da_grid_x", 1000, "-pic_ppc", 60000 * ranks, "-pic_output", "out.h5"], ranks=ranks)
+    p = subprocess.run(cmd, cwd=tmp_path, env=env, stdin=subprocess.DEVNULL, capture_output=True, text=True,
+                       timeout=TIMEOUT, preexec_fn=lower)
+    line = check_failed_cleanly(Result(p.returncode, p.stdout, p.stderr, None), ["out of memory", "-pic_da_grid_x 1000", "GiB"])
+    need = float(re.search(r"needs about ([0-9.e+]+) GiB", line).group(1))
+    have = float(re.search(r"([0-9.e+]+) GiB is available", line).group(1))
+    assert need > have and have < limit / 2**30, line
+    assert listing(tmp_path) == []

@@ -120,27 +120,38 @@ static PetscErrorCode SedovBackground(PIC pic, SedovCtx *sc, PetscReal *e0)
 static PetscErrorCode SedovInitial(PIC pic, PetscInt n, const PetscReal x[], PetscReal rho[], PetscReal u[], PetscReal e[], void *ctx)
 {
   SedovCtx *sc = (SedovCtx *)ctx;
-  PetscReal xmin, xmax, w = sc->width, eb = 0;
+  PetscReal xmin, xmax, w = sc->width, eb = 0, h0;
 
   PetscFunctionBegin;
   PetscCall(PICGetDomain(pic, &xmin, &xmax));
-  if (w == 0) {
-    /* one cell: the first cell (the grid may not be uniform) */
+  {
+    /* the first cell's width (the grid may not be uniform); width 0 means one cell */
     const PetscReal *f;
     PetscInt         nc;
     PICGridType      type;
     PetscCall(PICGetGridType(pic, &type));
     PetscCall(PICGetGridFaces(pic, &nc, &f));
-    if (type != PIC_GRID_UNIFORM && nc) w = f[1] - f[0];
-    else PetscCall(PICGetCellWidth(pic, &w));
+    if (type != PIC_GRID_UNIFORM && nc) h0 = f[1] - f[0];
+    else PetscCall(PICGetCellWidth(pic, &h0));
+    if (w == 0) w = h0;
   }
   PetscCheck(w > 0 && w <= xmax - xmin, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "-pic_sedov_width %g is out of range: need 0 < width <= xmax - xmin = %g (0: one cell)", (double)w, (double)(xmax - xmin));
   PetscCall(SedovBackground(pic, sc, &eb));
   PetscCall(SedovTabulate(pic, sc));
-  for (PetscInt k = 0; k < n; k++) {
-    rho[k] = sc->rho0;
-    u[k]   = 0.0;
-    e[k]   = eb + (x[k] - xmin < w ? sc->E0 / (sc->rho0 * w) : 0.0);
+  {
+    /* the heated layer must hold a sample point (a particle or zone): else no energy at all
+       would enter and the run would silently be the background alone. Checked by the rank whose
+       points start at the wall. */
+    PetscReal first = PETSC_MAX_REAL;
+    PetscBool hot   = PETSC_FALSE;
+    for (PetscInt k = 0; k < n; k++) {
+      rho[k] = sc->rho0;
+      u[k]   = 0.0;
+      e[k]   = eb + (x[k] - xmin < w ? sc->E0 / (sc->rho0 * w) : 0.0);
+      first  = PetscMin(first, x[k] - xmin);
+      if (x[k] - xmin < w) hot = PETSC_TRUE;
+    }
+    PetscCheck(hot || n == 0 || first >= h0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-pic_sedov_width %g is narrower than the distance %g of the first particle from the wall: no particle would carry the blast energy; give a wider layer, or 0 for one cell", (double)w, (double)first);
   }
   PetscFunctionReturn(0);
 }
