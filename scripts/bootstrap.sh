@@ -125,15 +125,16 @@ if [[ $mode == run ]]; then
 else
   phase "[4/5] Running the tests (ctest)"
   ctest --test-dir "$BUILD_DIR" --output-on-failure
-  # The bad input must not crash, and the checkpoint, load-balancing and regrid/split/merge code must not touch memory it does not own:
-  # the corpus, the checkpoint, balance and grid tests again, built with -fsanitize=address,undefined; any report
-  # of either sanitizer fails the test that ran it (tests/conftest.py, PICGAS_SANITIZER).
-  phase "[5/5] Bad input, checkpoints, balance and grids under AddressSanitizer + UBSan ($SANITIZE_DIR)"
+  # Bad input and faults must not crash, and the checkpoint, file, signal, load-balancing and regrid/split/merge
+  # code must not touch memory it does not own: those tests again, built with -fsanitize=address,undefined; any
+  # report of either sanitizer fails the test that ran it (tests/conftest.py, PICGAS_SANITIZER).
+  phase "[5/5] Bad input, faults, checkpoints, balance and grids under AddressSanitizer + UBSan ($SANITIZE_DIR)"
   cmake -S . -B "$SANITIZE_DIR" -DCMAKE_BUILD_TYPE=Release -DPICGAS_SANITIZE=ON
   cmake --build "$SANITIZE_DIR" -j"$JOBS" --target picgas_cli
   xdist=()
   if "$PYTHON" -c "import xdist" 2>/dev/null; then xdist=(-n "$JOBS"); fi
   PICGAS_BUILD_DIR="$ROOT/$SANITIZE_DIR" PICGAS_SOURCE_DIR="$ROOT" PICGAS_SANITIZER=1 \
-    "$PYTHON" -m pytest -q -p no:cacheprovider "${xdist[@]}" tests/test_errors.py tests/test_checkpoint.py tests/test_balance.py tests/test_grid.py
+    "$PYTHON" -m pytest -q -p no:cacheprovider "${xdist[@]}" tests/test_errors.py tests/test_options_files.py tests/test_files.py \
+    tests/test_signals.py tests/test_bounded.py tests/test_checkpoint.py tests/test_balance.py tests/test_grid.py
   phase "Done: all tests passed"
 fi
