@@ -49,6 +49,8 @@ add_library(picgas
   src/io.c
   src/checkpoint.c
   src/fileio.c
+  src/fileio_cause.c
+  src/fileio_write.c
   src/restart.c
   src/signals.c
   src/riemann.c
