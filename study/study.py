@@ -795,7 +795,7 @@ def study_conclusions(C):
             tab.append(row)
         text.append("Why the individual-density scheme converges more slowly in density: behind a shock its particle "
                     "densities, advanced by exp(-tau div u) (25), miss the Rankine-Hugoniot compression by an amount "
-                    "set by the Courant number, not by h (README, tests/test_scenes.py), so at a fixed CFL its error "
+                    "set by the Courant number, not by h (docs/method.md, tests/test_scenes.py), so at a fixed CFL its error "
                     "stops falling with the grid (the volume factor 1/(1 + tau div u), `-pic_density_update volume`, does not "
                     "have this lag: individual+volume in the refined sweep). The same runs at smaller CFL (blast wave, "
                     "%d ppc, linear):\n" % P.grid_only_ppc)
@@ -871,7 +871,7 @@ def quadratic_breakdown(C):
                 "nearest to the particle, which picgas used before, switches stencil at the cell centre and jumps there "
                 "by a third difference of the face velocities; it did break down here: the classic scheme at 800 cells x "
                 "1600 particles per cell needed 27619 steps instead of about 4400 and its energy error was about 570 "
-                "times the linear one. picgas's `quadratic` is now the continuous parabola of README, Interpolation.)\n")
+                "times the linear one. picgas's `quadratic` is now the continuous parabola of docs/method.md, Interpolation.)\n")
     tab = [[r[0], r[1], "%dx%d" % (r[2], r[3]), fmt(r[4], "%.1f") if math.isfinite(r[4]) else "not run (sweep stopped)",
             "%.1f" % r[5], fmt(r[7], "%.2e"), "%.2e" % r[8], "%.2e" % r[9]] for r in bad]
     C.facts["quad_breakdown"] = bad
@@ -1058,7 +1058,7 @@ def order_table(C, cfgs):
 
 
 def write_readme_section(C, wall_full):
-    """DIR/README-section.md: the study's section of the project README (images under docs/)"""
+    """DIR/README-section.md: the study's section for docs/study.md (images under docs/)"""
     P = C.P
     if "verdict" not in C.facts:
         return
