@@ -36,6 +36,8 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 file(GLOB PICGAS_PLUGIN_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/scenes/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/schemes/*.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/schemes/pic/*.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/schemes/lagrange/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eos/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/interp/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/viscosity/*.c)
@@ -43,8 +45,6 @@ add_library(picgas
   src/pic.c
   src/options.c
   src/memory.c
-  src/step.c
-  src/particles.c
   src/tspic.c
   src/io.c
   src/checkpoint.c
@@ -55,7 +55,6 @@ add_library(picgas
   src/signals.c
   src/riemann.c
   src/reference.c
-  src/lagrange.c
   src/monitor.c
   src/balance.c
   src/grid.c

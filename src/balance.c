@@ -8,7 +8,7 @@
    are split anew so that each rank owns about the same number of particles, a new DMDA is made
    with those ownership ranges (DMDACreate1d with lx), the cell state, the deposit sums and the
    minimum particle energies are copied exactly into its vectors, and the particles go to the
-   owners of their cells.
+   owners of their cells (src/schemes/pic/migrate.c).
 
    Nothing of the state changes in a repartition: the next step computes the same cell values
    as it would have on the old partition; only the order in which the deposit sums particles
@@ -18,18 +18,6 @@
 */
 #include "picimpl.h"
 #include <petsc/private/tsimpl.h>
-
-/* The rank that owns cell c in the partition ranges[0..size] */
-static inline PetscMPIInt OwnerOf(const PetscInt ranges[], PetscMPIInt size, PetscInt c)
-{
-  PetscMPIInt lo = 0, hi = size - 1;
-  while (lo < hi) {
-    const PetscMPIInt mid = (lo + hi + 1) / 2;
-    if (ranges[mid] <= c) lo = mid;
-    else hi = mid - 1;
-  }
-  return lo;
-}
 
 /*
    New ownership (cells per rank, lx[size]) that gives every rank about the same number of
@@ -132,78 +120,6 @@ static PetscErrorCode CopyToNewLayout(Vec from, Vec to)
   PetscCall(VecScatterEnd(sc, from, to, INSERT_VALUES, SCATTER_FORWARD));
   PetscCall(VecScatterDestroy(&sc));
   PetscCall(ISDestroy(&is));
-  PetscFunctionReturn(0);
-}
-
-/*
-   PICParticlesMoveToOwners - the particles to the owners of their cells in the partition
-   pic->ranges (after a repartition, or a restart on another number of ranks): counts by
-   MPI_Alltoall, the particles by MPI_Alltoallv, packed as the neighbour exchange packs them.
-   DMSwarmMigrate() would remove each sent particle on its own, and DMSwarm zeroes the
-   swarm's spare buffer on every removal. The particles that stay keep their order; those that
-   arrive are appended in the order of their old ranks, so the array is three sorted pieces.
-   Collective.
-*/
-PetscErrorCode PICParticlesMoveToOwners(PIC pic)
-{
-  MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
-  const PetscInt  w    = PICPackWidth(pic);
-  PetscMPIInt     size, rank, *scnt, *rcnt, *sdsp, *rdsp, *dst;
-  PetscInt        n, nsend = 0, nrecv = 0, *sent, *pos, first, *rk;
-  PetscReal      *sbuf, *rbuf, *fx;
-  PetscInt64     *pid;
-  PICFields       f;
-
-  PetscFunctionBegin;
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-  PetscCall(PetscCalloc4(size, &scnt, size, &rcnt, size + 1, &sdsp, size + 1, &rdsp));
-  PetscCall(PetscMalloc3(size, &pos, PetscMax(1, n), &sent, PetscMax(1, n), &dst));
-  /* one pass over the positions: the particles that leave, and where to */
-  PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&fx));
-  for (PetscInt k = 0; k < n; k++) {
-    const PetscInt c = PICCellOfGrid(pic, fx[k]);
-    if (c >= pic->xs && c < pic->xs + pic->xm) continue;
-    dst[nsend] = OwnerOf(pic->ranges, size, c);
-    scnt[dst[nsend]]++;
-    sent[nsend++] = k;
-  }
-  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&fx));
-  PetscCallMPI(MPI_Alltoall(scnt, 1, MPI_INT, rcnt, 1, MPI_INT, comm));
-  for (PetscMPIInt r = 0; r < size; r++) {
-    PetscCheck((PetscInt64)sdsp[r] + (PetscInt64)w * scnt[r] < PETSC_MPI_INT_MAX && (PetscInt64)rdsp[r] + (PetscInt64)w * rcnt[r] < PETSC_MPI_INT_MAX, PETSC_COMM_SELF, PETSC_ERR_SUP, "a repartition moves more than 2^31 values to or from one rank; use more ranks");
-    sdsp[r + 1] = sdsp[r] + w * scnt[r];
-    rdsp[r + 1] = rdsp[r] + w * rcnt[r];
-    nrecv += rcnt[r];
-    scnt[r] *= w;
-    rcnt[r] *= w;
-  }
-  PetscCall(PetscMalloc2(PetscMax(1, (PetscInt)sdsp[size]), &sbuf, PetscMax(1, (PetscInt)rdsp[size]), &rbuf));
-  for (PetscMPIInt r = 0; r < size; r++) pos[r] = sdsp[r];
-  PetscCall(PICParticlesGetFields(pic, &f));
-  PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
-  for (PetscInt j = 0; j < nsend; j++) {
-    PICParticlePack(&f, pid, sent[j], sbuf + pos[dst[j]]);
-    pos[dst[j]] += w;
-  }
-  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
-  PetscCall(PICParticlesRestoreFields(pic, &f));
-  PetscCallMPI(MPI_Alltoallv(sbuf, scnt, sdsp, MPIU_REAL, rbuf, rcnt, rdsp, MPIU_REAL, comm));
-  PetscCall(PICParticlesCompact(pic, nsend, sent, 0, NULL, nrecv, &first));
-  PetscCall(PICParticlesGetFields(pic, &f));
-  PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
-  PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
-  for (PetscInt j = 0; j < nrecv; j++) {
-    PICParticleUnpack(rbuf + w * j, &f, pid, first + j);
-    rk[first + j] = rank;
-  }
-  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
-  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
-  PetscCall(PICParticlesRestoreFields(pic, &f));
-  PetscCall(PetscFree2(sbuf, rbuf));
-  PetscCall(PetscFree3(pos, sent, dst));
-  PetscCall(PetscFree4(scnt, rcnt, sdsp, rdsp));
   PetscFunctionReturn(0);
 }
 

@@ -10,11 +10,8 @@
    that carries from one step to the next, so that a restart on the same ranks continues bit
    for bit:
 
-     /particles/x m u e [rho]    every particle field, rank by rank in each rank's own order
-     /checkpoint/particle_counts particles per rank, /checkpoint/cell_starts first cell per rank
-     /checkpoint/acc, emin       the deposit sums and the minimum particle energy per cell (the
-                                 cell state is recomputed from them exactly as after a step)
-     /checkpoint/zones           -pic_scheme lagrange: the zones (instead of the above)
+     the scheme's datasets       its checkpoint operations (the particle method's particles and
+                                 deposit sums, src/schemes/pic/checkpoint.c; lagrange's zones)
      /checkpoint/faces           the grid's cells + 1 faces (an adaptive grid's of that step)
      attributes of /             format "picgas-checkpoint", format_version, the settings (scene,
                                  scheme, ..., cells, ppc, gamma, cfl, viscosity, domain, ends,
@@ -35,10 +32,8 @@
    define the state (scene, scheme, cells, ppc, gamma, domain, ends, inflow states) must agree
    with the checkpoint or the restart stops with an error naming the option.
 
-   On a different number of ranks (or another decomposition) the particles are read in even
-   slices, sent to the owner of their cell (PICParticlesMoveToOwners(), MPI_Alltoallv) and sorted by
-   position on each rank; the deposit sums are global vectors, so the state is again exactly
-   the checkpoint's and the run continues to round-off.
+   The scheme loads its own datasets (its checkpointload operation), also on another number of
+   ranks.
 */
 #include "checkpoint.h"
 #include <petsc/private/tsimpl.h>
@@ -217,16 +212,13 @@ static PetscLogDouble RunWallTime(PIC pic)
   return pic->wall + (pic->wall0 > 0 ? now - pic->wall0 : 0);
 }
 
-/* the datasets of a checkpoint, made before its file is opened (with their checksums) */
+/* the datasets of a checkpoint, made before its file is opened (with their checksums); the
+   scheme's are its own (its checkpointprepare operation) */
 typedef struct {
-  Vec      faces, zones, counts, starts;
-  char     hfaces[32], hzones[32], hcounts[32], hstarts[32], hacc[32], hemin[32], hpart[5][32];
-  PetscInt npart;
-  char    *opts;
+  Vec   faces;
+  char  hfaces[32];
+  char *opts;
 } PICCheckpointData;
-
-static const char *const PICCkFields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"};
-static const char *const PICCkNames[5]  = {"x", "m", "u", "e", "rho"};
 
 /* the header of the checkpoint of the current state (collective) */
 static PetscErrorCode CheckpointHeader(PIC pic, PICCheckpointHeader *h)
@@ -244,10 +236,8 @@ static PetscErrorCode CheckpointHeader(PIC pic, PICCheckpointHeader *h)
   PetscCall(PetscStrncpy(h->bcl, PICBCTypes[pic->bc[0]], sizeof(h->bcl)));
   PetscCall(PetscStrncpy(h->bcr, PICBCTypes[pic->bc[1]], sizeof(h->bcr)));
   PetscCall(PetscStrncpy(h->eos, pic->eos.name, sizeof(h->eos)));
-  PetscCheck(pic->scheme.ops.particles || !strcmp(pic->scheme.name, "lagrange"), comm, PETSC_ERR_SUP, "checkpoints of -pic_scheme %s are not available: only the particle schemes and lagrange write them", pic->scheme.name);
+  PetscCheck(pic->scheme.ops.checkpointprepare, comm, PETSC_ERR_SUP, "checkpoints of -pic_scheme %s are not available: only the particle schemes and lagrange write them", pic->scheme.name);
   h->version          = PIC_CHECKPOINT_VERSION;
-  h->particles_scheme = pic->scheme.ops.particles;
-  h->individual       = pic->scheme.ops.individual;
   h->pinf             = pic->eos.pinf;
   h->cells            = pic->cells;
   h->ppc              = pic->ppc;
@@ -293,16 +283,10 @@ static PetscErrorCode CheckpointHeader(PIC pic, PICCheckpointHeader *h)
     }
   }
   {
-    long loc[3] = {0, (long)pic->particlesteps, (long)pic->nfloor}, glob[3];
-    if (pic->sw) {
-      PetscInt n;
-      PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-      loc[0] = n;
-    }
-    PetscCallMPI(MPI_Allreduce(loc, glob, 3, MPI_LONG, MPI_SUM, comm));
-    h->particles = glob[0];
-    h->psteps    = glob[1];
-    h->floors    = glob[2];
+    long loc[2] = {(long)pic->particlesteps, (long)pic->nfloor}, glob[2];
+    PetscCallMPI(MPI_Allreduce(loc, glob, 2, MPI_LONG, MPI_SUM, comm));
+    h->psteps = glob[0];
+    h->floors = glob[1];
   }
   PetscFunctionReturn(0);
 }
@@ -311,76 +295,29 @@ static PetscErrorCode CheckpointHeader(PIC pic, PICCheckpointHeader *h)
    and their number */
 static PetscErrorCode CheckpointPrepare(PIC pic, PICCheckpointHeader *h, PICCheckpointData *d, PetscInt64 *bytes, PetscInt *nd)
 {
-  MPI_Comm comm = PetscObjectComm((PetscObject)pic);
-
   PetscFunctionBegin;
   PetscCall(PetscMemzero(d, sizeof(*d)));
   PetscCall(PICGridGetFacesVec(pic, &d->faces));
   PetscCall(VecChecksum(d->faces, d->hfaces));
   *nd    = 1;
   *bytes = 8 * ((PetscInt64)pic->cells + 1);
-  if (!pic->scheme.ops.particles) {
-    PetscCall(PICLagrangeGetZones(pic, &d->zones, &h->lagxl, &h->lagvl));
-    PetscCall(VecChecksum(d->zones, d->hzones));
-    *nd += 1;
-    *bytes += 8 * (PetscInt64)PICLagrangeZoneDof() * pic->cells;
-  } else {
-    PetscInt    n, lo = 0, loc, np;
-    PetscReal  *a;
-    PetscMPIInt size, rank;
-    PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-    PetscCall(VecCreateMPI(comm, 1, PETSC_DETERMINE, &d->counts));
-    PetscCall(VecGetArray(d->counts, &a));
-    a[0] = (PetscReal)n;
-    PetscCall(VecRestoreArray(d->counts, &a));
-    PetscCall(VecChecksum(d->counts, d->hcounts));
-    PetscCall(VecCreateMPI(comm, 1, PETSC_DETERMINE, &d->starts));
-    PetscCall(VecGetArray(d->starts, &a));
-    a[0] = (PetscReal)pic->xs;
-    PetscCall(VecRestoreArray(d->starts, &a));
-    PetscCall(VecChecksum(d->starts, d->hstarts));
-    PetscCall(VecChecksum(pic->acc, d->hacc));
-    PetscCall(VecChecksum(pic->emin, d->hemin));
-    /* the particle fields' checksums from the fields themselves, in the global order of their
-       Vecs (rank by rank) */
-    loc = n;
-    PetscCallMPI(MPI_Exscan(&loc, &lo, 1, MPIU_INT, MPI_SUM, comm));
-    PetscCallMPI(MPI_Allreduce(&loc, &np, 1, MPIU_INT, MPI_SUM, comm));
-    PetscCallMPI(MPI_Comm_size(comm, &size));
-    PetscCallMPI(MPI_Comm_rank(comm, &rank));
-    if (!rank) lo = 0; /* MPI_Exscan leaves rank 0's undefined */
-    d->npart = pic->scheme.ops.individual ? 5 : 4;
-    for (PetscInt q = 0; q < d->npart; q++) {
-      PetscInt      bs;
-      PetscDataType type;
-      PetscReal    *x;
-      uint64_t      s, sum;
-      PetscCall(DMSwarmGetField(pic->sw, PICCkFields[q], &bs, &type, (void **)&x));
-      s = ChecksumAdd(0, x, n * bs, (PetscInt64)lo * bs);
-      PetscCall(DMSwarmRestoreField(pic->sw, PICCkFields[q], &bs, &type, (void **)&x));
-      PetscCallMPI(MPI_Allreduce(&s, &sum, 1, MPI_UINT64_T, MPI_SUM, comm));
-      PetscCall(PetscSNPrintf(d->hpart[q], 32, "%016llx", (unsigned long long)sum));
-    }
-    *nd += 4 + d->npart;
-    *bytes += 8 * ((PetscInt64)2 * size + (PetscInt64)(PIC_NA + 1) * pic->cells + (PetscInt64)d->npart * np);
-  }
+  PetscCall((*pic->scheme.ops.checkpointprepare)(pic, h, bytes, nd));
   PetscCall(PetscOptionsGetAll(((PetscObject)pic)->options, &d->opts));
   *bytes += (PetscInt64)strlen(d->opts) + 8192; /* the attributes */
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode CheckpointRelease(PICCheckpointData *d)
+static PetscErrorCode CheckpointRelease(PIC pic, PICCheckpointData *d)
 {
   PetscFunctionBegin;
   PetscCall(VecDestroy(&d->faces));
-  PetscCall(VecDestroy(&d->counts));
-  PetscCall(VecDestroy(&d->starts));
+  if (pic->scheme.ops.checkpointrelease) PetscCall((*pic->scheme.ops.checkpointrelease)(pic));
   PetscCall(PetscFree(d->opts));
   PetscFunctionReturn(0);
 }
 
 /* v as group/name (native: a plain 1D dataset, for swarm Vecs) with its checksum hex */
-static PetscErrorCode ViewWithChecksum(PetscViewer viewer, Vec v, const char group[], const char name[], PetscBool native, const char hex[])
+PetscErrorCode ViewWithChecksum(PetscViewer viewer, Vec v, const char group[], const char name[], PetscBool native, const char hex[])
 {
   char path[PETSC_MAX_PATH_LEN];
 
@@ -409,22 +346,7 @@ static PetscErrorCode CheckpointWriteData(PIC pic, PICCheckpointHeader *h, PICCh
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &rank));
   PetscCall(ViewWithChecksum(v, d->faces, "/checkpoint", "faces", PETSC_FALSE, d->hfaces));
-  if (!pic->scheme.ops.particles) PetscCall(ViewWithChecksum(v, d->zones, "/checkpoint", "zones", PETSC_FALSE, d->hzones));
-  else {
-    PetscCall(ViewWithChecksum(v, d->counts, "/checkpoint", "particle_counts", PETSC_FALSE, d->hcounts));
-    PetscCall(ViewWithChecksum(v, d->starts, "/checkpoint", "cell_starts", PETSC_FALSE, d->hstarts));
-    PetscCall(ViewWithChecksum(v, pic->acc, "/checkpoint", "acc", PETSC_FALSE, d->hacc));
-    PetscCall(ViewWithChecksum(v, pic->emin, "/checkpoint", "emin", PETSC_FALSE, d->hemin));
-    for (PetscInt q = 0; q < d->npart; q++) {
-      /* the field is given back to the swarm even if the write fails */
-      Vec            f;
-      PetscErrorCode ierr;
-      PetscCall(DMSwarmCreateGlobalVectorFromField(pic->sw, PICCkFields[q], &f));
-      ierr = ViewWithChecksum(v, f, "/particles", PICCkNames[q], PETSC_TRUE, d->hpart[q]);
-      PetscCall(DMSwarmDestroyGlobalVectorFromField(pic->sw, PICCkFields[q], &f));
-      PetscCall(ierr);
-    }
-  }
+  PetscCall((*pic->scheme.ops.checkpointwrite)(pic, v));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "format", PETSC_STRING, PIC_CHECKPOINT_FORMAT));
   nsa = StrAttrs(h, sa);
   for (PetscInt i = 0; i < nsa; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", sa[i].name, PETSC_STRING, sa[i].v));
@@ -469,7 +391,7 @@ PetscErrorCode PICCheckpointWriteFile(PIC pic, const char file[], const char opt
   PetscCall(PICFileOpen(pic, opt, file, bytes, nd, f));
   ierr = PICFileWritable(f) ? CheckpointWriteData(pic, &h, &d, f->viewer) : 0;
   PetscCall(PICFileClose(f, ierr));
-  PetscCall(CheckpointRelease(&d));
+  PetscCall(CheckpointRelease(pic, &d));
   if (f->ok) PetscCall(PetscInfo(pic, "checkpoint of step %" PetscInt_FMT " (t = %g) written to %s\n", h.step, (double)h.time, file));
   PetscCall(PetscLogEventEnd(PIC_Checkpoint, pic, 0, 0, 0));
   PetscFunctionReturn(0);

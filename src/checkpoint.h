@@ -18,7 +18,7 @@ static inline uint64_t Mix64(uint64_t z)
   return z ^ (z >> 31);
 }
 
-typedef struct {
+typedef struct _n_PICCheckpointHeader {
   char      scene[64], scheme[64], interp[64], move[32], bcl[32], bcr[32], eos[64];
   PetscInt  version, cells, ppc, ranks, step, reject, retries, particles_scheme, individual, gridtype, regrids;
   long      particles, psteps, floors, splits, merges;
@@ -52,6 +52,8 @@ PETSC_INTERN uint64_t       ChecksumString(const char *);
 PETSC_INTERN PetscErrorCode VecChecksum(Vec, char[32]);
 PETSC_INTERN PetscErrorCode WriteVec(PetscViewer, Vec, const char[], const char[], PetscBool);
 PETSC_INTERN PetscErrorCode LoadVec(PetscViewer, Vec, const char[], const char[]);
+/* v as group/name (native: a plain 1D dataset, for swarm Vecs) with its checksum hex */
+PETSC_INTERN PetscErrorCode ViewWithChecksum(PetscViewer, Vec, const char[], const char[], PetscBool, const char[]);
 PETSC_INTERN PetscInt       RealAttrs(PICCheckpointHeader *, RealAttr[]);
 PETSC_INTERN PetscInt       IntAttrs(PICCheckpointHeader *, IntAttr[]);
 PETSC_INTERN PetscInt       LongAttrs(PICCheckpointHeader *, LongAttr[]);

@@ -63,7 +63,7 @@ static PetscErrorCode GridDerived(PIC pic)
     xf[N + 1] = xf[N] + hw[N];
     xf[N + 2] = xf[N + 1] + hw[N + 1];
   }
-  /* The quadratic interpolation in cell c (particles.c): the parabola through the faces
+  /* The quadratic interpolation in cell c (src/schemes/pic/pass.c): the parabola through the faces
      c-1/2, c+1/2 whose value at the centre m is the mean of the parabolas through the faces
      c-3/2, c-1/2, c+1/2 and c-1/2, c+1/2, c+3/2 there: v = fl + (fr - fl) xi + xi (1 - xi) q
      with q = 4 (v(m) - (fl + fr)/2) = sum_j qw[4c + j] f_j over the four faces. On a uniform
@@ -325,17 +325,6 @@ PetscErrorCode PICGridBuildFaces(PIC pic)
     PetscCall(PICGridSetFacesInternal(pic, pic->xf));
     if (pic->gridtype == PIC_GRID_ADAPTIVE) PetscCall(AdaptToInitialState(pic));
   }
-  PetscFunctionReturn(0);
-}
-
-/* Set-up checks of the grid's options against the scheme */
-PetscErrorCode PICGridCheckOptions(PIC pic)
-{
-  MPI_Comm comm = PetscObjectComm((PetscObject)pic);
-
-  PetscFunctionBegin;
-  PetscCheck(pic->gridtype != PIC_GRID_ADAPTIVE || pic->scheme.ops.particles, comm, PETSC_ERR_ARG_INCOMP, "-pic_grid adaptive needs a particle scheme (classic or individual): scheme '%s' keeps its own state on the grid", pic->scheme.name);
-  PetscCheck((!pic->ppcmin && !pic->ppcmax) || pic->scheme.ops.particles, comm, PETSC_ERR_ARG_INCOMP, "-pic_ppc_min/-pic_ppc_max split and merge particles: scheme '%s' has none", pic->scheme.name);
   PetscFunctionReturn(0);
 }
 

@@ -9,22 +9,18 @@
    the fields, totals, errors) is done while nothing can fail half-way on some ranks only. */
 typedef struct {
   Vec       x, cell[4], faces;
-  PetscInt  npart;
   PetscReal t, mass, energy, in[2], err[4];
   PetscInt  steps, isize;
   PetscBool has;
   char     *opts;
 } PICOutputData;
 
-static const char *const PICOutputCellFields[4]     = {"rho", "u", "e", "p"};
-static const char *const PICOutputParticleFields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"};
-static const char *const PICOutputParticleNames[5]  = {"x", "m", "u", "e", "rho"};
+static const char *const PICOutputCellFields[4] = {"rho", "u", "e", "p"};
 
 /* the data of the output, and the size of its datasets (bytes) and their number */
 static PetscErrorCode PICOutputPrepare(PIC pic, PICOutputData *d, PetscInt64 *bytes, PetscInt *nd)
 {
   PetscMPIInt size;
-  PetscInt    np = 0;
 
   PetscFunctionBegin;
   PetscCall(PetscMemzero(d, sizeof(*d)));
@@ -46,18 +42,11 @@ static PetscErrorCode PICOutputPrepare(PIC pic, PICOutputData *d, PetscInt64 *by
   for (PetscInt q = 0; q < 4; q++) PetscCall(PICGetCellField(pic, PICOutputCellFields[q], &d->cell[q]));
   /* the faces: the owned cells' left faces, and xmax on the last rank */
   PetscCall(PICGridGetFacesVec(pic, &d->faces));
-  if (pic->sw) {
-    d->npart = pic->scheme.ops.individual ? 5 : 4;
-    PetscCall(DMSwarmGetSize(pic->sw, &np));
-  }
   PetscCall(PetscOptionsGetAll(((PetscObject)pic)->options, &d->opts));
-  *nd    = 6 + d->npart;
-  *bytes = 8 * ((PetscInt64)6 * pic->cells + 1 + (PetscInt64)d->npart * np);
-  /* the Lagrangian scheme's zones: 8 fields of the cells */
-  if (pic->scheme.ops.viewhdf5 == PICLagrangeView) {
-    *nd += 8;
-    *bytes += 8 * (PetscInt64)8 * pic->cells;
-  }
+  *nd    = 6;
+  *bytes = 8 * ((PetscInt64)6 * pic->cells + 1);
+  /* the scheme's datasets: the particles, the Lagrangian scheme's zones */
+  if (pic->scheme.ops.outputsize) PetscCall((*pic->scheme.ops.outputsize)(pic, bytes, nd));
   *bytes += (PetscInt64)strlen(d->opts) + 4096; /* the attributes */
   PetscFunctionReturn(0);
 }
@@ -82,22 +71,6 @@ static PetscErrorCode PICOutputWrite(PIC pic, PICOutputData *d, PetscViewer v)
   PetscCall(VecView(d->faces, v));
   PetscCall(PetscViewerHDF5PopGroup(v));
 
-  if (pic->sw) {
-    PetscCall(PetscViewerHDF5PushGroup(v, "/particles"));
-    for (PetscInt q = 0; q < d->npart; q++) {
-      /* one field at a time (each Vec has an array of its own besides the field's); the field
-         is given back to the swarm even if the write fails */
-      Vec            f;
-      PetscErrorCode ierr;
-      PetscCall(DMSwarmCreateGlobalVectorFromField(pic->sw, PICOutputParticleFields[q], &f));
-      PetscCall(PetscObjectSetName((PetscObject)f, PICOutputParticleNames[q]));
-      /* a swarm Vec viewed plainly asks for a time step; the native viewer writes a 1D dataset */
-      ierr = VecViewNative(f, v);
-      PetscCall(DMSwarmDestroyGlobalVectorFromField(pic->sw, PICOutputParticleFields[q], &f));
-      PetscCall(ierr);
-    }
-    PetscCall(PetscViewerHDF5PopGroup(v));
-  }
   if (pic->scheme.ops.viewhdf5) PetscCall((*pic->scheme.ops.viewhdf5)(pic, v));
 
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scene", PETSC_STRING, pic->scene.name));

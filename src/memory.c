@@ -8,12 +8,12 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
-/* Bytes per particle at their peak, in particle creation: the scheme's swarm fields (x m u e,
-   rho for the individual scheme; DMSwarm's own rank and id), the four creation arrays of the
-   scene's initial state, and the per-particle buffers of the exchange and the sort */
-static double PICBytesPerParticle(PIC pic)
+/* Bytes per particle at their peak, in particle creation: the scheme's nfields swarm fields
+   (x m u e, rho for the individual scheme; DMSwarm's own rank and id), the four creation arrays
+   of the scene's initial state, and the per-particle buffers of the exchange and the sort */
+static double PICBytesPerParticle(PetscInt nfields)
 {
-  const double fields = 8.0 * (pic->scheme.ops.individual ? 5 : 4) + 4 + 8;
+  const double fields = 8.0 * nfields + 4 + 8;
   return fields + 4 * 8.0 + 16;
 }
 
@@ -60,17 +60,17 @@ static double PICAvailableMemory(MPI_Comm comm)
   return avail;
 }
 
-/* PICCheckMemory - stops the set-up of a run whose particles would not fit (collective) */
-PetscErrorCode PICCheckMemory(PIC pic)
+/* PICCheckMemory - stops the set-up of a run whose particles (of nfields fields each) would not
+   fit; called by the particle method's set-up checks (collective) */
+PetscErrorCode PICCheckMemory(PIC pic, PetscInt nfields)
 {
   MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
   PetscMPIInt size;
   double      per, need, avail, mine;
 
   PetscFunctionBegin;
-  if (!pic->scheme.ops.particles) PetscFunctionReturn(0);
   PetscCallMPI(MPI_Comm_size(comm, &size));
-  per  = PICBytesPerParticle(pic);
+  per  = PICBytesPerParticle(nfields);
   need = per * (double)pic->ppc * PetscCeilReal((double)pic->cells / size);
   mine = PICAvailableMemory(comm);
   PetscCallMPI(MPI_Allreduce(&mine, &avail, 1, MPI_DOUBLE, MPI_MIN, comm));

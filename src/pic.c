@@ -312,17 +312,6 @@ static PetscErrorCode PICTSMonitor(TS ts, PetscInt step, PetscReal t, Vec u, voi
   PetscFunctionReturn(0);
 }
 
-/* Checks of the combination of scheme, EOS and settings that only set-up can make */
-static PetscErrorCode PICCheckCombination(PIC pic)
-{
-  MPI_Comm comm = PetscObjectComm((PetscObject)pic);
-
-  PetscFunctionBegin;
-  PetscCall(PICGridCheckOptions(pic));
-  PetscCheck(pic->scheme.ops.particles || pic->interp.kind == PIC_KERNEL_LINEAR || pic->interp.kind == PIC_KERNEL_QUADRATIC, comm, PETSC_ERR_ARG_INCOMP, "-pic_interp %s is a particle interpolation: scheme '%s' has no particles", pic->interp.name, pic->scheme.name);
-  PetscFunctionReturn(0);
-}
-
 /*
    PICGridCreate - the grid: the cell-state DMDA with ownership lx[] (NULL: PETSc's split and the
    -pic_da_ options, at set-up), its companions of one field, of the accumulators and of the
@@ -424,9 +413,7 @@ PetscErrorCode PICGridDestroy(PIC pic)
 @*/
 PetscErrorCode PICSetUp(PIC pic)
 {
-  MPI_Comm        comm;
-  PetscMPIInt     size;
-  char            sub[256];
+  MPI_Comm comm;
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
@@ -435,12 +422,9 @@ PetscErrorCode PICSetUp(PIC pic)
   comm = PetscObjectComm((PetscObject)pic);
   PetscCall(PetscLogEventBegin(PIC_Setup, pic, 0, 0, 0));
   PetscCall(PICCheckOutputWritable(pic));
-  PetscCall(PICCheckCombination(pic));
-  PetscCall(PICCheckMemory(pic));
+  if (pic->scheme.ops.check) PetscCall((*pic->scheme.ops.check)(pic)); /* what the scheme cannot use; its memory */
   PetscCall(PICCheckpointCheckWritable(pic));
   PetscCall(PICReferenceCheck(pic));
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
 
   PetscCall(PICGridCreate(pic, NULL));
 
@@ -452,26 +436,8 @@ PetscErrorCode PICSetUp(PIC pic)
       PetscCall(PICEOSSoundSpeedStrided(pic, 1, 1, &pic->inflow[side][0], &pic->inflow[side][2], &pic->inflowc[side]));
     }
   }
-  /* more than one rank: the neighbours that particles move to */
-  if (size > 1 && pic->scheme.ops.particles) {
-    PetscMPIInt rank, l, r;
-    PetscCallMPI(MPI_Comm_rank(comm, &rank));
-    l = rank > 0 ? rank - 1 : (pic->bc[0] == PIC_BC_PERIODIC ? size - 1 : MPI_PROC_NULL);
-    r = rank < size - 1 ? rank + 1 : (pic->bc[1] == PIC_BC_PERIODIC ? 0 : MPI_PROC_NULL);
-    pic->nnbr = 0;
-    if (l != MPI_PROC_NULL) pic->nbr[pic->nnbr++] = l;
-    if (r != MPI_PROC_NULL && r != l) pic->nbr[pic->nnbr++] = r;
-    pic->nleaversmax = 4 * pic->ppc;
-    PetscCall(PetscMalloc1(pic->nleaversmax, &pic->leavers));
-  }
-  /* open ends only: the list of particles leaving in a step, the inflow column */
-  for (PetscInt side = 0; side < 2; side++) {
-    pic->inshift[side] = 0.5 * pic->hw[side ? pic->cells - 1 : 0] / pic->ppc;
-    if ((pic->bc[side] == PIC_BC_OUTFLOW || pic->bc[side] == PIC_BC_INFLOW) && !pic->removed && pic->scheme.ops.particles) {
-      pic->nremovedmax = 4 * pic->ppc;
-      PetscCall(PetscMalloc1(pic->nremovedmax, &pic->removed));
-    }
-  }
+  /* the inflow column's first particle beyond each end */
+  for (PetscInt side = 0; side < 2; side++) pic->inshift[side] = 0.5 * pic->hw[side ? pic->cells - 1 : 0] / pic->ppc;
   if (pic->restart[0]) PetscCall(PICRestartLoad(pic)); /* the state and the run's totals of a checkpoint */
   else {
     PetscCall((*pic->scheme.ops.setup)(pic));
@@ -622,46 +588,9 @@ PetscErrorCode PICView(PIC pic, PetscViewer viewer)
   }
   if (pic->eos.stiffened) PetscCall(PetscViewerASCIIPrintf(viewer, "equation of state %s: p = (gamma - 1) rho e - gamma p_inf, gamma %g, p_inf %g\n", pic->eos.name, (double)pic->gamma, (double)pic->eos.pinf));
   else PetscCall(PetscViewerASCIIPrintf(viewer, "equation of state %s (registered routines on arrays)\n", pic->eos.name));
-  if (pic->scheme.ops.view) PetscCall((*pic->scheme.ops.view)(pic, viewer));
-  else if (pic->scheme.ops.particles) {
-    PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation%s, particles moved with the %s face velocity\n", pic->scheme.name, pic->interp.name, pic->interp.kind == PIC_KERNEL_ARRAY ? " (a registered whole-pass kernel)" : "", PICMoveVelocities[pic->move]));
-    if (pic->scheme.ops.individual) PetscCall(PetscViewerASCIIPrintf(viewer, "particle densities advanced by %s\n", pic->density == PIC_DENSITY_EXP ? "exp(-tau div u) (25)" : "1/(1 + tau div u), the cell's volume ratio"));
-    if (pic->uniform) PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl));
-    else {
-      PetscReal lo = PETSC_MAX_REAL, hi = 0;
-      for (PetscInt c = 0; pic->hw && c < pic->cells; c++) {
-        lo = PetscMin(lo, pic->hw[c]);
-        hi = PetscMax(hi, pic->hw[c]);
-      }
-      PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells on a %s grid, widths %g to %g (uniform %g), %" PetscInt_FMT " particles per cell at the start, CFL %g\n", pic->cells, PICGridTypes[pic->gridtype], (double)lo, (double)hi, (double)pic->h, pic->ppc, (double)pic->cfl));
-      if (pic->gridtype == PIC_GRID_ADAPTIVE)
-        PetscCall(PetscViewerASCIIPrintf(viewer, "adaptive grid: regrid every %" PetscInt_FMT " steps, monitor 1 + %g L |grad q|/q (q = rho, p) smoothed %" PetscInt_FMT " times, widths %g to %g of uniform, neighbour ratio <= %g, faces moved %g of the way\n", pic->gridinterval, (double)pic->gridalpha, pic->gridsmooth, (double)pic->gridminwidth, (double)pic->gridmaxwidth, (double)pic->gridratio, (double)pic->gridrelax));
-    }
-    if (pic->ppcmin || pic->ppcmax) PetscCall(PetscViewerASCIIPrintf(viewer, "particles per cell kept within [%" PetscInt_FMT ", %" PetscInt_FMT "] by splitting and merging every %" PetscInt_FMT " steps\n", pic->ppcmin, pic->ppcmax, pic->gridinterval));
-  } else PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %" PetscInt_FMT " cells, CFL %g\n", pic->scheme.name, pic->cells, (double)pic->cfl));
   PetscCall(PetscViewerASCIIPrintf(viewer, "viscosity %s, linear %g quadratic %g\n", pic->visc.name, (double)pic->nu, (double)pic->mu));
-  if (pic->sw) {
-    /* the swarm's fields as registered: ours and DMSwarm's id and rank */
-    const char *names[7] = {DMSwarmPICField_coor, "m", "u", "e", "rho", DMSwarmField_pid, DMSwarmField_rank}, *label[7] = {"x", "m", "u", "e", "rho", "id", "rank"};
-    PetscInt    n, stored = 0, nf = pic->scheme.ops.individual ? 5 : 4;
-    char        list[256] = "";
-    PetscCall(DMSwarmGetSize(pic->sw, &n));
-    for (PetscInt q = 0; q < 7; q++) {
-      PetscInt      bs;
-      PetscDataType type;
-      size_t        sz, len;
-      void         *a;
-      if (q == 4 && !pic->scheme.ops.individual) continue;
-      PetscCall(DMSwarmGetField(pic->sw, names[q], &bs, &type, &a));
-      PetscCall(DMSwarmRestoreField(pic->sw, names[q], &bs, &type, &a));
-      PetscCall(PetscDataTypeGetSize(type, &sz));
-      stored += bs * (PetscInt)sz;
-      PetscCall(PetscStrlen(list, &len));
-      PetscCall(PetscSNPrintf(list + len, sizeof(list) - len, "%s%s %d", len ? ", " : "", label[q], (int)(bs * sz)));
-    }
-    PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " particles; bytes per particle: %" PetscInt_FMT " stored (%s), %" PetscInt_FMT " moved per step (reads x m e%s, writes x u e%s)\n", n, stored, list, 2 * (nf - 1) * (PetscInt)sizeof(PetscReal), pic->scheme.ops.individual ? " rho" : "", pic->scheme.ops.individual ? " rho" : ""));
-    if (pic->balinterval > 0) PetscCall(PetscViewerASCIIPrintf(viewer, "load balance: every %" PetscInt_FMT " steps, repartition the cells by particle count when the largest rank exceeds the mean by %g\n", pic->balinterval, (double)pic->balthreshold));
-  }
+  if (pic->scheme.ops.view) PetscCall((*pic->scheme.ops.view)(pic, viewer));
+  else PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %" PetscInt_FMT " cells, CFL %g\n", pic->scheme.name, pic->cells, (double)pic->cfl));
   if (pic->ts) PetscCall(TSView(pic->ts, viewer));
   PetscCall(PetscViewerASCIIPopTab(viewer));
   PetscFunctionReturn(0);

@@ -54,38 +54,75 @@ typedef struct {
   void *setfromoptionsctx;
 } PICScene;
 
+struct _n_PICCheckpointHeader; /* src/checkpoint.h */
+
 /*
-   A scheme: what one time step does. The particle schemes (classic, individual) share the
-   Eulerian stage (step.c) and the particle stage (particles.c); their ops are set by
-   PICSchemeSetParticleMethod(). Another scheme (lagrange) provides its own.
-     setup      builds the scheme's data after the grid exists: the first cell state in
-                pic->state and the CFL bound in pic->dtcfl
-     trystep    one step of size dt; *ok = PETSC_FALSE (collectively, *bad = a cell) if the
-                step would fail, and then nothing has changed
-     finish     completes a successful trystep (the particle stage), may be NULL
-     tocells    brings pic->state up to date for output or access, may be NULL
-     totals     total mass and energy, collective
-     viewhdf5   writes the scheme's own datasets to an open HDF5 viewer, may be NULL
-     view       one or two lines for PICView(), may be NULL
-     destroy    frees the scheme's data, may be NULL
+   A scheme: what one time step does, as an implementation in the manner of PETSc's TS types
+   (src/ts/impls/<type>/): its create routine (registered with PICSchemeRegister()) fills
+   pic->scheme.ops and puts its own state in pic->scheme.data. The core asks the scheme through
+   these operations only. The particle method (src/schemes/pic/) is the built-in classic and
+   individual schemes' (PICSchemeSetParticleMethod()); lagrange (src/schemes/lagrange/) is
+   another. NULL means "nothing to do" unless said otherwise.
+     setfromoptions  its options, inside PICSetFromOptions()'s options block
+     check           at the start of set-up, before the grid: the settings it cannot use
+     setup           after the grid exists: the first cell state in pic->state and the CFL bound
+                     in pic->dtcfl (required)
+     view            its lines of PICView()
+     outputsize      adds the bytes and the number of its datasets of the HDF5 output
+     viewhdf5        writes its datasets to the open HDF5 output
+     trystep         one step of size dt; *ok = PETSC_FALSE (collectively, *bad = a cell) if the
+                     step would fail, and then nothing has changed (required)
+     finish          completes a successful trystep
+     poststep        after step number step is complete: regrids, resampling, load balance
+     tocells         brings pic->state up to date for output or access
+     totals          total mass and energy, collective (required)
+     checkpointprepare  the header's scheme attributes, its datasets' vectors and checksums, the
+                     bytes and number of its datasets (NULL: the scheme writes no checkpoints)
+     checkpointwrite its datasets into the open checkpoint
+     checkpointrelease  frees what checkpointprepare made
+     checkpointload  the state of a checkpoint (viewer and header of the file), instead of setup
+     destroy         frees pic->scheme.data
 */
 typedef struct {
-  PetscBool particles;  /* a particle scheme: swarm, Euler stage, particle stage */
-  PetscBool individual; /* particles carry their own density (25); cell pressure (21) */
+  PetscErrorCode (*setfromoptions)(PIC, PetscOptionItems *);
+  PetscErrorCode (*check)(PIC);
   PetscErrorCode (*setup)(PIC);
+  PetscErrorCode (*view)(PIC, PetscViewer);
+  PetscErrorCode (*outputsize)(PIC, PetscInt64 *, PetscInt *);
+  PetscErrorCode (*viewhdf5)(PIC, PetscViewer);
   PetscErrorCode (*trystep)(PIC, PetscReal, PetscBool *, PetscInt *);
   PetscErrorCode (*finish)(PIC, PetscReal);
+  PetscErrorCode (*poststep)(PIC, PetscInt);
   PetscErrorCode (*tocells)(PIC);
   PetscErrorCode (*totals)(PIC, PetscReal *, PetscReal *);
-  PetscErrorCode (*viewhdf5)(PIC, PetscViewer);
-  PetscErrorCode (*view)(PIC, PetscViewer);
+  PetscErrorCode (*checkpointprepare)(PIC, struct _n_PICCheckpointHeader *, PetscInt64 *, PetscInt *);
+  PetscErrorCode (*checkpointwrite)(PIC, PetscViewer);
+  PetscErrorCode (*checkpointrelease)(PIC);
+  PetscErrorCode (*checkpointload)(PIC, PetscViewer, const struct _n_PICCheckpointHeader *);
   PetscErrorCode (*destroy)(PIC);
 } PICSchemeOps;
 
 typedef struct {
   char         name[64];
   PICSchemeOps ops;
+  void        *data; /* the implementation's own */
 } PICScheme;
+
+/*
+   The particle method's data (pic->scheme.data of a scheme made with
+   PICSchemeSetParticleMethod(); a scheme that extends the method puts this struct first in its
+   own data). The checkpoint members hold what checkpointprepare made for checkpointwrite.
+*/
+typedef struct {
+  PetscBool individual; /* particles carry their own density (25); cell pressure (21) */
+  PetscInt  nfields;    /* particle fields stored and written: x m u e [rho] */
+  struct {
+    Vec  counts, starts;
+    char hcounts[32], hstarts[32], hacc[32], hemin[32], hpart[5][32];
+  } ck;
+} PICParticleMethod;
+
+static inline PICParticleMethod *PICGetParticleMethod(PIC);
 
 /* The equation of state: a stiffened gas p = (gamma - 1) rho e - gamma pinf evaluated inline
    (ideal: pinf = 0), or array routines of a registered EOS */
@@ -199,9 +236,6 @@ struct _p_PIC {
   PetscReal *ufc;   /* face velocity U of (10), face j+1/2 at index j - gxs */
   PetscReal *cs;    /* sum m max(e + de, 0) of flagged cells */
   PetscBool *cflag; /* cell needs the floor pass */
-
-  /* the Lagrangian scheme's data (no swarm), see lagrange.c */
-  void *lag;
 
   /* scratch of the plugin paths (array EOS, viscosity and interpolation routines), grown on
      demand and kept: no allocation in a step once the sizes have settled */
@@ -390,7 +424,7 @@ PETSC_INTERN PetscErrorCode PICOptionsReal(PetscOptionItems *, const char[], con
 PETSC_INTERN PetscErrorCode PICOptionsRealArray(PetscOptionItems *, const char[], const char[], const char[], PetscReal[], PetscInt, PetscBool *, const char[]);
 PETSC_INTERN PetscErrorCode PICOptionsString(PetscOptionItems *, const char[], const char[], const char[], const char[], char[], size_t, PetscBool *, const char[]);
 PETSC_INTERN PetscErrorCode PICOptionsPath(PetscOptionItems *, const char[], const char[], const char[], const char[], char[], size_t, PetscBool *, const char[]);
-PETSC_INTERN PetscErrorCode PICCheckMemory(PIC);
+PETSC_INTERN PetscErrorCode PICCheckMemory(PIC, PetscInt);
 /* -- end option checks -- */
 
 PETSC_INTERN PetscLogEvent PIC_Checkpoint, PIC_Restart;
@@ -436,44 +470,76 @@ PETSC_INTERN PetscErrorCode PICSceneCreate_Sedov(PIC);
 PETSC_INTERN PetscErrorCode PICSceneCreate_ShuOsher(PIC);
 PETSC_INTERN PetscErrorCode PICSceneCreate_Water(PIC);
 
-/* particles.c */
-PETSC_INTERN PetscErrorCode PICParticlesCreate(PIC);
-PETSC_INTERN PetscErrorCode PICParticleSchemeSetUp(PIC);
-PETSC_INTERN PetscErrorCode PICParticleSchemeFinish(PIC, PetscReal);
+/* ---- the particle method (src/schemes/pic/) ---- */
+static inline PICParticleMethod *PICGetParticleMethod(PIC pic)
+{
+  return (PICParticleMethod *)pic->scheme.data;
+}
 
+/* Neumaier's compensated sum: the totals are then independent of the particle order (and of
+   the rank count) to the last bit in practice, so "mass is conserved exactly" is checkable. */
+static inline void PICNeumaierAdd(PetscReal *s, PetscReal *c, PetscReal v)
+{
+  const PetscReal t = *s + v;
+  if (PetscAbsReal(*s) >= PetscAbsReal(v)) *c += (*s - t) + v;
+  else *c += (v - t) + *s;
+  *s = t;
+}
+
+/* Spare room of the swarm beyond its particles: DMSwarm zeroes all of it on every change of the
+   local size, so it is kept to a few cells' worth of particles (it was a tenth of the particles,
+   zeroed twice per step: about 10 % of the particle pass's memory traffic) */
+static inline PetscInt PICSwarmBuffer(PIC pic)
+{
+  return PetscMax(64, 4 * pic->ppc);
+}
+
+/* The particle fields of the swarm (rho NULL without the individual scheme) */
+typedef struct {
+  PetscReal *x, *m, *u, *e, *rho;
+} PICFields;
+PETSC_INTERN PetscErrorCode PICParticlesGetFields(PIC, PICFields *);
+PETSC_INTERN PetscErrorCode PICParticlesRestoreFields(PIC, PICFields *);
+/* particle.c: the swarm (no particles yet), the scene's particles */
+PETSC_INTERN PetscErrorCode PICParticlesCreateSwarm(PIC);
+PETSC_INTERN PetscErrorCode PICParticlesCreate(PIC);
+PETSC_INTERN PetscErrorCode PICParticlesTotals(PIC, PetscReal *, PetscReal *);
+/* the method's per-step buffers (neighbours, leavers, removed particles), before setup or load */
+PETSC_INTERN PetscErrorCode PICParticleMethodBuffers(PIC);
+/* pass.c: the deposit from scratch, the ghost sums, the particle pass of a step */
 PETSC_INTERN PetscErrorCode PICParticlesDeposit(PIC);
 PETSC_INTERN PetscErrorCode PICParticlesReduce(PIC);
-PETSC_INTERN PetscErrorCode PICParticlesSort(PIC);
+PETSC_INTERN PetscErrorCode PICParticleStage(PIC, PetscReal);
+/* migrate.c */
+PETSC_INTERN PetscErrorCode PICParticlesExchange(PIC, PICFields *, PetscInt);
+PETSC_INTERN PetscErrorCode PICParticlesUnpack(PIC, PetscInt);
 PETSC_INTERN PetscErrorCode PICParticlesCompact(PIC, PetscInt, const PetscInt[], PetscInt, const PetscInt[], PetscInt, PetscInt *);
-
-/* step.c */
+PETSC_INTERN PetscErrorCode PICParticlesMoveToOwners(PIC);
+/* sort.c */
+PETSC_INTERN PetscErrorCode PICParticlesSort(PIC);
+PETSC_INTERN PetscErrorCode PICParticlesSortIfNeeded(PIC);
+/* particles per owned cell, cnt[i] of cell xs + i (every particle must be in an owned cell) */
+PETSC_INTERN PetscErrorCode PICParticlesCountPerCell(PIC, PetscInt64[]);
+/* resample.c: split and merge to keep the particles per cell within -pic_ppc_min/max */
+PETSC_INTERN PetscErrorCode PICParticlesResample(PIC, PetscBool *);
+/* euler.c: the Eulerian stage, the cell state from the deposit */
 PETSC_INTERN PetscErrorCode PICStateFromAccumulators(PIC);
 PETSC_INTERN PetscErrorCode PICStateGhostUpdate(PIC);
+PETSC_INTERN PetscErrorCode PICEulerStage(PIC, PetscReal, PetscBool *, PetscInt *);
+/* checkpoint.c: the particles in a checkpoint */
+PETSC_INTERN PetscErrorCode PICParticlesCheckpointPrepare(PIC, struct _n_PICCheckpointHeader *, PetscInt64 *, PetscInt *);
+PETSC_INTERN PetscErrorCode PICParticlesCheckpointWrite(PIC, PetscViewer);
+PETSC_INTERN PetscErrorCode PICParticlesCheckpointRelease(PIC);
+PETSC_INTERN PetscErrorCode PICParticlesCheckpointLoad(PIC, PetscViewer, const struct _n_PICCheckpointHeader *);
+
 /* pic.c: the grid and its vectors; balance.c: load balancing by repartition of the cells */
 PETSC_INTERN PetscErrorCode PICGridCreate(PIC, const PetscInt[]);
 PETSC_INTERN PetscErrorCode PICGetSubPrefix(PIC, char[], size_t);
 PETSC_INTERN PetscErrorCode PICGridDestroy(PIC);
 PETSC_INTERN PetscErrorCode PICRepartition(PIC, const PetscInt[]);
-PETSC_INTERN PetscErrorCode PICParticlesMoveToOwners(PIC);
 PETSC_INTERN PetscErrorCode PICBalanceStep(PIC, PetscInt);
-PETSC_INTERN PetscErrorCode PICEulerStage(PIC, PetscReal, PetscBool *, PetscInt *);
-PETSC_INTERN PetscErrorCode PICParticleStage(PIC, PetscReal);
 PETSC_INTERN PetscErrorCode PICComputeTotals(PIC, PetscReal *, PetscReal *);
-PETSC_INTERN PetscErrorCode PICParticlesTotals(PIC, PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode PICUpdateCells(PIC);
-
-/* lagrange.c: the staggered Lagrangian scheme on the same DMDA (cells are its zones at t = 0).
-   SetUp makes the zones from the scene; Step does one step with tau (ok = false, collectively,
-   if an energy or density would become negative; then nothing has changed) and leaves the CFL
-   bound of the new state in pic->dtcfl; ToGrid fills pic->state (fields M rho u e p c) with
-   the conservative remap of the zones onto the grid; Totals gives mass and energy;
-   View writes /zones/... to an open HDF5 viewer. */
-PETSC_INTERN PetscErrorCode PICLagrangeSetUp(PIC);
-PETSC_INTERN PetscErrorCode PICLagrangeStep(PIC, PetscReal, PetscBool *, PetscInt *);
-PETSC_INTERN PetscErrorCode PICLagrangeToGrid(PIC);
-PETSC_INTERN PetscErrorCode PICLagrangeTotals(PIC, PetscReal *, PetscReal *);
-PETSC_INTERN PetscErrorCode PICLagrangeView(PIC, PetscViewer);
-PETSC_INTERN PetscErrorCode PICLagrangeDestroy(PIC);
 
 /* checkpoint.c */
 PETSC_INTERN PetscErrorCode PICRestartSetFromOptions(PIC);
@@ -486,23 +552,12 @@ PETSC_INTERN PetscErrorCode PICSolveBegin(PIC);
 PETSC_INTERN PetscErrorCode PICSolveEnd(PIC);
 PETSC_INTERN PetscErrorCode PICTestFaultStep(PIC, PetscInt, PetscBool *, PetscInt *);
 
-/* particles.c: the swarm and its fields, without particles */
-PETSC_INTERN PetscErrorCode PICParticlesCreateSwarm(PIC);
-
-/* The particle fields of the swarm (rho NULL without the individual scheme) */
-typedef struct {
-  PetscReal *x, *m, *u, *e, *rho;
-} PICFields;
-PETSC_INTERN PetscErrorCode PICParticlesGetFields(PIC, PICFields *);
-PETSC_INTERN PetscErrorCode PICParticlesRestoreFields(PIC, PICFields *);
-/* particles per owned cell, cnt[i] of cell xs + i (every particle must be in an owned cell) */
-PETSC_INTERN PetscErrorCode PICParticlesCountPerCell(PIC, PetscInt64[]);
 
 /* A particle packed for another rank: x m u e [rho] and DMSwarm's 64-bit id in the bits of a
    real; PICPackWidth() reals each */
 static inline PetscInt PICPackWidth(PIC pic)
 {
-  return pic->scheme.ops.individual ? 6 : 5;
+  return PICGetParticleMethod(pic)->nfields + 1;
 }
 
 static inline void PICParticlePack(const PICFields *f, const PetscInt64 *pid, PetscInt k, PetscReal *b)
@@ -538,12 +593,8 @@ static inline void PICParticleCopy(const PICFields *s, const PetscInt64 *spid, P
   dpid[o] = spid[k];
 }
 
-/* lagrange.c: the zones in a checkpoint. GetZones gives the global zone vector (dof
-   PICLagrangeZoneDof()) and rank 0's left boundary node (on every rank); ZonesLoaded takes
-   them back after the vector has been overwritten. */
-PETSC_INTERN PetscInt       PICLagrangeZoneDof(void);
-PETSC_INTERN PetscErrorCode PICLagrangeGetZones(PIC, Vec *, PetscReal *, PetscReal *);
-PETSC_INTERN PetscErrorCode PICLagrangeZonesLoaded(PIC, PetscReal, PetscReal);
+/* src/schemes/lagrange/: the dof of a checkpoint's /checkpoint/zones (restart.c's file check) */
+PETSC_INTERN PetscInt PICLagrangeZoneDof(void);
 
 /* grid.c: the faces of the grid */
 PETSC_INTERN PetscErrorCode PICGridBuildFaces(PIC);
@@ -553,10 +604,6 @@ PETSC_INTERN PetscErrorCode PICGridGetFacesVec(PIC, Vec *);
 PETSC_INTERN PetscErrorCode PICGridSetFacesFromVec(PIC, Vec);
 PETSC_INTERN PetscErrorCode PICGridFreeFaces(PIC);
 PETSC_INTERN PetscErrorCode PICGridAdaptStep(PIC, PetscInt);
-PETSC_INTERN PetscErrorCode PICGridCheckOptions(PIC);
-/* particles.c: split and merge to keep the particles per cell within -pic_ppc_min/max */
-PETSC_INTERN PetscErrorCode PICParticlesResample(PIC, PetscBool *);
-PETSC_INTERN PetscErrorCode PICParticlesSortIfNeeded(PIC);
 
 /* reference.c */
 PETSC_INTERN PetscErrorCode PICReferenceCheck(PIC);

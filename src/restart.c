@@ -522,98 +522,6 @@ static PetscErrorCode CheckSameReal(PIC pic, const char opt[], PetscReal ck, Pet
   SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with %s %s, this run has %s %s: a restart continues the same run; drop %s or give the checkpoint's value", pic->restart, opt, a, opt, b, opt);
 }
 
-/* The particles of the checkpoint into a new swarm: each rank its own slice when the
-   decomposition is the checkpoint's, else even slices sent to the owners of their cells */
-static PetscErrorCode LoadParticles(PIC pic, PetscViewer viewer, const PICCheckpointHeader *h)
-{
-  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
-  PetscMPIInt rank, size;
-  PetscInt    n, N, *rk, same = 0, gsame;
-  const char *fields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"}, *names[5] = {"x", "m", "u", "e", "rho"};
-
-  PetscFunctionBegin;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  n = PETSC_DECIDE;
-  if (h->ranks == size) {
-    /* the same decomposition: every rank's first cell as in the checkpoint */
-    Vec              c, s;
-    const PetscReal *a, *b;
-    PetscCall(VecCreateMPI(comm, 1, PETSC_DETERMINE, &c));
-    PetscCall(VecDuplicate(c, &s));
-    PetscCall(LoadVec(viewer, c, "/checkpoint", "particle_counts"));
-    PetscCall(LoadVec(viewer, s, "/checkpoint", "cell_starts"));
-    PetscCall(VecGetArrayRead(c, &a));
-    PetscCall(VecGetArrayRead(s, &b));
-    {
-      /* a load-balanced run wrote another partition than the default one: take it over, so
-         that the run continues bit for bit */
-      PetscInt  mine = (PetscInt)b[0], *starts, *lx;
-      PetscBool differ = PETSC_FALSE;
-      PetscCall(PetscMalloc2(size, &starts, size, &lx));
-      PetscCallMPI(MPI_Allgather(&mine, 1, MPIU_INT, starts, 1, MPIU_INT, comm));
-      for (PetscMPIInt r = 0; r < size; r++) {
-        lx[r] = (r + 1 < size ? starts[r + 1] : pic->cells) - starts[r];
-        if (starts[r] != pic->ranges[r]) differ = PETSC_TRUE;
-      }
-      if (differ) {
-        PetscCall(PetscInfo(pic, "restart: the checkpoint's partition of the cells differs from the default one; repartitioning to it\n"));
-        PetscCall(PICRepartition(pic, lx));
-      }
-      PetscCall(PetscFree2(starts, lx));
-    }
-    same = (PetscInt)b[0] == pic->xs;
-    if (same) n = (PetscInt)a[0];
-    PetscCall(VecRestoreArrayRead(c, &a));
-    PetscCall(VecRestoreArrayRead(s, &b));
-    PetscCall(VecDestroy(&c));
-    PetscCall(VecDestroy(&s));
-  }
-  PetscCall(MPIU_Allreduce(&same, &gsame, 1, MPIU_INT, MPI_MIN, comm));
-  if (!gsame) n = PETSC_DECIDE;
-  N = (PetscInt)h->particles;
-  PetscCall(PetscSplitOwnership(comm, &n, &N));
-  PetscCall(PICParticlesCreateSwarm(pic));
-  PetscCall(DMSwarmSetLocalSizes(pic->sw, n, PetscMax(16, n / 10)));
-  for (PetscInt q = 0; q < (pic->scheme.ops.individual ? 5 : 4); q++) {
-    Vec              f;
-    const PetscReal *a;
-    PetscReal       *b;
-    PetscCall(VecCreateMPI(comm, n, N, &f));
-    PetscCall(LoadVec(viewer, f, "/particles", names[q]));
-    PetscCall(VecGetArrayRead(f, &a));
-    PetscCall(DMSwarmGetField(pic->sw, fields[q], NULL, NULL, (void **)&b));
-    PetscCall(PetscArraycpy(b, a, n));
-    PetscCall(DMSwarmRestoreField(pic->sw, fields[q], NULL, NULL, (void **)&b));
-    PetscCall(VecRestoreArrayRead(f, &a));
-    PetscCall(VecDestroy(&f));
-  }
-  {
-    PetscReal *x;
-    PetscInt   wrong = 0, gwrong;
-    PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
-    PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
-    for (PetscInt k = 0; k < n; k++) {
-      const PetscInt c = PICCellOfGrid(pic, x[k]);
-      PetscMPIInt    r = 0;
-      while (r < size - 1 && c >= pic->ranges[r + 1]) r++;
-      rk[k] = r;
-      if (gsame && r != rank) wrong++;
-    }
-    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
-    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
-    PetscCall(MPIU_Allreduce(&wrong, &gwrong, 1, MPIU_INT, MPI_SUM, comm));
-    PetscCheck(!gwrong, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' is damaged: %" PetscInt_FMT " particles lie outside the cells of the rank that wrote them", pic->restart, gwrong);
-  }
-  if (!gsame) {
-    /* not DMSwarmMigrate(): it removes every sent particle on its own, and DMSwarm zeroes its
-       spare buffer on each removal */
-    PetscCall(PICParticlesMoveToOwners(pic));
-    PetscCall(PICParticlesSort(pic)); /* by cell and position, the order the particle pass expects */
-  }
-  PetscFunctionReturn(0);
-}
-
 /*
    PICRestartLoad - in PICSetUp(), once the grid exists: the checkpoint's state instead of the
    scene's initial state. Collective.
@@ -685,19 +593,8 @@ PetscErrorCode PICRestartLoad(PIC pic)
   }
   if (pic->restartnotice[0]) PetscCall(PetscPrintf(comm, "picgas: notice: restarting from '%s' (step %" PetscInt_FMT ") with other settings than its run: %s\n", pic->restart, h.step, pic->restartnotice));
 
-  if (!pic->scheme.ops.particles) {
-    Vec G;
-    PetscCall((*pic->scheme.ops.setup)(pic)); /* the zones from the scene, then overwritten */
-    PetscCall(PICLagrangeGetZones(pic, &G, NULL, NULL));
-    PetscCall(LoadVec(v, G, "/checkpoint", "zones"));
-    PetscCall(PICLagrangeZonesLoaded(pic, h.lagxl, h.lagvl));
-    PetscCall(PICLagrangeToGrid(pic));
-  } else {
-    PetscCall(LoadParticles(pic, v, &h));
-    PetscCall(LoadVec(v, pic->acc, "/checkpoint", "acc"));
-    PetscCall(LoadVec(v, pic->emin, "/checkpoint", "emin"));
-    PetscCall(PICStateFromAccumulators(pic));
-  }
+  PetscCheck(pic->scheme.ops.checkpointload, comm, PETSC_ERR_SUP, "-pic_restart '%s': scheme '%s' cannot load a checkpoint", pic->restart, pic->scheme.name);
+  PetscCall((*pic->scheme.ops.checkpointload)(pic, v, &h)); /* the scheme's state */
   PetscCall(PetscViewerDestroy(&v));
 
   {

@@ -216,14 +216,9 @@ static PetscErrorCode TSStep_PIC(TS ts)
   }
   ts->time_step = h;
   if (pic->scheme.ops.finish) PetscCall((*pic->scheme.ops.finish)(pic, h)); /* a scheme without one (lagrange) counts its zone-steps itself */
-  /* every -pic_balance_interval steps: repartition the cells by particle count; the local CFL
-     bounds stay, so their minimum (the next step) is the same */
-  if (pic->scheme.ops.particles) {
-    /* every -pic_grid_interval steps: the adaptive grid's new faces, splitting and merging of
-       particles; their new cell state and CFL bound */
-    PetscCall(PICGridAdaptStep(pic, ts->steps + 1));
-    PetscCall(PICBalanceStep(pic, ts->steps + 1));
-  }
+  /* the scheme's work after a complete step (the particle method: regrids, resampling, load
+     balance) */
+  if (pic->scheme.ops.poststep) PetscCall((*pic->scheme.ops.poststep)(pic, ts->steps + 1));
   if (pic->scheme.ops.tocells) pic->cellsstale = PETSC_TRUE;
 
   /* no TSAdapt candidates: TSADAPTCFL then takes the scheme's CFL coefficient as 1. The

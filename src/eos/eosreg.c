@@ -8,7 +8,7 @@
    individual scheme needs the particle pressures only as the cell sums of m_k p_k, which for a
    stiffened gas are (gamma - 1) sum(m_k rho_k e_k) - gamma p_inf M_i, deposited in the fused
    particle pass; for a registered EOS one call of its pressure routine over the arrays of all
-   local particles gives them (particles.c).
+   local particles gives them (src/schemes/pic/pass.c).
 
    The sound speed of a stiffened gas is c^2 = gamma (p + p_inf) / rho.
 */

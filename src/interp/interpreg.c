@@ -1,7 +1,7 @@
 /*
    The registry of velocity interpolation kernels (-pic_interp).
 
-   The particle pass (particles.c, ParticleKernel()) is one fused loop over the particles,
+   The particle pass (src/schemes/pic/pass.c, ParticleKernel()) is one fused loop over the particles,
    instantiated at compile time for each built-in kernel: "linear" and "quadratic" are kinds of
    that loop, not function pointers, and cost nothing to dispatch. A kernel registered from
    outside is a whole-pass routine (PICInterpolationSetKernel()): it is called once per step

@@ -8,7 +8,7 @@
        p_i = (gamma - 1) sum(m_k rho_k e_k) / M_i - gamma p_inf,
    fused into the particle pass. For any other EOS the particle pressures are computed by one
    call of the EOS over the arrays of all local particles after the pass, and sum(m_k p_k) is
-   deposited in a second pass over the particles (see particles.c).
+   deposited in a second pass over the particles (see src/schemes/pic/pass.c).
 */
 #include "../picimpl.h"
 

@@ -1,5 +1,5 @@
 /* The scheme registry (-pic_scheme): PetscFunctionList of scheme constructors, in the manner of
-   TSRegister(). A constructor fills pic->scheme.ops (src/picimpl.h). */
+   TSRegister(). A constructor fills pic->scheme.ops and pic->scheme.data (src/picimpl.h). */
 #include "../picimpl.h"
 
 PetscFunctionList PICSchemeList              = NULL;
@@ -13,11 +13,12 @@ PetscBool         PICSchemeRegisterAllCalled = PETSC_FALSE;
    Input Parameters:
 +  name - the scheme's name
 -  create - routine that fills the scheme's operations (PICSchemeOps of the private header
-            src/picimpl.h: set-up, step, totals, ...); a particle scheme calls
-            PICSchemeSetParticleMethod()
+            src/picimpl.h: set-up, step, totals, checkpoint, ...) and its data
+            (pic->scheme.data); a particle scheme calls PICSchemeSetParticleMethod()
 
    Notes:
-   The built-in schemes are classic, individual (src/schemes/) and lagrange (src/lagrange.c).
+   The built-in schemes are classic, individual (src/schemes/, the particle method of
+   src/schemes/pic/) and lagrange (src/schemes/lagrange/).
    Adding one is one file with its create routine plus one line in PICSchemeRegisterAll().
 
    Level: advanced
@@ -77,6 +78,7 @@ PetscErrorCode PICSetSchemeType(PIC pic, const char name[])
   PetscValidCharPointer(name, 2);
   PetscCheck(!pic->setupcalled, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "PICSetSchemeType() must come before PICSetUp()");
   PetscCall(PICFunctionListFindOrError(pic, PICSchemeList, "-pic_scheme", "scheme", name, (void (**)(void)) & create));
+  if (pic->scheme.ops.destroy) PetscCall((*pic->scheme.ops.destroy)(pic)); /* the previous scheme's data */
   PetscCall(PetscMemzero(&pic->scheme, sizeof(pic->scheme)));
   PetscCall(PetscStrncpy(pic->scheme.name, name, sizeof(pic->scheme.name)));
   PetscCall((*create)(pic));

@@ -1,6 +1,6 @@
 /*
    The artificial-viscosity registry (-pic_visc_type). The built-in "standard" viscosity
-   (13)-(15) is evaluated inline in the cell loops of step.c and lagrange.c; a registered one
+   (13)-(15) is evaluated inline in the cell loops of src/schemes/pic/euler.c and src/schemes/lagrange/lagrange.c; a registered one
    is a routine on the arrays of the gas cells of a pass, called once per pass.
 */
 #include "../picimpl.h"

@@ -41,52 +41,7 @@
    while the gas between it and its end node keeps the inflow state (no wave has reached the
    end), and an outflow end through which the gas flows in leaves empty cells behind.
 */
-#include "picimpl.h"
-#include <petscviewerhdf5.h>
-
-/* zone fields (dof of the zone DMDA) */
-enum {
-  LF_M,  /* mass m_i, fixed */
-  LF_E,  /* specific internal energy e_i */
-  LF_X,  /* right node position X_{i+1/2} */
-  LF_V,  /* right node velocity v_{i+1/2} */
-  LF_P,  /* P = p + w of the current state */
-  LF_PH, /* P at the predictor's half step */
-  LF_N
-};
-
-/* what the remap gathers of every zone */
-enum {
-  ZF_XL,
-  ZF_XR,
-  ZF_M,
-  ZF_E,
-  ZF_U,
-  ZF_N
-};
-
-typedef struct {
-  DM         dal, daz; /* zones (dof LF_N), remap gather (dof ZF_N); ownership of pic->da */
-  Vec        G, L;     /* global and ghosted local zone state */
-  PetscReal  XL, VL;   /* left boundary node -1/2 (rank 0, non-periodic) */
-  PetscReal *X1, *v1, *vb, *e1; /* scratch: nodes j+1/2, j = xs-1 .. xs+xm-1, at j - xs + 1 */
-  PetscReal *all;      /* totals of all ranks */
-  PetscReal *zr, *ze, *zD, *zp, *zc, *zw, *zs; /* scratch per owned zone: rho e D p c w s */
-  PetscReal  len;      /* xmax - xmin */
-  PetscInt   N;
-  PetscBool  periodic, predictor;
-} PICLag;
-
-#define LL(i, f) l[((i)-gxs) * LF_N + (f)]
-
-/* Compensated summation (Neumaier), as for the PIC totals */
-static inline void NeumaierAdd(PetscReal *s, PetscReal *c, PetscReal v)
-{
-  const PetscReal t = *s + v;
-  if (PetscAbsReal(*s) >= PetscAbsReal(v)) *c += (*s - t) + v;
-  else *c += (v - t) + *s;
-  *s = t;
-}
+#include "lagrangeimpl.h"
 
 /* P = p + w and the signal speed of the viscosity s of n zones from their density, specific
    energy and velocity jump: one pass of the equation of state and one of the viscosity (the
@@ -179,7 +134,7 @@ static PetscErrorCode FillGhosts(PIC pic, PICLag *lag, PetscReal *l)
 }
 
 /* Ghost exchange of the zone state and the ghost zones */
-static PetscErrorCode ZonesToLocal(PIC pic, PICLag *lag)
+PetscErrorCode PICLagrangeZonesToLocal(PIC pic, PICLag *lag)
 {
   PetscReal *l;
 
@@ -240,15 +195,10 @@ PetscErrorCode PICLagrangeSetUp(PIC pic)
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCall(PetscNew(&lag));
-  pic->lag       = lag;
-  lag->N         = N;
-  lag->len       = pic->xmax - pic->xmin;
-  lag->periodic  = (PetscBool)(pic->bc[0] == PIC_BC_PERIODIC);
-  lag->predictor = PETSC_TRUE;
-  PetscOptionsBegin(comm, ((PetscObject)pic)->prefix, "PIC Lagrange scheme options", "PIC");
-  PetscCall(PetscOptionsBool("-pic_lagrange_predictor", "Lagrange scheme: pressure at the predicted half step (stable); 0 for the one-stage explicit scheme", "PICLagrangeSetUp", lag->predictor, &lag->predictor, NULL));
-  PetscOptionsEnd();
+  lag          = (PICLag *)pic->scheme.data;
+  lag->N       = N;
+  lag->len     = pic->xmax - pic->xmin;
+  lag->periodic = (PetscBool)(pic->bc[0] == PIC_BC_PERIODIC);
 
   PetscCall(DMDACreateCompatibleDMDA(pic->da, LF_N, &lag->dal));
   PetscCall(DMDACreateCompatibleDMDA(pic->da, ZF_N, &lag->daz));
@@ -313,7 +263,7 @@ PetscErrorCode PICLagrangeSetUp(PIC pic)
              (double)PICFace(pic, gbad), (double)PICFace(pic, gbad + 1), pic->scene.name);
 
   /* pressure and CFL bound of the initial state: the nodes with the left ghost's node */
-  PetscCall(ZonesToLocal(pic, lag));
+  PetscCall(PICLagrangeZonesToLocal(pic, lag));
   {
     const PetscInt gxs = pic->gxs;
     PetscCall(VecGetArray(lag->L, &l));
@@ -326,7 +276,7 @@ PetscErrorCode PICLagrangeSetUp(PIC pic)
   PetscCall(VecGetArray(lag->G, &g));
   PetscCall(ZonePressure(pic, lag, lag->X1, lag->v1, g, &pic->dtcfl));
   PetscCall(VecRestoreArray(lag->G, &g));
-  PetscCall(ZonesToLocal(pic, lag));
+  PetscCall(PICLagrangeZonesToLocal(pic, lag));
   PetscFunctionReturn(0);
 }
 
@@ -340,7 +290,7 @@ PetscErrorCode PICLagrangeSetUp(PIC pic)
 */
 static PetscErrorCode BoundaryWork(PIC pic, PetscReal tau, PetscInt pf)
 {
-  PICLag          *lag = (PICLag *)pic->lag;
+  PICLag          *lag = (PICLag *)pic->scheme.data;
   const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs, N = lag->N;
   const PetscReal *l;
 
@@ -352,7 +302,7 @@ static PetscErrorCode BoundaryWork(PIC pic, PetscReal tau, PetscInt pf)
     {
       const PetscReal P0 = LL(b, pf), Pg = LL(gh, pf), f = LL(b, LF_M) / (LL(b, LF_M) + LL(gh, LF_M));
       const PetscReal vb = lag->vb[side ? xm : 0], W = tau * vb * (P0 - f * (P0 - Pg));
-      NeumaierAdd(&pic->inenergy[side], &pic->inenergyc[side], side ? -W : W);
+      PICNeumaierAdd(&pic->inenergy[side], &pic->inenergyc[side], side ? -W : W);
     }
   }
   PetscCall(VecRestoreArrayRead(lag->L, &l));
@@ -368,7 +318,7 @@ static PetscErrorCode BoundaryWork(PIC pic, PetscReal tau, PetscInt pf)
 */
 PetscErrorCode PICLagrangeStep(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *bad)
 {
-  PICLag         *lag = (PICLag *)pic->lag;
+  PICLag         *lag = (PICLag *)pic->scheme.data;
   const PetscInt  xs = pic->xs, xm = pic->xm, gxs = pic->gxs, N = lag->N;
   const PetscBool wl = (PetscBool)(!lag->periodic && pic->bc[0] == PIC_BC_WALL), wr = (PetscBool)(!lag->periodic && pic->bc[1] == PIC_BC_WALL);
   PetscReal      *l, *g, *X1 = lag->X1, *v1 = lag->v1, *vb = lag->vb, *e1 = lag->e1;
@@ -397,7 +347,7 @@ PetscErrorCode PICLagrangeStep(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *
     for (PetscInt i = xs; i < xs + xm; i++) g[(i - xs) * LF_N + LF_PH] = P[i - xs];
     PetscCall(VecRestoreArray(lag->G, &g));
     PetscCall(VecRestoreArray(lag->L, &l));
-    PetscCall(ZonesToLocal(pic, lag));
+    PetscCall(PICLagrangeZonesToLocal(pic, lag));
     pf = LF_PH;
   }
 
@@ -438,7 +388,7 @@ PetscErrorCode PICLagrangeStep(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *
     PetscCall(ZonePressure(pic, lag, X1, v1, g, &pic->dtcfl));
     PetscCall(VecRestoreArray(lag->G, &g));
     if (!lag->periodic) PetscCall(BoundaryWork(pic, tau, pf));
-    PetscCall(ZonesToLocal(pic, lag));
+    PetscCall(PICLagrangeZonesToLocal(pic, lag));
     pic->particlesteps += xm; /* zone-steps: the summary's rate is zone updates per second */
   }
   PetscCall(PetscLogEventEnd(PIC_Euler, 0, 0, 0, 0));
@@ -473,7 +423,7 @@ static PetscInt FirstZone(const PetscReal *A, PetscInt n, PetscReal s, PetscReal
 */
 PetscErrorCode PICLagrangeToGrid(PIC pic)
 {
-  PICLag          *lag = (PICLag *)pic->lag;
+  PICLag          *lag = (PICLag *)pic->scheme.data;
   const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs, N = lag->N;
   const PetscReal  len = lag->len;
   Vec              Z, Zall;
@@ -559,7 +509,7 @@ PetscErrorCode PICLagrangeToGrid(PIC pic)
    over the ranks, so that the mass is the same to the last bit at every call. */
 PetscErrorCode PICLagrangeTotals(PIC pic, PetscReal *mass, PetscReal *energy)
 {
-  PICLag          *lag = (PICLag *)pic->lag;
+  PICLag          *lag = (PICLag *)pic->scheme.data;
   const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
   const PetscReal *l;
   PetscReal        loc[4] = {0, 0, 0, 0}, ms = 0, mc = 0, es = 0, ec = 0;
@@ -570,167 +520,19 @@ PetscErrorCode PICLagrangeTotals(PIC pic, PetscReal *mass, PetscReal *energy)
   PetscCall(VecGetArrayRead(lag->L, &l));
   for (PetscInt i = xs; i < xs + xm; i++) {
     const PetscReal m = LL(i, LF_M), vl = LL(i - 1, LF_V), vr = LL(i, LF_V);
-    NeumaierAdd(&loc[0], &loc[1], m);
-    NeumaierAdd(&loc[2], &loc[3], m * LL(i, LF_E) + 0.25 * m * (vl * vl + vr * vr));
+    PICNeumaierAdd(&loc[0], &loc[1], m);
+    PICNeumaierAdd(&loc[2], &loc[3], m * LL(i, LF_E) + 0.25 * m * (vl * vl + vr * vr));
   }
   PetscCall(VecRestoreArrayRead(lag->L, &l));
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCallMPI(MPI_Allgather(loc, 4, MPIU_REAL, lag->all, 4, MPIU_REAL, comm));
   for (PetscMPIInt r = 0; r < size; r++) {
-    NeumaierAdd(&ms, &mc, lag->all[4 * r]);
-    NeumaierAdd(&ms, &mc, lag->all[4 * r + 1]);
-    NeumaierAdd(&es, &ec, lag->all[4 * r + 2]);
-    NeumaierAdd(&es, &ec, lag->all[4 * r + 3]);
+    PICNeumaierAdd(&ms, &mc, lag->all[4 * r]);
+    PICNeumaierAdd(&ms, &mc, lag->all[4 * r + 1]);
+    PICNeumaierAdd(&es, &ec, lag->all[4 * r + 2]);
+    PICNeumaierAdd(&es, &ec, lag->all[4 * r + 3]);
   }
   if (mass) *mass = ms + mc;
   if (energy) *energy = es + ec;
-  PetscFunctionReturn(0);
-}
-
-/* /zones/{x, xface, m, rho, u, v, e, p} in global zone order: centre, right node, mass,
-   density, zone velocity (v_{i-1/2} + v_{i+1/2})/2, right node velocity, energy, pressure
-   (without viscosity) */
-PetscErrorCode PICLagrangeView(PIC pic, PetscViewer viewer)
-{
-  PICLag          *lag = (PICLag *)pic->lag;
-  const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
-  const char *const names[] = {"x", "xface", "m", "rho", "u", "v", "e", "p"};
-  const PetscReal *l;
-  PetscReal       *f;
-  Vec              w;
-
-  PetscFunctionBegin;
-  PetscCall(DMCreateGlobalVector(pic->da1, &w));
-  PetscCall(PetscViewerHDF5PushGroup(viewer, "/zones"));
-  for (PetscInt n = 0; n < (PetscInt)(sizeof(names) / sizeof(names[0])); n++) {
-    PetscCall(VecGetArrayRead(lag->L, &l));
-    PetscCall(VecGetArray(w, &f));
-    for (PetscInt i = xs; i < xs + xm; i++) {
-      const PetscReal xl = LL(i - 1, LF_X), xr = LL(i, LF_X), m = LL(i, LF_M), rho = m / (xr - xl);
-      PetscReal       val = 0;
-      switch (n) {
-      case 0: val = 0.5 * (xl + xr); break;
-      case 1: val = xr; break;
-      case 2: val = m; break;
-      case 3: val = rho; break;
-      case 4: val = 0.5 * (LL(i - 1, LF_V) + LL(i, LF_V)); break;
-      case 5: val = LL(i, LF_V); break;
-      case 6: val = LL(i, LF_E); break;
-      default: val = 0; break; /* the pressure, by the EOS below */
-      }
-      f[i - xs] = val;
-      if (n == 7) {
-        lag->zr[i - xs] = rho;
-        lag->ze[i - xs] = LL(i, LF_E);
-      }
-    }
-    if (n == 7) PetscCall(PICEOSPressureStrided(pic, xm, 1, lag->zr, lag->ze, f));
-    PetscCall(VecRestoreArray(w, &f));
-    PetscCall(VecRestoreArrayRead(lag->L, &l));
-    PetscCall(PetscObjectSetName((PetscObject)w, names[n]));
-    PetscCall(VecView(w, viewer));
-  }
-  PetscCall(PetscViewerHDF5PopGroup(viewer));
-  PetscCall(VecDestroy(&w));
-  PetscFunctionReturn(0);
-}
-
-/* Frees the zones */
-PetscErrorCode PICLagrangeDestroy(PIC pic)
-{
-  PICLag *lag = (PICLag *)pic->lag;
-
-  PetscFunctionBegin;
-  if (!lag) PetscFunctionReturn(0);
-  PetscCall(VecDestroy(&lag->G));
-  PetscCall(VecDestroy(&lag->L));
-  PetscCall(DMDestroy(&lag->dal));
-  PetscCall(DMDestroy(&lag->daz));
-  PetscCall(PetscFree4(lag->X1, lag->v1, lag->vb, lag->e1));
-  PetscCall(PetscFree(lag->all));
-  PetscCall(PetscFree7(lag->zr, lag->ze, lag->zD, lag->zp, lag->zc, lag->zw, lag->zs));
-  PetscCall(PetscFree(pic->lag));
-  PetscFunctionReturn(0);
-}
-
-/* The zones in a checkpoint (checkpoint.c): the global zone vector with its dof, and rank 0's
-   left boundary node, which no zone vector holds */
-PetscInt PICLagrangeZoneDof(void)
-{
-  return LF_N;
-}
-
-PetscErrorCode PICLagrangeGetZones(PIC pic, Vec *G, PetscReal *xl, PetscReal *vl)
-{
-  PICLag   *lag = (PICLag *)pic->lag;
-  PetscReal b[2];
-
-  PetscFunctionBegin;
-  *G   = lag->G;
-  b[0] = lag->XL;
-  b[1] = lag->VL;
-  PetscCallMPI(MPI_Bcast(b, 2, MPIU_REAL, 0, PetscObjectComm((PetscObject)pic)));
-  if (xl) *xl = b[0];
-  if (vl) *vl = b[1];
-  PetscFunctionReturn(0);
-}
-
-/* after the zone vector has been loaded: the left boundary node and the ghost zones */
-PetscErrorCode PICLagrangeZonesLoaded(PIC pic, PetscReal xl, PetscReal vl)
-{
-  PICLag *lag = (PICLag *)pic->lag;
-
-  PetscFunctionBegin;
-  if (pic->xs == 0 && !lag->periodic) {
-    lag->XL = xl;
-    lag->VL = vl;
-  }
-  PetscCall(ZonesToLocal(pic, lag));
-  PetscFunctionReturn(0);
-}
-
-/* -pic_view of the Lagrangian scheme */
-static PetscErrorCode PICLagrangeViewASCII(PIC pic, PetscViewer viewer)
-{
-  PetscFunctionBegin;
-  PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s: no particles, the %" PetscInt_FMT " cells are the zones at t = 0\n", pic->scheme.name, pic->cells));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "CFL %g\n", (double)pic->cfl));
-  PetscFunctionReturn(0);
-}
-
-/* Set-up of the scheme: the zones from the scene and their remap onto the grid */
-static PetscErrorCode PICLagrangeSchemeSetUp(PIC pic)
-{
-  PetscFunctionBegin;
-  PetscCall(PICLagrangeSetUp(pic));
-  PetscCall(PICLagrangeToGrid(pic));
-  PetscFunctionReturn(0);
-}
-
-/* Frees the zones (the scheme's destroy) */
-static PetscErrorCode PICLagrangeSchemeDestroy(PIC pic)
-{
-  PetscFunctionBegin;
-  if (pic->lag) PetscCall(PICLagrangeDestroy(pic));
-  PetscFunctionReturn(0);
-}
-
-/*
-   lagrange - the staggered Lagrangian reference scheme (see the top of this file): no
-   particles; its zones are its state, and the grid state is their conservative remap, made
-   when asked for (output, errors, PICGetCellField()).
-*/
-PetscErrorCode PICSchemeCreate_Lagrange(PIC pic)
-{
-  PetscFunctionBegin;
-  pic->scheme.ops.particles  = PETSC_FALSE;
-  pic->scheme.ops.individual = PETSC_FALSE;
-  pic->scheme.ops.setup      = PICLagrangeSchemeSetUp;
-  pic->scheme.ops.trystep    = PICLagrangeStep;
-  pic->scheme.ops.tocells    = PICLagrangeToGrid;
-  pic->scheme.ops.totals     = PICLagrangeTotals;
-  pic->scheme.ops.viewhdf5   = PICLagrangeView;
-  pic->scheme.ops.view       = PICLagrangeViewASCII;
-  pic->scheme.ops.destroy    = PICLagrangeSchemeDestroy;
   PetscFunctionReturn(0);
 }

@@ -4,13 +4,13 @@
      PICStateFromAccumulators  cell state (19)-(22) from the deposited sums, viscosity (13)-(16),
                                CFL bound (11)-(12)
      PICEulerStage             momentum (6) and energy (7) with face velocities (10)
-     (particles.c: PICParticleStage, energy transfer (17)-(18), density (25), move, and the
+     (pass.c: PICParticleStage, energy transfer (17)-(18), density (25), move, and the
       deposit for the next step, fused into one pass over the particles)
 
    Cell arrays are indexed by global cell number minus the ghosted start gxs; all loops run
    over raw arrays, with the scheme and interpolation chosen once per call.
 */
-#include "picimpl.h"
+#include "../../picimpl.h"
 
 #define ST(i, f) st[((i)-gxs) * PIC_NF + (f)]
 
@@ -125,7 +125,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   const PetscReal  gm1 = pic->gamma - 1.0, gpinf = pic->gamma * pic->eos.pinf;
   const PetscReal *hw = pic->hw, *hiw = pic->hiw; /* local widths (h and 1/h on a uniform grid) */
   const PetscReal  nu = pic->nu, mu = pic->mu;
-  const PetscBool  indiv = pic->scheme.ops.individual, stiff = pic->eos.stiffened;
+  const PetscBool  indiv = PICGetParticleMethod(pic)->individual, stiff = pic->eos.stiffened;
   PetscReal        dt = PETSC_MAX_REAL;
   PetscInt         nempty = 0;
 
@@ -150,7 +150,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
       s[PIC_F_U]   = u;
       s[PIC_F_E]   = e;
       /* (21): the mass average of the particle pressures; for a stiffened gas from the sum of
-         m rho_k e_k, otherwise the deposit holds the sum of m p_k itself (particles.c) */
+         m rho_k e_k, otherwise the deposit holds the sum of m p_k itself (src/schemes/pic/pass.c) */
       s[PIC_F_P] = indiv ? (stiff ? gm1 * a[PIC_A_MP] / M - gpinf : a[PIC_A_MP] / M) : 0.0;
     } else {
       for (PetscInt f = 0; f < PIC_NF; f++) s[f] = 0;

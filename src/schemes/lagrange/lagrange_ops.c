@@ -1,0 +1,202 @@
+/*
+   The Lagrangian scheme's operations other than the step (lagrange.c): its options, set-up
+   checks, output, view, checkpoint and data, and its create routine.
+*/
+#include "lagrangeimpl.h"
+
+/* -pic_lagrange_predictor */
+static PetscErrorCode PICLagrangeSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
+{
+  PICLag *lag = (PICLag *)pic->scheme.data;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsBool("-pic_lagrange_predictor", "Lagrange scheme: pressure at the predicted half step (stable); 0 for the one-stage explicit scheme", "PICLagrangeSetUp", lag->predictor, &lag->predictor, NULL));
+  PetscFunctionReturn(0);
+}
+
+/* What the scheme cannot do: it has no particles and keeps its own state on the grid */
+static PetscErrorCode PICLagrangeCheck(PIC pic)
+{
+  MPI_Comm comm = PetscObjectComm((PetscObject)pic);
+
+  PetscFunctionBegin;
+  PetscCheck(pic->gridtype != PIC_GRID_ADAPTIVE, comm, PETSC_ERR_ARG_INCOMP, "-pic_grid adaptive needs a particle scheme (classic or individual): scheme '%s' keeps its own state on the grid", pic->scheme.name);
+  PetscCheck(!pic->ppcmin && !pic->ppcmax, comm, PETSC_ERR_ARG_INCOMP, "-pic_ppc_min/-pic_ppc_max split and merge particles: scheme '%s' has none", pic->scheme.name);
+  PetscCheck(pic->interp.kind == PIC_KERNEL_LINEAR || pic->interp.kind == PIC_KERNEL_QUADRATIC, comm, PETSC_ERR_ARG_INCOMP, "-pic_interp %s is a particle interpolation: scheme '%s' has no particles", pic->interp.name, pic->scheme.name);
+  PetscFunctionReturn(0);
+}
+
+/* Set-up of the scheme: the zones from the scene and their remap onto the grid */
+static PetscErrorCode PICLagrangeSchemeSetUp(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscCall(PICLagrangeSetUp(pic));
+  PetscCall(PICLagrangeToGrid(pic));
+  PetscFunctionReturn(0);
+}
+
+/* the zones in the HDF5 output: 8 fields of the cells */
+static PetscErrorCode PICLagrangeOutputSize(PIC pic, PetscInt64 *bytes, PetscInt *nd)
+{
+  PetscFunctionBegin;
+  *nd += 8;
+  *bytes += 8 * (PetscInt64)8 * pic->cells;
+  PetscFunctionReturn(0);
+}
+
+/* /zones/{x, xface, m, rho, u, v, e, p} in global zone order: centre, right node, mass,
+   density, zone velocity (v_{i-1/2} + v_{i+1/2})/2, right node velocity, energy, pressure
+   (without viscosity) */
+static PetscErrorCode PICLagrangeViewHDF5(PIC pic, PetscViewer viewer)
+{
+  PICLag          *lag = (PICLag *)pic->scheme.data;
+  const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
+  const char *const names[] = {"x", "xface", "m", "rho", "u", "v", "e", "p"};
+  const PetscReal *l;
+  PetscReal       *f;
+  Vec              w;
+
+  PetscFunctionBegin;
+  PetscCall(DMCreateGlobalVector(pic->da1, &w));
+  PetscCall(PetscViewerHDF5PushGroup(viewer, "/zones"));
+  for (PetscInt n = 0; n < (PetscInt)(sizeof(names) / sizeof(names[0])); n++) {
+    PetscCall(VecGetArrayRead(lag->L, &l));
+    PetscCall(VecGetArray(w, &f));
+    for (PetscInt i = xs; i < xs + xm; i++) {
+      const PetscReal xl = LL(i - 1, LF_X), xr = LL(i, LF_X), m = LL(i, LF_M), rho = m / (xr - xl);
+      PetscReal       val = 0;
+      switch (n) {
+      case 0: val = 0.5 * (xl + xr); break;
+      case 1: val = xr; break;
+      case 2: val = m; break;
+      case 3: val = rho; break;
+      case 4: val = 0.5 * (LL(i - 1, LF_V) + LL(i, LF_V)); break;
+      case 5: val = LL(i, LF_V); break;
+      case 6: val = LL(i, LF_E); break;
+      default: val = 0; break; /* the pressure, by the EOS below */
+      }
+      f[i - xs] = val;
+      if (n == 7) {
+        lag->zr[i - xs] = rho;
+        lag->ze[i - xs] = LL(i, LF_E);
+      }
+    }
+    if (n == 7) PetscCall(PICEOSPressureStrided(pic, xm, 1, lag->zr, lag->ze, f));
+    PetscCall(VecRestoreArray(w, &f));
+    PetscCall(VecRestoreArrayRead(lag->L, &l));
+    PetscCall(PetscObjectSetName((PetscObject)w, names[n]));
+    PetscCall(VecView(w, viewer));
+  }
+  PetscCall(PetscViewerHDF5PopGroup(viewer));
+  PetscCall(VecDestroy(&w));
+  PetscFunctionReturn(0);
+}
+
+/* -pic_view of the Lagrangian scheme */
+static PetscErrorCode PICLagrangeViewASCII(PIC pic, PetscViewer viewer)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s: no particles, the %" PetscInt_FMT " cells are the zones at t = 0\n", pic->scheme.name, pic->cells));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "CFL %g\n", (double)pic->cfl));
+  PetscFunctionReturn(0);
+}
+
+/* The zones in a checkpoint (/checkpoint/zones, dof LF_N), and rank 0's left boundary node,
+   which no zone vector holds, as the header's lagrange_xl, lagrange_vl */
+static PetscErrorCode PICLagrangeCheckpointPrepare(PIC pic, PICCheckpointHeader *h, PetscInt64 *bytes, PetscInt *nd)
+{
+  PICLag   *lag = (PICLag *)pic->scheme.data;
+  PetscReal b[2];
+
+  PetscFunctionBegin;
+  b[0] = lag->XL;
+  b[1] = lag->VL;
+  PetscCallMPI(MPI_Bcast(b, 2, MPIU_REAL, 0, PetscObjectComm((PetscObject)pic)));
+  h->lagxl = b[0];
+  h->lagvl = b[1];
+  PetscCall(VecChecksum(lag->G, lag->hzones));
+  *nd += 1;
+  *bytes += 8 * (PetscInt64)LF_N * pic->cells;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode PICLagrangeCheckpointWrite(PIC pic, PetscViewer v)
+{
+  PICLag *lag = (PICLag *)pic->scheme.data;
+
+  PetscFunctionBegin;
+  PetscCall(ViewWithChecksum(v, lag->G, "/checkpoint", "zones", PETSC_FALSE, lag->hzones));
+  PetscFunctionReturn(0);
+}
+
+/* the zones of a checkpoint: made from the scene, overwritten by the file's, then the left
+   boundary node, the ghost zones and the remap onto the grid */
+static PetscErrorCode PICLagrangeCheckpointLoad(PIC pic, PetscViewer v, const PICCheckpointHeader *h)
+{
+  PICLag *lag = (PICLag *)pic->scheme.data;
+
+  PetscFunctionBegin;
+  PetscCall(PICLagrangeSchemeSetUp(pic));
+  PetscCall(LoadVec(v, lag->G, "/checkpoint", "zones"));
+  if (pic->xs == 0 && !lag->periodic) {
+    lag->XL = h->lagxl;
+    lag->VL = h->lagvl;
+  }
+  PetscCall(PICLagrangeZonesToLocal(pic, lag));
+  PetscCall(PICLagrangeToGrid(pic));
+  PetscFunctionReturn(0);
+}
+
+/* Frees the zones and the scheme's data */
+static PetscErrorCode PICLagrangeDestroy(PIC pic)
+{
+  PICLag *lag = (PICLag *)pic->scheme.data;
+
+  PetscFunctionBegin;
+  if (!lag) PetscFunctionReturn(0);
+  PetscCall(VecDestroy(&lag->G));
+  PetscCall(VecDestroy(&lag->L));
+  PetscCall(DMDestroy(&lag->dal));
+  PetscCall(DMDestroy(&lag->daz));
+  PetscCall(PetscFree4(lag->X1, lag->v1, lag->vb, lag->e1));
+  PetscCall(PetscFree(lag->all));
+  PetscCall(PetscFree7(lag->zr, lag->ze, lag->zD, lag->zp, lag->zc, lag->zw, lag->zs));
+  PetscCall(PetscFree(pic->scheme.data));
+  PetscFunctionReturn(0);
+}
+
+/*
+   lagrange - the staggered Lagrangian reference scheme (see lagrange.c): no particles; its
+   zones are its state, and the grid state is their conservative remap, made when asked for
+   (output, errors, PICGetCellField()).
+*/
+PetscErrorCode PICSchemeCreate_Lagrange(PIC pic)
+{
+  PICLag       *lag;
+  PICSchemeOps *ops = &pic->scheme.ops;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&lag));
+  lag->predictor         = PETSC_TRUE;
+  pic->scheme.data       = lag;
+  ops->setfromoptions    = PICLagrangeSetFromOptions;
+  ops->check             = PICLagrangeCheck;
+  ops->setup             = PICLagrangeSchemeSetUp;
+  ops->view              = PICLagrangeViewASCII;
+  ops->outputsize        = PICLagrangeOutputSize;
+  ops->viewhdf5          = PICLagrangeViewHDF5;
+  ops->trystep           = PICLagrangeStep;
+  ops->tocells           = PICLagrangeToGrid;
+  ops->totals            = PICLagrangeTotals;
+  ops->checkpointprepare = PICLagrangeCheckpointPrepare;
+  ops->checkpointwrite   = PICLagrangeCheckpointWrite;
+  ops->checkpointload    = PICLagrangeCheckpointLoad;
+  ops->destroy           = PICLagrangeDestroy;
+  PetscFunctionReturn(0);
+}
+
+/* the zone vector's dof, for the check of a checkpoint's datasets (restart.c) */
+PetscInt PICLagrangeZoneDof(void)
+{
+  return LF_N;
+}

@@ -1,0 +1,212 @@
+/*
+   The particle method's part of a checkpoint (src/checkpoint.c writes the header, the grid's
+   faces and the attributes):
+
+     /particles/x m u e [rho]    every particle field, rank by rank in each rank's own order
+     /checkpoint/particle_counts particles per rank, /checkpoint/cell_starts first cell per rank
+     /checkpoint/acc, emin       the deposit sums and the minimum particle energy per cell (the
+                                 cell state is recomputed from them exactly as after a step)
+
+   On a different number of ranks (or another decomposition) the particles are read in even
+   slices, sent to the owner of their cell (PICParticlesMoveToOwners(), MPI_Alltoallv) and sorted
+   by position on each rank; the deposit sums are global vectors, so the state is again exactly
+   the checkpoint's and the run continues to round-off.
+*/
+#include "../../checkpoint.h"
+
+static const char *const PICCkFields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"};
+static const char *const PICCkNames[5]  = {"x", "m", "u", "e", "rho"};
+
+/* A one-entry-per-rank vector holding v, and its checksum */
+static PetscErrorCode PerRankVec(MPI_Comm comm, PetscReal v, Vec *x, char hex[32])
+{
+  PetscReal *a;
+
+  PetscFunctionBegin;
+  PetscCall(VecCreateMPI(comm, 1, PETSC_DETERMINE, x));
+  PetscCall(VecGetArray(*x, &a));
+  a[0] = v;
+  PetscCall(VecRestoreArray(*x, &a));
+  PetscCall(VecChecksum(*x, hex));
+  PetscFunctionReturn(0);
+}
+
+/* the header's attributes of the method, the vectors and checksums of its datasets (collective),
+   their size (bytes) and number */
+PetscErrorCode PICParticlesCheckpointPrepare(PIC pic, PICCheckpointHeader *h, PetscInt64 *bytes, PetscInt *nd)
+{
+  MPI_Comm           comm = PetscObjectComm((PetscObject)pic);
+  PICParticleMethod *pm   = PICGetParticleMethod(pic);
+  PetscInt           n, lo = 0, loc, np;
+  PetscMPIInt        size, rank;
+
+  PetscFunctionBegin;
+  h->particles_scheme = PETSC_TRUE;
+  h->individual       = pm->individual;
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(PerRankVec(comm, (PetscReal)n, &pm->ck.counts, pm->ck.hcounts));
+  PetscCall(PerRankVec(comm, (PetscReal)pic->xs, &pm->ck.starts, pm->ck.hstarts));
+  PetscCall(VecChecksum(pic->acc, pm->ck.hacc));
+  PetscCall(VecChecksum(pic->emin, pm->ck.hemin));
+  /* the particle fields' checksums from the fields themselves, in the global order of their
+     Vecs (rank by rank) */
+  loc = n;
+  PetscCallMPI(MPI_Exscan(&loc, &lo, 1, MPIU_INT, MPI_SUM, comm));
+  PetscCallMPI(MPI_Allreduce(&loc, &np, 1, MPIU_INT, MPI_SUM, comm));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (!rank) lo = 0; /* MPI_Exscan leaves rank 0's undefined */
+  h->particles = np;
+  for (PetscInt q = 0; q < pm->nfields; q++) {
+    PetscInt      bs;
+    PetscDataType type;
+    PetscReal    *x;
+    uint64_t      s, sum;
+    PetscCall(DMSwarmGetField(pic->sw, PICCkFields[q], &bs, &type, (void **)&x));
+    s = ChecksumAdd(0, x, n * bs, (PetscInt64)lo * bs);
+    PetscCall(DMSwarmRestoreField(pic->sw, PICCkFields[q], &bs, &type, (void **)&x));
+    PetscCallMPI(MPI_Allreduce(&s, &sum, 1, MPI_UINT64_T, MPI_SUM, comm));
+    PetscCall(PetscSNPrintf(pm->ck.hpart[q], 32, "%016llx", (unsigned long long)sum));
+  }
+  *nd += 4 + pm->nfields;
+  *bytes += 8 * ((PetscInt64)2 * size + (PetscInt64)(PIC_NA + 1) * pic->cells + (PetscInt64)pm->nfields * np);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PICParticlesCheckpointRelease(PIC pic)
+{
+  PICParticleMethod *pm = PICGetParticleMethod(pic);
+
+  PetscFunctionBegin;
+  if (!pm) PetscFunctionReturn(0);
+  PetscCall(VecDestroy(&pm->ck.counts));
+  PetscCall(VecDestroy(&pm->ck.starts));
+  PetscFunctionReturn(0);
+}
+
+/* the method's datasets into the open checkpoint */
+PetscErrorCode PICParticlesCheckpointWrite(PIC pic, PetscViewer v)
+{
+  PICParticleMethod *pm = PICGetParticleMethod(pic);
+
+  PetscFunctionBegin;
+  PetscCall(ViewWithChecksum(v, pm->ck.counts, "/checkpoint", "particle_counts", PETSC_FALSE, pm->ck.hcounts));
+  PetscCall(ViewWithChecksum(v, pm->ck.starts, "/checkpoint", "cell_starts", PETSC_FALSE, pm->ck.hstarts));
+  PetscCall(ViewWithChecksum(v, pic->acc, "/checkpoint", "acc", PETSC_FALSE, pm->ck.hacc));
+  PetscCall(ViewWithChecksum(v, pic->emin, "/checkpoint", "emin", PETSC_FALSE, pm->ck.hemin));
+  for (PetscInt q = 0; q < pm->nfields; q++) {
+    /* the field is given back to the swarm even if the write fails */
+    Vec            f;
+    PetscErrorCode ierr;
+    PetscCall(DMSwarmCreateGlobalVectorFromField(pic->sw, PICCkFields[q], &f));
+    ierr = ViewWithChecksum(v, f, "/particles", PICCkNames[q], PETSC_TRUE, pm->ck.hpart[q]);
+    PetscCall(DMSwarmDestroyGlobalVectorFromField(pic->sw, PICCkFields[q], &f));
+    PetscCall(ierr);
+  }
+  PetscFunctionReturn(0);
+}
+
+/* The particles of the checkpoint into a new swarm: each rank its own slice when the
+   decomposition is the checkpoint's, else even slices sent to the owners of their cells */
+static PetscErrorCode LoadParticles(PIC pic, PetscViewer viewer, const PICCheckpointHeader *h)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt rank, size;
+  PetscInt    n, N, *rk, same = 0, gsame;
+  const char *fields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"}, *names[5] = {"x", "m", "u", "e", "rho"};
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  n = PETSC_DECIDE;
+  if (h->ranks == size) {
+    /* the same decomposition: every rank's first cell as in the checkpoint */
+    Vec              c, s;
+    const PetscReal *a, *b;
+    PetscCall(VecCreateMPI(comm, 1, PETSC_DETERMINE, &c));
+    PetscCall(VecDuplicate(c, &s));
+    PetscCall(LoadVec(viewer, c, "/checkpoint", "particle_counts"));
+    PetscCall(LoadVec(viewer, s, "/checkpoint", "cell_starts"));
+    PetscCall(VecGetArrayRead(c, &a));
+    PetscCall(VecGetArrayRead(s, &b));
+    {
+      /* a load-balanced run wrote another partition than the default one: take it over, so
+         that the run continues bit for bit */
+      PetscInt  mine = (PetscInt)b[0], *starts, *lx;
+      PetscBool differ = PETSC_FALSE;
+      PetscCall(PetscMalloc2(size, &starts, size, &lx));
+      PetscCallMPI(MPI_Allgather(&mine, 1, MPIU_INT, starts, 1, MPIU_INT, comm));
+      for (PetscMPIInt r = 0; r < size; r++) {
+        lx[r] = (r + 1 < size ? starts[r + 1] : pic->cells) - starts[r];
+        if (starts[r] != pic->ranges[r]) differ = PETSC_TRUE;
+      }
+      if (differ) {
+        PetscCall(PetscInfo(pic, "restart: the checkpoint's partition of the cells differs from the default one; repartitioning to it\n"));
+        PetscCall(PICRepartition(pic, lx));
+      }
+      PetscCall(PetscFree2(starts, lx));
+    }
+    same = (PetscInt)b[0] == pic->xs;
+    if (same) n = (PetscInt)a[0];
+    PetscCall(VecRestoreArrayRead(c, &a));
+    PetscCall(VecRestoreArrayRead(s, &b));
+    PetscCall(VecDestroy(&c));
+    PetscCall(VecDestroy(&s));
+  }
+  PetscCall(MPIU_Allreduce(&same, &gsame, 1, MPIU_INT, MPI_MIN, comm));
+  if (!gsame) n = PETSC_DECIDE;
+  N = (PetscInt)h->particles;
+  PetscCall(PetscSplitOwnership(comm, &n, &N));
+  PetscCall(PICParticlesCreateSwarm(pic));
+  PetscCall(DMSwarmSetLocalSizes(pic->sw, n, PetscMax(16, n / 10)));
+  for (PetscInt q = 0; q < PICGetParticleMethod(pic)->nfields; q++) {
+    Vec              f;
+    const PetscReal *a;
+    PetscReal       *b;
+    PetscCall(VecCreateMPI(comm, n, N, &f));
+    PetscCall(LoadVec(viewer, f, "/particles", names[q]));
+    PetscCall(VecGetArrayRead(f, &a));
+    PetscCall(DMSwarmGetField(pic->sw, fields[q], NULL, NULL, (void **)&b));
+    PetscCall(PetscArraycpy(b, a, n));
+    PetscCall(DMSwarmRestoreField(pic->sw, fields[q], NULL, NULL, (void **)&b));
+    PetscCall(VecRestoreArrayRead(f, &a));
+    PetscCall(VecDestroy(&f));
+  }
+  {
+    PetscReal *x;
+    PetscInt   wrong = 0, gwrong;
+    PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+    PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
+    for (PetscInt k = 0; k < n; k++) {
+      const PetscInt c = PICCellOfGrid(pic, x[k]);
+      PetscMPIInt    r = 0;
+      while (r < size - 1 && c >= pic->ranges[r + 1]) r++;
+      rk[k] = r;
+      if (gsame && r != rank) wrong++;
+    }
+    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
+    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
+    PetscCall(MPIU_Allreduce(&wrong, &gwrong, 1, MPIU_INT, MPI_SUM, comm));
+    PetscCheck(!gwrong, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' is damaged: %" PetscInt_FMT " particles lie outside the cells of the rank that wrote them", pic->restart, gwrong);
+  }
+  if (!gsame) {
+    /* not DMSwarmMigrate(): it removes every sent particle on its own, and DMSwarm zeroes its
+       spare buffer on each removal */
+    PetscCall(PICParticlesMoveToOwners(pic));
+    PetscCall(PICParticlesSort(pic)); /* by cell and position, the order the particle pass expects */
+  }
+  PetscFunctionReturn(0);
+}
+
+/* The state of a checkpoint (PICRestartLoad() checked its settings and loaded the faces): the
+   method's buffers, the particles, the deposit sums and the cell state from them */
+PetscErrorCode PICParticlesCheckpointLoad(PIC pic, PetscViewer v, const PICCheckpointHeader *h)
+{
+  PetscFunctionBegin;
+  PetscCall(PICParticleMethodBuffers(pic));
+  PetscCall(LoadParticles(pic, v, h));
+  PetscCall(LoadVec(v, pic->acc, "/checkpoint", "acc"));
+  PetscCall(LoadVec(v, pic->emin, "/checkpoint", "emin"));
+  PetscCall(PICStateFromAccumulators(pic));
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,359 @@
+/*
+   The particle method (the built-in classic and individual schemes, and any scheme made with
+   PICSchemeSetParticleMethod()): its data, its operations, the swarm and its fields, the
+   particles of the scene, the conservation totals.
+
+   PETSc 3.18's DMSwarm PIC path does not work with a 1D DMDA (point location, insertion,
+   sorting and projection all fail or lose particles in 1D). picgas therefore uses a
+   DMSWARM_BASIC swarm, locates particles itself (one multiply on the uniform grid), deposits
+   into a ghosted DMDA vector that DMLocalToGlobal sums, and migrates with its own exchange
+   (migrate.c). The step: euler.c (the Eulerian stage on the grid), pass.c (the fused particle
+   pass), migrate.c, sort.c, resample.c; the checkpoint's particles: checkpoint.c.
+*/
+#include "../../picimpl.h"
+#include <petscviewerhdf5.h>
+
+static const char *const PIC_FIELD_M = "m", *const PIC_FIELD_U = "u", *const PIC_FIELD_E = "e", *const PIC_FIELD_RHO = "rho";
+
+PetscErrorCode PICParticlesGetFields(PIC pic, PICFields *f)
+{
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&f->x));
+  PetscCall(DMSwarmGetField(pic->sw, PIC_FIELD_M, NULL, NULL, (void **)&f->m));
+  PetscCall(DMSwarmGetField(pic->sw, PIC_FIELD_U, NULL, NULL, (void **)&f->u));
+  PetscCall(DMSwarmGetField(pic->sw, PIC_FIELD_E, NULL, NULL, (void **)&f->e));
+  f->rho = NULL;
+  if (PICGetParticleMethod(pic)->individual) PetscCall(DMSwarmGetField(pic->sw, PIC_FIELD_RHO, NULL, NULL, (void **)&f->rho));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PICParticlesRestoreFields(PIC pic, PICFields *f)
+{
+  PetscFunctionBegin;
+  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&f->x));
+  PetscCall(DMSwarmRestoreField(pic->sw, PIC_FIELD_M, NULL, NULL, (void **)&f->m));
+  PetscCall(DMSwarmRestoreField(pic->sw, PIC_FIELD_U, NULL, NULL, (void **)&f->u));
+  PetscCall(DMSwarmRestoreField(pic->sw, PIC_FIELD_E, NULL, NULL, (void **)&f->e));
+  if (f->rho) PetscCall(DMSwarmRestoreField(pic->sw, PIC_FIELD_RHO, NULL, NULL, (void **)&f->rho));
+  PetscFunctionReturn(0);
+}
+
+/* The swarm with the fields the scheme needs (x m u e, and rho for the individual scheme), no
+   particles yet: PICParticlesCreate() fills it from the scene, a restart from a checkpoint. */
+PetscErrorCode PICParticlesCreateSwarm(PIC pic)
+{
+  MPI_Comm comm = PetscObjectComm((PetscObject)pic);
+
+  PetscFunctionBegin;
+  PetscCall(DMCreate(comm, &pic->sw));
+  PetscCall(PetscObjectSetName((PetscObject)pic->sw, "particles"));
+  PetscCall(DMSetType(pic->sw, DMSWARM));
+  PetscCall(DMSetDimension(pic->sw, 1));
+  PetscCall(DMSwarmSetType(pic->sw, DMSWARM_BASIC));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, DMSwarmPICField_coor, 1, PETSC_REAL));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_M, 1, PETSC_REAL));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_U, 1, PETSC_REAL));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_E, 1, PETSC_REAL));
+  /* the classic scheme needs no particle density */
+  if (PICGetParticleMethod(pic)->individual) PetscCall(DMSwarmRegisterPetscDatatypeField(pic->sw, PIC_FIELD_RHO, 1, PETSC_REAL));
+  PetscCall(DMSwarmFinalizeFieldRegister(pic->sw));
+  PetscFunctionReturn(0);
+}
+
+/* Create the swarm with the fields the scheme needs, and ppc particles per owned cell, evenly
+   spaced, carrying the scene's initial state at their positions. Cells where the scene's
+   density is zero get no particles (vacuum). */
+PetscErrorCode PICParticlesCreate(PIC pic)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PetscInt    nmax = pic->xm * pic->ppc, n = 0, *rank;
+  PetscReal  *x, *rho, *u, *e;
+  PICFields   f;
+  PetscMPIInt r;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &r));
+  PetscCall(PICParticlesCreateSwarm(pic));
+
+  PetscCall(PetscMalloc4(nmax, &x, nmax, &rho, nmax, &u, nmax, &e));
+  for (PetscInt i = 0; i < pic->xm; i++)
+    for (PetscInt j = 0; j < pic->ppc; j++) x[i * pic->ppc + j] = PICCellPoint(pic, pic->xs + i, (j + 0.5) / pic->ppc);
+  PetscCall((*pic->scene.initial)(pic, nmax, x, rho, u, e, pic->scene.initialctx));
+  for (PetscInt k = 0; k < nmax; k++) {
+    PetscCheck(rho[k] >= 0 && e[k] >= 0 && !PetscIsInfOrNanReal(u[k]), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "scene '%s' gave an invalid initial state at x = %g (rho %g, u %g, e %g): need rho >= 0, e >= 0, finite u", pic->scene.name, (double)x[k], (double)rho[k], (double)u[k], (double)e[k]);
+    if (rho[k] > 0) n++;
+  }
+  PetscCall(DMSwarmSetLocalSizes(pic->sw, n, PICSwarmBuffer(pic)));
+  PetscCall(PICParticlesGetFields(pic, &f));
+  n = 0;
+  for (PetscInt k = 0; k < nmax; k++) {
+    if (!(rho[k] > 0)) continue;
+    f.x[n] = x[k];
+    f.m[n] = rho[k] * pic->hw[pic->xs + k / pic->ppc] / pic->ppc;
+    f.u[n] = u[k];
+    f.e[n] = e[k];
+    if (f.rho) f.rho[n] = rho[k];
+    n++;
+  }
+  PetscCall(PICParticlesRestoreFields(pic, &f));
+  PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+  for (PetscInt k = 0; k < n; k++) rank[k] = r;
+  PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+  PetscCall(PetscFree4(x, rho, u, e));
+  PetscFunctionReturn(0);
+}
+
+
+/* Total mass sum m_k and total energy sum m_k (e_k + u_k^2/2) over all particles. Collective. */
+PetscErrorCode PICParticlesTotals(PIC pic, PetscReal *mass, PetscReal *energy)
+{
+  PICFields   f;
+  PetscInt    n;
+  PetscReal   loc[4] = {0, 0, 0, 0}, *all;
+  PetscMPIInt size;
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(PICParticlesGetFields(pic, &f));
+  for (PetscInt k = 0; k < n; k++) {
+    PICNeumaierAdd(&loc[0], &loc[1], f.m[k]);
+    PICNeumaierAdd(&loc[2], &loc[3], f.m[k] * (f.e[k] + 0.5 * f.u[k] * f.u[k]));
+  }
+  PetscCall(PICParticlesRestoreFields(pic, &f));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCall(PetscMalloc1(4 * size, &all));
+  PetscCallMPI(MPI_Allgather(loc, 4, MPIU_REAL, all, 4, MPIU_REAL, comm));
+  {
+    PetscReal ms = 0, mc = 0, es = 0, ec = 0;
+    for (PetscMPIInt r = 0; r < size; r++) {
+      PICNeumaierAdd(&ms, &mc, all[4 * r]);
+      PICNeumaierAdd(&ms, &mc, all[4 * r + 1]);
+      PICNeumaierAdd(&es, &ec, all[4 * r + 2]);
+      PICNeumaierAdd(&es, &ec, all[4 * r + 3]);
+    }
+    if (mass) *mass = ms + mc;
+    if (energy) *energy = es + ec;
+  }
+  PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}
+
+/*
+   The per-step buffers of the method, before the set-up or the load of a checkpoint: with more
+   than one rank the neighbours particles move to and the list of those that leave; at an open
+   end the list of particles that leave the domain
+*/
+PetscErrorCode PICParticleMethodBuffers(PIC pic)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt size;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  if (size > 1) {
+    PetscMPIInt rank, l, r;
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    l = rank > 0 ? rank - 1 : (pic->bc[0] == PIC_BC_PERIODIC ? size - 1 : MPI_PROC_NULL);
+    r = rank < size - 1 ? rank + 1 : (pic->bc[1] == PIC_BC_PERIODIC ? 0 : MPI_PROC_NULL);
+    pic->nnbr = 0;
+    if (l != MPI_PROC_NULL) pic->nbr[pic->nnbr++] = l;
+    if (r != MPI_PROC_NULL && r != l) pic->nbr[pic->nnbr++] = r;
+    pic->nleaversmax = 4 * pic->ppc;
+    PetscCall(PetscMalloc1(pic->nleaversmax, &pic->leavers));
+  }
+  for (PetscInt side = 0; side < 2; side++) {
+    if ((pic->bc[side] == PIC_BC_OUTFLOW || pic->bc[side] == PIC_BC_INFLOW) && !pic->removed) {
+      pic->nremovedmax = 4 * pic->ppc;
+      PetscCall(PetscMalloc1(pic->nremovedmax, &pic->removed));
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+/* set-up's checks: the particles fit in memory */
+static PetscErrorCode PICParticleSchemeCheck(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscCall(PICCheckMemory(pic, PICGetParticleMethod(pic)->nfields));
+  PetscFunctionReturn(0);
+}
+
+/* The particle schemes' set-up: the buffers, the swarm, the first deposit and cell state */
+static PetscErrorCode PICParticleSchemeSetUp(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscCall(PICParticleMethodBuffers(pic));
+  PetscCall(PICParticlesCreate(pic));
+  PetscCall(PICParticlesDeposit(pic));
+  PetscCall(PICStateFromAccumulators(pic));
+  PetscFunctionReturn(0);
+}
+
+/* The particle schemes' completion of a step: the particle pass (with the deposit for the
+   next step inside it), the sum of the ghost deposits, the new cell state */
+static PetscErrorCode PICParticleSchemeFinish(PIC pic, PetscReal tau)
+{
+  PetscFunctionBegin;
+  PetscCall(PICParticleStage(pic, tau));
+  PetscCall(PetscLogStagePush(PIC_StageDeposit));
+  PetscCall(PICParticlesReduce(pic));
+  PetscCall(PetscLogStagePop());
+  PetscCall(PICStateFromAccumulators(pic));
+  PetscFunctionReturn(0);
+}
+
+/* After a step: every -pic_grid_interval steps the adaptive grid's new faces, splitting and
+   merging of particles, their new cell state and CFL bound; every -pic_balance_interval steps
+   the repartition of the cells by particle count (the local CFL bounds stay, so their minimum,
+   the next step, is the same) */
+static PetscErrorCode PICParticleSchemePostStep(PIC pic, PetscInt step)
+{
+  PetscFunctionBegin;
+  PetscCall(PICGridAdaptStep(pic, step));
+  PetscCall(PICBalanceStep(pic, step));
+  PetscFunctionReturn(0);
+}
+
+/* the particles in the HDF5 output: bytes and datasets */
+static PetscErrorCode PICParticleSchemeOutputSize(PIC pic, PetscInt64 *bytes, PetscInt *nd)
+{
+  const PetscInt nf = PICGetParticleMethod(pic)->nfields;
+  PetscInt       np;
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetSize(pic->sw, &np));
+  *nd += nf;
+  *bytes += 8 * (PetscInt64)nf * np;
+  PetscFunctionReturn(0);
+}
+
+/* /particles/x m u e [rho] of the HDF5 output */
+static PetscErrorCode PICParticleSchemeViewHDF5(PIC pic, PetscViewer v)
+{
+  static const char *const fields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"}, *const names[5] = {"x", "m", "u", "e", "rho"};
+
+  PetscFunctionBegin;
+  PetscCall(PetscViewerHDF5PushGroup(v, "/particles"));
+  for (PetscInt q = 0; q < PICGetParticleMethod(pic)->nfields; q++) {
+    /* one field at a time (each Vec has an array of its own besides the field's); the field
+       is given back to the swarm even if the write fails */
+    Vec            f;
+    PetscErrorCode ierr;
+    PetscCall(DMSwarmCreateGlobalVectorFromField(pic->sw, fields[q], &f));
+    PetscCall(PetscObjectSetName((PetscObject)f, names[q]));
+    /* a swarm Vec viewed plainly asks for a time step; the native viewer writes a 1D dataset */
+    ierr = VecViewNative(f, v);
+    PetscCall(DMSwarmDestroyGlobalVectorFromField(pic->sw, fields[q], &f));
+    PetscCall(ierr);
+  }
+  PetscCall(PetscViewerHDF5PopGroup(v));
+  PetscFunctionReturn(0);
+}
+
+/* -pic_view: the method's settings and grid */
+static PetscErrorCode PICParticleSchemeViewSettings(PIC pic, PetscViewer viewer)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation%s, particles moved with the %s face velocity\n", pic->scheme.name, pic->interp.name, pic->interp.kind == PIC_KERNEL_ARRAY ? " (a registered whole-pass kernel)" : "", PICMoveVelocities[pic->move]));
+  if (PICGetParticleMethod(pic)->individual) PetscCall(PetscViewerASCIIPrintf(viewer, "particle densities advanced by %s\n", pic->density == PIC_DENSITY_EXP ? "exp(-tau div u) (25)" : "1/(1 + tau div u), the cell's volume ratio"));
+  if (pic->uniform) PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl));
+  else {
+    PetscReal lo = PETSC_MAX_REAL, hi = 0;
+    for (PetscInt c = 0; pic->hw && c < pic->cells; c++) {
+      lo = PetscMin(lo, pic->hw[c]);
+      hi = PetscMax(hi, pic->hw[c]);
+    }
+    PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells on a %s grid, widths %g to %g (uniform %g), %" PetscInt_FMT " particles per cell at the start, CFL %g\n", pic->cells, PICGridTypes[pic->gridtype], (double)lo, (double)hi, (double)pic->h, pic->ppc, (double)pic->cfl));
+    if (pic->gridtype == PIC_GRID_ADAPTIVE)
+      PetscCall(PetscViewerASCIIPrintf(viewer, "adaptive grid: regrid every %" PetscInt_FMT " steps, monitor 1 + %g L |grad q|/q (q = rho, p) smoothed %" PetscInt_FMT " times, widths %g to %g of uniform, neighbour ratio <= %g, faces moved %g of the way\n", pic->gridinterval, (double)pic->gridalpha, pic->gridsmooth, (double)pic->gridminwidth, (double)pic->gridmaxwidth, (double)pic->gridratio, (double)pic->gridrelax));
+  }
+  if (pic->ppcmin || pic->ppcmax) PetscCall(PetscViewerASCIIPrintf(viewer, "particles per cell kept within [%" PetscInt_FMT ", %" PetscInt_FMT "] by splitting and merging every %" PetscInt_FMT " steps\n", pic->ppcmin, pic->ppcmax, pic->gridinterval));
+  PetscFunctionReturn(0);
+}
+
+/* -pic_view: the swarm's fields as registered (ours and DMSwarm's id and rank), the balancer */
+static PetscErrorCode PICParticleSchemeView(PIC pic, PetscViewer viewer)
+{
+  const char *names[7] = {DMSwarmPICField_coor, "m", "u", "e", "rho", DMSwarmField_pid, DMSwarmField_rank}, *label[7] = {"x", "m", "u", "e", "rho", "id", "rank"};
+  const PetscBool indiv = PICGetParticleMethod(pic)->individual;
+  PetscInt        n, stored = 0, nf = PICGetParticleMethod(pic)->nfields;
+  char            list[256] = "";
+
+  PetscFunctionBegin;
+  PetscCall(PICParticleSchemeViewSettings(pic, viewer));
+  if (!pic->sw) PetscFunctionReturn(0);
+  PetscCall(DMSwarmGetSize(pic->sw, &n));
+  for (PetscInt q = 0; q < 7; q++) {
+    PetscInt      bs;
+    PetscDataType type;
+    size_t        sz, len;
+    void         *a;
+    if (q == 4 && !indiv) continue;
+    PetscCall(DMSwarmGetField(pic->sw, names[q], &bs, &type, &a));
+    PetscCall(DMSwarmRestoreField(pic->sw, names[q], &bs, &type, &a));
+    PetscCall(PetscDataTypeGetSize(type, &sz));
+    stored += bs * (PetscInt)sz;
+    PetscCall(PetscStrlen(list, &len));
+    PetscCall(PetscSNPrintf(list + len, sizeof(list) - len, "%s%s %d", len ? ", " : "", label[q], (int)(bs * sz)));
+  }
+  PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " particles; bytes per particle: %" PetscInt_FMT " stored (%s), %" PetscInt_FMT " moved per step (reads x m e%s, writes x u e%s)\n", n, stored, list, 2 * (nf - 1) * (PetscInt)sizeof(PetscReal), indiv ? " rho" : "", indiv ? " rho" : ""));
+  if (pic->balinterval > 0) PetscCall(PetscViewerASCIIPrintf(viewer, "load balance: every %" PetscInt_FMT " steps, repartition the cells by particle count when the largest rank exceeds the mean by %g\n", pic->balinterval, (double)pic->balthreshold));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode PICParticleSchemeDestroy(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscCall(PICParticlesCheckpointRelease(pic));
+  PetscCall(PetscFree(pic->scheme.data));
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICSchemeSetParticleMethod - makes the scheme the particle-in-cell method (what the built-in
+   classic and individual schemes are): the Eulerian stage (6)-(10) on the grid, then one fused
+   pass over the particles (17), (18), (25), the move and the deposit (19)-(22); called by a
+   scheme's create routine. It creates the method's data (pic->scheme.data, PICParticleMethod
+   of the private header) and sets every operation of the scheme.
+
+   Logically Collective
+
+   Input Parameters:
++  pic - the object
+-  individual - PETSC_TRUE: particles carry their own density (25) and the cell pressure is the
+                mass average of the particle pressures (21); PETSC_FALSE: p_i = p(rho_i, e_i)
+
+   Level: advanced
+
+.seealso: PICSchemeRegister(), PICSetSchemeType()
+@*/
+PetscErrorCode PICSchemeSetParticleMethod(PIC pic, PetscBool individual)
+{
+  PICParticleMethod *pm;
+  PICSchemeOps      *ops = &pic->scheme.ops;
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCheck(!pic->scheme.data, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "scheme '%s' has data already: PICSchemeSetParticleMethod() makes the scheme's data", pic->scheme.name);
+  PetscCall(PetscNew(&pm));
+  pm->individual         = individual;
+  pm->nfields            = individual ? 5 : 4;
+  pic->scheme.data       = pm;
+  ops->check             = PICParticleSchemeCheck;
+  ops->setup             = PICParticleSchemeSetUp;
+  ops->view              = PICParticleSchemeView;
+  ops->outputsize        = PICParticleSchemeOutputSize;
+  ops->viewhdf5          = PICParticleSchemeViewHDF5;
+  ops->trystep           = PICEulerStage;
+  ops->finish            = PICParticleSchemeFinish;
+  ops->poststep          = PICParticleSchemePostStep;
+  ops->totals            = PICParticlesTotals;
+  ops->checkpointprepare = PICParticlesCheckpointPrepare;
+  ops->checkpointwrite   = PICParticlesCheckpointWrite;
+  ops->checkpointrelease = PICParticlesCheckpointRelease;
+  ops->checkpointload    = PICParticlesCheckpointLoad;
+  ops->destroy           = PICParticleSchemeDestroy;
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,584 @@
+/*
+   The particle pass of one step (the particle method's stage after the Eulerian one): the
+   floor sums, the fused loop over the particles (energy increment, normalisation, velocity,
+   density, move, deposit), what leaves and enters through the open ends, the exchange with the
+   neighbour ranks (migrate.c) and the re-sort when needed (sort.c); and the deposit from
+   scratch of set-up and regrids.
+*/
+#include "../../picimpl.h"
+
+/* Deposit sums of a run of consecutive particles in one cell, kept in registers */
+typedef struct {
+  PetscReal M, C, MU, MU2, ME, MP, Em;
+} PICRun;
+
+/* Adds a run into the accumulators of local cell l; the mass with its compensation (TwoSum,
+   since the run may be larger than what the cell holds). */
+static PIC_ALWAYS_INLINE void RunFlush(const PICRun *r, PetscReal *restrict A, PetscReal *restrict Em, PetscInt l)
+{
+  PetscReal      *a = A + l * PIC_NA;
+  const PetscReal s = a[PIC_A_M] + r->M, bb = s - a[PIC_A_M];
+  a[PIC_A_MC] += ((a[PIC_A_M] - (s - bb)) + (r->M - bb)) + r->C;
+  a[PIC_A_M] = s;
+  a[PIC_A_MU] += r->MU;
+  a[PIC_A_MU2] += r->MU2;
+  a[PIC_A_ME] += r->ME;
+  a[PIC_A_MP] += r->MP;
+  Em[l] = PetscMin(Em[l], r->Em);
+}
+
+static PIC_ALWAYS_INLINE void RunReset(PICRun *r)
+{
+  r->M = r->C = r->MU = r->MU2 = r->ME = r->MP = 0;
+  r->Em = PETSC_MAX_REAL;
+}
+
+/* Sum the local accumulators (ghost cells hold the deposits of particles that left the rank)
+   over ranks into the owned cells. */
+PetscErrorCode PICParticlesReduce(PIC pic)
+{
+  VecScatter gtol;
+
+  PetscFunctionBegin;
+  PetscCall(VecSet(pic->acc, 0.0));
+  PetscCall(DMLocalToGlobalBegin(pic->daacc, pic->lacc, ADD_VALUES, pic->acc));
+  PetscCall(DMLocalToGlobalEnd(pic->daacc, pic->lacc, ADD_VALUES, pic->acc));
+  /* DMLocalToGlobal of a DMDA knows only ADD and INSERT; the minimum goes through the DMDA's
+     own scatter in reverse */
+  PetscCall(DMDAGetScatter(pic->damin, &gtol, NULL));
+  PetscCall(VecSet(pic->emin, PETSC_MAX_REAL));
+  PetscCall(VecScatterBegin(gtol, pic->lemin, pic->emin, MIN_VALUES, SCATTER_REVERSE));
+  PetscCall(VecScatterEnd(gtol, pic->lemin, pic->emin, MIN_VALUES, SCATTER_REVERSE));
+  PetscFunctionReturn(0);
+}
+
+/* Particle pressures p(rho_k, e_k) of the n local particles into pic->pbuf, by one call of a
+   registered (non-stiffened) equation of state: the individual scheme's (21) for such an EOS */
+static PetscErrorCode ParticlePressures(PIC pic, PetscInt n, PICFields *f)
+{
+  PetscFunctionBegin;
+  if (n > pic->npbuf) {
+    PetscCall(PetscFree(pic->pbuf));
+    pic->npbuf = PetscMax(n + n / 10, 2 * pic->npbuf);
+    PetscCall(PetscMalloc1(pic->npbuf, &pic->pbuf));
+  }
+  if (n) PetscCall((*pic->eos.pressure)(pic, n, f->rho, f->e, pic->pbuf, pic->eos.ctx));
+  PetscFunctionReturn(0);
+}
+
+/* The general-EOS path of the individual scheme after the particle pass: the fused pass
+   deposited sum m rho_k e_k (exact only for a stiffened gas); replace it by sum m p_k of the
+   moved particles, in their new cells. Particles that left through an open end (outside the
+   domain) are not deposited, as in the pass; a particle that crossed a periodic end is
+   deposited where its wrapped position is (the ghost cell beyond the end if its cell is not on
+   this rank), which after the ghost sum is the same cell. */
+static PetscErrorCode DepositParticlePressures(PIC pic, PetscInt n, PICFields *f, PetscReal *A)
+{
+  const PetscInt gxs = pic->gxs, gxm = pic->gxm, N = pic->cells;
+
+  PetscFunctionBegin;
+  PetscCall(ParticlePressures(pic, n, f));
+  for (PetscInt l = 0; l < gxm; l++) A[l * PIC_NA + PIC_A_MP] = 0;
+  for (PetscInt k = 0, g = 0; k < n; k++) {
+    PetscInt l;
+    if (f->x[k] < pic->xmin || f->x[k] > pic->xmax) continue;
+    l = (g = PICCellOfGridNear(pic, f->x[k], g)) - gxs;
+    if (l < 0) l += N;
+    else if (l >= gxm) l -= N;
+    PetscCheck(l >= 0 && l < gxm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a local cell", k, (double)f->x[k]);
+    A[l * PIC_NA + PIC_A_MP] += f->m[k] * pic->pbuf[k];
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Deposit of all particles from scratch (set-up); the time loop deposits inside the particle
+   stage instead. */
+PetscErrorCode PICParticlesDeposit(PIC pic)
+{
+  PICFields       f;
+  PetscReal      *A, *Em;
+  PetscInt        n;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(PIC_Deposit, 0, 0, 0, 0));
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(PICParticlesGetFields(pic, &f));
+  PetscCall(VecSet(pic->lacc, 0.0));
+  PetscCall(VecSet(pic->lemin, PETSC_MAX_REAL));
+  PetscCall(VecGetArray(pic->lacc, &A));
+  PetscCall(VecGetArray(pic->lemin, &Em));
+  if (f.rho && !pic->eos.stiffened) PetscCall(ParticlePressures(pic, n, &f));
+  for (PetscInt k = 0, g = 0; k < n; k++) {
+    const PetscInt  l  = (g = PICCellOfGridNear(pic, f.x[k], g)) - pic->gxs;
+    const PetscReal mk = f.m[k], uk = f.u[k], ek = f.e[k];
+    PICRun          r;
+    RunReset(&r);
+    r.M   = mk;
+    r.MU  = mk * uk;
+    r.MU2 = mk * uk * uk;
+    r.ME  = mk * ek;
+    r.MP  = f.rho ? (pic->eos.stiffened ? mk * f.rho[k] * ek : mk * pic->pbuf[k]) : 0.0;
+    r.Em  = ek;
+    RunFlush(&r, A, Em, l);
+  }
+  PetscCall(VecRestoreArray(pic->lacc, &A));
+  PetscCall(VecRestoreArray(pic->lemin, &Em));
+  PetscCall(PICParticlesRestoreFields(pic, &f));
+  PetscCall(PICParticlesReduce(pic));
+  PetscCall(PetscLogEventEnd(PIC_Deposit, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/*
+   The particle stage of one step, in a single pass over the particles: energy increment (17)
+   with the normalisation (18), new velocity, density factor (25), the move with the
+   interpolated face velocity, and the deposit (19)-(22) of the moved particle for the next
+   step. quad and indiv are compile-time constants at each call site, so the compiler makes
+   four loops without branches on them.
+
+   In 1D the particles keep their order (the move x -> x + tau U(x) is monotone under the CFL
+   condition), and they are kept sorted by cell (PICParticlesSort() when migration has broken
+   the order up), so consecutive particles come from one cell and land in one cell. The pass
+   keeps two runs in registers:
+   - the source run: the coefficients of the cell the particle is in (energy increment,
+     normalisation, new velocity, density factor, face velocities). A particle whose
+     s = (x - xmin)/h lies in [c, c+1) of the current source cell c uses them as they are;
+     only a particle of another cell looks its cell up (the same floor and the same
+     coefficients as a lookup per particle would give, so the arithmetic is unchanged);
+   - the destination run: the deposit sums of consecutive particles that land in one owned
+     interior cell, added to that cell's accumulators once per run instead of a chain of
+     load-add-store on the same address per particle. A particle whose new s lies in the
+     run's cell continues it with no further test (it cannot have left the domain or the
+     rank); any other takes the full path: the ends of the domain, a neighbour rank, a new run.
+   The counts of source and destination run changes are returned (out->nsrc, out->ndst): they
+   tell when the particles need sorting again.
+*/
+/* What crosses an open end in the particle pass: particles to remove, their mass and energy;
+   and how often the pass changed source cell and destination run */
+typedef struct {
+  PetscInt  n, overflow;
+  PetscReal m[2], e[2];
+  PetscInt  nsrc, ndst;
+} PICLeaving;
+
+/* Particles of a chunk: phase A computes the update of up to PIC_CHUNK particles at once (a loop
+   without branches, vectorised), phase B commits and deposits them in order */
+#define PIC_CHUNK 128
+
+/*
+   The destination of a moved particle k (xn, with ek, uk, rk, mk) and its deposit: the short
+   path when it lands in the current run's cell, else the ends of the domain, a neighbour rank, a
+   new run. A particle gone through an open end is not deposited (the break leaves the
+   do-while); a particle that moved more than a cell ends the pass (FAIL).
+*/
+#define PIC_DEPOSIT(SN, FAIL) \
+  do { \
+    PetscReal sn = nonu ? 0.0 : SN - curd; \
+    if (PetscUnlikely(nonu ? !(xn >= dxl && xn < dxr) : !(sn >= 0 && sn < 1))) { \
+      PetscInt ln = (nonu ? PICCellOfFacesNear(xn, xf, N, (PetscInt)cd) : PICCellOf(xn, xmin, hinv, N)) - gxs; \
+      if (PetscUnlikely(xn < xmin || xn > xmax)) { \
+        const PetscInt side = xn > xmax; \
+        if (pic->bc[side] == PIC_BC_WALL) { \
+          /* the face velocity vanishes at a wall, so this only catches round-off and the \
+             quadratic interpolant's overshoot */ \
+          xn = side ? 2.0 * xmax - xn : 2.0 * xmin - xn; \
+          ln = (nonu ? PICCellOfFacesNear(xn, xf, N, (PetscInt)cd) : PICCellOf(xn, xmin, hinv, N)) - gxs; \
+        } else if (pic->bc[side] == PIC_BC_PERIODIC) { \
+          /* stored wrapped; deposited in the ghost cell beyond the end, which the periodic \
+             DMDA sums into the cell at the other end */ \
+          ln = (side ? N : -1) - gxs; \
+          xn = side ? xn - (xmax - xmin) : xn + (xmax - xmin); \
+        } else { /* outflow, or an inflow end the gas leaves through: the particle is gone */ \
+          x[k] = xn; \
+          out->m[side] += mk; \
+          out->e[side] += mk * (ek + 0.5 * uk * uk); \
+          if (out->n < pic->nremovedmax) pic->removed[out->n] = k; \
+          else out->overflow = 1; \
+          out->n++; \
+          break; \
+        } \
+      } \
+      if (PetscUnlikely(ln < lo || ln >= hi)) { /* to a neighbour rank */ \
+        if (nleave < pic->nleaversmax) pic->leavers[nleave] = k; \
+        nleave++; \
+      } \
+      if (ln != cur) { \
+        /* a particle may cross at most one face per step (CFL < 1); the ghost layer is one cell */ \
+        if (PetscUnlikely(ln < 0 || ln >= pic->gxm)) { \
+          nleave = -1 - k; \
+          FAIL; \
+        } \
+        if (cur >= 0) { \
+          const PICRun r = {rM, rC, rMU, rMU2, rME, rMP, rEm}; \
+          RunFlush(&r, A, Em, cur); \
+        } \
+        rM = rC = rMU = rMU2 = rME = rMP = 0; \
+        rEm  = PETSC_MAX_REAL; \
+        cur  = ln; \
+        if (ln >= flo && ln < fhi) { \
+          curd = (PetscReal)(ln + gxs); \
+          if (nonu) { \
+            dxl = xf[ln + gxs]; \
+            dxr = xf[ln + gxs + 1]; \
+          } \
+        } else { \
+          curd = -PETSC_MAX_REAL; \
+          dxl  = PETSC_MAX_REAL; \
+          dxr  = -PETSC_MAX_REAL; \
+        } \
+        ndst++; \
+      } \
+    } \
+    x[k] = xn; \
+    { \
+      const PetscReal t = rM + mk; /* Fast2Sum: the run's sum is never smaller than one mass */ \
+      rC += (rM - t) + mk; \
+      rM = t; \
+    } \
+    rMU += mk * uk; \
+    rMU2 += mk * uk * uk; \
+    rME += mk * ek; \
+    if (indiv) rMP += mk * rk * ek; \
+    rEm = PetscMin(rEm, ek); \
+  } while (0)
+
+/* The interpolated face velocity at xi in the source cell: linear; the uniform grid's
+   quadratic with the centre term sq/4; the non-uniform grid's with sq = 4 (v(m) - (fl + fr)/2)
+   from the weights of grid.c */
+#define PIC_VELOCITY(XI) (!quad ? sfl + sdf * (XI) : (nonu ? sfl + sdf * (XI) + (XI) * (1.0 - (XI)) * sq : sfl + sdf * (XI) + 0.25 * (XI) * (1.0 - (XI)) * sq))
+
+/*
+   nonu: a non-uniform grid. A particle is then in the cell whose faces enclose it, tested by
+   comparison with the two faces (the same test as PICCellOfFaces(), so that every part of the
+   code puts it in the same cell), and xi = (x - x_{c-1/2})/h_c. On the uniform grid the cell
+   is floor((x - xmin)/h) and xi its fraction, as before.
+*/
+static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, PICLeaving *out, const PetscBool quad, const PetscBool indiv, const PetscReal *restrict vext, const PetscBool nonu)
+{
+  PetscReal *restrict x = f->x, *restrict u = f->u, *restrict e = f->e, *restrict rho = f->rho;
+  const PetscReal *restrict m = f->m;
+  const PICCoef *restrict cf = pic->coef;
+  const PetscReal *restrict xf = pic->xf, *restrict hiw = pic->hiw, *restrict qw = pic->qw;
+  const PetscReal xmin = pic->xmin, xmax = pic->xmax, hinv = 1.0 / pic->h;
+  const PetscInt  gxs = pic->gxs, N = pic->cells, lo = pic->xs - gxs, hi = pic->xs + pic->xm - gxs;
+  /* a destination run may take the short path if its cell is owned and not at an end of the
+     domain: then a particle that lands in it has neither left the domain nor the rank */
+  const PetscInt  flo = PetscMax(lo, 1 - gxs), fhi = PetscMin(hi, N - 1 - gxs);
+  PetscInt        nleave = 0, cur = -1, nsrc = 0, ndst = 0, k = 0;
+  /* the run's sums live in scalars (registers), not in a struct the compiler may keep in memory */
+  PetscReal       rM = 0, rC = 0, rMU = 0, rMU2 = 0, rME = 0, rMP = 0, rEm = PETSC_MAX_REAL;
+  /* the destination run's cell as a real (a huge negative value: no short path), and the
+     source cell with its coefficients; the face terms are formed as the lookup would form them.
+     On a non-uniform grid the two cells are given by their faces (an empty interval: none). */
+  PetscReal       curd = -PETSC_MAX_REAL, cd = -PETSC_MAX_REAL;
+  PetscReal       dxl = PETSC_MAX_REAL, dxr = -PETSC_MAX_REAL, sxl = PETSC_MAX_REAL, sxr = -PETSC_MAX_REAL, shi = 0;
+  PetscReal       sde = 0, sa = 0, sb = 0, su1 = 0, srho = 0, sfl = 0, sdf = 0, sq = 0;
+  /* phase A's results: in the source cell (1) or not (0), new position, energy, density */
+  PetscReal       tok[PIC_CHUNK], txn[PIC_CHUNK], tsn[PIC_CHUNK], tek[PIC_CHUNK], trk[PIC_CHUNK];
+
+  while (k < n) {
+    const PetscReal s  = nonu ? 0.0 : (x[k] - xmin) * hinv;
+    PetscReal       xi = nonu ? (x[k] - sxl) * shi : s - cd;
+    PetscInt        len, j;
+    if (PetscUnlikely(nonu ? !(x[k] >= sxl && x[k] < sxr) : !(xi >= 0 && xi < 1))) {
+      /* another source cell: s - c is exact for s in [c, c+1), so a particle of the current
+         cell gets the xi that the lookup would give */
+      /* sorted particles: the next source cell is usually the one after the last */
+      const PetscInt c = nonu ? PICCellOfFacesNear(x[k], xf, N, cd >= 0 ? (PetscInt)cd + 1 : 0) : PICCellOf(x[k], xmin, hinv, N), l = c - gxs;
+      cd   = (PetscReal)c;
+      if (nonu) {
+        sxl = xf[c];
+        sxr = xf[c + 1];
+        shi = hiw[c];
+        xi  = (x[k] - sxl) * shi;
+      } else xi = s - cd;
+      sde  = cf[l].de;
+      sa   = cf[l].a;
+      sb   = cf[l].b;
+      su1  = cf[l].u1;
+      srho = cf[l].rho;
+      sfl  = cf[l - 1].face;
+      sdf  = cf[l].face - cf[l - 1].face;
+      /* In each cell the parabola through its two faces and, at its centre, the mean of the
+         two three-face parabolas (c-3/2, c-1/2, c+1/2 and c-1/2, c+1/2, c+3/2) there. The
+         literal "three nearest faces" switches parabola at the cell centre and jumps there by
+         a third difference of the face velocities, O(jump) at a shock: particles then pile up
+         at the centres of shocked cells and the time step collapses on fine grids. This one is
+         continuous, interpolates the faces and is exact for quadratics. */
+      if (quad && !nonu) sq = cf[l - 1].face + cf[l].face - cf[l - 2].face - cf[l + 1].face;
+      if (quad && nonu) sq = qw[4 * c] * cf[l - 2].face + qw[4 * c + 1] * cf[l - 1].face + qw[4 * c + 2] * cf[l].face + qw[4 * c + 3] * cf[l + 1].face;
+      nsrc++;
+      if (PetscUnlikely(nonu ? !(x[k] >= sxl && x[k] < sxr) : !(xi >= 0 && xi < 1))) {
+        /* a particle at the right end of the last cell (s = N, xi = 1): on its own */
+        const PetscReal mk = m[k], ek = PetscMax(e[k] + sde, 0.0) * sa + sb, uk = su1;
+        PetscReal       rk = 0, v, xn;
+        if (vext) v = vext[k];
+        else v = PIC_VELOCITY(xi);
+        xn   = x[k] + tau * v;
+        u[k] = uk;
+        e[k] = ek;
+        if (indiv) rho[k] = rk = rho[k] * srho;
+        PIC_DEPOSIT((xn - xmin) * hinv, goto done);
+        k++;
+        continue;
+      }
+    }
+    /* phase A: the chunk from k computed as if all its particles were in this source cell */
+    len = PetscMin(PIC_CHUNK, n - k);
+    PetscReal in = 0; /* how many are in this cell: a sum of ones and zeros, exact in any order */
+#pragma omp simd reduction(+ : in)
+    for (j = 0; j < len; j++) {
+      const PetscReal xk = x[k + j];
+      const PetscReal xj = nonu ? (xk - sxl) * shi : (xk - xmin) * hinv - cd;
+      PetscReal       v;
+      if (nonu) tok[j] = (xk >= sxl && xk < sxr) ? 1.0 : 0.0;
+      else tok[j] = (xj >= 0 && xj < 1) ? 1.0 : 0.0;
+      in += tok[j];
+      tek[j] = PetscMax(e[k + j] + sde, 0.0) * sa + sb;
+      if (indiv) trk[j] = rho[k + j] * srho;
+      if (vext) v = vext[k + j]; /* a registered whole-pass kernel filled them before the pass */
+      else v = PIC_VELOCITY(xj);
+      txn[j] = xk + tau * v;
+      if (!nonu) tsn[j] = (txn[j] - xmin) * hinv;
+    }
+    /* phase B: in order, the particles of this source cell: the whole chunk (the usual case)
+       or up to the first particle of another cell (the first is of this one) */
+    {
+      PetscInt mm = len, k0 = k;
+      if (in != len)
+        for (mm = 1; mm < len && tok[mm] != 0;) mm++;
+      for (j = 0; j < mm; j++) {
+        const PetscReal mk = m[k0 + j], ek = tek[j], uk = su1, rk = indiv ? trk[j] : 0;
+        PetscReal       xn = txn[j];
+        k       = k0 + j;
+        u[k]    = uk;
+        e[k]    = ek;
+        if (indiv) rho[k] = rk;
+        PIC_DEPOSIT(tsn[j], goto done);
+      }
+      k = k0 + mm;
+    }
+  }
+done:
+  if (cur >= 0) {
+    const PICRun r = {rM, rC, rMU, rMU2, rME, rMP, rEm};
+    RunFlush(&r, A, Em, cur);
+  }
+  out->nsrc = nsrc;
+  out->ndst = ndst;
+  return nleave;
+}
+#undef PIC_DEPOSIT
+#undef PIC_VELOCITY
+
+/*
+   Gas entering through an inflow end (or an outflow end the flow has turned into): a column of
+   particles of the inflow state, spaced as at the start (h/ppc), waits beyond the end and moves
+   in with the end face's velocity; those that have crossed it become particles (deposited here,
+   before the accumulators are summed).
+*/
+static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, PetscReal *Em)
+{
+  PetscMPIInt r;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &r));
+  for (PetscInt side = 0; side < 2; side++) {
+    const PetscReal d = tau * (side ? -pic->bvel[side] : pic->bvel[side]);
+    const PetscReal spacing = pic->hw[side ? pic->cells - 1 : 0] / pic->ppc; /* as at the start */
+    const PetscBool f0rho = PICGetParticleMethod(pic)->individual;
+    PetscReal       w[3], ek, s, pk;
+    PetscInt        k = 0, n0, *rank;
+    PICFields       f;
+    if (!(pic->bc[side] == PIC_BC_INFLOW || pic->bc[side] == PIC_BC_OUTFLOW) || !(side ? pic->xs + pic->xm == pic->cells : pic->xs == 0) || !(d > 0)) continue;
+    if (pic->bc[side] == PIC_BC_INFLOW) {
+      PetscCall(PetscArraycpy(w, pic->inflow[side], 3));
+      ek = pic->inflowe[side];
+    } else {
+      /* gas flowing in through an outflow end: the zero-gradient ghost is the boundary cell,
+         so what enters has that cell's density, new velocity and new specific energy */
+      const PetscInt   b = side ? pic->cells - 1 : 0;
+      const PetscReal *sg;
+      PetscCall(VecGetArrayRead(pic->state, &sg));
+      w[0] = sg[(b - pic->xs) * PIC_NF + PIC_F_RHO];
+      ek   = sg[(b - pic->xs) * PIC_NF + PIC_F_E] + pic->coef[b - pic->gxs].de;
+      PetscCall(VecRestoreArrayRead(pic->state, &sg));
+      w[1] = pic->coef[b - pic->gxs].u1;
+      if (!(w[0] > 0)) continue;
+    }
+    /* what the individual scheme deposits of these particles: m rho e for a stiffened gas, m p
+       for another EOS */
+    pk = 0;
+    if (f0rho && !pic->eos.stiffened) PetscCall(PICEOSPressureStrided(pic, 1, 1, &w[0], &ek, &pk));
+    for (s = pic->inshift[side]; s <= d; s += spacing) k++;
+    if (!k) {
+      pic->inshift[side] -= d;
+      continue;
+    }
+    PetscCall(DMSwarmGetLocalSize(pic->sw, &n0));
+    PetscCall(DMSwarmAddNPoints(pic->sw, k));
+    PetscCall(PICParticlesGetFields(pic, &f));
+    PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+    s = pic->inshift[side];
+    for (PetscInt j = n0; j < n0 + k; j++, s += spacing) {
+      const PetscReal mk = w[0] * spacing;
+      const PetscInt  l  = PICCellOfGrid(pic, side ? pic->xmax - (d - s) : pic->xmin + (d - s)) - pic->gxs;
+      PICRun          run = {mk, 0, mk * w[1], mk * w[1] * w[1], mk * ek, pic->eos.stiffened ? mk * w[0] * ek : mk * pk, ek};
+      f.x[j]             = side ? pic->xmax - (d - s) : pic->xmin + (d - s);
+      f.m[j]             = mk;
+      f.u[j]             = w[1];
+      f.e[j]             = ek;
+      if (f.rho) f.rho[j] = w[0];
+      rank[j] = r;
+      RunFlush(&run, A, Em, l);
+      PICNeumaierAdd(&pic->inmass[side], &pic->inmassc[side], mk);
+      PICNeumaierAdd(&pic->inenergy[side], &pic->inenergyc[side], mk * (ek + 0.5 * w[1] * w[1]));
+    }
+    pic->inshift[side] = s - d;
+    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+    PetscCall(PICParticlesRestoreFields(pic, &f));
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ExternalVelocities(PIC pic, PetscInt n, PICFields *f)
+{
+  PetscFunctionBegin;
+  for (PetscInt l = -1; l < pic->gxm; l++) pic->faces[l + 1] = pic->coef[l].face;
+  if (n > pic->nvbuf) {
+    PetscCall(PetscFree(pic->vbuf));
+    pic->nvbuf = PetscMax(n + n / 10, 2 * pic->nvbuf);
+    PetscCall(PetscMalloc1(pic->nvbuf, &pic->vbuf));
+  }
+  if (n) PetscCall((*pic->interp.fn)(pic, n, f->x, pic->vbuf, pic->interp.ctx));
+  PetscFunctionReturn(0);
+}
+
+/* The instantiation of the particle pass for the interpolation and scheme (a registered kernel's
+   velocities are in pic->vbuf already), on a uniform or a non-uniform grid (nonu constant) */
+static PIC_ALWAYS_INLINE PetscInt KernelOfGrid(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out, const PetscBool nonu)
+{
+  if (pic->interp.kind == PIC_KERNEL_LINEAR) return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_TRUE, NULL, nonu) : ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_FALSE, NULL, nonu);
+  if (pic->interp.kind == PIC_KERNEL_QUADRATIC) return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_TRUE, PETSC_TRUE, NULL, nonu) : ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_TRUE, PETSC_FALSE, NULL, nonu);
+  return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_TRUE, pic->vbuf, nonu) : ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_FALSE, pic->vbuf, nonu);
+}
+
+/*
+   The Lagrangian stage after a successful PICEulerStage: (18) needs the sum of the floored
+   particle energies of a cell. Where no particle of a cell can go negative (the cell's lowest
+   particle energy plus the increment is >= 0) that sum is known from the deposit; only if
+   some cell needs the floor is there a first pass over the particles to sum it.
+*/
+PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
+{
+  PICFields  f;
+  PICLeaving out = {0, 0, {0, 0}, {0, 0}, 0, 0};
+  PetscInt   n, nleave, nflag = 0;
+  PetscReal *A, *Em;
+  const PetscInt gxs = pic->gxs;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogStagePush(PIC_StageParticles));
+  PetscCall(PetscLogEventBegin(PIC_Particles, 0, 0, 0, 0));
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(PICParticlesGetFields(pic, &f));
+  for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) nflag += pic->cflag[i - gxs];
+  if (nflag) {
+    const PetscReal *sg;
+    for (PetscInt k = 0, g = 0; k < n; k++) {
+      const PetscInt l = (g = PICCellOfGridNear(pic, f.x[k], g)) - gxs;
+      if (pic->cflag[l]) pic->cs[l] += f.m[k] * PetscMax(f.e[k] + pic->coef[l].de, 0.0);
+    }
+    PetscCall(VecGetArrayRead(pic->state, &sg));
+    for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) {
+      const PetscInt l = i - gxs;
+      if (!pic->cflag[l]) continue;
+      {
+        const PetscReal e1 = pic->coef[l].b, Q = sg[(i - pic->xs) * PIC_NF + PIC_F_M] * e1;
+        pic->coef[l].a = pic->cs[l] > 0 ? Q / pic->cs[l] : 0.0;
+        pic->coef[l].b = pic->cs[l] > 0 ? 0.0 : e1;
+      }
+    }
+    PetscCall(VecRestoreArrayRead(pic->state, &sg));
+    pic->nfloor += nflag;
+  }
+  PetscCall(VecSet(pic->lacc, 0.0));
+  PetscCall(VecSet(pic->lemin, PETSC_MAX_REAL));
+  PetscCall(VecGetArray(pic->lacc, &A));
+  PetscCall(VecGetArray(pic->lemin, &Em));
+  /* the kernel is chosen once per pass: the built-in interpolations are instantiations of the
+     fused loop; a registered one fills the velocities of all particles first, in one call */
+  if (pic->interp.kind == PIC_KERNEL_ARRAY) PetscCall(ExternalVelocities(pic, n, &f));
+  if (pic->uniform) nleave = KernelOfGrid(pic, tau, n, &f, A, Em, &out, PETSC_FALSE);
+  else nleave = KernelOfGrid(pic, tau, n, &f, A, Em, &out, PETSC_TRUE);
+  PetscCheck(nleave >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " moved more than one cell in one step (dt %g): the CFL bound was violated", -1 - nleave, (double)tau);
+  if (f.rho && !pic->eos.stiffened) PetscCall(DepositParticlePressures(pic, n, &f, A));
+  pic->particlesteps += n;
+  /* the open ends: work through the end faces, particles that left, particles that enter */
+  for (PetscInt side = 0; side < 2; side++) {
+    PICNeumaierAdd(&pic->inenergy[side], &pic->inenergyc[side], pic->bwork[side] - out.e[side]);
+    PICNeumaierAdd(&pic->inmass[side], &pic->inmassc[side], -out.m[side]);
+  }
+  if (out.overflow) {
+    /* the list was too short: collect the particles that left again (they stay outside the
+       domain until removed), in a longer list */
+    PetscCall(PetscFree(pic->removed));
+    pic->nremovedmax = 2 * out.n;
+    PetscCall(PetscMalloc1(pic->nremovedmax, &pic->removed));
+    out.n = 0;
+    for (PetscInt k = 0; k < n; k++)
+      if (f.x[k] < pic->xmin || f.x[k] > pic->xmax) pic->removed[out.n++] = k;
+  }
+  if (pic->nnbr) {
+    if (nleave > pic->nleaversmax) {
+      /* the list was too short: collect the leavers again, in a longer list */
+      PetscCall(PetscFree(pic->leavers));
+      pic->nleaversmax = 2 * nleave;
+      PetscCall(PetscMalloc1(pic->nleaversmax, &pic->leavers));
+      nleave = 0;
+      for (PetscInt k = 0; k < n; k++) {
+        const PetscInt c = PICCellOfGrid(pic, f.x[k]);
+        if (f.x[k] >= pic->xmin && f.x[k] <= pic->xmax && (c < pic->xs || c >= pic->xs + pic->xm)) pic->leavers[nleave++] = k;
+      }
+    }
+    /* the migration: the exchange, the removal of what left, the arrivals */
+    PetscCall(PetscLogStagePush(PIC_StageMigrate));
+    PetscCall(PetscLogEventBegin(PIC_Migrate, 0, 0, 0, 0));
+    PetscCall(PICParticlesExchange(pic, &f, nleave));
+  } else nleave = 0;
+  PetscCall(PICParticlesRestoreFields(pic, &f));
+  /* the particles that left the domain and those sent away out, what arrived in */
+  {
+    PetscInt nin = 0, first;
+    for (PetscInt q = 0; q < pic->nnbr; q++) nin += pic->nrecv[q];
+    PetscCall(PICParticlesCompact(pic, out.n, pic->removed, nleave, pic->leavers, nin, &first));
+    if (pic->nnbr) {
+      PetscCall(PICParticlesUnpack(pic, first));
+      PetscCall(PetscLogEventEnd(PIC_Migrate, 0, 0, 0, 0));
+      PetscCall(PetscLogStagePop());
+    }
+  }
+  PetscCall(InflowParticles(pic, tau, A, Em));
+  PetscCall(VecRestoreArray(pic->lacc, &A));
+  PetscCall(VecRestoreArray(pic->lemin, &Em));
+  /* Sorted particles change source cell once per gas cell and destination run about once per
+     cell; what the pass met beyond that is the disorder that the exchange and the open ends
+     left. Sort again when it costs more per step than a sort amortised over about 1/threshold
+     steps would. The decision depends on this step's order only (no history), so that a
+     restart from a checkpoint takes it at the same steps. */
+  pic->nsrcruns += out.nsrc;
+  pic->ndstruns += out.ndst;
+  if (pic->sortthreshold > 0) {
+    const PetscInt excess = out.nsrc + out.ndst - 2 * (pic->xm + 2);
+    PetscInt       nn;
+    PetscCall(DMSwarmGetLocalSize(pic->sw, &nn));
+    if (excess > 0 && (PetscReal)excess >= pic->sortthreshold * (PetscReal)nn) {
+      PetscCall(PetscInfo(pic, "sorting %" PetscInt_FMT " particles: %" PetscInt_FMT " source and %" PetscInt_FMT " destination runs in %" PetscInt_FMT " cells\n", nn, out.nsrc, out.ndst, pic->xm));
+      PetscCall(PICParticlesSort(pic));
+    }
+  }
+  PetscCall(PetscLogEventEnd(PIC_Particles, 0, 0, 0, 0));
+  PetscCall(PetscLogStagePop());
+  PetscFunctionReturn(0);
+}
+
