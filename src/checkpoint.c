@@ -85,10 +85,22 @@ PetscErrorCode VecChecksum(Vec v, char hex[32])
   PetscFunctionReturn(0);
 }
 
+/* The checksum of a dataset as written: the sum over its values (VecChecksum(), hex) plus the
+   checksum of the dataset's path, so that two datasets swapped with their checksums, or one
+   read under another's name, do not match */
+PetscErrorCode PICChecksumWithName(const char hex[], const char path[], char named[32])
+{
+  uint64_t v = (uint64_t)strtoull(hex, NULL, 16) + ChecksumString(path);
+
+  PetscFunctionBegin;
+  PetscCall(PetscSNPrintf(named, 32, "%016llx", (unsigned long long)v));
+  PetscFunctionReturn(0);
+}
+
 /* Writes v as group/name (native: a plain 1D dataset, for swarm Vecs) and its checksum */
 PetscErrorCode WriteVec(PetscViewer viewer, Vec v, const char group[], const char name[], PetscBool native)
 {
-  char hex[32], path[PETSC_MAX_PATH_LEN];
+  char hex[32], path[PETSC_MAX_PATH_LEN], named[32];
 
   PetscFunctionBegin;
   PetscCall(PetscObjectSetName((PetscObject)v, name));
@@ -98,7 +110,8 @@ PetscErrorCode WriteVec(PetscViewer viewer, Vec v, const char group[], const cha
   PetscCall(PetscViewerHDF5PopGroup(viewer));
   PetscCall(VecChecksum(v, hex));
   PetscCall(PetscSNPrintf(path, sizeof(path), "%s/%s", group, name));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, path, "checksum", PETSC_STRING, hex));
+  PetscCall(PICChecksumWithName(hex, path, named));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, path, "checksum", PETSC_STRING, named));
   PetscFunctionReturn(0);
 }
 
@@ -319,7 +332,7 @@ static PetscErrorCode CheckpointRelease(PIC pic, PICCheckpointData *d)
 /* v as group/name (native: a plain 1D dataset, for swarm Vecs) with its checksum hex */
 PetscErrorCode ViewWithChecksum(PetscViewer viewer, Vec v, const char group[], const char name[], PetscBool native, const char hex[])
 {
-  char path[PETSC_MAX_PATH_LEN];
+  char path[PETSC_MAX_PATH_LEN], named[32];
 
   PetscFunctionBegin;
   PetscCall(PetscObjectSetName((PetscObject)v, name));
@@ -328,7 +341,8 @@ PetscErrorCode ViewWithChecksum(PetscViewer viewer, Vec v, const char group[], c
   else PetscCall(VecView(v, viewer));
   PetscCall(PetscViewerHDF5PopGroup(viewer));
   PetscCall(PetscSNPrintf(path, sizeof(path), "%s/%s", group, name));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, path, "checksum", PETSC_STRING, hex));
+  PetscCall(PICChecksumWithName(hex, path, named));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, path, "checksum", PETSC_STRING, named));
   PetscFunctionReturn(0);
 }
 

@@ -50,6 +50,7 @@ typedef struct {
 PETSC_INTERN uint64_t       ChecksumAdd(uint64_t, const double *, PetscInt, PetscInt64);
 PETSC_INTERN uint64_t       ChecksumString(const char *);
 PETSC_INTERN PetscErrorCode VecChecksum(Vec, char[32]);
+PETSC_INTERN PetscErrorCode PICChecksumWithName(const char[], const char[], char[32]);
 PETSC_INTERN PetscErrorCode WriteVec(PetscViewer, Vec, const char[], const char[], PetscBool);
 PETSC_INTERN PetscErrorCode LoadVec(PetscViewer, Vec, const char[], const char[]);
 /* v as group/name (native: a plain 1D dataset, for swarm Vecs) with its checksum hex */

@@ -66,16 +66,18 @@ PetscErrorCode PICCheckMemory(PIC pic, PetscInt nfields)
 {
   MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
   PetscMPIInt size;
-  double      per, need, avail, mine;
+  double      per, need, avail, mine, ppc;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_size(comm, &size));
   per  = PICBytesPerParticle(nfields);
-  need = per * (double)pic->ppc * PetscCeilReal((double)pic->cells / size);
+  /* splitting (-pic_ppc_min) can make up to twice its bound in a cell */
+  ppc  = PetscMax((double)pic->ppc, 2.0 * (double)pic->ppcmin);
+  need = per * ppc * PetscCeilReal((double)pic->cells / size);
   mine = PICAvailableMemory(comm);
   PetscCallMPI(MPI_Allreduce(&mine, &avail, 1, MPI_DOUBLE, MPI_MIN, comm));
   PetscCheck(need <= avail, comm, PETSC_ERR_MEM,
-             "out of memory: -pic_da_grid_x %" PetscInt_FMT " with -pic_ppc %" PetscInt_FMT " needs about %.3g GiB on each of %d ranks for its particles (%.0f bytes each), %s%.3g GiB is available to each: give fewer cells or particles per cell, or more ranks on more machines",
-             pic->cells, pic->ppc, need / 1073741824.0, size, per, avail < 1 ? "no more than " : "only ", PetscMax(avail, 0) / 1073741824.0);
+             "out of memory: -pic_da_grid_x %" PetscInt_FMT " with %s %" PetscInt_FMT " needs about %.3g GiB on each of %d ranks for its particles (%.0f bytes each), %s%.3g GiB is available to each: give fewer cells or particles per cell, or more ranks on more machines",
+             pic->cells, ppc > pic->ppc ? "-pic_ppc_min" : "-pic_ppc", ppc > pic->ppc ? pic->ppcmin : pic->ppc, need / 1073741824.0, size, per, avail < 1 ? "no more than " : "only ", PetscMax(avail, 0) / 1073741824.0);
   PetscFunctionReturn(0);
 }

@@ -315,6 +315,7 @@ struct _p_PIC {
   /* -- run bounds and signals (tspic.c, signals.c, PICSolve): members -- */
   struct {
     PetscReal maxsteps;  /* -pic_max_steps_needed: most steps a run may need (at the current dt) */
+    PetscBool maxstepsset; /* -pic_max_steps_needed was given (else 1e4 per cell, at least 1e5) */
     PetscReal dtminfrac; /* -pic_dt_min_fraction: no step (nor retry) below this times the final time */
     PetscReal hcfl;      /* the CFL bound of the state after the last step (global), < 0: unknown */
     PetscInt  sigwhere;  /* where the signal that stopped the run was seen: 0 after a step, 1 during
@@ -398,6 +399,8 @@ PETSC_INTERN PetscErrorCode PICWriteFinalOutput(PIC);
 PETSC_INTERN PetscErrorCode PICCheckpointWriteFile(PIC, const char[], const char[], PICFile *);
 /* -- end files -- */
 /* -- run bounds and signals (tspic.c, signals.c): prototypes -- */
+#define PIC_STEPS_PER_CELL 1e4 /* the default bound on the steps a run may need, per cell */
+#define PIC_STEPS_MIN      1e5 /* ... and at least this many */
 /* A test hook in the middle of each output and checkpoint write (what: "output" or
    "checkpoint"), after the datasets and before the file is closed: with the hidden
    -pic_test_raise_in_write output|checkpoint|both it raises SIGTERM there (or the signal of

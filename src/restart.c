@@ -103,6 +103,18 @@ static void H5CheckDataset(hid_t f, const char *file, const char *name, long n, 
     snprintf(msg, len, "-pic_restart '%s' is damaged: it has no dataset %s (a complete checkpoint has it)", file, name);
     return;
   }
+  {
+    /* the dataset and its group are the file's own objects, not links to others or to other files */
+    char        group[256];
+    const char *slash = strrchr(name, '/');
+    H5L_info_t li; /* HDF5 1.10: H5Lget_info */
+    snprintf(group, sizeof(group), "%.*s", (int)(slash && slash > name ? slash - name : 1), name);
+    if (H5Lget_info(f, name, &li, H5P_DEFAULT) < 0 || li.type != H5L_TYPE_HARD || (strcmp(group, "/") && (H5Lget_info(f, group, &li, H5P_DEFAULT) < 0 || li.type != H5L_TYPE_HARD))) {
+      snprintf(msg, len, "-pic_restart '%s' is damaged: %s is a link (soft or to another file), not a dataset of its own", file, name);
+      H5Dclose(d);
+      return;
+    }
+  }
   ft = H5Dget_type(d);
   s  = H5Dget_space(d);
   np = s >= 0 ? H5Sget_simple_extent_npoints(s) : -1;
@@ -141,7 +153,7 @@ static void H5CheckDataset(hid_t f, const char *file, const char *name, long n, 
     free(buf);
     if (!msg[0]) {
       char got[32];
-      snprintf(got, sizeof(got), "%016llx", (unsigned long long)sum);
+      snprintf(got, sizeof(got), "%016llx", (unsigned long long)(sum + ChecksumString(name)));
       if (strcmp(got, want)) snprintf(msg, len, "-pic_restart '%s' is corrupted: the checksum of dataset %s does not match its values (written %s, read %s)", file, name, want, got);
     }
   }
@@ -497,6 +509,15 @@ PetscErrorCode PICRestartSetFromOptions(PIC pic)
 /* ---------------------------------------------------------------------------------------- */
 /* restart                                                                                   */
 
+/* the shortest text that reads back as x (so that a bound and a time that differ say so) */
+static void ShortestReal(double x, char buf[32])
+{
+  for (int d = 6; d <= 17; d++) {
+    snprintf(buf, 32, "%.*g", d, x);
+    if (strtod(buf, NULL) == x) return;
+  }
+}
+
 static PetscErrorCode CheckSame(PIC pic, const char opt[], const char ck[], const char now[])
 {
   PetscBool same;
@@ -589,7 +610,13 @@ PetscErrorCode PICRestartLoad(PIC pic)
   {
     PetscReal tmax;
     PetscCall(TSGetMaxTime(pic->ts, &tmax));
-    PetscCheck(tmax >= h.time, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ts_max_time %g is before the time of -pic_restart '%s' (t = %.17g, step %" PetscInt_FMT "): give a final time at or after it", (double)tmax, pic->restart, (double)h.time, h.step);
+    PetscInt smax;
+    char a[32], b[32];
+    ShortestReal((double)tmax, a);
+    ShortestReal((double)h.time, b);
+    PetscCheck(tmax >= h.time, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ts_max_time %s is before the time of -pic_restart '%s' (t = %s, step %" PetscInt_FMT "): give a final time at or after it", a, pic->restart, b, h.step);
+    PetscCall(TSGetMaxSteps(pic->ts, &smax));
+    PetscCheck(smax >= h.step, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ts_max_steps %" PetscInt_FMT " is before the step of -pic_restart '%s' (step %" PetscInt_FMT "; the step limit counts from the start of the run): give at least %" PetscInt_FMT, smax, pic->restart, h.step, h.step);
   }
   if (pic->restartnotice[0]) PetscCall(PetscPrintf(comm, "picgas: notice: restarting from '%s' (step %" PetscInt_FMT ") with other settings than its run: %s\n", pic->restart, h.step, pic->restartnotice));
 
@@ -657,6 +684,11 @@ PetscErrorCode PICCheckpointSetFromOptions(PIC pic, PetscOptionItems *PetscOptio
   pic->catchsignals = PETSC_TRUE;
   PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_restart", "Continue the run of this checkpoint file (its options are the defaults)", "PICSetUp", pic->restart, pic->restart, sizeof(pic->restart), NULL, "the name of a checkpoint file written with -pic_checkpoint_file"));
   PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_checkpoint_file", "Checkpoint file (HDF5), written under a temporary name and renamed when complete", "PICCheckpointWrite", pic->ckfile, pic->ckfile, sizeof(pic->ckfile), &set1, "a file name"));
+  {
+    PetscBool none;
+    PetscCall(PetscStrcasecmp(pic->ckfile, "none", &none));
+    PetscCheck(!none || !set1, comm, PETSC_ERR_ARG_WRONG, "-pic_checkpoint_file none: give a file name (to write no checkpoints, give no -pic_checkpoint_* option; a signal or a failed step still writes one, under a name of its own)");
+  }
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_checkpoint_interval", "Write a checkpoint every N steps, N >= 1", "PICCheckpointWrite", &pic->ckinterval, 1, PETSC_MAX_INT, "need at least 1 (steps between checkpoints)"));
   PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_checkpoint_interval", &set2));
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_checkpoint_time", "Write a checkpoint each time the simulated time passes a multiple of T, T > 0", "PICCheckpointWrite", &pic->cktime, &set3, "simulated time between checkpoints, > 0"));

@@ -25,8 +25,10 @@ const char *const PICBadNames[] = {"negative internal energy", "non-finite inter
 /* ---------------------------------------------------------------------------------------- */
 /* during the run: signals, checkpoints after a step, test faults                            */
 
-#define PIC_NSIG 3
-static const int             PICSignals[PIC_NSIG] = {SIGINT, SIGTERM, SIGHUP};
+/* the signals that stop a run with a checkpoint: interactive (INT, QUIT), from the system or a
+   batch scheduler (TERM, HUP, the CPU-time limit XCPU, the warnings USR1 and USR2, ALRM) */
+#define PIC_NSIG 8
+static const int             PICSignals[PIC_NSIG] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGXCPU, SIGUSR1, SIGUSR2, SIGALRM};
 static struct sigaction      PICOld[PIC_NSIG];
 static PetscBool             PICHandlersSet  = PETSC_FALSE;
 static volatile sig_atomic_t PICSignalCaught = 0; /* the first signal, 0: none */
@@ -53,7 +55,10 @@ static void PICSignalHandler(int sig)
 
 static const char *PICSignalName(int sig)
 {
-  return sig == SIGINT ? "SIGINT" : (sig == SIGTERM ? "SIGTERM" : (sig == SIGHUP ? "SIGHUP" : "a signal"));
+  static const char *names[PIC_NSIG] = {"SIGINT", "SIGTERM", "SIGHUP", "SIGQUIT", "SIGXCPU", "SIGUSR1", "SIGUSR2", "SIGALRM"};
+  for (int i = 0; i < PIC_NSIG; i++)
+    if (sig == PICSignals[i]) return names[i];
+  return "a signal";
 }
 
 /* PICSignalAgreed - the signal caught on any rank (the largest number if several), 0: none, or
@@ -358,12 +363,13 @@ PetscErrorCode PICBoundsSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsOb
   PetscBool   set;
 
   PetscFunctionBegin;
-  if (pic->bnd.maxsteps <= 0) {
-    pic->bnd.maxsteps  = 1e8;
-    pic->bnd.dtminfrac = 1e-12;
-  }
+  if (pic->bnd.maxsteps <= 0) pic->bnd.dtminfrac = 1e-12;
+  /* the default is PIC_STEPS_PER_CELL steps per cell, at least PIC_STEPS_MIN: a run that needs
+     more is a wrong input (tspic.c), and the bound must follow the grid it is set for */
+  if (!pic->bnd.maxstepsset) pic->bnd.maxsteps = PetscMax(PIC_STEPS_MIN, PIC_STEPS_PER_CELL * (PetscReal)pic->cells);
   pic->bnd.hcfl = -1;
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_max_steps_needed", "Stop a run (with a message) that would need more than this many steps to reach the final time at its current time step, >= 1", "PICSolve", &pic->bnd.maxsteps, NULL, "a number of steps >= 1"));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_max_steps_needed", "Stop a run (with a message) that would need more than this many steps to reach the final time at its current time step, >= 1 (default 10000 per cell, at least 100000)", "PICSolve", &pic->bnd.maxsteps, &set, "a number of steps >= 1"));
+  if (set) pic->bnd.maxstepsset = PETSC_TRUE;
   PetscCheck(pic->bnd.maxsteps >= 1 && !PetscIsInfOrNanReal(pic->bnd.maxsteps), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_max_steps_needed %g is out of range: need a finite number of steps >= 1", (double)pic->bnd.maxsteps);
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_dt_min_fraction", "Stop a run (with a message) whose time step, or a halved retry, would go below this fraction of the final time, 0 <= f < 1 (0: no floor; dt = 0 always stops)", "PICSolve", &pic->bnd.dtminfrac, NULL, "a fraction 0 <= f < 1"));
   PetscCheck(pic->bnd.dtminfrac >= 0 && pic->bnd.dtminfrac < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_dt_min_fraction %g is out of range: need 0 <= f < 1 (a fraction of the final time; 0: no floor)", (double)pic->bnd.dtminfrac);

@@ -14,12 +14,15 @@
    be raised silently to an unstable step). Checked before every step (the first included) and
    every retry, all on values every rank agrees on, so a stop is collective:
      - the steps the run still needs: step + (t_final - t)/dt, with the dt of this step (the CFL
-       bound of the state), may not exceed -pic_max_steps_needed (default 1e8), unless
-       -pic_ts_max_steps ends the run sooner. The largest runs of the study take about 2e5 steps
-       (blast wave, 3200 Lagrangian zones at CFL 0.125) and the estimate with the current dt runs
-       ahead of the true count by up to 7x where the first steps are the shortest (Sedov: 18000
-       estimated, 2600 taken): 1e8 leaves a factor 70 over that and still stops -pic_cfl
-       1e-308, -pic_domain 0,1e-300 or -pic_ts_max_time 1e300 at their first step;
+       bound of the state), may not exceed -pic_max_steps_needed (default 1e4 steps per cell,
+       at least 1e5), unless -pic_ts_max_steps ends the run sooner. An explicit scheme needs about
+       cells x (signal speed x t_final / length) / cfl steps: the largest runs of the study take
+       about 60 steps per cell (blast wave, 3200 Lagrangian zones at CFL 0.125), and the estimate
+       with the current dt runs ahead of the true count by up to 7x where the first steps are the
+       shortest (Sedov: 90 per cell estimated). 1e4 per cell leaves a factor 20 over that; it
+       stops -pic_cfl 1e-6, -pic_domain 0,1e-5 or a 1e9 Sedov blast at their first step (a
+       small grid takes about 40 us per step: 1e5 steps are a few seconds), and -pic_cfl
+       1e-308, -pic_domain 0,1e-300 or -pic_ts_max_time 1e300 as well;
      - the smallest step: no step and no halved retry below -pic_dt_min_fraction (default
        1e-12) times the final time; only a step that lands on the final time may be shorter.
        With the default step bound this stops retries at about 13 halvings below the shortest

@@ -107,7 +107,7 @@ def test_pathological_input_ends_cleanly(tmp_path, name, opts, ranks):
 
 MESSAGES = [
     # (id, options, ranks, fragments of the error line; "!..." must not be in it)
-    ("cfl-1e-308", ["-pic_cfl", "1e-308"], 1, ["step 0 at t = 0", "-pic_max_steps_needed 1e+08", "raise -pic_cfl (now 1e-308)"]),
+    ("cfl-1e-308", ["-pic_cfl", "1e-308"], 1, ["step 0 at t = 0", "-pic_max_steps_needed 200000", "raise -pic_cfl (now 1e-308)"]),
     ("cfl-1e-12", ["-pic_cfl", "1e-12"], 1, ["-pic_max_steps_needed", "raise -pic_cfl (now 1e-12)"]),
     ("domain-1e-300", ["-pic_domain", "0,1e-300"], 1, ["-pic_max_steps_needed", "widen -pic_domain"]),
     ("max-time-1e300", ["-pic_ts_max_time", "1e300"], 1, ["final time 1e+300", "-pic_max_steps_needed", "shorten -pic_ts_max_time"]),
