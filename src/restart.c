@@ -85,6 +85,8 @@ typedef struct {
   double   *keep;    /* copy the values here (may be NULL) */
 } ValueCheck;
 
+static int RestartFormatVersion = PIC_CHECKPOINT_VERSION; /* of the file being checked (CheckRestartFile) */
+
 /* Reads dataset name (any shape, float64), n values expected; checksum against its attribute
    and the values against vc. Returns a message in msg on failure. */
 static void H5CheckDataset(hid_t f, const char *file, const char *name, long n, const ValueCheck *vc, char *msg, size_t len)
@@ -153,7 +155,8 @@ static void H5CheckDataset(hid_t f, const char *file, const char *name, long n, 
     free(buf);
     if (!msg[0]) {
       char got[32];
-      snprintf(got, sizeof(got), "%016llx", (unsigned long long)(sum + ChecksumString(name)));
+      /* format 3 on: the dataset's path is part of its checksum */
+      snprintf(got, sizeof(got), "%016llx", (unsigned long long)(sum + (RestartFormatVersion >= 3 ? ChecksumString(name) : 0)));
       if (strcmp(got, want)) snprintf(msg, len, "-pic_restart '%s' is corrupted: the checksum of dataset %s does not match its values (written %s, read %s)", file, name, want, got);
     }
   }
@@ -225,6 +228,7 @@ static void CheckRestartFile(const char *file, PICCheckpointHeader *h, char **op
     for (PetscInt i = 0; i < nra && !msg[0]; i++)
       if (H5ReadNum(f, ra[i].name, H5T_NATIVE_DOUBLE, ra[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not a number", file, ra[i].name);
     if (msg[0]) goto close;
+    RestartFormatVersion = (int)h->version;
     if (h->version >= 3) {
       /* format 3 on: the root attributes are covered by a checksum too */
       char want[64], got[32];
