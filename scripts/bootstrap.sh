@@ -124,7 +124,8 @@ if [[ $mode == run ]]; then
   echo "  program:        $ROOT/$BUILD_DIR/bin/picgas (-help lists the options; examples/*.opts are the scenes)"
 else
   phase "[4/5] Running the tests (ctest)"
-  ctest --test-dir "$BUILD_DIR" --output-on-failure
+  # two test files at a time (JOBS): each runs small problems on 1-3 ranks, CI has 2 cores
+  ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$JOBS"
   # Bad input and faults must not crash, and the checkpoint, file, signal, load-balancing and regrid/split/merge
   # code must not touch memory it does not own: those tests again, built with -fsanitize=address,undefined; any
   # report of either sanitizer fails the test that ran it (tests/conftest.py, PICGAS_SANITIZER).
