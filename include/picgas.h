@@ -157,6 +157,8 @@ PETSC_EXTERN PetscErrorCode PICSetDomain(PIC, PetscReal, PetscReal);
 PETSC_EXTERN PetscErrorCode PICSetCells(PIC, PetscInt);
 PETSC_EXTERN PetscErrorCode PICSetFinalTime(PIC, PetscReal);
 PETSC_EXTERN PetscErrorCode PICSetOutputFile(PIC, const char[]);
+PETSC_EXTERN PetscErrorCode PICGetOutputFile(PIC, const char *[]);
+PETSC_EXTERN PetscErrorCode PICGetCheckpointFile(PIC, const char *[], PetscBool *);
 PETSC_EXTERN PetscErrorCode PICSetBoundary(PIC, PICBCType, PICBCType);
 PETSC_EXTERN PetscErrorCode PICSetInflowState(PIC, PetscInt, const PetscReal[]);
 PETSC_EXTERN PetscErrorCode PICGetDomain(PIC, PetscReal *, PetscReal *);

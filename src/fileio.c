@@ -252,7 +252,9 @@ PetscErrorCode PICFileCheckWritable(PIC pic, const char opt[], const char file[]
     if (!msg[0]) {
       char tmp[PETSC_MAX_PATH_LEN];
       int  err = PICFileTempCreate(tgt, tmp, sizeof(tmp));
-      if (err) (void)snprintf(msg, sizeof(msg), "cannot write %s '%s': %s", opt, file, strerror(err));
+      /* a symbolic link: the file it points to is the one written, name it */
+      if (err && strcmp(tgt, file)) (void)snprintf(msg, sizeof(msg), "cannot write %s '%s' (a symbolic link to '%s'): %s", opt, file, tgt, strerror(err));
+      else if (err) (void)snprintf(msg, sizeof(msg), "cannot write %s '%s': %s", opt, file, strerror(err));
       else (void)unlink(tmp);
     }
   }
@@ -262,6 +264,177 @@ PetscErrorCode PICFileCheckWritable(PIC pic, const char opt[], const char file[]
     PetscCallMPI(MPI_Bcast(tgt, sizeof(tgt), MPI_CHAR, 0, comm));
     PetscCall(PetscStrncpy(target, tgt, len));
   }
+  PetscFunctionReturn(0);
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* input files                                                                               */
+
+/*
+   PICFileOpenInput - opens the input file (named by option opt) for reading without waiting:
+   O_NONBLOCK, so that a FIFO does not block the open, then fstat(): anything but a regular file
+   (a FIFO, a device such as /dev/zero, a socket, a directory) is refused, and so is a file of
+   more than maxbytes bytes (0: no limit). Returns 0 and *fp (blocking again), an errno of the
+   open (*fp NULL, msg empty: the caller words it), or -1 with the whole message in msg
+   ("-pic_grid_faces 'ff' is a FIFO (named pipe), not a regular file: give ALLOWED"). Not
+   collective.
+*/
+int PICFileOpenInput(const char opt[], const char file[], long long maxbytes, const char allowed[], FILE **fp, char msg[], size_t mlen)
+{
+  struct stat st;
+  int         fd, fl;
+
+  *fp    = NULL;
+  msg[0] = 0;
+  fd     = open(file, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) return errno ? errno : EIO;
+  if (fstat(fd, &st)) {
+    int e = errno ? errno : EIO;
+    (void)close(fd);
+    return e;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    (void)close(fd);
+    (void)snprintf(msg, mlen, "%s '%s' is %s, not a regular file: give %s", opt, file, PICFileKindName(st.st_mode), allowed);
+    return -1;
+  }
+  if (maxbytes > 0 && (long long)st.st_size > maxbytes) {
+    (void)close(fd);
+    (void)snprintf(msg, mlen, "%s '%s' is %.1f MiB: at most %.0f MiB (is it the right file?); give %s", opt, file, (double)st.st_size / 1048576.0, (double)maxbytes / 1048576.0, allowed);
+    return -1;
+  }
+  if ((fl = fcntl(fd, F_GETFL)) != -1) (void)fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
+  if (!(*fp = fdopen(fd, "r"))) {
+    int e = errno ? errno : EIO;
+    (void)close(fd);
+    return e;
+  }
+  return 0;
+}
+
+/* a file that a run writes (an output, a checkpoint, a monitor's file), by the option naming it */
+typedef struct {
+  const char *opt;
+  char        file[PETSC_MAX_PATH_LEN];
+} PICNamedFile;
+
+/* the file of a viewer option's value "TYPE:FILE[:FORMAT[:MODE]]" with a TYPE that writes a
+   file (ascii, binary, hdf5, vtk), or "" */
+static void ViewerFile(const char value[], char file[], size_t len)
+{
+  const char *types[] = {"ascii:", "binary:", "hdf5:", "vtk:"};
+  file[0]             = 0;
+  for (int i = 0; i < 4; i++) {
+    size_t n = strlen(types[i]);
+    if (!strncmp(value, types[i], n)) {
+      const char *f = value + n, *end = strchr(f, ':');
+      size_t      k = end ? (size_t)(end - f) : strlen(f);
+      if (k < len) {
+        memcpy(file, f, k);
+        file[k] = 0;
+      }
+      return;
+    }
+  }
+}
+
+/*
+   At set-up: no file that the run writes is one that it reads. The output, the checkpoint file
+   (when asked for) and the monitors' files (-pic_monitor_totals ascii:FILE, ...) are compared,
+   by device and inode of the files their names lead to (symbolic links followed), with the
+   reference, the face table and the restart file (a checkpoint file that is the restart file is
+   allowed: a run continues its own checkpoint). Refused in one line naming both options and the
+   file. Collective.
+*/
+static PetscErrorCode CheckInputsNotWritten(PIC pic)
+{
+  MPI_Comm     comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt  rank;
+  char         msg[4 * PETSC_MAX_PATH_LEN] = "";
+  PICNamedFile out[8], in[3];
+  int          nout = 0, nin = 0;
+  const char  *pre;
+  const char  *vopts[] = {"-pic_monitor_totals", "-pic_monitor_extrema", "-pic_ts_monitor"};
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank) goto agree;
+  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
+  if (pic->output[0]) {
+    out[nout].opt = "-pic_output";
+    PetscCall(PetscStrncpy(out[nout++].file, pic->output, sizeof(out[0].file)));
+  }
+  if (pic->ckrequested && pic->ckfile[0]) {
+    out[nout].opt = "-pic_checkpoint_file";
+    PetscCall(PetscStrncpy(out[nout++].file, pic->ckfile, sizeof(out[0].file)));
+  }
+  for (size_t v = 0; v < sizeof(vopts) / sizeof(vopts[0]); v++) {
+    char      value[PETSC_MAX_PATH_LEN + 64] = "";
+    PetscBool set;
+    PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, pre, vopts[v], value, sizeof(value), &set));
+    if (!set) continue;
+    ViewerFile(value, out[nout].file, sizeof(out[0].file));
+    if (out[nout].file[0]) out[nout++].opt = vopts[v];
+  }
+  if (pic->reference[0] && strcmp(pic->reference, "exact") && strcmp(pic->reference, "none")) {
+    in[nin].opt = "-pic_reference";
+    PetscCall(PetscStrncpy(in[nin++].file, pic->reference, sizeof(in[0].file)));
+  }
+  if (pic->gridfile[0]) {
+    in[nin].opt = "-pic_grid_faces";
+    PetscCall(PetscStrncpy(in[nin++].file, pic->gridfile, sizeof(in[0].file)));
+  }
+  if (pic->restart[0]) {
+    in[nin].opt = "-pic_restart";
+    PetscCall(PetscStrncpy(in[nin++].file, pic->restart, sizeof(in[0].file)));
+  }
+  for (int o = 0; o < nout && !msg[0]; o++) {
+    struct stat so;
+    if (stat(out[o].file, &so)) continue; /* not there (yet): nothing read is replaced */
+    for (int i = 0; i < nin && !msg[0]; i++) {
+      struct stat si;
+      if (!strcmp(in[i].opt, "-pic_restart") && !strcmp(out[o].opt, "-pic_checkpoint_file")) continue;
+      if (stat(in[i].file, &si) || si.st_dev != so.st_dev || si.st_ino != so.st_ino) continue;
+      (void)snprintf(msg, sizeof(msg), "%s '%s' is also the %s file%s%s%s: a run never writes over a file it reads; give %s another name", out[o].opt, out[o].file, in[i].opt, strcmp(in[i].file, out[o].file) ? " '" : "", strcmp(in[i].file, out[o].file) ? in[i].file : "",
+                     strcmp(in[i].file, out[o].file) ? "' (the same file through a symbolic link or another path)" : "", out[o].opt);
+    }
+  }
+agree:
+  PetscCallMPI(MPI_Bcast(msg, sizeof(msg), MPI_CHAR, 0, comm));
+  PetscCheck(!msg[0], comm, PETSC_ERR_ARG_INCOMP, "%s", msg);
+  PetscFunctionReturn(0);
+}
+
+/*@C
+   PICGetOutputFile - the HDF5 file written at the end of PICSolve() (-pic_output), "" for none
+
+   Not Collective
+
+   Level: beginner
+@*/
+PetscErrorCode PICGetOutputFile(PIC pic, const char *file[])
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  *file = pic->output;
+  PetscFunctionReturn(0);
+}
+
+/*@C
+   PICGetCheckpointFile - the checkpoint file (-pic_checkpoint_file), and whether checkpoints
+   were asked for (a -pic_checkpoint_* option; requested may be NULL). Without them, after
+   PICSetUp(), the file of a checkpoint on a signal is picgas-checkpoint-RUNID.h5.
+
+   Not Collective
+
+   Level: intermediate
+@*/
+PetscErrorCode PICGetCheckpointFile(PIC pic, const char *file[], PetscBool *requested)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  *file = pic->ckfile;
+  if (requested) *requested = pic->ckrequested;
   PetscFunctionReturn(0);
 }
 
@@ -280,7 +453,10 @@ static uint64_t SplitMix(uint64_t z)
    PICFileSetUp - at set-up: ignores SIGXFSZ (a file-size limit makes a write fail with EFBIG
    instead of ending the program) and draws the run id (16 hex digits from /dev/urandom, the
    time and the process id on rank 0, the same on every rank), unless the object has one;
-   reads the hidden -pic_test_no_space_check. Collective.
+   reads the hidden -pic_test_no_space_check. Before PICSetUp() is done, also: no file the run
+   writes is one it reads (CheckInputsNotWritten()), and without a -pic_checkpoint_* option the
+   checkpoint that a signal makes is picgas-checkpoint-RUNID.h5, a name of this run's own, so
+   that it never replaces another run's checkpoint. Collective.
 */
 PetscErrorCode PICFileSetUp(PIC pic)
 {
@@ -296,7 +472,8 @@ PetscErrorCode PICFileSetUp(PIC pic)
     PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
     PetscCall(PetscOptionsGetBool(((PetscObject)pic)->options, pre, "-pic_test_no_space_check", &pic->testnospacecheck, NULL));
   }
-  if (pic->runid[0]) PetscFunctionReturn(0);
+  if (!pic->setupcalled) PetscCall(CheckInputsNotWritten(pic));
+  if (pic->runid[0]) goto ckname;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (!rank) {
     uint64_t        r = 0, z;
@@ -311,5 +488,7 @@ PetscErrorCode PICFileSetUp(PIC pic)
     (void)snprintf(pic->runid, sizeof(pic->runid), "%016llx", (unsigned long long)z);
   }
   PetscCallMPI(MPI_Bcast(pic->runid, sizeof(pic->runid), MPI_CHAR, 0, comm));
+ckname:
+  if (!pic->ckrequested && !pic->setupcalled) PetscCall(PetscSNPrintf(pic->ckfile, sizeof(pic->ckfile), "picgas-checkpoint-%s.h5", pic->runid));
   PetscFunctionReturn(0);
 }

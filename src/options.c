@@ -6,6 +6,7 @@
 #include <math.h>
 #include <ctype.h>
 #include <limits.h>
+#include <strings.h>
 
 /* prefix of the sub-objects: the object's prefix followed by "pic_" */
 PetscErrorCode PICGetSubPrefix(PIC pic, char sub[], size_t len)
@@ -149,6 +150,7 @@ PetscErrorCode PICOptionsReal(PetscOptionItems *PetscOptionsObject, const char o
   PetscCall(PICOptionsGetValue(PetscOptionsObject, opt, allowed, &raw));
   if (set) *set = raw ? PETSC_TRUE : PETSC_FALSE;
   if (PetscOptionsReal(opt, text, man, *value, value, NULL)) SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s '%s' is not a number: %s", opt, raw ? raw : "", allowed);
+  PetscCheck(!raw || !PetscIsInfOrNanReal(*value), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "%s '%s' is not a finite number: %s", opt, raw, allowed);
   PetscFunctionReturn(0);
 }
 
@@ -172,6 +174,7 @@ PetscErrorCode PICOptionsRealArray(PetscOptionItems *PetscOptionsObject, const c
   PetscCheck(got == n, PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s '%s' has %" PetscInt_FMT " number%s: need %s", opt, raw, got, got == 1 ? "" : "s", allowed);
   PetscCall(PetscArraycpy(w, v, n));
   if (PetscOptionsRealArray(opt, text, man, w, &m, set) || m != n) SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_WRONG, "%s '%s' is not %" PetscInt_FMT " numbers: %s", opt, raw, n, allowed);
+  for (PetscInt i = 0; i < n; i++) PetscCheck(!PetscIsInfOrNanReal(w[i]), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "%s '%s' is not %" PetscInt_FMT " finite numbers: %s", opt, raw, n, allowed);
   PetscCall(PetscArraycpy(v, w, n));
   PetscFunctionReturn(0);
 }
@@ -201,6 +204,66 @@ PetscErrorCode PICOptionsPath(PetscOptionItems *PetscOptionsObject, const char o
   PetscFunctionReturn(0);
 }
 
+/* The options of PETSc's TS and DMDA under the object's prefix that picgas's time stepper and
+   grid use. The TS runs one whole PIC step with the CFL bound as its step (tspic.c) and the DMDA
+   holds the cells the faces were built for: any other -pic_ts_, -pic_da_ or -pic_dm_ option would
+   be ignored, change the problem behind the faces' back (-pic_da_refine) or the time the
+   errors refer to (-pic_ts_init_time, -pic_ts_time_span, -pic_ts_exact_final_time stepover), or
+   crash inside PETSc (-pic_ts_rhs_jacobian_test_mult, -pic_ts_dmswarm_monitor_moments): each is
+   refused, naming the ones that are read. */
+static PetscErrorCode PICCheckPETScOptionNames(PIC pic, const char sub[])
+{
+  static const char *ts[] = {"max_time", "max_steps", "max_reject", "monitor", "view", "view_pre", "adapt_monitor", "adapt_dt_max", "adapt_dt_min", "type", "exact_final_time", "adapt_type", NULL};
+  static const char *da[] = {"grid_x", "processors_x", "overlap", "view", NULL};
+  static const char *dm[] = {"view", NULL};
+  static const struct {
+    const char  *family, *what;
+    const char **ok;
+  } fam[] = {
+    {"ts_", "time stepper (one PIC step, its dt the CFL bound)", ts},
+    {"da_", "grid", da},
+    {"dm_", "grid", dm},
+  };
+  MPI_Comm  comm = PetscObjectComm((PetscObject)pic);
+  size_t    lsub = strlen(sub);
+  PetscInt  n;
+  char    **names, **values, bad[256] = "", badval[256] = "", list[512] = "";
+  int       kind = 0; /* 1: not read, 2: a value other than picgas's */
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsLeftGet(((PetscObject)pic)->options, &n, &names, &values));
+  for (PetscInt i = 0; i < n && !kind; i++) {
+    const char *nm = names[i][0] == '-' ? names[i] + 1 : names[i];
+    if (strncasecmp(nm, sub, lsub)) continue;
+    nm += lsub;
+    for (size_t f = 0; f < sizeof(fam) / sizeof(fam[0]) && !kind; f++) {
+      const size_t lf = strlen(fam[f].family);
+      PetscBool    found = PETSC_FALSE;
+      if (strncasecmp(nm, fam[f].family, lf)) continue;
+      for (PetscInt k = 0; fam[f].ok[k]; k++)
+        if (!strcasecmp(nm + lf, fam[f].ok[k])) found = PETSC_TRUE;
+      (void)PetscSNPrintf(bad, sizeof(bad), "-%s%s", sub, nm);
+      if (!found) {
+        kind = 1;
+        for (PetscInt k = 0; fam[f].ok[k]; k++) {
+          size_t l = strlen(list);
+          (void)PetscSNPrintf(list + l, sizeof(list) - l, "%s-%s%s%s", k ? ", " : "", sub, fam[f].family, fam[f].ok[k]);
+        }
+        (void)PetscSNPrintf(badval, sizeof(badval), "%s", fam[f].what);
+      } else if (!strcasecmp(nm, "ts_exact_final_time") && values[i] && strcasecmp(values[i], "matchstep")) {
+        kind = 2;
+        (void)PetscSNPrintf(badval, sizeof(badval), "%s: the run lands on the final time (matchstep), which the errors and the summary refer to", values[i]);
+      } else if (!strcasecmp(nm, "ts_adapt_type") && values[i] && strcasecmp(values[i], "cfl")) {
+        kind = 2;
+        (void)PetscSNPrintf(badval, sizeof(badval), "%s: the step is the CFL bound of the state (cfl; set -pic_cfl)", values[i]);
+      }
+    }
+  }
+  PetscCall(PetscOptionsLeftRestore(((PetscObject)pic)->options, &n, &names, &values));
+  PetscCheck(kind != 1, comm, PETSC_ERR_ARG_WRONG, "%s is not used by picgas's %s: the options of it that are read are %s", bad, badval, list);
+  PetscCheck(kind != 2, comm, PETSC_ERR_ARG_WRONG, "%s %s", bad, badval);
+  PetscFunctionReturn(0);
+}
+
 /* The options PETSc's TS and DMDA read themselves under the object's prefix (pic_): their values
    are checked here first, so that an error names the option and an integer is never wrapped to
    32 bits by PETSc's parser (4294967306 steps would be 10). */
@@ -226,6 +289,7 @@ static PetscErrorCode PICCheckPETScOptions(PIC pic, const char sub[])
   MPI_Comm comm = PetscObjectComm((PetscObject)pic);
 
   PetscFunctionBegin;
+  PetscCall(PICCheckPETScOptionNames(pic, sub));
   for (size_t q = 0; q < sizeof(opts) / sizeof(opts[0]); q++) {
     const char    *raw;
     PetscBool      set;
@@ -276,13 +340,20 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
     PetscCallMPI(MPI_Comm_rank(comm, &rank));
     PetscCall(PetscMalloc1(cap, &f));
     /* rank 0 reads the numbers (white space separated, '#' starts a comment) and sends them */
+    char why[2 * PETSC_MAX_PATH_LEN] = ""; /* not a regular file, too large (fileio.c) */
     if (!rank) {
-      FILE *fp = fopen(pic->gridfile, "r");
+      FILE *fp = NULL;
       char  buf[4096];
-      if (!fp) err = errno ? errno : 1;
+      err = PICFileOpenInput("-pic_grid_faces", pic->gridfile, PIC_FACES_MAX_BYTES, "a text file of the cells + 1 face positions", &fp, why, sizeof(why));
+      if (err < 0) err = -2;
       while (fp && !err && fgets(buf, sizeof(buf), fp)) {
-        char *t, *save = NULL;
+        char  *t, *save = NULL;
+        size_t l = strlen(buf);
         line++;
+        if (l == sizeof(buf) - 1 && buf[l - 1] != '\n' && !feof(fp)) {
+          err = -3; /* a number could be cut in two at the buffer's end */
+          break;
+        }
         if ((t = strchr(buf, '#'))) *t = 0;
         for (t = strtok_r(buf, " \t\r\n,", &save); t; t = strtok_r(NULL, " \t\r\n,", &save)) {
           char *end;
@@ -308,6 +379,9 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
     PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
     PetscCallMPI(MPI_Bcast(&line, 1, MPI_INT, 0, comm));
     PetscCallMPI(MPI_Bcast(bad, sizeof(bad), MPI_CHAR, 0, comm));
+    if (err == -2) PetscCallMPI(MPI_Bcast(why, sizeof(why), MPI_CHAR, 0, comm));
+    PetscCheck(err != -2, comm, PETSC_ERR_FILE_OPEN, "%s", why);
+    PetscCheck(err != -3, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' line %d is longer than 4095 characters: give the face positions on shorter lines", pic->gridfile, line);
     PetscCheck(err <= 0, comm, PETSC_ERR_FILE_OPEN, "-pic_grid_faces '%s' cannot be read: %s", pic->gridfile, strerror(err));
     PetscCheck(!err, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' line %d: '%s' is not a number (the file holds the face positions, white space separated)", pic->gridfile, line, bad);
     PetscCallMPI(MPI_Bcast(&n, 1, MPIU_INT, 0, comm));
@@ -336,7 +410,7 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
   PetscCheck(pic->gridnoise >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_noise %g is out of range: need >= 0", (double)pic->gridnoise);
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_smooth", "adaptive grid: smoothing passes of the monitor function, >= 0", "PICSetGridType", &pic->gridsmooth, 0, PETSC_MAX_INT, "need >= 0 passes"));
   PetscCheck(pic->gridsmooth >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_smooth %" PetscInt_FMT " is out of range: need >= 0 passes", pic->gridsmooth);
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_min", "split particles of cells with fewer than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &pic->ppcmin, 0, PETSC_MAX_INT, "need >= 0 (0: no splitting)"));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_min", "split particles of cells with fewer than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &pic->ppcmin, 0, PETSC_MAX_INT / 16, "need >= 0 and at most 134217727 (0: no splitting)"));
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_max", "merge particles of cells with more than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &pic->ppcmax, 0, PETSC_MAX_INT, "need >= 0 (0: no merging)"));
   PetscCheck(pic->ppcmin >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc_min %" PetscInt_FMT " is out of range: need >= 0 (0: no splitting)", pic->ppcmin);
   PetscCheck(pic->ppcmax >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc_max %" PetscInt_FMT " is out of range: need >= 0 (0: no merging)", pic->ppcmax);

@@ -397,6 +397,11 @@ PETSC_INTERN void           PICRemoveTemporaryFilesSignalSafe(void);
 PETSC_INTERN PetscErrorCode PICWriteFinalOutput(PIC);
 /* checkpoint.c: the checkpoint writer without its error (the result in f) */
 PETSC_INTERN PetscErrorCode PICCheckpointWriteFile(PIC, const char[], const char[], PICFile *);
+/* fileio.c: an input file opened without waiting (O_NONBLOCK, then fstat): 0 and *fp; an errno
+   of the open (the caller words it); or -1 with the message in msg when it is not a regular
+   file (a FIFO, a device, a directory) or larger than maxbytes (0: any size). Not collective. */
+PETSC_INTERN int PICFileOpenInput(const char[], const char[], long long, const char[], FILE **, char[], size_t);
+#define PIC_FACES_MAX_BYTES (1024LL * 1024 * 1024) /* the largest -pic_grid_faces table read */
 /* -- end files -- */
 /* -- run bounds and signals (tspic.c, signals.c): prototypes -- */
 #define PIC_STEPS_PER_CELL 1e4 /* the default bound on the steps a run may need, per cell */

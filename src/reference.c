@@ -195,10 +195,11 @@ PetscErrorCode PICReferenceCheck(PIC pic)
     const char *need[6] = {"/grid", "/grid/x", "/grid/rho", "/grid/u", "/grid/e", "/grid/p"};
     int         missing = 0;
     double      tref = 0;
+    char why[2 * PETSC_MAX_PATH_LEN] = ""; /* not a regular file (a FIFO would block HDF5's open) */
     if (!rank) {
-      FILE *fp = fopen(pic->reference, "r");
-      if (!fp) err = errno ? errno : 1;
-      else (void)fclose(fp);
+      FILE *fp = NULL;
+      err      = PICFileOpenInput("-pic_reference", pic->reference, 0, "exact, none or a picgas HDF5 output", &fp, why, sizeof(why));
+      if (fp) (void)fclose(fp);
       if (!err) {
         H5E_auto2_t func;
         void       *data;
@@ -224,6 +225,8 @@ PetscErrorCode PICReferenceCheck(PIC pic)
       }
     }
     PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
+    if (err < 0) PetscCallMPI(MPI_Bcast(why, sizeof(why), MPI_CHAR, 0, comm));
+    PetscCheck(err >= 0, comm, PETSC_ERR_FILE_OPEN, "%s", why);
     PetscCheck(!err, comm, PETSC_ERR_FILE_OPEN, "cannot read -pic_reference '%s': %s (give exact, none or a picgas HDF5 output)", pic->reference, strerror(err));
     PetscCallMPI(MPI_Bcast(&code, 1, MPI_INT, 0, comm));
     PetscCallMPI(MPI_Bcast(&missing, 1, MPI_INT, 0, comm));

@@ -130,7 +130,29 @@ CASES = [
     ("checkpoint-interval-exponent", ["-pic_checkpoint_interval", "1e3"], 1, ["-pic_checkpoint_interval '1e3' is not an integer"]),
     ("balance-interval-wraps", ["-pic_balance_interval", -4294967295], 1, ["-pic_balance_interval -4294967295 is out of range"]),
     ("grid-smooth-wraps", ["-pic_grid", "adaptive", "-pic_grid_smooth", 4294967296], 1, ["-pic_grid_smooth 4294967296 is out of range"]),
-    ("da-refine-wraps", ["-pic_da_refine", 4294967296], 1, ["-pic_da_refine 4294967296 is out of range"]),
+    ("da-refine-refused", ["-pic_da_refine", 1], 1, ["-pic_da_refine is not used by picgas's grid", "-pic_da_grid_x"]),
+    ("da-processors-wraps", ["-pic_da_processors_x", 4294967297], 1, ["-pic_da_processors_x 4294967297 is out of range"]),
+    ("ts-init-time-refused", ["-pic_ts_init_time", 0.1], 1, ["-pic_ts_init_time is not used", "-pic_ts_max_time"]),
+    ("ts-dt-refused", ["-pic_ts_dt", 1e-3], 1, ["-pic_ts_dt is not used", "the CFL bound"]),
+    ("ts-time-span-refused", ["-pic_ts_time_span", "0,0.1,0.2"], 1, ["-pic_ts_time_span is not used"]),
+    ("ts-rhs-jacobian-test-refused", ["-pic_ts_rhs_jacobian_test_mult"], 1, ["-pic_ts_rhs_jacobian_test_mult is not used"]),
+    ("ts-dmswarm-moments-refused", ["-pic_ts_dmswarm_monitor_moments"], 2, ["-pic_ts_dmswarm_monitor_moments is not used"]),
+    ("ts-adjoint-refused", ["-pic_ts_adjoint_solve"], 1, ["-pic_ts_adjoint_solve is not used"]),
+    ("ts-exact-final-time-interpolate", ["-pic_ts_exact_final_time", "interpolate"], 1, ["-pic_ts_exact_final_time interpolate", "matchstep"]),
+    ("ts-exact-final-time-stepover", ["-pic_ts_exact_final_time", "stepover"], 1, ["-pic_ts_exact_final_time stepover", "matchstep"]),
+    ("ts-adapt-type-basic", ["-pic_ts_adapt_type", "basic"], 1, ["-pic_ts_adapt_type basic", "CFL bound", "-pic_cfl"]),
+    ("dm-vec-type-refused", ["-pic_dm_vec_type", "cuda"], 1, ["-pic_dm_vec_type is not used by picgas's grid"]),
+    ("cfl-overflows", ["-pic_cfl", "1e999"], 1, ["-pic_cfl '1e999' is not a finite number"]),
+    ("cfl-nan", ["-pic_cfl", "nan"], 1, ["-pic_cfl 'nan' is not a finite number"]),
+    ("max-time-inf", ["-pic_ts_max_time", "inf"], 1, ["-pic_ts_max_time", "inf"]),
+    ("domain-infinite", ["-pic_domain", "0,inf"], 1, ["-pic_domain '0,inf' is not 2 finite numbers"]),
+    ("domain-nan", ["-pic_domain", "nan,1"], 2, ["-pic_domain 'nan,1' is not 2 finite numbers"]),
+    ("ppc-min-too-many-for-memory", ["-pic_ppc_min", 100000000], 1, ["out of memory", "-pic_ppc_min 100000000"]),
+    ("ppc-min-beyond-32-bit", ["-pic_ppc_min", 4294967296], 1, ["-pic_ppc_min 4294967296 is out of range"]),
+    ("checkpoint-file-none", ["-pic_checkpoint_file", "none"], 1, ["-pic_checkpoint_file none", "give a file name"]),
+    ("cfl-far-too-small", ["-pic_cfl", 1e-6], 1, ["-pic_max_steps_needed", "raise -pic_cfl"]),
+    ("domain-far-too-small", ["-pic_domain", "0,1e-5"], 1, ["-pic_max_steps_needed", "-pic_domain"]),
+    ("sedov-energy-far-too-large", ["-pic_scene", "sedov", "-pic_sedov_energy", 1e9], 1, ["-pic_max_steps_needed", "-pic_sedov_energy"]),
     ("domain-three-numbers", ["-pic_domain", "0,1,2"], 1, ["-pic_domain '0,1,2' has 3 numbers", "two numbers"]),
     ("domain-no-value", ["-pic_domain"], 1, ["-pic_domain needs a value"]),
     ("inflow-four-numbers", ["-pic_bc_left", "inflow", "-pic_inflow_left", "1,0,1,2"], 1, ["-pic_inflow_left '1,0,1,2' has 4 numbers"]),
@@ -225,16 +247,23 @@ def test_bad_face_table(tmp_path_factory, tmp_path, text, args, ranks, fragments
 # run must refuse it with one message naming -pic_restart, the file and what is wrong, and leave
 # the directory as it was (no output, no checkpoint, no temporary file).
 
-def _checksum(values):
-    """The checkpoint checksum (src/checkpoint.c): sum over values of splitmix64(bits + golden *
-    (index + 1)) mod 2^64, as 16 hex digits."""
+def _mix(z):
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return z ^ (z >> np.uint64(31))
+
+
+def _checksum(values, name):
+    """The checkpoint checksum of dataset name (src/checkpoint.c): the sum over its values of
+    splitmix64(bits + golden * (index + 1)), plus the same sum over the characters of its path,
+    mod 2^64, as 16 hex digits."""
     b = np.ascontiguousarray(values, dtype=np.float64).ravel().view(np.uint64)
+    c = np.frombuffer(name.encode(), dtype=np.uint8).astype(np.uint64)
     with np.errstate(over="ignore"):
-        z = b + np.uint64(0x9E3779B97F4A7C15) * (np.arange(b.size, dtype=np.uint64) + np.uint64(1))
-        z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
-        z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
-        z = z ^ (z >> np.uint64(31))
-        return "%016x" % int(np.sum(z, dtype=np.uint64))
+        golden = np.uint64(0x9E3779B97F4A7C15)
+        z = _mix(b + golden * (np.arange(b.size, dtype=np.uint64) + np.uint64(1)))
+        w = _mix(c + golden * (np.arange(c.size, dtype=np.uint64) + np.uint64(1)))
+        return "%016x" % int(np.sum(z, dtype=np.uint64) + np.sum(w, dtype=np.uint64))
 
 
 @pytest.fixture(scope="module")
@@ -329,7 +358,7 @@ def _counts_tampered(ck, out, d):
         ds = f["checkpoint/particle_counts"]
         v = ds[...] - 1
         ds[...] = v
-        ds.attrs["checksum"] = np.bytes_(_checksum(v))
+        ds.attrs["checksum"] = np.bytes_(_checksum(v, "/checkpoint/particle_counts"))
 
 
 def _particle_outside(ck, out, d):
@@ -340,7 +369,34 @@ def _particle_outside(ck, out, d):
         v = ds[...]
         v[5] = 2.0
         ds[...] = v
-        ds.attrs["checksum"] = np.bytes_(_checksum(v))
+        ds.attrs["checksum"] = np.bytes_(_checksum(v, "/particles/x"))
+
+
+def _swapped(ck, out, d):
+    """/particles/m and /particles/e exchanged, each with its own checksum attribute"""
+    p = _copy(ck, d)
+    with h5py.File(p, "r+") as f:
+        f.move("particles/m", "particles/tmp")
+        f.move("particles/e", "particles/m")
+        f.move("particles/tmp", "particles/e")
+
+
+def _linked(kind):
+    """/particles/u replaced by a link to /particles/x (soft, hard) or to another file's dataset"""
+    def make(ck, out, d):
+        p = _copy(ck, d)
+        with h5py.File(p, "r+") as f:
+            u = f["particles/u"][...]
+            del f["particles/u"]
+            if kind == "soft":
+                f["particles/u"] = h5py.SoftLink("/particles/x")
+            elif kind == "hard":
+                f["particles/u"] = f["particles/x"]
+            else:
+                with h5py.File(d / "other.h5", "w") as g:
+                    g["u"] = u
+                f["particles/u"] = h5py.ExternalLink("other.h5", "/u")
+    return make
 
 
 def _valid(ck, out, d):
@@ -381,6 +437,11 @@ RESTART_CASES = [
     ("other-grid", _valid, ["-pic_grid", "stretched", "-pic_grid_stretch", 1.01], 1, ["-pic_restart 'ck.h5'", "-pic_grid"]),
     ("other-ppc-given-on-2-ranks", _valid, ["-pic_ppc", 6], 2, ["-pic_restart 'ck.h5'", "-pic_ppc 5", "-pic_ppc 6"]),
     ("final-time-before-checkpoint", _valid, ["-pic_ts_max_time", 1e-6], 1, ["-pic_ts_max_time 1e-06", "before the time of -pic_restart 'ck.h5'"]),
+    ("step-limit-before-checkpoint", _valid, ["-pic_ts_max_steps", 5], 1, ["-pic_ts_max_steps 5", "before the step of -pic_restart 'ck.h5'", "at least 10"]),
+    ("swapped-datasets", _swapped, [], 1, ["-pic_restart 'ck.h5'", "corrupted", "checksum of dataset"]),
+    ("soft-link-dataset", _linked("soft"), [], 1, ["-pic_restart 'ck.h5'", "/particles/u is a link"]),
+    ("external-link-dataset", _linked("external"), [], 1, ["-pic_restart 'ck.h5'", "/particles/u is a link"]),
+    ("hard-link-dataset", _linked("hard"), [], 1, ["-pic_restart 'ck.h5'", "corrupted", "/particles/u"]),
 ]
 
 
@@ -408,7 +469,7 @@ def test_checkpoint_checksums_are_as_documented(checkpoint):
                                  "particles/u", "particles/x"]
         for n in names:
             want = f[n].attrs["checksum"]
-            assert (want.decode() if isinstance(want, bytes) else str(want)) == _checksum(f[n][...]), n
+            assert (want.decode() if isinstance(want, bytes) else str(want)) == _checksum(f[n][...], "/" + n.lstrip("/")), n
     d = ck.parent / "again"
     d.mkdir()
     res = run(["-pic_restart", ck, "-pic_output", d / "o.h5", "-pic_checkpoint_file", d / "c.h5"], cwd=d,

@@ -417,3 +417,225 @@ def test_disk_full(tmp_path, full, args, ranks, fragments, kept):
             ranks=ranks, cwd=tmp_path, timeout=TIMEOUT)
         run(SMALL + ["-pic_output", "alone.h5"], ranks=ranks, cwd=tmp_path, timeout=TIMEOUT)
         assert_same_data(tmp_path / "restarted.h5", tmp_path / "alone.h5")
+
+
+# ---------------------------------------------------------------------------------------------
+# no file the run writes is one it reads (the output, a checkpoint, a monitor's file against the
+# reference, the face table, the restart file); the options files are in test_options_files.py
+
+
+@pytest.fixture(scope="module")
+def reference_output(tmp_path_factory):
+    """A valid output of SMALL (the sod scene), to be used as -pic_reference."""
+    d = tmp_path_factory.mktemp("reference")
+    run(SMALL + ["-pic_output", "fine.h5"], cwd=d, timeout=TIMEOUT)
+    return (d / "fine.h5").read_bytes()
+
+
+FACES = "".join("%.3f\n" % (i / 20) for i in range(21))  # 21 faces: 20 cells
+INPUT_IS_OUTPUT = [
+    # (id, extra options, the error line's start: "OPTION 'FILE' is also the INPUT file...")
+    ("output-is-the-reference", ["-pic_reference", "fine.h5", "-pic_output", "fine.h5"],
+     "-pic_output 'fine.h5' is also the -pic_reference file:"),
+    ("output-is-the-reference-through-a-link", ["-pic_reference", "fine.h5", "-pic_output", "lnk.h5"],
+     "-pic_output 'lnk.h5' is also the -pic_reference file 'fine.h5' (the same file through a symbolic link"),
+    ("output-is-the-reference-by-another-path", ["-pic_reference", "fine.h5", "-pic_output", "./sub/../fine.h5"],
+     "-pic_output './sub/../fine.h5' is also the -pic_reference file 'fine.h5'"),
+    ("checkpoint-is-the-reference", ["-pic_reference", "fine.h5", "-pic_checkpoint_file", "fine.h5",
+                                     "-pic_checkpoint_interval", 5, "-pic_output", "out.h5"],
+     "-pic_checkpoint_file 'fine.h5' is also the -pic_reference file:"),
+    ("monitor-file-is-the-reference", ["-pic_reference", "fine.h5", "-pic_monitor_totals", "ascii:fine.h5"],
+     "-pic_monitor_totals 'fine.h5' is also the -pic_reference file:"),
+    ("output-is-the-face-table", ["-pic_grid", "stretched", "-pic_grid_faces", "faces.txt", "-pic_output", "faces.txt"],
+     "-pic_output 'faces.txt' is also the -pic_grid_faces file:"),
+    ("checkpoint-is-the-face-table", ["-pic_grid", "stretched", "-pic_grid_faces", "faces.txt", "-pic_checkpoint_file",
+                                      "faces.txt", "-pic_output", "out.h5"],
+     "-pic_checkpoint_file 'faces.txt' is also the -pic_grid_faces file:"),
+]
+
+
+@pytest.mark.parametrize("args,start", [c[1:] for c in INPUT_IS_OUTPUT], ids=[c[0] for c in INPUT_IS_OUTPUT])
+def test_a_file_the_run_reads_is_never_written(tmp_path, reference_output, args, start):
+    (tmp_path / "fine.h5").write_bytes(reference_output)
+    (tmp_path / "faces.txt").write_text(FACES)
+    (tmp_path / "sub").mkdir()
+    os.symlink("fine.h5", str(tmp_path / "lnk.h5"))
+    before = listing(tmp_path)
+    res = run(SMALL + args, cwd=tmp_path, check=False, timeout=TIMEOUT)
+    line = error_line(res)
+    assert line.startswith("picgas: error: " + start), line
+    assert "a run never writes over a file it reads" in line, line
+    assert (tmp_path / "fine.h5").read_bytes() == reference_output
+    assert (tmp_path / "faces.txt").read_text() == FACES
+    assert listing(tmp_path) == before
+
+
+def test_output_is_the_restart_file_is_refused_checkpoint_may_be(tmp_path):
+    """A run continues its own checkpoint (the checkpoint file is the restart file), but its
+    output never replaces the checkpoint it started from."""
+    run(SMALL + ["-pic_checkpoint_file", "ck.h5", "-pic_checkpoint_interval", 5, "-pic_ts_max_steps", 5,
+                 "-pic_output", "none"], cwd=tmp_path, timeout=TIMEOUT)
+    ck = (tmp_path / "ck.h5").read_bytes()
+    res = run(["-pic_restart", "ck.h5", "-pic_output", "ck.h5"], cwd=tmp_path, check=False, timeout=TIMEOUT)
+    line = error_line(res)
+    assert "-pic_output 'ck.h5' is also the -pic_restart file" in line or "is also the -pic_output file" in line, line
+    assert (tmp_path / "ck.h5").read_bytes() == ck
+    res = run(["-pic_restart", "ck.h5", "-pic_checkpoint_file", "ck.h5", "-pic_output", "out.h5"], cwd=tmp_path,
+              timeout=TIMEOUT)
+    assert res.summary["restart_step"] == 5 and (tmp_path / "out.h5").exists()
+
+
+# ---------------------------------------------------------------------------------------------
+# input files that are not regular files: refused at once (a FIFO used to block the open, a
+# device such as /dev/zero to be read forever)
+
+INPUT_KINDS = {
+    # kind: (make it, words, needs root)
+    "fifo": (lambda p: os.mkfifo(str(p)), "is a FIFO (named pipe), not a regular file", False),
+    "zero-device": (lambda p: os.mknod(str(p), stat.S_IFCHR | 0o666, os.makedev(1, 5)),
+                    "is a character device, not a regular file", True),
+    "directory": (lambda p: os.mkdir(str(p)), "is a directory, not a regular file", False),
+}
+INPUT_NOT_REGULAR = [
+    # (id, options before the file, option, kind, what the message says is allowed)
+    ("faces-fifo", ["-pic_grid", "stretched"], "-pic_grid_faces", "fifo", "a text file of the cells + 1 face positions"),
+    ("faces-zero-device", ["-pic_grid", "stretched"], "-pic_grid_faces", "zero-device", "a text file of the"),
+    ("faces-directory", ["-pic_grid", "stretched"], "-pic_grid_faces", "directory", "a text file of the"),
+    ("faces-fifo-2-ranks", ["-pic_grid", "stretched"], "-pic_grid_faces", "fifo", "a text file of the"),
+    ("reference-fifo", [], "-pic_reference", "fifo", "exact, none or a picgas HDF5 output"),
+    ("reference-zero-device", [], "-pic_reference", "zero-device", "exact, none or a picgas HDF5 output"),
+    ("reference-directory", [], "-pic_reference", "directory", "exact, none or a picgas HDF5 output"),
+]
+
+
+@pytest.mark.parametrize("pre,option,kind,allowed", [c[1:] for c in INPUT_NOT_REGULAR],
+                         ids=[c[0] for c in INPUT_NOT_REGULAR])
+def test_input_that_is_not_a_regular_file_is_refused(tmp_path, pre, option, kind, allowed, request):
+    make, words, needs_root = INPUT_KINDS[kind]
+    if needs_root and not ROOT:
+        pytest.skip("mknod of a character device needs root")
+    make(tmp_path / "node")
+    before = listing(tmp_path)
+    ranks = 2 if request.node.callspec.id.endswith("2-ranks") else 1
+    res = run(SMALL + pre + [option, "node", "-pic_output", "out.h5"], ranks=ranks, cwd=tmp_path, check=False,
+              timeout=60)
+    line = error_line(res)
+    assert "%s 'node' %s: give %s" % (option, words, allowed) in line, line
+    assert listing(tmp_path) == before
+
+
+def test_face_table_too_large_is_refused(tmp_path):
+    """A face table over 1 GiB (a sparse file here) is refused before it is read."""
+    with open(str(tmp_path / "faces.txt"), "wb") as f:
+        f.truncate(1024 ** 3 + 1)
+    res = run(SMALL + ["-pic_grid", "stretched", "-pic_grid_faces", "faces.txt"], cwd=tmp_path, check=False,
+              timeout=60)
+    line = error_line(res)
+    assert "-pic_grid_faces 'faces.txt' is 1024.0 MiB: at most 1024 MiB" in line, line
+
+
+# ---------------------------------------------------------------------------------------------
+# messages
+
+
+def test_dangling_link_into_a_missing_directory_names_its_target(tmp_path):
+    os.symlink("nodir/x.h5", str(tmp_path / "lnk.h5"))
+    res = run(SMALL + ["-pic_output", "lnk.h5"], cwd=tmp_path, check=False, timeout=TIMEOUT)
+    line = error_line(res)
+    assert "cannot write -pic_output 'lnk.h5' (a symbolic link to 'nodir/x.h5'): No such file or directory" in line
+    assert listing(tmp_path) == ["lnk.h5"]
+
+
+def test_control_characters_in_a_file_name_stay_on_one_line(tmp_path):
+    res = run(SMALL + ["-pic_output", "a\nb\tc/out.h5"], cwd=tmp_path, check=False, timeout=TIMEOUT)
+    line = error_line(res)
+    assert "cannot write -pic_output 'a\\nb\\tc/out.h5'" in line, line
+    assert len(res.stderr.strip().splitlines()) == 1, res.stderr
+
+
+# ---------------------------------------------------------------------------------------------
+# the checkpoint that a signal makes without checkpoint options never replaces a file
+
+
+def test_default_checkpoint_does_not_replace_another_runs(tmp_path):
+    """Run A leaves picgas-checkpoint.h5 (asked for); run B, with no checkpoint option, is
+    interrupted (a SIGTERM in a retry, raised by the program): its checkpoint is
+    picgas-checkpoint-RUNID.h5, named in the message, and A's file is unchanged."""
+    run(SMALL + ["-pic_checkpoint_interval", 10, "-pic_ts_max_steps", 10, "-pic_output", "none"], cwd=tmp_path,
+        timeout=TIMEOUT)
+    a = (tmp_path / "picgas-checkpoint.h5").read_bytes()
+    res = run(SMALL + ["-pic_test_fault_step", 3, "-pic_test_fault_kind", "nan", "-pic_test_fault_retries", 1,
+                       "-pic_test_raise_in_retry", 1, "-pic_output", "out.h5"], cwd=tmp_path, check=False,
+              timeout=TIMEOUT)
+    line = error_line(res)
+    m = re.search(r"the checkpoint is in (picgas-checkpoint-([0-9a-f]{16})\.h5); continue with -pic_restart \1$", line)
+    assert m, line
+    assert (tmp_path / "picgas-checkpoint.h5").read_bytes() == a
+    with h5py.File(str(tmp_path / m.group(1)), "r") as f:
+        rid = f.attrs["run_id"]
+        assert (rid.decode() if isinstance(rid, bytes) else rid) == m.group(2)
+        assert int(f.attrs["step"]) == 3
+    assert sorted(listing(tmp_path)) == sorted(["picgas-checkpoint.h5", m.group(1)])
+
+
+# ---------------------------------------------------------------------------------------------
+# a final output that fails for another reason than space (the directory removed or made
+# immutable during the run) still leaves the final state in a checkpoint
+
+
+def _immutable(d, on):
+    p = subprocess.run(["chattr", "+i" if on else "-i", str(d)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                       text=True)
+    return p.returncode == 0
+
+
+OUTPUT_DIRECTORY_FAULTS = [
+    # (id, what is done to the output's directory after the set-up, the cause in the message)
+    ("directory-removed", "remove", "No such file or directory"),
+    ("directory-immutable", "immutable", "Operation not permitted"),
+]
+
+
+@pytest.mark.parametrize("fault,cause", [c[1:] for c in OUTPUT_DIRECTORY_FAULTS],
+                         ids=[c[0] for c in OUTPUT_DIRECTORY_FAULTS])
+def test_final_output_failure_leaves_a_rescue_checkpoint(tmp_path, fault, cause):
+    sub = tmp_path / "sub"
+    sub.mkdir()
+    tmpdir = tmp_path / "tmpdir"
+    tmpdir.mkdir()
+    if fault == "immutable":
+        if not ROOT or not _immutable(sub, True) or not _immutable(sub, False):
+            pytest.skip("chattr +i is not permitted here")
+    e, logdir = child_env({"TMPDIR": str(tmpdir)})
+    # the first monitor line comes after the set-up (the output's directory checked); the steps
+    # that follow sleep, so that the directory changes before the final write
+    p = subprocess.Popen(command(SMALL + ["-pic_ts_monitor", "-pic_test_sleep", 0.05, "-pic_output", "sub/out.h5"]),
+                         cwd=str(tmp_path), env=e, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    try:
+        first = p.stdout.readline()
+        assert " TS dt " in first, first
+        if fault == "remove":
+            sub.rmdir()
+        else:
+            assert _immutable(sub, True)
+        out, err = p.communicate(timeout=TIMEOUT)
+    finally:
+        if fault == "immutable":
+            _immutable(sub, False)
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    if logdir:
+        check_sanitizer_logs(logdir, p.args)
+    res = subprocess.CompletedProcess(p.args, p.returncode, out, err)
+    line = error_line(res)
+    assert "cannot write -pic_output 'sub/out.h5': %s: no output was written" % cause in line, line
+    rescues = sorted(tmpdir.glob("picgas-rescue-*.h5"))
+    assert len(rescues) == 1, rescues
+    assert "the final state is in the checkpoint '%s': write the output with picgas -pic_restart %s -pic_output sub/out.h5" % (
+        rescues[0], rescues[0]) in line, line
+    assert temporaries(tmp_path) == []
+    run(["-pic_restart", rescues[0], "-pic_output", "restarted.h5"], cwd=tmp_path, timeout=TIMEOUT)
+    run(SMALL + ["-pic_output", "alone.h5"], cwd=tmp_path, timeout=TIMEOUT)
+    assert_same_data(tmp_path / "restarted.h5", tmp_path / "alone.h5")

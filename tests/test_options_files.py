@@ -213,6 +213,24 @@ CASES = [
     ("home-petscrc-unreadable", _symlink_loop("home/.petscrc"), [], {}, ["cannot read options file", "home/.petscrc'", "Too many levels of symbolic links"]),
     ("home-petscrc-self-include", lambda d: (d / "home").mkdir(exist_ok=True) or (d / "home" / ".petscrc").write_text("-options_file %s/home/.petscrc\n" % d), [], {},
      ["home/.petscrc", "includes itself"]),
+    # a file the run would write over an options file it read (by device and inode)
+    ("output-is-the-options-file", {"run.opts": "-pic_ppc 5\n"}, ["-options_file", "run.opts", "-pic_output", "run.opts"], {},
+     ["-pic_output 'run.opts' is also the -options_file file 'run.opts'", "a run never writes over a file it reads"]),
+    ("checkpoint-is-the-options-file", {"run.opts": "-pic_ppc 5\n"}, ["-options_file", "run.opts", "-pic_checkpoint_file", "run.opts"], {},
+     ["-pic_checkpoint_file 'run.opts' is also the -options_file file 'run.opts'", "give -pic_checkpoint_file another name"]),
+    ("output-is-an-included-options-file", {"a.opts": "-options_file b.opts\n", "b.opts": "-pic_ppc 5\n"},
+     ["-options_file", "a.opts", "-pic_output", "b.opts"], {}, ["-pic_output 'b.opts' is also the -options_file file 'b.opts'"]),
+    ("output-is-the-options-file-through-a-link", lambda d: ((d / "run.opts").write_text("-pic_ppc 5\n"), os.symlink("run.opts", str(d / "lnk.opts"))),
+     ["-options_file", "run.opts", "-pic_output", "lnk.opts"], {}, ["-pic_output 'lnk.opts' is also the -options_file file 'run.opts'"]),
+    ("output-is-dot-petscrc", {".petscrc": "-pic_ppc 5\n"}, ["-pic_output", ".petscrc"], {},
+     ["-pic_output '.petscrc' is also the options file '.petscrc' (read at start-up)"]),
+    # options that reach nothing (src/cli/main.c, after the set-up)
+    ("ts-option-without-its-prefix", {}, ["-ts_max_steps", 3], {},
+     ["-ts_max_steps: the time stepper's options start with -pic_: did you mean -pic_ts_max_steps?"]),
+    ("da-option-without-its-prefix", {}, ["-da_grid_x", 40], {}, ["-da_grid_x: the grid's (DMDA) options start with -pic_: did you mean -pic_da_grid_x?"]),
+    ("vec-option-without-its-prefix", {}, ["-vec_type", "mpi"], {}, ["-vec_type:", "did you mean -pic_vec_type?"]),
+    ("two-dashes", {}, ["--pic_cfl", 0.1], {}, ["--pic_cfl: options take one dash: -pic_cfl"]),
+    ("two-dashes-in-a-file", {"x.opts": "--pic_ppc 4\n"}, ["-options_file", "x.opts"], {}, ["--pic_ppc: options take one dash: -pic_ppc"]),
     # what PETSc refuses after the check: one line all the same
     ("yaml-malformed", {"bad.yaml": "pic_ppc: [\n"}, ["-options_file", "bad.yaml"], {}, ["PETSc initialisation", "YAML"]),
     ("skip-petscrc-not-a-bool", {}, ["-skip_petscrc", "maybe"], {}, ["Unknown logical value: maybe"]),
@@ -283,6 +301,10 @@ GOOD = [
     ("dot-petscrc-directory", lambda d: (d / ".petscrc").mkdir(), SMALL, {}, {"cells": 20}),
     ("petsc-options", {"x.opts": "-pic_da_grid_x 38\n"}, [], {"PETSC_OPTIONS": " -pic_ppc 3  -options_file x.opts "}, {"cells": 38, "ppc": 3}),
     ("name-variable", {"x.opts": "-pic_da_grid_x 40\n"}, SMALL + ["-options_file", "${PICGAS_TEST_DIR}/x.opts"], {"PICGAS_TEST_DIR": "TMP"}, {"cells": 40}),
+    # PETSc's own options read at the end stay allowed (not in the families of -pic_ objects)
+    ("petsc-late-options", {}, SMALL + ["-malloc_dump", "-options_left", "0"], {}, {"cells": 20}),
+    # the checkpoint file may be an existing file that is not an options file
+    ("options-file-beside-the-output", {"run.opts": "-pic_da_grid_x 24\n"}, SMALL + ["-options_file", "run.opts"], {}, {"cells": 24}),
 ]
 
 
@@ -344,3 +366,91 @@ def test_long_message_is_not_cut(tmp_path):
     p = run_env(SMALL + ["-pic_output", target], tmp_path)
     line = check_one_error_line(p, ["-pic_output", "'%s'" % target, "No such file or directory"])
     assert len(line) > 1024
+
+
+# ---- standard output ------------------------------------------------------------------------
+
+def _stdout_pipe_closed(d):
+    """A pipe whose reader is gone (picgas ... | head -1 after head has ended)."""
+    r, w = os.pipe()
+    os.close(r)
+    return w
+
+
+def _stdout_full(d):
+    if os.geteuid() != 0:
+        pytest.skip("mknod of a character device needs root")
+    os.mknod(str(d / "full"), 0o666 | 0o020000, os.makedev(1, 7))  # like /dev/full
+    return os.open(str(d / "full"), os.O_WRONLY)
+
+
+STDOUT_FAULTS = [
+    # (id, the descriptor given as standard output (None: closed), the cause in the message)
+    ("pipe-without-reader", _stdout_pipe_closed, "Broken pipe"),
+    ("full-device", _stdout_full, "No space left on device"),
+    ("closed", None, "Bad file descriptor"),
+]
+
+
+@pytest.mark.parametrize("make,cause", [c[1:] for c in STDOUT_FAULTS], ids=[c[0] for c in STDOUT_FAULTS])
+def test_standard_output_that_cannot_be_written(tmp_path, make, cause):
+    """SIGPIPE is ignored: the run goes on, writes its output, and says in one line that the
+    summary could not be written (exit status 1). Also a full device and a closed stdout."""
+    fd = make(tmp_path) if make else None
+    full = dict(os.environ)
+    full.update(MPI_ENV)
+    full.pop("PETSC_OPTIONS", None)
+    (tmp_path / "home").mkdir()
+    full["HOME"] = str(tmp_path / "home")
+    cmd = command([str(a) for a in SMALL + ["-pic_ts_monitor", "-pic_output", "out.h5"]], 1)
+
+    def child():
+        if fd is None:
+            os.close(1)
+
+    try:
+        p = subprocess.run(cmd, cwd=str(tmp_path), env=full, stdin=subprocess.DEVNULL, stdout=fd if fd is not None else None,
+                           stderr=subprocess.PIPE, timeout=TIMEOUT, preexec_fn=child, text=True)
+    finally:
+        if fd is not None:
+            os.close(fd)
+    assert p.returncode == 1, (p.returncode, p.stderr)
+    lines = [ln for ln in p.stderr.splitlines() if ln.startswith("picgas: error:")]
+    assert lines == ["picgas: error: cannot write the summary to standard output: %s; the output 'out.h5' is complete" % cause], p.stderr
+    assert "PETSC ERROR" not in p.stderr and "MPI_ABORT" not in p.stderr, p.stderr
+    import h5py
+    with h5py.File(str(tmp_path / "out.h5"), "r") as f:
+        st = f.attrs["status"]
+        assert (st.decode() if isinstance(st, bytes) else st) == "complete"
+        assert f["grid"]["rho"].shape == (20,)
+
+
+# ---- signals the program catches outside PICSolve() and during it --------------------------
+
+@pytest.mark.parametrize("sig", ["SIGQUIT", "SIGUSR1", "SIGUSR2", "SIGALRM", "SIGXCPU"])
+def test_other_signals_do_not_kill_the_run_silently(tmp_path, sig):
+    """A signal batch systems send (SIGXCPU for a CPU-time limit, SIGUSR1/2, SIGALRM) or SIGQUIT
+    in the middle of the steps: no PETSc trace, no death by the signal, no temporary left; the
+    program says what it did (a checkpoint, or a notice that the run finished)."""
+    import signal as _signal
+    full = dict(os.environ)
+    full.update(MPI_ENV)
+    full.pop("PETSC_OPTIONS", None)
+    (tmp_path / "home").mkdir()
+    full["HOME"] = str(tmp_path / "home")
+    cmd = command([str(a) for a in SMALL + ["-pic_ts_monitor", "-pic_test_sleep", 0.05, "-pic_output", "out.h5"]], 1)
+    p = subprocess.Popen(cmd, cwd=str(tmp_path), env=full, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    try:
+        for _ in range(3):
+            assert " TS dt " in p.stdout.readline()
+        os.kill(p.pid, getattr(_signal, sig))
+        out, err = p.communicate(timeout=TIMEOUT)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    assert p.returncode >= 0, "killed by %s:\n%s" % (sig, err)
+    assert "PETSC ERROR" not in err, err
+    assert sig in err + out, (out, err)
+    assert not [q for q in tmp_path.rglob("*") if q.name.endswith(".tmp")]

@@ -12,8 +12,12 @@
    on some bad options files, wait on a FIFO, or print a traceback.
 */
 #include <picgas.h>
+#include <errno.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include "optfile.h"
 
 static const char help[] = "picgas: particle-in-cell gas dynamics in 1D (Harlow's PIC with individual particle density)\n\n";
@@ -63,6 +67,24 @@ static PetscErrorCode RecordError(MPI_Comm comm, int line, const char *fun, cons
     if (strcmp(fun, "Run") && strcmp(fun, "main")) snprintf(erroomcall, sizeof(erroomcall), "%s", fun);
   }
   return n;
+}
+
+/* s fit for one line: control characters as \\n, \\t, \\r or \\xNN (a file name with a newline) */
+static const char *OneLine(const char *s)
+{
+  static char out[4 * sizeof(errmsg) + 16];
+  size_t      k = 0;
+
+  for (; *s && k + 5 < sizeof(out); s++) {
+    const unsigned char u = (unsigned char)*s;
+    if (u == '\n') k += (size_t)snprintf(out + k, sizeof(out) - k, "\\n");
+    else if (u == '\t') k += (size_t)snprintf(out + k, sizeof(out) - k, "\\t");
+    else if (u == '\r') k += (size_t)snprintf(out + k, sizeof(out) - k, "\\r");
+    else if (u < 0x20 || u == 0x7f) k += (size_t)snprintf(out + k, sizeof(out) - k, "\\x%02x", u);
+    else out[k++] = (char)u;
+  }
+  out[k] = 0;
+  return out;
 }
 
 /* the one line for the error recorded */
@@ -118,8 +140,11 @@ static PetscErrorCode AllocationWatch(void)
 }
 
 /* A -pic_ option that nothing has read by the end of the set-up is a typo or belongs to another
-   scene or scheme: refuse it rather than run without it. PETSc reads a few TS viewing options
-   only at the end of TSSolve(); they are looked up here first. */
+   scene or scheme: refuse it rather than run without it. So is an option of the objects picgas
+   owns without its -pic_ (-ts_max_steps, -da_grid_x: they reach nothing), and one written with
+   two dashes. PETSc reads a few TS viewing options only at the end of TSSolve(); they are looked
+   up here first. PETSc's own late-read options (-log_view, -malloc_*, -viewer_*, ...) are not
+   in these families. */
 static PetscErrorCode CheckUnusedOptions(void)
 {
   const char *late[] = {"-pic_ts_view", "-pic_ts_view_pre", "-pic_ts_view_solution", "-pic_ts_convergence_estimate", "-pic_ts_convergence_temporal", "-pic_ts_trajectory_type", "-pic_dm_view", "-pic_vec_view"};
@@ -131,11 +156,29 @@ static PetscErrorCode CheckUnusedOptions(void)
   for (size_t i = 0; i < sizeof(late) / sizeof(late[0]); i++) PetscCall(PetscOptionsHasName(NULL, NULL, late[i], &has));
   PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
   for (PetscInt i = 0; i < n; i++) {
-    const char *nm = names[i][0] == '-' ? names[i] + 1 : names[i];
-    if (strncmp(nm, "pic_", 4)) continue;
-    {
-      char msg[PETSC_MAX_OPTION_NAME + 256];
-      PetscCall(PetscSNPrintf(msg, sizeof(msg), "unknown option -%s: no part of this run (scene, scheme, grid, time stepper) reads it; -help lists the options", nm));
+    /* PETSc keeps the names without their dash: "--pic_cfl" is kept as "-pic_cfl", which
+       nothing reads */
+    const PetscBool twodashes = (PetscBool)(names[i][0] == '-');
+    const char     *nm        = twodashes ? names[i] + 1 : names[i];
+    char            msg[2 * PETSC_MAX_OPTION_NAME + 256] = "";
+    /* the options of the objects picgas owns all start with -pic_ (its TS, DMDA, vectors):
+       without it they reach nothing */
+    const struct {
+      const char *pre, *what;
+    } owned[] = {
+      {"ts_",   "the time stepper's"},
+      {"da_",   "the grid's (DMDA)"},
+      {"dm_",   "the grid's (DM)"},
+      {"vec_",  "the vectors'"},
+      {"snes_", "the solvers'"},
+      {"ksp_",  "the solvers'"}
+    };
+    if (twodashes) PetscCall(PetscSNPrintf(msg, sizeof(msg), "--%s: options take one dash: -%s", nm, nm));
+    else if (!strncmp(nm, "pic_", 4)) PetscCall(PetscSNPrintf(msg, sizeof(msg), "unknown option -%s: no part of this run (scene, scheme, grid, time stepper) reads it; -help lists the options", nm));
+    else
+      for (size_t k = 0; k < sizeof(owned) / sizeof(owned[0]) && !msg[0]; k++)
+        if (!strncmp(nm, owned[k].pre, strlen(owned[k].pre))) PetscCall(PetscSNPrintf(msg, sizeof(msg), "-%s: %s options start with -pic_: did you mean -pic_%s?", nm, owned[k].what, nm));
+    if (msg[0]) {
       PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
       SETERRQ(PETSC_COMM_WORLD, PETSC_ERR_ARG_WRONG, "%s", msg);
     }
@@ -147,7 +190,9 @@ static PetscErrorCode CheckUnusedOptions(void)
 /* Signals outside PICSolve(), which has handlers of its own (src/signals.c) for the run and its
    writes: a SIGINT, SIGTERM or SIGHUP during the set-up is noted and stops the program before
    the first step, one after the run is noted and said (the output is complete then). Without
-   these PETSc's own handler would print a stack dump. Off with -pic_catch_signals 0. */
+   these PETSc's own handler would print a stack dump (SIGQUIT), or the signal would end the
+   program silently (SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU: batch systems send them before a time
+   limit). Off with -pic_catch_signals 0. */
 static volatile sig_atomic_t CLISignal = 0;
 
 static void CLISignalHandler(int sig)
@@ -157,19 +202,29 @@ static void CLISignalHandler(int sig)
 
 static void CLICatchSignals(void)
 {
-  const int        sigs[3] = {SIGINT, SIGTERM, SIGHUP};
+  const int        sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU};
   struct sigaction sa;
 
   memset(&sa, 0, sizeof(sa));
   sa.sa_handler = CLISignalHandler;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = SA_RESTART;
-  for (int i = 0; i < 3; i++) (void)sigaction(sigs[i], &sa, NULL);
+  for (size_t i = 0; i < sizeof(sigs) / sizeof(sigs[0]); i++) (void)sigaction(sigs[i], &sa, NULL);
 }
 
 static const char *CLISignalName(int sig)
 {
-  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : sig == SIGHUP ? "SIGHUP" : "a signal";
+  switch (sig) {
+  case SIGINT: return "SIGINT";
+  case SIGTERM: return "SIGTERM";
+  case SIGHUP: return "SIGHUP";
+  case SIGQUIT: return "SIGQUIT";
+  case SIGUSR1: return "SIGUSR1";
+  case SIGUSR2: return "SIGUSR2";
+  case SIGALRM: return "SIGALRM";
+  case SIGXCPU: return "SIGXCPU";
+  default: return "a signal";
+  }
 }
 
 /* the first signal any rank noted, agreed by all */
@@ -182,6 +237,87 @@ static PetscErrorCode CLISignalAgreed(int *sig)
   PetscFunctionReturn(0);
 }
 
+/* Standard output: SIGPIPE is ignored (a reader that went away, as in picgas ... | head -1,
+   makes the writes fail with EPIPE instead of killing the run with its output unwritten), and a
+   standard output that was closed at start is /dev/null (so that no file the run opens gets
+   descriptor 1 and the summary). At the end a failed write is one error. */
+static PetscBool StdoutClosed = PETSC_FALSE;
+
+static void GuardStandardFiles(void)
+{
+  (void)signal(SIGPIPE, SIG_IGN);
+  for (int fd = 0; fd < 3; fd++) {
+    if (fcntl(fd, F_GETFD) == -1 && errno == EBADF) {
+      int nfd = open("/dev/null", fd ? O_WRONLY : O_RDONLY);
+      if (nfd >= 0 && nfd != fd) {
+        (void)dup2(nfd, fd);
+        (void)close(nfd);
+      }
+      if (fd == 1) StdoutClosed = PETSC_TRUE;
+    }
+  }
+}
+
+/* rank 0: whether what the run wrote on standard output got there (0) or the errno */
+static int StdoutFailed(void)
+{
+  int e = 0;
+
+  if (StdoutClosed) return EBADF;
+  errno = 0;
+  if (fflush(stdout)) e = errno ? errno : EIO;
+  if (!e && ferror(stdout)) {
+    struct stat st;
+    /* an earlier write failed: ask the descriptor (a pipe without a reader, a full device) */
+    e = EIO;
+    if (!fstat(1, &st) && S_ISFIFO(st.st_mode)) e = EPIPE;
+    else if (!fstat(1, &st) && S_ISCHR(st.st_mode)) e = ENOSPC;
+  }
+  return e;
+}
+
+static PetscErrorCode CheckStdout(PIC pic)
+{
+  PetscMPIInt rank;
+  int         e = 0;
+  const char *out;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
+  if (!rank) e = StdoutFailed();
+  PetscCallMPI(MPI_Bcast(&e, 1, MPI_INT, 0, PETSC_COMM_WORLD));
+  if (!e) PetscFunctionReturn(0);
+  PetscCall(PICGetOutputFile(pic, &out));
+  if (out && out[0]) SETERRQ(PETSC_COMM_WORLD, PETSC_ERR_FILE_WRITE, "cannot write the summary to standard output: %s; the output '%s' is complete", strerror(e), out);
+  SETERRQ(PETSC_COMM_WORLD, PETSC_ERR_FILE_WRITE, "cannot write the summary to standard output: %s; the run is complete (no -pic_output was written)", strerror(e));
+}
+
+/* No file the run writes (the output, the checkpoint file) is an options file it read (the
+   list is optfile.c's, on rank 0): compared by device and inode, symbolic links followed. */
+static PetscErrorCode CheckOptionsFilesNotWritten(PIC pic)
+{
+  PetscMPIInt rank;
+  char        msg[3 * PETSC_MAX_PATH_LEN] = "";
+  const char *file[2] = {NULL, NULL}, *opt[2] = {"-pic_output", "-pic_checkpoint_file"};
+  PetscBool   ck;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
+  PetscCall(PICGetOutputFile(pic, &file[0]));
+  PetscCall(PICGetCheckpointFile(pic, &file[1], &ck));
+  if (!ck) file[1] = NULL;
+  for (int k = 0; k < 2 && !rank && !msg[0]; k++) {
+    struct stat st;
+    const char *name, *by = NULL;
+    if (!file[k] || !file[k][0] || stat(file[k], &st) || !(name = CLIOptionsFileRead(st.st_dev, st.st_ino, &by))) continue;
+    if (by) (void)snprintf(msg, sizeof(msg), "%s '%s' is also the %s file '%s': a run never writes over a file it reads; give %s another name", opt[k], file[k], by, name, opt[k]);
+    else (void)snprintf(msg, sizeof(msg), "%s '%s' is also the options file '%s' (read at start-up): a run never writes over a file it reads; give %s another name", opt[k], file[k], name, opt[k]);
+  }
+  PetscCallMPI(MPI_Bcast(msg, sizeof(msg), MPI_CHAR, 0, PETSC_COMM_WORLD));
+  PetscCheck(!msg[0], PETSC_COMM_WORLD, PETSC_ERR_ARG_INCOMP, "%s", msg);
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode Run(void)
 {
   PIC       pic;
@@ -191,6 +327,7 @@ static PetscErrorCode Run(void)
   PetscFunctionBegin;
   PetscCall(PICCreate(PETSC_COMM_WORLD, &pic));
   PetscCall(PICSetFromOptions(pic));
+  PetscCall(CheckOptionsFilesNotWritten(pic));
   PetscCall(PICSetUp(pic));
   PetscCall(CLISignalAgreed(&sig));
   PetscCheck(!sig, PETSC_COMM_WORLD, PETSC_ERR_SIG, "interrupted by %s during the set-up, before the first step: nothing was written", CLISignalName(sig));
@@ -206,6 +343,7 @@ static PetscErrorCode Run(void)
   PetscCall(PICPrintSummary(pic, NULL));
   PetscCall(CLISignalAgreed(&sig));
   if (sig) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "picgas: notice: %s received after the run had finished: its output is complete\n", CLISignalName(sig)));
+  PetscCall(CheckStdout(pic));
   PetscCall(PICDestroy(&pic));
   PetscFunctionReturn(0);
 }
@@ -214,6 +352,8 @@ int main(int argc, char **argv)
 {
   PetscErrorCode ierr;
   int            provided, rank, size, bad = 0;
+
+  GuardStandardFiles();
 
   /* MPI first, so that the options are checked on rank 0 (where PETSc reads the files) and the
      verdict reaches every rank; PetscFinalize() then leaves MPI to main(). The same thread
@@ -241,7 +381,7 @@ int main(int argc, char **argv)
     int erank = 0;
     if (errcomm != MPI_COMM_NULL) MPI_Comm_rank(errcomm, &erank);
     if (!erank) {
-      if (errmsg[0]) fprintf(stderr, "picgas: error: PETSc initialisation: %s\n", ErrorMessage());
+      if (errmsg[0]) fprintf(stderr, "picgas: error: PETSc initialisation: %s\n", OneLine(ErrorMessage()));
       else fprintf(stderr, "picgas: error: PETSc initialisation failed\n");
     }
     fflush(stderr);
@@ -250,6 +390,7 @@ int main(int argc, char **argv)
     MPI_Finalize();
     return 1;
   }
+  (void)signal(SIGPIPE, SIG_IGN); /* PETSc's handler, installed by PetscInitialize(), would abort */
   {
     PetscBool catchsignals = PETSC_TRUE;
     (void)PetscOptionsGetBool(NULL, NULL, "-pic_catch_signals", &catchsignals, NULL);
@@ -261,7 +402,7 @@ int main(int argc, char **argv)
     int esize = 0, erank = 0;
     if (errcomm != MPI_COMM_NULL) MPI_Comm_rank(errcomm, &erank);
     if (!erank) {
-      fprintf(stderr, "picgas: error: %s\n", ErrorMessage());
+      fprintf(stderr, "picgas: error: %s\n", OneLine(ErrorMessage()));
       fflush(stderr);
     }
     /* a partial output or checkpoint never stays behind (the complete ones do) */

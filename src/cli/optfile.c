@@ -58,6 +58,48 @@ typedef struct {
   int    aliases;  /* alias lines so far */
 } Checker;
 
+/* ---- the files read ----------------------------------------------------------------------- */
+
+/* every options file the check read (also a YAML one), for CLIOptionsFileRead(): a run must not
+   write its output over one of them */
+typedef struct {
+  dev_t dev;
+  ino_t ino;
+  char *name; /* as it was given */
+  char *opt;  /* the option that named it; NULL: read by default */
+} ReadFile;
+static ReadFile *readfiles;
+static size_t    nread, capread;
+
+static void NoteRead(const struct stat *st, const char *name, const char *opt)
+{
+  for (size_t i = 0; i < nread; i++)
+    if (readfiles[i].dev == st->st_dev && readfiles[i].ino == st->st_ino) return;
+  if (nread == capread) {
+    size_t    cap = capread ? 2 * capread : 8;
+    ReadFile *r   = (ReadFile *)realloc(readfiles, cap * sizeof(ReadFile));
+    if (!r) return;
+    readfiles = r;
+    capread   = cap;
+  }
+  readfiles[nread].dev  = st->st_dev;
+  readfiles[nread].ino  = st->st_ino;
+  readfiles[nread].name = strdup(name);
+  readfiles[nread].opt  = opt ? strdup(opt) : NULL;
+  if (readfiles[nread].name) nread++;
+}
+
+const char *CLIOptionsFileRead(dev_t dev, ino_t ino, const char **opt)
+{
+  for (size_t i = 0; i < nread; i++) {
+    if (readfiles[i].dev == dev && readfiles[i].ino == ino) {
+      if (opt) *opt = readfiles[i].opt;
+      return readfiles[i].name;
+    }
+  }
+  return NULL;
+}
+
 /* ---- strings ------------------------------------------------------------------------------ */
 
 /* the strings made for messages (only on the way to a failure, and one per file read), freed
@@ -500,6 +542,7 @@ static int CheckFile(Checker *c, const char *where, const char *opt, const char 
     ssize_t r       = pread(fd, head, sizeof(head), 0);
     yaml            = (r >= 6 && !memcmp(head, "%YAML ", 6)) || (r >= 3 && !memcmp(head, "---", 3));
   }
+  if (S_ISREG(st.st_mode)) NoteRead(&st, given, opt);
   if (yaml) { /* PETSc's YAML parser reads it; its errors are PETSc's */
     close(fd);
     free(name);

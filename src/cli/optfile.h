@@ -1,6 +1,7 @@
 #ifndef PICGAS_CLI_OPTFILE_H
 #define PICGAS_CLI_OPTFILE_H
 #include <stddef.h>
+#include <sys/types.h>
 
 /* the longest message CLICheckOptionSources() writes (two file names and a line of the file) */
 #define CLI_OPTIONS_MESSAGE_LEN 32768
@@ -13,5 +14,10 @@
    failure that PETSc would not see either; PETSc reads the files again afterwards. Not
    collective: call it on the rank that PETSc reads the files on (rank 0). */
 int CLICheckOptionSources(int argc, char **argv, char *msg, size_t len);
+
+/* After CLICheckOptionSources(), on the same rank: the name (as given) of the options file it
+   read that is the file of device dev and inode ino, or NULL; *opt (opt may be NULL) the option
+   that named it ("-options_file", ...), NULL for one read by default (.petscrc). */
+const char *CLIOptionsFileRead(dev_t dev, ino_t ino, const char **opt);
 
 #endif
