@@ -40,9 +40,12 @@ file(GLOB PICGAS_PLUGIN_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/schemes/lagrange/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eos/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/interp/*.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/viscosity/*.c)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/viscosity/*.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/density/*.c)
 add_library(picgas
   src/pic.c
+  src/view.c
+  src/gridcreate.c
   src/options.c
   src/memory.c
   src/tspic.c

@@ -145,6 +145,8 @@ PETSC_EXTERN PetscErrorCode PICGetParticlesPerCell(PIC, PetscInt *);
 PETSC_EXTERN PetscErrorCode PICGetCFL(PIC, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICGetFinalTime(PIC, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICSetDensityUpdate(PIC, PICDensityUpdate);
+PETSC_EXTERN PetscErrorCode PICSetDensityUpdateType(PIC, const char[]);
+PETSC_EXTERN PetscErrorCode PICGetDensityUpdateType(PIC, const char *[]);
 PETSC_EXTERN PetscErrorCode PICSetLoadBalance(PIC, PetscInt, PetscReal);
 PETSC_EXTERN PetscErrorCode PICSetGridType(PIC, PICGridType);
 PETSC_EXTERN PetscErrorCode PICSetGridFaces(PIC, PetscInt, const PetscReal[]);
@@ -254,6 +256,15 @@ typedef PetscErrorCode (*PICViscosityFn)(PIC, PetscInt, const PetscReal[], const
 PETSC_EXTERN PetscErrorCode PICViscosityRegister(const char[], PetscErrorCode (*)(PIC));
 PETSC_EXTERN PetscErrorCode PICViscositySetFunction(PIC, PICViscosityFn, void *);
 PETSC_EXTERN PetscErrorCode PICViscositySetDestroy(PIC, PetscErrorCode (*)(void *));
+
+/* Particle density update of the individual scheme (-pic_density_update): exp (25), volume. A
+   registered one works on the arrays of the n owned cells of a step
+     dupd(pic, n, tD[], f[], ctx)   f = rho^{n+1}/rho^n of the cell's particles
+   from tD = tau (U_{i+1/2} - U_{i-1/2}) / h_i, the relative volume change of the cell. */
+typedef PetscErrorCode (*PICDensityUpdateFn)(PIC, PetscInt, const PetscReal[], PetscReal[], void *);
+PETSC_EXTERN PetscErrorCode PICDensityUpdateRegister(const char[], PetscErrorCode (*)(PIC));
+PETSC_EXTERN PetscErrorCode PICDensityUpdateSetFunction(PIC, PICDensityUpdateFn, const char[], void *);
+PETSC_EXTERN PetscErrorCode PICDensityUpdateSetDestroy(PIC, PetscErrorCode (*)(void *));
 
 /* Exact solution of the Riemann problem for an ideal gas, vacuum included (Toro, ch. 4) */
 typedef struct {

@@ -32,11 +32,13 @@ PetscErrorCode PICFinalizePackage(void)
   PetscCall(PetscFunctionListDestroy(&PICEOSList));
   PetscCall(PetscFunctionListDestroy(&PICInterpList));
   PetscCall(PetscFunctionListDestroy(&PICViscosityList));
+  PetscCall(PetscFunctionListDestroy(&PICDensityUpdateList));
   PICSceneRegisterAllCalled     = PETSC_FALSE;
   PICSchemeRegisterAllCalled    = PETSC_FALSE;
   PICEOSRegisterAllCalled       = PETSC_FALSE;
   PICInterpRegisterAllCalled    = PETSC_FALSE;
   PICViscosityRegisterAllCalled = PETSC_FALSE;
+  PICDensityUpdateRegisterAllCalled = PETSC_FALSE;
   PICPackageInitialized     = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
@@ -83,6 +85,7 @@ PetscErrorCode PICInitializePackage(void)
   PetscCall(PICEOSRegisterAll());
   PetscCall(PICInterpolationRegisterAll());
   PetscCall(PICViscosityRegisterAll());
+  PetscCall(PICDensityUpdateRegisterAll());
   PetscCall(PetscRegisterFinalize(PICFinalizePackage));
   PetscFunctionReturn(0);
 }
@@ -169,6 +172,7 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   PetscCall(PICSetSchemeType(p, "individual"));
   PetscCall(PICSetInterpolationType(p, "linear"));
   PetscCall(PICSetViscosityType(p, "standard"));
+  PetscCall(PICSetDensityUpdateType(p, "exp"));
   p->restartstep   = -1;
   p->sortthreshold = 1.0 / 256;
   p->balinterval   = 20;
@@ -215,21 +219,14 @@ PetscErrorCode PICDestroy(PIC *pic)
   PetscCall(PICEOSReset(p));
   if (p->interp.destroy) PetscCall((*p->interp.destroy)(p->interp.ctx));
   if (p->visc.destroy) PetscCall((*p->visc.destroy)(p->visc.ctx));
+  if (p->dupd.destroy) PetscCall((*p->dupd.destroy)(p->dupd.ctx));
   PetscCall(PICMonitorDestroyAll(p));
   PetscCall(PetscFree(p->cbuf));
-  PetscCall(PetscFree(p->vbuf));
-  PetscCall(PetscFree(p->pbuf));
   PetscCall(TSDestroy(&p->ts));
   PetscCall(DMDestroy(&p->sw));
   PetscCall(PICGridDestroy(p));
   PetscCall(PICGridFreeFaces(p));
   PetscCall(PetscFree(p->userfaces));
-  PetscCall(PetscFree(p->removed));
-  PetscCall(PetscFree(p->leavers));
-  for (PetscInt q = 0; q < 2; q++) {
-    PetscCall(PetscFree(p->sendbuf[q]));
-    PetscCall(PetscFree(p->recvbuf[q]));
-  }
   PetscCall(PetscHeaderDestroy(pic));
   PetscFunctionReturn(0);
 }
@@ -309,98 +306,6 @@ static PetscErrorCode PICTSMonitor(TS ts, PetscInt step, PetscReal t, Vec u, voi
 {
   PetscFunctionBegin;
   PetscCall(PICMonitorCall((PIC)ctx));
-  PetscFunctionReturn(0);
-}
-
-/*
-   PICGridCreate - the grid: the cell-state DMDA with ownership lx[] (NULL: PETSc's split and the
-   -pic_da_ options, at set-up), its companions of one field, of the accumulators and of the
-   minimum particle energy, their vectors, the ownership ranges and the per-cell arrays of the
-   kernels. PICSetUp() calls it once, the load balancer for every repartition (after
-   PICGridDestroy()). Collective.
-*/
-PetscErrorCode PICGridCreate(PIC pic, const PetscInt lx[])
-{
-  MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
-  PetscMPIInt     size;
-  const PetscInt *own;
-  PetscInt        M;
-  char            sub[256];
-
-  PetscFunctionBegin;
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
-  /* stencil width 1, so that a rank may own a single cell; the faces i-3/2 and i+3/2 of the
-     quadratic interpolation come through an exchange of the cells' face values */
-  PetscCall(DMDACreate1d(comm, pic->bc[0] == PIC_BC_PERIODIC ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED, pic->cells, PIC_NF, 1, lx, &pic->da));
-  PetscCall(DMSetOptionsPrefix(pic->da, sub));
-  if (!lx) PetscCall(DMSetFromOptions(pic->da));
-  PetscCall(DMSetUp(pic->da));
-  PetscCall(DMDAGetInfo(pic->da, NULL, &M, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL));
-  PetscCheck(M >= 2 && M >= size, comm, PETSC_ERR_ARG_OUTOFRANGE, "the grid has %" PetscInt_FMT " cells: need at least 2 and at least one per rank (%d ranks)", M, size);
-  PetscCheck(!pic->xf || M == pic->cells, comm, PETSC_ERR_PLIB, "the grid changed its cell count from %" PetscInt_FMT " to %" PetscInt_FMT, pic->cells, M);
-  pic->cells = M;
-  /* the faces, once: a repartition keeps them */
-  if (!pic->xf) PetscCall(PICGridBuildFaces(pic));
-  PetscCall(DMDASetFieldName(pic->da, PIC_F_M, "M"));
-  PetscCall(DMDASetFieldName(pic->da, PIC_F_RHO, "rho"));
-  PetscCall(DMDASetFieldName(pic->da, PIC_F_U, "u"));
-  PetscCall(DMDASetFieldName(pic->da, PIC_F_E, "e"));
-  PetscCall(DMDASetFieldName(pic->da, PIC_F_P, "p"));
-  PetscCall(DMDASetFieldName(pic->da, PIC_F_C, "c"));
-  PetscCall(DMDASetFieldName(pic->da, PIC_F_W, "w"));
-  PetscCall(DMDASetFieldName(pic->da, PIC_F_U1, "u_new"));
-  PetscCall(DMDASetFieldName(pic->da, PIC_F_FL, "face_left"));
-  PetscCall(DMDASetFieldName(pic->da, PIC_F_FR, "face_right"));
-  PetscCall(DMDAGetCorners(pic->da, &pic->xs, NULL, NULL, &pic->xm, NULL, NULL));
-  PetscCall(DMDAGetGhostCorners(pic->da, &pic->gxs, NULL, NULL, &pic->gxm, NULL, NULL));
-  PetscCheck(pic->gxs == pic->xs - 1 && pic->gxm == pic->xm + 2, PETSC_COMM_SELF, PETSC_ERR_PLIB, "unexpected ghost layout of the DMDA");
-  PetscCall(PICGridSetCoordinates(pic)); /* the cell centres */
-  PetscCall(DMDAGetOwnershipRanges(pic->da, &own, NULL, NULL));
-  PetscCall(PetscMalloc1(size + 1, &pic->ranges));
-  pic->ranges[0] = 0;
-  for (PetscMPIInt r = 0; r < size; r++) pic->ranges[r + 1] = pic->ranges[r] + own[r];
-  PetscCall(DMDACreateCompatibleDMDA(pic->da, 1, &pic->da1));
-  PetscCall(DMDACreateCompatibleDMDA(pic->da, PIC_NA, &pic->daacc));
-  PetscCall(DMDACreateCompatibleDMDA(pic->da, 1, &pic->damin));
-  PetscCall(DMCreateGlobalVector(pic->da, &pic->state));
-  PetscCall(PetscObjectSetName((PetscObject)pic->state, "state"));
-  PetscCall(DMCreateLocalVector(pic->da, &pic->lstate));
-  PetscCall(DMCreateGlobalVector(pic->daacc, &pic->acc));
-  PetscCall(DMCreateLocalVector(pic->daacc, &pic->lacc));
-  PetscCall(DMCreateGlobalVector(pic->damin, &pic->emin));
-  PetscCall(DMCreateLocalVector(pic->damin, &pic->lemin));
-  {
-    const PetscInt n = pic->gxm;
-    PetscCall(PetscCalloc4(n + 1, &pic->coefmem, n, &pic->ufc, n, &pic->cs, n, &pic->cflag));
-    pic->coef = pic->coefmem + 1;
-  }
-  /* room for the face velocities of a registered interpolation kernel */
-  pic->nfaces = pic->gxm + 1;
-  PetscCall(PetscCalloc1(pic->nfaces, &pic->faces));
-  PetscCall(PetscCalloc1(3 * pic->gxm, &pic->cellscratch));
-  PetscFunctionReturn(0);
-}
-
-/* PICGridDestroy - frees what PICGridCreate() made. Collective. */
-PetscErrorCode PICGridDestroy(PIC pic)
-{
-  PetscFunctionBegin;
-  PetscCall(VecDestroy(&pic->state));
-  PetscCall(VecDestroy(&pic->lstate));
-  PetscCall(VecDestroy(&pic->acc));
-  PetscCall(VecDestroy(&pic->lacc));
-  PetscCall(VecDestroy(&pic->emin));
-  PetscCall(VecDestroy(&pic->lemin));
-  PetscCall(DMDestroy(&pic->da));
-  PetscCall(DMDestroy(&pic->da1));
-  PetscCall(DMDestroy(&pic->daacc));
-  PetscCall(DMDestroy(&pic->damin));
-  PetscCall(PetscFree(pic->ranges));
-  PetscCall(PetscFree4(pic->coefmem, pic->ufc, pic->cs, pic->cflag));
-  pic->coef = NULL;
-  PetscCall(PetscFree(pic->faces));
-  PetscCall(PetscFree(pic->cellscratch));
   PetscFunctionReturn(0);
 }
 
@@ -563,54 +468,6 @@ PetscErrorCode PICStep(PIC pic)
   PetscFunctionReturn(0);
 }
 
-/*@C
-   PICView - prints the configuration: scene, scheme, grid, particles and their fields
-
-   Collective
-
-   Level: beginner
-@*/
-PetscErrorCode PICView(PIC pic, PetscViewer viewer)
-{
-  PetscBool iascii;
-
-  PetscFunctionBegin;
-  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
-  if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PetscObjectComm((PetscObject)pic), &viewer));
-  PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &iascii));
-  if (!iascii) PetscFunctionReturn(0);
-  PetscCall(PetscObjectPrintClassNamePrefixType((PetscObject)pic, viewer));
-  PetscCall(PetscViewerASCIIPushTab(viewer));
-  {
-    PetscReal tmax = pic->tfinal;
-    if (pic->ts) PetscCall(TSGetMaxTime(pic->ts, &tmax));
-    PetscCall(PetscViewerASCIIPrintf(viewer, "scene %s on [%g, %g], final time %g, gamma %g, ends %s and %s\n", pic->scene.name, (double)pic->xmin, (double)pic->xmax, (double)tmax, (double)pic->gamma, PICBCTypes[pic->bc[0]], PICBCTypes[pic->bc[1]]));
-  }
-  if (pic->eos.stiffened) PetscCall(PetscViewerASCIIPrintf(viewer, "equation of state %s: p = (gamma - 1) rho e - gamma p_inf, gamma %g, p_inf %g\n", pic->eos.name, (double)pic->gamma, (double)pic->eos.pinf));
-  else PetscCall(PetscViewerASCIIPrintf(viewer, "equation of state %s (registered routines on arrays)\n", pic->eos.name));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "viscosity %s, linear %g quadratic %g\n", pic->visc.name, (double)pic->nu, (double)pic->mu));
-  if (pic->scheme.ops.view) PetscCall((*pic->scheme.ops.view)(pic, viewer));
-  else PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %" PetscInt_FMT " cells, CFL %g\n", pic->scheme.name, pic->cells, (double)pic->cfl));
-  if (pic->ts) PetscCall(TSView(pic->ts, viewer));
-  PetscCall(PetscViewerASCIIPopTab(viewer));
-  PetscFunctionReturn(0);
-}
-
-/*@C
-   PICViewFromOptions - views the object if the named option is given
-
-   Collective
-
-   Level: intermediate
-@*/
-PetscErrorCode PICViewFromOptions(PIC pic, PetscObject obj, const char name[])
-{
-  PetscFunctionBegin;
-  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
-  PetscCall(PetscObjectViewFromOptions((PetscObject)pic, obj, name));
-  PetscFunctionReturn(0);
-}
-
 #define PIC_SETTER_CHECK(pic) \
   do { \
     PetscValidHeaderSpecific(pic, PIC_CLASSID, 1); \
@@ -672,13 +529,13 @@ PetscErrorCode PICComputeTotals(PIC pic, PetscReal *mass, PetscReal *energy)
   PetscFunctionReturn(0);
 }
 
-/*@ PICSetDensityUpdate - the individual scheme's particle density factor: PIC_DENSITY_EXP, exp(-tau div u) of (25), or PIC_DENSITY_VOLUME, 1/(1 + tau div u) (-pic_density_update). Not Collective. Level: intermediate @*/
+/*@ PICSetDensityUpdate - the individual scheme's particle density factor: PIC_DENSITY_EXP, exp(-tau div u) of (25), or PIC_DENSITY_VOLUME, 1/(1 + tau div u) (-pic_density_update); the built-ins of PICSetDensityUpdateType(). Not Collective. Level: intermediate @*/
 PetscErrorCode PICSetDensityUpdate(PIC pic, PICDensityUpdate d)
 {
   PetscFunctionBegin;
   PIC_SETTER_CHECK(pic);
   PetscCheck(d == PIC_DENSITY_EXP || d == PIC_DENSITY_VOLUME, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "density update %d is out of range: PIC_DENSITY_EXP or PIC_DENSITY_VOLUME", (int)d);
-  pic->density = d;
+  PetscCall(PICSetDensityUpdateType(pic, PICDensityUpdates[d]));
   PetscFunctionReturn(0);
 }
 
@@ -1048,95 +905,5 @@ PetscErrorCode PICGetBoundaryTotals(PIC pic, PetscReal *mass_in, PetscReal *ener
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)pic)));
   if (mass_in) *mass_in = glob[0];
   if (energy_in) *energy_in = glob[1];
-  PetscFunctionReturn(0);
-}
-
-/*@C
-   PICPrintSummary - prints the one-line summary of a finished run: scene, scheme, cells,
-   particles per cell, ranks, steps, final time, wall time, particle-steps per second, relative
-   change of total mass and energy, and the L1 density error where the scene has an exact
-   solution
-
-   Collective
-
-   Level: beginner
-@*/
-PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
-{
-  PetscReal   t, mass, energy, err[4], in[2];
-  PetscInt    steps;
-  PetscInt64  ps;
-  PetscMPIInt size;
-  PetscBool   has;
-  char        errstr[256] = "", rss[256] = "";
-
-  PetscFunctionBegin;
-  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
-  if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PetscObjectComm((PetscObject)pic), &viewer));
-  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)pic), &size));
-  PetscCall(PICGetTime(pic, &t, &steps));
-  PetscCall(PICComputeTotals(pic, &mass, &energy));
-  PetscCall(PICComputeErrors(pic, &has, err));
-  PetscCallMPI(MPI_Allreduce(&pic->particlesteps, &ps, 1, MPIU_INT64, MPI_SUM, PetscObjectComm((PetscObject)pic)));
-  if (has) PetscCall(PetscSNPrintf(errstr, sizeof(errstr), " l1_rho=%.6e l1_u=%.6e l1_p=%.6e l1_e=%.6e", (double)err[0], (double)err[1], (double)err[2], (double)err[3]));
-  PetscCall(PICGetBoundaryTotals(pic, &in[0], &in[1]));
-  if (pic->restartstep >= 0) {
-    size_t len;
-    PetscCall(PetscStrlen(errstr, &len));
-    PetscCall(PetscSNPrintf(errstr + len, sizeof(errstr) - len, " restart_step=%" PetscInt_FMT, pic->restartstep));
-  }
-  if (pic->bc[0] == PIC_BC_OUTFLOW || pic->bc[0] == PIC_BC_INFLOW || pic->bc[1] == PIC_BC_OUTFLOW || pic->bc[1] == PIC_BC_INFLOW) {
-    size_t len;
-    PetscCall(PetscStrlen(errstr, &len));
-    PetscCall(PetscSNPrintf(errstr + len, sizeof(errstr) - len, " mass_in=%.6e energy_in=%.6e", (double)in[0], (double)in[1]));
-  }
-  {
-    /* peak resident memory of the process (ru_maxrss is in KiB on Linux), the largest rank's */
-    struct rusage ru;
-    double        mine = 0, most;
-    if (!getrusage(RUSAGE_SELF, &ru)) mine = (double)ru.ru_maxrss / 1024.0;
-    PetscCallMPI(MPI_Allreduce(&mine, &most, 1, MPI_DOUBLE, MPI_MAX, PetscObjectComm((PetscObject)pic)));
-    PetscCall(PetscSNPrintf(rss, sizeof(rss), " peak_rss_mb=%.1f", most));
-  }
-  if (pic->sw && size > 1) {
-    /* the particles of the fullest rank over the mean, now */
-    PetscInt   n;
-    PetscInt64 loc, most, sum;
-    size_t     len;
-    PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-    loc = n;
-    PetscCall(MPIU_Allreduce(&loc, &most, 1, MPIU_INT64, MPI_MAX, PetscObjectComm((PetscObject)pic)));
-    PetscCall(MPIU_Allreduce(&loc, &sum, 1, MPIU_INT64, MPI_SUM, PetscObjectComm((PetscObject)pic)));
-    PetscCall(PetscStrlen(rss, &len));
-    PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " imbalance=%.3f", sum > 0 ? (double)most * size / (double)sum : 1.0));
-  }
-  if (pic->nbalance) {
-    size_t len;
-    PetscCall(PetscStrlen(rss, &len));
-    PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " repartitions=%" PetscInt_FMT, pic->nbalance));
-  }
-  {
-    PetscInt loc = pic->nsort, sum;
-    size_t   len;
-    PetscCall(MPIU_Allreduce(&loc, &sum, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)pic)));
-    PetscCall(PetscStrlen(rss, &len));
-    if (sum) PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " sorts=%" PetscInt_FMT, sum));
-  }
-  if (pic->gridtype != PIC_GRID_UNIFORM || pic->nsplit || pic->nmerge) {
-    size_t len;
-    PetscCall(PetscStrlen(rss, &len));
-    PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " grid=%s", PICGridTypes[pic->gridtype]));
-    if (pic->nregrid) {
-      PetscCall(PetscStrlen(rss, &len));
-      PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " regrids=%" PetscInt_FMT, pic->nregrid));
-    }
-    if (pic->nsplit || pic->nmerge) {
-      PetscCall(PetscStrlen(rss, &len));
-      PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " splits=%" PetscInt64_FMT " merges=%" PetscInt64_FMT, pic->nsplit, pic->nmerge));
-    }
-  }
-  PetscCall(PetscViewerASCIIPrintf(viewer, "picgas: scene=%s scheme=%s interp=%s cells=%" PetscInt_FMT " ppc=%" PetscInt_FMT " ranks=%d steps=%" PetscInt_FMT " time=%.10g wall=%.4f particle_steps_per_s=%.4e%s mass_rel_change=%.3e energy_rel_change=%.3e retries=%" PetscInt_FMT "%s\n",
-                                   pic->scene.name, pic->scheme.name, pic->interp.name, pic->cells, pic->ppc, size, steps, (double)t, (double)pic->wall, pic->wall > 0 ? (double)ps / pic->wall : 0.0, rss,
-                                   (double)((mass - pic->mass0 - in[0]) / pic->mass0), (double)((energy - pic->energy0 - in[1]) / pic->energy0), pic->nretry, errstr));
   PetscFunctionReturn(0);
 }

@@ -116,6 +116,18 @@ typedef struct {
 typedef struct {
   PetscBool individual; /* particles carry their own density (25); cell pressure (21) */
   PetscInt  nfields;    /* particle fields stored and written: x m u e [rho] */
+  /* the per-step lists and buffers of the pass (PICParticleStage) and the migration */
+  struct {
+    PetscInt    *removed, nremovedmax; /* particles that left through an open end */
+    PetscInt    *leavers, nleaversmax; /* particles that move to a neighbour rank */
+    PetscReal   *sendbuf[2], *recvbuf[2];
+    PetscInt     sendmax[2], recvmax[2], nsend[2], nrecv[2];
+    PetscMPIInt  nbr[2], nnbr; /* distinct neighbour ranks */
+  } mig;
+  /* per particle, grown on demand and kept: the velocities of a registered whole-pass kernel,
+     the pressures of a registered EOS (the individual scheme's (21)) */
+  PetscReal *vbuf, *pbuf;
+  PetscInt   nvbuf, npbuf;
   struct {
     Vec  counts, starts;
     char hcounts[32], hstarts[32], hacc[32], hemin[32], hpart[5][32];
@@ -133,11 +145,13 @@ typedef struct {
   PICEOSFn  pressure, soundspeed, energy;
   void     *ctx;
   PetscErrorCode (*setfromoptions)(PIC, PetscOptionItems *, void *);
+  PetscErrorCode (*view)(PIC, PetscViewer);     /* its line of PICView() */
+  PetscErrorCode (*viewhdf5)(PIC, PetscViewer); /* its attributes in the output file, or NULL */
   PetscErrorCode (*destroy)(void *);
 } PICEOS;
 
 /* Velocity interpolation: one of the kernels fused into the particle pass, or a registered
-   whole-pass routine that fills pic->vbuf before the pass */
+   whole-pass routine that fills the particle method's vbuf before the pass */
 typedef enum {
   PIC_KERNEL_LINEAR,
   PIC_KERNEL_QUADRATIC,
@@ -161,6 +175,23 @@ typedef struct {
   PetscErrorCode (*destroy)(void *);
 } PICVisc;
 
+/* The individual scheme's particle density update: a built-in evaluated inline in the cell
+   loop (exp (25), volume), or an array routine of a registered one */
+typedef enum {
+  PIC_DUPD_EXP,
+  PIC_DUPD_VOLUME,
+  PIC_DUPD_ARRAY
+} PICDensityKind;
+
+typedef struct {
+  char               name[64];
+  char               description[128]; /* for PICView() */
+  PICDensityKind     kind;
+  PICDensityUpdateFn fn;
+  void              *ctx;
+  PetscErrorCode (*destroy)(void *);
+} PICDensity;
+
 typedef struct _PICMonitorLink {
   PICMonitorFn fn;
   void        *ctx;
@@ -177,7 +208,9 @@ struct _p_PIC {
   PICInterp       interp;
   PICVisc         visc;
   PICMoveVelocity move;
-  PICDensityUpdate density; /* the individual scheme's density factor */
+  PICDensity      dupd;    /* the individual scheme's density update (src/density/) */
+  PICDensityUpdate density; /* the enum of PICSetDensityUpdate(), kept in step with dupd (read by
+                               options.c; see PICDensityUpdateSync()) */
   PetscInt        ppc, cells;
   PetscReal       cfl, nu, mu, gamma;
   PetscReal       xmin, xmax, tfinal;
@@ -241,8 +274,6 @@ struct _p_PIC {
      demand and kept: no allocation in a step once the sizes have settled */
   PetscReal *cbuf;          /* cell arrays, PIC_NCBUF of length ncbuf each */
   PetscInt   ncbuf;
-  PetscReal *vbuf, *pbuf;   /* per particle: interpolated velocities; particle pressures */
-  PetscInt   nvbuf, npbuf;
   PetscReal *faces;         /* contiguous face velocities for a registered kernel */
   PetscReal *cellscratch;   /* 3 gxm: D, w, s of a registered viscosity */
   PetscInt   nfaces;
@@ -265,13 +296,6 @@ struct _p_PIC {
   PetscReal bwork[2], bvel[2];
   PetscReal inmass[2], inmassc[2], inenergy[2], inenergyc[2];
   PetscReal inshift[2]; /* distance of the next inflow particle beyond the end */
-  PetscInt *removed, nremovedmax;
-
-  /* particles that move to a neighbour rank in a step (see PICParticleStage) */
-  PetscInt    *leavers, nleaversmax;
-  PetscReal   *sendbuf[2], *recvbuf[2];
-  PetscInt     sendmax[2], recvmax[2], nsend[2], nrecv[2];
-  PetscMPIInt  nbr[2], nnbr; /* distinct neighbour ranks */
 
   /* diagnostics */
   PetscReal      mass0, energy0;
@@ -439,13 +463,14 @@ PETSC_INTERN PetscLogEvent PIC_Checkpoint, PIC_Restart;
 PETSC_INTERN PetscLogEvent PIC_Regrid, PIC_Resample;
 PETSC_INTERN PetscLogEvent PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup, PIC_Sort, PIC_Balance, PIC_Wait;
 PETSC_INTERN PetscLogStage PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageWait, PIC_StageBalance, PIC_StageRegrid, PIC_StageOutput;
-PETSC_INTERN PetscFunctionList PICSceneList, PICSchemeList, PICEOSList, PICInterpList, PICViscosityList;
-PETSC_INTERN PetscBool         PICSceneRegisterAllCalled, PICSchemeRegisterAllCalled, PICEOSRegisterAllCalled, PICInterpRegisterAllCalled, PICViscosityRegisterAllCalled;
+PETSC_INTERN PetscFunctionList PICSceneList, PICSchemeList, PICEOSList, PICInterpList, PICViscosityList, PICDensityUpdateList;
+PETSC_INTERN PetscBool         PICSceneRegisterAllCalled, PICSchemeRegisterAllCalled, PICEOSRegisterAllCalled, PICInterpRegisterAllCalled, PICViscosityRegisterAllCalled, PICDensityUpdateRegisterAllCalled;
 PETSC_INTERN PetscErrorCode    PICSceneRegisterAll(void);
 PETSC_INTERN PetscErrorCode    PICSchemeRegisterAll(void);
 PETSC_INTERN PetscErrorCode    PICEOSRegisterAll(void);
 PETSC_INTERN PetscErrorCode    PICInterpolationRegisterAll(void);
 PETSC_INTERN PetscErrorCode    PICViscosityRegisterAll(void);
+PETSC_INTERN PetscErrorCode    PICDensityUpdateRegisterAll(void);
 /* finds name in list, or fails naming the option and listing the registered names */
 PETSC_INTERN PetscErrorCode    PICFunctionListFindOrError(PIC, PetscFunctionList, const char[], const char[], const char[], void (**)(void));
 
@@ -454,10 +479,19 @@ PETSC_INTERN PetscErrorCode PICEOSReset(PIC);
 PETSC_INTERN PetscErrorCode PICEOSPressureStrided(PIC, PetscInt, PetscInt, const PetscReal *, const PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode PICEOSSoundSpeedStrided(PIC, PetscInt, PetscInt, const PetscReal *, const PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode PICEOSEnergyStrided(PIC, PetscInt, PetscInt, const PetscReal *, const PetscReal *, PetscReal *);
+PETSC_INTERN PetscErrorCode PICEOSEnergyDensityStrided(PIC, PetscInt, PetscInt, const PetscReal *, const PetscReal *, PetscReal *);
+PETSC_INTERN PetscErrorCode PICEOSSoundSpeedOfEnergy(PIC, PetscInt, const PetscReal *, const PetscReal *, PetscReal *);
+PETSC_INTERN PetscErrorCode PICEOSView(PIC, PetscViewer);
+PETSC_INTERN PetscErrorCode PICEOSViewHDF5(PIC, PetscViewer);
+/* interpolation (src/interp/) */
+PETSC_INTERN PetscErrorCode PICInterpolationIsBuiltin(PIC, PetscBool *);
 PETSC_INTERN PetscErrorCode PICGrowCellBuffers(PIC, PetscInt);
 #define PIC_NCBUF 6
 /* viscosity (src/viscosity/) */
 PETSC_INTERN PetscErrorCode PICViscosityStrided(PIC, PetscInt, PetscInt, const PetscReal *, const PetscReal *, PetscInt, const PetscReal *, PetscReal *, PetscReal *);
+/* density update (src/density/) */
+PETSC_INTERN PetscErrorCode PICDensityUpdateFactors(PIC, PetscInt, const PetscReal *, PetscReal *);
+PETSC_INTERN PetscErrorCode PICDensityUpdateSync(PIC);
 /* monitors (monitor.c) */
 PETSC_INTERN PetscErrorCode PICMonitorSetFromOptions(PIC);
 PETSC_INTERN PetscErrorCode PICMonitorCall(PIC);
@@ -483,6 +517,9 @@ static inline PICParticleMethod *PICGetParticleMethod(PIC pic)
 {
   return (PICParticleMethod *)pic->scheme.data;
 }
+
+/* the particle method's migration lists and buffers */
+#define PICMig(pic) (&PICGetParticleMethod(pic)->mig)
 
 /* Neumaier's compensated sum: the totals are then independent of the particle order (and of
    the rank count) to the last bit in practice, so "mass is conserved exactly" is checkable. */

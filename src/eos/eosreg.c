@@ -13,6 +13,7 @@
    The sound speed of a stiffened gas is c^2 = gamma (p + p_inf) / rho.
 */
 #include "../picimpl.h"
+#include <petscviewerhdf5.h>
 
 PetscFunctionList PICEOSList              = NULL;
 PetscBool         PICEOSRegisterAllCalled = PETSC_FALSE;
@@ -140,6 +141,45 @@ PetscErrorCode PICGetEOSType(PIC pic, const char *name[])
 
 .seealso: PICEOSRegister(), PICEOSSetStiffenedGas()
 @*/
+/* the ops of the two kinds: the stiffened gas (its formula and p_inf; the attribute pinf in the
+   output file) and an EOS of array routines */
+static PetscErrorCode EOSView_Stiffened(PIC pic, PetscViewer viewer)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscViewerASCIIPrintf(viewer, "equation of state %s: p = (gamma - 1) rho e - gamma p_inf, gamma %g, p_inf %g\n", pic->eos.name, (double)pic->gamma, (double)pic->eos.pinf));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode EOSViewHDF5_Stiffened(PIC pic, PetscViewer v)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "pinf", PETSC_REAL, &pic->eos.pinf));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode EOSView_Arrays(PIC pic, PetscViewer viewer)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscViewerASCIIPrintf(viewer, "equation of state %s (registered routines on arrays)\n", pic->eos.name));
+  PetscFunctionReturn(0);
+}
+
+/* the EOS's line of PICView() */
+PetscErrorCode PICEOSView(PIC pic, PetscViewer viewer)
+{
+  PetscFunctionBegin;
+  if (pic->eos.view) PetscCall((*pic->eos.view)(pic, viewer));
+  PetscFunctionReturn(0);
+}
+
+/* the EOS's attributes of the output file (root group), if any */
+PetscErrorCode PICEOSViewHDF5(PIC pic, PetscViewer v)
+{
+  PetscFunctionBegin;
+  if (pic->eos.viewhdf5) PetscCall((*pic->eos.viewhdf5)(pic, v));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode PICEOSSetFunctions(PIC pic, PICEOSFn pressure, PICEOSFn soundspeed, PICEOSFn energy, void *ctx)
 {
   PetscFunctionBegin;
@@ -150,6 +190,8 @@ PetscErrorCode PICEOSSetFunctions(PIC pic, PICEOSFn pressure, PICEOSFn soundspee
   pic->eos.soundspeed = soundspeed;
   pic->eos.energy     = energy;
   pic->eos.ctx        = ctx;
+  pic->eos.view       = EOSView_Arrays;
+  pic->eos.viewhdf5   = NULL;
   PetscFunctionReturn(0);
 }
 
@@ -181,6 +223,8 @@ PetscErrorCode PICEOSSetStiffenedGas(PIC pic, PetscReal pinf)
   pic->eos.pressure   = NULL;
   pic->eos.soundspeed = NULL;
   pic->eos.energy     = NULL;
+  pic->eos.view       = EOSView_Stiffened;
+  pic->eos.viewhdf5   = EOSViewHDF5_Stiffened;
   PetscFunctionReturn(0);
 }
 
@@ -328,6 +372,40 @@ PetscErrorCode PICEOSEnergyStrided(PIC pic, PetscInt n, PetscInt s, const PetscR
     const PetscReal gm1 = pic->gamma - 1.0, gpinf = pic->gamma * pic->eos.pinf;
     for (PetscInt i = 0; i < n; i++) e[i * s] = rho[i * s] > 0 ? (p[i * s] + gpinf) / (gm1 * rho[i * s]) : 0.0;
   } else PetscCall(EOSGeneral(pic, pic->eos.energy, n, s, rho, p, e));
+  PetscFunctionReturn(0);
+}
+
+/* internal energy per volume rho e[i s] from rho[i s] and p[i s], 0 where rho <= 0: for a
+   stiffened gas (p + gamma p_inf)/(gamma - 1) itself, otherwise rho times the EOS's e */
+PetscErrorCode PICEOSEnergyDensityStrided(PIC pic, PetscInt n, PetscInt s, const PetscReal *rho, const PetscReal *p, PetscReal *re)
+{
+  PetscFunctionBegin;
+  if (pic->eos.stiffened) {
+    const PetscReal gm1 = pic->gamma - 1.0, gpinf = pic->gamma * pic->eos.pinf;
+    for (PetscInt i = 0; i < n; i++) re[i * s] = rho[i * s] > 0 ? (p[i * s] + gpinf) / gm1 : 0.0;
+  } else {
+    PetscCall(PICEOSEnergyStrided(pic, n, s, rho, p, re));
+    for (PetscInt i = 0; i < n; i++) re[i * s] = rho[i * s] * re[i * s];
+  }
+  PetscFunctionReturn(0);
+}
+
+/* the sound speed c[i] of n states (rho[i] > 0, e[i]): for a stiffened gas
+   c^2 = gamma (p + p_inf)/rho = gamma (gamma - 1) (e - p_inf/rho) directly, otherwise by the
+   EOS's pressure and sound speed */
+PetscErrorCode PICEOSSoundSpeedOfEnergy(PIC pic, PetscInt n, const PetscReal *rho, const PetscReal *e, PetscReal *c)
+{
+  PetscFunctionBegin;
+  if (pic->eos.stiffened) {
+    const PetscReal g1 = pic->gamma * (pic->gamma - 1.0);
+    for (PetscInt i = 0; i < n; i++) c[i] = PetscSqrtReal(PetscMax(g1 * e[i] - g1 * pic->eos.pinf / rho[i], 0.0));
+  } else {
+    for (PetscInt i = 0; i < n; i++) {
+      PetscReal p;
+      PetscCall(PICEOSPressureStrided(pic, 1, 1, &rho[i], &e[i], &p));
+      PetscCall(PICEOSSoundSpeedStrided(pic, 1, 1, &rho[i], &p, &c[i]));
+    }
+  }
   PetscFunctionReturn(0);
 }
 

@@ -190,3 +190,12 @@ PetscErrorCode PICGetFaceVelocities(PIC pic, PetscInt *first, PetscInt *n, const
   if (U) *U = pic->faces;
   PetscFunctionReturn(0);
 }
+
+/* whether the kernel is a built-in of the particle pass (linear, quadratic), not a registered
+   whole-pass routine: a scheme without particles accepts the built-ins only as a setting */
+PetscErrorCode PICInterpolationIsBuiltin(PIC pic, PetscBool *flg)
+{
+  PetscFunctionBegin;
+  *flg = (PetscBool)(pic->interp.kind != PIC_KERNEL_ARRAY);
+  PetscFunctionReturn(0);
+}

@@ -17,6 +17,8 @@
                                     quadratic on non-uniform grids)
      -pic_visc_type standard_arrays the standard viscosity (13)-(15) as an array routine
      -pic_scheme harlow             the particle method without particle densities, i.e. classic
+     -test_density_update volume_arrays  the density update "volume" 1/(1 + tau div u) as an
+                                    array routine (PICSetDensityUpdateType() before the options)
 */
 #include <picgas.h>
 
@@ -254,6 +256,21 @@ static PetscErrorCode StandardArraysCreate(PIC pic)
   PetscFunctionReturn(0);
 }
 
+/* ---------------- density update: 1/(1 + tD) on arrays --------------------------------------- */
+static PetscErrorCode VolumeArrays(PIC pic, PetscInt n, const PetscReal tD[], PetscReal f[], void *ctx)
+{
+  PetscFunctionBegin;
+  for (PetscInt i = 0; i < n; i++) f[i] = 1.0 / (1.0 + tD[i]);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode VolumeArraysCreate(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscCall(PICDensityUpdateSetFunction(pic, VolumeArrays, "1/(1 + tau div u) on arrays (a plug-in)", NULL));
+  PetscFunctionReturn(0);
+}
+
 /* ---------------- scheme ------------------------------------------------------------------- */
 static PetscErrorCode HarlowCreate(PIC pic)
 {
@@ -274,7 +291,14 @@ int main(int argc, char **argv)
   PetscCall(PICInterpolationRegister("quadratic_faces", QuadraticFacesCreate));
   PetscCall(PICViscosityRegister("standard_arrays", StandardArraysCreate));
   PetscCall(PICSchemeRegister("harlow", HarlowCreate));
+  PetscCall(PICDensityUpdateRegister("volume_arrays", VolumeArraysCreate));
   PetscCall(PICCreate(PETSC_COMM_WORLD, &pic));
+  {
+    char      name[64];
+    PetscBool set;
+    PetscCall(PetscOptionsGetString(NULL, NULL, "-test_density_update", name, sizeof(name), &set));
+    if (set) PetscCall(PICSetDensityUpdateType(pic, name));
+  }
   PetscCall(PICSetFromOptions(pic));
   PetscCall(PICSetUp(pic));
   PetscCall(PetscOptionsHasHelp(NULL, &help));

@@ -86,15 +86,7 @@ static PetscErrorCode Ghost(PIC pic, PetscInt side, PetscReal *g, const PetscRea
   } else if (pic->bc[side] == PIC_BC_OUTFLOW) {
     const PetscReal rho = s[LF_M] / dx;
     PetscReal       c;
-    if (pic->eos.stiffened) {
-      /* c^2 = gamma (p + p_inf)/rho = gamma (gamma - 1) (e - p_inf/rho) */
-      const PetscReal g1 = pic->gamma * (pic->gamma - 1.0);
-      c = PetscSqrtReal(PetscMax(g1 * s[LF_E] - g1 * pic->eos.pinf / rho, 0.0));
-    } else {
-      PetscReal p;
-      PetscCall(PICEOSPressureStrided(pic, 1, 1, &rho, &s[LF_E], &p));
-      PetscCall(PICEOSSoundSpeedStrided(pic, 1, 1, &rho, &p, &c));
-    }
+    PetscCall(PICEOSSoundSpeedOfEnergy(pic, 1, &rho, &s[LF_E], &c));
     g[LF_M]  = 0;
     g[LF_E]  = s[LF_E];
     g[LF_P]  = s[LF_P] + 0.5 * rho * c * D;

@@ -17,12 +17,14 @@ static PetscErrorCode PICLagrangeSetFromOptions(PIC pic, PetscOptionItems *Petsc
 /* What the scheme cannot do: it has no particles and keeps its own state on the grid */
 static PetscErrorCode PICLagrangeCheck(PIC pic)
 {
-  MPI_Comm comm = PetscObjectComm((PetscObject)pic);
+  MPI_Comm  comm = PetscObjectComm((PetscObject)pic);
+  PetscBool builtin;
 
   PetscFunctionBegin;
   PetscCheck(pic->gridtype != PIC_GRID_ADAPTIVE, comm, PETSC_ERR_ARG_INCOMP, "-pic_grid adaptive needs a particle scheme (classic or individual): scheme '%s' keeps its own state on the grid", pic->scheme.name);
   PetscCheck(!pic->ppcmin && !pic->ppcmax, comm, PETSC_ERR_ARG_INCOMP, "-pic_ppc_min/-pic_ppc_max split and merge particles: scheme '%s' has none", pic->scheme.name);
-  PetscCheck(pic->interp.kind == PIC_KERNEL_LINEAR || pic->interp.kind == PIC_KERNEL_QUADRATIC, comm, PETSC_ERR_ARG_INCOMP, "-pic_interp %s is a particle interpolation: scheme '%s' has no particles", pic->interp.name, pic->scheme.name);
+  PetscCall(PICInterpolationIsBuiltin(pic, &builtin));
+  PetscCheck(builtin, comm, PETSC_ERR_ARG_INCOMP, "-pic_interp %s is a particle interpolation: scheme '%s' has no particles", pic->interp.name, pic->scheme.name);
   PetscFunctionReturn(0);
 }
 

@@ -110,6 +110,56 @@ PetscErrorCode PICStateGhostUpdate(PIC pic)
   PetscFunctionReturn(0);
 }
 
+/* The artificial viscosity w of the owned cells into the local state st and the local CFL bound
+   (11) with the viscous signal speed: a registered viscosity by one call on arrays, the
+   standard (13)-(15) inline */
+static PetscErrorCode ViscosityAndTimeStep(PIC pic, PetscReal *st, PetscReal *dtout)
+{
+  const PetscInt   xm = pic->xm, gxs = pic->gxs, xs = pic->xs;
+  const PetscReal *hw = pic->hw;
+  const PetscReal  nu = pic->nu, mu = pic->mu;
+  PetscReal        dt = PETSC_MAX_REAL;
+
+  PetscFunctionBegin;
+  if (!pic->visc.standard) {
+    /* a registered viscosity: D, rho and c of the owned cells into arrays, one call */
+    PetscReal *D = pic->cellscratch, *w = D + xm, *sp = w + xm;
+    for (PetscInt i = xs; i < xs + xm; i++) {
+      const PetscReal M = ST(i, PIC_F_M);
+      D[i - xs]         = FaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - FaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
+    }
+    PetscCall(PICViscosityStrided(pic, xm, PIC_NF, &ST(xs, PIC_F_RHO), &ST(xs, PIC_F_C), 1, D, w, sp));
+    for (PetscInt i = xs; i < xs + xm; i++) {
+      const PetscReal Di = D[i - xs], c = ST(i, PIC_F_C);
+      ST(i, PIC_F_W)     = w[i - xs];
+      if (ST(i, PIC_F_M) > 0) {
+        const PetscReal visc = Di < -1e-10 * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? sp[i - xs] : 0.0;
+        const PetscReal spd  = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
+        if (spd > 0) dt = PetscMin(dt, pic->cfl * hw[i] / spd);
+      }
+    }
+  } else /* (13)-(15) with D the velocity jump across the cell */
+  for (PetscInt i = xs; i < xs + xm; i++) {
+    const PetscReal M = ST(i, PIC_F_M);
+    const PetscReal D = FaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - FaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
+    const PetscReal r = ST(i, PIC_F_RHO), c = ST(i, PIC_F_C);
+    const PetscReal q = PetscAbsReal(D) - D;
+    ST(i, PIC_F_W)    = 0.5 * nu * r * c * q + 0.5 * mu * r * PetscAbsReal(D) * q;
+    if (ST(i, PIC_F_M) > 0) {
+      /* (11) with the signal speed of the viscous terms added: w acts as a diffusion of
+         momentum with coefficient (nu c + mu |D|) h in compression, whose explicit limit is
+         tau <= h / (2 (nu c + mu |D|)); the sum of speeds bounds both at once. */
+      /* compression is D below a round-off threshold: the bound must not jump on a D of 1e-15
+         that differs between rank counts */
+      const PetscReal visc = D < -1e-10 * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? 2.0 * (nu * c + mu * PetscAbsReal(D)) : 0.0;
+      const PetscReal sp   = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
+      if (sp > 0) dt = PetscMin(dt, pic->cfl * hw[i] / sp);
+    }
+  }
+  *dtout = dt;
+  PetscFunctionReturn(0);
+}
+
 /*
    Cell state from the deposit sums of the owned cells, ghost exchange, artificial viscosity
    and the local CFL bound on the owned cells, and a second exchange for the ghosts' viscosity.
@@ -123,8 +173,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   PetscReal       *sg, *st;
   const PetscInt   xm = pic->xm, gxs = pic->gxs, xs = pic->xs;
   const PetscReal  gm1 = pic->gamma - 1.0, gpinf = pic->gamma * pic->eos.pinf;
-  const PetscReal *hw = pic->hw, *hiw = pic->hiw; /* local widths (h and 1/h on a uniform grid) */
-  const PetscReal  nu = pic->nu, mu = pic->mu;
+  const PetscReal *hiw = pic->hiw; /* local inverse widths (1/h on a uniform grid) */
   const PetscBool  indiv = PICGetParticleMethod(pic)->individual, stiff = pic->eos.stiffened;
   PetscReal        dt = PETSC_MAX_REAL;
   PetscInt         nempty = 0;
@@ -167,41 +216,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   PetscCall(VecRestoreArray(pic->state, &sg));
 
   PetscCall(StateToLocal(pic, &st));
-  if (!pic->visc.standard) {
-    /* a registered viscosity: D, rho and c of the owned cells into arrays, one call */
-    PetscReal *D = pic->cellscratch, *w = D + xm, *sp = w + xm;
-    for (PetscInt i = xs; i < xs + xm; i++) {
-      const PetscReal M = ST(i, PIC_F_M);
-      D[i - xs]         = FaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - FaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
-    }
-    PetscCall(PICViscosityStrided(pic, xm, PIC_NF, &ST(xs, PIC_F_RHO), &ST(xs, PIC_F_C), 1, D, w, sp));
-    for (PetscInt i = xs; i < xs + xm; i++) {
-      const PetscReal Di = D[i - xs], c = ST(i, PIC_F_C);
-      ST(i, PIC_F_W)     = w[i - xs];
-      if (ST(i, PIC_F_M) > 0) {
-        const PetscReal visc = Di < -1e-10 * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? sp[i - xs] : 0.0;
-        const PetscReal spd  = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
-        if (spd > 0) dt = PetscMin(dt, pic->cfl * hw[i] / spd);
-      }
-    }
-  } else /* (13)-(15) with D the velocity jump across the cell */
-  for (PetscInt i = xs; i < xs + xm; i++) {
-    const PetscReal M = ST(i, PIC_F_M);
-    const PetscReal D = FaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - FaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
-    const PetscReal r = ST(i, PIC_F_RHO), c = ST(i, PIC_F_C);
-    const PetscReal q = PetscAbsReal(D) - D;
-    ST(i, PIC_F_W)    = 0.5 * nu * r * c * q + 0.5 * mu * r * PetscAbsReal(D) * q;
-    if (ST(i, PIC_F_M) > 0) {
-      /* (11) with the signal speed of the viscous terms added: w acts as a diffusion of
-         momentum with coefficient (nu c + mu |D|) h in compression, whose explicit limit is
-         tau <= h / (2 (nu c + mu |D|)); the sum of speeds bounds both at once. */
-      /* compression is D below a round-off threshold: the bound must not jump on a D of 1e-15
-         that differs between rank counts */
-      const PetscReal visc = D < -1e-10 * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? 2.0 * (nu * c + mu * PetscAbsReal(D)) : 0.0;
-      const PetscReal sp   = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
-      if (sp > 0) dt = PetscMin(dt, pic->cfl * hw[i] / sp);
-    }
-  }
+  PetscCall(ViscosityAndTimeStep(pic, st, &dt));
   {
     PetscReal *sg2;
     PetscCall(VecGetArray(pic->state, &sg2));
@@ -219,6 +234,129 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   PetscFunctionReturn(0);
 }
 
+/* The work done on the gas through each end in this step and the velocity of the end faces
+   (pic->bwork, pic->bvel), from the ghosted state st and the move faces */
+static void EndFaces(PIC pic, PetscReal tau, const PetscReal *st)
+{
+  const PetscInt xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
+  const PICCoef *cf = pic->coef;
+
+  /* energy that enters through the ends in this step: tau times the flux
+     (P_g ubar_0 + P_0 ubar_g)/2 of the flux form of (6)-(7) (zero at walls and free surfaces),
+     and the velocity of the end faces, with which gas enters at an inflow end */
+  for (PetscInt side = 0; side < 2; side++) {
+    const PetscInt b = side ? pic->cells - 1 : 0, g = side ? pic->cells : -1;
+    pic->bwork[side] = 0;
+    pic->bvel[side]  = 0;
+    if (pic->bc[side] == PIC_BC_PERIODIC || !(b >= xs && b < xs + xm)) continue;
+    {
+      const PetscReal Mb = ST(b, PIC_F_M), Mg = ST(g, PIC_F_M);
+      const PetscReal ub = 0.5 * (ST(b, PIC_F_U) + ST(b, PIC_F_U1)), ug = 0.5 * (ST(g, PIC_F_U) + ST(g, PIC_F_U1));
+      const PetscReal Pb = ST(b, PIC_F_P) + ST(b, PIC_F_W), Pg = ST(g, PIC_F_P) + ST(g, PIC_F_W);
+      const PetscReal flux = (Mb > 0 && Mg > 0) ? 0.5 * (Pb * ug + Pg * ub) : 0.0; /* in the +x direction */
+      pic->bwork[side] = side ? -tau * flux : tau * flux;
+      pic->bvel[side]  = side ? cf[b - gxs].face : cf[b - 1 - gxs].face;
+    }
+  }
+}
+
+/* (7), the transfer coefficients (17)-(18) and the density factor (25) of the owned cells into
+   pic->coef, the cells that need the floor pass into pic->cflag; the first cell that fails
+   the step (*bad, -1: none) and what failed there (*what) */
+static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscReal *st, PetscInt *badout, PetscInt *whatout)
+{
+  PetscInt         bad = -1, what = 0;
+  const PetscReal *acc, *emin;
+  const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
+  const PetscReal *hiw = pic->hiw, *U = pic->ufc;
+  PICCoef         *cf  = pic->coef;
+  const PICDensityKind dk = pic->dupd.kind; /* the density update, chosen once per call */
+  const PetscReal *dfac = NULL;              /* a registered one's factors of the owned cells */
+
+  PetscFunctionBegin;
+  /* the density factors of a registered density update: one call on the owned cells' tD
+     (src/density/); the built-ins are evaluated inline below */
+  if (dk == PIC_DUPD_ARRAY && PICGetParticleMethod(pic)->individual) {
+    PetscReal *tD = pic->cellscratch, *fac = tD + xm;
+    for (PetscInt i = xs; i < xs + xm; i++) tD[i - xs] = tau * (cf[i - gxs].face - cf[i - 1 - gxs].face) * hiw[i];
+    PetscCall(PICDensityUpdateFactors(pic, xm, tD, fac));
+    dfac = fac;
+  }
+  /* (7), the transfer coefficients (17)-(18) and the density factor (25) */
+  PetscCall(VecGetArrayRead(pic->acc, &acc));
+  PetscCall(VecGetArrayRead(pic->emin, &emin));
+  for (PetscInt i = xs; i < xs + xm; i++) {
+    const PetscInt  l = i - gxs;
+    const PetscReal M = ST(i, PIC_F_M);
+    if (!(M > 0)) {
+      cf[l].u1 = cf[l].de = cf[l].a = cf[l].b = 0;
+      cf[l].rho     = 1;
+      pic->cflag[l] = PETSC_FALSE;
+      continue;
+    }
+    {
+      const PetscReal dU = U[l] - U[l - 1];
+      const PetscReal e  = ST(i, PIC_F_E);
+      const PetscReal e1 = e - tau * (ST(i, PIC_F_P) + ST(i, PIC_F_W)) * dU / M;
+      const PetscReal de = e1 - e;
+      const PetscReal Q  = M * e1;
+      const PetscReal S  = acc[(i - xs) * PIC_NA + PIC_A_ME] + M * de;
+      cf[l].u1      = ST(i, PIC_F_U1);
+      cf[l].de      = de;
+      {
+        /* (25), or the ratio of the cell's volume before the step to after it: the particles
+           move with these face velocities, so that is the density change of the gas they
+           carry, and it reaches the Rankine-Hugoniot jump where exp(-tau D) lags by O(tau) */
+        const PetscReal tD = tau * (cf[l].face - cf[l - 1].face) * hiw[i];
+        if (dk == PIC_DUPD_EXP) cf[l].rho = PetscExpReal(-tD);
+        else if (dk == PIC_DUPD_VOLUME) cf[l].rho = 1.0 / (1.0 + tD); /* 1 + tD <= 0: the cell would invert, caught below */
+        else cf[l].rho = dfac ? dfac[i - xs] : 1.0;
+      }
+      /* a negative or non-finite energy, a non-finite velocity or particle density factor
+         fails the step; the first such cell and what failed there are reported */
+      if (PetscUnlikely(!(e1 >= 0) || PetscIsInfOrNanReal(e1) || PetscIsInfOrNanReal(ST(i, PIC_F_U1)) || !(cf[l].rho > 0) || PetscIsInfOrNanReal(cf[l].rho)) && bad < 0) {
+        bad  = i;
+        what = PetscIsInfOrNanReal(ST(i, PIC_F_U1)) ? PIC_BAD_VELOCITY_NAN : (PetscIsInfOrNanReal(e1) ? PIC_BAD_ENERGY_NAN : (!(e1 >= 0) ? PIC_BAD_ENERGY_NEGATIVE : PIC_BAD_DENSITY));
+      }
+      pic->cflag[l] = (PetscBool)(emin[i - xs] + de < 0);
+      pic->cs[l]    = 0;
+      if (!pic->cflag[l]) {
+        cf[l].a = S > 0 ? Q / S : 0.0;
+        cf[l].b = S > 0 ? 0.0 : e1;
+      } else cf[l].b = e1; /* finished by the floor pass in PICParticleStage */
+    }
+  }
+  PetscCall(VecRestoreArrayRead(pic->acc, &acc));
+  PetscCall(VecRestoreArrayRead(pic->emin, &emin));
+  *badout  = bad;
+  *whatout = what;
+  PetscFunctionReturn(0);
+}
+
+/* The quadratic kernel reaches the faces xs-3/2 and xs+xm+1/2, the outer faces of the ghost
+   cells: exchange the cells' move face velocities */
+static PetscErrorCode ExchangeMoveFaces(PIC pic)
+{
+  PetscReal     *sg, *st;
+  const PetscInt xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
+  PICCoef       *cf = pic->coef;
+
+  PetscFunctionBegin;
+  /* the faces xs-3/2 and xs+xm+1/2 are the outer faces of the ghost cells: exchange the
+     cells' face velocities */
+  PetscCall(VecGetArray(pic->state, &sg));
+  for (PetscInt i = xs; i < xs + xm; i++) {
+    sg[(i - xs) * PIC_NF + PIC_F_FL] = cf[i - 1 - gxs].face;
+    sg[(i - xs) * PIC_NF + PIC_F_FR] = cf[i - gxs].face;
+  }
+  PetscCall(VecRestoreArray(pic->state, &sg));
+  PetscCall(StateToLocal(pic, &st));
+  cf[-1].face      = ST(xs - 1, PIC_F_FL);
+  cf[xm + 1].face  = ST(xs + xm, PIC_F_FR);
+  PetscCall(VecRestoreArray(pic->lstate, &st));
+  PetscFunctionReturn(0);
+}
+
 /*
    Eulerian stage with time step tau: (6) for u^{n+1}, a ghost exchange of u^{n+1}, the face
    velocities (10) and (7) for e^{n+1}.
@@ -233,14 +371,11 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
    with a smaller tau at the cost of this grid pass only.
 
    On success it leaves the per-cell coefficients of the particle update, with the move
-   velocities, in pic->coef, and the cells that need the floor pass in pic->cflag.
-*/
+   velocities, in pic->coef, and the cells that need the floor pass in pic->cflag.*/
 PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *badcell)
 {
   PetscReal      *sg, *st;
-  const PetscReal *acc, *emin;
   const PetscInt  xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
-  const PetscReal *hiw = pic->hiw;
   PetscInt        bad = -1, what = 0, lbad[2], gbad[2];
   PICCoef        *cf = pic->coef;
   PetscBool       avg  = (PetscBool)(pic->move == PIC_MOVE_AVERAGE);
@@ -272,84 +407,11 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
       U[j - gxs]       = FaceVelocity(M0, M1, 0.5 * a0, 0.5 * a1);
       cf[j - gxs].face = FaceVelocity(M0, M1, v0, v1);
     }
-    /* energy that enters through the ends in this step: tau times the flux
-       (P_g ubar_0 + P_0 ubar_g)/2 of the flux form of (6)-(7) (zero at walls and free surfaces),
-       and the velocity of the end faces, with which gas enters at an inflow end */
-    for (PetscInt side = 0; side < 2; side++) {
-      const PetscInt b = side ? pic->cells - 1 : 0, g = side ? pic->cells : -1;
-      pic->bwork[side] = 0;
-      pic->bvel[side]  = 0;
-      if (pic->bc[side] == PIC_BC_PERIODIC || !(b >= xs && b < xs + xm)) continue;
-      {
-        const PetscReal Mb = ST(b, PIC_F_M), Mg = ST(g, PIC_F_M);
-        const PetscReal ub = 0.5 * (ST(b, PIC_F_U) + ST(b, PIC_F_U1)), ug = 0.5 * (ST(g, PIC_F_U) + ST(g, PIC_F_U1));
-        const PetscReal Pb = ST(b, PIC_F_P) + ST(b, PIC_F_W), Pg = ST(g, PIC_F_P) + ST(g, PIC_F_W);
-        const PetscReal flux = (Mb > 0 && Mg > 0) ? 0.5 * (Pb * ug + Pg * ub) : 0.0; /* in the +x direction */
-        pic->bwork[side] = side ? -tau * flux : tau * flux;
-        pic->bvel[side]  = side ? cf[b - gxs].face : cf[b - 1 - gxs].face;
-      }
-    }
-    /* (7), the transfer coefficients (17)-(18) and the density factor (25) */
-    PetscCall(VecGetArrayRead(pic->acc, &acc));
-    PetscCall(VecGetArrayRead(pic->emin, &emin));
-    for (PetscInt i = xs; i < xs + xm; i++) {
-      const PetscInt  l = i - gxs;
-      const PetscReal M = ST(i, PIC_F_M);
-      if (!(M > 0)) {
-        cf[l].u1 = cf[l].de = cf[l].a = cf[l].b = 0;
-        cf[l].rho     = 1;
-        pic->cflag[l] = PETSC_FALSE;
-        continue;
-      }
-      {
-        const PetscReal dU = U[l] - U[l - 1];
-        const PetscReal e  = ST(i, PIC_F_E);
-        const PetscReal e1 = e - tau * (ST(i, PIC_F_P) + ST(i, PIC_F_W)) * dU / M;
-        const PetscReal de = e1 - e;
-        const PetscReal Q  = M * e1;
-        const PetscReal S  = acc[(i - xs) * PIC_NA + PIC_A_ME] + M * de;
-        cf[l].u1      = ST(i, PIC_F_U1);
-        cf[l].de      = de;
-        {
-          /* (25), or the ratio of the cell's volume before the step to after it: the particles
-             move with these face velocities, so that is the density change of the gas they
-             carry, and it reaches the Rankine-Hugoniot jump where exp(-tau D) lags by O(tau) */
-          const PetscReal tD = tau * (cf[l].face - cf[l - 1].face) * hiw[i];
-          if (pic->density == PIC_DENSITY_EXP) cf[l].rho = PetscExpReal(-tD);
-          else cf[l].rho = 1.0 / (1.0 + tD); /* 1 + tD <= 0: the cell would invert, caught below */
-        }
-        /* a negative or non-finite energy, a non-finite velocity or particle density factor
-           fails the step; the first such cell and what failed there are reported */
-        if (PetscUnlikely(!(e1 >= 0) || PetscIsInfOrNanReal(e1) || PetscIsInfOrNanReal(ST(i, PIC_F_U1)) || !(cf[l].rho > 0) || PetscIsInfOrNanReal(cf[l].rho)) && bad < 0) {
-          bad  = i;
-          what = PetscIsInfOrNanReal(ST(i, PIC_F_U1)) ? PIC_BAD_VELOCITY_NAN : (PetscIsInfOrNanReal(e1) ? PIC_BAD_ENERGY_NAN : (!(e1 >= 0) ? PIC_BAD_ENERGY_NEGATIVE : PIC_BAD_DENSITY));
-        }
-        pic->cflag[l] = (PetscBool)(emin[i - xs] + de < 0);
-        pic->cs[l]    = 0;
-        if (!pic->cflag[l]) {
-          cf[l].a = S > 0 ? Q / S : 0.0;
-          cf[l].b = S > 0 ? 0.0 : e1;
-        } else cf[l].b = e1; /* finished by the floor pass in PICParticleStage */
-      }
-    }
-    PetscCall(VecRestoreArrayRead(pic->acc, &acc));
-    PetscCall(VecRestoreArrayRead(pic->emin, &emin));
+    EndFaces(pic, tau, st);
+    PetscCall(EnergyAndCoefficients(pic, tau, st, &bad, &what));
   }
   PetscCall(VecRestoreArray(pic->lstate, &st));
-  if (pic->interp.kind != PIC_KERNEL_LINEAR) {
-    /* the faces xs-3/2 and xs+xm+1/2 are the outer faces of the ghost cells: exchange the
-       cells' face velocities */
-    PetscCall(VecGetArray(pic->state, &sg));
-    for (PetscInt i = xs; i < xs + xm; i++) {
-      sg[(i - xs) * PIC_NF + PIC_F_FL] = cf[i - 1 - gxs].face;
-      sg[(i - xs) * PIC_NF + PIC_F_FR] = cf[i - gxs].face;
-    }
-    PetscCall(VecRestoreArray(pic->state, &sg));
-    PetscCall(StateToLocal(pic, &st));
-    cf[-1].face      = ST(xs - 1, PIC_F_FL);
-    cf[xm + 1].face  = ST(xs + xm, PIC_F_FR);
-    PetscCall(VecRestoreArray(pic->lstate, &st));
-  }
+  if (pic->interp.kind != PIC_KERNEL_LINEAR) PetscCall(ExchangeMoveFaces(pic));
 
   /* the cell and what failed there in one integer, so that one reduction agrees on both */
   lbad[0] = bad >= 0 ? 1 : 0;

@@ -35,21 +35,21 @@ PetscErrorCode PICParticlesExchange(PIC pic, PICFields *f, PetscInt nleave)
   PetscFunctionBegin;
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, &type, (void **)&pid));
   PetscCheck(type == PETSC_INT64, PETSC_COMM_SELF, PETSC_ERR_SUP, "DMSwarm's id field is not a 64-bit integer");
-  for (PetscInt q = 0; q < pic->nnbr; q++) pic->nsend[q] = 0;
-  for (PetscInt q = 0; q < pic->nnbr; q++) PetscCall(GrowBuffer(&pic->sendbuf[q], &pic->sendmax[q], w * n));
+  for (PetscInt q = 0; q < PICMig(pic)->nnbr; q++) PICMig(pic)->nsend[q] = 0;
+  for (PetscInt q = 0; q < PICMig(pic)->nnbr; q++) PetscCall(GrowBuffer(&PICMig(pic)->sendbuf[q], &PICMig(pic)->sendmax[q], w * n));
   for (PetscInt j = 0; j < n; j++) {
-    const PetscInt k = pic->leavers[j], c = PICCellOfGrid(pic, f->x[k]);
-    PetscInt       q = (c < pic->ranges[pic->nbr[0]] || c >= pic->ranges[pic->nbr[0] + 1]) ? 1 : 0;
+    const PetscInt k = PICMig(pic)->leavers[j], c = PICCellOfGrid(pic, f->x[k]);
+    PetscInt       q = (c < pic->ranges[PICMig(pic)->nbr[0]] || c >= pic->ranges[PICMig(pic)->nbr[0] + 1]) ? 1 : 0;
     PetscReal     *b;
-    PetscCheck(q < pic->nnbr && c >= pic->ranges[pic->nbr[q]] && c < pic->ranges[pic->nbr[q] + 1], PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " in cell %" PetscInt_FMT " left for a rank that is not a neighbour", k, c);
-    b = pic->sendbuf[q] + w * pic->nsend[q]++;
+    PetscCheck(q < PICMig(pic)->nnbr && c >= pic->ranges[PICMig(pic)->nbr[q]] && c < pic->ranges[PICMig(pic)->nbr[q] + 1], PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " in cell %" PetscInt_FMT " left for a rank that is not a neighbour", k, c);
+    b = PICMig(pic)->sendbuf[q] + w * PICMig(pic)->nsend[q]++;
     PICParticlePack(f, pid, k, b);
   }
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
   /* counts, then the particles; nonblocking, so a periodic ring cannot deadlock */
-  for (PetscInt q = 0; q < pic->nnbr; q++) {
-    PetscCallMPI(MPI_Irecv(&pic->nrecv[q], 1, MPIU_INT, pic->nbr[q], 71, comm, &req[nreq++]));
-    PetscCallMPI(MPI_Isend(&pic->nsend[q], 1, MPIU_INT, pic->nbr[q], 71, comm, &req[nreq++]));
+  for (PetscInt q = 0; q < PICMig(pic)->nnbr; q++) {
+    PetscCallMPI(MPI_Irecv(&PICMig(pic)->nrecv[q], 1, MPIU_INT, PICMig(pic)->nbr[q], 71, comm, &req[nreq++]));
+    PetscCallMPI(MPI_Isend(&PICMig(pic)->nsend[q], 1, MPIU_INT, PICMig(pic)->nbr[q], 71, comm, &req[nreq++]));
   }
   /* the first point where a rank meets its neighbours after the particle pass: the time spent
      here is mostly waiting for a neighbour whose pass took longer (load imbalance), logged
@@ -60,10 +60,10 @@ PetscErrorCode PICParticlesExchange(PIC pic, PICFields *f, PetscInt nleave)
   PetscCall(PetscLogEventEnd(PIC_Wait, 0, 0, 0, 0));
   PetscCall(PetscLogStagePop());
   nreq = 0;
-  for (PetscInt q = 0; q < pic->nnbr; q++) {
-    PetscCall(GrowBuffer(&pic->recvbuf[q], &pic->recvmax[q], w * pic->nrecv[q]));
-    PetscCallMPI(MPI_Irecv(pic->recvbuf[q], (PetscMPIInt)(w * pic->nrecv[q]), MPIU_REAL, pic->nbr[q], 72, comm, &req[nreq++]));
-    PetscCallMPI(MPI_Isend(pic->sendbuf[q], (PetscMPIInt)(w * pic->nsend[q]), MPIU_REAL, pic->nbr[q], 72, comm, &req[nreq++]));
+  for (PetscInt q = 0; q < PICMig(pic)->nnbr; q++) {
+    PetscCall(GrowBuffer(&PICMig(pic)->recvbuf[q], &PICMig(pic)->recvmax[q], w * PICMig(pic)->nrecv[q]));
+    PetscCallMPI(MPI_Irecv(PICMig(pic)->recvbuf[q], (PetscMPIInt)(w * PICMig(pic)->nrecv[q]), MPIU_REAL, PICMig(pic)->nbr[q], 72, comm, &req[nreq++]));
+    PetscCallMPI(MPI_Isend(PICMig(pic)->sendbuf[q], (PetscMPIInt)(w * PICMig(pic)->nsend[q]), MPIU_REAL, PICMig(pic)->nbr[q], 72, comm, &req[nreq++]));
   }
   PetscCallMPI(MPI_Waitall(nreq, req, MPI_STATUSES_IGNORE));
   PetscFunctionReturn(0);
@@ -80,15 +80,15 @@ PetscErrorCode PICParticlesUnpack(PIC pic, PetscInt first)
   PICFields      f;
 
   PetscFunctionBegin;
-  for (PetscInt q = 0; q < pic->nnbr; q++) total += pic->nrecv[q];
+  for (PetscInt q = 0; q < PICMig(pic)->nnbr; q++) total += PICMig(pic)->nrecv[q];
   if (!total) PetscFunctionReturn(0);
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &r));
   PetscCall(PICParticlesGetFields(pic, &f));
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
-  for (PetscInt q = 0, k = first; q < pic->nnbr; q++) {
-    for (PetscInt j = 0; j < pic->nrecv[q]; j++, k++) {
-      PICParticleUnpack(pic->recvbuf[q] + w * j, &f, pid, k);
+  for (PetscInt q = 0, k = first; q < PICMig(pic)->nnbr; q++) {
+    for (PetscInt j = 0; j < PICMig(pic)->nrecv[q]; j++, k++) {
+      PICParticleUnpack(PICMig(pic)->recvbuf[q] + w * j, &f, pid, k);
       rank[k] = r;
     }
   }

@@ -157,16 +157,16 @@ PetscErrorCode PICParticleMethodBuffers(PIC pic)
     PetscCallMPI(MPI_Comm_rank(comm, &rank));
     l = rank > 0 ? rank - 1 : (pic->bc[0] == PIC_BC_PERIODIC ? size - 1 : MPI_PROC_NULL);
     r = rank < size - 1 ? rank + 1 : (pic->bc[1] == PIC_BC_PERIODIC ? 0 : MPI_PROC_NULL);
-    pic->nnbr = 0;
-    if (l != MPI_PROC_NULL) pic->nbr[pic->nnbr++] = l;
-    if (r != MPI_PROC_NULL && r != l) pic->nbr[pic->nnbr++] = r;
-    pic->nleaversmax = 4 * pic->ppc;
-    PetscCall(PetscMalloc1(pic->nleaversmax, &pic->leavers));
+    PICMig(pic)->nnbr = 0;
+    if (l != MPI_PROC_NULL) PICMig(pic)->nbr[PICMig(pic)->nnbr++] = l;
+    if (r != MPI_PROC_NULL && r != l) PICMig(pic)->nbr[PICMig(pic)->nnbr++] = r;
+    PICMig(pic)->nleaversmax = 4 * pic->ppc;
+    PetscCall(PetscMalloc1(PICMig(pic)->nleaversmax, &PICMig(pic)->leavers));
   }
   for (PetscInt side = 0; side < 2; side++) {
-    if ((pic->bc[side] == PIC_BC_OUTFLOW || pic->bc[side] == PIC_BC_INFLOW) && !pic->removed) {
-      pic->nremovedmax = 4 * pic->ppc;
-      PetscCall(PetscMalloc1(pic->nremovedmax, &pic->removed));
+    if ((pic->bc[side] == PIC_BC_OUTFLOW || pic->bc[side] == PIC_BC_INFLOW) && !PICMig(pic)->removed) {
+      PICMig(pic)->nremovedmax = 4 * pic->ppc;
+      PetscCall(PetscMalloc1(PICMig(pic)->nremovedmax, &PICMig(pic)->removed));
     }
   }
   PetscFunctionReturn(0);
@@ -177,6 +177,7 @@ static PetscErrorCode PICParticleSchemeCheck(PIC pic)
 {
   PetscFunctionBegin;
   PetscCall(PICCheckMemory(pic, PICGetParticleMethod(pic)->nfields));
+  PetscCall(PICDensityUpdateSync(pic));
   PetscFunctionReturn(0);
 }
 
@@ -257,7 +258,7 @@ static PetscErrorCode PICParticleSchemeViewSettings(PIC pic, PetscViewer viewer)
 {
   PetscFunctionBegin;
   PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation%s, particles moved with the %s face velocity\n", pic->scheme.name, pic->interp.name, pic->interp.kind == PIC_KERNEL_ARRAY ? " (a registered whole-pass kernel)" : "", PICMoveVelocities[pic->move]));
-  if (PICGetParticleMethod(pic)->individual) PetscCall(PetscViewerASCIIPrintf(viewer, "particle densities advanced by %s\n", pic->density == PIC_DENSITY_EXP ? "exp(-tau div u) (25)" : "1/(1 + tau div u), the cell's volume ratio"));
+  if (PICGetParticleMethod(pic)->individual) PetscCall(PetscViewerASCIIPrintf(viewer, "particle densities advanced by %s\n", pic->dupd.description));
   if (pic->uniform) PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl));
   else {
     PetscReal lo = PETSC_MAX_REAL, hi = 0;
@@ -307,6 +308,17 @@ static PetscErrorCode PICParticleSchemeDestroy(PIC pic)
 {
   PetscFunctionBegin;
   PetscCall(PICParticlesCheckpointRelease(pic));
+  {
+    PICParticleMethod *pm = PICGetParticleMethod(pic);
+    PetscCall(PetscFree(pm->vbuf));
+    PetscCall(PetscFree(pm->pbuf));
+    PetscCall(PetscFree(pm->mig.removed));
+    PetscCall(PetscFree(pm->mig.leavers));
+    for (PetscInt q = 0; q < 2; q++) {
+      PetscCall(PetscFree(pm->mig.sendbuf[q]));
+      PetscCall(PetscFree(pm->mig.recvbuf[q]));
+    }
+  }
   PetscCall(PetscFree(pic->scheme.data));
   PetscFunctionReturn(0);
 }

@@ -52,17 +52,19 @@ PetscErrorCode PICParticlesReduce(PIC pic)
   PetscFunctionReturn(0);
 }
 
-/* Particle pressures p(rho_k, e_k) of the n local particles into pic->pbuf, by one call of a
+/* Particle pressures p(rho_k, e_k) of the n local particles into the method's pbuf, by one call of a
    registered (non-stiffened) equation of state: the individual scheme's (21) for such an EOS */
 static PetscErrorCode ParticlePressures(PIC pic, PetscInt n, PICFields *f)
 {
+  PICParticleMethod *pm = PICGetParticleMethod(pic);
+
   PetscFunctionBegin;
-  if (n > pic->npbuf) {
-    PetscCall(PetscFree(pic->pbuf));
-    pic->npbuf = PetscMax(n + n / 10, 2 * pic->npbuf);
-    PetscCall(PetscMalloc1(pic->npbuf, &pic->pbuf));
+  if (n > pm->npbuf) {
+    PetscCall(PetscFree(pm->pbuf));
+    pm->npbuf = PetscMax(n + n / 10, 2 * pm->npbuf);
+    PetscCall(PetscMalloc1(pm->npbuf, &pm->pbuf));
   }
-  if (n) PetscCall((*pic->eos.pressure)(pic, n, f->rho, f->e, pic->pbuf, pic->eos.ctx));
+  if (n) PetscCall((*pic->eos.pressure)(pic, n, f->rho, f->e, pm->pbuf, pic->eos.ctx));
   PetscFunctionReturn(0);
 }
 
@@ -74,10 +76,12 @@ static PetscErrorCode ParticlePressures(PIC pic, PetscInt n, PICFields *f)
    this rank), which after the ghost sum is the same cell. */
 static PetscErrorCode DepositParticlePressures(PIC pic, PetscInt n, PICFields *f, PetscReal *A)
 {
-  const PetscInt gxs = pic->gxs, gxm = pic->gxm, N = pic->cells;
+  const PetscInt   gxs = pic->gxs, gxm = pic->gxm, N = pic->cells;
+  const PetscReal *pbuf;
 
   PetscFunctionBegin;
   PetscCall(ParticlePressures(pic, n, f));
+  pbuf = PICGetParticleMethod(pic)->pbuf;
   for (PetscInt l = 0; l < gxm; l++) A[l * PIC_NA + PIC_A_MP] = 0;
   for (PetscInt k = 0, g = 0; k < n; k++) {
     PetscInt l;
@@ -86,7 +90,7 @@ static PetscErrorCode DepositParticlePressures(PIC pic, PetscInt n, PICFields *f
     if (l < 0) l += N;
     else if (l >= gxm) l -= N;
     PetscCheck(l >= 0 && l < gxm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a local cell", k, (double)f->x[k]);
-    A[l * PIC_NA + PIC_A_MP] += f->m[k] * pic->pbuf[k];
+    A[l * PIC_NA + PIC_A_MP] += f->m[k] * pbuf[k];
   }
   PetscFunctionReturn(0);
 }
@@ -98,6 +102,8 @@ PetscErrorCode PICParticlesDeposit(PIC pic)
   PICFields       f;
   PetscReal      *A, *Em;
   PetscInt        n;
+  const PetscBool stiff = pic->eos.stiffened; /* the cell pressure's deposit: m rho e, or m p of the EOS */
+  const PetscReal *pbuf;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(PIC_Deposit, 0, 0, 0, 0));
@@ -107,7 +113,8 @@ PetscErrorCode PICParticlesDeposit(PIC pic)
   PetscCall(VecSet(pic->lemin, PETSC_MAX_REAL));
   PetscCall(VecGetArray(pic->lacc, &A));
   PetscCall(VecGetArray(pic->lemin, &Em));
-  if (f.rho && !pic->eos.stiffened) PetscCall(ParticlePressures(pic, n, &f));
+  if (f.rho && !stiff) PetscCall(ParticlePressures(pic, n, &f));
+  pbuf = PICGetParticleMethod(pic)->pbuf;
   for (PetscInt k = 0, g = 0; k < n; k++) {
     const PetscInt  l  = (g = PICCellOfGridNear(pic, f.x[k], g)) - pic->gxs;
     const PetscReal mk = f.m[k], uk = f.u[k], ek = f.e[k];
@@ -117,7 +124,7 @@ PetscErrorCode PICParticlesDeposit(PIC pic)
     r.MU  = mk * uk;
     r.MU2 = mk * uk * uk;
     r.ME  = mk * ek;
-    r.MP  = f.rho ? (pic->eos.stiffened ? mk * f.rho[k] * ek : mk * pic->pbuf[k]) : 0.0;
+    r.MP  = f.rho ? (stiff ? mk * f.rho[k] * ek : mk * pbuf[k]) : 0.0;
     r.Em  = ek;
     RunFlush(&r, A, Em, l);
   }
@@ -165,87 +172,151 @@ typedef struct {
    without branches, vectorised), phase B commits and deposits them in order */
 #define PIC_CHUNK 128
 
+/* The grid of the pass as the deposit sees it: constants of one call of ParticleKernel() */
+typedef struct {
+  const PetscReal *restrict xf;
+  PetscReal xmin, xmax, hinv;
+  PetscInt  N, gxs, gxm, lo, hi; /* [lo, hi): the owned cells, local index */
+  PetscInt  flo, fhi;            /* [flo, fhi): the cells of the short path */
+} PICPassGrid;
+
+/* The destination run of the pass: its deposit sums (scalars after inlining), its cell cur
+   (local index, -1: none) as a real curd with its faces [dxl, dxr) (an empty interval: no short
+   path), the particles that move to a neighbour rank (nleave; -1 - k when particle k moved more
+   than a cell) and the count of run changes */
+typedef struct {
+  PetscReal M, C, MU, MU2, ME, MP, Em;
+  PetscReal curd, dxl, dxr;
+  PetscInt  cur, nleave, ndst;
+} PICDest;
+
+static PIC_ALWAYS_INLINE void DestFlush(const PICDest *d, PetscReal *restrict A, PetscReal *restrict Em)
+{
+  if (d->cur >= 0) {
+    const PICRun r = {d->M, d->C, d->MU, d->MU2, d->ME, d->MP, d->Em};
+    RunFlush(&r, A, Em, d->cur);
+  }
+}
+
 /*
-   The destination of a moved particle k (xn, with ek, uk, rk, mk) and its deposit: the short
-   path when it lands in the current run's cell, else the ends of the domain, a neighbour rank, a
-   new run. A particle gone through an open end is not deposited (the break leaves the
-   do-while); a particle that moved more than a cell ends the pass (FAIL).
+   The destination of a moved particle k (xn, with ek, uk, rk, mk; sn = (xn - xmin)/h on the
+   uniform grid) and its deposit: the short path when it lands in the current run's cell, else
+   the ends of the domain, a neighbour rank, a new run. A particle gone through an open end is
+   not deposited. Returns PETSC_FALSE if the particle moved more than a cell (the pass ends).
 */
-#define PIC_DEPOSIT(SN, FAIL) \
-  do { \
-    PetscReal sn = nonu ? 0.0 : SN - curd; \
-    if (PetscUnlikely(nonu ? !(xn >= dxl && xn < dxr) : !(sn >= 0 && sn < 1))) { \
-      PetscInt ln = (nonu ? PICCellOfFacesNear(xn, xf, N, (PetscInt)cd) : PICCellOf(xn, xmin, hinv, N)) - gxs; \
-      if (PetscUnlikely(xn < xmin || xn > xmax)) { \
-        const PetscInt side = xn > xmax; \
-        if (pic->bc[side] == PIC_BC_WALL) { \
-          /* the face velocity vanishes at a wall, so this only catches round-off and the \
-             quadratic interpolant's overshoot */ \
-          xn = side ? 2.0 * xmax - xn : 2.0 * xmin - xn; \
-          ln = (nonu ? PICCellOfFacesNear(xn, xf, N, (PetscInt)cd) : PICCellOf(xn, xmin, hinv, N)) - gxs; \
-        } else if (pic->bc[side] == PIC_BC_PERIODIC) { \
-          /* stored wrapped; deposited in the ghost cell beyond the end, which the periodic \
-             DMDA sums into the cell at the other end */ \
-          ln = (side ? N : -1) - gxs; \
-          xn = side ? xn - (xmax - xmin) : xn + (xmax - xmin); \
-        } else { /* outflow, or an inflow end the gas leaves through: the particle is gone */ \
-          x[k] = xn; \
-          out->m[side] += mk; \
-          out->e[side] += mk * (ek + 0.5 * uk * uk); \
-          if (out->n < pic->nremovedmax) pic->removed[out->n] = k; \
-          else out->overflow = 1; \
-          out->n++; \
-          break; \
-        } \
-      } \
-      if (PetscUnlikely(ln < lo || ln >= hi)) { /* to a neighbour rank */ \
-        if (nleave < pic->nleaversmax) pic->leavers[nleave] = k; \
-        nleave++; \
-      } \
-      if (ln != cur) { \
-        /* a particle may cross at most one face per step (CFL < 1); the ghost layer is one cell */ \
-        if (PetscUnlikely(ln < 0 || ln >= pic->gxm)) { \
-          nleave = -1 - k; \
-          FAIL; \
-        } \
-        if (cur >= 0) { \
-          const PICRun r = {rM, rC, rMU, rMU2, rME, rMP, rEm}; \
-          RunFlush(&r, A, Em, cur); \
-        } \
-        rM = rC = rMU = rMU2 = rME = rMP = 0; \
-        rEm  = PETSC_MAX_REAL; \
-        cur  = ln; \
-        if (ln >= flo && ln < fhi) { \
-          curd = (PetscReal)(ln + gxs); \
-          if (nonu) { \
-            dxl = xf[ln + gxs]; \
-            dxr = xf[ln + gxs + 1]; \
-          } \
-        } else { \
-          curd = -PETSC_MAX_REAL; \
-          dxl  = PETSC_MAX_REAL; \
-          dxr  = -PETSC_MAX_REAL; \
-        } \
-        ndst++; \
-      } \
-    } \
-    x[k] = xn; \
-    { \
-      const PetscReal t = rM + mk; /* Fast2Sum: the run's sum is never smaller than one mass */ \
-      rC += (rM - t) + mk; \
-      rM = t; \
-    } \
-    rMU += mk * uk; \
-    rMU2 += mk * uk * uk; \
-    rME += mk * ek; \
-    if (indiv) rMP += mk * rk * ek; \
-    rEm = PetscMin(rEm, ek); \
-  } while (0)
+static PIC_ALWAYS_INLINE PetscBool Deposit(PIC pic, const PICPassGrid *g, PICDest *d, PICLeaving *out, PetscReal *restrict x, PetscInt k, PetscReal xn, PetscReal snabs, PetscReal mk, PetscReal uk, PetscReal ek, PetscReal rk, PetscReal *restrict A, PetscReal *restrict Em, const PetscBool indiv, const PetscBool nonu)
+{
+  const PetscReal sn = nonu ? 0.0 : snabs - d->curd;
+
+  if (PetscUnlikely(nonu ? !(xn >= d->dxl && xn < d->dxr) : !(sn >= 0 && sn < 1))) {
+    PetscInt ln = (nonu ? PICCellOfFacesNear(xn, g->xf, g->N, (PetscInt)d->curd) : PICCellOf(xn, g->xmin, g->hinv, g->N)) - g->gxs;
+    if (PetscUnlikely(xn < g->xmin || xn > g->xmax)) {
+      const PetscInt side = xn > g->xmax;
+      if (pic->bc[side] == PIC_BC_WALL) {
+        /* the face velocity vanishes at a wall, so this only catches round-off and the
+           quadratic interpolant's overshoot */
+        xn = side ? 2.0 * g->xmax - xn : 2.0 * g->xmin - xn;
+        ln = (nonu ? PICCellOfFacesNear(xn, g->xf, g->N, (PetscInt)d->curd) : PICCellOf(xn, g->xmin, g->hinv, g->N)) - g->gxs;
+      } else if (pic->bc[side] == PIC_BC_PERIODIC) {
+        /* stored wrapped; deposited in the ghost cell beyond the end, which the periodic DMDA
+           sums into the cell at the other end */
+        ln = (side ? g->N : -1) - g->gxs;
+        xn = side ? xn - (g->xmax - g->xmin) : xn + (g->xmax - g->xmin);
+      } else { /* outflow, or an inflow end the gas leaves through: the particle is gone */
+        x[k] = xn;
+        out->m[side] += mk;
+        out->e[side] += mk * (ek + 0.5 * uk * uk);
+        if (out->n < PICMig(pic)->nremovedmax) PICMig(pic)->removed[out->n] = k;
+        else out->overflow = 1;
+        out->n++;
+        return PETSC_TRUE;
+      }
+    }
+    if (PetscUnlikely(ln < g->lo || ln >= g->hi)) { /* to a neighbour rank */
+      if (d->nleave < PICMig(pic)->nleaversmax) PICMig(pic)->leavers[d->nleave] = k;
+      d->nleave++;
+    }
+    if (ln != d->cur) {
+      /* a particle may cross at most one face per step (CFL < 1); the ghost layer is one cell */
+      if (PetscUnlikely(ln < 0 || ln >= g->gxm)) {
+        d->nleave = -1 - k;
+        return PETSC_FALSE;
+      }
+      DestFlush(d, A, Em);
+      d->M = d->C = d->MU = d->MU2 = d->ME = d->MP = 0;
+      d->Em  = PETSC_MAX_REAL;
+      d->cur = ln;
+      if (ln >= g->flo && ln < g->fhi) {
+        d->curd = (PetscReal)(ln + g->gxs);
+        if (nonu) {
+          d->dxl = g->xf[ln + g->gxs];
+          d->dxr = g->xf[ln + g->gxs + 1];
+        }
+      } else {
+        d->curd = -PETSC_MAX_REAL;
+        d->dxl  = PETSC_MAX_REAL;
+        d->dxr  = -PETSC_MAX_REAL;
+      }
+      d->ndst++;
+    }
+  }
+  x[k] = xn;
+  {
+    const PetscReal t = d->M + mk; /* Fast2Sum: the run's sum is never smaller than one mass */
+    d->C += (d->M - t) + mk;
+    d->M = t;
+  }
+  d->MU += mk * uk;
+  d->MU2 += mk * uk * uk;
+  d->ME += mk * ek;
+  if (indiv) d->MP += mk * rk * ek;
+  d->Em = PetscMin(d->Em, ek);
+  return PETSC_TRUE;
+}
 
 /* The interpolated face velocity at xi in the source cell: linear; the uniform grid's
    quadratic with the centre term sq/4; the non-uniform grid's with sq = 4 (v(m) - (fl + fr)/2)
    from the weights of grid.c */
-#define PIC_VELOCITY(XI) (!quad ? sfl + sdf * (XI) : (nonu ? sfl + sdf * (XI) + (XI) * (1.0 - (XI)) * sq : sfl + sdf * (XI) + 0.25 * (XI) * (1.0 - (XI)) * sq))
+#define PIC_VELOCITY(XI, FL, DF, Q) (!quad ? (FL) + (DF) * (XI) : (nonu ? (FL) + (DF) * (XI) + (XI) * (1.0 - (XI)) * (Q) : (FL) + (DF) * (XI) + 0.25 * (XI) * (1.0 - (XI)) * (Q)))
+
+/* The source cell of the pass: the cell (as a real; a huge negative value: none) and, on a
+   non-uniform grid, its faces [sxl, sxr) (an empty interval: none) and inverse width; its
+   coefficients and the face terms of the interpolation */
+typedef struct {
+  PetscReal cd, sxl, sxr, shi;
+  PetscReal de, a, b, u1, rho, fl, df, q;
+} PICSrc;
+
+/* Looks up the source cell of a particle at xk (sorted particles: the next source cell is
+   usually the one after the last), with the face terms formed as the lookup would form them */
+static PIC_ALWAYS_INLINE void SourceCell(PIC pic, const PICPassGrid *g, PICSrc *sc, PetscReal xk, const PetscBool quad, const PetscBool nonu)
+{
+  const PICCoef *restrict   cf = pic->coef;
+  const PetscReal *restrict qw = pic->qw;
+  const PetscInt            c  = nonu ? PICCellOfFacesNear(xk, g->xf, g->N, sc->cd >= 0 ? (PetscInt)sc->cd + 1 : 0) : PICCellOf(xk, g->xmin, g->hinv, g->N), l = c - g->gxs;
+
+  sc->cd = (PetscReal)c;
+  if (nonu) {
+    sc->sxl = g->xf[c];
+    sc->sxr = g->xf[c + 1];
+    sc->shi = pic->hiw[c];
+  }
+  sc->de  = cf[l].de;
+  sc->a   = cf[l].a;
+  sc->b   = cf[l].b;
+  sc->u1  = cf[l].u1;
+  sc->rho = cf[l].rho;
+  sc->fl  = cf[l - 1].face;
+  sc->df  = cf[l].face - cf[l - 1].face;
+  /* In each cell the parabola through its two faces and, at its centre, the mean of the two
+     three-face parabolas (c-3/2, c-1/2, c+1/2 and c-1/2, c+1/2, c+3/2) there. The literal
+     "three nearest faces" switches parabola at the cell centre and jumps there by a third
+     difference of the face velocities, O(jump) at a shock: particles then pile up at the
+     centres of shocked cells and the time step collapses on fine grids. This one is
+     continuous, interpolates the faces and is exact for quadratics. */
+  if (quad && !nonu) sc->q = cf[l - 1].face + cf[l].face - cf[l - 2].face - cf[l + 1].face;
+  if (quad && nonu) sc->q = qw[4 * c] * cf[l - 2].face + qw[4 * c + 1] * cf[l - 1].face + qw[4 * c + 2] * cf[l].face + qw[4 * c + 3] * cf[l + 1].face;
+}
 
 /*
    nonu: a non-uniform grid. A particle is then in the cell whose faces enclose it, tested by
@@ -257,75 +328,50 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
 {
   PetscReal *restrict x = f->x, *restrict u = f->u, *restrict e = f->e, *restrict rho = f->rho;
   const PetscReal *restrict m = f->m;
-  const PICCoef *restrict cf = pic->coef;
-  const PetscReal *restrict xf = pic->xf, *restrict hiw = pic->hiw, *restrict qw = pic->qw;
-  const PetscReal xmin = pic->xmin, xmax = pic->xmax, hinv = 1.0 / pic->h;
+  const PetscReal *restrict xf = pic->xf;
+  const PetscReal xmin = pic->xmin, hinv = 1.0 / pic->h;
   const PetscInt  gxs = pic->gxs, N = pic->cells, lo = pic->xs - gxs, hi = pic->xs + pic->xm - gxs;
   /* a destination run may take the short path if its cell is owned and not at an end of the
      domain: then a particle that lands in it has neither left the domain nor the rank */
-  const PetscInt  flo = PetscMax(lo, 1 - gxs), fhi = PetscMin(hi, N - 1 - gxs);
-  PetscInt        nleave = 0, cur = -1, nsrc = 0, ndst = 0, k = 0;
-  /* the run's sums live in scalars (registers), not in a struct the compiler may keep in memory */
-  PetscReal       rM = 0, rC = 0, rMU = 0, rMU2 = 0, rME = 0, rMP = 0, rEm = PETSC_MAX_REAL;
-  /* the destination run's cell as a real (a huge negative value: no short path), and the
-     source cell with its coefficients; the face terms are formed as the lookup would form them.
-     On a non-uniform grid the two cells are given by their faces (an empty interval: none). */
-  PetscReal       curd = -PETSC_MAX_REAL, cd = -PETSC_MAX_REAL;
-  PetscReal       dxl = PETSC_MAX_REAL, dxr = -PETSC_MAX_REAL, sxl = PETSC_MAX_REAL, sxr = -PETSC_MAX_REAL, shi = 0;
-  PetscReal       sde = 0, sa = 0, sb = 0, su1 = 0, srho = 0, sfl = 0, sdf = 0, sq = 0;
+  const PICPassGrid g = {xf, xmin, pic->xmax, hinv, N, gxs, pic->gxm, lo, hi, PetscMax(lo, 1 - gxs), PetscMin(hi, N - 1 - gxs)};
+  PetscInt        nsrc = 0, k = 0;
+  /* the destination run and the source cell (local structs: their members become registers
+     after inlining) */
+  PICDest         d  = {0, 0, 0, 0, 0, 0, PETSC_MAX_REAL, -PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, -1, 0, 0};
+  PICSrc          sc = {-PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   /* phase A's results: in the source cell (1) or not (0), new position, energy, density */
   PetscReal       tok[PIC_CHUNK], txn[PIC_CHUNK], tsn[PIC_CHUNK], tek[PIC_CHUNK], trk[PIC_CHUNK];
 
   while (k < n) {
     const PetscReal s  = nonu ? 0.0 : (x[k] - xmin) * hinv;
-    PetscReal       xi = nonu ? (x[k] - sxl) * shi : s - cd;
+    PetscReal       xi = nonu ? (x[k] - sc.sxl) * sc.shi : s - sc.cd;
     PetscInt        len, j;
-    if (PetscUnlikely(nonu ? !(x[k] >= sxl && x[k] < sxr) : !(xi >= 0 && xi < 1))) {
+    if (PetscUnlikely(nonu ? !(x[k] >= sc.sxl && x[k] < sc.sxr) : !(xi >= 0 && xi < 1))) {
       /* another source cell: s - c is exact for s in [c, c+1), so a particle of the current
          cell gets the xi that the lookup would give */
-      /* sorted particles: the next source cell is usually the one after the last */
-      const PetscInt c = nonu ? PICCellOfFacesNear(x[k], xf, N, cd >= 0 ? (PetscInt)cd + 1 : 0) : PICCellOf(x[k], xmin, hinv, N), l = c - gxs;
-      cd   = (PetscReal)c;
-      if (nonu) {
-        sxl = xf[c];
-        sxr = xf[c + 1];
-        shi = hiw[c];
-        xi  = (x[k] - sxl) * shi;
-      } else xi = s - cd;
-      sde  = cf[l].de;
-      sa   = cf[l].a;
-      sb   = cf[l].b;
-      su1  = cf[l].u1;
-      srho = cf[l].rho;
-      sfl  = cf[l - 1].face;
-      sdf  = cf[l].face - cf[l - 1].face;
-      /* In each cell the parabola through its two faces and, at its centre, the mean of the
-         two three-face parabolas (c-3/2, c-1/2, c+1/2 and c-1/2, c+1/2, c+3/2) there. The
-         literal "three nearest faces" switches parabola at the cell centre and jumps there by
-         a third difference of the face velocities, O(jump) at a shock: particles then pile up
-         at the centres of shocked cells and the time step collapses on fine grids. This one is
-         continuous, interpolates the faces and is exact for quadratics. */
-      if (quad && !nonu) sq = cf[l - 1].face + cf[l].face - cf[l - 2].face - cf[l + 1].face;
-      if (quad && nonu) sq = qw[4 * c] * cf[l - 2].face + qw[4 * c + 1] * cf[l - 1].face + qw[4 * c + 2] * cf[l].face + qw[4 * c + 3] * cf[l + 1].face;
+      SourceCell(pic, &g, &sc, x[k], quad, nonu);
+      xi = nonu ? (x[k] - sc.sxl) * sc.shi : s - sc.cd;
       nsrc++;
-      if (PetscUnlikely(nonu ? !(x[k] >= sxl && x[k] < sxr) : !(xi >= 0 && xi < 1))) {
+      if (PetscUnlikely(nonu ? !(x[k] >= sc.sxl && x[k] < sc.sxr) : !(xi >= 0 && xi < 1))) {
         /* a particle at the right end of the last cell (s = N, xi = 1): on its own */
-        const PetscReal mk = m[k], ek = PetscMax(e[k] + sde, 0.0) * sa + sb, uk = su1;
+        const PetscReal mk = m[k], ek = PetscMax(e[k] + sc.de, 0.0) * sc.a + sc.b, uk = sc.u1;
         PetscReal       rk = 0, v, xn;
         if (vext) v = vext[k];
-        else v = PIC_VELOCITY(xi);
+        else v = PIC_VELOCITY(xi, sc.fl, sc.df, sc.q);
         xn   = x[k] + tau * v;
         u[k] = uk;
         e[k] = ek;
-        if (indiv) rho[k] = rk = rho[k] * srho;
-        PIC_DEPOSIT((xn - xmin) * hinv, goto done);
+        if (indiv) rho[k] = rk = rho[k] * sc.rho;
+        if (!Deposit(pic, &g, &d, out, x, k, xn, (xn - xmin) * hinv, mk, uk, ek, rk, A, Em, indiv, nonu)) goto done;
         k++;
         continue;
       }
     }
     /* phase A: the chunk from k computed as if all its particles were in this source cell */
     len = PetscMin(PIC_CHUNK, n - k);
-    PetscReal in = 0; /* how many are in this cell: a sum of ones and zeros, exact in any order */
+    const PetscReal cd = sc.cd, sxl = sc.sxl, sxr = sc.sxr, shi = sc.shi;
+    const PetscReal sde = sc.de, sa = sc.a, sb = sc.b, su1 = sc.u1, srho = sc.rho, sfl = sc.fl, sdf = sc.df, sq = sc.q;
+    PetscReal       in = 0; /* how many are in this cell: a sum of ones and zeros, exact in any order */
 #pragma omp simd reduction(+ : in)
     for (j = 0; j < len; j++) {
       const PetscReal xk = x[k + j];
@@ -337,7 +383,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       tek[j] = PetscMax(e[k + j] + sde, 0.0) * sa + sb;
       if (indiv) trk[j] = rho[k + j] * srho;
       if (vext) v = vext[k + j]; /* a registered whole-pass kernel filled them before the pass */
-      else v = PIC_VELOCITY(xj);
+      else v = PIC_VELOCITY(xj, sfl, sdf, sq);
       txn[j] = xk + tau * v;
       if (!nonu) tsn[j] = (txn[j] - xmin) * hinv;
     }
@@ -354,21 +400,17 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
         u[k]    = uk;
         e[k]    = ek;
         if (indiv) rho[k] = rk;
-        PIC_DEPOSIT(tsn[j], goto done);
+        if (!Deposit(pic, &g, &d, out, x, k, xn, nonu ? 0.0 : tsn[j], mk, uk, ek, rk, A, Em, indiv, nonu)) goto done;
       }
       k = k0 + mm;
     }
   }
 done:
-  if (cur >= 0) {
-    const PICRun r = {rM, rC, rMU, rMU2, rME, rMP, rEm};
-    RunFlush(&r, A, Em, cur);
-  }
+  DestFlush(&d, A, Em);
   out->nsrc = nsrc;
-  out->ndst = ndst;
-  return nleave;
+  out->ndst = d.ndst;
+  return d.nleave;
 }
-#undef PIC_DEPOSIT
 #undef PIC_VELOCITY
 
 /*
@@ -443,45 +485,41 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
 
 static PetscErrorCode ExternalVelocities(PIC pic, PetscInt n, PICFields *f)
 {
+  PICParticleMethod *pm = PICGetParticleMethod(pic);
+
   PetscFunctionBegin;
   for (PetscInt l = -1; l < pic->gxm; l++) pic->faces[l + 1] = pic->coef[l].face;
-  if (n > pic->nvbuf) {
-    PetscCall(PetscFree(pic->vbuf));
-    pic->nvbuf = PetscMax(n + n / 10, 2 * pic->nvbuf);
-    PetscCall(PetscMalloc1(pic->nvbuf, &pic->vbuf));
+  if (n > pm->nvbuf) {
+    PetscCall(PetscFree(pm->vbuf));
+    pm->nvbuf = PetscMax(n + n / 10, 2 * pm->nvbuf);
+    PetscCall(PetscMalloc1(pm->nvbuf, &pm->vbuf));
   }
-  if (n) PetscCall((*pic->interp.fn)(pic, n, f->x, pic->vbuf, pic->interp.ctx));
+  if (n) PetscCall((*pic->interp.fn)(pic, n, f->x, pm->vbuf, pic->interp.ctx));
   PetscFunctionReturn(0);
 }
 
 /* The instantiation of the particle pass for the interpolation and scheme (a registered kernel's
-   velocities are in pic->vbuf already), on a uniform or a non-uniform grid (nonu constant) */
+   velocities are in the method's vbuf already), on a uniform or a non-uniform grid (nonu constant) */
 static PIC_ALWAYS_INLINE PetscInt KernelOfGrid(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out, const PetscBool nonu)
 {
+  const PetscReal *vbuf = PICGetParticleMethod(pic)->vbuf;
+
   if (pic->interp.kind == PIC_KERNEL_LINEAR) return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_TRUE, NULL, nonu) : ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_FALSE, NULL, nonu);
   if (pic->interp.kind == PIC_KERNEL_QUADRATIC) return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_TRUE, PETSC_TRUE, NULL, nonu) : ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_TRUE, PETSC_FALSE, NULL, nonu);
-  return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_TRUE, pic->vbuf, nonu) : ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_FALSE, pic->vbuf, nonu);
+  return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_TRUE, vbuf, nonu) : ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_FALSE, vbuf, nonu);
 }
 
-/*
-   The Lagrangian stage after a successful PICEulerStage: (18) needs the sum of the floored
-   particle energies of a cell. Where no particle of a cell can go negative (the cell's lowest
-   particle energy plus the increment is >= 0) that sum is known from the deposit; only if
-   some cell needs the floor is there a first pass over the particles to sum it.
-*/
-PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
+/* (18) needs the sum of the floored particle energies of a cell. Where no particle of a cell can
+   go negative (the cell's lowest particle energy plus the increment is >= 0) that sum is known
+   from the deposit; only if some cell needs the floor is there a pass over the particles to sum
+   it, which finishes the flagged cells' coefficients. */
+static PetscErrorCode FloorPass(PIC pic, PetscInt n, const PICFields *pf)
 {
-  PICFields  f;
-  PICLeaving out = {0, 0, {0, 0}, {0, 0}, 0, 0};
-  PetscInt   n, nleave, nflag = 0;
-  PetscReal *A, *Em;
   const PetscInt gxs = pic->gxs;
+  PetscInt       nflag = 0;
+  PICFields      f = *pf;
 
   PetscFunctionBegin;
-  PetscCall(PetscLogStagePush(PIC_StageParticles));
-  PetscCall(PetscLogEventBegin(PIC_Particles, 0, 0, 0, 0));
-  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-  PetscCall(PICParticlesGetFields(pic, &f));
   for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) nflag += pic->cflag[i - gxs];
   if (nflag) {
     const PetscReal *sg;
@@ -502,6 +540,52 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
     PetscCall(VecRestoreArrayRead(pic->state, &sg));
     pic->nfloor += nflag;
   }
+  PetscFunctionReturn(0);
+}
+
+/* Sorted particles change source cell once per gas cell and destination run about once per
+   cell; what the pass met beyond that is the disorder that the exchange and the open ends left.
+   Sort again when it costs more per step than a sort amortised over about 1/threshold steps
+   would. The decision depends on this step's order only (no history), so that a restart from a
+   checkpoint takes it at the same steps. */
+static PetscErrorCode SortIfDisordered(PIC pic, const PICLeaving *pout)
+{
+  const PICLeaving out = *pout;
+
+  PetscFunctionBegin;
+  pic->nsrcruns += out.nsrc;
+  pic->ndstruns += out.ndst;
+  if (pic->sortthreshold > 0) {
+    const PetscInt excess = out.nsrc + out.ndst - 2 * (pic->xm + 2);
+    PetscInt       nn;
+    PetscCall(DMSwarmGetLocalSize(pic->sw, &nn));
+    if (excess > 0 && (PetscReal)excess >= pic->sortthreshold * (PetscReal)nn) {
+      PetscCall(PetscInfo(pic, "sorting %" PetscInt_FMT " particles: %" PetscInt_FMT " source and %" PetscInt_FMT " destination runs in %" PetscInt_FMT " cells\n", nn, out.nsrc, out.ndst, pic->xm));
+      PetscCall(PICParticlesSort(pic));
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+/*
+   The Lagrangian stage after a successful PICEulerStage: (18) needs the sum of the floored
+   particle energies of a cell. Where no particle of a cell can go negative (the cell's lowest
+   particle energy plus the increment is >= 0) that sum is known from the deposit; only if
+   some cell needs the floor is there a first pass over the particles to sum it.
+*/
+PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
+{
+  PICFields  f;
+  PICLeaving out = {0, 0, {0, 0}, {0, 0}, 0, 0};
+  PetscInt   n, nleave;
+  PetscReal *A, *Em;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogStagePush(PIC_StageParticles));
+  PetscCall(PetscLogEventBegin(PIC_Particles, 0, 0, 0, 0));
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(PICParticlesGetFields(pic, &f));
+  PetscCall(FloorPass(pic, n, &f));
   PetscCall(VecSet(pic->lacc, 0.0));
   PetscCall(VecSet(pic->lemin, PETSC_MAX_REAL));
   PetscCall(VecGetArray(pic->lacc, &A));
@@ -522,23 +606,23 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   if (out.overflow) {
     /* the list was too short: collect the particles that left again (they stay outside the
        domain until removed), in a longer list */
-    PetscCall(PetscFree(pic->removed));
-    pic->nremovedmax = 2 * out.n;
-    PetscCall(PetscMalloc1(pic->nremovedmax, &pic->removed));
+    PetscCall(PetscFree(PICMig(pic)->removed));
+    PICMig(pic)->nremovedmax = 2 * out.n;
+    PetscCall(PetscMalloc1(PICMig(pic)->nremovedmax, &PICMig(pic)->removed));
     out.n = 0;
     for (PetscInt k = 0; k < n; k++)
-      if (f.x[k] < pic->xmin || f.x[k] > pic->xmax) pic->removed[out.n++] = k;
+      if (f.x[k] < pic->xmin || f.x[k] > pic->xmax) PICMig(pic)->removed[out.n++] = k;
   }
-  if (pic->nnbr) {
-    if (nleave > pic->nleaversmax) {
+  if (PICMig(pic)->nnbr) {
+    if (nleave > PICMig(pic)->nleaversmax) {
       /* the list was too short: collect the leavers again, in a longer list */
-      PetscCall(PetscFree(pic->leavers));
-      pic->nleaversmax = 2 * nleave;
-      PetscCall(PetscMalloc1(pic->nleaversmax, &pic->leavers));
+      PetscCall(PetscFree(PICMig(pic)->leavers));
+      PICMig(pic)->nleaversmax = 2 * nleave;
+      PetscCall(PetscMalloc1(PICMig(pic)->nleaversmax, &PICMig(pic)->leavers));
       nleave = 0;
       for (PetscInt k = 0; k < n; k++) {
         const PetscInt c = PICCellOfGrid(pic, f.x[k]);
-        if (f.x[k] >= pic->xmin && f.x[k] <= pic->xmax && (c < pic->xs || c >= pic->xs + pic->xm)) pic->leavers[nleave++] = k;
+        if (f.x[k] >= pic->xmin && f.x[k] <= pic->xmax && (c < pic->xs || c >= pic->xs + pic->xm)) PICMig(pic)->leavers[nleave++] = k;
       }
     }
     /* the migration: the exchange, the removal of what left, the arrivals */
@@ -550,9 +634,9 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   /* the particles that left the domain and those sent away out, what arrived in */
   {
     PetscInt nin = 0, first;
-    for (PetscInt q = 0; q < pic->nnbr; q++) nin += pic->nrecv[q];
-    PetscCall(PICParticlesCompact(pic, out.n, pic->removed, nleave, pic->leavers, nin, &first));
-    if (pic->nnbr) {
+    for (PetscInt q = 0; q < PICMig(pic)->nnbr; q++) nin += PICMig(pic)->nrecv[q];
+    PetscCall(PICParticlesCompact(pic, out.n, PICMig(pic)->removed, nleave, PICMig(pic)->leavers, nin, &first));
+    if (PICMig(pic)->nnbr) {
       PetscCall(PICParticlesUnpack(pic, first));
       PetscCall(PetscLogEventEnd(PIC_Migrate, 0, 0, 0, 0));
       PetscCall(PetscLogStagePop());
@@ -561,22 +645,8 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   PetscCall(InflowParticles(pic, tau, A, Em));
   PetscCall(VecRestoreArray(pic->lacc, &A));
   PetscCall(VecRestoreArray(pic->lemin, &Em));
-  /* Sorted particles change source cell once per gas cell and destination run about once per
-     cell; what the pass met beyond that is the disorder that the exchange and the open ends
-     left. Sort again when it costs more per step than a sort amortised over about 1/threshold
-     steps would. The decision depends on this step's order only (no history), so that a
-     restart from a checkpoint takes it at the same steps. */
-  pic->nsrcruns += out.nsrc;
-  pic->ndstruns += out.ndst;
-  if (pic->sortthreshold > 0) {
-    const PetscInt excess = out.nsrc + out.ndst - 2 * (pic->xm + 2);
-    PetscInt       nn;
-    PetscCall(DMSwarmGetLocalSize(pic->sw, &nn));
-    if (excess > 0 && (PetscReal)excess >= pic->sortthreshold * (PetscReal)nn) {
-      PetscCall(PetscInfo(pic, "sorting %" PetscInt_FMT " particles: %" PetscInt_FMT " source and %" PetscInt_FMT " destination runs in %" PetscInt_FMT " cells\n", nn, out.nsrc, out.ndst, pic->xm));
-      PetscCall(PICParticlesSort(pic));
-    }
-  }
+  /* re-sort if the pass met more disorder than a sort costs */
+  PetscCall(SortIfDisordered(pic, &out));
   PetscCall(PetscLogEventEnd(PIC_Particles, 0, 0, 0, 0));
   PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);

@@ -1,6 +1,68 @@
 /* Split and merge of particles (-pic_ppc_min, -pic_ppc_max) */
 #include "../../picimpl.h"
 
+/* Split: the particles k0 .. k1-1 of cell c (sorted) into mult pieces each, written to d from
+   *o on */
+static void SplitCell(PIC pic, const PICFields *f, const PetscInt64 *pid, PICFields *d, PetscInt64 *dpid, PetscInt c, PetscInt k0, PetscInt k1, PetscInt mult, PetscInt *oo)
+{
+  const PetscReal frac = 1.0 / mult; /* exact: a power of two */
+  const PetscReal a = PICFace(pic, c), b = PICFace(pic, c + 1);
+  PetscInt        o = *oo;
+
+  for (PetscInt k = k0; k < k1; k++) {
+    const PetscReal lk = k > k0 ? 0.5 * (f->x[k - 1] + f->x[k]) : a, rr = k + 1 < k1 ? 0.5 * (f->x[k] + f->x[k + 1]) : b;
+    const PetscReal r  = PetscMax(PetscMin(f->x[k] - lk, rr - f->x[k]), 0.0);
+    for (PetscInt j = 0; j < mult; j++, o++) {
+      PICParticleCopy(f, pid, k, d, dpid, o);
+      d->m[o] = f->m[k] * frac;
+      /* evenly in [x - r, x + r], inside the cell; a piece that round-off puts in another cell
+         stays at x */
+      d->x[o] = f->x[k] - r + (j + 0.5) * (2 * r * frac);
+      if (PICCellOfGrid(pic, d->x[o]) != c) d->x[o] = f->x[k];
+    }
+  }
+  *oo = o;
+}
+
+/* Merge: the nc particles of a cell at d[o ..] down to at most pmax, in place; *tout the count
+   left, *nmerged += the merges done */
+static PetscErrorCode MergeCell(PICFields *pd, PetscInt64 *dpid, PetscInt o, PetscInt nc, PetscInt pmax, PetscInt *tout, PetscInt64 *nmerged)
+{
+  PICFields d = *pd;
+  PetscInt  t = nc;
+
+  PetscFunctionBegin;
+/* merges in passes of at most one per pair, pairs spread evenly over the cell, in place */
+while (t > pmax) {
+  const PetscInt q = PetscMin(t - pmax, t / 2), pairs = t / 2;
+  PetscInt       w = o, next = 0, done = 0;
+  for (PetscInt i = 0; i < pairs; i++) {
+    /* pair i = particles o + 2i, o + 2i + 1, merged if it is the next of the q chosen */
+    const PetscInt p0 = o + 2 * i, p1 = p0 + 1;
+    if (done < q && i == next) {
+      const PetscReal m1 = d.m[p0], m2 = d.m[p1], mt = m1 + m2, du = d.u[p0] - d.u[p1];
+      const PetscReal xm1 = (m1 * d.x[p0] + m2 * d.x[p1]) / mt;
+      d.x[w] = PetscMin(PetscMax(xm1, d.x[p0]), d.x[p1]);
+      d.u[w] = (m1 * d.u[p0] + m2 * d.u[p1]) / mt;
+      d.e[w] = (m1 * d.e[p0] + m2 * d.e[p1]) / mt + 0.5 * (m1 / mt) * (m2 / mt) * du * du;
+      if (d.rho) d.rho[w] = mt / (m1 / d.rho[p0] + m2 / d.rho[p1]);
+      d.m[w]  = mt;
+      dpid[w] = dpid[p0];
+      w++;
+      done++;
+      next = (done * pairs) / q;
+    } else
+      for (PetscInt pp = p0; pp <= p1; pp++, w++) PICParticleCopy(&d, dpid, pp, &d, dpid, w);
+  }
+  if (t % 2) PICParticleCopy(&d, dpid, o + t - 1, &d, dpid, w++); /* the odd last one */
+  *nmerged += q;
+  t -= q;
+  PetscCheck(w - o == t, PETSC_COMM_SELF, PETSC_ERR_PLIB, "merge left %" PetscInt_FMT " particles, expected %" PetscInt_FMT, w - o, t);
+}
+  *tout = t;
+  PetscFunctionReturn(0);
+}
+
 /*
    PICParticlesResample - keeps the particles per cell within [-pic_ppc_min, -pic_ppc_max]:
    on a non-uniform or adaptive grid the particles follow the mass, so a small cell holds few of
@@ -66,57 +128,18 @@ PetscErrorCode PICParticlesResample(PIC pic, PetscBool *did)
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
     for (PetscInt c = 0; c < xm; c++) {
       const PetscInt  k0 = start[c], k1 = start[c + 1], nc = k1 - k0;
-      const PetscReal a = PICFace(pic, xs + c), b = PICFace(pic, xs + c + 1);
       PetscInt        mult = 1;
       if (nc > 0 && nc < pmin)
         while (nc * mult < pmin) mult *= 2;
       if (mult > 1) {
-        const PetscReal frac = 1.0 / mult; /* exact: a power of two */
-        for (PetscInt k = k0; k < k1; k++) {
-          const PetscReal lk = k > k0 ? 0.5 * (f.x[k - 1] + f.x[k]) : a, rr = k + 1 < k1 ? 0.5 * (f.x[k] + f.x[k + 1]) : b;
-          const PetscReal r  = PetscMax(PetscMin(f.x[k] - lk, rr - f.x[k]), 0.0);
-          for (PetscInt j = 0; j < mult; j++, o++) {
-            PICParticleCopy(&f, pid, k, &d, dpid, o);
-            d.m[o] = f.m[k] * frac;
-            /* evenly in [x - r, x + r], inside the cell; a piece that round-off puts in
-               another cell stays at x */
-            d.x[o] = f.x[k] - r + (j + 0.5) * (2 * r * frac);
-            if (PICCellOfGrid(pic, d.x[o]) != xs + c) d.x[o] = f.x[k];
-          }
-        }
+        SplitCell(pic, &f, pid, &d, dpid, xs + c, k0, k1, mult, &o);
         cnt[0] += nc;
         continue;
       }
       for (PetscInt k = k0; k < k1; k++) PICParticleCopy(&f, pid, k, &d, dpid, o + k - k0);
       if (pmax && nc > pmax) {
-        /* merges in passes of at most one per pair, pairs spread evenly over the cell, in place */
-        PetscInt t = nc;
-        while (t > pmax) {
-          const PetscInt q = PetscMin(t - pmax, t / 2), pairs = t / 2;
-          PetscInt       w = o, next = 0, done = 0;
-          for (PetscInt i = 0; i < pairs; i++) {
-            /* pair i = particles o + 2i, o + 2i + 1, merged if it is the next of the q chosen */
-            const PetscInt p0 = o + 2 * i, p1 = p0 + 1;
-            if (done < q && i == next) {
-              const PetscReal m1 = d.m[p0], m2 = d.m[p1], mt = m1 + m2, du = d.u[p0] - d.u[p1];
-              const PetscReal xm1 = (m1 * d.x[p0] + m2 * d.x[p1]) / mt;
-              d.x[w] = PetscMin(PetscMax(xm1, d.x[p0]), d.x[p1]);
-              d.u[w] = (m1 * d.u[p0] + m2 * d.u[p1]) / mt;
-              d.e[w] = (m1 * d.e[p0] + m2 * d.e[p1]) / mt + 0.5 * (m1 / mt) * (m2 / mt) * du * du;
-              if (d.rho) d.rho[w] = mt / (m1 / d.rho[p0] + m2 / d.rho[p1]);
-              d.m[w]  = mt;
-              dpid[w] = dpid[p0];
-              w++;
-              done++;
-              next = (done * pairs) / q;
-            } else
-              for (PetscInt pp = p0; pp <= p1; pp++, w++) PICParticleCopy(&d, dpid, pp, &d, dpid, w);
-          }
-          if (t % 2) PICParticleCopy(&d, dpid, o + t - 1, &d, dpid, w++); /* the odd last one */
-          cnt[1] += q;
-          t -= q;
-          PetscCheck(w - o == t, PETSC_COMM_SELF, PETSC_ERR_PLIB, "merge left %" PetscInt_FMT " particles, expected %" PetscInt_FMT, w - o, t);
-        }
+        PetscInt t;
+        PetscCall(MergeCell(&d, dpid, o, nc, pmax, &t, &cnt[1]));
         o += t;
       } else o += nc;
     }
