@@ -78,7 +78,7 @@ static PetscErrorCode PICOutputWrite(PIC pic, PICOutputData *d, PetscViewer v)
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "interp", PETSC_STRING, pic->interp.name));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "eos", PETSC_STRING, pic->eos.name));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "viscosity", PETSC_STRING, pic->visc.name));
-  if (pic->eos.stiffened) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "pinf", PETSC_REAL, &pic->eos.pinf));
+  PetscCall(PICEOSViewHDF5(pic, v)); /* the EOS's own attributes (a stiffened gas: pinf) */
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "time", PETSC_REAL, &d->t));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "steps", PETSC_INT, &d->steps));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "cells", PETSC_INT, &pic->cells));

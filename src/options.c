@@ -498,9 +498,7 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   v = pic->move;
   PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_move_velocity", "Face velocity that moves particles: (10) time average or new level", "PICSetFromOptions", PICMoveVelocities, &v));
   pic->move = (PICMoveVelocity)v;
-  v = pic->density;
-  PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_density_update", "Individual scheme's particle density factor: exp(-tau div u) of (25) or volume 1/(1 + tau div u)", "PICSetDensityUpdate", PICDensityUpdates, &v));
-  pic->density = (PICDensityUpdate)v;
+  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_density_update", "Individual scheme's particle density update: exp (exp(-tau div u) of (25)), volume (1/(1 + tau div u)) or a registered one", "PICSetDensityUpdateType", PICDensityUpdateList, pic->dupd.name, PICSetDensityUpdateType));
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc", "particles per cell, at least 1", "PICSetParticlesPerCell", &pic->ppc, 1, PETSC_MAX_INT / 8, "particles per cell must be at least 1 and at most 268435455"));
   PetscCheck(pic->ppc >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc %" PetscInt_FMT " is out of range: particles per cell must be at least 1", pic->ppc);
   PetscCheck(pic->ppc <= PETSC_MAX_INT / 8, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc %" PetscInt_FMT " is out of range: at most %d particles per cell", pic->ppc, (int)(PETSC_MAX_INT / 8));

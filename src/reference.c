@@ -20,21 +20,19 @@ static PetscErrorCode ReferenceFromExact(PIC pic, PetscReal t, PetscReal *ref)
 {
   enum { NS = 16 };
   PetscReal       xs[NS], r[NS], u[NS], p[NS], e[NS];
-  const PetscReal gm1 = pic->gamma - 1.0, gpinf = pic->gamma * pic->eos.pinf;
 
   PetscFunctionBegin;
   for (PetscInt i = 0; i < pic->xm; i++) {
     PetscReal m = 0, mom = 0, ie = 0, pa = 0;
     for (PetscInt s = 0; s < NS; s++) xs[s] = PICCellPoint(pic, pic->xs + i, (s + 0.5) / NS);
     PetscCall((*pic->scene.exact)(pic, t, NS, xs, r, u, p, pic->scene.exactctx));
-    /* internal energy per volume rho e: (p + gamma p_inf)/(gamma - 1) for a stiffened gas,
-       otherwise by the EOS */
-    if (!pic->eos.stiffened) PetscCall(PICEOSComputeEnergy(pic, NS, r, p, e));
+    /* internal energy per volume rho e by the EOS ((p + gamma p_inf)/(gamma - 1) for a
+       stiffened gas) */
+    PetscCall(PICEOSEnergyDensityStrided(pic, NS, 1, r, p, e));
     for (PetscInt s = 0; s < NS; s++) {
       m += r[s] / NS;
       mom += r[s] * u[s] / NS;
-      if (pic->eos.stiffened) ie += r[s] > 0 ? (p[s] + gpinf) / gm1 / NS : 0.0;
-      else ie += r[s] * e[s] / NS;
+      ie += e[s] / NS;
       pa += p[s] / NS;
     }
     ref[0 * pic->xm + i] = m;

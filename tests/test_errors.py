@@ -35,6 +35,7 @@ CASES = [
     ("scene-unknown", ["-pic_scene", "foo"], 1, ["'foo'", "-pic_scene", "blastwave, sod, vacuum"]),
     ("scheme-unknown", ["-pic_scheme", "bar"], 1, ["'bar'", "-pic_scheme", "classic, individual"]),
     ("interp-unknown", ["-pic_interp", "cubic"], 1, ["'cubic'", "-pic_interp", "linear, quadratic"]),
+    ("density-update-unknown", ["-pic_density_update", "foo"], 1, ["'foo'", "-pic_density_update", "exp, volume"]),
     ("move-velocity-unknown", ["-pic_move_velocity", "foo"], 1, ["'foo'", "-pic_move_velocity", "average, new"]),
     ("ppc-0", ["-pic_ppc", 0], 1, ["-pic_ppc", "at least 1"]),
     ("ppc-negative", ["-pic_ppc", -1], 1, ["-pic_ppc", "at least 1"]),
