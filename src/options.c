@@ -440,6 +440,77 @@ static PetscErrorCode PICOptionsType(PetscOptionItems *PetscOptionsObject, const
   PetscFunctionReturn(0);
 }
 
+/* The ends: -pic_bc_left/right and the inflow states, and the checks between them */
+static PetscErrorCode PICEndsOptions(PetscOptionItems *PetscOptionsObject, PIC pic)
+{
+  MPI_Comm comm = PetscOptionsObject->comm;
+  PetscInt v;
+
+  PetscFunctionBegin;
+  for (PetscInt side = 0; side < 2; side++) {
+    const char *opt[2] = {"-pic_bc_left", "-pic_bc_right"}, *iopt[2] = {"-pic_inflow_left", "-pic_inflow_right"};
+    PetscReal   w[4];
+    PetscInt    n = 3;
+    PetscBool   set;
+    v = pic->bc[side];
+    PetscCall(PICOptionsChoice(PetscOptionsObject, opt[side], side ? "Boundary condition at the right end" : "Boundary condition at the left end", "PICSetBoundary", PICBCTypes, &v));
+    pic->bc[side] = (PICBCType)v;
+    PetscCall(PetscArraycpy(w, pic->inflow[side], 3));
+    /* read one more than allowed, to tell "too many" from "three" */
+    PetscCall(PICOptionsRealArray(PetscOptionsObject, iopt[side], "Inflow state rho,u,p at this end (with -pic_bc_* inflow)", "PICSetInflowState", w, n, &set, "three numbers rho,u,p with rho > 0, p >= 0"));
+    if (set) {
+      PetscCheck(w[0] > 0 && w[2] >= 0 && !PetscIsInfOrNanReal(w[1]), comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: need rho > 0, p >= 0 and a finite u", iopt[side], (double)w[0], (double)w[1], (double)w[2]);
+      PetscCall(PICSetInflowState(pic, side, w));
+    }
+  }
+  PetscCheck((pic->bc[0] == PIC_BC_PERIODIC) == (pic->bc[1] == PIC_BC_PERIODIC), comm, PETSC_ERR_ARG_INCOMP, "-pic_bc_left %s with -pic_bc_right %s: periodic must be set at both ends", PICBCTypes[pic->bc[0]], PICBCTypes[pic->bc[1]]);
+  for (PetscInt side = 0; side < 2; side++)
+    PetscCheck(pic->bc[side] != PIC_BC_INFLOW || pic->inflow[side][0] > 0, comm, PETSC_ERR_ARG_WRONGSTATE, "%s inflow needs a state: give %s rho,u,p with rho > 0", side ? "-pic_bc_right" : "-pic_bc_left", side ? "-pic_inflow_right" : "-pic_inflow_left");
+  PetscFunctionReturn(0);
+}
+
+/* The time stepper: a TSPIC under the object's sub-prefix, with the final time of the scene, the
+   CFL adaptor and PETSc's own options (checked first by PICCheckPETScOptions()) */
+static PetscErrorCode PICTSSetFromOptions(PIC pic)
+{
+  MPI_Comm  comm = PetscObjectComm((PetscObject)pic);
+  char      sub[256];
+  PetscBool flg;
+
+  PetscFunctionBegin;
+  /* the grid and the time stepper read their own options under the same prefix */
+  PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
+  if (!pic->ts) {
+    PetscCall(TSCreate(comm, &pic->ts));
+    PetscCall(TSSetType(pic->ts, TSPIC));
+  }
+  PetscCall(TSSetOptionsPrefix(pic->ts, sub));
+  PetscCall(TSSetApplicationContext(pic->ts, pic));
+  PetscCall(TSSetMaxTime(pic->ts, pic->tfinal));
+  PetscCall(TSSetExactFinalTime(pic->ts, TS_EXACTFINALTIME_MATCHSTEP));
+  {
+    TSAdapt adapt;
+    PetscCall(TSGetAdapt(pic->ts, &adapt));
+    PetscCall(TSAdaptSetType(adapt, TSADAPTCFL));
+    PetscCall(TSAdaptSetAlwaysAccept(adapt, PETSC_TRUE));
+    PetscCall(TSAdaptSetSafety(adapt, 1.0, 1.0));
+  }
+  PetscCall(PICCheckPETScOptions(pic, sub));
+  PetscCall(TSSetFromOptions(pic->ts));
+  PetscCall(PetscObjectTypeCompare((PetscObject)pic->ts, TSPIC, &flg));
+  PetscCheck(flg, comm, PETSC_ERR_ARG_WRONG, "-pic_ts_type must be '%s': the PIC step is not an ODE right-hand side", TSPIC);
+  {
+    PetscReal tmax;
+    PetscInt  smax;
+    PetscCall(TSGetMaxTime(pic->ts, &tmax));
+    PetscCall(TSGetMaxSteps(pic->ts, &smax));
+    PetscCheck(tmax > 0 && !PetscIsInfOrNanReal(tmax), comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sts_max_time %g is out of range: need a finite final time > 0", sub, (double)tmax);
+    PetscCheck(smax >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sts_max_steps %" PetscInt_FMT " is out of range: need >= 0", sub, smax);
+    PetscCheck(pic->ts->max_reject >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sts_max_reject %" PetscInt_FMT " is out of range: need >= 0 (halvings of a failing step)", sub, pic->ts->max_reject);
+  }
+  PetscFunctionReturn(0);
+}
+
 /*@
    PICSetFromOptions - reads the options of the object (all start with -pic_, after the
    object's prefix) and of its grid DMDA and TS
@@ -474,7 +545,7 @@ static PetscErrorCode PICOptionsType(PetscOptionItems *PetscOptionsObject, const
 @*/
 PetscErrorCode PICSetFromOptions(PIC pic)
 {
-  char        scene[64], sub[256];
+  char        scene[64];
   PetscBool   flg;
   PetscInt    v;
   PetscMPIInt size;
@@ -529,25 +600,7 @@ PetscErrorCode PICSetFromOptions(PIC pic)
     pic->xmin = dom[0];
     pic->xmax = dom[1];
   }
-  for (PetscInt side = 0; side < 2; side++) {
-    const char *opt[2] = {"-pic_bc_left", "-pic_bc_right"}, *iopt[2] = {"-pic_inflow_left", "-pic_inflow_right"};
-    PetscReal   w[4];
-    PetscInt    n = 3;
-    PetscBool   set;
-    v = pic->bc[side];
-    PetscCall(PICOptionsChoice(PetscOptionsObject, opt[side], side ? "Boundary condition at the right end" : "Boundary condition at the left end", "PICSetBoundary", PICBCTypes, &v));
-    pic->bc[side] = (PICBCType)v;
-    PetscCall(PetscArraycpy(w, pic->inflow[side], 3));
-    /* read one more than allowed, to tell "too many" from "three" */
-    PetscCall(PICOptionsRealArray(PetscOptionsObject, iopt[side], "Inflow state rho,u,p at this end (with -pic_bc_* inflow)", "PICSetInflowState", w, n, &set, "three numbers rho,u,p with rho > 0, p >= 0"));
-    if (set) {
-      PetscCheck(w[0] > 0 && w[2] >= 0 && !PetscIsInfOrNanReal(w[1]), comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: need rho > 0, p >= 0 and a finite u", iopt[side], (double)w[0], (double)w[1], (double)w[2]);
-      PetscCall(PICSetInflowState(pic, side, w));
-    }
-  }
-  PetscCheck((pic->bc[0] == PIC_BC_PERIODIC) == (pic->bc[1] == PIC_BC_PERIODIC), comm, PETSC_ERR_ARG_INCOMP, "-pic_bc_left %s with -pic_bc_right %s: periodic must be set at both ends", PICBCTypes[pic->bc[0]], PICBCTypes[pic->bc[1]]);
-  for (PetscInt side = 0; side < 2; side++)
-    PetscCheck(pic->bc[side] != PIC_BC_INFLOW || pic->inflow[side][0] > 0, comm, PETSC_ERR_ARG_WRONGSTATE, "%s inflow needs a state: give %s rho,u,p with rho > 0", side ? "-pic_bc_right" : "-pic_bc_left", side ? "-pic_inflow_right" : "-pic_inflow_left");
+  PetscCall(PICEndsOptions(PetscOptionsObject, pic));
   if (pic->scene.setfromoptions) PetscCall((*pic->scene.setfromoptions)(pic, PetscOptionsObject, pic->scene.setfromoptionsctx));
   PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_output", "HDF5 file written at the end of the run (none: no output)", "PICSetOutputFile", pic->output, pic->output, sizeof(pic->output), NULL, "an HDF5 file name, or none for no output"));
   {
@@ -577,35 +630,6 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   PetscOptionsEnd();
   pic->setfromoptionscalled = PETSC_TRUE;
 
-  /* the grid and the time stepper read their own options under the same prefix */
-  PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
-  if (!pic->ts) {
-    PetscCall(TSCreate(comm, &pic->ts));
-    PetscCall(TSSetType(pic->ts, TSPIC));
-  }
-  PetscCall(TSSetOptionsPrefix(pic->ts, sub));
-  PetscCall(TSSetApplicationContext(pic->ts, pic));
-  PetscCall(TSSetMaxTime(pic->ts, pic->tfinal));
-  PetscCall(TSSetExactFinalTime(pic->ts, TS_EXACTFINALTIME_MATCHSTEP));
-  {
-    TSAdapt adapt;
-    PetscCall(TSGetAdapt(pic->ts, &adapt));
-    PetscCall(TSAdaptSetType(adapt, TSADAPTCFL));
-    PetscCall(TSAdaptSetAlwaysAccept(adapt, PETSC_TRUE));
-    PetscCall(TSAdaptSetSafety(adapt, 1.0, 1.0));
-  }
-  PetscCall(PICCheckPETScOptions(pic, sub));
-  PetscCall(TSSetFromOptions(pic->ts));
-  PetscCall(PetscObjectTypeCompare((PetscObject)pic->ts, TSPIC, &flg));
-  PetscCheck(flg, comm, PETSC_ERR_ARG_WRONG, "-pic_ts_type must be '%s': the PIC step is not an ODE right-hand side", TSPIC);
-  {
-    PetscReal tmax;
-    PetscInt  smax;
-    PetscCall(TSGetMaxTime(pic->ts, &tmax));
-    PetscCall(TSGetMaxSteps(pic->ts, &smax));
-    PetscCheck(tmax > 0 && !PetscIsInfOrNanReal(tmax), comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sts_max_time %g is out of range: need a finite final time > 0", sub, (double)tmax);
-    PetscCheck(smax >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sts_max_steps %" PetscInt_FMT " is out of range: need >= 0", sub, smax);
-    PetscCheck(pic->ts->max_reject >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sts_max_reject %" PetscInt_FMT " is out of range: need >= 0 (halvings of a failing step)", sub, pic->ts->max_reject);
-  }
+  PetscCall(PICTSSetFromOptions(pic));
   PetscFunctionReturn(0);
 }
