@@ -311,6 +311,82 @@ static PetscErrorCode PICCheckPETScOptions(PIC pic, const char sub[])
   PetscFunctionReturn(0);
 }
 
+/* -pic_grid_faces FILE: rank 0 reads the face positions (white space separated, '#' starts a
+   comment) and sends them; the table makes the grid stretched (PICSetGridFaces()) */
+static PetscErrorCode PICReadFaceTable(PetscOptionItems *PetscOptionsObject, PIC pic)
+{
+  MPI_Comm comm = PetscOptionsObject->comm;
+
+  PetscFunctionBegin;
+  PetscInt    n = 0, cap = 1024;
+  PetscReal  *f;
+  PetscMPIInt rank;
+  int         err = 0, line = 0;
+  char        bad[64] = "";
+  PetscBool   typeset;
+  /* the table makes the grid stretched (PICSetGridFaces()): another type asked for with it is
+     a contradiction, not to be overridden quietly */
+  PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_grid", &typeset));
+  PetscCheck(pic->gridtype == PIC_GRID_STRETCHED || (!typeset && pic->gridtype == PIC_GRID_UNIFORM), comm, PETSC_ERR_ARG_INCOMP, "-pic_grid %s with -pic_grid_faces '%s': the table is a stretched grid, give -pic_grid stretched", PICGridTypes[pic->gridtype], pic->gridfile);
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCall(PetscMalloc1(cap, &f));
+  /* rank 0 reads the numbers (white space separated, '#' starts a comment) and sends them */
+  char why[2 * PETSC_MAX_PATH_LEN] = ""; /* not a regular file, too large (fileio.c) */
+  if (!rank) {
+    FILE *fp = NULL;
+    char  buf[4096];
+    err = PICFileOpenInput("-pic_grid_faces", pic->gridfile, PIC_FACES_MAX_BYTES, "a text file of the cells + 1 face positions", &fp, why, sizeof(why));
+    if (err < 0) err = -2;
+    while (fp && !err && fgets(buf, sizeof(buf), fp)) {
+      char  *t, *save = NULL;
+      size_t l = strlen(buf);
+      line++;
+      if (l == sizeof(buf) - 1 && buf[l - 1] != '\n' && !feof(fp)) {
+        err = -3; /* a number could be cut in two at the buffer's end */
+        break;
+      }
+      if ((t = strchr(buf, '#'))) *t = 0;
+      for (t = strtok_r(buf, " \t\r\n,", &save); t; t = strtok_r(NULL, " \t\r\n,", &save)) {
+        char *end;
+        double d = strtod(t, &end);
+        if (*end || !isfinite(d)) {
+          err = -1;
+          PetscCall(PetscStrncpy(bad, t, sizeof(bad)));
+          break;
+        }
+        if (n == cap) {
+          PetscReal *g;
+          PetscCall(PetscMalloc1(2 * cap, &g));
+          PetscCall(PetscArraycpy(g, f, n));
+          PetscCall(PetscFree(f));
+          f = g;
+          cap *= 2;
+        }
+        f[n++] = (PetscReal)d;
+      }
+    }
+    if (fp) fclose(fp);
+  }
+  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
+  PetscCallMPI(MPI_Bcast(&line, 1, MPI_INT, 0, comm));
+  PetscCallMPI(MPI_Bcast(bad, sizeof(bad), MPI_CHAR, 0, comm));
+  if (err == -2) PetscCallMPI(MPI_Bcast(why, sizeof(why), MPI_CHAR, 0, comm));
+  PetscCheck(err != -2, comm, PETSC_ERR_FILE_OPEN, "%s", why);
+  PetscCheck(err != -3, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' line %d is longer than 4095 characters: give the face positions on shorter lines", pic->gridfile, line);
+  PetscCheck(err <= 0, comm, PETSC_ERR_FILE_OPEN, "-pic_grid_faces '%s' cannot be read: %s", pic->gridfile, strerror(err));
+  PetscCheck(!err, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' line %d: '%s' is not a number (the file holds the face positions, white space separated)", pic->gridfile, line, bad);
+  PetscCallMPI(MPI_Bcast(&n, 1, MPIU_INT, 0, comm));
+  PetscCheck(n >= 3, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' has %" PetscInt_FMT " face positions: need at least 3 (2 cells)", pic->gridfile, n);
+  if (rank) {
+    PetscCall(PetscFree(f));
+    PetscCall(PetscMalloc1(n, &f));
+  }
+  PetscCallMPI(MPI_Bcast(f, (PetscMPIInt)n, MPIU_REAL, 0, comm));
+  PetscCall(PICSetGridFaces(pic, n - 1, f));
+  PetscCall(PetscFree(f));
+  PetscFunctionReturn(0);
+}
+
 /* The grid's options: -pic_grid and its parameters, -pic_ppc_min/max */
 static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC pic)
 {
@@ -326,74 +402,7 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
   PetscCheck((pic->cells - 1) * PetscAbsReal(PetscLogReal(pic->gridstretch)) <= PetscLogReal(1e12), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range for %" PetscInt_FMT " cells: the widest cell would be %g times the narrowest; at most 1e12", (double)pic->gridstretch, pic->cells,
              (double)PetscPowReal(PetscMax(pic->gridstretch, 1.0 / pic->gridstretch), (PetscReal)(pic->cells - 1)));
   PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_grid_faces", "stretched grid: a text file of the face positions, xmin first and xmax last, increasing", "PICSetGridFaces", pic->gridfile, pic->gridfile, sizeof(pic->gridfile), &set, "a text file of the cells + 1 face positions"));
-  if (set && pic->gridfile[0]) {
-    PetscInt    n = 0, cap = 1024;
-    PetscReal  *f;
-    PetscMPIInt rank;
-    int         err = 0, line = 0;
-    char        bad[64] = "";
-    PetscBool   typeset;
-    /* the table makes the grid stretched (PICSetGridFaces()): another type asked for with it is
-       a contradiction, not to be overridden quietly */
-    PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_grid", &typeset));
-    PetscCheck(pic->gridtype == PIC_GRID_STRETCHED || (!typeset && pic->gridtype == PIC_GRID_UNIFORM), comm, PETSC_ERR_ARG_INCOMP, "-pic_grid %s with -pic_grid_faces '%s': the table is a stretched grid, give -pic_grid stretched", PICGridTypes[pic->gridtype], pic->gridfile);
-    PetscCallMPI(MPI_Comm_rank(comm, &rank));
-    PetscCall(PetscMalloc1(cap, &f));
-    /* rank 0 reads the numbers (white space separated, '#' starts a comment) and sends them */
-    char why[2 * PETSC_MAX_PATH_LEN] = ""; /* not a regular file, too large (fileio.c) */
-    if (!rank) {
-      FILE *fp = NULL;
-      char  buf[4096];
-      err = PICFileOpenInput("-pic_grid_faces", pic->gridfile, PIC_FACES_MAX_BYTES, "a text file of the cells + 1 face positions", &fp, why, sizeof(why));
-      if (err < 0) err = -2;
-      while (fp && !err && fgets(buf, sizeof(buf), fp)) {
-        char  *t, *save = NULL;
-        size_t l = strlen(buf);
-        line++;
-        if (l == sizeof(buf) - 1 && buf[l - 1] != '\n' && !feof(fp)) {
-          err = -3; /* a number could be cut in two at the buffer's end */
-          break;
-        }
-        if ((t = strchr(buf, '#'))) *t = 0;
-        for (t = strtok_r(buf, " \t\r\n,", &save); t; t = strtok_r(NULL, " \t\r\n,", &save)) {
-          char *end;
-          double d = strtod(t, &end);
-          if (*end || !isfinite(d)) {
-            err = -1;
-            PetscCall(PetscStrncpy(bad, t, sizeof(bad)));
-            break;
-          }
-          if (n == cap) {
-            PetscReal *g;
-            PetscCall(PetscMalloc1(2 * cap, &g));
-            PetscCall(PetscArraycpy(g, f, n));
-            PetscCall(PetscFree(f));
-            f = g;
-            cap *= 2;
-          }
-          f[n++] = (PetscReal)d;
-        }
-      }
-      if (fp) fclose(fp);
-    }
-    PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
-    PetscCallMPI(MPI_Bcast(&line, 1, MPI_INT, 0, comm));
-    PetscCallMPI(MPI_Bcast(bad, sizeof(bad), MPI_CHAR, 0, comm));
-    if (err == -2) PetscCallMPI(MPI_Bcast(why, sizeof(why), MPI_CHAR, 0, comm));
-    PetscCheck(err != -2, comm, PETSC_ERR_FILE_OPEN, "%s", why);
-    PetscCheck(err != -3, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' line %d is longer than 4095 characters: give the face positions on shorter lines", pic->gridfile, line);
-    PetscCheck(err <= 0, comm, PETSC_ERR_FILE_OPEN, "-pic_grid_faces '%s' cannot be read: %s", pic->gridfile, strerror(err));
-    PetscCheck(!err, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' line %d: '%s' is not a number (the file holds the face positions, white space separated)", pic->gridfile, line, bad);
-    PetscCallMPI(MPI_Bcast(&n, 1, MPIU_INT, 0, comm));
-    PetscCheck(n >= 3, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' has %" PetscInt_FMT " face positions: need at least 3 (2 cells)", pic->gridfile, n);
-    if (rank) {
-      PetscCall(PetscFree(f));
-      PetscCall(PetscMalloc1(n, &f));
-    }
-    PetscCallMPI(MPI_Bcast(f, (PetscMPIInt)n, MPIU_REAL, 0, comm));
-    PetscCall(PICSetGridFaces(pic, n - 1, f));
-    PetscCall(PetscFree(f));
-  }
+  if (set && pic->gridfile[0]) PetscCall(PICReadFaceTable(PetscOptionsObject, pic));
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_interval", "adaptive grid, and -pic_ppc_min/max: steps between regrids (resampling)", "PICSetGridType", &pic->gridinterval, 1, PETSC_MAX_INT, "need at least 1 step"));
   PetscCheck(pic->gridinterval >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_interval %" PetscInt_FMT " is out of range: need at least 1 step", pic->gridinterval);
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_alpha", "adaptive grid: weight of the relative gradients of density and pressure in the monitor function, >= 0", "PICSetGridType", &pic->gridalpha, NULL, NULL));
