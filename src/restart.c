@@ -165,6 +165,42 @@ static void H5CheckDataset(hid_t f, const char *file, const char *name, long n, 
   H5Dclose(d);
 }
 
+/* The scheme's datasets of a checkpoint: the zones of the Lagrangian scheme, or the particles
+   with their per-rank counts and cell ranges, the deposit sums and the minimum energies */
+static void CheckSchemeDatasets(hid_t f, const char *file, PICCheckpointHeader *h, char *msg, size_t len)
+{
+  if (!h->particles_scheme) {
+    const long nz = (long)h->cells * PICLagrangeZoneDof();
+    H5CheckDataset(f, file, "/checkpoint/zones", nz, NULL, msg, len);
+  } else {
+    double    *counts = (double *)malloc(sizeof(double) * (size_t)h->ranks), *starts = (double *)malloc(sizeof(double) * (size_t)h->ranks);
+    ValueCheck cnt = {PETSC_TRUE, 0, (double)h->particles, PETSC_FALSE, counts}, cst = {PETSC_TRUE, 0, (double)(h->cells - 1), PETSC_FALSE, starts};
+    ValueCheck pos = {PETSC_TRUE, h->xmin, h->xmax, PETSC_FALSE, NULL}, pos1 = {PETSC_TRUE, 0, DBL_MAX, PETSC_TRUE, NULL}, pos0 = {PETSC_TRUE, 0, DBL_MAX, PETSC_FALSE, NULL}, any = {PETSC_TRUE, -DBL_MAX, DBL_MAX, PETSC_FALSE, NULL};
+    H5CheckDataset(f, file, "/checkpoint/particle_counts", h->ranks, &cnt, msg, len);
+    H5CheckDataset(f, file, "/checkpoint/cell_starts", h->ranks, &cst, msg, len);
+    if (!msg[0]) {
+      double total = 0;
+      for (PetscInt r = 0; r < h->ranks; r++) {
+        total += counts[r];
+        if (counts[r] != (double)(long)counts[r] || starts[r] != (double)(long)starts[r] || (r > 0 && !(starts[r] > starts[r - 1])) || (r == 0 && starts[0] != 0)) {
+          snprintf(msg, len, "-pic_restart '%s' is damaged: the particle counts or cell ranges per rank are not valid", file);
+          break;
+        }
+      }
+      if (!msg[0] && total != (double)h->particles) snprintf(msg, len, "-pic_restart '%s' is damaged: the particle counts per rank add up to %.0f, its particles attribute says %ld", file, total, h->particles);
+    }
+    free(counts);
+    free(starts);
+    H5CheckDataset(f, file, "/checkpoint/acc", (long)h->cells * PIC_NA, &any, msg, len);
+    H5CheckDataset(f, file, "/checkpoint/emin", h->cells, NULL, msg, len);
+    H5CheckDataset(f, file, "/particles/x", h->particles, &pos, msg, len);
+    H5CheckDataset(f, file, "/particles/m", h->particles, &pos1, msg, len);
+    H5CheckDataset(f, file, "/particles/u", h->particles, &any, msg, len);
+    H5CheckDataset(f, file, "/particles/e", h->particles, &pos0, msg, len);
+    if (h->individual) H5CheckDataset(f, file, "/particles/rho", h->particles, &pos1, msg, len);
+  }
+}
+
 /* Rank 0: everything about the file that can be checked without the options; msg empty if
    fine. The options string is returned in *opts (malloc'ed). */
 static void CheckRestartFile(const char *file, PICCheckpointHeader *h, char **opts, char *msg, size_t len)
@@ -253,36 +289,7 @@ static void CheckRestartFile(const char *file, PICCheckpointHeader *h, char **op
       H5CheckDataset(f, file, "/checkpoint/faces", h->cells + 1, &fc, msg, len);
     }
     if (!msg[0] && !(h->gridtype >= PIC_GRID_UNIFORM && h->gridtype <= PIC_GRID_ADAPTIVE)) snprintf(msg, len, "-pic_restart '%s' is damaged: its grid type %d is not one of 0 (uniform), 1 (stretched), 2 (adaptive)", file, (int)h->gridtype);
-    if (!h->particles_scheme) {
-      const long nz = (long)h->cells * PICLagrangeZoneDof();
-      H5CheckDataset(f, file, "/checkpoint/zones", nz, NULL, msg, len);
-    } else {
-      double    *counts = (double *)malloc(sizeof(double) * (size_t)h->ranks), *starts = (double *)malloc(sizeof(double) * (size_t)h->ranks);
-      ValueCheck cnt = {PETSC_TRUE, 0, (double)h->particles, PETSC_FALSE, counts}, cst = {PETSC_TRUE, 0, (double)(h->cells - 1), PETSC_FALSE, starts};
-      ValueCheck pos = {PETSC_TRUE, h->xmin, h->xmax, PETSC_FALSE, NULL}, pos1 = {PETSC_TRUE, 0, DBL_MAX, PETSC_TRUE, NULL}, pos0 = {PETSC_TRUE, 0, DBL_MAX, PETSC_FALSE, NULL}, any = {PETSC_TRUE, -DBL_MAX, DBL_MAX, PETSC_FALSE, NULL};
-      H5CheckDataset(f, file, "/checkpoint/particle_counts", h->ranks, &cnt, msg, len);
-      H5CheckDataset(f, file, "/checkpoint/cell_starts", h->ranks, &cst, msg, len);
-      if (!msg[0]) {
-        double total = 0;
-        for (PetscInt r = 0; r < h->ranks; r++) {
-          total += counts[r];
-          if (counts[r] != (double)(long)counts[r] || starts[r] != (double)(long)starts[r] || (r > 0 && !(starts[r] > starts[r - 1])) || (r == 0 && starts[0] != 0)) {
-            snprintf(msg, len, "-pic_restart '%s' is damaged: the particle counts or cell ranges per rank are not valid", file);
-            break;
-          }
-        }
-        if (!msg[0] && total != (double)h->particles) snprintf(msg, len, "-pic_restart '%s' is damaged: the particle counts per rank add up to %.0f, its particles attribute says %ld", file, total, h->particles);
-      }
-      free(counts);
-      free(starts);
-      H5CheckDataset(f, file, "/checkpoint/acc", (long)h->cells * PIC_NA, &any, msg, len);
-      H5CheckDataset(f, file, "/checkpoint/emin", h->cells, NULL, msg, len);
-      H5CheckDataset(f, file, "/particles/x", h->particles, &pos, msg, len);
-      H5CheckDataset(f, file, "/particles/m", h->particles, &pos1, msg, len);
-      H5CheckDataset(f, file, "/particles/u", h->particles, &any, msg, len);
-      H5CheckDataset(f, file, "/particles/e", h->particles, &pos0, msg, len);
-      if (h->individual) H5CheckDataset(f, file, "/particles/rho", h->particles, &pos1, msg, len);
-    }
+    CheckSchemeDatasets(f, file, h, msg, len);
     if (msg[0]) goto close;
   }
   {
@@ -547,6 +554,33 @@ static PetscErrorCode CheckSameReal(PIC pic, const char opt[], PetscReal ck, Pet
   SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with %s %s, this run has %s %s: a restart continues the same run; drop %s or give the checkpoint's value", pic->restart, opt, a, opt, b, opt);
 }
 
+/* The settings that define the state must be the checkpoint's (compared by value, so that a
+   default given explicitly is accepted); RestartCompareOptions() compares the option sets */
+static PetscErrorCode RestartCheckSettings(PIC pic, const PICCheckpointHeader *h)
+{
+  MPI_Comm comm = PetscObjectComm((PetscObject)pic);
+
+  PetscFunctionBegin;
+  PetscCall(CheckSame(pic, "-pic_scene", h->scene, pic->scene.name));
+  PetscCall(CheckSame(pic, "-pic_scheme", h->scheme, pic->scheme.name));
+  PetscCall(CheckSame(pic, "-pic_bc_left", h->bcl, PICBCTypes[pic->bc[0]]));
+  PetscCall(CheckSame(pic, "-pic_bc_right", h->bcr, PICBCTypes[pic->bc[1]]));
+  PetscCall(CheckSame(pic, "-pic_eos", h->eos, pic->eos.name));
+  PetscCall(CheckSameReal(pic, "the equation of state's p_inf", h->pinf, pic->eos.pinf));
+  PetscCheck(h->cells == pic->cells, comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -pic_da_grid_x %" PetscInt_FMT ", this run has -pic_da_grid_x %" PetscInt_FMT ": a restart continues the same run; drop -pic_da_grid_x or give the checkpoint's value", pic->restart, h->cells, pic->cells);
+  PetscCheck(h->ppc == pic->ppc, comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -pic_ppc %" PetscInt_FMT ", this run has -pic_ppc %" PetscInt_FMT ": a restart continues the same run; drop -pic_ppc or give the checkpoint's value", pic->restart, h->ppc, pic->ppc);
+  PetscCall(CheckSameReal(pic, "-pic_gamma", h->gamma, pic->gamma));
+  PetscCall(CheckSameReal(pic, "-pic_domain (xmin)", h->xmin, pic->xmin));
+  PetscCall(CheckSameReal(pic, "-pic_domain (xmax)", h->xmax, pic->xmax));
+  for (PetscInt s = 0; s < 2; s++)
+    for (PetscInt q = 0; q < 3; q++)
+      if (pic->bc[s] == PIC_BC_INFLOW) PetscCall(CheckSameReal(pic, s ? "-pic_inflow_right" : "-pic_inflow_left", h->inflow[s][q], pic->inflow[s][q]));
+  PetscCall(CheckSame(pic, "-pic_grid", PICGridTypes[h->gridtype], PICGridTypes[pic->gridtype]));
+  PetscCall(CheckSame(pic, "-pic_interp", h->interp, pic->interp.name));
+  PetscCall(CheckSame(pic, "-pic_move_velocity", h->move, PICMoveVelocities[pic->move]));
+  PetscFunctionReturn(0);
+}
+
 /*
    PICRestartLoad - in PICSetUp(), once the grid exists: the checkpoint's state instead of the
    scene's initial state. Collective.
@@ -582,22 +616,7 @@ PetscErrorCode PICRestartLoad(PIC pic)
   nra = RealAttrs(&h, ra);
   for (PetscInt i = 0; i < nra; i++) PetscCall(PetscViewerHDF5ReadAttribute(v, "/", ra[i].name, PETSC_REAL, NULL, ra[i].v));
 
-  /* what defines the state must be the checkpoint's */
-  PetscCall(CheckSame(pic, "-pic_scene", h.scene, pic->scene.name));
-  PetscCall(CheckSame(pic, "-pic_scheme", h.scheme, pic->scheme.name));
-  PetscCall(CheckSame(pic, "-pic_bc_left", h.bcl, PICBCTypes[pic->bc[0]]));
-  PetscCall(CheckSame(pic, "-pic_bc_right", h.bcr, PICBCTypes[pic->bc[1]]));
-  PetscCall(CheckSame(pic, "-pic_eos", h.eos, pic->eos.name));
-  PetscCall(CheckSameReal(pic, "the equation of state's p_inf", h.pinf, pic->eos.pinf));
-  PetscCheck(h.cells == pic->cells, comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -pic_da_grid_x %" PetscInt_FMT ", this run has -pic_da_grid_x %" PetscInt_FMT ": a restart continues the same run; drop -pic_da_grid_x or give the checkpoint's value", pic->restart, h.cells, pic->cells);
-  PetscCheck(h.ppc == pic->ppc, comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -pic_ppc %" PetscInt_FMT ", this run has -pic_ppc %" PetscInt_FMT ": a restart continues the same run; drop -pic_ppc or give the checkpoint's value", pic->restart, h.ppc, pic->ppc);
-  PetscCall(CheckSameReal(pic, "-pic_gamma", h.gamma, pic->gamma));
-  PetscCall(CheckSameReal(pic, "-pic_domain (xmin)", h.xmin, pic->xmin));
-  PetscCall(CheckSameReal(pic, "-pic_domain (xmax)", h.xmax, pic->xmax));
-  for (PetscInt s = 0; s < 2; s++)
-    for (PetscInt q = 0; q < 3; q++)
-      if (pic->bc[s] == PIC_BC_INFLOW) PetscCall(CheckSameReal(pic, s ? "-pic_inflow_right" : "-pic_inflow_left", h.inflow[s][q], pic->inflow[s][q]));
-  PetscCall(CheckSame(pic, "-pic_grid", PICGridTypes[h.gridtype], PICGridTypes[pic->gridtype]));
+  PetscCall(RestartCheckSettings(pic, &h)); /* what defines the state must be the checkpoint's */
   {
     /* the faces of the checkpoint (an adaptive grid's of that step, a stretched grid's table) */
     Vec F;
@@ -609,8 +628,6 @@ PetscErrorCode PICRestartLoad(PIC pic)
   pic->nregrid = h.regrids;
   pic->nsplit  = h.splits;
   pic->nmerge  = h.merges;
-  PetscCall(CheckSame(pic, "-pic_interp", h.interp, pic->interp.name));
-  PetscCall(CheckSame(pic, "-pic_move_velocity", h.move, PICMoveVelocities[pic->move]));
   {
     PetscReal tmax;
     PetscCall(TSGetMaxTime(pic->ts, &tmax));
