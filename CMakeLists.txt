@@ -45,6 +45,7 @@ file(GLOB PICGAS_PLUGIN_SOURCES CONFIGURE_DEPENDS
 add_library(picgas
   src/pic.c
   src/view.c
+  src/settings.c
   src/gridcreate.c
   src/options.c
   src/memory.c

@@ -209,8 +209,6 @@ struct _p_PIC {
   PICVisc         visc;
   PICMoveVelocity move;
   PICDensity      dupd;    /* the individual scheme's density update (src/density/) */
-  PICDensityUpdate density; /* the enum of PICSetDensityUpdate(), kept in step with dupd (read by
-                               options.c; see PICDensityUpdateSync()) */
   PetscInt        ppc, cells;
   PetscReal       cfl, nu, mu, gamma;
   PetscReal       xmin, xmax, tfinal;
@@ -491,7 +489,6 @@ PETSC_INTERN PetscErrorCode PICGrowCellBuffers(PIC, PetscInt);
 PETSC_INTERN PetscErrorCode PICViscosityStrided(PIC, PetscInt, PetscInt, const PetscReal *, const PetscReal *, PetscInt, const PetscReal *, PetscReal *, PetscReal *);
 /* density update (src/density/) */
 PETSC_INTERN PetscErrorCode PICDensityUpdateFactors(PIC, PetscInt, const PetscReal *, PetscReal *);
-PETSC_INTERN PetscErrorCode PICDensityUpdateSync(PIC);
 /* monitors (monitor.c) */
 PETSC_INTERN PetscErrorCode PICMonitorSetFromOptions(PIC);
 PETSC_INTERN PetscErrorCode PICMonitorCall(PIC);

@@ -40,7 +40,7 @@ def pair(tmp_path, plugin_args, builtin_args, ranks=1):
      ["-pic_scene", "riemann", "-pic_bc_left", "periodic", "-pic_bc_right", "periodic", "-pic_reference", "none"]),
     ("viscosity", ["-pic_scene", "blastwave", "-pic_visc_type", "standard_arrays"], ["-pic_scene", "blastwave"]),
     ("scheme", ["-pic_scene", "toro1", "-pic_scheme", "harlow"], ["-pic_scene", "toro1", "-pic_scheme", "classic"]),
-    ("density-update", ["-pic_scene", "sod", "-test_density_update", "volume_arrays"], ["-pic_scene", "sod", "-pic_density_update", "volume"]),
+    ("density-update", ["-pic_scene", "sod", "-pic_density_update", "volume_arrays"], ["-pic_scene", "sod", "-pic_density_update", "volume"]),
     ("eos-classic", ["-pic_scene", "water", "-pic_scheme", "classic", "-pic_eos", "stiffened_arrays", "-pic_eos_arrays_pinf", 0.6],
      ["-pic_scene", "water", "-pic_scheme", "classic"]),
 ], ids=lambda c: c[0])

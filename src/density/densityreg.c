@@ -81,10 +81,6 @@ PetscErrorCode PICSetDensityUpdateType(PIC pic, const char name[])
   pic->dupd.kind = PIC_DUPD_ARRAY;
   PetscCall((*create)(pic));
   PetscCheck(pic->dupd.kind != PIC_DUPD_ARRAY || pic->dupd.fn, PetscObjectComm((PetscObject)pic), PETSC_ERR_PLIB, "density update '%s' did not call PICDensityUpdateSetFunction()", name);
-  /* the enum of PICSetDensityUpdate() in step (read by -pic_density_update until the options
-     block reads it through the registry) */
-  if (pic->dupd.kind == PIC_DUPD_EXP) pic->density = PIC_DENSITY_EXP;
-  else if (pic->dupd.kind == PIC_DUPD_VOLUME) pic->density = PIC_DENSITY_VOLUME;
   PetscFunctionReturn(0);
 }
 
@@ -152,16 +148,5 @@ PetscErrorCode PICDensityUpdateFactors(PIC pic, PetscInt n, const PetscReal *tD,
   PetscFunctionBegin;
   PetscCheck(pic->dupd.kind == PIC_DUPD_ARRAY, PETSC_COMM_SELF, PETSC_ERR_PLIB, "density update '%s' is a built-in, evaluated inline", pic->dupd.name);
   if (n) PetscCall((*pic->dupd.fn)(pic, n, tD, f, pic->dupd.ctx));
-  PetscFunctionReturn(0);
-}
-
-/* Until -pic_density_update is read through the registry (options.c reads it into the enum
-   pic->density): a built-in chosen by the enum replaces the current built-in. A registered
-   update chosen by name stays. Called by the particle method's set-up check. */
-PetscErrorCode PICDensityUpdateSync(PIC pic)
-{
-  PetscFunctionBegin;
-  if (pic->dupd.kind == PIC_DUPD_ARRAY) PetscFunctionReturn(0);
-  if ((pic->density == PIC_DENSITY_EXP) != (pic->dupd.kind == PIC_DUPD_EXP)) PetscCall(PICSetDensityUpdateType(pic, PICDensityUpdates[pic->density]));
   PetscFunctionReturn(0);
 }

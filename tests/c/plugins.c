@@ -17,8 +17,8 @@
                                     quadratic on non-uniform grids)
      -pic_visc_type standard_arrays the standard viscosity (13)-(15) as an array routine
      -pic_scheme harlow             the particle method without particle densities, i.e. classic
-     -test_density_update volume_arrays  the density update "volume" 1/(1 + tau div u) as an
-                                    array routine (PICSetDensityUpdateType() before the options)
+     -pic_density_update volume_arrays  the density update "volume" 1/(1 + tau div u) as an
+                                    array routine
 */
 #include <picgas.h>
 
@@ -293,12 +293,6 @@ int main(int argc, char **argv)
   PetscCall(PICSchemeRegister("harlow", HarlowCreate));
   PetscCall(PICDensityUpdateRegister("volume_arrays", VolumeArraysCreate));
   PetscCall(PICCreate(PETSC_COMM_WORLD, &pic));
-  {
-    char      name[64];
-    PetscBool set;
-    PetscCall(PetscOptionsGetString(NULL, NULL, "-test_density_update", name, sizeof(name), &set));
-    if (set) PetscCall(PICSetDensityUpdateType(pic, name));
-  }
   PetscCall(PICSetFromOptions(pic));
   PetscCall(PICSetUp(pic));
   PetscCall(PetscOptionsHasHelp(NULL, &help));

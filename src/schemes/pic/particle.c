@@ -177,7 +177,6 @@ static PetscErrorCode PICParticleSchemeCheck(PIC pic)
 {
   PetscFunctionBegin;
   PetscCall(PICCheckMemory(pic, PICGetParticleMethod(pic)->nfields));
-  PetscCall(PICDensityUpdateSync(pic));
   PetscFunctionReturn(0);
 }
 
