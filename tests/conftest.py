@@ -6,8 +6,17 @@ modules (``from conftest import run, load``), plus a few fixtures.
 
   run(args, ranks=1, cwd=None, check=True)  -> Result(returncode, stdout, stderr, summary)
   load(h5file)                               -> Output(grid, particles, attrs)
-  sod_exact_cell_average(...) / riemann_sample(...): an exact Riemann solver written here,
-      independently of src/riemann.c, to check the program's l1_rho.
+  RiemannSolution(L, R, x0, gamma), exact_for(scene): an exact Riemann solver written here,
+      independently of src/riemann.c, to check the program's l1_rho and fronts.
+  ranks_agree(args, tmpdir, ranks=(1, 2, 3), rtol=...)  -> {ranks: (summary, Output)}: the same
+      options on each rank count, asserted to agree (runs_on_ranks + assert_runs_agree; the
+      latter also compares any runs that must give the same result, e.g. with and without the
+      load balancer).
+
+Tests that take more than about 2 s are marked slow (@pytest.mark.slow, registered in pytest.ini),
+and so are the rows of a table but its sanity case (slow_except): python3 -m pytest -m "not slow"
+-n 2 tests/ is the quick subset to run while editing, every file with some quick tests of its
+area; ctest runs everything.
 
 Only /usr/bin/python3 (Debian's, with h5py and petsc4py) runs this suite.
 """
@@ -388,8 +397,17 @@ def assert_finite_fields(out):
         assert np.all(np.isfinite(v)), "non-finite values in %s" % k
 
 
-def pytest_configure(config):
-    config.addinivalue_line("markers", "no_valgrind: looks at process trees or signals; not run under valgrind")
+# the marker of the tests left out of the quick subset (see the module docstring)
+SLOW = pytest.mark.slow
+
+
+def slow_except(rows, *quick, unpack=False):
+    """The rows of a parametrize table, or a fixture's params, each marked slow but those equal to
+    one of quick (the area's sanity case in the quick subset). unpack=True for the tuple rows of a
+    table with several argument names."""
+    unknown = [q for q in quick if q not in rows]
+    assert not unknown, "quick rows %s are not in the table" % unknown
+    return [row if row in quick else pytest.param(*(row if unpack else (row,)), marks=SLOW) for row in rows]
 
 
 def pytest_collection_modifyitems(config, items):
@@ -477,6 +495,205 @@ def relmax(a, b):
     scale = np.max(np.abs(b))
     d = np.max(np.abs(a - b))
     return float(d / scale) if scale > 0 else float(d)
+
+
+# ---------------------------------------------------------------------------------------------
+# "1 vs N ranks agree": the same options on several rank counts give the same result to round-off
+# (the grid fields are written in global cell order; the particles rank by rank, so they are
+# compared as totals, as sorted multisets or as states sorted by position).
+#
+#   runs_on_ranks(args, tmpdir, ranks=(1, 2, 3))   -> {ranks: (summary, Output)}
+#   assert_runs_agree(runs, rtol, ...)             compares every run with the reference run
+#   ranks_agree(args, tmpdir, ranks, rtol, ...)    both: run, compare, return the runs
+# ---------------------------------------------------------------------------------------------
+
+# summary keys that depend on the rank count or on the machine: never compared between runs
+RUN_DEPENDENT_SUMMARY = frozenset({"ranks", "wall", "particle_steps_per_s", "peak_rss_mb", "imbalance",
+                                   "repartitions", "sorts"})
+# root attributes that name the run rather than its result
+RUN_DEPENDENT_ATTRS = frozenset({"ranks", "wall_time", "run_id", "options"})
+# summary reals and the significant digits they are printed with (src/pic.c, PICSummary): two runs
+# that agree to round-off may still print a different last digit
+SUMMARY_DIGITS = {"l1_rho": 7, "l1_u": 7, "l1_p": 7, "l1_e": 7, "mass_in": 7, "energy_in": 7,
+                  "mass_rel_change": 4, "energy_rel_change": 4}
+# conservation residuals, already relative to the initial totals: compared as absolute numbers
+RESIDUALS = frozenset({"mass_rel_change", "energy_rel_change"})
+# the same in every run, to the last bit: the time step is a global minimum, the final time is
+# hit exactly, counts are counts
+EXACT_REALS = frozenset({"time"})
+PARTICLE_CHECKS = frozenset({"sorted", "by_x"})
+
+
+def runs_on_ranks(args, tmpdir, ranks=(1, 2, 3), binary=None, prefix=""):
+    """{r: (summary, Output)} of the same options run on each rank count r (output
+    tmpdir/<prefix>r<r>.h5).
+
+    Asserts that every run reports the rank count it was started on (summary and HDF5 attribute):
+    were the program started as r separate one-rank jobs, every comparison would pass vacuously."""
+    runs = {}
+    for r in ranks:
+        s, out = run_and_load(args, tmpdir, name="%sr%d.h5" % (prefix, r), ranks=r, binary=binary)
+        assert s["ranks"] == r and out.attrs["ranks"] == r, \
+            "started on %d ranks, the run reports ranks=%s (attribute %s)" % (r, s["ranks"], out.attrs["ranks"])
+        runs[r] = (s, out)
+    return runs
+
+
+def _label(key):
+    return "%d rank%s" % (key, "" if key == 1 else "s") if isinstance(key, int) else str(key)
+
+
+def _last_digit(v, digits):
+    """One unit of the last printed digit of v (printed with the given significant digits)."""
+    return 10.0 ** (math.floor(math.log10(abs(v))) - (digits - 1)) if v else 0.0
+
+
+def _field_difference(a, b, rtol, atol):
+    """(max |a - b|, its index, the bound rtol max |b| + atol) ; max |b| taken as 1 where b is all
+    zero (then rtol is absolute, as in relmax)."""
+    diff = np.abs(np.asarray(a, dtype=float) - np.asarray(b, dtype=float))
+    if diff.size == 0:
+        return 0.0, None, atol
+    i = int(np.argmax(diff))
+    scale = float(np.max(np.abs(b))) or 1.0
+    return float(diff[i]), i, rtol * scale + atol
+
+
+def _compare_summaries(s, s0, rtol, ignore, what):
+    errors = []
+    skip = RUN_DEPENDENT_SUMMARY | set(ignore)
+    keys, keys0 = set(s) - skip, set(s0) - skip
+    if keys != keys0:
+        errors.append("%s: summary keys differ: only in one %s, only in the other %s"
+                      % (what, sorted(keys - keys0), sorted(keys0 - keys)))
+    for k in sorted(keys & keys0):
+        a, b = s[k], s0[k]
+        real = isinstance(a, (int, float)) and isinstance(b, (int, float)) and float in (type(a), type(b))
+        if real and k not in EXACT_REALS:
+            digits = SUMMARY_DIGITS.get(k, 10)
+            bound = (rtol if k in RESIDUALS else rtol * abs(b)) + max(_last_digit(a, digits), _last_digit(b, digits))
+            if not abs(a - b) <= bound:
+                errors.append("%s: summary %s=%r against %r: differs by %.3g, allowed %.3g" % (what, k, a, b, abs(a - b), bound))
+        elif a != b:
+            errors.append("%s: summary %s=%r against %r (must be the same)" % (what, k, a, b))
+    return errors
+
+
+def _compare_attrs(at, at0, rtol, ignore, what):
+    errors = []
+    skip = RUN_DEPENDENT_ATTRS | set(ignore)
+    keys, keys0 = set(at) - skip, set(at0) - skip
+    if keys != keys0:
+        errors.append("%s: HDF5 attributes differ: only in one %s, only in the other %s"
+                      % (what, sorted(keys - keys0), sorted(keys0 - keys)))
+    for k in sorted(keys & keys0):
+        a, b = at[k], at0[k]
+        if isinstance(a, float) and k not in EXACT_REALS:
+            bound = rtol * max(abs(a), abs(b))
+            if not abs(a - b) <= bound:
+                errors.append("%s: attribute %s=%r against %r: differs by %.3g, allowed %.3g" % (what, k, a, b, abs(a - b), bound))
+        elif not np.array_equal(np.asarray(a), np.asarray(b)):
+            errors.append("%s: attribute %s=%r against %r (must be the same)" % (what, k, a, b))
+    return errors
+
+
+def _compare_grids(g, g0, rtol, atol, fields, field_tol, what):
+    errors = []
+    if fields is None:
+        if set(g) != set(g0):
+            errors.append("%s: /grid datasets %s against %s" % (what, sorted(g), sorted(g0)))
+        fields = sorted(set(g) & set(g0))
+    for k in fields:
+        if g[k].shape != g0[k].shape:
+            errors.append("%s: /grid/%s has shape %s against %s" % (what, k, g[k].shape, g0[k].shape))
+            continue
+        rt, at = field_tol.get(k, (rtol, atol))
+        d, i, bound = _field_difference(g[k], g0[k], rt, at)
+        if not d <= bound:
+            errors.append("%s: /grid/%s differs by %.3g (%.3g of its largest magnitude) at cell %d; allowed %.3g "
+                          "(rtol %g, atol %g)" % (what, k, d, d / (float(np.max(np.abs(g0[k]))) or 1.0), i, bound, rt, at))
+    return errors
+
+
+def particle_totals(p):
+    """(count, mass, momentum, energy) of a /particles group, and the momentum's scale sum |m u|."""
+    m, u = p["m"], p["u"]
+    return (m.size, math.fsum(m), math.fsum(m * u), math.fsum(m * (p["e"] + 0.5 * u * u))), math.fsum(np.abs(m * u))
+
+
+def _compare_particles(p, p0, rtol, atol, checks, what):
+    errors = []
+    if not p0 and not p:
+        return errors
+    if set(p) != set(p0):
+        return ["%s: /particles datasets %s against %s" % (what, sorted(p), sorted(p0))]
+    sizes = {k: (p[k].size, p0[k].size) for k in p0 if p[k].size != p0[k].size}
+    if sizes:
+        return ["%s: particle counts differ (this run, reference): %s" % (what, sizes)]
+    (_, *tot), _ = particle_totals(p)
+    (_, *tot0), mscale = particle_totals(p0)
+    for name, a, b, scale in zip(("mass", "momentum", "energy"), tot, tot0, (tot0[0], mscale, tot0[2])):
+        if not abs(a - b) <= rtol * abs(scale):
+            errors.append("%s: particle total %s %r against %r: differs by %.3g, allowed %.3g"
+                          % (what, name, a, b, abs(a - b), rtol * abs(scale)))
+    if "sorted" in checks:
+        for k in sorted(p0):
+            d, _, bound = _field_difference(np.sort(p[k]), np.sort(p0[k]), rtol, atol)
+            if not d <= bound:
+                errors.append("%s: /particles/%s as a sorted array differs by %.3g; allowed %.3g" % (what, k, d, bound))
+    if "by_x" in checks:
+        i, i0 = np.argsort(p["x"], kind="stable"), np.argsort(p0["x"], kind="stable")
+        for k in sorted(p0):
+            d, j, bound = _field_difference(p[k][i], p0[k][i0], rtol, atol)
+            if not d <= bound:
+                errors.append("%s: /particles/%s of the particles sorted by x differs by %.3g (particle %d from the "
+                              "left); allowed %.3g" % (what, k, d, j, bound))
+    return errors
+
+
+def assert_runs_agree(runs, rtol, atol=0.0, reference=None, grid=None, field_tol=None, particles=(),
+                      scalar_rtol=None, ignore=()):
+    """Asserts that every run of runs ({key: (summary, Output)}, keys rank counts or labels) agrees
+    with the reference run (key 1 when there is one, else the first), and names each difference:
+    the quantity, the two runs, the difference and what was allowed.
+
+    - summary: the same keys and, but for RUN_DEPENDENT_SUMMARY and ignore, the same strings,
+      integers (steps, retries, cells, regrids, splits, merges ...) and final time; reals within
+      scalar_rtol relative (residuals absolute) plus one unit of their last printed digit;
+    - HDF5 root attributes: the same, but for RUN_DEPENDENT_ATTRS and ignore; reals within
+      scalar_rtol of their magnitude, time and integers exactly;
+    - every /grid dataset (or those named in grid): max |a - b| <= rtol max |reference| + atol, or
+      the (rtol, atol) of field_tol[name];
+    - particles: the same datasets and count, the totals of mass, momentum (relative to sum |m u|)
+      and energy within rtol, and with particles=("sorted",) each field as a sorted array, with
+      ("by_x",) the fields of the particles sorted by position (the 1D move keeps their order).
+
+    scalar_rtol defaults to rtol."""
+    unknown = set(particles) - PARTICLE_CHECKS
+    assert not unknown, "particle checks %s unknown (known: %s)" % (sorted(unknown), sorted(PARTICLE_CHECKS))
+    assert len(runs) >= 2, "nothing to compare: %s" % list(runs)
+    if reference is None:
+        reference = 1 if 1 in runs else next(iter(runs))
+    scalar_rtol = rtol if scalar_rtol is None else scalar_rtol
+    s0, o0 = runs[reference]
+    errors = []
+    for key, (s, o) in runs.items():
+        if key == reference:
+            continue
+        what = "%s against %s" % (_label(key), _label(reference))
+        errors += _compare_summaries(s, s0, scalar_rtol, ignore, what)
+        errors += _compare_attrs(o.attrs, o0.attrs, scalar_rtol, ignore, what)
+        errors += _compare_grids(o.grid, o0.grid, rtol, atol, grid, field_tol or {}, what)
+        errors += _compare_particles(o.particles, o0.particles, rtol, atol, particles, what)
+    assert not errors, "the runs do not agree:\n  " + "\n  ".join(errors)
+
+
+def ranks_agree(args, tmpdir, ranks=(1, 2, 3), rtol=1e-10, binary=None, prefix="", **kwargs):
+    """Runs the same options on each rank count (runs_on_ranks) and asserts that the runs agree
+    with the first (assert_runs_agree, whose keyword arguments it takes). Returns the runs."""
+    runs = runs_on_ranks(args, tmpdir, ranks, binary=binary, prefix=prefix)
+    assert_runs_agree(runs, rtol, reference=ranks[0], **kwargs)
+    return runs
 
 
 # ---------------------------------------------------------------------------------------------

@@ -13,10 +13,9 @@ Tolerance 1e-10 relative, as in test_parallel.py: sums over ranks in another ord
 """
 import re
 
-import numpy as np
 import pytest
 
-from conftest import run, run_and_load, load
+from conftest import assert_runs_agree, run, run_and_load, runs_on_ranks, slow_except
 
 TOL = 1e-10
 BLAST = ["-pic_scene", "blastwave", "-pic_da_grid_x", 100, "-pic_ppc", 40]
@@ -24,53 +23,45 @@ BALANCE = ["-pic_balance_interval", 5, "-pic_balance_threshold", 1.01]
 NOBALANCE = ["-pic_balance_interval", 0]
 
 
-def relmax(a, b):
-    scale = np.max(np.abs(b))
-    return float(np.max(np.abs(a - b)) / scale) if scale > 0 else float(np.max(np.abs(a - b)))
-
-
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory):
-    d = tmp_path_factory.mktemp("bal1")
-    return run_and_load(BLAST, d, name="one.h5", ranks=1)
+    return runs_on_ranks(BLAST, tmp_path_factory.mktemp("bal1"), (1,))[1]
 
 
-def assert_same_run(s, o, s1, o1, what):
-    assert s["steps"] == s1["steps"] and s["time"] == s1["time"], what
-    for k in ("rho", "u", "e", "p"):
-        d = relmax(o.grid[k], o1.grid[k])
-        assert d < TOL, "%s: /grid/%s differs by %.3g" % (what, k, d)
-    assert o.particles["x"].size == o1.particles["x"].size, what
-    i, i1 = np.argsort(o.particles["x"], kind="stable"), np.argsort(o1.particles["x"], kind="stable")
-    for k in o1.particles:
-        d = relmax(o.particles[k][i], o1.particles[k][i1])
-        assert d < TOL, "%s: /particles/%s sorted by x differs by %.3g" % (what, k, d)
-    assert s["mass_rel_change"] == 0.0, what
-    assert abs(s["energy_rel_change"]) < 1e-12, what
+def assert_same_run(runs, reference):
+    """The runs agree with runs[reference] (steps, time, summary, grid, the particles as states
+    sorted by position) and each conserves mass exactly and energy to round-off."""
+    assert_runs_agree(runs, TOL, reference=reference, particles=("by_x",))
+    for key, (s, _) in runs.items():
+        assert s["mass_rel_change"] == 0.0, key
+        assert abs(s["energy_rel_change"]) < 1e-12, key
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("ranks", [2, 4, 8])
 def test_balanced_run_equals_one_rank(tmp_path, reference, ranks):
     """2 ranks on the cores, 4 and 8 oversubscribed: the balancer repartitions, and the fields,
     the particles (as states sorted by position), the steps and the conservation are the
     one-rank run's."""
-    s1, o1 = reference
-    s, o = run_and_load(BLAST + BALANCE, tmp_path, name="bal.h5", ranks=ranks)
-    assert s.get("repartitions", 0) >= 1, "the balancer never repartitioned: %s" % s
-    assert_same_run(s, o, s1, o1, "ranks=%d balanced" % ranks)
+    bal = runs_on_ranks(BLAST + BALANCE, tmp_path, (ranks,))
+    assert bal[ranks][0].get("repartitions", 0) >= 1, "the balancer never repartitioned: %s" % bal[ranks][0]
+    assert_same_run({1: reference, ranks: bal[ranks]}, 1)
 
 
+@pytest.mark.slow
 def test_balanced_equals_unbalanced(tmp_path):
     """The same two-rank run with and without the balancer, and the balancer as often as it
     goes (every step, any imbalance): equal to round-off, mass exact after every repartition."""
-    s0, o0 = run_and_load(BLAST + NOBALANCE, tmp_path, name="plain.h5", ranks=2)
-    assert "repartitions" not in s0
+    runs = {"unbalanced": runs_on_ranks(BLAST + NOBALANCE, tmp_path, (2,), prefix="plain-")[2]}
+    assert "repartitions" not in runs["unbalanced"][0]
     for opts in (BALANCE, ["-pic_balance_interval", 1, "-pic_balance_threshold", 1]):
-        s, o = run_and_load(BLAST + opts, tmp_path, name="bal.h5", ranks=2)
-        assert s["repartitions"] >= 1
-        assert_same_run(s, o, s0, o0, " ".join(map(str, opts)))
+        label = " ".join(map(str, opts))
+        runs[label] = runs_on_ranks(BLAST + opts, tmp_path, (2,), prefix="bal%d-" % len(runs))[2]
+        assert runs[label][0]["repartitions"] >= 1, label
+    assert_same_run(runs, "unbalanced")
 
 
+@pytest.mark.slow
 def test_balancing_evens_out_the_particles(tmp_path):
     """At the end of the blast wave the default split leaves far more particles on the right rank
     (imbalance = the fullest rank's particles over the mean); the balancer keeps it near 1, to
@@ -85,6 +76,7 @@ def test_balancing_evens_out_the_particles(tmp_path):
     assert dflt["imbalance"] < 1.15 and dflt["repartitions"] >= 1, dflt
 
 
+@pytest.mark.slow
 def test_restart_of_a_balanced_run_is_bit_for_bit(tmp_path):
     """A checkpoint stores the partition; a restart on the same ranks takes it over, so a balanced
     run continues bit for bit."""
@@ -106,17 +98,19 @@ def test_restart_of_a_balanced_run_is_bit_for_bit(tmp_path):
                 assert a[g][k][...].tobytes() == b[g][k][...].tobytes(), "%s/%s differs" % (g, k)
 
 
+@pytest.mark.slow
 def test_sorting_changes_round_off_only(tmp_path):
     """The particles re-sorted whenever the pass meets any disorder (threshold tiny) and never
     (0): the same run to round-off. On 4 ranks the exchange breaks the order all the time, so
     the sort does happen (sorts= in the summary)."""
-    s0, o0 = run_and_load(BLAST + ["-pic_sort_threshold", 0], tmp_path, name="nosort.h5", ranks=4)
-    assert "sorts" not in s0
-    s, o = run_and_load(BLAST + ["-pic_sort_threshold", 1e-9], tmp_path, name="sort.h5", ranks=4)
-    assert s["sorts"] >= 1
-    assert_same_run(s, o, s0, o0, "sorted")
+    runs = {"never sorted": runs_on_ranks(BLAST + ["-pic_sort_threshold", 0], tmp_path, (4,), prefix="nosort-")[4],
+            "sorted": runs_on_ranks(BLAST + ["-pic_sort_threshold", 1e-9], tmp_path, (4,), prefix="sort-")[4]}
+    assert "sorts" not in runs["never sorted"][0]
+    assert runs["sorted"][0]["sorts"] >= 1
+    assert_same_run(runs, "never sorted")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scheme,fields", [("individual", ("x", "m", "u", "e", "rho")), ("classic", ("x", "m", "u", "e"))])
 def test_view_bytes_per_particle_match_the_fields(tmp_path, scheme, fields):
     """-pic_view's bytes per particle are the fields the output stores (8 bytes each) plus DMSwarm's
@@ -135,6 +129,7 @@ def test_view_bytes_per_particle_match_the_fields(tmp_path, scheme, fields):
     assert int(m.group(3)) == 2 * 8 * (len(fields) - 1)
 
 
+@pytest.mark.slow
 def test_summary_reports_peak_memory(tmp_path):
     """peak_rss_mb is the largest rank's peak resident set: more particles, more memory (a
     million particles of 52 bytes are 52 MB more than ten thousand)."""
@@ -144,12 +139,15 @@ def test_summary_reports_peak_memory(tmp_path):
     assert big.summary["peak_rss_mb"] - small.summary["peak_rss_mb"] > 45
 
 
-@pytest.mark.parametrize("opt,value,message", [
+BAD_OPTIONS = [
     ("-pic_balance_interval", -1, "-pic_balance_interval -1 is out of range: need >= 0 steps"),
     ("-pic_balance_threshold", 0.5, "-pic_balance_threshold 0.5 is out of range: need >= 1"),
     ("-pic_sort_threshold", -1, "is out of range: need >= 0 (0: never re-sort)"),
     ("-pic_balance_interval", "often", "-pic_balance_interval 'often' is not an integer"),
-])
+]
+
+
+@pytest.mark.parametrize("opt,value,message", slow_except(BAD_OPTIONS, BAD_OPTIONS[0], unpack=True))
 def test_bad_balance_options_are_refused(tmp_path, opt, value, message):
     """Out-of-range or non-numeric values stop the run up front, naming the option."""
     res = run(["-pic_scene", "sod", "-pic_da_grid_x", 20, "-pic_ppc", 5, opt, value], cwd=tmp_path, check=False)
@@ -157,20 +155,24 @@ def test_bad_balance_options_are_refused(tmp_path, opt, value, message):
     assert opt in res.stderr and message in res.stderr, res.stderr
 
 
-@pytest.mark.parametrize("name,args,ranks", [
+BALANCED_ENDS = [
+    # a small blast wave between walls: the quick subset's balancer check
+    ("walls-small", ["-pic_scene", "blastwave", "-pic_da_grid_x", 40, "-pic_ppc", 10], 2),
     ("periodic", ["-pic_scene", "sod", "-pic_bc_left", "periodic", "-pic_bc_right", "periodic", "-pic_ts_max_time", 0.5,
                   "-pic_da_grid_x", 100, "-pic_ppc", 50], 4),
     ("open-quadratic", ["-pic_scene", "toro1", "-pic_interp", "quadratic", "-pic_da_grid_x", 100, "-pic_ppc", 50], 3),
-])
-def test_balancing_with_periodic_and_open_ends(tmp_path, name, args, ranks):
-    """The balancer as often as it goes on a periodic ring (the end ranks are neighbours) and with
-    open ends and the quadratic kernel (whose faces reach two cells): the one-rank fields to
-    round-off, the same steps, the balance residuals at round-off."""
-    s1, o1 = run_and_load(args, tmp_path, name="one.h5", ranks=1)
-    s, o = run_and_load(args + ["-pic_balance_interval", 1, "-pic_balance_threshold", 1], tmp_path, name="bal.h5", ranks=ranks)
+]
+
+
+@pytest.mark.parametrize("name,args,ranks", slow_except(BALANCED_ENDS, BALANCED_ENDS[0], unpack=True))
+def test_balancing_with_walls_periodic_and_open_ends(tmp_path, name, args, ranks):
+    """The balancer as often as it goes between walls, on a periodic ring (the end ranks are
+    neighbours) and with open ends and the quadratic kernel (whose faces reach two cells): the
+    one-rank fields to round-off, the same steps, the balance residuals at round-off."""
+    runs = runs_on_ranks(args, tmp_path, (1,))
+    runs.update(runs_on_ranks(args + ["-pic_balance_interval", 1, "-pic_balance_threshold", 1], tmp_path, (ranks,),
+                              prefix="bal-"))
+    s = runs[ranks][0]
     assert s["repartitions"] >= 1, s
-    assert s["steps"] == s1["steps"] and s["time"] == s1["time"]
-    for k in ("rho", "u", "e", "p"):
-        assert relmax(o.grid[k], o1.grid[k]) < TOL, k
-    assert o.particles["x"].size == o1.particles["x"].size
+    assert_runs_agree(runs, TOL)
     assert abs(s["mass_rel_change"]) < 1e-13 and abs(s["energy_rel_change"]) < 1e-12

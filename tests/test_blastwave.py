@@ -15,13 +15,13 @@ must lower the peak (convergence from above), and its position must lie within 0
 import numpy as np
 import pytest
 
-from conftest import assert_finite_fields, run_and_load
+from conftest import assert_finite_fields, run_and_load, slow_except
 
 PEAK_BOUNDS = {200: (6.0, 8.6), 400: (6.0, 8.0)}
 PPC = 50
 
 
-@pytest.fixture(scope="module", params=["individual", "classic"])
+@pytest.fixture(scope="module", params=slow_except(["individual", "classic"], "individual"))
 def runs(request, tmp_path_factory):
     d = tmp_path_factory.mktemp("blast")
     args = [] if request.param == "individual" else ["-pic_scheme", "classic"]

@@ -37,7 +37,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import balance_residuals, exact_for, relmax, run, run_and_load
+from conftest import assert_runs_agree, balance_residuals, exact_for, run, run_and_load, runs_on_ranks, slow_except
 from test_errors import check_failed_cleanly
 
 # --- outflow -----------------------------------------------------------------------------------
@@ -48,10 +48,10 @@ OUTFLOW = ["-pic_scene", "sod", "-pic_bc_left", "outflow", "-pic_bc_right", "out
 
 @pytest.fixture(scope="module")
 def outflow(tmp_path_factory):
-    d = tmp_path_factory.mktemp("outflow")
-    return {r: run_and_load(OUTFLOW, d, name="r%d.h5" % r, ranks=r) for r in (1, 2)}
+    return runs_on_ranks(OUTFLOW, tmp_path_factory.mktemp("outflow"), (1, 2))
 
 
+@pytest.mark.slow
 def test_outflow_mass_leaves(outflow):
     s, out = outflow[1]
     assert (out.attrs["bc_left"], out.attrs["bc_right"]) == ("outflow", "outflow")
@@ -62,6 +62,7 @@ def test_outflow_mass_leaves(outflow):
     assert s["energy_in"] == pytest.approx(out.attrs["energy_in"], rel=1e-6)
 
 
+@pytest.mark.slow
 def test_outflow_balance(outflow):
     for r, (s, out) in outflow.items():
         mres, eres = balance_residuals(out.attrs)
@@ -71,6 +72,7 @@ def test_outflow_balance(outflow):
         assert math.fsum(out.particles["m"]) == pytest.approx(out.attrs["mass_final"], rel=1e-14)
 
 
+@pytest.mark.slow
 def test_outflow_mass_is_the_removed_particles(outflow):
     """What crossed the ends is a whole number of particles: the initial particles of the left
     state weigh 1 * h/ppc = 2e-4, those of the right state 0.125 * h/ppc = 2.5e-5; particles of
@@ -89,6 +91,7 @@ def test_outflow_mass_is_the_removed_particles(outflow):
     assert out.attrs["mass_in"] == pytest.approx(math.fsum(entered) - removed, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_outflow_end_lets_the_returning_gas_in(outflow):
     """See the module docstring: the left cell at t = 0.5 within 6 % of the exact density."""
     sol, _ = exact_for("sod")
@@ -97,13 +100,11 @@ def test_outflow_end_lets_the_returning_gas_in(outflow):
     assert abs(out.grid["rho"][0] / exact - 1) < 0.06, (out.grid["rho"][0], exact)
 
 
+@pytest.mark.slow
 def test_outflow_ranks_agree(outflow):
-    (s1, o1), (s2, o2) = outflow[1], outflow[2]
-    assert s1["steps"] == s2["steps"]
-    assert o1.attrs["mass_in"] == pytest.approx(o2.attrs["mass_in"], rel=1e-12)
-    assert o1.attrs["energy_in"] == pytest.approx(o2.attrs["energy_in"], rel=1e-12)
-    for k in ("rho", "u", "e", "p"):
-        assert relmax(o2.grid[k], o1.grid[k]) < 1e-9, k
+    """The fields to 1e-9, what crossed the ends (mass_in, energy_in) and the other totals to
+    1e-12."""
+    assert_runs_agree(outflow, 1e-9, scalar_rtol=1e-12)
 
 
 # --- inflow: a uniform stream --------------------------------------------------------------------
@@ -119,7 +120,8 @@ def stream_args(u):
             "-pic_ts_max_time", STREAM_T, "-pic_da_grid_x", 100, "-pic_ppc", 50]
 
 
-@pytest.mark.parametrize("u,ranks", [(1.0, 1), (-1.0, 1), (1.0, 2)], ids=["right", "left", "right-2ranks"])
+@pytest.mark.parametrize("u,ranks", slow_except([(1.0, 1), (-1.0, 1), (1.0, 2)], (1.0, 1), unpack=True),
+                         ids=["right", "left", "right-2ranks"])
 def test_uniform_stream_stays_uniform(tmp_path, u, ranks):
     s, out = run_and_load(stream_args(u), tmp_path, ranks=ranks)
     assert s["time"] == STREAM_T
@@ -142,6 +144,7 @@ def test_uniform_stream_stays_uniform(tmp_path, u, ranks):
     assert abs(mres) < 1e-12 and abs(eres) < 1e-12
 
 
+@pytest.mark.slow
 def test_riemann_scene_chooses_inflow_where_gas_enters(tmp_path):
     """Without -pic_bc_*: the riemann scene makes an end where the adjacent state flows in an
     inflow end with that state, the others outflow ends (src/scenes/riemann.c), so the stream
@@ -163,10 +166,10 @@ PERIODIC = ["-pic_scene", "sod", "-pic_bc_left", "periodic", "-pic_bc_right", "p
 
 @pytest.fixture(scope="module")
 def periodic(tmp_path_factory):
-    d = tmp_path_factory.mktemp("periodic")
-    return {r: run_and_load(PERIODIC, d, name="r%d.h5" % r, ranks=r) for r in (1, 2, 3)}
+    return runs_on_ranks(PERIODIC, tmp_path_factory.mktemp("periodic"), (1, 2, 3))
 
 
+@pytest.mark.slow
 def test_periodic_conserves(periodic):
     for r, (s, out) in periodic.items():
         assert (out.attrs["bc_left"], out.attrs["bc_right"]) == ("periodic", "periodic")
@@ -180,6 +183,7 @@ def test_periodic_conserves(periodic):
         assert out.attrs["mass_final"] == out.attrs["mass_initial"]
 
 
+@pytest.mark.slow
 def test_periodic_is_symmetric(periodic):
     """The box holds the left state on [0, 0.5] and the right one on [0.5, 1]: the jumps at 0.5
     and at 0 = 1 are mirror images, so the solution is symmetric about 0.25 and 0.75 (u
@@ -193,15 +197,9 @@ def test_periodic_is_symmetric(periodic):
         assert np.max(np.abs(u[half] + u[half][::-1])) <= 1e-12 * umax
 
 
+@pytest.mark.slow
 def test_periodic_ranks_agree(periodic):
-    s1, o1 = periodic[1]
-    for r in (2, 3):
-        s, o = periodic[r]
-        assert s["steps"] == s1["steps"], r
-        for k in ("rho", "u", "e", "p"):
-            assert relmax(o.grid[k], o1.grid[k]) < 1e-9, (r, k)
-        for k in ("x", "u", "e", "rho"):
-            assert relmax(np.sort(o.particles[k]), np.sort(o1.particles[k])) < 1e-9, (r, k)
+    assert_runs_agree(periodic, 1e-9, particles=("sorted",))
 
 
 # --- bad ends ------------------------------------------------------------------------------------
@@ -225,8 +223,10 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize("args,fragments,ranks", [(c[1], c[2], 2 if c[0].endswith("2-ranks") else 1) for c in BAD],
-                         ids=[c[0] for c in BAD])
+BAD_ROWS = [(c[1], c[2], 2 if c[0].endswith("2-ranks") else 1) for c in BAD]
+
+
+@pytest.mark.parametrize("args,fragments,ranks", slow_except(BAD_ROWS, BAD_ROWS[0], unpack=True), ids=[c[0] for c in BAD])
 def test_bad_ends(tmp_path, args, fragments, ranks):
     res = run(SMALL + args + ["-pic_output", "out.h5"], ranks=ranks, cwd=tmp_path, check=False, timeout=60)
     check_failed_cleanly(res, fragments)

@@ -26,8 +26,8 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import (MPI_ENV, SANITIZER, check_sanitizer_logs, command, load, run, run_and_load,
-                      sanitizer_env)
+from conftest import (MPI_ENV, SANITIZER, assert_runs_agree, check_sanitizer_logs, command, load, run,
+                      run_and_load, sanitizer_env, slow_except)
 
 TIMEOUT = 120
 VALGRIND = bool(os.environ.get("PICGAS_VALGRIND"))
@@ -83,11 +83,6 @@ def same_summary(s, t):
     assert s == t
 
 
-def relmax(a, b):
-    scale = np.max(np.abs(b))
-    return float(np.max(np.abs(a - b)) / scale) if scale > 0 else float(np.max(np.abs(a - b)))
-
-
 def ck_attr(path, name):
     with h5py.File(str(path), "r") as f:
         v = f.attrs[name]
@@ -109,8 +104,8 @@ def full_run(full_runs, tmp_path_factory, case, ranks):
     return full_runs[key]
 
 
-@pytest.mark.parametrize("ranks", [1, 2])
-@pytest.mark.parametrize("case", list(CASES))
+@pytest.mark.parametrize("case,ranks", slow_except([(c, r) for r in (1, 2) for c in CASES], ("sod-classic-quadratic", 1),
+                                                 unpack=True), ids=["%s-%d" % (c, r) for r in (1, 2) for c in CASES])
 def test_restart_same_ranks_is_bit_for_bit(tmp_path, tmp_path_factory, full_runs, case, ranks):
     """Stop after 45 steps with a checkpoint every 20 (the last at step 40), restart from it with
     nothing but -pic_restart (its options are the defaults; the output name is the checkpoint's)
@@ -132,6 +127,7 @@ def test_restart_same_ranks_is_bit_for_bit(tmp_path, tmp_path_factory, full_runs
     assert_identical_files(tmp_path / "rest.h5", f_full)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", ["blastwave-individual-linear", "toro1-inflow-outflow", "sod-lagrange", "blastwave-adaptive-resample"])
 def test_restart_on_other_rank_counts(tmp_path, tmp_path_factory, full_runs, case):
     """A checkpoint written on 2 ranks, continued on 1 and on 3: the same steps and final time, the
@@ -144,25 +140,23 @@ def test_restart_on_other_rank_counts(tmp_path, tmp_path_factory, full_runs, cas
     run(CASES[case] + ["-pic_checkpoint_interval", 30, "-pic_checkpoint_file", ck, "-pic_ts_max_steps", 30],
         ranks=2, cwd=tmp_path, timeout=TIMEOUT)
     full = load(f_full)
+    runs = {"the uninterrupted run on 2 ranks": (s_full, full)}
     for r in (1, 3):
         out = tmp_path / ("r%d.h5" % r)
         res = run(["-pic_restart", ck, "-pic_ts_max_steps", 100000, "-pic_output", out, "-pic_checkpoint_file",
                    tmp_path / ("ck%d.h5" % r)], ranks=r, cwd=tmp_path, timeout=TIMEOUT)
         s = res.summary
         assert s["ranks"] == r and s["restart_step"] == 30
-        assert s["steps"] == s_full["steps"] and s["time"] == s_full["time"]
         o = load(out)
         assert o.attrs["mass_initial"] == full.attrs["mass_initial"]
         assert o.attrs["energy_initial"] == full.attrs["energy_initial"]
         if "mass_in" not in s:
             assert s["mass_rel_change"] == 0.0
         assert abs(s["mass_rel_change"]) < 1e-13 and abs(s["energy_rel_change"]) < 1e-12
-        for k in ("rho", "u", "e", "p"):
-            assert relmax(o.grid[k], full.grid[k]) < 1e-10, k
-        if full.particles:
-            assert o.particles["x"].size == full.particles["x"].size
-            for k in full.particles:
-                assert relmax(np.sort(o.particles[k]), np.sort(full.particles[k])) < 1e-10, k
+        runs["restarted on %d rank%s" % (r, "s" if r > 1 else "")] = (s, o)
+    # the same steps and final time, the fields and the particles (as sorted arrays) to round-off
+    assert_runs_agree(runs, 1e-10, reference="the uninterrupted run on 2 ranks", particles=("sorted",),
+                      ignore=("restart_step",))
 
 
 def test_restart_by_simulated_time(tmp_path):
@@ -220,6 +214,7 @@ LONG = ["-pic_scene", "blastwave", "-pic_da_grid_x", 100, "-pic_ppc", 20, "-pic_
 SLOW = ["-pic_test_sleep", 0.003]
 
 
+@pytest.mark.slow
 @pytest.mark.no_valgrind
 @pytest.mark.parametrize("ranks", [1, 2])
 def test_sigkill_then_restart(tmp_path, ranks):
@@ -252,6 +247,7 @@ def test_sigkill_then_restart(tmp_path, ranks):
     assert_identical_files(tmp_path / "out.h5", tmp_path / "full.h5")
 
 
+@pytest.mark.slow
 @pytest.mark.no_valgrind
 def test_killed_inside_a_checkpoint_write_keeps_the_previous_one(tmp_path):
     """A run killed while it writes its third checkpoint (hidden -pic_test_kill_in_checkpoint 3)
@@ -313,6 +309,7 @@ SIGNAL_CASES = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.no_valgrind
 @pytest.mark.parametrize("name", list(SIGNAL_CASES))
 def test_signal_finishes_the_step_and_writes_a_checkpoint(tmp_path, name):
@@ -366,6 +363,7 @@ def error_line(res):
     return lines[0]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("ranks", [1, 2])
 def test_failed_step_names_the_quantity_and_leaves_a_restartable_checkpoint(tmp_path, ranks):
     """Noh without viscosity fails in step 16 (negative internal energy in cell 0, after one
@@ -394,7 +392,7 @@ def test_failed_step_names_the_quantity_and_leaves_a_restartable_checkpoint(tmp_
     assert abs(s["mass_rel_change"]) < 1e-13 and abs(s["energy_rel_change"]) < 1e-12
 
 
-@pytest.mark.parametrize("ranks", [1, 2])
+@pytest.mark.parametrize("ranks", slow_except([1, 2], 1))
 def test_transient_nan_is_retried(tmp_path, ranks):
     """A NaN energy in step 10, twice (hidden -pic_test_fault_kind nan): the step is halved twice,
     the run finishes with retries=2 and its balance, and the monitor names cell and quantity."""
@@ -408,6 +406,7 @@ def test_transient_nan_is_retried(tmp_path, ranks):
     assert abs(res.summary["energy_rel_change"]) < 1e-12
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("ranks", [1, 2])
 def test_persistent_nan_stops_after_writing_the_last_good_state(tmp_path, ranks):
     """A NaN that every retry of step 10 meets: after -pic_ts_max_reject 3 halvings the run stops
@@ -444,6 +443,7 @@ RANK_FAULTS = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.no_valgrind
 @pytest.mark.parametrize("name", list(RANK_FAULTS))
 def test_one_rank_failing_ends_the_job(tmp_path, name):

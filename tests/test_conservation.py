@@ -17,7 +17,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import rel_change, run_and_load
+from conftest import rel_change, run_and_load, slow_except
 
 GAMMA = 1.4
 SCENES = {
@@ -28,8 +28,8 @@ SCENES = {
 }
 
 
-@pytest.fixture(scope="module", params=[(sc, s, i) for sc in SCENES for s in ("classic", "individual")
-                                        for i in ("linear", "quadratic")],
+@pytest.fixture(scope="module", params=slow_except([(sc, s, i) for sc in SCENES for s in ("classic", "individual")
+                                                    for i in ("linear", "quadratic")], ("sod", "individual", "linear")),
                 ids=lambda p: "-".join(p))
 def result(request, tmp_path_factory):
     scene, scheme, interp = request.param
@@ -40,6 +40,7 @@ def result(request, tmp_path_factory):
     return scene, summary, out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scene,scheme", [("blastwave", "classic"), ("vacuum", "individual")])
 def test_conservation_with_new_move_velocity(scene, scheme, tmp_path):
     """-pic_move_velocity new moves the particles with the new face velocity instead of the one

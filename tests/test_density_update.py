@@ -11,7 +11,7 @@ paper's formula, not noise: at this resolution the plateau holds some 30000 part
 import numpy as np
 import pytest
 
-from conftest import exact_for, relmax, run_and_load
+from conftest import exact_for, ranks_agree, run_and_load
 
 CELLS, PPC = 800, 100
 
@@ -33,17 +33,20 @@ def plateau_bias(out):
     return rho[sel].mean() / exact - 1.0, np.count_nonzero(sel)
 
 
+@pytest.mark.slow
 def test_volume_reaches_the_shock_jump(sod):
     bias, n = plateau_bias(sod["volume"][1])
     assert n > 10000
     assert abs(bias) < 5e-4, bias
 
 
+@pytest.mark.slow
 def test_exp_lags_behind_the_shock_jump(sod):
     bias, _ = plateau_bias(sod["exp"][1])
     assert bias < -1.5e-3, bias
 
 
+@pytest.mark.slow
 def test_volume_conserves(sod):
     s = sod["volume"][0]
     assert s["mass_rel_change"] == 0
@@ -51,9 +54,5 @@ def test_volume_conserves(sod):
 
 
 def test_volume_same_on_two_ranks(tmp_path):
-    args = ["-pic_scene", "sod", "-pic_density_update", "volume", "-pic_da_grid_x", 100, "-pic_ppc", 20]
-    s1, o1 = run_and_load(args, tmp_path, name="r1.h5")
-    s2, o2 = run_and_load(args, tmp_path, name="r2.h5", ranks=2)
-    assert s1["steps"] == s2["steps"]
-    for f in ("rho", "u", "e", "p"):
-        assert relmax(o1.grid[f], o2.grid[f]) < 1e-12, f
+    ranks_agree(["-pic_scene", "sod", "-pic_density_update", "volume", "-pic_da_grid_x", 100, "-pic_ppc", 20], tmp_path,
+                (1, 2), rtol=1e-12)

@@ -6,7 +6,7 @@ p + p_inf; it is computed here independently (conftest.RiemannSolution of the sh
 import numpy as np
 import pytest
 
-from conftest import RiemannSolution, load, run, run_and_load
+from conftest import RiemannSolution, ranks_agree, run, run_and_load, slow_except
 
 FIELDS = ("rho", "u", "e", "p")
 WATER = dict(L=(1.0, 0.0, 1.0), R=(1.0, 0.0, 1e-4), x0=0.5, g=4.4, pinf=0.6, t=0.15)
@@ -18,6 +18,7 @@ def water_exact():
     return RiemannSolution(shift(w["L"]), shift(w["R"]), w["x0"], w["g"])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scheme", ["individual", "classic", "lagrange"])
 def test_stiffened_with_pinf_0_is_the_ideal_gas_bit_for_bit(tmp_path, scheme):
     args = ["-pic_scene", "sod", "-pic_da_grid_x", 100, "-pic_ppc", 20, "-pic_scheme", scheme]
@@ -38,12 +39,15 @@ def test_water_scene_defaults(tmp_path):
     assert np.isclose(out.particles["e"].max(), e_left, rtol=1e-3)
 
 
-@pytest.mark.parametrize("scheme,cells,ppc,bound", [
+WATER_BOUNDS = [
     # measured l1_rho: individual 7.68e-3 (200 x 50), 2.62e-3 (400 x 100); lagrange 2.20e-3 (200)
     ("individual", 200, 50, 1.15e-2),
     ("individual", 400, 100, 3.9e-3),
     ("lagrange", 200, 1, 3.3e-3),
-])
+]
+
+
+@pytest.mark.parametrize("scheme,cells,ppc,bound", slow_except(WATER_BOUNDS, WATER_BOUNDS[0], unpack=True))
 def test_water_against_the_exact_solution(tmp_path, scheme, cells, ppc, bound):
     """The program's l1_rho (its own exact solution by the p_inf shift) is small, converges, and
     agrees with the density error computed here from the independent solver."""
@@ -56,6 +60,7 @@ def test_water_against_the_exact_solution(tmp_path, scheme, cells, ppc, bound):
     assert s["mass_rel_change"] == 0.0 and abs(s["energy_rel_change"]) < 1e-13
 
 
+@pytest.mark.slow
 def test_water_lagrange_converges_at_first_order(tmp_path):
     """Measured 2.20e-3 and 5.71e-4 at 200 and 800 cells (order 0.97)."""
     e = [run(["-pic_scene", "water", "-pic_scheme", "lagrange", "-pic_da_grid_x", n], cwd=tmp_path).summary["l1_rho"]
@@ -63,15 +68,14 @@ def test_water_lagrange_converges_at_first_order(tmp_path):
     assert 0.8 < np.log2(e[0] / e[1]) / 2 < 1.3, e
 
 
+@pytest.mark.slow
 def test_water_on_two_ranks(tmp_path):
-    args = ["-pic_scene", "water", "-pic_da_grid_x", 100, "-pic_ppc", 20]
-    s1, o1 = run_and_load(args, tmp_path, name="r1.h5")
-    s2, o2 = run_and_load(args, tmp_path, name="r2.h5", ranks=2)
-    assert s1["steps"] == s2["steps"] and s2["mass_rel_change"] == 0.0 and abs(s2["energy_rel_change"]) < 1e-13
-    for k in FIELDS:
-        assert np.max(np.abs(o1.grid[k] - o2.grid[k])) <= 1e-10 * np.max(np.abs(o1.grid[k])), k
+    runs = ranks_agree(["-pic_scene", "water", "-pic_da_grid_x", 100, "-pic_ppc", 20], tmp_path, (1, 2), rtol=1e-10)
+    s2 = runs[2][0]
+    assert s2["mass_rel_change"] == 0.0 and abs(s2["energy_rel_change"]) < 1e-13
 
 
+@pytest.mark.slow
 def test_individual_densities_remove_the_pressure_noise_in_water(tmp_path):
     """In water the pressure is stiff in the density (c^2 rho = 2.6): the counting noise of the
     cell density M_i/h drives the classic scheme's pressure, while the individual scheme's comes
@@ -89,6 +93,7 @@ def test_individual_densities_remove_the_pressure_noise_in_water(tmp_path):
     assert l1p["individual"] < 0.3 * l1p["classic"], l1p
 
 
+@pytest.mark.slow
 def test_exact_solutions_that_need_the_ideal_gas(tmp_path):
     """noh's and sedov's exact solutions are the ideal gas's: with a stiffened gas the run goes
     without a reference by default, and -pic_reference exact fails up front naming the scene."""

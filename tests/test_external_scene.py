@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import BUILD_DIR, rel_change, run, run_and_load
+from conftest import BUILD_DIR, ranks_agree, run, run_and_load
 
 HOST = BUILD_DIR / "bin" / "picgas-test-scene"
 ARGS = ["-pic_scene", "pulse", "-pic_ppc", 100]
@@ -26,6 +26,7 @@ def test_the_registered_scene_runs_and_conserves(tmp_path):
     assert x.size == 100 * 100 and np.all((x >= 0) & (x <= 1))
 
 
+@pytest.mark.slow
 def test_the_pulse_splits_into_two_sound_waves(tmp_path):
     """Linear acoustics: the pulse splits into two halves moving at -c and +c, c = sqrt(gamma) =
     1.183 (p = rho^gamma, rho = 1), so at t = 0.1 they are centred at 0.5 -+ 0.118. The centre of
@@ -39,6 +40,7 @@ def test_the_pulse_splits_into_two_sound_waves(tmp_path):
         assert abs(centroid - centre) < 1.0 / 200, (centroid, centre)
 
 
+@pytest.mark.slow
 def test_the_host_option_is_read(tmp_path):
     s1, o1 = run_and_load(ARGS + ["-pic_pulse_amplitude", 0.1], tmp_path, name="a.h5", binary=HOST)
     s2, o2 = run_and_load(ARGS, tmp_path, name="b.h5", binary=HOST)
@@ -55,11 +57,7 @@ def test_help_lists_the_registered_scene(tmp_path):
     assert "-pic_pulse_amplitude" in res.stdout
 
 
-@pytest.mark.parametrize("ranks", [2, 3])
-def test_ranks_agree(ranks, tmp_path):
-    _, o1 = run_and_load(ARGS, tmp_path, name="r1.h5", binary=HOST)
-    _, on = run_and_load(ARGS, tmp_path, name="rn.h5", ranks=ranks, binary=HOST)
-    for k in ("rho", "u", "e", "p"):
-        a, b = o1.grid[k], on.grid[k]
-        assert np.max(np.abs(a - b)) <= 1e-10 * np.max(np.abs(a)), k
-    assert rel_change(on.attrs["energy_final"], o1.attrs["energy_final"]) < 1e-12
+@pytest.mark.slow
+def test_ranks_agree(tmp_path):
+    """The fields to 1e-10, the totals (energy_final among the attributes) to 1e-12."""
+    ranks_agree(ARGS, tmp_path, (1, 2, 3), rtol=1e-10, scalar_rtol=1e-12, binary=HOST)

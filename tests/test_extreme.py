@@ -33,11 +33,10 @@ stops it at step 0.
 """
 import re
 
-import numpy as np
 import pytest
 
-from conftest import (EXAMPLES_DIR, assert_physical, balance_residuals, load, relmax, run,
-                      run_and_load)
+from conftest import (EXAMPLES_DIR, assert_physical, assert_runs_agree, balance_residuals, load, relmax, run,
+                      run_and_load, runs_on_ranks, slow_except)
 
 TOL = 1e-9
 
@@ -63,12 +62,11 @@ def case_runs(name, tmp_path_factory):
     """{ranks: (summary, Output)} of a case on 1 and 2 ranks, run once per session."""
     if name not in _RUNS:
         args = list(CASES[name][0]) + ["-pic_ppc", PPC]
-        d = tmp_path_factory.mktemp(name)
-        _RUNS[name] = {r: run_and_load(args, d, name="r%d.h5" % r, ranks=r) for r in (1, 2)}
+        _RUNS[name] = runs_on_ranks(args, tmp_path_factory.mktemp(name), (1, 2))
     return _RUNS[name]
 
 
-@pytest.fixture(scope="module", params=list(CASES))
+@pytest.fixture(scope="module", params=slow_except(list(CASES), "mach1000"))
 def case(request, tmp_path_factory):
     return request.param, case_runs(request.param, tmp_path_factory)
 
@@ -101,30 +99,14 @@ def test_balance(case):
             assert "mass_in" in s and "energy_in" in s
 
 
-def test_same_steps_and_retries(case):
-    _, runs = case
-    (s1, o1), (s2, o2) = runs[1], runs[2]
-    assert (s2["steps"], s2["retries"]) == (s1["steps"], s1["retries"])
-    assert o2.attrs["steps"] == o1.attrs["steps"]
-
-
 def test_ranks_agree(case):
-    name, runs = case
-    o1, o2 = runs[1][1], runs[2][1]
-    d = {f: relmax(o2.grid[f], o1.grid[f]) for f in ("rho", "u", "e", "p")}
-    assert max(d.values()) < TOL, "%s: grid fields differ between 1 and 2 ranks by %s (steps %d and %d)" % (
-        name, d, o1.attrs["steps"], o2.attrs["steps"])
+    """The same steps and retries, the grid fields to TOL of their largest magnitude, the same
+    particle multisets (sorted fields)."""
+    _, runs = case
+    assert_runs_agree(runs, TOL, particles=("sorted",))
 
 
-def test_particles_agree(case):
-    name, runs = case
-    p1, p2 = runs[1][1].particles, runs[2][1].particles
-    assert p1["x"].size == p2["x"].size
-    for k in p1:
-        d = relmax(np.sort(p2[k]), np.sort(p1[k]))
-        assert d < TOL, "%s: particle %s differs by %.3g" % (name, k, d)
-
-
+@pytest.mark.slow
 def test_leblanc_retries_in_parallel(tmp_path_factory):
     """The stiff case does retry steps (3 at 400 x 20, the same on 2 ranks), so the agreement
     above covers the retry path."""
@@ -141,6 +123,7 @@ def error_lines(res):
     return [ln for ln in res.stderr.splitlines() if ln.startswith("picgas: error:")]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("ranks", [1, 2])
 def test_failed_run_writes_last_good_state(tmp_path, ranks):
     """Noh without viscosity, -pic_ts_max_reject 1: step 16 fails in cell 0. Non-zero exit, one
@@ -185,6 +168,7 @@ def test_failed_first_step(tmp_path):
     assert f.attrs["mass_final"] == f.attrs["mass_initial"]
 
 
+@pytest.mark.slow
 def test_failed_run_without_output(tmp_path):
     """Without -pic_output the failure is reported the same way and no file appears."""
     res = run(NOH_NO_VISC + ["-pic_ts_max_reject", 1], cwd=tmp_path, check=False)
@@ -194,6 +178,7 @@ def test_failed_run_without_output(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow
 def test_failed_run_with_reference_file(tmp_path):
     """A failed run with -pic_reference FILE (a complete run at the final time 0.6) must still
     write its last good state and report the step failure. FAILS: writing the state computes

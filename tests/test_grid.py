@@ -27,7 +27,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import RiemannSolution, SOD, load, relmax, run, run_and_load
+from conftest import RiemannSolution, SOD, load, ranks_agree, relmax, run, run_and_load, slow_except
 
 GRID_FIELDS = ("x", "rho", "u", "e", "p")
 
@@ -101,7 +101,7 @@ RATIO1_CASES = [(s, i, []) for s in ("classic", "individual") for i in ("linear"
 ]
 
 
-@pytest.mark.parametrize("scheme,interp,extra", RATIO1_CASES,
+@pytest.mark.parametrize("scheme,interp,extra", slow_except(RATIO1_CASES, RATIO1_CASES[0], unpack=True),
                          ids=["%s-%s%s" % (s, i, "-" + e[1] if e else "") for s, i, e in RATIO1_CASES])
 def test_stretched_ratio_one_equals_uniform(tmp_path, scheme, interp, extra):
     args = ["-pic_scene", "blastwave", "-pic_scheme", scheme, "-pic_interp", interp,
@@ -143,6 +143,7 @@ def sod_runs(request, tmp_path_factory):
             for kind in ("uniform", "geometric", "table") for n in SOD_N}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["geometric", "table"])
 def test_sod_stretched_conserves(sod_runs, kind):
     for n in SOD_N:
@@ -151,6 +152,7 @@ def test_sod_stretched_conserves(sod_runs, kind):
         assert_conserved(s, out)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["geometric", "table"])
 def test_sod_stretched_error_close_to_uniform(sod_runs, kind):
     for n in SOD_N:
@@ -158,12 +160,14 @@ def test_sod_stretched_error_close_to_uniform(sod_runs, kind):
         assert e <= 1.5 * eu, "%d cells: l1_rho %.4g on the %s grid, %.4g uniform" % (n, e, kind, eu)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["uniform", "geometric", "table"])
 def test_sod_stretched_converges(sod_runs, kind):
     e1, e2 = (sod_runs[kind, n][0]["l1_rho"] for n in SOD_N)
     assert e2 < 0.9 * e1, "l1_rho %.4g at %d cells, %.4g at %d" % (e1, SOD_N[0], e2, SOD_N[1])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["geometric", "table"])
 def test_sod_stretched_l1_matches_python(sod_runs, kind):
     """The program's l1_rho (16-point cell averages of the exact solution, weighted by the local
@@ -189,7 +193,7 @@ def _odd_faces(n=37, seed=3):
     return f
 
 
-@pytest.mark.parametrize("ranks", [1, 2])
+@pytest.mark.parametrize("ranks", slow_except([1, 2], 1))
 def test_face_table_gives_exactly_its_faces(tmp_path, ranks):
     """Comments, commas and several numbers on a line are allowed; the cell count is the table's
     (no -pic_da_grid_x); rank 0 reads the file and every rank gets the same faces."""
@@ -207,6 +211,7 @@ def test_face_table_gives_exactly_its_faces(tmp_path, ranks):
     assert_conserved(s, out)
 
 
+@pytest.mark.slow
 def test_face_table_with_matching_cell_count_and_domain(tmp_path):
     """-pic_da_grid_x equal to the table's cells is accepted; a table on another domain works with
     that -pic_domain (the faces are the table's, not [0, 1] scaled)."""
@@ -225,6 +230,7 @@ REST = ["-pic_scene", "riemann", "-pic_riemann_left", "1,0,1", "-pic_riemann_rig
         "-pic_bc_left", "wall", "-pic_bc_right", "wall", "-pic_ppc", 20, "-pic_cfl", 0.4, "-pic_ts_max_steps", 1]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("grid", ["geometric-0.98", "geometric-1.03", "table"])
 @pytest.mark.parametrize("scheme", ["classic", "individual"])
 def test_first_step_is_local_cfl(tmp_path, grid, scheme):
@@ -256,7 +262,7 @@ ADAPT_CASES = {
 }
 
 
-@pytest.fixture(scope="module", params=list(ADAPT_CASES))
+@pytest.fixture(scope="module", params=slow_except(list(ADAPT_CASES), "defaults"))
 def adaptive(request, tmp_path_factory):
     extra, interval, minw, ratio = ADAPT_CASES[request.param]
     s, out = run_and_load(BLAST + ["-pic_grid", "adaptive"] + extra, tmp_path_factory.mktemp("adapt"))
@@ -290,6 +296,7 @@ def test_adaptive_width_limits(adaptive):
     assert h.min() < 0.9 * hu and h.max() > 1.5 * hu, (h.min() / hu, h.max() / hu)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("interp", ["linear", "quadratic"])
 def test_adaptive_sod_beats_uniform(tmp_path, interp):
     args = ["-pic_scene", "sod", "-pic_interp", interp, "-pic_da_grid_x", 100, "-pic_ppc", SOD_PPC]
@@ -317,7 +324,7 @@ RESAMPLE_CASES = {
 PPC_MIN, PPC_MAX = 30, 80
 
 
-@pytest.mark.parametrize("case", list(RESAMPLE_CASES))
+@pytest.mark.parametrize("case", slow_except(list(RESAMPLE_CASES), "stretched"))
 def test_split_merge(tmp_path, case):
     """The resample follows the step numbered k * interval (PICGridAdaptStep(pic, ts->steps + 1)
     in src/tspic.c), after the regrid of the same step: the output of a run of k * interval steps
@@ -351,23 +358,15 @@ MPI_CASES = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", list(MPI_CASES))
 def test_ranks_agree(tmp_path, case):
     args, ranks, tol, ftol = MPI_CASES[case]
-    runs = {r: run_and_load(args, tmp_path, name="r%d.h5" % r, ranks=r) for r in ranks}
-    s1, o1 = runs[1]
+    # the same steps, final time, regrids, splits and merges; the faces to ftol (absolute), the
+    # fields to tol (relative), the same particle count
+    runs = ranks_agree(args, tmp_path, ranks, rtol=tol, field_tol={"faces": (0.0, ftol)})
     for r in ranks[1:]:
         s, o = runs[r]
-        assert s["ranks"] == r
-        assert s["steps"] == s1["steps"] and o.attrs["time"] == o1.attrs["time"], "ranks=%d" % r
-        assert s.get("regrids") == s1.get("regrids") and s.get("splits") == s1.get("splits") \
-            and s.get("merges") == s1.get("merges"), "ranks=%d" % r
-        d = np.max(np.abs(o.grid["faces"] - o1.grid["faces"]))
-        assert d <= ftol, "ranks=%d: faces differ by %.3g" % (r, d)
-        for k in GRID_FIELDS:
-            d = relmax(o.grid[k], o1.grid[k])
-            assert d < tol, "ranks=%d: /grid/%s differs by %.3g (relative)" % (r, k, d)
-        assert o.particles["x"].size == o1.particles["x"].size
         assert_conserved(s, o, mass_tol=1e-14)
         if "adaptive" in case:
             # the partition follows the particles as the faces move (without the balancer the
@@ -379,6 +378,7 @@ def test_ranks_agree(tmp_path, case):
 # ---------------------------------------------------------------------------------------------
 # the Lagrangian scheme on a stretched grid
 
+@pytest.mark.slow
 def test_lagrange_on_stretched_grid(tmp_path):
     """The zones start as the stretched cells and are remapped onto them: mass exact, energy
     round-off, L1 close to the uniform grid's (measured 6.6e-3 against 5.6e-3 at 100 cells)."""
@@ -403,6 +403,7 @@ def overlap_remap_rho(faces, ref_faces, ref_rho):
     return (W @ ref_rho) / np.diff(faces)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("run_grid", ["uniform", "stretched"])
 def test_reference_file_on_its_own_faces(tmp_path, run_grid):
     """A 400-cell run on the refined-middle table as the reference of a 100-cell run: the remap
@@ -441,6 +442,7 @@ def _assert_same_run(full, rest):
     assert abs(sr["energy_rel_change"]) < 1e-12
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("extra", [["-pic_grid", "stretched", "-pic_grid_stretch", 1.01],
                                    ["-pic_grid", "stretched", "-pic_ppc_min", PPC_MIN, "-pic_ppc_max", PPC_MAX]],
                          ids=["stretched", "stretched-split-merge"])
@@ -449,11 +451,13 @@ def test_restart_stretched_continues_the_run(tmp_path, extra):
     _assert_same_run(*_restart_pair(tmp_path, BLAST + extra))
 
 
+@pytest.mark.slow
 def test_restart_adaptive_continues_the_run(tmp_path):
     """The checkpoint holds the faces of its step (and the regrid count): bit for bit."""
     _assert_same_run(*_restart_pair(tmp_path, BLAST + ["-pic_grid", "adaptive"]))
 
 
+@pytest.mark.slow
 def test_restart_with_another_grid_is_refused(tmp_path):
     """The grid type defines the state: a restart with another one stops, naming -pic_grid."""
     run(BLAST + ["-pic_ts_max_steps", 150, "-pic_checkpoint_interval", 150, "-pic_checkpoint_file", tmp_path / "ck.h5",
@@ -465,6 +469,7 @@ def test_restart_with_another_grid_is_refused(tmp_path):
     assert "-pic_grid" in res.stderr
 
 
+@pytest.mark.slow
 def test_momentum_through_regrids_and_resampling(tmp_path):
     """On a periodic domain the scheme conserves momentum (the face pressures telescope). With
     regrids every 3 steps and splitting and merging, the particles' total momentum stays at its

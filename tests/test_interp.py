@@ -8,23 +8,29 @@ gave, with the classic scheme: 8259 steps against linear's 4447, 5 empty cells i
 particle speeds up to 32.7 (linear: 14.0) and specific energies up to 22300 (linear: 1940).
 picgas's continuous quadratic (README, Interpolation) measured 4485 steps, no empty cell,
 max |u| 13.96, max e 2017. The bounds below sit between the two.
+
+The quick subset runs the same checks at 100 cells x 20 (individual scheme), where they hold by a
+wide margin (measured 558 against 543 steps, no empty cell, max |u| 12.61 against 12.56, max e
+1686 against 1896): a sanity check of the kernel, not of the collapse the 800-cell runs look for.
 """
 import numpy as np
 import pytest
 
-from conftest import run_and_load
+from conftest import run_and_load, slow_except
 
-CELLS, PPC = 800, 100
+# (scheme, cells, particles per cell)
+CASES = [("classic", 800, 100), ("individual", 800, 100), ("individual", 100, 20)]
 
 
-@pytest.fixture(scope="module", params=["classic", "individual"])
+@pytest.fixture(scope="module", params=slow_except(CASES, CASES[-1]), ids=lambda c: "%s-%d" % c[:2])
 def pair(request, tmp_path_factory):
+    scheme, cells, ppc = request.param
     d = tmp_path_factory.mktemp("interp")
     out = {}
     for interp in ("linear", "quadratic"):
-        out[interp] = run_and_load(["-pic_scheme", request.param, "-pic_interp", interp,
-                                    "-pic_da_grid_x", CELLS, "-pic_ppc", PPC], d, name="%s.h5" % interp)
-    return request.param, out
+        out[interp] = run_and_load(["-pic_scheme", scheme, "-pic_interp", interp,
+                                    "-pic_da_grid_x", cells, "-pic_ppc", ppc], d, name="%s.h5" % interp)
+    return cells, out
 
 
 def test_time_step_does_not_collapse(pair):
@@ -34,9 +40,9 @@ def test_time_step_does_not_collapse(pair):
 
 
 def test_no_holes_or_runaway_particles(pair):
-    _, out = pair
+    cells, out = pair
     p = {k: v[1].particles for k, v in out.items()}
-    counts = np.bincount(np.floor(p["quadratic"]["x"] * CELLS).astype(int).clip(0, CELLS - 1), minlength=CELLS)
+    counts = np.bincount(np.floor(p["quadratic"]["x"] * cells).astype(int).clip(0, cells - 1), minlength=cells)
     assert np.count_nonzero(counts == 0) == 0, "empty cells inside the gas: %s" % np.flatnonzero(counts == 0)
     umax = {k: np.abs(v["u"]).max() for k, v in p.items()}
     emax = {k: v["e"].max() for k, v in p.items()}

@@ -13,7 +13,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import load, run, run_and_load
+from conftest import load, run, run_and_load, slow_except
 
 GRID = {"x", "rho", "u", "e", "p"}
 PARTICLES = {"x", "m", "u", "e"}
@@ -34,7 +34,7 @@ LAYOUT_CASES = {
 }
 
 
-@pytest.fixture(scope="module", params=list(LAYOUT_CASES))
+@pytest.fixture(scope="module", params=slow_except(list(LAYOUT_CASES), "classic"))
 def written(request, tmp_path_factory):
     args, ranks = LAYOUT_CASES[request.param]
     d = tmp_path_factory.mktemp("io")
@@ -125,6 +125,7 @@ def bits(a):
     return np.ascontiguousarray(a, dtype=np.float64).view(np.uint64)
 
 
+@pytest.mark.slow
 def test_petsc4py_reads_the_same_bits(written):
     from petsc4py import PETSc
     _, _, _, path = written
@@ -169,6 +170,7 @@ def assert_same_output(a, b):
         assert a.attrs[k] == b.attrs[k], k
 
 
+@pytest.mark.slow
 def test_options_file_equals_command_line(tmp_path):
     opts = tmp_path / "sod.opts"
     write_opts(opts, SOD_OPTS)
@@ -179,6 +181,7 @@ def test_options_file_equals_command_line(tmp_path):
     assert_same_output(o_file, o_cli)
 
 
+@pytest.mark.slow
 def test_command_line_after_options_file_overrides_it(tmp_path):
     opts = tmp_path / "sod.opts"
     write_opts(opts, SOD_OPTS)
@@ -186,6 +189,7 @@ def test_command_line_after_options_file_overrides_it(tmp_path):
     assert s["ppc"] == 7 and s["scheme"] == "individual" and s["interp"] == "quadratic" and s["cells"] == 80
 
 
+@pytest.mark.slow
 def test_shipped_example_files_are_valid(tmp_path):
     """examples/*.opts spell out each scene's defaults: run them (on a small grid) and check that
     they give the same result as the same scene with no options at all."""
@@ -236,6 +240,7 @@ def test_help_lists_options_with_defaults(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow
 def test_help_shows_the_scene_defaults(tmp_path):
     """The scene sets the defaults of cells and final time (README: sod 200 cells, t = 0.2)."""
     res = run(["-help", "-pic_scene", "sod"], cwd=tmp_path, check=False)
@@ -257,6 +262,7 @@ def test_max_steps(tmp_path):
     assert s["mass_rel_change"] == 0.0
 
 
+@pytest.mark.slow
 def test_max_time(tmp_path):
     s, out = run_and_load(["-pic_scene", "blastwave", "-pic_da_grid_x", 50, "-pic_ppc", 10, "-pic_ts_max_time", 0.01],
                           tmp_path)
@@ -265,6 +271,7 @@ def test_max_time(tmp_path):
     assert s["steps"] > 1
 
 
+@pytest.mark.slow
 def test_monitor_ends_on_final_time(tmp_path):
     res = run(["-pic_scene", "sod", "-pic_da_grid_x", 40, "-pic_ppc", 10, "-pic_ts_max_time", 0.05, "-pic_ts_monitor"],
               cwd=tmp_path)
@@ -273,6 +280,7 @@ def test_monitor_ends_on_final_time(tmp_path):
     assert re.search(r"time 0\.05\b", lines[-1]), lines[-1]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("word", ["none", "NONE"])
 def test_output_none_writes_no_file(tmp_path, word):
     """-pic_output none (README's default) means no output, not a file named "none"."""

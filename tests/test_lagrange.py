@@ -4,9 +4,10 @@ pressure, total energy exact; output /zones/* plus the conservative remap to /gr
 import numpy as np
 import pytest
 
-from conftest import rel_change, run, run_and_load
+from conftest import ranks_agree, rel_change, run, run_and_load, slow_except
 
 
+@pytest.mark.slow
 def test_sod_converges_at_order_one(tmp_path):
     """Measured l1_rho 5.63e-3, 2.90e-3, 1.41e-3 at 100, 200, 400 cells (order 0.95, 1.04);
     the issue asks for at least 0.8."""
@@ -18,7 +19,7 @@ def test_sod_converges_at_order_one(tmp_path):
     assert min(orders) >= 0.8, (errs, orders)
 
 
-@pytest.mark.parametrize("scene", ["sod", "blastwave"])
+@pytest.mark.parametrize("scene", slow_except(["sod", "blastwave"], "sod"))
 def test_conservation_with_walls(scene, tmp_path):
     s, out = run_and_load(["-pic_scheme", "lagrange", "-pic_scene", scene], tmp_path)
     assert s["mass_rel_change"] == 0.0
@@ -27,6 +28,7 @@ def test_conservation_with_walls(scene, tmp_path):
     assert out.particles == {}  # no swarm for this scheme
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scene", ["toro1", "toro3"])
 def test_open_ends_balance(scene, tmp_path):
     s = run(["-pic_scheme", "lagrange", "-pic_scene", scene], cwd=tmp_path).summary
@@ -34,6 +36,7 @@ def test_open_ends_balance(scene, tmp_path):
     assert s["l1_rho"] < 0.05
 
 
+@pytest.mark.slow
 def test_zones_layout_and_remap(tmp_path):
     """/zones has the zone data; the remapped grid mass equals the zone mass (the remap is
     conservative) and both equal the initial mass."""
@@ -49,12 +52,10 @@ def test_zones_layout_and_remap(tmp_path):
     assert rel_change(np.sum(z["m"]), out.attrs["mass_initial"]) < 1e-14
 
 
-@pytest.mark.parametrize("ranks", [2, 3])
-def test_ranks_agree(ranks, tmp_path):
-    _, a = run_and_load(["-pic_scheme", "lagrange", "-pic_scene", "blastwave", "-pic_da_grid_x", 200], tmp_path, name="a.h5")
-    _, b = run_and_load(["-pic_scheme", "lagrange", "-pic_scene", "blastwave", "-pic_da_grid_x", 200], tmp_path, name="b.h5", ranks=ranks)
-    for k in ("rho", "u", "e", "p"):
-        assert np.max(np.abs(a.grid[k] - b.grid[k])) <= 1e-12 * np.max(np.abs(a.grid[k])), k
+@pytest.mark.slow
+def test_ranks_agree(tmp_path):
+    ranks_agree(["-pic_scheme", "lagrange", "-pic_scene", "blastwave", "-pic_da_grid_x", 200], tmp_path, (1, 2, 3),
+                rtol=1e-12)
 
 
 def test_vacuum_is_refused(tmp_path):

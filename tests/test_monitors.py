@@ -32,6 +32,7 @@ def test_totals_monitor_follows_every_step(tmp_path):
     assert float(last["energy_rel_change"]) == res.summary["energy_rel_change"]
 
 
+@pytest.mark.slow
 def test_extrema_monitor_into_a_file(tmp_path):
     """Its last line has the extrema of the final state (those of the HDF5 output, to the 7
     digits printed); every line lies in the range Sod's tube allows: density within the initial

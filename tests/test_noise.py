@@ -25,9 +25,10 @@ both schemes share a deterministic start-up wave in the velocity at the rarefact
 (ratio 0.72 for velocity). At 400 cells the worst measured ratio is 0.34, so "ratio < 0.7" asks
 for a clear factor (> 1.4) with a 2x margin over the measurements.
 """
+import numpy as np
 import pytest
 
-from conftest import run_and_load, total_variation
+from conftest import exact_for, run_and_load, slow_except, total_variation
 
 CELLS = 400
 PLATEAUS = ((0.50, 0.67), (0.71, 0.83))
@@ -57,17 +58,38 @@ def pair(ppc, interp, tmp_path_factory):
 
 
 CASES = [(ppc, interp) for ppc in (10, 50) for interp in ("linear", "quadratic")]
+TABLE = slow_except(CASES, (10, "linear"), unpack=True)  # the quick subset: one pair of runs
 
 
-@pytest.mark.parametrize("ppc,interp", CASES)
-def test_plateaus_cover_enough_cells(ppc, interp, tmp_path_factory):
-    x = pair(ppc, interp, tmp_path_factory)["classic"].grid["x"]
-    for a, b in PLATEAUS:
-        assert ((x > a) & (x < b)).sum() >= 40
+@pytest.mark.parametrize("ppc,interp", TABLE)
+def test_plateaus_are_constant_states_of_the_runs(ppc, interp, tmp_path_factory):
+    """The TV is a measure of noise only where the run's solution is constant, so the windows
+    PLATEAUS are checked against both runs: at the program's final time each window lies inside
+    one constant state of the exact solution, at least 5 of the program's cells from the nearest
+    wave front (the smeared fronts reach 2-3 cells), holds at least 40 of its cells, and the
+    run's mean density, velocity and pressure over the window are that state's to 2 % (measured
+    0.65 % at most; a front reaching into a window would move the mean density by more: the
+    contact's jump is 40 % of the state)."""
+    sol, _ = exact_for("sod")
+    for scheme, out in pair(ppc, interp, tmp_path_factory).items():
+        t, x, faces = out.attrs["time"], out.grid["x"], out.grid["faces"]
+        fronts = np.array(sol.breakpoints(t))
+        for a, b in PLATEAUS:
+            inside = (x > a) & (x < b)
+            h = np.diff(faces)[inside].max()
+            assert inside.sum() >= 40, (scheme, a, b, inside.sum())
+            near = fronts[(fronts > a - 5 * h) & (fronts < b + 5 * h)]
+            assert near.size == 0, "%s: a wave front at %s within 5 cells of the window (%g, %g) at t = %g" % (
+                scheme, near, a, b, t)
+            state = [v[0] for v in sol.sample(np.array([0.5 * (a + b)]), t)]
+            for name, exact in zip(("rho", "u", "p"), state):
+                mean = float(np.mean(out.grid[name][inside]))
+                assert abs(mean / exact - 1.0) < 0.02, "%s: mean %s %.5f over (%g, %g), exact %.5f" % (
+                    scheme, name, mean, a, b, exact)
 
 
 @pytest.mark.parametrize("field", ["p", "u"])
-@pytest.mark.parametrize("ppc,interp", CASES)
+@pytest.mark.parametrize("ppc,interp", TABLE)
 def test_individual_is_smoother(ppc, interp, field, tmp_path_factory):
     res = pair(ppc, interp, tmp_path_factory)
     tv_c = plateau_tv(res["classic"], field)
@@ -76,7 +98,7 @@ def test_individual_is_smoother(ppc, interp, field, tmp_path_factory):
     assert tv_i / tv_c < RATIO, "TV(%s) classic %.4f individual %.4f (ppc %d, %s)" % (field, tv_c, tv_i, ppc, interp)
 
 
-@pytest.mark.parametrize("ppc", [10, 50])
+@pytest.mark.parametrize("ppc", slow_except([10, 50], 10))
 def test_density_noise_is_not_changed(ppc, tmp_path_factory):
     """Counting noise of M_i/h is the same for both schemes (linear interpolation; measured
     ratios 0.98-1.08)."""

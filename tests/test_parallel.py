@@ -11,17 +11,13 @@ at most (sums over ranks in a different order), so 1e-10 leaves room for round-o
 ~1000 steps while still catching any real decomposition error (a lost ghost update or a particle
 deposited on the wrong rank changes fields at the 1e-3 level or more).
 """
+import h5py
 import numpy as np
 import pytest
 
-from conftest import run_and_load
+from conftest import assert_runs_agree, run, runs_on_ranks, slow_except
 
 TOL = 1e-10
-
-
-def relmax(a, b):
-    scale = np.max(np.abs(b))
-    return np.max(np.abs(a - b)) / scale if scale > 0 else np.max(np.abs(a - b))
 
 
 CASES = {
@@ -45,71 +41,43 @@ CASES = {
 }
 
 
-@pytest.fixture(scope="module", params=list(CASES))
+QUICK = "sod-classic-linear"  # the quick subset's case
+
+
+@pytest.fixture(scope="module", params=slow_except(list(CASES), QUICK))
 def runs(request, tmp_path_factory):
     args, ranks = CASES[request.param]
-    d = tmp_path_factory.mktemp("par")
-    return {r: run_and_load(args, d, name="r%d.h5" % r, ranks=r) for r in ranks}
+    return runs_on_ranks(args, tmp_path_factory.mktemp("par"), ranks)
 
 
-def others(runs):
-    return [r for r in runs if r != 1]
+def test_ranks_agree(runs):
+    """The same steps and final time, the same summary and attributes, every /grid dataset cell
+    by cell, the particles as sorted arrays (the same multisets) and, stronger than sorting each
+    field on its own, as states sorted by position (the particle order along x is kept by the
+    1D move): the mass and energy a particle carries are the same."""
+    assert_runs_agree(runs, TOL, particles=("sorted", "by_x"))
 
 
-def test_ranks_reported(runs):
-    for r, (s, out) in runs.items():
-        assert s["ranks"] == r
-        assert out.attrs["ranks"] == r
-
-
-def test_same_steps_and_time(runs):
-    s1, o1 = runs[1]
-    for r in others(runs):
-        s, o = runs[r]
-        assert s["steps"] == s1["steps"], "ranks=%d" % r
-        assert s["time"] == s1["time"] and o.attrs["time"] == o1.attrs["time"], "ranks=%d" % r
-        assert o.attrs["steps"] == o1.attrs["steps"]
-
-
-@pytest.mark.parametrize("field", ["x", "rho", "u", "e", "p"])
-def test_grid_fields_agree(runs, field):
-    _, o1 = runs[1]
-    for r in others(runs):
-        _, o = runs[r]
-        assert o.grid[field].shape == o1.grid[field].shape
-        d = relmax(o.grid[field], o1.grid[field])
-        assert d < TOL, "ranks=%d: /grid/%s differs by %.3g (relative)" % (r, field, d)
-
-
-def test_particle_count_agrees(runs):
-    _, o1 = runs[1]
-    for r in others(runs):
-        _, o = runs[r]
-        assert set(o.particles) == set(o1.particles)
-        for k in o.particles:
-            assert o.particles[k].size == o1.particles[k].size
-
-
-def test_particle_fields_agree_as_sorted_arrays(runs):
-    _, o1 = runs[1]
-    for r in others(runs):
-        _, o = runs[r]
-        for k in o1.particles:
-            d = relmax(np.sort(o.particles[k]), np.sort(o1.particles[k]))
-            assert d < TOL, "ranks=%d: sorted /particles/%s differs by %.3g (relative)" % (r, k, d)
-
-
-def test_particles_agree_as_sorted_states(runs):
-    """Stronger than sorting each field on its own: the particles sorted by position carry the
-    same mass and energy (the particle order along x is kept by the 1D move)."""
-    _, o1 = runs[1]
-    i1 = np.argsort(o1.particles["x"], kind="stable")
-    for r in others(runs):
-        _, o = runs[r]
-        i = np.argsort(o.particles["x"], kind="stable")
-        for k in ("m", "e"):
-            d = relmax(o.particles[k][i], o1.particles[k][i1])
-            assert d < TOL, "ranks=%d: /particles/%s sorted by x differs by %.3g" % (r, k, d)
+@pytest.mark.parametrize("case", slow_except(list(CASES), QUICK))
+def test_every_rank_holds_cells_and_particles(tmp_path, case):
+    """The run is really split over its ranks: a checkpoint of the last step (after 5 steps)
+    lists each rank's first cell and particle count (checkpoint/cell_starts, particle_counts): one
+    per rank, every rank with at least one cell and one particle, the counts adding up to the
+    particles of the output, and the summary's imbalance is the fullest rank's count over the
+    mean of those counts."""
+    args, ranks = CASES[case]
+    r, ck, out = max(ranks), tmp_path / "ck.h5", tmp_path / "out.h5"
+    s = run(args + ["-pic_ts_max_steps", 5, "-pic_checkpoint_interval", 5, "-pic_checkpoint_file", ck,
+                    "-pic_balance_interval", 0, "-pic_output", out], ranks=r, cwd=tmp_path).summary
+    with h5py.File(str(ck), "r") as f:
+        assert f.attrs["step"] == s["steps"] == 5
+        starts, counts = f["checkpoint/cell_starts"][...], f["checkpoint/particle_counts"][...]
+    with h5py.File(str(out), "r") as f:
+        total = f["particles/x"].size
+    assert starts.size == r and counts.size == r, (starts, counts)
+    assert starts[0] == 0 and np.all(np.diff(starts) >= 1) and starts[-1] < s["cells"], starts
+    assert np.all(counts >= 1) and counts.sum() == total, (counts, total)
+    assert s["imbalance"] == pytest.approx(counts.max() * r / counts.sum(), abs=5e-4), (s["imbalance"], counts)
 
 
 def test_conservation_on_every_rank_count(runs):

@@ -31,7 +31,7 @@ Measured (Sod, 200 cells x 50 particles per cell):
 import numpy as np
 import pytest
 
-from conftest import run, run_and_load
+from conftest import assert_runs_agree, run, run_and_load, runs_on_ranks, slow_except
 
 SOD200 = ["-pic_scene", "sod", "-pic_da_grid_x", 200, "-pic_ppc", 50]
 NAMES = ("l1_rho", "l1_u", "l1_p", "l1_e")
@@ -66,6 +66,7 @@ def with_reference(files, ref, tmp, name="out.h5", args=SOD200, ranks=1):
     return run_and_load(list(args) + ["-pic_reference", ref], tmp, name=name, ranks=ranks)
 
 
+@pytest.mark.slow
 def test_fine_reference_reproduces_exact_errors(files, tmp_path):
     s_exact, _ = files["run"]
     s, out = with_reference(files, files["dir"] / "sod1600.h5", tmp_path)
@@ -75,6 +76,7 @@ def test_fine_reference_reproduces_exact_errors(files, tmp_path):
     assert s["l1_rho"] != s_exact["l1_rho"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n", [1600, 100, 300], ids=["finer", "coarser", "non-nested"])
 def test_remap_matches_python(files, tmp_path, n):
     s, out = with_reference(files, files["dir"] / ("sod%d.h5" % n), tmp_path)
@@ -83,6 +85,7 @@ def test_remap_matches_python(files, tmp_path, n):
         assert out.attrs[k] == pytest.approx(mine[k], rel=1e-9), (k, out.attrs[k], mine[k])
 
 
+@pytest.mark.slow
 def test_attributes_equal_summary(files, tmp_path):
     ref = files["dir"] / "sod1600.h5"
     s, out = with_reference(files, ref, tmp_path)
@@ -102,14 +105,15 @@ def test_reference_none(tmp_path):
     assert "reference" not in out.attrs
 
 
+@pytest.mark.slow
 def test_reference_on_two_ranks(files, tmp_path):
     """Every rank reads the reference; the norms are the same as on one rank (to round-off)."""
-    s1, _ = with_reference(files, files["dir"] / "sod300.h5", tmp_path, name="a.h5")
-    s2, _ = with_reference(files, files["dir"] / "sod300.h5", tmp_path, name="b.h5", ranks=2)
-    for k in NAMES:
-        assert s2[k] == pytest.approx(s1[k], rel=1e-6), k
+    runs = runs_on_ranks(SOD200 + ["-pic_reference", files["dir"] / "sod300.h5"], tmp_path, (1, 2))
+    assert all(k in s for s, _ in runs.values() for k in NAMES)
+    assert_runs_agree(runs, 1e-6)
 
 
+@pytest.mark.slow
 def test_self_reference_is_exactly_zero(files, tmp_path):
     """FAILS: measured 4.6e-16, 1e-17, 4.3e-16, 2.4e-17 (see the module docstring)."""
     s, out = with_reference(files, files["dir"] / "sod200.h5", tmp_path)
@@ -117,6 +121,7 @@ def test_self_reference_is_exactly_zero(files, tmp_path):
     assert [out.attrs[k] for k in NAMES] == [0.0] * 4
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("args", [SOD200, ["-pic_scene", "riemann", "-pic_domain", "-0.7,1.3", "-pic_da_grid_x", 137,
                                            "-pic_ppc", 20]], ids=["sod", "riemann-shifted-domain"])
 def test_self_reference_is_round_off(tmp_path, args):
@@ -179,8 +184,8 @@ def check_one_error(res, fragments):
     assert not [ln for ln in res.stdout.splitlines() if ln.startswith("picgas:") and "steps=" in ln], res.stdout
 
 
-@pytest.mark.parametrize("ranks", [1, 2])
-@pytest.mark.parametrize("kind", FILE_CASES)
+@pytest.mark.parametrize("kind,ranks", slow_except([(k, r) for r in (1, 2) for k in FILE_CASES], ("missing", 1), unpack=True),
+                         ids=["%s-%d" % (k, r) for r in (1, 2) for k in FILE_CASES])
 def test_bad_reference_file(tmp_path, kind, ranks):
     refdir = tmp_path / "refs"
     refdir.mkdir()
@@ -194,6 +199,7 @@ def test_bad_reference_file(tmp_path, kind, ranks):
     assert sorted(refdir.iterdir()) == before
 
 
+@pytest.mark.slow
 def test_exact_without_exact_solution(tmp_path):
     res = run(["-pic_scene", "shuosher", "-pic_da_grid_x", 20, "-pic_ppc", 5, "-pic_reference", "exact",
                "-pic_output", "out.h5"], cwd=tmp_path, check=False, timeout=60)

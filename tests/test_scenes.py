@@ -81,7 +81,7 @@ import numpy as np
 import pytest
 
 from conftest import (EXAMPLES_DIR, RIEMANN_SCENES, RiemannSolution, assert_physical, balance_residuals,
-                      front, l1_python, riemann_solution, run_and_load)
+                      front, l1_python, riemann_solution, run_and_load, slow_except)
 
 RIEMANN_ARGS = ["-pic_scene", "riemann", "-pic_riemann_left", "1,0.5,1", "-pic_riemann_right", "0.25,0.5,0.2",
                 "-pic_riemann_x0", 0.3, "-pic_domain", "-0.5,1.5", "-pic_ts_max_time", 0.25]
@@ -161,7 +161,7 @@ def scene_runs(name, tmp_path_factory):
     return _RUNS[name]
 
 
-@pytest.fixture(scope="module", params=list(SCENES))
+@pytest.fixture(scope="module", params=slow_except(list(SCENES), "sedov"))
 def series(request, tmp_path_factory):
     return request.param, scene_runs(request.param, tmp_path_factory)
 
@@ -223,6 +223,7 @@ def test_l1_bound(series):
     assert 0 < l1 < 1.5 * measured[tested], "%s at %d cells: l1_rho %.4e, measured %.4e" % (name, tested, l1, measured[tested])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", [k for k in SCENES if SCENES[k][7]])
 def test_l1_decreases(name, tmp_path_factory):
     """Not sedov: documented above, l1_rho grows with refinement at fixed ppc."""
@@ -231,6 +232,7 @@ def test_l1_decreases(name, tmp_path_factory):
     assert all(a > b for a, b in zip(errors, errors[1:])), "%s: %s" % (name, errors)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", [k for k in SCENES if k != "sedov"])
 def test_l1_matches_python(name, tmp_path_factory):
     """Not sedov: no independent exact solution here (the similarity solution is in sedov.c)."""
@@ -245,6 +247,7 @@ def test_l1_matches_python(name, tmp_path_factory):
     assert abs(s["l1_rho"] - mine) <= 0.05 * mine, (name, s["l1_rho"], mine)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", FLUX_SCENES)
 def test_boundary_flux_is_the_far_field_flux(name, tmp_path_factory):
     """mass_in and energy_in against the fluxes of the uniform states at the two ends (see the
@@ -269,6 +272,7 @@ def test_boundary_flux_is_the_far_field_flux(name, tmp_path_factory):
 
 # --- leblanc: what holds -------------------------------------------------------------------------
 
+@pytest.mark.slow
 def test_leblanc_rarefaction_pressure_converges(tmp_path_factory):
     """Mean relative pressure error over 1.2 < x < 5, inside the rarefaction: 8.4e-2, 5.4e-2,
     2.6e-2 at 100, 200, 400 cells (20 ppc); bound 1.5x at 400 cells, and decreasing."""
@@ -309,6 +313,7 @@ def shuosher(tmp_path_factory):
     return run_and_load(["-pic_scene", "shuosher", "-pic_ppc", 20], d)
 
 
+@pytest.mark.slow
 def test_shuosher_runs_and_balances(shuosher):
     s, out = shuosher
     assert s["time"] == 1.8 and out.attrs["time"] == 1.8 and out.attrs["status"] == "complete"
@@ -321,6 +326,7 @@ def test_shuosher_runs_and_balances(shuosher):
     assert_physical(out)
 
 
+@pytest.mark.slow
 def test_shuosher_inflow_mass(shuosher):
     """Only the post-shock state flows in at the left (the gas at the right end is at rest), so
     mass_in = rho u t = 18.2555 within one particle mass, 3.857 * 0.025/20 = 4.8e-3 (measured
@@ -330,6 +336,7 @@ def test_shuosher_inflow_mass(shuosher):
     assert abs(s["mass_in"] - expected) <= SHUOSHER_L[0] * 0.025 / 20, (s["mass_in"], expected)
 
 
+@pytest.mark.slow
 def test_shuosher_shock_position(shuosher):
     """The right-most crossing of the mid pressure (1 + 10.333)/2: measured 2.3710 against the
     known ~2.39 (see the module docstring), bound |x - 2.39| < 0.03. Ahead of it the gas is
@@ -355,6 +362,7 @@ def _plateau(scheme, cfl, tmp_path):
     return float(np.mean(out.grid["rho"][sel])), float(np.mean(out.grid["p"][sel]))
 
 
+@pytest.mark.slow
 def test_sod_shocked_plateau_classic(tmp_path):
     """Mean density and pressure over 0.72 < x < 0.84 (between the contact at 0.685 and the shock
     at 0.850) at 400 cells x 50 against the exact 0.26557 and 0.30313 (Toro's star state), within
@@ -363,6 +371,7 @@ def test_sod_shocked_plateau_classic(tmp_path):
     assert abs(rho / 0.26557 - 1) < 1e-3 and abs(p / 0.30313 - 1) < 1e-3, (rho, p)
 
 
+@pytest.mark.slow
 def test_sod_shocked_plateau_individual(tmp_path):
     """A limitation of the individual-density scheme, measured and bounded: behind a shock the
     particle densities, advanced by exp(-tau div u) (25), are not the Rankine-Hugoniot density

@@ -16,13 +16,13 @@ import math
 import numpy as np
 import pytest
 
-from conftest import exact_for, l1_density_error, run_and_load
+from conftest import exact_for, l1_density_error, run_and_load, slow_except
 
 RESOLUTIONS = (50, 100, 200)
 PPC = 50
 
 
-@pytest.fixture(scope="module", params=["classic", "individual"])
+@pytest.fixture(scope="module", params=slow_except(["classic", "individual"], "classic"))
 def series(request, tmp_path_factory):
     d = tmp_path_factory.mktemp("sod")
     return {n: run_and_load(["-pic_scene", "sod", "-pic_scheme", request.param, "-pic_da_grid_x", n,
@@ -59,9 +59,22 @@ def test_reported_l1_matches_python_exact_solution(series, n):
     assert abs(summary["l1_rho"] - mine) <= 0.05 * mine, (summary["l1_rho"], mine)
 
 
-def test_python_exact_solution_star_state():
-    """The Python solver itself against the textbook star state of Sod's problem (Toro, table
-    4.2: p* = 0.30313, u* = 0.92745), so the cross-check above is not circular."""
+def test_star_state(series):
+    """The star state between the rarefaction's tail and the shock, where pressure and velocity
+    are constant: the Python solver's is the textbook one (Toro, table 4.2: p* = 0.30313,
+    u* = 0.92745), so the cross-check above is not circular, and the program's mean pressure and
+    velocity there (200 cells, 5 cells away from the tail and the shock at the program's final
+    time) are that state's to 2 % and 0.5 % (measured 0.6 % and 0.07 %, both schemes; cell by
+    cell the pressure has blips of 15-20 % at the contact)."""
     sol, _ = exact_for("sod")
     assert abs(sol.ps - 0.30313) < 1e-5
     assert abs(sol.us - 0.92745) < 1e-5
+    n = RESOLUTIONS[-1]
+    _, out = series[n]
+    x, h = out.grid["x"], 1.0 / n
+    _, tail, _, shock = sol.breakpoints(out.attrs["time"])
+    star = (x > tail + 5 * h) & (x < shock - 5 * h)
+    assert star.sum() > 50
+    p, u = float(np.mean(out.grid["p"][star])), float(np.mean(out.grid["u"][star]))
+    assert abs(p / sol.ps - 1.0) < 0.02, (p, sol.ps)
+    assert abs(u / sol.us - 1.0) < 0.005, (u, sol.us)

@@ -51,6 +51,7 @@ def read(out, name):
         return list(csv.DictReader(f))
 
 
+@pytest.mark.slow
 def test_files_exist(study):
     out, log, _ = study
     for name in [c + ".csv" for c in CSVS] + [p + ".png" for p in PNGS] + ["report.md"]:
@@ -58,6 +59,7 @@ def test_files_exist(study):
     assert "left" in log and "elapsed" in log  # the progress lines with the estimate of the time left
 
 
+@pytest.mark.slow
 def test_sweep_rows_and_errors(study):
     out, _, _ = study
     report = (out / "report.md").read_text()
@@ -79,6 +81,7 @@ def test_sweep_rows_and_errors(study):
             assert e[-1] < e[0] or "FLAG: %s %s, %s" % (s, i, reading) in report, (s, i, reading, e)
 
 
+@pytest.mark.slow
 def test_other_errors_finite_positive(study):
     out, _, _ = study
     for name in ("error_vs_time_blast", "error_vs_time_sod"):
@@ -94,6 +97,7 @@ def test_other_errors_finite_positive(study):
                 assert math.isfinite(float(v)) and float(v) > 0, r
 
 
+@pytest.mark.slow
 def test_orders_sane(study):
     out, _, _ = study
     allk = []
@@ -108,6 +112,7 @@ def test_orders_sane(study):
     assert sum(refined) / len(refined) > 0.1  # refining the grid converges, even at these sizes
 
 
+@pytest.mark.slow
 def test_energy_conserved(study):
     out, _, _ = study
     rows = read(out, "energy")
@@ -120,6 +125,7 @@ def test_energy_conserved(study):
             assert abs(float(r["energy_rel_change"])) < 1e-11, r
 
 
+@pytest.mark.slow
 def test_report_has_the_paper_table(study):
     out, _, _ = study
     report = (out / "report.md").read_text()
@@ -132,6 +138,7 @@ def test_report_has_the_paper_table(study):
         assert "(%s.png)" % png in report, png
 
 
+@pytest.mark.slow
 def test_remap_matches_picgas(study):
     """the study's own remap (reference convergence, monotonicity) gives picgas's l1_rho"""
     sys.path.insert(0, str(SOURCE_DIR / "study"))
@@ -147,6 +154,7 @@ def test_remap_matches_picgas(study):
         assert abs(mine - theirs) <= 1e-6 * theirs, (run.cells, mine, theirs)
 
 
+@pytest.mark.slow
 def test_resume_uses_the_cache(study, tmp_path):
     """a second invocation (here into a copy of the cache) finds every run there and does none"""
     out, _, _ = study
@@ -159,3 +167,15 @@ def test_resume_uses_the_cache(study, tmp_path):
     assert p.returncode == 0, p.stdout
     assert "0 runs done now" in p.stdout, p.stdout
     assert (tmp_path / "sweep_fixed_grid.csv").stat().st_size > 0
+
+
+def test_unknown_study_is_refused(tmp_path):
+    """The quick subset's check of the driver (it runs nothing): an unknown study name stops it
+    with exit status 2, naming the name and the studies there are, before it creates the output
+    folder."""
+    out = tmp_path / "out"
+    p = subprocess.run([sys.executable, str(STUDY), "--quick", "--out", str(out), "--picgas", str(BINARY), "sweep-fixed"],
+                       stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=60)
+    assert p.returncode == 2, p.stdout
+    assert "unknown study sweep-fixed" in p.stdout and "sweep-fixed-grid" in p.stdout and "conclusions" in p.stdout, p.stdout
+    assert not out.exists()

@@ -11,7 +11,8 @@ import math
 import numpy as np
 import pytest
 
-from conftest import VACUUM, assert_finite_fields, exact_for, l1_density_error, rel_change, run_and_load
+from conftest import (VACUUM, assert_finite_fields, assert_runs_agree, exact_for, front, l1_density_error, rel_change,
+                      run_and_load, runs_on_ranks, slow_except)
 
 CELLS, PPC = 200, 50
 H = 1.0 / CELLS
@@ -34,19 +35,36 @@ def get(scheme, ranks, tmp_path_factory):
     key = (scheme, ranks)
     if key not in _cache:
         d = tmp_path_factory.mktemp("vac")
-        _cache[key] = run_and_load(["-pic_scene", "vacuum", "-pic_scheme", scheme, "-pic_da_grid_x", CELLS,
-                                    "-pic_ppc", PPC], d, ranks=ranks)
+        _cache[key] = runs_on_ranks(["-pic_scene", "vacuum", "-pic_scheme", scheme, "-pic_da_grid_x", CELLS,
+                                     "-pic_ppc", PPC], d, (ranks,))[ranks]
     return _cache[key]
 
 
-@pytest.fixture(params=[(s, r) for s in ("classic", "individual") for r in (1, 2)], ids=lambda p: "%s-%dranks" % p)
+@pytest.fixture(params=slow_except([(s, r) for s in ("classic", "individual") for r in (1, 2)], ("classic", 1)),
+                ids=lambda p: "%s-%dranks" % p)
 def result(request, tmp_path_factory):
     s, out = get(*request.param, tmp_path_factory)
     return request.param, s, out
 
 
-def test_exact_front_position():
-    assert abs(FRONT - 0.796) < 5e-4  # the value the scene documents
+def test_fan_where_the_exact_solution_has_it(result):
+    """The run ends at t = 0.05, where the exact solution's fronts are (FRONT, used below, is the
+    vacuum front of that time), and the program's density crosses 0.9, 0.5, 0.2 and 0.1 of the
+    left density where the exact cell averages at the program's final time do, to 2 cells
+    (measured at most 1.3 cells, both schemes, 1 and 2 ranks). Below 0.1 a cell holds a few
+    particles and the crossing is counting noise; the front itself is tested against the
+    particle resolution below."""
+    _, _, out = result
+    t = out.attrs["time"]
+    assert t == VACUUM["t"]
+    sol, _ = exact_for("vacuum")
+    assert sol.breakpoints(t)[-1] == pytest.approx(FRONT, rel=1e-14)
+    x, rho = out.grid["x"], out.grid["rho"]
+    exact = sol.cell_average_density(0.0, 1.0, CELLS, t)
+    for level in (0.9, 0.5, 0.2, 0.1):
+        xp, xe = front(x, rho, level * VACUUM["L"][0]), front(x, exact, level * VACUUM["L"][0])
+        assert abs(xp - xe) <= 2 * H, "density %g crosses at %.4f, exactly at %.4f (%.1f cells)" % (
+            level, xp, xe, (xp - xe) / H)
 
 
 def test_no_nan_anywhere(result):
@@ -113,24 +131,13 @@ def particle_front(m):
     d = x_f - x, k = (gamma-1)/((gamma+1) c t), so the mass beyond x_f - d is
     rho_L k^n d^(n+1)/(n+1). With 200 cells and 50 particles per cell (m = 1e-4) this point is at
     0.687, 0.109 behind x_f: no particle method can put its last particle closer to x_f than
-    about that, which test_front_position's 20 % allows for."""
+    about that, which test_front_position's 20 % allows for. Checked against a direct
+    integration of the exact solution in test_front_position_against_particle_resolution."""
     g, (rho_l, _, _), t = VACUUM["g"], VACUUM["L"], VACUUM["t"]
     n = 2.0 / (g - 1.0)
     k = (g - 1.0) / ((g + 1.0) * C0 * t)
     d = ((n + 1.0) * 0.5 * m / (rho_l * k ** n)) ** (1.0 / (n + 1.0))
     return FRONT - d
-
-
-def test_particle_front_formula():
-    """particle_front() against a direct integration of the exact solution."""
-    sol, t = exact_for("vacuum")
-    m = 1e-4
-    xq = particle_front(m)
-    gx, gw = np.polynomial.legendre.leggauss(20)
-    xs = 0.5 * (FRONT - xq) * gx + 0.5 * (FRONT + xq)
-    mass = 0.5 * (FRONT - xq) * np.sum(gw * sol.sample(xs, t)[0])
-    assert abs(mass - 0.5 * m) < 1e-6 * m
-    assert 0.68 < xq < 0.69
 
 
 def test_front_position_against_particle_resolution(result):
@@ -140,13 +147,23 @@ def test_front_position_against_particle_resolution(result):
     about ten cells here (measured 10.9); test_front_converges checks that the lag shrinks with
     refinement."""
     _, _, out = result
-    xr = out.particles["x"].max()
-    xq = particle_front(out.particles["m"].max())
+    xr, m = out.particles["x"].max(), out.particles["m"].max()
+    xq = particle_front(m)
+    # particle_front at the program's particle mass and final time: the exact solution holds m/2
+    # to the right of xq (Gauss-Legendre over [xq, x_f], where the density is a polynomial)
+    sol, _ = exact_for("vacuum")
+    t = out.attrs["time"]
+    assert t == VACUUM["t"]
+    gx, gw = np.polynomial.legendre.leggauss(20)
+    xs = 0.5 * (FRONT - xq) * gx + 0.5 * (FRONT + xq)
+    mass = 0.5 * (FRONT - xq) * np.sum(gw * sol.sample(xs, t)[0])
+    assert abs(mass - 0.5 * m) < 1e-6 * m, (mass, m)
     assert xr <= FRONT
     assert xq - xr <= 15 * H, "right-most particle at %.4f, its exact place %.4f (%.1f cells behind)" % (
         xr, xq, (xq - xr) / H)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scheme", ["classic", "individual"])
 def test_front_converges(scheme, tmp_path):
     """The distance from the right-most particle to the exact front x_f shrinks under refinement
@@ -195,13 +212,10 @@ def test_reported_l1_matches_python_exact_solution(result):
     assert abs(s["l1_rho"] - mine) <= 0.05 * mine, (s["l1_rho"], mine)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scheme", ["classic", "individual"])
 def test_same_on_one_and_two_ranks(scheme, tmp_path_factory):
-    s1, out1 = get(scheme, 1, tmp_path_factory)
-    s2, out2 = get(scheme, 2, tmp_path_factory)
-    assert s2["steps"] == s1["steps"]
-    for k in ("rho", "u", "e", "p"):
-        scale = np.max(np.abs(out1.grid[k]))
-        assert np.max(np.abs(out2.grid[k] - out1.grid[k])) <= 1e-10 * scale, k
+    runs = {r: get(scheme, r, tmp_path_factory) for r in (1, 2)}
+    assert_runs_agree(runs, 1e-10)
     # vacuum stays exactly vacuum, in the same cells, on any rank count
-    assert np.array_equal(out2.grid["rho"] == 0, out1.grid["rho"] == 0)
+    assert np.array_equal(runs[2][1].grid["rho"] == 0, runs[1][1].grid["rho"] == 0)
