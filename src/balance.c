@@ -183,7 +183,7 @@ PetscErrorCode PICBalanceStep(PIC pic, PetscInt step)
   PetscInt64     loc[2], glob[2];
 
   PetscFunctionBegin;
-  if (pic->balinterval <= 0 || !pic->sw || step % pic->balinterval) PetscFunctionReturn(0);
+  if (pic->bal.interval <= 0 || !pic->sw || step % pic->bal.interval) PetscFunctionReturn(0);
   PetscCallMPI(MPI_Comm_size(comm, &size));
   if (size == 1) PetscFunctionReturn(0);
   PetscCall(PetscLogStagePush(PIC_StageBalance));
@@ -194,7 +194,7 @@ PetscErrorCode PICBalanceStep(PIC pic, PetscInt step)
   loc[1] = n;
   PetscCall(MPIU_Allreduce(&loc[0], &glob[0], 1, MPIU_INT64, MPI_MAX, comm));
   PetscCall(MPIU_Allreduce(&loc[1], &glob[1], 1, MPIU_INT64, MPI_SUM, comm));
-  if (glob[1] > 0 && (PetscReal)glob[0] * size > pic->balthreshold * (PetscReal)glob[1]) {
+  if (glob[1] > 0 && (PetscReal)glob[0] * size > pic->bal.threshold * (PetscReal)glob[1]) {
     const PetscReal mean = (PetscReal)glob[1] / size;
     PetscInt64      newmax = 0;
     PetscCall(PetscMalloc1(size, &lx));
@@ -205,7 +205,7 @@ PetscErrorCode PICBalanceStep(PIC pic, PetscInt step)
     if ((PetscReal)newmax <= (PetscReal)glob[0] - 0.5 * ((PetscReal)glob[0] - mean)) {
       PetscCall(PetscInfo(pic, "step %" PetscInt_FMT ": largest rank holds %" PetscInt64_FMT " of %" PetscInt64_FMT " particles (%.3f of the mean): repartitioning the cells (then %.3f)\n", step, glob[0], glob[1], (double)(glob[0] / mean), (double)(newmax / mean)));
       PetscCall(PICRepartition(pic, lx));
-      pic->nbalance++;
+      pic->diag.nbalance++;
     } else PetscCall(PetscInfo(pic, "step %" PetscInt_FMT ": largest rank holds %.3f of the mean; a new split by cells would hold %.3f: not worth it\n", step, (double)(glob[0] / mean), (double)(newmax / mean)));
     PetscCall(PetscFree(lx));
   }

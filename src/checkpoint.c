@@ -221,8 +221,8 @@ PetscInt StrAttrs(PICCheckpointHeader *h, StrAttr a[])
 static PetscLogDouble RunWallTime(PIC pic)
 {
   PetscLogDouble now = 0;
-  if (pic->wall0 > 0) (void)PetscTime(&now);
-  return pic->wall + (pic->wall0 > 0 ? now - pic->wall0 : 0);
+  if (pic->diag.wall0 > 0) (void)PetscTime(&now);
+  return pic->diag.wall + (pic->diag.wall0 > 0 ? now - pic->diag.wall0 : 0);
 }
 
 /* the datasets of a checkpoint, made before its file is opened (with their checksums); the
@@ -255,16 +255,16 @@ static PetscErrorCode CheckpointHeader(PIC pic, PICCheckpointHeader *h)
   h->cells            = pic->cells;
   h->ppc              = pic->ppc;
   h->gridtype         = pic->gridtype;
-  h->regrids          = pic->nregrid;
-  h->splits           = (long)pic->nsplit;
-  h->merges           = (long)pic->nmerge;
+  h->regrids          = pic->diag.nregrid;
+  h->splits           = (long)pic->diag.nsplit;
+  h->merges           = (long)pic->diag.nmerge;
   h->ranks            = size;
   PetscCall(TSGetStepNumber(pic->ts, &h->step));
   PetscCall(TSGetTime(pic->ts, &h->time));
   PetscCall(TSGetTimeStep(pic->ts, &h->dt));
   PetscCall(TSGetMaxTime(pic->ts, &h->tmax));
   h->reject  = pic->ts->reject;
-  h->retries = pic->nretry;
+  h->retries = pic->diag.nretry;
   h->gamma   = pic->gamma;
   h->cfl     = pic->cfl;
   h->nu      = pic->nu;
@@ -272,18 +272,18 @@ static PetscErrorCode CheckpointHeader(PIC pic, PICCheckpointHeader *h)
   h->xmin    = pic->xmin;
   h->xmax    = pic->xmax;
   PetscCall(PetscArraycpy(&h->inflow[0][0], &pic->inflow[0][0], 6));
-  h->mass0   = pic->mass0;
-  h->energy0 = pic->energy0;
+  h->mass0   = pic->diag.mass0;
+  h->energy0 = pic->diag.energy0;
   h->wall    = RunWallTime(pic);
   {
     /* the open ends' counters live on the ranks of the ends: rank 0 (left), size-1 (right) */
     PetscReal e[2][5];
     for (PetscInt s = 0; s < 2; s++) {
-      e[s][0] = pic->inmass[s];
-      e[s][1] = pic->inmassc[s];
-      e[s][2] = pic->inenergy[s];
-      e[s][3] = pic->inenergyc[s];
-      e[s][4] = pic->inshift[s];
+      e[s][0] = pic->ends.inmass[s];
+      e[s][1] = pic->ends.inmassc[s];
+      e[s][2] = pic->ends.inenergy[s];
+      e[s][3] = pic->ends.inenergyc[s];
+      e[s][4] = pic->ends.inshift[s];
     }
     PetscCallMPI(MPI_Bcast(e[0], 5, MPIU_REAL, 0, comm));
     PetscCallMPI(MPI_Bcast(e[1], 5, MPIU_REAL, size - 1, comm));
@@ -296,7 +296,7 @@ static PetscErrorCode CheckpointHeader(PIC pic, PICCheckpointHeader *h)
     }
   }
   {
-    long loc[2] = {(long)pic->particlesteps, (long)pic->nfloor}, glob[2];
+    long loc[2] = {(long)pic->diag.particlesteps, (long)pic->diag.nfloor}, glob[2];
     PetscCallMPI(MPI_Allreduce(loc, glob, 2, MPI_LONG, MPI_SUM, comm));
     h->psteps = glob[0];
     h->floors = glob[1];
@@ -377,10 +377,10 @@ static PetscErrorCode CheckpointWriteData(PIC pic, PICCheckpointHeader *h, PICCh
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "attributes_checksum", PETSC_STRING, hex));
   /* which run wrote the file (not read by a restart) */
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "run_id", PETSC_STRING, pic->runid));
-  pic->ckcount++;
+  pic->ck.count++;
   /* hidden test hook: die in the middle of the write of checkpoint number K, leaving a partial
      temporary FILE.XXXXXX.tmp next to the previous complete checkpoint */
-  if (pic->testfault.killck > 0 && pic->ckcount == pic->testfault.killck && !rank) (void)raise(SIGKILL);
+  if (pic->test.fault.killck > 0 && pic->ck.count == pic->test.fault.killck && !rank) (void)raise(SIGKILL);
   PetscCall(PICTestWriteHook(pic, "checkpoint"));
   PetscFunctionReturn(0);
 }
@@ -425,7 +425,7 @@ PetscErrorCode PICCheckpointWrite(PIC pic, const char file[])
   char      subject[PETSC_MAX_PATH_LEN + 64], head[3 * PETSC_MAX_PATH_LEN], advice[64];
 
   PetscFunctionBegin;
-  PetscCall(PICCheckpointWriteFile(pic, file, strcmp(file, pic->ckfile) ? NULL : "-pic_checkpoint_file", &f));
+  PetscCall(PICCheckpointWriteFile(pic, file, strcmp(file, pic->ck.file) ? NULL : "-pic_checkpoint_file", &f));
   if (f.ok) PetscFunctionReturn(0);
   PetscCall(TSGetStepNumber(pic->ts, &step));
   PetscCall(PetscSNPrintf(subject, sizeof(subject), "the checkpoint '%s' at step %" PetscInt_FMT, file, step));
@@ -453,14 +453,14 @@ PetscErrorCode PICCheckpointCheckWritable(PIC pic)
   PetscBool same;
 
   PetscFunctionBegin;
-  if (!pic->ckrequested) PetscFunctionReturn(0);
-  PetscCall(PetscStrcmp(pic->ckfile, pic->output, &same));
-  PetscCheck(!same, comm, PETSC_ERR_ARG_INCOMP, "-pic_checkpoint_file '%s' is also the -pic_output file: give them different names", pic->ckfile);
-  PetscCall(PICFileCheckWritable(pic, "-pic_checkpoint_file", pic->ckfile, ck, sizeof(ck)));
+  if (!pic->ck.requested) PetscFunctionReturn(0);
+  PetscCall(PetscStrcmp(pic->ck.file, pic->output, &same));
+  PetscCheck(!same, comm, PETSC_ERR_ARG_INCOMP, "-pic_checkpoint_file '%s' is also the -pic_output file: give them different names", pic->ck.file);
+  PetscCall(PICFileCheckWritable(pic, "-pic_checkpoint_file", pic->ck.file, ck, sizeof(ck)));
   if (pic->output[0]) {
     PetscCall(PICFileCheckWritable(pic, "-pic_output", pic->output, out, sizeof(out)));
     PetscCall(PetscStrcmp(strrchr(ck, '/') ? strrchr(ck, '/') + 1 : ck, strrchr(out, '/') ? strrchr(out, '/') + 1 : out, &same));
-    PetscCheck(!same || !PICFileSameDirectory(ck, out, PETSC_FALSE), comm, PETSC_ERR_ARG_INCOMP, "-pic_checkpoint_file '%s' is also the -pic_output file '%s' (the same file through a symbolic link or another path): give them different names", pic->ckfile, pic->output);
+    PetscCheck(!same || !PICFileSameDirectory(ck, out, PETSC_FALSE), comm, PETSC_ERR_ARG_INCOMP, "-pic_checkpoint_file '%s' is also the -pic_output file '%s' (the same file through a symbolic link or another path): give them different names", pic->ck.file, pic->output);
   }
   PetscFunctionReturn(0);
 }

@@ -364,9 +364,9 @@ static PetscErrorCode CheckInputsNotWritten(PIC pic)
     out[nout].opt = "-pic_output";
     PetscCall(PetscStrncpy(out[nout++].file, pic->output, sizeof(out[0].file)));
   }
-  if (pic->ckrequested && pic->ckfile[0]) {
+  if (pic->ck.requested && pic->ck.file[0]) {
     out[nout].opt = "-pic_checkpoint_file";
-    PetscCall(PetscStrncpy(out[nout++].file, pic->ckfile, sizeof(out[0].file)));
+    PetscCall(PetscStrncpy(out[nout++].file, pic->ck.file, sizeof(out[0].file)));
   }
   for (size_t v = 0; v < sizeof(vopts) / sizeof(vopts[0]); v++) {
     char      value[PETSC_MAX_PATH_LEN + 64] = "";
@@ -380,13 +380,13 @@ static PetscErrorCode CheckInputsNotWritten(PIC pic)
     in[nin].opt = "-pic_reference";
     PetscCall(PetscStrncpy(in[nin++].file, pic->reference, sizeof(in[0].file)));
   }
-  if (pic->gridfile[0]) {
+  if (pic->grid.file[0]) {
     in[nin].opt = "-pic_grid_faces";
-    PetscCall(PetscStrncpy(in[nin++].file, pic->gridfile, sizeof(in[0].file)));
+    PetscCall(PetscStrncpy(in[nin++].file, pic->grid.file, sizeof(in[0].file)));
   }
-  if (pic->restart[0]) {
+  if (pic->rs.file[0]) {
     in[nin].opt = "-pic_restart";
-    PetscCall(PetscStrncpy(in[nin++].file, pic->restart, sizeof(in[0].file)));
+    PetscCall(PetscStrncpy(in[nin++].file, pic->rs.file, sizeof(in[0].file)));
   }
   for (int o = 0; o < nout && !msg[0]; o++) {
     struct stat so;
@@ -433,8 +433,8 @@ PetscErrorCode PICGetCheckpointFile(PIC pic, const char *file[], PetscBool *requ
 {
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
-  *file = pic->ckfile;
-  if (requested) *requested = pic->ckrequested;
+  *file = pic->ck.file;
+  if (requested) *requested = pic->ck.requested;
   PetscFunctionReturn(0);
 }
 
@@ -470,7 +470,7 @@ PetscErrorCode PICFileSetUp(PIC pic)
        inside HDF5's writes */
     const char *pre;
     PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
-    PetscCall(PetscOptionsGetBool(((PetscObject)pic)->options, pre, "-pic_test_no_space_check", &pic->testnospacecheck, NULL));
+    PetscCall(PetscOptionsGetBool(((PetscObject)pic)->options, pre, "-pic_test_no_space_check", &pic->test.nospacecheck, NULL));
   }
   if (!pic->setupcalled) PetscCall(CheckInputsNotWritten(pic));
   if (pic->runid[0]) goto ckname;
@@ -489,6 +489,6 @@ PetscErrorCode PICFileSetUp(PIC pic)
   }
   PetscCallMPI(MPI_Bcast(pic->runid, sizeof(pic->runid), MPI_CHAR, 0, comm));
 ckname:
-  if (!pic->ckrequested && !pic->setupcalled) PetscCall(PetscSNPrintf(pic->ckfile, sizeof(pic->ckfile), "picgas-checkpoint-%s.h5", pic->runid));
+  if (!pic->ck.requested && !pic->setupcalled) PetscCall(PetscSNPrintf(pic->ck.file, sizeof(pic->ck.file), "picgas-checkpoint-%s.h5", pic->runid));
   PetscFunctionReturn(0);
 }

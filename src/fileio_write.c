@@ -206,7 +206,7 @@ PetscErrorCode PICFileOpen(PIC pic, const char opt[], const char file[], PetscIn
     f->existed = existed;
     if (msg[0]) cause = CAUSE_KIND;
     if (!cause && f->bytes > 0) {
-      long long lim = PICFileFileSizeLimit(), avail = pic->testnospacecheck ? -1 : PICFileFreeSpace(f->target);
+      long long lim = PICFileFileSizeLimit(), avail = pic->test.nospacecheck ? -1 : PICFileFreeSpace(f->target);
       if (lim >= 0 && f->bytes > lim) {
         cause = CAUSE_FBIG;
         (void)snprintf(msg, sizeof(msg), "file too large (the file-size limit, ulimit -f, is %lld bytes)", lim);
@@ -247,7 +247,7 @@ PetscErrorCode PICFileOpen(PIC pic, const char opt[], const char file[], PetscIn
   PetscCall(QuietBegin(f));
   ierr = PetscViewerHDF5Open(comm, f->tmp, FILE_MODE_WRITE, &f->viewer);
   if (ierr) f->openfailed = PETSC_TRUE; /* the viewer, if one was made, stays for the clean-up */
-  if (!f->openfailed && f->bytes > 0 && !pic->testnospacecheck) {
+  if (!f->openfailed && f->bytes > 0 && !pic->test.nospacecheck) {
     /* the space of the whole file reserved (beyond its end: the size stays HDF5's), so that no
        write of it, above all no metadata flush, finds the disk full: HDF5 1.10 cannot close a
        file after a failed flush */

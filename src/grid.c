@@ -87,7 +87,7 @@ static PetscErrorCode GridAlloc(PIC pic)
 
   PetscFunctionBegin;
   if (pic->xfmem) PetscFunctionReturn(0);
-  PetscCall(PetscMalloc4(N + 5, &pic->xfmem, 2 * (N + 4), &pic->hwmem, 4 * N, &pic->qw, 6 * (N + 1), &pic->gridwork));
+  PetscCall(PetscMalloc4(N + 5, &pic->xfmem, 2 * (N + 4), &pic->hwmem, 4 * N, &pic->qw, 6 * (N + 1), &pic->grid.work));
   pic->xf  = pic->xfmem + 2;
   pic->hw  = pic->hwmem + 2;
   pic->hiw = pic->hwmem + (N + 4) + 2;
@@ -97,7 +97,7 @@ static PetscErrorCode GridAlloc(PIC pic)
 PetscErrorCode PICGridFreeFaces(PIC pic)
 {
   PetscFunctionBegin;
-  PetscCall(PetscFree4(pic->xfmem, pic->hwmem, pic->qw, pic->gridwork));
+  PetscCall(PetscFree4(pic->xfmem, pic->hwmem, pic->qw, pic->grid.work));
   pic->xf = pic->hw = pic->hiw = NULL;
   PetscFunctionReturn(0);
 }
@@ -228,7 +228,7 @@ static void Monitor(PIC pic, PetscInt N, const PetscReal X[], const PetscReal rh
     const PetscReal dx = 0.5 * (X[r] + X[r + 1]) - 0.5 * (X[l] + X[l + 1]);
     /* the counting noise of the two cells' particle counts (the start's ppc without counts) */
     const PetscReal nl = cnt ? cnt[l] : (PetscReal)pic->ppc, nr = cnt ? cnt[r] : (PetscReal)pic->ppc;
-    const PetscReal noise = (nl > 0 && nr > 0) ? 0.5 * pic->gridnoise * (1.0 / nl + 1.0 / nr) : PETSC_MAX_REAL;
+    const PetscReal noise = (nl > 0 && nr > 0) ? 0.5 * pic->grid.noise * (1.0 / nl + 1.0 / nr) : PETSC_MAX_REAL;
     PetscReal       g = 0;
     for (PetscInt j = 0; j < 2; j++) {
       const PetscReal a = q[j][l], b = q[j][r], s = 0.5 * (PetscAbsReal(a) + PetscAbsReal(b));
@@ -240,9 +240,9 @@ static void Monitor(PIC pic, PetscInt N, const PetscReal X[], const PetscReal rh
          (rho = M/h): the grid would amplify round-off from regrid to regrid */
       if (s > 0) g = PetscMax(g, PetscMax(PetscAbsReal(b - a) / s - noise, 0.0) / dx);
     }
-    w[c] = 1 + pic->gridalpha * L * g;
+    w[c] = 1 + pic->grid.alpha * L * g;
   }
-  for (PetscInt it = 0; it < pic->gridsmooth; it++) {
+  for (PetscInt it = 0; it < pic->grid.smooth; it++) {
     for (PetscInt c = 0; c < N; c++) tmp[c] = w[c];
     for (PetscInt c = 0; c < N; c++) w[c] = 0.25 * (tmp[c > 0 ? c - 1 : 0] + 2 * tmp[c] + tmp[c < N - 1 ? c + 1 : N - 1]);
   }
@@ -253,12 +253,12 @@ static void Monitor(PIC pic, PetscInt N, const PetscReal X[], const PetscReal rh
 static PetscErrorCode Regrid(PIC pic, const PetscReal rho[], const PetscReal p[], const PetscReal cnt[], PetscReal relax)
 {
   const PetscInt N = pic->cells;
-  PetscReal     *w = pic->gridwork, *tmp = w + (N + 1), *W = tmp + (N + 1), *h = W + (N + 1), *Y = h + (N + 1), *X = Y + (N + 1);
+  PetscReal     *w = pic->grid.work, *tmp = w + (N + 1), *W = tmp + (N + 1), *h = W + (N + 1), *Y = h + (N + 1), *X = Y + (N + 1);
 
   PetscFunctionBegin;
   PetscCall(PetscArraycpy(X, pic->xf, N + 1));
   Monitor(pic, N, X, rho, p, cnt, w, tmp);
-  Equidistribute(N, X, w, pic->gridminwidth * pic->h, pic->gridmaxwidth * pic->h, pic->gridratio, W, h, Y);
+  Equidistribute(N, X, w, pic->grid.minwidth * pic->h, pic->grid.maxwidth * pic->h, pic->grid.ratio, W, h, Y);
   /* relaxation: each face goes part of the way (a convex combination of two increasing face
      sets increases) */
   if (relax < 1)
@@ -298,23 +298,23 @@ PetscErrorCode PICGridBuildFaces(PIC pic)
   pic->hinv    = 1.0 / pic->h;
   pic->uniform = (PetscBool)(pic->gridtype == PIC_GRID_UNIFORM);
   PetscCall(GridAlloc(pic));
-  if (pic->gridtype == PIC_GRID_STRETCHED && pic->nuserfaces) {
-    PetscCheck(pic->nuserfaces == N + 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_SIZ, "the grid's face table has %" PetscInt_FMT " faces (%" PetscInt_FMT " cells), but the grid has %" PetscInt_FMT " cells (-pic_da_grid_x): give one or the other", pic->nuserfaces, pic->nuserfaces - 1, N);
+  if (pic->gridtype == PIC_GRID_STRETCHED && pic->grid.nuserfaces) {
+    PetscCheck(pic->grid.nuserfaces == N + 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_SIZ, "the grid's face table has %" PetscInt_FMT " faces (%" PetscInt_FMT " cells), but the grid has %" PetscInt_FMT " cells (-pic_da_grid_x): give one or the other", pic->grid.nuserfaces, pic->grid.nuserfaces - 1, N);
     {
-      const PetscReal f0 = pic->userfaces[0], fN = pic->userfaces[N], tol = 1e-12 * L;
+      const PetscReal f0 = pic->grid.userfaces[0], fN = pic->grid.userfaces[N], tol = 1e-12 * L;
       PetscReal       hmin = PETSC_MAX_REAL, hmax = 0;
       PetscCheck(PetscAbsReal(f0 - pic->xmin) <= tol && PetscAbsReal(fN - pic->xmax) <= tol, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "the grid's face table spans [%.10g, %.10g] but the domain is [%.10g, %.10g]: give faces from xmin to xmax, or -pic_domain %.10g,%.10g", (double)f0, (double)fN, (double)pic->xmin, (double)pic->xmax, (double)f0, (double)fN);
       for (PetscInt c = 0; c < N; c++) {
-        hmin = PetscMin(hmin, pic->userfaces[c + 1] - pic->userfaces[c]);
-        hmax = PetscMax(hmax, pic->userfaces[c + 1] - pic->userfaces[c]);
+        hmin = PetscMin(hmin, pic->grid.userfaces[c + 1] - pic->grid.userfaces[c]);
+        hmax = PetscMax(hmax, pic->grid.userfaces[c + 1] - pic->grid.userfaces[c]);
       }
       /* as for -pic_grid_stretch: beyond this the narrowest cell's time step is round-off */
       PetscCheck(hmax <= 1e12 * hmin, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "the grid's face table has cells from %g to %g wide: the widest may be at most 1e12 times the narrowest", (double)hmin, (double)hmax);
     }
-    PetscCall(PICGridSetFacesInternal(pic, pic->userfaces));
+    PetscCall(PICGridSetFacesInternal(pic, pic->grid.userfaces));
   } else if (pic->gridtype == PIC_GRID_STRETCHED) {
     /* widths h_0 r^c: h_0 = L (r - 1)/(r^N - 1) */
-    const PetscReal r = pic->gridstretch;
+    const PetscReal r = pic->grid.stretch;
     PetscReal       s = 0, hc = 1;
     pic->xf[0] = 0;
     for (PetscInt c = 0; c < N; c++, hc *= r) pic->xf[c + 1] = (s += hc);
@@ -343,7 +343,7 @@ PetscErrorCode PICGridAdaptStep(PIC pic, PetscInt step)
   PetscFunctionBegin;
   regrid   = (PetscBool)(pic->gridtype == PIC_GRID_ADAPTIVE);
   resample = (PetscBool)(pic->ppcmin > 0 || pic->ppcmax > 0);
-  if (!pic->sw || !(regrid || resample) || step % pic->gridinterval) PetscFunctionReturn(0);
+  if (!pic->sw || !(regrid || resample) || step % pic->grid.interval) PetscFunctionReturn(0);
   PetscCall(PetscLogStagePush(PIC_StageRegrid));
   if (regrid) {
     const PetscInt   xm = pic->xm;
@@ -377,7 +377,7 @@ PetscErrorCode PICGridAdaptStep(PIC pic, PetscInt step)
       p[c]   = all[3 * c + 1];
       np[c]  = all[3 * c + 2];
     }
-    PetscCall(Regrid(pic, rho, p, np, pic->gridrelax));
+    PetscCall(Regrid(pic, rho, p, np, pic->grid.relax));
     PetscCall(PetscFree5(cnt, dsp, loc, all, nc));
     PetscCall(PICGridSetCoordinates(pic));
     /* particles whose new cell another rank owns go there; the arrivals are sorted in */
@@ -385,7 +385,7 @@ PetscErrorCode PICGridAdaptStep(PIC pic, PetscInt step)
       PetscCall(PICParticlesMoveToOwners(pic));
       PetscCall(PICParticlesSortIfNeeded(pic));
     }
-    pic->nregrid++;
+    pic->diag.nregrid++;
     changed = PETSC_TRUE;
     PetscCall(PetscLogEventEnd(PIC_Regrid, 0, 0, 0, 0));
   }
@@ -444,14 +444,14 @@ PetscErrorCode PICSetGridFaces(PIC pic, PetscInt n, const PetscReal faces[])
   {
     /* a table read for -pic_grid_faces is named by its file */
     char what[PETSC_MAX_PATH_LEN + 32] = "the grid's";
-    if (pic->gridfile[0]) PetscCall(PetscSNPrintf(what, sizeof(what), "-pic_grid_faces '%s':", pic->gridfile));
+    if (pic->grid.file[0]) PetscCall(PetscSNPrintf(what, sizeof(what), "-pic_grid_faces '%s':", pic->grid.file));
     for (PetscInt i = 0; i < n; i++)
-      PetscCheck(faces[i + 1] > faces[i], comm, pic->gridfile[0] ? PETSC_ERR_FILE_UNEXPECTED : PETSC_ERR_ARG_OUTOFRANGE, "%s face %" PetscInt_FMT " (x = %.10g) is not to the right of face %" PetscInt_FMT " (x = %.10g): the faces must increase", what, i + 1, (double)faces[i + 1], i, (double)faces[i]);
+      PetscCheck(faces[i + 1] > faces[i], comm, pic->grid.file[0] ? PETSC_ERR_FILE_UNEXPECTED : PETSC_ERR_ARG_OUTOFRANGE, "%s face %" PetscInt_FMT " (x = %.10g) is not to the right of face %" PetscInt_FMT " (x = %.10g): the faces must increase", what, i + 1, (double)faces[i + 1], i, (double)faces[i]);
   }
-  PetscCall(PetscFree(pic->userfaces));
-  PetscCall(PetscMalloc1(n + 1, &pic->userfaces));
-  PetscCall(PetscArraycpy(pic->userfaces, faces, n + 1));
-  pic->nuserfaces = n + 1;
+  PetscCall(PetscFree(pic->grid.userfaces));
+  PetscCall(PetscMalloc1(n + 1, &pic->grid.userfaces));
+  PetscCall(PetscArraycpy(pic->grid.userfaces, faces, n + 1));
+  pic->grid.nuserfaces = n + 1;
   pic->gridtype   = PIC_GRID_STRETCHED;
   pic->cells      = n;
   PetscFunctionReturn(0);
@@ -499,8 +499,8 @@ PetscErrorCode PICGetGridCounts(PIC pic, PetscInt *nregrid, PetscInt64 *nsplit, 
 {
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
-  if (nregrid) *nregrid = pic->nregrid;
-  if (nsplit) *nsplit = pic->nsplit;
-  if (nmerge) *nmerge = pic->nmerge;
+  if (nregrid) *nregrid = pic->diag.nregrid;
+  if (nsplit) *nsplit = pic->diag.nsplit;
+  if (nmerge) *nmerge = pic->diag.nmerge;
   PetscFunctionReturn(0);
 }

@@ -62,13 +62,13 @@ PetscErrorCode PICGridCreate(PIC pic, const PetscInt lx[])
   PetscCall(DMCreateLocalVector(pic->damin, &pic->lemin));
   {
     const PetscInt n = pic->gxm;
-    PetscCall(PetscCalloc4(n + 1, &pic->coefmem, n, &pic->ufc, n, &pic->cs, n, &pic->cflag));
-    pic->coef = pic->coefmem + 1;
+    PetscCall(PetscCalloc4(n + 1, &pic->kern.coefmem, n, &pic->kern.ufc, n, &pic->kern.cs, n, &pic->kern.cflag));
+    pic->kern.coef = pic->kern.coefmem + 1;
   }
   /* room for the face velocities of a registered interpolation kernel */
-  pic->nfaces = pic->gxm + 1;
-  PetscCall(PetscCalloc1(pic->nfaces, &pic->faces));
-  PetscCall(PetscCalloc1(3 * pic->gxm, &pic->cellscratch));
+  pic->kern.nfaces = pic->gxm + 1;
+  PetscCall(PetscCalloc1(pic->kern.nfaces, &pic->kern.faces));
+  PetscCall(PetscCalloc1(3 * pic->gxm, &pic->kern.cellscratch));
   PetscFunctionReturn(0);
 }
 
@@ -87,9 +87,9 @@ PetscErrorCode PICGridDestroy(PIC pic)
   PetscCall(DMDestroy(&pic->daacc));
   PetscCall(DMDestroy(&pic->damin));
   PetscCall(PetscFree(pic->ranges));
-  PetscCall(PetscFree4(pic->coefmem, pic->ufc, pic->cs, pic->cflag));
-  pic->coef = NULL;
-  PetscCall(PetscFree(pic->faces));
-  PetscCall(PetscFree(pic->cellscratch));
+  PetscCall(PetscFree4(pic->kern.coefmem, pic->kern.ufc, pic->kern.cs, pic->kern.cflag));
+  pic->kern.coef = NULL;
+  PetscCall(PetscFree(pic->kern.faces));
+  PetscCall(PetscFree(pic->kern.cellscratch));
   PetscFunctionReturn(0);
 }

@@ -83,14 +83,14 @@ static PetscErrorCode PICOutputWrite(PIC pic, PICOutputData *d, PetscViewer v)
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "steps", PETSC_INT, &d->steps));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "cells", PETSC_INT, &pic->cells));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "grid", PETSC_STRING, PICGridTypes[pic->gridtype]));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "regrids", PETSC_INT, &pic->nregrid));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "regrids", PETSC_INT, &pic->diag.nregrid));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "ppc", PETSC_INT, &pic->ppc));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "ranks", PETSC_INT, &d->isize));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "gamma", PETSC_REAL, &pic->gamma));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "wall_time", PETSC_REAL, &pic->wall));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "mass_initial", PETSC_REAL, &pic->mass0));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "wall_time", PETSC_REAL, &pic->diag.wall));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "mass_initial", PETSC_REAL, &pic->diag.mass0));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "mass_final", PETSC_REAL, &d->mass));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_initial", PETSC_REAL, &pic->energy0));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_initial", PETSC_REAL, &pic->diag.energy0));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_final", PETSC_REAL, &d->energy));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "mass_in", PETSC_REAL, &d->in[0]));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_in", PETSC_REAL, &d->in[1]));
@@ -214,12 +214,12 @@ PetscErrorCode PICWriteFinalOutput(PIC pic)
   if (f.ok) PetscFunctionReturn(0);
   PetscCall(OutputFailure(pic, pic->output, &f, msg, sizeof(msg)));
   /* where the state can go */
-  if (pic->ckrequested && pic->ckfile[0] && !PICFileSameDirectory(pic->ckfile, f.target, PICFileSpaceRelated(&f))) PetscCall(PetscStrncpy(cand[ncand++], pic->ckfile, sizeof(cand[0])));
+  if (pic->ck.requested && pic->ck.file[0] && !PICFileSameDirectory(pic->ck.file, f.target, PICFileSpaceRelated(&f))) PetscCall(PetscStrncpy(cand[ncand++], pic->ck.file, sizeof(cand[0])));
   tmpdir = getenv("TMPDIR");
   if (!tmpdir || !tmpdir[0]) tmpdir = "/tmp";
   PetscCall(PetscSNPrintf(cand[ncand++], sizeof(cand[0]), "%s/picgas-rescue-%s.h5", tmpdir, pic->runid));
   for (PetscInt c = 0; c < ncand; c++) {
-    PetscCall(PICCheckpointWriteFile(pic, cand[c], c == 0 && pic->ckrequested && !strcmp(cand[c], pic->ckfile) ? "-pic_checkpoint_file" : NULL, &g));
+    PetscCall(PICCheckpointWriteFile(pic, cand[c], c == 0 && pic->ck.requested && !strcmp(cand[c], pic->ck.file) ? "-pic_checkpoint_file" : NULL, &g));
     if (g.ok) SETERRQ(comm, PETSC_ERR_FILE_WRITE, "%s; the final state is in the checkpoint '%s': write the output with picgas -pic_restart %s -pic_output %s", msg, cand[c], cand[c], pic->output);
     {
       char subject[PETSC_MAX_PATH_LEN + 32];

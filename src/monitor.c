@@ -111,8 +111,8 @@ PetscErrorCode PICMonitorTotals(PIC pic, PetscInt step, PetscReal t, void *vf)
   PetscCall(PICGetBoundaryTotals(pic, &in[0], &in[1]));
   PetscCall(TSGetTimeStep(pic->ts, &dt));
   PetscCall(PetscViewerPushFormat(viewer, ((PetscViewerAndFormat *)vf)->format));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "%spic step %" PetscInt_FMT " time %.10g dt %.6e mass_rel_change %.3e energy_rel_change %.3e\n", ((PetscObject)pic)->prefix ? ((PetscObject)pic)->prefix : "", step, (double)t, (double)dt, (double)((mass - pic->mass0 - in[0]) / pic->mass0),
-                                   (double)((energy - pic->energy0 - in[1]) / pic->energy0)));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "%spic step %" PetscInt_FMT " time %.10g dt %.6e mass_rel_change %.3e energy_rel_change %.3e\n", ((PetscObject)pic)->prefix ? ((PetscObject)pic)->prefix : "", step, (double)t, (double)dt, (double)((mass - pic->diag.mass0 - in[0]) / pic->diag.mass0),
+                                   (double)((energy - pic->diag.energy0 - in[1]) / pic->diag.energy0)));
   PetscCall(PetscViewerPopFormat(viewer));
   PetscFunctionReturn(0);
 }

@@ -327,7 +327,7 @@ static PetscErrorCode PICReadFaceTable(PetscOptionItems *PetscOptionsObject, PIC
   /* the table makes the grid stretched (PICSetGridFaces()): another type asked for with it is
      a contradiction, not to be overridden quietly */
   PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_grid", &typeset));
-  PetscCheck(pic->gridtype == PIC_GRID_STRETCHED || (!typeset && pic->gridtype == PIC_GRID_UNIFORM), comm, PETSC_ERR_ARG_INCOMP, "-pic_grid %s with -pic_grid_faces '%s': the table is a stretched grid, give -pic_grid stretched", PICGridTypes[pic->gridtype], pic->gridfile);
+  PetscCheck(pic->gridtype == PIC_GRID_STRETCHED || (!typeset && pic->gridtype == PIC_GRID_UNIFORM), comm, PETSC_ERR_ARG_INCOMP, "-pic_grid %s with -pic_grid_faces '%s': the table is a stretched grid, give -pic_grid stretched", PICGridTypes[pic->gridtype], pic->grid.file);
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(PetscMalloc1(cap, &f));
   /* rank 0 reads the numbers (white space separated, '#' starts a comment) and sends them */
@@ -335,7 +335,7 @@ static PetscErrorCode PICReadFaceTable(PetscOptionItems *PetscOptionsObject, PIC
   if (!rank) {
     FILE *fp = NULL;
     char  buf[4096];
-    err = PICFileOpenInput("-pic_grid_faces", pic->gridfile, PIC_FACES_MAX_BYTES, "a text file of the cells + 1 face positions", &fp, why, sizeof(why));
+    err = PICFileOpenInput("-pic_grid_faces", pic->grid.file, PIC_FACES_MAX_BYTES, "a text file of the cells + 1 face positions", &fp, why, sizeof(why));
     if (err < 0) err = -2;
     while (fp && !err && fgets(buf, sizeof(buf), fp)) {
       char  *t, *save = NULL;
@@ -372,11 +372,11 @@ static PetscErrorCode PICReadFaceTable(PetscOptionItems *PetscOptionsObject, PIC
   PetscCallMPI(MPI_Bcast(bad, sizeof(bad), MPI_CHAR, 0, comm));
   if (err == -2) PetscCallMPI(MPI_Bcast(why, sizeof(why), MPI_CHAR, 0, comm));
   PetscCheck(err != -2, comm, PETSC_ERR_FILE_OPEN, "%s", why);
-  PetscCheck(err != -3, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' line %d is longer than 4095 characters: give the face positions on shorter lines", pic->gridfile, line);
-  PetscCheck(err <= 0, comm, PETSC_ERR_FILE_OPEN, "-pic_grid_faces '%s' cannot be read: %s", pic->gridfile, strerror(err));
-  PetscCheck(!err, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' line %d: '%s' is not a number (the file holds the face positions, white space separated)", pic->gridfile, line, bad);
+  PetscCheck(err != -3, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' line %d is longer than 4095 characters: give the face positions on shorter lines", pic->grid.file, line);
+  PetscCheck(err <= 0, comm, PETSC_ERR_FILE_OPEN, "-pic_grid_faces '%s' cannot be read: %s", pic->grid.file, strerror(err));
+  PetscCheck(!err, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' line %d: '%s' is not a number (the file holds the face positions, white space separated)", pic->grid.file, line, bad);
   PetscCallMPI(MPI_Bcast(&n, 1, MPIU_INT, 0, comm));
-  PetscCheck(n >= 3, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' has %" PetscInt_FMT " face positions: need at least 3 (2 cells)", pic->gridfile, n);
+  PetscCheck(n >= 3, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' has %" PetscInt_FMT " face positions: need at least 3 (2 cells)", pic->grid.file, n);
   if (rank) {
     PetscCall(PetscFree(f));
     PetscCall(PetscMalloc1(n, &f));
@@ -397,28 +397,28 @@ static PetscErrorCode PICGridOptions(PetscOptionItems *PetscOptionsObject, PIC p
   PetscFunctionBegin;
   PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_grid", "Grid: uniform, stretched (-pic_grid_stretch or -pic_grid_faces) or adaptive (faces moved every -pic_grid_interval steps)", "PICSetGridType", PICGridTypes, &v));
   pic->gridtype = (PICGridType)v;
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_stretch", "stretched grid: ratio h_{i+1}/h_i of neighbour widths (geometric progression), > 0", "PICSetGridType", &pic->gridstretch, NULL, NULL));
-  PetscCheck(pic->gridstretch > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range: need a ratio of neighbour widths > 0", (double)pic->gridstretch);
-  PetscCheck((pic->cells - 1) * PetscAbsReal(PetscLogReal(pic->gridstretch)) <= PetscLogReal(1e12), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range for %" PetscInt_FMT " cells: the widest cell would be %g times the narrowest; at most 1e12", (double)pic->gridstretch, pic->cells,
-             (double)PetscPowReal(PetscMax(pic->gridstretch, 1.0 / pic->gridstretch), (PetscReal)(pic->cells - 1)));
-  PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_grid_faces", "stretched grid: a text file of the face positions, xmin first and xmax last, increasing", "PICSetGridFaces", pic->gridfile, pic->gridfile, sizeof(pic->gridfile), &set, "a text file of the cells + 1 face positions"));
-  if (set && pic->gridfile[0]) PetscCall(PICReadFaceTable(PetscOptionsObject, pic));
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_interval", "adaptive grid, and -pic_ppc_min/max: steps between regrids (resampling)", "PICSetGridType", &pic->gridinterval, 1, PETSC_MAX_INT, "need at least 1 step"));
-  PetscCheck(pic->gridinterval >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_interval %" PetscInt_FMT " is out of range: need at least 1 step", pic->gridinterval);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_alpha", "adaptive grid: weight of the relative gradients of density and pressure in the monitor function, >= 0", "PICSetGridType", &pic->gridalpha, NULL, NULL));
-  PetscCheck(pic->gridalpha >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_alpha %g is out of range: need >= 0 (0: a uniform grid)", (double)pic->gridalpha);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_ratio", "adaptive grid: largest ratio of neighbour widths, > 1", "PICSetGridType", &pic->gridratio, NULL, NULL));
-  PetscCheck(pic->gridratio > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_ratio %g is out of range: need a ratio of neighbour widths > 1", (double)pic->gridratio);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_min_width", "adaptive grid: smallest width over the uniform width (xmax - xmin)/cells, 0 < f < 1", "PICSetGridType", &pic->gridminwidth, NULL, NULL));
-  PetscCheck(pic->gridminwidth > 0 && pic->gridminwidth < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_min_width %g is out of range: need 0 < f < 1 (a fraction of the uniform width)", (double)pic->gridminwidth);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_max_width", "adaptive grid: largest width over the uniform width (xmax - xmin)/cells, > 1", "PICSetGridType", &pic->gridmaxwidth, NULL, NULL));
-  PetscCheck(pic->gridmaxwidth > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_max_width %g is out of range: need > 1 (a multiple of the uniform width)", (double)pic->gridmaxwidth);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_relax", "adaptive grid: fraction of the way to the new position each face moves per regrid, 0 < f <= 1", "PICSetGridType", &pic->gridrelax, NULL, NULL));
-  PetscCheck(pic->gridrelax > 0 && pic->gridrelax <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_relax %g is out of range: need 0 < f <= 1", (double)pic->gridrelax);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_noise", "adaptive grid: relative jumps of density and pressure between neighbour cells below this times the mean of 1/(particle count) of the two cells are counting noise, not seen by the monitor, >= 0", "PICSetGridType", &pic->gridnoise, NULL, NULL));
-  PetscCheck(pic->gridnoise >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_noise %g is out of range: need >= 0", (double)pic->gridnoise);
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_smooth", "adaptive grid: smoothing passes of the monitor function, >= 0", "PICSetGridType", &pic->gridsmooth, 0, PETSC_MAX_INT, "need >= 0 passes"));
-  PetscCheck(pic->gridsmooth >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_smooth %" PetscInt_FMT " is out of range: need >= 0 passes", pic->gridsmooth);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_stretch", "stretched grid: ratio h_{i+1}/h_i of neighbour widths (geometric progression), > 0", "PICSetGridType", &pic->grid.stretch, NULL, NULL));
+  PetscCheck(pic->grid.stretch > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range: need a ratio of neighbour widths > 0", (double)pic->grid.stretch);
+  PetscCheck((pic->cells - 1) * PetscAbsReal(PetscLogReal(pic->grid.stretch)) <= PetscLogReal(1e12), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range for %" PetscInt_FMT " cells: the widest cell would be %g times the narrowest; at most 1e12", (double)pic->grid.stretch, pic->cells,
+             (double)PetscPowReal(PetscMax(pic->grid.stretch, 1.0 / pic->grid.stretch), (PetscReal)(pic->cells - 1)));
+  PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_grid_faces", "stretched grid: a text file of the face positions, xmin first and xmax last, increasing", "PICSetGridFaces", pic->grid.file, pic->grid.file, sizeof(pic->grid.file), &set, "a text file of the cells + 1 face positions"));
+  if (set && pic->grid.file[0]) PetscCall(PICReadFaceTable(PetscOptionsObject, pic));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_interval", "adaptive grid, and -pic_ppc_min/max: steps between regrids (resampling)", "PICSetGridType", &pic->grid.interval, 1, PETSC_MAX_INT, "need at least 1 step"));
+  PetscCheck(pic->grid.interval >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_interval %" PetscInt_FMT " is out of range: need at least 1 step", pic->grid.interval);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_alpha", "adaptive grid: weight of the relative gradients of density and pressure in the monitor function, >= 0", "PICSetGridType", &pic->grid.alpha, NULL, NULL));
+  PetscCheck(pic->grid.alpha >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_alpha %g is out of range: need >= 0 (0: a uniform grid)", (double)pic->grid.alpha);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_ratio", "adaptive grid: largest ratio of neighbour widths, > 1", "PICSetGridType", &pic->grid.ratio, NULL, NULL));
+  PetscCheck(pic->grid.ratio > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_ratio %g is out of range: need a ratio of neighbour widths > 1", (double)pic->grid.ratio);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_min_width", "adaptive grid: smallest width over the uniform width (xmax - xmin)/cells, 0 < f < 1", "PICSetGridType", &pic->grid.minwidth, NULL, NULL));
+  PetscCheck(pic->grid.minwidth > 0 && pic->grid.minwidth < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_min_width %g is out of range: need 0 < f < 1 (a fraction of the uniform width)", (double)pic->grid.minwidth);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_max_width", "adaptive grid: largest width over the uniform width (xmax - xmin)/cells, > 1", "PICSetGridType", &pic->grid.maxwidth, NULL, NULL));
+  PetscCheck(pic->grid.maxwidth > 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_max_width %g is out of range: need > 1 (a multiple of the uniform width)", (double)pic->grid.maxwidth);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_relax", "adaptive grid: fraction of the way to the new position each face moves per regrid, 0 < f <= 1", "PICSetGridType", &pic->grid.relax, NULL, NULL));
+  PetscCheck(pic->grid.relax > 0 && pic->grid.relax <= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_relax %g is out of range: need 0 < f <= 1", (double)pic->grid.relax);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_grid_noise", "adaptive grid: relative jumps of density and pressure between neighbour cells below this times the mean of 1/(particle count) of the two cells are counting noise, not seen by the monitor, >= 0", "PICSetGridType", &pic->grid.noise, NULL, NULL));
+  PetscCheck(pic->grid.noise >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_noise %g is out of range: need >= 0", (double)pic->grid.noise);
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_grid_smooth", "adaptive grid: smoothing passes of the monitor function, >= 0", "PICSetGridType", &pic->grid.smooth, 0, PETSC_MAX_INT, "need >= 0 passes"));
+  PetscCheck(pic->grid.smooth >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_smooth %" PetscInt_FMT " is out of range: need >= 0 passes", pic->grid.smooth);
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_min", "split particles of cells with fewer than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &pic->ppcmin, 0, PETSC_MAX_INT / 16, "need >= 0 and at most 134217727 (0: no splitting)"));
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_max", "merge particles of cells with more than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &pic->ppcmax, 0, PETSC_MAX_INT, "need >= 0 (0: no merging)"));
   PetscCheck(pic->ppcmin >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ppc_min %" PetscInt_FMT " is out of range: need >= 0 (0: no splitting)", pic->ppcmin);
@@ -629,10 +629,10 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   PetscCall(PetscOptionsName("-pic_view", "View the object after set-up", "PICView", NULL));
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_sort_threshold", "re-sort a rank's particles by cell when the out-of-order runs of one particle pass reach this fraction of its particles (0: never)", "PICSetFromOptions", &pic->sortthreshold, NULL, NULL));
   PetscCheck(pic->sortthreshold >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_sort_threshold %g is out of range: need >= 0 (0: never re-sort)", (double)pic->sortthreshold);
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_balance_interval", "every this many steps, repartition the cells by particle count if the ranks are out of balance (0: never)", "PICSetLoadBalance", &pic->balinterval, 0, PETSC_MAX_INT, "need >= 0 steps (0: no load balancing)"));
-  PetscCheck(pic->balinterval >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_balance_interval %" PetscInt_FMT " is out of range: need >= 0 steps (0: no load balancing)", pic->balinterval);
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_balance_threshold", "repartition when the most particles on a rank exceed the mean by this factor", "PICSetLoadBalance", &pic->balthreshold, NULL, NULL));
-  PetscCheck(pic->balthreshold >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_balance_threshold %g is out of range: need >= 1 (the largest rank's particles over the mean)", (double)pic->balthreshold);
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_balance_interval", "every this many steps, repartition the cells by particle count if the ranks are out of balance (0: never)", "PICSetLoadBalance", &pic->bal.interval, 0, PETSC_MAX_INT, "need >= 0 steps (0: no load balancing)"));
+  PetscCheck(pic->bal.interval >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_balance_interval %" PetscInt_FMT " is out of range: need >= 0 steps (0: no load balancing)", pic->bal.interval);
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_balance_threshold", "repartition when the most particles on a rank exceed the mean by this factor", "PICSetLoadBalance", &pic->bal.threshold, NULL, NULL));
+  PetscCheck(pic->bal.threshold >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_balance_threshold %g is out of range: need >= 1 (the largest rank's particles over the mean)", (double)pic->bal.threshold);
   if (pic->scheme.ops.setfromoptions) PetscCall((*pic->scheme.ops.setfromoptions)(pic, PetscOptionsObject));
   PetscCall(PICCheckpointSetFromOptions(pic, PetscOptionsObject));
   PetscCall(PICBoundsSetFromOptions(pic, PetscOptionsObject));

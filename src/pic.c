@@ -171,20 +171,20 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   PetscCall(PICSetInterpolationType(p, "linear"));
   PetscCall(PICSetViscosityType(p, "standard"));
   PetscCall(PICSetDensityUpdateType(p, "exp"));
-  p->restartstep   = -1;
+  p->rs.step   = -1;
   p->sortthreshold = 1.0 / 256;
-  p->balinterval   = 20;
-  p->balthreshold  = 1.03;
+  p->bal.interval   = 20;
+  p->bal.threshold  = 1.03;
   p->gridtype      = PIC_GRID_UNIFORM;
-  p->gridstretch   = 1.0;
-  p->gridinterval  = 20;
-  p->gridsmooth    = 2;
-  p->gridalpha     = 1.0;
-  p->gridratio     = 1.2;
-  p->gridminwidth  = 0.5;
-  p->gridmaxwidth  = 2.0;
-  p->gridrelax     = 0.3;
-  p->gridnoise     = 4.0;
+  p->grid.stretch   = 1.0;
+  p->grid.interval  = 20;
+  p->grid.smooth    = 2;
+  p->grid.alpha     = 1.0;
+  p->grid.ratio     = 1.2;
+  p->grid.minwidth  = 0.5;
+  p->grid.maxwidth  = 2.0;
+  p->grid.relax     = 0.3;
+  p->grid.noise     = 4.0;
   PetscCall(PICSetDefaults(p));
   *pic = p;
   PetscFunctionReturn(0);
@@ -219,12 +219,12 @@ PetscErrorCode PICDestroy(PIC *pic)
   if (p->visc.destroy) PetscCall((*p->visc.destroy)(p->visc.ctx));
   if (p->dupd.destroy) PetscCall((*p->dupd.destroy)(p->dupd.ctx));
   PetscCall(PICMonitorDestroyAll(p));
-  PetscCall(PetscFree(p->cbuf));
+  PetscCall(PetscFree(p->kern.cbuf));
   PetscCall(TSDestroy(&p->ts));
   PetscCall(DMDestroy(&p->sw));
   PetscCall(PICGridDestroy(p));
   PetscCall(PICGridFreeFaces(p));
-  PetscCall(PetscFree(p->userfaces));
+  PetscCall(PetscFree(p->grid.userfaces));
   PetscCall(PetscHeaderDestroy(pic));
   PetscFunctionReturn(0);
 }
@@ -340,11 +340,11 @@ PetscErrorCode PICSetUp(PIC pic)
     }
   }
   /* the inflow column's first particle beyond each end */
-  for (PetscInt side = 0; side < 2; side++) pic->inshift[side] = 0.5 * pic->hw[side ? pic->cells - 1 : 0] / pic->ppc;
-  if (pic->restart[0]) PetscCall(PICRestartLoad(pic)); /* the state and the run's totals of a checkpoint */
+  for (PetscInt side = 0; side < 2; side++) pic->ends.inshift[side] = 0.5 * pic->hw[side ? pic->cells - 1 : 0] / pic->ppc;
+  if (pic->rs.file[0]) PetscCall(PICRestartLoad(pic)); /* the state and the run's totals of a checkpoint */
   else {
     PetscCall((*pic->scheme.ops.setup)(pic));
-    PetscCall(PICComputeTotals(pic, &pic->mass0, &pic->energy0));
+    PetscCall(PICComputeTotals(pic, &pic->diag.mass0, &pic->diag.energy0));
   }
 
   PetscCall(TSSetDM(pic->ts, pic->da));
@@ -462,6 +462,6 @@ PetscErrorCode PICStep(PIC pic)
   PetscCall(TSMonitor(pic->ts, step, t, pic->state));
   PetscCall(PetscLogStagePop());
   PetscCall(PetscTime(&t1));
-  pic->wall += t1 - t0;
+  pic->diag.wall += t1 - t0;
   PetscFunctionReturn(0);
 }

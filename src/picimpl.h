@@ -199,6 +199,108 @@ typedef struct _PICMonitorLink {
 } PICMonitorLink;
 #define PIC_MAX_MONITORS 16
 
+/* The grid's settings beyond the cell count (grid.c, gridcreate.c): the non-uniform grids, the
+   adaptive grid's regrids */
+typedef struct {
+  PetscReal  stretch;         /* -pic_grid_stretch: h_{c+1}/h_c */
+  char       file[PETSC_MAX_PATH_LEN]; /* -pic_grid_faces */
+  PetscReal *userfaces;       /* faces given by PICSetGridFaces() or the file */
+  PetscInt   nuserfaces;
+  PetscInt   interval;        /* -pic_grid_interval: steps between regrids (adaptive) and resampling */
+  PetscInt   smooth;          /* -pic_grid_smooth: smoothing passes of the monitor function */
+  PetscReal  alpha;           /* -pic_grid_alpha: weight of the gradients in the monitor */
+  PetscReal  ratio;           /* -pic_grid_ratio: largest width ratio of neighbour cells */
+  PetscReal  minwidth;        /* -pic_grid_min_width: smallest width over the uniform width */
+  PetscReal  maxwidth;        /* -pic_grid_max_width: largest width over the uniform width */
+  PetscReal  noise;           /* -pic_grid_noise: relative jumps below this over ppc are noise */
+  PetscReal  relax;           /* -pic_grid_relax: fraction of the way each face moves per regrid */
+  PetscReal *work;            /* scratch of the regrid, 6 (N + 1) */
+} PICGridSettings;
+
+/* Per-cell scratch of the step's kernels over the ghosted range, made with the grid
+   (gridcreate.c) and remade when the partition changes */
+typedef struct {
+  /* coefficients of the particle update (local index i - gxs, from -1: the quadratic
+     interpolation reaches face xs-3/2, the left face of the ghost cell), one struct per cell so
+     that the particle loop follows one pointer */
+  PICCoef   *coefmem, *coef; /* coef = coefmem + 1 */
+  PetscReal *ufc;   /* face velocity U of (10), face j+1/2 at index j - gxs */
+  PetscReal *cs;    /* sum m max(e + de, 0) of flagged cells */
+  PetscBool *cflag; /* cell needs the floor pass */
+  /* the plugin paths (array EOS, viscosity and interpolation routines), grown on demand and
+     kept: no allocation in a step once the sizes have settled */
+  PetscReal *cbuf;        /* cell arrays, PIC_NCBUF of length ncbuf each */
+  PetscInt   ncbuf;
+  PetscReal *faces;       /* contiguous face velocities for a registered kernel */
+  PetscReal *cellscratch; /* 3 gxm: D, w, s of a registered viscosity */
+  PetscInt   nfaces;
+} PICKernelScratch;
+
+/* The open ends: per step, the work done on the gas through each end and the end face
+   velocity; over the run, what came in (mass, energy; negative for what went out) */
+typedef struct {
+  PetscReal bwork[2], bvel[2];
+  PetscReal inmass[2], inmassc[2], inenergy[2], inenergyc[2];
+  PetscReal inshift[2]; /* distance of the next inflow particle beyond the end */
+} PICEnds;
+
+/* What a run counts and measures (the summary, the output's attributes, the checkpoint) */
+typedef struct {
+  PetscReal      mass0, energy0; /* the totals at the start */
+  PetscLogDouble wall0, wall;
+  PetscInt64     particlesteps;
+  PetscInt       nfloor, nretry, nempty;
+  PetscInt64     nsrcruns, ndstruns; /* source-cell and destination-run changes of the particle pass */
+  PetscInt       nsort;              /* local re-sorts of the particles (PICParticlesSort()) */
+  PetscInt       nbalance;           /* repartitions done */
+  PetscInt       nregrid;            /* regrids done */
+  PetscInt64     nsplit, nmerge;     /* particles split and merges done (over all ranks) */
+} PICDiagnostics;
+
+/* Checkpoints (checkpoint.c, signals.c) */
+typedef struct {
+  char      file[PETSC_MAX_PATH_LEN]; /* -pic_checkpoint_file */
+  PetscBool requested;                /* a -pic_checkpoint_* option was given */
+  PetscInt  interval;                 /* -pic_checkpoint_interval (steps), 0: off */
+  PetscReal time, next;               /* -pic_checkpoint_time (simulated time), 0: off; next multiple */
+  PetscInt  count;                    /* checkpoints written by this process */
+} PICCheckpointSettings;
+
+/* A restart (restart.c) */
+typedef struct {
+  char     file[PETSC_MAX_PATH_LEN]; /* -pic_restart */
+  PetscInt step;                     /* step of the checkpoint restarted from, -1: none */
+  struct {
+    PetscReal time, dt;
+    PetscInt  step, reject;
+  } ts;                 /* the TS state of the checkpoint restarted from */
+  char notice[1024];    /* the settings a restart changed (allowed ones), said once */
+} PICRestartState;
+
+/* Signals (signals.c) */
+typedef struct {
+  PetscBool catchsignals;             /* -pic_catch_signals */
+  int       signalled;                /* the signal that stopped the run, 0: none */
+  PetscErrorCode (*userpoststep)(TS); /* a post-step set on the TS before PICSolve() */
+} PICSignalState;
+
+/* The hidden test hooks (-pic_test_*) that inject faults */
+typedef struct {
+  struct {
+    PetscInt  step, rank, retries, kind, killck; /* -pic_test_fault_* */
+    PetscReal sleep;                             /* -pic_test_sleep: seconds after each step */
+  } fault;
+  struct {
+    PetscInt write;               /* -pic_test_raise_in_write: 1 output, 2 checkpoint, 3 both, 0 off */
+    PetscInt count;               /* -pic_test_raise_in_write_count K: only in the K-th checkpoint write */
+    PetscInt retry;               /* -pic_test_raise_in_retry K: in the K-th retry of the run */
+    PetscInt rank;                /* -pic_test_raise_rank R: only rank R raises (-1: every rank) */
+    int      sig;                 /* -pic_test_raise_signal INT|TERM|HUP */
+    PetscInt ncheckpoint, nretry; /* checkpoint writes and retries seen by the hooks so far */
+  } raise;
+  PetscBool nospacecheck; /* -pic_test_no_space_check: no size check before a write */
+} PICTestHooks;
+
 struct _p_PIC {
   PETSCHEADER(int);
   /* settings */
@@ -221,6 +323,12 @@ struct _p_PIC {
   PetscReal       reftime;                       /* the time of a reference file */
   char            status[1024];                  /* "complete", or why the run stopped */
   PetscBool       setfromoptionscalled;
+  PetscInt        ppcmin, ppcmax;  /* -pic_ppc_min, -pic_ppc_max: split below, merge above (0: off) */
+  PetscReal       sortthreshold;   /* -pic_sort_threshold */
+  struct {
+    PetscInt  interval;  /* -pic_balance_interval: steps between balance checks, 0: off */
+    PetscReal threshold; /* -pic_balance_threshold: max/mean particles per rank that triggers */
+  } bal;
 
   /* grid */
   DM        da, da1;       /* cell state (dof PIC_NF); one field (for output) */
@@ -231,50 +339,21 @@ struct _p_PIC {
   Vec       emin, lemin;
   PetscReal h;                /* the uniform grid's width; (xmax - xmin)/cells on any grid */
   PetscInt  xs, xm, gxs, gxm; /* owned and ghosted cell ranges */
+  PetscInt *ranges;           /* ownership: rank r owns cells [ranges[r], ranges[r+1]) */
 
   /* the faces (grid.c), the same on every rank and independent of the partition: cell c is
      [xf[c], xf[c+1]) for c = 0 .. N-1, and c = -2, -1, N, N+1 are the ghost cells beyond the
      ends (mirrored, or wrapped when periodic). On a uniform grid hw[c] = h and hiw[c] = 1/h
      exactly, so the cell loops give the same bits as with h itself. */
-  PICGridType gridtype;
-  PetscBool   uniform;         /* equal cells: particles are located by one multiply */
-  PetscReal   hinv;            /* 1/h */
-  PetscReal  *xfmem, *xf;      /* N + 5 faces, xf = xfmem + 2 */
-  PetscReal  *hwmem, *hw, *hiw; /* widths and inverse widths of cells -2 .. N+1 */
-  PetscReal  *qw;              /* cells 0 .. N-1: 4 weights each of the quadratic kernel's centre term */
-  PetscReal   gridstretch;     /* -pic_grid_stretch: h_{c+1}/h_c */
-  char        gridfile[PETSC_MAX_PATH_LEN]; /* -pic_grid_faces */
-  PetscReal  *userfaces;       /* faces given by PICSetGridFaces() or the file */
-  PetscInt    nuserfaces;
-  PetscInt    gridinterval;    /* -pic_grid_interval: steps between regrids (adaptive) and resampling */
-  PetscInt    gridsmooth;      /* -pic_grid_smooth: smoothing passes of the monitor function */
-  PetscReal   gridalpha;       /* -pic_grid_alpha: weight of the gradients in the monitor */
-  PetscReal   gridratio;       /* -pic_grid_ratio: largest width ratio of neighbour cells */
-  PetscReal   gridminwidth;    /* -pic_grid_min_width: smallest width over the uniform width */
-  PetscReal   gridmaxwidth;    /* -pic_grid_max_width: largest width over the uniform width */
-  PetscReal   gridnoise;       /* -pic_grid_noise: relative jumps below this over ppc are noise */
-  PetscReal   gridrelax;       /* -pic_grid_relax: fraction of the way each face moves per regrid */
-  PetscInt    nregrid;         /* regrids done */
-  PetscReal  *gridwork;        /* scratch of the regrid, 6 (N + 1) */
-  PetscInt    ppcmin, ppcmax;  /* -pic_ppc_min, -pic_ppc_max: split below, merge above (0: off) */
-  PetscInt64  nsplit, nmerge;  /* particles split and merges done (over all ranks) */
-  PetscInt *ranges;            /* ownership: rank r owns cells [ranges[r], ranges[r+1]) */
+  PICGridType     gridtype;
+  PetscBool       uniform;          /* equal cells: particles are located by one multiply */
+  PetscReal       hinv;             /* 1/h */
+  PetscReal      *xfmem, *xf;       /* N + 5 faces, xf = xfmem + 2 */
+  PetscReal      *hwmem, *hw, *hiw; /* widths and inverse widths of cells -2 .. N+1 */
+  PetscReal      *qw;               /* cells 0 .. N-1: 4 weights each of the quadratic kernel's centre term */
+  PICGridSettings grid;
 
-  /* per-cell coefficients of the particle update over the ghosted range (local index
-     i - gxs, from -1: the quadratic interpolation reaches face xs-3/2, the left face of the
-     ghost cell), one struct per cell so that the particle loop follows one pointer */
-  PICCoef   *coefmem, *coef; /* coef = coefmem + 1 */
-  PetscReal *ufc;   /* face velocity U of (10), face j+1/2 at index j - gxs */
-  PetscReal *cs;    /* sum m max(e + de, 0) of flagged cells */
-  PetscBool *cflag; /* cell needs the floor pass */
-
-  /* scratch of the plugin paths (array EOS, viscosity and interpolation routines), grown on
-     demand and kept: no allocation in a step once the sizes have settled */
-  PetscReal *cbuf;          /* cell arrays, PIC_NCBUF of length ncbuf each */
-  PetscInt   ncbuf;
-  PetscReal *faces;         /* contiguous face velocities for a registered kernel */
-  PetscReal *cellscratch;   /* 3 gxm: D, w, s of a registered viscosity */
-  PetscInt   nfaces;
+  PICKernelScratch kern;
 
   /* monitors */
   PICMonitorLink monitor[PIC_MAX_MONITORS];
@@ -282,79 +361,34 @@ struct _p_PIC {
   PetscInt       lastmonitored; /* step last given to the monitors (-1: none) */
 
   /* particles */
-  DM        sw;
-  PetscInt  nlocal;
+  DM       sw;
+  PetscInt nlocal;
 
   /* time stepping */
   TS        ts;
   PetscReal dtcfl; /* local CFL bound of the current state */
 
-  /* open ends: per step, the work done on the gas through each end and the end face velocity;
-     over the run, what came in (mass, energy; negative for what went out) */
-  PetscReal bwork[2], bvel[2];
-  PetscReal inmass[2], inmassc[2], inenergy[2], inenergyc[2];
-  PetscReal inshift[2]; /* distance of the next inflow particle beyond the end */
-
-  /* diagnostics */
-  PetscReal      mass0, energy0;
-  PetscLogDouble wall0, wall;
-  PetscInt64     particlesteps;
-  PetscInt       nfloor, nretry, nmigrate, nempty;
-  PetscInt64     nsrcruns, ndstruns; /* source-cell and destination-run changes of the particle pass */
-  PetscInt       nsort;              /* local re-sorts of the particles (PICParticlesSort()) */
-  PetscReal      sortthreshold;      /* -pic_sort_threshold */
-  PetscInt       balinterval;        /* -pic_balance_interval: steps between balance checks, 0: off */
-  PetscReal      balthreshold;       /* -pic_balance_threshold: max/mean particles per rank that triggers */
-  PetscInt       nbalance;           /* repartitions done */
+  PICEnds        ends;
+  PICDiagnostics diag;
   PetscBool      setupcalled;
   PetscBool      cellsstale; /* pic->state is behind the scheme's own state (PICUpdateCells()) */
 
-  /* reliability (checkpoint.c): checkpoints, restart, signals, failed steps, test faults */
-  char           ckfile[PETSC_MAX_PATH_LEN]; /* -pic_checkpoint_file */
-  PetscBool      ckrequested;                /* a -pic_checkpoint_* option was given */
-  PetscInt       ckinterval;                 /* -pic_checkpoint_interval (steps), 0: off */
-  PetscReal      cktime, cknext;             /* -pic_checkpoint_time (simulated time), 0: off; next multiple */
-  PetscInt       ckcount;                    /* checkpoints written by this process */
-  char           restart[PETSC_MAX_PATH_LEN]; /* -pic_restart */
-  PetscInt       restartstep;                /* step of the checkpoint restarted from, -1: none */
-  PetscBool      catchsignals;               /* -pic_catch_signals */
-  int            signalled;                  /* the signal that stopped the run, 0: none */
-  PetscBool      stepfailed;                 /* a step failed for good (collectively) */
-  PetscInt       badwhat;                    /* what failed in the cell of the failed step (PIC_BAD_*) */
-  PetscErrorCode (*userpoststep)(TS);        /* a post-step set on the TS before PICSolve() */
+  /* reliability: checkpoints, restart, signals, failed steps, test faults */
+  PICCheckpointSettings ck;
+  PICRestartState       rs;
+  PICSignalState            sig;
+  PetscBool             stepfailed; /* a step failed for good (collectively) */
+  PetscInt              badwhat;    /* what failed in the cell of the failed step (PIC_BAD_*) */
+  PICTestHooks          test;
+  char                  runid[20];  /* 16 hex digits drawn at set-up: which run wrote a file (attribute run_id) */
   struct {
-    PetscInt  step, rank, retries, kind, killck; /* hidden -pic_test_fault_* options */
-    PetscReal sleep;                             /* -pic_test_sleep: seconds after each step */
-  } testfault;
-  struct {
-    PetscReal time, dt;
-    PetscInt  step, reject;
-  } rst; /* the TS state of the checkpoint restarted from */
-  /* -- files (io.c, checkpoint.c, fileio.c): members of the safe-write code -- */
-  char      runid[20];        /* 16 hex digits drawn at set-up: which run wrote a file (attribute run_id) */
-  PetscBool testnospacecheck; /* hidden -pic_test_no_space_check: no size check before a write */
-  /* -- end files -- */
-  /* -- run bounds and signals (tspic.c, signals.c, PICSolve): members -- */
-  struct {
-    PetscReal maxsteps;  /* -pic_max_steps_needed: most steps a run may need (at the current dt) */
+    PetscReal maxsteps;    /* -pic_max_steps_needed: most steps a run may need (at the current dt) */
     PetscBool maxstepsset; /* -pic_max_steps_needed was given (else 1e4 per cell, at least 1e5) */
-    PetscReal dtminfrac; /* -pic_dt_min_fraction: no step (nor retry) below this times the final time */
-    PetscReal hcfl;      /* the CFL bound of the state after the last step (global), < 0: unknown */
-    PetscInt  sigwhere;  /* where the signal that stopped the run was seen: 0 after a step, 1 during
-                            the periodic checkpoint write after it */
-  } bnd;
-  struct {
-    PetscInt write;             /* -pic_test_raise_in_write: 1 output, 2 checkpoint, 3 both, 0 off */
-    PetscInt count;             /* -pic_test_raise_in_write_count K: only in the K-th checkpoint write */
-    PetscInt retry;             /* -pic_test_raise_in_retry K: in the K-th retry of the run */
-    PetscInt rank;              /* -pic_test_raise_rank R: only rank R raises (-1: every rank) */
-    int      sig;               /* -pic_test_raise_signal INT|TERM|HUP */
-    PetscInt ncheckpoint, nretry; /* checkpoint writes and retries seen by the hooks so far */
-  } testraise;
-  /* -- end run bounds and signals -- */
-  /* -- option checks (options.c, restart.c): members -- */
-  char restartnotice[1024]; /* the settings a restart changed (allowed ones), said once */
-  /* -- end option checks -- */
+    PetscReal dtminfrac;   /* -pic_dt_min_fraction: no step (nor retry) below this times the final time */
+    PetscReal hcfl;        /* the CFL bound of the state after the last step (global), < 0: unknown */
+    PetscInt  sigwhere;    /* where the signal that stopped the run was seen: 0 after a step, 1 during
+                              the periodic checkpoint write after it */
+  } bnd; /* run bounds (tspic.c, signals.c) */
 };
 
 /* What made a step fail in a cell (pic->badwhat); PICBadNames[] says it in words */

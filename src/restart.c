@@ -431,8 +431,8 @@ static PetscErrorCode RestartCompareOptions(PIC pic, const char ck[], char notic
       PetscCall(PetscSNPrintf(notice + l, len - l, "%s-%s %s (was %s)", l ? ", " : "", full, valnow[i] ? valnow[i] : "", inck ? (old && old[0] ? old : "set") : "the default"));
       continue;
     }
-    if (inck) SETERRQ(comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -%s %s, this run has -%s %s: a restart continues the same run; drop -%s or give the checkpoint's value", pic->restart, full, old && old[0] ? old : "(no value)", full, valnow[i] ? valnow[i] : "(no value)", full);
-    PetscCheck(RestartValueChecked(n), comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written without -%s (its run used the default), this run has -%s %s: a restart continues the same run; drop -%s", pic->restart, full, full, valnow[i] ? valnow[i] : "", full);
+    if (inck) SETERRQ(comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -%s %s, this run has -%s %s: a restart continues the same run; drop -%s or give the checkpoint's value", pic->rs.file, full, old && old[0] ? old : "(no value)", full, valnow[i] ? valnow[i] : "(no value)", full);
+    PetscCheck(RestartValueChecked(n), comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written without -%s (its run used the default), this run has -%s %s: a restart continues the same run; drop -%s", pic->rs.file, full, full, valnow[i] ? valnow[i] : "", full);
   }
   PetscCall(PetscOptionsLeftRestore(dbck, &nck, &nameck, &valck));
   PetscCall(PetscOptionsLeftRestore(dbnow, &nnow, &namenow, &valnow));
@@ -456,7 +456,7 @@ PetscErrorCode PICRestartSetFromOptions(PIC pic)
   const char *pre;
 
   PetscFunctionBegin;
-  pic->restartstep = -1;
+  pic->rs.step = -1;
   PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
   {
     /* given without a name (or an empty one) is an error, not a fresh run that would overwrite
@@ -467,20 +467,20 @@ PetscErrorCode PICRestartSetFromOptions(PIC pic)
     PetscCall(PetscOptionsFindPair(((PetscObject)pic)->options, pre, "-pic_restart", &raw, &set));
     PetscCall(PICOptionName(pre, "-pic_restart", name, sizeof(name)));
     if (!set) {
-      pic->restart[0] = 0;
+      pic->rs.file[0] = 0;
       PetscFunctionReturn(0);
     }
     PetscCheck(raw && raw[0], comm, PETSC_ERR_ARG_WRONG, "%s needs a value: the name of a checkpoint file written with -pic_checkpoint_file", name);
     PetscCall(PetscStrlen(raw, &len));
     PetscCheck(len <= PIC_PATH_MAX, comm, PETSC_ERR_ARG_OUTOFRANGE, "%s: the file name is %zu characters long, at most %d are allowed", name, len, PIC_PATH_MAX);
-    PetscCall(PetscStrncpy(pic->restart, raw, sizeof(pic->restart)));
+    PetscCall(PetscStrncpy(pic->rs.file, raw, sizeof(pic->rs.file)));
   }
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(PetscLogEventBegin(PIC_Restart, pic, 0, 0, 0));
   if (!rank) {
     PICCheckpointHeader h;
     PetscCall(PetscMemzero(&h, sizeof(h)));
-    CheckRestartFile(pic->restart, &h, &opts, msg, sizeof(msg));
+    CheckRestartFile(pic->rs.file, &h, &opts, msg, sizeof(msg));
     if (!msg[0]) len = (int)strlen(opts) + 1;
   }
   PetscCallMPI(MPI_Bcast(msg, sizeof(msg), MPI_CHAR, 0, comm));
@@ -490,9 +490,9 @@ PetscErrorCode PICRestartSetFromOptions(PIC pic)
   }
   PetscCallMPI(MPI_Bcast(&len, 1, MPI_INT, 0, comm));
   if (rank) opts = (char *)calloc((size_t)len, 1);
-  PetscCheck(opts, PETSC_COMM_SELF, PETSC_ERR_MEM, "out of memory reading the options of -pic_restart '%s'", pic->restart);
+  PetscCheck(opts, PETSC_COMM_SELF, PETSC_ERR_MEM, "out of memory reading the options of -pic_restart '%s'", pic->rs.file);
   PetscCallMPI(MPI_Bcast(opts, len, MPI_CHAR, 0, comm));
-  PetscCall(RestartCompareOptions(pic, opts, pic->restartnotice, sizeof(pic->restartnotice)));
+  PetscCall(RestartCompareOptions(pic, opts, pic->rs.notice, sizeof(pic->rs.notice)));
   {
     /* the checkpoint's options go in below the current ones: a name already set now wins */
     PetscOptions saved;
@@ -535,7 +535,7 @@ static PetscErrorCode CheckSame(PIC pic, const char opt[], const char ck[], cons
 
   PetscFunctionBegin;
   PetscCall(PetscStrcmp(ck, now, &same));
-  PetscCheck(same, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with %s %s, this run has %s %s: a restart continues the same run; drop %s or give the checkpoint's value", pic->restart, opt, ck, opt, now, opt);
+  PetscCheck(same, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with %s %s, this run has %s %s: a restart continues the same run; drop %s or give the checkpoint's value", pic->rs.file, opt, ck, opt, now, opt);
   PetscFunctionReturn(0);
 }
 
@@ -551,7 +551,7 @@ static PetscErrorCode CheckSameReal(PIC pic, const char opt[], PetscReal ck, Pet
     snprintf(a, sizeof(a), "%.*g", digits, (double)ck);
     snprintf(b, sizeof(b), "%.*g", digits, (double)now);
   } while (!strcmp(a, b) && ++digits <= 17);
-  SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with %s %s, this run has %s %s: a restart continues the same run; drop %s or give the checkpoint's value", pic->restart, opt, a, opt, b, opt);
+  SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with %s %s, this run has %s %s: a restart continues the same run; drop %s or give the checkpoint's value", pic->rs.file, opt, a, opt, b, opt);
 }
 
 /* The settings that define the state must be the checkpoint's (compared by value, so that a
@@ -567,8 +567,8 @@ static PetscErrorCode RestartCheckSettings(PIC pic, const PICCheckpointHeader *h
   PetscCall(CheckSame(pic, "-pic_bc_right", h->bcr, PICBCTypes[pic->bc[1]]));
   PetscCall(CheckSame(pic, "-pic_eos", h->eos, pic->eos.name));
   PetscCall(CheckSameReal(pic, "the equation of state's p_inf", h->pinf, pic->eos.pinf));
-  PetscCheck(h->cells == pic->cells, comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -pic_da_grid_x %" PetscInt_FMT ", this run has -pic_da_grid_x %" PetscInt_FMT ": a restart continues the same run; drop -pic_da_grid_x or give the checkpoint's value", pic->restart, h->cells, pic->cells);
-  PetscCheck(h->ppc == pic->ppc, comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -pic_ppc %" PetscInt_FMT ", this run has -pic_ppc %" PetscInt_FMT ": a restart continues the same run; drop -pic_ppc or give the checkpoint's value", pic->restart, h->ppc, pic->ppc);
+  PetscCheck(h->cells == pic->cells, comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -pic_da_grid_x %" PetscInt_FMT ", this run has -pic_da_grid_x %" PetscInt_FMT ": a restart continues the same run; drop -pic_da_grid_x or give the checkpoint's value", pic->rs.file, h->cells, pic->cells);
+  PetscCheck(h->ppc == pic->ppc, comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -pic_ppc %" PetscInt_FMT ", this run has -pic_ppc %" PetscInt_FMT ": a restart continues the same run; drop -pic_ppc or give the checkpoint's value", pic->rs.file, h->ppc, pic->ppc);
   PetscCall(CheckSameReal(pic, "-pic_gamma", h->gamma, pic->gamma));
   PetscCall(CheckSameReal(pic, "-pic_domain (xmin)", h->xmin, pic->xmin));
   PetscCall(CheckSameReal(pic, "-pic_domain (xmax)", h->xmax, pic->xmax));
@@ -601,7 +601,7 @@ PetscErrorCode PICRestartLoad(PIC pic)
   PetscCall(PetscLogEventBegin(PIC_Restart, pic, 0, 0, 0));
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(PetscMemzero(&h, sizeof(h)));
-  PetscCall(PetscViewerHDF5Open(comm, pic->restart, FILE_MODE_READ, &v));
+  PetscCall(PetscViewerHDF5Open(comm, pic->rs.file, FILE_MODE_READ, &v));
   nsa = StrAttrs(&h, sa);
   for (PetscInt i = 0; i < nsa; i++) {
     char *s = NULL;
@@ -625,9 +625,9 @@ PetscErrorCode PICRestartLoad(PIC pic)
     PetscCall(PICGridSetFacesFromVec(pic, F));
     PetscCall(VecDestroy(&F));
   }
-  pic->nregrid = h.regrids;
-  pic->nsplit  = h.splits;
-  pic->nmerge  = h.merges;
+  pic->diag.nregrid = h.regrids;
+  pic->diag.nsplit  = h.splits;
+  pic->diag.nmerge  = h.merges;
   {
     PetscReal tmax;
     PetscCall(TSGetMaxTime(pic->ts, &tmax));
@@ -635,13 +635,13 @@ PetscErrorCode PICRestartLoad(PIC pic)
     char a[32], b[32];
     ShortestReal((double)tmax, a);
     ShortestReal((double)h.time, b);
-    PetscCheck(tmax >= h.time, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ts_max_time %s is before the time of -pic_restart '%s' (t = %s, step %" PetscInt_FMT "): give a final time at or after it", a, pic->restart, b, h.step);
+    PetscCheck(tmax >= h.time, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ts_max_time %s is before the time of -pic_restart '%s' (t = %s, step %" PetscInt_FMT "): give a final time at or after it", a, pic->rs.file, b, h.step);
     PetscCall(TSGetMaxSteps(pic->ts, &smax));
-    PetscCheck(smax >= h.step, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ts_max_steps %" PetscInt_FMT " is before the step of -pic_restart '%s' (step %" PetscInt_FMT "; the step limit counts from the start of the run): give at least %" PetscInt_FMT, smax, pic->restart, h.step, h.step);
+    PetscCheck(smax >= h.step, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ts_max_steps %" PetscInt_FMT " is before the step of -pic_restart '%s' (step %" PetscInt_FMT "; the step limit counts from the start of the run): give at least %" PetscInt_FMT, smax, pic->rs.file, h.step, h.step);
   }
-  if (pic->restartnotice[0]) PetscCall(PetscPrintf(comm, "picgas: notice: restarting from '%s' (step %" PetscInt_FMT ") with other settings than its run: %s\n", pic->restart, h.step, pic->restartnotice));
+  if (pic->rs.notice[0]) PetscCall(PetscPrintf(comm, "picgas: notice: restarting from '%s' (step %" PetscInt_FMT ") with other settings than its run: %s\n", pic->rs.file, h.step, pic->rs.notice));
 
-  PetscCheck(pic->scheme.ops.checkpointload, comm, PETSC_ERR_SUP, "-pic_restart '%s': scheme '%s' cannot load a checkpoint", pic->restart, pic->scheme.name);
+  PetscCheck(pic->scheme.ops.checkpointload, comm, PETSC_ERR_SUP, "-pic_restart '%s': scheme '%s' cannot load a checkpoint", pic->rs.file, pic->scheme.name);
   PetscCall((*pic->scheme.ops.checkpointload)(pic, v, &h)); /* the scheme's state */
   PetscCall(PetscViewerDestroy(&v));
 
@@ -650,26 +650,26 @@ PetscErrorCode PICRestartLoad(PIC pic)
     PetscCallMPI(MPI_Comm_rank(comm, &rank));
     for (PetscInt s = 0; s < 2; s++) {
       const PetscBool owner = (PetscBool)(s ? pic->xs + pic->xm == pic->cells : pic->xs == 0);
-      pic->inmass[s]    = owner ? h.inm[s][0] : 0;
-      pic->inmassc[s]   = owner ? h.inm[s][1] : 0;
-      pic->inenergy[s]  = owner ? h.ine[s][0] : 0;
-      pic->inenergyc[s] = owner ? h.ine[s][1] : 0;
-      if (owner) pic->inshift[s] = h.inshift[s];
+      pic->ends.inmass[s]    = owner ? h.inm[s][0] : 0;
+      pic->ends.inmassc[s]   = owner ? h.inm[s][1] : 0;
+      pic->ends.inenergy[s]  = owner ? h.ine[s][0] : 0;
+      pic->ends.inenergyc[s] = owner ? h.ine[s][1] : 0;
+      if (owner) pic->ends.inshift[s] = h.inshift[s];
     }
     /* run totals on rank 0: only their sums are reported */
-    pic->particlesteps = rank ? 0 : (PetscInt64)h.psteps;
-    pic->nfloor        = rank ? 0 : (PetscInt)h.floors;
+    pic->diag.particlesteps = rank ? 0 : (PetscInt64)h.psteps;
+    pic->diag.nfloor        = rank ? 0 : (PetscInt)h.floors;
   }
-  pic->mass0       = h.mass0;
-  pic->energy0     = h.energy0;
-  pic->nretry      = h.retries;
-  pic->wall        = h.wall; /* PICSolve() adds this run's */
-  pic->restartstep = h.step;
-  pic->rst.time    = h.time;
-  pic->rst.dt      = h.dt;
-  pic->rst.step    = h.step;
-  pic->rst.reject  = h.reject;
-  PetscCall(PetscInfo(pic, "restarted from %s: step %" PetscInt_FMT ", t = %g, written on %" PetscInt_FMT " ranks, now %d\n", pic->restart, h.step, (double)h.time, h.ranks, size));
+  pic->diag.mass0       = h.mass0;
+  pic->diag.energy0     = h.energy0;
+  pic->diag.nretry      = h.retries;
+  pic->diag.wall        = h.wall; /* PICSolve() adds this run's */
+  pic->rs.step = h.step;
+  pic->rs.ts.time    = h.time;
+  pic->rs.ts.dt      = h.dt;
+  pic->rs.ts.step    = h.step;
+  pic->rs.ts.reject  = h.reject;
+  PetscCall(PetscInfo(pic, "restarted from %s: step %" PetscInt_FMT ", t = %g, written on %" PetscInt_FMT " ranks, now %d\n", pic->rs.file, h.step, (double)h.time, h.ranks, size));
   PetscCall(PetscLogEventEnd(PIC_Restart, pic, 0, 0, 0));
   PetscFunctionReturn(0);
 }
@@ -678,11 +678,11 @@ PetscErrorCode PICRestartLoad(PIC pic)
 PetscErrorCode PICRestartSetTS(PIC pic)
 {
   PetscFunctionBegin;
-  if (!pic->restart[0]) PetscFunctionReturn(0);
-  PetscCall(TSSetTime(pic->ts, pic->rst.time));
-  PetscCall(TSSetStepNumber(pic->ts, pic->rst.step));
-  PetscCall(TSSetTimeStep(pic->ts, pic->rst.dt));
-  pic->ts->reject = pic->rst.reject;
+  if (!pic->rs.file[0]) PetscFunctionReturn(0);
+  PetscCall(TSSetTime(pic->ts, pic->rs.ts.time));
+  PetscCall(TSSetStepNumber(pic->ts, pic->rs.ts.step));
+  PetscCall(TSSetTimeStep(pic->ts, pic->rs.ts.dt));
+  pic->ts->reject = pic->rs.ts.reject;
   PetscFunctionReturn(0);
 }
 
@@ -701,38 +701,38 @@ PetscErrorCode PICCheckpointSetFromOptions(PIC pic, PetscOptionItems *PetscOptio
   char      kind[32] = "";
 
   PetscFunctionBegin;
-  if (!pic->ckfile[0]) PetscCall(PetscStrncpy(pic->ckfile, PIC_CHECKPOINT_DEFAULT, sizeof(pic->ckfile)));
-  pic->catchsignals = PETSC_TRUE;
-  PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_restart", "Continue the run of this checkpoint file (its options are the defaults)", "PICSetUp", pic->restart, pic->restart, sizeof(pic->restart), NULL, "the name of a checkpoint file written with -pic_checkpoint_file"));
-  PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_checkpoint_file", "Checkpoint file (HDF5), written under a temporary name and renamed when complete", "PICCheckpointWrite", pic->ckfile, pic->ckfile, sizeof(pic->ckfile), &set1, "a file name"));
+  if (!pic->ck.file[0]) PetscCall(PetscStrncpy(pic->ck.file, PIC_CHECKPOINT_DEFAULT, sizeof(pic->ck.file)));
+  pic->sig.catchsignals = PETSC_TRUE;
+  PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_restart", "Continue the run of this checkpoint file (its options are the defaults)", "PICSetUp", pic->rs.file, pic->rs.file, sizeof(pic->rs.file), NULL, "the name of a checkpoint file written with -pic_checkpoint_file"));
+  PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_checkpoint_file", "Checkpoint file (HDF5), written under a temporary name and renamed when complete", "PICCheckpointWrite", pic->ck.file, pic->ck.file, sizeof(pic->ck.file), &set1, "a file name"));
   {
     PetscBool none;
-    PetscCall(PetscStrcasecmp(pic->ckfile, "none", &none));
+    PetscCall(PetscStrcasecmp(pic->ck.file, "none", &none));
     PetscCheck(!none || !set1, comm, PETSC_ERR_ARG_WRONG, "-pic_checkpoint_file none: give a file name (to write no checkpoints, give no -pic_checkpoint_* option; a signal or a failed step still writes one, under a name of its own)");
   }
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_checkpoint_interval", "Write a checkpoint every N steps, N >= 1", "PICCheckpointWrite", &pic->ckinterval, 1, PETSC_MAX_INT, "need at least 1 (steps between checkpoints)"));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_checkpoint_interval", "Write a checkpoint every N steps, N >= 1", "PICCheckpointWrite", &pic->ck.interval, 1, PETSC_MAX_INT, "need at least 1 (steps between checkpoints)"));
   PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_checkpoint_interval", &set2));
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_checkpoint_time", "Write a checkpoint each time the simulated time passes a multiple of T, T > 0", "PICCheckpointWrite", &pic->cktime, &set3, "simulated time between checkpoints, > 0"));
-  PetscCheck(!set3 || (pic->cktime > 0 && !PetscIsInfOrNanReal(pic->cktime)), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_checkpoint_time %g is out of range: need a finite time > 0 (simulated time between checkpoints)", (double)pic->cktime);
-  pic->ckrequested = (PetscBool)(set1 || set2 || set3);
-  PetscCall(PetscOptionsBool("-pic_catch_signals", "On SIGINT or SIGTERM finish the step, write a checkpoint and stop (non-zero exit)", "PICSolve", pic->catchsignals, &pic->catchsignals, NULL));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_checkpoint_time", "Write a checkpoint each time the simulated time passes a multiple of T, T > 0", "PICCheckpointWrite", &pic->ck.time, &set3, "simulated time between checkpoints, > 0"));
+  PetscCheck(!set3 || (pic->ck.time > 0 && !PetscIsInfOrNanReal(pic->ck.time)), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_checkpoint_time %g is out of range: need a finite time > 0 (simulated time between checkpoints)", (double)pic->ck.time);
+  pic->ck.requested = (PetscBool)(set1 || set2 || set3);
+  PetscCall(PetscOptionsBool("-pic_catch_signals", "On SIGINT or SIGTERM finish the step, write a checkpoint and stop (non-zero exit)", "PICSolve", pic->sig.catchsignals, &pic->sig.catchsignals, NULL));
   {
     const char *pre;
     PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
-    pic->testfault.step = pic->testfault.rank = -1;
-    pic->testfault.retries = 1000000;
-    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_step", &pic->testfault.step, NULL));
-    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_rank", &pic->testfault.rank, NULL));
-    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_retries", &pic->testfault.retries, NULL));
-    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_kill_in_checkpoint", &pic->testfault.killck, NULL));
-    PetscCall(PetscOptionsGetReal(PetscOptionsObject->options, pre, "-pic_test_sleep", &pic->testfault.sleep, NULL));
+    pic->test.fault.step = pic->test.fault.rank = -1;
+    pic->test.fault.retries = 1000000;
+    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_step", &pic->test.fault.step, NULL));
+    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_rank", &pic->test.fault.rank, NULL));
+    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_retries", &pic->test.fault.retries, NULL));
+    PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_kill_in_checkpoint", &pic->test.fault.killck, NULL));
+    PetscCall(PetscOptionsGetReal(PetscOptionsObject->options, pre, "-pic_test_sleep", &pic->test.fault.sleep, NULL));
     PetscCall(PetscOptionsGetString(PetscOptionsObject->options, pre, "-pic_test_fault_kind", kind, sizeof(kind), &set));
-    pic->testfault.kind = 0;
+    pic->test.fault.kind = 0;
     if (set) {
       const char *kinds[] = {"nan", "error", "segv", "exit"};
       for (PetscInt k = 0; k < 4; k++)
-        if (!strcmp(kind, kinds[k])) pic->testfault.kind = k + 1;
-      PetscCheck(pic->testfault.kind, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown value '%s' for -pic_test_fault_kind: choose one of nan, error, segv, exit", kind);
+        if (!strcmp(kind, kinds[k])) pic->test.fault.kind = k + 1;
+      PetscCheck(pic->test.fault.kind, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown value '%s' for -pic_test_fault_kind: choose one of nan, error, segv, exit", kind);
     }
   }
   PetscFunctionReturn(0);

@@ -303,8 +303,8 @@ PetscErrorCode PICSetLoadBalance(PIC pic, PetscInt interval, PetscReal threshold
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
   PetscCheck(interval >= 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "load balance interval %" PetscInt_FMT " is out of range: need >= 0 steps (0: no load balancing)", interval);
   PetscCheck(threshold >= 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "load balance threshold %g is out of range: need >= 1 (the fullest rank's particles over the mean)", (double)threshold);
-  pic->balinterval  = interval;
-  pic->balthreshold = threshold;
+  pic->bal.interval  = interval;
+  pic->bal.threshold = threshold;
   PetscFunctionReturn(0);
 }
 
@@ -313,8 +313,8 @@ PetscErrorCode PICGetLoadBalance(PIC pic, PetscInt *interval, PetscReal *thresho
 {
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
-  if (interval) *interval = pic->balinterval;
-  if (threshold) *threshold = pic->balthreshold;
+  if (interval) *interval = pic->bal.interval;
+  if (threshold) *threshold = pic->bal.threshold;
   PetscFunctionReturn(0);
 }
 
@@ -360,8 +360,8 @@ PetscErrorCode PICGetInitialTotals(PIC pic, PetscReal *mass, PetscReal *energy)
 {
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
-  if (mass) *mass = pic->mass0;
-  if (energy) *energy = pic->energy0;
+  if (mass) *mass = pic->diag.mass0;
+  if (energy) *energy = pic->diag.energy0;
   PetscFunctionReturn(0);
 }
 
@@ -434,8 +434,8 @@ PetscErrorCode PICGetBoundaryTotals(PIC pic, PetscReal *mass_in, PetscReal *ener
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
-  loc[0] = (pic->inmass[0] + pic->inmassc[0]) + (pic->inmass[1] + pic->inmassc[1]);
-  loc[1] = (pic->inenergy[0] + pic->inenergyc[0]) + (pic->inenergy[1] + pic->inenergyc[1]);
+  loc[0] = (pic->ends.inmass[0] + pic->ends.inmassc[0]) + (pic->ends.inmass[1] + pic->ends.inmassc[1]);
+  loc[1] = (pic->ends.inenergy[0] + pic->ends.inenergyc[0]) + (pic->ends.inenergy[1] + pic->ends.inenergyc[1]);
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)pic)));
   if (mass_in) *mass_in = glob[0];
   if (energy_in) *energy_in = glob[1];

@@ -70,7 +70,7 @@ PetscErrorCode PICSignalAgreed(PIC pic, int *sig)
 
   PetscFunctionBegin;
   *sig = 0;
-  if (!pic->catchsignals) PetscFunctionReturn(0);
+  if (!pic->sig.catchsignals) PetscFunctionReturn(0);
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)pic), &size));
   if (size > 1) PetscCallMPI(MPI_Allreduce(&lsig, sig, 1, MPI_INT, MPI_MAX, PetscObjectComm((PetscObject)pic)));
   else *sig = lsig;
@@ -82,7 +82,7 @@ static PetscErrorCode PICCheckpointWritePhase(PIC pic)
 {
   PetscFunctionBegin;
   PICSignalPhase = 1;
-  PetscCall(PICCheckpointWrite(pic, pic->ckfile));
+  PetscCall(PICCheckpointWrite(pic, pic->ck.file));
   PICSignalPhase = 0;
   PetscFunctionReturn(0);
 }
@@ -97,15 +97,15 @@ static PetscErrorCode PICPostStep(TS ts)
 
   PetscFunctionBegin;
   PetscCall(TSGetApplicationContext(ts, &pic));
-  if (pic->userpoststep) PetscCall((*pic->userpoststep)(ts));
+  if (pic->sig.userpoststep) PetscCall((*pic->sig.userpoststep)(ts));
   /* hidden test hook: slow steps, so that a test can signal a run in the middle */
-  if (PetscUnlikely(pic->testfault.sleep > 0)) (void)usleep((useconds_t)(1e6 * pic->testfault.sleep));
+  if (PetscUnlikely(pic->test.fault.sleep > 0)) (void)usleep((useconds_t)(1e6 * pic->test.fault.sleep));
   PetscCall(TSGetStepNumber(ts, &step));
   PetscCall(TSGetTime(ts, &t));
-  if (pic->ckinterval > 0 && step % pic->ckinterval == 0) due = PETSC_TRUE;
-  if (pic->cktime > 0 && t >= pic->cknext) {
+  if (pic->ck.interval > 0 && step % pic->ck.interval == 0) due = PETSC_TRUE;
+  if (pic->ck.time > 0 && t >= pic->ck.next) {
     due         = PETSC_TRUE;
-    pic->cknext = (PetscFloorReal(t / pic->cktime) + 1) * pic->cktime;
+    pic->ck.next = (PetscFloorReal(t / pic->ck.time) + 1) * pic->ck.time;
   }
   /* every rank stops after the same step, whichever rank got the signal */
   PetscCall(PICSignalAgreed(pic, &sig));
@@ -117,7 +117,7 @@ static PetscErrorCode PICPostStep(TS ts)
     if (sig) pic->bnd.sigwhere = 1;
   }
   if (sig) {
-    pic->signalled = sig;
+    pic->sig.signalled = sig;
     PetscCall(TSSetConvergedReason(ts, TS_CONVERGED_USER));
   }
   PetscFunctionReturn(0);
@@ -130,13 +130,13 @@ PetscErrorCode PICSolveBegin(PIC pic)
   PetscReal t;
 
   PetscFunctionBegin;
-  if (pic->ts->poststep != PICPostStep) pic->userpoststep = pic->ts->poststep;
+  if (pic->ts->poststep != PICPostStep) pic->sig.userpoststep = pic->ts->poststep;
   PetscCall(TSSetPostStep(pic->ts, PICPostStep));
   PetscCall(TSGetTime(pic->ts, &t));
-  if (pic->cktime > 0) pic->cknext = (PetscFloorReal(t / pic->cktime) + 1) * pic->cktime;
-  pic->signalled    = 0;
+  if (pic->ck.time > 0) pic->ck.next = (PetscFloorReal(t / pic->ck.time) + 1) * pic->ck.time;
+  pic->sig.signalled    = 0;
   pic->bnd.sigwhere = 0;
-  if (pic->catchsignals && !PICHandlersSet) {
+  if (pic->sig.catchsignals && !PICHandlersSet) {
     struct sigaction sa;
     memset(&sa, 0, sizeof(sa));
     sa.sa_handler = PICSignalHandler;
@@ -197,16 +197,16 @@ PetscErrorCode PICSolveRun(PIC pic)
   PetscCall(PetscTime(&t0));
   PetscCall(PetscStrncpy(pic->status, "complete", sizeof(pic->status)));
   pic->stepfailed = PETSC_FALSE;
-  pic->wall0      = t0; /* the checkpoints' wall time so far: wall + (now - wall0) */
+  pic->diag.wall0      = t0; /* the checkpoints' wall time so far: wall + (now - wall0) */
   PetscCall(PetscLogStagePush(PIC_StageSolve));
   ierr = TSSolve(pic->ts, NULL); /* the solution is pic->state, which a repartition replaces */
   PetscCall(PetscLogStagePop());
-  if (ierr && pic->signalled) {
+  if (ierr && pic->sig.signalled) {
     /* collective: the flag was agreed by a reduction in the retries */
     PetscCall(PICGetTime(pic, &t, &step));
-    PetscCall(PetscSNPrintf(pic->status, sizeof(pic->status), "interrupted by signal %d", pic->signalled));
+    PetscCall(PetscSNPrintf(pic->status, sizeof(pic->status), "interrupted by signal %d", pic->sig.signalled));
     PetscCall(PICCheckpointWritePhase(pic));
-    SETERRQ(comm, PETSC_ERR_SIG, "interrupted by %s while retrying a failed step after step %" PetscInt_FMT " (t = %g): the checkpoint is in %s; continue with -pic_restart %s", PICSignalName(pic->signalled), step, (double)t, pic->ckfile, pic->ckfile);
+    SETERRQ(comm, PETSC_ERR_SIG, "interrupted by %s while retrying a failed step after step %" PetscInt_FMT " (t = %g): the checkpoint is in %s; continue with -pic_restart %s", PICSignalName(pic->sig.signalled), step, (double)t, pic->ck.file, pic->ck.file);
   }
   if (ierr) {
     /* a step that fails for good leaves the last good state in place: write it (complete,
@@ -218,26 +218,26 @@ PetscErrorCode PICSolveRun(PIC pic)
     PetscCall(PetscStrncpy(msg, specific ? specific : "time step failed", sizeof(msg)));
     PetscCall(PetscSNPrintf(pic->status, sizeof(pic->status), "failed: %s", msg));
     PetscCall(PICGetTime(pic, &t, &step));
-    if (!pic->output[0] && !pic->ckrequested) SETERRQ(comm, ierr, "%s", msg);
+    if (!pic->output[0] && !pic->ck.requested) SETERRQ(comm, ierr, "%s", msg);
     PetscCall(PICUpdateCells(pic));
     if (pic->output[0]) {
       PICSignalPhase = 2;
       PetscCall(PICWriteHDF5(pic, pic->output));
       PICSignalPhase = 0;
     }
-    if (pic->ckrequested) PetscCall(PICCheckpointWritePhase(pic));
-    if (pic->output[0] && pic->ckrequested) PetscCall(PetscSNPrintf(where, sizeof(where), "%s and in the checkpoint %s", pic->output, pic->ckfile));
+    if (pic->ck.requested) PetscCall(PICCheckpointWritePhase(pic));
+    if (pic->output[0] && pic->ck.requested) PetscCall(PetscSNPrintf(where, sizeof(where), "%s and in the checkpoint %s", pic->output, pic->ck.file));
     else if (pic->output[0]) PetscCall(PetscSNPrintf(where, sizeof(where), "%s", pic->output));
-    else PetscCall(PetscSNPrintf(where, sizeof(where), "the checkpoint %s", pic->ckfile));
+    else PetscCall(PetscSNPrintf(where, sizeof(where), "the checkpoint %s", pic->ck.file));
     SETERRQ(comm, ierr, "%s; the last good state (step %" PetscInt_FMT ", t = %g) is in %s", msg, step, (double)t, where);
   }
   PetscCall(PetscTime(&t1));
-  pic->wall += t1 - t0;
-  pic->wall0 = 0;
+  pic->diag.wall += t1 - t0;
+  pic->diag.wall0 = 0;
   PetscCall(PICGetTime(pic, &t, &step));
-  if (pic->signalled) {
-    PetscCall(PetscSNPrintf(pic->status, sizeof(pic->status), "interrupted by signal %d", pic->signalled));
-    SETERRQ(comm, PETSC_ERR_SIG, "interrupted by %s %safter step %" PetscInt_FMT " (t = %g): the checkpoint is in %s; continue with -pic_restart %s", PICSignalName(pic->signalled), pic->bnd.sigwhere == 1 ? "while writing the checkpoint " : "", step, (double)t, pic->ckfile, pic->ckfile);
+  if (pic->sig.signalled) {
+    PetscCall(PetscSNPrintf(pic->status, sizeof(pic->status), "interrupted by signal %d", pic->sig.signalled));
+    SETERRQ(comm, PETSC_ERR_SIG, "interrupted by %s %safter step %" PetscInt_FMT " (t = %g): the checkpoint is in %s; continue with -pic_restart %s", PICSignalName(pic->sig.signalled), pic->bnd.sigwhere == 1 ? "while writing the checkpoint " : "", step, (double)t, pic->ck.file, pic->ck.file);
   }
   PetscCall(PICUpdateCells(pic));
   {
@@ -255,7 +255,7 @@ PetscErrorCode PICSolveRun(PIC pic)
     PetscCall(PICSignalAgreed(pic, &sig));
     if (sig) {
       PetscCall(PICCheckpointWritePhase(pic));
-      SETERRQ(comm, PETSC_ERR_SIG, "interrupted by %s after the last step %" PetscInt_FMT " (t = %g), with no -pic_output: the checkpoint is in %s; continue with -pic_restart %s", PICSignalName(sig), step, (double)t, pic->ckfile, pic->ckfile);
+      SETERRQ(comm, PETSC_ERR_SIG, "interrupted by %s after the last step %" PetscInt_FMT " (t = %g), with no -pic_output: the checkpoint is in %s; continue with -pic_restart %s", PICSignalName(sig), step, (double)t, pic->ck.file, pic->ck.file);
     }
   }
   PetscFunctionReturn(0);
@@ -280,30 +280,30 @@ PetscErrorCode PICTestFaultStep(PIC pic, PetscInt reject, PetscBool *ok, PetscIn
   PetscMPIInt rank, size;
 
   PetscFunctionBegin;
-  if (PetscLikely(pic->testfault.kind == 0)) PetscFunctionReturn(0);
+  if (PetscLikely(pic->test.fault.kind == 0)) PetscFunctionReturn(0);
   PetscCall(TSGetStepNumber(pic->ts, &step));
-  if (step != pic->testfault.step) PetscFunctionReturn(0);
+  if (step != pic->test.fault.step) PetscFunctionReturn(0);
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &rank));
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)pic), &size));
-  switch (pic->testfault.kind) {
+  switch (pic->test.fault.kind) {
   case 1: /* nan */
-    if (reject < pic->testfault.retries) {
-      const PetscMPIInt r = pic->testfault.rank >= 0 && pic->testfault.rank < size ? (PetscMPIInt)pic->testfault.rank : 0;
+    if (reject < pic->test.fault.retries) {
+      const PetscMPIInt r = pic->test.fault.rank >= 0 && pic->test.fault.rank < size ? (PetscMPIInt)pic->test.fault.rank : 0;
       *ok                 = PETSC_FALSE;
       *bad                = pic->ranges[r];
       pic->badwhat        = PIC_BAD_ENERGY_NAN;
       /* slow retries, so that a test can signal a run inside them */
-      if (pic->testfault.sleep > 0) (void)usleep((useconds_t)(1e6 * pic->testfault.sleep));
+      if (pic->test.fault.sleep > 0) (void)usleep((useconds_t)(1e6 * pic->test.fault.sleep));
     }
     break;
   case 2:
-    PetscCheck(rank != pic->testfault.rank || reject > 0, PETSC_COMM_SELF, PETSC_ERR_USER, "fault injected on rank %d in step %" PetscInt_FMT " (-pic_test_fault_kind error)", rank, step);
+    PetscCheck(rank != pic->test.fault.rank || reject > 0, PETSC_COMM_SELF, PETSC_ERR_USER, "fault injected on rank %d in step %" PetscInt_FMT " (-pic_test_fault_kind error)", rank, step);
     break;
   case 3:
-    if (rank == pic->testfault.rank && !reject) (void)raise(SIGSEGV);
+    if (rank == pic->test.fault.rank && !reject) (void)raise(SIGSEGV);
     break;
   case 4:
-    if (rank == pic->testfault.rank && !reject) exit(3);
+    if (rank == pic->test.fault.rank && !reject) exit(3);
     break;
   }
   PetscFunctionReturn(0);
@@ -316,7 +316,7 @@ static PetscErrorCode PICTestRaise(PIC pic)
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &rank));
-  if (pic->testraise.rank < 0 || pic->testraise.rank == rank) (void)raise(pic->testraise.sig);
+  if (pic->test.raise.rank < 0 || pic->test.raise.rank == rank) (void)raise(pic->test.raise.sig);
   PetscFunctionReturn(0);
 }
 
@@ -328,13 +328,13 @@ PetscErrorCode PICTestWriteHook(PIC pic, const char what[])
   PetscBool isout, isck;
 
   PetscFunctionBegin;
-  if (PetscLikely(!pic->testraise.write)) PetscFunctionReturn(0);
+  if (PetscLikely(!pic->test.raise.write)) PetscFunctionReturn(0);
   PetscCall(PetscStrcmp(what, "output", &isout));
   PetscCall(PetscStrcmp(what, "checkpoint", &isck));
-  if (isout && (pic->testraise.write & 1)) PetscCall(PICTestRaise(pic));
+  if (isout && (pic->test.raise.write & 1)) PetscCall(PICTestRaise(pic));
   if (isck) {
-    pic->testraise.ncheckpoint++;
-    if ((pic->testraise.write & 2) && (pic->testraise.count <= 0 || pic->testraise.ncheckpoint == pic->testraise.count)) PetscCall(PICTestRaise(pic));
+    pic->test.raise.ncheckpoint++;
+    if ((pic->test.raise.write & 2) && (pic->test.raise.count <= 0 || pic->test.raise.ncheckpoint == pic->test.raise.count)) PetscCall(PICTestRaise(pic));
   }
   PetscFunctionReturn(0);
 }
@@ -344,8 +344,8 @@ PetscErrorCode PICTestWriteHook(PIC pic, const char what[])
 PetscErrorCode PICTestRetryHook(PIC pic)
 {
   PetscFunctionBegin;
-  if (PetscLikely(pic->testraise.retry <= 0)) PetscFunctionReturn(0);
-  if (++pic->testraise.nretry == pic->testraise.retry) PetscCall(PICTestRaise(pic));
+  if (PetscLikely(pic->test.raise.retry <= 0)) PetscFunctionReturn(0);
+  if (++pic->test.raise.nretry == pic->test.raise.retry) PetscCall(PICTestRaise(pic));
   PetscFunctionReturn(0);
 }
 
@@ -375,29 +375,29 @@ PetscErrorCode PICBoundsSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsOb
   PetscCheck(pic->bnd.dtminfrac >= 0 && pic->bnd.dtminfrac < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_dt_min_fraction %g is out of range: need 0 <= f < 1 (a fraction of the final time; 0: no floor)", (double)pic->bnd.dtminfrac);
 
   PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
-  pic->testraise.write = pic->testraise.count = pic->testraise.retry = 0;
-  pic->testraise.ncheckpoint = pic->testraise.nretry = 0;
-  pic->testraise.rank                                = -1;
-  pic->testraise.sig                                 = SIGTERM;
+  pic->test.raise.write = pic->test.raise.count = pic->test.raise.retry = 0;
+  pic->test.raise.ncheckpoint = pic->test.raise.nretry = 0;
+  pic->test.raise.rank                                = -1;
+  pic->test.raise.sig                                 = SIGTERM;
   PetscCall(PetscOptionsGetString(PetscOptionsObject->options, pre, "-pic_test_raise_in_write", buf, sizeof(buf), &set));
   if (set) {
     const char *kinds[] = {"output", "checkpoint", "both"};
     for (PetscInt k = 0; k < 3; k++)
-      if (!strcmp(buf, kinds[k])) pic->testraise.write = k + 1;
-    PetscCheck(pic->testraise.write, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown value '%s' for -pic_test_raise_in_write: choose one of output, checkpoint, both", buf);
+      if (!strcmp(buf, kinds[k])) pic->test.raise.write = k + 1;
+    PetscCheck(pic->test.raise.write, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown value '%s' for -pic_test_raise_in_write: choose one of output, checkpoint, both", buf);
   }
-  PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_raise_in_write_count", &pic->testraise.count, NULL));
-  PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_raise_in_retry", &pic->testraise.retry, NULL));
-  PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_raise_rank", &pic->testraise.rank, NULL));
+  PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_raise_in_write_count", &pic->test.raise.count, NULL));
+  PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_raise_in_retry", &pic->test.raise.retry, NULL));
+  PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_raise_rank", &pic->test.raise.rank, NULL));
   PetscCall(PetscOptionsGetString(PetscOptionsObject->options, pre, "-pic_test_raise_signal", buf, sizeof(buf), &set));
   if (set) {
     const char *names[] = {"INT", "TERM", "HUP"};
     const int   sigs[]  = {SIGINT, SIGTERM, SIGHUP};
     const char *b       = strncmp(buf, "SIG", 3) ? buf : buf + 3;
-    pic->testraise.sig  = 0;
+    pic->test.raise.sig  = 0;
     for (PetscInt k = 0; k < 3; k++)
-      if (!strcmp(b, names[k])) pic->testraise.sig = sigs[k];
-    PetscCheck(pic->testraise.sig, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown value '%s' for -pic_test_raise_signal: choose one of INT, TERM, HUP", buf);
+      if (!strcmp(b, names[k])) pic->test.raise.sig = sigs[k];
+    PetscCheck(pic->test.raise.sig, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown value '%s' for -pic_test_raise_signal: choose one of INT, TERM, HUP", buf);
   }
   PetscFunctionReturn(0);
 }

@@ -191,7 +191,7 @@ static PetscErrorCode TSStep_PIC(TS ts)
     PetscCall(PICTestFaultStep(pic, reject, &ok, &bad));
     if (ok) break;
     ts->reject++;
-    pic->nretry++;
+    pic->diag.nretry++;
     PetscCall(PetscInfo(ts, "step %" PetscInt_FMT ": %s in cell %" PetscInt_FMT " with dt %g; retrying with dt %g\n", ts->steps, PICBadNames[pic->badwhat], bad, (double)h, (double)(0.5 * h)));
     /* said by -pic_ts_adapt_monitor, and by -pic_ts_monitor (or any other monitor) too */
     if (ts->adapt->monitor) PetscCall(PetscViewerASCIIPrintf(ts->adapt->monitor, "    TSPIC step %3" PetscInt_FMT " rejected: %s in cell %" PetscInt_FMT " at dt=%-10.3e, retry with dt=%-10.3e\n", ts->steps, PICBadNames[pic->badwhat], bad, (double)h, (double)(0.5 * h)));
@@ -201,7 +201,7 @@ static PetscErrorCode TSStep_PIC(TS ts)
     PetscCall(PICTestRetryHook(pic));
     PetscCall(PICSignalAgreed(pic, &sig));
     if (sig) {
-      pic->signalled = sig;
+      pic->sig.signalled = sig;
       SETERRQ(PetscObjectComm((PetscObject)ts), PETSC_ERR_SIG, "interrupted by %s while retrying a failed step after step %" PetscInt_FMT " (t = %g)", SignalName(sig), ts->steps, (double)ts->ptime);
     }
     if (reject >= ts->max_reject) {
@@ -248,7 +248,7 @@ static PetscErrorCode TSView_PIC(TS ts, PetscViewer viewer)
   PetscFunctionBegin;
   PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &iascii));
   PetscCall(TSGetApplicationContext(ts, &pic));
-  if (iascii && pic) PetscCall(PetscViewerASCIIPrintf(viewer, "  PIC step: scheme %s, %s interpolation, CFL %g, retries so far %" PetscInt_FMT "\n", pic->scheme.name, pic->interp.name, (double)pic->cfl, pic->nretry));
+  if (iascii && pic) PetscCall(PetscViewerASCIIPrintf(viewer, "  PIC step: scheme %s, %s interpolation, CFL %g, retries so far %" PetscInt_FMT "\n", pic->scheme.name, pic->interp.name, (double)pic->cfl, pic->diag.nretry));
   if (iascii && pic) PetscCall(PetscViewerASCIIPrintf(viewer, "  PIC bounds: at most %g steps needed (-pic_max_steps_needed), no step below %g of the final time (-pic_dt_min_fraction)\n", (double)pic->bnd.maxsteps, (double)pic->bnd.dtminfrac));
   PetscFunctionReturn(0);
 }

@@ -76,13 +76,13 @@ PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
   PetscCall(PICGetTime(pic, &t, &steps));
   PetscCall(PICComputeTotals(pic, &mass, &energy));
   PetscCall(PICComputeErrors(pic, &has, err));
-  PetscCallMPI(MPI_Allreduce(&pic->particlesteps, &ps, 1, MPIU_INT64, MPI_SUM, PetscObjectComm((PetscObject)pic)));
+  PetscCallMPI(MPI_Allreduce(&pic->diag.particlesteps, &ps, 1, MPIU_INT64, MPI_SUM, PetscObjectComm((PetscObject)pic)));
   if (has) PetscCall(PetscSNPrintf(errstr, sizeof(errstr), " l1_rho=%.6e l1_u=%.6e l1_p=%.6e l1_e=%.6e", (double)err[0], (double)err[1], (double)err[2], (double)err[3]));
   PetscCall(PICGetBoundaryTotals(pic, &in[0], &in[1]));
-  if (pic->restartstep >= 0) {
+  if (pic->rs.step >= 0) {
     size_t len;
     PetscCall(PetscStrlen(errstr, &len));
-    PetscCall(PetscSNPrintf(errstr + len, sizeof(errstr) - len, " restart_step=%" PetscInt_FMT, pic->restartstep));
+    PetscCall(PetscSNPrintf(errstr + len, sizeof(errstr) - len, " restart_step=%" PetscInt_FMT, pic->rs.step));
   }
   if (pic->bc[0] == PIC_BC_OUTFLOW || pic->bc[0] == PIC_BC_INFLOW || pic->bc[1] == PIC_BC_OUTFLOW || pic->bc[1] == PIC_BC_INFLOW) {
     size_t len;
@@ -109,33 +109,33 @@ PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
     PetscCall(PetscStrlen(rss, &len));
     PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " imbalance=%.3f", sum > 0 ? (double)most * size / (double)sum : 1.0));
   }
-  if (pic->nbalance) {
+  if (pic->diag.nbalance) {
     size_t len;
     PetscCall(PetscStrlen(rss, &len));
-    PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " repartitions=%" PetscInt_FMT, pic->nbalance));
+    PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " repartitions=%" PetscInt_FMT, pic->diag.nbalance));
   }
   {
-    PetscInt loc = pic->nsort, sum;
+    PetscInt loc = pic->diag.nsort, sum;
     size_t   len;
     PetscCall(MPIU_Allreduce(&loc, &sum, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)pic)));
     PetscCall(PetscStrlen(rss, &len));
     if (sum) PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " sorts=%" PetscInt_FMT, sum));
   }
-  if (pic->gridtype != PIC_GRID_UNIFORM || pic->nsplit || pic->nmerge) {
+  if (pic->gridtype != PIC_GRID_UNIFORM || pic->diag.nsplit || pic->diag.nmerge) {
     size_t len;
     PetscCall(PetscStrlen(rss, &len));
     PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " grid=%s", PICGridTypes[pic->gridtype]));
-    if (pic->nregrid) {
+    if (pic->diag.nregrid) {
       PetscCall(PetscStrlen(rss, &len));
-      PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " regrids=%" PetscInt_FMT, pic->nregrid));
+      PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " regrids=%" PetscInt_FMT, pic->diag.nregrid));
     }
-    if (pic->nsplit || pic->nmerge) {
+    if (pic->diag.nsplit || pic->diag.nmerge) {
       PetscCall(PetscStrlen(rss, &len));
-      PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " splits=%" PetscInt64_FMT " merges=%" PetscInt64_FMT, pic->nsplit, pic->nmerge));
+      PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " splits=%" PetscInt64_FMT " merges=%" PetscInt64_FMT, pic->diag.nsplit, pic->diag.nmerge));
     }
   }
   PetscCall(PetscViewerASCIIPrintf(viewer, "picgas: scene=%s scheme=%s interp=%s cells=%" PetscInt_FMT " ppc=%" PetscInt_FMT " ranks=%d steps=%" PetscInt_FMT " time=%.10g wall=%.4f particle_steps_per_s=%.4e%s mass_rel_change=%.3e energy_rel_change=%.3e retries=%" PetscInt_FMT "%s\n",
-                                   pic->scene.name, pic->scheme.name, pic->interp.name, pic->cells, pic->ppc, size, steps, (double)t, (double)pic->wall, pic->wall > 0 ? (double)ps / pic->wall : 0.0, rss,
-                                   (double)((mass - pic->mass0 - in[0]) / pic->mass0), (double)((energy - pic->energy0 - in[1]) / pic->energy0), pic->nretry, errstr));
+                                   pic->scene.name, pic->scheme.name, pic->interp.name, pic->cells, pic->ppc, size, steps, (double)t, (double)pic->diag.wall, pic->diag.wall > 0 ? (double)ps / pic->diag.wall : 0.0, rss,
+                                   (double)((mass - pic->diag.mass0 - in[0]) / pic->diag.mass0), (double)((energy - pic->diag.energy0 - in[1]) / pic->diag.energy0), pic->diag.nretry, errstr));
   PetscFunctionReturn(0);
 }

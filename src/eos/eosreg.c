@@ -305,10 +305,10 @@ PetscErrorCode PICEOSGetContext(PIC pic, void *ctx)
 PetscErrorCode PICGrowCellBuffers(PIC pic, PetscInt n)
 {
   PetscFunctionBegin;
-  if (n <= pic->ncbuf) PetscFunctionReturn(0);
-  PetscCall(PetscFree(pic->cbuf));
-  pic->ncbuf = PetscMax(n, 2 * pic->ncbuf);
-  PetscCall(PetscMalloc1(PIC_NCBUF * pic->ncbuf, &pic->cbuf));
+  if (n <= pic->kern.ncbuf) PetscFunctionReturn(0);
+  PetscCall(PetscFree(pic->kern.cbuf));
+  pic->kern.ncbuf = PetscMax(n, 2 * pic->kern.ncbuf);
+  PetscCall(PetscMalloc1(PIC_NCBUF * pic->kern.ncbuf, &pic->kern.cbuf));
   PetscFunctionReturn(0);
 }
 
@@ -326,9 +326,9 @@ static PetscErrorCode EOSGeneral(PIC pic, PICEOSFn fn, PetscInt n, PetscInt stri
   if (temp) PetscCall(PetscMalloc3(n, &ga, n, &gb, n, &go));
   else {
     PetscCall(PICGrowCellBuffers(pic, n));
-    ga = pic->cbuf;
-    gb = ga + pic->ncbuf;
-    go = gb + pic->ncbuf;
+    ga = pic->kern.cbuf;
+    gb = ga + pic->kern.ncbuf;
+    go = gb + pic->kern.ncbuf;
   }
   for (PetscInt i = 0; i < n; i++)
     if (a[i * stride] > 0) {

@@ -186,8 +186,8 @@ PetscErrorCode PICGetFaceVelocities(PIC pic, PetscInt *first, PetscInt *n, const
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
   if (first) *first = pic->xs - 2;
-  if (n) *n = pic->nfaces;
-  if (U) *U = pic->faces;
+  if (n) *n = pic->kern.nfaces;
+  if (U) *U = pic->kern.faces;
   PetscFunctionReturn(0);
 }
 

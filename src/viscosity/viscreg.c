@@ -152,11 +152,11 @@ PetscErrorCode PICViscosityStrided(PIC pic, PetscInt n, PetscInt st, const Petsc
     PetscReal *gr, *gc, *gd, *gw, *gs;
     PetscInt   m = 0;
     PetscCall(PICGrowCellBuffers(pic, n));
-    gr = pic->cbuf;
-    gc = gr + pic->ncbuf;
-    gd = gc + pic->ncbuf;
-    gw = gd + pic->ncbuf;
-    gs = gw + pic->ncbuf;
+    gr = pic->kern.cbuf;
+    gc = gr + pic->kern.ncbuf;
+    gd = gc + pic->kern.ncbuf;
+    gw = gd + pic->kern.ncbuf;
+    gs = gw + pic->kern.ncbuf;
     for (PetscInt i = 0; i < n; i++)
       if (rho[i * st] > 0) {
         gr[m]   = rho[i * st];

@@ -274,7 +274,7 @@ PetscErrorCode PICLagrangeSetUp(PIC pic)
 
 /*
    Work done on the gas through the open ends in a step (before the ghost exchange: the local
-   vector still holds the P* of the step), added to pic->inenergy on the ranks of the ends.
+   vector still holds the P* of the step), added to pic->ends.inenergy on the ranks of the ends.
    With the kinetic energy of the end node counted with the zone's half mass m_0/2 only (see
    PICLagrangeTotals()), the scheme's energy change is exactly tau vbar_b P_b with the node's
    effective pressure P_b = P*_0 - f (P*_0 - P*_ghost), f = m_0 / (m_0 + m_ghost): the ghost's
@@ -294,7 +294,7 @@ static PetscErrorCode BoundaryWork(PIC pic, PetscReal tau, PetscInt pf)
     {
       const PetscReal P0 = LL(b, pf), Pg = LL(gh, pf), f = LL(b, LF_M) / (LL(b, LF_M) + LL(gh, LF_M));
       const PetscReal vb = lag->vb[side ? xm : 0], W = tau * vb * (P0 - f * (P0 - Pg));
-      PICNeumaierAdd(&pic->inenergy[side], &pic->inenergyc[side], side ? -W : W);
+      PICNeumaierAdd(&pic->ends.inenergy[side], &pic->ends.inenergyc[side], side ? -W : W);
     }
   }
   PetscCall(VecRestoreArrayRead(lag->L, &l));
@@ -381,7 +381,7 @@ PetscErrorCode PICLagrangeStep(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *
     PetscCall(VecRestoreArray(lag->G, &g));
     if (!lag->periodic) PetscCall(BoundaryWork(pic, tau, pf));
     PetscCall(PICLagrangeZonesToLocal(pic, lag));
-    pic->particlesteps += xm; /* zone-steps: the summary's rate is zone updates per second */
+    pic->diag.particlesteps += xm; /* zone-steps: the summary's rate is zone updates per second */
   }
   PetscCall(PetscLogEventEnd(PIC_Euler, 0, 0, 0, 0));
   PetscCall(PetscLogStagePop());
@@ -492,7 +492,7 @@ PetscErrorCode PICLagrangeToGrid(PIC pic)
   PetscCall(VecRestoreArrayRead(Zall, &A));
   PetscCall(VecScatterDestroy(&sc));
   PetscCall(VecDestroy(&Zall));
-  pic->nempty = nempty;
+  pic->diag.nempty = nempty;
   PetscFunctionReturn(0);
 }
 

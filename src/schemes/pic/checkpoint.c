@@ -187,7 +187,7 @@ static PetscErrorCode LoadParticles(PIC pic, PetscViewer viewer, const PICCheckp
     PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rk));
     PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
     PetscCall(MPIU_Allreduce(&wrong, &gwrong, 1, MPIU_INT, MPI_SUM, comm));
-    PetscCheck(!gwrong, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' is damaged: %" PetscInt_FMT " particles lie outside the cells of the rank that wrote them", pic->restart, gwrong);
+    PetscCheck(!gwrong, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' is damaged: %" PetscInt_FMT " particles lie outside the cells of the rank that wrote them", pic->rs.file, gwrong);
   }
   if (!gsame) {
     /* not DMSwarmMigrate(): it removes every sent particle on its own, and DMSwarm zeroes its

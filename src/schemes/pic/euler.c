@@ -123,7 +123,7 @@ static PetscErrorCode ViscosityAndTimeStep(PIC pic, PetscReal *st, PetscReal *dt
   PetscFunctionBegin;
   if (!pic->visc.standard) {
     /* a registered viscosity: D, rho and c of the owned cells into arrays, one call */
-    PetscReal *D = pic->cellscratch, *w = D + xm, *sp = w + xm;
+    PetscReal *D = pic->kern.cellscratch, *w = D + xm, *sp = w + xm;
     for (PetscInt i = xs; i < xs + xm; i++) {
       const PetscReal M = ST(i, PIC_F_M);
       D[i - xs]         = FaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - FaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
@@ -228,48 +228,48 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   PetscCall(StateToLocal(pic, &st));
   PetscCall(VecRestoreArray(pic->lstate, &st));
   pic->dtcfl  = dt;
-  pic->nempty = nempty;
+  pic->diag.nempty = nempty;
   PetscCall(PetscLogEventEnd(PIC_Deposit, 0, 0, 0, 0));
   PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
 }
 
 /* The work done on the gas through each end in this step and the velocity of the end faces
-   (pic->bwork, pic->bvel), from the ghosted state st and the move faces */
+   (pic->ends.bwork, pic->ends.bvel), from the ghosted state st and the move faces */
 static void EndFaces(PIC pic, PetscReal tau, const PetscReal *st)
 {
   const PetscInt xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
-  const PICCoef *cf = pic->coef;
+  const PICCoef *cf = pic->kern.coef;
 
   /* energy that enters through the ends in this step: tau times the flux
      (P_g ubar_0 + P_0 ubar_g)/2 of the flux form of (6)-(7) (zero at walls and free surfaces),
      and the velocity of the end faces, with which gas enters at an inflow end */
   for (PetscInt side = 0; side < 2; side++) {
     const PetscInt b = side ? pic->cells - 1 : 0, g = side ? pic->cells : -1;
-    pic->bwork[side] = 0;
-    pic->bvel[side]  = 0;
+    pic->ends.bwork[side] = 0;
+    pic->ends.bvel[side]  = 0;
     if (pic->bc[side] == PIC_BC_PERIODIC || !(b >= xs && b < xs + xm)) continue;
     {
       const PetscReal Mb = ST(b, PIC_F_M), Mg = ST(g, PIC_F_M);
       const PetscReal ub = 0.5 * (ST(b, PIC_F_U) + ST(b, PIC_F_U1)), ug = 0.5 * (ST(g, PIC_F_U) + ST(g, PIC_F_U1));
       const PetscReal Pb = ST(b, PIC_F_P) + ST(b, PIC_F_W), Pg = ST(g, PIC_F_P) + ST(g, PIC_F_W);
       const PetscReal flux = (Mb > 0 && Mg > 0) ? 0.5 * (Pb * ug + Pg * ub) : 0.0; /* in the +x direction */
-      pic->bwork[side] = side ? -tau * flux : tau * flux;
-      pic->bvel[side]  = side ? cf[b - gxs].face : cf[b - 1 - gxs].face;
+      pic->ends.bwork[side] = side ? -tau * flux : tau * flux;
+      pic->ends.bvel[side]  = side ? cf[b - gxs].face : cf[b - 1 - gxs].face;
     }
   }
 }
 
 /* (7), the transfer coefficients (17)-(18) and the density factor (25) of the owned cells into
-   pic->coef, the cells that need the floor pass into pic->cflag; the first cell that fails
+   pic->kern.coef, the cells that need the floor pass into pic->kern.cflag; the first cell that fails
    the step (*bad, -1: none) and what failed there (*what) */
 static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscReal *st, PetscInt *badout, PetscInt *whatout)
 {
   PetscInt         bad = -1, what = 0;
   const PetscReal *acc, *emin;
   const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
-  const PetscReal *hiw = pic->hiw, *U = pic->ufc;
-  PICCoef         *cf  = pic->coef;
+  const PetscReal *hiw = pic->hiw, *U = pic->kern.ufc;
+  PICCoef         *cf  = pic->kern.coef;
   const PICDensityKind dk = pic->dupd.kind; /* the density update, chosen once per call */
   const PetscReal *dfac = NULL;              /* a registered one's factors of the owned cells */
 
@@ -277,7 +277,7 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
   /* the density factors of a registered density update: one call on the owned cells' tD
      (src/density/); the built-ins are evaluated inline below */
   if (dk == PIC_DUPD_ARRAY && PICGetParticleMethod(pic)->individual) {
-    PetscReal *tD = pic->cellscratch, *fac = tD + xm;
+    PetscReal *tD = pic->kern.cellscratch, *fac = tD + xm;
     for (PetscInt i = xs; i < xs + xm; i++) tD[i - xs] = tau * (cf[i - gxs].face - cf[i - 1 - gxs].face) * hiw[i];
     PetscCall(PICDensityUpdateFactors(pic, xm, tD, fac));
     dfac = fac;
@@ -291,7 +291,7 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
     if (!(M > 0)) {
       cf[l].u1 = cf[l].de = cf[l].a = cf[l].b = 0;
       cf[l].rho     = 1;
-      pic->cflag[l] = PETSC_FALSE;
+      pic->kern.cflag[l] = PETSC_FALSE;
       continue;
     }
     {
@@ -318,9 +318,9 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
         bad  = i;
         what = PetscIsInfOrNanReal(ST(i, PIC_F_U1)) ? PIC_BAD_VELOCITY_NAN : (PetscIsInfOrNanReal(e1) ? PIC_BAD_ENERGY_NAN : (!(e1 >= 0) ? PIC_BAD_ENERGY_NEGATIVE : PIC_BAD_DENSITY));
       }
-      pic->cflag[l] = (PetscBool)(emin[i - xs] + de < 0);
-      pic->cs[l]    = 0;
-      if (!pic->cflag[l]) {
+      pic->kern.cflag[l] = (PetscBool)(emin[i - xs] + de < 0);
+      pic->kern.cs[l]    = 0;
+      if (!pic->kern.cflag[l]) {
         cf[l].a = S > 0 ? Q / S : 0.0;
         cf[l].b = S > 0 ? 0.0 : e1;
       } else cf[l].b = e1; /* finished by the floor pass in PICParticleStage */
@@ -339,7 +339,7 @@ static PetscErrorCode ExchangeMoveFaces(PIC pic)
 {
   PetscReal     *sg, *st;
   const PetscInt xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
-  PICCoef       *cf = pic->coef;
+  PICCoef       *cf = pic->kern.coef;
 
   PetscFunctionBegin;
   /* the faces xs-3/2 and xs+xm+1/2 are the outer faces of the ghost cells: exchange the
@@ -371,13 +371,13 @@ static PetscErrorCode ExchangeMoveFaces(PIC pic)
    with a smaller tau at the cost of this grid pass only.
 
    On success it leaves the per-cell coefficients of the particle update, with the move
-   velocities, in pic->coef, and the cells that need the floor pass in pic->cflag.*/
+   velocities, in pic->kern.coef, and the cells that need the floor pass in pic->kern.cflag.*/
 PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *badcell)
 {
   PetscReal      *sg, *st;
   const PetscInt  xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
   PetscInt        bad = -1, what = 0, lbad[2], gbad[2];
-  PICCoef        *cf = pic->coef;
+  PICCoef        *cf = pic->kern.coef;
   PetscBool       avg  = (PetscBool)(pic->move == PIC_MOVE_AVERAGE);
 
   PetscFunctionBegin;
@@ -399,7 +399,7 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
   /* (10) on the faces j+1/2 of the owned cells, j = xs-1 .. xs+xm-1 (index j - gxs): the work
      faces in U[], the move faces in cf[].face */
   {
-    PetscReal *U = pic->ufc;
+    PetscReal *U = pic->kern.ufc;
     for (PetscInt j = xs - 1; j < xs + xm; j++) {
       const PetscReal a0 = ST(j, PIC_F_U) + ST(j, PIC_F_U1), a1 = ST(j + 1, PIC_F_U) + ST(j + 1, PIC_F_U1);
       const PetscReal M0 = ST(j, PIC_F_M), M1 = ST(j + 1, PIC_F_M);

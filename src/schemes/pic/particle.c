@@ -267,9 +267,9 @@ static PetscErrorCode PICParticleSchemeViewSettings(PIC pic, PetscViewer viewer)
     }
     PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells on a %s grid, widths %g to %g (uniform %g), %" PetscInt_FMT " particles per cell at the start, CFL %g\n", pic->cells, PICGridTypes[pic->gridtype], (double)lo, (double)hi, (double)pic->h, pic->ppc, (double)pic->cfl));
     if (pic->gridtype == PIC_GRID_ADAPTIVE)
-      PetscCall(PetscViewerASCIIPrintf(viewer, "adaptive grid: regrid every %" PetscInt_FMT " steps, monitor 1 + %g L |grad q|/q (q = rho, p) smoothed %" PetscInt_FMT " times, widths %g to %g of uniform, neighbour ratio <= %g, faces moved %g of the way\n", pic->gridinterval, (double)pic->gridalpha, pic->gridsmooth, (double)pic->gridminwidth, (double)pic->gridmaxwidth, (double)pic->gridratio, (double)pic->gridrelax));
+      PetscCall(PetscViewerASCIIPrintf(viewer, "adaptive grid: regrid every %" PetscInt_FMT " steps, monitor 1 + %g L |grad q|/q (q = rho, p) smoothed %" PetscInt_FMT " times, widths %g to %g of uniform, neighbour ratio <= %g, faces moved %g of the way\n", pic->grid.interval, (double)pic->grid.alpha, pic->grid.smooth, (double)pic->grid.minwidth, (double)pic->grid.maxwidth, (double)pic->grid.ratio, (double)pic->grid.relax));
   }
-  if (pic->ppcmin || pic->ppcmax) PetscCall(PetscViewerASCIIPrintf(viewer, "particles per cell kept within [%" PetscInt_FMT ", %" PetscInt_FMT "] by splitting and merging every %" PetscInt_FMT " steps\n", pic->ppcmin, pic->ppcmax, pic->gridinterval));
+  if (pic->ppcmin || pic->ppcmax) PetscCall(PetscViewerASCIIPrintf(viewer, "particles per cell kept within [%" PetscInt_FMT ", %" PetscInt_FMT "] by splitting and merging every %" PetscInt_FMT " steps\n", pic->ppcmin, pic->ppcmax, pic->grid.interval));
   PetscFunctionReturn(0);
 }
 
@@ -299,7 +299,7 @@ static PetscErrorCode PICParticleSchemeView(PIC pic, PetscViewer viewer)
     PetscCall(PetscSNPrintf(list + len, sizeof(list) - len, "%s%s %d", len ? ", " : "", label[q], (int)(bs * sz)));
   }
   PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " particles; bytes per particle: %" PetscInt_FMT " stored (%s), %" PetscInt_FMT " moved per step (reads x m e%s, writes x u e%s)\n", n, stored, list, 2 * (nf - 1) * (PetscInt)sizeof(PetscReal), indiv ? " rho" : "", indiv ? " rho" : ""));
-  if (pic->balinterval > 0) PetscCall(PetscViewerASCIIPrintf(viewer, "load balance: every %" PetscInt_FMT " steps, repartition the cells by particle count when the largest rank exceeds the mean by %g\n", pic->balinterval, (double)pic->balthreshold));
+  if (pic->bal.interval > 0) PetscCall(PetscViewerASCIIPrintf(viewer, "load balance: every %" PetscInt_FMT " steps, repartition the cells by particle count when the largest rank exceeds the mean by %g\n", pic->bal.interval, (double)pic->bal.threshold));
   PetscFunctionReturn(0);
 }
 

@@ -291,7 +291,7 @@ typedef struct {
    usually the one after the last), with the face terms formed as the lookup would form them */
 static PIC_ALWAYS_INLINE void SourceCell(PIC pic, const PICPassGrid *g, PICSrc *sc, PetscReal xk, const PetscBool quad, const PetscBool nonu)
 {
-  const PICCoef *restrict   cf = pic->coef;
+  const PICCoef *restrict   cf = pic->kern.coef;
   const PetscReal *restrict qw = pic->qw;
   const PetscInt            c  = nonu ? PICCellOfFacesNear(xk, g->xf, g->N, sc->cd >= 0 ? (PetscInt)sc->cd + 1 : 0) : PICCellOf(xk, g->xmin, g->hinv, g->N), l = c - g->gxs;
 
@@ -426,7 +426,7 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &r));
   for (PetscInt side = 0; side < 2; side++) {
-    const PetscReal d = tau * (side ? -pic->bvel[side] : pic->bvel[side]);
+    const PetscReal d = tau * (side ? -pic->ends.bvel[side] : pic->ends.bvel[side]);
     const PetscReal spacing = pic->hw[side ? pic->cells - 1 : 0] / pic->ppc; /* as at the start */
     const PetscBool f0rho = PICGetParticleMethod(pic)->individual;
     PetscReal       w[3], ek, s, pk;
@@ -443,25 +443,25 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
       const PetscReal *sg;
       PetscCall(VecGetArrayRead(pic->state, &sg));
       w[0] = sg[(b - pic->xs) * PIC_NF + PIC_F_RHO];
-      ek   = sg[(b - pic->xs) * PIC_NF + PIC_F_E] + pic->coef[b - pic->gxs].de;
+      ek   = sg[(b - pic->xs) * PIC_NF + PIC_F_E] + pic->kern.coef[b - pic->gxs].de;
       PetscCall(VecRestoreArrayRead(pic->state, &sg));
-      w[1] = pic->coef[b - pic->gxs].u1;
+      w[1] = pic->kern.coef[b - pic->gxs].u1;
       if (!(w[0] > 0)) continue;
     }
     /* what the individual scheme deposits of these particles: m rho e for a stiffened gas, m p
        for another EOS */
     pk = 0;
     if (f0rho && !pic->eos.stiffened) PetscCall(PICEOSPressureStrided(pic, 1, 1, &w[0], &ek, &pk));
-    for (s = pic->inshift[side]; s <= d; s += spacing) k++;
+    for (s = pic->ends.inshift[side]; s <= d; s += spacing) k++;
     if (!k) {
-      pic->inshift[side] -= d;
+      pic->ends.inshift[side] -= d;
       continue;
     }
     PetscCall(DMSwarmGetLocalSize(pic->sw, &n0));
     PetscCall(DMSwarmAddNPoints(pic->sw, k));
     PetscCall(PICParticlesGetFields(pic, &f));
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
-    s = pic->inshift[side];
+    s = pic->ends.inshift[side];
     for (PetscInt j = n0; j < n0 + k; j++, s += spacing) {
       const PetscReal mk = w[0] * spacing;
       const PetscInt  l  = PICCellOfGrid(pic, side ? pic->xmax - (d - s) : pic->xmin + (d - s)) - pic->gxs;
@@ -473,10 +473,10 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
       if (f.rho) f.rho[j] = w[0];
       rank[j] = r;
       RunFlush(&run, A, Em, l);
-      PICNeumaierAdd(&pic->inmass[side], &pic->inmassc[side], mk);
-      PICNeumaierAdd(&pic->inenergy[side], &pic->inenergyc[side], mk * (ek + 0.5 * w[1] * w[1]));
+      PICNeumaierAdd(&pic->ends.inmass[side], &pic->ends.inmassc[side], mk);
+      PICNeumaierAdd(&pic->ends.inenergy[side], &pic->ends.inenergyc[side], mk * (ek + 0.5 * w[1] * w[1]));
     }
-    pic->inshift[side] = s - d;
+    pic->ends.inshift[side] = s - d;
     PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
     PetscCall(PICParticlesRestoreFields(pic, &f));
   }
@@ -488,7 +488,7 @@ static PetscErrorCode ExternalVelocities(PIC pic, PetscInt n, PICFields *f)
   PICParticleMethod *pm = PICGetParticleMethod(pic);
 
   PetscFunctionBegin;
-  for (PetscInt l = -1; l < pic->gxm; l++) pic->faces[l + 1] = pic->coef[l].face;
+  for (PetscInt l = -1; l < pic->gxm; l++) pic->kern.faces[l + 1] = pic->kern.coef[l].face;
   if (n > pm->nvbuf) {
     PetscCall(PetscFree(pm->vbuf));
     pm->nvbuf = PetscMax(n + n / 10, 2 * pm->nvbuf);
@@ -520,25 +520,25 @@ static PetscErrorCode FloorPass(PIC pic, PetscInt n, const PICFields *pf)
   PICFields      f = *pf;
 
   PetscFunctionBegin;
-  for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) nflag += pic->cflag[i - gxs];
+  for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) nflag += pic->kern.cflag[i - gxs];
   if (nflag) {
     const PetscReal *sg;
     for (PetscInt k = 0, g = 0; k < n; k++) {
       const PetscInt l = (g = PICCellOfGridNear(pic, f.x[k], g)) - gxs;
-      if (pic->cflag[l]) pic->cs[l] += f.m[k] * PetscMax(f.e[k] + pic->coef[l].de, 0.0);
+      if (pic->kern.cflag[l]) pic->kern.cs[l] += f.m[k] * PetscMax(f.e[k] + pic->kern.coef[l].de, 0.0);
     }
     PetscCall(VecGetArrayRead(pic->state, &sg));
     for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) {
       const PetscInt l = i - gxs;
-      if (!pic->cflag[l]) continue;
+      if (!pic->kern.cflag[l]) continue;
       {
-        const PetscReal e1 = pic->coef[l].b, Q = sg[(i - pic->xs) * PIC_NF + PIC_F_M] * e1;
-        pic->coef[l].a = pic->cs[l] > 0 ? Q / pic->cs[l] : 0.0;
-        pic->coef[l].b = pic->cs[l] > 0 ? 0.0 : e1;
+        const PetscReal e1 = pic->kern.coef[l].b, Q = sg[(i - pic->xs) * PIC_NF + PIC_F_M] * e1;
+        pic->kern.coef[l].a = pic->kern.cs[l] > 0 ? Q / pic->kern.cs[l] : 0.0;
+        pic->kern.coef[l].b = pic->kern.cs[l] > 0 ? 0.0 : e1;
       }
     }
     PetscCall(VecRestoreArrayRead(pic->state, &sg));
-    pic->nfloor += nflag;
+    pic->diag.nfloor += nflag;
   }
   PetscFunctionReturn(0);
 }
@@ -553,8 +553,8 @@ static PetscErrorCode SortIfDisordered(PIC pic, const PICLeaving *pout)
   const PICLeaving out = *pout;
 
   PetscFunctionBegin;
-  pic->nsrcruns += out.nsrc;
-  pic->ndstruns += out.ndst;
+  pic->diag.nsrcruns += out.nsrc;
+  pic->diag.ndstruns += out.ndst;
   if (pic->sortthreshold > 0) {
     const PetscInt excess = out.nsrc + out.ndst - 2 * (pic->xm + 2);
     PetscInt       nn;
@@ -597,11 +597,11 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   else nleave = KernelOfGrid(pic, tau, n, &f, A, Em, &out, PETSC_TRUE);
   PetscCheck(nleave >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " moved more than one cell in one step (dt %g): the CFL bound was violated", -1 - nleave, (double)tau);
   if (f.rho && !pic->eos.stiffened) PetscCall(DepositParticlePressures(pic, n, &f, A));
-  pic->particlesteps += n;
+  pic->diag.particlesteps += n;
   /* the open ends: work through the end faces, particles that left, particles that enter */
   for (PetscInt side = 0; side < 2; side++) {
-    PICNeumaierAdd(&pic->inenergy[side], &pic->inenergyc[side], pic->bwork[side] - out.e[side]);
-    PICNeumaierAdd(&pic->inmass[side], &pic->inmassc[side], -out.m[side]);
+    PICNeumaierAdd(&pic->ends.inenergy[side], &pic->ends.inenergyc[side], pic->ends.bwork[side] - out.e[side]);
+    PICNeumaierAdd(&pic->ends.inmass[side], &pic->ends.inmassc[side], -out.m[side]);
   }
   if (out.overflow) {
     /* the list was too short: collect the particles that left again (they stay outside the

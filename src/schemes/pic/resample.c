@@ -159,8 +159,8 @@ PetscErrorCode PICParticlesResample(PIC pic, PetscBool *did)
   }
   PetscCall(PetscFree2(start, count));
   PetscCall(MPIU_Allreduce(cnt, gcnt, 2, MPIU_INT64, MPI_SUM, comm));
-  pic->nsplit += gcnt[0];
-  pic->nmerge += gcnt[1];
+  pic->diag.nsplit += gcnt[0];
+  pic->diag.nmerge += gcnt[1];
   *did = (PetscBool)(gcnt[0] + gcnt[1] > 0);
   PetscCall(PetscLogEventEnd(PIC_Resample, 0, 0, 0, 0));
   PetscFunctionReturn(0);

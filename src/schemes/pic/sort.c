@@ -72,7 +72,7 @@ PetscErrorCode PICParticlesSort(PIC pic)
   for (PetscInt j = 0; j < n; j++) rank[j] = r;
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
   PetscCall(PetscFree4(perm, tmp, key, start));
-  pic->nsort++;
+  pic->diag.nsort++;
   PetscCall(PetscLogEventEnd(PIC_Sort, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
