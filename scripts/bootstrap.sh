@@ -6,6 +6,9 @@
 #   bash scripts/bootstrap.sh test   # build, run the tests with ctest, then the bad-input corpus
 #                                    # and the checkpoint tests again with an ASan/UBSan build
 #
+# In CI (the environment variable CI set, as CI services do, and not "false" or "0") the test mode
+# first checks the format of the C sources (scripts/check-format.sh) and builds with -Werror.
+#
 # Works from any current directory. Runs as root, or as a user with sudo for the install step.
 # Environment: BUILD_DIR (default build), SANITIZE_DIR (default build-asan), JOBS (default 2)
 # override the build directories and the parallel build (and test) level.
@@ -48,9 +51,16 @@ JOBS=${JOBS:-2}
 # Debian's interpreter: petsc4py, h5py and pytest are installed for it, not for e.g. a pyenv python3.
 PYTHON=/usr/bin/python3
 
+# CI: the format check before the build, warnings as errors
+ci=0
+[[ -n "${CI:-}" && "${CI}" != false && "${CI}" != 0 ]] && ci=1
 NPHASES=4
-[[ $mode == test ]] && NPHASES=5
-phase() { printf '\n==> %s\n' "$*"; }
+[[ $mode == test ]] && NPHASES=$((5 + ci))
+PHASE=0
+phase() {
+  PHASE=$((PHASE + 1))
+  printf '\n==> [%d/%d] %s\n' "$PHASE" "$NPHASES" "$*"
+}
 die() {
   echo "bootstrap: error: $*" >&2
   exit 1
@@ -60,9 +70,11 @@ trap 'on_error $? "$BASH_COMMAND"' ERR
 
 PACKAGES=(petsc-dev libhdf5-openmpi-dev python3-petsc4py python3-h5py-mpi python3-pytest
   python3-pytest-xdist python3-numpy python3-matplotlib openmpi-bin pkg-config cmake gcc make)
+# the format check (scripts/check-format.sh)
+[[ $mode == test ]] && PACKAGES+=(clang-format)
 
 # ---------------------------------------------------------------------------------------------
-phase "[1/$NPHASES] Checking Debian packages"
+phase "Checking Debian packages"
 command -v dpkg-query >/dev/null 2>&1 || die "dpkg-query not found: this script is for Debian 12"
 if [[ -r /etc/os-release ]]; then
   # shellcheck disable=SC1091
@@ -103,33 +115,40 @@ if [[ $(id -u) -eq 0 ]]; then
 fi
 export OMPI_MCA_rmaps_base_oversubscribe=1
 
-phase "[2/$NPHASES] Configuring (cmake, Release) in $ROOT/$BUILD_DIR"
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+if [[ $mode == test && $ci -eq 1 ]]; then
+  phase "Format check (scripts/check-format.sh, .clang-format)"
+  bash scripts/check-format.sh
+fi
 
-phase "[3/$NPHASES] Building"
+werror=()
+[[ $ci -eq 1 ]] && werror=(-DPICGAS_WERROR=ON)
+phase "Configuring (cmake, Release${werror:+, -Werror}) in $ROOT/$BUILD_DIR"
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "${werror[@]}"
+
+phase "Building"
 cmake --build "$BUILD_DIR" -j"$JOBS"
 [[ -x "$BUILD_DIR/bin/picgas" ]] || die "build finished but $BUILD_DIR/bin/picgas is missing"
 
 # ---------------------------------------------------------------------------------------------
 if [[ $mode == run ]]; then
-  phase "[4/$NPHASES] Running the blast wave on 2 MPI ranks"
+  phase "Running the blast wave on 2 MPI ranks"
   mkdir -p out
   mpirun -n 2 "$BUILD_DIR/bin/picgas" -options_file examples/blastwave.opts -pic_output out/blastwave.h5
   [[ -s out/blastwave.h5 ]] || die "picgas did not write out/blastwave.h5"
   echo "plotting the profiles"
   "$PYTHON" scripts/plot_profiles.py out/blastwave.h5 -o out/blastwave.png --particles
-  phase "Done"
+  printf '\n==> Done\n'
   echo "  results (HDF5): $ROOT/out/blastwave.h5"
   echo "  profile plot:   $ROOT/out/blastwave.png"
   echo "  program:        $ROOT/$BUILD_DIR/bin/picgas (-help lists the options; examples/*.opts are the scenes)"
 else
-  phase "[4/5] Running the tests (ctest)"
+  phase "Running the tests (ctest)"
   # two test files at a time (JOBS): each runs small problems on 1-3 ranks, CI has 2 cores
   ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$JOBS"
   # Bad input and faults must not crash, and the checkpoint, file, signal, load-balancing and regrid/split/merge
   # code must not touch memory it does not own: those tests again, built with -fsanitize=address,undefined; any
   # report of either sanitizer fails the test that ran it (tests/conftest.py, PICGAS_SANITIZER).
-  phase "[5/5] Bad input, faults, checkpoints, balance and grids under AddressSanitizer + UBSan ($SANITIZE_DIR)"
+  phase "Bad input, faults, checkpoints, balance and grids under AddressSanitizer + UBSan ($SANITIZE_DIR)"
   cmake -S . -B "$SANITIZE_DIR" -DCMAKE_BUILD_TYPE=Release -DPICGAS_SANITIZE=ON
   cmake --build "$SANITIZE_DIR" -j"$JOBS" --target picgas_cli
   xdist=()
@@ -137,5 +156,5 @@ else
   PICGAS_BUILD_DIR="$ROOT/$SANITIZE_DIR" PICGAS_SOURCE_DIR="$ROOT" PICGAS_SANITIZER=1 \
     "$PYTHON" -m pytest -q -p no:cacheprovider "${xdist[@]}" tests/test_errors.py tests/test_options_files.py tests/test_files.py \
     tests/test_signals.py tests/test_bounded.py tests/test_checkpoint.py tests/test_balance.py tests/test_grid.py
-  phase "Done: all tests passed"
+  printf '\n==> Done: all tests passed\n'
 fi
