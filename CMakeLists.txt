@@ -68,7 +68,14 @@ target_include_directories(picgas
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(picgas PUBLIC PkgConfig::PETSC PkgConfig::HDF5MPI MPI::MPI_C m)
-target_compile_options(picgas PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# Warnings on every target built here (library, program, triad, test programs);
+# -DPICGAS_WERROR=ON makes them errors (scripts/bootstrap.sh sets it in CI)
+option(PICGAS_WERROR "Treat compiler warnings as errors (-Werror)" OFF)
+set(PICGAS_WARNING_FLAGS -Wall -Wextra -Wno-unused-parameter)
+if(PICGAS_WERROR)
+  list(APPEND PICGAS_WARNING_FLAGS -Werror)
+endif()
+target_compile_options(picgas PRIVATE ${PICGAS_WARNING_FLAGS})
 # "#pragma omp simd" (no OpenMP runtime): lets the particle pass's phase A vectorise with its
 # count of particles in the cell (a sum of ones and zeros, exact in any order)
 include(CheckCCompilerFlag)
@@ -96,10 +103,11 @@ set_target_properties(picgas PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 add_executable(picgas_cli src/cli/main.c src/cli/optfile.c)
 set_target_properties(picgas_cli PROPERTIES OUTPUT_NAME picgas)
 target_link_libraries(picgas_cli PRIVATE picgas)
+target_compile_options(picgas_cli PRIVATE ${PICGAS_WARNING_FLAGS})
 
 # STREAM-like triad used by the benchmark to measure the memory bandwidth in the same run.
 add_executable(picgas-triad bench/triad.c)
-target_compile_options(picgas-triad PRIVATE -O3)
+target_compile_options(picgas-triad PRIVATE -O3 ${PICGAS_WARNING_FLAGS})
 
 # ---- install: library, header, program, CMake package (picgas::picgas), pkg-config file ----
 # the installed program finds the installed library
@@ -110,10 +118,15 @@ install(TARGETS picgas EXPORT picgasTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS picgas_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES include/picgas.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# the implementation header of plug-ins built out of the tree (examples/plugin-scheme/), as
+# PETSc installs petsc/private/*impl.h: #include <picgas/private/picimpl.h>
+set(PICGAS_IMPL_HEADER_DIR ${CMAKE_INSTALL_INCLUDEDIR}/picgas/private)
+install(FILES include/picgas/private/picimpl.h include/picgas/private/particleimpl.h DESTINATION ${PICGAS_IMPL_HEADER_DIR})
 set(PICGAS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/picgas)
 install(EXPORT picgasTargets NAMESPACE picgas:: DESTINATION ${PICGAS_CMAKE_DIR})
 include(CMakePackageConfigHelpers)
-configure_package_config_file(cmake/picgasConfig.cmake.in ${CMAKE_BINARY_DIR}/picgasConfig.cmake INSTALL_DESTINATION ${PICGAS_CMAKE_DIR})
+configure_package_config_file(cmake/picgasConfig.cmake.in ${CMAKE_BINARY_DIR}/picgasConfig.cmake INSTALL_DESTINATION ${PICGAS_CMAKE_DIR}
+  PATH_VARS PICGAS_IMPL_HEADER_DIR)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/picgasConfigVersion.cmake VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/picgasConfig.cmake ${CMAKE_BINARY_DIR}/picgasConfigVersion.cmake DESTINATION ${PICGAS_CMAKE_DIR})
 # picgas.pc: the paths are resolved at install time, so that cmake --install --prefix works
@@ -128,12 +141,8 @@ install(CODE "
 
 include(CTest)
 if(BUILD_TESTING)
-  # a host program that registers its own scene through the public API
-  add_executable(picgas-test-scene tests/c/external_scene.c)
-  target_link_libraries(picgas-test-scene PRIVATE picgas)
-  # a host program that registers an EOS, interpolation kernels, a viscosity and a scheme
-  add_executable(picgas-test-plugins tests/c/plugins.c)
-  target_link_libraries(picgas-test-plugins PRIVATE picgas)
+  # the C test programs: the host programs of the Python tests and the unit tests (label "unit")
+  add_subdirectory(tests/c)
   # Debian's petsc4py and h5py live in the system interpreter, not in whatever python3 is first on PATH.
   set(PICGAS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with petsc4py, h5py, numpy and pytest")
   file(GLOB PICGAS_TEST_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)

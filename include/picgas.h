@@ -215,7 +215,8 @@ PETSC_EXTERN PetscErrorCode PICMonitorExtrema(PIC, PetscInt, PetscReal, void *);
 
 /* Schemes (-pic_scheme): classic, individual, lagrange. A scheme's create routine either makes
    it the particle method (PICSchemeSetParticleMethod()) or fills the scheme's operations of the
-   private header src/picimpl.h (as a TS type fills tsimpl.h). */
+   implementation header <picgas/private/picimpl.h> (installed, as PETSc installs
+   petsc/private/tsimpl.h; examples/plugin-scheme shows a scheme built from its pieces). */
 PETSC_EXTERN PetscErrorCode PICSchemeRegister(const char[], PetscErrorCode (*)(PIC));
 PETSC_EXTERN PetscErrorCode PICSchemeSetParticleMethod(PIC, PetscBool);
 

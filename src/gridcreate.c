@@ -1,6 +1,175 @@
-/* The grid of a PIC object: its DMDAs, vectors, ownership ranges and the per-cell arrays of
-   the kernels (created at set-up and for every repartition); grid.c has the faces. */
+/* The grid of a PIC object: its options (the grid's part of PICSetFromOptions(), with the
+   table of the grid's parameters and their ranges, and the face table file of -pic_grid_faces),
+   and its DMDAs, vectors, ownership ranges and the per-cell arrays of the kernels (created at
+   set-up and for every repartition); grid.c has the faces. */
 #include "picimpl.h"
+#include <ctype.h>
+#include <math.h>
+
+/* -pic_grid_faces FILE: rank 0 reads the face positions (white space separated, '#' starts a
+   comment) and sends them; the table makes the grid stretched (PICSetGridFaces()) */
+static PetscErrorCode GridReadFaceTable(PIC pic, PetscOptionItems *PetscOptionsObject)
+{
+  MPI_Comm    comm = PetscOptionsObject->comm;
+  PetscInt    n = 0, cap = 1024;
+  PetscReal  *f;
+  PetscMPIInt rank;
+  int         err = 0, line = 0;
+  char        bad[64] = "";
+  char        why[2 * PETSC_MAX_PATH_LEN] = ""; /* not a regular file, too large (fileio.c) */
+  PetscBool   typeset;
+
+  PetscFunctionBegin;
+  /* the table makes the grid stretched (PICSetGridFaces()): another type asked for with it is
+     a contradiction, not to be overridden quietly */
+  PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_grid", &typeset));
+  PetscCheck(pic->gridtype == PIC_GRID_STRETCHED || (!typeset && pic->gridtype == PIC_GRID_UNIFORM), comm, PETSC_ERR_ARG_INCOMP, "-pic_grid %s with -pic_grid_faces '%s': the table is a stretched grid, give -pic_grid stretched", PICGridTypes[pic->gridtype], pic->grid.file);
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCall(PetscMalloc1(cap, &f));
+  /* rank 0 reads the numbers (white space separated, '#' starts a comment) and sends them */
+  if (!rank) {
+    FILE *fp = NULL;
+    char  buf[4096];
+    err = PICFileOpenInput("-pic_grid_faces", pic->grid.file, PIC_FACES_MAX_BYTES, "a text file of the cells + 1 face positions", &fp, why, sizeof(why));
+    if (err < 0) err = -2;
+    while (fp && !err && fgets(buf, sizeof(buf), fp)) {
+      char  *t, *save = NULL;
+      size_t l = strlen(buf);
+      line++;
+      if (l == sizeof(buf) - 1 && buf[l - 1] != '\n' && !feof(fp)) {
+        err = -3; /* a number could be cut in two at the buffer's end */
+        break;
+      }
+      if ((t = strchr(buf, '#'))) *t = 0;
+      for (t = strtok_r(buf, " \t\r\n,", &save); t; t = strtok_r(NULL, " \t\r\n,", &save)) {
+        char *end;
+        double d = strtod(t, &end);
+        if (*end || !isfinite(d)) {
+          err = -1;
+          PetscCall(PetscStrncpy(bad, t, sizeof(bad)));
+          break;
+        }
+        if (n == cap) {
+          PetscReal *g;
+          PetscCall(PetscMalloc1(2 * cap, &g));
+          PetscCall(PetscArraycpy(g, f, n));
+          PetscCall(PetscFree(f));
+          f = g;
+          cap *= 2;
+        }
+        f[n++] = (PetscReal)d;
+      }
+    }
+    if (fp) fclose(fp);
+  }
+  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
+  PetscCallMPI(MPI_Bcast(&line, 1, MPI_INT, 0, comm));
+  PetscCallMPI(MPI_Bcast(bad, sizeof(bad), MPI_CHAR, 0, comm));
+  if (err == -2) PetscCallMPI(MPI_Bcast(why, sizeof(why), MPI_CHAR, 0, comm));
+  PetscCheck(err != -2, comm, PETSC_ERR_FILE_OPEN, "%s", why);
+  PetscCheck(err != -3, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' line %d is longer than 4095 characters: give the face positions on shorter lines", pic->grid.file, line);
+  PetscCheck(err <= 0, comm, PETSC_ERR_FILE_OPEN, "-pic_grid_faces '%s' cannot be read: %s", pic->grid.file, strerror(err));
+  PetscCheck(!err, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' line %d: '%s' is not a number (the file holds the face positions, white space separated)", pic->grid.file, line, bad);
+  PetscCallMPI(MPI_Bcast(&n, 1, MPIU_INT, 0, comm));
+  PetscCheck(n >= 3, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_grid_faces '%s' has %" PetscInt_FMT " face positions: need at least 3 (2 cells)", pic->grid.file, n);
+  if (rank) {
+    PetscCall(PetscFree(f));
+    PetscCall(PetscMalloc1(n, &f));
+  }
+  PetscCallMPI(MPI_Bcast(f, (PetscMPIInt)n, MPIU_REAL, 0, comm));
+  PetscCall(PICSetGridFaces(pic, n - 1, f));
+  PetscCall(PetscFree(f));
+  PetscFunctionReturn(0);
+}
+
+/*
+   The grid's parameters, each with its option and its range: a new parameter is one row
+   (after the stretch, which comes first). GridSetParameter() is their setter, the one place
+   where their ranges are checked.
+*/
+typedef struct {
+  const char *opt, *text;
+  size_t      offset;      /* of the member in PICGridSettings */
+  PetscBool   isint;       /* a PetscInt member, else a PetscReal */
+  PetscReal   lo, hi;      /* the range, lo < v < hi, or lo <= v (<= hi) where closed */
+  PetscBool   loclosed, hiclosed;
+  const char *allowed;
+} GridParameter;
+
+static const GridParameter GridParameters[] = {
+  {"-pic_grid_stretch", "stretched grid: ratio h_{i+1}/h_i of neighbour widths (geometric progression), > 0", offsetof(PICGridSettings, stretch), PETSC_FALSE, 0, PETSC_INFINITY, PETSC_FALSE, PETSC_FALSE, "need a ratio of neighbour widths > 0"},
+  {"-pic_grid_interval", "adaptive grid, and -pic_ppc_min/max: steps between regrids (resampling)", offsetof(PICGridSettings, interval), PETSC_TRUE, 1, PETSC_INFINITY, PETSC_TRUE, PETSC_FALSE, "need at least 1 step"},
+  {"-pic_grid_alpha", "adaptive grid: weight of the relative gradients of density and pressure in the monitor function, >= 0", offsetof(PICGridSettings, alpha), PETSC_FALSE, 0, PETSC_INFINITY, PETSC_TRUE, PETSC_FALSE, "need >= 0 (0: a uniform grid)"},
+  {"-pic_grid_ratio", "adaptive grid: largest ratio of neighbour widths, > 1", offsetof(PICGridSettings, ratio), PETSC_FALSE, 1, PETSC_INFINITY, PETSC_FALSE, PETSC_FALSE, "need a ratio of neighbour widths > 1"},
+  {"-pic_grid_min_width", "adaptive grid: smallest width over the uniform width (xmax - xmin)/cells, 0 < f < 1", offsetof(PICGridSettings, minwidth), PETSC_FALSE, 0, 1, PETSC_FALSE, PETSC_FALSE, "need 0 < f < 1 (a fraction of the uniform width)"},
+  {"-pic_grid_max_width", "adaptive grid: largest width over the uniform width (xmax - xmin)/cells, > 1", offsetof(PICGridSettings, maxwidth), PETSC_FALSE, 1, PETSC_INFINITY, PETSC_FALSE, PETSC_FALSE, "need > 1 (a multiple of the uniform width)"},
+  {"-pic_grid_relax", "adaptive grid: fraction of the way to the new position each face moves per regrid, 0 < f <= 1", offsetof(PICGridSettings, relax), PETSC_FALSE, 0, 1, PETSC_FALSE, PETSC_TRUE, "need 0 < f <= 1"},
+  {"-pic_grid_noise", "adaptive grid: relative jumps of density and pressure between neighbour cells below this times the mean of 1/(particle count) of the two cells are counting noise, not seen by the monitor, >= 0", offsetof(PICGridSettings, noise), PETSC_FALSE, 0, PETSC_INFINITY, PETSC_TRUE, PETSC_FALSE, "need >= 0"},
+  {"-pic_grid_smooth", "adaptive grid: smoothing passes of the monitor function, >= 0", offsetof(PICGridSettings, smooth), PETSC_TRUE, 0, PETSC_INFINITY, PETSC_TRUE, PETSC_FALSE, "need >= 0 passes"},
+};
+
+/* Sets the grid parameter p to v after checking its range (the message names the option) */
+static PetscErrorCode GridSetParameter(PIC pic, const GridParameter *p, PetscReal v)
+{
+  char           *member = (char *)&pic->grid + p->offset;
+  const PetscBool ok     = (PetscBool)((p->loclosed ? v >= p->lo : v > p->lo) && (p->hiclosed ? v <= p->hi : v < p->hi));
+
+  PetscFunctionBegin;
+  PetscCheck(!pic->setupcalled, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "the grid's settings must come before PICSetUp()");
+  if (!ok) {
+    char opt[256], value[64];
+    PetscCall(PICGetOptionName(pic, p->opt, opt, sizeof(opt)));
+    if (p->isint) PetscCall(PetscSNPrintf(value, sizeof(value), "%" PetscInt_FMT, (PetscInt)v));
+    else PetscCall(PetscSNPrintf(value, sizeof(value), "%g", (double)v));
+    SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %s is out of range: %s", opt, value, p->allowed);
+  }
+  if (p->isint) *(PetscInt *)member = (PetscInt)v;
+  else *(PetscReal *)member = v;
+  PetscFunctionReturn(0);
+}
+
+/* Reads the option of the grid parameter p and hands its value to GridSetParameter() */
+static PetscErrorCode GridParameterFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject, const GridParameter *p)
+{
+  const char *member = (const char *)&pic->grid + p->offset;
+  PetscReal   v;
+
+  PetscFunctionBegin;
+  if (p->isint) {
+    PetscInt i = *(const PetscInt *)member;
+    PetscCall(PICOptionsInt(PetscOptionsObject, p->opt, p->text, "PICSetGridType", &i, PETSC_MIN_INT, PETSC_MAX_INT, p->allowed));
+    v = (PetscReal)i;
+  } else {
+    v = *(const PetscReal *)member;
+    PetscCall(PICOptionsReal(PetscOptionsObject, p->opt, p->text, "PICSetGridType", &v, NULL, p->allowed));
+  }
+  PetscCall(GridSetParameter(pic, p, v));
+  PetscFunctionReturn(0);
+}
+
+/*
+   PICGridSetFromOptions - the grid's options, inside PICSetFromOptions()'s block (after the
+   cell count): -pic_grid, the stretch, the face table (-pic_grid_faces) and the adaptive grid's
+   parameters, each handed to its setter
+*/
+PetscErrorCode PICGridSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
+{
+  const size_t np   = sizeof(GridParameters) / sizeof(GridParameters[0]);
+  PetscInt     type = pic->gridtype;
+  PetscBool    set;
+
+  PetscFunctionBegin;
+  PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_grid", "Grid: uniform, stretched (-pic_grid_stretch or -pic_grid_faces) or adaptive (faces moved every -pic_grid_interval steps)", "PICSetGridType", PICGridTypes, &type));
+  PetscCall(PICSetGridType(pic, (PICGridType)type));
+  PetscCall(GridParameterFromOptions(pic, PetscOptionsObject, &GridParameters[0])); /* the stretch */
+  /* the stretch with the cell count: the widest cell over the narrowest */
+  PetscCheck((pic->cells - 1) * PetscAbsReal(PetscLogReal(pic->grid.stretch)) <= PetscLogReal(1e12), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_grid_stretch %g is out of range for %" PetscInt_FMT " cells: the widest cell would be %g times the narrowest; at most 1e12", (double)pic->grid.stretch, pic->cells,
+             (double)PetscPowReal(PetscMax(pic->grid.stretch, 1.0 / pic->grid.stretch), (PetscReal)(pic->cells - 1)));
+  PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_grid_faces", "stretched grid: a text file of the face positions, xmin first and xmax last, increasing", "PICSetGridFaces", pic->grid.file, pic->grid.file, sizeof(pic->grid.file), &set, "a text file of the cells + 1 face positions"));
+  if (set && pic->grid.file[0]) PetscCall(GridReadFaceTable(pic, PetscOptionsObject));
+  for (size_t q = 1; q < np; q++) PetscCall(GridParameterFromOptions(pic, PetscOptionsObject, &GridParameters[q]));
+  PetscFunctionReturn(0);
+}
 
 /*
    PICGridCreate - the grid: the cell-state DMDA with ownership lx[] (NULL: PETSc's split and the
@@ -19,6 +188,13 @@ PetscErrorCode PICGridCreate(PIC pic, const PetscInt lx[])
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_size(comm, &size));
+  if (!lx) {
+    /* a cell per rank at least: the check of the cell count (PICSetCells(), a face table) with
+       the communicator, before PETSc's DMDA would refuse it */
+    char opt[256];
+    PetscCall(PICGetOptionName(pic, "-pic_da_grid_x", opt, sizeof(opt)));
+    PetscCheck(pic->cells >= size, comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %" PetscInt_FMT " is out of range for %d ranks: need at least one cell per rank%s", opt, pic->cells, size, pic->grid.nuserfaces ? " (the cells of the face table)" : "");
+  }
   PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
   /* stencil width 1, so that a rank may own a single cell; the faces i-3/2 and i+3/2 of the
      quadratic interpolation come through an exchange of the cells' face values */
@@ -27,7 +203,6 @@ PetscErrorCode PICGridCreate(PIC pic, const PetscInt lx[])
   if (!lx) PetscCall(DMSetFromOptions(pic->da));
   PetscCall(DMSetUp(pic->da));
   PetscCall(DMDAGetInfo(pic->da, NULL, &M, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL));
-  PetscCheck(M >= 2 && M >= size, comm, PETSC_ERR_ARG_OUTOFRANGE, "the grid has %" PetscInt_FMT " cells: need at least 2 and at least one per rank (%d ranks)", M, size);
   PetscCheck(!pic->xf || M == pic->cells, comm, PETSC_ERR_PLIB, "the grid changed its cell count from %" PetscInt_FMT " to %" PetscInt_FMT, pic->cells, M);
   pic->cells = M;
   /* the faces, once: a repartition keeps them */

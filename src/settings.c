@@ -1,5 +1,9 @@
 /* The PIC object's settings and queries: PICSet.../PICGet... of the scene, the grid, the
-   particles, the gas, the ends, the output, and the state of a run */
+   particles, the gas, the ends, the output, and the state of a run.
+
+   A setter is where its value's range is checked, once, for the options (src/options.c hands
+   every value to its setter) and for a caller of the API alike; its message names the option of
+   the value ("-pic_cfl 2 is out of range: need 0 < cfl < 1", with the object's prefix). */
 #include "picimpl.h"
 
 #define PIC_SETTER_CHECK(pic) \
@@ -73,12 +77,15 @@ PetscErrorCode PICSetDensityUpdate(PIC pic, PICDensityUpdate d)
   PetscFunctionReturn(0);
 }
 
-/*@ PICSetParticlesPerCell - initial particles per cell, >= 1 (-pic_ppc). Level: beginner @*/
+/*@ PICSetParticlesPerCell - initial particles per cell, 1 <= n <= PETSC_MAX_INT/8 (-pic_ppc). Level: beginner @*/
 PetscErrorCode PICSetParticlesPerCell(PIC pic, PetscInt n)
 {
+  char opt[256];
+
   PetscFunctionBegin;
   PIC_SETTER_CHECK(pic);
-  PetscCheck(n >= 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "particles per cell %" PetscInt_FMT " is out of range: need at least 1", n);
+  PetscCall(PICGetOptionName(pic, "-pic_ppc", opt, sizeof(opt)));
+  PetscCheck(n >= 1 && n <= PETSC_MAX_INT / 8, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %" PetscInt_FMT " is out of range: particles per cell must be at least 1 and at most %d", opt, n, (int)(PETSC_MAX_INT / 8));
   pic->ppc = n;
   PetscFunctionReturn(0);
 }
@@ -86,9 +93,12 @@ PetscErrorCode PICSetParticlesPerCell(PIC pic, PetscInt n)
 /*@ PICSetCFL - Courant factor alpha of (11), 0 < alpha < 1 (-pic_cfl). Level: beginner @*/
 PetscErrorCode PICSetCFL(PIC pic, PetscReal cfl)
 {
+  char opt[256];
+
   PetscFunctionBegin;
   PIC_SETTER_CHECK(pic);
-  PetscCheck(cfl > 0 && cfl < 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "CFL %g is out of range: need 0 < cfl < 1", (double)cfl);
+  PetscCall(PICGetOptionName(pic, "-pic_cfl", opt, sizeof(opt)));
+  PetscCheck(cfl > 0 && cfl < 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %g is out of range: need 0 < cfl < 1", opt, (double)cfl);
   pic->cfl = cfl;
   PetscFunctionReturn(0);
 }
@@ -96,9 +106,14 @@ PetscErrorCode PICSetCFL(PIC pic, PetscReal cfl)
 /*@ PICSetViscosity - linear nu and quadratic mu coefficients of (14)-(15), >= 0 (-pic_visc_linear, -pic_visc_quadratic). Level: beginner @*/
 PetscErrorCode PICSetViscosity(PIC pic, PetscReal nu, PetscReal mu)
 {
+  char opt[2][256];
+
   PetscFunctionBegin;
   PIC_SETTER_CHECK(pic);
-  PetscCheck(nu >= 0 && mu >= 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "viscosity coefficients %g, %g are out of range: need >= 0", (double)nu, (double)mu);
+  PetscCall(PICGetOptionName(pic, "-pic_visc_linear", opt[0], sizeof(opt[0])));
+  PetscCall(PICGetOptionName(pic, "-pic_visc_quadratic", opt[1], sizeof(opt[1])));
+  PetscCheck(nu >= 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %g is out of range: need >= 0", opt[0], (double)nu);
+  PetscCheck(mu >= 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %g is out of range: need >= 0", opt[1], (double)mu);
   pic->nu = nu;
   pic->mu = mu;
   PetscFunctionReturn(0);
@@ -107,9 +122,12 @@ PetscErrorCode PICSetViscosity(PIC pic, PetscReal nu, PetscReal mu)
 /*@ PICSetGamma - ratio of specific heats, > 1 (-pic_gamma). Level: beginner @*/
 PetscErrorCode PICSetGamma(PIC pic, PetscReal g)
 {
+  char opt[256];
+
   PetscFunctionBegin;
   PIC_SETTER_CHECK(pic);
-  PetscCheck(g > 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "gamma %g is out of range: need gamma > 1", (double)g);
+  PetscCall(PICGetOptionName(pic, "-pic_gamma", opt, sizeof(opt)));
+  PetscCheck(g > 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %g is out of range: need gamma > 1", opt, (double)g);
   pic->gamma = g;
   PetscFunctionReturn(0);
 }
@@ -123,33 +141,42 @@ PetscErrorCode PICGetGamma(PIC pic, PetscReal *g)
   PetscFunctionReturn(0);
 }
 
-/*@ PICSetDomain - the interval [xmin, xmax], xmin < xmax; scenes call it. Level: intermediate @*/
+/*@ PICSetDomain - the interval [xmin, xmax], xmin < xmax (-pic_domain); scenes call it. Level: intermediate @*/
 PetscErrorCode PICSetDomain(PIC pic, PetscReal xmin, PetscReal xmax)
 {
+  char opt[256];
+
   PetscFunctionBegin;
   PIC_SETTER_CHECK(pic);
-  PetscCheck(xmin < xmax, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "domain [%g, %g] is empty: need xmin < xmax", (double)xmin, (double)xmax);
+  PetscCall(PICGetOptionName(pic, "-pic_domain", opt, sizeof(opt)));
+  PetscCheck(xmin < xmax, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g is empty: need xmin < xmax", opt, (double)xmin, (double)xmax);
   pic->xmin = xmin;
   pic->xmax = xmax;
   PetscFunctionReturn(0);
 }
 
-/*@ PICSetCells - number of cells, >= 2 (-pic_da_grid_x). Level: beginner @*/
+/*@ PICSetCells - number of cells, >= 2 (-pic_da_grid_x; PICSetUp() checks that every rank gets one). Level: beginner @*/
 PetscErrorCode PICSetCells(PIC pic, PetscInt n)
 {
+  char opt[256];
+
   PetscFunctionBegin;
   PIC_SETTER_CHECK(pic);
-  PetscCheck(n >= 2, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%" PetscInt_FMT " cells is out of range: need at least 2", n);
+  PetscCall(PICGetOptionName(pic, "-pic_da_grid_x", opt, sizeof(opt)));
+  PetscCheck(n >= 2, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %" PetscInt_FMT " is out of range: need at least 2 cells", opt, n);
   pic->cells = n;
   PetscFunctionReturn(0);
 }
 
-/*@ PICSetFinalTime - default final time (-pic_ts_max_time overrides it). Level: beginner @*/
+/*@ PICSetFinalTime - the final time, > 0 (-pic_ts_max_time: PICSetFromOptions() hands the TS's to it). Level: beginner @*/
 PetscErrorCode PICSetFinalTime(PIC pic, PetscReal t)
 {
+  char opt[256];
+
   PetscFunctionBegin;
   PIC_SETTER_CHECK(pic);
-  PetscCheck(t > 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "final time %g is out of range: need > 0", (double)t);
+  PetscCall(PICGetOptionName(pic, "-pic_ts_max_time", opt, sizeof(opt)));
+  PetscCheck(t > 0 && !PetscIsInfOrNanReal(t), PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %g is out of range: need a finite final time > 0", opt, (double)t);
   pic->tfinal = t;
   if (pic->ts) PetscCall(TSSetMaxTime(pic->ts, t));
   PetscFunctionReturn(0);
@@ -176,9 +203,15 @@ PetscErrorCode PICSetOutputFile(PIC pic, const char file[])
 @*/
 PetscErrorCode PICSetBoundary(PIC pic, PICBCType left, PICBCType right)
 {
+  char opt[2][256];
+
   PetscFunctionBegin;
   PIC_SETTER_CHECK(pic);
-  PetscCheck((left == PIC_BC_PERIODIC) == (right == PIC_BC_PERIODIC), PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "boundaries %s and %s: periodic must be set at both ends", PICBCTypes[left], PICBCTypes[right]);
+  PetscCall(PICGetOptionName(pic, "-pic_bc_left", opt[0], sizeof(opt[0])));
+  PetscCall(PICGetOptionName(pic, "-pic_bc_right", opt[1], sizeof(opt[1])));
+  PetscCheck(left >= PIC_BC_WALL && left <= PIC_BC_PERIODIC, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %d is out of range: wall, outflow, inflow or periodic", opt[0], (int)left);
+  PetscCheck(right >= PIC_BC_WALL && right <= PIC_BC_PERIODIC, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %d is out of range: wall, outflow, inflow or periodic", opt[1], (int)right);
+  PetscCheck((left == PIC_BC_PERIODIC) == (right == PIC_BC_PERIODIC), PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "%s %s with %s %s: periodic must be set at both ends", opt[0], PICBCTypes[left], opt[1], PICBCTypes[right]);
   pic->bc[0] = left;
   pic->bc[1] = right;
   PetscFunctionReturn(0);
@@ -199,10 +232,13 @@ PetscErrorCode PICSetBoundary(PIC pic, PICBCType left, PICBCType right)
 @*/
 PetscErrorCode PICSetInflowState(PIC pic, PetscInt side, const PetscReal w[])
 {
+  char opt[256];
+
   PetscFunctionBegin;
   PIC_SETTER_CHECK(pic);
   PetscCheck(side == 0 || side == 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "side %" PetscInt_FMT " is out of range: 0 (left) or 1 (right)", side);
-  PetscCheck(w[0] > 0 && w[2] >= 0 && !PetscIsInfOrNanReal(w[1]), PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "inflow state %g,%g,%g is out of range: need rho > 0, p >= 0, finite u", (double)w[0], (double)w[1], (double)w[2]);
+  PetscCall(PICGetOptionName(pic, side ? "-pic_inflow_right" : "-pic_inflow_left", opt, sizeof(opt)));
+  PetscCheck(w[0] > 0 && w[2] >= 0 && !PetscIsInfOrNanReal(w[1]), PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: need rho > 0, p >= 0 and a finite u", opt, (double)w[0], (double)w[1], (double)w[2]);
   PetscCall(PetscArraycpy(pic->inflow[side], w, 3));
   PetscFunctionReturn(0);
 }
@@ -299,10 +335,14 @@ PetscErrorCode PICGetTS(PIC pic, TS *ts)
 @*/
 PetscErrorCode PICSetLoadBalance(PIC pic, PetscInt interval, PetscReal threshold)
 {
+  char opt[2][256];
+
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
-  PetscCheck(interval >= 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "load balance interval %" PetscInt_FMT " is out of range: need >= 0 steps (0: no load balancing)", interval);
-  PetscCheck(threshold >= 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "load balance threshold %g is out of range: need >= 1 (the fullest rank's particles over the mean)", (double)threshold);
+  PetscCall(PICGetOptionName(pic, "-pic_balance_interval", opt[0], sizeof(opt[0])));
+  PetscCall(PICGetOptionName(pic, "-pic_balance_threshold", opt[1], sizeof(opt[1])));
+  PetscCheck(interval >= 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %" PetscInt_FMT " is out of range: need >= 0 steps (0: no load balancing)", opt[0], interval);
+  PetscCheck(threshold >= 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %g is out of range: need >= 1 (the fullest rank's particles over the mean)", opt[1], (double)threshold);
   pic->bal.interval  = interval;
   pic->bal.threshold = threshold;
   PetscFunctionReturn(0);
@@ -315,6 +355,45 @@ PetscErrorCode PICGetLoadBalance(PIC pic, PetscInt *interval, PetscReal *thresho
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
   if (interval) *interval = pic->bal.interval;
   if (threshold) *threshold = pic->bal.threshold;
+  PetscFunctionReturn(0);
+}
+
+/*
+   PICSetSortThreshold - re-sort a rank's particles by cell when the out-of-order runs of one
+   particle pass reach this fraction of its particles, >= 0 (0: never; -pic_sort_threshold).
+   Internal: its only caller is the options.
+*/
+PetscErrorCode PICSetSortThreshold(PIC pic, PetscReal f)
+{
+  char opt[256];
+
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  PetscCall(PICGetOptionName(pic, "-pic_sort_threshold", opt, sizeof(opt)));
+  PetscCheck(f >= 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %g is out of range: need >= 0 (0: never re-sort)", opt, (double)f);
+  pic->sortthreshold = f;
+  PetscFunctionReturn(0);
+}
+
+/*
+   PICSetParticleLimits - every -pic_grid_interval steps split the particles of the cells with
+   fewer than min, merge pairs in the cells with more than max (0: off; -pic_ppc_min,
+   -pic_ppc_max); max >= 2 max(min, 1), so that a merge cannot undo a split. Internal: its only
+   caller is the options.
+*/
+PetscErrorCode PICSetParticleLimits(PIC pic, PetscInt min, PetscInt max)
+{
+  char opt[2][256];
+
+  PetscFunctionBegin;
+  PIC_SETTER_CHECK(pic);
+  PetscCall(PICGetOptionName(pic, "-pic_ppc_min", opt[0], sizeof(opt[0])));
+  PetscCall(PICGetOptionName(pic, "-pic_ppc_max", opt[1], sizeof(opt[1])));
+  PetscCheck(min >= 0 && min <= PETSC_MAX_INT / 16, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %" PetscInt_FMT " is out of range: need >= 0 and at most %d (0: no splitting)", opt[0], min, (int)(PETSC_MAX_INT / 16));
+  PetscCheck(max >= 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %" PetscInt_FMT " is out of range: need >= 0 (0: no merging)", opt[1], max);
+  PetscCheck(!max || max >= 2 * PetscMax(min, 1), PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %" PetscInt_FMT " is out of range: need at least twice %s (%" PetscInt_FMT "), so that a merge cannot undo a split", opt[1], max, opt[0], min);
+  pic->ppcmin = min;
+  pic->ppcmax = max;
   PetscFunctionReturn(0);
 }
 

@@ -13,10 +13,11 @@ modules (``from conftest import run, load``), plus a few fixtures.
       latter also compares any runs that must give the same result, e.g. with and without the
       load balancer).
 
-Tests that take more than about 2 s are marked slow (@pytest.mark.slow, registered in pytest.ini),
-and so are the rows of a table but its sanity case (slow_except): python3 -m pytest -m "not slow"
--n 2 tests/ is the quick subset to run while editing, every file with some quick tests of its
-area; ctest runs everything.
+Tests that take more than about a second are marked slow (@pytest.mark.slow, registered in
+pytest.ini), and so are the rows of a table but one or two representative ones (slow_except;
+slow_except_ids for tables whose rows start with their id): python3 -m pytest -m "not slow" -n 2
+tests/ is the quick subset to run while editing (under a minute on 2 cores), every file with some
+quick tests of its area; without -m (and in ctest) everything runs.
 
 Only /usr/bin/python3 (Debian's, with h5py and petsc4py) runs this suite.
 """
@@ -208,6 +209,48 @@ def run_and_load(args, tmpdir, name="out.h5", ranks=1, binary=None):
     left = list(Path(tmpdir).glob(name + ".*.tmp"))  # the output's temporaries (src/fileio.c)
     assert not left, "temporary file left behind: %s" % left
     return res.summary, load(out)
+
+
+def start(args, ranks, cwd):
+    """Starts picgas in the background (stdout and stderr piped, text; a session of its own;
+    under the sanitizers' logging, as run() does); finished(p) checks the logs after it ended."""
+    env = dict(os.environ)
+    env.update(MPI_ENV)
+    logdir = None
+    if SANITIZER:
+        logdir = tempfile.mkdtemp(prefix="picgas-sanitizer-")
+        sanitizer_env(env, logdir)
+    p = subprocess.Popen(command(args, ranks), cwd=str(cwd), env=env, stdin=subprocess.DEVNULL,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    p.logdir = logdir
+    return p
+
+
+def finished(p):
+    """After p (of start()) has ended: no sanitizer reports."""
+    if p.logdir:
+        check_sanitizer_logs(p.logdir, p.args)
+
+
+def rank_pids(mpirun_pid):
+    """{rank: pid} of the picgas processes started by mpirun (from /proc: parent and environment),
+    to signal or kill one rank of a run."""
+    found = {}
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            stat = (d / "stat").read_text()
+            ppid = int(stat[stat.rindex(")") + 2:].split()[1])
+            if ppid != mpirun_pid:
+                continue
+            env = (d / "environ").read_bytes().split(b"\0")
+        except (OSError, ValueError):
+            continue
+        for e in env:
+            if e.startswith(b"OMPI_COMM_WORLD_RANK="):
+                found[int(e.split(b"=")[1])] = int(d.name)
+    return found
 
 
 def rel_change(final, initial):
@@ -410,12 +453,35 @@ def slow_except(rows, *quick, unpack=False):
     return [row if row in quick else pytest.param(*(row if unpack else (row,)), marks=SLOW) for row in rows]
 
 
+def slow_except_ids(table, *quick, keep_id=False):
+    """The rows of a table whose rows start with their id (also pytest.param rows), as parametrize
+    params with that id, each marked slow but those whose id is in quick. keep_id=True: the id
+    stays the first argument (the test takes it too). Replaces [c[1:] for c in T], ids=[...]."""
+    rows = [(c.values, list(c.marks)) if hasattr(c, "values") else (tuple(c), []) for c in table]
+    ids = [v[0] for v, _ in rows]
+    unknown = [q for q in quick if q not in ids]
+    assert not unknown, "quick rows %s are not in the table" % unknown
+    return [pytest.param(*(v if keep_id else v[1:]), id=v[0], marks=marks + ([] if v[0] in quick else [SLOW]))
+            for v, marks in rows]
+
+
 def pytest_collection_modifyitems(config, items):
     if VALGRIND:
         skip = pytest.mark.skip(reason="not run under valgrind (PICGAS_VALGRIND)")
         for item in items:
             if "no_valgrind" in item.keywords:
                 item.add_marker(skip)
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_xdist_make_scheduler(config, log):
+    """With pytest-xdist (-n 2) a file's tests go to one worker together (--dist loadfile), so
+    that its module-scope fixtures (the runs its tests share) run once, not once per worker. Any
+    --dist other than the default load is kept."""
+    if config.getoption("dist") != "load":
+        return None
+    from xdist.scheduler import LoadFileScheduling
+    return LoadFileScheduling(config, log)
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -559,41 +625,48 @@ def _field_difference(a, b, rtol, atol):
     return float(diff[i]), i, rtol * scale + atol
 
 
-def _compare_summaries(s, s0, rtol, ignore, what):
-    errors = []
-    skip = RUN_DEPENDENT_SUMMARY | set(ignore)
-    keys, keys0 = set(s) - skip, set(s0) - skip
-    if keys != keys0:
-        errors.append("%s: summary keys differ: only in one %s, only in the other %s"
-                      % (what, sorted(keys - keys0), sorted(keys0 - keys)))
-    for k in sorted(keys & keys0):
-        a, b = s[k], s0[k]
-        real = isinstance(a, (int, float)) and isinstance(b, (int, float)) and float in (type(a), type(b))
-        if real and k not in EXACT_REALS:
-            digits = SUMMARY_DIGITS.get(k, 10)
-            bound = (rtol if k in RESIDUALS else rtol * abs(b)) + max(_last_digit(a, digits), _last_digit(b, digits))
-            if not abs(a - b) <= bound:
-                errors.append("%s: summary %s=%r against %r: differs by %.3g, allowed %.3g" % (what, k, a, b, abs(a - b), bound))
-        elif a != b:
-            errors.append("%s: summary %s=%r against %r (must be the same)" % (what, k, a, b))
-    return errors
+def _summary_bound(k, a, b, rtol):
+    """The allowed |a - b| of summary item k, None where a and b must be the same: rtol (relative,
+    absolute for the residuals) plus one unit of the last digit printed."""
+    real = isinstance(a, (int, float)) and isinstance(b, (int, float)) and float in (type(a), type(b))
+    if not real or k in EXACT_REALS:
+        return None
+    digits = SUMMARY_DIGITS.get(k, 10)
+    return (rtol if k in RESIDUALS else rtol * abs(b)) + max(_last_digit(a, digits), _last_digit(b, digits))
 
 
-def _compare_attrs(at, at0, rtol, ignore, what):
+def _attr_bound(k, a, b, rtol):
+    """The allowed |a - b| of HDF5 root attribute k, None where a and b must be the same."""
+    return rtol * max(abs(a), abs(b)) if isinstance(a, float) and k not in EXACT_REALS else None
+
+
+# what _compare_scalars compares: (the run-dependent keys, a key's name in the messages, the keys'
+# name, the allowed difference of a real, the test of the others)
+SCALARS = {
+    "summary": (RUN_DEPENDENT_SUMMARY, "summary", "summary keys", _summary_bound, lambda a, b: a == b),
+    "attrs": (RUN_DEPENDENT_ATTRS, "attribute", "HDF5 attributes", _attr_bound,
+              lambda a, b: np.array_equal(np.asarray(a), np.asarray(b))),
+}
+
+
+def _compare_scalars(kind, d, d0, rtol, ignore, what):
+    """The differences of two summary lines (kind "summary") or two files' root attributes
+    ("attrs"), but for their run-dependent keys and ignore: a list of messages."""
+    run_dependent, noun, keys_noun, bound, same = SCALARS[kind]
     errors = []
-    skip = RUN_DEPENDENT_ATTRS | set(ignore)
-    keys, keys0 = set(at) - skip, set(at0) - skip
+    skip = run_dependent | set(ignore)
+    keys, keys0 = set(d) - skip, set(d0) - skip
     if keys != keys0:
-        errors.append("%s: HDF5 attributes differ: only in one %s, only in the other %s"
-                      % (what, sorted(keys - keys0), sorted(keys0 - keys)))
+        errors.append("%s: %s differ: only in one %s, only in the other %s"
+                      % (what, keys_noun, sorted(keys - keys0), sorted(keys0 - keys)))
     for k in sorted(keys & keys0):
-        a, b = at[k], at0[k]
-        if isinstance(a, float) and k not in EXACT_REALS:
-            bound = rtol * max(abs(a), abs(b))
-            if not abs(a - b) <= bound:
-                errors.append("%s: attribute %s=%r against %r: differs by %.3g, allowed %.3g" % (what, k, a, b, abs(a - b), bound))
-        elif not np.array_equal(np.asarray(a), np.asarray(b)):
-            errors.append("%s: attribute %s=%r against %r (must be the same)" % (what, k, a, b))
+        a, b = d[k], d0[k]
+        limit = bound(k, a, b, rtol)
+        if limit is not None:
+            if not abs(a - b) <= limit:
+                errors.append("%s: %s %s=%r against %r: differs by %.3g, allowed %.3g" % (what, noun, k, a, b, abs(a - b), limit))
+        elif not same(a, b):
+            errors.append("%s: %s %s=%r against %r (must be the same)" % (what, noun, k, a, b))
     return errors
 
 
@@ -681,8 +754,8 @@ def assert_runs_agree(runs, rtol, atol=0.0, reference=None, grid=None, field_tol
         if key == reference:
             continue
         what = "%s against %s" % (_label(key), _label(reference))
-        errors += _compare_summaries(s, s0, scalar_rtol, ignore, what)
-        errors += _compare_attrs(o.attrs, o0.attrs, scalar_rtol, ignore, what)
+        errors += _compare_scalars("summary", s, s0, scalar_rtol, ignore, what)
+        errors += _compare_scalars("attrs", o.attrs, o0.attrs, scalar_rtol, ignore, what)
         errors += _compare_grids(o.grid, o0.grid, rtol, atol, grid, field_tol or {}, what)
         errors += _compare_particles(o.particles, o0.particles, rtol, atol, particles, what)
     assert not errors, "the runs do not agree:\n  " + "\n  ".join(errors)
@@ -713,8 +786,42 @@ def cmake_install(prefix):
 
 @pytest.fixture(scope="module")
 def install_prefix(tmp_path_factory):
-    """A fresh install prefix holding this build (library, header, CMake package, picgas.pc)."""
+    """A fresh install prefix holding this build (library, headers, CMake package, picgas.pc)."""
     return cmake_install(tmp_path_factory.mktemp("prefix"))
+
+
+def sh(cmd, cwd=None, env=None, timeout=300):
+    """Runs a command of the build (cmake, pkg-config, a host program) with the MPI environment
+    of the tests; returns the CompletedProcess (text stdout and stderr)."""
+    e = dict(os.environ)
+    e.update(MPI_ENV)
+    e.update(env or {})
+    return subprocess.run([str(c) for c in cmd], cwd=str(cwd) if cwd else None, env=e, stdin=subprocess.DEVNULL,
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=timeout)
+
+
+def build_example(name, target, prefix, tmp_path_factory):
+    """examples/<name> copied out of the source tree, configured with its own CMakeLists.txt
+    against the install prefix only (-DCMAKE_PREFIX_PATH=prefix) and built: dict(exe (the
+    program target), build (its build directory), prefix, configure (cmake's output))."""
+    src = tmp_path_factory.mktemp(name + "-src") / name
+    shutil.copytree(SOURCE_DIR / "examples" / name, src)
+    build = tmp_path_factory.mktemp(name + "-build")
+    p = sh([CMAKE, "-S", src, "-B", build, "-DCMAKE_PREFIX_PATH=%s" % prefix, "-DCMAKE_BUILD_TYPE=Release"])
+    assert p.returncode == 0, p.stdout + p.stderr
+    configure = p.stdout
+    p = sh([CMAKE, "--build", build])
+    assert p.returncode == 0, p.stdout + p.stderr
+    exe = build / target
+    assert exe.exists(), "%s did not build %s" % (name, target)
+    return dict(exe=exe, build=build, prefix=Path(prefix), configure=configure)
+
+
+def linked_picgas(exe):
+    """The libpicgas that exe loads (ldd), resolved."""
+    m = re.search(r"libpicgas\.so\.0 => (\S+)", sh(["ldd", exe]).stdout)
+    assert m, "%s does not link libpicgas" % exe
+    return Path(m.group(1)).resolve()
 
 
 def petsc_load_grid(h5file, names=("x", "rho", "u", "e", "p")):

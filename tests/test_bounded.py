@@ -21,7 +21,7 @@ from pathlib import Path
 import h5py
 import pytest
 
-from conftest import SANITIZER, VALGRIND, load, run
+from conftest import SANITIZER, VALGRIND, load, run, slow_except_ids
 
 LIMIT = 60 if (SANITIZER or VALGRIND) else 30
 SMALL = ["-pic_da_grid_x", 20, "-pic_ppc", 5]  # later occurrences of an option override these
@@ -100,7 +100,7 @@ def run_bounded(opts, ranks, d):
     return res
 
 
-@pytest.mark.parametrize("name,opts,ranks", PATHOLOGICAL, ids=[c[0] for c in PATHOLOGICAL])
+@pytest.mark.parametrize("name,opts,ranks", slow_except_ids(PATHOLOGICAL, "cfl-denormal", "sedov-energy-1e300", keep_id=True))
 def test_pathological_input_ends_cleanly(tmp_path, name, opts, ranks):
     run_bounded(opts, ranks, tmp_path)
 
@@ -137,7 +137,7 @@ MESSAGES = [
 ]
 
 
-@pytest.mark.parametrize("name,opts,ranks,fragments", MESSAGES, ids=[c[0] for c in MESSAGES])
+@pytest.mark.parametrize("name,opts,ranks,fragments", slow_except_ids(MESSAGES, "cfl-1e-12", keep_id=True))
 def test_stop_names_the_option(tmp_path, name, opts, ranks, fragments):
     res = run_bounded(opts, ranks, tmp_path)
     assert res.returncode == 1, res.stdout
@@ -149,6 +149,7 @@ def test_stop_names_the_option(tmp_path, name, opts, ranks, fragments):
             assert frag in line, "%r not in %r" % (frag, line)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("ranks", [1, 2])
 def test_stop_after_the_first_step_writes_the_last_good_state(tmp_path, ranks):
     """-pic_visc_linear 1e300 stops before step 1 (the viscosity of the first compression makes its
@@ -178,6 +179,7 @@ NORMAL = [
 LOOSE = ["-pic_max_steps_needed", "1e300", "-pic_dt_min_fraction", 0]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name,opts", NORMAL, ids=[c[0] for c in NORMAL])
 def test_normal_run_is_not_affected(tmp_path, name, opts):
     """The default bounds give the same steps and the same output, bit for bit, as bounds

@@ -17,8 +17,6 @@ scripts/bootstrap.sh test) the restart tests run one case.
 import os
 import re
 import signal
-import subprocess
-import tempfile
 import time
 from pathlib import Path
 
@@ -26,8 +24,8 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import (MPI_ENV, SANITIZER, assert_runs_agree, check_sanitizer_logs, command, load, run,
-                      run_and_load, sanitizer_env, slow_except)
+from conftest import (SANITIZER, assert_runs_agree, finished, load, rank_pids, run, run_and_load, slow_except,
+                      start)
 
 TIMEOUT = 120
 VALGRIND = bool(os.environ.get("PICGAS_VALGRIND"))
@@ -159,6 +157,7 @@ def test_restart_on_other_rank_counts(tmp_path, tmp_path_factory, full_runs, cas
                       ignore=("restart_step",))
 
 
+@pytest.mark.slow
 def test_restart_by_simulated_time(tmp_path):
     """-pic_checkpoint_time 0.05: the checkpoint is written after the first step that reaches a
     multiple of 0.05, and the step before it had not."""
@@ -186,26 +185,6 @@ def wait_for_step(proc, step, timeout=60):
             return lines
         assert time.time() - t0 < timeout, "no step %d within %ds" % (step, timeout)
     pytest.fail("the run ended before step %d:\n%s" % (step, "".join(lines[-5:])))
-
-
-def start(args, ranks, cwd):
-    """Starts picgas in the background (under the sanitizers' logging, see conftest.run)."""
-    env = dict(os.environ)
-    env.update(MPI_ENV)
-    logdir = None
-    if SANITIZER:
-        logdir = tempfile.mkdtemp(prefix="picgas-sanitizer-")
-        sanitizer_env(env, logdir)
-    p = subprocess.Popen(command(args, ranks), cwd=str(cwd), env=env, stdin=subprocess.DEVNULL,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
-    p.logdir = logdir
-    return p
-
-
-def finished(p):
-    """After p has ended: no sanitizer reports."""
-    if p.logdir:
-        check_sanitizer_logs(p.logdir, p.args)
 
 
 # about 560 steps, slowed down by the hidden -pic_test_sleep (3 ms after each step, not restored on a
@@ -278,26 +257,6 @@ def wait_gone(pid, timeout=30):
             return
         time.sleep(0.01)
     pytest.fail("process %d still runs %ds after SIGKILL" % (pid, timeout))
-
-
-def rank_pids(mpirun_pid):
-    """{rank: pid} of the picgas processes started by mpirun (from /proc: parent and environment)."""
-    found = {}
-    for d in Path("/proc").iterdir():
-        if not d.name.isdigit():
-            continue
-        try:
-            stat = (d / "stat").read_text()
-            ppid = int(stat[stat.rindex(")") + 2:].split()[1])
-            if ppid != mpirun_pid:
-                continue
-            env = (d / "environ").read_bytes().split(b"\0")
-        except (OSError, ValueError):
-            continue
-        for e in env:
-            if e.startswith(b"OMPI_COMM_WORLD_RANK="):
-                found[int(e.split(b"=")[1])] = int(d.name)
-    return found
 
 
 SIGNAL_CASES = {
@@ -392,7 +351,8 @@ def test_failed_step_names_the_quantity_and_leaves_a_restartable_checkpoint(tmp_
     assert abs(s["mass_rel_change"]) < 1e-13 and abs(s["energy_rel_change"]) < 1e-12
 
 
-@pytest.mark.parametrize("ranks", slow_except([1, 2], 1))
+@pytest.mark.slow
+@pytest.mark.parametrize("ranks", [1, 2])
 def test_transient_nan_is_retried(tmp_path, ranks):
     """A NaN energy in step 10, twice (hidden -pic_test_fault_kind nan): the step is halved twice,
     the run finishes with retries=2 and its balance, and the monitor names cell and quantity."""

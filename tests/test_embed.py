@@ -10,16 +10,13 @@ watches them with its own monitor, reads the results through the API and writes 
 outputs are read with petsc4py (Viewer HDF5 + Vec.load) and compared with the command-line runs
 of the same options.
 """
-import os
 import re
-import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import CMAKE, MPI_ENV, SOURCE_DIR, command, load, petsc_load_grid, run, run_and_load
+from conftest import SOURCE_DIR, build_example, command, linked_picgas, load, petsc_load_grid, run, run_and_load, sh
 
 FIELDS = ("rho", "u", "e", "p")
 VERSION = "0.2.0"
@@ -30,35 +27,10 @@ CLI_LEFT = ["-pic_scene", "sod", "-pic_da_grid_x", 100, "-pic_ppc", 20]
 CLI_RIGHT = ["-pic_scene", "water", "-pic_da_grid_x", 100, "-pic_ppc", 20]
 
 
-def sh(cmd, cwd=None, env=None, timeout=300):
-    e = dict(os.environ)
-    e.update(MPI_ENV)
-    e.update(env or {})
-    p = subprocess.run([str(c) for c in cmd], cwd=str(cwd) if cwd else None, env=e, stdin=subprocess.DEVNULL,
-                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=timeout)
-    return p
-
-
 @pytest.fixture(scope="module")
 def host(install_prefix, tmp_path_factory):
     """examples/embed configured and built against the fresh prefix, outside the source tree."""
-    src = tmp_path_factory.mktemp("embed-src") / "embed"
-    shutil.copytree(SOURCE_DIR / "examples" / "embed", src)
-    build = tmp_path_factory.mktemp("embed-build")
-    p = sh([CMAKE, "-S", src, "-B", build, "-DCMAKE_PREFIX_PATH=%s" % install_prefix, "-DCMAKE_BUILD_TYPE=Release"])
-    assert p.returncode == 0, p.stdout + p.stderr
-    p = sh([CMAKE, "--build", build])
-    assert p.returncode == 0, p.stdout + p.stderr
-    exe = build / "picgas-embed"
-    assert exe.exists()
-    return dict(exe=exe, build=build, prefix=install_prefix)
-
-
-def linked_picgas(exe):
-    """The libpicgas that exe loads (ldd), resolved."""
-    m = re.search(r"libpicgas\.so\.0 => (\S+)", sh(["ldd", exe]).stdout)
-    assert m, "%s does not link libpicgas" % exe
-    return Path(m.group(1)).resolve()
+    return build_example("embed", "picgas-embed", install_prefix, tmp_path_factory)
 
 
 def run_host(host, args, cwd, ranks=1, check=True):
@@ -91,6 +63,7 @@ def test_the_install_tree(install_prefix, tmp_path):
     assert res.summary["mass_rel_change"] == 0.0 and res.summary["time"] == 0.2
 
 
+@pytest.mark.slow
 def test_the_example_builds_against_the_install_only(host):
     """find_package found the package in the fresh prefix (not the build tree), and the host
     links the installed library."""
@@ -100,6 +73,7 @@ def test_the_example_builds_against_the_install_only(host):
     assert linked_picgas(host["exe"]).parent == (host["prefix"] / "lib").resolve()
 
 
+@pytest.mark.slow
 def test_pkg_config_build_gives_the_same_program(host, tmp_path):
     """mpicc host.c $(pkg-config --cflags --libs picgas) builds the same host: same results."""
     env = {"PKG_CONFIG_PATH": str(host["prefix"] / "lib" / "pkgconfig")}
@@ -125,6 +99,7 @@ def two(host, tmp_path_factory):
     return dict(dir=d, lines=lines, stdout=p.stdout)
 
 
+@pytest.mark.slow
 def test_two_objects_report_through_the_api(two):
     lines = two["lines"]
     assert set(lines) == {"left", "right"}
@@ -144,6 +119,7 @@ def test_two_objects_report_through_the_api(two):
         assert float(lines[name]["rho_max"]) == pytest.approx(rho.max(), rel=1e-9)
 
 
+@pytest.mark.slow
 def test_right_object_equals_the_command_line_run(two):
     """The built-in water tube in the host, read with petsc4py, is the command-line run, bit
     for bit (same options, same code, same rank count)."""
@@ -154,6 +130,7 @@ def test_right_object_equals_the_command_line_run(two):
     assert load(two["dir"] / "right.h5").attrs["steps"] == load(two["dir"] / "cli_right.h5").attrs["steps"]
 
 
+@pytest.mark.slow
 def test_host_scene_and_eos_equal_the_builtins(two, host, tmp_path):
     """host_sod with noble_abel at b = 0 is Sod's tube in an ideal gas through the host's own
     scene and array EOS: with the individual scheme (particle pressures by one EOS call per
@@ -169,6 +146,7 @@ def test_host_scene_and_eos_equal_the_builtins(two, host, tmp_path):
         assert np.array_equal(a[k], b[k]), k
 
 
+@pytest.mark.slow
 def test_prefixes_keep_the_objects_apart(two, host, tmp_path):
     """Options of one prefix change that object only; each object's monitor lines carry its
     prefix."""
@@ -186,6 +164,7 @@ def test_prefixes_keep_the_objects_apart(two, host, tmp_path):
         assert np.array_equal(a[k], b[k]), k  # and not the right one
 
 
+@pytest.mark.slow
 def test_step_loop_equals_solve(two, host, tmp_path):
     """PICSolve() gives what the host's loop of PICStep() gives, bit for bit."""
     _, lines = run_host(host, SMALL + ["-embed_solve", "-embed_output_left", "l.h5", "-embed_output_right", "r.h5"], tmp_path)
@@ -197,6 +176,7 @@ def test_step_loop_equals_solve(two, host, tmp_path):
             assert np.array_equal(a[k], b[k]), (name, k)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("ranks,split", [(2, True), (4, True), (2, False)])
 def test_sub_communicators(two, host, tmp_path, ranks, split):
     """-embed_split: the first half of the ranks runs left, the second right, each on its own
@@ -219,6 +199,7 @@ def test_sub_communicators(two, host, tmp_path, ranks, split):
                 assert np.max(np.abs(a[k] - b[k])) <= 1e-10 * np.max(np.abs(b[k])), (name, k)
 
 
+@pytest.mark.slow
 def test_host_eos_against_the_lagrangian_scheme(host, tmp_path):
     """The covolume gas with b = 0.3, its only reference a fine Lagrangian run (the exact
     Riemann solution is the ideal gas's). Density of the PIC run (200 cells x 50) against the
@@ -239,6 +220,7 @@ def test_host_eos_against_the_lagrangian_scheme(host, tmp_path):
     assert l1(res["lag0"]) > 3 * l1(res["lag"]), (l1(res["lag0"]), l1(res["lag"]))
 
 
+@pytest.mark.slow
 def test_errors_come_back_to_the_host(host, tmp_path):
     """picgas never exits: its errors return to the host as PetscErrorCode (the host's main then
     returns it). An unknown scheme lists the registered ones; the host's EOS refuses a density

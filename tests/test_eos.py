@@ -30,6 +30,7 @@ def test_stiffened_with_pinf_0_is_the_ideal_gas_bit_for_bit(tmp_path, scheme):
         assert np.array_equal(o1.grid[k], o2.grid[k]), k
 
 
+@pytest.mark.slow
 def test_water_scene_defaults(tmp_path):
     s, out = run_and_load(["-pic_scene", "water", "-pic_ppc", 10, "-pic_ts_max_steps", 2], tmp_path)
     assert out.attrs["eos"] == "stiffened" and out.attrs["pinf"] == 0.6 and out.attrs["gamma"] == 4.4

@@ -7,14 +7,16 @@ Every case is given -pic_output out.h5 in its own temporary directory (except th
 directory case, which names its own path), and small valid sizes first so that a bad value that
 were silently accepted would still finish quickly and be reported as a failure, not a hang.
 
-The corpus (74 CASES, 15 FACE_CASES, 15 RESTART_CASES and the cases of their own below)
+The corpus (CASES, FACE_CASES, RESTART_CASES, SETTER_CASES and the cases of their own below)
 covers unknown names (values and options), out-of-range and non-numeric values, contradictory
 options (more ranks than cells, inflow without a state, periodic at one end, a checkpoint named
 like the output, a restart with other settings than its checkpoint, an adaptive grid or
 resampling with the Lagrangian scheme, a face table with another grid type or cell count),
 missing or unreadable options, reference and restart files, bad face tables (-pic_grid_faces:
 missing, not numbers, not increasing, not spanning the domain, too short), truncated, foreign
-and corrupted restart files, and output or checkpoint paths in a missing directory.
+and corrupted restart files, and output or checkpoint paths in a missing directory. A value's
+range is checked once, by its setter: SETTER_CASES gives the same bad value to the setter through
+the C API and as an option, and the two messages must be the same.
 """
 import os
 import re
@@ -25,7 +27,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import MPI_ENV, SANITIZER, VALGRIND, Result, command, run
+from conftest import MPI_ENV, SANITIZER, VALGRIND, Result, command, run, slow_except_ids
 
 TIMEOUT = 60
 SMALL = ["-pic_da_grid_x", 20, "-pic_ppc", 5]  # later occurrences of an option override these
@@ -97,7 +99,7 @@ CASES = [
     ("restart-file-is-a-directory", ["-pic_restart", "."], 1, ["-pic_restart", "'.'", "not a regular file"]),
     ("output-is-a-directory", ["-pic_output", "."], 1, ["-pic_output", "'.'", "is a directory, not a regular file"]),
     ("checkpoint-into-missing-directory", ["-pic_checkpoint_file", "no-such-dir/ck.h5"], 1, ["-pic_checkpoint_file", "'no-such-dir/ck.h5'", "No such file"]),
-    # grids (src/grid.c, PICGridOptions in src/pic.c); the face tables are FACE_CASES below
+    # grids (src/grid.c, PICGridSetFromOptions in src/gridcreate.c); the face tables are FACE_CASES below
     ("grid-unknown", ["-pic_grid", "fancy"], 1, ["'fancy'", "-pic_grid", "uniform, stretched, adaptive"]),
     ("grid-unknown-on-2-ranks", ["-pic_grid", "fancy"], 2, ["'fancy'", "-pic_grid", "uniform, stretched, adaptive"]),
     ("grid-ratio-1", ["-pic_grid", "adaptive", "-pic_grid_ratio", 1], 1, ["-pic_grid_ratio", "> 1"]),
@@ -194,7 +196,7 @@ def listing(d):
     return sorted(str(p.relative_to(d)) for p in Path(d).rglob("*"))
 
 
-@pytest.mark.parametrize("args,ranks,fragments", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
+@pytest.mark.parametrize("args,ranks,fragments", slow_except_ids(CASES, "scene-unknown", "cfl-1.5"))
 def test_bad_input(tmp_path, args, ranks, fragments):
     out = tmp_path / "out.h5"
     res = run(SMALL + ["-pic_output", "out.h5"] + args, ranks=ranks, cwd=tmp_path, check=False, timeout=TIMEOUT)
@@ -228,7 +230,7 @@ FACE_CASES = [
 ]
 
 
-@pytest.mark.parametrize("text,args,ranks,fragments", [c[1:] for c in FACE_CASES], ids=[c[0] for c in FACE_CASES])
+@pytest.mark.parametrize("text,args,ranks,fragments", slow_except_ids(FACE_CASES, "faces-not-a-number"))
 def test_bad_face_table(tmp_path_factory, tmp_path, text, args, ranks, fragments):
     table = tmp_path_factory.mktemp("faces") / "faces.txt"
     if text is not None:
@@ -446,7 +448,7 @@ RESTART_CASES = [
 ]
 
 
-@pytest.mark.parametrize("make,args,ranks,fragments", [c[1:] for c in RESTART_CASES], ids=[c[0] for c in RESTART_CASES])
+@pytest.mark.parametrize("make,args,ranks,fragments", slow_except_ids(RESTART_CASES, "flipped-bit"))
 def test_bad_restart(tmp_path, checkpoint, make, args, ranks, fragments):
     make(*checkpoint, tmp_path)
     before = listing(tmp_path)
@@ -478,6 +480,7 @@ def test_checkpoint_checksums_are_as_documented(checkpoint):
     assert res.summary["restart_step"] == 10 and res.summary["scene"] == "sod"
 
 
+@pytest.mark.slow
 def test_unknown_name_lists_exactly_the_choices(tmp_path):
     """The message lists the registered scenes, the same as -help does."""
     res = run(SMALL + ["-pic_scene", "foo"], cwd=tmp_path, check=False, timeout=TIMEOUT)
@@ -492,6 +495,77 @@ def test_unknown_name_lists_exactly_the_choices(tmp_path):
     assert {"blastwave", "sod", "vacuum"} <= set(listed)
 
 
+# ---------------------------------------------------------------------------------------------
+# One check per value, in its setter: a bad value given to the setter through the C API and the
+# same value given as an option stop with the same message (the setter's, naming the option).
+# The API side calls the setters of libpicgas in a Python process of its own (petsc4py
+# initializes PETSc, ctypes calls the library); a failed setter returns its error code.
+
+SETTER_CASES = [
+    # (id, setter, its arguments after the object (i: PetscInt, d: PetscReal, D: PetscReal[]), the same as options)
+    ("ppc", "PICSetParticlesPerCell", [("i", 0)], ["-pic_ppc", 0]),
+    ("cells", "PICSetCells", [("i", 1)], ["-pic_da_grid_x", 1]),
+    ("cfl", "PICSetCFL", [("d", 1.5)], ["-pic_cfl", 1.5]),
+    ("gamma", "PICSetGamma", [("d", 0.5)], ["-pic_gamma", 0.5]),
+    ("visc-linear", "PICSetViscosity", [("d", -1), ("d", 2)], ["-pic_visc_linear", -1]),
+    ("visc-quadratic", "PICSetViscosity", [("d", 0.5), ("d", -0.5)], ["-pic_visc_quadratic", -0.5]),
+    ("domain", "PICSetDomain", [("d", 1), ("d", 0)], ["-pic_domain", "1,0"]),
+    ("final-time", "PICSetFinalTime", [("d", -1)], ["-pic_ts_max_time", -1]),
+    ("balance-interval", "PICSetLoadBalance", [("i", -1), ("d", 1.03)], ["-pic_balance_interval", -1]),
+    ("balance-threshold", "PICSetLoadBalance", [("i", 20), ("d", 0.5)], ["-pic_balance_threshold", 0.5]),
+    ("inflow-state", "PICSetInflowState", [("i", 0), ("D", [0, 1, 1])], ["-pic_bc_left", "inflow", "-pic_inflow_left", "0,1,1"]),
+    ("periodic-one-end", "PICSetBoundary", [("i", 3), ("i", 0)], ["-pic_bc_left", "periodic"]),  # PIC_BC_PERIODIC, PIC_BC_WALL
+    ("stiffened-pinf", "PICEOSSetStiffenedGas", [("d", -1)], ["-pic_eos", "stiffened", "-pic_eos_pinf", -1]),
+]
+
+SETTER_SCRIPT = r'''
+import ctypes, json, sys
+import petsc4py
+petsc4py.init(sys.argv[:1])
+from petsc4py import PETSc
+lib = ctypes.CDLL(sys.argv[1])
+comm = ctypes.c_void_p.in_dll(lib, "PETSC_COMM_WORLD")
+lib.PetscErrorMessage.argtypes = [ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p]
+out = {}
+for name, setter, args in json.loads(sys.argv[2]):
+    pic = ctypes.c_void_p()
+    assert lib.PICCreate(comm, ctypes.byref(pic)) == 0
+    conv = {"i": ctypes.c_int, "d": ctypes.c_double, "D": lambda v: (ctypes.c_double * len(v))(*v)}
+    getattr(lib, setter).restype = ctypes.c_int
+    code = getattr(lib, setter)(pic, *[conv[t](v) for t, v in args])
+    text, specific = ctypes.c_char_p(), ctypes.c_char_p()
+    assert code != 0 and lib.PetscErrorMessage(code, ctypes.byref(text), ctypes.byref(specific)) == 0
+    out[name] = (specific.value or b"").decode()
+    assert lib.PICDestroy(ctypes.byref(pic)) == 0
+print("RESULT " + json.dumps(out))
+'''
+
+
+@pytest.fixture(scope="module")
+def setter_messages(tmp_path_factory):
+    """The message of each setter of SETTER_CASES called through the C API with its bad value."""
+    import json
+    import subprocess
+    import sys
+    from conftest import BUILD_DIR
+    d = tmp_path_factory.mktemp("api")
+    script = d / "setters.py"
+    script.write_text(SETTER_SCRIPT)
+    cases = json.dumps([c[:3] for c in SETTER_CASES])
+    p = subprocess.run([sys.executable, str(script), str(BUILD_DIR / "lib" / "libpicgas.so"), cases], cwd=str(d),
+                       env=dict(os.environ, **MPI_ENV), capture_output=True, text=True, timeout=TIMEOUT)
+    assert p.returncode == 0, p.stdout + p.stderr
+    return json.loads([ln for ln in p.stdout.splitlines() if ln.startswith("RESULT ")][0][7:])
+
+
+@pytest.mark.parametrize("name,args", slow_except_ids([(c[0], c[3]) for c in SETTER_CASES], "cfl", keep_id=True))
+def test_setter_and_option_give_the_same_message(tmp_path, setter_messages, name, args):
+    res = run(SMALL + ["-pic_output", "out.h5"] + args, cwd=tmp_path, check=False, timeout=TIMEOUT)
+    line = check_failed_cleanly(res, [args[-2]])  # the option of the value
+    assert line == "picgas: error: " + setter_messages[name]
+    assert listing(tmp_path) == []
+
+
 def test_output_into_missing_directory(tmp_path):
     target = tmp_path / "no-such-dir" / "x.h5"
     res = run(SMALL + ["-pic_output", target], cwd=tmp_path, check=False, timeout=TIMEOUT)
@@ -500,6 +574,7 @@ def test_output_into_missing_directory(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow
 def test_output_into_missing_directory_on_2_ranks(tmp_path):
     target = tmp_path / "no-such-dir" / "x.h5"
     res = run(SMALL + ["-pic_output", target], ranks=2, cwd=tmp_path, check=False, timeout=TIMEOUT)
@@ -507,6 +582,7 @@ def test_output_into_missing_directory_on_2_ranks(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow
 def test_existing_output_is_not_clobbered_by_a_failed_run(tmp_path):
     """A run that fails on bad input leaves an existing file of the requested name alone."""
     out = tmp_path / "out.h5"
@@ -526,6 +602,7 @@ def test_valid_small_run_succeeds(tmp_path):
 
 
 @pytest.mark.skipif(SANITIZER or VALGRIND, reason="AddressSanitizer and valgrind need more address space than the limit this test sets")
+@pytest.mark.slow
 @pytest.mark.parametrize("ranks", [1, 2])
 def test_too_many_particles_for_the_memory_is_one_line(tmp_path, ranks):
     """Particles that do not fit the memory the process can get (here an address-space limit,

@@ -99,6 +99,7 @@ def test_balance(case):
             assert "mass_in" in s and "energy_in" in s
 
 
+@pytest.mark.slow
 def test_ranks_agree(case):
     """The same steps and retries, the grid fields to TOL of their largest magnitude, the same
     particle multisets (sorted fields)."""

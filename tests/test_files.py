@@ -21,7 +21,6 @@ A new case of a class is one row of NOT_REGULAR, LINKS, FILE_SIZE_LIMIT or DISK_
 import os
 import re
 import resource
-import signal
 import socket
 import stat
 import subprocess
@@ -32,7 +31,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import MPI_ENV, SANITIZER, check_sanitizer_logs, command, load, run, sanitizer_env
+from conftest import MPI_ENV, SANITIZER, check_sanitizer_logs, command, load, run, sanitizer_env, slow_except_ids
 
 TIMEOUT = 120
 SMALL = ["-pic_da_grid_x", 20, "-pic_ppc", 5]
@@ -153,7 +152,7 @@ NOT_REGULAR = [
 ]
 
 
-@pytest.mark.parametrize("option,kind,link,ranks", [c[1:] for c in NOT_REGULAR], ids=[c[0] for c in NOT_REGULAR])
+@pytest.mark.parametrize("option,kind,link,ranks", slow_except_ids(NOT_REGULAR, "output-directory"))
 def test_not_a_regular_file_is_refused_and_left_alone(tmp_path, option, kind, link, ranks):
     make, is_kind, words, needs_root = KINDS[kind]
     if needs_root and not ROOT:
@@ -193,7 +192,7 @@ LINKS = [
 ]
 
 
-@pytest.mark.parametrize("option,points,ranks", [c[1:] for c in LINKS], ids=[c[0] for c in LINKS])
+@pytest.mark.parametrize("option,points,ranks", slow_except_ids(LINKS, "output-dangling"))
 def test_symbolic_link_is_written_through(tmp_path, option, points, ranks):
     target = {"existing": "real.h5", "dangling": "new.h5", "subdir": "sub/new.h5"}[points]
     (tmp_path / "sub").mkdir()
@@ -224,6 +223,7 @@ def test_checkpoint_named_like_the_output_through_a_link_is_refused(tmp_path):
 # which run wrote the file; concurrent writers; the mode of a new file
 
 
+@pytest.mark.slow
 def test_files_say_which_run_wrote_them(tmp_path):
     """run_id (16 hex digits, new for every run, the same in the run's output and checkpoint) and
     the run's options are root attributes of the output; the checkpoint has them too."""
@@ -241,6 +241,7 @@ def test_files_say_which_run_wrote_them(tmp_path):
     assert ids[0] != ids[1]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("rounds", [2])
 def test_concurrent_writers_of_one_output(tmp_path, rounds):
     """Two runs started at once on the same -pic_output with different -pic_ppc: both exit 0; the
@@ -268,6 +269,7 @@ def test_concurrent_writers_of_one_output(tmp_path, rounds):
         assert listing(tmp_path) == ["alone40.h5", "alone50.h5", "shared.h5"]
 
 
+@pytest.mark.slow
 def test_new_file_has_the_mode_of_a_new_file(tmp_path):
     """The temporary is made with mkstemp (mode 0600): the output gets 0666 less the umask."""
     p = run_env(SMALL + ["-pic_output", "out.h5"], cwd=tmp_path, umask=0o027)
@@ -305,6 +307,7 @@ def mpi_starts_under_limit(tmp_path_factory):
     return check
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("args,ranks,limit,rescued", [c[1:] for c in FILE_SIZE_LIMIT],
                          ids=[c[0] for c in FILE_SIZE_LIMIT])
 def test_file_size_limit(tmp_path, mpi_starts_under_limit, args, ranks, limit, rescued):
@@ -384,6 +387,7 @@ DISK_FULL = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("args,ranks,fragments,kept", [c[1:] for c in DISK_FULL], ids=[c[0] for c in DISK_FULL])
 def test_disk_full(tmp_path, full, args, ranks, fragments, kept):
     tmpdir = tmp_path / "tmpdir"
@@ -454,6 +458,7 @@ INPUT_IS_OUTPUT = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("args,start", [c[1:] for c in INPUT_IS_OUTPUT], ids=[c[0] for c in INPUT_IS_OUTPUT])
 def test_a_file_the_run_reads_is_never_written(tmp_path, reference_output, args, start):
     (tmp_path / "fine.h5").write_bytes(reference_output)
@@ -470,6 +475,7 @@ def test_a_file_the_run_reads_is_never_written(tmp_path, reference_output, args,
     assert listing(tmp_path) == before
 
 
+@pytest.mark.slow
 def test_output_is_the_restart_file_is_refused_checkpoint_may_be(tmp_path):
     """A run continues its own checkpoint (the checkpoint file is the restart file), but its
     output never replaces the checkpoint it started from."""
@@ -508,8 +514,7 @@ INPUT_NOT_REGULAR = [
 ]
 
 
-@pytest.mark.parametrize("pre,option,kind,allowed", [c[1:] for c in INPUT_NOT_REGULAR],
-                         ids=[c[0] for c in INPUT_NOT_REGULAR])
+@pytest.mark.parametrize("pre,option,kind,allowed", slow_except_ids(INPUT_NOT_REGULAR, "reference-directory"))
 def test_input_that_is_not_a_regular_file_is_refused(tmp_path, pre, option, kind, allowed, request):
     make, words, needs_root = INPUT_KINDS[kind]
     if needs_root and not ROOT:
@@ -538,6 +543,7 @@ def test_face_table_too_large_is_refused(tmp_path):
 # messages
 
 
+@pytest.mark.slow
 def test_dangling_link_into_a_missing_directory_names_its_target(tmp_path):
     os.symlink("nodir/x.h5", str(tmp_path / "lnk.h5"))
     res = run(SMALL + ["-pic_output", "lnk.h5"], cwd=tmp_path, check=False, timeout=TIMEOUT)
@@ -546,6 +552,7 @@ def test_dangling_link_into_a_missing_directory_names_its_target(tmp_path):
     assert listing(tmp_path) == ["lnk.h5"]
 
 
+@pytest.mark.slow
 def test_control_characters_in_a_file_name_stay_on_one_line(tmp_path):
     res = run(SMALL + ["-pic_output", "a\nb\tc/out.h5"], cwd=tmp_path, check=False, timeout=TIMEOUT)
     line = error_line(res)
@@ -557,6 +564,7 @@ def test_control_characters_in_a_file_name_stay_on_one_line(tmp_path):
 # the checkpoint that a signal makes without checkpoint options never replaces a file
 
 
+@pytest.mark.slow
 def test_default_checkpoint_does_not_replace_another_runs(tmp_path):
     """Run A leaves picgas-checkpoint.h5 (asked for); run B, with no checkpoint option, is
     interrupted (a SIGTERM in a retry, raised by the program): its checkpoint is
@@ -596,6 +604,7 @@ OUTPUT_DIRECTORY_FAULTS = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("fault,cause", [c[1:] for c in OUTPUT_DIRECTORY_FAULTS],
                          ids=[c[0] for c in OUTPUT_DIRECTORY_FAULTS])
 def test_final_output_failure_leaves_a_rescue_checkpoint(tmp_path, fault, cause):

@@ -101,6 +101,7 @@ RATIO1_CASES = [(s, i, []) for s in ("classic", "individual") for i in ("linear"
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scheme,interp,extra", slow_except(RATIO1_CASES, RATIO1_CASES[0], unpack=True),
                          ids=["%s-%s%s" % (s, i, "-" + e[1] if e else "") for s, i, e in RATIO1_CASES])
 def test_stretched_ratio_one_equals_uniform(tmp_path, scheme, interp, extra):
@@ -324,6 +325,7 @@ RESAMPLE_CASES = {
 PPC_MIN, PPC_MAX = 30, 80
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", slow_except(list(RESAMPLE_CASES), "stretched"))
 def test_split_merge(tmp_path, case):
     """The resample follows the step numbered k * interval (PICGridAdaptStep(pic, ts->steps + 1)

@@ -231,6 +231,7 @@ def help_default(text, option):
     return m.group(1)
 
 
+@pytest.mark.slow
 def test_help_lists_options_with_defaults(tmp_path):
     res = run(["-help"], cwd=tmp_path, check=False)
     assert res.returncode == 0, res.stderr

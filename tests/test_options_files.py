@@ -27,7 +27,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import BINARY, MPI_ENV, SANITIZER, VALGRIND, check_sanitizer_logs, command, parse_summary, sanitizer_env
+from conftest import (BINARY, MPI_ENV, SANITIZER, VALGRIND, check_sanitizer_logs, command, parse_summary, sanitizer_env,
+                      slow_except_ids)
 
 TIMEOUT = 30
 SMALL = ["-pic_da_grid_x", 20, "-pic_ppc", 5]
@@ -250,17 +251,7 @@ def _make(d, files):
             p.write_text(text, newline="")
 
 
-def _params(cases):
-    out = []
-    for c in cases:
-        if hasattr(c, "values"):  # a pytest.param
-            out.append(pytest.param(*c.values[1:], id=c.values[0], marks=c.marks))
-        else:
-            out.append(pytest.param(*c[1:], id=c[0]))
-    return out
-
-
-@pytest.mark.parametrize("files,args,env,fragments", _params(CASES))
+@pytest.mark.parametrize("files,args,env,fragments", slow_except_ids(CASES, "self-include", "fifo"))
 def test_bad_options_source(tmp_path, files, args, env, fragments):
     (tmp_path / "home").mkdir(exist_ok=True)
     _make(tmp_path, files)
@@ -272,6 +263,7 @@ def test_bad_options_source(tmp_path, files, args, env, fragments):
     assert not (tmp_path / "out.h5").exists() and not (tmp_path / "out.h5.tmp").exists()
 
 
+@pytest.mark.slow
 def test_bad_options_file_on_2_ranks(tmp_path):
     """The check runs on rank 0 (where PETSc reads the files): one line, every rank ends."""
     (tmp_path / "self.opts").write_text("-options_file self.opts\n")
@@ -308,7 +300,7 @@ GOOD = [
 ]
 
 
-@pytest.mark.parametrize("files,args,env,expect", _params(GOOD))
+@pytest.mark.parametrize("files,args,env,expect", slow_except_ids(GOOD, "include"))
 def test_good_options_source(tmp_path, files, args, env, expect):
     (tmp_path / "home").mkdir(exist_ok=True)
     _make(tmp_path, files)
@@ -321,6 +313,7 @@ def test_good_options_source(tmp_path, files, args, env, expect):
     assert (tmp_path / "out.h5").exists()
 
 
+@pytest.mark.slow
 def test_quoted_value_with_a_blank(tmp_path):
     """A value in quotes keeps its blank (the output file's name here)."""
     (tmp_path / "x.opts").write_text('-pic_output "my out.h5"\n')
@@ -331,6 +324,7 @@ def test_quoted_value_with_a_blank(tmp_path):
 
 # ---- out of memory, long messages -------------------------------------------------------------
 
+@pytest.mark.slow
 @pytest.mark.skipif(VALGRIND or SANITIZER, reason="an address-space limit and the sanitizers' or valgrind's own mappings do not mix")
 def test_out_of_memory_is_one_line_with_the_size(tmp_path):
     """An allocation that fails (here the Lagrangian scheme's grid of 5e6 cells under a 1 GiB
@@ -357,6 +351,7 @@ def test_out_of_memory_is_one_line_with_the_size(tmp_path):
     assert listing(tmp_path) == before
 
 
+@pytest.mark.slow
 def test_long_message_is_not_cut(tmp_path):
     """A message of the library longer than 1024 characters (a long -pic_output path in a
     missing directory) reaches the error line whole."""
@@ -392,6 +387,7 @@ STDOUT_FAULTS = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("make,cause", [c[1:] for c in STDOUT_FAULTS], ids=[c[0] for c in STDOUT_FAULTS])
 def test_standard_output_that_cannot_be_written(tmp_path, make, cause):
     """SIGPIPE is ignored: the run goes on, writes its output, and says in one line that the
@@ -427,6 +423,7 @@ def test_standard_output_that_cannot_be_written(tmp_path, make, cause):
 
 # ---- signals the program catches outside PICSolve() and during it --------------------------
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", ["SIGQUIT", "SIGUSR1", "SIGUSR2", "SIGALRM", "SIGXCPU"])
 def test_other_signals_do_not_kill_the_run_silently(tmp_path, sig):
     """A signal batch systems send (SIGXCPU for a CPU-time limit, SIGUSR1/2, SIGALRM) or SIGQUIT

@@ -43,7 +43,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import BINARY, SANITIZER, SOURCE_DIR, run
+from conftest import BINARY, SANITIZER, SOURCE_DIR, run, slow_except
 
 sys.path.insert(0, str(SOURCE_DIR / "scripts"))
 import output_hashes as oh  # noqa: E402
@@ -63,7 +63,7 @@ def runner(args, ranks, cwd):
     return run(args, ranks=ranks, cwd=cwd).stdout
 
 
-@pytest.mark.parametrize("name", list(oh.CONFIGS))
+@pytest.mark.parametrize("name", slow_except(list(oh.CONFIGS), "sod-classic-linear"))
 def test_output_unchanged(tmp_path, reference, name):
     """The run's datasets, deterministic attributes and summary fields hash as stored."""
     if CHECKER and name not in CHECKER_CASES:

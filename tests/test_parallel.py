@@ -58,7 +58,8 @@ def test_ranks_agree(runs):
     assert_runs_agree(runs, TOL, particles=("sorted", "by_x"))
 
 
-@pytest.mark.parametrize("case", slow_except(list(CASES), QUICK))
+@pytest.mark.slow
+@pytest.mark.parametrize("case", list(CASES))
 def test_every_rank_holds_cells_and_particles(tmp_path, case):
     """The run is really split over its ranks: a checkpoint of the last step (after 5 steps)
     lists each rank's first cell and particle count (checkpoint/cell_starts, particle_counts): one

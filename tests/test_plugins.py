@@ -16,7 +16,7 @@ import re
 import numpy as np
 import pytest
 
-from conftest import BUILD_DIR, run, run_and_load
+from conftest import BUILD_DIR, run, run_and_load, slow_except_ids
 
 HOST = BUILD_DIR / "bin" / "picgas-test-plugins"
 SMALL = ["-pic_da_grid_x", 100, "-pic_ppc", 20]
@@ -33,7 +33,7 @@ def pair(tmp_path, plugin_args, builtin_args, ranks=1):
     return s1, o1, s2, o2
 
 
-@pytest.mark.parametrize("case", [
+@pytest.mark.parametrize("name,plugin,builtin", slow_except_ids([
     ("linear-kernel", ["-pic_scene", "sod", "-pic_interp", "linear_arrays"], ["-pic_scene", "sod"]),
     ("linear-kernel-periodic-2-ranks", ["-pic_scene", "riemann", "-pic_bc_left", "periodic", "-pic_bc_right", "periodic",
                                         "-pic_interp", "linear_arrays", "-pic_reference", "none"],
@@ -43,12 +43,11 @@ def pair(tmp_path, plugin_args, builtin_args, ranks=1):
     ("density-update", ["-pic_scene", "sod", "-pic_density_update", "volume_arrays"], ["-pic_scene", "sod", "-pic_density_update", "volume"]),
     ("eos-classic", ["-pic_scene", "water", "-pic_scheme", "classic", "-pic_eos", "stiffened_arrays", "-pic_eos_arrays_pinf", 0.6],
      ["-pic_scene", "water", "-pic_scheme", "classic"]),
-], ids=lambda c: c[0])
-def test_plugin_reproduces_the_builtin_bit_for_bit(tmp_path, case):
+], "scheme", keep_id=True))
+def test_plugin_reproduces_the_builtin_bit_for_bit(tmp_path, name, plugin, builtin):
     """The plug-in does the built-in's arithmetic in the same order, so every field and the step
     count are identical to the last bit."""
-    _, plugin, builtin = case
-    ranks = 2 if "2-ranks" in case[0] else 1
+    ranks = 2 if "2-ranks" in name else 1
     s1, o1, s2, o2 = pair(tmp_path, plugin, builtin, ranks)
     assert s1["steps"] == s2["steps"]
     for k in FIELDS:
@@ -56,6 +55,7 @@ def test_plugin_reproduces_the_builtin_bit_for_bit(tmp_path, case):
     assert np.array_equal(np.sort(o1.particles["x"]), np.sort(o2.particles["x"]))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scene,ranks", [("water", 1), ("toro1", 1), ("toro1", 2)])
 def test_general_eos_in_the_individual_scheme(tmp_path, scene, ranks):
     """A registered EOS with the individual scheme: the particle pressures come from one call of
@@ -72,6 +72,7 @@ def test_general_eos_in_the_individual_scheme(tmp_path, scene, ranks):
     assert o1.attrs["eos"] == "stiffened_arrays" and "pinf" not in o1.attrs
 
 
+@pytest.mark.slow
 def test_a_different_kernel_moves_the_particles_differently(tmp_path):
     """cell_average gives every particle of a cell the same velocity: the density differs from
     the linear kernel's by far more than round-off, and is worse against the exact solution;
@@ -84,6 +85,7 @@ def test_a_different_kernel_moves_the_particles_differently(tmp_path):
     assert s1["interp"] == "cell_average"
 
 
+@pytest.mark.slow
 def test_exact_reference_needs_a_stiffened_gas(tmp_path):
     """With a registered EOS the shock tube's exact Riemann solution does not hold: by default
     there is then no reference (no l1_* in the summary), and asking for it fails up front with
@@ -96,6 +98,7 @@ def test_exact_reference_needs_a_stiffened_gas(tmp_path):
     assert "stiffened_arrays" in res.stderr and "-pic_reference none" in res.stderr
 
 
+@pytest.mark.slow
 def test_help_and_errors_list_the_plugins(tmp_path):
     res = run(["-help", "-pic_eos", "stiffened_arrays"], cwd=tmp_path, check=False, binary=HOST)
     assert res.returncode == 0
@@ -109,6 +112,7 @@ def test_help_and_errors_list_the_plugins(tmp_path):
     assert "unknown interpolation 'cubic' for -pic_interp: choose one of linear, quadratic, linear_arrays, cell_average, quadratic_faces" in bad.stderr
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("grid", [[], ["-pic_grid", "stretched", "-pic_grid_stretch", 1.01], ["-pic_grid", "adaptive"]],
                          ids=["uniform", "stretched", "adaptive"])
 def test_quadratic_on_any_grid_matches_an_independent_implementation(tmp_path, grid):

@@ -26,15 +26,13 @@ Marked no_valgrind: these look at process trees and signals.
 import os
 import re
 import signal
-import subprocess
-import tempfile
 import time
 from pathlib import Path
 
 import h5py
 import pytest
 
-from conftest import MPI_ENV, SANITIZER, check_sanitizer_logs, command, run, sanitizer_env
+from conftest import SANITIZER, finished, rank_pids, run, slow_except, start
 
 pytestmark = pytest.mark.no_valgrind
 
@@ -72,38 +70,10 @@ CASES = [(p, s, 1) for p in POINTS for s in SIGNALS] + [
 ]
 
 
-def rank_pids(mpirun_pid):
-    """{rank: pid} of the picgas processes started by mpirun (from /proc: parent and environment)."""
-    found = {}
-    for d in Path("/proc").iterdir():
-        if not d.name.isdigit():
-            continue
-        try:
-            stat = (d / "stat").read_text()
-            ppid = int(stat[stat.rindex(")") + 2:].split()[1])
-            if ppid != mpirun_pid:
-                continue
-            env = (d / "environ").read_bytes().split(b"\0")
-        except (OSError, ValueError):
-            continue
-        for e in env:
-            if e.startswith(b"OMPI_COMM_WORLD_RANK="):
-                found[int(e.split(b"=")[1])] = int(d.name)
-    return found
-
-
 def signal_run(args, ranks, cwd, wait, sig):
     """Runs picgas; if wait = (pattern, step), sends sig (to the program on 1 rank, to rank 1 on 2)
     once a stdout line matches pattern with a number >= step. Returns (returncode, stdout, stderr)."""
-    env = dict(os.environ)
-    env.update(MPI_ENV)
-    logdir = None
-    if SANITIZER:
-        logdir = tempfile.mkdtemp(prefix="picgas-sanitizer-")
-        sanitizer_env(env, logdir)
-    cmd = command(args, ranks)
-    p = subprocess.Popen(cmd, cwd=str(cwd), env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True, start_new_session=True)
+    p = start(args, ranks, cwd)
     lines = []
     try:
         if wait:
@@ -128,8 +98,7 @@ def signal_run(args, ranks, cwd, wait, sig):
         if p.poll() is None:
             os.killpg(p.pid, signal.SIGKILL)
             p.wait()
-    if logdir:
-        check_sanitizer_logs(logdir, cmd)
+    finished(p)
     return p.returncode, "".join(lines) + out, err
 
 
@@ -171,7 +140,8 @@ def full(tmp_path_factory):
     return get
 
 
-@pytest.mark.parametrize("point,sig,ranks", CASES, ids=["%s-SIG%s-%drank" % c for c in CASES])
+@pytest.mark.parametrize("point,sig,ranks", slow_except(CASES, ("retries-hook", "TERM", 1), unpack=True),
+                         ids=["%s-SIG%s-%drank" % c for c in CASES])
 def test_signal_leaves_the_output_or_a_checkpoint(tmp_path, full, point, sig, ranks):
     args, pattern, step, words, holder, kstep, second = POINTS[point]
     signum = SIGNALS[sig]

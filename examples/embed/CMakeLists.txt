@@ -9,3 +9,4 @@ find_package(picgas 0.2 REQUIRED)
 
 add_executable(picgas-embed host.c)
 target_link_libraries(picgas-embed PRIVATE picgas::picgas)
+target_compile_options(picgas-embed PRIVATE -Wall -Wextra -Wno-unused-parameter)

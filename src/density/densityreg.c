@@ -84,6 +84,15 @@ PetscErrorCode PICSetDensityUpdateType(PIC pic, const char name[])
   PetscFunctionReturn(0);
 }
 
+/* PICDensityUpdateSetFromOptions - the density update's option (-pic_density_update), inside
+   PICSetFromOptions()'s block */
+PetscErrorCode PICDensityUpdateSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
+{
+  PetscFunctionBegin;
+  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_density_update", "Individual scheme's particle density update: exp (exp(-tau div u) of (25)), volume (1/(1 + tau div u)) or a registered one", "PICSetDensityUpdateType", PICDensityUpdateList, pic->dupd.name, PICSetDensityUpdateType));
+  PetscFunctionReturn(0);
+}
+
 /*@C
    PICGetDensityUpdateType - the name of the particle density update. Not Collective.
 

@@ -104,6 +104,24 @@ PetscErrorCode PICSetEOSType(PIC pic, const char name[])
   PetscFunctionReturn(0);
 }
 
+/*
+   PICEOSSetFromOptions - the gas's options, inside PICSetFromOptions()'s block: gamma
+   (-pic_gamma; PICSetGamma() checks it), the equation of state (-pic_eos) and then the EOS's
+   own options (PICEOSSetSetFromOptions())
+*/
+PetscErrorCode PICEOSSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
+{
+  PetscReal gamma = pic->gamma;
+  PetscBool set;
+
+  PetscFunctionBegin;
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_gamma", "ratio of specific heats of the ideal and stiffened gas, > 1", "PICSetGamma", &gamma, &set, NULL));
+  if (set) PetscCall(PICSetGamma(pic, gamma));
+  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_eos", "Equation of state", "PICSetEOSType", PICEOSList, pic->eos.name, PICSetEOSType));
+  if (pic->eos.setfromoptions) PetscCall((*pic->eos.setfromoptions)(pic, PetscOptionsObject, pic->eos.ctx));
+  PetscFunctionReturn(0);
+}
+
 /*@C
    PICGetEOSType - the name of the equation of state. Not Collective.
 
@@ -217,7 +235,11 @@ PetscErrorCode PICEOSSetStiffenedGas(PIC pic, PetscReal pinf)
 {
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
-  PetscCheck(pinf >= 0 && !PetscIsInfOrNanReal(pinf), PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "p_inf %g is out of range: need a finite p_inf >= 0", (double)pinf);
+  {
+    char opt[256];
+    PetscCall(PICGetOptionName(pic, "-pic_eos_pinf", opt, sizeof(opt)));
+    PetscCheck(pinf >= 0 && !PetscIsInfOrNanReal(pinf), PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %g is out of range: need a finite p_inf >= 0", opt, (double)pinf);
+  }
   pic->eos.stiffened  = PETSC_TRUE;
   pic->eos.pinf       = pinf;
   pic->eos.pressure   = NULL;

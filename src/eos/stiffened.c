@@ -22,8 +22,7 @@ static PetscErrorCode StiffenedSetFromOptions(PIC pic, PetscOptionItems *PetscOp
   PetscOptionsHeadBegin(PetscOptionsObject, "Stiffened gas equation of state");
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_eos_pinf", "p_inf of the stiffened gas p = (gamma-1) rho e - gamma p_inf, >= 0", "PICEOSSetStiffenedGas", &pinf, &set, "p_inf >= 0"));
   PetscOptionsHeadEnd();
-  PetscCheck(pinf >= 0 && !PetscIsInfOrNanReal(pinf), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_eos_pinf %g is out of range: need a finite p_inf >= 0", (double)pinf);
-  if (set) PetscCall(PICEOSSetStiffenedGas(pic, pinf));
+  if (set) PetscCall(PICEOSSetStiffenedGas(pic, pinf)); /* which checks it */
   PetscFunctionReturn(0);
 }
 

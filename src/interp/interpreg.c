@@ -84,6 +84,21 @@ PetscErrorCode PICSetInterpolationType(PIC pic, const char name[])
   PetscFunctionReturn(0);
 }
 
+/*
+   PICInterpolationSetFromOptions - the interpolation's options, inside PICSetFromOptions()'s
+   block: the kernel (-pic_interp) and the face velocity it interpolates (-pic_move_velocity)
+*/
+PetscErrorCode PICInterpolationSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
+{
+  PetscInt move = pic->move;
+
+  PetscFunctionBegin;
+  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_interp", "Interpolation of face velocities to particles", "PICSetInterpolationType", PICInterpList, pic->interp.name, PICSetInterpolationType));
+  PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_move_velocity", "Face velocity that moves particles: (10) time average or new level", "PICSetFromOptions", PICMoveVelocities, &move));
+  pic->move = (PICMoveVelocity)move;
+  PetscFunctionReturn(0);
+}
+
 /*@C
    PICGetInterpolationType - the name of the interpolation kernel. Not Collective.
 

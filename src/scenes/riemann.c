@@ -107,7 +107,8 @@ static PetscErrorCode RiemannSetEnds(PIC pic, RiemannCtx *rc, PetscOptionItems *
   PetscFunctionReturn(0);
 }
 
-/* One state option: exactly three numbers rho,u,p with rho >= 0, p >= 0, finite u, p = 0 in a vacuum */
+/* One state option: exactly three (finite: the reader's) numbers rho,u,p with rho >= 0, p >= 0,
+   p = 0 in a vacuum; the scene's own parameter, checked here once */
 static PetscErrorCode RiemannStateOption(PetscOptionItems *PetscOptionsObject, const char opt[], const char side[], PICPrimitive *w)
 {
   PetscReal v[3] = {w->rho, w->u, w->p};
@@ -118,9 +119,8 @@ static PetscErrorCode RiemannStateOption(PetscOptionItems *PetscOptionsObject, c
   PetscCall(PetscSNPrintf(text, sizeof(text), "%s state rho,u,p (default %g,%g,%g): rho >= 0 (0 is vacuum, then p = 0), p >= 0", side, (double)w->rho, (double)w->u, (double)w->p));
   PetscCall(PICOptionsRealArray(PetscOptionsObject, opt, text, "PICSetScene", v, 3, &set, "three numbers rho,u,p"));
   if (!set) PetscFunctionReturn(0);
-  PetscCheck(v[0] >= 0 && !PetscIsInfOrNanReal(v[0]), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: need a finite density rho >= 0 (0 is vacuum)", opt, (double)v[0], (double)v[1], (double)v[2]);
-  PetscCheck(!PetscIsInfOrNanReal(v[1]), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: need a finite velocity u", opt, (double)v[0], (double)v[1], (double)v[2]);
-  PetscCheck(v[2] >= 0 && !PetscIsInfOrNanReal(v[2]), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: need a finite pressure p >= 0", opt, (double)v[0], (double)v[1], (double)v[2]);
+  PetscCheck(v[0] >= 0, PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: need a finite density rho >= 0 (0 is vacuum)", opt, (double)v[0], (double)v[1], (double)v[2]);
+  PetscCheck(v[2] >= 0, PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: need a finite pressure p >= 0", opt, (double)v[0], (double)v[1], (double)v[2]);
   PetscCheck(v[0] > 0 || v[2] == 0, PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "%s %g,%g,%g is out of range: a vacuum (rho = 0) must have p = 0", opt, (double)v[0], (double)v[1], (double)v[2]);
   w->rho = v[0];
   w->u   = v[1];
@@ -144,7 +144,7 @@ static PetscErrorCode RiemannSetFromOptions(PIC pic, PetscOptionItems *PetscOpti
   x0 = rc->x0set ? rc->x0 : 0.5 * (xmin + xmax);
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_riemann_x0", "Initial position of the discontinuity, xmin < x0 < xmax (default: the middle of the domain)", "PICSetScene", &x0, &set, "a number (a position inside the domain)"));
   if (set) {
-    PetscCheck(!PetscIsInfOrNanReal(x0), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_riemann_x0 %g is out of range: need a finite position inside the domain", (double)x0);
+    /* finite (the reader's); inside the domain is checked at set-up (RiemannGetX0()) */
     rc->x0    = x0;
     rc->x0set = PETSC_TRUE;
   }

@@ -48,6 +48,24 @@ PetscErrorCode PICSceneRegisterAll(void)
   PetscFunctionReturn(0);
 }
 
+/*
+   PICSceneSetFromOptions - the scene (-pic_scene), first in PICSetFromOptions()'s block: its
+   create routine sets the defaults of the options read after it. The scene's own options
+   (PICSceneSetSetFromOptions()) are read later in the block, after the ends.
+*/
+PetscErrorCode PICSceneSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
+{
+  const char *raw;
+  char        scene[64];
+  PetscBool   set;
+
+  PetscFunctionBegin;
+  PetscCall(PICOptionsGetValue(PetscOptionsObject, "-pic_scene", "the name of a scene (-help lists them)", &raw));
+  PetscCall(PetscOptionsFList("-pic_scene", "Scene: initial state, domain, final time, defaults", "PICSetScene", PICSceneList, pic->scene.name[0] ? pic->scene.name : "blastwave", scene, sizeof(scene), &set));
+  if (set || !pic->scene.name[0]) PetscCall(PICSetScene(pic, set ? scene : "blastwave"));
+  PetscFunctionReturn(0);
+}
+
 /*@C
    PICSceneSetInitial - sets the scene's initial state: fn(pic, n, x[], rho[], u[], e[], ctx)
    fills density, velocity and specific internal energy at the n positions x[]; rho = 0 marks

@@ -213,9 +213,9 @@ static PetscErrorCode SedovSetFromOptions(PIC pic, PetscOptionItems *PetscOption
   PetscFunctionBegin;
   PetscOptionsHeadBegin(PetscOptionsObject, "Planar Sedov blast scene options");
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_sedov_energy", "Blast energy E0 per unit area, > 0", "PICSetScene", &sc->E0, NULL, "a finite energy > 0"));
-  PetscCheck(sc->E0 > 0 && !PetscIsInfOrNanReal(sc->E0), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_sedov_energy %g is out of range: need a finite energy > 0", (double)sc->E0);
+  PetscCheck(sc->E0 > 0, PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_sedov_energy %g is out of range: need a finite energy > 0", (double)sc->E0);
+  /* the width is checked at set-up, against the domain and the first cell (SedovInitial()) */
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_sedov_width", "Width of the heated layer at the wall, 0 < w <= xmax - xmin (0: one cell)", "PICSetScene", &sc->width, NULL, "0 < width <= xmax - xmin (0: one cell)"));
-  PetscCheck(sc->width >= 0 && !PetscIsInfOrNanReal(sc->width), PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_sedov_width %g is out of range: need 0 < width <= xmax - xmin (0: one cell)", (double)sc->width);
   PetscOptionsHeadEnd();
   PetscFunctionReturn(0);
 }

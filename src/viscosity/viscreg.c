@@ -79,6 +79,24 @@ PetscErrorCode PICSetViscosityType(PIC pic, const char name[])
   PetscFunctionReturn(0);
 }
 
+/*
+   PICViscositySetFromOptions - the viscosity's options, inside PICSetFromOptions()'s block: the
+   coefficients (-pic_visc_linear, -pic_visc_quadratic; PICSetViscosity() checks them) and the
+   type (-pic_visc_type)
+*/
+PetscErrorCode PICViscositySetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
+{
+  PetscReal nu = pic->nu, mu = pic->mu;
+  PetscBool setnu, setmu;
+
+  PetscFunctionBegin;
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_visc_linear", "linear artificial viscosity coefficient nu of (14), >= 0", "PICSetViscosity", &nu, &setnu, NULL));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_visc_quadratic", "quadratic artificial viscosity coefficient mu of (15), >= 0", "PICSetViscosity", &mu, &setmu, NULL));
+  if (setnu || setmu) PetscCall(PICSetViscosity(pic, nu, mu));
+  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_visc_type", "Artificial viscosity", "PICSetViscosityType", PICViscosityList, pic->visc.name, PICSetViscosityType));
+  PetscFunctionReturn(0);
+}
+
 /*@C
    PICGetViscosityType - the name of the artificial viscosity. Not Collective.
 

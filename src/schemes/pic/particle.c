@@ -8,7 +8,8 @@
    DMSWARM_BASIC swarm, locates particles itself (one multiply on the uniform grid), deposits
    into a ghosted DMDA vector that DMLocalToGlobal sums, and migrates with its own exchange
    (migrate.c). The step: euler.c (the Eulerian stage on the grid), pass.c (the fused particle
-   pass), migrate.c, sort.c, resample.c; the checkpoint's particles: checkpoint.c.
+   pass), migrate.c, sort.c, resample.c; the checkpoint's particles: checkpoint.c. The pieces a
+   scheme is built from are exported, with their manual pages in <picgas/private/particleimpl.h>.
 */
 #include "../../picimpl.h"
 #include <petscviewerhdf5.h>
@@ -216,8 +217,8 @@ static PetscErrorCode PICParticleSchemePostStep(PIC pic, PetscInt step)
   PetscFunctionReturn(0);
 }
 
-/* the particles in the HDF5 output: bytes and datasets */
-static PetscErrorCode PICParticleSchemeOutputSize(PIC pic, PetscInt64 *bytes, PetscInt *nd)
+/* the particles in the HDF5 output: bytes and datasets (manual page: <picgas/private/particleimpl.h>) */
+PetscErrorCode PICParticlesOutputSize(PIC pic, PetscInt64 *bytes, PetscInt *nd)
 {
   const PetscInt nf = PICGetParticleMethod(pic)->nfields;
   PetscInt       np;
@@ -229,8 +230,8 @@ static PetscErrorCode PICParticleSchemeOutputSize(PIC pic, PetscInt64 *bytes, Pe
   PetscFunctionReturn(0);
 }
 
-/* /particles/x m u e [rho] of the HDF5 output */
-static PetscErrorCode PICParticleSchemeViewHDF5(PIC pic, PetscViewer v)
+/* /particles/x m u e [rho] of the HDF5 output (manual page: <picgas/private/particleimpl.h>) */
+PetscErrorCode PICParticlesViewHDF5(PIC pic, PetscViewer v)
 {
   static const char *const fields[5] = {DMSwarmPICField_coor, "m", "u", "e", "rho"}, *const names[5] = {"x", "m", "u", "e", "rho"};
 
@@ -273,8 +274,9 @@ static PetscErrorCode PICParticleSchemeViewSettings(PIC pic, PetscViewer viewer)
   PetscFunctionReturn(0);
 }
 
-/* -pic_view: the swarm's fields as registered (ours and DMSwarm's id and rank), the balancer */
-static PetscErrorCode PICParticleSchemeView(PIC pic, PetscViewer viewer)
+/* -pic_view: the settings, the swarm's fields as registered (ours and DMSwarm's id and rank),
+   the balancer (manual page: <picgas/private/particleimpl.h>) */
+PetscErrorCode PICParticlesView(PIC pic, PetscViewer viewer)
 {
   const char *names[7] = {DMSwarmPICField_coor, "m", "u", "e", "rho", DMSwarmField_pid, DMSwarmField_rank}, *label[7] = {"x", "m", "u", "e", "rho", "id", "rank"};
   const PetscBool indiv = PICGetParticleMethod(pic)->individual;
@@ -303,20 +305,39 @@ static PetscErrorCode PICParticleSchemeView(PIC pic, PetscViewer viewer)
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode PICParticleSchemeDestroy(PIC pic)
+/* The method's data of size bytes, zeroed (manual page: <picgas/private/particleimpl.h>) */
+PetscErrorCode PICParticleMethodCreate(PIC pic, PetscBool individual, size_t size)
 {
+  PICParticleMethod *pm;
+
   PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCheck(!pic->scheme.data, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "scheme '%s' has data already: the particle method's data are made once, by its create routine", pic->scheme.name);
+  PetscCheck(size >= sizeof(PICParticleMethod), PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_SIZ, "scheme '%s': data of %zu bytes cannot hold the particle method's (%zu bytes): a scheme's own data begin with a PICParticleMethod", pic->scheme.name, size, sizeof(PICParticleMethod));
+  PetscCall(PetscMalloc(size, &pm));
+  PetscCall(PetscMemzero(pm, size));
+  pm->individual   = individual;
+  pm->nfields      = individual ? 5 : 4;
+  pic->scheme.data = pm;
+  PetscFunctionReturn(0);
+}
+
+/* The method's buffers and the whole data (manual page: <picgas/private/particleimpl.h>) */
+PetscErrorCode PICParticleMethodDestroy(PIC pic)
+{
+  PICParticleMethod *pm = PICGetParticleMethod(pic);
+
+  PetscFunctionBegin;
+  if (!pm) PetscFunctionReturn(0);
   PetscCall(PICParticlesCheckpointRelease(pic));
-  {
-    PICParticleMethod *pm = PICGetParticleMethod(pic);
-    PetscCall(PetscFree(pm->vbuf));
-    PetscCall(PetscFree(pm->pbuf));
-    PetscCall(PetscFree(pm->mig.removed));
-    PetscCall(PetscFree(pm->mig.leavers));
-    for (PetscInt q = 0; q < 2; q++) {
-      PetscCall(PetscFree(pm->mig.sendbuf[q]));
-      PetscCall(PetscFree(pm->mig.recvbuf[q]));
-    }
+  PetscCall(PetscFree(pm->vbuf));
+  PetscCall(PetscFree(pm->pbuf));
+  PetscCall(PetscFree(pm->blend));
+  PetscCall(PetscFree(pm->mig.removed));
+  PetscCall(PetscFree(pm->mig.leavers));
+  for (PetscInt q = 0; q < 2; q++) {
+    PetscCall(PetscFree(pm->mig.sendbuf[q]));
+    PetscCall(PetscFree(pm->mig.recvbuf[q]));
   }
   PetscCall(PetscFree(pic->scheme.data));
   PetscFunctionReturn(0);
@@ -327,7 +348,8 @@ static PetscErrorCode PICParticleSchemeDestroy(PIC pic)
    classic and individual schemes are): the Eulerian stage (6)-(10) on the grid, then one fused
    pass over the particles (17), (18), (25), the move and the deposit (19)-(22); called by a
    scheme's create routine. It creates the method's data (pic->scheme.data, PICParticleMethod
-   of the private header) and sets every operation of the scheme.
+   of <picgas/private/picimpl.h>, with PICParticleMethodCreate()) and sets every operation of
+   the scheme from the method's pieces (listed in that header).
 
    Logically Collective
 
@@ -342,21 +364,17 @@ static PetscErrorCode PICParticleSchemeDestroy(PIC pic)
 @*/
 PetscErrorCode PICSchemeSetParticleMethod(PIC pic, PetscBool individual)
 {
-  PICParticleMethod *pm;
-  PICSchemeOps      *ops = &pic->scheme.ops;
+  PICSchemeOps *ops = &pic->scheme.ops;
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
   PetscCheck(!pic->scheme.data, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "scheme '%s' has data already: PICSchemeSetParticleMethod() makes the scheme's data", pic->scheme.name);
-  PetscCall(PetscNew(&pm));
-  pm->individual         = individual;
-  pm->nfields            = individual ? 5 : 4;
-  pic->scheme.data       = pm;
+  PetscCall(PICParticleMethodCreate(pic, individual, sizeof(PICParticleMethod)));
   ops->check             = PICParticleSchemeCheck;
   ops->setup             = PICParticleSchemeSetUp;
-  ops->view              = PICParticleSchemeView;
-  ops->outputsize        = PICParticleSchemeOutputSize;
-  ops->viewhdf5          = PICParticleSchemeViewHDF5;
+  ops->view              = PICParticlesView;
+  ops->outputsize        = PICParticlesOutputSize;
+  ops->viewhdf5          = PICParticlesViewHDF5;
   ops->trystep           = PICEulerStage;
   ops->finish            = PICParticleSchemeFinish;
   ops->poststep          = PICParticleSchemePostStep;
@@ -365,6 +383,6 @@ PetscErrorCode PICSchemeSetParticleMethod(PIC pic, PetscBool individual)
   ops->checkpointwrite   = PICParticlesCheckpointWrite;
   ops->checkpointrelease = PICParticlesCheckpointRelease;
   ops->checkpointload    = PICParticlesCheckpointLoad;
-  ops->destroy           = PICParticleSchemeDestroy;
+  ops->destroy           = PICParticleMethodDestroy;
   PetscFunctionReturn(0);
 }

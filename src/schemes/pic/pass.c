@@ -285,11 +285,12 @@ static PIC_ALWAYS_INLINE PetscBool Deposit(PIC pic, const PICPassGrid *g, PICDes
 typedef struct {
   PetscReal cd, sxl, sxr, shi;
   PetscReal de, a, b, u1, rho, fl, df, q;
+  PetscReal al, ui; /* the velocity blend's alpha_i and u_i (blend) */
 } PICSrc;
 
 /* Looks up the source cell of a particle at xk (sorted particles: the next source cell is
    usually the one after the last), with the face terms formed as the lookup would form them */
-static PIC_ALWAYS_INLINE void SourceCell(PIC pic, const PICPassGrid *g, PICSrc *sc, PetscReal xk, const PetscBool quad, const PetscBool nonu)
+static PIC_ALWAYS_INLINE void SourceCell(PIC pic, const PICPassGrid *g, PICSrc *sc, PetscReal xk, const PetscBool quad, const PetscBool nonu, const PetscBool blend)
 {
   const PICCoef *restrict   cf = pic->kern.coef;
   const PetscReal *restrict qw = pic->qw;
@@ -316,6 +317,11 @@ static PIC_ALWAYS_INLINE void SourceCell(PIC pic, const PICPassGrid *g, PICSrc *
      continuous, interpolates the faces and is exact for quadratics. */
   if (quad && !nonu) sc->q = cf[l - 1].face + cf[l].face - cf[l - 2].face - cf[l + 1].face;
   if (quad && nonu) sc->q = qw[4 * c] * cf[l - 2].face + qw[4 * c + 1] * cf[l - 1].face + qw[4 * c + 2] * cf[l].face + qw[4 * c + 3] * cf[l + 1].face;
+  if (blend) {
+    const PetscReal *restrict bl = PICGetParticleMethod(pic)->blend;
+    sc->al                       = bl[2 * l];
+    sc->ui                       = bl[2 * l + 1];
+  }
 }
 
 /*
@@ -323,8 +329,12 @@ static PIC_ALWAYS_INLINE void SourceCell(PIC pic, const PICPassGrid *g, PICSrc *
    comparison with the two faces (the same test as PICCellOfFaces(), so that every part of the
    code puts it in the same cell), and xi = (x - x_{c-1/2})/h_c. On the uniform grid the cell
    is floor((x - xmin)/h) and xi its fraction, as before.
+
+   blend: the particle method's velocity blend (PICParticleMethod velocityblend, a plug-in's
+   FLIP/PIC): the new particle velocity is u1_i + alpha_i (u_k - u_i), from the particle's own
+   u_k, instead of u1_i. A separate instantiation: the built-in schemes' loops do not change.
 */
-static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, PICLeaving *out, const PetscBool quad, const PetscBool indiv, const PetscReal *restrict vext, const PetscBool nonu)
+static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, PICLeaving *out, const PetscBool quad, const PetscBool indiv, const PetscReal *restrict vext, const PetscBool nonu, const PetscBool blend)
 {
   PetscReal *restrict x = f->x, *restrict u = f->u, *restrict e = f->e, *restrict rho = f->rho;
   const PetscReal *restrict m = f->m;
@@ -338,9 +348,10 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
   /* the destination run and the source cell (local structs: their members become registers
      after inlining) */
   PICDest         d  = {0, 0, 0, 0, 0, 0, PETSC_MAX_REAL, -PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, -1, 0, 0};
-  PICSrc          sc = {-PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-  /* phase A's results: in the source cell (1) or not (0), new position, energy, density */
-  PetscReal       tok[PIC_CHUNK], txn[PIC_CHUNK], tsn[PIC_CHUNK], tek[PIC_CHUNK], trk[PIC_CHUNK];
+  PICSrc          sc = {-PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  /* phase A's results: in the source cell (1) or not (0), new position, energy, density,
+     velocity (blend) */
+  PetscReal       tok[PIC_CHUNK], txn[PIC_CHUNK], tsn[PIC_CHUNK], tek[PIC_CHUNK], trk[PIC_CHUNK], tuk[PIC_CHUNK];
 
   while (k < n) {
     const PetscReal s  = nonu ? 0.0 : (x[k] - xmin) * hinv;
@@ -349,12 +360,12 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
     if (PetscUnlikely(nonu ? !(x[k] >= sc.sxl && x[k] < sc.sxr) : !(xi >= 0 && xi < 1))) {
       /* another source cell: s - c is exact for s in [c, c+1), so a particle of the current
          cell gets the xi that the lookup would give */
-      SourceCell(pic, &g, &sc, x[k], quad, nonu);
+      SourceCell(pic, &g, &sc, x[k], quad, nonu, blend);
       xi = nonu ? (x[k] - sc.sxl) * sc.shi : s - sc.cd;
       nsrc++;
       if (PetscUnlikely(nonu ? !(x[k] >= sc.sxl && x[k] < sc.sxr) : !(xi >= 0 && xi < 1))) {
         /* a particle at the right end of the last cell (s = N, xi = 1): on its own */
-        const PetscReal mk = m[k], ek = PetscMax(e[k] + sc.de, 0.0) * sc.a + sc.b, uk = sc.u1;
+        const PetscReal mk = m[k], ek = PetscMax(e[k] + sc.de, 0.0) * sc.a + sc.b, uk = blend ? sc.u1 + sc.al * (u[k] - sc.ui) : sc.u1;
         PetscReal       rk = 0, v, xn;
         if (vext) v = vext[k];
         else v = PIC_VELOCITY(xi, sc.fl, sc.df, sc.q);
@@ -370,7 +381,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
     /* phase A: the chunk from k computed as if all its particles were in this source cell */
     len = PetscMin(PIC_CHUNK, n - k);
     const PetscReal cd = sc.cd, sxl = sc.sxl, sxr = sc.sxr, shi = sc.shi;
-    const PetscReal sde = sc.de, sa = sc.a, sb = sc.b, su1 = sc.u1, srho = sc.rho, sfl = sc.fl, sdf = sc.df, sq = sc.q;
+    const PetscReal sde = sc.de, sa = sc.a, sb = sc.b, su1 = sc.u1, srho = sc.rho, sfl = sc.fl, sdf = sc.df, sq = sc.q, sal = sc.al, sui = sc.ui;
     PetscReal       in = 0; /* how many are in this cell: a sum of ones and zeros, exact in any order */
 #pragma omp simd reduction(+ : in)
     for (j = 0; j < len; j++) {
@@ -382,6 +393,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       in += tok[j];
       tek[j] = PetscMax(e[k + j] + sde, 0.0) * sa + sb;
       if (indiv) trk[j] = rho[k + j] * srho;
+      if (blend) tuk[j] = su1 + sal * (u[k + j] - sui);
       if (vext) v = vext[k + j]; /* a registered whole-pass kernel filled them before the pass */
       else v = PIC_VELOCITY(xj, sfl, sdf, sq);
       txn[j] = xk + tau * v;
@@ -394,7 +406,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       if (in != len)
         for (mm = 1; mm < len && tok[mm] != 0;) mm++;
       for (j = 0; j < mm; j++) {
-        const PetscReal mk = m[k0 + j], ek = tek[j], uk = su1, rk = indiv ? trk[j] : 0;
+        const PetscReal mk = m[k0 + j], ek = tek[j], uk = blend ? tuk[j] : su1, rk = indiv ? trk[j] : 0;
         PetscReal       xn = txn[j];
         k       = k0 + j;
         u[k]    = uk;
@@ -498,15 +510,21 @@ static PetscErrorCode ExternalVelocities(PIC pic, PetscInt n, PICFields *f)
   PetscFunctionReturn(0);
 }
 
+/* The instantiation of the pass for the scheme: with or without particle densities (indiv), with
+   or without the method's velocity blend (a plug-in's; the built-in schemes have none) */
+static PIC_ALWAYS_INLINE PetscInt KernelOfScheme(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out, const PetscBool quad, const PetscReal *vext, const PetscBool nonu)
+{
+  if (PetscUnlikely(PICGetParticleMethod(pic)->velocityblend)) return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, PETSC_TRUE) : ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_FALSE, vext, nonu, PETSC_TRUE);
+  return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, PETSC_FALSE) : ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_FALSE, vext, nonu, PETSC_FALSE);
+}
+
 /* The instantiation of the particle pass for the interpolation and scheme (a registered kernel's
    velocities are in the method's vbuf already), on a uniform or a non-uniform grid (nonu constant) */
 static PIC_ALWAYS_INLINE PetscInt KernelOfGrid(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out, const PetscBool nonu)
 {
-  const PetscReal *vbuf = PICGetParticleMethod(pic)->vbuf;
-
-  if (pic->interp.kind == PIC_KERNEL_LINEAR) return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_TRUE, NULL, nonu) : ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_FALSE, NULL, nonu);
-  if (pic->interp.kind == PIC_KERNEL_QUADRATIC) return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_TRUE, PETSC_TRUE, NULL, nonu) : ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_TRUE, PETSC_FALSE, NULL, nonu);
-  return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_TRUE, vbuf, nonu) : ParticleKernel(pic, tau, n, f, A, Em, out, PETSC_FALSE, PETSC_FALSE, vbuf, nonu);
+  if (pic->interp.kind == PIC_KERNEL_LINEAR) return KernelOfScheme(pic, tau, n, f, A, Em, out, PETSC_FALSE, NULL, nonu);
+  if (pic->interp.kind == PIC_KERNEL_QUADRATIC) return KernelOfScheme(pic, tau, n, f, A, Em, out, PETSC_TRUE, NULL, nonu);
+  return KernelOfScheme(pic, tau, n, f, A, Em, out, PETSC_FALSE, PICGetParticleMethod(pic)->vbuf, nonu);
 }
 
 /* (18) needs the sum of the floored particle energies of a cell. Where no particle of a cell can

@@ -1,0 +1,509 @@
+/*
+   picgas's implementation header, installed as <picgas/private/picimpl.h> as PETSc installs
+   its petsc/private/tsimpl.h and the others: the PIC object, the operations of a scheme and
+   the data of the particle method, the cell and particle layouts, the inline helpers of the
+   kernels, and the pieces a particle scheme is built from. A plug-in built out of the tree
+   (examples/plugin-scheme/) includes it; the public API is <picgas.h> alone. What is here may
+   change between versions of picgas, as PETSc's private headers do. Self-contained: it
+   compiles on its own in a plug-in.
+*/
+#ifndef PICGAS_PRIVATE_PICIMPL_H
+#define PICGAS_PRIVATE_PICIMPL_H
+
+#include <picgas.h>
+#include <petsc/private/petscimpl.h>
+
+/* Fields of the cell-state vector (one DMDA, dof = PIC_NF, cell-centred).
+   U is the face velocity U_{i+1/2} of (10) on the right face of cell i. */
+enum {
+  PIC_F_M,   /* cell mass M_i (19) */
+  PIC_F_RHO, /* rho_i = M_i/h (8) */
+  PIC_F_U,   /* u_i (20) at the start of the step, after the step u_i^{n+1} */
+  PIC_F_E,   /* specific internal energy e_i (22) */
+  PIC_F_P,   /* pressure: classic p(rho_i, e_i), individual (21) */
+  PIC_F_C,   /* sound speed */
+  PIC_F_W,   /* artificial viscosity (13)-(15) */
+  PIC_F_U1,  /* u_i^{n+1} of (6) */
+  PIC_F_FL,  /* velocity of the left face that moves the particles (quadratic interpolation) */
+  PIC_F_FR,  /* velocity of the right face that moves the particles */
+  PIC_NF
+};
+
+/* Deposit accumulators (dof = PIC_NA), summed over the particles of a cell */
+enum {
+  PIC_A_M,   /* sum m */
+  PIC_A_MU,  /* sum m u */
+  PIC_A_MU2, /* sum m u^2 */
+  PIC_A_ME,  /* sum m e */
+  PIC_A_MP,  /* sum m rho_k e_k (individual scheme: (gamma-1) times this is sum m p_k) */
+  PIC_A_MC,  /* compensation of the sum m (see PICStateFromAccumulators) */
+  PIC_NA
+};
+
+/* What the particle pass needs of a cell; face is the right face j+1/2 of cell j */
+typedef struct {
+  PetscReal face; /* face velocity that moves particles */
+  PetscReal u1;   /* new cell velocity */
+  PetscReal de;   /* energy increment (17) */
+  PetscReal a;    /* normalisation factor (18) */
+  PetscReal b;    /* additive energy when all of a cell's particles floored to zero */
+  PetscReal rho;  /* exp(-tau div u) (25) */
+} PICCoef;
+
+typedef struct {
+  char         name[64];
+  PICInitialFn initial;
+  void        *initialctx;
+  PICExactFn   exact;
+  void        *exactctx;
+  PetscErrorCode (*destroy)(void *);
+  void *destroyctx;
+  PetscErrorCode (*setfromoptions)(PIC, PetscOptionItems *, void *); /* the scene's own options */
+  void *setfromoptionsctx;
+} PICScene;
+
+struct _n_PICCheckpointHeader; /* src/checkpoint.h */
+
+/*
+   A scheme: what one time step does, as an implementation in the manner of PETSc's TS types
+   (src/ts/impls/<type>/): its create routine (registered with PICSchemeRegister()) fills
+   pic->scheme.ops and puts its own state in pic->scheme.data. The core asks the scheme through
+   these operations only. The particle method (src/schemes/pic/) is the built-in classic and
+   individual schemes' (PICSchemeSetParticleMethod()); lagrange (src/schemes/lagrange/) is
+   another. NULL means "nothing to do" unless said otherwise.
+     setfromoptions  its options, inside PICSetFromOptions()'s options block
+     check           at the start of set-up, before the grid: the settings it cannot use
+     setup           after the grid exists: the first cell state in pic->state and the CFL bound
+                     in pic->dtcfl (required)
+     view            its lines of PICView()
+     outputsize      adds the bytes and the number of its datasets of the HDF5 output
+     viewhdf5        writes its datasets to the open HDF5 output
+     trystep         one step of size dt; *ok = PETSC_FALSE (collectively, *bad = a cell) if the
+                     step would fail, and then nothing has changed (required)
+     finish          completes a successful trystep
+     poststep        after step number step is complete: regrids, resampling, load balance
+     tocells         brings pic->state up to date for output or access
+     totals          total mass and energy, collective (required)
+     checkpointprepare  the header's scheme attributes, its datasets' vectors and checksums, the
+                     bytes and number of its datasets (NULL: the scheme writes no checkpoints)
+     checkpointwrite its datasets into the open checkpoint
+     checkpointrelease  frees what checkpointprepare made
+     checkpointload  the state of a checkpoint (viewer and header of the file), instead of setup
+     destroy         frees pic->scheme.data
+*/
+typedef struct {
+  PetscErrorCode (*setfromoptions)(PIC, PetscOptionItems *);
+  PetscErrorCode (*check)(PIC);
+  PetscErrorCode (*setup)(PIC);
+  PetscErrorCode (*view)(PIC, PetscViewer);
+  PetscErrorCode (*outputsize)(PIC, PetscInt64 *, PetscInt *);
+  PetscErrorCode (*viewhdf5)(PIC, PetscViewer);
+  PetscErrorCode (*trystep)(PIC, PetscReal, PetscBool *, PetscInt *);
+  PetscErrorCode (*finish)(PIC, PetscReal);
+  PetscErrorCode (*poststep)(PIC, PetscInt);
+  PetscErrorCode (*tocells)(PIC);
+  PetscErrorCode (*totals)(PIC, PetscReal *, PetscReal *);
+  PetscErrorCode (*checkpointprepare)(PIC, struct _n_PICCheckpointHeader *, PetscInt64 *, PetscInt *);
+  PetscErrorCode (*checkpointwrite)(PIC, PetscViewer);
+  PetscErrorCode (*checkpointrelease)(PIC);
+  PetscErrorCode (*checkpointload)(PIC, PetscViewer, const struct _n_PICCheckpointHeader *);
+  PetscErrorCode (*destroy)(PIC);
+} PICSchemeOps;
+
+typedef struct {
+  char         name[64];
+  PICSchemeOps ops;
+  void        *data; /* the implementation's own */
+} PICScheme;
+
+/*
+   The particle method's data: pic->scheme.data of a particle scheme, made by
+   PICParticleMethodCreate() (PICSchemeSetParticleMethod() for the built-ins). A scheme that
+   extends the method puts this struct first in its own data, so that PICGetParticleMethod()
+   and the pieces find it. The checkpoint members hold what checkpointprepare made for
+   checkpointwrite.
+*/
+typedef struct {
+  PetscBool individual; /* particles carry their own density (25); cell pressure (21) */
+  PetscInt  nfields;    /* particle fields stored and written: x m u e [rho] */
+  /* the per-step lists and buffers of the pass (PICParticleStage) and the migration */
+  struct {
+    PetscInt    *removed, nremovedmax; /* particles that left through an open end */
+    PetscInt    *leavers, nleaversmax; /* particles that move to a neighbour rank */
+    PetscReal   *sendbuf[2], *recvbuf[2];
+    PetscInt     sendmax[2], recvmax[2], nsend[2], nrecv[2];
+    PetscMPIInt  nbr[2], nnbr; /* distinct neighbour ranks */
+  } mig;
+  /* per particle, grown on demand and kept: the velocities of a registered whole-pass kernel,
+     the pressures of a registered EOS (the individual scheme's (21)) */
+  PetscReal *vbuf, *pbuf;
+  PetscInt   nvbuf, npbuf;
+  /* a velocity blend of the pass (a FLIP/PIC plug-in, examples/plugin-scheme/): with
+     velocityblend the pass sets u_k <- u1_i + alpha_i (u_k - u_i) instead of u_k <- u1_i (PIC),
+     from blend[2 l] = alpha_i and blend[2 l + 1] = u_i of each owned cell i (l = i - gxs). The
+     scheme fills blend (nblend reals, PetscMalloc()ed, freed with the method's data) and the
+     energy correction of the normalisation (18) after PICEulerStage(). */
+  PetscBool  velocityblend;
+  PetscReal *blend;
+  PetscInt   nblend;
+  struct {
+    Vec  counts, starts;
+    char hcounts[32], hstarts[32], hacc[32], hemin[32], hpart[5][32];
+  } ck;
+} PICParticleMethod;
+
+static inline PICParticleMethod *PICGetParticleMethod(PIC);
+
+/* The equation of state: a stiffened gas p = (gamma - 1) rho e - gamma pinf evaluated inline
+   (ideal: pinf = 0), or array routines of a registered EOS */
+typedef struct {
+  char      name[64];
+  PetscBool stiffened;
+  PetscReal pinf;
+  PICEOSFn  pressure, soundspeed, energy;
+  void     *ctx;
+  PetscErrorCode (*setfromoptions)(PIC, PetscOptionItems *, void *);
+  PetscErrorCode (*view)(PIC, PetscViewer);     /* its line of PICView() */
+  PetscErrorCode (*viewhdf5)(PIC, PetscViewer); /* its attributes in the output file, or NULL */
+  PetscErrorCode (*destroy)(void *);
+} PICEOS;
+
+/* Velocity interpolation: one of the kernels fused into the particle pass, or a registered
+   whole-pass routine that fills the particle method's vbuf before the pass */
+typedef enum {
+  PIC_KERNEL_LINEAR,
+  PIC_KERNEL_QUADRATIC,
+  PIC_KERNEL_ARRAY
+} PICKernelKind;
+
+typedef struct {
+  char          name[64];
+  PICKernelKind kind;
+  PICInterpFn   fn;
+  void         *ctx;
+  PetscErrorCode (*destroy)(void *);
+} PICInterp;
+
+/* Artificial viscosity: the standard (13)-(15), inline, or array routines */
+typedef struct {
+  char           name[64];
+  PetscBool      standard;
+  PICViscosityFn fn;
+  void          *ctx;
+  PetscErrorCode (*destroy)(void *);
+} PICVisc;
+
+/* The individual scheme's particle density update: a built-in evaluated inline in the cell
+   loop (exp (25), volume), or an array routine of a registered one */
+typedef enum {
+  PIC_DUPD_EXP,
+  PIC_DUPD_VOLUME,
+  PIC_DUPD_ARRAY
+} PICDensityKind;
+
+typedef struct {
+  char               name[64];
+  char               description[128]; /* for PICView() */
+  PICDensityKind     kind;
+  PICDensityUpdateFn fn;
+  void              *ctx;
+  PetscErrorCode (*destroy)(void *);
+} PICDensity;
+
+typedef struct _PICMonitorLink {
+  PICMonitorFn fn;
+  void        *ctx;
+  PetscErrorCode (*destroy)(void **);
+} PICMonitorLink;
+#define PIC_MAX_MONITORS 16
+
+/* The grid's settings beyond the cell count (grid.c, gridcreate.c): the non-uniform grids, the
+   adaptive grid's regrids */
+typedef struct {
+  PetscReal  stretch;         /* -pic_grid_stretch: h_{c+1}/h_c */
+  char       file[PETSC_MAX_PATH_LEN]; /* -pic_grid_faces */
+  PetscReal *userfaces;       /* faces given by PICSetGridFaces() or the file */
+  PetscInt   nuserfaces;
+  PetscInt   interval;        /* -pic_grid_interval: steps between regrids (adaptive) and resampling */
+  PetscInt   smooth;          /* -pic_grid_smooth: smoothing passes of the monitor function */
+  PetscReal  alpha;           /* -pic_grid_alpha: weight of the gradients in the monitor */
+  PetscReal  ratio;           /* -pic_grid_ratio: largest width ratio of neighbour cells */
+  PetscReal  minwidth;        /* -pic_grid_min_width: smallest width over the uniform width */
+  PetscReal  maxwidth;        /* -pic_grid_max_width: largest width over the uniform width */
+  PetscReal  noise;           /* -pic_grid_noise: relative jumps below this over ppc are noise */
+  PetscReal  relax;           /* -pic_grid_relax: fraction of the way each face moves per regrid */
+  PetscReal *work;            /* scratch of the regrid, 6 (N + 1) */
+} PICGridSettings;
+
+/* Per-cell scratch of the step's kernels over the ghosted range, made with the grid
+   (gridcreate.c) and remade when the partition changes */
+typedef struct {
+  /* coefficients of the particle update (local index i - gxs, from -1: the quadratic
+     interpolation reaches face xs-3/2, the left face of the ghost cell), one struct per cell so
+     that the particle loop follows one pointer */
+  PICCoef   *coefmem, *coef; /* coef = coefmem + 1 */
+  PetscReal *ufc;   /* face velocity U of (10), face j+1/2 at index j - gxs */
+  PetscReal *cs;    /* sum m max(e + de, 0) of flagged cells */
+  PetscBool *cflag; /* cell needs the floor pass */
+  /* the plugin paths (array EOS, viscosity and interpolation routines), grown on demand and
+     kept: no allocation in a step once the sizes have settled */
+  PetscReal *cbuf;        /* cell arrays, PIC_NCBUF of length ncbuf each */
+  PetscInt   ncbuf;
+  PetscReal *faces;       /* contiguous face velocities for a registered kernel */
+  PetscReal *cellscratch; /* 3 gxm: D, w, s of a registered viscosity */
+  PetscInt   nfaces;
+} PICKernelScratch;
+
+/* The open ends: per step, the work done on the gas through each end and the end face
+   velocity; over the run, what came in (mass, energy; negative for what went out) */
+typedef struct {
+  PetscReal bwork[2], bvel[2];
+  PetscReal inmass[2], inmassc[2], inenergy[2], inenergyc[2];
+  PetscReal inshift[2]; /* distance of the next inflow particle beyond the end */
+} PICEnds;
+
+/* What a run counts and measures (the summary, the output's attributes, the checkpoint) */
+typedef struct {
+  PetscReal      mass0, energy0; /* the totals at the start */
+  PetscLogDouble wall0, wall;
+  PetscInt64     particlesteps;
+  PetscInt       nfloor, nretry, nempty;
+  PetscInt64     nsrcruns, ndstruns; /* source-cell and destination-run changes of the particle pass */
+  PetscInt       nsort;              /* local re-sorts of the particles (PICParticlesSort()) */
+  PetscInt       nbalance;           /* repartitions done */
+  PetscInt       nregrid;            /* regrids done */
+  PetscInt64     nsplit, nmerge;     /* particles split and merges done (over all ranks) */
+} PICDiagnostics;
+
+/* Checkpoints (checkpoint.c, signals.c) */
+typedef struct {
+  char      file[PETSC_MAX_PATH_LEN]; /* -pic_checkpoint_file */
+  PetscBool requested;                /* a -pic_checkpoint_* option was given */
+  PetscInt  interval;                 /* -pic_checkpoint_interval (steps), 0: off */
+  PetscReal time, next;               /* -pic_checkpoint_time (simulated time), 0: off; next multiple */
+  PetscInt  count;                    /* checkpoints written by this process */
+} PICCheckpointSettings;
+
+/* A restart (restart.c) */
+typedef struct {
+  char     file[PETSC_MAX_PATH_LEN]; /* -pic_restart */
+  PetscInt step;                     /* step of the checkpoint restarted from, -1: none */
+  struct {
+    PetscReal time, dt;
+    PetscInt  step, reject;
+  } ts;                 /* the TS state of the checkpoint restarted from */
+  char notice[1024];    /* the settings a restart changed (allowed ones), said once */
+} PICRestartState;
+
+/* Signals (signals.c) */
+typedef struct {
+  PetscBool catchsignals;             /* -pic_catch_signals */
+  int       signalled;                /* the signal that stopped the run, 0: none */
+  PetscErrorCode (*userpoststep)(TS); /* a post-step set on the TS before PICSolve() */
+} PICSignalState;
+
+/* The hidden test hooks (-pic_test_*) that inject faults */
+typedef struct {
+  struct {
+    PetscInt  step, rank, retries, kind, killck; /* -pic_test_fault_* */
+    PetscReal sleep;                             /* -pic_test_sleep: seconds after each step */
+  } fault;
+  struct {
+    PetscInt write;               /* -pic_test_raise_in_write: 1 output, 2 checkpoint, 3 both, 0 off */
+    PetscInt count;               /* -pic_test_raise_in_write_count K: only in the K-th checkpoint write */
+    PetscInt retry;               /* -pic_test_raise_in_retry K: in the K-th retry of the run */
+    PetscInt rank;                /* -pic_test_raise_rank R: only rank R raises (-1: every rank) */
+    int      sig;                 /* -pic_test_raise_signal INT|TERM|HUP */
+    PetscInt ncheckpoint, nretry; /* checkpoint writes and retries seen by the hooks so far */
+  } raise;
+  PetscBool nospacecheck; /* -pic_test_no_space_check: no size check before a write */
+} PICTestHooks;
+
+struct _p_PIC {
+  PETSCHEADER(int);
+  /* settings */
+  PICScene        scene;
+  PICScheme       scheme;
+  PICEOS          eos;
+  PICInterp       interp;
+  PICVisc         visc;
+  PICMoveVelocity move;
+  PICDensity      dupd;    /* the individual scheme's density update (src/density/) */
+  PetscInt        ppc, cells;
+  PetscReal       cfl, nu, mu, gamma;
+  PetscReal       xmin, xmax, tfinal;
+  PICBCType       bc[2];        /* left, right */
+  PetscReal       inflow[2][3]; /* rho, u, p entering at the left and right end */
+  PetscReal       inflowe[2], inflowc[2]; /* their specific internal energy and sound speed (set-up) */
+  char            output[PETSC_MAX_PATH_LEN];
+  char            reference[PETSC_MAX_PATH_LEN]; /* "exact", "none" or a picgas HDF5 file */
+  PetscBool       refdefault;                    /* reference chosen by default, not by the user */
+  PetscReal       reftime;                       /* the time of a reference file */
+  char            status[1024];                  /* "complete", or why the run stopped */
+  PetscBool       setfromoptionscalled;
+  PetscInt        ppcmin, ppcmax;  /* -pic_ppc_min, -pic_ppc_max: split below, merge above (0: off) */
+  PetscReal       sortthreshold;   /* -pic_sort_threshold */
+  struct {
+    PetscInt  interval;  /* -pic_balance_interval: steps between balance checks, 0: off */
+    PetscReal threshold; /* -pic_balance_threshold: max/mean particles per rank that triggers */
+  } bal;
+
+  /* grid */
+  DM        da, da1;       /* cell state (dof PIC_NF); one field (for output) */
+  DM        daacc;         /* deposit accumulators (dof PIC_NA) */
+  DM        damin;         /* minimum particle energy per cell (dof 1) */
+  Vec       state, lstate; /* global and ghosted local cell state */
+  Vec       acc, lacc;     /* global and local accumulators */
+  Vec       emin, lemin;
+  PetscReal h;                /* the uniform grid's width; (xmax - xmin)/cells on any grid */
+  PetscInt  xs, xm, gxs, gxm; /* owned and ghosted cell ranges */
+  PetscInt *ranges;           /* ownership: rank r owns cells [ranges[r], ranges[r+1]) */
+
+  /* the faces (grid.c), the same on every rank and independent of the partition: cell c is
+     [xf[c], xf[c+1]) for c = 0 .. N-1, and c = -2, -1, N, N+1 are the ghost cells beyond the
+     ends (mirrored, or wrapped when periodic). On a uniform grid hw[c] = h and hiw[c] = 1/h
+     exactly, so the cell loops give the same bits as with h itself. */
+  PICGridType     gridtype;
+  PetscBool       uniform;          /* equal cells: particles are located by one multiply */
+  PetscReal       hinv;             /* 1/h */
+  PetscReal      *xfmem, *xf;       /* N + 5 faces, xf = xfmem + 2 */
+  PetscReal      *hwmem, *hw, *hiw; /* widths and inverse widths of cells -2 .. N+1 */
+  PetscReal      *qw;               /* cells 0 .. N-1: 4 weights each of the quadratic kernel's centre term */
+  PICGridSettings grid;
+
+  PICKernelScratch kern;
+
+  /* monitors */
+  PICMonitorLink monitor[PIC_MAX_MONITORS];
+  PetscInt       nmonitors;
+  PetscInt       lastmonitored; /* step last given to the monitors (-1: none) */
+
+  /* particles */
+  DM       sw;
+  PetscInt nlocal;
+
+  /* time stepping */
+  TS        ts;
+  PetscReal dtcfl; /* local CFL bound of the current state */
+
+  PICEnds        ends;
+  PICDiagnostics diag;
+  PetscBool      setupcalled;
+  PetscBool      cellsstale; /* pic->state is behind the scheme's own state (PICUpdateCells()) */
+
+  /* reliability: checkpoints, restart, signals, failed steps, test faults */
+  PICCheckpointSettings ck;
+  PICRestartState       rs;
+  PICSignalState            sig;
+  PetscBool             stepfailed; /* a step failed for good (collectively) */
+  PetscInt              badwhat;    /* what failed in the cell of the failed step (PIC_BAD_*) */
+  PICTestHooks          test;
+  char                  runid[20];  /* 16 hex digits drawn at set-up: which run wrote a file (attribute run_id) */
+  struct {
+    PetscReal maxsteps;    /* -pic_max_steps_needed: most steps a run may need (at the current dt) */
+    PetscBool maxstepsset; /* -pic_max_steps_needed was given (else 1e4 per cell, at least 1e5) */
+    PetscReal dtminfrac;   /* -pic_dt_min_fraction: no step (nor retry) below this times the final time */
+    PetscReal hcfl;        /* the CFL bound of the state after the last step (global), < 0: unknown */
+    PetscInt  sigwhere;    /* where the signal that stopped the run was seen: 0 after a step, 1 during
+                              the periodic checkpoint write after it */
+  } bnd; /* run bounds (tspic.c, signals.c) */
+};
+
+/* Kernels specialised by compile-time flags must be inlined into each call site */
+#if defined(__GNUC__)
+  #define PIC_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+  #define PIC_ALWAYS_INLINE inline
+#endif
+
+/* Cell of a position on the uniform grid: floor((x - xmin)/h), clamped to the domain */
+static inline PetscInt PICCellOf(PetscReal x, PetscReal xmin, PetscReal hinv, PetscInt ncells)
+{
+  PetscInt c = (PetscInt)((x - xmin) * hinv);
+  return c < 0 ? 0 : (c >= ncells ? ncells - 1 : c);
+}
+
+/* Cell of a position on the face table xf[0..N]: the c with xf[c] <= x < xf[c+1], clamped to
+   the domain. The comparison with the faces themselves is the definition of a cell on a
+   non-uniform grid: the particle pass tests the same inequalities, so a particle is in the
+   same cell for every part of the code. */
+static inline PetscInt PICCellOfFaces(PetscReal x, const PetscReal *xf, PetscInt ncells)
+{
+  PetscInt lo = 0, hi = ncells - 1;
+  while (lo < hi) {
+    const PetscInt mid = (lo + hi + 1) / 2;
+    if (xf[mid] <= x) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+
+/* PICCellOfFaces() with a guess g (the previous particle's cell, or the cell a particle moved
+   from): g and its neighbours are tried first, then bisection; the result is the same. */
+static inline PetscInt PICCellOfFacesNear(PetscReal x, const PetscReal *xf, PetscInt ncells, PetscInt g)
+{
+  if (g >= 0 && g < ncells) {
+    if (x >= xf[g]) {
+      if (g == ncells - 1 || x < xf[g + 1]) return g;
+      if (g + 1 == ncells - 1 || x < xf[g + 2]) return g + 1;
+    } else {
+      if (g == 0) return 0;
+      if (x >= xf[g - 1]) return g - 1;
+    }
+  }
+  return PICCellOfFaces(x, xf, ncells);
+}
+
+/* Cell of a position on the grid of pic */
+static inline PetscInt PICCellOfGrid(PIC pic, PetscReal x)
+{
+  return pic->uniform ? PICCellOf(x, pic->xmin, pic->hinv, pic->cells) : PICCellOfFaces(x, pic->xf, pic->cells);
+}
+
+/* The same with a guess (see PICCellOfFacesNear()) */
+static inline PetscInt PICCellOfGridNear(PIC pic, PetscReal x, PetscInt g)
+{
+  return pic->uniform ? PICCellOf(x, pic->xmin, pic->hinv, pic->cells) : PICCellOfFacesNear(x, pic->xf, pic->cells, g);
+}
+
+/* Face c (the left face of cell c, c = -2 .. N+2): on the uniform grid xmin + c h */
+static inline PetscReal PICFace(PIC pic, PetscInt c)
+{
+  return pic->uniform ? pic->xmin + c * pic->h : pic->xf[c];
+}
+
+/* The point a fraction t of the way through cell c (c may be a ghost cell): on the uniform
+   grid as xmin + (c + t) h, the formula of the uniform code */
+static inline PetscReal PICCellPoint(PIC pic, PetscInt c, PetscReal t)
+{
+  return pic->uniform ? pic->xmin + (c + t) * pic->h : pic->xf[c] + t * pic->hw[c];
+}
+
+/* ---- the particle method (src/schemes/pic/) ---- */
+static inline PICParticleMethod *PICGetParticleMethod(PIC pic)
+{
+  return (PICParticleMethod *)pic->scheme.data;
+}
+
+/* the particle method's migration lists and buffers */
+#define PICMig(pic) (&PICGetParticleMethod(pic)->mig)
+
+/* Neumaier's compensated sum: the totals are then independent of the particle order (and of
+   the rank count) to the last bit in practice, so "mass is conserved exactly" is checkable. */
+static inline void PICNeumaierAdd(PetscReal *s, PetscReal *c, PetscReal v)
+{
+  const PetscReal t = *s + v;
+  if (PetscAbsReal(*s) >= PetscAbsReal(v)) *c += (*s - t) + v;
+  else *c += (v - t) + *s;
+  *s = t;
+}
+
+/* The particle fields of the swarm (rho NULL without the individual scheme) */
+typedef struct {
+  PetscReal *x, *m, *u, *e, *rho;
+} PICFields;
+
+/* the pieces a particle scheme is built from, with their manual pages */
+#include <picgas/private/particleimpl.h>
+
+#endif
