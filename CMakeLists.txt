@@ -30,14 +30,14 @@ include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
-# one file per implementation in the plug-in directories: a new scene, scheme, equation of
-# state, interpolation kernel or viscosity is a file there plus its line in the family's
-# ...RegisterAll(), found here without editing this list
+# one file per implementation in the plug-in directories: a new scene, scheme (or a scheme's
+# folder under src/schemes/), equation of state, interpolation kernel, viscosity or density
+# update is a file there plus its line in the family's ...RegisterAll(), found here without
+# editing this list
 file(GLOB PICGAS_PLUGIN_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/scenes/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/schemes/*.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/schemes/pic/*.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/schemes/lagrange/*.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/schemes/*/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eos/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/interp/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/viscosity/*.c
@@ -56,6 +56,7 @@ add_library(picgas
   src/fileio_cause.c
   src/fileio_write.c
   src/restart.c
+  src/restart_check.c
   src/signals.c
   src/riemann.c
   src/reference.c

@@ -221,7 +221,7 @@ def main():
     ap.add_argument("--interp", default="linear", choices=["linear", "quadratic"])
     ap.add_argument("--balance-interval", type=int, default=20, help="-pic_balance_interval of the runs (default 20, the program's default; 0: off)")
     ap.add_argument("--balance-threshold", type=float, default=1.03, help="-pic_balance_threshold of the runs (default 1.03, the program's default)")
-    # Defaults from the data layout (src/particles.c): the step touches x, m, u, e and, for the
+    # Defaults from the data layout (src/schemes/pic/particle.c): the step touches x, m, u, e and, for the
     # individual scheme, rho (8 B each); DMSwarm adds its id (8 B) and rank (4 B) fields.
     # Per particle step the fused pass reads x m e [rho] and writes x u e [rho]: counted as the
     # triad counts (no write-allocate), individual 32 + 32 = 64 B, classic 24 + 24 = 48 B.

@@ -125,7 +125,6 @@ PetscErrorCode LoadVec(PetscViewer viewer, Vec v, const char group[], const char
   PetscFunctionReturn(0);
 }
 
-
 /* ---------------------------------------------------------------------------------------- */
 /* the attributes of a checkpoint                                                            */
 
@@ -168,7 +167,6 @@ PetscInt RealAttrs(PICCheckpointHeader *h, RealAttr a[])
   return n;
 }
 
-
 PetscInt IntAttrs(PICCheckpointHeader *h, IntAttr a[])
 {
   PetscInt n = 0;
@@ -186,7 +184,6 @@ PetscInt IntAttrs(PICCheckpointHeader *h, IntAttr a[])
   return n;
 }
 
-
 PetscInt LongAttrs(PICCheckpointHeader *h, LongAttr a[])
 {
   PetscInt n = 0;
@@ -197,7 +194,6 @@ PetscInt LongAttrs(PICCheckpointHeader *h, LongAttr a[])
   a[n].name = "merges", a[n++].v = &h->merges;
   return n;
 }
-
 
 PetscInt StrAttrs(PICCheckpointHeader *h, StrAttr a[])
 {
@@ -250,15 +246,15 @@ static PetscErrorCode CheckpointHeader(PIC pic, PICCheckpointHeader *h)
   PetscCall(PetscStrncpy(h->bcr, PICBCTypes[pic->bc[1]], sizeof(h->bcr)));
   PetscCall(PetscStrncpy(h->eos, pic->eos.name, sizeof(h->eos)));
   PetscCheck(pic->scheme.ops.checkpointprepare, comm, PETSC_ERR_SUP, "checkpoints of -pic_scheme %s are not available: only the particle schemes and lagrange write them", pic->scheme.name);
-  h->version          = PIC_CHECKPOINT_VERSION;
-  h->pinf             = pic->eos.pinf;
-  h->cells            = pic->cells;
-  h->ppc              = pic->ppc;
-  h->gridtype         = pic->gridtype;
-  h->regrids          = pic->diag.nregrid;
-  h->splits           = (long)pic->diag.nsplit;
-  h->merges           = (long)pic->diag.nmerge;
-  h->ranks            = size;
+  h->version  = PIC_CHECKPOINT_VERSION;
+  h->pinf     = pic->eos.pinf;
+  h->cells    = pic->cells;
+  h->ppc      = pic->ppc;
+  h->gridtype = pic->gridtype;
+  h->regrids  = pic->diag.nregrid;
+  h->splits   = (long)pic->diag.nsplit;
+  h->merges   = (long)pic->diag.nmerge;
+  h->ranks    = size;
   PetscCall(TSGetStepNumber(pic->ts, &h->step));
   PetscCall(TSGetTime(pic->ts, &h->time));
   PetscCall(TSGetTimeStep(pic->ts, &h->dt));

@@ -1,5 +1,5 @@
 /* Private header of the checkpoint files: the attributes and checksums shared by the writer
-   (checkpoint.c) and the reader (restart.c). */
+   (checkpoint.c) and the file check (restart_check.c) and the load (restart.c). */
 #pragma once
 #include "picimpl.h"
 #include <petscviewerhdf5.h>

@@ -137,7 +137,7 @@ static PetscErrorCode GridParameterFromOptions(PIC pic, PetscOptionItems *PetscO
   PetscFunctionBegin;
   if (p->isint) {
     PetscInt i = *(const PetscInt *)member;
-    PetscCall(PICOptionsInt(PetscOptionsObject, p->opt, p->text, "PICSetGridType", &i, PETSC_MIN_INT, PETSC_MAX_INT, p->allowed));
+    PetscCall(PICOptionsInt(PetscOptionsObject, p->opt, p->text, "PICSetGridType", &i, NULL, p->allowed));
     v = (PetscReal)i;
   } else {
     v = *(const PetscReal *)member;

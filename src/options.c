@@ -112,16 +112,17 @@ static PetscErrorCode PICCheckIntText(MPI_Comm comm, const char pre[], const cha
   PetscFunctionReturn(0);
 }
 
-/* An integer option that fits the value's type: a PetscInt (lo..hi narrower only for a value
-   kept in a narrower type; the value's range is its setter's) */
-PetscErrorCode PICOptionsInt(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], PetscInt *value, PetscInt64 lo, PetscInt64 hi, const char allowed[])
+/* An integer option that fits a PetscInt (the value's range is its setter's); *set (may be
+   NULL) says whether it was given */
+PetscErrorCode PICOptionsInt(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], PetscInt *value, PetscBool *set, const char allowed[])
 {
   const char *raw;
 
   PetscFunctionBegin;
   if (!allowed) allowed = text;
   PetscCall(PICOptionsGetValue(PetscOptionsObject, opt, allowed, &raw));
-  if (raw) PetscCall(PICCheckIntText(PetscOptionsObject->comm, PetscOptionsObject->prefix, opt, raw, PetscMax(lo, (PetscInt64)PETSC_MIN_INT), PetscMin(hi, (PetscInt64)PETSC_MAX_INT), allowed));
+  if (set) *set = raw ? PETSC_TRUE : PETSC_FALSE;
+  if (raw) PetscCall(PICCheckIntText(PetscOptionsObject->comm, PetscOptionsObject->prefix, opt, raw, PETSC_MIN_INT, PETSC_MAX_INT, allowed));
   PetscCall(PetscOptionsInt(opt, text, man, *value, value, NULL));
   PetscFunctionReturn(0);
 }
@@ -374,9 +375,9 @@ static PetscErrorCode PICParticlesSetFromOptions(PIC pic, PetscOptionItems *Pets
   PetscMPIInt size;
 
   PetscFunctionBegin;
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc", "particles per cell, at least 1", "PICSetParticlesPerCell", &ppc, PETSC_MIN_INT, PETSC_MAX_INT, "particles per cell must be at least 1 and at most 268435455"));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc", "particles per cell, at least 1", "PICSetParticlesPerCell", &ppc, NULL, "particles per cell must be at least 1 and at most 268435455"));
   PetscCall(PICSetParticlesPerCell(pic, ppc));
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_da_grid_x", "number of cells, at least 2 and at least the number of ranks", "PICSetCells", &cells, PETSC_MIN_INT, PETSC_MAX_INT, "need at least 2 cells (and at most 2147483647)"));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_da_grid_x", "number of cells, at least 2 and at least the number of ranks", "PICSetCells", &cells, NULL, "need at least 2 cells (and at most 2147483647)"));
   PetscCall(PICSetCells(pic, cells));
   /* with 32-bit indices a rank's particle count must fit (with room for those that arrive) */
   PetscCallMPI(MPI_Comm_size(PetscOptionsObject->comm, &size));
@@ -391,8 +392,8 @@ static PetscErrorCode PICResampleSetFromOptions(PIC pic, PetscOptionItems *Petsc
   PetscInt lo = pic->ppcmin, hi = pic->ppcmax;
 
   PetscFunctionBegin;
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_min", "split particles of cells with fewer than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &lo, PETSC_MIN_INT, PETSC_MAX_INT, "need >= 0 and at most 134217727 (0: no splitting)"));
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_max", "merge particles of cells with more than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &hi, PETSC_MIN_INT, PETSC_MAX_INT, "need >= 0 (0: no merging)"));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_min", "split particles of cells with fewer than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &lo, NULL, "need >= 0 and at most 134217727 (0: no splitting)"));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_ppc_max", "merge particles of cells with more than this many (every -pic_grid_interval steps; 0: never)", "PICSetFromOptions", &hi, NULL, "need >= 0 (0: no merging)"));
   PetscCall(PICSetParticleLimits(pic, lo, hi));
   PetscFunctionReturn(0);
 }
@@ -454,7 +455,7 @@ static PetscErrorCode PICBalanceSetFromOptions(PIC pic, PetscOptionItems *PetscO
   PetscFunctionBegin;
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_sort_threshold", "re-sort a rank's particles by cell when the out-of-order runs of one particle pass reach this fraction of its particles (0: never)", "PICSetFromOptions", &sort, &set, NULL));
   if (set) PetscCall(PICSetSortThreshold(pic, sort));
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_balance_interval", "every this many steps, repartition the cells by particle count if the ranks are out of balance (0: never)", "PICSetLoadBalance", &interval, PETSC_MIN_INT, PETSC_MAX_INT, "need >= 0 steps (0: no load balancing)"));
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_balance_interval", "every this many steps, repartition the cells by particle count if the ranks are out of balance (0: never)", "PICSetLoadBalance", &interval, NULL, "need >= 0 steps (0: no load balancing)"));
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_balance_threshold", "repartition when the most particles on a rank exceed the mean by this factor", "PICSetLoadBalance", &threshold, NULL, NULL));
   PetscCall(PICSetLoadBalance(pic, interval, threshold));
   PetscFunctionReturn(0);

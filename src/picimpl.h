@@ -98,7 +98,7 @@ PETSC_INTERN PetscErrorCode PICTestRetryHook(PIC);
 #define PIC_PATH_MAX 1000 /* longest file name accepted, so that every message says it whole */
 PETSC_INTERN PetscErrorCode PICOptionName(const char[], const char[], char[], size_t);
 PETSC_INTERN PetscErrorCode PICOptionsGetValue(PetscOptionItems *, const char[], const char[], const char **);
-PETSC_INTERN PetscErrorCode PICOptionsInt(PetscOptionItems *, const char[], const char[], const char[], PetscInt *, PetscInt64, PetscInt64, const char[]);
+PETSC_INTERN PetscErrorCode PICOptionsInt(PetscOptionItems *, const char[], const char[], const char[], PetscInt *, PetscBool *, const char[]);
 PETSC_INTERN PetscErrorCode PICOptionsReal(PetscOptionItems *, const char[], const char[], const char[], PetscReal *, PetscBool *, const char[]);
 PETSC_INTERN PetscErrorCode PICOptionsRealArray(PetscOptionItems *, const char[], const char[], const char[], PetscReal[], PetscInt, PetscBool *, const char[]);
 PETSC_INTERN PetscErrorCode PICOptionsString(PetscOptionItems *, const char[], const char[], const char[], const char[], char[], size_t, PetscBool *, const char[]);
@@ -189,7 +189,8 @@ PETSC_INTERN PetscErrorCode PICRepartition(PIC, const PetscInt[]);
 PETSC_INTERN PetscErrorCode PICComputeTotals(PIC, PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode PICUpdateCells(PIC);
 
-/* checkpoint.c */
+/* checkpoints and restarts: restart_check.c (the options and the file checked), restart.c (the
+   load), checkpoint.c (the write), signals.c (PICSolveBegin/End) */
 PETSC_INTERN PetscErrorCode PICRestartSetFromOptions(PIC);
 PETSC_INTERN PetscErrorCode PICCheckpointSetFromOptions(PIC, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode PICCheckpointCheckWritable(PIC);
@@ -241,7 +242,7 @@ static inline void PICParticleCopy(const PICFields *s, const PetscInt64 *spid, P
   dpid[o] = spid[k];
 }
 
-/* src/schemes/lagrange/: the dof of a checkpoint's /checkpoint/zones (restart.c's file check) */
+/* src/schemes/lagrange/: the dof of a checkpoint's /checkpoint/zones (restart_check.c's file check) */
 PETSC_INTERN PetscInt PICLagrangeZoneDof(void);
 
 /* grid.c: the faces of the grid */

@@ -1,521 +1,11 @@
 /*
-   Restart: -pic_restart FILE, checked on rank 0 with raw HDF5 before anything else (see
-   checkpoint.c for the file's layout), its options restored under the current ones, then the
-   state loaded into the set-up object.
+   Restart: the state of a checkpoint loaded into the set-up object (PICRestartLoad(), after its
+   settings are compared with this run's), the TS state (PICRestartSetTS()), and the options of
+   checkpoints, restarts and signals. The file itself is checked, and its options restored under
+   the current ones, before anything else (restart_check.c).
 */
 #include "checkpoint.h"
 #include <petsc/private/tsimpl.h>
-#include <hdf5.h>
-#include <errno.h>
-#include <float.h>
-#include <sys/stat.h>
-
-/* ---------------------------------------------------------------------------------------- */
-/* checking a restart file on rank 0 (raw HDF5, error stack silenced)                        */
-
-static int H5ReadStr(hid_t f, const char *name, char *buf, size_t len)
-{
-  hid_t  a, ft, mt;
-  int    ok = -1;
-  size_t sz;
-
-  buf[0] = 0;
-  if (H5Aexists(f, name) <= 0) return -1;
-  if ((a = H5Aopen(f, name, H5P_DEFAULT)) < 0) return -1;
-  ft = H5Aget_type(a);
-  if (ft >= 0 && H5Tget_class(ft) == H5T_STRING) {
-    if (H5Tis_variable_str(ft) > 0) {
-      char *p = NULL;
-      mt      = H5Tcopy(H5T_C_S1);
-      H5Tset_size(mt, H5T_VARIABLE);
-      if (H5Aread(a, mt, &p) >= 0 && p) {
-        snprintf(buf, len, "%s", p);
-        H5free_memory(p);
-        ok = 0;
-      }
-      H5Tclose(mt);
-    } else if ((sz = H5Tget_size(ft)) > 0) {
-      /* one more byte than stored: a null-padded string of sz characters (h5py's) keeps all */
-      char *p = (char *)calloc(sz + 2, 1);
-      mt      = H5Tcopy(H5T_C_S1);
-      H5Tset_size(mt, sz + 1);
-      if (p && H5Aread(a, mt, p) >= 0) {
-        p[sz + 1] = 0;
-        snprintf(buf, len, "%s", p);
-        ok = 0;
-      }
-      free(p);
-      H5Tclose(mt);
-    }
-  }
-  if (ft >= 0) H5Tclose(ft);
-  H5Aclose(a);
-  return ok;
-}
-
-/* the length of a string attribute plus one, 0 if it is not a fixed-length string */
-static size_t H5StrLen(hid_t f, const char *name)
-{
-  hid_t  a, ft;
-  size_t sz = 0;
-  if (H5Aexists(f, name) <= 0 || (a = H5Aopen(f, name, H5P_DEFAULT)) < 0) return 0;
-  ft = H5Aget_type(a);
-  if (ft >= 0 && H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) <= 0) sz = H5Tget_size(ft) + 1;
-  if (ft >= 0) H5Tclose(ft);
-  H5Aclose(a);
-  return sz;
-}
-
-static int H5ReadNum(hid_t obj, const char *name, hid_t memtype, void *val)
-{
-  hid_t a, s;
-  int   ok = -1;
-  if (H5Aexists(obj, name) <= 0 || (a = H5Aopen(obj, name, H5P_DEFAULT)) < 0) return -1;
-  s = H5Aget_space(a);
-  if (s >= 0 && H5Sget_simple_extent_npoints(s) == 1 && H5Aread(a, memtype, val) >= 0) ok = 0;
-  if (s >= 0) H5Sclose(s);
-  H5Aclose(a);
-  return ok;
-}
-
-typedef struct {
-  PetscBool check;   /* check the values against [lo, hi] (lo < v <= hi or lo <= v <= hi) */
-  double    lo, hi;
-  PetscBool openlo;  /* v > lo rather than v >= lo */
-  double   *keep;    /* copy the values here (may be NULL) */
-} ValueCheck;
-
-static int RestartFormatVersion = PIC_CHECKPOINT_VERSION; /* of the file being checked (CheckRestartFile) */
-
-/* Reads dataset name (any shape, float64), n values expected; checksum against its attribute
-   and the values against vc. Returns a message in msg on failure. */
-static void H5CheckDataset(hid_t f, const char *file, const char *name, long n, const ValueCheck *vc, char *msg, size_t len)
-{
-  hid_t    d, s, ms, ft;
-  hssize_t np;
-  char     want[64];
-  uint64_t sum = 0;
-  double  *buf;
-  int      rank;
-  hsize_t  dims[2] = {0, 0};
-  const long chunk = 1 << 18;
-
-  if (msg[0]) return;
-  if (H5Lexists(f, name, H5P_DEFAULT) <= 0 || (d = H5Dopen2(f, name, H5P_DEFAULT)) < 0) {
-    snprintf(msg, len, "-pic_restart '%s' is damaged: it has no dataset %s (a complete checkpoint has it)", file, name);
-    return;
-  }
-  {
-    /* the dataset and its group are the file's own objects, not links to others or to other files */
-    char        group[256];
-    const char *slash = strrchr(name, '/');
-    H5L_info_t li; /* HDF5 1.10: H5Lget_info */
-    snprintf(group, sizeof(group), "%.*s", (int)(slash && slash > name ? slash - name : 1), name);
-    if (H5Lget_info(f, name, &li, H5P_DEFAULT) < 0 || li.type != H5L_TYPE_HARD || (strcmp(group, "/") && (H5Lget_info(f, group, &li, H5P_DEFAULT) < 0 || li.type != H5L_TYPE_HARD))) {
-      snprintf(msg, len, "-pic_restart '%s' is damaged: %s is a link (soft or to another file), not a dataset of its own", file, name);
-      H5Dclose(d);
-      return;
-    }
-  }
-  ft = H5Dget_type(d);
-  s  = H5Dget_space(d);
-  np = s >= 0 ? H5Sget_simple_extent_npoints(s) : -1;
-  rank = s >= 0 ? H5Sget_simple_extent_ndims(s) : -1;
-  if (rank >= 1 && rank <= 2) H5Sget_simple_extent_dims(s, dims, NULL);
-  if (ft < 0 || H5Tget_class(ft) != H5T_FLOAT || H5Tget_size(ft) != 8 || rank < 1 || rank > 2) {
-    snprintf(msg, len, "-pic_restart '%s' is damaged: dataset %s is not a 1D or 2D array of doubles", file, name);
-  } else if (np != (hssize_t)n) {
-    snprintf(msg, len, "-pic_restart '%s' is damaged: dataset %s has %lld values, expected %ld", file, name, (long long)np, n);
-  } else if (H5ReadStr(d, "checksum", want, sizeof(want))) {
-    snprintf(msg, len, "-pic_restart '%s' is damaged: dataset %s has no checksum attribute", file, name);
-  } else if (!(buf = (double *)malloc(sizeof(double) * (size_t)(chunk + dims[1] + 1)))) {
-    snprintf(msg, len, "-pic_restart '%s': out of memory reading %s", file, name);
-  } else {
-    const hsize_t cols = rank == 2 ? dims[1] : 1;
-    const hsize_t rows = dims[0], step = (hsize_t)chunk / cols > 0 ? (hsize_t)chunk / cols : 1;
-    for (hsize_t r0 = 0; r0 < rows && !msg[0]; r0 += step) {
-      hsize_t start[2] = {r0, 0}, count[2] = {r0 + step <= rows ? step : rows - r0, cols}, m = count[0] * cols;
-      H5Sselect_hyperslab(s, H5S_SELECT_SET, start, NULL, count, NULL);
-      ms = H5Screate_simple(1, &m, NULL);
-      if (H5Dread(d, H5T_NATIVE_DOUBLE, ms, s, H5P_DEFAULT, buf) < 0) {
-        snprintf(msg, len, "-pic_restart '%s' is damaged: dataset %s cannot be read (truncated or corrupted file)", file, name);
-      } else {
-        sum = ChecksumAdd(sum, buf, (PetscInt)m, (PetscInt64)(r0 * cols));
-        for (hsize_t i = 0; i < m && vc; i++) {
-          const double x = buf[i];
-          if (vc->keep) vc->keep[r0 * cols + i] = x;
-          if (vc->check && !(x == x && (vc->openlo ? x > vc->lo : x >= vc->lo) && x <= vc->hi)) {
-            snprintf(msg, len, "-pic_restart '%s' is damaged: %s[%llu] = %g is out of range (need %s %g and <= %g)", file, name, (unsigned long long)(r0 * cols + i), x, vc->openlo ? ">" : ">=", vc->lo, vc->hi);
-            break;
-          }
-        }
-      }
-      H5Sclose(ms);
-    }
-    free(buf);
-    if (!msg[0]) {
-      char got[32];
-      /* format 3 on: the dataset's path is part of its checksum */
-      snprintf(got, sizeof(got), "%016llx", (unsigned long long)(sum + (RestartFormatVersion >= 3 ? ChecksumString(name) : 0)));
-      if (strcmp(got, want)) snprintf(msg, len, "-pic_restart '%s' is corrupted: the checksum of dataset %s does not match its values (written %s, read %s)", file, name, want, got);
-    }
-  }
-  if (ft >= 0) H5Tclose(ft);
-  if (s >= 0) H5Sclose(s);
-  H5Dclose(d);
-}
-
-/* The scheme's datasets of a checkpoint: the zones of the Lagrangian scheme, or the particles
-   with their per-rank counts and cell ranges, the deposit sums and the minimum energies */
-static void CheckSchemeDatasets(hid_t f, const char *file, PICCheckpointHeader *h, char *msg, size_t len)
-{
-  if (!h->particles_scheme) {
-    const long nz = (long)h->cells * PICLagrangeZoneDof();
-    H5CheckDataset(f, file, "/checkpoint/zones", nz, NULL, msg, len);
-  } else {
-    double    *counts = (double *)malloc(sizeof(double) * (size_t)h->ranks), *starts = (double *)malloc(sizeof(double) * (size_t)h->ranks);
-    ValueCheck cnt = {PETSC_TRUE, 0, (double)h->particles, PETSC_FALSE, counts}, cst = {PETSC_TRUE, 0, (double)(h->cells - 1), PETSC_FALSE, starts};
-    ValueCheck pos = {PETSC_TRUE, h->xmin, h->xmax, PETSC_FALSE, NULL}, pos1 = {PETSC_TRUE, 0, DBL_MAX, PETSC_TRUE, NULL}, pos0 = {PETSC_TRUE, 0, DBL_MAX, PETSC_FALSE, NULL}, any = {PETSC_TRUE, -DBL_MAX, DBL_MAX, PETSC_FALSE, NULL};
-    H5CheckDataset(f, file, "/checkpoint/particle_counts", h->ranks, &cnt, msg, len);
-    H5CheckDataset(f, file, "/checkpoint/cell_starts", h->ranks, &cst, msg, len);
-    if (!msg[0]) {
-      double total = 0;
-      for (PetscInt r = 0; r < h->ranks; r++) {
-        total += counts[r];
-        if (counts[r] != (double)(long)counts[r] || starts[r] != (double)(long)starts[r] || (r > 0 && !(starts[r] > starts[r - 1])) || (r == 0 && starts[0] != 0)) {
-          snprintf(msg, len, "-pic_restart '%s' is damaged: the particle counts or cell ranges per rank are not valid", file);
-          break;
-        }
-      }
-      if (!msg[0] && total != (double)h->particles) snprintf(msg, len, "-pic_restart '%s' is damaged: the particle counts per rank add up to %.0f, its particles attribute says %ld", file, total, h->particles);
-    }
-    free(counts);
-    free(starts);
-    H5CheckDataset(f, file, "/checkpoint/acc", (long)h->cells * PIC_NA, &any, msg, len);
-    H5CheckDataset(f, file, "/checkpoint/emin", h->cells, NULL, msg, len);
-    H5CheckDataset(f, file, "/particles/x", h->particles, &pos, msg, len);
-    H5CheckDataset(f, file, "/particles/m", h->particles, &pos1, msg, len);
-    H5CheckDataset(f, file, "/particles/u", h->particles, &any, msg, len);
-    H5CheckDataset(f, file, "/particles/e", h->particles, &pos0, msg, len);
-    if (h->individual) H5CheckDataset(f, file, "/particles/rho", h->particles, &pos1, msg, len);
-  }
-}
-
-/* Rank 0: everything about the file that can be checked without the options; msg empty if
-   fine. The options string is returned in *opts (malloc'ed). */
-static void CheckRestartFile(const char *file, PICCheckpointHeader *h, char **opts, char *msg, size_t len)
-{
-  struct stat st;
-  hid_t       f;
-  H5E_auto2_t func;
-  void       *data;
-  char        format[64];
-
-  *opts = NULL;
-  msg[0] = 0;
-  if (stat(file, &st)) {
-    snprintf(msg, len, "cannot read -pic_restart '%s': %s (give a checkpoint written with -pic_checkpoint_file)", file, strerror(errno));
-    return;
-  }
-  if (!S_ISREG(st.st_mode)) {
-    snprintf(msg, len, "cannot read -pic_restart '%s': not a regular file (give a checkpoint written with -pic_checkpoint_file)", file);
-    return;
-  }
-  {
-    FILE *fp = fopen(file, "rb");
-    if (!fp) {
-      snprintf(msg, len, "cannot read -pic_restart '%s': %s", file, strerror(errno));
-      return;
-    }
-    (void)fclose(fp);
-  }
-  H5Eget_auto2(H5E_DEFAULT, &func, &data);
-  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-  if (H5Fis_hdf5(file) <= 0) {
-    snprintf(msg, len, "-pic_restart '%s' is not an HDF5 file: give a checkpoint written with -pic_checkpoint_file", file);
-    goto done;
-  }
-  if ((f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT)) < 0) {
-    snprintf(msg, len, "-pic_restart '%s' is damaged: HDF5 cannot open it (truncated or corrupted file); restart from an earlier checkpoint", file);
-    goto done;
-  }
-  if (H5ReadStr(f, "format", format, sizeof(format)) || strcmp(format, PIC_CHECKPOINT_FORMAT)) {
-    if (H5Aexists(f, "scene") > 0 && H5Lexists(f, "/grid", H5P_DEFAULT) > 0)
-      snprintf(msg, len, "-pic_restart '%s' is a picgas output, not a checkpoint: restart from a file written with -pic_checkpoint_file (-pic_checkpoint_interval N or -pic_checkpoint_time T)", file);
-    else snprintf(msg, len, "-pic_restart '%s' is not a picgas checkpoint (no format attribute '%s'): give a file written with -pic_checkpoint_file", file, PIC_CHECKPOINT_FORMAT);
-    goto close;
-  }
-  {
-    RealAttr ra[64];
-    IntAttr  ia[16];
-    LongAttr la[8];
-    StrAttr  sa[8];
-    PetscInt nra = RealAttrs(h, ra), nia = IntAttrs(h, ia), nla = LongAttrs(h, la), nsa = StrAttrs(h, sa);
-    if (H5ReadNum(f, "format_version", H5T_NATIVE_INT, &h->version) || h->version < PIC_CHECKPOINT_VERSION_MIN || h->version > PIC_CHECKPOINT_VERSION) {
-      snprintf(msg, len, "-pic_restart '%s' has checkpoint format version %d: this picgas reads versions %d to %d", file, (int)h->version, PIC_CHECKPOINT_VERSION_MIN, PIC_CHECKPOINT_VERSION);
-      goto close;
-    }
-    for (PetscInt i = 0; i < nsa && !msg[0]; i++)
-      if (H5ReadStr(f, sa[i].name, sa[i].v, sa[i].len)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not a string", file, sa[i].name);
-    for (PetscInt i = 0; i < nia && !msg[0]; i++)
-      if (H5ReadNum(f, ia[i].name, H5T_NATIVE_INT, ia[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not an integer", file, ia[i].name);
-    for (PetscInt i = 0; i < nla && !msg[0]; i++)
-      if (H5ReadNum(f, la[i].name, H5T_NATIVE_LONG, la[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not an integer", file, la[i].name);
-    for (PetscInt i = 0; i < nra && !msg[0]; i++)
-      if (H5ReadNum(f, ra[i].name, H5T_NATIVE_DOUBLE, ra[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not a number", file, ra[i].name);
-    if (msg[0]) goto close;
-    RestartFormatVersion = (int)h->version;
-    if (h->version >= 3) {
-      /* format 3 on: the root attributes are covered by a checksum too */
-      char want[64], got[32];
-      if (H5ReadStr(f, "attributes_checksum", want, sizeof(want))) {
-        snprintf(msg, len, "-pic_restart '%s' is damaged: the attributes_checksum attribute is missing", file);
-        goto close;
-      }
-      snprintf(got, sizeof(got), "%016llx", (unsigned long long)PICHeaderChecksum(h));
-      if (strcmp(got, want)) {
-        snprintf(msg, len, "-pic_restart '%s' is corrupted: the checksum of its root attributes (time, step, settings, counters) does not match", file);
-        goto close;
-      }
-    }
-  }
-  {
-    if (h->scheme[0] == 0 || h->cells < 2 || h->ranks < 1 || h->ranks > h->cells || h->ppc < 1 || h->particles < 0 || h->step < 0 || !(h->time >= 0) || !(h->dt > 0) || !(h->xmin < h->xmax) || !(h->gamma > 1)) {
-      snprintf(msg, len, "-pic_restart '%s' is damaged: its settings are out of range (scheme '%s', %d cells, %d ranks, ppc %d, step %d, t %g, dt %g)", file, h->scheme, (int)h->cells, (int)h->ranks, (int)h->ppc, (int)h->step, h->time, h->dt);
-      goto close;
-    }
-    {
-      ValueCheck fc = {PETSC_TRUE, h->xmin, h->xmax, PETSC_FALSE, NULL};
-      H5CheckDataset(f, file, "/checkpoint/faces", h->cells + 1, &fc, msg, len);
-    }
-    if (!msg[0] && !(h->gridtype >= PIC_GRID_UNIFORM && h->gridtype <= PIC_GRID_ADAPTIVE)) snprintf(msg, len, "-pic_restart '%s' is damaged: its grid type %d is not one of 0 (uniform), 1 (stretched), 2 (adaptive)", file, (int)h->gridtype);
-    CheckSchemeDatasets(f, file, h, msg, len);
-    if (msg[0]) goto close;
-  }
-  {
-    const size_t n = H5StrLen(f, "options");
-    char         want[64], got[32];
-    if (!n || !(*opts = (char *)calloc(n + 1, 1)) || H5ReadStr(f, "options", *opts, n + 1) || H5ReadStr(f, "options_checksum", want, sizeof(want))) {
-      snprintf(msg, len, "-pic_restart '%s' is damaged: the options attribute or its checksum is missing", file);
-    } else {
-      snprintf(got, sizeof(got), "%016llx", (unsigned long long)ChecksumString(*opts));
-      if (strcmp(got, want)) snprintf(msg, len, "-pic_restart '%s' is corrupted: the checksum of its options does not match", file);
-    }
-  }
-close:
-  H5Fclose(f);
-done:
-  H5Eset_auto2(H5E_DEFAULT, func, data);
-}
-
-/* skipped when a checkpoint's options are restored: the restart itself, test hooks, and
-   options that act on the program rather than the run */
-static PetscBool SkipRestoredOption(const char *name)
-{
-  const char *n = name[0] == '-' ? name + 1 : name;
-  size_t      l = strlen(n);
-  if (strstr(n, "pic_test_") || (l >= 11 && !strcmp(n + l - 11, "pic_restart"))) return PETSC_TRUE;
-  if (!strncmp(n, "options_file", 12) || !strcmp(n, "help") || !strcmp(n, "h") || !strcmp(n, "version")) return PETSC_TRUE;
-  return PETSC_FALSE;
-}
-
-/*
-   What a restart may do with each option of the checkpoint's run (the name after the object's
-   prefix and its dash). A restart continues the same run: every option that defines the problem
-   (the scene and its states, the domain, cells, particles, scheme, interpolation, EOS, ends,
-   grid, and any plug-in's options) must be the checkpoint's. The settings that get a run past a
-   failed step (CFL, viscosity) and where it ends (final time, step limits) may change, with a
-   notice. Output, monitoring, checkpointing, load balancing and test options are free.
-*/
-typedef enum {
-  RESTART_SAME,
-  RESTART_MAY_CHANGE,
-  RESTART_FREE
-} RestartKind;
-
-static RestartKind RestartOptionKind(const char *n)
-{
-  static const char *change[] = {"pic_cfl", "pic_visc_linear", "pic_visc_quadratic", "pic_ts_max_time", "pic_ts_max_steps", "pic_ts_max_reject", "pic_max_steps_needed", "pic_dt_min_fraction", NULL};
-  static const char *free_[]  = {"pic_output", "pic_reference", "pic_view", "pic_restart", "pic_checkpoint_file", "pic_checkpoint_interval", "pic_checkpoint_time", "pic_catch_signals", "pic_balance_interval", "pic_balance_threshold", "pic_sort_threshold", "pic_da_processors_x", "pic_ts_type", NULL};
-  static const char *freepre[] = {"pic_test_", "pic_monitor_", "pic_ts_monitor", "pic_ts_view", "pic_ts_adapt_monitor", "pic_dm_view", "pic_vec_view", "pic_da_view", "pic_progress", "pic_output_", NULL};
-
-  for (PetscInt i = 0; change[i]; i++)
-    if (!strcmp(n, change[i])) return RESTART_MAY_CHANGE;
-  for (PetscInt i = 0; free_[i]; i++)
-    if (!strcmp(n, free_[i])) return RESTART_FREE;
-  for (PetscInt i = 0; freepre[i]; i++)
-    if (!strncmp(n, freepre[i], strlen(freepre[i]))) return RESTART_FREE;
-  return RESTART_SAME;
-}
-
-/* The options whose values PICRestartLoad() compares with the checkpoint's settings (so that a
-   default given explicitly is accepted): the others must appear in the checkpoint's options */
-static PetscBool RestartValueChecked(const char *n)
-{
-  static const char *checked[] = {"pic_scene", "pic_scheme", "pic_interp", "pic_move_velocity", "pic_bc_left", "pic_bc_right", "pic_eos", "pic_eos_pinf", "pic_da_grid_x", "pic_ppc", "pic_gamma", "pic_domain", "pic_inflow_left", "pic_inflow_right", "pic_grid", NULL};
-  for (PetscInt i = 0; checked[i]; i++)
-    if (!strcmp(n, checked[i])) return PETSC_TRUE;
-  return PETSC_FALSE;
-}
-
-/* Two option values are the same: the same text (any case), or the same list of numbers */
-static PetscBool SameOptionValue(const char *a, const char *b)
-{
-  a = a ? a : "";
-  b = b ? b : "";
-  if (!strcasecmp(a, b)) return PETSC_TRUE;
-  while (*a && *b) {
-    char  *ea, *eb;
-    double x = strtod(a, &ea), y = strtod(b, &eb);
-    if (ea == a || eb == b || x != y) return PETSC_FALSE;
-    a = ea;
-    b = eb;
-    if (*a != *b || (*a && *a != ',')) return PETSC_FALSE;
-    if (*a) a++, b++;
-  }
-  return (PetscBool)(!*a && !*b);
-}
-
-/* The options of opts (a PetscOptionsGetAll() string) as a database of their own */
-static PetscErrorCode OptionsFromString(const char opts[], PetscOptions *db, PetscInt *n, char ***names, char ***values)
-{
-  PetscFunctionBegin;
-  PetscCall(PetscOptionsCreate(db));
-  PetscCall(PetscOptionsInsertString(*db, opts));
-  PetscCall(PetscOptionsLeftGet(*db, n, names, values));
-  PetscFunctionReturn(0);
-}
-
-/*
-   Compares the options of this run with the checkpoint's (ck, a PetscOptionsGetAll() string):
-   a problem-defining option that differs, or that this run sets and the checkpoint's run did
-   not, is an error naming it; the changes that are allowed are collected into notice.
-*/
-static PetscErrorCode RestartCompareOptions(PIC pic, const char ck[], char notice[], size_t len)
-{
-  MPI_Comm     comm = PetscObjectComm((PetscObject)pic);
-  const char  *pre;
-  char        *now;
-  size_t       lpre;
-  PetscOptions dbck, dbnow;
-  PetscInt     nck, nnow;
-  char       **nameck, **valck, **namenow, **valnow;
-
-  PetscFunctionBegin;
-  notice[0] = 0;
-  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
-  lpre = pre ? strlen(pre) : 0;
-  PetscCall(PetscOptionsGetAll(((PetscObject)pic)->options, &now));
-  PetscCall(OptionsFromString(ck, &dbck, &nck, &nameck, &valck));
-  PetscCall(OptionsFromString(now, &dbnow, &nnow, &namenow, &valnow));
-  PetscCall(PetscFree(now));
-  for (PetscInt i = 0; i < nnow; i++) {
-    const char *full = namenow[i][0] == '-' ? namenow[i] + 1 : namenow[i], *n = full + lpre, *old = NULL;
-    PetscBool   inck = PETSC_FALSE;
-    RestartKind kind;
-    if (lpre && strncmp(full, pre, lpre)) continue;
-    if (strncmp(n, "pic_", 4)) continue;
-    kind = RestartOptionKind(n);
-    if (kind == RESTART_FREE) continue;
-    for (PetscInt j = 0; j < nck; j++) {
-      const char *c = nameck[j][0] == '-' ? nameck[j] + 1 : nameck[j];
-      if (!strcasecmp(c, full)) {
-        inck = PETSC_TRUE;
-        old  = valck[j];
-        break;
-      }
-    }
-    if (inck && SameOptionValue(old, valnow[i])) continue;
-    if (kind == RESTART_MAY_CHANGE) {
-      size_t l = strlen(notice);
-      PetscCall(PetscSNPrintf(notice + l, len - l, "%s-%s %s (was %s)", l ? ", " : "", full, valnow[i] ? valnow[i] : "", inck ? (old && old[0] ? old : "set") : "the default"));
-      continue;
-    }
-    if (inck) SETERRQ(comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with -%s %s, this run has -%s %s: a restart continues the same run; drop -%s or give the checkpoint's value", pic->rs.file, full, old && old[0] ? old : "(no value)", full, valnow[i] ? valnow[i] : "(no value)", full);
-    PetscCheck(RestartValueChecked(n), comm, PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written without -%s (its run used the default), this run has -%s %s: a restart continues the same run; drop -%s", pic->rs.file, full, full, valnow[i] ? valnow[i] : "", full);
-  }
-  PetscCall(PetscOptionsLeftRestore(dbck, &nck, &nameck, &valck));
-  PetscCall(PetscOptionsLeftRestore(dbnow, &nnow, &namenow, &valnow));
-  PetscCall(PetscOptionsDestroy(&dbck));
-  PetscCall(PetscOptionsDestroy(&dbnow));
-  PetscFunctionReturn(0);
-}
-
-/*
-   PICRestartSetFromOptions - reads -pic_restart; if given, checks the file (collectively, one
-   message on failure) and puts the checkpoint's options into the options database where the
-   current options do not set them. Called first thing by PICSetFromOptions().
-*/
-PetscErrorCode PICRestartSetFromOptions(PIC pic)
-{
-  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
-  PetscMPIInt rank;
-  PetscBool   set;
-  char        msg[PETSC_MAX_PATH_LEN + 1024] = "", *opts = NULL;
-  int         len = 0;
-  const char *pre;
-
-  PetscFunctionBegin;
-  pic->rs.step = -1;
-  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
-  {
-    /* given without a name (or an empty one) is an error, not a fresh run that would overwrite
-       the checkpoint */
-    const char *raw;
-    char        name[256];
-    size_t      len;
-    PetscCall(PetscOptionsFindPair(((PetscObject)pic)->options, pre, "-pic_restart", &raw, &set));
-    PetscCall(PICOptionName(pre, "-pic_restart", name, sizeof(name)));
-    if (!set) {
-      pic->rs.file[0] = 0;
-      PetscFunctionReturn(0);
-    }
-    PetscCheck(raw && raw[0], comm, PETSC_ERR_ARG_WRONG, "%s needs a value: the name of a checkpoint file written with -pic_checkpoint_file", name);
-    PetscCall(PetscStrlen(raw, &len));
-    PetscCheck(len <= PIC_PATH_MAX, comm, PETSC_ERR_ARG_OUTOFRANGE, "%s: the file name is %zu characters long, at most %d are allowed", name, len, PIC_PATH_MAX);
-    PetscCall(PetscStrncpy(pic->rs.file, raw, sizeof(pic->rs.file)));
-  }
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCall(PetscLogEventBegin(PIC_Restart, pic, 0, 0, 0));
-  if (!rank) {
-    PICCheckpointHeader h;
-    PetscCall(PetscMemzero(&h, sizeof(h)));
-    CheckRestartFile(pic->rs.file, &h, &opts, msg, sizeof(msg));
-    if (!msg[0]) len = (int)strlen(opts) + 1;
-  }
-  PetscCallMPI(MPI_Bcast(msg, sizeof(msg), MPI_CHAR, 0, comm));
-  if (msg[0]) {
-    free(opts);
-    SETERRQ(comm, PETSC_ERR_FILE_UNEXPECTED, "%s", msg);
-  }
-  PetscCallMPI(MPI_Bcast(&len, 1, MPI_INT, 0, comm));
-  if (rank) opts = (char *)calloc((size_t)len, 1);
-  PetscCheck(opts, PETSC_COMM_SELF, PETSC_ERR_MEM, "out of memory reading the options of -pic_restart '%s'", pic->rs.file);
-  PetscCallMPI(MPI_Bcast(opts, len, MPI_CHAR, 0, comm));
-  PetscCall(RestartCompareOptions(pic, opts, pic->rs.notice, sizeof(pic->rs.notice)));
-  {
-    /* the checkpoint's options go in below the current ones: a name already set now wins */
-    PetscOptions saved;
-    PetscInt     n;
-    char       **names, **values;
-    PetscCall(PetscOptionsCreate(&saved));
-    PetscCall(PetscOptionsInsertString(saved, opts));
-    PetscCall(PetscOptionsLeftGet(saved, &n, &names, &values));
-    for (PetscInt i = 0; i < n; i++) {
-      char      name[256];
-      PetscBool has;
-      PetscCall(PetscSNPrintf(name, sizeof(name), "%s%s", names[i][0] == '-' ? "" : "-", names[i]));
-      if (SkipRestoredOption(name)) continue;
-      PetscCall(PetscOptionsHasName(((PetscObject)pic)->options, NULL, name, &has));
-      if (!has) PetscCall(PetscOptionsSetValue(((PetscObject)pic)->options, name, values[i]));
-    }
-    PetscCall(PetscOptionsLeftRestore(saved, &n, &names, &values));
-    PetscCall(PetscOptionsDestroy(&saved));
-  }
-  free(opts);
-  PetscCall(PetscLogEventEnd(PIC_Restart, pic, 0, 0, 0));
-  PetscFunctionReturn(0);
-}
 
 /* ---------------------------------------------------------------------------------------- */
 /* restart                                                                                   */
@@ -632,7 +122,7 @@ PetscErrorCode PICRestartLoad(PIC pic)
     PetscReal tmax;
     PetscCall(TSGetMaxTime(pic->ts, &tmax));
     PetscInt smax;
-    char a[32], b[32];
+    char     a[32], b[32];
     ShortestReal((double)tmax, a);
     ShortestReal((double)h.time, b);
     PetscCheck(tmax >= h.time, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_ts_max_time %s is before the time of -pic_restart '%s' (t = %s, step %" PetscInt_FMT "): give a final time at or after it", a, pic->rs.file, b, h.step);
@@ -649,7 +139,7 @@ PetscErrorCode PICRestartLoad(PIC pic)
     PetscMPIInt rank;
     PetscCallMPI(MPI_Comm_rank(comm, &rank));
     for (PetscInt s = 0; s < 2; s++) {
-      const PetscBool owner = (PetscBool)(s ? pic->xs + pic->xm == pic->cells : pic->xs == 0);
+      const PetscBool owner  = (PetscBool)(s ? pic->xs + pic->xm == pic->cells : pic->xs == 0);
       pic->ends.inmass[s]    = owner ? h.inm[s][0] : 0;
       pic->ends.inmassc[s]   = owner ? h.inm[s][1] : 0;
       pic->ends.inenergy[s]  = owner ? h.ine[s][0] : 0;
@@ -660,15 +150,15 @@ PetscErrorCode PICRestartLoad(PIC pic)
     pic->diag.particlesteps = rank ? 0 : (PetscInt64)h.psteps;
     pic->diag.nfloor        = rank ? 0 : (PetscInt)h.floors;
   }
-  pic->diag.mass0       = h.mass0;
-  pic->diag.energy0     = h.energy0;
-  pic->diag.nretry      = h.retries;
-  pic->diag.wall        = h.wall; /* PICSolve() adds this run's */
-  pic->rs.step = h.step;
-  pic->rs.ts.time    = h.time;
-  pic->rs.ts.dt      = h.dt;
-  pic->rs.ts.step    = h.step;
-  pic->rs.ts.reject  = h.reject;
+  pic->diag.mass0   = h.mass0;
+  pic->diag.energy0 = h.energy0;
+  pic->diag.nretry  = h.retries;
+  pic->diag.wall    = h.wall; /* PICSolve() adds this run's */
+  pic->rs.step      = h.step;
+  pic->rs.ts.time   = h.time;
+  pic->rs.ts.dt     = h.dt;
+  pic->rs.ts.step   = h.step;
+  pic->rs.ts.reject = h.reject;
   PetscCall(PetscInfo(pic, "restarted from %s: step %" PetscInt_FMT ", t = %g, written on %" PetscInt_FMT " ranks, now %d\n", pic->rs.file, h.step, (double)h.time, h.ranks, size));
   PetscCall(PetscLogEventEnd(PIC_Restart, pic, 0, 0, 0));
   PetscFunctionReturn(0);
@@ -689,6 +179,31 @@ PetscErrorCode PICRestartSetTS(PIC pic)
 /* ---------------------------------------------------------------------------------------- */
 /* options                                                                                   */
 
+/* The options' setters: every -pic_checkpoint_interval N steps (0, the default, none) */
+static PetscErrorCode PICCheckpointSetInterval(PIC pic, PetscInt interval)
+{
+  char opt[256];
+
+  PetscFunctionBegin;
+  PetscCall(PICGetOptionName(pic, "-pic_checkpoint_interval", opt, sizeof(opt)));
+  PetscCheck(interval >= 1, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %" PetscInt_FMT " is out of range: need at least 1 (steps between checkpoints)", opt, interval);
+  pic->ck.interval = interval;
+  PetscFunctionReturn(0);
+}
+
+/* ... and each time the simulated time passes a multiple of -pic_checkpoint_time T (0, the
+   default, never) */
+static PetscErrorCode PICCheckpointSetTime(PIC pic, PetscReal time)
+{
+  char opt[256];
+
+  PetscFunctionBegin;
+  PetscCall(PICGetOptionName(pic, "-pic_checkpoint_time", opt, sizeof(opt)));
+  PetscCheck(time > 0, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %g is out of range: need a finite time > 0 (simulated time between checkpoints)", opt, (double)time);
+  pic->ck.time = time;
+  PetscFunctionReturn(0);
+}
+
 /*
    PICCheckpointSetFromOptions - the options of checkpoints, restarts and signals, read inside
    PICSetFromOptions()'s options block (so -help lists them with the others); the hidden test
@@ -698,6 +213,8 @@ PetscErrorCode PICCheckpointSetFromOptions(PIC pic, PetscOptionItems *PetscOptio
 {
   MPI_Comm  comm = PetscObjectComm((PetscObject)pic);
   PetscBool set, set1, set2, set3;
+  PetscInt  interval = pic->ck.interval;
+  PetscReal time     = pic->ck.time;
   char      kind[32] = "";
 
   PetscFunctionBegin;
@@ -710,17 +227,17 @@ PetscErrorCode PICCheckpointSetFromOptions(PIC pic, PetscOptionItems *PetscOptio
     PetscCall(PetscStrcasecmp(pic->ck.file, "none", &none));
     PetscCheck(!none || !set1, comm, PETSC_ERR_ARG_WRONG, "-pic_checkpoint_file none: give a file name (to write no checkpoints, give no -pic_checkpoint_* option; a signal or a failed step still writes one, under a name of its own)");
   }
-  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_checkpoint_interval", "Write a checkpoint every N steps, N >= 1", "PICCheckpointWrite", &pic->ck.interval, 1, PETSC_MAX_INT, "need at least 1 (steps between checkpoints)"));
-  PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_checkpoint_interval", &set2));
-  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_checkpoint_time", "Write a checkpoint each time the simulated time passes a multiple of T, T > 0", "PICCheckpointWrite", &pic->ck.time, &set3, "simulated time between checkpoints, > 0"));
-  PetscCheck(!set3 || (pic->ck.time > 0 && !PetscIsInfOrNanReal(pic->ck.time)), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_checkpoint_time %g is out of range: need a finite time > 0 (simulated time between checkpoints)", (double)pic->ck.time);
+  PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_checkpoint_interval", "Write a checkpoint every N steps, N >= 1", "PICCheckpointWrite", &interval, &set2, "need at least 1 (steps between checkpoints)"));
+  if (set2) PetscCall(PICCheckpointSetInterval(pic, interval));
+  PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_checkpoint_time", "Write a checkpoint each time the simulated time passes a multiple of T, T > 0", "PICCheckpointWrite", &time, &set3, "simulated time between checkpoints, > 0"));
+  if (set3) PetscCall(PICCheckpointSetTime(pic, time));
   pic->ck.requested = (PetscBool)(set1 || set2 || set3);
   PetscCall(PetscOptionsBool("-pic_catch_signals", "On SIGINT or SIGTERM finish the step, write a checkpoint and stop (non-zero exit)", "PICSolve", pic->sig.catchsignals, &pic->sig.catchsignals, NULL));
   {
     const char *pre;
     PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
     pic->test.fault.step = pic->test.fault.rank = -1;
-    pic->test.fault.retries = 1000000;
+    pic->test.fault.retries                     = 1000000;
     PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_step", &pic->test.fault.step, NULL));
     PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_rank", &pic->test.fault.rank, NULL));
     PetscCall(PetscOptionsGetInt(PetscOptionsObject->options, pre, "-pic_test_fault_retries", &pic->test.fault.retries, NULL));

@@ -104,7 +104,7 @@ static PetscErrorCode PICPostStep(TS ts)
   PetscCall(TSGetTime(ts, &t));
   if (pic->ck.interval > 0 && step % pic->ck.interval == 0) due = PETSC_TRUE;
   if (pic->ck.time > 0 && t >= pic->ck.next) {
-    due         = PETSC_TRUE;
+    due          = PETSC_TRUE;
     pic->ck.next = (PetscFloorReal(t / pic->ck.time) + 1) * pic->ck.time;
   }
   /* every rank stops after the same step, whichever rank got the signal */
@@ -134,15 +134,16 @@ PetscErrorCode PICSolveBegin(PIC pic)
   PetscCall(TSSetPostStep(pic->ts, PICPostStep));
   PetscCall(TSGetTime(pic->ts, &t));
   if (pic->ck.time > 0) pic->ck.next = (PetscFloorReal(t / pic->ck.time) + 1) * pic->ck.time;
-  pic->sig.signalled    = 0;
-  pic->bnd.sigwhere = 0;
+  pic->sig.signalled = 0;
+  pic->bnd.sigwhere  = 0;
   if (pic->sig.catchsignals && !PICHandlersSet) {
     struct sigaction sa;
     memset(&sa, 0, sizeof(sa));
     sa.sa_handler = PICSignalHandler;
     sigemptyset(&sa.sa_mask);
     for (int i = 0; i < PIC_NSIG; i++) sigaddset(&sa.sa_mask, PICSignals[i]); /* one handler at a time */
-    sa.sa_flags     = SA_RESTART; /* no SA_RESETHAND: a second signal must not end the program */
+    /* no SA_RESETHAND: a second signal must not end the program */
+    sa.sa_flags     = SA_RESTART;
     PICSignalCaught = 0;
     PICSignalAgain  = 0;
     PICSignalPhase  = 0;
@@ -197,7 +198,7 @@ PetscErrorCode PICSolveRun(PIC pic)
   PetscCall(PetscTime(&t0));
   PetscCall(PetscStrncpy(pic->status, "complete", sizeof(pic->status)));
   pic->stepfailed = PETSC_FALSE;
-  pic->diag.wall0      = t0; /* the checkpoints' wall time so far: wall + (now - wall0) */
+  pic->diag.wall0 = t0; /* the checkpoints' wall time so far: wall + (now - wall0) */
   PetscCall(PetscLogStagePush(PIC_StageSolve));
   ierr = TSSolve(pic->ts, NULL); /* the solution is pic->state, which a repartition replaces */
   PetscCall(PetscLogStagePop());
@@ -370,15 +371,15 @@ PetscErrorCode PICBoundsSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsOb
   pic->bnd.hcfl = -1;
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_max_steps_needed", "Stop a run (with a message) that would need more than this many steps to reach the final time at its current time step, >= 1 (default 10000 per cell, at least 100000)", "PICSolve", &pic->bnd.maxsteps, &set, "a number of steps >= 1"));
   if (set) pic->bnd.maxstepsset = PETSC_TRUE;
-  PetscCheck(pic->bnd.maxsteps >= 1 && !PetscIsInfOrNanReal(pic->bnd.maxsteps), comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_max_steps_needed %g is out of range: need a finite number of steps >= 1", (double)pic->bnd.maxsteps);
+  PetscCheck(pic->bnd.maxsteps >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_max_steps_needed %g is out of range: need a finite number of steps >= 1", (double)pic->bnd.maxsteps);
   PetscCall(PICOptionsReal(PetscOptionsObject, "-pic_dt_min_fraction", "Stop a run (with a message) whose time step, or a halved retry, would go below this fraction of the final time, 0 <= f < 1 (0: no floor; dt = 0 always stops)", "PICSolve", &pic->bnd.dtminfrac, NULL, "a fraction 0 <= f < 1"));
   PetscCheck(pic->bnd.dtminfrac >= 0 && pic->bnd.dtminfrac < 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_dt_min_fraction %g is out of range: need 0 <= f < 1 (a fraction of the final time; 0: no floor)", (double)pic->bnd.dtminfrac);
 
   PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
   pic->test.raise.write = pic->test.raise.count = pic->test.raise.retry = 0;
   pic->test.raise.ncheckpoint = pic->test.raise.nretry = 0;
-  pic->test.raise.rank                                = -1;
-  pic->test.raise.sig                                 = SIGTERM;
+  pic->test.raise.rank                                 = -1;
+  pic->test.raise.sig                                  = SIGTERM;
   PetscCall(PetscOptionsGetString(PetscOptionsObject->options, pre, "-pic_test_raise_in_write", buf, sizeof(buf), &set));
   if (set) {
     const char *kinds[] = {"output", "checkpoint", "both"};
@@ -394,7 +395,7 @@ PetscErrorCode PICBoundsSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsOb
     const char *names[] = {"INT", "TERM", "HUP"};
     const int   sigs[]  = {SIGINT, SIGTERM, SIGHUP};
     const char *b       = strncmp(buf, "SIG", 3) ? buf : buf + 3;
-    pic->test.raise.sig  = 0;
+    pic->test.raise.sig = 0;
     for (PetscInt k = 0; k < 3; k++)
       if (!strcmp(b, names[k])) pic->test.raise.sig = sigs[k];
     PetscCheck(pic->test.raise.sig, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown value '%s' for -pic_test_raise_signal: choose one of INT, TERM, HUP", buf);

@@ -13,7 +13,7 @@ Each case runs with its scene's cells (leblanc 400 instead of 900, sedov 200 ins
   differences: 5e-13 at most (leblanc's u, a stiff case with 3 retried steps), 7e-14 for the
   others -- except toro5, where they are 2 to 5 % and the step counts differ (347 against 369 on
   2 ranks, 400 on 3; with examples/toro5.opts 343 against 375). That is a bug, not round-off:
-  the time step bound of src/step.c adds the signal speed 2 (nu c + mu |D|) of the viscosity
+  the time step bound of src/schemes/pic/euler.c adds the signal speed 2 (nu c + mu |D|) of the viscosity
   whenever D < 0, however small. After two steps the uniform inflow state (u = -19.6, c = 37.4)
   has a velocity jump D = -3.55e-15 at cell 100, the first cell of rank 1 (round-off of the
   deposit summed across the rank boundary; D = 0 there on 1 rank, and the cell's w is 6.6e-14

@@ -1,5 +1,5 @@
 """Non-uniform grids (-pic_grid uniform|stretched|adaptive, src/grid.c) and the splitting and
-merging of particles (-pic_ppc_min/-pic_ppc_max, PICParticlesResample in src/particles.c).
+merging of particles (-pic_ppc_min/-pic_ppc_max, PICParticlesResample in src/schemes/pic/resample.c).
 
 - A stretched grid of ratio 1 runs the non-uniform code path (cells found by comparison with the
   faces, quadratic weights for unequal widths, local widths in the cell loops) on an equal grid:

@@ -1,5 +1,5 @@
 /* The scheme registry (-pic_scheme): PetscFunctionList of scheme constructors, in the manner of
-   TSRegister(). A constructor fills pic->scheme.ops and pic->scheme.data (src/picimpl.h). */
+   TSRegister(). A constructor fills pic->scheme.ops and pic->scheme.data (include/picgas/private/picimpl.h). */
 #include "../picimpl.h"
 
 PetscFunctionList PICSchemeList              = NULL;
@@ -13,7 +13,7 @@ PetscBool         PICSchemeRegisterAllCalled = PETSC_FALSE;
    Input Parameters:
 +  name - the scheme's name
 -  create - routine that fills the scheme's operations (PICSchemeOps of the private header
-            src/picimpl.h: set-up, step, totals, checkpoint, ...) and its data
+            include/picgas/private/picimpl.h: set-up, step, totals, checkpoint, ...) and its data
             (pic->scheme.data); a particle scheme calls PICSchemeSetParticleMethod()
 
    Notes:

@@ -197,7 +197,7 @@ PetscErrorCode PICSchemeCreate_Lagrange(PIC pic)
   PetscFunctionReturn(0);
 }
 
-/* the zone vector's dof, for the check of a checkpoint's datasets (restart.c) */
+/* the zone vector's dof, for the check of a checkpoint's datasets (restart_check.c) */
 PetscInt PICLagrangeZoneDof(void)
 {
   return LF_N;

@@ -1,5 +1,5 @@
 /*
-   The kernels of one PIC step (../shared/method.md, equation numbers of the paper):
+   The kernels of one PIC step (docs/method.md, equation numbers of the paper):
 
      PICStateFromAccumulators  cell state (19)-(22) from the deposited sums, viscosity (13)-(16),
                                CFL bound (11)-(12)
