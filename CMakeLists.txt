@@ -84,19 +84,30 @@ check_c_compiler_flag(-fopenmp-simd PICGAS_HAVE_OPENMP_SIMD)
 if(PICGAS_HAVE_OPENMP_SIMD)
   target_compile_options(picgas PRIVATE -fopenmp-simd)
 endif()
-# AVX2 (x86-64 processors since 2013) when the build machine has it: about 20 % more particle
-# throughput here (3-operand instructions and 4-wide vectors in the particle pass). Without
-# fused multiply-add (-mavx2 does not enable it, -ffp-contract=off forbids contracting), so the
-# results are bit for bit those of a plain x86-64 build. -DPICGAS_AVX2=OFF for a library that
-# must run on older processors than the one it is built on.
-option(PICGAS_AVX2 "Build the library with -mavx2 if the build machine supports it" ON)
+# No fused multiply-add contracted from a * b + c anywhere (the compilers' default on other
+# architectures than x86-64 would): every build gives the same results bit for bit.
+check_c_compiler_flag(-ffp-contract=off PICGAS_HAVE_FP_CONTRACT_OFF)
+if(PICGAS_HAVE_FP_CONTRACT_OFF)
+  target_compile_options(picgas PRIVATE -ffp-contract=off)
+endif()
+# The library is compiled for the baseline of the target (x86-64: SSE2), so that it runs on any
+# processor of it. With PICGAS_AVX2 (default on) the particle pass is compiled a second time for
+# AVX2 (x86-64 processors since 2013: three-operand instructions, 4-wide vectors, about 20 % more
+# particle throughput) and one of the two is chosen at run time by what the processor supports
+# (src/schemes/pic/pass.c; PICGAS_ISA=baseline forces the baseline, -pic_view names the one
+# that runs). AVX2 has no fused multiply-add, so both give the same results bit for bit. Only
+# the compiler is asked (target attribute and CPU test); a compiler that cannot build an AVX2
+# function (not for x86-64) gets the baseline only.
+option(PICGAS_AVX2 "Build an AVX2 copy of the particle pass, chosen at run time where the processor has AVX2" ON)
 if(PICGAS_AVX2)
-  include(CheckCSourceRuns)
-  set(CMAKE_REQUIRED_FLAGS "-mavx2")
-  check_c_source_runs("int main(void) { __builtin_cpu_init(); return __builtin_cpu_supports(\"avx2\") ? 0 : 1; }" PICGAS_HOST_AVX2)
+  include(CheckCSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "-Werror")
+  check_c_source_compiles("
+__attribute__((target(\"avx2\"))) static double Sum(const double *x, int n) { double s = 0; for (int i = 0; i < n; i++) s += x[i] * x[i]; return s; }
+int main(void) { double x[8] = {1, 2, 3, 4, 5, 6, 7, 8}; __builtin_cpu_init(); return __builtin_cpu_supports(\"avx2\") ? (int)Sum(x, 8) : 0; }" PICGAS_HAVE_AVX2_CLONE)
   unset(CMAKE_REQUIRED_FLAGS)
-  if(PICGAS_HOST_AVX2)
-    target_compile_options(picgas PRIVATE -mavx2 -ffp-contract=off)
+  if(PICGAS_HAVE_AVX2_CLONE)
+    target_compile_definitions(picgas PRIVATE PICGAS_AVX2_CLONE)
   endif()
 endif()
 set_target_properties(picgas PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

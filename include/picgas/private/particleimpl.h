@@ -281,6 +281,25 @@ PETSC_EXTERN PetscErrorCode PICEulerStage(PIC, PetscReal, PetscBool *, PetscInt 
 PETSC_EXTERN PetscErrorCode PICParticleStage(PIC, PetscReal);
 
 /*@
+   PICParticlePassISA - the instruction set of the particle pass in this process: "avx2" (the
+   AVX2 copy, where the build has it and the processor supports it) or "baseline"; chosen on
+   the first call; the environment variable PICGAS_ISA (auto, avx2, baseline) forces one
+
+   Collective on the first call (a PICGAS_ISA that cannot run is an error on pic's communicator)
+
+   Input Parameter:
+.  pic - the object
+
+   Output Parameter:
+.  isa - the name (static storage; may be NULL)
+
+   Level: developer
+
+.seealso: PICParticleStage()
+@*/
+PETSC_EXTERN PetscErrorCode PICParticlePassISA(PIC, const char **);
+
+/*@
    PICGridAdaptStep - after step number step: every -pic_grid_interval steps the adaptive
    grid's regrid, the splitting and merging of particles (-pic_ppc_min, -pic_ppc_max) and the
    new deposit and cell state; nothing otherwise (part of the poststep operation)

@@ -178,6 +178,7 @@ static PetscErrorCode PICParticleSchemeCheck(PIC pic)
 {
   PetscFunctionBegin;
   PetscCall(PICCheckMemory(pic, PICGetParticleMethod(pic)->nfields));
+  PetscCall(PICParticlePassISA(pic, NULL)); /* a PICGAS_ISA that cannot run: an error at set-up */
   PetscFunctionReturn(0);
 }
 
@@ -256,6 +257,8 @@ PetscErrorCode PICParticlesViewHDF5(PIC pic, PetscViewer v)
 /* -pic_view: the method's settings and grid */
 static PetscErrorCode PICParticleSchemeViewSettings(PIC pic, PetscViewer viewer)
 {
+  const char *isa;
+
   PetscFunctionBegin;
   PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation%s, particles moved with the %s face velocity\n", pic->scheme.name, pic->interp.name, pic->interp.kind == PIC_KERNEL_ARRAY ? " (a registered whole-pass kernel)" : "", PICMoveVelocities[pic->move]));
   if (PICGetParticleMethod(pic)->individual) PetscCall(PetscViewerASCIIPrintf(viewer, "particle densities advanced by %s\n", pic->dupd.description));
@@ -270,6 +273,8 @@ static PetscErrorCode PICParticleSchemeViewSettings(PIC pic, PetscViewer viewer)
     if (pic->gridtype == PIC_GRID_ADAPTIVE)
       PetscCall(PetscViewerASCIIPrintf(viewer, "adaptive grid: regrid every %" PetscInt_FMT " steps, monitor 1 + %g L |grad q|/q (q = rho, p) smoothed %" PetscInt_FMT " times, widths %g to %g of uniform, neighbour ratio <= %g, faces moved %g of the way\n", pic->grid.interval, (double)pic->grid.alpha, pic->grid.smooth, (double)pic->grid.minwidth, (double)pic->grid.maxwidth, (double)pic->grid.ratio, (double)pic->grid.relax));
   }
+  PetscCall(PICParticlePassISA(pic, &isa));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "particle pass: %s\n", isa));
   if (pic->ppcmin || pic->ppcmax) PetscCall(PetscViewerASCIIPrintf(viewer, "particles per cell kept within [%" PetscInt_FMT ", %" PetscInt_FMT "] by splitting and merging every %" PetscInt_FMT " steps\n", pic->ppcmin, pic->ppcmax, pic->grid.interval));
   PetscFunctionReturn(0);
 }
