@@ -26,14 +26,16 @@
    -pic_restart FILE checks the file on rank 0 before anything else (raw HDF5 there, because
    PETSc's viewer reports a truncated or foreign file as an HDF5 error trace and cannot tell the
    user which of the two it is; its error stack is silenced): an HDF5 file, the format and its
-   version, every attribute and dataset with its size, the checksums, and particle values in
-   range. The checkpoint's options are then put into the options database under the options
-   given now (those win), so "picgas -pic_restart FILE" alone continues the run; settings that
-   define the state (scene, scheme, cells, ppc, gamma, domain, ends, inflow states) must agree
-   with the checkpoint or the restart stops with an error naming the option.
+   version, every root attribute, the settings in range, the faces with their checksum. The
+   checkpoint's options are then put into the options database under the options given now
+   (those win), so "picgas -pic_restart FILE" alone continues the run; settings that define the
+   state (scene, scheme, cells, ppc, gamma, domain, ends, inflow states) must agree with the
+   checkpoint or the restart stops with an error naming the option.
 
-   The scheme loads its own datasets (its checkpointload operation), also on another number of
-   ranks.
+   Once they do (at set-up, the run's scheme known and the checkpoint's), the scheme checks its
+   own datasets on rank 0 (its checkpointcheck operation: sizes, checksums, values in range;
+   restart_check.c gives it the pieces), then loads them (its checkpointload operation), also
+   on another number of ranks.
 */
 #include "checkpoint.h"
 #include <petsc/private/tsimpl.h>
@@ -128,10 +130,19 @@ PetscErrorCode LoadVec(PetscViewer viewer, Vec v, const char group[], const char
 /* ---------------------------------------------------------------------------------------- */
 /* the attributes of a checkpoint                                                            */
 
-PetscInt RealAttrs(PICCheckpointHeader *h, RealAttr a[])
+/* The list of the root attributes: every one is written, read back and checked, and covered by
+   attributes_checksum. The schemes' attributes are in it too (particle_scheme,
+   individual_density, particles, written by the particle method's checkpointprepare;
+   lagrange_xl, lagrange_vl by lagrange's; 0 in the others' checkpoints), so that a checkpoint
+   has the same attributes whatever wrote it and the core reads them without asking which
+   scheme wrote it. Room: 40 reals, 16 integers, 8 longs, 8 strings (PICCheckpointAttributes). */
+void PICCheckpointAttributesOf(PICCheckpointHeader *h, PICCheckpointAttributes *a)
 {
-  PetscInt n = 0;
-#define RA(s, p) (a[n].name = (s), a[n].v = (p), n++)
+#define RA(s, p) (a->real[a->nreal].name = (s), a->real[a->nreal++].v = (p))
+#define IA(s, p) (a->ints[a->nint].name = (s), a->ints[a->nint++].v = (p))
+#define LA(s, p) (a->longs[a->nlong].name = (s), a->longs[a->nlong++].v = (p))
+#define SA(s, p) (a->strs[a->nstr].name = (s), a->strs[a->nstr].v = (p), a->strs[a->nstr++].len = sizeof(p))
+  a->nreal = a->nint = a->nlong = a->nstr = 0;
   RA("gamma", &h->gamma);
   RA("cfl", &h->cfl);
   RA("visc_linear", &h->nu);
@@ -163,42 +174,22 @@ PetscInt RealAttrs(PICCheckpointHeader *h, RealAttr a[])
   RA("lagrange_xl", &h->lagxl);
   RA("lagrange_vl", &h->lagvl);
   RA("eos_pinf", &h->pinf);
-#undef RA
-  return n;
-}
-
-PetscInt IntAttrs(PICCheckpointHeader *h, IntAttr a[])
-{
-  PetscInt n = 0;
-  a[n].name = "format_version", a[n++].v = &h->version;
-  a[n].name = "cells", a[n++].v = &h->cells;
-  a[n].name = "ppc", a[n++].v = &h->ppc;
-  a[n].name = "ranks", a[n++].v = &h->ranks;
-  a[n].name = "step", a[n++].v = &h->step;
-  a[n].name = "ts_reject", a[n++].v = &h->reject;
-  a[n].name = "retries", a[n++].v = &h->retries;
-  a[n].name = "particle_scheme", a[n++].v = &h->particles_scheme;
-  a[n].name = "individual_density", a[n++].v = &h->individual;
-  a[n].name = "grid_type", a[n++].v = &h->gridtype;
-  a[n].name = "regrids", a[n++].v = &h->regrids;
-  return n;
-}
-
-PetscInt LongAttrs(PICCheckpointHeader *h, LongAttr a[])
-{
-  PetscInt n = 0;
-  a[n].name = "particles", a[n++].v = &h->particles;
-  a[n].name = "particle_steps", a[n++].v = &h->psteps;
-  a[n].name = "floors", a[n++].v = &h->floors;
-  a[n].name = "splits", a[n++].v = &h->splits;
-  a[n].name = "merges", a[n++].v = &h->merges;
-  return n;
-}
-
-PetscInt StrAttrs(PICCheckpointHeader *h, StrAttr a[])
-{
-  PetscInt n = 0;
-#define SA(s, p) (a[n].name = (s), a[n].v = (p), a[n].len = sizeof(p), n++)
+  IA("format_version", &h->version);
+  IA("cells", &h->cells);
+  IA("ppc", &h->ppc);
+  IA("ranks", &h->ranks);
+  IA("step", &h->step);
+  IA("ts_reject", &h->reject);
+  IA("retries", &h->retries);
+  IA("particle_scheme", &h->particles_scheme);
+  IA("individual_density", &h->individual);
+  IA("grid_type", &h->gridtype);
+  IA("regrids", &h->regrids);
+  LA("particles", &h->particles);
+  LA("particle_steps", &h->psteps);
+  LA("floors", &h->floors);
+  LA("splits", &h->splits);
+  LA("merges", &h->merges);
   SA("scene", h->scene);
   SA("scheme", h->scheme);
   SA("interp", h->interp);
@@ -206,8 +197,27 @@ PetscInt StrAttrs(PICCheckpointHeader *h, StrAttr a[])
   SA("bc_left", h->bcl);
   SA("bc_right", h->bcr);
   SA("eos", h->eos);
+#undef RA
+#undef IA
+#undef LA
 #undef SA
-  return n;
+}
+
+uint64_t PICHeaderChecksum(PICCheckpointHeader *h)
+{
+  PICCheckpointAttributes a;
+  uint64_t                sum = 0, b;
+
+  PICCheckpointAttributesOf(h, &a);
+  for (PetscInt i = 0; i < a.nreal; i++) {
+    double d = (double)*a.real[i].v;
+    memcpy(&b, &d, sizeof(b));
+    sum += Mix64(ChecksumString(a.real[i].name) ^ Mix64(b));
+  }
+  for (PetscInt i = 0; i < a.nint; i++) sum += Mix64(ChecksumString(a.ints[i].name) ^ Mix64((uint64_t)(int64_t)*a.ints[i].v + 1));
+  for (PetscInt i = 0; i < a.nlong; i++) sum += Mix64(ChecksumString(a.longs[i].name) ^ Mix64((uint64_t)(int64_t)*a.longs[i].v + 2));
+  for (PetscInt i = 0; i < a.nstr; i++) sum += Mix64(ChecksumString(a.strs[i].name) ^ Mix64(ChecksumString(a.strs[i].v) + 3));
+  return sum;
 }
 
 /* ---------------------------------------------------------------------------------------- */
@@ -245,7 +255,7 @@ static PetscErrorCode CheckpointHeader(PIC pic, PICCheckpointHeader *h)
   PetscCall(PetscStrncpy(h->bcl, PICBCTypes[pic->bc[0]], sizeof(h->bcl)));
   PetscCall(PetscStrncpy(h->bcr, PICBCTypes[pic->bc[1]], sizeof(h->bcr)));
   PetscCall(PetscStrncpy(h->eos, pic->eos.name, sizeof(h->eos)));
-  PetscCheck(pic->scheme.ops.checkpointprepare, comm, PETSC_ERR_SUP, "checkpoints of -pic_scheme %s are not available: only the particle schemes and lagrange write them", pic->scheme.name);
+  PetscCheck(pic->scheme.ops.checkpointprepare, comm, PETSC_ERR_SUP, "checkpoints of -pic_scheme %s are not available: the scheme writes none (it has no checkpointprepare operation)", pic->scheme.name);
   h->version  = PIC_CHECKPOINT_VERSION;
   h->pinf     = pic->eos.pinf;
   h->cells    = pic->cells;
@@ -345,27 +355,20 @@ PetscErrorCode ViewWithChecksum(PetscViewer viewer, Vec v, const char group[], c
 /* the writes into the open viewer */
 static PetscErrorCode CheckpointWriteData(PIC pic, PICCheckpointHeader *h, PICCheckpointData *d, PetscViewer v)
 {
-  PetscMPIInt rank;
-  char        hex[32];
-  RealAttr    ra[64];
-  IntAttr     ia[16];
-  LongAttr    la[8];
-  StrAttr     sa[8];
-  PetscInt    nra, nia, nla, nsa;
+  PetscMPIInt             rank;
+  char                    hex[32];
+  PICCheckpointAttributes a;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &rank));
   PetscCall(ViewWithChecksum(v, d->faces, "/checkpoint", "faces", PETSC_FALSE, d->hfaces));
   PetscCall((*pic->scheme.ops.checkpointwrite)(pic, v));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "format", PETSC_STRING, PIC_CHECKPOINT_FORMAT));
-  nsa = StrAttrs(h, sa);
-  for (PetscInt i = 0; i < nsa; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", sa[i].name, PETSC_STRING, sa[i].v));
-  nia = IntAttrs(h, ia);
-  for (PetscInt i = 0; i < nia; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", ia[i].name, PETSC_INT, ia[i].v));
-  nla = LongAttrs(h, la);
-  for (PetscInt i = 0; i < nla; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", la[i].name, PETSC_LONG, la[i].v));
-  nra = RealAttrs(h, ra);
-  for (PetscInt i = 0; i < nra; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", ra[i].name, PETSC_REAL, ra[i].v));
+  PICCheckpointAttributesOf(h, &a);
+  for (PetscInt i = 0; i < a.nstr; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", a.strs[i].name, PETSC_STRING, a.strs[i].v));
+  for (PetscInt i = 0; i < a.nint; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", a.ints[i].name, PETSC_INT, a.ints[i].v));
+  for (PetscInt i = 0; i < a.nlong; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", a.longs[i].name, PETSC_LONG, a.longs[i].v));
+  for (PetscInt i = 0; i < a.nreal; i++) PetscCall(PetscViewerHDF5WriteAttribute(v, "/", a.real[i].name, PETSC_REAL, a.real[i].v));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "options", PETSC_STRING, d->opts));
   PetscCall(PetscSNPrintf(hex, sizeof(hex), "%016llx", (unsigned long long)ChecksumString(d->opts)));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "options_checksum", PETSC_STRING, hex));

@@ -242,9 +242,6 @@ static inline void PICParticleCopy(const PICFields *s, const PetscInt64 *spid, P
   dpid[o] = spid[k];
 }
 
-/* src/schemes/lagrange/: the dof of a checkpoint's /checkpoint/zones (restart_check.c's file check) */
-PETSC_INTERN PetscInt PICLagrangeZoneDof(void);
-
 /* grid.c: the faces of the grid */
 PETSC_INTERN PetscErrorCode PICGridBuildFaces(PIC);
 PETSC_INTERN PetscErrorCode PICGridSetFacesInternal(PIC, const PetscReal[]);

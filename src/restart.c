@@ -1,8 +1,9 @@
 /*
    Restart: the state of a checkpoint loaded into the set-up object (PICRestartLoad(), after its
-   settings are compared with this run's), the TS state (PICRestartSetTS()), and the options of
-   checkpoints, restarts and signals. The file itself is checked, and its options restored under
-   the current ones, before anything else (restart_check.c).
+   settings are compared with this run's and the scheme has checked its datasets), the TS state
+   (PICRestartSetTS()), and the options of checkpoints, restarts and signals. The file itself is
+   checked, and its options restored under the current ones, before anything else
+   (restart_check.c).
 */
 #include "checkpoint.h"
 #include <petsc/private/tsimpl.h>
@@ -81,32 +82,15 @@ PetscErrorCode PICRestartLoad(PIC pic)
   PetscMPIInt         size;
   PetscViewer         v;
   PICCheckpointHeader h;
-  RealAttr            ra[64];
-  IntAttr             ia[16];
-  LongAttr            la[8];
-  StrAttr             sa[8];
-  PetscInt            nra, nia, nla, nsa;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(PIC_Restart, pic, 0, 0, 0));
   PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCall(PetscMemzero(&h, sizeof(h)));
-  PetscCall(PetscViewerHDF5Open(comm, pic->rs.file, FILE_MODE_READ, &v));
-  nsa = StrAttrs(&h, sa);
-  for (PetscInt i = 0; i < nsa; i++) {
-    char *s = NULL;
-    PetscCall(PetscViewerHDF5ReadAttribute(v, "/", sa[i].name, PETSC_STRING, NULL, &s));
-    PetscCall(PetscStrncpy(sa[i].v, s, sa[i].len));
-    PetscCall(PetscFree(s));
-  }
-  nia = IntAttrs(&h, ia);
-  for (PetscInt i = 0; i < nia; i++) PetscCall(PetscViewerHDF5ReadAttribute(v, "/", ia[i].name, PETSC_INT, NULL, ia[i].v));
-  nla = LongAttrs(&h, la);
-  for (PetscInt i = 0; i < nla; i++) PetscCall(PetscViewerHDF5ReadAttribute(v, "/", la[i].name, PETSC_LONG, NULL, la[i].v));
-  nra = RealAttrs(&h, ra);
-  for (PetscInt i = 0; i < nra; i++) PetscCall(PetscViewerHDF5ReadAttribute(v, "/", ra[i].name, PETSC_REAL, NULL, ra[i].v));
-
+  PetscCall(PICRestartReadHeader(pic, &h));
   PetscCall(RestartCheckSettings(pic, &h)); /* what defines the state must be the checkpoint's */
+  PetscCheck(pic->scheme.ops.checkpointload, comm, PETSC_ERR_SUP, "-pic_restart '%s': scheme '%s' cannot load a checkpoint", pic->rs.file, pic->scheme.name);
+  PetscCall(PICRestartCheckScheme(pic, &h)); /* the scheme's datasets, by the scheme */
+  PetscCall(PetscViewerHDF5Open(comm, pic->rs.file, FILE_MODE_READ, &v));
   {
     /* the faces of the checkpoint (an adaptive grid's of that step, a stretched grid's table) */
     Vec F;
@@ -131,7 +115,6 @@ PetscErrorCode PICRestartLoad(PIC pic)
   }
   if (pic->rs.notice[0]) PetscCall(PetscPrintf(comm, "picgas: notice: restarting from '%s' (step %" PetscInt_FMT ") with other settings than its run: %s\n", pic->rs.file, h.step, pic->rs.notice));
 
-  PetscCheck(pic->scheme.ops.checkpointload, comm, PETSC_ERR_SUP, "-pic_restart '%s': scheme '%s' cannot load a checkpoint", pic->rs.file, pic->scheme.name);
   PetscCall((*pic->scheme.ops.checkpointload)(pic, v, &h)); /* the scheme's state */
   PetscCall(PetscViewerDestroy(&v));
 

@@ -1,12 +1,17 @@
 /*
-   Restart, the checks before anything else: -pic_restart FILE is read and checked on rank 0 with
-   raw HDF5 (its error stack silenced; see checkpoint.c for the file's layout), and the options of
-   this run are compared with the checkpoint's, which then go into the options database below the
-   current ones. restart.c loads the state once the object is set up.
+   Restart, the checks: -pic_restart FILE is read and checked on rank 0 with raw HDF5 (its error
+   stack silenced; see checkpoint.c for the file's layout) before anything else, as far as the
+   core knows the file (its format, root attributes, settings and faces), and the options of this
+   run are compared with the checkpoint's, which then go into the options database below the
+   current ones. The scheme's datasets are the scheme's: its checkpointcheck operation checks
+   them (PICRestartCheckScheme(), with the pieces PICCheckpointCheckDataset() and
+   PICCheckpointFileDamaged()) when PICRestartLoad() has found the checkpoint's settings, its
+   scheme among them, to be this run's, before anything is loaded. restart.c loads the state
+   once the object is set up.
 */
 #include "checkpoint.h"
 #include <hdf5.h>
-#include <float.h>
+#include <stdarg.h>
 #include <strings.h>
 /* ---------------------------------------------------------------------------------------- */
 /* checking a restart file on rank 0 (raw HDF5, error stack silenced)                        */
@@ -76,27 +81,35 @@ static int H5ReadNum(hid_t obj, const char *name, hid_t memtype, void *val)
   return ok;
 }
 
-typedef struct {
-  PetscBool check; /* check the values against [lo, hi] (lo < v <= hi or lo <= v <= hi) */
-  double    lo, hi;
-  PetscBool openlo; /* v > lo rather than v >= lo */
-  double   *keep;   /* copy the values here (may be NULL) */
-} ValueCheck;
-
-static int RestartFormatVersion = PIC_CHECKPOINT_VERSION; /* of the file being checked (CheckRestartFile) */
+/* A checkpoint file open for its check on rank 0: the HDF5 file, its name, its format version
+   and the message of its first problem (empty while there is none) */
+struct _n_PICCheckpointFile {
+  hid_t       f;
+  const char *file;
+  int         version;
+  char       *msg;
+  size_t      len;
+  H5E_auto2_t func; /* HDF5's error handler, silenced while the file is open */
+  void       *data;
+};
 
 /* Reads dataset name (any shape, float64), n values expected; checksum against its attribute
-   and the values against vc. Returns a message in msg on failure. */
-static void H5CheckDataset(hid_t f, const char *file, const char *name, long n, const ValueCheck *vc, char *msg, size_t len)
+   and the values against the range (keep: a copy of the values, or NULL). The first problem
+   goes into ck->msg. */
+static void H5CheckDataset(PICCheckpointFile ck, const char *name, long n, PICCheckpointRange range, double lo, double hi, double *keep)
 {
-  hid_t      d, s, ms, ft;
-  hssize_t   np;
-  char       want[64];
-  uint64_t   sum = 0;
-  double    *buf;
-  int        rank;
-  hsize_t    dims[2] = {0, 0};
-  const long chunk   = 1 << 18;
+  const hid_t f    = ck->f;
+  const char *file = ck->file;
+  char       *msg  = ck->msg;
+  size_t      len  = ck->len;
+  hid_t       d, s, ms, ft;
+  hssize_t    np;
+  char        want[64];
+  uint64_t    sum = 0;
+  double     *buf;
+  int         rank;
+  hsize_t     dims[2] = {0, 0};
+  const long  chunk   = 1 << 18;
 
   if (msg[0]) return;
   if (H5Lexists(f, name, H5P_DEFAULT) <= 0 || (d = H5Dopen2(f, name, H5P_DEFAULT)) < 0) {
@@ -129,8 +142,9 @@ static void H5CheckDataset(hid_t f, const char *file, const char *name, long n, 
   } else if (!(buf = (double *)malloc(sizeof(double) * (size_t)(chunk + dims[1] + 1)))) {
     snprintf(msg, len, "-pic_restart '%s': out of memory reading %s", file, name);
   } else {
-    const hsize_t cols = rank == 2 ? dims[1] : 1;
-    const hsize_t rows = dims[0], step = (hsize_t)chunk / cols > 0 ? (hsize_t)chunk / cols : 1;
+    const hsize_t   cols = rank == 2 ? dims[1] : 1;
+    const hsize_t   rows = dims[0], step = (hsize_t)chunk / cols > 0 ? (hsize_t)chunk / cols : 1;
+    const PetscBool open = (PetscBool)(range == PIC_CHECKPOINT_RANGE_OPEN_LOW);
     for (hsize_t r0 = 0; r0 < rows && !msg[0]; r0 += step) {
       hsize_t start[2] = {r0, 0}, count[2] = {r0 + step <= rows ? step : rows - r0, cols}, m = count[0] * cols;
       H5Sselect_hyperslab(s, H5S_SELECT_SET, start, NULL, count, NULL);
@@ -139,11 +153,11 @@ static void H5CheckDataset(hid_t f, const char *file, const char *name, long n, 
         snprintf(msg, len, "-pic_restart '%s' is damaged: dataset %s cannot be read (truncated or corrupted file)", file, name);
       } else {
         sum = ChecksumAdd(sum, buf, (PetscInt)m, (PetscInt64)(r0 * cols));
-        for (hsize_t i = 0; i < m && vc; i++) {
+        for (hsize_t i = 0; i < m && (keep || range != PIC_CHECKPOINT_RANGE_NONE); i++) {
           const double x = buf[i];
-          if (vc->keep) vc->keep[r0 * cols + i] = x;
-          if (vc->check && !(x == x && (vc->openlo ? x > vc->lo : x >= vc->lo) && x <= vc->hi)) {
-            snprintf(msg, len, "-pic_restart '%s' is damaged: %s[%llu] = %g is out of range (need %s %g and <= %g)", file, name, (unsigned long long)(r0 * cols + i), x, vc->openlo ? ">" : ">=", vc->lo, vc->hi);
+          if (keep) keep[r0 * cols + i] = x;
+          if (range != PIC_CHECKPOINT_RANGE_NONE && !(x == x && (open ? x > lo : x >= lo) && x <= hi)) {
+            snprintf(msg, len, "-pic_restart '%s' is damaged: %s[%llu] = %g is out of range (need %s %g and <= %g)", file, name, (unsigned long long)(r0 * cols + i), x, open ? ">" : ">=", lo, hi);
             break;
           }
         }
@@ -154,7 +168,7 @@ static void H5CheckDataset(hid_t f, const char *file, const char *name, long n, 
     if (!msg[0]) {
       char got[32];
       /* format 3 on: the dataset's path is part of its checksum */
-      snprintf(got, sizeof(got), "%016llx", (unsigned long long)(sum + (RestartFormatVersion >= 3 ? ChecksumString(name) : 0)));
+      snprintf(got, sizeof(got), "%016llx", (unsigned long long)(sum + (ck->version >= 3 ? ChecksumString(name) : 0)));
       if (strcmp(got, want)) snprintf(msg, len, "-pic_restart '%s' is corrupted: the checksum of dataset %s does not match its values (written %s, read %s)", file, name, want, got);
     }
   }
@@ -163,53 +177,48 @@ static void H5CheckDataset(hid_t f, const char *file, const char *name, long n, 
   H5Dclose(d);
 }
 
-/* The scheme's datasets of a checkpoint: the zones of the Lagrangian scheme, or the particles
-   with their per-rank counts and cell ranges, the deposit sums and the minimum energies */
-static void CheckSchemeDatasets(hid_t f, const char *file, PICCheckpointHeader *h, char *msg, size_t len)
+/* the pieces of a scheme's checkpointcheck operation (picimpl.h) */
+PetscErrorCode PICCheckpointCheckDataset(PICCheckpointFile ck, const char name[], PetscInt64 n, PICCheckpointRange range, PetscReal lo, PetscReal hi, PetscReal keep[])
 {
-  if (!h->particles_scheme) {
-    const long nz = (long)h->cells * PICLagrangeZoneDof();
-    H5CheckDataset(f, file, "/checkpoint/zones", nz, NULL, msg, len);
-  } else {
-    double    *counts = (double *)malloc(sizeof(double) * (size_t)h->ranks), *starts = (double *)malloc(sizeof(double) * (size_t)h->ranks);
-    ValueCheck cnt = {PETSC_TRUE, 0, (double)h->particles, PETSC_FALSE, counts}, cst = {PETSC_TRUE, 0, (double)(h->cells - 1), PETSC_FALSE, starts};
-    ValueCheck pos = {PETSC_TRUE, h->xmin, h->xmax, PETSC_FALSE, NULL}, pos1 = {PETSC_TRUE, 0, DBL_MAX, PETSC_TRUE, NULL}, pos0 = {PETSC_TRUE, 0, DBL_MAX, PETSC_FALSE, NULL}, any = {PETSC_TRUE, -DBL_MAX, DBL_MAX, PETSC_FALSE, NULL};
-    H5CheckDataset(f, file, "/checkpoint/particle_counts", h->ranks, &cnt, msg, len);
-    H5CheckDataset(f, file, "/checkpoint/cell_starts", h->ranks, &cst, msg, len);
-    if (!msg[0]) {
-      double total = 0;
-      for (PetscInt r = 0; r < h->ranks; r++) {
-        total += counts[r];
-        if (counts[r] != (double)(long)counts[r] || starts[r] != (double)(long)starts[r] || (r > 0 && !(starts[r] > starts[r - 1])) || (r == 0 && starts[0] != 0)) {
-          snprintf(msg, len, "-pic_restart '%s' is damaged: the particle counts or cell ranges per rank are not valid", file);
-          break;
-        }
-      }
-      if (!msg[0] && total != (double)h->particles) snprintf(msg, len, "-pic_restart '%s' is damaged: the particle counts per rank add up to %.0f, its particles attribute says %ld", file, total, h->particles);
-    }
-    free(counts);
-    free(starts);
-    H5CheckDataset(f, file, "/checkpoint/acc", (long)h->cells * PIC_NA, &any, msg, len);
-    H5CheckDataset(f, file, "/checkpoint/emin", h->cells, NULL, msg, len);
-    H5CheckDataset(f, file, "/particles/x", h->particles, &pos, msg, len);
-    H5CheckDataset(f, file, "/particles/m", h->particles, &pos1, msg, len);
-    H5CheckDataset(f, file, "/particles/u", h->particles, &any, msg, len);
-    H5CheckDataset(f, file, "/particles/e", h->particles, &pos0, msg, len);
-    if (h->individual) H5CheckDataset(f, file, "/particles/rho", h->particles, &pos1, msg, len);
-  }
+  PetscFunctionBegin;
+  H5CheckDataset(ck, name, (long)n, range, (double)lo, (double)hi, keep);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PICCheckpointFileDamaged(PICCheckpointFile ck, const char format[], ...)
+{
+  va_list ap;
+  int     l;
+
+  PetscFunctionBegin;
+  if (ck->msg[0]) PetscFunctionReturn(0);
+  l = snprintf(ck->msg, ck->len, "-pic_restart '%s' is damaged: ", ck->file);
+  if (l < 0 || (size_t)l >= ck->len) PetscFunctionReturn(0);
+  va_start(ap, format);
+  (void)vsnprintf(ck->msg + l, ck->len - (size_t)l, format, ap);
+  va_end(ap);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PICCheckpointFileIsDamaged(PICCheckpointFile ck, PetscBool *damaged)
+{
+  PetscFunctionBegin;
+  *damaged = (PetscBool)(ck->msg[0] != 0);
+  PetscFunctionReturn(0);
 }
 
 /* The root attributes of the file into h: its format and version, the settings, counters and
    strings of the header (checkpoint.h), and from format 3 on their checksum */
-static void ReadRootAttributes(hid_t f, const char *file, PICCheckpointHeader *h, char *msg, size_t len)
+static void ReadRootAttributes(PICCheckpointFile ck, PICCheckpointHeader *h)
 {
-  RealAttr ra[64];
-  IntAttr  ia[16];
-  LongAttr la[8];
-  StrAttr  sa[8];
-  PetscInt nra = RealAttrs(h, ra), nia = IntAttrs(h, ia), nla = LongAttrs(h, la), nsa = StrAttrs(h, sa);
-  char     format[64];
+  const hid_t             f    = ck->f;
+  const char             *file = ck->file;
+  char                   *msg  = ck->msg;
+  const size_t            len  = ck->len;
+  PICCheckpointAttributes a;
+  char                    format[64];
 
+  PICCheckpointAttributesOf(h, &a);
   if (H5ReadStr(f, "format", format, sizeof(format)) || strcmp(format, PIC_CHECKPOINT_FORMAT)) {
     if (H5Aexists(f, "scene") > 0 && H5Lexists(f, "/grid", H5P_DEFAULT) > 0)
       snprintf(msg, len, "-pic_restart '%s' is a picgas output, not a checkpoint: restart from a file written with -pic_checkpoint_file (-pic_checkpoint_interval N or -pic_checkpoint_time T)", file);
@@ -220,16 +229,16 @@ static void ReadRootAttributes(hid_t f, const char *file, PICCheckpointHeader *h
     snprintf(msg, len, "-pic_restart '%s' has checkpoint format version %d: this picgas reads versions %d to %d", file, (int)h->version, PIC_CHECKPOINT_VERSION_MIN, PIC_CHECKPOINT_VERSION);
     return;
   }
-  for (PetscInt i = 0; i < nsa && !msg[0]; i++)
-    if (H5ReadStr(f, sa[i].name, sa[i].v, sa[i].len)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not a string", file, sa[i].name);
-  for (PetscInt i = 0; i < nia && !msg[0]; i++)
-    if (H5ReadNum(f, ia[i].name, H5T_NATIVE_INT, ia[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not an integer", file, ia[i].name);
-  for (PetscInt i = 0; i < nla && !msg[0]; i++)
-    if (H5ReadNum(f, la[i].name, H5T_NATIVE_LONG, la[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not an integer", file, la[i].name);
-  for (PetscInt i = 0; i < nra && !msg[0]; i++)
-    if (H5ReadNum(f, ra[i].name, H5T_NATIVE_DOUBLE, ra[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not a number", file, ra[i].name);
+  for (PetscInt i = 0; i < a.nstr && !msg[0]; i++)
+    if (H5ReadStr(f, a.strs[i].name, a.strs[i].v, a.strs[i].len)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not a string", file, a.strs[i].name);
+  for (PetscInt i = 0; i < a.nint && !msg[0]; i++)
+    if (H5ReadNum(f, a.ints[i].name, H5T_NATIVE_INT, a.ints[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not an integer", file, a.ints[i].name);
+  for (PetscInt i = 0; i < a.nlong && !msg[0]; i++)
+    if (H5ReadNum(f, a.longs[i].name, H5T_NATIVE_LONG, a.longs[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not an integer", file, a.longs[i].name);
+  for (PetscInt i = 0; i < a.nreal && !msg[0]; i++)
+    if (H5ReadNum(f, a.real[i].name, H5T_NATIVE_DOUBLE, a.real[i].v)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not a number", file, a.real[i].name);
   if (msg[0]) return;
-  RestartFormatVersion = (int)h->version;
+  ck->version = (int)h->version;
   if (h->version >= 3) {
     /* format 3 on: the root attributes are covered by a checksum too */
     char want[64], got[32];
@@ -242,24 +251,29 @@ static void ReadRootAttributes(hid_t f, const char *file, PICCheckpointHeader *h
   }
 }
 
-/* The header's settings in range, then the grid's faces and type and the scheme's datasets */
-static void CheckSettingsAndDatasets(hid_t f, const char *file, PICCheckpointHeader *h, char *msg, size_t len)
+/* The header's settings in range (the attributes every checkpoint has, whatever its scheme:
+   particles too, 0 without particles), then the grid's faces and type; the scheme's datasets
+   are checked by the scheme, later (PICRestartCheckScheme()) */
+static void CheckSettingsAndFaces(PICCheckpointFile ck, PICCheckpointHeader *h)
 {
-  ValueCheck fc = {PETSC_TRUE, h->xmin, h->xmax, PETSC_FALSE, NULL};
+  const char *file = ck->file;
 
   if (h->scheme[0] == 0 || h->cells < 2 || h->ranks < 1 || h->ranks > h->cells || h->ppc < 1 || h->particles < 0 || h->step < 0 || !(h->time >= 0) || !(h->dt > 0) || !(h->xmin < h->xmax) || !(h->gamma > 1)) {
-    snprintf(msg, len, "-pic_restart '%s' is damaged: its settings are out of range (scheme '%s', %d cells, %d ranks, ppc %d, step %d, t %g, dt %g)", file, h->scheme, (int)h->cells, (int)h->ranks, (int)h->ppc, (int)h->step, h->time, h->dt);
+    snprintf(ck->msg, ck->len, "-pic_restart '%s' is damaged: its settings are out of range (scheme '%s', %d cells, %d ranks, ppc %d, step %d, t %g, dt %g)", file, h->scheme, (int)h->cells, (int)h->ranks, (int)h->ppc, (int)h->step, h->time, h->dt);
     return;
   }
-  H5CheckDataset(f, file, "/checkpoint/faces", h->cells + 1, &fc, msg, len);
-  if (!msg[0] && !(h->gridtype >= PIC_GRID_UNIFORM && h->gridtype <= PIC_GRID_ADAPTIVE)) snprintf(msg, len, "-pic_restart '%s' is damaged: its grid type %d is not one of 0 (uniform), 1 (stretched), 2 (adaptive)", file, (int)h->gridtype);
-  CheckSchemeDatasets(f, file, h, msg, len);
+  H5CheckDataset(ck, "/checkpoint/faces", h->cells + 1, PIC_CHECKPOINT_RANGE_CLOSED, h->xmin, h->xmax, NULL);
+  if (!ck->msg[0] && !(h->gridtype >= PIC_GRID_UNIFORM && h->gridtype <= PIC_GRID_ADAPTIVE)) snprintf(ck->msg, ck->len, "-pic_restart '%s' is damaged: its grid type %d is not one of 0 (uniform), 1 (stretched), 2 (adaptive)", file, (int)h->gridtype);
 }
 
 /* The options string of the checkpoint's run into *opts (malloc'ed), checked against its checksum */
-static void ReadOptionsAttribute(hid_t f, const char *file, char **opts, char *msg, size_t len)
+static void ReadOptionsAttribute(PICCheckpointFile ck, char **opts)
 {
-  const size_t n = H5StrLen(f, "options");
+  const hid_t  f    = ck->f;
+  const char  *file = ck->file;
+  char        *msg  = ck->msg;
+  const size_t len  = ck->len;
+  const size_t n    = H5StrLen(f, "options");
   char         want[64], got[32];
 
   if (!n || !(*opts = (char *)calloc(n + 1, 1)) || H5ReadStr(f, "options", *opts, n + 1) || H5ReadStr(f, "options_checksum", want, sizeof(want))) {
@@ -270,35 +284,110 @@ static void ReadOptionsAttribute(hid_t f, const char *file, char **opts, char *m
   }
 }
 
-/* Rank 0: everything about the file that can be checked without the options; msg empty if
-   fine. The options string is returned in *opts (malloc'ed). */
-static void CheckRestartFile(const char *file, PICCheckpointHeader *h, char **opts, char *msg, size_t len)
+/* Rank 0: opens the checkpoint for its check, HDF5's error stack silenced until
+   CheckpointFileClose(): a regular file (a FIFO or a device is refused without waiting on it),
+   HDF5, that HDF5 can open. 0 if open, else the reason in msg. */
+static int CheckpointFileOpen(PICCheckpointFile ck, const char *file, char *msg, size_t len)
 {
-  hid_t       f;
-  H5E_auto2_t func;
-  void       *data;
-  FILE       *fp = NULL;
-  int         err;
+  FILE *fp = NULL;
+  int   err;
 
-  *opts = NULL;
-  /* a regular file that can be opened (a FIFO or a device is refused without waiting on it) */
-  err = PICFileOpenInput("-pic_restart", file, 0, "a checkpoint written with -pic_checkpoint_file", &fp, msg, len);
+  memset(ck, 0, sizeof(*ck));
+  ck->f       = -1;
+  ck->file    = file;
+  ck->msg     = msg;
+  ck->len     = len;
+  ck->version = PIC_CHECKPOINT_VERSION;
+  msg[0]      = 0;
+  err         = PICFileOpenInput("-pic_restart", file, 0, "a checkpoint written with -pic_checkpoint_file", &fp, msg, len);
   if (fp) (void)fclose(fp);
   if (err > 0) snprintf(msg, len, "cannot read -pic_restart '%s': %s (give a checkpoint written with -pic_checkpoint_file)", file, strerror(err));
-  if (err) return;
-  H5Eget_auto2(H5E_DEFAULT, &func, &data);
+  if (err) return -1;
+  H5Eget_auto2(H5E_DEFAULT, &ck->func, &ck->data);
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-  if (H5Fis_hdf5(file) <= 0) {
-    snprintf(msg, len, "-pic_restart '%s' is not an HDF5 file: give a checkpoint written with -pic_checkpoint_file", file);
-  } else if ((f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT)) < 0) {
-    snprintf(msg, len, "-pic_restart '%s' is damaged: HDF5 cannot open it (truncated or corrupted file); restart from an earlier checkpoint", file);
-  } else {
-    ReadRootAttributes(f, file, h, msg, len);
-    if (!msg[0]) CheckSettingsAndDatasets(f, file, h, msg, len);
-    if (!msg[0]) ReadOptionsAttribute(f, file, opts, msg, len);
-    H5Fclose(f);
+  if (H5Fis_hdf5(file) <= 0) snprintf(msg, len, "-pic_restart '%s' is not an HDF5 file: give a checkpoint written with -pic_checkpoint_file", file);
+  else if ((ck->f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT)) < 0) snprintf(msg, len, "-pic_restart '%s' is damaged: HDF5 cannot open it (truncated or corrupted file); restart from an earlier checkpoint", file);
+  if (!msg[0]) return 0;
+  H5Eset_auto2(H5E_DEFAULT, ck->func, ck->data);
+  return -1;
+}
+
+static void CheckpointFileClose(PICCheckpointFile ck)
+{
+  H5Fclose(ck->f);
+  H5Eset_auto2(H5E_DEFAULT, ck->func, ck->data);
+}
+
+/* Rank 0: everything about the file that can be checked without the options and the scheme
+   (its format, attributes, settings in range, faces); msg empty if fine. The options string is
+   returned in *opts (malloc'ed). */
+static void CheckRestartFile(const char *file, PICCheckpointHeader *h, char **opts, char *msg, size_t len)
+{
+  struct _n_PICCheckpointFile ck;
+
+  *opts = NULL;
+  if (CheckpointFileOpen(&ck, file, msg, len)) return;
+  ReadRootAttributes(&ck, h);
+  if (!msg[0]) CheckSettingsAndFaces(&ck, h);
+  if (!msg[0]) ReadOptionsAttribute(&ck, opts);
+  CheckpointFileClose(&ck);
+}
+
+/*
+   PICRestartReadHeader - the root attributes of the checkpoint (checked by
+   PICRestartSetFromOptions()) read on rank 0 as the file check reads them, and sent to every
+   rank. Collective.
+*/
+PetscErrorCode PICRestartReadHeader(PIC pic, PICCheckpointHeader *h)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt rank;
+  char        msg[PETSC_MAX_PATH_LEN + 1024] = "";
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(h, sizeof(*h)));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (!rank) {
+    struct _n_PICCheckpointFile ck;
+    if (!CheckpointFileOpen(&ck, pic->rs.file, msg, sizeof(msg))) {
+      ReadRootAttributes(&ck, h);
+      CheckpointFileClose(&ck);
+    }
   }
-  H5Eset_auto2(H5E_DEFAULT, func, data);
+  PetscCallMPI(MPI_Bcast(msg, sizeof(msg), MPI_CHAR, 0, comm));
+  PetscCheck(!msg[0], comm, PETSC_ERR_FILE_UNEXPECTED, "%s", msg);
+  PetscCallMPI(MPI_Bcast(h, (PetscMPIInt)sizeof(*h), MPI_BYTE, 0, comm));
+  PetscFunctionReturn(0);
+}
+
+/*
+   PICRestartCheckScheme - the scheme's datasets of the checkpoint, by its checkpointcheck
+   operation on rank 0 (none: nothing to check), once PICRestartLoad() found the checkpoint's
+   settings, its scheme's name among them, to be this run's: the first problem is the error of
+   every rank. Collective.
+*/
+PetscErrorCode PICRestartCheckScheme(PIC pic, const PICCheckpointHeader *h)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt rank;
+  char        msg[PETSC_MAX_PATH_LEN + 1024] = "";
+
+  PetscFunctionBegin;
+  if (!pic->scheme.ops.checkpointcheck) PetscFunctionReturn(0);
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (!rank) {
+    struct _n_PICCheckpointFile ck;
+    if (!CheckpointFileOpen(&ck, pic->rs.file, msg, sizeof(msg))) {
+      PetscErrorCode ierr;
+      ck.version = (int)h->version;
+      ierr       = (*pic->scheme.ops.checkpointcheck)(pic, &ck, h);
+      if (ierr && !msg[0]) snprintf(msg, sizeof(msg), "-pic_restart '%s': the check of its datasets by scheme '%s' failed (error %d)", pic->rs.file, pic->scheme.name, (int)ierr);
+      CheckpointFileClose(&ck);
+    }
+  }
+  PetscCallMPI(MPI_Bcast(msg, sizeof(msg), MPI_CHAR, 0, comm));
+  PetscCheck(!msg[0], comm, PETSC_ERR_FILE_UNEXPECTED, "%s", msg);
+  PetscFunctionReturn(0);
 }
 
 /* skipped when a checkpoint's options are restored: the restart itself, test hooks, and

@@ -65,6 +65,7 @@ PetscErrorCode MyParticleSchemeSetOperations(PIC pic)
   ops->checkpointprepare = PICParticlesCheckpointPrepare;
   ops->checkpointwrite   = PICParticlesCheckpointWrite;
   ops->checkpointrelease = PICParticlesCheckpointRelease;
+  ops->checkpointcheck   = PICParticlesCheckpointCheck; /* a restart checks its datasets as the built-in's */
   ops->checkpointload    = PICParticlesCheckpointLoad;
   ops->destroy           = PICParticleMethodDestroy;
   PetscFunctionReturn(0);

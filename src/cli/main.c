@@ -166,12 +166,14 @@ static PetscErrorCode CheckUnusedOptions(void)
     const struct {
       const char *pre, *what;
     } owned[] = {
+      /* clang-format off */
       {"ts_",   "the time stepper's"},
       {"da_",   "the grid's (DMDA)"},
       {"dm_",   "the grid's (DM)"},
       {"vec_",  "the vectors'"},
       {"snes_", "the solvers'"},
       {"ksp_",  "the solvers'"}
+      /* clang-format on */
     };
     if (twodashes) PetscCall(PetscSNPrintf(msg, sizeof(msg), "--%s: options take one dash: -%s", nm, nm));
     else if (!strncmp(nm, "pic_", 4)) PetscCall(PetscSNPrintf(msg, sizeof(msg), "unknown option -%s: no part of this run (scene, scheme, grid, time stepper) reads it; -help lists the options", nm));

@@ -26,7 +26,7 @@
      finish             PICParticleStage(), PICParticlesReduce(), PICStateFromAccumulators()
      poststep           PICGridAdaptStep(), PICBalanceStep()
      totals             PICParticlesTotals()
-     checkpointprepare  PICParticlesCheckpointPrepare()   (and write, release, load likewise)
+     checkpointprepare  PICParticlesCheckpointPrepare()   (and write, release, check, load likewise)
      destroy            PICParticleMethodDestroy()
    examples/plugin-scheme/ builds the individual scheme so (bit for bit), and a FLIP/PIC blend.
    These are developer routines: they use and change the object's state as the scheme's
@@ -418,7 +418,7 @@ PETSC_EXTERN PetscErrorCode PICParticlesViewHDF5(PIC, PetscViewer);
 
    Input Parameters:
 +  pic - the object
--  h - the checkpoint's header (private to picgas: passed through)
+-  h - the checkpoint's header
 
    Input/Output Parameters:
 +  bytes - incremented by the size of the datasets
@@ -462,6 +462,27 @@ PETSC_EXTERN PetscErrorCode PICParticlesCheckpointWrite(PIC, PetscViewer);
 PETSC_EXTERN PetscErrorCode PICParticlesCheckpointRelease(PIC);
 
 /*@
+   PICParticlesCheckpointCheck - checks the method's datasets of a checkpoint before a restart
+   loads it: the particles per rank (whole numbers adding up to the header's particles) and the
+   first cell of each rank (0 for the first, increasing), the deposit sums (finite), the lowest
+   energies, and each particle field of the method (positions in the domain, masses and
+   densities > 0, energies >= 0, velocities finite), every one with its size and checksum: the
+   checkpointcheck operation of a particle scheme
+
+   Not Collective (rank 0)
+
+   Input Parameters:
++  pic - the object
+.  f - the checkpoint file being checked
+-  h - the checkpoint's header as read
+
+   Level: developer
+
+.seealso: PICParticlesCheckpointLoad(), PICCheckpointCheckDataset()
+@*/
+PETSC_EXTERN PetscErrorCode PICParticlesCheckpointCheck(PIC, PICCheckpointFile, const struct _n_PICCheckpointHeader *);
+
+/*@
    PICParticlesCheckpointLoad - the method's state from a checkpoint, instead of the set-up:
    the buffers, the particles (on any number of ranks: sent to the owners of their cells), the
    deposit sums and the cell state: the checkpointload operation of a particle scheme
@@ -471,7 +492,7 @@ PETSC_EXTERN PetscErrorCode PICParticlesCheckpointRelease(PIC);
    Input Parameters:
 +  pic - the object, with its grid
 .  viewer - the HDF5 viewer of the checkpoint, open for reading
--  h - the checkpoint's header as read (private to picgas: passed through)
+-  h - the checkpoint's header as read
 
    Level: developer
 

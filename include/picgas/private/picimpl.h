@@ -62,7 +62,22 @@ typedef struct {
   void *setfromoptionsctx;
 } PICScene;
 
-struct _n_PICCheckpointHeader; /* src/checkpoint.h */
+/* The root attributes of a checkpoint (the table of names is src/checkpoint.c's
+   PICCheckpointAttributesOf()): what the scheme's checkpoint operations read and, in
+   checkpointprepare, fill. particles_scheme, individual, particles (written by
+   PICParticlesCheckpointPrepare()) and lagxl, lagvl (by lagrange's) are the built-in schemes'
+   attributes, kept in every checkpoint so that the format stays one list of attributes. */
+typedef struct _n_PICCheckpointHeader {
+  char      scene[64], scheme[64], interp[64], move[32], bcl[32], bcr[32], eos[64];
+  PetscInt  version, cells, ppc, ranks, step, reject, retries, particles_scheme, individual, gridtype, regrids;
+  long      particles, psteps, floors, splits, merges;
+  PetscReal gamma, cfl, nu, mu, xmin, xmax, inflow[2][3];
+  PetscReal time, dt, tmax, mass0, energy0, inm[2][2], ine[2][2], inshift[2], wall, lagxl, lagvl, pinf;
+} PICCheckpointHeader;
+
+/* A checkpoint file being checked before a restart, on rank 0 (src/restart_check.c): what a
+   scheme's checkpointcheck operation gives to PICCheckpointCheckDataset() and the others */
+typedef struct _n_PICCheckpointFile *PICCheckpointFile;
 
 /*
    A scheme: what one time step does, as an implementation in the manner of PETSc's TS types
@@ -88,6 +103,14 @@ struct _n_PICCheckpointHeader; /* src/checkpoint.h */
                      bytes and number of its datasets (NULL: the scheme writes no checkpoints)
      checkpointwrite its datasets into the open checkpoint
      checkpointrelease  frees what checkpointprepare made
+     checkpointcheck the scheme's datasets of a restart's checkpoint, before anything is loaded:
+                     on rank 0 alone (no communication), once the file's format, attributes and
+                     faces are checked and the settings found to be this run's (the scheme's
+                     name too), with the file's header; each dataset checked with
+                     PICCheckpointCheckDataset() (size, checksum, values in range), its own
+                     rules reported with PICCheckpointFileDamaged(). It returns 0 also for a
+                     damaged file: the first problem found is the error of the restart, on every
+                     rank. NULL: no check of the scheme's datasets beyond the load's own.
      checkpointload  the state of a checkpoint (viewer and header of the file), instead of setup
      destroy         frees pic->scheme.data
 */
@@ -106,6 +129,7 @@ typedef struct {
   PetscErrorCode (*checkpointprepare)(PIC, struct _n_PICCheckpointHeader *, PetscInt64 *, PetscInt *);
   PetscErrorCode (*checkpointwrite)(PIC, PetscViewer);
   PetscErrorCode (*checkpointrelease)(PIC);
+  PetscErrorCode (*checkpointcheck)(PIC, PICCheckpointFile, const struct _n_PICCheckpointHeader *);
   PetscErrorCode (*checkpointload)(PIC, PetscViewer, const struct _n_PICCheckpointHeader *);
   PetscErrorCode (*destroy)(PIC);
 } PICSchemeOps;
@@ -115,6 +139,80 @@ typedef struct {
   PICSchemeOps ops;
   void        *data; /* the implementation's own */
 } PICScheme;
+
+/* How PICCheckpointCheckDataset() checks the values of a dataset */
+typedef enum {
+  PIC_CHECKPOINT_RANGE_NONE,    /* not looked at: its size and checksum only */
+  PIC_CHECKPOINT_RANGE_CLOSED,  /* lo <= v <= hi (a NaN is out of range) */
+  PIC_CHECKPOINT_RANGE_OPEN_LOW /* lo < v <= hi */
+} PICCheckpointRange;
+
+/*@
+   PICCheckpointCheckDataset - checks one dataset of a checkpoint before a restart: there, a
+   1D or 2D array of doubles of its own (not a link), of n values, whose values match the
+   checksum written with it, each in the range asked for: for a scheme's checkpointcheck
+   operation
+
+   Not Collective (rank 0, in the checkpointcheck operation)
+
+   Input Parameters:
++  f - the checkpoint file being checked
+.  name - the dataset's path, such as "/checkpoint/zones"
+.  n - the number of values it must have
+.  range - PIC_CHECKPOINT_RANGE_NONE, _CLOSED (lo <= v <= hi) or _OPEN_LOW (lo < v <= hi)
+.  lo - the lower bound (-PETSC_MAX_REAL: none, but a NaN or an infinity is still refused)
+-  hi - the upper bound
+
+   Output Parameter:
+.  keep - the n values (NULL: not kept), for checks of the scheme's own
+
+   Notes:
+   The first problem found (of this dataset or an earlier one) is the file's: the routine does
+   nothing once there is one, and a problem is not an error code. PICCheckpointFileIsDamaged()
+   tells whether there is one. HDF5 is not needed by the caller.
+
+   Level: developer
+
+.seealso: PICCheckpointFileDamaged(), PICCheckpointFileIsDamaged(), PICSchemeOps
+@*/
+PETSC_EXTERN PetscErrorCode PICCheckpointCheckDataset(PICCheckpointFile, const char[], PetscInt64, PICCheckpointRange, PetscReal, PetscReal, PetscReal[]);
+
+/*@C
+   PICCheckpointFileDamaged - reports a problem of a checkpoint found by a scheme's own rules
+   (values that do not fit together): the restart stops with "-pic_restart 'FILE' is damaged: "
+   and the message
+
+   Not Collective (rank 0, in the checkpointcheck operation)
+
+   Input Parameters:
++  f - the checkpoint file being checked
+-  format - the message, printf() style, and its arguments
+
+   Notes:
+   Nothing happens if the file has a problem already (the first one is reported).
+
+   Level: developer
+
+.seealso: PICCheckpointCheckDataset(), PICCheckpointFileIsDamaged()
+@*/
+PETSC_EXTERN PetscErrorCode PICCheckpointFileDamaged(PICCheckpointFile, const char[], ...) PETSC_ATTRIBUTE_FORMAT(2, 3);
+
+/*@
+   PICCheckpointFileIsDamaged - whether a problem of the checkpoint was found so far
+
+   Not Collective (rank 0, in the checkpointcheck operation)
+
+   Input Parameter:
+.  f - the checkpoint file being checked
+
+   Output Parameter:
+.  damaged - PETSC_TRUE once a problem was found (the values kept since are not to be used)
+
+   Level: developer
+
+.seealso: PICCheckpointCheckDataset(), PICCheckpointFileDamaged()
+@*/
+PETSC_EXTERN PetscErrorCode PICCheckpointFileIsDamaged(PICCheckpointFile, PetscBool *);
 
 /*
    The particle method's data: pic->scheme.data of a particle scheme, made by

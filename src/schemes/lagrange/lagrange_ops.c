@@ -51,12 +51,12 @@ static PetscErrorCode PICLagrangeOutputSize(PIC pic, PetscInt64 *bytes, PetscInt
    (without viscosity) */
 static PetscErrorCode PICLagrangeViewHDF5(PIC pic, PetscViewer viewer)
 {
-  PICLag          *lag = (PICLag *)pic->scheme.data;
-  const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
+  PICLag           *lag = (PICLag *)pic->scheme.data;
+  const PetscInt    xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
   const char *const names[] = {"x", "xface", "m", "rho", "u", "v", "e", "p"};
-  const PetscReal *l;
-  PetscReal       *f;
-  Vec              w;
+  const PetscReal  *l;
+  PetscReal        *f;
+  Vec               w;
 
   PetscFunctionBegin;
   PetscCall(DMCreateGlobalVector(pic->da1, &w));
@@ -131,6 +131,14 @@ static PetscErrorCode PICLagrangeCheckpointWrite(PIC pic, PetscViewer v)
   PetscFunctionReturn(0);
 }
 
+/* Rank 0, before a restart loads the checkpoint: its zones, with their size and checksum */
+static PetscErrorCode PICLagrangeCheckpointCheck(PIC pic, PICCheckpointFile f, const PICCheckpointHeader *h)
+{
+  PetscFunctionBegin;
+  PetscCall(PICCheckpointCheckDataset(f, "/checkpoint/zones", (PetscInt64)h->cells * LF_N, PIC_CHECKPOINT_RANGE_NONE, 0, 0, NULL));
+  PetscFunctionReturn(0);
+}
+
 /* the zones of a checkpoint: made from the scene, overwritten by the file's, then the left
    boundary node, the ghost zones and the remap onto the grid */
 static PetscErrorCode PICLagrangeCheckpointLoad(PIC pic, PetscViewer v, const PICCheckpointHeader *h)
@@ -192,13 +200,8 @@ PetscErrorCode PICSchemeCreate_Lagrange(PIC pic)
   ops->totals            = PICLagrangeTotals;
   ops->checkpointprepare = PICLagrangeCheckpointPrepare;
   ops->checkpointwrite   = PICLagrangeCheckpointWrite;
+  ops->checkpointcheck   = PICLagrangeCheckpointCheck;
   ops->checkpointload    = PICLagrangeCheckpointLoad;
   ops->destroy           = PICLagrangeDestroy;
   PetscFunctionReturn(0);
-}
-
-/* the zone vector's dof, for the check of a checkpoint's datasets (restart_check.c) */
-PetscInt PICLagrangeZoneDof(void)
-{
-  return LF_N;
 }

@@ -7,7 +7,8 @@
      /checkpoint/acc, emin       the deposit sums and the minimum particle energy per cell (the
                                  cell state is recomputed from them exactly as after a step)
 
-   On a different number of ranks (or another decomposition) the particles are read in even
+   Before a restart loads it, PICParticlesCheckpointCheck() checks these datasets on rank 0 (the
+   method's checkpointcheck operation). On a different number of ranks (or another decomposition) the particles are read in even
    slices, sent to the owner of their cell (PICParticlesMoveToOwners(), MPI_Alltoallv) and sorted
    by position on each rank; the deposit sums are global vectors, so the state is again exactly
    the checkpoint's and the run continues to round-off.
@@ -106,6 +107,47 @@ PetscErrorCode PICParticlesCheckpointWrite(PIC pic, PetscViewer v)
   PetscFunctionReturn(0);
 }
 
+/* Rank 0, before a restart loads the checkpoint: the method's datasets, each with its size
+   and checksum. The per-rank particle counts and first cells are whole numbers (the counts add
+   up to the header's particles, the first cells start at 0 and increase), the deposit sums
+   finite; the particles lie in the domain, with masses (and densities) > 0, energies >= 0 and
+   finite velocities. The fields are those the load reads (the method's nfields). */
+PetscErrorCode PICParticlesCheckpointCheck(PIC pic, PICCheckpointFile f, const PICCheckpointHeader *h)
+{
+  const PetscInt nfields = PICGetParticleMethod(pic)->nfields;
+  PetscReal     *counts, *starts;
+  PetscBool      damaged;
+
+  PetscFunctionBegin;
+  PetscCall(PetscCalloc2(h->ranks, &counts, h->ranks, &starts));
+  PetscCall(PICCheckpointCheckDataset(f, "/checkpoint/particle_counts", h->ranks, PIC_CHECKPOINT_RANGE_CLOSED, 0, (PetscReal)h->particles, counts));
+  PetscCall(PICCheckpointCheckDataset(f, "/checkpoint/cell_starts", h->ranks, PIC_CHECKPOINT_RANGE_CLOSED, 0, (PetscReal)(h->cells - 1), starts));
+  PetscCall(PICCheckpointFileIsDamaged(f, &damaged));
+  if (!damaged) {
+    PetscReal total = 0;
+    for (PetscInt r = 0; r < h->ranks; r++) {
+      total += counts[r];
+      if (counts[r] != (PetscReal)(long)counts[r] || starts[r] != (PetscReal)(long)starts[r] || (r > 0 && !(starts[r] > starts[r - 1])) || (r == 0 && starts[0] != 0)) {
+        PetscCall(PICCheckpointFileDamaged(f, "the particle counts or cell ranges per rank are not valid"));
+        break;
+      }
+    }
+    if (total != (PetscReal)h->particles) PetscCall(PICCheckpointFileDamaged(f, "the particle counts per rank add up to %.0f, its particles attribute says %ld", (double)total, h->particles));
+  }
+  PetscCall(PetscFree2(counts, starts));
+  PetscCall(PICCheckpointCheckDataset(f, "/checkpoint/acc", (PetscInt64)h->cells * PIC_NA, PIC_CHECKPOINT_RANGE_CLOSED, -PETSC_MAX_REAL, PETSC_MAX_REAL, NULL));
+  PetscCall(PICCheckpointCheckDataset(f, "/checkpoint/emin", h->cells, PIC_CHECKPOINT_RANGE_NONE, 0, 0, NULL));
+  for (PetscInt q = 0; q < nfields; q++) {
+    /* x in the domain, m > 0, u finite, e >= 0, rho > 0 */
+    static const PICCheckpointRange range[5] = {PIC_CHECKPOINT_RANGE_CLOSED, PIC_CHECKPOINT_RANGE_OPEN_LOW, PIC_CHECKPOINT_RANGE_CLOSED, PIC_CHECKPOINT_RANGE_CLOSED, PIC_CHECKPOINT_RANGE_OPEN_LOW};
+    const PetscReal                 lo[5] = {h->xmin, 0, -PETSC_MAX_REAL, 0, 0}, hi[5] = {h->xmax, PETSC_MAX_REAL, PETSC_MAX_REAL, PETSC_MAX_REAL, PETSC_MAX_REAL};
+    char                            name[32];
+    PetscCall(PetscSNPrintf(name, sizeof(name), "/particles/%s", PICCkNames[q]));
+    PetscCall(PICCheckpointCheckDataset(f, name, (PetscInt64)h->particles, range[q], lo[q], hi[q], NULL));
+  }
+  PetscFunctionReturn(0);
+}
+
 /* The particles of the checkpoint into a new swarm: each rank its own slice when the
    decomposition is the checkpoint's, else even slices sent to the owners of their cells */
 static PetscErrorCode LoadParticles(PIC pic, PetscViewer viewer, const PICCheckpointHeader *h)
@@ -132,7 +174,7 @@ static PetscErrorCode LoadParticles(PIC pic, PetscViewer viewer, const PICCheckp
     {
       /* a load-balanced run wrote another partition than the default one: take it over, so
          that the run continues bit for bit */
-      PetscInt  mine = (PetscInt)b[0], *starts, *lx;
+      PetscInt  mine   = (PetscInt)b[0], *starts, *lx;
       PetscBool differ = PETSC_FALSE;
       PetscCall(PetscMalloc2(size, &starts, size, &lx));
       PetscCallMPI(MPI_Allgather(&mine, 1, MPIU_INT, starts, 1, MPIU_INT, comm));

@@ -387,6 +387,7 @@ PetscErrorCode PICSchemeSetParticleMethod(PIC pic, PetscBool individual)
   ops->checkpointprepare = PICParticlesCheckpointPrepare;
   ops->checkpointwrite   = PICParticlesCheckpointWrite;
   ops->checkpointrelease = PICParticlesCheckpointRelease;
+  ops->checkpointcheck   = PICParticlesCheckpointCheck;
   ops->checkpointload    = PICParticlesCheckpointLoad;
   ops->destroy           = PICParticleMethodDestroy;
   PetscFunctionReturn(0);
