@@ -29,11 +29,11 @@
 */
 static PetscErrorCode BalancedOwnership(PIC pic, PetscInt lx[], PetscInt64 *newmax)
 {
-  MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
-  const PetscInt  xs = pic->xs, xm = pic->xm, N = pic->cells;
-  PetscMPIInt     size;
-  PetscInt        n, *gstart;
-  PetscInt64     *cnt, mine, before = 0, total;
+  MPI_Comm       comm = PetscObjectComm((PetscObject)pic);
+  const PetscInt xs = pic->xs, xm = pic->xm, N = pic->cells;
+  PetscMPIInt    size;
+  PetscInt       n, *gstart;
+  PetscInt64    *cnt, mine, before = 0, total;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_size(comm, &size));
@@ -57,7 +57,7 @@ static PetscErrorCode BalancedOwnership(PIC pic, PetscInt lx[], PetscInt64 *newm
     struct {
       double d;
       int    i;
-    } *prop, *best;
+    } * prop, *best;
     PetscInt64 *B;
     PetscInt    j = 0;
     PetscCheck(N < PETSC_MPI_INT_MAX, comm, PETSC_ERR_SUP, "load balancing needs fewer than 2^31 cells");
@@ -134,7 +134,7 @@ PetscErrorCode PICRepartition(PIC pic, const PetscInt lx[])
 {
   MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
   PetscMPIInt size;
-  PetscInt    sum = 0;
+  PetscInt    sum  = 0;
   PetscBool   same = PETSC_TRUE;
   Vec         os, oa, oe;
 
@@ -177,10 +177,10 @@ PetscErrorCode PICRepartition(PIC pic, const PetscInt lx[])
 */
 PetscErrorCode PICBalanceStep(PIC pic, PetscInt step)
 {
-  MPI_Comm       comm = PetscObjectComm((PetscObject)pic);
-  PetscMPIInt    size;
-  PetscInt       n, *lx;
-  PetscInt64     loc[2], glob[2];
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt size;
+  PetscInt    n, *lx;
+  PetscInt64  loc[2], glob[2];
 
   PetscFunctionBegin;
   if (pic->bal.interval <= 0 || !pic->sw || step % pic->bal.interval) PetscFunctionReturn(0);
@@ -195,7 +195,7 @@ PetscErrorCode PICBalanceStep(PIC pic, PetscInt step)
   PetscCall(MPIU_Allreduce(&loc[0], &glob[0], 1, MPIU_INT64, MPI_MAX, comm));
   PetscCall(MPIU_Allreduce(&loc[1], &glob[1], 1, MPIU_INT64, MPI_SUM, comm));
   if (glob[1] > 0 && (PetscReal)glob[0] * size > pic->bal.threshold * (PetscReal)glob[1]) {
-    const PetscReal mean = (PetscReal)glob[1] / size;
+    const PetscReal mean   = (PetscReal)glob[1] / size;
     PetscInt64      newmax = 0;
     PetscCall(PetscMalloc1(size, &lx));
     PetscCall(BalancedOwnership(pic, lx, &newmax));

@@ -116,7 +116,7 @@ void PICFileTempForget(int slot)
 /* ---------------------------------------------------------------------------------------- */
 /* targets                                                                                   */
 
-const char * PICFileKindName(mode_t m)
+const char *PICFileKindName(mode_t m)
 {
   if (S_ISCHR(m)) return "a character device";
   if (S_ISBLK(m)) return "a block device";
@@ -162,8 +162,8 @@ static int ResolveTarget(const char file[], char target[], size_t len, PetscBool
       char    link[PETSC_MAX_PATH_LEN], dir[PETSC_MAX_PATH_LEN];
       ssize_t n = readlink(cur, link, sizeof(link) - 1);
       if (n < 0) return errno;
-      link[n]  = 0;
-      *islink  = PETSC_TRUE;
+      link[n] = 0;
+      *islink = PETSC_TRUE;
       if (link[0] == '/' || !strchr(cur, '/')) (void)snprintf(cur, sizeof(cur), "%s", link);
       else {
         PICFileDirName(cur, dir, sizeof(dir));
@@ -476,7 +476,7 @@ PetscErrorCode PICFileSetUp(PIC pic)
   if (pic->runid[0]) goto ckname;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (!rank) {
-    uint64_t        r = 0, z;
+    uint64_t        r  = 0, z;
     struct timespec ts = {0, 0};
     int             fd = open("/dev/urandom", O_RDONLY);
     if (fd >= 0) {

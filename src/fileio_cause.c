@@ -53,7 +53,6 @@ static int CauseOfText(const char s[])
   return 0;
 }
 
-
 static herr_t H5WalkCB(unsigned n, const H5E_error2_t *e, void *ctx)
 {
   PICH5Record *r = (PICH5Record *)ctx;
@@ -76,7 +75,6 @@ herr_t PICFileH5AutoCB(hid_t estack, void *ctx)
   return 0;
 }
 
-
 PetscErrorCode PICFileQuietErrorHandler(MPI_Comm comm, int line, const char *fun, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
 {
   PICFile *f = (PICFile *)ctx;
@@ -89,7 +87,7 @@ PetscErrorCode PICFileQuietErrorHandler(MPI_Comm comm, int line, const char *fun
    the real stderr if the write succeeds */
 void PICFileCaptureBegin(PICFilePriv *p)
 {
-  p->savedfd = -1;
+  p->savedfd    = -1;
   p->errpipe[0] = p->errpipe[1] = -1;
   if (pipe(p->errpipe)) return;
   (void)fcntl(p->errpipe[0], F_SETFL, O_NONBLOCK);
@@ -117,7 +115,7 @@ void PICFileCaptureEnd(PICFilePriv *p)
   (void)close(p->savedfd);
   (void)close(p->errpipe[1]);
   if (used + 1 < sizeof(p->captured) && (n = read(p->errpipe[0], p->captured + used, sizeof(p->captured) - 1 - used)) > 0) p->captured[used + n] = 0;
-  while (read(p->errpipe[0], drain, sizeof(drain)) > 0) { }
+  while (read(p->errpipe[0], drain, sizeof(drain)) > 0) {}
   (void)close(p->errpipe[0]);
   p->savedfd = p->errpipe[0] = p->errpipe[1] = -1;
 }
@@ -144,8 +142,8 @@ long long PICFileFileSizeLimit(void)
 void PICFileDiagnoseLocal(PICFile *f, PICFilePriv *p)
 {
   const char *captured = p->captured;
-  int       c = 0;
-  long long lim, avail, size = 0;
+  int         c        = 0;
+  long long   lim, avail, size = 0;
   struct stat st;
 
   if (f->cause) return; /* already known (e.g. refused before the write) */

@@ -157,7 +157,8 @@ static void RedirectToScratch(const char tmp[])
 static void LocalFailure(PICFile *f)
 {
   PICFileDiagnoseLocal(f, Priv(f));
-  if (f->tmp[0] && truncate(f->tmp, 0)) { /* gone already */ }
+  if (f->tmp[0] && truncate(f->tmp, 0)) { /* gone already */
+  }
 }
 
 /* removes the temporary (every rank: ENOENT is fine) and forgets it */
@@ -181,7 +182,7 @@ static void TempRemove(PICFile *f)
 */
 PetscErrorCode PICFileOpen(PIC pic, const char opt[], const char file[], PetscInt64 bytes, PetscInt ndatasets, PICFile *f)
 {
-  MPI_Comm       comm = PetscObjectComm((PetscObject)pic);
+  MPI_Comm       comm                        = PetscObjectComm((PetscObject)pic);
   char           msg[3 * PETSC_MAX_PATH_LEN] = "";
   int            cause                       = 0;
   PetscErrorCode ierr;

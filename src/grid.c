@@ -30,7 +30,7 @@
    xf[0..N] already in place. */
 static PetscErrorCode GridDerived(PIC pic)
 {
-  const PetscInt  N = pic->cells;
+  const PetscInt  N  = pic->cells;
   PetscReal      *xf = pic->xf, *hw = pic->hw, *hiw = pic->hiw;
   const PetscBool per = (PetscBool)(pic->bc[0] == PIC_BC_PERIODIC);
 
@@ -40,8 +40,8 @@ static PetscErrorCode GridDerived(PIC pic)
       hw[c]  = pic->h;
       hiw[c] = pic->hinv;
     }
-    xf[-1] = pic->xmin - pic->h;
-    xf[-2] = pic->xmin - 2 * pic->h;
+    xf[-1]    = pic->xmin - pic->h;
+    xf[-2]    = pic->xmin - 2 * pic->h;
     xf[N + 1] = pic->xmax + pic->h;
     xf[N + 2] = pic->xmax + 2 * pic->h;
   } else {
@@ -220,7 +220,7 @@ static void Equidistribute(PetscInt N, const PetscReal X[], const PetscReal w[],
 */
 static void Monitor(PIC pic, PetscInt N, const PetscReal X[], const PetscReal rho[], const PetscReal p[], const PetscReal cnt[], PetscReal w[], PetscReal tmp[])
 {
-  const PetscReal  L = X[N] - X[0];
+  const PetscReal  L    = X[N] - X[0];
   const PetscReal *q[2] = {rho, p};
 
   for (PetscInt c = 0; c < N; c++) {
@@ -229,7 +229,7 @@ static void Monitor(PIC pic, PetscInt N, const PetscReal X[], const PetscReal rh
     /* the counting noise of the two cells' particle counts (the start's ppc without counts) */
     const PetscReal nl = cnt ? cnt[l] : (PetscReal)pic->ppc, nr = cnt ? cnt[r] : (PetscReal)pic->ppc;
     const PetscReal noise = (nl > 0 && nr > 0) ? 0.5 * pic->grid.noise * (1.0 / nl + 1.0 / nr) : PETSC_MAX_REAL;
-    PetscReal       g = 0;
+    PetscReal       g     = 0;
     for (PetscInt j = 0; j < 2; j++) {
       const PetscReal a = q[j][l], b = q[j][r], s = 0.5 * (PetscAbsReal(a) + PetscAbsReal(b));
       /* the relative jump less the counting noise of the particles: a cell's mass is a whole
@@ -452,8 +452,8 @@ PetscErrorCode PICSetGridFaces(PIC pic, PetscInt n, const PetscReal faces[])
   PetscCall(PetscMalloc1(n + 1, &pic->grid.userfaces));
   PetscCall(PetscArraycpy(pic->grid.userfaces, faces, n + 1));
   pic->grid.nuserfaces = n + 1;
-  pic->gridtype   = PIC_GRID_STRETCHED;
-  pic->cells      = n;
+  pic->gridtype        = PIC_GRID_STRETCHED;
+  pic->cells           = n;
   PetscFunctionReturn(0);
 }
 

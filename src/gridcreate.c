@@ -15,7 +15,7 @@ static PetscErrorCode GridReadFaceTable(PIC pic, PetscOptionItems *PetscOptionsO
   PetscReal  *f;
   PetscMPIInt rank;
   int         err = 0, line = 0;
-  char        bad[64] = "";
+  char        bad[64]                     = "";
   char        why[2 * PETSC_MAX_PATH_LEN] = ""; /* not a regular file, too large (fileio.c) */
   PetscBool   typeset;
 
@@ -42,7 +42,7 @@ static PetscErrorCode GridReadFaceTable(PIC pic, PetscOptionItems *PetscOptionsO
       }
       if ((t = strchr(buf, '#'))) *t = 0;
       for (t = strtok_r(buf, " \t\r\n,", &save); t; t = strtok_r(NULL, " \t\r\n,", &save)) {
-        char *end;
+        char  *end;
         double d = strtod(t, &end);
         if (*end || !isfinite(d)) {
           err = -1;
@@ -89,9 +89,9 @@ static PetscErrorCode GridReadFaceTable(PIC pic, PetscOptionItems *PetscOptionsO
 */
 typedef struct {
   const char *opt, *text;
-  size_t      offset;      /* of the member in PICGridSettings */
-  PetscBool   isint;       /* a PetscInt member, else a PetscReal */
-  PetscReal   lo, hi;      /* the range, lo < v < hi, or lo <= v (<= hi) where closed */
+  size_t      offset; /* of the member in PICGridSettings */
+  PetscBool   isint;  /* a PetscInt member, else a PetscReal */
+  PetscReal   lo, hi; /* the range, lo < v < hi, or lo <= v (<= hi) where closed */
   PetscBool   loclosed, hiclosed;
   const char *allowed;
 } GridParameter;

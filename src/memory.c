@@ -37,7 +37,7 @@ static double PICAvailableMemory(MPI_Comm comm)
   if ((fp = fopen("/proc/meminfo", "r"))) {
     char          line[256], key[64];
     unsigned long kb;
-    double        node = 0;
+    double        node  = 0;
     PetscBool     found = PETSC_FALSE;
     while (fgets(line, sizeof(line), fp)) {
       if (sscanf(line, "%63s %lu", key, &kb) != 2) continue;
@@ -70,7 +70,7 @@ PetscErrorCode PICCheckMemory(PIC pic, PetscInt nfields)
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_size(comm, &size));
-  per  = PICBytesPerParticle(nfields);
+  per = PICBytesPerParticle(nfields);
   /* splitting (-pic_ppc_min) can make up to twice its bound in a cell */
   ppc  = PetscMax((double)pic->ppc, 2.0 * (double)pic->ppcmin);
   need = per * ppc * PetscCeilReal((double)pic->cells / size);

@@ -150,10 +150,10 @@ PetscErrorCode PICMonitorExtrema(PIC pic, PetscInt step, PetscReal t, void *vf)
 /* The built-in monitors from the options (at set-up, once) */
 PetscErrorCode PICMonitorSetFromOptions(PIC pic)
 {
-  const char *opt[2]  = {"-pic_monitor_totals", "-pic_monitor_extrema"};
-  const char *text[2] = {"Monitor the mass and energy balance after every step", "Monitor the extrema of rho, u, p after every step"};
-  const char *man[2]  = {"PICMonitorTotals", "PICMonitorExtrema"};
-  PICMonitorFn fn[2]  = {PICMonitorTotals, PICMonitorExtrema};
+  const char  *opt[2]  = {"-pic_monitor_totals", "-pic_monitor_extrema"};
+  const char  *text[2] = {"Monitor the mass and energy balance after every step", "Monitor the extrema of rho, u, p after every step"};
+  const char  *man[2]  = {"PICMonitorTotals", "PICMonitorExtrema"};
+  PICMonitorFn fn[2]   = {PICMonitorTotals, PICMonitorExtrema};
 
   PetscFunctionBegin;
   PetscObjectOptionsBegin((PetscObject)pic);

@@ -281,11 +281,11 @@ static PetscErrorCode PICCheckPETScOptionNames(PIC pic, const char sub[])
     {"da_", "grid", da},
     {"dm_", "grid", dm},
   };
-  MPI_Comm  comm = PetscObjectComm((PetscObject)pic);
-  size_t    lsub = strlen(sub);
-  PetscInt  n;
-  char    **names, **values, bad[256] = "", badval[256] = "", list[512] = "";
-  int       kind = 0; /* 1: not read, 2: a value other than picgas's */
+  MPI_Comm comm = PetscObjectComm((PetscObject)pic);
+  size_t   lsub = strlen(sub);
+  PetscInt n;
+  char   **names, **values, bad[256] = "", badval[256] = "", list[512] = "";
+  int      kind = 0; /* 1: not read, 2: a value other than picgas's */
   PetscFunctionBegin;
   PetscCall(PetscOptionsLeftGet(((PetscObject)pic)->options, &n, &names, &values));
   for (PetscInt i = 0; i < n && !kind; i++) {
@@ -293,7 +293,7 @@ static PetscErrorCode PICCheckPETScOptionNames(PIC pic, const char sub[])
     if (strncasecmp(nm, sub, lsub)) continue;
     nm += lsub;
     for (size_t f = 0; f < sizeof(fam) / sizeof(fam[0]) && !kind; f++) {
-      const size_t lf = strlen(fam[f].family);
+      const size_t lf    = strlen(fam[f].family);
       PetscBool    found = PETSC_FALSE;
       if (strncasecmp(nm, fam[f].family, lf)) continue;
       for (PetscInt k = 0; fam[f].ok[k]; k++)

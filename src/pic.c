@@ -5,11 +5,11 @@
 #include <signal.h>
 #include <sys/stat.h>
 
-PetscClassId      PIC_CLASSID;
-PetscLogEvent     PIC_Regrid, PIC_Resample;
-PetscLogEvent     PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup, PIC_Sort, PIC_Balance, PIC_Wait;
-PetscLogStage     PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageWait, PIC_StageBalance, PIC_StageRegrid, PIC_StageOutput;
-static PetscBool  PICPackageInitialized = PETSC_FALSE;
+PetscClassId     PIC_CLASSID;
+PetscLogEvent    PIC_Regrid, PIC_Resample;
+PetscLogEvent    PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup, PIC_Sort, PIC_Balance, PIC_Wait;
+PetscLogStage    PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageWait, PIC_StageBalance, PIC_StageRegrid, PIC_StageOutput;
+static PetscBool PICPackageInitialized = PETSC_FALSE;
 
 const char *const PICSchemeTypes[]    = {"classic", "individual", "lagrange", "PICSchemeType", "PIC_SCHEME_", NULL};
 const char *const PICBCTypes[]        = {"wall", "outflow", "inflow", "periodic", "PICBCType", "PIC_BC_", NULL};
@@ -32,13 +32,13 @@ PetscErrorCode PICFinalizePackage(void)
   PetscCall(PetscFunctionListDestroy(&PICInterpList));
   PetscCall(PetscFunctionListDestroy(&PICViscosityList));
   PetscCall(PetscFunctionListDestroy(&PICDensityUpdateList));
-  PICSceneRegisterAllCalled     = PETSC_FALSE;
-  PICSchemeRegisterAllCalled    = PETSC_FALSE;
-  PICEOSRegisterAllCalled       = PETSC_FALSE;
-  PICInterpRegisterAllCalled    = PETSC_FALSE;
-  PICViscosityRegisterAllCalled = PETSC_FALSE;
+  PICSceneRegisterAllCalled         = PETSC_FALSE;
+  PICSchemeRegisterAllCalled        = PETSC_FALSE;
+  PICEOSRegisterAllCalled           = PETSC_FALSE;
+  PICInterpRegisterAllCalled        = PETSC_FALSE;
+  PICViscosityRegisterAllCalled     = PETSC_FALSE;
   PICDensityUpdateRegisterAllCalled = PETSC_FALSE;
-  PICPackageInitialized     = PETSC_FALSE;
+  PICPackageInitialized             = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
@@ -171,20 +171,20 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   PetscCall(PICSetInterpolationType(p, "linear"));
   PetscCall(PICSetViscosityType(p, "standard"));
   PetscCall(PICSetDensityUpdateType(p, "exp"));
-  p->rs.step   = -1;
+  p->rs.step       = -1;
   p->sortthreshold = 1.0 / 256;
-  p->bal.interval   = 20;
-  p->bal.threshold  = 1.03;
+  p->bal.interval  = 20;
+  p->bal.threshold = 1.03;
   p->gridtype      = PIC_GRID_UNIFORM;
-  p->grid.stretch   = 1.0;
-  p->grid.interval  = 20;
-  p->grid.smooth    = 2;
-  p->grid.alpha     = 1.0;
-  p->grid.ratio     = 1.2;
-  p->grid.minwidth  = 0.5;
-  p->grid.maxwidth  = 2.0;
-  p->grid.relax     = 0.3;
-  p->grid.noise     = 4.0;
+  p->grid.stretch  = 1.0;
+  p->grid.interval = 20;
+  p->grid.smooth   = 2;
+  p->grid.alpha    = 1.0;
+  p->grid.ratio    = 1.2;
+  p->grid.minwidth = 0.5;
+  p->grid.maxwidth = 2.0;
+  p->grid.relax    = 0.3;
+  p->grid.noise    = 4.0;
   PetscCall(PICSetDefaults(p));
   *pic = p;
   PetscFunctionReturn(0);

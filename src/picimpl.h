@@ -30,16 +30,16 @@ PETSC_INTERN const char *const PICBadNames[];
 typedef struct {
   MPI_Comm    comm; /* a duplicate of the object's communicator */
   PetscMPIInt rank, size;
-  const char *opt;                          /* the option naming the file, NULL: none */
-  char        file[PETSC_MAX_PATH_LEN];     /* the name given */
-  char        target[PETSC_MAX_PATH_LEN];   /* the file replaced: symbolic links followed */
-  char        tmp[PETSC_MAX_PATH_LEN];      /* the temporary beside it */
-  PetscBool   existed;                      /* the target was a regular file before */
+  const char *opt;                        /* the option naming the file, NULL: none */
+  char        file[PETSC_MAX_PATH_LEN];   /* the name given */
+  char        target[PETSC_MAX_PATH_LEN]; /* the file replaced: symbolic links followed */
+  char        tmp[PETSC_MAX_PATH_LEN];    /* the temporary beside it */
+  PetscBool   existed;                    /* the target was a regular file before */
   PetscBool   ok, openfailed, reserved;
   PetscViewer viewer;
   PetscInt64  bytes; /* the estimated size of the file, 0: not known */
   int         slot, cause;
-  char        why[2048];  /* the cause in words: "no space left on device", ... */
+  char        why[2048];   /* the cause in words: "no space left on device", ... */
   char        detail[256]; /* more about it: " (N bytes free, the file needs about M)" or "" */
   char        inner[512];  /* the first error message raised inside the writes */
   void       *priv;
@@ -52,7 +52,7 @@ PETSC_INTERN PetscErrorCode PICFileFailure(PICFile *, const char[], char[], size
 PETSC_INTERN PetscBool      PICFileSpaceRelated(PICFile *);
 PETSC_INTERN PetscBool      PICFileSameDirectory(const char[], const char[], PetscBool);
 PETSC_INTERN PetscErrorCode PICFileReadIntAttribute(MPI_Comm, const char[], const char[], PetscInt *, PetscBool *);
-static inline PetscBool PICFileWritable(PICFile *f)
+static inline PetscBool     PICFileWritable(PICFile *f)
 {
   return (PetscBool)(f->ok && f->viewer && !f->openfailed);
 }
@@ -60,7 +60,7 @@ static inline PetscBool PICFileWritable(PICFile *f)
    PICFileClose(), e.g. before MPI_Abort()); the second one only calls unlink(): for a signal
    handler. Not collective. The first is exported from the library (PETSC_EXTERN, not in
    picgas.h) so that the program (src/cli/main.c) can call it. */
-PETSC_INTERN void           PICRemoveTemporaryFilesSignalSafe(void);
+PETSC_INTERN void PICRemoveTemporaryFilesSignalSafe(void);
 /* io.c: the final output of PICSolve(): PICWriteHDF5(pic, pic->output), and if that fails a
    checkpoint of the state (-pic_checkpoint_file if it is elsewhere, else
    $TMPDIR/picgas-rescue-RUNID.h5) and one error saying what failed, what was kept and where the
@@ -105,10 +105,10 @@ PETSC_INTERN PetscErrorCode PICOptionsString(PetscOptionItems *, const char[], c
 PETSC_INTERN PetscErrorCode PICOptionsPath(PetscOptionItems *, const char[], const char[], const char[], const char[], char[], size_t, PetscBool *, const char[]);
 /* -- end option checks -- */
 
-PETSC_INTERN PetscLogEvent PIC_Checkpoint, PIC_Restart;
-PETSC_INTERN PetscLogEvent PIC_Regrid, PIC_Resample;
-PETSC_INTERN PetscLogEvent PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup, PIC_Sort, PIC_Balance, PIC_Wait;
-PETSC_INTERN PetscLogStage PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageWait, PIC_StageBalance, PIC_StageRegrid, PIC_StageOutput;
+PETSC_INTERN PetscLogEvent     PIC_Checkpoint, PIC_Restart;
+PETSC_INTERN PetscLogEvent     PIC_Regrid, PIC_Resample;
+PETSC_INTERN PetscLogEvent     PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output, PIC_Setup, PIC_Sort, PIC_Balance, PIC_Wait;
+PETSC_INTERN PetscLogStage     PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageWait, PIC_StageBalance, PIC_StageRegrid, PIC_StageOutput;
 PETSC_INTERN PetscFunctionList PICSceneList, PICSchemeList, PICEOSList, PICInterpList, PICViscosityList, PICDensityUpdateList;
 PETSC_INTERN PetscBool         PICSceneRegisterAllCalled, PICSchemeRegisterAllCalled, PICEOSRegisterAllCalled, PICInterpRegisterAllCalled, PICViscosityRegisterAllCalled, PICDensityUpdateRegisterAllCalled;
 PETSC_INTERN PetscErrorCode    PICSceneRegisterAll(void);
@@ -118,7 +118,7 @@ PETSC_INTERN PetscErrorCode    PICInterpolationRegisterAll(void);
 PETSC_INTERN PetscErrorCode    PICViscosityRegisterAll(void);
 PETSC_INTERN PetscErrorCode    PICDensityUpdateRegisterAll(void);
 /* finds name in list, or fails naming the option and listing the registered names */
-PETSC_INTERN PetscErrorCode    PICFunctionListFindOrError(PIC, PetscFunctionList, const char[], const char[], const char[], void (**)(void));
+PETSC_INTERN PetscErrorCode PICFunctionListFindOrError(PIC, PetscFunctionList, const char[], const char[], const char[], void (**)(void));
 
 /* equations of state (src/eos/) */
 PETSC_INTERN PetscErrorCode PICEOSReset(PIC);
@@ -201,7 +201,6 @@ PETSC_INTERN PetscErrorCode PICSolveBegin(PIC);
 PETSC_INTERN PetscErrorCode PICSolveEnd(PIC);
 PETSC_INTERN PetscErrorCode PICTestFaultStep(PIC, PetscInt, PetscBool *, PetscInt *);
 
-
 /* A particle packed for another rank: x m u e [rho] and DMSwarm's 64-bit id in the bits of a
    real; PICPackWidth() reals each */
 static inline PetscInt PICPackWidth(PIC pic)
@@ -264,12 +263,12 @@ PETSC_INTERN PetscErrorCode PICGetOptionName(PIC, const char[], char[], size_t);
 PETSC_INTERN PetscErrorCode PICOptionsChoice(PetscOptionItems *, const char[], const char[], const char[], const char *const[], PetscInt *);
 PETSC_INTERN PetscErrorCode PICOptionsType(PetscOptionItems *, const char[], const char[], const char[], PetscFunctionList, const char[], PetscErrorCode (*)(PIC, const char[]));
 /* the parts' set-from-options, called inside PICSetFromOptions()'s one options block */
-PETSC_INTERN PetscErrorCode PICSceneSetFromOptions(PIC, PetscOptionItems *);          /* scenes/scenereg.c */
-PETSC_INTERN PetscErrorCode PICInterpolationSetFromOptions(PIC, PetscOptionItems *);  /* interp/interpreg.c */
-PETSC_INTERN PetscErrorCode PICDensityUpdateSetFromOptions(PIC, PetscOptionItems *);  /* density/densityreg.c */
-PETSC_INTERN PetscErrorCode PICGridSetFromOptions(PIC, PetscOptionItems *);           /* gridcreate.c */
-PETSC_INTERN PetscErrorCode PICViscositySetFromOptions(PIC, PetscOptionItems *);      /* viscosity/viscreg.c */
-PETSC_INTERN PetscErrorCode PICEOSSetFromOptions(PIC, PetscOptionItems *);            /* eos/eosreg.c */
+PETSC_INTERN PetscErrorCode PICSceneSetFromOptions(PIC, PetscOptionItems *);         /* scenes/scenereg.c */
+PETSC_INTERN PetscErrorCode PICInterpolationSetFromOptions(PIC, PetscOptionItems *); /* interp/interpreg.c */
+PETSC_INTERN PetscErrorCode PICDensityUpdateSetFromOptions(PIC, PetscOptionItems *); /* density/densityreg.c */
+PETSC_INTERN PetscErrorCode PICGridSetFromOptions(PIC, PetscOptionItems *);          /* gridcreate.c */
+PETSC_INTERN PetscErrorCode PICViscositySetFromOptions(PIC, PetscOptionItems *);     /* viscosity/viscreg.c */
+PETSC_INTERN PetscErrorCode PICEOSSetFromOptions(PIC, PetscOptionItems *);           /* eos/eosreg.c */
 /* settings.c: setters without a public prototype (their only caller is the options) */
 PETSC_INTERN PetscErrorCode PICSetSortThreshold(PIC, PetscReal);
 PETSC_INTERN PetscErrorCode PICSetParticleLimits(PIC, PetscInt, PetscInt);

@@ -13,13 +13,17 @@
 #include <hdf5.h>
 #include <errno.h>
 
-enum { NREF = 4 }; /* rho, u, p, e */
+enum {
+  NREF = 4
+}; /* rho, u, p, e */
 
 /* Reference cell averages on the owned cells, ref[q * xm + i] */
 static PetscErrorCode ReferenceFromExact(PIC pic, PetscReal t, PetscReal *ref)
 {
-  enum { NS = 16 };
-  PetscReal       xs[NS], r[NS], u[NS], p[NS], e[NS];
+  enum {
+    NS = 16
+  };
+  PetscReal xs[NS], r[NS], u[NS], p[NS], e[NS];
 
   PetscFunctionBegin;
   for (PetscInt i = 0; i < pic->xm; i++) {
@@ -112,38 +116,39 @@ static PetscErrorCode ReferenceFromFile(PIC pic, PetscReal t, PetscReal *ref)
   if (same) {
     /* the same grid: the cells themselves, without the round-off of overlap weights */
     for (PetscInt i = 0; i < pic->xm; i++) {
-      const PetscInt j = pic->xs + i;
+      const PetscInt j     = pic->xs + i;
       ref[0 * pic->xm + i] = rho[j];
       ref[1 * pic->xm + i] = u[j];
       ref[2 * pic->xm + i] = p[j];
       ref[3 * pic->xm + i] = e[j];
     }
-  } else for (PetscInt i = 0; i < pic->xm; i++) {
-    const PetscReal a = PICFace(pic, pic->xs + i), b = pic->uniform ? a + pic->h : PICFace(pic, pic->xs + i + 1);
-    PetscInt        j0, j1;
-    PetscReal       m = 0, mom = 0, ie = 0, pa = 0;
-    if (rf) { /* the reference cells [rf[j], rf[j+1]) that overlap [a, b] */
-      j0 = PICCellOfFaces(a, rf, n);
-      j1 = PICCellOfFaces(b, rf, n);
-    } else {
-      j0 = (PetscInt)PetscFloorReal((a - xl) / href);
-      j1 = (PetscInt)PetscFloorReal((b - xl) / href);
+  } else
+    for (PetscInt i = 0; i < pic->xm; i++) {
+      const PetscReal a = PICFace(pic, pic->xs + i), b = pic->uniform ? a + pic->h : PICFace(pic, pic->xs + i + 1);
+      PetscInt        j0, j1;
+      PetscReal       m = 0, mom = 0, ie = 0, pa = 0;
+      if (rf) { /* the reference cells [rf[j], rf[j+1]) that overlap [a, b] */
+        j0 = PICCellOfFaces(a, rf, n);
+        j1 = PICCellOfFaces(b, rf, n);
+      } else {
+        j0 = (PetscInt)PetscFloorReal((a - xl) / href);
+        j1 = (PetscInt)PetscFloorReal((b - xl) / href);
+      }
+      j0 = PetscMax(j0, 0);
+      j1 = PetscMin(j1, n - 1);
+      for (PetscInt j = j0; j <= j1; j++) {
+        const PetscReal lo = PetscMax(a, rf ? rf[j] : xl + j * href), hi = PetscMin(b, rf ? rf[j + 1] : xl + (j + 1) * href);
+        const PetscReal w = hi > lo ? (hi - lo) / pic->hw[pic->xs + i] : 0.0;
+        m += w * rho[j];
+        mom += w * rho[j] * u[j];
+        ie += w * rho[j] * e[j];
+        pa += w * p[j];
+      }
+      ref[0 * pic->xm + i] = m;
+      ref[1 * pic->xm + i] = m > 0 ? mom / m : 0;
+      ref[2 * pic->xm + i] = pa;
+      ref[3 * pic->xm + i] = m > 0 ? ie / m : 0;
     }
-    j0 = PetscMax(j0, 0);
-    j1 = PetscMin(j1, n - 1);
-    for (PetscInt j = j0; j <= j1; j++) {
-      const PetscReal lo = PetscMax(a, rf ? rf[j] : xl + j * href), hi = PetscMin(b, rf ? rf[j + 1] : xl + (j + 1) * href);
-      const PetscReal w  = hi > lo ? (hi - lo) / pic->hw[pic->xs + i] : 0.0;
-      m += w * rho[j];
-      mom += w * rho[j] * u[j];
-      ie += w * rho[j] * e[j];
-      pa += w * p[j];
-    }
-    ref[0 * pic->xm + i] = m;
-    ref[1 * pic->xm + i] = m > 0 ? mom / m : 0;
-    ref[2 * pic->xm + i] = pa;
-    ref[3 * pic->xm + i] = m > 0 ? ie / m : 0;
-  }
   PetscCall(VecRestoreArrayRead(X[0], &x));
   PetscCall(VecRestoreArrayRead(X[1], &rho));
   PetscCall(VecRestoreArrayRead(X[2], &u));
@@ -160,7 +165,7 @@ PetscErrorCode PICReferenceCheck(PIC pic)
 {
   PetscBool   exact, none;
   PetscMPIInt rank;
-  int         err = 0;
+  int         err  = 0;
   MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
 
   PetscFunctionBegin;
@@ -189,11 +194,11 @@ PetscErrorCode PICReferenceCheck(PIC pic)
   {
     /* rank 0 looks into the file with HDF5 directly (its error stack silenced), so that a bad
        file gives one clear message on every rank before the run, not an HDF5 trace */
-    int         code = 0; /* 1 not HDF5, 2 missing dataset, 3 no time */
-    const char *need[6] = {"/grid", "/grid/x", "/grid/rho", "/grid/u", "/grid/e", "/grid/p"};
-    int         missing = 0;
-    double      tref = 0;
-    char why[2 * PETSC_MAX_PATH_LEN] = ""; /* not a regular file (a FIFO would block HDF5's open) */
+    int         code                        = 0; /* 1 not HDF5, 2 missing dataset, 3 no time */
+    const char *need[6]                     = {"/grid", "/grid/x", "/grid/rho", "/grid/u", "/grid/e", "/grid/p"};
+    int         missing                     = 0;
+    double      tref                        = 0;
+    char        why[2 * PETSC_MAX_PATH_LEN] = ""; /* not a regular file (a FIFO would block HDF5's open) */
     if (!rank) {
       FILE *fp = NULL;
       err      = PICFileOpenInput("-pic_reference", pic->reference, 0, "exact, none or a picgas HDF5 output", &fp, why, sizeof(why));

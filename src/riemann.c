@@ -73,13 +73,13 @@ static PetscErrorCode StarState(PetscReal g, PICPrimitive L, PICPrimitive R, Pet
   *ps     = 0;
   *vacuum = PETSC_TRUE;
   if (L.rho == 0 && R.rho == 0) *us = 0;
-  else if (R.rho == 0) *us = L.u + 2 * cL / (g - 1);                                          /* front of the gas on the left */
-  else if (L.rho == 0) *us = R.u - 2 * cR / (g - 1);                                          /* front of the gas on the right */
+  else if (R.rho == 0) *us = L.u + 2 * cL / (g - 1);                                                     /* front of the gas on the left */
+  else if (L.rho == 0) *us = R.u - 2 * cR / (g - 1);                                                     /* front of the gas on the right */
   else if (2 * (cL + cR) / (g - 1) <= du) *us = 0.5 * (L.u + 2 * cL / (g - 1) + R.u - 2 * cR / (g - 1)); /* generated vacuum */
   else *vacuum = PETSC_FALSE;
   if (*vacuum) PetscFunctionReturn(0);
 
-  if (L.p > 0 && R.p > 0) { /* two-rarefaction solution (Toro 4.3), exact if it is <= min(pL, pR) */
+  if (L.p > 0 && R.p > 0) {                                                                       /* two-rarefaction solution (Toro 4.3), exact if it is <= min(pL, pR) */
     const PetscReal yL = (cL + cR - 0.5 * (g - 1) * du) / (cL + cR * PetscPowReal(L.p / R.p, z)); /* (ptr / pL)^z */
 
     ptr = L.p * PetscPowReal(yL, 1 / z);

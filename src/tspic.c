@@ -46,11 +46,11 @@
    scene's states. speedonly: dt is 0 or NaN (the final time is not the cause). No communication. */
 static PetscErrorCode BoundsHint(PIC pic, TS ts, PetscBool speedonly, char hint[], size_t len)
 {
-  const char *pre, *tpre;
+  const char  *pre, *tpre;
   PetscOptions opts = ((PetscObject)pic)->options;
-  PetscBool   has;
-  size_t      l;
-  char        speed[512] = "", tmp[256];
+  PetscBool    has;
+  size_t       l;
+  char         speed[512] = "", tmp[256];
 
   PetscFunctionBegin;
   PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
@@ -176,8 +176,8 @@ static const char *SignalName(int sig)
 static PetscErrorCode TSStep_PIC(TS ts)
 {
   PIC       pic;
-  PetscReal h = ts->time_step, next_h, hcfl;
-  PetscBool ok = PETSC_FALSE, accept;
+  PetscReal h   = ts->time_step, next_h, hcfl;
+  PetscBool ok  = PETSC_FALSE, accept;
   PetscInt  bad = -1;
   int       sig = 0;
 
@@ -288,13 +288,13 @@ PETSC_INTERN PetscErrorCode TSCreate_PIC(TS ts)
   TSAdapt adapt;
 
   PetscFunctionBegin;
-  ts->ops->step               = TSStep_PIC;
-  ts->ops->view               = TSView_PIC;
-  ts->ops->setup              = TSSetUp_PIC;
-  ts->ops->reset              = TSReset_PIC;
-  ts->ops->destroy            = TSDestroy_PIC;
-  ts->default_adapt_type      = TSADAPTCFL;
-  ts->usessnes                = PETSC_FALSE;
+  ts->ops->step          = TSStep_PIC;
+  ts->ops->view          = TSView_PIC;
+  ts->ops->setup         = TSSetUp_PIC;
+  ts->ops->reset         = TSReset_PIC;
+  ts->ops->destroy       = TSDestroy_PIC;
+  ts->default_adapt_type = TSADAPTCFL;
+  ts->usessnes           = PETSC_FALSE;
   PetscCall(TSGetAdapt(ts, &adapt));
   PetscCall(TSAdaptSetStepLimits(adapt, 0.0, PETSC_MAX_REAL));
   PetscFunctionReturn(0);

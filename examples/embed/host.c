@@ -234,8 +234,8 @@ static PetscErrorCode ObjectReport(PIC pic, const char name[], const Watch *w, c
 
 int main(int argc, char **argv)
 {
-  const char *name[2]   = {"left", "right"}, *prefix[2] = {"left_", "right_"};
-  const char *outopt[2] = {"-embed_output_left", "-embed_output_right"};
+  const char *name[2] = {"left", "right"}, *prefix[2] = {"left_", "right_"};
+  const char *outopt[2]                     = {"-embed_output_left", "-embed_output_right"};
   char        output[2][PETSC_MAX_PATH_LEN] = {"", ""};
   PIC         pic[2]                        = {NULL, NULL};
   Watch       watch[2];
@@ -255,8 +255,8 @@ int main(int argc, char **argv)
   if (split && size > 1) {
     const int color = rank < size / 2 ? 0 : 1;
     PetscCallMPI(MPI_Comm_split(PETSC_COMM_WORLD, color, rank, &sub));
-    comm          = sub;
-    mine[!color]  = PETSC_FALSE;
+    comm         = sub;
+    mine[!color] = PETSC_FALSE;
   }
   for (PetscInt q = 0; q < 2; q++)
     if (mine[q]) PetscCall(ObjectCreate(comm, prefix[q], &watch[q], &pic[q]));

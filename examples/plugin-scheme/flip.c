@@ -35,7 +35,7 @@ typedef struct {
    allowed) */
 static PetscErrorCode FlipSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
 {
-  Flip       *fl  = (Flip *)pic->scheme.data;
+  Flip       *fl   = (Flip *)pic->scheme.data;
   MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
   const char *pre = PetscOptionsObject->prefix ? PetscOptionsObject->prefix : "", *raw = NULL;
   PetscBool   set;
@@ -82,8 +82,8 @@ static PetscErrorCode FlipBlendCoefficients(PIC pic)
       const PetscReal var = PetscMax(0.5 * (a[PIC_A_MU2] - a[PIC_A_MU] * s[PIC_F_U]), 0.0);
       const PetscReal Q   = M * (s[PIC_F_E] + cf[l].de);
       PetscReal       r   = 1;
-      ui = s[PIC_F_U];
-      al = alpha;
+      ui                  = s[PIC_F_U];
+      al                  = alpha;
       if (al * al * var > Q) al = Q > 0 ? PetscSqrtReal(Q / var) : 0.0; /* keep e >= 0 */
       if (Q > 0) r = PetscMax(1.0 - al * al * var / Q, 0.0);
       /* both by the same factor: the floor pass of PICParticleStage() finishes a flagged

@@ -158,8 +158,8 @@ static PetscErrorCode CheckUnusedOptions(void)
   for (PetscInt i = 0; i < n; i++) {
     /* PETSc keeps the names without their dash: "--pic_cfl" is kept as "-pic_cfl", which
        nothing reads */
-    const PetscBool twodashes = (PetscBool)(names[i][0] == '-');
-    const char     *nm        = twodashes ? names[i] + 1 : names[i];
+    const PetscBool twodashes                            = (PetscBool)(names[i][0] == '-');
+    const char     *nm                                   = twodashes ? names[i] + 1 : names[i];
     char            msg[2 * PETSC_MAX_OPTION_NAME + 256] = "";
     /* the options of the objects picgas owns all start with -pic_ (its TS, DMDA, vectors):
        without it they reach nothing */

@@ -104,8 +104,8 @@ const char *CLIOptionsFileRead(dev_t dev, ino_t ino, const char **opt)
 
 /* the strings made for messages (only on the way to a failure, and one per file read), freed
    at the end */
-static char  **kept;
-static size_t  nkept, capkept;
+static char **kept;
+static size_t nkept, capkept;
 
 static const char *Keep(char *s)
 {
@@ -316,8 +316,8 @@ static int EndsWith(const char *s, const char *tail)
 static int ExpandName(Checker *c, const char *where, const char *what, const char *name, char **out)
 {
   size_t      cap = strlen(name) + 1, n = 0;
-  char       *s   = (char *)malloc(cap);
-  const char *p   = name;
+  char       *s = (char *)malloc(cap);
+  const char *p = name;
 
   *out = NULL;
   if (!s) return Fail(c, "%sout of memory", where);
@@ -458,7 +458,7 @@ static int CheckLines(Checker *c, FILE *fp, const char *what)
 {
   Level  *l    = &c->level[c->depth - 1];
   char   *line = NULL;
-  size_t  cap  = 0, total = 0;
+  size_t  cap = 0, total = 0;
   ssize_t n;
 
   for (l->line = 1; (n = getline(&line, &cap, fp)) >= 0; l->line++) {
@@ -527,7 +527,11 @@ static int CheckFile(Checker *c, const char *where, const char *opt, const char 
     return 0;
   }
   if (!S_ISREG(st.st_mode) && !(S_ISCHR(st.st_mode) && st.st_rdev == makedev(1, 3))) {
-    const char *kind = S_ISDIR(st.st_mode) ? "a directory" : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)" : S_ISCHR(st.st_mode) ? "a character device" : S_ISBLK(st.st_mode) ? "a block device" : S_ISSOCK(st.st_mode) ? "a socket" : "a special file";
+    const char *kind = S_ISDIR(st.st_mode) ? "a directory" : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)"
+                                                         : S_ISCHR(st.st_mode)    ? "a character device"
+                                                         : S_ISBLK(st.st_mode)    ? "a block device"
+                                                         : S_ISSOCK(st.st_mode)   ? "a socket"
+                                                                                  : "a special file";
     close(fd);
     free(name);
     return Fail(c, "%scannot read %s '%s'%s: %s, not a regular file (give a file of options, one per line)", where, what, NAME(given), note, kind);
@@ -573,7 +577,8 @@ static int CheckFile(Checker *c, const char *where, const char *opt, const char 
   c->level[c->depth].dev  = st.st_dev;
   c->level[c->depth].ino  = st.st_ino;
   c->level[c->depth].name = given;
-  c->level[c->depth].note = note[0] ? note : (!c->depth && !strncmp(where, "PETSC_OPTIONS", 13)) ? " (named in PETSC_OPTIONS)" : "";
+  c->level[c->depth].note = note[0] ? note : (!c->depth && !strncmp(where, "PETSC_OPTIONS", 13)) ? " (named in PETSC_OPTIONS)"
+                                                                                                 : "";
   c->level[c->depth].line = 0;
   c->depth++;
   err = CheckLines(c, fp, what);

@@ -39,8 +39,8 @@
 */
 #include "../picimpl.h"
 
-#define SEDOV_NT      4000
-#define SEDOV_XIMIN   1e-5
+#define SEDOV_NT    4000
+#define SEDOV_XIMIN 1e-5
 
 typedef struct {
   PetscReal E0, width; /* options; width 0: one cell */
@@ -58,7 +58,7 @@ static void SedovRHS(PetscReal gamma, PetscReal s, const PetscReal y[4], PetscRe
   PetscReal       fp, gp, hp;
 
   if (!(w < 0 && den > 0 && g >= 0 && h > 0)) {
-    *ok = PETSC_FALSE;
+    *ok   = PETSC_FALSE;
     dy[0] = dy[1] = dy[2] = dy[3] = 0;
     return;
   }
@@ -188,9 +188,9 @@ static PetscErrorCode SedovExact(PIC pic, PetscReal t, PetscInt n, const PetscRe
       const PetscReal q = PetscLogReal(xi) / sc->ds;
       const PetscInt  i = PetscMin((PetscInt)q, SEDOV_NT - 1);
       const PetscReal a = q - i;
-      f = (1 - a) * sc->f[i] + a * sc->f[i + 1];
-      g = (1 - a) * sc->g[i] + a * sc->g[i + 1];
-      h = (1 - a) * sc->h[i] + a * sc->h[i + 1];
+      f                 = (1 - a) * sc->f[i] + a * sc->f[i + 1];
+      g                 = (1 - a) * sc->g[i] + a * sc->g[i + 1];
+      h                 = (1 - a) * sc->h[i] + a * sc->h[i + 1];
     }
     rho[k] = sc->rho0 * g;
     u[k]   = Rdot * f;

@@ -40,19 +40,18 @@ typedef struct {
 } ToroTest;
 
 static const ToroTest ToroTests[5] = {
-  {{1.0, 0.75, 1.0},                {0.125, 0.0, 0.1},               0.3, 0.2,   0.5, 2.0},
-  {{1.0, -2.0, 0.4},                {1.0, 2.0, 0.4},                 0.5, 0.15,  0.0, 0.0},
-  {{1.0, 0.0, 1000.0},              {1.0, 0.0, 0.01},                0.5, 0.012, 0.5, 2.0},
-  {{5.99924, 19.5975, 460.894},     {5.99242, -6.19633, 46.0950},    0.4, 0.035, 0.5, 2.0},
-  {{1.0, -19.59745, 1000.0},        {1.0, -19.59745, 0.01},          0.8, 0.012, 0.5, 2.0}
-};
+  {{1.0, 0.75, 1.0}, {0.125, 0.0, 0.1}, 0.3, 0.2, 0.5, 2.0},
+  {{1.0, -2.0, 0.4}, {1.0, 2.0, 0.4}, 0.5, 0.15, 0.0, 0.0},
+  {{1.0, 0.0, 1000.0}, {1.0, 0.0, 0.01}, 0.5, 0.012, 0.5, 2.0},
+  {{5.99924, 19.5975, 460.894}, {5.99242, -6.19633, 46.0950}, 0.4, 0.035, 0.5, 2.0},
+  {{1.0, -19.59745, 1000.0}, {1.0, -19.59745, 0.01}, 0.8, 0.012, 0.5, 2.0}};
 
 static PetscErrorCode ToroCreate(PIC pic, PetscInt k)
 {
-  const ToroTest *T         = &ToroTests[k];
-  const PetscReal wl[3]     = {T->L.rho, T->L.u, T->L.p}, wr[3] = {T->R.rho, T->R.u, T->R.p};
-  const PICBCType left      = T->L.u > 0 ? PIC_BC_INFLOW : PIC_BC_OUTFLOW;
-  const PICBCType right     = T->R.u < 0 ? PIC_BC_INFLOW : PIC_BC_OUTFLOW;
+  const ToroTest *T     = &ToroTests[k];
+  const PetscReal wl[3] = {T->L.rho, T->L.u, T->L.p}, wr[3] = {T->R.rho, T->R.u, T->R.p};
+  const PICBCType left  = T->L.u > 0 ? PIC_BC_INFLOW : PIC_BC_OUTFLOW;
+  const PICBCType right = T->R.u < 0 ? PIC_BC_INFLOW : PIC_BC_OUTFLOW;
 
   PetscFunctionBegin;
   PetscCall(PICSetDomain(pic, 0.0, 1.0));

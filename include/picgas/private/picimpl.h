@@ -226,11 +226,11 @@ typedef struct {
   PetscInt  nfields;    /* particle fields stored and written: x m u e [rho] */
   /* the per-step lists and buffers of the pass (PICParticleStage) and the migration */
   struct {
-    PetscInt    *removed, nremovedmax; /* particles that left through an open end */
-    PetscInt    *leavers, nleaversmax; /* particles that move to a neighbour rank */
-    PetscReal   *sendbuf[2], *recvbuf[2];
-    PetscInt     sendmax[2], recvmax[2], nsend[2], nrecv[2];
-    PetscMPIInt  nbr[2], nnbr; /* distinct neighbour ranks */
+    PetscInt   *removed, nremovedmax; /* particles that left through an open end */
+    PetscInt   *leavers, nleaversmax; /* particles that move to a neighbour rank */
+    PetscReal  *sendbuf[2], *recvbuf[2];
+    PetscInt    sendmax[2], recvmax[2], nsend[2], nrecv[2];
+    PetscMPIInt nbr[2], nnbr; /* distinct neighbour ranks */
   } mig;
   /* per particle, grown on demand and kept: the velocities of a registered whole-pass kernel,
      the pressures of a registered EOS (the individual scheme's (21)) */
@@ -318,19 +318,19 @@ typedef struct _PICMonitorLink {
 /* The grid's settings beyond the cell count (grid.c, gridcreate.c): the non-uniform grids, the
    adaptive grid's regrids */
 typedef struct {
-  PetscReal  stretch;         /* -pic_grid_stretch: h_{c+1}/h_c */
+  PetscReal  stretch;                  /* -pic_grid_stretch: h_{c+1}/h_c */
   char       file[PETSC_MAX_PATH_LEN]; /* -pic_grid_faces */
-  PetscReal *userfaces;       /* faces given by PICSetGridFaces() or the file */
+  PetscReal *userfaces;                /* faces given by PICSetGridFaces() or the file */
   PetscInt   nuserfaces;
-  PetscInt   interval;        /* -pic_grid_interval: steps between regrids (adaptive) and resampling */
-  PetscInt   smooth;          /* -pic_grid_smooth: smoothing passes of the monitor function */
-  PetscReal  alpha;           /* -pic_grid_alpha: weight of the gradients in the monitor */
-  PetscReal  ratio;           /* -pic_grid_ratio: largest width ratio of neighbour cells */
-  PetscReal  minwidth;        /* -pic_grid_min_width: smallest width over the uniform width */
-  PetscReal  maxwidth;        /* -pic_grid_max_width: largest width over the uniform width */
-  PetscReal  noise;           /* -pic_grid_noise: relative jumps below this over ppc are noise */
-  PetscReal  relax;           /* -pic_grid_relax: fraction of the way each face moves per regrid */
-  PetscReal *work;            /* scratch of the regrid, 6 (N + 1) */
+  PetscInt   interval; /* -pic_grid_interval: steps between regrids (adaptive) and resampling */
+  PetscInt   smooth;   /* -pic_grid_smooth: smoothing passes of the monitor function */
+  PetscReal  alpha;    /* -pic_grid_alpha: weight of the gradients in the monitor */
+  PetscReal  ratio;    /* -pic_grid_ratio: largest width ratio of neighbour cells */
+  PetscReal  minwidth; /* -pic_grid_min_width: smallest width over the uniform width */
+  PetscReal  maxwidth; /* -pic_grid_max_width: largest width over the uniform width */
+  PetscReal  noise;    /* -pic_grid_noise: relative jumps below this over ppc are noise */
+  PetscReal  relax;    /* -pic_grid_relax: fraction of the way each face moves per regrid */
+  PetscReal *work;     /* scratch of the regrid, 6 (N + 1) */
 } PICGridSettings;
 
 /* Per-cell scratch of the step's kernels over the ghosted range, made with the grid
@@ -340,12 +340,12 @@ typedef struct {
      interpolation reaches face xs-3/2, the left face of the ghost cell), one struct per cell so
      that the particle loop follows one pointer */
   PICCoef   *coefmem, *coef; /* coef = coefmem + 1 */
-  PetscReal *ufc;   /* face velocity U of (10), face j+1/2 at index j - gxs */
-  PetscReal *cs;    /* sum m max(e + de, 0) of flagged cells */
-  PetscBool *cflag; /* cell needs the floor pass */
+  PetscReal *ufc;            /* face velocity U of (10), face j+1/2 at index j - gxs */
+  PetscReal *cs;             /* sum m max(e + de, 0) of flagged cells */
+  PetscBool *cflag;          /* cell needs the floor pass */
   /* the plugin paths (array EOS, viscosity and interpolation routines), grown on demand and
      kept: no allocation in a step once the sizes have settled */
-  PetscReal *cbuf;        /* cell arrays, PIC_NCBUF of length ncbuf each */
+  PetscReal *cbuf; /* cell arrays, PIC_NCBUF of length ncbuf each */
   PetscInt   ncbuf;
   PetscReal *faces;       /* contiguous face velocities for a registered kernel */
   PetscReal *cellscratch; /* 3 gxm: D, w, s of a registered viscosity */
@@ -389,8 +389,8 @@ typedef struct {
   struct {
     PetscReal time, dt;
     PetscInt  step, reject;
-  } ts;                 /* the TS state of the checkpoint restarted from */
-  char notice[1024];    /* the settings a restart changed (allowed ones), said once */
+  } ts;              /* the TS state of the checkpoint restarted from */
+  char notice[1024]; /* the settings a restart changed (allowed ones), said once */
 } PICRestartState;
 
 /* Signals (signals.c) */
@@ -426,12 +426,12 @@ struct _p_PIC {
   PICInterp       interp;
   PICVisc         visc;
   PICMoveVelocity move;
-  PICDensity      dupd;    /* the individual scheme's density update (src/density/) */
+  PICDensity      dupd; /* the individual scheme's density update (src/density/) */
   PetscInt        ppc, cells;
   PetscReal       cfl, nu, mu, gamma;
   PetscReal       xmin, xmax, tfinal;
-  PICBCType       bc[2];        /* left, right */
-  PetscReal       inflow[2][3]; /* rho, u, p entering at the left and right end */
+  PICBCType       bc[2];                  /* left, right */
+  PetscReal       inflow[2][3];           /* rho, u, p entering at the left and right end */
   PetscReal       inflowe[2], inflowc[2]; /* their specific internal energy and sound speed (set-up) */
   char            output[PETSC_MAX_PATH_LEN];
   char            reference[PETSC_MAX_PATH_LEN]; /* "exact", "none" or a picgas HDF5 file */
@@ -439,8 +439,8 @@ struct _p_PIC {
   PetscReal       reftime;                       /* the time of a reference file */
   char            status[1024];                  /* "complete", or why the run stopped */
   PetscBool       setfromoptionscalled;
-  PetscInt        ppcmin, ppcmax;  /* -pic_ppc_min, -pic_ppc_max: split below, merge above (0: off) */
-  PetscReal       sortthreshold;   /* -pic_sort_threshold */
+  PetscInt        ppcmin, ppcmax; /* -pic_ppc_min, -pic_ppc_max: split below, merge above (0: off) */
+  PetscReal       sortthreshold;  /* -pic_sort_threshold */
   struct {
     PetscInt  interval;  /* -pic_balance_interval: steps between balance checks, 0: off */
     PetscReal threshold; /* -pic_balance_threshold: max/mean particles per rank that triggers */
@@ -492,11 +492,11 @@ struct _p_PIC {
   /* reliability: checkpoints, restart, signals, failed steps, test faults */
   PICCheckpointSettings ck;
   PICRestartState       rs;
-  PICSignalState            sig;
+  PICSignalState        sig;
   PetscBool             stepfailed; /* a step failed for good (collectively) */
   PetscInt              badwhat;    /* what failed in the cell of the failed step (PIC_BAD_*) */
   PICTestHooks          test;
-  char                  runid[20];  /* 16 hex digits drawn at set-up: which run wrote a file (attribute run_id) */
+  char                  runid[20]; /* 16 hex digits drawn at set-up: which run wrote a file (attribute run_id) */
   struct {
     PetscReal maxsteps;    /* -pic_max_steps_needed: most steps a run may need (at the current dt) */
     PetscBool maxstepsset; /* -pic_max_steps_needed was given (else 1e4 per cell, at least 1e5) */
@@ -504,7 +504,7 @@ struct _p_PIC {
     PetscReal hcfl;        /* the CFL bound of the state after the last step (global), < 0: unknown */
     PetscInt  sigwhere;    /* where the signal that stopped the run was seen: 0 after a step, 1 during
                               the periodic checkpoint write after it */
-  } bnd; /* run bounds (tspic.c, signals.c) */
+  } bnd;                   /* run bounds (tspic.c, signals.c) */
 };
 
 /* Kernels specialised by compile-time flags must be inlined into each call site */

@@ -80,8 +80,8 @@ static PetscErrorCode Ghost(PIC pic, PetscInt side, PetscReal *g, const PetscRea
     const PetscReal c = pic->inflowc[side], Dg = side ? u - vb : vb - u;
     PetscReal       w, sg;
     PetscCall(PICViscosityStrided(pic, 1, 1, &rho, &c, 1, &Dg, &w, &sg));
-    g[LF_M]            = rho * pic->hw[side ? pic->cells : -1];
-    g[LF_E]            = pic->inflowe[side];
+    g[LF_M] = rho * pic->hw[side ? pic->cells : -1];
+    g[LF_E] = pic->inflowe[side];
     g[LF_P] = g[LF_PH] = p + w;
   } else if (pic->bc[side] == PIC_BC_OUTFLOW) {
     const PetscReal rho = s[LF_M] / dx;
@@ -156,8 +156,8 @@ static PetscErrorCode ZonePressure(PIC pic, PICLag *lag, const PetscReal *X, con
   }
   PetscCall(ZoneStates(pic, lag, xm, lag->zr, lag->ze, lag->zD, P, lag->zc, lag->zs));
   for (PetscInt k = 1; k <= xm; k++) {
-    PetscReal      *z    = g + (k - 1) * LF_N;
-    const PetscReal dx   = X[k] - X[k - 1], D = lag->zD[k - 1], c = lag->zc[k - 1];
+    PetscReal      *z  = g + (k - 1) * LF_N;
+    const PetscReal dx = X[k] - X[k - 1], D = lag->zD[k - 1], c = lag->zc[k - 1];
     const PetscReal visc = D < 0 ? lag->zs[k - 1] : 0.0;
     const PetscReal sp   = PetscAbsReal(0.5 * (v[k] + v[k - 1])) + c + visc;
     z[LF_P]              = P[k - 1];
@@ -178,7 +178,9 @@ static PetscErrorCode ZonePressure(PIC pic, PICLag *lag, const PetscReal *X, con
 */
 PetscErrorCode PICLagrangeSetUp(PIC pic)
 {
-  enum { NS = 16 };
+  enum {
+    NS = 16
+  };
   MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
   PICLag     *lag;
   PetscMPIInt size;
@@ -187,9 +189,9 @@ PetscErrorCode PICLagrangeSetUp(PIC pic)
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_size(comm, &size));
-  lag          = (PICLag *)pic->scheme.data;
-  lag->N       = N;
-  lag->len     = pic->xmax - pic->xmin;
+  lag           = (PICLag *)pic->scheme.data;
+  lag->N        = N;
+  lag->len      = pic->xmax - pic->xmin;
   lag->periodic = (PetscBool)(pic->bc[0] == PIC_BC_PERIODIC);
 
   PetscCall(DMDACreateCompatibleDMDA(pic->da, LF_N, &lag->dal));
@@ -326,9 +328,9 @@ PetscErrorCode PICLagrangeStep(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *
     PetscCall(VecGetArray(lag->G, &g));
     for (PetscInt i = xs; i < xs + xm; i++) {
       const PetscReal *z = &LL(i, 0), *zl = &LL(i - 1, 0);
-      const PetscReal  D  = z[LF_V] - zl[LF_V];
-      const PetscReal  dx = (z[LF_X] + 0.5 * tau * z[LF_V]) - (zl[LF_X] + 0.5 * tau * zl[LF_V]);
-      const PetscReal  e  = z[LF_E] - 0.5 * tau * z[LF_P] * D / z[LF_M];
+      const PetscReal  D    = z[LF_V] - zl[LF_V];
+      const PetscReal  dx   = (z[LF_X] + 0.5 * tau * z[LF_V]) - (zl[LF_X] + 0.5 * tau * zl[LF_V]);
+      const PetscReal  e    = z[LF_E] - 0.5 * tau * z[LF_P] * D / z[LF_M];
       const PetscBool  good = (PetscBool)(e >= 0 && dx > 0);
       if (!good && lbad == PETSC_MAX_INT) lbad = i * PIC_BAD_N + (PetscIsInfOrNanReal(e) ? PIC_BAD_ENERGY_NAN : (e >= 0 ? PIC_BAD_DENSITY : PIC_BAD_ENERGY_NEGATIVE));
       lag->zr[i - xs] = good ? z[LF_M] / dx : 0.0; /* a bad zone gets P = 0 (the step fails) */

@@ -26,13 +26,13 @@ enum {
 };
 
 typedef struct {
-  DM         dal, daz; /* zones (dof LF_N), remap gather (dof ZF_N); ownership of pic->da */
-  Vec        G, L;     /* global and ghosted local zone state */
-  PetscReal  XL, VL;   /* left boundary node -1/2 (rank 0, non-periodic) */
-  PetscReal *X1, *v1, *vb, *e1; /* scratch: nodes j+1/2, j = xs-1 .. xs+xm-1, at j - xs + 1 */
-  PetscReal *all;      /* totals of all ranks */
+  DM         dal, daz;                         /* zones (dof LF_N), remap gather (dof ZF_N); ownership of pic->da */
+  Vec        G, L;                             /* global and ghosted local zone state */
+  PetscReal  XL, VL;                           /* left boundary node -1/2 (rank 0, non-periodic) */
+  PetscReal *X1, *v1, *vb, *e1;                /* scratch: nodes j+1/2, j = xs-1 .. xs+xm-1, at j - xs + 1 */
+  PetscReal *all;                              /* totals of all ranks */
   PetscReal *zr, *ze, *zD, *zp, *zc, *zw, *zs; /* scratch per owned zone: rho e D p c w s */
-  PetscReal  len;      /* xmax - xmin */
+  PetscReal  len;                              /* xmax - xmin */
   PetscInt   N;
   PetscBool  periodic, predictor;
   char       hzones[32]; /* checksum of the zones of the checkpoint being written */

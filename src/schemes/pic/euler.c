@@ -40,9 +40,9 @@ static inline void Inflow(PIC pic, PetscReal *g, PetscInt side)
   g[PIC_F_M]   = w[0] * pic->hw[side ? pic->cells : -1];
   g[PIC_F_RHO] = w[0];
   g[PIC_F_U] = g[PIC_F_U1] = g[PIC_F_FL] = g[PIC_F_FR] = w[1];
-  g[PIC_F_P]   = w[2];
-  g[PIC_F_E]   = pic->inflowe[side]; /* by the EOS, at set-up */
-  g[PIC_F_C]   = pic->inflowc[side];
+  g[PIC_F_P]                                           = w[2];
+  g[PIC_F_E]                                           = pic->inflowe[side]; /* by the EOS, at set-up */
+  g[PIC_F_C]                                           = pic->inflowc[side];
 }
 
 /* Ghost cells beyond the ends of the domain (periodic ends are filled by the DMDA). */
@@ -131,7 +131,7 @@ static PetscErrorCode ViscosityAndTimeStep(PIC pic, PetscReal *st, PetscReal *dt
     PetscCall(PICViscosityStrided(pic, xm, PIC_NF, &ST(xs, PIC_F_RHO), &ST(xs, PIC_F_C), 1, D, w, sp));
     for (PetscInt i = xs; i < xs + xm; i++) {
       const PetscReal Di = D[i - xs], c = ST(i, PIC_F_C);
-      ST(i, PIC_F_W)     = w[i - xs];
+      ST(i, PIC_F_W) = w[i - xs];
       if (ST(i, PIC_F_M) > 0) {
         const PetscReal visc = Di < -1e-10 * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? sp[i - xs] : 0.0;
         const PetscReal spd  = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
@@ -139,23 +139,23 @@ static PetscErrorCode ViscosityAndTimeStep(PIC pic, PetscReal *st, PetscReal *dt
       }
     }
   } else /* (13)-(15) with D the velocity jump across the cell */
-  for (PetscInt i = xs; i < xs + xm; i++) {
-    const PetscReal M = ST(i, PIC_F_M);
-    const PetscReal D = FaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - FaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
-    const PetscReal r = ST(i, PIC_F_RHO), c = ST(i, PIC_F_C);
-    const PetscReal q = PetscAbsReal(D) - D;
-    ST(i, PIC_F_W)    = 0.5 * nu * r * c * q + 0.5 * mu * r * PetscAbsReal(D) * q;
-    if (ST(i, PIC_F_M) > 0) {
-      /* (11) with the signal speed of the viscous terms added: w acts as a diffusion of
+    for (PetscInt i = xs; i < xs + xm; i++) {
+      const PetscReal M = ST(i, PIC_F_M);
+      const PetscReal D = FaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - FaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
+      const PetscReal r = ST(i, PIC_F_RHO), c = ST(i, PIC_F_C);
+      const PetscReal q = PetscAbsReal(D) - D;
+      ST(i, PIC_F_W)    = 0.5 * nu * r * c * q + 0.5 * mu * r * PetscAbsReal(D) * q;
+      if (ST(i, PIC_F_M) > 0) {
+        /* (11) with the signal speed of the viscous terms added: w acts as a diffusion of
          momentum with coefficient (nu c + mu |D|) h in compression, whose explicit limit is
          tau <= h / (2 (nu c + mu |D|)); the sum of speeds bounds both at once. */
-      /* compression is D below a round-off threshold: the bound must not jump on a D of 1e-15
+        /* compression is D below a round-off threshold: the bound must not jump on a D of 1e-15
          that differs between rank counts */
-      const PetscReal visc = D < -1e-10 * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? 2.0 * (nu * c + mu * PetscAbsReal(D)) : 0.0;
-      const PetscReal sp   = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
-      if (sp > 0) dt = PetscMin(dt, pic->cfl * hw[i] / sp);
+        const PetscReal visc = D < -1e-10 * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? 2.0 * (nu * c + mu * PetscAbsReal(D)) : 0.0;
+        const PetscReal sp   = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
+        if (sp > 0) dt = PetscMin(dt, pic->cfl * hw[i] / sp);
+      }
     }
-  }
   *dtout = dt;
   PetscFunctionReturn(0);
 }
@@ -173,9 +173,9 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   PetscReal       *sg, *st;
   const PetscInt   xm = pic->xm, gxs = pic->gxs, xs = pic->xs;
   const PetscReal  gm1 = pic->gamma - 1.0, gpinf = pic->gamma * pic->eos.pinf;
-  const PetscReal *hiw = pic->hiw; /* local inverse widths (1/h on a uniform grid) */
+  const PetscReal *hiw   = pic->hiw; /* local inverse widths (1/h on a uniform grid) */
   const PetscBool  indiv = PICGetParticleMethod(pic)->individual, stiff = pic->eos.stiffened;
-  PetscReal        dt = PETSC_MAX_REAL;
+  PetscReal        dt     = PETSC_MAX_REAL;
   PetscInt         nempty = 0;
 
   PetscFunctionBegin;
@@ -194,10 +194,10 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
       const PetscReal spread = PetscMax(0.5 * (a[PIC_A_MU2] - a[PIC_A_MU] * u), 0.0);
       const PetscReal e      = (a[PIC_A_ME] + spread) / M;
       const PetscReal rho    = M * hiw[xs + i]; /* (8): rho_i = M_i/h_i */
-      s[PIC_F_M]   = M;
-      s[PIC_F_RHO] = rho;
-      s[PIC_F_U]   = u;
-      s[PIC_F_E]   = e;
+      s[PIC_F_M]             = M;
+      s[PIC_F_RHO]           = rho;
+      s[PIC_F_U]             = u;
+      s[PIC_F_E]             = e;
       /* (21): the mass average of the particle pressures; for a stiffened gas from the sum of
          m rho_k e_k, otherwise the deposit holds the sum of m p_k itself (src/schemes/pic/pass.c) */
       s[PIC_F_P] = indiv ? (stiff ? gm1 * a[PIC_A_MP] / M - gpinf : a[PIC_A_MP] / M) : 0.0;
@@ -205,7 +205,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
       for (PetscInt f = 0; f < PIC_NF; f++) s[f] = 0;
       nempty++;
     }
-    s[PIC_F_W] = 0;
+    s[PIC_F_W]  = 0;
     s[PIC_F_U1] = s[PIC_F_U];
   }
   PetscCall(VecRestoreArrayRead(pic->acc, &acc));
@@ -227,7 +227,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   /* the momentum equation needs P = p + w of the neighbours */
   PetscCall(StateToLocal(pic, &st));
   PetscCall(VecRestoreArray(pic->lstate, &st));
-  pic->dtcfl  = dt;
+  pic->dtcfl       = dt;
   pic->diag.nempty = nempty;
   PetscCall(PetscLogEventEnd(PIC_Deposit, 0, 0, 0, 0));
   PetscCall(PetscLogStagePop());
@@ -253,7 +253,7 @@ static void EndFaces(PIC pic, PetscReal tau, const PetscReal *st)
       const PetscReal Mb = ST(b, PIC_F_M), Mg = ST(g, PIC_F_M);
       const PetscReal ub = 0.5 * (ST(b, PIC_F_U) + ST(b, PIC_F_U1)), ug = 0.5 * (ST(g, PIC_F_U) + ST(g, PIC_F_U1));
       const PetscReal Pb = ST(b, PIC_F_P) + ST(b, PIC_F_W), Pg = ST(g, PIC_F_P) + ST(g, PIC_F_W);
-      const PetscReal flux = (Mb > 0 && Mg > 0) ? 0.5 * (Pb * ug + Pg * ub) : 0.0; /* in the +x direction */
+      const PetscReal flux  = (Mb > 0 && Mg > 0) ? 0.5 * (Pb * ug + Pg * ub) : 0.0; /* in the +x direction */
       pic->ends.bwork[side] = side ? -tau * flux : tau * flux;
       pic->ends.bvel[side]  = side ? cf[b - gxs].face : cf[b - 1 - gxs].face;
     }
@@ -265,13 +265,13 @@ static void EndFaces(PIC pic, PetscReal tau, const PetscReal *st)
    the step (*bad, -1: none) and what failed there (*what) */
 static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscReal *st, PetscInt *badout, PetscInt *whatout)
 {
-  PetscInt         bad = -1, what = 0;
-  const PetscReal *acc, *emin;
-  const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
-  const PetscReal *hiw = pic->hiw, *U = pic->kern.ufc;
-  PICCoef         *cf  = pic->kern.coef;
-  const PICDensityKind dk = pic->dupd.kind; /* the density update, chosen once per call */
-  const PetscReal *dfac = NULL;              /* a registered one's factors of the owned cells */
+  PetscInt             bad = -1, what = 0;
+  const PetscReal     *acc, *emin;
+  const PetscInt       xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
+  const PetscReal     *hiw = pic->hiw, *U = pic->kern.ufc;
+  PICCoef             *cf   = pic->kern.coef;
+  const PICDensityKind dk   = pic->dupd.kind; /* the density update, chosen once per call */
+  const PetscReal     *dfac = NULL;           /* a registered one's factors of the owned cells */
 
   PetscFunctionBegin;
   /* the density factors of a registered density update: one call on the owned cells' tD
@@ -290,8 +290,8 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
     const PetscReal M = ST(i, PIC_F_M);
     if (!(M > 0)) {
       cf[l].u1 = cf[l].de = cf[l].a = cf[l].b = 0;
-      cf[l].rho     = 1;
-      pic->kern.cflag[l] = PETSC_FALSE;
+      cf[l].rho                               = 1;
+      pic->kern.cflag[l]                      = PETSC_FALSE;
       continue;
     }
     {
@@ -301,8 +301,8 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
       const PetscReal de = e1 - e;
       const PetscReal Q  = M * e1;
       const PetscReal S  = acc[(i - xs) * PIC_NA + PIC_A_ME] + M * de;
-      cf[l].u1      = ST(i, PIC_F_U1);
-      cf[l].de      = de;
+      cf[l].u1           = ST(i, PIC_F_U1);
+      cf[l].de           = de;
       {
         /* (25), or the ratio of the cell's volume before the step to after it: the particles
            move with these face velocities, so that is the density change of the gas they
@@ -351,8 +351,8 @@ static PetscErrorCode ExchangeMoveFaces(PIC pic)
   }
   PetscCall(VecRestoreArray(pic->state, &sg));
   PetscCall(StateToLocal(pic, &st));
-  cf[-1].face      = ST(xs - 1, PIC_F_FL);
-  cf[xm + 1].face  = ST(xs + xm, PIC_F_FR);
+  cf[-1].face     = ST(xs - 1, PIC_F_FL);
+  cf[xm + 1].face = ST(xs + xm, PIC_F_FR);
   PetscCall(VecRestoreArray(pic->lstate, &st));
   PetscFunctionReturn(0);
 }
@@ -374,11 +374,11 @@ static PetscErrorCode ExchangeMoveFaces(PIC pic)
    velocities, in pic->kern.coef, and the cells that need the floor pass in pic->kern.cflag.*/
 PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *badcell)
 {
-  PetscReal      *sg, *st;
-  const PetscInt  xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
-  PetscInt        bad = -1, what = 0, lbad[2], gbad[2];
-  PICCoef        *cf = pic->kern.coef;
-  PetscBool       avg  = (PetscBool)(pic->move == PIC_MOVE_AVERAGE);
+  PetscReal     *sg, *st;
+  const PetscInt xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
+  PetscInt       bad = -1, what = 0, lbad[2], gbad[2];
+  PICCoef       *cf  = pic->kern.coef;
+  PetscBool      avg = (PetscBool)(pic->move == PIC_MOVE_AVERAGE);
 
   PetscFunctionBegin;
   PetscCall(PetscLogStagePush(PIC_StageEuler));
@@ -387,9 +387,9 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
   PetscCall(VecGetArray(pic->state, &sg));
   /* (6): rho_i h_i = M_i, face pressures (9) */
   for (PetscInt i = xs; i < xs + xm; i++) {
-    const PetscReal M  = ST(i, PIC_F_M), P = ST(i, PIC_F_P) + ST(i, PIC_F_W);
-    const PetscReal Pl = FacePressure(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_P) + ST(i - 1, PIC_F_W), P);
-    const PetscReal Pr = FacePressure(M, ST(i + 1, PIC_F_M), P, ST(i + 1, PIC_F_P) + ST(i + 1, PIC_F_W));
+    const PetscReal M = ST(i, PIC_F_M), P = ST(i, PIC_F_P) + ST(i, PIC_F_W);
+    const PetscReal Pl               = FacePressure(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_P) + ST(i - 1, PIC_F_W), P);
+    const PetscReal Pr               = FacePressure(M, ST(i + 1, PIC_F_M), P, ST(i + 1, PIC_F_P) + ST(i + 1, PIC_F_W));
     sg[(i - xs) * PIC_NF + PIC_F_U1] = M > 0 ? ST(i, PIC_F_U) - tau * (Pr - Pl) / M : 0.0;
   }
   PetscCall(VecRestoreArray(pic->state, &sg));

@@ -25,12 +25,12 @@ static PetscErrorCode GrowBuffer(PetscReal **buf, PetscInt *max, PetscInt need)
 */
 PetscErrorCode PICParticlesExchange(PIC pic, PICFields *f, PetscInt nleave)
 {
-  const PetscInt  w = PICPackWidth(pic), n = nleave;
-  MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
-  MPI_Request     req[8];
-  PetscInt        nreq = 0;
-  PetscInt64     *pid;
-  PetscDataType   type;
+  const PetscInt w = PICPackWidth(pic), n = nleave;
+  MPI_Comm       comm = PetscObjectComm((PetscObject)pic);
+  MPI_Request    req[8];
+  PetscInt       nreq = 0;
+  PetscInt64    *pid;
+  PetscDataType  type;
 
   PetscFunctionBegin;
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, &type, (void **)&pid));
@@ -73,7 +73,7 @@ PetscErrorCode PICParticlesExchange(PIC pic, PICFields *f, PetscInt nleave)
    the slots [first, first + their number), made by PICParticlesCompact(). */
 PetscErrorCode PICParticlesUnpack(PIC pic, PetscInt first)
 {
-  const PetscInt w = PICPackWidth(pic);
+  const PetscInt w     = PICPackWidth(pic);
   PetscInt       total = 0, *rank;
   PetscInt64    *pid;
   PetscMPIInt    r;
@@ -164,13 +164,13 @@ static inline PetscMPIInt OwnerOf(const PetscInt ranges[], PetscMPIInt size, Pet
 */
 PetscErrorCode PICParticlesMoveToOwners(PIC pic)
 {
-  MPI_Comm        comm = PetscObjectComm((PetscObject)pic);
-  const PetscInt  w    = PICPackWidth(pic);
-  PetscMPIInt     size, rank, *scnt, *rcnt, *sdsp, *rdsp, *dst;
-  PetscInt        n, nsend = 0, nrecv = 0, *sent, *pos, first, *rk;
-  PetscReal      *sbuf, *rbuf, *fx;
-  PetscInt64     *pid;
-  PICFields       f;
+  MPI_Comm       comm = PetscObjectComm((PetscObject)pic);
+  const PetscInt w    = PICPackWidth(pic);
+  PetscMPIInt    size, rank, *scnt, *rcnt, *sdsp, *rdsp, *dst;
+  PetscInt       n, nsend = 0, nrecv = 0, *sent, *pos, first, *rk;
+  PetscReal     *sbuf, *rbuf, *fx;
+  PetscInt64    *pid;
+  PICFields      f;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_size(comm, &size));

@@ -105,7 +105,6 @@ PetscErrorCode PICParticlesCreate(PIC pic)
   PetscFunctionReturn(0);
 }
 
-
 /* Total mass sum m_k and total energy sum m_k (e_k + u_k^2/2) over all particles. Collective. */
 PetscErrorCode PICParticlesTotals(PIC pic, PetscReal *mass, PetscReal *energy)
 {
@@ -156,8 +155,8 @@ PetscErrorCode PICParticleMethodBuffers(PIC pic)
   if (size > 1) {
     PetscMPIInt rank, l, r;
     PetscCallMPI(MPI_Comm_rank(comm, &rank));
-    l = rank > 0 ? rank - 1 : (pic->bc[0] == PIC_BC_PERIODIC ? size - 1 : MPI_PROC_NULL);
-    r = rank < size - 1 ? rank + 1 : (pic->bc[1] == PIC_BC_PERIODIC ? 0 : MPI_PROC_NULL);
+    l                 = rank > 0 ? rank - 1 : (pic->bc[0] == PIC_BC_PERIODIC ? size - 1 : MPI_PROC_NULL);
+    r                 = rank < size - 1 ? rank + 1 : (pic->bc[1] == PIC_BC_PERIODIC ? 0 : MPI_PROC_NULL);
     PICMig(pic)->nnbr = 0;
     if (l != MPI_PROC_NULL) PICMig(pic)->nbr[PICMig(pic)->nnbr++] = l;
     if (r != MPI_PROC_NULL && r != l) PICMig(pic)->nbr[PICMig(pic)->nnbr++] = r;
@@ -283,7 +282,7 @@ static PetscErrorCode PICParticleSchemeViewSettings(PIC pic, PetscViewer viewer)
    the balancer (manual page: <picgas/private/particleimpl.h>) */
 PetscErrorCode PICParticlesView(PIC pic, PetscViewer viewer)
 {
-  const char *names[7] = {DMSwarmPICField_coor, "m", "u", "e", "rho", DMSwarmField_pid, DMSwarmField_rank}, *label[7] = {"x", "m", "u", "e", "rho", "id", "rank"};
+  const char     *names[7] = {DMSwarmPICField_coor, "m", "u", "e", "rho", DMSwarmField_pid, DMSwarmField_rank}, *label[7] = {"x", "m", "u", "e", "rho", "id", "rank"};
   const PetscBool indiv = PICGetParticleMethod(pic)->individual;
   PetscInt        n, stored = 0, nf = PICGetParticleMethod(pic)->nfields;
   char            list[256] = "";

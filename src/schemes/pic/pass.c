@@ -30,7 +30,7 @@ static PIC_ALWAYS_INLINE void RunFlush(const PICRun *r, PetscReal *restrict A, P
 static PIC_ALWAYS_INLINE void RunReset(PICRun *r)
 {
   r->M = r->C = r->MU = r->MU2 = r->ME = r->MP = 0;
-  r->Em = PETSC_MAX_REAL;
+  r->Em                                        = PETSC_MAX_REAL;
 }
 
 /* Sum the local accumulators (ghost cells hold the deposits of particles that left the rank)
@@ -99,10 +99,10 @@ static PetscErrorCode DepositParticlePressures(PIC pic, PetscInt n, PICFields *f
    stage instead. */
 PetscErrorCode PICParticlesDeposit(PIC pic)
 {
-  PICFields       f;
-  PetscReal      *A, *Em;
-  PetscInt        n;
-  const PetscBool stiff = pic->eos.stiffened; /* the cell pressure's deposit: m rho e, or m p of the EOS */
+  PICFields        f;
+  PetscReal       *A, *Em;
+  PetscInt         n;
+  const PetscBool  stiff = pic->eos.stiffened; /* the cell pressure's deposit: m rho e, or m p of the EOS */
   const PetscReal *pbuf;
 
   PetscFunctionBegin;
@@ -244,8 +244,8 @@ static PIC_ALWAYS_INLINE PetscBool Deposit(PIC pic, const PICPassGrid *g, PICDes
       }
       DestFlush(d, A, Em);
       d->M = d->C = d->MU = d->MU2 = d->ME = d->MP = 0;
-      d->Em  = PETSC_MAX_REAL;
-      d->cur = ln;
+      d->Em                                        = PETSC_MAX_REAL;
+      d->cur                                       = ln;
       if (ln >= g->flo && ln < g->fhi) {
         d->curd = (PetscReal)(ln + g->gxs);
         if (nonu) {
@@ -292,9 +292,9 @@ typedef struct {
    usually the one after the last), with the face terms formed as the lookup would form them */
 static PIC_ALWAYS_INLINE void SourceCell(PIC pic, const PICPassGrid *g, PICSrc *sc, PetscReal xk, const PetscBool quad, const PetscBool nonu, const PetscBool blend)
 {
-  const PICCoef *restrict   cf = pic->kern.coef;
+  const PICCoef *restrict cf   = pic->kern.coef;
   const PetscReal *restrict qw = pic->qw;
-  const PetscInt            c  = nonu ? PICCellOfFacesNear(xk, g->xf, g->N, sc->cd >= 0 ? (PetscInt)sc->cd + 1 : 0) : PICCellOf(xk, g->xmin, g->hinv, g->N), l = c - g->gxs;
+  const PetscInt c = nonu ? PICCellOfFacesNear(xk, g->xf, g->N, sc->cd >= 0 ? (PetscInt)sc->cd + 1 : 0) : PICCellOf(xk, g->xmin, g->hinv, g->N), l = c - g->gxs;
 
   sc->cd = (PetscReal)c;
   if (nonu) {
@@ -337,21 +337,21 @@ static PIC_ALWAYS_INLINE void SourceCell(PIC pic, const PICPassGrid *g, PICSrc *
 static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, PICLeaving *out, const PetscBool quad, const PetscBool indiv, const PetscReal *restrict vext, const PetscBool nonu, const PetscBool blend)
 {
   PetscReal *restrict x = f->x, *restrict u = f->u, *restrict e = f->e, *restrict rho = f->rho;
-  const PetscReal *restrict m = f->m;
+  const PetscReal *restrict m  = f->m;
   const PetscReal *restrict xf = pic->xf;
   const PetscReal xmin = pic->xmin, hinv = 1.0 / pic->h;
   const PetscInt  gxs = pic->gxs, N = pic->cells, lo = pic->xs - gxs, hi = pic->xs + pic->xm - gxs;
   /* a destination run may take the short path if its cell is owned and not at an end of the
      domain: then a particle that lands in it has neither left the domain nor the rank */
-  const PICPassGrid g = {xf, xmin, pic->xmax, hinv, N, gxs, pic->gxm, lo, hi, PetscMax(lo, 1 - gxs), PetscMin(hi, N - 1 - gxs)};
-  PetscInt        nsrc = 0, k = 0;
+  const PICPassGrid g    = {xf, xmin, pic->xmax, hinv, N, gxs, pic->gxm, lo, hi, PetscMax(lo, 1 - gxs), PetscMin(hi, N - 1 - gxs)};
+  PetscInt          nsrc = 0, k = 0;
   /* the destination run and the source cell (local structs: their members become registers
      after inlining) */
-  PICDest         d  = {0, 0, 0, 0, 0, 0, PETSC_MAX_REAL, -PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, -1, 0, 0};
-  PICSrc          sc = {-PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  PICDest d  = {0, 0, 0, 0, 0, 0, PETSC_MAX_REAL, -PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, -1, 0, 0};
+  PICSrc  sc = {-PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   /* phase A's results: in the source cell (1) or not (0), new position, energy, density,
      velocity (blend) */
-  PetscReal       tok[PIC_CHUNK], txn[PIC_CHUNK], tsn[PIC_CHUNK], tek[PIC_CHUNK], trk[PIC_CHUNK], tuk[PIC_CHUNK];
+  PetscReal tok[PIC_CHUNK], txn[PIC_CHUNK], tsn[PIC_CHUNK], tek[PIC_CHUNK], trk[PIC_CHUNK], tuk[PIC_CHUNK];
 
   while (k < n) {
     const PetscReal s  = nonu ? 0.0 : (x[k] - xmin) * hinv;
@@ -379,11 +379,12 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       }
     }
     /* phase A: the chunk from k computed as if all its particles were in this source cell */
-    len = PetscMin(PIC_CHUNK, n - k);
+    len                = PetscMin(PIC_CHUNK, n - k);
     const PetscReal cd = sc.cd, sxl = sc.sxl, sxr = sc.sxr, shi = sc.shi;
     const PetscReal sde = sc.de, sa = sc.a, sb = sc.b, su1 = sc.u1, srho = sc.rho, sfl = sc.fl, sdf = sc.df, sq = sc.q, sal = sc.al, sui = sc.ui;
     PetscReal       in = 0; /* how many are in this cell: a sum of ones and zeros, exact in any order */
-#pragma omp simd reduction(+ : in)
+#pragma omp simd reduction(+ \
+                           : in)
     for (j = 0; j < len; j++) {
       const PetscReal xk = x[k + j];
       const PetscReal xj = nonu ? (xk - sxl) * shi : (xk - xmin) * hinv - cd;
@@ -408,9 +409,9 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       for (j = 0; j < mm; j++) {
         const PetscReal mk = m[k0 + j], ek = tek[j], uk = blend ? tuk[j] : su1, rk = indiv ? trk[j] : 0;
         PetscReal       xn = txn[j];
-        k       = k0 + j;
-        u[k]    = uk;
-        e[k]    = ek;
+        k                  = k0 + j;
+        u[k]               = uk;
+        e[k]               = ek;
         if (indiv) rho[k] = rk;
         if (!Deposit(pic, &g, &d, out, x, k, xn, nonu ? 0.0 : tsn[j], mk, uk, ek, rk, A, Em, indiv, nonu)) goto done;
       }
@@ -438,9 +439,9 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &r));
   for (PetscInt side = 0; side < 2; side++) {
-    const PetscReal d = tau * (side ? -pic->ends.bvel[side] : pic->ends.bvel[side]);
+    const PetscReal d       = tau * (side ? -pic->ends.bvel[side] : pic->ends.bvel[side]);
     const PetscReal spacing = pic->hw[side ? pic->cells - 1 : 0] / pic->ppc; /* as at the start */
-    const PetscBool f0rho = PICGetParticleMethod(pic)->individual;
+    const PetscBool f0rho   = PICGetParticleMethod(pic)->individual;
     PetscReal       w[3], ek, s, pk;
     PetscInt        k = 0, n0, *rank;
     PICFields       f;
@@ -475,13 +476,13 @@ static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, Pets
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
     s = pic->ends.inshift[side];
     for (PetscInt j = n0; j < n0 + k; j++, s += spacing) {
-      const PetscReal mk = w[0] * spacing;
-      const PetscInt  l  = PICCellOfGrid(pic, side ? pic->xmax - (d - s) : pic->xmin + (d - s)) - pic->gxs;
+      const PetscReal mk  = w[0] * spacing;
+      const PetscInt  l   = PICCellOfGrid(pic, side ? pic->xmax - (d - s) : pic->xmin + (d - s)) - pic->gxs;
       PICRun          run = {mk, 0, mk * w[1], mk * w[1] * w[1], mk * ek, pic->eos.stiffened ? mk * w[0] * ek : mk * pk, ek};
-      f.x[j]             = side ? pic->xmax - (d - s) : pic->xmin + (d - s);
-      f.m[j]             = mk;
-      f.u[j]             = w[1];
-      f.e[j]             = ek;
+      f.x[j]              = side ? pic->xmax - (d - s) : pic->xmin + (d - s);
+      f.m[j]              = mk;
+      f.u[j]              = w[1];
+      f.e[j]              = ek;
       if (f.rho) f.rho[j] = w[0];
       rank[j] = r;
       RunFlush(&run, A, Em, l);
@@ -594,9 +595,9 @@ PetscErrorCode PICParticlePassISA(PIC pic, const char **isa)
    it, which finishes the flagged cells' coefficients. */
 static PetscErrorCode FloorPass(PIC pic, PetscInt n, const PICFields *pf)
 {
-  const PetscInt gxs = pic->gxs;
+  const PetscInt gxs   = pic->gxs;
   PetscInt       nflag = 0;
-  PICFields      f = *pf;
+  PICFields      f     = *pf;
 
   PetscFunctionBegin;
   for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) nflag += pic->kern.cflag[i - gxs];
@@ -730,4 +731,3 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);
 }
-

@@ -11,7 +11,7 @@ static void SplitCell(PIC pic, const PICFields *f, const PetscInt64 *pid, PICFie
 
   for (PetscInt k = k0; k < k1; k++) {
     const PetscReal lk = k > k0 ? 0.5 * (f->x[k - 1] + f->x[k]) : a, rr = k + 1 < k1 ? 0.5 * (f->x[k] + f->x[k + 1]) : b;
-    const PetscReal r  = PetscMax(PetscMin(f->x[k] - lk, rr - f->x[k]), 0.0);
+    const PetscReal r = PetscMax(PetscMin(f->x[k] - lk, rr - f->x[k]), 0.0);
     for (PetscInt j = 0; j < mult; j++, o++) {
       PICParticleCopy(f, pid, k, d, dpid, o);
       d->m[o] = f->m[k] * frac;
@@ -32,33 +32,33 @@ static PetscErrorCode MergeCell(PICFields *pd, PetscInt64 *dpid, PetscInt o, Pet
   PetscInt  t = nc;
 
   PetscFunctionBegin;
-/* merges in passes of at most one per pair, pairs spread evenly over the cell, in place */
-while (t > pmax) {
-  const PetscInt q = PetscMin(t - pmax, t / 2), pairs = t / 2;
-  PetscInt       w = o, next = 0, done = 0;
-  for (PetscInt i = 0; i < pairs; i++) {
-    /* pair i = particles o + 2i, o + 2i + 1, merged if it is the next of the q chosen */
-    const PetscInt p0 = o + 2 * i, p1 = p0 + 1;
-    if (done < q && i == next) {
-      const PetscReal m1 = d.m[p0], m2 = d.m[p1], mt = m1 + m2, du = d.u[p0] - d.u[p1];
-      const PetscReal xm1 = (m1 * d.x[p0] + m2 * d.x[p1]) / mt;
-      d.x[w] = PetscMin(PetscMax(xm1, d.x[p0]), d.x[p1]);
-      d.u[w] = (m1 * d.u[p0] + m2 * d.u[p1]) / mt;
-      d.e[w] = (m1 * d.e[p0] + m2 * d.e[p1]) / mt + 0.5 * (m1 / mt) * (m2 / mt) * du * du;
-      if (d.rho) d.rho[w] = mt / (m1 / d.rho[p0] + m2 / d.rho[p1]);
-      d.m[w]  = mt;
-      dpid[w] = dpid[p0];
-      w++;
-      done++;
-      next = (done * pairs) / q;
-    } else
-      for (PetscInt pp = p0; pp <= p1; pp++, w++) PICParticleCopy(&d, dpid, pp, &d, dpid, w);
+  /* merges in passes of at most one per pair, pairs spread evenly over the cell, in place */
+  while (t > pmax) {
+    const PetscInt q = PetscMin(t - pmax, t / 2), pairs = t / 2;
+    PetscInt       w = o, next = 0, done = 0;
+    for (PetscInt i = 0; i < pairs; i++) {
+      /* pair i = particles o + 2i, o + 2i + 1, merged if it is the next of the q chosen */
+      const PetscInt p0 = o + 2 * i, p1 = p0 + 1;
+      if (done < q && i == next) {
+        const PetscReal m1 = d.m[p0], m2 = d.m[p1], mt = m1 + m2, du = d.u[p0] - d.u[p1];
+        const PetscReal xm1 = (m1 * d.x[p0] + m2 * d.x[p1]) / mt;
+        d.x[w]              = PetscMin(PetscMax(xm1, d.x[p0]), d.x[p1]);
+        d.u[w]              = (m1 * d.u[p0] + m2 * d.u[p1]) / mt;
+        d.e[w]              = (m1 * d.e[p0] + m2 * d.e[p1]) / mt + 0.5 * (m1 / mt) * (m2 / mt) * du * du;
+        if (d.rho) d.rho[w] = mt / (m1 / d.rho[p0] + m2 / d.rho[p1]);
+        d.m[w]  = mt;
+        dpid[w] = dpid[p0];
+        w++;
+        done++;
+        next = (done * pairs) / q;
+      } else
+        for (PetscInt pp = p0; pp <= p1; pp++, w++) PICParticleCopy(&d, dpid, pp, &d, dpid, w);
+    }
+    if (t % 2) PICParticleCopy(&d, dpid, o + t - 1, &d, dpid, w++); /* the odd last one */
+    *nmerged += q;
+    t -= q;
+    PetscCheck(w - o == t, PETSC_COMM_SELF, PETSC_ERR_PLIB, "merge left %" PetscInt_FMT " particles, expected %" PetscInt_FMT, w - o, t);
   }
-  if (t % 2) PICParticleCopy(&d, dpid, o + t - 1, &d, dpid, w++); /* the odd last one */
-  *nmerged += q;
-  t -= q;
-  PetscCheck(w - o == t, PETSC_COMM_SELF, PETSC_ERR_PLIB, "merge left %" PetscInt_FMT " particles, expected %" PetscInt_FMT, w - o, t);
-}
   *tout = t;
   PetscFunctionReturn(0);
 }
@@ -100,7 +100,7 @@ PetscErrorCode PICParticlesResample(PIC pic, PetscBool *did)
   PetscCall(PICParticlesCountPerCell(pic, count));
   start[0] = 0;
   for (PetscInt c = 0; c < xm; c++) {
-    const PetscInt nc = (PetscInt)count[c];
+    const PetscInt nc   = (PetscInt)count[c];
     PetscInt       mult = 1, merges = 0;
     start[c + 1] = start[c] + nc;
     if (nc > 0 && nc < pmin)
@@ -127,8 +127,8 @@ PetscErrorCode PICParticlesResample(PIC pic, PetscBool *did)
     d.rho = f.rho ? drho : NULL;
     PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
     for (PetscInt c = 0; c < xm; c++) {
-      const PetscInt  k0 = start[c], k1 = start[c + 1], nc = k1 - k0;
-      PetscInt        mult = 1;
+      const PetscInt k0 = start[c], k1 = start[c + 1], nc = k1 - k0;
+      PetscInt       mult = 1;
       if (nc > 0 && nc < pmin)
         while (nc * mult < pmin) mult *= 2;
       if (mult > 1) {

@@ -12,12 +12,12 @@
 */
 PetscErrorCode PICParticlesSort(PIC pic)
 {
-  const PetscInt  xs = pic->xs, xm = pic->xm;
-  PetscInt        n, *perm, *start, *rank;
-  PetscReal      *tmp, *key, *fld[5];
-  PetscInt64     *pid;
-  PICFields       f;
-  PetscMPIInt     r;
+  const PetscInt xs = pic->xs, xm = pic->xm;
+  PetscInt       n, *perm, *start, *rank;
+  PetscReal     *tmp, *key, *fld[5];
+  PetscInt64    *pid;
+  PICFields      f;
+  PetscMPIInt    r;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(PIC_Sort, 0, 0, 0, 0));
@@ -100,7 +100,7 @@ PetscErrorCode PICParticlesSortIfNeeded(PIC pic)
 PetscErrorCode PICParticlesCountPerCell(PIC pic, PetscInt64 cnt[])
 {
   const PetscInt xs = pic->xs, xm = pic->xm;
-  PetscInt       n, cc = -1;
+  PetscInt       n, cc            = -1;
   PetscInt64     run = 0;
   PetscReal     *x;
 
@@ -122,4 +122,3 @@ PetscErrorCode PICParticlesCountPerCell(PIC pic, PetscInt64 cnt[])
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmPICField_coor, NULL, NULL, (void **)&x));
   PetscFunctionReturn(0);
 }
-
