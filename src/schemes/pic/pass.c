@@ -2,139 +2,10 @@
    The particle pass of one step (the particle method's stage after the Eulerian one): the
    floor sums, the fused loop over the particles (energy increment, normalisation, velocity,
    density, move, deposit), what leaves and enters through the open ends, the exchange with the
-   neighbour ranks (migrate.c) and the re-sort when needed (sort.c); and the deposit from
-   scratch of set-up and regrids.
+   neighbour ranks (migrate.c) and the re-sort when needed (sort.c). The deposits outside the
+   fused loop are in deposit.c.
 */
-#include "../../picimpl.h"
-
-/* Deposit sums of a run of consecutive particles in one cell, kept in registers */
-typedef struct {
-  PetscReal M, C, MU, MU2, ME, MP, Em;
-} PICRun;
-
-/* Adds a run into the accumulators of local cell l; the mass with its compensation (TwoSum,
-   since the run may be larger than what the cell holds). */
-static PIC_ALWAYS_INLINE void RunFlush(const PICRun *r, PetscReal *restrict A, PetscReal *restrict Em, PetscInt l)
-{
-  PetscReal      *a = A + l * PIC_NA;
-  const PetscReal s = a[PIC_A_M] + r->M, bb = s - a[PIC_A_M];
-  a[PIC_A_MC] += ((a[PIC_A_M] - (s - bb)) + (r->M - bb)) + r->C;
-  a[PIC_A_M] = s;
-  a[PIC_A_MU] += r->MU;
-  a[PIC_A_MU2] += r->MU2;
-  a[PIC_A_ME] += r->ME;
-  a[PIC_A_MP] += r->MP;
-  Em[l] = PetscMin(Em[l], r->Em);
-}
-
-static PIC_ALWAYS_INLINE void RunReset(PICRun *r)
-{
-  r->M = r->C = r->MU = r->MU2 = r->ME = r->MP = 0;
-  r->Em                                        = PETSC_MAX_REAL;
-}
-
-/* Sum the local accumulators (ghost cells hold the deposits of particles that left the rank)
-   over ranks into the owned cells. */
-PetscErrorCode PICParticlesReduce(PIC pic)
-{
-  VecScatter gtol;
-
-  PetscFunctionBegin;
-  PetscCall(VecSet(pic->acc, 0.0));
-  PetscCall(DMLocalToGlobalBegin(pic->daacc, pic->lacc, ADD_VALUES, pic->acc));
-  PetscCall(DMLocalToGlobalEnd(pic->daacc, pic->lacc, ADD_VALUES, pic->acc));
-  /* DMLocalToGlobal of a DMDA knows only ADD and INSERT; the minimum goes through the DMDA's
-     own scatter in reverse */
-  PetscCall(DMDAGetScatter(pic->damin, &gtol, NULL));
-  PetscCall(VecSet(pic->emin, PETSC_MAX_REAL));
-  PetscCall(VecScatterBegin(gtol, pic->lemin, pic->emin, MIN_VALUES, SCATTER_REVERSE));
-  PetscCall(VecScatterEnd(gtol, pic->lemin, pic->emin, MIN_VALUES, SCATTER_REVERSE));
-  PetscFunctionReturn(0);
-}
-
-/* Particle pressures p(rho_k, e_k) of the n local particles into the method's pbuf, by one call of a
-   registered (non-stiffened) equation of state: the individual scheme's (21) for such an EOS */
-static PetscErrorCode ParticlePressures(PIC pic, PetscInt n, PICFields *f)
-{
-  PICParticleMethod *pm = PICGetParticleMethod(pic);
-
-  PetscFunctionBegin;
-  if (n > pm->npbuf) {
-    PetscCall(PetscFree(pm->pbuf));
-    pm->npbuf = PetscMax(n + n / 10, 2 * pm->npbuf);
-    PetscCall(PetscMalloc1(pm->npbuf, &pm->pbuf));
-  }
-  if (n) PetscCall((*pic->eos.pressure)(pic, n, f->rho, f->e, pm->pbuf, pic->eos.ctx));
-  PetscFunctionReturn(0);
-}
-
-/* The general-EOS path of the individual scheme after the particle pass: the fused pass
-   deposited sum m rho_k e_k (exact only for a stiffened gas); replace it by sum m p_k of the
-   moved particles, in their new cells. Particles that left through an open end (outside the
-   domain) are not deposited, as in the pass; a particle that crossed a periodic end is
-   deposited where its wrapped position is (the ghost cell beyond the end if its cell is not on
-   this rank), which after the ghost sum is the same cell. */
-static PetscErrorCode DepositParticlePressures(PIC pic, PetscInt n, PICFields *f, PetscReal *A)
-{
-  const PetscInt   gxs = pic->gxs, gxm = pic->gxm, N = pic->cells;
-  const PetscReal *pbuf;
-
-  PetscFunctionBegin;
-  PetscCall(ParticlePressures(pic, n, f));
-  pbuf = PICGetParticleMethod(pic)->pbuf;
-  for (PetscInt l = 0; l < gxm; l++) A[l * PIC_NA + PIC_A_MP] = 0;
-  for (PetscInt k = 0, g = 0; k < n; k++) {
-    PetscInt l;
-    if (f->x[k] < pic->xmin || f->x[k] > pic->xmax) continue;
-    l = (g = PICCellOfGridNear(pic, f->x[k], g)) - gxs;
-    if (l < 0) l += N;
-    else if (l >= gxm) l -= N;
-    PetscCheck(l >= 0 && l < gxm, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " at x = %g is not in a local cell", k, (double)f->x[k]);
-    A[l * PIC_NA + PIC_A_MP] += f->m[k] * pbuf[k];
-  }
-  PetscFunctionReturn(0);
-}
-
-/* Deposit of all particles from scratch (set-up); the time loop deposits inside the particle
-   stage instead. */
-PetscErrorCode PICParticlesDeposit(PIC pic)
-{
-  PICFields        f;
-  PetscReal       *A, *Em;
-  PetscInt         n;
-  const PetscBool  stiff = pic->eos.stiffened; /* the cell pressure's deposit: m rho e, or m p of the EOS */
-  const PetscReal *pbuf;
-
-  PetscFunctionBegin;
-  PetscCall(PetscLogEventBegin(PIC_Deposit, 0, 0, 0, 0));
-  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
-  PetscCall(PICParticlesGetFields(pic, &f));
-  PetscCall(VecSet(pic->lacc, 0.0));
-  PetscCall(VecSet(pic->lemin, PETSC_MAX_REAL));
-  PetscCall(VecGetArray(pic->lacc, &A));
-  PetscCall(VecGetArray(pic->lemin, &Em));
-  if (f.rho && !stiff) PetscCall(ParticlePressures(pic, n, &f));
-  pbuf = PICGetParticleMethod(pic)->pbuf;
-  for (PetscInt k = 0, g = 0; k < n; k++) {
-    const PetscInt  l  = (g = PICCellOfGridNear(pic, f.x[k], g)) - pic->gxs;
-    const PetscReal mk = f.m[k], uk = f.u[k], ek = f.e[k];
-    PICRun          r;
-    RunReset(&r);
-    r.M   = mk;
-    r.MU  = mk * uk;
-    r.MU2 = mk * uk * uk;
-    r.ME  = mk * ek;
-    r.MP  = f.rho ? (stiff ? mk * f.rho[k] * ek : mk * pbuf[k]) : 0.0;
-    r.Em  = ek;
-    RunFlush(&r, A, Em, l);
-  }
-  PetscCall(VecRestoreArray(pic->lacc, &A));
-  PetscCall(VecRestoreArray(pic->lemin, &Em));
-  PetscCall(PICParticlesRestoreFields(pic, &f));
-  PetscCall(PICParticlesReduce(pic));
-  PetscCall(PetscLogEventEnd(PIC_Deposit, 0, 0, 0, 0));
-  PetscFunctionReturn(0);
-}
+#include "deposit.h"
 
 /*
    The particle stage of one step, in a single pass over the particles: energy increment (17)
@@ -426,76 +297,6 @@ done:
 }
 #undef PIC_VELOCITY
 
-/*
-   Gas entering through an inflow end (or an outflow end the flow has turned into): a column of
-   particles of the inflow state, spaced as at the start (h/ppc), waits beyond the end and moves
-   in with the end face's velocity; those that have crossed it become particles (deposited here,
-   before the accumulators are summed).
-*/
-static PetscErrorCode InflowParticles(PIC pic, PetscReal tau, PetscReal *A, PetscReal *Em)
-{
-  PetscMPIInt r;
-
-  PetscFunctionBegin;
-  PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &r));
-  for (PetscInt side = 0; side < 2; side++) {
-    const PetscReal d       = tau * (side ? -pic->ends.bvel[side] : pic->ends.bvel[side]);
-    const PetscReal spacing = pic->hw[side ? pic->cells - 1 : 0] / pic->ppc; /* as at the start */
-    const PetscBool f0rho   = PICGetParticleMethod(pic)->individual;
-    PetscReal       w[3], ek, s, pk;
-    PetscInt        k = 0, n0, *rank;
-    PICFields       f;
-    if (!(pic->bc[side] == PIC_BC_INFLOW || pic->bc[side] == PIC_BC_OUTFLOW) || !(side ? pic->xs + pic->xm == pic->cells : pic->xs == 0) || !(d > 0)) continue;
-    if (pic->bc[side] == PIC_BC_INFLOW) {
-      PetscCall(PetscArraycpy(w, pic->inflow[side], 3));
-      ek = pic->inflowe[side];
-    } else {
-      /* gas flowing in through an outflow end: the zero-gradient ghost is the boundary cell,
-         so what enters has that cell's density, new velocity and new specific energy */
-      const PetscInt   b = side ? pic->cells - 1 : 0;
-      const PetscReal *sg;
-      PetscCall(VecGetArrayRead(pic->state, &sg));
-      w[0] = sg[(b - pic->xs) * PIC_NF + PIC_F_RHO];
-      ek   = sg[(b - pic->xs) * PIC_NF + PIC_F_E] + pic->kern.coef[b - pic->gxs].de;
-      PetscCall(VecRestoreArrayRead(pic->state, &sg));
-      w[1] = pic->kern.coef[b - pic->gxs].u1;
-      if (!(w[0] > 0)) continue;
-    }
-    /* what the individual scheme deposits of these particles: m rho e for a stiffened gas, m p
-       for another EOS */
-    pk = 0;
-    if (f0rho && !pic->eos.stiffened) PetscCall(PICEOSPressureStrided(pic, 1, 1, &w[0], &ek, &pk));
-    for (s = pic->ends.inshift[side]; s <= d; s += spacing) k++;
-    if (!k) {
-      pic->ends.inshift[side] -= d;
-      continue;
-    }
-    PetscCall(DMSwarmGetLocalSize(pic->sw, &n0));
-    PetscCall(DMSwarmAddNPoints(pic->sw, k));
-    PetscCall(PICParticlesGetFields(pic, &f));
-    PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
-    s = pic->ends.inshift[side];
-    for (PetscInt j = n0; j < n0 + k; j++, s += spacing) {
-      const PetscReal mk  = w[0] * spacing;
-      const PetscInt  l   = PICCellOfGrid(pic, side ? pic->xmax - (d - s) : pic->xmin + (d - s)) - pic->gxs;
-      PICRun          run = {mk, 0, mk * w[1], mk * w[1] * w[1], mk * ek, pic->eos.stiffened ? mk * w[0] * ek : mk * pk, ek};
-      f.x[j]              = side ? pic->xmax - (d - s) : pic->xmin + (d - s);
-      f.m[j]              = mk;
-      f.u[j]              = w[1];
-      f.e[j]              = ek;
-      if (f.rho) f.rho[j] = w[0];
-      rank[j] = r;
-      RunFlush(&run, A, Em, l);
-      PICNeumaierAdd(&pic->ends.inmass[side], &pic->ends.inmassc[side], mk);
-      PICNeumaierAdd(&pic->ends.inenergy[side], &pic->ends.inenergyc[side], mk * (ek + 0.5 * w[1] * w[1]));
-    }
-    pic->ends.inshift[side] = s - d;
-    PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_rank, NULL, NULL, (void **)&rank));
-    PetscCall(PICParticlesRestoreFields(pic, &f));
-  }
-  PetscFunctionReturn(0);
-}
-
 static PetscErrorCode ExternalVelocities(PIC pic, PetscInt n, PICFields *f)
 {
   PICParticleMethod *pm = PICGetParticleMethod(pic);
@@ -676,7 +477,7 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   PetscCall(PICParticlePassISA(pic, NULL));
   nleave = (*PassOfISA)(pic, tau, n, &f, A, Em, &out);
   PetscCheck(nleave >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " moved more than one cell in one step (dt %g): the CFL bound was violated", -1 - nleave, (double)tau);
-  if (f.rho && !pic->eos.stiffened) PetscCall(DepositParticlePressures(pic, n, &f, A));
+  if (f.rho && !pic->eos.stiffened) PetscCall(PICDepositParticlePressures(pic, n, &f, A));
   pic->diag.particlesteps += n;
   /* the open ends: work through the end faces, particles that left, particles that enter */
   for (PetscInt side = 0; side < 2; side++) {
@@ -722,7 +523,7 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
       PetscCall(PetscLogStagePop());
     }
   }
-  PetscCall(InflowParticles(pic, tau, A, Em));
+  PetscCall(PICInflowParticles(pic, tau, A, Em));
   PetscCall(VecRestoreArray(pic->lacc, &A));
   PetscCall(VecRestoreArray(pic->lemin, &Em));
   /* re-sort if the pass met more disorder than a sort costs */
