@@ -21,13 +21,14 @@ the C API and as an option, and the two messages must be the same.
 import os
 import re
 import shutil
+import tempfile
 from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
 
-from conftest import MPI_ENV, SANITIZER, VALGRIND, Result, command, run, slow_except_ids
+from conftest import MPI_ENV, SANITIZER, VALGRIND, Result, check_sanitizer_logs, command, run, sanitizer_env, slow_except_ids
 
 TIMEOUT = 60
 SMALL = ["-pic_da_grid_x", 20, "-pic_ppc", 5]  # later occurrences of an option override these
@@ -552,8 +553,18 @@ def setter_messages(tmp_path_factory):
     script = d / "setters.py"
     script.write_text(SETTER_SCRIPT)
     cases = json.dumps([c[:3] for c in SETTER_CASES])
-    p = subprocess.run([sys.executable, str(script), str(BUILD_DIR / "lib" / "libpicgas.so"), cases], cwd=str(d),
-                       env=dict(os.environ, **MPI_ENV), capture_output=True, text=True, timeout=TIMEOUT)
+    env, logdir = dict(os.environ, **MPI_ENV), None
+    if SANITIZER:
+        # the library of a sanitizer build in a Python process: its runtimes must be loaded first
+        cc = os.environ.get("CC", "cc")
+        env["LD_PRELOAD"] = " ".join(subprocess.run([cc, "-print-file-name=lib%s.so" % n], capture_output=True, text=True,
+                                                    check=True).stdout.strip() for n in ("asan", "ubsan"))
+        logdir = tempfile.mkdtemp(prefix="picgas-sanitizer-")
+        sanitizer_env(env, logdir)
+    cmd = [sys.executable, str(script), str(BUILD_DIR / "lib" / "libpicgas.so"), cases]
+    p = subprocess.run(cmd, cwd=str(d), env=env, capture_output=True, text=True, timeout=TIMEOUT)
+    if logdir:
+        check_sanitizer_logs(logdir, cmd)
     assert p.returncode == 0, p.stdout + p.stderr
     return json.loads([ln for ln in p.stdout.splitlines() if ln.startswith("RESULT ")][0][7:])
 

@@ -179,7 +179,7 @@ static PetscErrorCode CheckUnusedOptions(void)
     else if (!strncmp(nm, "pic_", 4)) PetscCall(PetscSNPrintf(msg, sizeof(msg), "unknown option -%s: no part of this run (scene, scheme, grid, time stepper) reads it; -help lists the options", nm));
     else
       for (size_t k = 0; k < sizeof(owned) / sizeof(owned[0]) && !msg[0]; k++)
-        if (!strncmp(nm, owned[k].pre, strlen(owned[k].pre))) PetscCall(PetscSNPrintf(msg, sizeof(msg), "-%s: %s options start with -pic_: did you mean -pic_%s?", nm, owned[k].what, nm));
+        if (!strncmp(nm, owned[k].pre, strlen(owned[k].pre))) PetscCall(PetscSNPrintf(msg, sizeof(msg), "-%s: %s options start with -pic_: did you mean -pic_%s?", nm, owned[k].what ? owned[k].what : "these", nm)); /* never NULL: GCC -O1 with the sanitizers cannot tell */
     if (msg[0]) {
       PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
       SETERRQ(PETSC_COMM_WORLD, PETSC_ERR_ARG_WRONG, "%s", msg);
