@@ -73,12 +73,43 @@ PETSC_EXTERN const char *const PICMoveVelocities[];
 $  PIC_DENSITY_EXP    - exp(-tau div u), the paper's (25)
 $  PIC_DENSITY_VOLUME - 1/(1 + tau div u), the ratio of the cell's volume before the step to after
 $                       it (the discrete continuity equation): no O(tau) lag behind shocks
+$  PIC_DENSITY_JACOBIAN - 1/(1 + tau v'(x_k)), the Jacobian of the particle's own move with the
+$                       interpolated velocity v (equals PIC_DENSITY_VOLUME for linear interpolation)
+   These are the built-ins by number; PICSetDensityUpdateType() takes any registered name.
 E*/
 typedef enum {
   PIC_DENSITY_EXP,
-  PIC_DENSITY_VOLUME
+  PIC_DENSITY_VOLUME,
+  PIC_DENSITY_JACOBIAN
 } PICDensityUpdate;
 PETSC_EXTERN const char *const PICDensityUpdates[];
+
+/*E
+   PICPressureAverage - the individual scheme's cell pressure from its particles' pressures p_k
+
+$  PIC_PRESSURE_MASS   - the mass average sum m_k p_k / sum m_k, the paper's (21)
+$  PIC_PRESSURE_VOLUME - the volume average sum V_k p_k / sum V_k with V_k = m_k/rho_k the
+$                        particle's own volume
+E*/
+typedef enum {
+  PIC_PRESSURE_MASS,
+  PIC_PRESSURE_VOLUME
+} PICPressureAverage;
+PETSC_EXTERN const char *const PICPressureAverages[];
+
+/*E
+   PICEnergyExchange - how the individual scheme shares a cell's internal energy increment (7)
+   among its particles
+
+$  PIC_EXCHANGE_MASS   - the same specific increment for every particle, the paper's (17)
+$  PIC_EXCHANGE_VOLUME - in proportion to the particle's own volume m_k/rho_k: the work p dV
+$                        done on each particle when they all move with the cell's velocity field
+E*/
+typedef enum {
+  PIC_EXCHANGE_MASS,
+  PIC_EXCHANGE_VOLUME
+} PICEnergyExchange;
+PETSC_EXTERN const char *const PICEnergyExchanges[];
 
 /*E
    PICBCType - boundary condition at one end of the domain
@@ -147,6 +178,11 @@ PETSC_EXTERN PetscErrorCode PICGetFinalTime(PIC, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICSetDensityUpdate(PIC, PICDensityUpdate);
 PETSC_EXTERN PetscErrorCode PICSetDensityUpdateType(PIC, const char[]);
 PETSC_EXTERN PetscErrorCode PICGetDensityUpdateType(PIC, const char *[]);
+PETSC_EXTERN PetscErrorCode PICSetPressureAverage(PIC, PICPressureAverage);
+PETSC_EXTERN PetscErrorCode PICGetPressureAverage(PIC, PICPressureAverage *);
+PETSC_EXTERN PetscErrorCode PICSetEnergyExchange(PIC, PICEnergyExchange);
+PETSC_EXTERN PetscErrorCode PICGetEnergyExchange(PIC, PICEnergyExchange *);
+PETSC_EXTERN PetscErrorCode PICGetParticleVolumes(PIC, PetscReal *, PetscReal *, PetscReal *, PetscReal *);
 PETSC_EXTERN PetscErrorCode PICSetLoadBalance(PIC, PetscInt, PetscReal);
 PETSC_EXTERN PetscErrorCode PICSetGridType(PIC, PICGridType);
 PETSC_EXTERN PetscErrorCode PICSetGridFaces(PIC, PetscInt, const PetscReal[]);
@@ -243,10 +279,13 @@ PETSC_EXTERN PetscErrorCode PICEOSComputeEnergy(PIC, PetscInt, const PetscReal[]
 /* Velocity interpolation kernels (-pic_interp): linear, quadratic (inlined into the fused
    particle pass). A registered kernel is a whole-pass routine
      interp(pic, n, x[], v[], ctx)   v[k] = face velocity interpolated to x[k], k < n
-   called once per step for all local particles (PICGetFaceVelocities() gives the faces). */
+   called once per step for all local particles (PICGetFaceVelocities() gives the faces). Its
+   derivative dv/dx at the same positions (PICInterpolationSetDerivative(), same signature and
+   context) is what -pic_density_update jacobian needs. */
 typedef PetscErrorCode (*PICInterpFn)(PIC, PetscInt, const PetscReal[], PetscReal[], void *);
 PETSC_EXTERN PetscErrorCode PICInterpolationRegister(const char[], PetscErrorCode (*)(PIC));
 PETSC_EXTERN PetscErrorCode PICInterpolationSetKernel(PIC, PICInterpFn, void *);
+PETSC_EXTERN PetscErrorCode PICInterpolationSetDerivative(PIC, PICInterpFn);
 PETSC_EXTERN PetscErrorCode PICInterpolationSetDestroy(PIC, PetscErrorCode (*)(void *));
 
 /* Artificial viscosity (-pic_visc_type): standard (13)-(15), none. A registered one works on

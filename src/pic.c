@@ -11,12 +11,14 @@ PetscLogEvent    PIC_Deposit, PIC_Euler, PIC_Particles, PIC_Migrate, PIC_Output,
 PetscLogStage    PIC_StageSolve, PIC_StageDeposit, PIC_StageEuler, PIC_StageParticles, PIC_StageMigrate, PIC_StageWait, PIC_StageBalance, PIC_StageRegrid, PIC_StageOutput;
 static PetscBool PICPackageInitialized = PETSC_FALSE;
 
-const char *const PICSchemeTypes[]    = {"classic", "individual", "lagrange", "PICSchemeType", "PIC_SCHEME_", NULL};
-const char *const PICBCTypes[]        = {"wall", "outflow", "inflow", "periodic", "PICBCType", "PIC_BC_", NULL};
-const char *const PICInterpTypes[]    = {"linear", "quadratic", "PICInterpType", "PIC_INTERP_", NULL};
-const char *const PICMoveVelocities[] = {"average", "new", "PICMoveVelocity", "PIC_MOVE_", NULL};
-const char *const PICGridTypes[]      = {"uniform", "stretched", "adaptive", "PICGridType", "PIC_GRID_", NULL};
-const char *const PICDensityUpdates[] = {"exp", "volume", "PICDensityUpdate", "PIC_DENSITY_", NULL};
+const char *const PICSchemeTypes[]      = {"classic", "individual", "lagrange", "PICSchemeType", "PIC_SCHEME_", NULL};
+const char *const PICBCTypes[]          = {"wall", "outflow", "inflow", "periodic", "PICBCType", "PIC_BC_", NULL};
+const char *const PICInterpTypes[]      = {"linear", "quadratic", "PICInterpType", "PIC_INTERP_", NULL};
+const char *const PICMoveVelocities[]   = {"average", "new", "PICMoveVelocity", "PIC_MOVE_", NULL};
+const char *const PICGridTypes[]        = {"uniform", "stretched", "adaptive", "PICGridType", "PIC_GRID_", NULL};
+const char *const PICDensityUpdates[]   = {"exp", "volume", "jacobian", "PICDensityUpdate", "PIC_DENSITY_", NULL};
+const char *const PICPressureAverages[] = {"mass", "volume", "PICPressureAverage", "PIC_PRESSURE_", NULL};
+const char *const PICEnergyExchanges[]  = {"mass", "volume", "PICEnergyExchange", "PIC_EXCHANGE_", NULL};
 
 /*@C
    PICFinalizePackage - frees the registries; called by PetscFinalize()

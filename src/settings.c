@@ -67,12 +67,48 @@ PetscErrorCode PICComputeTotals(PIC pic, PetscReal *mass, PetscReal *energy)
   PetscFunctionReturn(0);
 }
 
-/*@ PICSetDensityUpdate - the individual scheme's particle density factor: PIC_DENSITY_EXP, exp(-tau div u) of (25), or PIC_DENSITY_VOLUME, 1/(1 + tau div u) (-pic_density_update); the built-ins of PICSetDensityUpdateType(). Not Collective. Level: intermediate @*/
+/*@
+   PICGetParticleVolumes - the geometric consistency of the particles' own volumes V_k =
+   m_k/rho_k (schemes with individual particle densities): how well they fill the space they
+   are in
+
+   Collective; after PICSetUp() (between steps)
+
+   Input Parameter:
+.  pic - the object
+
+   Output Parameters:
++  volume - the total particle volume sum m_k/rho_k (or NULL)
+.  length - the length the gas fills: the total width of the cells that hold particles, the
+            domain's length without vacuum (or NULL); volume/length - 1 is the global mismatch
+.  mean - the mean over the cells with particles of |sum_{k in i} V_k / h_i - 1| (or NULL)
+-  max - the largest of them (or NULL)
+
+   Notes:
+   The summary line (particle_volume_rel, volume_mismatch_mean, volume_mismatch_max), the
+   output's root attributes and -pic_view report the same numbers. A scheme without particle
+   densities (classic, lagrange) is an error (PETSC_ERR_ARG_WRONGSTATE).
+
+   Level: intermediate
+
+.seealso: PICSetDensityUpdateType(), PICSetPressureAverage()
+@*/
+PetscErrorCode PICGetParticleVolumes(PIC pic, PetscReal *volume, PetscReal *length, PetscReal *mean, PetscReal *max)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCheck(pic->setupcalled, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "PICGetParticleVolumes() needs PICSetUp() first");
+  PetscCheck(pic->scheme.ops.volumes, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_WRONGSTATE, "scheme '%s' has no particle densities, hence no particle volumes", pic->scheme.name);
+  PetscCall((*pic->scheme.ops.volumes)(pic, volume, length, mean, max));
+  PetscFunctionReturn(0);
+}
+
+/*@ PICSetDensityUpdate - the individual scheme's particle density factor by number: PIC_DENSITY_EXP, exp(-tau div u) of (25), PIC_DENSITY_VOLUME, 1/(1 + tau div u), or PIC_DENSITY_JACOBIAN, 1/(1 + tau v'(x_k)) (-pic_density_update); the built-ins of PICSetDensityUpdateType(), which takes their names. Not Collective. Level: intermediate @*/
 PetscErrorCode PICSetDensityUpdate(PIC pic, PICDensityUpdate d)
 {
   PetscFunctionBegin;
   PIC_SETTER_CHECK(pic);
-  PetscCheck(d == PIC_DENSITY_EXP || d == PIC_DENSITY_VOLUME, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "density update %d is out of range: PIC_DENSITY_EXP or PIC_DENSITY_VOLUME", (int)d);
+  PetscCheck(d == PIC_DENSITY_EXP || d == PIC_DENSITY_VOLUME || d == PIC_DENSITY_JACOBIAN, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "density update %d is out of range: PIC_DENSITY_EXP, PIC_DENSITY_VOLUME or PIC_DENSITY_JACOBIAN", (int)d);
   PetscCall(PICSetDensityUpdateType(pic, PICDensityUpdates[d]));
   PetscFunctionReturn(0);
 }

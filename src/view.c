@@ -67,7 +67,7 @@ PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
   PetscInt64  ps;
   PetscMPIInt size;
   PetscBool   has;
-  char        errstr[256] = "", rss[256] = "";
+  char        errstr[512] = "", rss[256] = "";
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
@@ -133,6 +133,14 @@ PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
       PetscCall(PetscStrlen(rss, &len));
       PetscCall(PetscSNPrintf(rss + len, sizeof(rss) - len, " splits=%" PetscInt64_FMT " merges=%" PetscInt64_FMT, pic->diag.nsplit, pic->diag.nmerge));
     }
+  }
+  if (pic->scheme.ops.volumes) {
+    /* the particles' own volumes against the space they fill (PICGetParticleVolumes()) */
+    PetscReal V, L, mean, max;
+    size_t    len;
+    PetscCall((*pic->scheme.ops.volumes)(pic, &V, &L, &mean, &max));
+    PetscCall(PetscStrlen(errstr, &len));
+    PetscCall(PetscSNPrintf(errstr + len, sizeof(errstr) - len, " particle_volume_rel=%.3e volume_mismatch_mean=%.3e volume_mismatch_max=%.3e", L > 0 ? (double)(V / L - 1.0) : 0.0, (double)mean, (double)max));
   }
   PetscCall(PetscViewerASCIIPrintf(viewer, "picgas: scene=%s scheme=%s interp=%s cells=%" PetscInt_FMT " ppc=%" PetscInt_FMT " ranks=%d steps=%" PetscInt_FMT " time=%.10g wall=%.4f particle_steps_per_s=%.4e%s mass_rel_change=%.3e energy_rel_change=%.3e retries=%" PetscInt_FMT "%s\n",
                                    pic->scene.name, pic->scheme.name, pic->interp.name, pic->cells, pic->ppc, size, steps, (double)t, (double)pic->diag.wall, pic->diag.wall > 0 ? (double)ps / pic->diag.wall : 0.0, rss,

@@ -3,8 +3,9 @@
    individual scheme advances a particle's density in a step, from the relative volume change
    tD = tau (U_{i+1/2} - U_{i-1/2}) / h_i of the particle's cell. The built-ins "exp" (the
    paper's (25)) and "volume" are evaluated inline in the cell loop of
-   src/schemes/pic/euler.c; a registered one is a routine on the arrays of the owned cells,
-   called once per step.
+   src/schemes/pic/euler.c, "jacobian" (the Jacobian of each particle's own move) there for
+   linear interpolation and per particle in the particle pass otherwise; a registered one is a
+   routine on the arrays of the owned cells, called once per step.
 */
 #include "../picimpl.h"
 
@@ -36,6 +37,7 @@ PetscErrorCode PICDensityUpdateRegister(const char name[], PetscErrorCode (*crea
 /* the built-ins: one file each (adding one is a file, its prototype here and its line below) */
 PETSC_INTERN PetscErrorCode PICDensityUpdateCreate_Exp(PIC);
 PETSC_INTERN PetscErrorCode PICDensityUpdateCreate_Volume(PIC);
+PETSC_INTERN PetscErrorCode PICDensityUpdateCreate_Jacobian(PIC);
 
 PetscErrorCode PICDensityUpdateRegisterAll(void)
 {
@@ -44,6 +46,7 @@ PetscErrorCode PICDensityUpdateRegisterAll(void)
   PICDensityUpdateRegisterAllCalled = PETSC_TRUE;
   PetscCall(PetscFunctionListAdd(&PICDensityUpdateList, "exp", PICDensityUpdateCreate_Exp));
   PetscCall(PetscFunctionListAdd(&PICDensityUpdateList, "volume", PICDensityUpdateCreate_Volume));
+  PetscCall(PetscFunctionListAdd(&PICDensityUpdateList, "jacobian", PICDensityUpdateCreate_Jacobian));
   PetscFunctionReturn(0);
 }
 
@@ -56,7 +59,9 @@ PetscErrorCode PICDensityUpdateRegisterAll(void)
    Input Parameters:
 +  pic - the object
 -  name - "exp" (exp(-tau div u), the paper's (25)), "volume" (1/(1 + tau div u), the ratio
-          of the cell's volume before the step to after it) or a name registered with
+          of the cell's volume before the step to after it), "jacobian" (1/(1 + tau v'(x_k)),
+          the Jacobian of the particle's own move with the interpolated velocity v; needs an
+          interpolation that has a derivative) or a name registered with
           PICDensityUpdateRegister()
 
    Options Database Key:
@@ -89,7 +94,17 @@ PetscErrorCode PICSetDensityUpdateType(PIC pic, const char name[])
 PetscErrorCode PICDensityUpdateSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
 {
   PetscFunctionBegin;
-  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_density_update", "Individual scheme's particle density update: exp (exp(-tau div u) of (25)), volume (1/(1 + tau div u)) or a registered one", "PICSetDensityUpdateType", PICDensityUpdateList, pic->dupd.name, PICSetDensityUpdateType));
+  PetscCall(PICOptionsType(PetscOptionsObject, "-pic_density_update", "Individual scheme's particle density update: exp (the paper's exp(-tau div u) of (25)), volume (1/(1 + tau div u)), jacobian (1/(1 + tau v'(x_k)) of the particle's move) or a registered one", "PICSetDensityUpdateType", PICDensityUpdateList, pic->dupd.name, PICSetDensityUpdateType));
+  {
+    PetscInt avg = pic->pavg;
+    PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_pressure_average", "Individual scheme's cell pressure from the particle pressures: mass (the paper's (21)) or volume (weighted by the particle volumes m_k/rho_k)", "PICSetPressureAverage", PICPressureAverages, &avg));
+    PetscCall(PICSetPressureAverage(pic, (PICPressureAverage)avg));
+  }
+  {
+    PetscInt ex = pic->exch;
+    PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_energy_exchange", "Individual scheme's share of a cell's energy increment: mass (the same specific increment, the paper's (17)) or volume (in proportion to the particle volume m_k/rho_k, the work p dV on each)", "PICSetEnergyExchange", PICEnergyExchanges, &ex));
+    PetscCall(PICSetEnergyExchange(pic, (PICEnergyExchange)ex));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -157,5 +172,108 @@ PetscErrorCode PICDensityUpdateFactors(PIC pic, PetscInt n, const PetscReal *tD,
   PetscFunctionBegin;
   PetscCheck(pic->dupd.kind == PIC_DUPD_ARRAY, PETSC_COMM_SELF, PETSC_ERR_PLIB, "density update '%s' is a built-in, evaluated inline", pic->dupd.name);
   if (n) PetscCall((*pic->dupd.fn)(pic, n, tD, f, pic->dupd.ctx));
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICSetPressureAverage - how the individual scheme makes a cell's pressure from the pressures
+   p_k of its particles
+
+   Logically Collective; before PICSetUp()
+
+   Input Parameters:
++  pic - the object
+-  avg - PIC_PRESSURE_MASS, the mass average sum m_k p_k / sum m_k (the paper's (21), the
+         default), or PIC_PRESSURE_VOLUME, the average sum V_k p_k / sum V_k weighted by the
+         particles' own volumes V_k = m_k/rho_k
+
+   Options Database Key:
+.  -pic_pressure_average <mass,volume> - the rule
+
+   Notes:
+   For a stiffened gas (the ideal gas included) the volume average is (gamma - 1) sum m_k e_k /
+   sum V_k - gamma pinf: the cell's internal energy over the volume its particles say they fill.
+   The volume average needs a stiffened gas (ideal, stiffened); with a registered equation of
+   state PICSetUp() refuses it.
+
+   Level: intermediate
+
+.seealso: PICSetDensityUpdateType(), PICGetParticleVolumes()
+@*/
+PetscErrorCode PICSetPressureAverage(PIC pic, PICPressureAverage avg)
+{
+  char opt[256];
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCheck(!pic->setupcalled, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "settings must come before PICSetUp()");
+  PetscCall(PICGetOptionName(pic, "-pic_pressure_average", opt, sizeof(opt)));
+  PetscCheck(avg == PIC_PRESSURE_MASS || avg == PIC_PRESSURE_VOLUME, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %d is out of range: PIC_PRESSURE_MASS (mass) or PIC_PRESSURE_VOLUME (volume)", opt, (int)avg);
+  pic->pavg = avg;
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICGetPressureAverage - the individual scheme's rule for the cell pressure. Not Collective.
+
+   Level: intermediate
+
+.seealso: PICSetPressureAverage()
+@*/
+PetscErrorCode PICGetPressureAverage(PIC pic, PICPressureAverage *avg)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscValidPointer(avg, 2);
+  *avg = pic->pavg;
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICSetEnergyExchange - how the individual scheme shares a cell's internal energy increment
+   among its particles
+
+   Logically Collective; before PICSetUp()
+
+   Input Parameters:
++  pic - the object
+-  ex - PIC_EXCHANGE_MASS, the same specific increment de_i for every particle (the paper's
+        (17), the default), or PIC_EXCHANGE_VOLUME, de_k = de_i (M_i / V_i) / rho_k with V_i =
+        sum m_k/rho_k: in proportion to the particle's own volume, the work p dV done on each
+        particle of the cell (the cell's total increment M_i de_i is the same)
+
+   Options Database Key:
+.  -pic_energy_exchange <mass,volume> - the rule
+
+   Level: intermediate
+
+.seealso: PICSetPressureAverage(), PICSetDensityUpdateType()
+@*/
+PetscErrorCode PICSetEnergyExchange(PIC pic, PICEnergyExchange ex)
+{
+  char opt[256];
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCheck(!pic->setupcalled, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "settings must come before PICSetUp()");
+  PetscCall(PICGetOptionName(pic, "-pic_energy_exchange", opt, sizeof(opt)));
+  PetscCheck(ex == PIC_EXCHANGE_MASS || ex == PIC_EXCHANGE_VOLUME, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %d is out of range: PIC_EXCHANGE_MASS (mass) or PIC_EXCHANGE_VOLUME (volume)", opt, (int)ex);
+  pic->exch = ex;
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICGetEnergyExchange - the individual scheme's rule for sharing a cell's energy increment. Not Collective.
+
+   Level: intermediate
+
+.seealso: PICSetEnergyExchange()
+@*/
+PetscErrorCode PICGetEnergyExchange(PIC pic, PICEnergyExchange *ex)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscValidPointer(ex, 2);
+  *ex = pic->exch;
   PetscFunctionReturn(0);
 }

@@ -166,6 +166,36 @@ PetscErrorCode PICInterpolationSetKernel(PIC pic, PICInterpFn fn, void *ctx)
 }
 
 /*@C
+   PICInterpolationSetDerivative - gives a registered kernel its derivative: what
+   -pic_density_update jacobian needs to advance each particle's density by the Jacobian of its
+   own move; called by the create routine of a registered kernel, after
+   PICInterpolationSetKernel()
+
+   Logically Collective
+
+   Input Parameters:
++  pic - the object
+-  dfn - dfn(pic, n, x[], dv[], ctx): at the same positions as the kernel's routine, dv[] = dv/dx
+         of the velocity it interpolates (with the kernel's context)
+
+   Notes:
+   Called once per step, right after the kernel's routine. A kernel without one refuses
+   -pic_density_update jacobian at PICSetUp().
+
+   Level: advanced
+
+.seealso: PICInterpolationSetKernel(), PICSetDensityUpdateType()
+@*/
+PetscErrorCode PICInterpolationSetDerivative(PIC pic, PICInterpFn dfn)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscCheck(pic->interp.kind == PIC_KERNEL_ARRAY, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "PICInterpolationSetDerivative() comes after PICInterpolationSetKernel(), in a registered kernel's create routine");
+  pic->interp.dfn = dfn;
+  PetscFunctionReturn(0);
+}
+
+/*@C
    PICInterpolationSetDestroy - sets the routine that frees the kernel's context. Logically Collective.
 
    Level: advanced

@@ -11,10 +11,11 @@
                                     the library), p_inf from -pic_eos_arrays_pinf
      -pic_interp linear_arrays      linear interpolation as a whole-pass kernel
      -pic_interp cell_average       the cell's mean face velocity (U_{i-1/2} + U_{i+1/2})/2 for
-                                    every particle of cell i (a different kernel)
+                                    every particle of cell i (a different kernel, without a
+                                    derivative: it refuses -pic_density_update jacobian)
      -pic_interp quadratic_faces    the continuous quadratic written out with Lagrange parabolas
                                     on the grid's faces (an independent check of the built-in
-                                    quadratic on non-uniform grids)
+                                    quadratic on non-uniform grids), with its derivative
      -pic_visc_type standard_arrays the standard viscosity (13)-(15) as an array routine
      -pic_scheme harlow             the particle method without particle densities, i.e. classic
      -pic_density_update volume_arrays  the density update "volume" 1/(1 + tau div u) as an
@@ -147,7 +148,28 @@ static PetscReal Lagrange3(PetscReal x, const PetscReal p[3], const PetscReal v[
   return r;
 }
 
-static PetscErrorCode QuadraticFaces(PIC pic, PetscInt n, const PetscReal x[], PetscReal v[], void *ctx)
+/* d/dx of Lagrange3() */
+static PetscReal Lagrange3Derivative(PetscReal x, const PetscReal p[3], const PetscReal v[3])
+{
+  PetscReal r = 0;
+  for (int i = 0; i < 3; i++) {
+    PetscReal den = 1, num = 0;
+    for (int j = 0; j < 3; j++)
+      if (j != i) den *= p[i] - p[j];
+    for (int j = 0; j < 3; j++) {
+      PetscReal t = 1;
+      if (j == i) continue;
+      for (int q = 0; q < 3; q++)
+        if (q != i && q != j) t *= x - p[q];
+      num += t;
+    }
+    r += num / den * v[i];
+  }
+  return r;
+}
+
+/* the kernel's velocity (deriv false) or its derivative dv/dx (deriv true) */
+static PetscErrorCode QuadraticFacesEval(PIC pic, PetscInt n, const PetscReal x[], PetscReal v[], PetscBool deriv)
 {
   const PetscReal *U, *f;
   PetscInt         first, nf, N;
@@ -173,9 +195,24 @@ static PetscErrorCode QuadraticFaces(PIC pic, PetscInt n, const PetscReal x[], P
       /* the parabola through (a, U_l), (m, (lm + rm)/2), (b, U_r) at x */
       const PetscReal p3[3] = {pos[1], m, pos[2]}, v3[3] = {val[1], 0.5 * (lm + rm), val[2]};
       xi   = s - c;
-      v[k] = Lagrange3(pos[1] + xi * (pos[2] - pos[1]), p3, v3);
+      v[k] = deriv ? Lagrange3Derivative(pos[1] + xi * (pos[2] - pos[1]), p3, v3) : Lagrange3(pos[1] + xi * (pos[2] - pos[1]), p3, v3);
     }
   }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode QuadraticFaces(PIC pic, PetscInt n, const PetscReal x[], PetscReal v[], void *ctx)
+{
+  PetscFunctionBegin;
+  PetscCall(QuadraticFacesEval(pic, n, x, v, PETSC_FALSE));
+  PetscFunctionReturn(0);
+}
+
+/* its derivative, for -pic_density_update jacobian */
+static PetscErrorCode QuadraticFacesDerivative(PIC pic, PetscInt n, const PetscReal x[], PetscReal dv[], void *ctx)
+{
+  PetscFunctionBegin;
+  PetscCall(QuadraticFacesEval(pic, n, x, dv, PETSC_TRUE));
   PetscFunctionReturn(0);
 }
 
@@ -183,6 +220,7 @@ static PetscErrorCode QuadraticFacesCreate(PIC pic)
 {
   PetscFunctionBegin;
   PetscCall(PICInterpolationSetKernel(pic, QuadraticFaces, NULL));
+  PetscCall(PICInterpolationSetDerivative(pic, QuadraticFacesDerivative));
   PetscFunctionReturn(0);
 }
 

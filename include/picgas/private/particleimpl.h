@@ -26,6 +26,7 @@
      finish             PICParticleStage(), PICParticlesReduce(), PICStateFromAccumulators()
      poststep           PICGridAdaptStep(), PICBalanceStep()
      totals             PICParticlesTotals()
+     volumes            PICParticlesVolumes()     (individual densities only)
      checkpointprepare  PICParticlesCheckpointPrepare()   (and write, release, check, load likewise)
      destroy            PICParticleMethodDestroy()
    examples/plugin-scheme/ builds the individual scheme so (bit for bit), and a FLIP/PIC blend.
@@ -281,6 +282,31 @@ PETSC_EXTERN PetscErrorCode PICEulerStage(PIC, PetscReal, PetscBool *, PetscInt 
 PETSC_EXTERN PetscErrorCode PICParticleStage(PIC, PetscReal);
 
 /*@
+   PICParticlesExternalVelocities - a registered interpolation kernel's velocities of the local
+   particles for this step (and its derivatives, for -pic_density_update jacobian), into the
+   method's buffers; PICEulerStage() calls it once the move faces are known, so that a jacobian
+   density factor that is not positive fails the step before anything has changed
+
+   Not Collective
+
+   Input Parameters:
++  pic - the object
+-  tau - the step
+
+   Output Parameter:
+.  bad - the cell of the first particle whose factor 1/(1 + tau v') is not positive, -1: none
+
+   Notes:
+   A scheme whose trystep is not PICEulerStage() calls it at the end of its trystep when the
+   kernel is a registered one; otherwise PICParticleStage() calls it (and fails on a bad factor).
+
+   Level: developer
+
+.seealso: PICEulerStage(), PICInterpolationSetDerivative()
+@*/
+PETSC_EXTERN PetscErrorCode PICParticlesExternalVelocities(PIC, PetscReal, PetscInt *);
+
+/*@
    PICParticlePassISA - the instruction set of the particle pass in this process: "avx2" (the
    AVX2 copy, where the build has it and the processor supports it) or "baseline"; chosen on
    the first call; the environment variable PICGAS_ISA (auto, avx2, baseline) forces one
@@ -356,6 +382,28 @@ PETSC_EXTERN PetscErrorCode PICBalanceStep(PIC, PetscInt);
 .seealso: PICParticlesCreate()
 @*/
 PETSC_EXTERN PetscErrorCode PICParticlesTotals(PIC, PetscReal *, PetscReal *);
+
+/*@
+   PICParticlesVolumes - the geometric consistency of particles with their own densities: the
+   volumes operation of a particle scheme with individual densities (PICGetParticleVolumes())
+
+   Collective; after a completed step (every particle in an owned cell)
+
+   Input Parameter:
+.  pic - the object
+
+   Output Parameters:
++  volume - the total particle volume sum m_k/rho_k (or NULL)
+.  length - the total width of the cells that hold particles: the domain's length if no cell
+            is empty (or NULL)
+.  mean - the mean over the cells with particles of |sum_{k in i} m_k/rho_k / h_i - 1| (or NULL)
+-  max - its largest value (or NULL)
+
+   Level: developer
+
+.seealso: PICParticlesTotals()
+@*/
+PETSC_EXTERN PetscErrorCode PICParticlesVolumes(PIC, PetscReal *, PetscReal *, PetscReal *, PetscReal *);
 
 /*@
    PICParticlesView - the method's lines of PICView() (scheme, interpolation, grid, particles

@@ -35,7 +35,9 @@ enum {
   PIC_A_MU,  /* sum m u */
   PIC_A_MU2, /* sum m u^2 */
   PIC_A_ME,  /* sum m e */
-  PIC_A_MP,  /* sum m rho_k e_k (individual scheme: (gamma-1) times this is sum m p_k) */
+  PIC_A_MP,  /* individual scheme: sum m rho_k e_k ((gamma-1) times this is sum m p_k) for a
+                stiffened gas, sum m p_k for another EOS; sum m_k/rho_k, the particles' volume,
+                with -pic_pressure_average volume */
   PIC_A_MC,  /* compensation of the sum m (see PICStateFromAccumulators) */
   PIC_NA
 };
@@ -48,6 +50,7 @@ typedef struct {
   PetscReal a;    /* normalisation factor (18) */
   PetscReal b;    /* additive energy when all of a cell's particles floored to zero */
   PetscReal rho;  /* exp(-tau div u) (25) */
+  PetscReal dev;  /* -pic_energy_exchange volume: de M_i / V_i, the particle's increment times rho_k */
 } PICCoef;
 
 typedef struct {
@@ -99,6 +102,8 @@ typedef struct _n_PICCheckpointFile *PICCheckpointFile;
      poststep        after step number step is complete: regrids, resampling, load balance
      tocells         brings pic->state up to date for output or access
      totals          total mass and energy, collective (required)
+     volumes         the geometric consistency of the particles' own volumes m_k/rho_k, collective
+                     (PICGetParticleVolumes()); NULL: the scheme has no particle densities
      checkpointprepare  the header's scheme attributes, its datasets' vectors and checksums, the
                      bytes and number of its datasets (NULL: the scheme writes no checkpoints)
      checkpointwrite its datasets into the open checkpoint
@@ -126,6 +131,7 @@ typedef struct {
   PetscErrorCode (*poststep)(PIC, PetscInt);
   PetscErrorCode (*tocells)(PIC);
   PetscErrorCode (*totals)(PIC, PetscReal *, PetscReal *);
+  PetscErrorCode (*volumes)(PIC, PetscReal *, PetscReal *, PetscReal *, PetscReal *);
   PetscErrorCode (*checkpointprepare)(PIC, struct _n_PICCheckpointHeader *, PetscInt64 *, PetscInt *);
   PetscErrorCode (*checkpointwrite)(PIC, PetscViewer);
   PetscErrorCode (*checkpointrelease)(PIC);
@@ -236,6 +242,8 @@ typedef struct {
      the pressures of a registered EOS (the individual scheme's (21)) */
   PetscReal *vbuf, *pbuf;
   PetscInt   nvbuf, npbuf;
+  PetscReal *dvbuf;  /* the derivatives of vbuf's velocities (-pic_density_update jacobian), nvbuf */
+  PetscBool  vready; /* vbuf (and dvbuf) hold this step's values, made by PICEulerStage() */
   /* a velocity blend of the pass (a FLIP/PIC plug-in, examples/plugin-scheme/): with
      velocityblend the pass sets u_k <- u1_i + alpha_i (u_k - u_i) instead of u_k <- u1_i (PIC),
      from blend[2 l] = alpha_i and blend[2 l + 1] = u_i of each owned cell i (l = i - gxs). The
@@ -278,6 +286,7 @@ typedef struct {
   char          name[64];
   PICKernelKind kind;
   PICInterpFn   fn;
+  PICInterpFn   dfn; /* the registered kernel's derivative dv/dx, or NULL (PICInterpolationSetDerivative()) */
   void         *ctx;
   PetscErrorCode (*destroy)(void *);
 } PICInterp;
@@ -292,11 +301,13 @@ typedef struct {
 } PICVisc;
 
 /* The individual scheme's particle density update: a built-in evaluated inline in the cell
-   loop (exp (25), volume), or an array routine of a registered one */
+   loop (exp (25), volume), per particle in the pass (jacobian, but in the cell loop for linear
+   interpolation), or an array routine of a registered one */
 typedef enum {
   PIC_DUPD_EXP,
   PIC_DUPD_VOLUME,
-  PIC_DUPD_ARRAY
+  PIC_DUPD_ARRAY,
+  PIC_DUPD_JACOBIAN
 } PICDensityKind;
 
 typedef struct {
@@ -420,27 +431,29 @@ typedef struct {
 struct _p_PIC {
   PETSCHEADER(int);
   /* settings */
-  PICScene        scene;
-  PICScheme       scheme;
-  PICEOS          eos;
-  PICInterp       interp;
-  PICVisc         visc;
-  PICMoveVelocity move;
-  PICDensity      dupd; /* the individual scheme's density update (src/density/) */
-  PetscInt        ppc, cells;
-  PetscReal       cfl, nu, mu, gamma;
-  PetscReal       xmin, xmax, tfinal;
-  PICBCType       bc[2];                  /* left, right */
-  PetscReal       inflow[2][3];           /* rho, u, p entering at the left and right end */
-  PetscReal       inflowe[2], inflowc[2]; /* their specific internal energy and sound speed (set-up) */
-  char            output[PETSC_MAX_PATH_LEN];
-  char            reference[PETSC_MAX_PATH_LEN]; /* "exact", "none" or a picgas HDF5 file */
-  PetscBool       refdefault;                    /* reference chosen by default, not by the user */
-  PetscReal       reftime;                       /* the time of a reference file */
-  char            status[1024];                  /* "complete", or why the run stopped */
-  PetscBool       setfromoptionscalled;
-  PetscInt        ppcmin, ppcmax; /* -pic_ppc_min, -pic_ppc_max: split below, merge above (0: off) */
-  PetscReal       sortthreshold;  /* -pic_sort_threshold */
+  PICScene           scene;
+  PICScheme          scheme;
+  PICEOS             eos;
+  PICInterp          interp;
+  PICVisc            visc;
+  PICMoveVelocity    move;
+  PICDensity         dupd; /* the individual scheme's density update (src/density/) */
+  PICPressureAverage pavg; /* the individual scheme's cell pressure from its particles' (21) */
+  PICEnergyExchange  exch; /* the individual scheme's share of the cell's energy increment (17) */
+  PetscInt           ppc, cells;
+  PetscReal          cfl, nu, mu, gamma;
+  PetscReal          xmin, xmax, tfinal;
+  PICBCType          bc[2];                  /* left, right */
+  PetscReal          inflow[2][3];           /* rho, u, p entering at the left and right end */
+  PetscReal          inflowe[2], inflowc[2]; /* their specific internal energy and sound speed (set-up) */
+  char               output[PETSC_MAX_PATH_LEN];
+  char               reference[PETSC_MAX_PATH_LEN]; /* "exact", "none" or a picgas HDF5 file */
+  PetscBool          refdefault;                    /* reference chosen by default, not by the user */
+  PetscReal          reftime;                       /* the time of a reference file */
+  char               status[1024];                  /* "complete", or why the run stopped */
+  PetscBool          setfromoptionscalled;
+  PetscInt           ppcmin, ppcmax; /* -pic_ppc_min, -pic_ppc_max: split below, merge above (0: off) */
+  PetscReal          sortthreshold;  /* -pic_sort_threshold */
   struct {
     PetscInt  interval;  /* -pic_balance_interval: steps between balance checks, 0: off */
     PetscReal threshold; /* -pic_balance_threshold: max/mean particles per rank that triggers */

@@ -174,7 +174,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   const PetscInt   xm = pic->xm, gxs = pic->gxs, xs = pic->xs;
   const PetscReal  gm1 = pic->gamma - 1.0, gpinf = pic->gamma * pic->eos.pinf;
   const PetscReal *hiw   = pic->hiw; /* local inverse widths (1/h on a uniform grid) */
-  const PetscBool  indiv = PICGetParticleMethod(pic)->individual, stiff = pic->eos.stiffened;
+  const PetscBool  indiv = PICGetParticleMethod(pic)->individual, stiff = pic->eos.stiffened, pvol = (PetscBool)(pic->pavg == PIC_PRESSURE_VOLUME);
   PetscReal        dt     = PETSC_MAX_REAL;
   PetscInt         nempty = 0;
 
@@ -199,8 +199,10 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
       s[PIC_F_U]             = u;
       s[PIC_F_E]             = e;
       /* (21): the mass average of the particle pressures; for a stiffened gas from the sum of
-         m rho_k e_k, otherwise the deposit holds the sum of m p_k itself (src/schemes/pic/pass.c) */
-      s[PIC_F_P] = indiv ? (stiff ? gm1 * a[PIC_A_MP] / M - gpinf : a[PIC_A_MP] / M) : 0.0;
+         m rho_k e_k, otherwise the deposit holds the sum of m p_k itself (src/schemes/pic/pass.c);
+         or their volume average sum V_k p_k / sum V_k, for a stiffened gas (gamma - 1) sum m_k e_k
+         / sum V_k - gamma pinf with the deposit's sum V_k = m_k/rho_k */
+      s[PIC_F_P] = indiv ? (pvol ? gm1 * a[PIC_A_ME] / a[PIC_A_MP] - gpinf : (stiff ? gm1 * a[PIC_A_MP] / M - gpinf : a[PIC_A_MP] / M)) : 0.0;
     } else {
       for (PetscInt f = 0; f < PIC_NF; f++) s[f] = 0;
       nempty++;
@@ -269,9 +271,10 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
   const PetscReal     *acc, *emin;
   const PetscInt       xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
   const PetscReal     *hiw = pic->hiw, *U = pic->kern.ufc;
-  PICCoef             *cf   = pic->kern.coef;
-  const PICDensityKind dk   = pic->dupd.kind; /* the density update, chosen once per call */
-  const PetscReal     *dfac = NULL;           /* a registered one's factors of the owned cells */
+  PICCoef             *cf    = pic->kern.coef;
+  const PICDensityKind dk    = pic->dupd.kind; /* the density update, chosen once per call */
+  const PetscReal     *dfac  = NULL;           /* a registered one's factors of the owned cells */
+  const PetscBool      exvol = (PetscBool)(PICGetParticleMethod(pic)->individual && pic->exch == PIC_EXCHANGE_VOLUME);
 
   PetscFunctionBegin;
   /* the density factors of a registered density update: one call on the owned cells' tD
@@ -289,9 +292,9 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
     const PetscInt  l = i - gxs;
     const PetscReal M = ST(i, PIC_F_M);
     if (!(M > 0)) {
-      cf[l].u1 = cf[l].de = cf[l].a = cf[l].b = 0;
-      cf[l].rho                               = 1;
-      pic->kern.cflag[l]                      = PETSC_FALSE;
+      cf[l].u1 = cf[l].de = cf[l].dev = cf[l].a = cf[l].b = 0;
+      cf[l].rho                                           = 1;
+      pic->kern.cflag[l]                                  = PETSC_FALSE;
       continue;
     }
     {
@@ -303,13 +306,16 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
       const PetscReal S  = acc[(i - xs) * PIC_NA + PIC_A_ME] + M * de;
       cf[l].u1           = ST(i, PIC_F_U1);
       cf[l].de           = de;
+      /* -pic_energy_exchange volume: particle k gets dev/rho_k, in proportion to its volume, which
+         sums to M de over the cell (the deposit's MP is V_i = sum m_k/rho_k then) */
+      cf[l].dev = exvol ? de * M / acc[(i - xs) * PIC_NA + PIC_A_MP] : de;
       {
         /* (25), or the ratio of the cell's volume before the step to after it: the particles
            move with these face velocities, so that is the density change of the gas they
            carry, and it reaches the Rankine-Hugoniot jump where exp(-tau D) lags by O(tau) */
         const PetscReal tD = tau * (cf[l].face - cf[l - 1].face) * hiw[i];
         if (dk == PIC_DUPD_EXP) cf[l].rho = PetscExpReal(-tD);
-        else if (dk == PIC_DUPD_VOLUME) cf[l].rho = 1.0 / (1.0 + tD); /* 1 + tD <= 0: the cell would invert, caught below */
+        else if (dk == PIC_DUPD_VOLUME || dk == PIC_DUPD_JACOBIAN) cf[l].rho = 1.0 / (1.0 + tD); /* 1 + tD <= 0: the cell would invert, caught below; jacobian: the particle's factor with linear interpolation */
         else cf[l].rho = dfac ? dfac[i - xs] : 1.0;
       }
       /* a negative or non-finite energy, a non-finite velocity or particle density factor
@@ -318,7 +324,9 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
         bad  = i;
         what = PetscIsInfOrNanReal(ST(i, PIC_F_U1)) ? PIC_BAD_VELOCITY_NAN : (PetscIsInfOrNanReal(e1) ? PIC_BAD_ENERGY_NAN : (!(e1 >= 0) ? PIC_BAD_ENERGY_NEGATIVE : PIC_BAD_DENSITY));
       }
-      pic->kern.cflag[l] = (PetscBool)(emin[i - xs] + de < 0);
+      /* the floor is needed where a particle could go negative: e_k + de < 0, or with the volume
+         exchange rho_k e_k + dev < 0 (emin holds the smallest rho_k e_k then) */
+      pic->kern.cflag[l] = (PetscBool)(emin[i - xs] + cf[l].dev < 0);
       pic->kern.cs[l]    = 0;
       if (!pic->kern.cflag[l]) {
         cf[l].a = S > 0 ? Q / S : 0.0;
@@ -355,6 +363,38 @@ static PetscErrorCode ExchangeMoveFaces(PIC pic)
   cf[xm + 1].face = ST(xs + xm, PIC_F_FR);
   PetscCall(VecRestoreArray(pic->lstate, &st));
   PetscFunctionReturn(0);
+}
+
+/*
+   The jacobian density update with the quadratic kernel: the particle's factor 1/(1 + tau v'(x))
+   with v' linear along the cell, so that it is positive for every particle of the cell if
+   1 + tau v' is at both faces. The first owned gas cell where it is not (-1: none); needs the
+   exchanged move faces.
+*/
+static PetscInt QuadraticJacobianCheck(PIC pic, PetscReal tau, const PetscReal *st)
+{
+  const PetscInt   xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
+  const PICCoef   *cf = pic->kern.coef;
+  const PetscReal *qw = pic->qw, *hiw = pic->hiw;
+
+  for (PetscInt i = xs; i < xs + xm; i++) {
+    const PetscInt  l  = i - gxs;
+    const PetscReal df = cf[l].face - cf[l - 1].face;
+    PetscReal       q, dl, dr;
+    if (!(ST(i, PIC_F_M) > 0)) continue;
+    /* the centre term of SourceCell() (pass.c) and the derivative of PIC_VELOCITY there */
+    if (pic->uniform) {
+      q  = 0.25 * (cf[l - 1].face + cf[l].face - cf[l - 2].face - cf[l + 1].face);
+      dl = 1.0 + tau * pic->hinv * (df + q);
+      dr = 1.0 + tau * pic->hinv * (df - q);
+    } else {
+      q  = qw[4 * i] * cf[l - 2].face + qw[4 * i + 1] * cf[l - 1].face + qw[4 * i + 2] * cf[l].face + qw[4 * i + 3] * cf[l + 1].face;
+      dl = 1.0 + tau * hiw[i] * (df + q);
+      dr = 1.0 + tau * hiw[i] * (df - q);
+    }
+    if (!(dl > 0 && dr > 0) || PetscIsInfOrNanReal(dl) || PetscIsInfOrNanReal(dr)) return i;
+  }
+  return -1;
 }
 
 /*
@@ -412,6 +452,26 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
   }
   PetscCall(VecRestoreArray(pic->lstate, &st));
   if (pic->interp.kind != PIC_KERNEL_LINEAR) PetscCall(ExchangeMoveFaces(pic));
+  if (PICGetParticleMethod(pic)->individual && pic->dupd.kind == PIC_DUPD_JACOBIAN && pic->interp.kind == PIC_KERNEL_QUADRATIC) {
+    /* the particles' own density factors must be positive (the cell's was checked above) */
+    PetscInt jbad;
+    PetscCall(VecGetArray(pic->lstate, &st));
+    jbad = QuadraticJacobianCheck(pic, tau, st);
+    PetscCall(VecRestoreArray(pic->lstate, &st));
+    if (jbad >= 0 && (bad < 0 || jbad < bad)) {
+      bad  = jbad;
+      what = PIC_BAD_DENSITY;
+    }
+  }
+  if (pic->interp.kind == PIC_KERNEL_ARRAY) {
+    /* a registered kernel's velocities (and derivatives) now, so that a bad factor fails the step */
+    PetscInt vbad;
+    PetscCall(PICParticlesExternalVelocities(pic, tau, &vbad));
+    if (vbad >= 0 && (bad < 0 || vbad < bad)) {
+      bad  = vbad;
+      what = PIC_BAD_DENSITY;
+    }
+  }
 
   /* the cell and what failed there in one integer, so that one reduction agrees on both */
   lbad[0] = bad >= 0 ? 1 : 0;

@@ -141,6 +141,74 @@ PetscErrorCode PICParticlesTotals(PIC pic, PetscReal *mass, PetscReal *energy)
 }
 
 /*
+   The geometric consistency of the individual scheme's particles: their own volumes V_k =
+   m_k/rho_k against the space they fill. Over the whole domain, the total particle volume and
+   the length of the cells that hold gas (the domain's length without vacuum: on a closed domain
+   it stays the domain's length; through open ends gas leaves and enters with its particles, so
+   the balance is the same); cell by cell, the mean and the largest |sum_{k in i} V_k / h_i - 1|
+   over the cells that hold particles. Collective; the particles are in their owned cells (after
+   a step). Compensated sums, so that the rank count changes only the last bits.
+*/
+PetscErrorCode PICParticlesVolumes(PIC pic, PetscReal *volume, PetscReal *length, PetscReal *mean, PetscReal *max)
+{
+  PICFields   f;
+  PetscInt    n, xs = pic->xs, xm = pic->xm, ncell = 0;
+  PetscReal  *cv, loc[6] = {0, 0, 0, 0, 0, 0}, lmax = 0, gmax;
+  PetscReal  *all;
+  PetscMPIInt size;
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+
+  PetscFunctionBegin;
+  PetscCheck(PICGetParticleMethod(pic)->individual, comm, PETSC_ERR_ARG_WRONGSTATE, "scheme '%s' has no particle densities, hence no particle volumes", pic->scheme.name);
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
+  PetscCall(PetscCalloc1(2 * xm, &cv)); /* on demand (summary, output, view), not per step */
+  PetscCall(PICParticlesGetFields(pic, &f));
+  for (PetscInt k = 0, g = 0; k < n; k++) {
+    const PetscReal V = f.m[k] / f.rho[k];
+    PetscInt        l;
+    PICNeumaierAdd(&loc[0], &loc[1], V);
+    l = (g = PICCellOfGridNear(pic, f.x[k], g)) - xs;
+    if (l >= 0 && l < xm) PICNeumaierAdd(&cv[2 * l], &cv[2 * l + 1], V);
+  }
+  PetscCall(PICParticlesRestoreFields(pic, &f));
+  for (PetscInt l = 0; l < xm; l++) {
+    const PetscReal V = cv[2 * l] + cv[2 * l + 1], h = pic->hw[xs + l];
+    if (!(V > 0)) continue;
+    {
+      const PetscReal mis = PetscAbsReal(V / h - 1.0);
+      PICNeumaierAdd(&loc[2], &loc[3], h);
+      PICNeumaierAdd(&loc[4], &loc[5], mis);
+      lmax = PetscMax(lmax, mis);
+      ncell++;
+    }
+  }
+  PetscCall(PetscFree(cv));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCall(PetscMalloc1(7 * size, &all));
+  {
+    PetscReal mine[7] = {loc[0], loc[1], loc[2], loc[3], loc[4], loc[5], (PetscReal)ncell};
+    PetscCallMPI(MPI_Allgather(mine, 7, MPIU_REAL, all, 7, MPIU_REAL, comm));
+  }
+  PetscCall(MPIU_Allreduce(&lmax, &gmax, 1, MPIU_REAL, MPIU_MAX, comm));
+  {
+    PetscReal s[6] = {0, 0, 0, 0, 0, 0}, cells = 0;
+    for (PetscMPIInt r = 0; r < size; r++) {
+      for (PetscInt q = 0; q < 3; q++) {
+        PICNeumaierAdd(&s[2 * q], &s[2 * q + 1], all[7 * r + 2 * q]);
+        PICNeumaierAdd(&s[2 * q], &s[2 * q + 1], all[7 * r + 2 * q + 1]);
+      }
+      cells += all[7 * r + 6];
+    }
+    if (volume) *volume = s[0] + s[1];
+    if (length) *length = s[2] + s[3];
+    if (mean) *mean = cells > 0 ? (s[4] + s[5]) / cells : 0.0;
+    if (max) *max = gmax;
+  }
+  PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}
+
+/*
    The per-step buffers of the method, before the set-up or the load of a checkpoint: with more
    than one rank the neighbours particles move to and the list of those that leave; at an open
    end the list of particles that leave the domain
@@ -175,7 +243,19 @@ PetscErrorCode PICParticleMethodBuffers(PIC pic)
 /* set-up's checks: the particles fit in memory */
 static PetscErrorCode PICParticleSchemeCheck(PIC pic)
 {
+  MPI_Comm comm = PetscObjectComm((PetscObject)pic);
+  char     opt[256], opt2[256];
+
   PetscFunctionBegin;
+  if (PICGetParticleMethod(pic)->individual) {
+    PetscCall(PICGetOptionName(pic, "-pic_density_update", opt, sizeof(opt)));
+    PetscCall(PICGetOptionName(pic, "-pic_interp", opt2, sizeof(opt2)));
+    PetscCheck(!(pic->dupd.kind == PIC_DUPD_JACOBIAN && pic->interp.kind == PIC_KERNEL_ARRAY && !pic->interp.dfn), comm, PETSC_ERR_ARG_INCOMP, "%s jacobian needs the derivative of the velocity that moves the particles, and the registered interpolation %s %s has none (its create routine gives one with PICInterpolationSetDerivative()); with it use %s exp or volume", opt, opt2, pic->interp.name, opt);
+    PetscCall(PICGetOptionName(pic, "-pic_pressure_average", opt, sizeof(opt)));
+    PetscCall(PICGetOptionName(pic, "-pic_eos", opt2, sizeof(opt2)));
+    PetscCheck(pic->exch == PIC_EXCHANGE_MASS || pic->pavg == PIC_PRESSURE_VOLUME, comm, PETSC_ERR_ARG_INCOMP, "-pic_energy_exchange volume needs -pic_pressure_average volume (for now)");
+    PetscCheck(pic->pavg == PIC_PRESSURE_MASS || pic->eos.stiffened, comm, PETSC_ERR_SUP, "%s volume needs a stiffened-gas equation of state (%s ideal or stiffened), whose volume average is (gamma - 1) sum m_k e_k / sum V_k - gamma pinf; %s %s is a registered one: use %s mass", opt, opt2, opt2, pic->eos.name, opt);
+  }
   PetscCall(PICCheckMemory(pic, PICGetParticleMethod(pic)->nfields));
   PetscCall(PICParticlePassISA(pic, NULL)); /* a PICGAS_ISA that cannot run: an error at set-up */
   PetscFunctionReturn(0);
@@ -250,6 +330,17 @@ PetscErrorCode PICParticlesViewHDF5(PIC pic, PetscViewer v)
     PetscCall(ierr);
   }
   PetscCall(PetscViewerHDF5PopGroup(v));
+  if (PICGetParticleMethod(pic)->individual) {
+    /* the density update, the pressure rule and the particles' geometric consistency */
+    PetscReal V, L, mean, max;
+    PetscCall(PICParticlesVolumes(pic, &V, &L, &mean, &max));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "density_update", PETSC_STRING, pic->dupd.name));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "pressure_average", PETSC_STRING, PICPressureAverages[pic->pavg]));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "particle_volume", PETSC_REAL, &V));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "gas_length", PETSC_REAL, &L));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "volume_mismatch_mean", PETSC_REAL, &mean));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "volume_mismatch_max", PETSC_REAL, &max));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -260,7 +351,8 @@ static PetscErrorCode PICParticleSchemeViewSettings(PIC pic, PetscViewer viewer)
 
   PetscFunctionBegin;
   PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation%s, particles moved with the %s face velocity\n", pic->scheme.name, pic->interp.name, pic->interp.kind == PIC_KERNEL_ARRAY ? " (a registered whole-pass kernel)" : "", PICMoveVelocities[pic->move]));
-  if (PICGetParticleMethod(pic)->individual) PetscCall(PetscViewerASCIIPrintf(viewer, "particle densities advanced by %s\n", pic->dupd.description));
+  if (PICGetParticleMethod(pic)->individual) PetscCall(PetscViewerASCIIPrintf(viewer, "particle densities advanced by %s (%s); cell pressure the %s average of the particles' (%s)\n", pic->dupd.description, pic->dupd.name, PICPressureAverages[pic->pavg], pic->pavg == PIC_PRESSURE_MASS ? "sum m_k p_k / sum m_k, the paper's (21)" : "sum V_k p_k / sum V_k, V_k = m_k/rho_k"));
+  if (PICGetParticleMethod(pic)->individual) PetscCall(PetscViewerASCIIPrintf(viewer, "a cell's energy increment shared %s\n", pic->exch == PIC_EXCHANGE_MASS ? "as the same specific increment (the paper's (17))" : "in proportion to the particle volumes (the work p dV on each)"));
   if (pic->uniform) PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl));
   else {
     PetscReal lo = PETSC_MAX_REAL, hi = 0;
@@ -305,6 +397,11 @@ PetscErrorCode PICParticlesView(PIC pic, PetscViewer viewer)
     PetscCall(PetscSNPrintf(list + len, sizeof(list) - len, "%s%s %d", len ? ", " : "", label[q], (int)(bs * sz)));
   }
   PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " particles; bytes per particle: %" PetscInt_FMT " stored (%s), %" PetscInt_FMT " moved per step (reads x m e%s, writes x u e%s)\n", n, stored, list, 2 * (nf - 1) * (PetscInt)sizeof(PetscReal), indiv ? " rho" : "", indiv ? " rho" : ""));
+  if (indiv) {
+    PetscReal V, L, mean, max;
+    PetscCall(PICParticlesVolumes(pic, &V, &L, &mean, &max));
+    PetscCall(PetscViewerASCIIPrintf(viewer, "particle volumes m_k/rho_k: total %.10g for a gas length %.10g (relative %.3e); per cell |sum V_k/h_i - 1| mean %.3e, max %.3e\n", (double)V, (double)L, L > 0 ? (double)(V / L - 1.0) : 0.0, (double)mean, (double)max));
+  }
   if (pic->bal.interval > 0) PetscCall(PetscViewerASCIIPrintf(viewer, "load balance: every %" PetscInt_FMT " steps, repartition the cells by particle count when the largest rank exceeds the mean by %g\n", pic->bal.interval, (double)pic->bal.threshold));
   PetscFunctionReturn(0);
 }
@@ -335,6 +432,7 @@ PetscErrorCode PICParticleMethodDestroy(PIC pic)
   if (!pm) PetscFunctionReturn(0);
   PetscCall(PICParticlesCheckpointRelease(pic));
   PetscCall(PetscFree(pm->vbuf));
+  PetscCall(PetscFree(pm->dvbuf));
   PetscCall(PetscFree(pm->pbuf));
   PetscCall(PetscFree(pm->blend));
   PetscCall(PetscFree(pm->mig.removed));
@@ -383,6 +481,7 @@ PetscErrorCode PICSchemeSetParticleMethod(PIC pic, PetscBool individual)
   ops->finish            = PICParticleSchemeFinish;
   ops->poststep          = PICParticleSchemePostStep;
   ops->totals            = PICParticlesTotals;
+  ops->volumes           = individual ? PICParticlesVolumes : NULL;
   ops->checkpointprepare = PICParticlesCheckpointPrepare;
   ops->checkpointwrite   = PICParticlesCheckpointWrite;
   ops->checkpointrelease = PICParticlesCheckpointRelease;

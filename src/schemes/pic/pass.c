@@ -75,7 +75,7 @@ static PIC_ALWAYS_INLINE void DestFlush(const PICDest *d, PetscReal *restrict A,
    the ends of the domain, a neighbour rank, a new run. A particle gone through an open end is
    not deposited. Returns PETSC_FALSE if the particle moved more than a cell (the pass ends).
 */
-static PIC_ALWAYS_INLINE PetscBool Deposit(PIC pic, const PICPassGrid *g, PICDest *d, PICLeaving *out, PetscReal *restrict x, PetscInt k, PetscReal xn, PetscReal snabs, PetscReal mk, PetscReal uk, PetscReal ek, PetscReal rk, PetscReal *restrict A, PetscReal *restrict Em, const PetscBool indiv, const PetscBool nonu)
+static PIC_ALWAYS_INLINE PetscBool Deposit(PIC pic, const PICPassGrid *g, PICDest *d, PICLeaving *out, PetscReal *restrict x, PetscInt k, PetscReal xn, PetscReal snabs, PetscReal mk, PetscReal uk, PetscReal ek, PetscReal rk, PetscReal *restrict A, PetscReal *restrict Em, const PetscBool indiv, const PetscBool nonu, const PetscBool pvol, const PetscBool exvol)
 {
   const PetscReal sn = nonu ? 0.0 : snabs - d->curd;
 
@@ -140,8 +140,8 @@ static PIC_ALWAYS_INLINE PetscBool Deposit(PIC pic, const PICPassGrid *g, PICDes
   d->MU += mk * uk;
   d->MU2 += mk * uk * uk;
   d->ME += mk * ek;
-  if (indiv) d->MP += mk * rk * ek;
-  d->Em = PetscMin(d->Em, ek);
+  if (indiv) d->MP += pvol ? mk / rk : mk * rk * ek; /* the volume average's sum V_k, or sum m rho_k e_k */
+  d->Em = PetscMin(d->Em, exvol ? rk * ek : ek);     /* the volume exchange's floor test needs min rho_k e_k */
   return PETSC_TRUE;
 }
 
@@ -149,13 +149,16 @@ static PIC_ALWAYS_INLINE PetscBool Deposit(PIC pic, const PICPassGrid *g, PICDes
    quadratic with the centre term sq/4; the non-uniform grid's with sq = 4 (v(m) - (fl + fr)/2)
    from the weights of grid.c */
 #define PIC_VELOCITY(XI, FL, DF, Q) (!quad ? (FL) + (DF) * (XI) : (nonu ? (FL) + (DF) * (XI) + (XI) * (1.0 - (XI)) * (Q) : (FL) + (DF) * (XI) + 0.25 * (XI) * (1.0 - (XI)) * (Q)))
+/* Its derivative dv/dx at xi (the jacobian density update; jac implies quad or vext): a
+   registered kernel's own (dvext[K]), else the quadratic's, d/dxi times 1/h_c */
+#define PIC_DVDX(XI, DF, Q, SHI, K) (dvext ? dvext[K] : (nonu ? (SHI) * ((DF) + (1.0 - 2.0 * (XI)) * (Q)) : hinv * ((DF) + 0.25 * (1.0 - 2.0 * (XI)) * (Q))))
 
 /* The source cell of the pass: the cell (as a real; a huge negative value: none) and, on a
    non-uniform grid, its faces [sxl, sxr) (an empty interval: none) and inverse width; its
    coefficients and the face terms of the interpolation */
 typedef struct {
   PetscReal cd, sxl, sxr, shi;
-  PetscReal de, a, b, u1, rho, fl, df, q;
+  PetscReal de, dev, a, b, u1, rho, fl, df, q;
   PetscReal al, ui; /* the velocity blend's alpha_i and u_i (blend) */
 } PICSrc;
 
@@ -174,6 +177,7 @@ static PIC_ALWAYS_INLINE void SourceCell(PIC pic, const PICPassGrid *g, PICSrc *
     sc->shi = pic->hiw[c];
   }
   sc->de  = cf[l].de;
+  sc->dev = cf[l].dev;
   sc->a   = cf[l].a;
   sc->b   = cf[l].b;
   sc->u1  = cf[l].u1;
@@ -205,8 +209,9 @@ static PIC_ALWAYS_INLINE void SourceCell(PIC pic, const PICPassGrid *g, PICSrc *
    FLIP/PIC): the new particle velocity is u1_i + alpha_i (u_k - u_i), from the particle's own
    u_k, instead of u1_i. A separate instantiation: the built-in schemes' loops do not change.
 */
-static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, PICLeaving *out, const PetscBool quad, const PetscBool indiv, const PetscReal *restrict vext, const PetscBool nonu, const PetscBool blend)
+static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *restrict A, PetscReal *restrict Em, PICLeaving *out, const PetscBool quad, const PetscBool indiv, const PetscReal *restrict vext, const PetscBool nonu, const PetscBool blend, const PetscBool jac, const PetscBool pvol, const PetscBool exvol)
 {
+  const PetscReal *restrict dvext = vext ? PICGetParticleMethod(pic)->dvbuf : NULL;
   PetscReal *restrict x = f->x, *restrict u = f->u, *restrict e = f->e, *restrict rho = f->rho;
   const PetscReal *restrict m  = f->m;
   const PetscReal *restrict xf = pic->xf;
@@ -219,7 +224,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
   /* the destination run and the source cell (local structs: their members become registers
      after inlining) */
   PICDest d  = {0, 0, 0, 0, 0, 0, PETSC_MAX_REAL, -PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, -1, 0, 0};
-  PICSrc  sc = {-PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  PICSrc  sc = {-PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   /* phase A's results: in the source cell (1) or not (0), new position, energy, density,
      velocity (blend) */
   PetscReal tok[PIC_CHUNK], txn[PIC_CHUNK], tsn[PIC_CHUNK], tek[PIC_CHUNK], trk[PIC_CHUNK], tuk[PIC_CHUNK];
@@ -236,15 +241,15 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       nsrc++;
       if (PetscUnlikely(nonu ? !(x[k] >= sc.sxl && x[k] < sc.sxr) : !(xi >= 0 && xi < 1))) {
         /* a particle at the right end of the last cell (s = N, xi = 1): on its own */
-        const PetscReal mk = m[k], ek = PetscMax(e[k] + sc.de, 0.0) * sc.a + sc.b, uk = blend ? sc.u1 + sc.al * (u[k] - sc.ui) : sc.u1;
+        const PetscReal mk = m[k], ek = PetscMax(e[k] + (exvol ? sc.dev / rho[k] : sc.de), 0.0) * sc.a + sc.b, uk = blend ? sc.u1 + sc.al * (u[k] - sc.ui) : sc.u1;
         PetscReal       rk = 0, v, xn;
         if (vext) v = vext[k];
         else v = PIC_VELOCITY(xi, sc.fl, sc.df, sc.q);
         xn   = x[k] + tau * v;
         u[k] = uk;
         e[k] = ek;
-        if (indiv) rho[k] = rk = rho[k] * sc.rho;
-        if (!Deposit(pic, &g, &d, out, x, k, xn, (xn - xmin) * hinv, mk, uk, ek, rk, A, Em, indiv, nonu)) goto done;
+        if (indiv) rho[k] = rk = jac ? rho[k] / (1.0 + tau * PIC_DVDX(xi, sc.df, sc.q, sc.shi, k)) : rho[k] * sc.rho;
+        if (!Deposit(pic, &g, &d, out, x, k, xn, (xn - xmin) * hinv, mk, uk, ek, rk, A, Em, indiv, nonu, pvol, exvol)) goto done;
         k++;
         continue;
       }
@@ -252,7 +257,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
     /* phase A: the chunk from k computed as if all its particles were in this source cell */
     len                = PetscMin(PIC_CHUNK, n - k);
     const PetscReal cd = sc.cd, sxl = sc.sxl, sxr = sc.sxr, shi = sc.shi;
-    const PetscReal sde = sc.de, sa = sc.a, sb = sc.b, su1 = sc.u1, srho = sc.rho, sfl = sc.fl, sdf = sc.df, sq = sc.q, sal = sc.al, sui = sc.ui;
+    const PetscReal sde = sc.de, sdev = sc.dev, sa = sc.a, sb = sc.b, su1 = sc.u1, srho = sc.rho, sfl = sc.fl, sdf = sc.df, sq = sc.q, sal = sc.al, sui = sc.ui;
     PetscReal       in = 0; /* how many are in this cell: a sum of ones and zeros, exact in any order */
 #pragma omp simd reduction(+ \
                            : in)
@@ -263,8 +268,8 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       if (nonu) tok[j] = (xk >= sxl && xk < sxr) ? 1.0 : 0.0;
       else tok[j] = (xj >= 0 && xj < 1) ? 1.0 : 0.0;
       in += tok[j];
-      tek[j] = PetscMax(e[k + j] + sde, 0.0) * sa + sb;
-      if (indiv) trk[j] = rho[k + j] * srho;
+      tek[j] = PetscMax(e[k + j] + (exvol ? sdev / rho[k + j] : sde), 0.0) * sa + sb;
+      if (indiv) trk[j] = jac ? rho[k + j] / (1.0 + tau * PIC_DVDX(xj, sdf, sq, shi, k + j)) : rho[k + j] * srho;
       if (blend) tuk[j] = su1 + sal * (u[k + j] - sui);
       if (vext) v = vext[k + j]; /* a registered whole-pass kernel filled them before the pass */
       else v = PIC_VELOCITY(xj, sfl, sdf, sq);
@@ -284,7 +289,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
         u[k]               = uk;
         e[k]               = ek;
         if (indiv) rho[k] = rk;
-        if (!Deposit(pic, &g, &d, out, x, k, xn, nonu ? 0.0 : tsn[j], mk, uk, ek, rk, A, Em, indiv, nonu)) goto done;
+        if (!Deposit(pic, &g, &d, out, x, k, xn, nonu ? 0.0 : tsn[j], mk, uk, ek, rk, A, Em, indiv, nonu, pvol, exvol)) goto done;
       }
       k = k0 + mm;
     }
@@ -296,28 +301,73 @@ done:
   return d.nleave;
 }
 #undef PIC_VELOCITY
+#undef PIC_DVDX
 
-static PetscErrorCode ExternalVelocities(PIC pic, PetscInt n, PICFields *f)
+/*
+   The velocities of a registered whole-pass kernel for the n local particles at x (and, for
+   -pic_density_update jacobian, their derivatives) into the method's vbuf (dvbuf), from this
+   step's move faces: called by PICEulerStage() once the faces are known, so that a density
+   factor 1/(1 + tau v') that is not positive fails the step before anything has changed (the
+   first such particle's cell in *bad, else -1), and by the particle stage if the scheme's
+   trystep did not.
+*/
+PetscErrorCode PICParticlesExternalVelocities(PIC pic, PetscReal tau, PetscInt *bad)
 {
-  PICParticleMethod *pm = PICGetParticleMethod(pic);
+  PICParticleMethod *pm  = PICGetParticleMethod(pic);
+  const PetscBool    jac = (PetscBool)(pm->individual && pic->dupd.kind == PIC_DUPD_JACOBIAN);
+  PICFields          f;
+  PetscInt           n;
 
   PetscFunctionBegin;
+  *bad = -1;
+  PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
   for (PetscInt l = -1; l < pic->gxm; l++) pic->kern.faces[l + 1] = pic->kern.coef[l].face;
   if (n > pm->nvbuf) {
     PetscCall(PetscFree(pm->vbuf));
+    PetscCall(PetscFree(pm->dvbuf));
     pm->nvbuf = PetscMax(n + n / 10, 2 * pm->nvbuf);
     PetscCall(PetscMalloc1(pm->nvbuf, &pm->vbuf));
   }
-  if (n) PetscCall((*pic->interp.fn)(pic, n, f->x, pm->vbuf, pic->interp.ctx));
+  if (jac && !pm->dvbuf) PetscCall(PetscMalloc1(pm->nvbuf, &pm->dvbuf));
+  PetscCall(PICParticlesGetFields(pic, &f));
+  if (n) PetscCall((*pic->interp.fn)(pic, n, f.x, pm->vbuf, pic->interp.ctx));
+  if (n && jac) {
+    PetscCall((*pic->interp.dfn)(pic, n, f.x, pm->dvbuf, pic->interp.ctx));
+    for (PetscInt k = 0; k < n; k++) {
+      const PetscReal d = 1.0 + tau * pm->dvbuf[k];
+      if (PetscUnlikely(!(d > 0) || PetscIsInfOrNanReal(d))) {
+        *bad = PICCellOfGrid(pic, f.x[k]);
+        break;
+      }
+    }
+  }
+  PetscCall(PICParticlesRestoreFields(pic, &f));
+  pm->vready = PETSC_TRUE;
   PetscFunctionReturn(0);
 }
 
-/* The instantiation of the pass for the scheme: with or without particle densities (indiv), with
-   or without the method's velocity blend (a plug-in's; the built-in schemes have none) */
+/* The instantiation of the pass for the particle densities: none (classic); with them, the
+   density factor of the cell or of the particle's own move (jac: the jacobian update where the
+   velocity's derivative varies along the cell, quadratic or registered kernels; with linear
+   interpolation the cell's factor is the same) and the deposit of the mass or the volume average
+   of the pressures (pvol) */
+static PIC_ALWAYS_INLINE PetscInt KernelOfDensity(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out, const PetscBool quad, const PetscReal *vext, const PetscBool nonu, const PetscBool blend)
+{
+  const PetscBool jac = (PetscBool)((quad || vext) && pic->dupd.kind == PIC_DUPD_JACOBIAN), pvol = (PetscBool)(pic->pavg == PIC_PRESSURE_VOLUME);
+
+  const PetscBool exvol = (PetscBool)(pic->exch == PIC_EXCHANGE_VOLUME); /* implies pvol (set-up) */
+
+  if (!f->rho) return ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_FALSE, vext, nonu, blend, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE);
+  if (jac) return exvol ? ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, blend, PETSC_TRUE, PETSC_TRUE, PETSC_TRUE) : (pvol ? ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, blend, PETSC_TRUE, PETSC_TRUE, PETSC_FALSE) : ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, blend, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE));
+  return exvol ? ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, blend, PETSC_FALSE, PETSC_TRUE, PETSC_TRUE) : (pvol ? ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, blend, PETSC_FALSE, PETSC_TRUE, PETSC_FALSE) : ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, blend, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE));
+}
+
+/* The instantiation of the pass for the scheme: with or without the method's velocity blend (a
+   plug-in's; the built-in schemes have none), then for its particle densities */
 static PIC_ALWAYS_INLINE PetscInt KernelOfScheme(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out, const PetscBool quad, const PetscReal *vext, const PetscBool nonu)
 {
-  if (PetscUnlikely(PICGetParticleMethod(pic)->velocityblend)) return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, PETSC_TRUE) : ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_FALSE, vext, nonu, PETSC_TRUE);
-  return f->rho ? ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, PETSC_FALSE) : ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_FALSE, vext, nonu, PETSC_FALSE);
+  if (PetscUnlikely(PICGetParticleMethod(pic)->velocityblend)) return KernelOfDensity(pic, tau, n, f, A, Em, out, quad, vext, nonu, PETSC_TRUE);
+  return KernelOfDensity(pic, tau, n, f, A, Em, out, quad, vext, nonu, PETSC_FALSE);
 }
 
 /* The instantiation of the particle pass for the interpolation and scheme (a registered kernel's
@@ -406,7 +456,7 @@ static PetscErrorCode FloorPass(PIC pic, PetscInt n, const PICFields *pf)
     const PetscReal *sg;
     for (PetscInt k = 0, g = 0; k < n; k++) {
       const PetscInt l = (g = PICCellOfGridNear(pic, f.x[k], g)) - gxs;
-      if (pic->kern.cflag[l]) pic->kern.cs[l] += f.m[k] * PetscMax(f.e[k] + pic->kern.coef[l].de, 0.0);
+      if (pic->kern.cflag[l]) pic->kern.cs[l] += f.m[k] * PetscMax(f.e[k] + (pic->exch == PIC_EXCHANGE_VOLUME && f.rho ? pic->kern.coef[l].dev / f.rho[k] : pic->kern.coef[l].de), 0.0);
     }
     PetscCall(VecGetArrayRead(pic->state, &sg));
     for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) {
@@ -473,7 +523,17 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   PetscCall(VecGetArray(pic->lemin, &Em));
   /* the kernel is chosen once per pass: the built-in interpolations are instantiations of the
      fused loop; a registered one fills the velocities of all particles first, in one call */
-  if (pic->interp.kind == PIC_KERNEL_ARRAY) PetscCall(ExternalVelocities(pic, n, &f));
+  if (pic->interp.kind == PIC_KERNEL_ARRAY) {
+    PICParticleMethod *pm = PICGetParticleMethod(pic);
+    if (!pm->vready) {
+      PetscInt bad;
+      PetscCall(PICParticlesRestoreFields(pic, &f));
+      PetscCall(PICParticlesExternalVelocities(pic, tau, &bad));
+      PetscCheck(bad < 0, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED, "the jacobian density factor of a particle in cell %" PetscInt_FMT " is not positive (dt %g): the scheme's trystep must call PICParticlesExternalVelocities() to fail such a step", bad, (double)tau);
+      PetscCall(PICParticlesGetFields(pic, &f));
+    }
+    pm->vready = PETSC_FALSE;
+  }
   PetscCall(PICParticlePassISA(pic, NULL));
   nleave = (*PassOfISA)(pic, tau, n, &f, A, Em, &out);
   PetscCheck(nleave >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " moved more than one cell in one step (dt %g): the CFL bound was violated", -1 - nleave, (double)tau);
