@@ -197,6 +197,13 @@ void PICCheckpointAttributesOf(PICCheckpointHeader *h, PICCheckpointAttributes *
   SA("bc_left", h->bcl);
   SA("bc_right", h->bcr);
   SA("eos", h->eos);
+  if (h->version >= 4) {
+    /* the individual scheme's rules: the deposit sums of the checkpoint are the pressure rule's
+       (and the minimum per cell the energy exchange's), so a restart must keep them */
+    SA("density_update", h->dupd);
+    SA("pressure_average", h->pavg);
+    SA("energy_exchange", h->exch);
+  }
 #undef RA
 #undef IA
 #undef LA
@@ -255,6 +262,9 @@ static PetscErrorCode CheckpointHeader(PIC pic, PICCheckpointHeader *h)
   PetscCall(PetscStrncpy(h->bcl, PICBCTypes[pic->bc[0]], sizeof(h->bcl)));
   PetscCall(PetscStrncpy(h->bcr, PICBCTypes[pic->bc[1]], sizeof(h->bcr)));
   PetscCall(PetscStrncpy(h->eos, pic->eos.name, sizeof(h->eos)));
+  PetscCall(PetscStrncpy(h->dupd, pic->dupd.name, sizeof(h->dupd)));
+  PetscCall(PetscStrncpy(h->pavg, PICPressureAverages[pic->pavg], sizeof(h->pavg)));
+  PetscCall(PetscStrncpy(h->exch, PICEnergyExchanges[pic->exch], sizeof(h->exch)));
   PetscCheck(pic->scheme.ops.checkpointprepare, comm, PETSC_ERR_SUP, "checkpoints of -pic_scheme %s are not available: the scheme writes none (it has no checkpointprepare operation)", pic->scheme.name);
   h->version  = PIC_CHECKPOINT_VERSION;
   h->pinf     = pic->eos.pinf;

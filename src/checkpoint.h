@@ -6,7 +6,7 @@
 #include <stdint.h>
 
 #define PIC_CHECKPOINT_FORMAT      "picgas-checkpoint"
-#define PIC_CHECKPOINT_VERSION     3 /* 2: the grid's faces, its type and regrid counters; 3: attributes_checksum */
+#define PIC_CHECKPOINT_VERSION     4 /* 2: the grid's faces, its type and regrid counters; 3: attributes_checksum; 4: density_update, pressure_average, energy_exchange */
 #define PIC_CHECKPOINT_VERSION_MIN 2 /* the oldest version read (without the attributes' checksum) */
 #define PIC_CHECKPOINT_DEFAULT     "picgas-checkpoint.h5"
 
@@ -39,7 +39,7 @@ typedef struct {
     const char *name;
     char       *v;
     size_t      len;
-  } strs[8];
+  } strs[12];
   PetscInt nreal, nint, nlong, nstr;
 } PICCheckpointAttributes;
 

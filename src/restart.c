@@ -69,6 +69,13 @@ static PetscErrorCode RestartCheckSettings(PIC pic, const PICCheckpointHeader *h
   PetscCall(CheckSame(pic, "-pic_grid", PICGridTypes[h->gridtype], PICGridTypes[pic->gridtype]));
   PetscCall(CheckSame(pic, "-pic_interp", h->interp, pic->interp.name));
   PetscCall(CheckSame(pic, "-pic_move_velocity", h->move, PICMoveVelocities[pic->move]));
+  if (h->individual) {
+    /* the deposit sums and per-cell minima of the checkpoint are those of its pressure rule and
+       energy exchange */
+    if (h->dupd[0]) PetscCall(CheckSame(pic, "-pic_density_update", h->dupd, pic->dupd.name));
+    PetscCall(CheckSame(pic, "-pic_pressure_average", h->pavg, PICPressureAverages[pic->pavg]));
+    PetscCall(CheckSame(pic, "-pic_energy_exchange", h->exch, PICEnergyExchanges[pic->exch]));
+  }
   PetscFunctionReturn(0);
 }
 

@@ -229,6 +229,14 @@ static void ReadRootAttributes(PICCheckpointFile ck, PICCheckpointHeader *h)
     snprintf(msg, len, "-pic_restart '%s' has checkpoint format version %d: this picgas reads versions %d to %d", file, (int)h->version, PIC_CHECKPOINT_VERSION_MIN, PIC_CHECKPOINT_VERSION);
     return;
   }
+  PICCheckpointAttributesOf(h, &a); /* the attributes of this version */
+  if (h->version < 4) {
+    /* before format 4 the individual scheme had the mass average and the mass exchange only; its
+       density update, not recorded, is in the checkpoint's options if it was not the default */
+    h->dupd[0] = 0;
+    strcpy(h->pavg, "mass");
+    strcpy(h->exch, "mass");
+  }
   for (PetscInt i = 0; i < a.nstr && !msg[0]; i++)
     if (H5ReadStr(f, a.strs[i].name, a.strs[i].v, a.strs[i].len)) snprintf(msg, len, "-pic_restart '%s' is damaged: attribute %s is missing or not a string", file, a.strs[i].name);
   for (PetscInt i = 0; i < a.nint && !msg[0]; i++)
@@ -434,7 +442,7 @@ static RestartKind RestartOptionKind(const char *n)
    default given explicitly is accepted): the others must appear in the checkpoint's options */
 static PetscBool RestartValueChecked(const char *n)
 {
-  static const char *checked[] = {"pic_scene", "pic_scheme", "pic_interp", "pic_move_velocity", "pic_bc_left", "pic_bc_right", "pic_eos", "pic_eos_pinf", "pic_da_grid_x", "pic_ppc", "pic_gamma", "pic_domain", "pic_inflow_left", "pic_inflow_right", "pic_grid", NULL};
+  static const char *checked[] = {"pic_scene", "pic_scheme", "pic_interp", "pic_move_velocity", "pic_density_update", "pic_pressure_average", "pic_energy_exchange", "pic_bc_left", "pic_bc_right", "pic_eos", "pic_eos_pinf", "pic_da_grid_x", "pic_ppc", "pic_gamma", "pic_domain", "pic_inflow_left", "pic_inflow_right", "pic_grid", NULL};
   for (PetscInt i = 0; checked[i]; i++)
     if (!strcmp(n, checked[i])) return PETSC_TRUE;
   return PETSC_FALSE;

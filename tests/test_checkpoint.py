@@ -115,7 +115,7 @@ def test_restart_same_ranks_is_bit_for_bit(tmp_path, tmp_path_factory, full_runs
     run(CASES[case] + ["-pic_checkpoint_interval", 20, "-pic_checkpoint_file", ck, "-pic_ts_max_steps", 45,
                        "-pic_output", tmp_path / "part.h5"], ranks=ranks, cwd=tmp_path, timeout=TIMEOUT)
     assert ck_attr(ck, "step") == 40 and ck_attr(ck, "ranks") == ranks
-    assert ck_attr(ck, "format") == "picgas-checkpoint" and ck_attr(ck, "format_version") == 3
+    assert ck_attr(ck, "format") == "picgas-checkpoint" and ck_attr(ck, "format_version") == 4
     assert not list(tmp_path.glob("*.tmp")), list(tmp_path.glob("*.tmp"))
     res = run(["-pic_restart", ck, "-pic_ts_max_steps", 100000, "-pic_output", tmp_path / "rest.h5"], ranks=ranks,
               cwd=tmp_path, timeout=TIMEOUT)

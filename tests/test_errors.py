@@ -330,7 +330,7 @@ def _garbage_block(ck, out, d):
 def _newer_version(ck, out, d):
     p = _copy(ck, d)
     with h5py.File(p, "r+") as f:
-        f.attrs["format_version"] = np.int32(4)
+        f.attrs["format_version"] = np.int32(5)
 
 
 def _attribute(name, value):
@@ -416,7 +416,7 @@ RESTART_CASES = [
     ("foreign-hdf5", _foreign, [], 1, ["-pic_restart 'ck.h5'", "not a picgas checkpoint"]),
     ("flipped-bit", _flipped_value, [], 1, ["-pic_restart 'ck.h5'", "corrupted", "/particles/e"]),
     ("garbage-block", _garbage_block, [], 1, ["-pic_restart 'ck.h5'", ("corrupted", "damaged")]),
-    ("newer-format-version", _newer_version, [], 1, ["-pic_restart 'ck.h5'", "format version 4", "versions 2 to 3"]),
+    ("newer-format-version", _newer_version, [], 1, ["-pic_restart 'ck.h5'", "format version 5", "versions 2 to 4"]),
     # root attributes: covered by attributes_checksum
     ("attribute-time-changed", _attribute("time", 0.5), [], 1, ["-pic_restart 'ck.h5'", "corrupted", "root attributes"]),
     ("attribute-step-changed", _attribute("step", 3), [], 2, ["-pic_restart 'ck.h5'", "corrupted", "root attributes"]),
@@ -434,7 +434,8 @@ RESTART_CASES = [
     # -pic_da_grid_x 20, -pic_ppc 5 and the defaults)
     ("other-interp", _valid, ["-pic_interp", "quadratic"], 1, ["-pic_restart 'ck.h5'", "-pic_interp linear", "-pic_interp quadratic"]),
     ("other-move-velocity", _valid, ["-pic_move_velocity", "new"], 1, ["-pic_restart 'ck.h5'", "-pic_move_velocity average", "-pic_move_velocity new"]),
-    ("other-density-update", _valid, ["-pic_density_update", "volume"], 1, ["-pic_restart 'ck.h5'", "without -pic_density_update", "drop -pic_density_update"]),
+    ("other-density-update", _valid, ["-pic_density_update", "volume"], 1, ["-pic_restart 'ck.h5'", "written with -pic_density_update exp", "this run has -pic_density_update volume"]),
+    ("other-pressure-average", _valid, ["-pic_pressure_average", "volume"], 1, ["-pic_restart 'ck.h5'", "written with -pic_pressure_average mass", "this run has -pic_pressure_average volume"]),
     ("other-domain", _valid, ["-pic_domain", "0,2"], 1, ["-pic_restart 'ck.h5'", "-pic_domain"]),
     ("other-ends", _valid, ["-pic_bc_right", "outflow"], 1, ["-pic_restart 'ck.h5'", "-pic_bc_right wall", "-pic_bc_right outflow"]),
     ("other-eos", _valid, ["-pic_eos", "stiffened"], 1, ["-pic_restart 'ck.h5'", "-pic_eos ideal", "-pic_eos stiffened"]),

@@ -72,6 +72,7 @@ typedef struct {
    attributes, kept in every checkpoint so that the format stays one list of attributes. */
 typedef struct _n_PICCheckpointHeader {
   char      scene[64], scheme[64], interp[64], move[32], bcl[32], bcr[32], eos[64];
+  char      dupd[64], pavg[32], exch[32]; /* format 4 on: the individual scheme's rules ("": not recorded) */
   PetscInt  version, cells, ppc, ranks, step, reject, retries, particles_scheme, individual, gridtype, regrids;
   long      particles, psteps, floors, splits, merges;
   PetscReal gamma, cfl, nu, mu, xmin, xmax, inflow[2][3];
