@@ -31,8 +31,10 @@ PETSC_EXTERN PetscClassId PIC_CLASSID;
    PICSchemeRegister()
 
 $  PIC_SCHEME_CLASSIC    - Harlow: p_i = p(rho_i, e_i) from the cell density M_i/h_i and energy (22)
-$  PIC_SCHEME_INDIVIDUAL - each particle carries its density (25); p_i is the mass average of
-$                          the particle pressures (21), (26)
+$  PIC_SCHEME_INDIVIDUAL - each particle carries its density; p_i is an average of the particle
+$                          pressures (26): by default the Jacobian update and the volume average,
+$                          the paper's (25) and (21) by PICSetDensityUpdateType() and
+$                          PICSetPressureAverage()
 $  PIC_SCHEME_LAGRANGE   - no particles: a staggered Lagrangian scheme (Samarskii-Popov) on the
 $                          same grid, the reference of the paper's study
 E*/

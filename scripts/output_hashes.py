@@ -57,33 +57,50 @@ BLAST = ["-pic_scene", "blastwave", "-pic_da_grid_x", 60, "-pic_ppc", 10]
 SOD = ["-pic_scene", "sod", "-pic_da_grid_x", 40, "-pic_ppc", 10]
 ADAPTIVE = ["-pic_grid", "adaptive", "-pic_grid_interval", 7, "-pic_ppc_min", 6, "-pic_ppc_max", 24]
 
+# The individual scheme's rules named explicitly: the paper's (exp, mass, mass: the default before
+# issue 15, whose hashes these configurations keep) and the old volume update with the paper's
+# pressure and energy rules; the configurations without them run today's defaults (jacobian, volume,
+# volume)
+PAPER = ["-pic_density_update", "exp", "-pic_pressure_average", "mass", "-pic_energy_exchange", "mass"]
+VOLUME = ["-pic_density_update", "volume", "-pic_pressure_average", "mass", "-pic_energy_exchange", "mass"]
+
 CONFIGS = {
-    "blast-individual-linear": dict(args=BLAST),
+    "blast-individual-linear": dict(args=BLAST + PAPER),
     "blast-classic-quadratic": dict(args=BLAST + ["-pic_scheme", "classic", "-pic_interp", "quadratic"]),
-    "blast-individual-volume": dict(args=BLAST + ["-pic_density_update", "volume"]),
+    "blast-individual-volume": dict(args=BLAST + VOLUME),
     "blast-lagrange": dict(args=["-pic_scene", "blastwave", "-pic_scheme", "lagrange", "-pic_da_grid_x", 60]),
-    "sod-individual-quadratic": dict(args=SOD + ["-pic_interp", "quadratic"]),
+    "sod-individual-quadratic": dict(args=SOD + PAPER + ["-pic_interp", "quadratic"]),
     "sod-classic-linear": dict(args=SOD + ["-pic_scheme", "classic"]),
-    "sod-individual-volume-quadratic": dict(args=SOD + ["-pic_density_update", "volume", "-pic_interp", "quadratic"]),
+    "sod-individual-volume-quadratic": dict(args=SOD + VOLUME + ["-pic_interp", "quadratic"]),
     "sod-lagrange": dict(args=["-pic_scene", "sod", "-pic_scheme", "lagrange", "-pic_da_grid_x", 50]),
-    "sod-stretched": dict(args=SOD + ["-pic_grid", "stretched", "-pic_grid_stretch", 1.02]),
+    "sod-stretched": dict(args=SOD + PAPER + ["-pic_grid", "stretched", "-pic_grid_stretch", 1.02]),
     "blast-stretched-classic": dict(args=BLAST + ["-pic_scheme", "classic", "-pic_grid", "stretched",
                                                   "-pic_grid_stretch", 1.02]),
-    "blast-adaptive": dict(args=BLAST + ADAPTIVE),
+    "blast-adaptive": dict(args=BLAST + PAPER + ADAPTIVE),
     "sod-adaptive-classic-quadratic": dict(args=SOD + ["-pic_grid", "adaptive", "-pic_scheme", "classic",
                                                        "-pic_interp", "quadratic"]),
-    "blast-individual-linear-2ranks": dict(args=BLAST, ranks=2),
-    "blast-adaptive-2ranks": dict(args=BLAST + ADAPTIVE, ranks=2),
+    "blast-individual-linear-2ranks": dict(args=BLAST + PAPER, ranks=2),
+    "blast-adaptive-2ranks": dict(args=BLAST + PAPER + ADAPTIVE, ranks=2),
     "sod-classic-quadratic-3ranks": dict(args=SOD + ["-pic_scheme", "classic", "-pic_interp", "quadratic"], ranks=3),
     "sod-lagrange-3ranks": dict(args=["-pic_scene", "sod", "-pic_scheme", "lagrange", "-pic_da_grid_x", 50], ranks=3),
-    "sod-periodic-2ranks": dict(args=SOD + ["-pic_bc_left", "periodic", "-pic_bc_right", "periodic",
-                                            "-pic_ts_max_time", 0.3], ranks=2),
-    "sod-outflow": dict(args=SOD + ["-pic_bc_left", "outflow", "-pic_bc_right", "outflow", "-pic_ts_max_time", 0.3]),
-    "sod-inflow-outflow": dict(args=SOD + ["-pic_bc_left", "inflow", "-pic_inflow_left", "1,0.5,1",
-                                           "-pic_bc_right", "outflow", "-pic_ts_max_time", 0.15]),
-    "restart-blast-individual-linear": dict(args=BLAST, restart=(20, 45), restart_of="blast-individual-linear"),
-    "restart-blast-adaptive-2ranks": dict(args=BLAST + ADAPTIVE, ranks=2, restart=(20, 45),
+    "sod-periodic-2ranks": dict(args=SOD + PAPER + ["-pic_bc_left", "periodic", "-pic_bc_right", "periodic",
+                                                    "-pic_ts_max_time", 0.3], ranks=2),
+    "sod-outflow": dict(args=SOD + PAPER + ["-pic_bc_left", "outflow", "-pic_bc_right", "outflow", "-pic_ts_max_time", 0.3]),
+    "sod-inflow-outflow": dict(args=SOD + PAPER + ["-pic_bc_left", "inflow", "-pic_inflow_left", "1,0.5,1",
+                                                   "-pic_bc_right", "outflow", "-pic_ts_max_time", 0.15]),
+    "restart-blast-individual-linear": dict(args=BLAST + PAPER, restart=(20, 45), restart_of="blast-individual-linear"),
+    "restart-blast-adaptive-2ranks": dict(args=BLAST + PAPER + ADAPTIVE, ranks=2, restart=(20, 45),
                                           restart_of="blast-adaptive-2ranks"),
+    # today's default individual scheme (issue 15: jacobian, volume average, volume exchange)
+    "blast-consistent-linear": dict(args=BLAST),
+    "blast-consistent-quadratic-2ranks": dict(args=BLAST + ["-pic_interp", "quadratic"], ranks=2),
+    "sod-consistent-stretched-quadratic": dict(args=SOD + ["-pic_interp", "quadratic", "-pic_grid", "stretched",
+                                                           "-pic_grid_stretch", 1.02]),
+    "sod-consistent-inflow-outflow": dict(args=SOD + ["-pic_bc_left", "inflow", "-pic_inflow_left", "1,0.5,1",
+                                                      "-pic_bc_right", "outflow", "-pic_ts_max_time", 0.15]),
+    "blast-consistent-adaptive": dict(args=BLAST + ADAPTIVE),
+    "restart-blast-consistent-quadratic-2ranks": dict(args=BLAST + ["-pic_interp", "quadratic"], ranks=2, restart=(20, 45),
+                                                      restart_of="blast-consistent-quadratic-2ranks"),
 }
 
 # What a restart legitimately changes against the uninterrupted run (found by trying: generate

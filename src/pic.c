@@ -172,7 +172,12 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   PetscCall(PICSetSchemeType(p, "individual"));
   PetscCall(PICSetInterpolationType(p, "linear"));
   PetscCall(PICSetViscosityType(p, "standard"));
-  PetscCall(PICSetDensityUpdateType(p, "exp"));
+  /* the individual scheme's rules: the consistent ones (docs/method.md); the paper's are exp,
+     mass, mass */
+  PetscCall(PICSetDensityUpdateType(p, "jacobian"));
+  p->pavg          = PIC_PRESSURE_VOLUME;
+  p->exch          = PIC_EXCHANGE_VOLUME;
+  p->dupdset       = PETSC_FALSE;
   p->rs.step       = -1;
   p->sortthreshold = 1.0 / 256;
   p->bal.interval  = 20;

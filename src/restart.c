@@ -71,7 +71,26 @@ static PetscErrorCode RestartCheckSettings(PIC pic, const PICCheckpointHeader *h
   PetscCall(CheckSame(pic, "-pic_move_velocity", h->move, PICMoveVelocities[pic->move]));
   if (h->individual) {
     /* the deposit sums and per-cell minima of the checkpoint are those of its pressure rule and
-       energy exchange */
+       energy exchange: a rule not chosen for this run is the checkpoint's (its run may have had
+       other defaults), a chosen one must be it */
+    if (h->dupd[0] && !pic->dupdset) {
+      PetscCall(PICSetDensityUpdateType(pic, h->dupd));
+      pic->dupdset = PETSC_FALSE;
+    }
+    if (!pic->pavgset) {
+      PetscInt  v;
+      PetscBool found;
+      PetscCall(PetscEnumFind(PICPressureAverages, h->pavg, (PetscEnum *)&v, &found));
+      PetscCheck(found, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' has pressure_average '%s', not one of mass, volume", pic->rs.file, h->pavg);
+      pic->pavg = (PICPressureAverage)v;
+    }
+    if (!pic->exchset) {
+      PetscInt  v;
+      PetscBool found;
+      PetscCall(PetscEnumFind(PICEnergyExchanges, h->exch, (PetscEnum *)&v, &found));
+      PetscCheck(found, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' has energy_exchange '%s', not one of mass, volume", pic->rs.file, h->exch);
+      pic->exch = (PICEnergyExchange)v;
+    }
     if (h->dupd[0]) PetscCall(CheckSame(pic, "-pic_density_update", h->dupd, pic->dupd.name));
     PetscCall(CheckSame(pic, "-pic_pressure_average", h->pavg, PICPressureAverages[pic->pavg]));
     PetscCall(CheckSame(pic, "-pic_energy_exchange", h->exch, PICEnergyExchanges[pic->exch]));

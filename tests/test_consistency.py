@@ -162,10 +162,12 @@ def error_of(res):
      r"interpolation -pic_interp cell_average has none", HOST),
     (["-pic_pressure_average", "volume", "-pic_eos", "stiffened_arrays"],
      r"-pic_pressure_average volume needs a stiffened-gas equation of state", HOST),
+    (["-pic_energy_exchange", "volume", "-pic_pressure_average", "mass"],
+     r"-pic_energy_exchange volume shares a cell's energy by the particle volumes.*it needs -pic_pressure_average volume", None),
     (["-pic_pressure_average", "median"], r"unknown value 'median' for -pic_pressure_average: choose one of mass, volume", None),
     (["-pic_energy_exchange", "heat"], r"unknown value 'heat' for -pic_energy_exchange: choose one of mass, volume", None),
     (["-pic_density_update", "jacobians"], r"unknown density update 'jacobians' for -pic_density_update: choose one of exp, volume, jacobian", None),
-], ids=["no-derivative", "general-eos", "bad-average", "bad-exchange", "bad-update"])
+], ids=["no-derivative", "general-eos", "exchange-without-volume-average", "bad-average", "bad-exchange", "bad-update"])
 def test_clear_errors(tmp_path, args, message, binary):
     res = run(SOD + args + ["-pic_output", tmp_path / "o.h5"], cwd=tmp_path, check=False, binary=binary)
     assert res.returncode != 0 and "steps=" not in res.stdout

@@ -22,7 +22,12 @@ separately and must equal its uninterrupted configuration but for what a restart
 changes (RESTART_CHANGES: the summary's restart_step and the per-process counts sorts and
 repartitions; no dataset, no attribute).
 
-The reference was generated with the build of the code before the reliability round (issue 13):
+The reference was generated with the build of the code before the reliability round (issue 13).
+Issue 15 changed the individual scheme's defaults (jacobian density update, volume-average
+pressure, volume energy exchange): the configurations made before it name the paper's rules (or the
+volume update with the paper's pressure and energy rules) explicitly and keep their hashes bit for
+bit (the JSON gained only the new attributes and summary fields), and the "consistent"
+configurations, today's defaults, were generated with the build of issue 15:
 
     /usr/bin/python3 scripts/output_hashes.py generate --binary PRISTINE/build/bin/picgas
     /usr/bin/python3 scripts/output_hashes.py check --binary build/bin/picgas     # differences only

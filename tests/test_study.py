@@ -21,15 +21,16 @@ TIMEOUT = 300  # --quick takes about a minute on the project's 2-core machine
 
 CSVS = ["timing", "reference_convergence", "sweep_fixed_grid", "sweep_refined", "orders_fixed_grid", "orders_refined",
         "error_vs_time_blast", "error_vs_time_sod", "time_to_error_blast", "time_to_error_sod", "monotonicity",
-        "energy", "quad_vs_linear", "cfl_check", "runs"]
+        "energy", "quad_vs_linear", "cfl_check", "runs", "volume_consistency_fixed_grid", "volume_consistency_refined",
+        "pressure_tv"]
 PNGS = ["reference_convergence", "fig2_error_vs_ppc_fixed_grid", "fig2_error_vs_ppc_refined", "fig1_profiles_refined",
         "fig1_profiles_fixed_grid", "error_vs_time_blast", "error_vs_time_sod"]
 CONFIGS = {("classic", "linear"), ("classic", "quadratic"), ("individual", "linear"), ("individual", "quadratic")}
-VOLUME = ("individual+volume", "linear")  # the refined reading only
+PAPER = ("individual+paper", "linear")  # the paper's individual scheme, in both readings
 
 
 def configs(reading):
-    return CONFIGS | {VOLUME} if reading == "refined" else CONFIGS
+    return CONFIGS | {PAPER}
 READINGS = {"fixed_grid": "fixed-grid", "refined": "refined"}
 
 
@@ -116,7 +117,7 @@ def test_orders_sane(study):
 def test_energy_conserved(study):
     out, _, _ = study
     rows = read(out, "energy")
-    assert {r["configuration"] for r in rows} >= {"%s %s" % c for c in CONFIGS | {VOLUME}} | {"lagrange"}
+    assert {r["configuration"] for r in rows} >= {"%s %s" % c for c in CONFIGS | {PAPER}} | {"lagrange"}
     for r in rows:
         assert float(r["max_abs_energy_rel_change"]) < 1e-11, r
         assert float(r["max_abs_mass_rel_change"]) == 0.0, r
@@ -136,6 +137,55 @@ def test_report_has_the_paper_table(study):
         assert section in report, section
     for png in PNGS:
         assert "(%s.png)" % png in report, png
+
+
+@pytest.mark.slow
+def test_volume_consistency_and_pressure_tv(study):
+    """the individual schemes' particle-volume consistency (output attributes) in every sweep run
+    that has it, none for classic; the pressure TV at ppc0 for classic, individual, individual+paper"""
+    out, _, _ = study
+    report = (out / "report.md").read_text()
+    for tag in READINGS:
+        rows = read(out, "volume_consistency_" + tag)
+        got = {(r["scheme"], r["interp"], int(r["k"])) for r in rows}
+        want = {(s, i, k) for s, i in configs(READINGS[tag]) if s != "classic" for k in range(1, 7)}
+        assert got == want, (tag, got ^ want)
+        for r in rows:
+            assert abs(float(r["particle_volume_over_gas_length_minus_1"])) < 1.0, r
+            assert 0 <= float(r["volume_mismatch_mean"]) <= float(r["volume_mismatch_max"]), r
+    tv = read(out, "pressure_tv")
+    assert {(r["scheme"], int(r["k"])) for r in tv} == {(s, k) for s in ("classic", "individual", "individual+paper")
+                                                        for k in range(1, 7)}
+    assert all(float(r["tv_p_0.3_0.55"]) > 0 for r in tv), tv
+    assert "Particle-volume consistency" in report and "Pressure noise on the fixed grid at 25 ppc" in report
+
+
+@pytest.mark.slow
+def test_paper_variant_runs_its_rules(study):
+    """individual+paper runs name every rule of the paper's scheme; the output records them"""
+    sys.path.insert(0, str(SOURCE_DIR / "study"))
+    import analysis
+    import study as S
+    out, _, _ = study
+    _, run = S.family(S.QUICK, "blastwave", "fixed-grid", *PAPER)[0]
+    attrs = analysis.read_grid(run.h5(out / "runs"))["attrs"]
+    assert (attrs["scheme"], attrs["density_update"], attrs["pressure_average"]) == ("individual", "exp", "mass"), attrs
+    assert "-pic_energy_exchange mass" in attrs["options"], attrs
+
+
+def test_scheme_variants():
+    """The quick subset's check of the variant names (nothing runs): individual+paper is the
+    individual scheme with every rule of the paper's named; an unknown variant is refused."""
+    sys.path.insert(0, str(SOURCE_DIR / "study"))
+    import picrun
+    opts = picrun.Run("blastwave", "individual+paper", 10).options()
+    i = opts.index("-pic_scheme")
+    assert opts[i:i + 8] == ["-pic_scheme", "individual", "-pic_density_update", "exp", "-pic_pressure_average", "mass",
+                             "-pic_energy_exchange", "mass"], opts
+    assert "-pic_density_update" not in picrun.Run("blastwave", "individual", 10).options()
+    for bad in ("individual+volume", "classic+paper", "individual+"):
+        with pytest.raises(ValueError, match="unknown scheme variant"):
+            picrun.Run("blastwave", bad, 10)
 
 
 @pytest.mark.slow

@@ -1,6 +1,7 @@
 /*
-   myindividual: the built-in individual scheme (particle densities (25), the cell pressure the
-   mass average (21) of the particles'), rebuilt out of the tree from the pieces of the installed
+   myindividual: the built-in individual scheme (particle densities, the cell pressure from the
+   particles' with the rules -pic_density_update, -pic_pressure_average, -pic_energy_exchange),
+   rebuilt out of the tree from the pieces of the installed
    implementation header <picgas/private/picimpl.h>: its data with PICParticleMethodCreate(),
    each operation of pic->scheme.ops a routine of its own that calls the pieces. It does not
    call PICSchemeSetParticleMethod() nor a built-in scheme's create routine or operations, and
@@ -8,10 +9,11 @@
 */
 #include "plugin.h"
 
-/* before the grid: the particles fit in memory */
+/* before the grid: the individual scheme's rules fit together, the particles fit in memory */
 static PetscErrorCode MyCheck(PIC pic)
 {
   PetscFunctionBegin;
+  PetscCall(PICParticleRulesCheck(pic));
   PetscCall(PICCheckMemory(pic, PICGetParticleMethod(pic)->nfields));
   PetscFunctionReturn(0);
 }
@@ -62,6 +64,7 @@ PetscErrorCode MyParticleSchemeSetOperations(PIC pic)
   ops->finish            = MyFinish;
   ops->poststep          = MyPostStep;
   ops->totals            = PICParticlesTotals;
+  ops->volumes           = PICParticlesVolumes; /* the particle volumes' consistency */
   ops->checkpointprepare = PICParticlesCheckpointPrepare;
   ops->checkpointwrite   = PICParticlesCheckpointWrite;
   ops->checkpointrelease = PICParticlesCheckpointRelease;

@@ -84,6 +84,7 @@ PetscErrorCode PICSetDensityUpdateType(PIC pic, const char name[])
   PetscCall(PetscMemzero(&pic->dupd, sizeof(pic->dupd)));
   PetscCall(PetscStrncpy(pic->dupd.name, name, sizeof(pic->dupd.name)));
   pic->dupd.kind = PIC_DUPD_ARRAY;
+  pic->dupdset   = PETSC_TRUE;
   PetscCall((*create)(pic));
   PetscCheck(pic->dupd.kind != PIC_DUPD_ARRAY || pic->dupd.fn, PetscObjectComm((PetscObject)pic), PETSC_ERR_PLIB, "density update '%s' did not call PICDensityUpdateSetFunction()", name);
   PetscFunctionReturn(0);
@@ -93,17 +94,23 @@ PetscErrorCode PICSetDensityUpdateType(PIC pic, const char name[])
    PICSetFromOptions()'s block */
 PetscErrorCode PICDensityUpdateSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
 {
+  PetscBool set;
+
   PetscFunctionBegin;
   PetscCall(PICOptionsType(PetscOptionsObject, "-pic_density_update", "Individual scheme's particle density update: exp (the paper's exp(-tau div u) of (25)), volume (1/(1 + tau div u)), jacobian (1/(1 + tau v'(x_k)) of the particle's move) or a registered one", "PICSetDensityUpdateType", PICDensityUpdateList, pic->dupd.name, PICSetDensityUpdateType));
+  PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_density_update", &set));
+  if (set) pic->dupdset = PETSC_TRUE; /* also when it names the current one */
   {
     PetscInt avg = pic->pavg;
     PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_pressure_average", "Individual scheme's cell pressure from the particle pressures: mass (the paper's (21)) or volume (weighted by the particle volumes m_k/rho_k)", "PICSetPressureAverage", PICPressureAverages, &avg));
-    PetscCall(PICSetPressureAverage(pic, (PICPressureAverage)avg));
+    PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_pressure_average", &set));
+    if (set) PetscCall(PICSetPressureAverage(pic, (PICPressureAverage)avg));
   }
   {
     PetscInt ex = pic->exch;
     PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_energy_exchange", "Individual scheme's share of a cell's energy increment: mass (the same specific increment, the paper's (17)) or volume (in proportion to the particle volume m_k/rho_k, the work p dV on each)", "PICSetEnergyExchange", PICEnergyExchanges, &ex));
-    PetscCall(PICSetEnergyExchange(pic, (PICEnergyExchange)ex));
+    PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_energy_exchange", &set));
+    if (set) PetscCall(PICSetEnergyExchange(pic, (PICEnergyExchange)ex));
   }
   PetscFunctionReturn(0);
 }
@@ -209,7 +216,8 @@ PetscErrorCode PICSetPressureAverage(PIC pic, PICPressureAverage avg)
   PetscCheck(!pic->setupcalled, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "settings must come before PICSetUp()");
   PetscCall(PICGetOptionName(pic, "-pic_pressure_average", opt, sizeof(opt)));
   PetscCheck(avg == PIC_PRESSURE_MASS || avg == PIC_PRESSURE_VOLUME, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %d is out of range: PIC_PRESSURE_MASS (mass) or PIC_PRESSURE_VOLUME (volume)", opt, (int)avg);
-  pic->pavg = avg;
+  pic->pavg    = avg;
+  pic->pavgset = PETSC_TRUE;
   PetscFunctionReturn(0);
 }
 
@@ -237,10 +245,17 @@ PetscErrorCode PICGetPressureAverage(PIC pic, PICPressureAverage *avg)
 
    Input Parameters:
 +  pic - the object
--  ex - PIC_EXCHANGE_MASS, the same specific increment de_i for every particle (the paper's
-        (17), the default), or PIC_EXCHANGE_VOLUME, de_k = de_i (M_i / V_i) / rho_k with V_i =
-        sum m_k/rho_k: in proportion to the particle's own volume, the work p dV done on each
-        particle of the cell (the cell's total increment M_i de_i is the same)
+-  ex - PIC_EXCHANGE_MASS, the same specific increment de_i of (7) for every particle, then
+        the normalisation (18) that gives the cell's energy with the spread (22) (the paper's),
+        or PIC_EXCHANGE_VOLUME, the cell's whole change of internal energy Q_i - sum m_k e_k (the
+        increment and the spread) shared in proportion to the particles' own volumes V_k =
+        m_k/rho_k: e_k += (Q_i - sum m_k e_k) / (rho_k V_i) with V_i = sum V_k, the same energy
+        per unit volume for every particle of the cell, as the work p dV done on each when they
+        all move with the cell's velocity field (the cell's total is the same)
+
+   Notes:
+   The volume exchange needs the cell's particle volume V_i, which the deposit holds with the
+   volume pressure average: it needs -pic_pressure_average volume.
 
    Options Database Key:
 .  -pic_energy_exchange <mass,volume> - the rule
@@ -258,7 +273,8 @@ PetscErrorCode PICSetEnergyExchange(PIC pic, PICEnergyExchange ex)
   PetscCheck(!pic->setupcalled, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "settings must come before PICSetUp()");
   PetscCall(PICGetOptionName(pic, "-pic_energy_exchange", opt, sizeof(opt)));
   PetscCheck(ex == PIC_EXCHANGE_MASS || ex == PIC_EXCHANGE_VOLUME, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %d is out of range: PIC_EXCHANGE_MASS (mass) or PIC_EXCHANGE_VOLUME (volume)", opt, (int)ex);
-  pic->exch = ex;
+  pic->exch    = ex;
+  pic->exchset = PETSC_TRUE;
   PetscFunctionReturn(0);
 }
 

@@ -58,7 +58,7 @@ PetscErrorCode PICSchemeRegisterAll(void)
    Input Parameters:
 +  pic - the object
 -  name - "classic" (Harlow: p_i = p(rho_i, e_i) from the cell), "individual" (particle
-          densities (25), p_i the mass average of the particle pressures (21)), "lagrange" (no
+          densities, p_i an average of the particle pressures (21)), "lagrange" (no
           particles: the staggered Lagrangian reference scheme) or a name registered with
           PICSchemeRegister()
 

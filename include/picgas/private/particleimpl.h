@@ -16,7 +16,7 @@
    PICParticleMethodCreate(pic, individual, sizeof(that struct)), so that
    PICGetParticleMethod() and every piece find the method's part where they look. The built-in
    classic and individual schemes (PICSchemeSetParticleMethod()) are made of these pieces:
-     check              PICCheckMemory(pic, nfields)
+     check              PICParticleRulesCheck(), PICCheckMemory(pic, nfields)
      setup              PICParticleMethodBuffers(), PICParticlesCreate(), PICParticlesDeposit(),
                         PICStateFromAccumulators()
      view               PICParticlesView()
@@ -41,8 +41,8 @@
 
    Input Parameters:
 +  pic - the object, whose scheme has no data yet
-.  individual - PETSC_TRUE: particles carry their own density (25), the cell pressure is the
-                mass average (21) of theirs; PETSC_FALSE: p_i = p(rho_i, e_i) (classic)
+.  individual - PETSC_TRUE: particles carry their own density, the cell pressure is an average of
+                theirs (the individual scheme's rules); PETSC_FALSE: p_i = p(rho_i, e_i) (classic)
 -  size - bytes of the data: sizeof(PICParticleMethod), or of the scheme's own struct whose
           first member is a PICParticleMethod (at least sizeof(PICParticleMethod))
 
@@ -404,6 +404,25 @@ PETSC_EXTERN PetscErrorCode PICParticlesTotals(PIC, PetscReal *, PetscReal *);
 .seealso: PICParticlesTotals()
 @*/
 PETSC_EXTERN PetscErrorCode PICParticlesVolumes(PIC, PetscReal *, PetscReal *, PetscReal *, PetscReal *);
+
+/*@
+   PICParticleRulesCheck - the individual scheme's rules at set-up, for a particle scheme's check
+   operation: the rules not chosen by the user adapt to what can use them (a registered equation
+   of state gets the mass average of the pressures, and the mass average the mass energy
+   exchange), and chosen ones that cannot work together are errors (jacobian with a registered
+   kernel that has no derivative, the volume average with a registered equation of state, the
+   volume exchange without the volume average). Nothing for a scheme without particle densities.
+
+   Collective
+
+   Input Parameter:
+.  pic - the object
+
+   Level: developer
+
+.seealso: PICSetPressureAverage(), PICSetEnergyExchange(), PICSetDensityUpdateType()
+@*/
+PETSC_EXTERN PetscErrorCode PICParticleRulesCheck(PIC);
 
 /*@
    PICParticlesView - the method's lines of PICView() (scheme, interpolation, grid, particles

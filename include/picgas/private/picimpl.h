@@ -20,7 +20,7 @@ enum {
   PIC_F_RHO, /* rho_i = M_i/h (8) */
   PIC_F_U,   /* u_i (20) at the start of the step, after the step u_i^{n+1} */
   PIC_F_E,   /* specific internal energy e_i (22) */
-  PIC_F_P,   /* pressure: classic p(rho_i, e_i), individual (21) */
+  PIC_F_P,   /* pressure: classic p(rho_i, e_i), individual an average of the particles' (21) */
   PIC_F_C,   /* sound speed */
   PIC_F_W,   /* artificial viscosity (13)-(15) */
   PIC_F_U1,  /* u_i^{n+1} of (6) */
@@ -229,7 +229,7 @@ PETSC_EXTERN PetscErrorCode PICCheckpointFileIsDamaged(PICCheckpointFile, PetscB
    checkpointwrite.
 */
 typedef struct {
-  PetscBool individual; /* particles carry their own density (25); cell pressure (21) */
+  PetscBool individual; /* particles carry their own density; cell pressure from theirs */
   PetscInt  nfields;    /* particle fields stored and written: x m u e [rho] */
   /* the per-step lists and buffers of the pass (PICParticleStage) and the migration */
   struct {
@@ -438,9 +438,10 @@ struct _p_PIC {
   PICInterp          interp;
   PICVisc            visc;
   PICMoveVelocity    move;
-  PICDensity         dupd; /* the individual scheme's density update (src/density/) */
-  PICPressureAverage pavg; /* the individual scheme's cell pressure from its particles' (21) */
-  PICEnergyExchange  exch; /* the individual scheme's share of the cell's energy increment (17) */
+  PICDensity         dupd;                      /* the individual scheme's density update (src/density/) */
+  PICPressureAverage pavg;                      /* the individual scheme's cell pressure from its particles' (21) */
+  PICEnergyExchange  exch;                      /* the individual scheme's share of the cell's energy increment (17) */
+  PetscBool          dupdset, pavgset, exchset; /* chosen by the user (else defaults that adapt: set-up, restart) */
   PetscInt           ppc, cells;
   PetscReal          cfl, nu, mu, gamma;
   PetscReal          xmin, xmax, tfinal;

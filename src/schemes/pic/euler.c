@@ -303,12 +303,15 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
       const PetscReal e1 = e - tau * (ST(i, PIC_F_P) + ST(i, PIC_F_W)) * dU / M;
       const PetscReal de = e1 - e;
       const PetscReal Q  = M * e1;
-      const PetscReal S  = acc[(i - xs) * PIC_NA + PIC_A_ME] + M * de;
+      PetscReal       S  = acc[(i - xs) * PIC_NA + PIC_A_ME] + M * de;
       cf[l].u1           = ST(i, PIC_F_U1);
       cf[l].de           = de;
-      /* -pic_energy_exchange volume: particle k gets dev/rho_k, in proportion to its volume, which
-         sums to M de over the cell (the deposit's MP is V_i = sum m_k/rho_k then) */
-      cf[l].dev = exvol ? de * M / acc[(i - xs) * PIC_NA + PIC_A_MP] : de;
+      /* -pic_energy_exchange volume: the cell's whole change of internal energy, the increment
+         (7) and the spread (22), Q - sum m_k e_k, shared in proportion to the particles' own
+         volumes: particle k gets dev/rho_k with dev = (Q - sum m_k e_k)/V_i (the deposit's MP is
+         V_i = sum m_k/rho_k then), which sums to Q over the cell, so that the normalisation (18)
+         is 1 (but where the floor acts) */
+      cf[l].dev = exvol ? (Q - acc[(i - xs) * PIC_NA + PIC_A_ME]) / acc[(i - xs) * PIC_NA + PIC_A_MP] : de;
       {
         /* (25), or the ratio of the cell's volume before the step to after it: the particles
            move with these face velocities, so that is the density change of the gas they
@@ -328,6 +331,7 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
          exchange rho_k e_k + dev < 0 (emin holds the smallest rho_k e_k then) */
       pic->kern.cflag[l] = (PetscBool)(emin[i - xs] + cf[l].dev < 0);
       pic->kern.cs[l]    = 0;
+      if (exvol) S = Q; /* the sum of m_k (e_k + dev/rho_k) */
       if (!pic->kern.cflag[l]) {
         cf[l].a = S > 0 ? Q / S : 0.0;
         cf[l].b = S > 0 ? 0.0 : e1;

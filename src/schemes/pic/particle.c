@@ -241,21 +241,39 @@ PetscErrorCode PICParticleMethodBuffers(PIC pic)
 }
 
 /* set-up's checks: the particles fit in memory */
-static PetscErrorCode PICParticleSchemeCheck(PIC pic)
+/* The individual scheme's rules at set-up (manual page: <picgas/private/particleimpl.h>) */
+PetscErrorCode PICParticleRulesCheck(PIC pic)
 {
   MPI_Comm comm = PetscObjectComm((PetscObject)pic);
   char     opt[256], opt2[256];
 
   PetscFunctionBegin;
   if (PICGetParticleMethod(pic)->individual) {
+    /* the default rules adapt to what can use them: a registered equation of state has the mass
+       average (the volume average is a stiffened gas's), and the volume exchange needs the volume
+       average (chosen rules that do not fit are errors, below) */
+    if (!pic->eos.stiffened && !pic->pavgset) pic->pavg = PIC_PRESSURE_MASS;
+    if (pic->pavg == PIC_PRESSURE_MASS && !pic->exchset) pic->exch = PIC_EXCHANGE_MASS;
     PetscCall(PICGetOptionName(pic, "-pic_density_update", opt, sizeof(opt)));
     PetscCall(PICGetOptionName(pic, "-pic_interp", opt2, sizeof(opt2)));
     PetscCheck(!(pic->dupd.kind == PIC_DUPD_JACOBIAN && pic->interp.kind == PIC_KERNEL_ARRAY && !pic->interp.dfn), comm, PETSC_ERR_ARG_INCOMP, "%s jacobian needs the derivative of the velocity that moves the particles, and the registered interpolation %s %s has none (its create routine gives one with PICInterpolationSetDerivative()); with it use %s exp or volume", opt, opt2, pic->interp.name, opt);
     PetscCall(PICGetOptionName(pic, "-pic_pressure_average", opt, sizeof(opt)));
     PetscCall(PICGetOptionName(pic, "-pic_eos", opt2, sizeof(opt2)));
-    PetscCheck(pic->exch == PIC_EXCHANGE_MASS || pic->pavg == PIC_PRESSURE_VOLUME, comm, PETSC_ERR_ARG_INCOMP, "-pic_energy_exchange volume needs -pic_pressure_average volume (for now)");
+    {
+      char ex[256];
+      PetscCall(PICGetOptionName(pic, "-pic_energy_exchange", ex, sizeof(ex)));
+      PetscCheck(pic->exch == PIC_EXCHANGE_MASS || pic->pavg == PIC_PRESSURE_VOLUME, comm, PETSC_ERR_ARG_INCOMP, "%s volume shares a cell's energy by the particle volumes, whose sum per cell the deposit keeps for the volume average of the pressures only: it needs %s volume (or use %s mass)", ex, opt, ex);
+    }
     PetscCheck(pic->pavg == PIC_PRESSURE_MASS || pic->eos.stiffened, comm, PETSC_ERR_SUP, "%s volume needs a stiffened-gas equation of state (%s ideal or stiffened), whose volume average is (gamma - 1) sum m_k e_k / sum V_k - gamma pinf; %s %s is a registered one: use %s mass", opt, opt2, opt2, pic->eos.name, opt);
   }
+  PetscFunctionReturn(0);
+}
+
+/* The particle schemes' check: the rules, the memory, the particle pass's instruction set */
+static PetscErrorCode PICParticleSchemeCheck(PIC pic)
+{
+  PetscFunctionBegin;
+  PetscCall(PICParticleRulesCheck(pic));
   PetscCall(PICCheckMemory(pic, PICGetParticleMethod(pic)->nfields));
   PetscCall(PICParticlePassISA(pic, NULL)); /* a PICGAS_ISA that cannot run: an error at set-up */
   PetscFunctionReturn(0);
@@ -336,6 +354,7 @@ PetscErrorCode PICParticlesViewHDF5(PIC pic, PetscViewer v)
     PetscCall(PICParticlesVolumes(pic, &V, &L, &mean, &max));
     PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "density_update", PETSC_STRING, pic->dupd.name));
     PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "pressure_average", PETSC_STRING, PICPressureAverages[pic->pavg]));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "energy_exchange", PETSC_STRING, PICEnergyExchanges[pic->exch]));
     PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "particle_volume", PETSC_REAL, &V));
     PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "gas_length", PETSC_REAL, &L));
     PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "volume_mismatch_mean", PETSC_REAL, &mean));
@@ -457,8 +476,9 @@ PetscErrorCode PICParticleMethodDestroy(PIC pic)
 
    Input Parameters:
 +  pic - the object
--  individual - PETSC_TRUE: particles carry their own density (25) and the cell pressure is the
-                mass average of the particle pressures (21); PETSC_FALSE: p_i = p(rho_i, e_i)
+-  individual - PETSC_TRUE: particles carry their own density and the cell pressure is an average
+                of the particle pressures (by the rules -pic_density_update, -pic_pressure_average,
+                -pic_energy_exchange); PETSC_FALSE: p_i = p(rho_i, e_i)
 
    Level: advanced
 

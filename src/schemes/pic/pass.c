@@ -9,10 +9,13 @@
 
 /*
    The particle stage of one step, in a single pass over the particles: energy increment (17)
-   with the normalisation (18), new velocity, density factor (25), the move with the
-   interpolated face velocity, and the deposit (19)-(22) of the moved particle for the next
-   step. quad and indiv are compile-time constants at each call site, so the compiler makes
-   four loops without branches on them.
+   with the normalisation (18) (or the volume exchange's share dev_i/rho_k), new velocity,
+   density factor (the cell's (25), or jac: 1/(1 + tau v'(x_k)) of the particle's own move), the
+   move with the interpolated face velocity, and the deposit (19)-(22) of the moved particle for
+   the next step (pvol: the particle volume m_k/rho_k for the volume average of the pressures).
+   quad, indiv, jac, pvol, exvol (and vext, nonu, blend) are compile-time constants at each call
+   site, so the compiler makes one loop without branches on them for each combination used
+   (KernelOfDensity() instantiates jac only where v' varies along a cell).
 
    In 1D the particles keep their order (the move x -> x + tau U(x) is monotone under the CFL
    condition), and they are kept sorted by cell (PICParticlesSort() when migration has broken
@@ -349,34 +352,33 @@ PetscErrorCode PICParticlesExternalVelocities(PIC pic, PetscReal tau, PetscInt *
 /* The instantiation of the pass for the particle densities: none (classic); with them, the
    density factor of the cell or of the particle's own move (jac: the jacobian update where the
    velocity's derivative varies along the cell, quadratic or registered kernels; with linear
-   interpolation the cell's factor is the same) and the deposit of the mass or the volume average
-   of the pressures (pvol) */
-static PIC_ALWAYS_INLINE PetscInt KernelOfDensity(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out, const PetscBool quad, const PetscReal *vext, const PetscBool nonu, const PetscBool blend)
+   interpolation the cell's factor is the same), and by rules (a constant of the entry point):
+   0 the mass average of the pressures and the mass exchange, 1 the volume average (pvol), 2 the
+   volume average and the volume exchange (exvol) */
+static PIC_ALWAYS_INLINE PetscInt KernelOfDensity(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out, const PetscBool quad, const PetscReal *vext, const PetscBool nonu, const PetscBool blend, const int rules)
 {
-  const PetscBool jac = (PetscBool)((quad || vext) && pic->dupd.kind == PIC_DUPD_JACOBIAN), pvol = (PetscBool)(pic->pavg == PIC_PRESSURE_VOLUME);
+  const PetscBool jac = (PetscBool)((quad || vext) && pic->dupd.kind == PIC_DUPD_JACOBIAN), pvol = (PetscBool)(rules >= 1), exvol = (PetscBool)(rules == 2);
 
-  const PetscBool exvol = (PetscBool)(pic->exch == PIC_EXCHANGE_VOLUME); /* implies pvol (set-up) */
-
-  if (!f->rho) return ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_FALSE, vext, nonu, blend, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE);
-  if (jac) return exvol ? ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, blend, PETSC_TRUE, PETSC_TRUE, PETSC_TRUE) : (pvol ? ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, blend, PETSC_TRUE, PETSC_TRUE, PETSC_FALSE) : ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, blend, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE));
-  return exvol ? ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, blend, PETSC_FALSE, PETSC_TRUE, PETSC_TRUE) : (pvol ? ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, blend, PETSC_FALSE, PETSC_TRUE, PETSC_FALSE) : ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, blend, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE));
+  if (!rules && !f->rho) return ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_FALSE, vext, nonu, blend, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE);
+  if (jac) return ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, blend, PETSC_TRUE, pvol, exvol);
+  return ParticleKernel(pic, tau, n, f, A, Em, out, quad, PETSC_TRUE, vext, nonu, blend, PETSC_FALSE, pvol, exvol);
 }
 
 /* The instantiation of the pass for the scheme: with or without the method's velocity blend (a
    plug-in's; the built-in schemes have none), then for its particle densities */
-static PIC_ALWAYS_INLINE PetscInt KernelOfScheme(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out, const PetscBool quad, const PetscReal *vext, const PetscBool nonu)
+static PIC_ALWAYS_INLINE PetscInt KernelOfScheme(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out, const PetscBool quad, const PetscReal *vext, const PetscBool nonu, const int rules)
 {
-  if (PetscUnlikely(PICGetParticleMethod(pic)->velocityblend)) return KernelOfDensity(pic, tau, n, f, A, Em, out, quad, vext, nonu, PETSC_TRUE);
-  return KernelOfDensity(pic, tau, n, f, A, Em, out, quad, vext, nonu, PETSC_FALSE);
+  if (PetscUnlikely(PICGetParticleMethod(pic)->velocityblend)) return KernelOfDensity(pic, tau, n, f, A, Em, out, quad, vext, nonu, PETSC_TRUE, rules);
+  return KernelOfDensity(pic, tau, n, f, A, Em, out, quad, vext, nonu, PETSC_FALSE, rules);
 }
 
 /* The instantiation of the particle pass for the interpolation and scheme (a registered kernel's
    velocities are in the method's vbuf already), on a uniform or a non-uniform grid (nonu constant) */
-static PIC_ALWAYS_INLINE PetscInt KernelOfGrid(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out, const PetscBool nonu)
+static PIC_ALWAYS_INLINE PetscInt KernelOfGrid(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out, const PetscBool nonu, const int rules)
 {
-  if (pic->interp.kind == PIC_KERNEL_LINEAR) return KernelOfScheme(pic, tau, n, f, A, Em, out, PETSC_FALSE, NULL, nonu);
-  if (pic->interp.kind == PIC_KERNEL_QUADRATIC) return KernelOfScheme(pic, tau, n, f, A, Em, out, PETSC_TRUE, NULL, nonu);
-  return KernelOfScheme(pic, tau, n, f, A, Em, out, PETSC_FALSE, PICGetParticleMethod(pic)->vbuf, nonu);
+  if (pic->interp.kind == PIC_KERNEL_LINEAR) return KernelOfScheme(pic, tau, n, f, A, Em, out, PETSC_FALSE, NULL, nonu, rules);
+  if (pic->interp.kind == PIC_KERNEL_QUADRATIC) return KernelOfScheme(pic, tau, n, f, A, Em, out, PETSC_TRUE, NULL, nonu, rules);
+  return KernelOfScheme(pic, tau, n, f, A, Em, out, PETSC_FALSE, PICGetParticleMethod(pic)->vbuf, nonu, rules);
 }
 
 /*
@@ -392,20 +394,30 @@ static PIC_ALWAYS_INLINE PetscInt KernelOfGrid(PIC pic, PetscReal tau, PetscInt 
 */
 typedef PetscInt (*PICPassFn)(PIC, PetscReal, PetscInt, PICFields *, PetscReal *, PetscReal *, PICLeaving *);
 
-static PetscInt PassBaseline(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out)
-{
-  return pic->uniform ? KernelOfGrid(pic, tau, n, f, A, Em, out, PETSC_FALSE) : KernelOfGrid(pic, tau, n, f, A, Em, out, PETSC_TRUE);
-}
+/* One entry point per ISA and set of rules (0: mass, 1: volume average, 2: volume average and
+   exchange), each a function of its own: with every instantiation inlined into one function GCC
+   optimised the loops worse (callgrind: 20 % more instructions in the particle pass of the
+   classic and the paper's schemes when the rules' instantiations were added to them) */
+#define PIC_PASS_ENTRY(NAME, ATTR, RULES) \
+  ATTR static PetscInt NAME(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out) \
+  { \
+    return pic->uniform ? KernelOfGrid(pic, tau, n, f, A, Em, out, PETSC_FALSE, RULES) : KernelOfGrid(pic, tau, n, f, A, Em, out, PETSC_TRUE, RULES); \
+  }
+PIC_PASS_ENTRY(PassBaseline0, , 0)
+PIC_PASS_ENTRY(PassBaseline1, , 1)
+PIC_PASS_ENTRY(PassBaseline2, , 2)
+static const PICPassFn PassBaseline[3] = {PassBaseline0, PassBaseline1, PassBaseline2};
 
 #if defined(PICGAS_AVX2_CLONE)
-__attribute__((target("avx2"))) static PetscInt PassAVX2(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out)
-{
-  return pic->uniform ? KernelOfGrid(pic, tau, n, f, A, Em, out, PETSC_FALSE) : KernelOfGrid(pic, tau, n, f, A, Em, out, PETSC_TRUE);
-}
+PIC_PASS_ENTRY(PassAVX20, __attribute__((target("avx2"))), 0)
+PIC_PASS_ENTRY(PassAVX21, __attribute__((target("avx2"))), 1)
+PIC_PASS_ENTRY(PassAVX22, __attribute__((target("avx2"))), 2)
+static const PICPassFn PassAVX2[3] = {PassAVX20, PassAVX21, PassAVX22};
 #endif
+#undef PIC_PASS_ENTRY
 
-static PICPassFn   PassOfISA = NULL; /* the chosen copy; NULL: not chosen yet */
-static const char *PassISA   = NULL; /* its name */
+static const PICPassFn *PassOfISA = NULL; /* the chosen copies; NULL: not chosen yet */
+static const char      *PassISA   = NULL; /* its name */
 
 /*
    The instruction set of the particle pass, "avx2" or "baseline" (isa may be NULL), chosen on the
@@ -535,7 +547,11 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
     pm->vready = PETSC_FALSE;
   }
   PetscCall(PICParticlePassISA(pic, NULL));
-  nleave = (*PassOfISA)(pic, tau, n, &f, A, Em, &out);
+  {
+    /* the entry point of the rules: the pressure average and energy exchange of particle densities */
+    const int rules = f.rho && pic->pavg == PIC_PRESSURE_VOLUME ? (pic->exch == PIC_EXCHANGE_VOLUME ? 2 : 1) : 0;
+    nleave          = (*PassOfISA[rules])(pic, tau, n, &f, A, Em, &out);
+  }
   PetscCheck(nleave >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " moved more than one cell in one step (dt %g): the CFL bound was violated", -1 - nleave, (double)tau);
   if (f.rho && !pic->eos.stiffened) PetscCall(PICDepositParticlePressures(pic, n, &f, A));
   pic->diag.particlesteps += n;
