@@ -8,7 +8,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 # one colour per PIC configuration, one line style per kind of sweep
 COLORS = {("classic", "linear"): "tab:blue", ("classic", "quadratic"): "tab:cyan",
           ("individual", "linear"): "tab:red", ("individual", "quadratic"): "tab:orange",
-          ("individual+volume", "linear"): "tab:green"}
+          ("individual+paper", "linear"): "tab:green"}
 FAMILY_STYLE = {"fixed-grid": dict(ls="-", marker="o"), "refined": dict(ls="--", marker="s"),
                 "grid-only": dict(ls=":", marker="^")}
 PANELS = (("u", "velocity u"), ("rho", "density ρ"), ("e", "specific internal energy e"), ("p", "pressure p"))
@@ -21,13 +21,16 @@ def _save(fig, path):
 
 
 def profiles(path, columns, ref, title):
-    """Figure 1: rows u, rho, e, p; one column per (label, grid) in columns; the reference grid
-    drawn over each panel."""
+    """Figure 1: rows u, rho, e, p; one column per (label, grid) or (label, grid, colour) in
+    columns (without a colour, the scheme's in the grid's attributes); the reference grid drawn
+    over each panel."""
     fig, axes = plt.subplots(len(PANELS), len(columns), figsize=(6 * len(columns), 11), sharex=True, squeeze=False)
-    for j, (label, g) in enumerate(columns):
+    for j, col in enumerate(columns):
+        label, g = col[:2]
+        color = col[2] if len(col) > 2 else COLORS.get((g["attrs"].get("scheme"), "linear"), "tab:blue")
         for i, (q, name) in enumerate(PANELS):
             ax = axes[i, j]
-            ax.plot(g["x"], g[q], color=COLORS.get((g["attrs"].get("scheme"), "linear"), "tab:blue"), lw=1.0, label=label)
+            ax.plot(g["x"], g[q], color=color, lw=1.0, label=label)
             ax.plot(ref["x"], ref[q], color="k", lw=0.5, alpha=0.7, label="reference (lagrange %d)" % ref["x"].size)
             ax.set_ylabel(name)
             ax.grid(True, alpha=0.3)

@@ -45,13 +45,36 @@ THROUGHPUT = {"linear": 1.3e8, "quadratic": 1.05e8, "lagrange": 4.5e7}  # (parti
 OVERHEAD_S = 0.35  # mpirun start-up, set-up, output
 
 
+# Named variants of the individual scheme: scheme "individual+NAME" is `-pic_scheme individual`
+# followed by VARIANTS[NAME]. Each variant names every rule of the scheme explicitly, so that its
+# runs do not depend on picgas's defaults (plain "individual" is the defaults, whatever they are).
+VARIANTS = {
+    # the paper's individual scheme: density update (25) exp(-tau div u), the mass-weighted
+    # pressure average (21), the energy exchange (17)-(18)
+    "paper": ("-pic_density_update", "exp", "-pic_pressure_average", "mass", "-pic_energy_exchange", "mass"),
+}
+VARIANT_OF = "individual"  # the scheme the variants belong to
+
+
+def scheme_options(scheme):
+    """picgas options of a scheme name: "classic", "individual", "lagrange", or "individual+NAME"
+    (a variant of the individual scheme, VARIANTS); anything else after a "+" is a ValueError."""
+    base, plus, variant = scheme.partition("+")
+    if not plus:
+        return ["-pic_scheme", base]
+    if base != VARIANT_OF or variant not in VARIANTS:
+        raise ValueError("unknown scheme variant %r: the variants are %s" % (
+            scheme, ", ".join("%s+%s" % (VARIANT_OF, v) for v in VARIANTS)))
+    return ["-pic_scheme", base] + list(VARIANTS[variant])
+
+
 @dataclass(frozen=True)
 class Run:
     """One picgas run. reference: a (lagrange) Run whose output is the L1 reference of this run,
     or None for the scene's default (the exact solution where there is one). tag: tells apart
     repeats of the same options (the timing study)."""
     scene: str
-    scheme: str  # classic | individual | lagrange
+    scheme: str  # classic | individual | lagrange | individual+VARIANT (VARIANTS)
     cells: int
     ppc: int = 100
     interp: str = "linear"
@@ -63,6 +86,9 @@ class Run:
     extra: tuple = ()
     gridtag: str = ""
 
+    def __post_init__(self):
+        scheme_options(self.scheme)  # an unknown variant is refused when the run is made
+
     @property
     def is_pic(self):
         return self.scheme != "lagrange"
@@ -70,12 +96,8 @@ class Run:
     def options(self, runs_dir=None):
         """picgas options (the reference file named in runs_dir; without runs_dir by its key, which
         is what the hash sees, so that the cache does not depend on where the study writes)."""
-        # "individual+volume": the individual scheme with -pic_density_update volume
-        scheme, _, density = self.scheme.partition("+")
-        opts = ["-pic_scene", self.scene, "-pic_scheme", scheme, "-pic_da_grid_x", str(self.cells),
-                "-pic_cfl", repr(self.cfl)]
-        if density:
-            opts += ["-pic_density_update", density]
+        opts = ["-pic_scene", self.scene] + scheme_options(self.scheme) + ["-pic_da_grid_x", str(self.cells),
+                                                                           "-pic_cfl", repr(self.cfl)]
         if self.is_pic:  # lagrange has no particles and no interpolation
             opts += ["-pic_interp", self.interp, "-pic_ppc", str(self.ppc)]
         if self.reference is not None:

@@ -30,22 +30,38 @@ sys.path.insert(0, str(HERE))
 
 import analysis as A  # noqa: E402
 import figures as F  # noqa: E402
-from picrun import HEALTHY_STEPS_FACTOR, STEPS_PER_CELL, Run, Scheduler, Unit, fmt_time, healthy_steps  # noqa: E402
+from picrun import (HEALTHY_STEPS_FACTOR, STEPS_PER_CELL, VARIANTS, Run, Scheduler, Unit, fmt_time,  # noqa: E402
+                    healthy_steps)
 
 SOURCE_DIR = Path(os.environ.get("PICGAS_SOURCE_DIR", HERE.parent))
 BUILD_DIR = Path(os.environ.get("PICGAS_BUILD_DIR", SOURCE_DIR / "build"))
 
 PAPER_TABLE1 = [0.92, 0.93, 0.87, 0.91, 0.89]  # alpha_k, k = 1..5, linear interpolation
+# "individual" is picgas's default individual scheme (whatever its defaults are; the consistent
+# scheme: jacobian density update, volume-average pressure, volume energy exchange)
 CONFIGS = [("classic", "linear"), ("classic", "quadratic"), ("individual", "linear"), ("individual", "quadratic")]
-# beyond the paper: the individual scheme with the density factor 1/(1 + tau div u) instead of
-# (25)'s exp(-tau div u) (-pic_density_update volume), in the refined reading and on its error
-# against time only (a fifth configuration everywhere would take the study past 30 minutes)
-VOLUME = ("individual+volume", "linear")
+# the paper's individual scheme, every rule named (picrun.VARIANTS["paper"]), with linear
+# interpolation, in the paper's sweep (both readings) and on its error against time; not in the
+# grid-only family nor with quadratic interpolation (the study's cost)
+PAPER = ("individual+paper", "linear")
+DEFAULT_INDIVIDUAL = ("individual", "linear")
+# how the text names the schemes
+DESCRIBE = {
+    "classic": "classic (the paper's classic PIC scheme)",
+    "individual": "individual (jacobian density update, volume-average pressure, volume energy exchange: picgas's default)",
+    "individual+paper": "individual+paper, the paper's individual scheme (exp density update (25), mass-average "
+                        "pressure (21), energy exchange (17)-(18))",
+}
 
 
 def configs(name):
     """the configurations of a sweep family ('fixed-grid', 'refined', 'grid-only')"""
-    return CONFIGS + [VOLUME] if name == "refined" else CONFIGS
+    return CONFIGS + [PAPER] if name in ("fixed-grid", "refined") else CONFIGS
+
+
+def variant_text():
+    """the options of the scheme names with a variant, for the report"""
+    return "; ".join("`individual+%s` is `-pic_scheme individual %s`" % (v, " ".join(o)) for v, o in VARIANTS.items())
 READINGS = {"fixed-grid": "particles per cell on a fixed grid", "refined": "grid and particles refined together"}
 
 
@@ -78,6 +94,11 @@ class Params:
 # ppc: 6x the usual steps); picgas's continuous quadratic does not, but the refinement sweeps
 # still stop where a time step collapses (picrun.healthy_steps).
 # The fixed grid is the README's 400 cells.
+# The paper's individual scheme (PAPER, individual+paper linear) adds one configuration, 6 runs, to
+# each sweep, fixed-grid and refined, on the blast wave and on Sod (the refined sweep had the
+# volume variant in its place before, the fixed-grid sweep had none), and 3 runs to the CFL check;
+# the refined sweep's largest run, 1600 cells x 3200 ppc, takes about 9-10 minutes on one core.
+# The 171 runs and 25:25 above are from before it.
 FULL = Params(ppc0=100, nk=6, blast_fixed_cells=400, blast_c0=50,
               blast_grid_only=(100, 200, 400, 800, 1600, 3200), grid_only_ppc=100,
               blast_ref_cells=12800, blast_ladder=(100, 200, 400, 800, 1600, 3200, 6400),
@@ -158,12 +179,16 @@ def timing_runs(P):
     return out
 
 
+CFL_SCHEMES = (PAPER[0], "individual", "classic")  # the first at every CFL, the others at 0.5
+
+
 def cfl_runs(P):
-    """individual (and classic) linear at ppc grid_only_ppc, cells x CFL"""
+    """the paper's individual scheme at ppc grid_only_ppc, cells x CFL, linear; picgas's default
+    individual scheme and classic at CFL 0.5 (those are the grid-only family's runs)"""
     ref = blast_reference(P)
     return {(s, n, c): Run("blastwave", s, n, P.grid_only_ppc, "linear", cfl=c, reference=ref)
-            for s in ("individual", "classic") for n in P.cfl_cells for c in P.cfl_values
-            if s == "individual" or c == 0.5}
+            for s in CFL_SCHEMES for n in P.cfl_cells for c in P.cfl_values
+            if s == CFL_SCHEMES[0] or c == 0.5}
 
 
 # The adaptive grid against the uniform one at the same cell counts (the grid-only family's
@@ -443,7 +468,8 @@ def study_sweep(C, reading):
     erows = [[k, data[CONFIGS[0]][i][1].ppc, data[CONFIGS[0]][i][1].cells] + [fmt(data[c][i][2], "%.3e") for c in cfgs]
              for i, k in enumerate(ks(P))]
     text = ["## The sweep, %s (%s)\n" % (READINGS[reading], grid_txt),
-            "L1 density error against the reference, ppc_k = %d * 2^(k-1):\n" % P.ppc0,
+            "L1 density error against the reference, ppc_k = %d * 2^(k-1). Schemes: %s; %s; %s.\n" % (
+                P.ppc0, DESCRIBE["classic"], DESCRIBE["individual"], DESCRIBE[PAPER[0]]),
             md_table(["k", "ppc", "cells"] + ["%s %s" % c for c in cfgs], erows),
             "Practical order alpha_k = log2(E_k / E_{k+1}) next to the paper's Table 1 (linear interpolation):\n",
             md_table(header, trows)]
@@ -461,7 +487,109 @@ def study_sweep(C, reading):
     text += ["\n".join("- " + f for f in flags) + "\n" if flags else "Every configuration's error decreases from the "
              "smallest to the largest particle count.\n",
              "![Figure 2 analogue](fig2_error_vs_ppc_%s.png)\n" % tag]
+    text.append(volume_section(C, reading, data))
+    if reading == "fixed-grid":
+        text.append(pressure_tv_section(C, data))
     return "\n".join(text)
+
+
+def volume_consistency(C, run):
+    """(particle_volume / gas_length - 1, volume_mismatch_mean, volume_mismatch_max) of a run: the
+    root attributes of its output (the summary line's particle_volume_rel, volume_mismatch_mean,
+    volume_mismatch_max where the output lacks them); None where neither has them (the classic
+    scheme, a failed run)."""
+    R = C.R
+    if not R.has(run):
+        return None
+    try:
+        a = R.grid(run)["attrs"]
+    except (OSError, KeyError):
+        a = {}
+    if "particle_volume" in a and a.get("gas_length"):
+        return (a["particle_volume"] / a["gas_length"] - 1.0, a.get("volume_mismatch_mean", float("nan")),
+                a.get("volume_mismatch_max", float("nan")))
+    s = R.s(run)
+    if "particle_volume_rel" in s:
+        return (s["particle_volume_rel"], s.get("volume_mismatch_mean", float("nan")), s.get("volume_mismatch_max", float("nan")))
+    return None
+
+
+def volume_section(C, reading, data):
+    """The particle volumes' consistency of every run of a sweep that reports it (the individual
+    schemes): CSV of them all, a table at the smallest and the largest ppc."""
+    P = C.P
+    tag = reading.replace("-", "_")
+    rows, vol = [], {}
+    for cfg, pts in data.items():
+        for k, r, _ in pts:
+            v = volume_consistency(C, r)
+            if v is not None:
+                vol[(cfg, k)] = v
+                rows.append([reading, cfg[0], cfg[1], k, r.cells, r.ppc, v[0], v[1], v[2]])
+    write_csv(C.path("volume_consistency_%s.csv" % tag), ["reading", "scheme", "interp", "k", "cells", "ppc",
+                                                          "particle_volume_over_gas_length_minus_1",
+                                                          "volume_mismatch_mean", "volume_mismatch_max"], rows)
+    C.facts["volume_" + reading] = vol
+    cfgs = [c for c in data if any((c, k) in vol for k in ks(P))]
+    if not cfgs:
+        return ""
+    trows = []
+    for cfg in cfgs:
+        for k in (1, P.nk):
+            v = vol.get((cfg, k))
+            r = data[cfg][k - 1][1]
+            trows.append(["%s %s" % cfg, "%dx%d" % (r.cells, r.ppc)] +
+                         ([fmt(v[0], "%+.2e"), fmt(v[1], "%.2e"), fmt(v[2], "%.2e")] if v else ["—"] * 3))
+    return ("Particle-volume consistency at t = 0.038 (output attributes `particle_volume`, `gas_length`, "
+            "`volume_mismatch_mean`, `volume_mismatch_max`; the individual schemes only), at the smallest and the "
+            "largest ppc (every run: `volume_consistency_%s.csv`):\n\n" % tag
+            + md_table(["configuration", "cells x ppc", "particle volume / gas length - 1", "mean mismatch",
+                        "max mismatch"], trows))
+
+
+PTV_INTERVAL = (0.3, 0.55)  # blast wave at t = 0.038: where the pressure noise is measured
+PTV_CONFIGS = [("classic", "linear"), DEFAULT_INDIVIDUAL, PAPER]
+PTV_FACTOR = 3.0  # the lead's criterion: at ppc0, pressure TV at least 3x lower than classic
+
+
+def pressure_tv_section(C, data):
+    """Total variation of /grid/p over the cells with centres in PTV_INTERVAL, blast wave on the
+    fixed grid, per k; the table at ppc0 against classic (and the reference's on the same grid)."""
+    P, R = C.P, C.R
+    a, b = PTV_INTERVAL
+    ref = blast_reference(P)
+    ref_tv = None
+    rows, tv = [], {}
+    for cfg in PTV_CONFIGS:
+        for k, r, _ in data.get(cfg, []):
+            if R.has(r):
+                g = R.grid(r)
+                tv[(cfg, k)] = A.plateau_tv(g, [PTV_INTERVAL], "p")
+                if ref_tv is None and R.has(ref):
+                    ref_tv = A.plateau_tv(A.remap(R.grid(ref), r.cells), [PTV_INTERVAL], "p")
+                rows.append([cfg[0], cfg[1], k, r.cells, r.ppc, tv[(cfg, k)]])
+    write_csv(C.path("pressure_tv.csv"), ["scheme", "interp", "k", "cells", "ppc", "tv_p_%g_%g" % PTV_INTERVAL], rows)
+    C.facts["pressure_tv"] = tv
+    c1 = tv.get((("classic", "linear"), 1))
+    if c1 is None:
+        return ""
+    trows, checks = [], []
+    for cfg in PTV_CONFIGS:
+        t = tv.get((cfg, 1))
+        if t is None:
+            trows.append(["%s %s" % cfg, "—", "—", "—"])
+            continue
+        ratio = c1 / t if t > 0 else float("inf")
+        ok = cfg == ("classic", "linear") or ratio >= PTV_FACTOR
+        trows.append(["%s %s" % cfg, "%.4g" % t, "%.2f" % ratio, "" if cfg == ("classic", "linear") else ("yes" if ok else "no")])
+        if cfg != ("classic", "linear"):
+            checks.append((cfg, ratio, ok))
+    C.facts["pressure_tv_check"] = checks
+    head = ("Pressure noise on the fixed grid at %d ppc: total variation of p (`/grid/p`) over the cells with centres in "
+            "%g < x < %g (blast wave, %d cells; every k: `pressure_tv.csv`)%s:\n\n" % (
+                P.ppc0, a, b, P.blast_fixed_cells,
+                "; the reference remapped onto the same grid has %.4g there" % ref_tv if ref_tv is not None else ""))
+    return head + md_table(["configuration", "TV of p", "classic / this", "at least %gx lower than classic" % PTV_FACTOR], trows)
 
 
 def verdict(C):
@@ -484,7 +612,7 @@ def verdict(C):
     o_ref = C.facts["orders_refined"]
     fits = C.facts.get("fits", [])
     noise = ", ".join("%.0f%% (%s %s)" % (100 * c / math.sqrt(n1) / e1, cfg[0], cfg[1]) for cfg, _, c, n1, e1 in fits)
-    last = {cfg: o_ref[cfg][-3:] for cfg in CONFIGS + [VOLUME] if cfg in o_ref}
+    last = {cfg: o_ref[cfg][-3:] for cfg in CONFIGS + [PAPER] if cfg in o_ref}
     text = ["## Which reading reproduces Table 1\n",
             "![Figure 2 analogue, both readings](fig2_error_vs_ppc.png)\n",
             md_table(["reading", "configuration", "mean alpha", "mean abs(alpha - paper)"], rows),
@@ -500,12 +628,38 @@ def verdict(C):
             "Refining the grid with the particles attacks the part that dominates: the smeared shocks and contacts "
             "have an L1 error proportional to h, so the order approaches 1 once the grid resolves the waves (the "
             "first orders, from %d cells on, are those of grids too coarse for the blast waves' thin shells; last "
-            "three orders of the refined sweep: %s). The individual-density scheme falls behind at fine grids "
-            "(its shock bias, see the CFL check under the conclusions); advancing the particle densities by the "
-            "cells' volume ratio 1/(1 + tau div u) instead of (25)'s exp(-tau div u) (individual+volume, beyond the "
-            "paper) removes that bias. "
+            "three orders of the refined sweep: %s). "
             % (P.blast_c0, "; ".join("%s %s %s" % (c[0], c[1], ", ".join(fmt(a, "%.2f") for a in last[c])) for c in last))]
+    text.append(finest_refined_text(C))
     return "\n".join(text) + "\n"
+
+
+def finest_refined_text(C):
+    """the individual schemes against classic at the finest refined k (linear interpolation)"""
+    sw = C.facts.get("sweep_refined", {})
+    cl = ("classic", "linear")
+    if cl not in sw:
+        return ""
+    e = {cfg: sw[cfg][-1][2] for cfg in (cl, DEFAULT_INDIVIDUAL, PAPER) if cfg in sw}
+    ec = e[cl]
+    if not (math.isfinite(ec) and ec > 0):
+        return ""
+
+    def against(cfg):
+        x = e.get(cfg, float("nan"))
+        if not math.isfinite(x):
+            return "%s: no result" % cfg[0]
+        how = ("within 5%% of classic's" if abs(x / ec - 1) < 0.05 else
+               "%.2fx classic's" % (x / ec))
+        return "%s %.3e (%s)" % (cfg[0], x, how)
+    txt = "At the finest refined k = %d the L1 density errors are: classic %.3e; %s; %s." % (
+        C.P.nk, ec, against(DEFAULT_INDIVIDUAL), against(PAPER))
+    ep = e.get(PAPER, float("nan"))
+    if math.isfinite(ep) and ep > 1.05 * ec:
+        txt += (" The paper's individual scheme falls behind on fine grids: behind a shock its densities, advanced by "
+                "exp(-tau div u) (25), lag the compression by an amount set by the CFL number, not by h (see the CFL "
+                "check under the conclusions).")
+    return txt + " "
 
 
 def study_profiles(C):
@@ -516,14 +670,18 @@ def study_profiles(C):
     gref = R.grid(ref)
     text = ["## Figure 1 analogue: profiles at t = 0.038\n"]
     for reading in READINGS:
-        runs = [family(P, "blastwave", reading, s, "linear")[-1][1] for s in ("classic", "individual")]
-        if not all(R.has(r) for r in runs):
+        schemes = [s for s in ("classic", "individual", PAPER[0]) if (s, "linear") in configs(reading)]
+        runs = [family(P, "blastwave", reading, s, "linear")[-1][1] for s in schemes]
+        runs = [r for r in runs if R.has(r)]
+        if not any(r.scheme == "classic" for r in runs) or len(runs) < 2:
             continue
-        cols = [("%s, %d cells x %d ppc (k = %d)" % (r.scheme, r.cells, r.ppc, P.nk), R.grid(r)) for r in runs]
+        cols = [("%s, %d cells x %d ppc (k = %d)" % (r.scheme, r.cells, r.ppc, P.nk), R.grid(r), F.COLORS[(r.scheme, r.interp)])
+                for r in runs]
         name = "fig1_profiles_%s.png" % reading.replace("-", "_")
         F.profiles(C.path(name), cols, gref, "blast wave, linear interpolation, %s; black: lagrange %d" % (READINGS[reading], ref.cells))
-        text.append("k = %d, %s: classic on the left, individual density on the right, the reference in black.\n\n"
-                    "![Figure 1 analogue, %s](%s)\n" % (P.nk, READINGS[reading], reading, name))
+        text.append("k = %d, %s, from the left: %s; the reference in black.\n\n"
+                    "![Figure 1 analogue, %s](%s)\n" % (P.nk, READINGS[reading], "; ".join(DESCRIBE[r.scheme] for r in runs),
+                                                         reading, name))
     return "\n".join(text)
 
 
@@ -641,7 +799,7 @@ def study_error_vs_time(C, scene):
     trow, crow = [], []
     have = lambda cfg: [f for f in families if (cfg[0], cfg[1], f) in curves]  # noqa: E731
     entries = [("%s %s" % cfg, [curves[(cfg[0], cfg[1], f)] for f in have(cfg)], have(cfg))
-               for cfg in CONFIGS + [VOLUME]] + [("lagrange", [lag], ["cells"])]
+               for cfg in CONFIGS + [PAPER]] + [("lagrange", [lag], ["cells"])]
     for label, fams, names in entries:
         cells, csvc = [], []
         for E in levels:
@@ -662,10 +820,11 @@ def study_error_vs_time(C, scene):
     C.facts["time_to_" + tag] = (levels, crow)
     text = ["## L1 error against run time: %s\n" % scene,
             "Every run of the sweeps (fixed grid: %s cells, ppc %d...%d; refined: cells and ppc doubled together; "
-            "grid only: cells refined at %d ppc) and the Lagrangian scheme at %s cells; time = picgas's `wall` (the "
-            "solve, one core; start-up and output not counted).\n" % (
+            "grid only: cells refined at %d ppc; %s %s in the first two only) and the Lagrangian scheme at %s cells; "
+            "time = picgas's `wall` (the solve, one core; start-up and output not counted). Schemes: %s.\n" % (
                 P.blast_fixed_cells if scene == "blastwave" else P.sod_fixed_cells, P.ppc0, ppc_k(P, P.nk), P.grid_only_ppc,
-                ", ".join(str(r.cells) for r in ladder(P, scene))),
+                PAPER[0], PAPER[1], ", ".join(str(r.cells) for r in ladder(P, scene)),
+                "; ".join(DESCRIBE[k] for k in ("classic", "individual", PAPER[0]))),
             "![error against time, %s](error_vs_time_%s.png)\n" % (scene, tag),
             "Time to reach L1 density error E (log-log interpolation along the cheapest sweep, named; '≤' where the "
             "cheapest run of the sweeps is already below E):\n",
@@ -679,7 +838,8 @@ def study_error_vs_time(C, scene):
             i = got[-1]
             _, exact, _ = _lagrange_time(lag, levels[i])
             cmp.append("%s reaches %g in %.3g s, the Lagrangian scheme in %s%.3g s (%s%.0fx)" % (
-                row[0] + (" (run in the refined sweep only, the costly way down)" if row[0] == "%s %s" % VOLUME else ""), levels[i], row[1 + i], "" if exact else "at most ", lag_row[1 + i], "" if exact else "at least ",
+                row[0] + (" (not in the grid-only sweep)" if row[0] == "%s %s" % PAPER else ""), levels[i], row[1 + i],
+                "" if exact else "at most ", lag_row[1 + i], "" if exact else "at least ",
                 row[1 + i] / lag_row[1 + i]))
     if cmp:
         text.append("Each PIC configuration at the smallest of these errors it reaches: " + "; ".join(cmp) + ".\n")
@@ -718,7 +878,7 @@ def study_conclusions(C):
     blast_tv = {}
     if R.has(ref):
         gref = R.grid(ref)
-        for cfg in CONFIGS:
+        for cfg in configs("fixed-grid"):
             for k, r in family(P, "blastwave", "fixed-grid", *cfg):
                 if not R.has(r):
                     continue
@@ -728,7 +888,7 @@ def study_conclusions(C):
                 mono_rows.append(["blastwave", cfg[0], cfg[1], k, r.cells, r.ppc, "TV/TV_ref", tv["u"], tv["p"], tv["rho"]])
     plateaus = sod_plateaus()
     sod_tv = {}
-    for cfg in CONFIGS:
+    for cfg in configs("fixed-grid"):
         for k, r in family(P, "sod", "fixed-grid", *cfg):
             if R.has(r):
                 g = R.grid(r)
@@ -739,44 +899,54 @@ def study_conclusions(C):
     mrows = []
     for k in (1, P.nk):
         for scene, tvs, name in (("blastwave", blast_tv, "TV / TV of the reference"), ("sod", sod_tv, "TV in the plateaus")):
-            c, i = tvs.get((("classic", "linear"), k)), tvs.get((("individual", "linear"), k))
-            if c and i:
-                mrows.append([scene, name, ppc_k(P, k)] + ["%.3g / %.3g (%.2f)" % (c[q], i[q], i[q] / c[q]) for q in ("u", "p", "rho")])
-    text.append("**1. Monotonicity** (linear interpolation; classic / individual (ratio); blast wave on the fixed grid of "
-                "%d cells, Sod at %d cells in its two plateaus, x in %s):\n" % (
-                    P.blast_fixed_cells, P.sod_fixed_cells, ", ".join("(%.3f, %.3f)" % ab for ab in plateaus)))
-    text.append(md_table(["scene", "measure", "ppc", "velocity", "pressure", "density"], mrows))
+            for ind in (DEFAULT_INDIVIDUAL, PAPER):
+                c, i = tvs.get((("classic", "linear"), k)), tvs.get((ind, k))
+                if c and i:
+                    mrows.append([scene, name, ppc_k(P, k), ind[0]] + ["%.3g / %.3g (%.2f)" % (c[q], i[q], i[q] / c[q])
+                                                                       for q in ("u", "p", "rho")])
+    text.append("**1. Monotonicity** (linear interpolation; classic / individual scheme (ratio); blast wave on the fixed "
+                "grid of %d cells, Sod at %d cells in its two plateaus, x in %s; %s; %s):\n" % (
+                    P.blast_fixed_cells, P.sod_fixed_cells, ", ".join("(%.3f, %.3f)" % ab for ab in plateaus),
+                    DESCRIBE["individual"], DESCRIBE[PAPER[0]]))
+    text.append(md_table(["scene", "measure", "ppc", "individual scheme", "velocity", "pressure", "density"], mrows))
     # the verdict from the numbers: individual / classic below 1 means less spurious variation
-    verdicts = []
-    for scene, tvs in (("blastwave", blast_tv), ("sod", sod_tv)):
-        for k in ks(P):
-            c, i = tvs.get((("classic", "linear"), k)), tvs.get((("individual", "linear"), k))
-            if c and i:
-                verdicts += [(scene, k, q, i[q] / c[q]) for q in ("u", "p", "rho") if c[q] > 0]
-    up = [v for v in verdicts if v[2] in ("u", "p")]
-    better = [v for v in up if v[3] < 1]
-    worse = [v for v in up if v[3] >= 1]
-    if up:
-        s = ("In velocity and pressure the individual-density scheme has less variation than the classic one in %d of "
-             "%d cases (k = 1..%d, both scenes; ratio individual / classic %.2f ... %.2f, see `monotonicity.csv`)"
-             % (len(better), len(up), P.nk, min(v[3] for v in up), max(v[3] for v in up)))
-        if worse:
-            s += "; not in: " + ", ".join("%s %s k=%d (%.2f)" % (sc, q, k, r) for sc, k, q, r in worse)
-        rho = [v[3] for v in verdicts if v[2] == "rho"]
-        s += (". Density, the particle count per cell, which the modification does not touch: ratio %.2f ... %.2f.\n"
-              % (min(rho), max(rho)))
-        text.append(s)
-        C.facts["mono"] = (len(better), len(up), worse)
+    for ind, fact in ((PAPER, "mono_paper"), (DEFAULT_INDIVIDUAL, "mono")):
+        verdicts = []
+        for scene, tvs in (("blastwave", blast_tv), ("sod", sod_tv)):
+            for k in ks(P):
+                c, i = tvs.get((("classic", "linear"), k)), tvs.get((ind, k))
+                if c and i:
+                    verdicts += [(scene, k, q, i[q] / c[q]) for q in ("u", "p", "rho") if c[q] > 0]
+        up = [v for v in verdicts if v[2] in ("u", "p")]
+        better = [v for v in up if v[3] < 1]
+        worse = [v for v in up if v[3] >= 1]
+        if up:
+            s = ("In velocity and pressure %s has less variation than the classic scheme in %d of %d cases (k = 1..%d, "
+                 "both scenes; ratio %s / classic %.2f ... %.2f, see `monotonicity.csv`)"
+                 % (ind[0], len(better), len(up), P.nk, ind[0], min(v[3] for v in up), max(v[3] for v in up)))
+            if worse:
+                s += "; not in: " + ", ".join("%s %s k=%d (%.2f)" % (sc, q, k, r) for sc, k, q, r in worse)
+            rho = [v[3] for v in verdicts if v[2] == "rho"]
+            s += (". Density, the particle count per cell: ratio %.2f ... %.2f.\n" % (min(rho), max(rho))) if rho else ".\n"
+            text.append(s)
+            C.facts[fact] = (len(better), len(up), worse)
+    chk = C.facts.get("pressure_tv_check")
+    if chk:
+        text.append("Pressure noise at %d ppc on the fixed grid (TV of p in %g < x < %g, under the fixed-grid sweep): "
+                    % ((P.ppc0,) + PTV_INTERVAL) + "; ".join(
+                        "%s %.2fx lower than classic (%s)" % (cfg[0], ratio, "at least %gx: yes" % PTV_FACTOR if ok else
+                                                             "NOT at least %gx" % PTV_FACTOR)
+                        for cfg, ratio, ok in chk) + ".\n")
     # 2. order
     orows = []
     for reading in READINGS:
         o = C.facts.get("orders_" + reading)
         if o:
-            orows.append([READINGS[reading]] + [fmt(A.mean(o[c]), "%.2f") for c in CONFIGS])
+            orows.append([READINGS[reading]] + [fmt(A.mean(o[c]), "%.2f") if c in o else "—" for c in CONFIGS + [PAPER]])
     if orows:
         text.append("**2. Practical order close to 1** (mean alpha_k; the paper: 0.90):\n")
-        text.append(md_table(["reading"] + ["%s %s" % c for c in CONFIGS], orows))
-    # the individual scheme's shock bias: its error at smaller CFL
+        text.append(md_table(["reading"] + ["%s %s" % c for c in CONFIGS + [PAPER]], orows))
+    # the paper's individual scheme's shock bias: its error at smaller CFL
     cr = cfl_runs(P)
     crows = []
     for (s, n, c), r in sorted(cr.items()):
@@ -788,22 +958,23 @@ def study_conclusions(C):
         for n in P.cfl_cells:
             row = [n]
             for c in P.cfl_values:
-                r = cr.get(("individual", n, c))
+                r = cr.get((CFL_SCHEMES[0], n, c))
                 row.append(fmt(R.err(r), "%.3e") if r and R.has(r) else "—")
-            rc = cr.get(("classic", n, 0.5))
-            row.append(fmt(R.err(rc), "%.3e") if rc and R.has(rc) else "—")
+            for sch in CFL_SCHEMES[1:]:
+                rc = cr.get((sch, n, 0.5))
+                row.append(fmt(R.err(rc), "%.3e") if rc and R.has(rc) else "—")
             tab.append(row)
-        text.append("Why the individual-density scheme converges more slowly in density: behind a shock its particle "
+        text.append("Why the paper's individual scheme converges more slowly in density: behind a shock its particle "
                     "densities, advanced by exp(-tau div u) (25), miss the Rankine-Hugoniot compression by an amount "
                     "set by the Courant number, not by h (docs/method.md, tests/test_scenes.py), so at a fixed CFL its error "
-                    "stops falling with the grid (the volume factor 1/(1 + tau div u), `-pic_density_update volume`, does not "
-                    "have this lag: individual+volume in the refined sweep). The same runs at smaller CFL (blast wave, "
-                    "%d ppc, linear):\n" % P.grid_only_ppc)
-        text.append(md_table(["cells"] + ["individual, CFL %g" % c for c in P.cfl_values] + ["classic, CFL 0.5"], tab))
+                    "stops falling with the grid. The same runs at smaller CFL (blast wave, %d ppc, linear), next to "
+                    "picgas's default individual scheme and classic at CFL 0.5:\n" % P.grid_only_ppc)
+        text.append(md_table(["cells"] + ["%s, CFL %g" % (CFL_SCHEMES[0], c) for c in P.cfl_values]
+                             + ["%s, CFL 0.5" % sch for sch in CFL_SCHEMES[1:]], tab))
     # 3. energy
     erows, worst = [], 0.0
     blast_all = all_family_runs(P, "blastwave", list(READINGS) + ["grid-only"]) + all_family_runs(P, "sod", ["fixed-grid", "refined", "grid-only"])
-    for cfg in CONFIGS + [VOLUME]:
+    for cfg in CONFIGS + [PAPER]:
         runs = [r for r in blast_all if (r.scheme, r.interp) == cfg and R.has(r)]
         if runs:
             e = max(abs(R.s(r)["energy_rel_change"]) for r in runs)
@@ -892,32 +1063,35 @@ def disagreements(C, qrows):
     out = []
     o = C.facts.get("orders_refined"), C.facts.get("orders_fixed-grid")
     if o[0]:
-        for cfg in CONFIGS:
+        for cfg in [c for c in CONFIGS + [PAPER] if c in o[0]]:
             m = A.mean(o[0][cfg])
             if abs(m - 0.9) > 0.15:
                 out.append("- The paper finds orders 0.87..0.93; %s %s refined with the grid gives a mean of %.2f." % (cfg[0], cfg[1], m))
     if o[1]:
         out.append("- On a fixed grid the orders are %s, not about 1: more particles per cell do not converge "
-                   "to the reference on a fixed grid." % ", ".join(fmt(A.mean(o[1][c]), "%.2f") for c in CONFIGS))
+                   "to the reference on a fixed grid." % ", ".join(fmt(A.mean(o[1][c]), "%.2f") for c in CONFIGS + [PAPER] if c in o[1]))
     for reading, s, _, gm in qrows:
         if float(gm) >= 1.0:
             out.append("- Quadratic interpolation is not more accurate for %s in the %s reading (E_quad/E_lin %s)." % (s, reading, gm))
     sweep = C.facts.get("sweep_refined")
     if sweep:
-        for interp in ("linear", "quadratic"):
-            c, i = sweep[("classic", interp)][-1][2], sweep[("individual", interp)][-1][2]
+        for cfg in (PAPER, DEFAULT_INDIVIDUAL, ("individual", "quadratic")):
+            if cfg not in sweep or ("classic", cfg[1]) not in sweep:
+                continue
+            c, i = sweep[("classic", cfg[1])][-1][2], sweep[cfg][-1][2]
             if i > c:
-                out.append("- The paper presents the individual-density scheme as the better one; in L1 of density its "
-                           "error is larger than the classic scheme's (%s, k = %d refined: %.3e against %.3e): "
-                           "the modification does not make the density more accurate." % (interp, C.P.nk, i, c))
+                out.append("- The paper presents the individual-density scheme as the better one; in L1 of density %s's "
+                           "error is larger than the classic scheme's (%s, k = %d refined: %.3e against %.3e)."
+                           % (cfg[0], cfg[1], C.P.nk, i, c))
     bq = C.facts.get("quad_breakdown")
     if bq:
         out.append("- The paper finds quadratic interpolation slightly more accurate; with the classic scheme it "
                    "breaks down on fine grids here (at %d sizes, listed under 5)." % len(bq))
-    mono = C.facts.get("mono")
-    if mono and mono[2]:
-        out.append("- The individual-density scheme is not more monotone everywhere: %d of %d velocity/pressure "
-                   "comparisons go the other way (listed under 1)." % (len(mono[2]), mono[1]))
+    for fact, name in (("mono_paper", PAPER[0]), ("mono", "individual")):
+        mono = C.facts.get(fact)
+        if mono and mono[2]:
+            out.append("- %s is not more monotone than classic everywhere: %d of %d velocity/pressure "
+                       "comparisons go the other way (listed under 1)." % (name, len(mono[2]), mono[1]))
     if not out:
         return "Our numbers agree with the paper's conclusions.\n"
     return "**Where our numbers disagree with the paper:**\n\n" + "\n".join(out) + "\n"
@@ -1063,6 +1237,11 @@ def write_readme_section(C, wall_full):
     if "verdict" not in C.facts:
         return
     best, other, closest, dev = C.facts["verdict"]
+    cl, ind = ("classic", "linear"), DEFAULT_INDIVIDUAL
+
+    def mean_order(reading, cfg):
+        o = C.facts.get("orders_" + reading, {})
+        return A.mean(o[cfg]) if cfg in o else float("nan")
     lines = ["## The study: the paper's convergence sweep, reproduced, and error against run time\n",
              "```sh\n/usr/bin/python3 study/study.py            # the full study: out/study/report.md, CSV files, plots\n"
              "/usr/bin/python3 study/study.py --quick    # tiny versions of every study (tests/test_study.py runs it)\n```\n",
@@ -1072,42 +1251,58 @@ def write_readme_section(C, wall_full):
              "its options; a rebuilt picgas redoes them). Named studies: %s.\n" % (
                  P.blast_fixed_cells, P.blast_c0, P.blast_c0 * 2 ** (P.nk - 1), P.blast_ref_cells, len(C.R.r),
                  fmt_time(wall_full) if wall_full else "?", ", ".join("`%s`" % s for s in STUDIES)),
+             "Schemes: %s; %s (%s).\n" % (DESCRIBE["individual"], DESCRIBE[PAPER[0]], variant_text()),
              "Practical order alpha_k = log2(E_k / E_{k+1}) of the L1 density error on the blast wave, particles per cell "
              "100 * 2^(k-1), linear interpolation, next to the paper's Table 1:\n",
-             order_table(C, [("classic", "linear"), ("individual", "linear"), VOLUME]),
+             order_table(C, [cl, ind, PAPER]),
              "The paper does not say whether the grid was refined with the particles. **With %s, the orders come closer to "
-             "the paper's** (mean %.2f for the classic scheme, %.2f for the individual-density one; %s: %.2f and %.2f). "
+             "the paper's** (mean %.2f for the classic scheme, %.2f for picgas's default individual scheme, %s for the "
+             "paper's individual scheme; %s: %.2f, %.2f and %s). "
              "On a fixed grid the error is mostly the grid's own discretisation error, which more particles per cell "
              "do not remove (the counting noise they do remove is a small part of it).\n" % (
-                 READINGS[best], dev[(best, ("classic", "linear"))][0], dev[(best, ("individual", "linear"))][0],
-                 READINGS[other], dev[(other, ("classic", "linear"))][0], dev[(other, ("individual", "linear"))][0]),
+                 READINGS[best], dev[(best, cl)][0], dev[(best, ind)][0], fmt(mean_order(best, PAPER), "%.2f"),
+                 READINGS[other], dev[(other, cl)][0], dev[(other, ind)][0], fmt(mean_order(other, PAPER), "%.2f")),
              "![Figure 2 analogue](docs/study_fig2_error_vs_ppc.png)\n",
              "![L1 error against run time, blast wave](docs/study_error_vs_time_blast.png)\n"]
-    mono, bq = C.facts.get("mono"), C.facts.get("quad_breakdown")
-    ind = [float(r[3]) for r in C.facts.get("quad_rows", []) if r[1] == "individual"]
+    mono, mono_p, bq = C.facts.get("mono"), C.facts.get("mono_paper"), C.facts.get("quad_breakdown")
+    indq = [float(r[3]) for r in C.facts.get("quad_rows", []) if r[1] == "individual"]
     cla = [float(r[3]) for r in C.facts.get("quad_rows", []) if r[1] == "classic"]
-    quad_txt = ("quadratic interpolation is %s accurate than linear with individual densities (E_quad / E_lin %s, "
+    quad_txt = ("quadratic interpolation is %s accurate than linear with picgas's individual scheme (E_quad / E_lin %s, "
                 "geometric means of the two readings) and %s with the classic scheme (%s)"
-                % ("more" if ind and max(ind) < 1 else "not always more", ", ".join("%.2f" % x for x in ind),
+                % ("more" if indq and max(indq) < 1 else "not always more", ", ".join("%.2f" % x for x in indq),
                    "about as accurate" if cla and max(abs(x - 1) for x in cla) < 0.05 else
                    ("more accurate" if cla and max(cla) < 1 else "not more accurate"), ", ".join("%.2f" % x for x in cla)))
-    if mono:
-        lines.append("The paper's conclusions, checked (`out/study/report.md`): the individual-density scheme has less "
-                     "spurious variation in velocity and pressure in %d of %d comparisons (blast wave and Sod), but its "
-                     "density error is the larger one and falls more slowly on fine grids (the particle densities miss "
-                     "the shock compression by an amount set by the CFL number); total energy is conserved to "
-                     "%.0e; %s%s.\n" % (
-                         mono[0], mono[1], C.facts.get("energy_worst", float("nan")), quad_txt,
-                         "; with the classic scheme it breaks down on fine grids (time step collapse)" if bq else ""))
-    o = C.facts.get("orders_refined", {})
     sw = C.facts.get("sweep_refined", {})
-    if VOLUME in o and ("individual", "linear") in o and sw:
-        ev, ei = sw[VOLUME][-1][2], sw[("individual", "linear")][-1][2]
-        ec = sw[("classic", "linear")][-1][2]
-        lines.append("Beyond the paper: advancing the particle densities by the cell's volume ratio 1/(1 + tau div u) "
-                     "(`-pic_density_update volume`) instead of (25)'s exp(-tau div u) gives the individual scheme a mean "
-                     "refined order of %.2f instead of %.2f, and at k = %d an L1 density error of %.3e against %.3e "
-                     "(classic: %.3e).\n" % (A.mean(o[VOLUME]), A.mean(o[("individual", "linear")]), C.P.nk, ev, ei, ec))
+    fin = {cfg: sw[cfg][-1][2] for cfg in (cl, ind, PAPER) if cfg in sw}
+    if mono or mono_p:
+        parts = []
+        if mono_p:
+            parts.append("the paper's individual scheme has less spurious variation in velocity and pressure than classic "
+                         "in %d of %d comparisons (blast wave and Sod)" % (mono_p[0], mono_p[1]))
+        if mono:
+            parts.append("picgas's default individual scheme in %d of %d" % (mono[0], mono[1]))
+        dens = ""
+        if cl in fin and PAPER in fin and fin[cl] > 0:
+            dens = ("; at the finest refined k the paper's individual scheme's density error is %.2fx classic's%s" % (
+                fin[PAPER] / fin[cl], ", the default's %.2fx" % (fin[ind] / fin[cl]) if ind in fin else ""))
+        lines.append("The paper's conclusions, checked (`out/study/report.md`): %s%s; total energy is conserved to "
+                     "%.0e; %s%s.\n" % (
+                         ", ".join(parts), dens, C.facts.get("energy_worst", float("nan")), quad_txt,
+                         "; with the classic scheme it breaks down on fine grids (time step collapse)" if bq else ""))
+    if cl in fin and ind in fin and PAPER in fin:
+        txt = ("picgas's default individual scheme (jacobian density update, volume-average pressure, volume energy "
+               "exchange) against the paper's individual scheme (exp density update (25), mass-average pressure (21), "
+               "energy exchange (17)-(18)) and classic, grid refined with the particles: mean refined order %.2f "
+               "(the paper's individual scheme %s, classic %.2f), and at k = %d an L1 density error of %.3e against "
+               "%.3e (classic: %.3e)." % (mean_order("refined", ind), fmt(mean_order("refined", PAPER), "%.2f"),
+                                          mean_order("refined", cl), C.P.nk, fin[ind], fin[PAPER], fin[cl]))
+        tv = C.facts.get("pressure_tv", {})
+        c1 = tv.get((cl, 1))
+        if c1 and tv.get((ind, 1)) and tv.get((PAPER, 1)):
+            txt += (" Pressure noise on the fixed grid at %d ppc (total variation of p in %g < x < %g): %.3g, against "
+                    "%.3g for the paper's individual scheme and %.3g for classic (%.2fx and %.2fx lower than classic)." % (
+                        (P.ppc0,) + PTV_INTERVAL + (tv[(ind, 1)], tv[(PAPER, 1)], c1, c1 / tv[(ind, 1)], c1 / tv[(PAPER, 1)])))
+        lines.append(txt + "\n")
     pv = C.facts.get("pic_vs_lagrange_blast")
     if pv:
         lines.append("Against run time the Lagrangian scheme is far ahead of every PIC configuration: " + "; ".join(pv) +
@@ -1152,7 +1347,9 @@ def write_report(C, studies, sections, sched, wall, argv):
             "[-pic_interp INTERP -pic_ppc PPC] [-pic_reference runs/<lagrange %d run>.h5] -pic_output runs/NAME.h5`, "
             "pinned with `taskset -c CORE` and `--bind-to none`; the scenes' other settings are their defaults "
             "(examples/blastwave.opts, examples/sod.opts: gamma 1.4, viscosity nu 0.5, mu 2, walls). The full "
-            "command of every run is in `runs.csv`.\n" % P.blast_ref_cells,
+            "command of every run is in `runs.csv`. Scheme names: %s (the paper's individual scheme); plain "
+            "`individual` is picgas's default individual scheme (no rule named: the run uses the defaults of the "
+            "build).\n" % (P.blast_ref_cells, variant_text()),
             "Sweeps: fixed grid: cells %d (blast wave) / %d (Sod), ppc_k = %d * 2^(k-1), k = 1..%d; refined: cells_k = "
             "%d * 2^(k-1) (blast) / %d * 2^(k-1) (Sod) with the same ppc_k; grid only: cells %s (blast) / %s (Sod) at %d "
             "ppc. Reference: lagrange %d cells (blast), the exact solution (Sod).\n" % (
