@@ -73,7 +73,7 @@ static PetscErrorCode RestartCheckSettings(PIC pic, const PICCheckpointHeader *h
     /* the deposit sums and per-cell minima of the checkpoint are those of its pressure rule and
        energy exchange: a rule not chosen for this run is the checkpoint's (its run may have had
        other defaults), a chosen one must be it */
-    if (h->dupd[0] && !pic->dupdset) {
+    if (!pic->dupdset) {
       PetscCall(PICSetDensityUpdateType(pic, h->dupd));
       pic->dupdset = PETSC_FALSE;
     }
@@ -91,7 +91,8 @@ static PetscErrorCode RestartCheckSettings(PIC pic, const PICCheckpointHeader *h
       PetscCheck(found, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' has energy_exchange '%s', not one of mass, volume", pic->rs.file, h->exch);
       pic->exch = (PICEnergyExchange)v;
     }
-    if (h->dupd[0]) PetscCall(CheckSame(pic, "-pic_density_update", h->dupd, pic->dupd.name));
+    /* format 3 did not record it: a value in its options (now this run's) was its run's */
+    if (h->version >= 4) PetscCall(CheckSame(pic, "-pic_density_update", h->dupd, pic->dupd.name));
     PetscCall(CheckSame(pic, "-pic_pressure_average", h->pavg, PICPressureAverages[pic->pavg]));
     PetscCall(CheckSame(pic, "-pic_energy_exchange", h->exch, PICEnergyExchanges[pic->exch]));
   }

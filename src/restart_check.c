@@ -232,8 +232,9 @@ static void ReadRootAttributes(PICCheckpointFile ck, PICCheckpointHeader *h)
   PICCheckpointAttributesOf(h, &a); /* the attributes of this version */
   if (h->version < 4) {
     /* before format 4 the individual scheme had the mass average and the mass exchange only; its
-       density update, not recorded, is in the checkpoint's options if it was not the default */
-    h->dupd[0] = 0;
+       density update, not recorded, is in the checkpoint's options if it was not the default
+       (then exp): restart.c takes exp where the options do not name one */
+    strcpy(h->dupd, "exp");
     strcpy(h->pavg, "mass");
     strcpy(h->exch, "mass");
   }

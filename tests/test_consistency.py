@@ -41,15 +41,17 @@ def test_jacobian_is_volume_with_linear_interpolation(tmp_path):
     assert b.attrs["density_update"] == "jacobian" and a.attrs["density_update"] == "volume"
 
 
-@pytest.mark.parametrize("update,bound", [("jacobian", 1e-9), ("volume", None)], ids=["jacobian", "volume"])
-def test_quadratic_density_factor_is_the_jacobian_of_the_move(tmp_path, update, bound):
+@pytest.mark.parametrize("update,bound,move", [("jacobian", 1e-9, "average"), ("jacobian", 1e-9, "new"), ("volume", None, "average")],
+                         ids=["jacobian", "jacobian-new-velocity", "volume"])
+def test_quadratic_density_factor_is_the_jacobian_of_the_move(tmp_path, update, bound, move):
     """One step of the quadratic kernel: the particle's density ratio rho^0/rho^1 equals the ratio
     of its neighbours' spacing after and before the move (the discrete Jacobian, exact to
     rounding for the parabola x + tau v(x) of the particle's cell, whose centred difference over
     equally spaced neighbours is its derivative at the middle one) with jacobian; volume's cell
     factor misses it by the variation of v' along the cell (measured: 1e-12 against 0.08). The
     move is only C0 across faces, so triples that straddle a face are left out."""
-    args = SOD + ["-pic_interp", "quadratic", "-pic_density_update", update, "-pic_da_grid_x", 50, "-pic_ppc", 400]
+    args = SOD + ["-pic_interp", "quadratic", "-pic_density_update", update, "-pic_da_grid_x", 50, "-pic_ppc", 400,
+                  "-pic_move_velocity", move]
     _, o0 = run_and_load(args + ["-pic_ts_max_steps", 0], tmp_path, name="s0.h5")
     _, o1 = run_and_load(args + ["-pic_ts_max_steps", 1], tmp_path, name="s1.h5")
     i0, i1 = np.argsort(o0.particles["x"]), np.argsort(o1.particles["x"])

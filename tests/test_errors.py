@@ -636,3 +636,76 @@ def test_too_many_particles_for_the_memory_is_one_line(tmp_path, ranks):
     have = float(re.search(r"([0-9.e+]+) GiB is available", line).group(1))
     assert need > have and have < limit / 2**30, line
     assert listing(tmp_path) == []
+
+
+# ---------------------------------------------------------------------------------------------
+# A checkpoint of format 3 (before issue 15: no density_update, pressure_average, energy_exchange
+# attributes; the individual scheme had exp, mass, mass by default) restarts with the rules it was
+# written with, bit for bit. The format-3 file is made from a format-4 one written with those rules:
+# the three attributes and their options removed, format_version 3, and both checksums redone
+# (the attributes' checksum is a sum of one term per attribute, src/checkpoint.c).
+
+def _mix_int(x):
+    with np.errstate(over="ignore"):
+        return int(_mix(np.uint64(x % 2 ** 64)))
+
+
+def _checksum_string(s):
+    golden = 0x9E3779B97F4A7C15
+    return sum(_mix_int(c + golden * (i + 1)) for i, c in enumerate(s.encode())) % 2 ** 64
+
+
+def _string_term(name, value):
+    return _mix_int(_checksum_string(name) ^ _mix_int(_checksum_string(value) + 3))
+
+
+def _int_term(name, value):
+    return _mix_int(_checksum_string(name) ^ _mix_int(value + 1))
+
+
+PAPER_RULES = ["-pic_density_update", "exp", "-pic_pressure_average", "mass", "-pic_energy_exchange", "mass"]
+
+
+def _as_format_3(src, dst):
+    shutil.copyfile(src, dst)
+    with h5py.File(dst, "r+") as f:
+        a = f.attrs
+        total = int(a["attributes_checksum"].decode() if isinstance(a["attributes_checksum"], bytes)
+                    else a["attributes_checksum"], 16)
+        for name in ("density_update", "pressure_average", "energy_exchange"):
+            v = a[name]
+            total -= _string_term(name, v.decode() if isinstance(v, bytes) else str(v))
+            del a[name]
+        assert int(np.asarray(a["format_version"]).ravel()[0]) == 4
+        total += _int_term("format_version", 3) - _int_term("format_version", 4)
+        a["format_version"] = np.asarray(a["format_version"]).dtype.type(3)
+        a["attributes_checksum"] = np.bytes_("%016x" % (total % 2 ** 64))
+        opts = a["options"].decode() if isinstance(a["options"], bytes) else a["options"]
+        for k in range(0, len(PAPER_RULES), 2):
+            opts = opts.replace(" %s %s" % (PAPER_RULES[k], PAPER_RULES[k + 1]), "")
+        assert "pic_density_update" not in opts and "pic_pressure_average" not in opts, opts
+        a["options"] = np.bytes_(opts)
+        a["options_checksum"] = np.bytes_("%016x" % _checksum_string(opts))
+
+
+def test_format_3_checkpoint_restarts_with_the_paper_rules(tmp_path):
+    base = SMALL + ["-pic_scene", "sod", "-pic_scheme", "individual"] + PAPER_RULES
+    run(base + ["-pic_output", "full.h5"], cwd=tmp_path, timeout=TIMEOUT)
+    run(base + ["-pic_checkpoint_interval", 10, "-pic_checkpoint_file", "ck4.h5", "-pic_ts_max_steps", 15,
+                "-pic_output", "part.h5"], cwd=tmp_path, timeout=TIMEOUT)
+    _as_format_3(tmp_path / "ck4.h5", tmp_path / "ck3.h5")
+    # the converted file is a valid format-3 checkpoint, and restarts without naming any rule
+    res = run(["-pic_restart", "ck3.h5", "-pic_ts_max_steps", 100000, "-pic_output", "rest.h5"], cwd=tmp_path,
+              timeout=TIMEOUT)
+    assert res.summary["restart_step"] == 10
+    with h5py.File(tmp_path / "full.h5", "r") as a, h5py.File(tmp_path / "rest.h5", "r") as b:
+        for g in ("grid", "particles"):
+            for k in a[g]:
+                assert np.array_equal(a[g][k][()], b[g][k][()]), (g, k)
+        assert [b.attrs[k].decode() if isinstance(b.attrs[k], bytes) else b.attrs[k]
+                for k in ("density_update", "pressure_average", "energy_exchange")] == ["exp", "mass", "mass"]
+    # a rule chosen now against what a format-3 file had is refused
+    bad = run(["-pic_restart", "ck3.h5", "-pic_energy_exchange", "volume", "-pic_pressure_average", "volume",
+               "-pic_output", "no.h5"], cwd=tmp_path, check=False, timeout=TIMEOUT)
+    assert bad.returncode != 0 and "written with -pic_pressure_average mass" in bad.stderr, bad.stderr[-1000:]
+    assert not (tmp_path / "no.h5").exists()
