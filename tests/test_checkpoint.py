@@ -311,8 +311,11 @@ def test_signal_finishes_the_step_and_writes_a_checkpoint(tmp_path, name):
 # ---------------------------------------------------------------------------------------------
 # failed steps
 
+# the paper's rules of the individual scheme: with them Noh without viscosity fails (the default
+# rules of issue 15 get through it)
 NOH_NO_VISC = ["-pic_scene", "noh", "-pic_da_grid_x", 100, "-pic_ppc", 20, "-pic_visc_linear", 0,
-               "-pic_visc_quadratic", 0]
+               "-pic_visc_quadratic", 0, "-pic_density_update", "exp", "-pic_pressure_average", "mass",
+               "-pic_energy_exchange", "mass"]
 
 
 def error_line(res):

@@ -23,7 +23,10 @@ VERSION = "0.2.0"
 # small runs: left is the host's sod tube with noble_abel (b = 0: the ideal gas), right water
 SMALL = ["-left_pic_da_grid_x", 100, "-left_pic_ppc", 20, "-left_pic_eos_covolume", 0,
          "-right_pic_da_grid_x", 100, "-right_pic_ppc", 20]
-CLI_LEFT = ["-pic_scene", "sod", "-pic_da_grid_x", 100, "-pic_ppc", 20]
+# the host's left object has a registered EOS, whose individual scheme defaults to the mass average
+# and the mass exchange (the volume rules are a stiffened gas's): the CLI's sod with the same rules
+CLI_LEFT = ["-pic_scene", "sod", "-pic_da_grid_x", 100, "-pic_ppc", 20, "-pic_pressure_average", "mass",
+            "-pic_energy_exchange", "mass"]
 CLI_RIGHT = ["-pic_scene", "water", "-pic_da_grid_x", 100, "-pic_ppc", 20]
 
 

@@ -434,8 +434,8 @@ RESTART_CASES = [
     # -pic_da_grid_x 20, -pic_ppc 5 and the defaults)
     ("other-interp", _valid, ["-pic_interp", "quadratic"], 1, ["-pic_restart 'ck.h5'", "-pic_interp linear", "-pic_interp quadratic"]),
     ("other-move-velocity", _valid, ["-pic_move_velocity", "new"], 1, ["-pic_restart 'ck.h5'", "-pic_move_velocity average", "-pic_move_velocity new"]),
-    ("other-density-update", _valid, ["-pic_density_update", "volume"], 1, ["-pic_restart 'ck.h5'", "written with -pic_density_update exp", "this run has -pic_density_update volume"]),
-    ("other-pressure-average", _valid, ["-pic_pressure_average", "volume"], 1, ["-pic_restart 'ck.h5'", "written with -pic_pressure_average mass", "this run has -pic_pressure_average volume"]),
+    ("other-density-update", _valid, ["-pic_density_update", "volume"], 1, ["-pic_restart 'ck.h5'", "written with -pic_density_update jacobian", "this run has -pic_density_update volume"]),
+    ("other-pressure-average", _valid, ["-pic_pressure_average", "mass"], 1, ["-pic_restart 'ck.h5'", "written with -pic_pressure_average volume", "this run has -pic_pressure_average mass"]),
     ("other-domain", _valid, ["-pic_domain", "0,2"], 1, ["-pic_restart 'ck.h5'", "-pic_domain"]),
     ("other-ends", _valid, ["-pic_bc_right", "outflow"], 1, ["-pic_restart 'ck.h5'", "-pic_bc_right wall", "-pic_bc_right outflow"]),
     ("other-eos", _valid, ["-pic_eos", "stiffened"], 1, ["-pic_restart 'ck.h5'", "-pic_eos ideal", "-pic_eos stiffened"]),

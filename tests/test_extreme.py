@@ -117,7 +117,10 @@ def test_leblanc_retries_in_parallel(tmp_path_factory):
 
 # --- failed runs -----------------------------------------------------------------------------
 
-NOH_NO_VISC = ["-pic_scene", "noh", "-pic_da_grid_x", 100, "-pic_ppc", 20, "-pic_visc_linear", 0, "-pic_visc_quadratic", 0]
+# Noh without viscosity fails with the paper's rules of the individual scheme (a cell's energy goes
+# negative); the default rules (issue 15) get through it, so the failing run names the paper's
+NOH_NO_VISC = ["-pic_scene", "noh", "-pic_da_grid_x", 100, "-pic_ppc", 20, "-pic_visc_linear", 0, "-pic_visc_quadratic", 0,
+               "-pic_density_update", "exp", "-pic_pressure_average", "mass", "-pic_energy_exchange", "mass"]
 
 
 def error_lines(res):

@@ -24,6 +24,9 @@ REFERENCE_ATTRS = {"reference", "l1_rho", "l1_u", "l1_p", "l1_e"}
 REAL_ATTRS = {"time", "gamma", "pinf", "wall_time", "mass_initial", "mass_final", "energy_initial", "energy_final",
               "mass_in", "energy_in"}  # pinf: with a stiffened-gas EOS (the default ideal gas has pinf 0)
 INT_ATTRS = {"steps", "cells", "ppc", "ranks", "regrids"}
+# the individual scheme's rules and its particles' geometric consistency (PICGetParticleVolumes())
+INDIVIDUAL_STRING_ATTRS = {"density_update", "pressure_average", "energy_exchange"}
+INDIVIDUAL_REAL_ATTRS = {"particle_volume", "gas_length", "volume_mismatch_mean", "volume_mismatch_max"}
 
 CELLS, PPC = 60, 10
 
@@ -83,12 +86,18 @@ def test_attributes_exactly_as_documented(written):
         assert _decode_str(raw["reference"]) == "exact"
         for k in ("l1_rho", "l1_u", "l1_p", "l1_e"):
             assert float(raw[k]) == pytest.approx(summary[k], rel=1e-5)
+    individual = opts["-pic_scheme"] == "individual"
+    if individual:
+        expected |= INDIVIDUAL_STRING_ATTRS | INDIVIDUAL_REAL_ATTRS
+        assert [_decode_str(raw[k]) for k in ("density_update", "pressure_average", "energy_exchange")] == \
+            ["jacobian", "volume", "volume"]
+        assert float(raw["volume_mismatch_max"]) == pytest.approx(summary["volume_mismatch_max"], rel=1e-3)
     assert set(raw) == expected
     assert _decode_str(raw["status"]) == "complete"
-    for k in STRING_ATTRS:
+    for k in STRING_ATTRS | (INDIVIDUAL_STRING_ATTRS if individual else set()):
         v = raw[k]
         assert isinstance(v, (bytes, str)) or (isinstance(v, np.ndarray) and v.dtype.kind in "SUO"), (k, type(v))
-    for k in REAL_ATTRS:
+    for k in REAL_ATTRS | (INDIVIDUAL_REAL_ATTRS if individual else set()):
         assert np.asarray(raw[k]).dtype.kind == "f" and np.asarray(raw[k]).size == 1, (k, raw[k])
     for k in INT_ATTRS:
         assert np.asarray(raw[k]).dtype.kind in "iu" and np.asarray(raw[k]).size == 1, (k, raw[k])

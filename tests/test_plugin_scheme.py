@@ -207,7 +207,10 @@ def test_flip_alpha_out_of_range_is_one_error(example, tmp_path, value, what):
 
 
 # the effect on the blast wave: 400 cells x 50 particles, against a Lagrangian run of 1600 cells
-EFFECT = ["-pic_scene", "blastwave", "-pic_da_grid_x", 400, "-pic_ppc", 50]
+# the blend's effect on the paper's individual scheme (with the default rules of issue 15, alpha = 1
+# has a larger L1 than 0.5: 7.54e-2 against 7.44e-2, 7.49e-2 at 0)
+EFFECT = ["-pic_scene", "blastwave", "-pic_da_grid_x", 400, "-pic_ppc", 50, "-pic_density_update", "exp",
+          "-pic_pressure_average", "mass", "-pic_energy_exchange", "mass"]
 PLATEAU = (0.3, 0.55)  # smooth and monotone in the reference: p rises from 83 to 95
 
 

@@ -64,7 +64,9 @@ def test_general_eos_in_the_individual_scheme(tmp_path, scene, ranks):
     the rounding of the two sums, through inflow, outflow and rank boundaries (toro1); mass
     exact, energy to round-off."""
     pinf = ["-pic_eos_arrays_pinf", 0.6] if scene == "water" else []
-    s1, o1, s2, o2 = pair(tmp_path, ["-pic_scene", scene, "-pic_eos", "stiffened_arrays"] + pinf, ["-pic_scene", scene], ranks)
+    # a registered EOS has the mass average (and the mass exchange) by default: the built-in with the same rules
+    s1, o1, s2, o2 = pair(tmp_path, ["-pic_scene", scene, "-pic_eos", "stiffened_arrays"] + pinf,
+                          ["-pic_scene", scene, "-pic_pressure_average", "mass", "-pic_energy_exchange", "mass"], ranks)
     assert s1["steps"] == s2["steps"]
     assert maxrel(o1, o2) < 1e-10, maxrel(o1, o2)
     assert maxrel(o1, o2) > 0  # the second pass really ran: the sums round differently

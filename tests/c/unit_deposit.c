@@ -85,7 +85,7 @@ static PetscErrorCode TestHand(PetscBool individual, PetscBool uniform)
 
   PetscFunctionBeginUser;
   PetscCall(PetscSNPrintf(what, sizeof(what), "%s, %s grid", individual ? "individual" : "classic", uniform ? "uniform" : "non-uniform"));
-  PetscCall(Make("sod", 4, 2, individual ? "-pic_scheme individual" : "-pic_scheme classic", &pic));
+  PetscCall(Make("sod", 4, 2, individual ? "-pic_scheme individual -pic_pressure_average mass -pic_energy_exchange mass" : "-pic_scheme classic", &pic));
   if (!uniform) PetscCall(PICSetGridFaces(pic, 4, faces));
   PetscCall(PICSetUp(pic));
   PetscCall(PICGetSwarm(pic, &sw));
@@ -141,11 +141,11 @@ typedef struct {
 /* clang-format off */
 static const RunCase runcases[] = {
   {"sod, classic, linear",                  "sod",       24, 5, 3, "-pic_scheme classic -pic_interp linear"},
-  {"sod, individual, quadratic",            "sod",       24, 5, 3, "-pic_scheme individual -pic_interp quadratic"},
+  {"sod, individual, quadratic",            "sod",       24, 5, 3, "-pic_scheme individual -pic_pressure_average mass -pic_energy_exchange mass -pic_interp quadratic"},
   {"noh (inflow end), classic, stretched",  "noh",       30, 4, 3, "-pic_scheme classic -pic_grid stretched -pic_grid_stretch 1.04"},
-  {"noh, individual, quadratic, stretched", "noh",       30, 4, 3, "-pic_scheme individual -pic_interp quadratic -pic_grid stretched -pic_grid_stretch 0.97"},
+  {"noh, individual, quadratic, stretched", "noh",       30, 4, 3, "-pic_scheme individual -pic_pressure_average mass -pic_energy_exchange mass -pic_interp quadratic -pic_grid stretched -pic_grid_stretch 0.97"},
   {"shu-osher, adaptive, regrid each step", "shuosher",  32, 4, 3, "-pic_scheme classic -pic_grid adaptive -pic_grid_interval 1"},
-  {"vacuum (empty cells), individual",      "vacuum",    24, 4, 3, "-pic_scheme individual"},
+  {"vacuum (empty cells), individual",      "vacuum",    24, 4, 3, "-pic_scheme individual -pic_pressure_average mass -pic_energy_exchange mass"},
   {"blast wave, classic, quadratic",        "blastwave", 32, 3, 3, "-pic_scheme classic -pic_interp quadratic"},
 };
 /* clang-format on */

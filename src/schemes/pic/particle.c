@@ -254,6 +254,11 @@ PetscErrorCode PICParticleRulesCheck(PIC pic)
        average (chosen rules that do not fit are errors, below) */
     if (!pic->eos.stiffened && !pic->pavgset) pic->pavg = PIC_PRESSURE_MASS;
     if (pic->pavg == PIC_PRESSURE_MASS && !pic->exchset) pic->exch = PIC_EXCHANGE_MASS;
+    /* a registered kernel without a derivative: the cell's volume ratio, the jacobian of linear interpolation */
+    if (pic->dupd.kind == PIC_DUPD_JACOBIAN && pic->interp.kind == PIC_KERNEL_ARRAY && !pic->interp.dfn && !pic->dupdset) {
+      PetscCall(PICSetDensityUpdateType(pic, "volume"));
+      pic->dupdset = PETSC_FALSE;
+    }
     PetscCall(PICGetOptionName(pic, "-pic_density_update", opt, sizeof(opt)));
     PetscCall(PICGetOptionName(pic, "-pic_interp", opt2, sizeof(opt2)));
     PetscCheck(!(pic->dupd.kind == PIC_DUPD_JACOBIAN && pic->interp.kind == PIC_KERNEL_ARRAY && !pic->interp.dfn), comm, PETSC_ERR_ARG_INCOMP, "%s jacobian needs the derivative of the velocity that moves the particles, and the registered interpolation %s %s has none (its create routine gives one with PICInterpolationSetDerivative()); with it use %s exp or volume", opt, opt2, pic->interp.name, opt);
