@@ -9,7 +9,10 @@ both (counting noise is not changed by the modification); that is checked for li
 interpolation, and the assertions on the benefit are on pressure and velocity.
 
 Measured on Sod's tube, TV summed over the plateaus 0.50 < x < 0.67 and 0.71 < x < 0.83
-(exactly constant in the exact solution), individual / classic:
+(exactly constant in the exact solution), individual / classic, with the paper's rules of the
+individual scheme (before issue 15; with today's default rules at 400 cells: 10 ppc linear 0.06,
+0.09, 1.08; quadratic 0.03, 0.05, 1.08; 50 ppc linear 0.25, 0.40, 1.00; quadratic 0.11, 0.14,
+1.00):
 
    cells ppc interp      pressure   velocity   density
     400   10  linear       0.05       0.07       1.08
