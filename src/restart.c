@@ -45,6 +45,17 @@ static PetscErrorCode CheckSameReal(PIC pic, const char opt[], PetscReal ck, Pet
   SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "-pic_restart '%s' was written with %s %s, this run has %s %s: a restart continues the same run; drop %s or give the checkpoint's value", pic->rs.file, opt, a, opt, b, opt);
 }
 
+/* The value of a checkpoint's enum attribute (one of list, the PETSc enum names) into *v */
+static PetscErrorCode RestartEnum(PIC pic, const char attr[], const char *const list[], const char value[], PetscEnum *v)
+{
+  PetscBool found;
+
+  PetscFunctionBegin;
+  PetscCall(PetscEnumFind(list, value, v, &found));
+  PetscCheck(found, PetscObjectComm((PetscObject)pic), PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' has %s '%s', not one of mass, volume", pic->rs.file, attr, value);
+  PetscFunctionReturn(0);
+}
+
 /* The settings that define the state must be the checkpoint's (compared by value, so that a
    default given explicitly is accepted); RestartCompareOptions() compares the option sets */
 static PetscErrorCode RestartCheckSettings(PIC pic, const PICCheckpointHeader *h)
@@ -77,20 +88,8 @@ static PetscErrorCode RestartCheckSettings(PIC pic, const PICCheckpointHeader *h
       PetscCall(PICSetDensityUpdateType(pic, h->dupd));
       pic->dupdset = PETSC_FALSE;
     }
-    if (!pic->pavgset) {
-      PetscInt  v;
-      PetscBool found;
-      PetscCall(PetscEnumFind(PICPressureAverages, h->pavg, (PetscEnum *)&v, &found));
-      PetscCheck(found, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' has pressure_average '%s', not one of mass, volume", pic->rs.file, h->pavg);
-      pic->pavg = (PICPressureAverage)v;
-    }
-    if (!pic->exchset) {
-      PetscInt  v;
-      PetscBool found;
-      PetscCall(PetscEnumFind(PICEnergyExchanges, h->exch, (PetscEnum *)&v, &found));
-      PetscCheck(found, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' has energy_exchange '%s', not one of mass, volume", pic->rs.file, h->exch);
-      pic->exch = (PICEnergyExchange)v;
-    }
+    if (!pic->pavgset) PetscCall(RestartEnum(pic, "pressure_average", PICPressureAverages, h->pavg, (PetscEnum *)&pic->pavg));
+    if (!pic->exchset) PetscCall(RestartEnum(pic, "energy_exchange", PICEnergyExchanges, h->exch, (PetscEnum *)&pic->exch));
     /* format 3 did not record it: a value in its options (now this run's) was its run's */
     if (h->version >= 4) PetscCall(CheckSame(pic, "-pic_density_update", h->dupd, pic->dupd.name));
     PetscCall(CheckSame(pic, "-pic_pressure_average", h->pavg, PICPressureAverages[pic->pavg]));
