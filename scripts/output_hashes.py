@@ -59,10 +59,11 @@ ADAPTIVE = ["-pic_grid", "adaptive", "-pic_grid_interval", 7, "-pic_ppc_min", 6,
 
 # The individual scheme's rules named explicitly: the paper's (exp, mass, mass: the default before
 # issue 15, whose hashes these configurations keep) and the old volume update with the paper's
-# pressure and energy rules; the configurations without them run today's defaults (jacobian, volume,
-# volume)
+# pressure and energy rules; VOLEX the volume exchange (the default from issue 15 until the relax
+# exchange); the configurations without them run today's defaults (jacobian, volume, relax)
 PAPER = ["-pic_density_update", "exp", "-pic_pressure_average", "mass", "-pic_energy_exchange", "mass"]
 VOLUME = ["-pic_density_update", "volume", "-pic_pressure_average", "mass", "-pic_energy_exchange", "mass"]
+VOLEX = ["-pic_energy_exchange", "volume"]
 
 CONFIGS = {
     "blast-individual-linear": dict(args=BLAST + PAPER),
@@ -91,16 +92,27 @@ CONFIGS = {
     "restart-blast-individual-linear": dict(args=BLAST + PAPER, restart=(20, 45), restart_of="blast-individual-linear"),
     "restart-blast-adaptive-2ranks": dict(args=BLAST + PAPER + ADAPTIVE, ranks=2, restart=(20, 45),
                                           restart_of="blast-adaptive-2ranks"),
-    # today's default individual scheme (issue 15: jacobian, volume average, volume exchange)
-    "blast-consistent-linear": dict(args=BLAST),
-    "blast-consistent-quadratic-2ranks": dict(args=BLAST + ["-pic_interp", "quadratic"], ranks=2),
+    # the individual scheme of issue 15's first defaults (jacobian, volume average, volume exchange),
+    # the exchange named since the default became relax
+    "blast-consistent-linear": dict(args=BLAST + VOLEX),
+    "blast-consistent-quadratic-2ranks": dict(args=BLAST + ["-pic_interp", "quadratic"] + VOLEX, ranks=2),
     "sod-consistent-stretched-quadratic": dict(args=SOD + ["-pic_interp", "quadratic", "-pic_grid", "stretched",
-                                                           "-pic_grid_stretch", 1.02]),
+                                                           "-pic_grid_stretch", 1.02] + VOLEX),
     "sod-consistent-inflow-outflow": dict(args=SOD + ["-pic_bc_left", "inflow", "-pic_inflow_left", "1,0.5,1",
-                                                      "-pic_bc_right", "outflow", "-pic_ts_max_time", 0.15]),
-    "blast-consistent-adaptive": dict(args=BLAST + ADAPTIVE),
-    "restart-blast-consistent-quadratic-2ranks": dict(args=BLAST + ["-pic_interp", "quadratic"], ranks=2, restart=(20, 45),
-                                                      restart_of="blast-consistent-quadratic-2ranks"),
+                                                      "-pic_bc_right", "outflow", "-pic_ts_max_time", 0.15] + VOLEX),
+    "blast-consistent-adaptive": dict(args=BLAST + ADAPTIVE + VOLEX),
+    "restart-blast-consistent-quadratic-2ranks": dict(args=BLAST + ["-pic_interp", "quadratic"] + VOLEX, ranks=2,
+                                                      restart=(20, 45), restart_of="blast-consistent-quadratic-2ranks"),
+    # today's default individual scheme (jacobian, volume average, relax exchange)
+    "blast-relax-linear": dict(args=BLAST),
+    "blast-relax-quadratic-2ranks": dict(args=BLAST + ["-pic_interp", "quadratic"], ranks=2),
+    "sod-relax-stretched-quadratic": dict(args=SOD + ["-pic_interp", "quadratic", "-pic_grid", "stretched",
+                                                      "-pic_grid_stretch", 1.02]),
+    "sod-relax-inflow-outflow": dict(args=SOD + ["-pic_bc_left", "inflow", "-pic_inflow_left", "1,0.5,1",
+                                                 "-pic_bc_right", "outflow", "-pic_ts_max_time", 0.15]),
+    "blast-relax-adaptive": dict(args=BLAST + ADAPTIVE),
+    "restart-blast-relax-quadratic-2ranks": dict(args=BLAST + ["-pic_interp", "quadratic"], ranks=2, restart=(20, 45),
+                                                 restart_of="blast-relax-quadratic-2ranks"),
 }
 
 # What a restart legitimately changes against the uninterrupted run (found by trying: generate

@@ -18,7 +18,7 @@ const char *const PICMoveVelocities[]   = {"average", "new", "PICMoveVelocity", 
 const char *const PICGridTypes[]        = {"uniform", "stretched", "adaptive", "PICGridType", "PIC_GRID_", NULL};
 const char *const PICDensityUpdates[]   = {"exp", "volume", "jacobian", "PICDensityUpdate", "PIC_DENSITY_", NULL};
 const char *const PICPressureAverages[] = {"mass", "volume", "PICPressureAverage", "PIC_PRESSURE_", NULL};
-const char *const PICEnergyExchanges[]  = {"mass", "volume", "PICEnergyExchange", "PIC_EXCHANGE_", NULL};
+const char *const PICEnergyExchanges[]  = {"mass", "volume", "relax", "PICEnergyExchange", "PIC_EXCHANGE_", NULL};
 
 /*@C
    PICFinalizePackage - frees the registries; called by PetscFinalize()
@@ -176,7 +176,7 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
      mass, mass */
   PetscCall(PICSetDensityUpdateType(p, "jacobian"));
   p->pavg          = PIC_PRESSURE_VOLUME;
-  p->exch          = PIC_EXCHANGE_VOLUME;
+  p->exch          = PIC_EXCHANGE_RELAX;
   p->dupdset       = PETSC_FALSE;
   p->rs.step       = -1;
   p->sortthreshold = 1.0 / 256;

@@ -32,8 +32,10 @@ RULESETS = {
                            "mass", "-pic_energy_exchange", "mass"],
     "jacobian-volume-mass": ["-pic_scheme", "individual", "-pic_density_update", "jacobian", "-pic_pressure_average",
                              "volume", "-pic_energy_exchange", "mass"],
+    "jacobian-volume-volume": ["-pic_scheme", "individual", "-pic_density_update", "jacobian", "-pic_pressure_average",
+                               "volume", "-pic_energy_exchange", "volume"],
     "default": ["-pic_scheme", "individual", "-pic_density_update", "jacobian", "-pic_pressure_average", "volume",
-                "-pic_energy_exchange", "volume"],
+                "-pic_energy_exchange", "relax"],
 }
 MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
 

@@ -11,6 +11,9 @@ cell pressure and energy rules built on them (-pic_pressure_average, -pic_energy
 - The diagnostic (summary, output attributes) is recomputed here from the particles and faces.
 - The cell pressure is the chosen average of the particle pressures, recomputed from the
   particles (the output's cell state is the deposit of the particles written with it).
+- The energy exchange relax (the default) is the volume exchange where the viscosity does not
+  work, and where it does moves energy between the particles of a cell toward one pressure (one
+  step against volume from the same state); it is the most accurate rule on the blast wave.
 - Every combination conserves mass exactly and energy to round-off, and gives the same answer on
   1, 2 and 3 ranks.
 """
@@ -25,6 +28,7 @@ SOD = ["-pic_scene", "sod", "-pic_scheme", "individual", "-pic_da_grid_x", 100, 
 BLAST = ["-pic_scene", "blastwave", "-pic_scheme", "individual", "-pic_da_grid_x", 400, "-pic_ppc", 100]
 HOST = BUILD_DIR / "bin" / "picgas-test-plugins"
 CONSISTENT = ["-pic_density_update", "jacobian", "-pic_pressure_average", "volume", "-pic_energy_exchange", "volume"]
+RELAX = CONSISTENT[:-1] + ["relax"]  # the default rules
 
 
 def cells_of(x, faces):
@@ -128,16 +132,78 @@ def test_cell_pressure_is_the_chosen_average(tmp_path, avg, eos):
     assert np.abs(other - o.grid["p"]).max() > 1e-6
 
 
-@pytest.mark.parametrize("interp", slow_except(["linear", "quadratic"], "quadratic"))
-def test_consistent_rules_conserve(tmp_path, interp):
-    s, _ = run_and_load(BLAST + CONSISTENT + ["-pic_interp", interp, "-pic_da_grid_x", 200, "-pic_ppc", 50], tmp_path)
+@pytest.mark.parametrize("rules,interp", slow_except([("volume", "linear"), ("volume", "quadratic"), ("relax", "linear"),
+                                                      ("relax", "quadratic")], ("relax", "quadratic"), unpack=True))
+def test_consistent_rules_conserve(tmp_path, rules, interp):
+    s, _ = run_and_load(BLAST + {"volume": CONSISTENT, "relax": RELAX}[rules] + ["-pic_interp", interp, "-pic_da_grid_x", 200,
+                                                                              "-pic_ppc", 50], tmp_path)
     assert s["mass_rel_change"] == 0
     assert abs(s["energy_rel_change"]) < 1e-12, s["energy_rel_change"]
 
 
-@pytest.mark.parametrize("interp", slow_except(["linear", "quadratic"], "quadratic"))
-def test_consistent_rules_same_on_any_rank_count(tmp_path, interp):
-    ranks_agree(SOD + CONSISTENT + ["-pic_interp", interp], tmp_path, (1, 2, 3), rtol=1e-12)
+@pytest.mark.parametrize("rules,interp", slow_except([("volume", "linear"), ("volume", "quadratic"), ("relax", "linear"),
+                                                      ("relax", "quadratic")], ("relax", "quadratic"), unpack=True))
+def test_consistent_rules_same_on_any_rank_count(tmp_path, rules, interp):
+    ranks_agree(SOD + {"volume": CONSISTENT, "relax": RELAX}[rules] + ["-pic_interp", interp], tmp_path, (1, 2, 3), rtol=1e-12)
+
+
+def test_relax_is_volume_without_viscosity(tmp_path):
+    """relax acts only where the artificial viscosity works: without it, the volume exchange bit for bit."""
+    base = SOD + ["-pic_visc_type", "none", "-pic_interp", "quadratic", "-pic_ts_max_time", 0.1]
+    _, a = run_and_load(base + CONSISTENT, tmp_path, name="volume.h5")
+    _, b = run_and_load(base + RELAX, tmp_path, name="relax.h5")
+    for group in ("grid", "particles"):
+        for k, v in getattr(a, group).items():
+            assert np.array_equal(v, getattr(b, group)[k]), (group, k)
+    assert b.attrs["energy_exchange"] == "relax"
+
+
+def test_relax_moves_energy_toward_one_pressure(tmp_path):
+    """One step of relax against volume from the same state (step 1 is the same for both: the
+    viscosity starts at step 2, when the gas has velocities): per source cell the particles' energy
+    is the same sum, and rho_k e_k (rho_k of the particle before the step, so that the density
+    update drops out) is pulled toward the cell's volume mean by one factor 1 - theta_i in [0, 1],
+    below 1 in the compressed cells and 1 elsewhere. Quadratic interpolation, so that the first
+    step gives the particles of a cell different densities."""
+    base = SOD + ["-pic_interp", "quadratic", "-pic_da_grid_x", 50, "-pic_ppc", 40]
+    _, o1 = run_and_load(base + RELAX + ["-pic_ts_max_steps", 1], tmp_path, name="s1.h5")
+    _, ov = run_and_load(base + CONSISTENT + ["-pic_ts_max_steps", 2], tmp_path, name="volume.h5")
+    _, orl = run_and_load(base + RELAX + ["-pic_ts_max_steps", 2], tmp_path, name="relax.h5")
+    i1, iv, ir = (np.argsort(o.particles["x"], kind="stable") for o in (o1, ov, orl))
+    assert np.array_equal(ov.particles["x"][iv], orl.particles["x"][ir])  # the same move
+    assert np.array_equal(ov.particles["rho"][iv], orl.particles["rho"][ir])
+    m, r1 = o1.particles["m"][i1], o1.particles["rho"][i1]
+    c = cells_of(o1.particles["x"][i1], o1.grid["faces"])  # the source cells of step 2
+    ev, er = ov.particles["e"][iv], orl.particles["e"][ir]
+    keep = []
+    for cell in np.unique(c):
+        sel = c == cell
+        V = m[sel] / r1[sel]
+        np.testing.assert_allclose((m[sel] * er[sel]).sum(), (m[sel] * ev[sel]).sum(), rtol=1e-12)
+        yv, yr = r1[sel] * ev[sel], r1[sel] * er[sel]
+        dv, dr = yv - (V * yv).sum() / V.sum(), yr - (V * yr).sum() / V.sum()
+        if np.abs(dv).max() < 1e-9 * np.abs(yv).max():
+            continue  # the particles of the cell are alike: no factor to see
+        k = (dr * dv).sum() / (dv * dv).sum()
+        assert np.abs(dr - k * dv).max() <= 1e-8 * np.abs(yv).max(), cell
+        keep.append(k)
+    keep = np.array(keep)
+    assert keep.size >= 5 and (keep >= -1e-12).all() and (keep <= 1 + 1e-12).all(), keep
+    assert (keep < 0.99).any() and (np.abs(keep - 1) < 1e-9).any(), keep
+
+
+@pytest.mark.slow
+def test_relax_is_the_most_accurate_on_the_blast_wave(tmp_path):
+    """L1 density error of the blast wave at 200 cells x 100 against the lagrange scheme at 1600
+    cells, measured: relax 0.0939, volume 0.1238, classic 0.1267 (the refined sweep and its
+    reasons: docs/method.md); bound: relax below 0.85 times either"""
+    ref = tmp_path / "ref.h5"
+    run(["-pic_scene", "blastwave", "-pic_scheme", "lagrange", "-pic_da_grid_x", 1600, "-pic_output", ref], cwd=tmp_path)
+    base = ["-pic_scene", "blastwave", "-pic_da_grid_x", 200, "-pic_ppc", 100, "-pic_reference", ref]
+    e = {name: run_and_load(base + args, tmp_path, name=name + ".h5")[0]["l1_rho"]
+         for name, args in (("relax", ["-pic_scheme", "individual"] + RELAX), ("volume", ["-pic_scheme", "individual"] + CONSISTENT),
+                            ("classic", ["-pic_scheme", "classic"]))}
+    assert e["relax"] < 0.85 * e["volume"] and e["relax"] < 0.85 * e["classic"], e
 
 
 @pytest.mark.slow
@@ -166,10 +232,12 @@ def error_of(res):
      r"-pic_pressure_average volume needs a stiffened-gas equation of state", HOST),
     (["-pic_energy_exchange", "volume", "-pic_pressure_average", "mass"],
      r"-pic_energy_exchange volume shares a cell's energy by the particle volumes.*it needs -pic_pressure_average volume", None),
+    (["-pic_energy_exchange", "relax", "-pic_pressure_average", "mass"],
+     r"-pic_energy_exchange relax shares a cell's energy by the particle volumes.*it needs -pic_pressure_average volume", None),
     (["-pic_pressure_average", "median"], r"unknown value 'median' for -pic_pressure_average: choose one of mass, volume", None),
-    (["-pic_energy_exchange", "heat"], r"unknown value 'heat' for -pic_energy_exchange: choose one of mass, volume", None),
+    (["-pic_energy_exchange", "heat"], r"unknown value 'heat' for -pic_energy_exchange: choose one of mass, volume, relax", None),
     (["-pic_density_update", "jacobians"], r"unknown density update 'jacobians' for -pic_density_update: choose one of exp, volume, jacobian", None),
-], ids=["no-derivative", "general-eos", "exchange-without-volume-average", "bad-average", "bad-exchange", "bad-update"])
+], ids=["no-derivative", "general-eos", "exchange-without-volume-average", "relax-without-volume-average", "bad-average", "bad-exchange", "bad-update"])
 def test_clear_errors(tmp_path, args, message, binary):
     res = run(SOD + args + ["-pic_output", tmp_path / "o.h5"], cwd=tmp_path, check=False, binary=binary)
     assert res.returncode != 0 and "steps=" not in res.stdout

@@ -7,8 +7,8 @@ On Sod's tube (800 cells, 100 particles per cell, CFL 0.5) the mean particle den
 plateau was measured 0.26489 with exp (-0.26 % of the exact 0.265574) and 0.26560 with volume
 (+0.01 %), both with the paper's pressure and energy rules. The bounds: volume within 0.05 %, exp off
 by more than 0.15 % (it is a real lag of the paper's formula, not noise: at this resolution the
-plateau holds some 30000 particles); picgas's default rules (jacobian, volume average, volume
-exchange) +0.056 %, bound 0.1 %.
+plateau holds some 30000 particles); picgas's default rules (jacobian, volume average, relax
+exchange) +0.056 % (the volume exchange also +0.056 %), bound 0.1 %.
 """
 import numpy as np
 import pytest
@@ -23,7 +23,7 @@ PAPER_RULES = ["-pic_pressure_average", "mass", "-pic_energy_exchange", "mass"]
 def sod(tmp_path_factory):
     d = tmp_path_factory.mktemp("density")
     # the density updates with the paper's pressure and energy rules, and picgas's default rules
-    # (jacobian, which is volume for linear interpolation, with the volume average and exchange)
+    # (jacobian, which is volume for linear interpolation, with the volume average and the relax exchange)
     rules = {"exp": ["-pic_density_update", "exp"] + PAPER_RULES, "volume": ["-pic_density_update", "volume"] + PAPER_RULES,
              "default": []}
     return {u: run_and_load(["-pic_scene", "sod", "-pic_da_grid_x", CELLS, "-pic_ppc", PPC] + r, d, name="%s.h5" % u)

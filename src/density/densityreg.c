@@ -108,7 +108,7 @@ PetscErrorCode PICDensityUpdateSetFromOptions(PIC pic, PetscOptionItems *PetscOp
   }
   {
     PetscInt ex = pic->exch;
-    PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_energy_exchange", "Individual scheme's share of a cell's energy increment: mass (the same specific increment, the paper's (17)) or volume (in proportion to the particle volume m_k/rho_k, the work p dV on each)", "PICSetEnergyExchange", PICEnergyExchanges, &ex));
+    PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_energy_exchange", "Individual scheme's share of a cell's energy increment: mass (the same specific increment, the paper's (17)), volume (in proportion to the particle volume m_k/rho_k, the work p dV on each) or relax (volume, and where the viscosity works the particles' pressures relaxed toward the cell's by its share w/(|p|+w) of the work)", "PICSetEnergyExchange", PICEnergyExchanges, &ex));
     PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_energy_exchange", &set));
     if (set) PetscCall(PICSetEnergyExchange(pic, (PICEnergyExchange)ex));
   }
@@ -251,14 +251,21 @@ PetscErrorCode PICGetPressureAverage(PIC pic, PICPressureAverage *avg)
         increment and the spread) shared in proportion to the particles' own volumes V_k =
         m_k/rho_k: e_k += (Q_i - sum m_k e_k) / (rho_k V_i) with V_i = sum V_k, the same energy
         per unit volume for every particle of the cell, as the work p dV done on each when they
-        all move with the cell's velocity field (the cell's total is the same)
+        all move with the cell's velocity field (the cell's total is the same),
+        or PIC_EXCHANGE_RELAX (the default), the volume share and, in the cells where the
+        artificial viscosity works (w_i > 0), the particle energies relaxed toward the cell's one
+        pressure by the viscous share theta_i = w_i/(|p_i| + w_i) of the work: e_k <- (1 - theta_i)
+        e_k + theta_i eps_i/rho_k before the volume share, with eps_i = sum m_k e_k / V_i (the
+        same rho_k e_k, so the same pressure, for every particle); the cell's energy, its
+        pressure and the particle volumes are unchanged by it
 
    Notes:
-   The volume exchange needs the cell's particle volume V_i, which the deposit holds with the
-   volume pressure average: it needs -pic_pressure_average volume.
+   The volume and relax exchanges need the cell's particle volume V_i, which the deposit holds
+   with the volume pressure average: they need -pic_pressure_average volume. Without viscosity
+   (-pic_visc_type none) relax is volume.
 
    Options Database Key:
-.  -pic_energy_exchange <mass,volume> - the rule
+.  -pic_energy_exchange <mass,volume,relax> - the rule
 
    Level: intermediate
 
@@ -272,7 +279,7 @@ PetscErrorCode PICSetEnergyExchange(PIC pic, PICEnergyExchange ex)
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
   PetscCheck(!pic->setupcalled, PetscObjectComm((PetscObject)pic), PETSC_ERR_ORDER, "settings must come before PICSetUp()");
   PetscCall(PICGetOptionName(pic, "-pic_energy_exchange", opt, sizeof(opt)));
-  PetscCheck(ex == PIC_EXCHANGE_MASS || ex == PIC_EXCHANGE_VOLUME, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %d is out of range: PIC_EXCHANGE_MASS (mass) or PIC_EXCHANGE_VOLUME (volume)", opt, (int)ex);
+  PetscCheck(ex == PIC_EXCHANGE_MASS || ex == PIC_EXCHANGE_VOLUME || ex == PIC_EXCHANGE_RELAX, PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE, "%s %d is out of range: PIC_EXCHANGE_MASS (mass), PIC_EXCHANGE_VOLUME (volume) or PIC_EXCHANGE_RELAX (relax)", opt, (int)ex);
   pic->exch    = ex;
   pic->exchset = PETSC_TRUE;
   PetscFunctionReturn(0);

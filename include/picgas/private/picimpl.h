@@ -50,7 +50,9 @@ typedef struct {
   PetscReal a;    /* normalisation factor (18) */
   PetscReal b;    /* additive energy when all of a cell's particles floored to zero */
   PetscReal rho;  /* exp(-tau div u) (25) */
-  PetscReal dev;  /* -pic_energy_exchange volume: de M_i / V_i, the particle's increment times rho_k */
+  PetscReal dev;  /* -pic_energy_exchange volume, relax: the particle's increment times rho_k */
+  PetscReal keep; /* -pic_energy_exchange volume, relax: the factor of the particle's own energy,
+                     1 - theta_i (1 but where relax relaxes) */
 } PICCoef;
 
 typedef struct {
@@ -603,6 +605,13 @@ static inline PICParticleMethod *PICGetParticleMethod(PIC pic)
 
 /* Neumaier's compensated sum: the totals are then independent of the particle order (and of
    the rank count) to the last bit in practice, so "mass is conserved exactly" is checkable. */
+/* The energy exchange shares by particle volume (volume, relax): e_k += dev_i/rho_k, the deposit's
+   floor sum holds min rho_k e_k */
+static inline PetscBool PICExchangeByVolume(PIC pic)
+{
+  return (PetscBool)(pic->exch == PIC_EXCHANGE_VOLUME || pic->exch == PIC_EXCHANGE_RELAX);
+}
+
 static inline void PICNeumaierAdd(PetscReal *s, PetscReal *c, PetscReal v)
 {
   const PetscReal t = *s + v;

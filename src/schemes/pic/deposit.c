@@ -98,7 +98,7 @@ PetscErrorCode PICParticlesDeposit(PIC pic)
     r.MU2 = mk * uk * uk;
     r.ME  = mk * ek;
     r.MP  = f.rho ? (pvol ? mk / f.rho[k] : (stiff ? mk * f.rho[k] * ek : mk * pbuf[k])) : 0.0;
-    r.Em  = f.rho && pic->exch == PIC_EXCHANGE_VOLUME ? f.rho[k] * ek : ek; /* the volume exchange's floor test: min rho_k e_k */
+    r.Em  = f.rho && PICExchangeByVolume(pic) ? f.rho[k] * ek : ek; /* the volume exchange's floor test: min rho_k e_k */
     RunFlush(&r, A, Em, l);
   }
   PetscCall(VecRestoreArray(pic->lacc, &A));
@@ -161,7 +161,7 @@ PetscErrorCode PICInflowParticles(PIC pic, PetscReal tau, PetscReal *A, PetscRea
     for (PetscInt j = n0; j < n0 + k; j++, s += spacing) {
       const PetscReal mk  = w[0] * spacing;
       const PetscInt  l   = PICCellOfGrid(pic, side ? pic->xmax - (d - s) : pic->xmin + (d - s)) - pic->gxs;
-      PICRun          run = {mk, 0, mk * w[1], mk * w[1] * w[1], mk * ek, pic->pavg == PIC_PRESSURE_VOLUME ? mk / w[0] : (pic->eos.stiffened ? mk * w[0] * ek : mk * pk), f0rho && pic->exch == PIC_EXCHANGE_VOLUME ? w[0] * ek : ek};
+      PICRun          run = {mk, 0, mk * w[1], mk * w[1] * w[1], mk * ek, pic->pavg == PIC_PRESSURE_VOLUME ? mk / w[0] : (pic->eos.stiffened ? mk * w[0] * ek : mk * pk), f0rho && PICExchangeByVolume(pic) ? w[0] * ek : ek};
       f.x[j]              = side ? pic->xmax - (d - s) : pic->xmin + (d - s);
       f.m[j]              = mk;
       f.u[j]              = w[1];

@@ -274,7 +274,7 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
   PICCoef             *cf    = pic->kern.coef;
   const PICDensityKind dk    = pic->dupd.kind; /* the density update, chosen once per call */
   const PetscReal     *dfac  = NULL;           /* a registered one's factors of the owned cells */
-  const PetscBool      exvol = (PetscBool)(PICGetParticleMethod(pic)->individual && pic->exch == PIC_EXCHANGE_VOLUME);
+  const PetscBool      exvol = (PetscBool)(PICGetParticleMethod(pic)->individual && PICExchangeByVolume(pic)), relax = (PetscBool)(exvol && pic->exch == PIC_EXCHANGE_RELAX);
 
   PetscFunctionBegin;
   /* the density factors of a registered density update: one call on the owned cells' tD
@@ -293,6 +293,7 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
     const PetscReal M = ST(i, PIC_F_M);
     if (!(M > 0)) {
       cf[l].u1 = cf[l].de = cf[l].dev = cf[l].a = cf[l].b = 0;
+      cf[l].keep                                          = 1;
       cf[l].rho                                           = 1;
       pic->kern.cflag[l]                                  = PETSC_FALSE;
       continue;
@@ -311,7 +312,21 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
          volumes: particle k gets dev/rho_k with dev = (Q - sum m_k e_k)/V_i (the deposit's MP is
          V_i = sum m_k/rho_k then), which sums to Q over the cell, so that the normalisation (18)
          is 1 (but where the floor acts) */
-      cf[l].dev = exvol ? (Q - acc[(i - xs) * PIC_NA + PIC_A_ME]) / acc[(i - xs) * PIC_NA + PIC_A_MP] : de;
+      cf[l].dev  = exvol ? (Q - acc[(i - xs) * PIC_NA + PIC_A_ME]) / acc[(i - xs) * PIC_NA + PIC_A_MP] : de;
+      cf[l].keep = 1;
+      if (relax && ST(i, PIC_F_W) > 0) {
+        /* -pic_energy_exchange relax: where the viscosity works, the shock runs through the cell and
+           its particles' own pressures are not resolved there. The fraction theta = w/(|p| + w)
+           of the work that the viscosity does relaxes their energies toward one pressure, the
+           cell's: e_k <- (1 - theta) e_k + theta eps_i/rho_k with eps_i = sum m_k e_k / V_i the
+           cell's energy per unit volume (rho_k e_k = eps_i is the one pressure (gamma-1) eps_i -
+           gamma pinf for every particle). It moves energy between the particles of the cell only,
+           so the cell's total, its pressure and the particle volumes are those of the volume
+           exchange; with it particle k gets keep e_k + dev/rho_k, keep = 1 - theta */
+        const PetscReal w = ST(i, PIC_F_W), theta = w / (PetscAbsReal(ST(i, PIC_F_P)) + w);
+        cf[l].keep = 1.0 - theta;
+        cf[l].dev += theta * acc[(i - xs) * PIC_NA + PIC_A_ME] / acc[(i - xs) * PIC_NA + PIC_A_MP];
+      }
       {
         /* (25), or the ratio of the cell's volume before the step to after it: the particles
            move with these face velocities, so that is the density change of the gas they
@@ -328,8 +343,8 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
         what = PetscIsInfOrNanReal(ST(i, PIC_F_U1)) ? PIC_BAD_VELOCITY_NAN : (PetscIsInfOrNanReal(e1) ? PIC_BAD_ENERGY_NAN : (!(e1 >= 0) ? PIC_BAD_ENERGY_NEGATIVE : PIC_BAD_DENSITY));
       }
       /* the floor is needed where a particle could go negative: e_k + de < 0, or with the volume
-         exchange rho_k e_k + dev < 0 (emin holds the smallest rho_k e_k then) */
-      pic->kern.cflag[l] = (PetscBool)(emin[i - xs] + cf[l].dev < 0);
+         exchange keep rho_k e_k + dev < 0 (emin holds the smallest rho_k e_k then; keep >= 0) */
+      pic->kern.cflag[l] = (PetscBool)(emin[i - xs] * cf[l].keep + cf[l].dev < 0);
       pic->kern.cs[l]    = 0;
       if (exvol) S = Q; /* the sum of m_k (e_k + dev/rho_k) */
       if (!pic->kern.cflag[l]) {

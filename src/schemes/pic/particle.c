@@ -267,7 +267,7 @@ PetscErrorCode PICParticleRulesCheck(PIC pic)
     {
       char ex[256];
       PetscCall(PICGetOptionName(pic, "-pic_energy_exchange", ex, sizeof(ex)));
-      PetscCheck(pic->exch == PIC_EXCHANGE_MASS || pic->pavg == PIC_PRESSURE_VOLUME, comm, PETSC_ERR_ARG_INCOMP, "%s volume shares a cell's energy by the particle volumes, whose sum per cell the deposit keeps for the volume average of the pressures only: it needs %s volume (or use %s mass)", ex, opt, ex);
+      PetscCheck(pic->exch == PIC_EXCHANGE_MASS || pic->pavg == PIC_PRESSURE_VOLUME, comm, PETSC_ERR_ARG_INCOMP, "%s %s shares a cell's energy by the particle volumes, whose sum per cell the deposit keeps for the volume average of the pressures only: it needs %s volume (or use %s mass)", ex, PICEnergyExchanges[pic->exch], opt, ex);
     }
     PetscCheck(pic->pavg == PIC_PRESSURE_MASS || pic->eos.stiffened, comm, PETSC_ERR_SUP, "%s volume needs a stiffened-gas equation of state (%s ideal or stiffened), whose volume average is (gamma - 1) sum m_k e_k / sum V_k - gamma pinf; %s %s is a registered one: use %s mass", opt, opt2, opt2, pic->eos.name, opt);
   }
@@ -376,7 +376,7 @@ static PetscErrorCode PICParticleSchemeViewSettings(PIC pic, PetscViewer viewer)
   PetscFunctionBegin;
   PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation%s, particles moved with the %s face velocity\n", pic->scheme.name, pic->interp.name, pic->interp.kind == PIC_KERNEL_ARRAY ? " (a registered whole-pass kernel)" : "", PICMoveVelocities[pic->move]));
   if (PICGetParticleMethod(pic)->individual) PetscCall(PetscViewerASCIIPrintf(viewer, "particle densities advanced by %s (%s); cell pressure the %s average of the particles' (%s)\n", pic->dupd.description, pic->dupd.name, PICPressureAverages[pic->pavg], pic->pavg == PIC_PRESSURE_MASS ? "sum m_k p_k / sum m_k, the paper's (21)" : "sum V_k p_k / sum V_k, V_k = m_k/rho_k"));
-  if (PICGetParticleMethod(pic)->individual) PetscCall(PetscViewerASCIIPrintf(viewer, "a cell's energy increment shared %s\n", pic->exch == PIC_EXCHANGE_MASS ? "as the same specific increment (the paper's (17))" : "in proportion to the particle volumes (the work p dV on each)"));
+  if (PICGetParticleMethod(pic)->individual) PetscCall(PetscViewerASCIIPrintf(viewer, "a cell's energy increment shared %s\n", pic->exch == PIC_EXCHANGE_MASS ? "as the same specific increment (the paper's (17))" : (pic->exch == PIC_EXCHANGE_VOLUME ? "in proportion to the particle volumes (the work p dV on each)" : "in proportion to the particle volumes, the particles' pressures relaxed toward the cell's by the viscous share of the work")));
   if (pic->uniform) PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl));
   else {
     PetscReal lo = PETSC_MAX_REAL, hi = 0;

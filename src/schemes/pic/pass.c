@@ -161,7 +161,7 @@ static PIC_ALWAYS_INLINE PetscBool Deposit(PIC pic, const PICPassGrid *g, PICDes
    coefficients and the face terms of the interpolation */
 typedef struct {
   PetscReal cd, sxl, sxr, shi;
-  PetscReal de, dev, a, b, u1, rho, fl, df, q;
+  PetscReal de, dev, keep, a, b, u1, rho, fl, df, q;
   PetscReal al, ui; /* the velocity blend's alpha_i and u_i (blend) */
 } PICSrc;
 
@@ -179,14 +179,15 @@ static PIC_ALWAYS_INLINE void SourceCell(PIC pic, const PICPassGrid *g, PICSrc *
     sc->sxr = g->xf[c + 1];
     sc->shi = pic->hiw[c];
   }
-  sc->de  = cf[l].de;
-  sc->dev = cf[l].dev;
-  sc->a   = cf[l].a;
-  sc->b   = cf[l].b;
-  sc->u1  = cf[l].u1;
-  sc->rho = cf[l].rho;
-  sc->fl  = cf[l - 1].face;
-  sc->df  = cf[l].face - cf[l - 1].face;
+  sc->de   = cf[l].de;
+  sc->dev  = cf[l].dev;
+  sc->keep = cf[l].keep;
+  sc->a    = cf[l].a;
+  sc->b    = cf[l].b;
+  sc->u1   = cf[l].u1;
+  sc->rho  = cf[l].rho;
+  sc->fl   = cf[l - 1].face;
+  sc->df   = cf[l].face - cf[l - 1].face;
   /* In each cell the parabola through its two faces and, at its centre, the mean of the two
      three-face parabolas (c-3/2, c-1/2, c+1/2 and c-1/2, c+1/2, c+3/2) there. The literal
      "three nearest faces" switches parabola at the cell centre and jumps there by a third
@@ -227,7 +228,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
   /* the destination run and the source cell (local structs: their members become registers
      after inlining) */
   PICDest d  = {0, 0, 0, 0, 0, 0, PETSC_MAX_REAL, -PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, -1, 0, 0};
-  PICSrc  sc = {-PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  PICSrc  sc = {-PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   /* phase A's results: in the source cell (1) or not (0), new position, energy, density,
      velocity (blend) */
   PetscReal tok[PIC_CHUNK], txn[PIC_CHUNK], tsn[PIC_CHUNK], tek[PIC_CHUNK], trk[PIC_CHUNK], tuk[PIC_CHUNK];
@@ -244,7 +245,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       nsrc++;
       if (PetscUnlikely(nonu ? !(x[k] >= sc.sxl && x[k] < sc.sxr) : !(xi >= 0 && xi < 1))) {
         /* a particle at the right end of the last cell (s = N, xi = 1): on its own */
-        const PetscReal mk = m[k], ek = PetscMax(e[k] + (exvol ? sc.dev / rho[k] : sc.de), 0.0) * sc.a + sc.b, uk = blend ? sc.u1 + sc.al * (u[k] - sc.ui) : sc.u1;
+        const PetscReal mk = m[k], ek = PetscMax(exvol ? e[k] * sc.keep + sc.dev / rho[k] : e[k] + sc.de, 0.0) * sc.a + sc.b, uk = blend ? sc.u1 + sc.al * (u[k] - sc.ui) : sc.u1;
         PetscReal       rk = 0, v, xn;
         if (vext) v = vext[k];
         else v = PIC_VELOCITY(xi, sc.fl, sc.df, sc.q);
@@ -260,7 +261,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
     /* phase A: the chunk from k computed as if all its particles were in this source cell */
     len                = PetscMin(PIC_CHUNK, n - k);
     const PetscReal cd = sc.cd, sxl = sc.sxl, sxr = sc.sxr, shi = sc.shi;
-    const PetscReal sde = sc.de, sdev = sc.dev, sa = sc.a, sb = sc.b, su1 = sc.u1, srho = sc.rho, sfl = sc.fl, sdf = sc.df, sq = sc.q, sal = sc.al, sui = sc.ui;
+    const PetscReal sde = sc.de, sdev = sc.dev, skeep = sc.keep, sa = sc.a, sb = sc.b, su1 = sc.u1, srho = sc.rho, sfl = sc.fl, sdf = sc.df, sq = sc.q, sal = sc.al, sui = sc.ui;
     PetscReal       in = 0; /* how many are in this cell: a sum of ones and zeros, exact in any order */
 #pragma omp simd reduction(+ \
                            : in)
@@ -271,7 +272,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       if (nonu) tok[j] = (xk >= sxl && xk < sxr) ? 1.0 : 0.0;
       else tok[j] = (xj >= 0 && xj < 1) ? 1.0 : 0.0;
       in += tok[j];
-      tek[j] = PetscMax(e[k + j] + (exvol ? sdev / rho[k + j] : sde), 0.0) * sa + sb;
+      tek[j] = PetscMax(exvol ? e[k + j] * skeep + sdev / rho[k + j] : e[k + j] + sde, 0.0) * sa + sb;
       if (indiv) trk[j] = jac ? rho[k + j] / (1.0 + tau * PIC_DVDX(xj, sdf, sq, shi, k + j)) : rho[k + j] * srho;
       if (blend) tuk[j] = su1 + sal * (u[k + j] - sui);
       if (vext) v = vext[k + j]; /* a registered whole-pass kernel filled them before the pass */
@@ -458,9 +459,10 @@ PetscErrorCode PICParticlePassISA(PIC pic, const char **isa)
    it, which finishes the flagged cells' coefficients. */
 static PetscErrorCode FloorPass(PIC pic, PetscInt n, const PICFields *pf)
 {
-  const PetscInt gxs   = pic->gxs;
-  PetscInt       nflag = 0;
-  PICFields      f     = *pf;
+  const PetscInt  gxs   = pic->gxs;
+  PetscInt        nflag = 0;
+  PICFields       f     = *pf;
+  const PetscBool byvol = (PetscBool)(f.rho && PICExchangeByVolume(pic));
 
   PetscFunctionBegin;
   for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) nflag += pic->kern.cflag[i - gxs];
@@ -468,7 +470,7 @@ static PetscErrorCode FloorPass(PIC pic, PetscInt n, const PICFields *pf)
     const PetscReal *sg;
     for (PetscInt k = 0, g = 0; k < n; k++) {
       const PetscInt l = (g = PICCellOfGridNear(pic, f.x[k], g)) - gxs;
-      if (pic->kern.cflag[l]) pic->kern.cs[l] += f.m[k] * PetscMax(f.e[k] + (pic->exch == PIC_EXCHANGE_VOLUME && f.rho ? pic->kern.coef[l].dev / f.rho[k] : pic->kern.coef[l].de), 0.0);
+      if (pic->kern.cflag[l]) pic->kern.cs[l] += f.m[k] * PetscMax(byvol ? f.e[k] * pic->kern.coef[l].keep + pic->kern.coef[l].dev / f.rho[k] : f.e[k] + pic->kern.coef[l].de, 0.0);
     }
     PetscCall(VecGetArrayRead(pic->state, &sg));
     for (PetscInt i = pic->xs; i < pic->xs + pic->xm; i++) {
@@ -549,7 +551,7 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   PetscCall(PICParticlePassISA(pic, NULL));
   {
     /* the entry point of the rules: the pressure average and energy exchange of particle densities */
-    const int rules = f.rho && pic->pavg == PIC_PRESSURE_VOLUME ? (pic->exch == PIC_EXCHANGE_VOLUME ? 2 : 1) : 0;
+    const int rules = f.rho && pic->pavg == PIC_PRESSURE_VOLUME ? (PICExchangeByVolume(pic) ? 2 : 1) : 0;
     nleave          = (*PassOfISA[rules])(pic, tau, n, &f, A, Em, &out);
   }
   PetscCheck(nleave >= 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "particle %" PetscInt_FMT " moved more than one cell in one step (dt %g): the CFL bound was violated", -1 - nleave, (double)tau);
