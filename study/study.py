@@ -38,7 +38,7 @@ BUILD_DIR = Path(os.environ.get("PICGAS_BUILD_DIR", SOURCE_DIR / "build"))
 
 PAPER_TABLE1 = [0.92, 0.93, 0.87, 0.91, 0.89]  # alpha_k, k = 1..5, linear interpolation
 # "individual" is picgas's default individual scheme (whatever its defaults are; the consistent
-# scheme: jacobian density update, volume-average pressure, volume energy exchange)
+# scheme: jacobian density update, volume-average pressure, relax energy exchange)
 CONFIGS = [("classic", "linear"), ("classic", "quadratic"), ("individual", "linear"), ("individual", "quadratic")]
 # the paper's individual scheme, every rule named (picrun.VARIANTS["paper"]), with linear
 # interpolation, in the paper's sweep (both readings) and on its error against time; not in the
@@ -48,7 +48,7 @@ DEFAULT_INDIVIDUAL = ("individual", "linear")
 # how the text names the schemes
 DESCRIBE = {
     "classic": "classic (the paper's classic PIC scheme)",
-    "individual": "individual (jacobian density update, volume-average pressure, volume energy exchange: picgas's default)",
+    "individual": "individual (jacobian density update, volume-average pressure, relax energy exchange: picgas's default)",
     "individual+paper": "individual+paper, the paper's individual scheme (exp density update (25), mass-average "
                         "pressure (21), energy exchange (17)-(18))",
 }
@@ -1290,7 +1290,7 @@ def write_readme_section(C, wall_full):
                          ", ".join(parts), dens, C.facts.get("energy_worst", float("nan")), quad_txt,
                          "; with the classic scheme it breaks down on fine grids (time step collapse)" if bq else ""))
     if cl in fin and ind in fin and PAPER in fin:
-        txt = ("picgas's default individual scheme (jacobian density update, volume-average pressure, volume energy "
+        txt = ("picgas's default individual scheme (jacobian density update, volume-average pressure, relax energy "
                "exchange) against the paper's individual scheme (exp density update (25), mass-average pressure (21), "
                "energy exchange (17)-(18)) and classic, grid refined with the particles: mean refined order %.2f "
                "(the paper's individual scheme %s, classic %.2f), and at k = %d an L1 density error of %.3e against "
