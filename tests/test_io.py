@@ -90,7 +90,7 @@ def test_attributes_exactly_as_documented(written):
     if individual:
         expected |= INDIVIDUAL_STRING_ATTRS | INDIVIDUAL_REAL_ATTRS
         assert [_decode_str(raw[k]) for k in ("density_update", "pressure_average", "energy_exchange")] == \
-            ["jacobian", "volume", "volume"]
+            ["jacobian", "volume", "relax"]
         assert float(raw["volume_mismatch_max"]) == pytest.approx(summary["volume_mismatch_max"], rel=1e-3)
     assert set(raw) == expected
     assert _decode_str(raw["status"]) == "complete"

@@ -227,8 +227,9 @@ def test_l1_bound(series):
 @pytest.mark.parametrize("name", [k for k in SCENES if SCENES[k][7]])
 def test_l1_decreases(name, tmp_path_factory):
     """Not sedov: documented above, l1_rho grows with refinement at fixed ppc. leblanc with the
-    individual scheme's default rules (issue 15): 1.224e-1, 1.267e-1, 9.63e-2 at 100, 200, 400
-    cells (the paper's rules: 1.578e-1, 1.352e-1, 1.051e-1), lower at each resolution but not
+    individual scheme's default rules (issue 15, the relax exchange): 1.225e-1, 1.265e-1, 9.63e-2 at
+    100, 200, 400 cells (the volume exchange 1.224e-1, 1.267e-1, 9.63e-2; the paper's rules:
+    1.578e-1, 1.352e-1, 1.051e-1), lower at each resolution but not
     falling from 100 to 200: for it the finest must be the lowest and below the coarsest by 15 %."""
     runs = scene_runs(name, tmp_path_factory)
     errors = [runs[n][0]["l1_rho"] for n in sorted(runs)]
