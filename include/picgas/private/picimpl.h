@@ -603,8 +603,6 @@ static inline PICParticleMethod *PICGetParticleMethod(PIC pic)
 /* the particle method's migration lists and buffers */
 #define PICMig(pic) (&PICGetParticleMethod(pic)->mig)
 
-/* Neumaier's compensated sum: the totals are then independent of the particle order (and of
-   the rank count) to the last bit in practice, so "mass is conserved exactly" is checkable. */
 /* The energy exchange shares by particle volume (volume, relax): e_k += dev_i/rho_k, the deposit's
    floor sum holds min rho_k e_k */
 static inline PetscBool PICExchangeByVolume(PIC pic)
@@ -612,6 +610,8 @@ static inline PetscBool PICExchangeByVolume(PIC pic)
   return (PetscBool)(pic->exch == PIC_EXCHANGE_VOLUME || pic->exch == PIC_EXCHANGE_RELAX);
 }
 
+/* Neumaier's compensated sum: the totals are then independent of the particle order (and of
+   the rank count) to the last bit in practice, so "mass is conserved exactly" is checkable. */
 static inline void PICNeumaierAdd(PetscReal *s, PetscReal *c, PetscReal v)
 {
   const PetscReal t = *s + v;
