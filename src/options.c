@@ -197,6 +197,23 @@ PetscErrorCode PICOptionsPath(PetscOptionItems *PetscOptionsObject, const char o
   PetscFunctionReturn(0);
 }
 
+/* The names of a PETSc enum list (which ends with the type name, the prefix and NULL), ", "
+   between them, into buf: the choices a message lists */
+PetscErrorCode PICEnumNames(const char *const list[], char buf[], size_t size)
+{
+  PetscInt n = 0;
+
+  PetscFunctionBegin;
+  while (list[n]) n++;
+  buf[0] = 0;
+  for (PetscInt i = 0; i < n - 2; i++) {
+    size_t len;
+    PetscCall(PetscStrlen(buf, &len));
+    PetscCall(PetscSNPrintf(buf + len, size - len, "%s%s", i ? ", " : "", list[i]));
+  }
+  PetscFunctionReturn(0);
+}
+
 /* A choice among the names of a PETSc enum list, with an error that lists them on an unknown
    name */
 PetscErrorCode PICOptionsChoice(PetscOptionItems *PetscOptionsObject, const char opt[], const char text[], const char man[], const char *const list[], PetscInt *value)
@@ -228,12 +245,8 @@ PetscErrorCode PICOptionsChoice(PetscOptionItems *PetscOptionsObject, const char
     }
   }
   {
-    char   choices[256] = "";
-    size_t len;
-    for (PetscInt i = 0; i < n; i++) {
-      PetscCall(PetscStrlen(choices, &len));
-      PetscCall(PetscSNPrintf(choices + len, sizeof(choices) - len, "%s%s", i ? ", " : "", list[i]));
-    }
+    char choices[256];
+    PetscCall(PICEnumNames(list, choices, sizeof(choices)));
     PetscCall(PICOptionName(PetscOptionsObject->prefix, opt, name, sizeof(name)));
     SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "unknown value '%s' for %s: choose one of %s", buf, name, choices);
   }

@@ -258,9 +258,11 @@ PETSC_INTERN PetscErrorCode TSCreate_PIC(TS);
 
 /* -- options (helper options) -- */
 /* options.c: the object's option name opt with its prefix (for the setters' messages); a choice
-   among a PETSc enum list's names; a registered type by name (its setter runs if it changes) */
+   among a PETSc enum list's names, and those names for a message; a registered type by name (its
+   setter runs if it changes) */
 PETSC_INTERN PetscErrorCode PICGetOptionName(PIC, const char[], char[], size_t);
 PETSC_INTERN PetscErrorCode PICOptionsChoice(PetscOptionItems *, const char[], const char[], const char[], const char *const[], PetscInt *);
+PETSC_INTERN PetscErrorCode PICEnumNames(const char *const[], char[], size_t);
 PETSC_INTERN PetscErrorCode PICOptionsType(PetscOptionItems *, const char[], const char[], const char[], PetscFunctionList, const char[], PetscErrorCode (*)(PIC, const char[]));
 /* the parts' set-from-options, called inside PICSetFromOptions()'s one options block */
 PETSC_INTERN PetscErrorCode PICSceneSetFromOptions(PIC, PetscOptionItems *);         /* scenes/scenereg.c */

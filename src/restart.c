@@ -49,10 +49,13 @@ static PetscErrorCode CheckSameReal(PIC pic, const char opt[], PetscReal ck, Pet
 static PetscErrorCode RestartEnum(PIC pic, const char attr[], const char *const list[], const char value[], PetscEnum *v)
 {
   PetscBool found;
+  char      names[256];
 
   PetscFunctionBegin;
   PetscCall(PetscEnumFind(list, value, v, &found));
-  PetscCheck(found, PetscObjectComm((PetscObject)pic), PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' has %s '%s', not one of mass, volume", pic->rs.file, attr, value);
+  if (found) PetscFunctionReturn(0);
+  PetscCall(PICEnumNames(list, names, sizeof(names)));
+  SETERRQ(PetscObjectComm((PetscObject)pic), PETSC_ERR_FILE_UNEXPECTED, "-pic_restart '%s' has %s '%s', not one of %s", pic->rs.file, attr, value, names);
   PetscFunctionReturn(0);
 }
 

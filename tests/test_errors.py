@@ -709,3 +709,24 @@ def test_format_3_checkpoint_restarts_with_the_paper_rules(tmp_path):
                "-pic_output", "no.h5"], cwd=tmp_path, check=False, timeout=TIMEOUT)
     assert bad.returncode != 0 and "written with -pic_pressure_average mass" in bad.stderr, bad.stderr[-1000:]
     assert not (tmp_path / "no.h5").exists()
+
+
+def test_checkpoint_with_an_unknown_rule_names_the_valid_ones(tmp_path):
+    """A checkpoint whose energy_exchange is no rule (its checksum made to match) is refused with
+    the rules there are, and no output is written."""
+    base = SMALL + ["-pic_scene", "sod", "-pic_scheme", "individual"]
+    run(base + ["-pic_checkpoint_interval", 10, "-pic_checkpoint_file", "ck.h5", "-pic_ts_max_steps", 15,
+                "-pic_output", "part.h5"], cwd=tmp_path, timeout=TIMEOUT)
+    with h5py.File(tmp_path / "ck.h5", "r+") as f:
+        a = f.attrs
+        total = int(a["attributes_checksum"].decode() if isinstance(a["attributes_checksum"], bytes)
+                    else a["attributes_checksum"], 16)
+        old = a["energy_exchange"].decode() if isinstance(a["energy_exchange"], bytes) else str(a["energy_exchange"])
+        assert old == "relax"
+        total += _string_term("energy_exchange", "heat") - _string_term("energy_exchange", old)
+        a["energy_exchange"] = np.bytes_("heat")
+        a["attributes_checksum"] = np.bytes_("%016x" % (total % 2 ** 64))
+    bad = run(["-pic_restart", "ck.h5", "-pic_output", "no.h5"], cwd=tmp_path, check=False, timeout=TIMEOUT)
+    assert bad.returncode != 0 and "has energy_exchange 'heat', not one of mass, volume, relax" in bad.stderr, \
+        bad.stderr[-1000:]
+    assert not (tmp_path / "no.h5").exists()

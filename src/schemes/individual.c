@@ -5,7 +5,8 @@
    paper's exp(-tau div u) (25)); the cell pressure is an average of the particle pressures
    p(rho_k, e_k) (26) (-pic_pressure_average: by default weighted by the particle volumes
    m_k/rho_k; the paper's mass average (21)), and the cell's energy change is shared by the
-   particle volumes or as the paper's one specific increment (-pic_energy_exchange).
+   particle volumes, where the viscosity works with the particles relaxed toward one pressure
+   (by default), or as the paper's one specific increment (-pic_energy_exchange).
 
    For an equation of state that is a stiffened gas (ideal, stiffened: p affine in rho e) the
    averages are exact from deposited sums, of m_k rho_k e_k (mass) or of m_k/rho_k (volume),

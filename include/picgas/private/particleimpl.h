@@ -411,7 +411,7 @@ PETSC_EXTERN PetscErrorCode PICParticlesVolumes(PIC, PetscReal *, PetscReal *, P
    of state gets the mass average of the pressures, and the mass average the mass energy
    exchange), and chosen ones that cannot work together are errors (jacobian with a registered
    kernel that has no derivative, the volume average with a registered equation of state, the
-   volume exchange without the volume average). Nothing for a scheme without particle densities.
+   volume or relax exchange without the volume average). Nothing for a scheme without particle densities.
 
    Collective
 

@@ -304,15 +304,16 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
       const PetscReal e1 = e - tau * (ST(i, PIC_F_P) + ST(i, PIC_F_W)) * dU / M;
       const PetscReal de = e1 - e;
       const PetscReal Q  = M * e1;
-      PetscReal       S  = acc[(i - xs) * PIC_NA + PIC_A_ME] + M * de;
-      cf[l].u1           = ST(i, PIC_F_U1);
-      cf[l].de           = de;
+      const PetscReal ME = acc[(i - xs) * PIC_NA + PIC_A_ME], V = acc[(i - xs) * PIC_NA + PIC_A_MP]; /* sum m_k e_k; V_i with the volume average */
+      PetscReal       S = ME + M * de;
+      cf[l].u1          = ST(i, PIC_F_U1);
+      cf[l].de          = de;
       /* -pic_energy_exchange volume: the cell's whole change of internal energy, the increment
          (7) and the spread (22), Q - sum m_k e_k, shared in proportion to the particles' own
          volumes: particle k gets dev/rho_k with dev = (Q - sum m_k e_k)/V_i (the deposit's MP is
          V_i = sum m_k/rho_k then), which sums to Q over the cell, so that the normalisation (18)
          is 1 (but where the floor acts) */
-      cf[l].dev  = exvol ? (Q - acc[(i - xs) * PIC_NA + PIC_A_ME]) / acc[(i - xs) * PIC_NA + PIC_A_MP] : de;
+      cf[l].dev  = exvol ? (Q - ME) / V : de;
       cf[l].keep = 1;
       if (relax && ST(i, PIC_F_W) > 0) {
         /* -pic_energy_exchange relax: where the viscosity works, the shock runs through the cell and
@@ -325,7 +326,7 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
            exchange; with it particle k gets keep e_k + dev/rho_k, keep = 1 - theta */
         const PetscReal w = ST(i, PIC_F_W), theta = w / (PetscAbsReal(ST(i, PIC_F_P)) + w);
         cf[l].keep = 1.0 - theta;
-        cf[l].dev += theta * acc[(i - xs) * PIC_NA + PIC_A_ME] / acc[(i - xs) * PIC_NA + PIC_A_MP];
+        cf[l].dev += theta * ME / V;
       }
       {
         /* (25), or the ratio of the cell's volume before the step to after it: the particles

@@ -240,7 +240,6 @@ PetscErrorCode PICParticleMethodBuffers(PIC pic)
   PetscFunctionReturn(0);
 }
 
-/* set-up's checks: the particles fit in memory */
 /* The individual scheme's rules at set-up (manual page: <picgas/private/particleimpl.h>) */
 PetscErrorCode PICParticleRulesCheck(PIC pic)
 {
@@ -250,8 +249,8 @@ PetscErrorCode PICParticleRulesCheck(PIC pic)
   PetscFunctionBegin;
   if (PICGetParticleMethod(pic)->individual) {
     /* the default rules adapt to what can use them: a registered equation of state has the mass
-       average (the volume average is a stiffened gas's), and the volume exchange needs the volume
-       average (chosen rules that do not fit are errors, below) */
+       average (the volume average is a stiffened gas's), and the volume and relax exchanges need
+       the volume average (chosen rules that do not fit are errors, below) */
     if (!pic->eos.stiffened && !pic->pavgset) pic->pavg = PIC_PRESSURE_MASS;
     if (pic->pavg == PIC_PRESSURE_MASS && !pic->exchset) pic->exch = PIC_EXCHANGE_MASS;
     /* a registered kernel without a derivative: the cell's volume ratio, the jacobian of linear interpolation */
@@ -376,7 +375,11 @@ static PetscErrorCode PICParticleSchemeViewSettings(PIC pic, PetscViewer viewer)
   PetscFunctionBegin;
   PetscCall(PetscViewerASCIIPrintf(viewer, "scheme %s, %s interpolation%s, particles moved with the %s face velocity\n", pic->scheme.name, pic->interp.name, pic->interp.kind == PIC_KERNEL_ARRAY ? " (a registered whole-pass kernel)" : "", PICMoveVelocities[pic->move]));
   if (PICGetParticleMethod(pic)->individual) PetscCall(PetscViewerASCIIPrintf(viewer, "particle densities advanced by %s (%s); cell pressure the %s average of the particles' (%s)\n", pic->dupd.description, pic->dupd.name, PICPressureAverages[pic->pavg], pic->pavg == PIC_PRESSURE_MASS ? "sum m_k p_k / sum m_k, the paper's (21)" : "sum V_k p_k / sum V_k, V_k = m_k/rho_k"));
-  if (PICGetParticleMethod(pic)->individual) PetscCall(PetscViewerASCIIPrintf(viewer, "a cell's energy increment shared %s\n", pic->exch == PIC_EXCHANGE_MASS ? "as the same specific increment (the paper's (17))" : (pic->exch == PIC_EXCHANGE_VOLUME ? "in proportion to the particle volumes (the work p dV on each)" : "in proportion to the particle volumes, the particles' pressures relaxed toward the cell's by the viscous share of the work")));
+  if (PICGetParticleMethod(pic)->individual) {
+    /* by PICEnergyExchange */
+    static const char *const shared[] = {"as the same specific increment (the paper's (17))", "in proportion to the particle volumes (the work p dV on each)", "in proportion to the particle volumes, the particles' pressures relaxed toward the cell's by the viscous share of the work"};
+    PetscCall(PetscViewerASCIIPrintf(viewer, "a cell's energy increment shared %s\n", shared[pic->exch]));
+  }
   if (pic->uniform) PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl));
   else {
     PetscReal lo = PETSC_MAX_REAL, hi = 0;

@@ -9,7 +9,7 @@
 
 /*
    The particle stage of one step, in a single pass over the particles: energy increment (17)
-   with the normalisation (18) (or the volume exchange's share dev_i/rho_k), new velocity,
+   with the normalisation (18) (or the volume and relax exchanges' keep_i e_k + dev_i/rho_k), new velocity,
    density factor (the cell's (25), or jac: 1/(1 + tau v'(x_k)) of the particle's own move), the
    move with the interpolated face velocity, and the deposit (19)-(22) of the moved particle for
    the next step (pvol: the particle volume m_k/rho_k for the volume average of the pressures).
@@ -355,7 +355,7 @@ PetscErrorCode PICParticlesExternalVelocities(PIC pic, PetscReal tau, PetscInt *
    velocity's derivative varies along the cell, quadratic or registered kernels; with linear
    interpolation the cell's factor is the same), and by rules (a constant of the entry point):
    0 the mass average of the pressures and the mass exchange, 1 the volume average (pvol), 2 the
-   volume average and the volume exchange (exvol) */
+   volume average and the volume or relax exchange (exvol) */
 static PIC_ALWAYS_INLINE PetscInt KernelOfDensity(PIC pic, PetscReal tau, PetscInt n, PICFields *f, PetscReal *A, PetscReal *Em, PICLeaving *out, const PetscBool quad, const PetscReal *vext, const PetscBool nonu, const PetscBool blend, const int rules)
 {
   const PetscBool jac = (PetscBool)((quad || vext) && pic->dupd.kind == PIC_DUPD_JACOBIAN), pvol = (PetscBool)(rules >= 1), exvol = (PetscBool)(rules == 2);
@@ -396,7 +396,7 @@ static PIC_ALWAYS_INLINE PetscInt KernelOfGrid(PIC pic, PetscReal tau, PetscInt 
 typedef PetscInt (*PICPassFn)(PIC, PetscReal, PetscInt, PICFields *, PetscReal *, PetscReal *, PICLeaving *);
 
 /* One entry point per ISA and set of rules (0: mass, 1: volume average, 2: volume average and
-   exchange), each a function of its own: with every instantiation inlined into one function GCC
+   volume or relax exchange), each a function of its own: with every instantiation inlined into one function GCC
    optimised the loops worse (callgrind: 20 % more instructions in the particle pass of the
    classic and the paper's schemes when the rules' instantiations were added to them) */
 #define PIC_PASS_ENTRY(NAME, ATTR, RULES) \
