@@ -106,9 +106,10 @@ PETSC_EXTERN const char *const PICPressureAverages[];
 $  PIC_EXCHANGE_MASS   - the same specific increment for every particle, the paper's (17)
 $  PIC_EXCHANGE_VOLUME - in proportion to the particle's own volume m_k/rho_k: the work p dV
 $                        done on each particle when they all move with the cell's velocity field
-$  PIC_EXCHANGE_RELAX  - the volume share and, where the artificial viscosity works, the particles'
-$                        energies relaxed toward the one pressure of the cell by the viscous share
-$                        w/(|p| + w) of the work (the shock's heat equalises their pressures)
+$  PIC_EXCHANGE_RELAX  - the volume share and, where a shock compresses the cell, the particles'
+$                        energies relaxed toward the one pressure of the cell by the shock's share
+$                        wq/(|p| + w) of the work, wq the quadratic part of the standard viscosity
+$                        (all of w with a registered one): the shock's heat equalises their pressures
 E*/
 typedef enum {
   PIC_EXCHANGE_MASS,

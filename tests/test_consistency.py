@@ -195,7 +195,7 @@ def test_relax_moves_energy_toward_one_pressure(tmp_path):
 @pytest.mark.slow
 def test_relax_is_the_most_accurate_on_the_blast_wave(tmp_path):
     """L1 density error of the blast wave at 200 cells x 100 against the lagrange scheme at 1600
-    cells, measured: relax 0.0939, volume 0.1238, classic 0.1267 (the refined sweep and its
+    cells, measured: relax 0.0926, volume 0.1238, classic 0.1267 (the refined sweep and its
     reasons: docs/method.md); bound: relax below 0.85 times either"""
     ref = tmp_path / "ref.h5"
     run(["-pic_scene", "blastwave", "-pic_scheme", "lagrange", "-pic_da_grid_x", 1600, "-pic_output", ref], cwd=tmp_path)

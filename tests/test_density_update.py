@@ -8,7 +8,7 @@ plateau was measured 0.26489 with exp (-0.26 % of the exact 0.265574) and 0.2656
 (+0.01 %), both with the paper's pressure and energy rules. The bounds: volume within 0.05 %, exp off
 by more than 0.15 % (it is a real lag of the paper's formula, not noise: at this resolution the
 plateau holds some 30000 particles); picgas's default rules (jacobian, volume average, relax
-exchange) +0.056 % (the volume exchange also +0.056 %), bound 0.1 %.
+exchange) +0.058 % (the volume exchange +0.056 %), bound 0.1 %.
 """
 import numpy as np
 import pytest

@@ -11,8 +11,8 @@ interpolation, and the assertions on the benefit are on pressure and velocity.
 Measured on Sod's tube, TV summed over the plateaus 0.50 < x < 0.67 and 0.71 < x < 0.83
 (exactly constant in the exact solution), individual / classic, with the paper's rules of the
 individual scheme (before issue 15; with today's default rules, the relax exchange, at 400 cells:
-10 ppc linear 0.05, 0.07, 1.05; quadratic 0.02, 0.04, 1.08; 50 ppc linear 0.20, 0.35, 1.00;
-quadratic 0.09, 0.12, 1.03; with the volume exchange 0.06, 0.09 / 0.03, 0.05 / 0.25, 0.40 / 0.11,
+10 ppc linear 0.05, 0.08, 1.05; quadratic 0.03, 0.04, 1.09; 50 ppc linear 0.22, 0.38, 1.00;
+quadratic 0.10, 0.14, 1.00; with the volume exchange 0.06, 0.09 / 0.03, 0.05 / 0.25, 0.40 / 0.11,
 0.14):
 
    cells ppc interp      pressure   velocity   density

@@ -227,7 +227,7 @@ def test_l1_bound(series):
 @pytest.mark.parametrize("name", [k for k in SCENES if SCENES[k][7]])
 def test_l1_decreases(name, tmp_path_factory):
     """Not sedov: documented above, l1_rho grows with refinement at fixed ppc. leblanc with the
-    individual scheme's default rules (issue 15, the relax exchange): 1.225e-1, 1.265e-1, 9.63e-2 at
+    individual scheme's default rules (issue 15, the relax exchange): 1.239e-1, 1.278e-1, 9.62e-2 at
     100, 200, 400 cells (the volume exchange 1.224e-1, 1.267e-1, 9.63e-2; the paper's rules:
     1.578e-1, 1.352e-1, 1.051e-1), lower at each resolution but not
     falling from 100 to 200: for it the finest must be the lowest and below the coarsest by 15 %."""
@@ -361,9 +361,12 @@ def test_shuosher_shock_position(shuosher):
 
 # --- the shocked plateau of Sod's problem ---------------------------------------------------------
 
-def _plateau(scheme, cfl, tmp_path):
+PAPER_RULES = ["-pic_density_update", "exp", "-pic_pressure_average", "mass", "-pic_energy_exchange", "mass"]
+
+
+def _plateau(scheme, cfl, tmp_path, rules=()):
     _, out = run_and_load(["-pic_scene", "sod", "-pic_scheme", scheme, "-pic_da_grid_x", 400, "-pic_ppc", 50,
-                           "-pic_cfl", cfl], tmp_path, name="%s_%g.h5" % (scheme, cfl))
+                           "-pic_cfl", cfl] + list(rules), tmp_path, name="%s_%g_%d.h5" % (scheme, cfl, len(rules)))
     x = out.grid["x"]
     sel = (x > 0.72) & (x < 0.84)
     return float(np.mean(out.grid["rho"][sel])), float(np.mean(out.grid["p"][sel]))
@@ -380,16 +383,25 @@ def test_sod_shocked_plateau_classic(tmp_path):
 
 @pytest.mark.slow
 def test_sod_shocked_plateau_individual(tmp_path):
-    """A limitation of the individual-density scheme, measured and bounded: behind a shock the
-    particle densities, advanced by exp(-tau div u) (25), are not the Rankine-Hugoniot density
+    """A limitation of the paper's individual-density scheme (its rules: exp, mass, mass), measured
+    and bounded: behind a shock the particle densities, advanced by exp(-tau div u) (25), are not the Rankine-Hugoniot density
     (the continuity equation in that form holds only where the flow is smooth), so the pressure
     the particles carry is off. At CFL 0.5 the plateau density is 0.37 % high (0.26656, pressure
     0.30 % low) and it does not converge with the grid at a fixed CFL (0.26677 at 1600 cells);
     it shrinks with the time step: 0.26563 (0.02 %, pressure 0.12 % low) at CFL 0.1. Asserted:
     within 0.6 % at CFL 0.5; at CFL 0.1 within 0.2 %, and the density error at most a third of
     the CFL-0.5 one."""
-    rho5, p5 = _plateau("individual", 0.5, tmp_path)
-    rho1, p1 = _plateau("individual", 0.1, tmp_path)
+    rho5, p5 = _plateau("individual", 0.5, tmp_path, PAPER_RULES)
+    rho1, p1 = _plateau("individual", 0.1, tmp_path, PAPER_RULES)
     assert abs(rho5 / 0.26557 - 1) < 6e-3 and abs(p5 / 0.30313 - 1) < 6e-3, (rho5, p5)
     assert abs(rho1 / 0.26557 - 1) < 2e-3 and abs(p1 / 0.30313 - 1) < 2e-3, (rho1, p1)
     assert abs(rho1 / 0.26557 - 1) <= abs(rho5 / 0.26557 - 1) / 3, (rho1, rho5)
+
+
+@pytest.mark.slow
+def test_sod_shocked_plateau_individual_default(tmp_path):
+    """The default rules (the jacobian update is the Jacobian of the particle move, so it reaches
+    the Rankine-Hugoniot density) have the paper's limitation no more: at CFL 0.5 the plateau
+    is within 0.1 % like the classic scheme's, measured 0.26552 and 0.30302 (0.02 %, 0.04 %)."""
+    rho, p = _plateau("individual", 0.5, tmp_path)
+    assert abs(rho / 0.26557 - 1) < 1e-3 and abs(p / 0.30313 - 1) < 1e-3, (rho, p)

@@ -108,7 +108,7 @@ PetscErrorCode PICDensityUpdateSetFromOptions(PIC pic, PetscOptionItems *PetscOp
   }
   {
     PetscInt ex = pic->exch;
-    PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_energy_exchange", "Individual scheme's share of a cell's energy increment: mass (the same specific increment, the paper's (17)), volume (in proportion to the particle volume m_k/rho_k, the work p dV on each) or relax (volume, and where the viscosity works the particles' pressures relaxed toward the cell's by its share w/(|p|+w) of the work)", "PICSetEnergyExchange", PICEnergyExchanges, &ex));
+    PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_energy_exchange", "Individual scheme's share of a cell's energy increment: mass (the same specific increment, the paper's (17)), volume (in proportion to the particle volume m_k/rho_k, the work p dV on each) or relax (volume, and where a shock compresses the cell the particles' pressures relaxed toward the cell's by the quadratic viscosity's share wq/(|p|+w) of the work)", "PICSetEnergyExchange", PICEnergyExchanges, &ex));
     PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, "-pic_energy_exchange", &set));
     if (set) PetscCall(PICSetEnergyExchange(pic, (PICEnergyExchange)ex));
   }

@@ -87,6 +87,14 @@ static inline PetscReal FacePressure(PetscReal M0, PetscReal M1, PetscReal P0, P
   return (M0 > 0 && M1 > 0) ? 0.5 * (P0 + P1) : 0.0;
 }
 
+/* The velocity jump D_i across cell i of the viscosity (13), from the ghosted state st at the
+   start of the step */
+static inline PetscReal VelocityJump(const PetscReal *st, PetscInt gxs, PetscInt i)
+{
+  const PetscReal M = ST(i, PIC_F_M);
+  return FaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - FaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
+}
+
 /* Ghost update of the whole cell state, then the wall mirrors. */
 static PetscErrorCode StateToLocal(PIC pic, PetscReal **st)
 {
@@ -124,10 +132,7 @@ static PetscErrorCode ViscosityAndTimeStep(PIC pic, PetscReal *st, PetscReal *dt
   if (!pic->visc.standard) {
     /* a registered viscosity: D, rho and c of the owned cells into arrays, one call */
     PetscReal *D = pic->kern.cellscratch, *w = D + xm, *sp = w + xm;
-    for (PetscInt i = xs; i < xs + xm; i++) {
-      const PetscReal M = ST(i, PIC_F_M);
-      D[i - xs]         = FaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - FaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
-    }
+    for (PetscInt i = xs; i < xs + xm; i++) D[i - xs] = VelocityJump(st, gxs, i);
     PetscCall(PICViscosityStrided(pic, xm, PIC_NF, &ST(xs, PIC_F_RHO), &ST(xs, PIC_F_C), 1, D, w, sp));
     for (PetscInt i = xs; i < xs + xm; i++) {
       const PetscReal Di = D[i - xs], c = ST(i, PIC_F_C);
@@ -140,8 +145,7 @@ static PetscErrorCode ViscosityAndTimeStep(PIC pic, PetscReal *st, PetscReal *dt
     }
   } else /* (13)-(15) with D the velocity jump across the cell */
     for (PetscInt i = xs; i < xs + xm; i++) {
-      const PetscReal M = ST(i, PIC_F_M);
-      const PetscReal D = FaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - FaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
+      const PetscReal D = VelocityJump(st, gxs, i);
       const PetscReal r = ST(i, PIC_F_RHO), c = ST(i, PIC_F_C);
       const PetscReal q = PetscAbsReal(D) - D;
       ST(i, PIC_F_W)    = 0.5 * nu * r * c * q + 0.5 * mu * r * PetscAbsReal(D) * q;
@@ -316,16 +320,22 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
       cf[l].dev  = exvol ? (Q - ME) / V : de;
       cf[l].keep = 1;
       if (relax && ST(i, PIC_F_W) > 0) {
-        /* -pic_energy_exchange relax: where the viscosity works, the shock runs through the cell and
-           its particles' own pressures are not resolved there. The fraction theta = w/(|p| + w)
-           of the work that the viscosity does relaxes their energies toward one pressure, the
-           cell's: e_k <- (1 - theta) e_k + theta eps_i/rho_k with eps_i = sum m_k e_k / V_i the
-           cell's energy per unit volume (rho_k e_k = eps_i is the one pressure (gamma-1) eps_i -
-           gamma pinf for every particle). It moves energy between the particles of the cell only,
-           so the cell's total, its pressure and the particle volumes are those of the volume
-           exchange; with it particle k gets keep e_k + dev/rho_k, keep = 1 - theta */
-        const PetscReal w = ST(i, PIC_F_W), theta = w / (PetscAbsReal(ST(i, PIC_F_P)) + w);
-        cf[l].keep = 1.0 - theta;
+        /* -pic_energy_exchange relax: where a shock runs through the cell, its particles' own
+           pressures are not resolved there. The shock's share of the work on the cell,
+           theta = wq/(|p| + w) with wq the quadratic part mu rho D^2 of the viscosity (15) (the
+           part that scales with the jump; the linear part works in smooth compressions and at
+           contacts too, where relaxing would conduct heat across the contact), relaxes their
+           energies toward one pressure, the cell's: e_k <- (1 - theta) e_k + theta eps_i/rho_k
+           with eps_i = sum m_k e_k / V_i the cell's energy per unit volume (rho_k e_k = eps_i is
+           the one pressure (gamma-1) eps_i - gamma pinf for every particle). A registered
+           viscosity has no such split: all of its w counts. It moves energy between the
+           particles of the cell only, so the cell's total, its pressure and the particle volumes
+           are those of the volume exchange; with it particle k gets keep e_k + dev/rho_k,
+           keep = 1 - theta */
+        const PetscReal w = ST(i, PIC_F_W), D = VelocityJump(st, gxs, i);
+        const PetscReal wq    = pic->visc.standard ? 0.5 * pic->mu * ST(i, PIC_F_RHO) * PetscAbsReal(D) * (PetscAbsReal(D) - D) : w;
+        const PetscReal theta = wq / (PetscAbsReal(ST(i, PIC_F_P)) + w);
+        cf[l].keep            = 1.0 - theta;
         cf[l].dev += theta * ME / V;
       }
       {

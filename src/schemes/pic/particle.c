@@ -377,7 +377,7 @@ static PetscErrorCode PICParticleSchemeViewSettings(PIC pic, PetscViewer viewer)
   if (PICGetParticleMethod(pic)->individual) PetscCall(PetscViewerASCIIPrintf(viewer, "particle densities advanced by %s (%s); cell pressure the %s average of the particles' (%s)\n", pic->dupd.description, pic->dupd.name, PICPressureAverages[pic->pavg], pic->pavg == PIC_PRESSURE_MASS ? "sum m_k p_k / sum m_k, the paper's (21)" : "sum V_k p_k / sum V_k, V_k = m_k/rho_k"));
   if (PICGetParticleMethod(pic)->individual) {
     /* by PICEnergyExchange */
-    static const char *const shared[] = {"as the same specific increment (the paper's (17))", "in proportion to the particle volumes (the work p dV on each)", "in proportion to the particle volumes, the particles' pressures relaxed toward the cell's by the viscous share of the work"};
+    static const char *const shared[] = {"as the same specific increment (the paper's (17))", "in proportion to the particle volumes (the work p dV on each)", "in proportion to the particle volumes, the particles' pressures relaxed toward the cell's by the shock's share of the work (the quadratic viscosity's)"};
     PetscCall(PetscViewerASCIIPrintf(viewer, "a cell's energy increment shared %s\n", shared[pic->exch]));
   }
   if (pic->uniform) PetscCall(PetscViewerASCIIPrintf(viewer, "%" PetscInt_FMT " cells of width %g, %" PetscInt_FMT " particles per cell, CFL %g\n", pic->cells, (double)pic->h, pic->ppc, (double)pic->cfl));
