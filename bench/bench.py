@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """picgas benchmark: particle throughput against the memory-bandwidth bound, in one run.
 
-For each case CELLSxPPC[:STEPS] (default: 400x3200 to the final time t = 0.038, and 4000x3200
-for 100 steps) and each rank count (default 1 and 2) this runs
+For each case CELLSxPPC[:STEPS] (default: 400x3200 to the final time t = 0.038, 4000x3200 for
+100 steps, and the few-particles cases 1600x10 and 3200x10 to the final time, where a user
+gets a given accuracy soonest) and each rank count (default 1 and 2) this runs
 
     mpirun -n P build/bin/picgas -pic_scene blastwave -pic_da_grid_x CELLS -pic_ppc PPC
            -pic_scheme individual -pic_interp linear [-pic_ts_max_steps STEPS]
@@ -19,6 +20,11 @@ the step spent in migration (the neighbour exchange and the bookkeeping of the p
 move, stage "PIC migrate"), in load balancing (stage "PIC balance"), in ghost exchanges of the
 grid (events VecScatterBegin + VecScatterEnd, largest rank) and waiting at the exchange for a
 neighbour whose particle pass took longer (stage "PIC wait": the load imbalance in time).
+Per case it prints ns per particle-step and ns per cell-step (wall time times ranks over
+particle-steps or cell-steps) and the grid's ns per cell-step: the stages "PIC deposit", "PIC
+Euler" and "PIC solve" (cell state, ghost exchanges, Euler stage, time step: everything but the
+particle pass and the migration) over cell-steps. -log_view's own cost is in these numbers (a few
+tenths of a microsecond per event).
 
 --weak CELLSxPPC:STEPS adds a weak-scaling pair: CELLS cells on one rank and 2 x CELLS cells
 on two, the same particles per rank and the same number of steps.
@@ -197,6 +203,9 @@ def run_triad(triad, nranks, bytes_per_rank, seconds, env):
     return sum(rates), rates
 
 
+GRID_STAGES = ("PIC deposit", "PIC Euler", "PIC solve")
+
+
 def shares(stages, events):
     """Percent of the time stepping (the PIC stages) in migration, balancing and ghost exchange."""
     step_stages = [s for s in stages if s.startswith("PIC ") and s != "PIC output"]
@@ -212,7 +221,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  epilog="Extra picgas options may follow '--'.")
     ap.add_argument("--build", default="build", help="build directory with bin/picgas and bin/picgas-triad (default: build)")
-    ap.add_argument("--cases", default="400x3200,4000x3200:100",
+    ap.add_argument("--cases", default="400x3200,4000x3200:100,1600x10,3200x10",
                     help="comma-separated CELLSxPPC[:STEPS] (no STEPS: run to t = 0.038); default 400x3200,4000x3200:100")
     ap.add_argument("--ranks", default="1,2", help="comma-separated rank counts (default 1,2)")
     ap.add_argument("--weak", default=None, metavar="CELLSxPPC:STEPS",
@@ -307,6 +316,9 @@ def main():
         bound = gbs * 1e9 / args.bytes_per_step
         stages, events = parse_log_view(logfile)
         mig, bal, ghost, pct = shares(stages, events)
+        # the grid's work per cell and step: everything but the particle pass and its migration
+        # (the stages deposit, Euler and solve: the cell state, ghosts, the time step)
+        grid_s = sum(stages.get(st, 0.0) for st in GRID_STAGES)
         wait = pct.get("PIC wait", 0.0)
         stage_tables.append((label, cells, ppc, nsteps, P, pct, ghost))
         rows.append({
@@ -320,6 +332,8 @@ def main():
             "speedup_vs_1_rank": float("nan"), "peak_rss_mb_per_rank": float(kv["peak_rss_mb"]),
             "migrate_pct": mig, "balance_pct": bal, "ghost_pct": ghost, "wait_pct": wait,
             "repartitions": int(kv.get("repartitions", 0)),
+            "ns_per_particle_step": 1e9 / rate * P, "ns_per_cell_step": 1e9 * wall * P / (cells * nsteps),
+            "grid_ns_per_cell_step": 1e9 * grid_s * P / (cells * nsteps),
         })
 
     if not rows:
@@ -339,14 +353,17 @@ def main():
     print(f"bytes per particle (stored) = {args.bytes_per_particle:g}, bytes per particle step = {args.bytes_per_step:g} "
           f"(triad: 24 B/element, write-allocate not counted); load balance: -pic_balance_interval {args.balance_interval} "
           f"-pic_balance_threshold {args.balance_threshold:g}")
-    hdr = ["kind", "ranks", "cells", "ppc", "particles", "steps", "wall s", "p-steps/s", "triad GB/s", "bound p-st/s",
-           "fraction", "bus frac", "speedup", "peak MB/rank", "migr %", "bal %", "ghost %", "wait %"]
-    fmt = "{:>6} {:>5} {:>5} {:>5} {:>9} {:>6} {:>8} {:>10} {:>10} {:>12} {:>8} {:>8} {:>7} {:>12} {:>6} {:>6} {:>7} {:>6}"
+    hdr = ["kind", "ranks", "cells", "ppc", "particles", "steps", "wall s", "p-steps/s", "ns/p-step", "ns/c-step",
+           "grid ns/c", "triad GB/s", "bound p-st/s", "fraction", "bus frac", "speedup", "peak MB/rank", "migr %", "bal %",
+           "ghost %", "wait %"]
+    fmt = ("{:>6} {:>5} {:>5} {:>5} {:>9} {:>6} {:>8} {:>10} {:>9} {:>9} {:>9} {:>10} {:>12} {:>8} {:>8} {:>7} {:>12} {:>6} "
+           "{:>6} {:>7} {:>6}")
     print(fmt.format(*hdr))
     for r in rows:
         sp = r["speedup_vs_1_rank"]
         print(fmt.format(r["kind"], r["ranks"], r["cells"], r["ppc"], r["particles"], r["steps"], f"{r['wall_s']:.3f}",
-                         f"{r['particle_steps_per_s']:.3e}", f"{r['triad_GBps']:.2f}",
+                         f"{r['particle_steps_per_s']:.3e}", f"{r['ns_per_particle_step']:.2f}", f"{r['ns_per_cell_step']:.1f}",
+                         f"{r['grid_ns_per_cell_step']:.1f}", f"{r['triad_GBps']:.2f}",
                          f"{r['bound_particle_steps_per_s']:.3e}", f"{r['fraction_of_bound']:.3f}", f"{r['fraction_bus']:.3f}",
                          "-" if math.isnan(sp) else f"{sp:.2f}", f"{r['peak_rss_mb_per_rank']:.0f}",
                          f"{r['migrate_pct']:.1f}", f"{r['balance_pct']:.1f}", f"{r['ghost_pct']:.1f}", f"{r['wait_pct']:.1f}"))

@@ -649,9 +649,8 @@ def finest_refined_text(C):
         x = e.get(cfg, float("nan"))
         if not math.isfinite(x):
             return "%s: no result" % cfg[0]
-        how = ("within 5%% of classic's" if abs(x / ec - 1) < 0.05 else
-               "%.2fx classic's" % (x / ec))
-        return "%s %.3e (%s)" % (cfg[0], x, how)
+        # the ratio itself, also when it is near 1 (a literal "within 5%%" was printed with both %)
+        return "%s %.3e (%.2fx classic's)" % (cfg[0], x, x / ec)
     txt = "At the finest refined k = %d the L1 density errors are: classic %.3e; %s; %s." % (
         C.P.nk, ec, against(DEFAULT_INDIVIDUAL), against(PAPER))
     ep = e.get(PAPER, float("nan"))
