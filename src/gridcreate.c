@@ -172,6 +172,96 @@ PetscErrorCode PICGridSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObje
 }
 
 /*
+   The global cell vectors (state, deposit sums, minimum energies) are the owned part of their
+   ghosted local vectors: VecPlaceArray() points the global vector at the local one's array past
+   the left ghost cell (dof values per cell; the DMDA's local layout is the ghost cell, the owned
+   cells, the ghost cell). A ghost update then only exchanges the two ghost cells
+   (PICGhostExchange()), where DMGlobalToLocal() and DMLocalToGlobal() copy every owned cell
+   through a VecScatter: at 10 particles per cell and 1600 cells the five scatters of a step took
+   26 us, 16 ns per cell-step, more than the grid's arithmetic.
+*/
+static PetscErrorCode AliasOwned(Vec g, Vec l, PetscInt dof)
+{
+  PetscScalar *a;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArray(l, &a));
+  PetscCall(VecPlaceArray(g, a + dof));
+  PetscCall(VecRestoreArray(l, &a));
+  PetscFunctionReturn(0);
+}
+
+/* The global vector's own array back, with the values it had in the local one */
+static PetscErrorCode Unalias(Vec g)
+{
+  const PetscScalar *a, *r;
+  PetscScalar       *b;
+  PetscInt           n;
+
+  PetscFunctionBegin;
+  if (!g) PetscFunctionReturn(0);
+  PetscCall(VecGetLocalSize(g, &n));
+  PetscCall(VecGetArrayRead(g, &r));
+  a = r; /* the local vector's array, alive until PICGridDestroy() destroys it */
+  PetscCall(VecRestoreArrayRead(g, &r));
+  PetscCall(VecResetArray(g));
+  PetscCall(VecGetArrayWrite(g, &b));
+  PetscCall(PetscArraycpy(b, a, n));
+  PetscCall(VecRestoreArrayWrite(g, &b));
+  PetscFunctionReturn(0);
+}
+
+/*
+   PICGhostExchange - the ghost cells of a local array l of dof values per cell (index 0 the left
+   ghost, 1..xm the owned cells, xm+1 the right ghost) with the neighbour ranks pic->gnbr (the
+   other end of a periodic domain; MPI_PROC_NULL at a non-periodic end, whose ghost is the
+   boundary's, FillBoundaries() of euler.c): INSERT fills the ghosts from the neighbours' edge
+   cells, ADD and MIN fold the ghosts into them (the deposits of particles that crossed into a
+   neighbour's cell). Two MPI_Sendrecv of dof values each; on one rank only the periodic ends,
+   copied. The small replacement of DMGlobalToLocal/DMLocalToGlobal that copy all cells (see
+   AliasOwned()). A cell gets one contribution, which gives PETSc's sum bit for bit (a rank of
+   one cell gets two, added in the order left, right). Collective.
+*/
+PetscErrorCode PICGhostExchange(PIC pic, PetscReal *l, PetscInt dof, PICGhostMode mode)
+{
+  MPI_Comm       comm = PetscObjectComm((PetscObject)pic);
+  const PetscInt xm   = pic->xm;
+  PetscReal      in[2][PIC_NF + PIC_NA];
+  PetscMPIInt    self, n;
+
+  PetscFunctionBegin;
+  PetscCheck(dof <= PIC_NF + PIC_NA, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "ghost exchange of %" PetscInt_FMT " values per cell: at most %d", dof, PIC_NF + PIC_NA);
+  PetscCall(PetscMPIIntCast(dof, &n));
+  if (pic->gnbr[0] == MPI_PROC_NULL && pic->gnbr[1] == MPI_PROC_NULL) PetscFunctionReturn(0); /* one rank, no periodic ends */
+  PetscCallMPI(MPI_Comm_rank(comm, &self));
+  if (mode == PIC_GHOST_INSERT) {
+    /* my first owned cell is the left neighbour's right ghost, my last the right one's left */
+    if (pic->gnbr[0] == self && pic->gnbr[1] == self) {
+      PetscCall(PetscArraycpy(l + (xm + 1) * dof, l + dof, dof));
+      PetscCall(PetscArraycpy(l, l + xm * dof, dof));
+    } else {
+      PetscCallMPI(MPI_Sendrecv(l + dof, n, MPIU_REAL, pic->gnbr[0], 0, l + (xm + 1) * dof, n, MPIU_REAL, pic->gnbr[1], 0, comm, MPI_STATUS_IGNORE));
+      PetscCallMPI(MPI_Sendrecv(l + xm * dof, n, MPIU_REAL, pic->gnbr[1], 1, l, n, MPIU_REAL, pic->gnbr[0], 1, comm, MPI_STATUS_IGNORE));
+    }
+    PetscFunctionReturn(0);
+  }
+  /* my left ghost belongs to the left neighbour's last cell, my right ghost to the right one's first */
+  if (pic->gnbr[0] == self && pic->gnbr[1] == self) {
+    PetscCall(PetscArraycpy(in[0], l + (xm + 1) * dof, dof));
+    PetscCall(PetscArraycpy(in[1], l, dof));
+  } else {
+    PetscCallMPI(MPI_Sendrecv(l, n, MPIU_REAL, pic->gnbr[0], 2, in[1], n, MPIU_REAL, pic->gnbr[1], 2, comm, MPI_STATUS_IGNORE));
+    PetscCallMPI(MPI_Sendrecv(l + (xm + 1) * dof, n, MPIU_REAL, pic->gnbr[1], 3, in[0], n, MPIU_REAL, pic->gnbr[0], 3, comm, MPI_STATUS_IGNORE));
+  }
+  for (PetscInt side = 0; side < 2; side++) {
+    PetscReal *c = l + (side ? xm : 1) * dof; /* the owned edge cell the neighbour's ghost belongs to */
+    if (pic->gnbr[side] == MPI_PROC_NULL) continue;
+    for (PetscInt q = 0; q < dof; q++) c[q] = mode == PIC_GHOST_ADD ? c[q] + in[side][q] : PetscMin(c[q], in[side][q]);
+  }
+  PetscFunctionReturn(0);
+}
+
+/*
    PICGridCreate - the grid: the cell-state DMDA with ownership lx[] (NULL: PETSc's split and the
    -pic_da_ options, at set-up), its companions of one field, of the accumulators and of the
    minimum particle energy, their vectors, the ownership ranges and the per-cell arrays of the
@@ -235,6 +325,16 @@ PetscErrorCode PICGridCreate(PIC pic, const PetscInt lx[])
   PetscCall(DMCreateLocalVector(pic->daacc, &pic->lacc));
   PetscCall(DMCreateGlobalVector(pic->damin, &pic->emin));
   PetscCall(DMCreateLocalVector(pic->damin, &pic->lemin));
+  PetscCall(AliasOwned(pic->state, pic->lstate, PIC_NF));
+  PetscCall(AliasOwned(pic->acc, pic->lacc, PIC_NA));
+  PetscCall(AliasOwned(pic->emin, pic->lemin, 1));
+  {
+    PetscMPIInt     rank;
+    const PetscBool per = (PetscBool)(pic->bc[0] == PIC_BC_PERIODIC);
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    pic->gnbr[0] = rank > 0 ? rank - 1 : (per ? size - 1 : MPI_PROC_NULL);
+    pic->gnbr[1] = rank < size - 1 ? rank + 1 : (per ? 0 : MPI_PROC_NULL);
+  }
   {
     const PetscInt n = pic->gxm;
     PetscCall(PetscCalloc4(n + 1, &pic->kern.coefmem, n, &pic->kern.ufc, n, &pic->kern.cs, n, &pic->kern.cflag));
@@ -251,6 +351,11 @@ PetscErrorCode PICGridCreate(PIC pic, const PetscInt lx[])
 PetscErrorCode PICGridDestroy(PIC pic)
 {
   PetscFunctionBegin;
+  /* a global vector may outlive the grid (the repartition copies it, the time stepper holds the
+     state): it gets its own array back, with the values */
+  PetscCall(Unalias(pic->state));
+  PetscCall(Unalias(pic->acc));
+  PetscCall(Unalias(pic->emin));
   PetscCall(VecDestroy(&pic->state));
   PetscCall(VecDestroy(&pic->lstate));
   PetscCall(VecDestroy(&pic->acc));

@@ -185,6 +185,13 @@ PETSC_INTERN PetscErrorCode PICParticlesResample(PIC, PetscBool *);
 PETSC_INTERN PetscErrorCode PICGridCreate(PIC, const PetscInt[]);
 PETSC_INTERN PetscErrorCode PICGetSubPrefix(PIC, char[], size_t);
 PETSC_INTERN PetscErrorCode PICGridDestroy(PIC);
+/* gridcreate.c: the ghost cells of a local array of dof values per cell (state, deposit sums) */
+typedef enum {
+  PIC_GHOST_INSERT, /* the neighbours' edge cells into the ghost cells */
+  PIC_GHOST_ADD,    /* the ghost cells added into the neighbours' edge cells */
+  PIC_GHOST_MIN     /* the ghost cells' minimum with the neighbours' edge cells */
+} PICGhostMode;
+PETSC_INTERN PetscErrorCode PICGhostExchange(PIC, PetscReal *, PetscInt, PICGhostMode);
 PETSC_INTERN PetscErrorCode PICRepartition(PIC, const PetscInt[]);
 PETSC_INTERN PetscErrorCode PICComputeTotals(PIC, PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode PICUpdateCells(PIC);

@@ -11,6 +11,7 @@
 #define PICGAS_PRIVATE_PICIMPL_H
 
 #include <picgas.h>
+#include <math.h>
 #include <petsc/private/petscimpl.h>
 
 /* Fields of the cell-state vector (one DMDA, dof = PIC_NF, cell-centred).
@@ -464,15 +465,16 @@ struct _p_PIC {
   } bal;
 
   /* grid */
-  DM        da, da1;       /* cell state (dof PIC_NF); one field (for output) */
-  DM        daacc;         /* deposit accumulators (dof PIC_NA) */
-  DM        damin;         /* minimum particle energy per cell (dof 1) */
-  Vec       state, lstate; /* global and ghosted local cell state */
-  Vec       acc, lacc;     /* global and local accumulators */
-  Vec       emin, lemin;
-  PetscReal h;                /* the uniform grid's width; (xmax - xmin)/cells on any grid */
-  PetscInt  xs, xm, gxs, gxm; /* owned and ghosted cell ranges */
-  PetscInt *ranges;           /* ownership: rank r owns cells [ranges[r], ranges[r+1]) */
+  DM          da, da1;       /* cell state (dof PIC_NF); one field (for output) */
+  DM          daacc;         /* deposit accumulators (dof PIC_NA) */
+  DM          damin;         /* minimum particle energy per cell (dof 1) */
+  Vec         state, lstate; /* global and ghosted local cell state */
+  Vec         acc, lacc;     /* global and local accumulators */
+  Vec         emin, lemin;
+  PetscReal   h;                /* the uniform grid's width; (xmax - xmin)/cells on any grid */
+  PetscInt    xs, xm, gxs, gxm; /* owned and ghosted cell ranges */
+  PetscInt   *ranges;           /* ownership: rank r owns cells [ranges[r], ranges[r+1]) */
+  PetscMPIInt gnbr[2];          /* the ranks of the cells left and right of the owned ones (MPI_PROC_NULL: an end) */
 
   /* the faces (grid.c), the same on every rank and independent of the partition: cell c is
      [xf[c], xf[c+1]) for c = 0 .. N-1, and c = -2, -1, N, N+1 are the ghost cells beyond the
@@ -530,6 +532,14 @@ struct _p_PIC {
 #else
   #define PIC_ALWAYS_INLINE inline
 #endif
+
+/* Not infinite and not NaN: PETSc 3.18's PetscIsInfOrNanReal() calls two library functions (they
+   must survive -ffast-math in PETSc's own build), a call per test in the cell loops; picgas is
+   built without -ffinite-math-only, so C99's isfinite() is exact and inline */
+static inline PetscBool PICIsFinite(PetscReal v)
+{
+  return isfinite(v) ? PETSC_TRUE : PETSC_FALSE;
+}
 
 /* Cell of a position on the uniform grid: floor((x - xmin)/h), clamped to the domain */
 static inline PetscInt PICCellOf(PetscReal x, PetscReal xmin, PetscReal hinv, PetscInt ncells)

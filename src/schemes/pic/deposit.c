@@ -6,21 +6,19 @@
 #include "deposit.h"
 
 /* Sum the local accumulators (ghost cells hold the deposits of particles that left the rank)
-   over ranks into the owned cells. */
+   over ranks into the owned cells. The global acc and emin are the owned cells of lacc and
+   lemin (gridcreate.c, AliasOwned()), so only the ghost cells are folded in. */
 PetscErrorCode PICParticlesReduce(PIC pic)
 {
-  VecScatter gtol;
+  PetscReal *a;
 
   PetscFunctionBegin;
-  PetscCall(VecSet(pic->acc, 0.0));
-  PetscCall(DMLocalToGlobalBegin(pic->daacc, pic->lacc, ADD_VALUES, pic->acc));
-  PetscCall(DMLocalToGlobalEnd(pic->daacc, pic->lacc, ADD_VALUES, pic->acc));
-  /* DMLocalToGlobal of a DMDA knows only ADD and INSERT; the minimum goes through the DMDA's
-     own scatter in reverse */
-  PetscCall(DMDAGetScatter(pic->damin, &gtol, NULL));
-  PetscCall(VecSet(pic->emin, PETSC_MAX_REAL));
-  PetscCall(VecScatterBegin(gtol, pic->lemin, pic->emin, MIN_VALUES, SCATTER_REVERSE));
-  PetscCall(VecScatterEnd(gtol, pic->lemin, pic->emin, MIN_VALUES, SCATTER_REVERSE));
+  PetscCall(VecGetArray(pic->lacc, &a));
+  PetscCall(PICGhostExchange(pic, a, PIC_NA, PIC_GHOST_ADD));
+  PetscCall(VecRestoreArray(pic->lacc, &a));
+  PetscCall(VecGetArray(pic->lemin, &a));
+  PetscCall(PICGhostExchange(pic, a, 1, PIC_GHOST_MIN));
+  PetscCall(VecRestoreArray(pic->lemin, &a));
   PetscFunctionReturn(0);
 }
 

@@ -99,9 +99,9 @@ static inline PetscReal VelocityJump(const PetscReal *st, PetscInt gxs, PetscInt
 static PetscErrorCode StateToLocal(PIC pic, PetscReal **st)
 {
   PetscFunctionBegin;
-  PetscCall(DMGlobalToLocalBegin(pic->da, pic->state, INSERT_VALUES, pic->lstate));
-  PetscCall(DMGlobalToLocalEnd(pic->da, pic->state, INSERT_VALUES, pic->lstate));
+  /* the owned cells of lstate are the global state's (gridcreate.c, AliasOwned()) */
   PetscCall(VecGetArray(pic->lstate, st));
+  PetscCall(PICGhostExchange(pic, *st, PIC_NF, PIC_GHOST_INSERT));
   FillBoundaries(pic, *st);
   PetscFunctionReturn(0);
 }
@@ -349,9 +349,9 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
       }
       /* a negative or non-finite energy, a non-finite velocity or particle density factor
          fails the step; the first such cell and what failed there are reported */
-      if (PetscUnlikely(!(e1 >= 0) || PetscIsInfOrNanReal(e1) || PetscIsInfOrNanReal(ST(i, PIC_F_U1)) || !(cf[l].rho > 0) || PetscIsInfOrNanReal(cf[l].rho)) && bad < 0) {
+      if (PetscUnlikely(!(e1 >= 0) || !PICIsFinite(e1) || !PICIsFinite(ST(i, PIC_F_U1)) || !(cf[l].rho > 0) || !PICIsFinite(cf[l].rho)) && bad < 0) {
         bad  = i;
-        what = PetscIsInfOrNanReal(ST(i, PIC_F_U1)) ? PIC_BAD_VELOCITY_NAN : (PetscIsInfOrNanReal(e1) ? PIC_BAD_ENERGY_NAN : (!(e1 >= 0) ? PIC_BAD_ENERGY_NEGATIVE : PIC_BAD_DENSITY));
+        what = !PICIsFinite(ST(i, PIC_F_U1)) ? PIC_BAD_VELOCITY_NAN : (!PICIsFinite(e1) ? PIC_BAD_ENERGY_NAN : (!(e1 >= 0) ? PIC_BAD_ENERGY_NEGATIVE : PIC_BAD_DENSITY));
       }
       /* the floor is needed where a particle could go negative: e_k + de < 0, or with the volume
          exchange keep rho_k e_k + dev < 0 (emin holds the smallest rho_k e_k then; keep >= 0) */
@@ -422,7 +422,7 @@ static PetscInt QuadraticJacobianCheck(PIC pic, PetscReal tau, const PetscReal *
       dl = 1.0 + tau * hiw[i] * (df + q);
       dr = 1.0 + tau * hiw[i] * (df - q);
     }
-    if (!(dl > 0 && dr > 0) || PetscIsInfOrNanReal(dl) || PetscIsInfOrNanReal(dr)) return i;
+    if (!(dl > 0 && dr > 0) || !PICIsFinite(dl) || !PICIsFinite(dr)) return i;
   }
   return -1;
 }

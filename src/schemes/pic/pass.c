@@ -43,8 +43,13 @@ typedef struct {
 } PICLeaving;
 
 /* Particles of a chunk: phase A computes the update of up to PIC_CHUNK particles at once (a loop
-   without branches, vectorised), phase B commits and deposits them in order */
-#define PIC_CHUNK 128
+   without branches, vectorised), phase B commits and deposits them in order. A chunk is sized to
+   the particles the source cell is expected to hold (the previous cell's count), at least
+   PIC_CHUNK_MIN: phase A's results past the cell's last particle are thrown away, and at 10
+   particles per cell full chunks of 128 made the pass three times as long. The chunk's length
+   does not change any result (each particle's update is its own). */
+#define PIC_CHUNK     128
+#define PIC_CHUNK_MIN 4
 
 /* The grid of the pass as the deposit sees it: constants of one call of ParticleKernel() */
 typedef struct {
@@ -225,6 +230,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
      domain: then a particle that lands in it has neither left the domain nor the rank */
   const PICPassGrid g    = {xf, xmin, pic->xmax, hinv, N, gxs, pic->gxm, lo, hi, PetscMax(lo, 1 - gxs), PetscMin(hi, N - 1 - gxs)};
   PetscInt          nsrc = 0, k = 0;
+  PetscInt          ncur = 0, nprev = PIC_CHUNK; /* particles done in this source cell, and in the one before */
   /* the destination run and the source cell (local structs: their members become registers
      after inlining) */
   PICDest d  = {0, 0, 0, 0, 0, 0, PETSC_MAX_REAL, -PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, -1, 0, 0};
@@ -243,6 +249,8 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       SourceCell(pic, &g, &sc, x[k], quad, nonu, blend);
       xi = nonu ? (x[k] - sc.sxl) * sc.shi : s - sc.cd;
       nsrc++;
+      if (ncur) nprev = ncur;
+      ncur = 0;
       if (PetscUnlikely(nonu ? !(x[k] >= sc.sxl && x[k] < sc.sxr) : !(xi >= 0 && xi < 1))) {
         /* a particle at the right end of the last cell (s = N, xi = 1): on its own */
         const PetscReal mk = m[k], ek = PetscMax(exvol ? e[k] * sc.keep + sc.dev / rho[k] : e[k] + sc.de, 0.0) * sc.a + sc.b, uk = blend ? sc.u1 + sc.al * (u[k] - sc.ui) : sc.u1;
@@ -259,7 +267,8 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       }
     }
     /* phase A: the chunk from k computed as if all its particles were in this source cell */
-    len                = PetscMin(PIC_CHUNK, n - k);
+    /* as many as the cell should still hold (as the one before), else twice as many as it has */
+    len                = PetscMin(PetscMin(PIC_CHUNK, n - k), PetscMax(PIC_CHUNK_MIN, ncur < nprev ? nprev - ncur : ncur));
     const PetscReal cd = sc.cd, sxl = sc.sxl, sxr = sc.sxr, shi = sc.shi;
     const PetscReal sde = sc.de, sdev = sc.dev, skeep = sc.keep, sa = sc.a, sb = sc.b, su1 = sc.u1, srho = sc.rho, sfl = sc.fl, sdf = sc.df, sq = sc.q, sal = sc.al, sui = sc.ui;
     PetscReal       in = 0; /* how many are in this cell: a sum of ones and zeros, exact in any order */
@@ -296,6 +305,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
         if (!Deposit(pic, &g, &d, out, x, k, xn, nonu ? 0.0 : tsn[j], mk, uk, ek, rk, A, Em, indiv, nonu, pvol, exvol)) goto done;
       }
       k = k0 + mm;
+      ncur += mm;
     }
   }
 done:
@@ -339,7 +349,7 @@ PetscErrorCode PICParticlesExternalVelocities(PIC pic, PetscReal tau, PetscInt *
     PetscCall((*pic->interp.dfn)(pic, n, f.x, pm->dvbuf, pic->interp.ctx));
     for (PetscInt k = 0; k < n; k++) {
       const PetscReal d = 1.0 + tau * pm->dvbuf[k];
-      if (PetscUnlikely(!(d > 0) || PetscIsInfOrNanReal(d))) {
+      if (PetscUnlikely(!(d > 0) || !PICIsFinite(d))) {
         *bad = PICCellOfGrid(pic, f.x[k]);
         break;
       }
