@@ -120,6 +120,11 @@ target_compile_options(picgas_cli PRIVATE ${PICGAS_WARNING_FLAGS})
 # STREAM-like triad used by the benchmark to measure the memory bandwidth in the same run.
 add_executable(picgas-triad bench/triad.c)
 target_compile_options(picgas-triad PRIVATE -O3 ${PICGAS_WARNING_FLAGS})
+# A plain C von Neumann-Richtmyer code of the blast wave, the baseline of the lagrange scheme's
+# speed (bench/bench.py --lagrange).
+add_executable(picgas-vnr bench/vnr.c)
+target_compile_options(picgas-vnr PRIVATE -O3 ${PICGAS_WARNING_FLAGS})
+target_link_libraries(picgas-vnr PRIVATE m)
 
 # ---- install: library, header, program, CMake package (picgas::picgas), pkg-config file ----
 # the installed program finds the installed library

@@ -180,7 +180,7 @@ PetscErrorCode PICGridSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObje
    through a VecScatter: at 10 particles per cell and 1600 cells the five scatters of a step took
    26 us, 16 ns per cell-step, more than the grid's arithmetic.
 */
-static PetscErrorCode AliasOwned(Vec g, Vec l, PetscInt dof)
+PetscErrorCode PICVecAliasOwned(Vec g, Vec l, PetscInt dof)
 {
   PetscScalar *a;
 
@@ -192,7 +192,7 @@ static PetscErrorCode AliasOwned(Vec g, Vec l, PetscInt dof)
 }
 
 /* The global vector's own array back, with the values it had in the local one */
-static PetscErrorCode Unalias(Vec g)
+PetscErrorCode PICVecUnalias(Vec g)
 {
   const PetscScalar *a, *r;
   PetscScalar       *b;
@@ -219,7 +219,7 @@ static PetscErrorCode Unalias(Vec g)
    cells, ADD and MIN fold the ghosts into them (the deposits of particles that crossed into a
    neighbour's cell). Two MPI_Sendrecv of dof values each; on one rank only the periodic ends,
    copied. The small replacement of DMGlobalToLocal/DMLocalToGlobal that copy all cells (see
-   AliasOwned()). A cell gets one contribution, which gives PETSc's sum bit for bit (a rank of
+   PICVecAliasOwned()). A cell gets one contribution, which gives PETSc's sum bit for bit (a rank of
    one cell gets two, added in the order left, right). Collective.
 */
 PetscErrorCode PICGhostExchange(PIC pic, PetscReal *l, PetscInt dof, PICGhostMode mode)
@@ -325,9 +325,9 @@ PetscErrorCode PICGridCreate(PIC pic, const PetscInt lx[])
   PetscCall(DMCreateLocalVector(pic->daacc, &pic->lacc));
   PetscCall(DMCreateGlobalVector(pic->damin, &pic->emin));
   PetscCall(DMCreateLocalVector(pic->damin, &pic->lemin));
-  PetscCall(AliasOwned(pic->state, pic->lstate, PIC_NF));
-  PetscCall(AliasOwned(pic->acc, pic->lacc, PIC_NA));
-  PetscCall(AliasOwned(pic->emin, pic->lemin, 1));
+  PetscCall(PICVecAliasOwned(pic->state, pic->lstate, PIC_NF));
+  PetscCall(PICVecAliasOwned(pic->acc, pic->lacc, PIC_NA));
+  PetscCall(PICVecAliasOwned(pic->emin, pic->lemin, 1));
   {
     PetscMPIInt     rank;
     const PetscBool per = (PetscBool)(pic->bc[0] == PIC_BC_PERIODIC);
@@ -353,9 +353,9 @@ PetscErrorCode PICGridDestroy(PIC pic)
   PetscFunctionBegin;
   /* a global vector may outlive the grid (the repartition copies it, the time stepper holds the
      state): it gets its own array back, with the values */
-  PetscCall(Unalias(pic->state));
-  PetscCall(Unalias(pic->acc));
-  PetscCall(Unalias(pic->emin));
+  PetscCall(PICVecUnalias(pic->state));
+  PetscCall(PICVecUnalias(pic->acc));
+  PetscCall(PICVecUnalias(pic->emin));
   PetscCall(VecDestroy(&pic->state));
   PetscCall(VecDestroy(&pic->lstate));
   PetscCall(VecDestroy(&pic->acc));

@@ -192,6 +192,8 @@ typedef enum {
   PIC_GHOST_MIN     /* the ghost cells' minimum with the neighbours' edge cells */
 } PICGhostMode;
 PETSC_INTERN PetscErrorCode PICGhostExchange(PIC, PetscReal *, PetscInt, PICGhostMode);
+PETSC_INTERN PetscErrorCode PICVecAliasOwned(Vec, Vec, PetscInt);
+PETSC_INTERN PetscErrorCode PICVecUnalias(Vec);
 PETSC_INTERN PetscErrorCode PICRepartition(PIC, const PetscInt[]);
 PETSC_INTERN PetscErrorCode PICComputeTotals(PIC, PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode PICUpdateCells(PIC);

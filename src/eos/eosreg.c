@@ -370,7 +370,12 @@ PetscErrorCode PICEOSPressureStrided(PIC pic, PetscInt n, PetscInt s, const Pets
   PetscFunctionBegin;
   if (pic->eos.stiffened) {
     const PetscReal gm1 = pic->gamma - 1.0, gpinf = pic->gamma * pic->eos.pinf;
-    for (PetscInt i = 0; i < n; i++) p[i * s] = rho[i * s] > 0 ? gm1 * rho[i * s] * e[i * s] - gpinf : 0.0;
+    /* contiguous arrays (the lagrange scheme's zones) in a loop of their own, which the compiler
+       vectorises; the same operations, so the same bits */
+    if (s == 1)
+      for (PetscInt i = 0; i < n; i++) p[i] = rho[i] > 0 ? gm1 * rho[i] * e[i] - gpinf : 0.0;
+    else
+      for (PetscInt i = 0; i < n; i++) p[i * s] = rho[i * s] > 0 ? gm1 * rho[i * s] * e[i * s] - gpinf : 0.0;
   } else PetscCall(EOSGeneral(pic, pic->eos.pressure, n, s, rho, e, p));
   PetscFunctionReturn(0);
 }
@@ -381,7 +386,13 @@ PetscErrorCode PICEOSSoundSpeedStrided(PIC pic, PetscInt n, PetscInt s, const Pe
   PetscFunctionBegin;
   if (pic->eos.stiffened) {
     const PetscReal g = pic->gamma, pinf = pic->eos.pinf;
-    for (PetscInt i = 0; i < n; i++) c[i * s] = rho[i * s] > 0 ? PetscSqrtReal(PetscMax(g * (p[i * s] + pinf) / rho[i * s], 0.0)) : 0.0;
+    if (s == 1) /* as in PICEOSPressureStrided(); the quotient is formed for every entry, so that the loop has no branch */
+      for (PetscInt i = 0; i < n; i++) {
+        const PetscReal q = g * (p[i] + pinf) / rho[i];
+        c[i]              = rho[i] > 0 ? PetscSqrtReal(PetscMax(q, 0.0)) : 0.0;
+      }
+    else
+      for (PetscInt i = 0; i < n; i++) c[i * s] = rho[i * s] > 0 ? PetscSqrtReal(PetscMax(g * (p[i * s] + pinf) / rho[i * s], 0.0)) : 0.0;
   } else PetscCall(EOSGeneral(pic, pic->eos.soundspeed, n, s, rho, p, c));
   PetscFunctionReturn(0);
 }

@@ -161,11 +161,18 @@ PetscErrorCode PICViscosityStrided(PIC pic, PetscInt n, PetscInt st, const Petsc
   PetscFunctionBegin;
   if (pic->visc.standard) {
     const PetscReal nu = pic->nu, mu = pic->mu;
-    for (PetscInt i = 0; i < n; i++) {
-      const PetscReal r = rho[i * st], cc = c[i * st], d = D[i * sd], q = PetscAbsReal(d) - d;
-      w[i * sd] = r > 0 ? 0.5 * nu * r * cc * q + 0.5 * mu * r * PetscAbsReal(d) * q : 0.0;
-      s[i * sd] = r > 0 ? 2.0 * (nu * cc + mu * PetscAbsReal(d)) : 0.0;
-    }
+    if (st == 1 && sd == 1) /* contiguous (the lagrange scheme): a loop of its own, vectorised; the same bits */
+      for (PetscInt i = 0; i < n; i++) {
+        const PetscReal r = rho[i], cc = c[i], d = D[i], q = PetscAbsReal(d) - d;
+        w[i] = r > 0 ? 0.5 * nu * r * cc * q + 0.5 * mu * r * PetscAbsReal(d) * q : 0.0;
+        s[i] = r > 0 ? 2.0 * (nu * cc + mu * PetscAbsReal(d)) : 0.0;
+      }
+    else
+      for (PetscInt i = 0; i < n; i++) {
+        const PetscReal r = rho[i * st], cc = c[i * st], d = D[i * sd], q = PetscAbsReal(d) - d;
+        w[i * sd] = r > 0 ? 0.5 * nu * r * cc * q + 0.5 * mu * r * PetscAbsReal(d) * q : 0.0;
+        s[i * sd] = r > 0 ? 2.0 * (nu * cc + mu * PetscAbsReal(d)) : 0.0;
+      }
   } else {
     PetscReal *gr, *gc, *gd, *gw, *gs;
     PetscInt   m = 0;

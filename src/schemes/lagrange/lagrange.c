@@ -131,9 +131,8 @@ PetscErrorCode PICLagrangeZonesToLocal(PIC pic, PICLag *lag)
   PetscReal *l;
 
   PetscFunctionBegin;
-  PetscCall(DMGlobalToLocalBegin(lag->dal, lag->G, INSERT_VALUES, lag->L));
-  PetscCall(DMGlobalToLocalEnd(lag->dal, lag->G, INSERT_VALUES, lag->L));
   PetscCall(VecGetArray(lag->L, &l));
+  PetscCall(PICGhostExchange(pic, l, LF_N, PIC_GHOST_INSERT));
   PetscCall(FillGhosts(pic, lag, l));
   PetscCall(VecRestoreArray(lag->L, &l));
   PetscFunctionReturn(0);
@@ -198,6 +197,7 @@ PetscErrorCode PICLagrangeSetUp(PIC pic)
   PetscCall(DMDACreateCompatibleDMDA(pic->da, ZF_N, &lag->daz));
   PetscCall(DMCreateGlobalVector(lag->dal, &lag->G));
   PetscCall(DMCreateLocalVector(lag->dal, &lag->L));
+  PetscCall(PICVecAliasOwned(lag->G, lag->L, LF_N)); /* G is the owned zones of L: a ghost update exchanges two zones */
   PetscCall(PetscMalloc4(xm + 1, &lag->X1, xm + 1, &lag->v1, xm + 1, &lag->vb, xm, &lag->e1));
   PetscCall(PetscMalloc1(4 * size, &lag->all));
   PetscCall(PetscMalloc7(xm, &lag->zr, xm, &lag->ze, xm, &lag->zD, 2 * xm, &lag->zp, xm, &lag->zc, xm, &lag->zw, xm, &lag->zs));
@@ -368,6 +368,9 @@ PetscErrorCode PICLagrangeStep(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *
   if (bad) *bad = *ok ? -1 : gbad / PIC_BAD_N;
   pic->badwhat = *ok ? 0 : gbad % PIC_BAD_N;
   if (*ok) {
+    /* the work through the open ends with this step's P*, before the commit writes the new P
+       into the zones (G is the owned part of L) */
+    if (!lag->periodic) PetscCall(BoundaryWork(pic, tau, pf));
     PetscCall(VecGetArray(lag->G, &g));
     for (PetscInt k = 1; k <= xm; k++) {
       PetscReal *z = g + (k - 1) * LF_N;
@@ -381,7 +384,6 @@ PetscErrorCode PICLagrangeStep(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *
     }
     PetscCall(ZonePressure(pic, lag, X1, v1, g, &pic->dtcfl));
     PetscCall(VecRestoreArray(lag->G, &g));
-    if (!lag->periodic) PetscCall(BoundaryWork(pic, tau, pf));
     PetscCall(PICLagrangeZonesToLocal(pic, lag));
     pic->diag.particlesteps += xm; /* zone-steps: the summary's rate is zone updates per second */
   }

@@ -164,6 +164,7 @@ static PetscErrorCode PICLagrangeDestroy(PIC pic)
 
   PetscFunctionBegin;
   if (!lag) PetscFunctionReturn(0);
+  PetscCall(PICVecUnalias(lag->G));
   PetscCall(VecDestroy(&lag->G));
   PetscCall(VecDestroy(&lag->L));
   PetscCall(DMDestroy(&lag->dal));

@@ -7,7 +7,7 @@
 
 /* Sum the local accumulators (ghost cells hold the deposits of particles that left the rank)
    over ranks into the owned cells. The global acc and emin are the owned cells of lacc and
-   lemin (gridcreate.c, AliasOwned()), so only the ghost cells are folded in. */
+   lemin (gridcreate.c, PICVecAliasOwned()), so only the ghost cells are folded in. */
 PetscErrorCode PICParticlesReduce(PIC pic)
 {
   PetscReal *a;

@@ -99,7 +99,7 @@ static inline PetscReal VelocityJump(const PetscReal *st, PetscInt gxs, PetscInt
 static PetscErrorCode StateToLocal(PIC pic, PetscReal **st)
 {
   PetscFunctionBegin;
-  /* the owned cells of lstate are the global state's (gridcreate.c, AliasOwned()) */
+  /* the owned cells of lstate are the global state's (gridcreate.c, PICVecAliasOwned()) */
   PetscCall(VecGetArray(pic->lstate, st));
   PetscCall(PICGhostExchange(pic, *st, PIC_NF, PIC_GHOST_INSERT));
   FillBoundaries(pic, *st);
