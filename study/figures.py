@@ -113,8 +113,9 @@ def grid_error_vs_time(path, curves, title):
     _finish_error_vs_time(fig, ax, path, title)
 
 
-def error_vs_time(path, curves, lagrange, title):
-    """L1 error against wall time: curves {(scheme, interp, family): [(t, err)]}, lagrange [(t, err)]"""
+def error_vs_time(path, curves, lagrange, title, others=()):
+    """L1 error against wall time: curves {(scheme, interp, family): [(t, err)]}, lagrange [(t, err)],
+    others [(label, [(t, err)])] (another code, e.g. PyClaw)"""
     fig, ax = plt.subplots(figsize=(9, 6))
     for (scheme, interp, family), pts in sorted(curves.items()):
         pts = sorted(pts)
@@ -124,4 +125,8 @@ def error_vs_time(path, curves, lagrange, title):
     if lagrange:
         t, e = zip(*sorted(lagrange))
         ax.loglog(t, e, "k-D", ms=4, lw=1.5, label="lagrange (cells refined)")
+    for label, pts in others:
+        if pts:
+            t, e = zip(*sorted(pts))
+            ax.loglog(t, e, "-*", color="tab:gray", ms=7, lw=1.5, label=label)
     _finish_error_vs_time(fig, ax, path, title)

@@ -12,18 +12,29 @@ are collected first (a run two studies need is done once), run on N cores (defau
 result is already in DIR/runs is not redone, so running the study again resumes it. --quick: tiny
 versions of every study (under two minutes), default DIR out/study-quick (else out/study).
 
+The error-against-time studies put PyClaw (clawpack 5.14, the finite-volume code a user would
+pick instead) on the same axes: the study makes a virtual environment DIR/pyclaw-venv once and
+installs clawpack there with pip (it builds with gfortran, a few minutes; Debian: python3-venv,
+gfortran), runs study/pyclaw_run.py, and goes on without PyClaw, saying why, if that fails; not
+with --quick. picgas never depends on it.
+
 Run it with Debian's /usr/bin/python3 (numpy, h5py, matplotlib).
 """
 import argparse
 import csv
+import json
 import math
 import os
+import re
 import signal
+import subprocess
 import sys
 import time
 from dataclasses import dataclass, replace
 from functools import lru_cache
 from pathlib import Path
+
+import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
@@ -760,6 +771,74 @@ def adaptive_grid_scene(C, scene):
     return "\n".join(text) + "\n"
 
 
+# PyClaw, the finite-volume code a user would pick instead, on the same axes: installed with pip
+# into a virtual environment of the study's own (made once, under the output folder), run by
+# study/pyclaw_run.py at these cell counts, one at a time after the picgas runs. Not with --quick,
+# and the study goes on without it when the environment cannot be made (the report says why).
+PYCLAW_REQUIREMENT = "clawpack==5.14.0"
+PYCLAW_CELLS = {"blastwave": (200, 400, 800, 1600, 3200, 6400), "sod": (100, 200, 400, 800, 1600)}
+PYCLAW_LABEL = "PyClaw 5.14 (Roe + entropy fix, MC limiter, CFL 0.9)"
+
+
+def pyclaw_python(C):
+    """the virtual environment's python with clawpack, or (None, why)"""
+    venv = C.out / "pyclaw-venv"
+    py = venv / "bin" / "python"
+    ok = venv / "installed"
+    if ok.exists():
+        return py, ""
+    steps = [[sys.executable, "-m", "venv", str(venv)], [str(py), "-m", "pip", "install", "-q", "numpy", PYCLAW_REQUIREMENT]]
+    for cmd in steps:
+        print("study: " + " ".join(cmd) + " (PyClaw, once: a few minutes)", flush=True)
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode:
+            why = (p.stderr or p.stdout).strip().splitlines()
+            return None, "`%s` failed: %s" % (" ".join(cmd[:3]), why[-1] if why else "exit %d" % p.returncode)
+    ok.write_text(PYCLAW_REQUIREMENT + "\n")
+    return py, ""
+
+
+def pyclaw_points(C, scene):
+    """([(wall, l1_rho, cells)], why) of PyClaw on scene, error as the picgas runs' (blast wave:
+    against the lagrange reference remapped onto the cells; Sod: the exact solution's cell
+    averages); results cached in OUT/pyclaw/"""
+    if C.quick:
+        return [], "not run with --quick"
+    py, why = pyclaw_python(C)
+    if py is None:
+        return [], why
+    d = C.out / "pyclaw"
+    d.mkdir(exist_ok=True)
+    if scene == "blastwave":
+        refg = C.R.grid(blast_reference(C.P))
+        exact = lambda n: A.remap(refg, n)["rho"]  # noqa: E731
+    else:
+        sys.path.insert(0, str(SOURCE_DIR / "scripts"))
+        import plot_profiles
+
+        def exact(n, sub=32):
+            x = (np.arange(n * sub) + 0.5) / (n * sub)
+            return plot_profiles.riemann_sample(1.4, (1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 0.5, 0.2, x)[0].reshape(n, sub).mean(axis=1)
+    pts = []
+    for n in PYCLAW_CELLS[scene]:
+        cache = d / ("%s-%d.json" % (scene, n))
+        if not cache.exists():
+            npy = d / ("%s-%d.npy" % (scene, n))
+            p = subprocess.run([str(py), str(HERE / "pyclaw_run.py"), scene, str(n), str(npy)], capture_output=True, text=True)
+            line = [ln for ln in p.stdout.splitlines() if ln.startswith("pyclaw:")]
+            if p.returncode or not line:
+                return pts, "pyclaw_run.py %s %d failed: %s" % (scene, n, (p.stderr.strip().splitlines() or ["?"])[-1])
+            kv = dict(re.findall(r"(\w+)=(\S+)", line[-1]))
+            rho = np.load(npy)
+            npy.unlink()
+            cache.write_text(json.dumps({"wall": float(kv["wall"]), "steps": int(kv["steps"]),
+                                         "l1_rho": float(np.abs(rho - exact(n)).sum() / n)}))
+        r = json.loads(cache.read_text())
+        pts.append((r["wall"], r["l1_rho"], n))
+        print("study: PyClaw %s %d cells: %.3g s, L1 %.3e" % (scene, n, r["wall"], r["l1_rho"]), flush=True)
+    return pts, ""
+
+
 def study_error_vs_time(C, scene):
     P, R = C.P, C.R
     families = ("fixed-grid", "refined", "grid-only")
@@ -778,12 +857,16 @@ def study_error_vs_time(C, scene):
         if R.has(r) and R.err(r) > 0:
             lag.append((R.wall(r), R.err(r)))
             rows.append([scene, "lagrange", "lagrange", "-", r.cells, "", R.wall(r), R.r[r]["process_s"], R.err(r)])
+    claw, claw_why = pyclaw_points(C, scene)
+    for t, e, n in claw:
+        rows.append([scene, "pyclaw", "pyclaw", "-", n, "", t, "", e])
+    claw = [(t, e) for t, e, _ in claw]
     tag = "blast" if scene == "blastwave" else "sod"
     write_csv(C.path("error_vs_time_%s.csv" % tag), ["scene", "family", "scheme", "interp", "cells", "ppc", "wall_s",
                                                     "process_s", "l1_rho"], rows)
     what = "against the lagrange %d reference" % P.blast_ref_cells if scene == "blastwave" else "against the exact solution"
     F.error_vs_time(C.path("error_vs_time_%s.png" % tag), curves, lag,
-                    "%s: L1 density error %s against run time" % (scene, what))
+                    "%s: L1 density error %s against run time" % (scene, what), others=[(PYCLAW_LABEL, claw)])
     # time to reach E: per configuration the cheapest over its sweeps
     # error levels: round numbers where the PIC runs are (from their smallest error up to half
     # their largest), and one below every PIC error that only the Lagrangian scheme reaches
@@ -798,7 +881,7 @@ def study_error_vs_time(C, scene):
     trow, crow = [], []
     have = lambda cfg: [f for f in families if (cfg[0], cfg[1], f) in curves]  # noqa: E731
     entries = [("%s %s" % cfg, [curves[(cfg[0], cfg[1], f)] for f in have(cfg)], have(cfg))
-               for cfg in CONFIGS + [PAPER]] + [("lagrange", [lag], ["cells"])]
+               for cfg in CONFIGS + [PAPER]] + [("lagrange", [lag], ["cells"])] + ([("PyClaw", [claw], ["cells"])] if claw else [])
     for label, fams, names in entries:
         cells, csvc = [], []
         for E in levels:
@@ -828,6 +911,22 @@ def study_error_vs_time(C, scene):
             "Time to reach L1 density error E (log-log interpolation along the cheapest sweep, named; '≤' where the "
             "cheapest run of the sweeps is already below E):\n",
             md_table(["configuration"] + ["E = %g" % E for E in levels], trow)]
+    # PyClaw against the fastest PIC configuration at each level both reach
+    if claw:
+        claw_row, pic_rows = crow[-1], [r for r in crow[:-2]]
+        crow = crow[:-1]
+        ratios = []
+        for i, E in enumerate(levels):
+            pic = [(r[1 + i], r[0]) for r in pic_rows if r[1 + i] != ""]
+            if pic and claw_row[1 + i] != "":
+                t, who = min(pic)
+                ratios.append("E = %g: %s %.3g s, PyClaw %.3g s (%.1fx)" % (E, who, t, claw_row[1 + i], t / claw_row[1 + i]))
+        text.append("%s, `controller.run()` timed, best of 3 (study/pyclaw_run.py), at %s cells. The fastest PIC "
+                    "configuration's time over PyClaw's at equal error: %s.\n" % (
+                        PYCLAW_LABEL, ", ".join(str(n) for n in PYCLAW_CELLS[scene]), "; ".join(ratios) or "no common level"))
+        C.facts["pic_vs_pyclaw_" + tag] = ratios
+    else:
+        text.append("PyClaw: %s.\n" % claw_why)
     # how much slower PIC is than lagrange: each configuration at the smallest level it reaches
     lag_row = crow[-1]
     cmp = []
