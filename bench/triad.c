@@ -37,25 +37,35 @@
 #include <string.h>
 #include <time.h>
 
-#define ALIGNMENT 64 /* cache line; also enough for AVX-512 loads */
+#define ALIGNMENT      64 /* cache line; also enough for AVX-512 loads */
 #define TARGET_SECONDS 0.5
-#define MAX_REPEATS 100000000L
+#define MAX_REPEATS    100000000L
 
 /* Tell the compiler that memory reachable from p may have been read and changed. With this
    after every repetition it can neither drop repetitions as redundant (each computes the same
    a from the same b and c) nor the stores to a, which are otherwise never read. */
 #if defined(__GNUC__) || defined(__clang__)
-static inline void clobber(void *p) { __asm__ __volatile__("" : : "r"(p) : "memory"); }
+static inline void clobber(void *p)
+{
+  __asm__ __volatile__(""
+                       :
+                       : "r"(p)
+                       : "memory");
+}
 #else
 static void *volatile sink;
-static void clobber(void *p) { sink = p; }
+static void clobber(void *p)
+{
+  sink = p;
+}
 #endif
 
 /* noinline keeps the kernel one clean, vectorised loop whatever the caller looks like */
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((noinline))
 #endif
-static void triad(size_t n, double *restrict a, const double *restrict b, const double *restrict c, double s)
+static void
+triad(size_t n, double *restrict a, const double *restrict b, const double *restrict c, double s)
 {
   for (size_t i = 0; i < n; i++) a[i] = b[i] + s * c[i];
 }
@@ -223,7 +233,7 @@ int main(int argc, char **argv)
       nanosleep(&ts, NULL);
       wait = sync_start - now_real();
     }
-    while (now_real() < sync_start) { }
+    while (now_real() < sync_start) {}
     /* Monotonic clock for the repetitions; the window end is mapped from the realtime clock once. */
     double end = now_mono() + (sync_start + duration - now_real());
     for (;;) {

@@ -42,9 +42,9 @@ static double now(void)
 
 int main(int argc, char **argv)
 {
-  long        n = 3200;
+  long        n   = 3200;
   double      cfl = 0.5, nu = 0.5, mu = 1.0, tf = 0.038;
-  const char *out = NULL;
+  const char *out  = NULL;
   int         lagr = 0;
   for (int a = 1; a < argc; a++) {
     if (!strcmp(argv[a], "--cells") && a + 1 < argc) n = atol(argv[++a]);
@@ -90,8 +90,8 @@ int main(int argc, char **argv)
   double E0 = 0;
   for (long i = 0; i < n; i++) E0 += m[i] * e[i];
 
-  const double t0 = now();
-  double       t = 0;
+  const double t0    = now();
+  double       t     = 0;
   long         steps = 0;
   while (t < tf * (1 - 1e-14)) {
     /* P = p + w, c and the time step from the state at t */
@@ -100,8 +100,8 @@ int main(int argc, char **argv)
       const double dx = X[i + 1] - X[i], rho = m[i] / dx, p = (g - 1.0) * rho * e[i], cc = sqrt(g * p / rho), D = v[i + 1] - v[i];
       const double q = fabs(D) - D, w = 0.5 * nu * rho * cc * q + 0.5 * mu * rho * fabs(D) * q;
       const double sp = (lagr ? 0.0 : fabs(0.5 * (v[i + 1] + v[i]))) + cc + (D < 0 ? 2.0 * (nu * cc + mu * fabs(D)) : 0.0);
-      P[i] = p + w;
-      c[i] = cc;
+      P[i]            = p + w;
+      c[i]            = cc;
       if (sp > 0 && cfl * dx / sp < dt) dt = cfl * dx / sp;
     }
     if (t + dt > tf) dt = tf - t;
