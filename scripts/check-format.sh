@@ -54,7 +54,7 @@ if [[ "$version" != 14 ]]; then
   echo "check-format: warning: $("$CF" --version) is not clang-format 14, which the style is checked with; some lines may differ" >&2
 fi
 
-mapfile -t files < <(find src include tests/c examples -type f \( -name '*.c' -o -name '*.h' \) | LC_ALL=C sort)
+mapfile -t files < <(find src include tests/c examples bench -type f \( -name '*.c' -o -name '*.h' \) | LC_ALL=C sort)
 
 if [[ $fix -eq 1 ]]; then
   "$CF" -i --style=file "${files[@]}"
