@@ -191,19 +191,24 @@ PetscErrorCode PICVecAliasOwned(Vec g, Vec l, PetscInt dof)
   PetscFunctionReturn(0);
 }
 
-/* The global vector's own array back, with the values it had in the local one */
-PetscErrorCode PICVecUnalias(Vec g)
+/* The global vector's own array back, with the values it had in the local one l (nothing if it
+   was not aliased to l: a grid whose creation failed half-way) */
+PetscErrorCode PICVecUnalias(Vec g, Vec l, PetscInt dof)
 {
-  const PetscScalar *a, *r;
+  const PetscScalar *a, *r, *la;
   PetscScalar       *b;
   PetscInt           n;
 
   PetscFunctionBegin;
-  if (!g) PetscFunctionReturn(0);
+  if (!g || !l) PetscFunctionReturn(0);
   PetscCall(VecGetLocalSize(g, &n));
   PetscCall(VecGetArrayRead(g, &r));
   a = r; /* the local vector's array, alive until PICGridDestroy() destroys it */
   PetscCall(VecRestoreArrayRead(g, &r));
+  PetscCall(VecGetArrayRead(l, &r));
+  la = r;
+  PetscCall(VecRestoreArrayRead(l, &r));
+  if (a != la + dof) PetscFunctionReturn(0);
   PetscCall(VecResetArray(g));
   PetscCall(VecGetArrayWrite(g, &b));
   PetscCall(PetscArraycpy(b, a, n));
@@ -353,9 +358,9 @@ PetscErrorCode PICGridDestroy(PIC pic)
   PetscFunctionBegin;
   /* a global vector may outlive the grid (the repartition copies it, the time stepper holds the
      state): it gets its own array back, with the values */
-  PetscCall(PICVecUnalias(pic->state));
-  PetscCall(PICVecUnalias(pic->acc));
-  PetscCall(PICVecUnalias(pic->emin));
+  PetscCall(PICVecUnalias(pic->state, pic->lstate, PIC_NF));
+  PetscCall(PICVecUnalias(pic->acc, pic->lacc, PIC_NA));
+  PetscCall(PICVecUnalias(pic->emin, pic->lemin, 1));
   PetscCall(VecDestroy(&pic->state));
   PetscCall(VecDestroy(&pic->lstate));
   PetscCall(VecDestroy(&pic->acc));

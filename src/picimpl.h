@@ -193,7 +193,7 @@ typedef enum {
 } PICGhostMode;
 PETSC_INTERN PetscErrorCode PICGhostExchange(PIC, PetscReal *, PetscInt, PICGhostMode);
 PETSC_INTERN PetscErrorCode PICVecAliasOwned(Vec, Vec, PetscInt);
-PETSC_INTERN PetscErrorCode PICVecUnalias(Vec);
+PETSC_INTERN PetscErrorCode PICVecUnalias(Vec, Vec, PetscInt);
 PETSC_INTERN PetscErrorCode PICRepartition(PIC, const PetscInt[]);
 PETSC_INTERN PetscErrorCode PICComputeTotals(PIC, PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode PICUpdateCells(PIC);

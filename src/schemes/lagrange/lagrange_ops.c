@@ -164,7 +164,7 @@ static PetscErrorCode PICLagrangeDestroy(PIC pic)
 
   PetscFunctionBegin;
   if (!lag) PetscFunctionReturn(0);
-  PetscCall(PICVecUnalias(lag->G));
+  PetscCall(PICVecUnalias(lag->G, lag->L, LF_N));
   PetscCall(VecDestroy(&lag->G));
   PetscCall(VecDestroy(&lag->L));
   PetscCall(DMDestroy(&lag->dal));
