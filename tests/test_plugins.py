@@ -38,7 +38,10 @@ def pair(tmp_path, plugin_args, builtin_args, ranks=1):
     ("linear-kernel-periodic-2-ranks", ["-pic_scene", "riemann", "-pic_bc_left", "periodic", "-pic_bc_right", "periodic",
                                         "-pic_interp", "linear_arrays", "-pic_reference", "none"],
      ["-pic_scene", "riemann", "-pic_bc_left", "periodic", "-pic_bc_right", "periodic", "-pic_reference", "none"]),
-    ("viscosity", ["-pic_scene", "blastwave", "-pic_visc_type", "standard_arrays"], ["-pic_scene", "blastwave"]),
+    # the volume exchange: relax takes the built-in standard viscosity's quadratic part as the
+    # shock's share, where a registered viscosity, which has no such split, counts all of its w
+    ("viscosity", ["-pic_scene", "blastwave", "-pic_visc_type", "standard_arrays", "-pic_energy_exchange", "volume"],
+     ["-pic_scene", "blastwave", "-pic_energy_exchange", "volume"]),
     ("scheme", ["-pic_scene", "toro1", "-pic_scheme", "harlow"], ["-pic_scene", "toro1", "-pic_scheme", "classic"]),
     ("density-update", ["-pic_scene", "sod", "-pic_density_update", "volume_arrays"], ["-pic_scene", "sod", "-pic_density_update", "volume"]),
     ("eos-classic", ["-pic_scene", "water", "-pic_scheme", "classic", "-pic_eos", "stiffened_arrays", "-pic_eos_arrays_pinf", 0.6],
