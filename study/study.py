@@ -913,7 +913,7 @@ def study_error_vs_time(C, scene):
             md_table(["configuration"] + ["E = %g" % E for E in levels], trow)]
     # PyClaw against the fastest PIC configuration at each level both reach
     if claw:
-        claw_row, pic_rows = crow[-1], [r for r in crow[:-2]]
+        claw_row, pic_rows = crow[-1], crow[:-2]  # the PIC configurations, without lagrange and PyClaw
         crow = crow[:-1]
         ratios = []
         for i, E in enumerate(levels):

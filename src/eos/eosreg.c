@@ -364,18 +364,31 @@ static PetscErrorCode EOSGeneral(PIC pic, PICEOSFn fn, PetscInt n, PetscInt stri
   PetscFunctionReturn(0);
 }
 
+/* The stiffened gas's pressure and sound speed of n states with stride s; called with the literal
+   stride 1 for contiguous arrays (the lagrange scheme's zones), which the compiler then vectorises
+   (the same operations, so the same bits). A state with rho <= 0 gets 0; the sound speed divides
+   by 1 there, so that the loop has no branch and no division by zero. */
+static PIC_ALWAYS_INLINE void StiffenedPressure(PetscReal gm1, PetscReal gpinf, PetscInt n, PetscInt s, const PetscReal *rho, const PetscReal *e, PetscReal *p)
+{
+  for (PetscInt i = 0; i < n; i++) p[i * s] = rho[i * s] > 0 ? gm1 * rho[i * s] * e[i * s] - gpinf : 0.0;
+}
+
+static PIC_ALWAYS_INLINE void StiffenedSoundSpeed(PetscReal g, PetscReal pinf, PetscInt n, PetscInt s, const PetscReal *rho, const PetscReal *p, PetscReal *c)
+{
+  for (PetscInt i = 0; i < n; i++) {
+    const PetscReal r = rho[i * s], q = g * (p[i * s] + pinf) / (r > 0 ? r : 1.0);
+    c[i * s] = r > 0 ? PetscSqrtReal(PetscMax(q, 0.0)) : 0.0;
+  }
+}
+
 /* p[i s] = p(rho[i s], e[i s]), i < n, 0 where rho <= 0 */
 PetscErrorCode PICEOSPressureStrided(PIC pic, PetscInt n, PetscInt s, const PetscReal *rho, const PetscReal *e, PetscReal *p)
 {
   PetscFunctionBegin;
   if (pic->eos.stiffened) {
     const PetscReal gm1 = pic->gamma - 1.0, gpinf = pic->gamma * pic->eos.pinf;
-    /* contiguous arrays (the lagrange scheme's zones) in a loop of their own, which the compiler
-       vectorises; the same operations, so the same bits */
-    if (s == 1)
-      for (PetscInt i = 0; i < n; i++) p[i] = rho[i] > 0 ? gm1 * rho[i] * e[i] - gpinf : 0.0;
-    else
-      for (PetscInt i = 0; i < n; i++) p[i * s] = rho[i * s] > 0 ? gm1 * rho[i * s] * e[i * s] - gpinf : 0.0;
+    if (s == 1) StiffenedPressure(gm1, gpinf, n, 1, rho, e, p);
+    else StiffenedPressure(gm1, gpinf, n, s, rho, e, p);
   } else PetscCall(EOSGeneral(pic, pic->eos.pressure, n, s, rho, e, p));
   PetscFunctionReturn(0);
 }
@@ -385,14 +398,8 @@ PetscErrorCode PICEOSSoundSpeedStrided(PIC pic, PetscInt n, PetscInt s, const Pe
 {
   PetscFunctionBegin;
   if (pic->eos.stiffened) {
-    const PetscReal g = pic->gamma, pinf = pic->eos.pinf;
-    if (s == 1) /* as in PICEOSPressureStrided(); the quotient is formed for every entry, so that the loop has no branch */
-      for (PetscInt i = 0; i < n; i++) {
-        const PetscReal q = g * (p[i] + pinf) / rho[i];
-        c[i]              = rho[i] > 0 ? PetscSqrtReal(PetscMax(q, 0.0)) : 0.0;
-      }
-    else
-      for (PetscInt i = 0; i < n; i++) c[i * s] = rho[i * s] > 0 ? PetscSqrtReal(PetscMax(g * (p[i * s] + pinf) / rho[i * s], 0.0)) : 0.0;
+    if (s == 1) StiffenedSoundSpeed(pic->gamma, pic->eos.pinf, n, 1, rho, p, c);
+    else StiffenedSoundSpeed(pic->gamma, pic->eos.pinf, n, s, rho, p, c);
   } else PetscCall(EOSGeneral(pic, pic->eos.soundspeed, n, s, rho, p, c));
   PetscFunctionReturn(0);
 }

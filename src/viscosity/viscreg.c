@@ -154,25 +154,26 @@ PetscErrorCode PICViscositySetDestroy(PIC pic, PetscErrorCode (*destroy)(void *)
   PetscFunctionReturn(0);
 }
 
+/* The standard viscosity of n cells, strides st (rho, c) and sd (D, w, s); called with the literal
+   strides 1 for contiguous arrays (the lagrange scheme's zones), which the compiler then vectorises
+   (the same operations, so the same bits) */
+static PIC_ALWAYS_INLINE void StandardViscosity(PetscReal nu, PetscReal mu, PetscInt n, PetscInt st, const PetscReal *rho, const PetscReal *c, PetscInt sd, const PetscReal *D, PetscReal *w, PetscReal *s)
+{
+  for (PetscInt i = 0; i < n; i++) {
+    const PetscReal r = rho[i * st], cc = c[i * st], d = D[i * sd];
+    w[i * sd] = r > 0 ? PICViscosityLinear(nu, r, cc, d) + PICViscosityQuadratic(mu, r, d) : 0.0;
+    s[i * sd] = r > 0 ? 2.0 * (nu * cc + mu * PetscAbsReal(d)) : 0.0;
+  }
+}
+
 /* w and s of n cells: rho and c with stride st, D, w and s with stride sd; cells with rho <= 0
    get w = s = 0 */
 PetscErrorCode PICViscosityStrided(PIC pic, PetscInt n, PetscInt st, const PetscReal *rho, const PetscReal *c, PetscInt sd, const PetscReal *D, PetscReal *w, PetscReal *s)
 {
   PetscFunctionBegin;
   if (pic->visc.standard) {
-    const PetscReal nu = pic->nu, mu = pic->mu;
-    if (st == 1 && sd == 1) /* contiguous (the lagrange scheme): a loop of its own, vectorised; the same bits */
-      for (PetscInt i = 0; i < n; i++) {
-        const PetscReal r = rho[i], cc = c[i], d = D[i], q = PetscAbsReal(d) - d;
-        w[i] = r > 0 ? 0.5 * nu * r * cc * q + 0.5 * mu * r * PetscAbsReal(d) * q : 0.0;
-        s[i] = r > 0 ? 2.0 * (nu * cc + mu * PetscAbsReal(d)) : 0.0;
-      }
-    else
-      for (PetscInt i = 0; i < n; i++) {
-        const PetscReal r = rho[i * st], cc = c[i * st], d = D[i * sd], q = PetscAbsReal(d) - d;
-        w[i * sd] = r > 0 ? 0.5 * nu * r * cc * q + 0.5 * mu * r * PetscAbsReal(d) * q : 0.0;
-        s[i * sd] = r > 0 ? 2.0 * (nu * cc + mu * PetscAbsReal(d)) : 0.0;
-      }
+    if (st == 1 && sd == 1) StandardViscosity(pic->nu, pic->mu, n, 1, rho, c, 1, D, w, s);
+    else StandardViscosity(pic->nu, pic->mu, n, st, rho, c, sd, D, w, s);
   } else {
     PetscReal *gr, *gc, *gd, *gw, *gs;
     PetscInt   m = 0;

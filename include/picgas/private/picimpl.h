@@ -541,6 +541,20 @@ static inline PetscBool PICIsFinite(PetscReal v)
   return isfinite(v) ? PETSC_TRUE : PETSC_FALSE;
 }
 
+/* The two parts of the standard artificial viscosity (13)-(15) of a gas cell with velocity jump D
+   (zero in expansion, D >= 0): the linear nu rho c |D| and the quadratic mu rho D^2 of a
+   compression. Every user of the standard viscosity (the cell loops of euler.c, viscreg.c, the
+   relax exchange's shock share) forms w from these, in this order. */
+static inline PetscReal PICViscosityLinear(PetscReal nu, PetscReal rho, PetscReal c, PetscReal D)
+{
+  return 0.5 * nu * rho * c * (PetscAbsReal(D) - D);
+}
+
+static inline PetscReal PICViscosityQuadratic(PetscReal mu, PetscReal rho, PetscReal D)
+{
+  return 0.5 * mu * rho * PetscAbsReal(D) * (PetscAbsReal(D) - D);
+}
+
 /* Cell of a position on the uniform grid: floor((x - xmin)/h), clamped to the domain */
 static inline PetscInt PICCellOf(PetscReal x, PetscReal xmin, PetscReal hinv, PetscInt ncells)
 {

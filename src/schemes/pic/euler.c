@@ -147,8 +147,7 @@ static PetscErrorCode ViscosityAndTimeStep(PIC pic, PetscReal *st, PetscReal *dt
     for (PetscInt i = xs; i < xs + xm; i++) {
       const PetscReal D = VelocityJump(st, gxs, i);
       const PetscReal r = ST(i, PIC_F_RHO), c = ST(i, PIC_F_C);
-      const PetscReal q = PetscAbsReal(D) - D;
-      ST(i, PIC_F_W)    = 0.5 * nu * r * c * q + 0.5 * mu * r * PetscAbsReal(D) * q;
+      ST(i, PIC_F_W) = PICViscosityLinear(nu, r, c, D) + PICViscosityQuadratic(mu, r, D);
       if (ST(i, PIC_F_M) > 0) {
         /* (11) with the signal speed of the viscous terms added: w acts as a diffusion of
          momentum with coefficient (nu c + mu |D|) h in compression, whose explicit limit is
@@ -333,7 +332,7 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
            are those of the volume exchange; with it particle k gets keep e_k + dev/rho_k,
            keep = 1 - theta */
         const PetscReal w = ST(i, PIC_F_W), D = VelocityJump(st, gxs, i);
-        const PetscReal wq    = pic->visc.standard ? 0.5 * pic->mu * ST(i, PIC_F_RHO) * PetscAbsReal(D) * (PetscAbsReal(D) - D) : w;
+        const PetscReal wq    = pic->visc.standard ? PICViscosityQuadratic(pic->mu, ST(i, PIC_F_RHO), D) : w;
         const PetscReal theta = wq / (PetscAbsReal(ST(i, PIC_F_P)) + w);
         cf[l].keep            = 1.0 - theta;
         cf[l].dev += theta * ME / V;
