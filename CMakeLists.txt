@@ -90,6 +90,14 @@ check_c_compiler_flag(-ffp-contract=off PICGAS_HAVE_FP_CONTRACT_OFF)
 if(PICGAS_HAVE_FP_CONTRACT_OFF)
   target_compile_options(picgas PRIVATE -ffp-contract=off)
 endif()
+# The cell loops (gridkern.c) and the EOS loops (eosreg.c) are loops without branches that select
+# between values computed for every cell; GCC vectorises them only if it may compute a floating-
+# point operation or a square root that a branch would have skipped (no trap, no errno). Neither
+# flag changes a value: only the floating-point exception flags and errno, which picgas never reads.
+check_c_compiler_flag("-fno-trapping-math -fno-math-errno" PICGAS_HAVE_NO_TRAPPING_MATH)
+if(PICGAS_HAVE_NO_TRAPPING_MATH)
+  set_source_files_properties(src/schemes/pic/gridkern.c src/eos/eosreg.c PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
+endif()
 # The library is compiled for the baseline of the target (x86-64: SSE2), so that it runs on any
 # processor of it. With PICGAS_AVX2 (default on) the particle pass is compiled a second time for
 # AVX2 (x86-64 processors since 2013: three-operand instructions, 4-wide vectors, about 20 % more

@@ -348,7 +348,7 @@ PetscErrorCode PICGridCreate(PIC pic, const PetscInt lx[])
   /* room for the face velocities of a registered interpolation kernel */
   pic->kern.nfaces = pic->gxm + 1;
   PetscCall(PetscCalloc1(pic->kern.nfaces, &pic->kern.faces));
-  PetscCall(PetscCalloc1(3 * pic->gxm, &pic->kern.cellscratch));
+  PetscCall(PetscCalloc1(14 * pic->gxm, &pic->kern.cellscratch));
   PetscFunctionReturn(0);
 }
 

@@ -181,6 +181,35 @@ PETSC_INTERN PetscErrorCode PICParticlesCountPerCell(PIC, PetscInt64[]);
 /* resample.c: split and merge to keep the particles per cell within -pic_ppc_min/max */
 PETSC_INTERN PetscErrorCode PICParticlesResample(PIC, PetscBool *);
 
+/*
+   The velocity of face j+1/2 (10) from the masses M0, M1 and velocities v0, v1 of cells j, j+1:
+   the average (9)-(10) between two gas cells; a face between a gas cell and an empty one is a
+   free surface that moves with the gas beside it; between two empty cells it is at rest. Written
+   as selections between values (no branch), so that the cell loops vectorise (gridkern.c).
+*/
+static PIC_ALWAYS_INLINE PetscReal PICFaceVelocity(PetscReal M0, PetscReal M1, PetscReal v0, PetscReal v1)
+{
+  const int       g0 = M0 > 0, g1 = M1 > 0;
+  const PetscReal mean = 0.5 * (v0 + v1), one = g0 ? v0 : (g1 ? v1 : 0.0);
+  return (g0 & g1) ? mean : one;
+}
+
+/* gridkern.c: the cell loops of a step (euler.c), vectorised, one copy per instruction set of
+   the particle pass. state: the cell state from the deposit sums (mode: 1 individual, 2
+   stiffened, 4 volume average; returns the empty cells); visctime: the standard viscosity and the
+   CFL bound; momentum: u^{n+1}; faces: the work and move faces; energy: (7) and the coefficients
+   (mode: 1 volume exchange, 2 relax, 4 standard viscosity; fac: 0 factor 1, 1 volume ratio, 2
+   dfac; returns the first failed cell, n if none). Arrays at the first owned cell; visctime
+   and energy use the scratch pic->kern.cellscratch (12 gxm). */
+typedef struct {
+  PetscInt (*state)(PetscInt, const PetscReal *, PetscReal *, const PetscReal *, PetscReal, PetscReal, int);
+  PetscReal (*visctime)(PetscInt, PetscReal *, const PetscReal *, PetscReal, PetscReal, PetscReal, PetscReal *);
+  void (*momentum)(PetscInt, const PetscReal *, PetscReal *, PetscReal);
+  void (*faces)(PetscInt, const PetscReal *, PetscReal *, PICCoef *, PetscBool);
+  PetscInt (*energy)(PetscInt, const PetscReal *, const PetscReal *, const PetscReal *, const PetscReal *, PICCoef *, PetscBool *, PetscReal *, const PetscReal *, const PetscReal *, PetscReal, PetscReal, int, int, PetscReal *);
+} PICGridKernelTable;
+PETSC_INTERN const PICGridKernelTable *PICGridKernels(PIC);
+
 /* pic.c: the grid and its vectors; balance.c: load balancing by repartition of the cells */
 PETSC_INTERN PetscErrorCode PICGridCreate(PIC, const PetscInt[]);
 PETSC_INTERN PetscErrorCode PICGetSubPrefix(PIC, char[], size_t);

@@ -376,8 +376,9 @@ static PIC_ALWAYS_INLINE void StiffenedPressure(PetscReal gm1, PetscReal gpinf, 
 static PIC_ALWAYS_INLINE void StiffenedSoundSpeed(PetscReal g, PetscReal pinf, PetscInt n, PetscInt s, const PetscReal *rho, const PetscReal *p, PetscReal *c)
 {
   for (PetscInt i = 0; i < n; i++) {
-    const PetscReal r = rho[i * s], q = g * (p[i * s] + pinf) / (r > 0 ? r : 1.0);
-    c[i * s] = r > 0 ? PetscSqrtReal(PetscMax(q, 0.0)) : 0.0;
+    const int       gas = rho[i * s] > 0;
+    const PetscReal q = g * (p[i * s] + pinf) / (gas ? rho[i * s] : 1.0), sq = PetscSqrtReal(PetscMax(q, 0.0));
+    c[i * s] = gas ? sq : 0.0;
   }
 }
 

@@ -363,7 +363,7 @@ typedef struct {
   PetscReal *cbuf; /* cell arrays, PIC_NCBUF of length ncbuf each */
   PetscInt   ncbuf;
   PetscReal *faces;       /* contiguous face velocities for a registered kernel */
-  PetscReal *cellscratch; /* 3 gxm: D, w, s of a registered viscosity */
+  PetscReal *cellscratch; /* 14 gxm: D, w, s of a registered viscosity; the density factors; the cell loops' contiguous fields (gridkern.c) */
   PetscInt   nfaces;
 } PICKernelScratch;
 

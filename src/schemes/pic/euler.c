@@ -71,28 +71,12 @@ static void FillBoundaries(PIC pic, PetscReal *st)
   }
 }
 
-/*
-   Velocity of face j+1/2 from the cell velocities v0 (cell j) and v1 (cell j+1): the average
-   (9)-(10) between two gas cells; a face between a gas cell and an empty one is a free surface
-   that moves with the gas beside it; between two empty cells it is at rest.
-*/
-static inline PetscReal FaceVelocity(PetscReal M0, PetscReal M1, PetscReal v0, PetscReal v1)
-{
-  return (M0 > 0 && M1 > 0) ? 0.5 * (v0 + v1) : (M0 > 0 ? v0 : (M1 > 0 ? v1 : 0.0));
-}
-
-/* Face pressure (9), zero on a free surface (a face with an empty cell on either side). */
-static inline PetscReal FacePressure(PetscReal M0, PetscReal M1, PetscReal P0, PetscReal P1)
-{
-  return (M0 > 0 && M1 > 0) ? 0.5 * (P0 + P1) : 0.0;
-}
-
 /* The velocity jump D_i across cell i of the viscosity (13), from the ghosted state st at the
    start of the step */
 static inline PetscReal VelocityJump(const PetscReal *st, PetscInt gxs, PetscInt i)
 {
   const PetscReal M = ST(i, PIC_F_M);
-  return FaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - FaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
+  return PICFaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - PICFaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
 }
 
 /* Ghost update of the whole cell state, then the wall mirrors. */
@@ -143,22 +127,7 @@ static PetscErrorCode ViscosityAndTimeStep(PIC pic, PetscReal *st, PetscReal *dt
         if (spd > 0) dt = PetscMin(dt, pic->cfl * hw[i] / spd);
       }
     }
-  } else /* (13)-(15) with D the velocity jump across the cell */
-    for (PetscInt i = xs; i < xs + xm; i++) {
-      const PetscReal D = VelocityJump(st, gxs, i);
-      const PetscReal r = ST(i, PIC_F_RHO), c = ST(i, PIC_F_C);
-      ST(i, PIC_F_W) = PICViscosityLinear(nu, r, c, D) + PICViscosityQuadratic(mu, r, D);
-      if (ST(i, PIC_F_M) > 0) {
-        /* (11) with the signal speed of the viscous terms added: w acts as a diffusion of
-         momentum with coefficient (nu c + mu |D|) h in compression, whose explicit limit is
-         tau <= h / (2 (nu c + mu |D|)); the sum of speeds bounds both at once. */
-        /* compression is D below a round-off threshold: the bound must not jump on a D of 1e-15
-         that differs between rank counts */
-        const PetscReal visc = D < -1e-10 * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? 2.0 * (nu * c + mu * PetscAbsReal(D)) : 0.0;
-        const PetscReal sp   = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
-        if (sp > 0) dt = PetscMin(dt, pic->cfl * hw[i] / sp);
-      }
-    }
+  } else dt = (*PICGridKernels(pic)->visctime)(xm, &ST(xs, 0), hw + xs, nu, mu, pic->cfl, pic->kern.cellscratch); /* (13)-(15), gridkern.c */
   *dtout = dt;
   PetscFunctionReturn(0);
 }
@@ -168,7 +137,7 @@ static PetscErrorCode ViscosityAndTimeStep(PIC pic, PetscReal *st, PetscReal *dt
    and the local CFL bound on the owned cells, and a second exchange for the ghosts' viscosity.
 
    Empty cells (no particles) are vacuum: M = rho = p = e = w = 0 and u = 0; a face between a
-   gas cell and an empty one is a free surface (see FaceVelocity() and PICEulerStage()).
+   gas cell and an empty one is a free surface (see PICFaceVelocity() and PICEulerStage()).
 */
 PetscErrorCode PICStateFromAccumulators(PIC pic)
 {
@@ -186,33 +155,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   PetscCall(PetscLogEventBegin(PIC_Deposit, 0, 0, 0, 0));
   PetscCall(VecGetArrayRead(pic->acc, &acc));
   PetscCall(VecGetArray(pic->state, &sg));
-  for (PetscInt i = 0; i < xm; i++) {
-    const PetscReal *a = acc + i * PIC_NA;
-    PetscReal       *s = sg + i * PIC_NF;
-    const PetscReal  M = a[PIC_A_M] + a[PIC_A_MC];
-    if (M > 0) {
-      const PetscReal u = a[PIC_A_MU] / M;
-      /* (22): the kinetic energy of the velocity spread inside the cell becomes internal
-         energy. The spread sum m u^2 - M u^2 is >= 0; clip the round-off below zero. */
-      const PetscReal spread = PetscMax(0.5 * (a[PIC_A_MU2] - a[PIC_A_MU] * u), 0.0);
-      const PetscReal e      = (a[PIC_A_ME] + spread) / M;
-      const PetscReal rho    = M * hiw[xs + i]; /* (8): rho_i = M_i/h_i */
-      s[PIC_F_M]             = M;
-      s[PIC_F_RHO]           = rho;
-      s[PIC_F_U]             = u;
-      s[PIC_F_E]             = e;
-      /* (21): the mass average of the particle pressures; for a stiffened gas from the sum of
-         m rho_k e_k, otherwise the deposit holds the sum of m p_k itself (src/schemes/pic/pass.c);
-         or their volume average sum V_k p_k / sum V_k, for a stiffened gas (gamma - 1) sum m_k e_k
-         / sum V_k - gamma pinf with the deposit's sum V_k = m_k/rho_k */
-      s[PIC_F_P] = indiv ? (pvol ? gm1 * a[PIC_A_ME] / a[PIC_A_MP] - gpinf : (stiff ? gm1 * a[PIC_A_MP] / M - gpinf : a[PIC_A_MP] / M)) : 0.0;
-    } else {
-      for (PetscInt f = 0; f < PIC_NF; f++) s[f] = 0;
-      nempty++;
-    }
-    s[PIC_F_W]  = 0;
-    s[PIC_F_U1] = s[PIC_F_U];
-  }
+  nempty = (*PICGridKernels(pic)->state)(xm, acc, sg, hiw + xs, gm1, gpinf, (indiv ? 1 : 0) + (stiff ? 2 : 0) + (pvol ? 4 : 0));
   PetscCall(VecRestoreArrayRead(pic->acc, &acc));
   /* the equation of state over the owned cells, once: classic p(rho_i, e_i); the sound speed
      c(rho_i, p_i) for both */
@@ -288,80 +231,29 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
     PetscCall(PICDensityUpdateFactors(pic, xm, tD, fac));
     dfac = fac;
   }
-  /* (7), the transfer coefficients (17)-(18) and the density factor (25) */
+  /* (7), the transfer coefficients (17)-(18) and the density factor (25): one vectorised loop
+     (gridkern.c); the paper's exp(-tau D) here, a scalar loop (a vector exp would not give the
+     scalar one's bits) */
   PetscCall(VecGetArrayRead(pic->acc, &acc));
   PetscCall(VecGetArrayRead(pic->emin, &emin));
-  for (PetscInt i = xs; i < xs + xm; i++) {
-    const PetscInt  l = i - gxs;
-    const PetscReal M = ST(i, PIC_F_M);
-    if (!(M > 0)) {
-      cf[l].u1 = cf[l].de = cf[l].dev = cf[l].a = cf[l].b = 0;
-      cf[l].keep                                          = 1;
-      cf[l].rho                                           = 1;
-      pic->kern.cflag[l]                                  = PETSC_FALSE;
-      continue;
+  {
+    const int      mode  = (exvol ? 1 : 0) + (relax ? 2 : 0) + (pic->visc.standard ? 4 : 0);
+    const int      fac   = (dk == PIC_DUPD_VOLUME || dk == PIC_DUPD_JACOBIAN) ? 1 : (dfac ? 2 : 0);
+    const PetscInt first = (*PICGridKernels(pic)->energy)(xm, &ST(xs, 0), acc, emin, U + (xs - gxs), cf + (xs - gxs), pic->kern.cflag + (xs - gxs), pic->kern.cs + (xs - gxs), hiw + xs, dfac, tau, pic->mu, mode, fac, pic->kern.cellscratch + 2 * xm);
+    if (first < xm) bad = xs + first;
+  }
+  if (dk == PIC_DUPD_EXP)
+    for (PetscInt i = xs; i < xs + xm; i++) {
+      const PetscInt l = i - gxs;
+      if (!(ST(i, PIC_F_M) > 0)) continue;
+      cf[l].rho = PetscExpReal(-tau * (cf[l].face - cf[l - 1].face) * hiw[i]);
+      if (PetscUnlikely(!(cf[l].rho > 0) || !PICIsFinite(cf[l].rho)) && (bad < 0 || i < bad)) bad = i;
     }
-    {
-      const PetscReal dU = U[l] - U[l - 1];
-      const PetscReal e  = ST(i, PIC_F_E);
-      const PetscReal e1 = e - tau * (ST(i, PIC_F_P) + ST(i, PIC_F_W)) * dU / M;
-      const PetscReal de = e1 - e;
-      const PetscReal Q  = M * e1;
-      const PetscReal ME = acc[(i - xs) * PIC_NA + PIC_A_ME], V = acc[(i - xs) * PIC_NA + PIC_A_MP]; /* sum m_k e_k; V_i with the volume average */
-      PetscReal       S = ME + M * de;
-      cf[l].u1          = ST(i, PIC_F_U1);
-      cf[l].de          = de;
-      /* -pic_energy_exchange volume: the cell's whole change of internal energy, the increment
-         (7) and the spread (22), Q - sum m_k e_k, shared in proportion to the particles' own
-         volumes: particle k gets dev/rho_k with dev = (Q - sum m_k e_k)/V_i (the deposit's MP is
-         V_i = sum m_k/rho_k then), which sums to Q over the cell, so that the normalisation (18)
-         is 1 (but where the floor acts) */
-      cf[l].dev  = exvol ? (Q - ME) / V : de;
-      cf[l].keep = 1;
-      if (relax && ST(i, PIC_F_W) > 0) {
-        /* -pic_energy_exchange relax: where a shock runs through the cell, its particles' own
-           pressures are not resolved there. The shock's share of the work on the cell,
-           theta = wq/(|p| + w) with wq the quadratic part mu rho D^2 of the viscosity (15) (the
-           part that scales with the jump; the linear part works in smooth compressions and at
-           contacts too, where relaxing would conduct heat across the contact), relaxes their
-           energies toward one pressure, the cell's: e_k <- (1 - theta) e_k + theta eps_i/rho_k
-           with eps_i = sum m_k e_k / V_i the cell's energy per unit volume (rho_k e_k = eps_i is
-           the one pressure (gamma-1) eps_i - gamma pinf for every particle). A registered
-           viscosity has no such split: all of its w counts. It moves energy between the
-           particles of the cell only, so the cell's total, its pressure and the particle volumes
-           are those of the volume exchange; with it particle k gets keep e_k + dev/rho_k,
-           keep = 1 - theta */
-        const PetscReal w = ST(i, PIC_F_W), D = VelocityJump(st, gxs, i);
-        const PetscReal wq    = pic->visc.standard ? PICViscosityQuadratic(pic->mu, ST(i, PIC_F_RHO), D) : w;
-        const PetscReal theta = wq / (PetscAbsReal(ST(i, PIC_F_P)) + w);
-        cf[l].keep            = 1.0 - theta;
-        cf[l].dev += theta * ME / V;
-      }
-      {
-        /* (25), or the ratio of the cell's volume before the step to after it: the particles
-           move with these face velocities, so that is the density change of the gas they
-           carry, and it reaches the Rankine-Hugoniot jump where exp(-tau D) lags by O(tau) */
-        const PetscReal tD = tau * (cf[l].face - cf[l - 1].face) * hiw[i];
-        if (dk == PIC_DUPD_EXP) cf[l].rho = PetscExpReal(-tD);
-        else if (dk == PIC_DUPD_VOLUME || dk == PIC_DUPD_JACOBIAN) cf[l].rho = 1.0 / (1.0 + tD); /* 1 + tD <= 0: the cell would invert, caught below; jacobian: the particle's factor with linear interpolation */
-        else cf[l].rho = dfac ? dfac[i - xs] : 1.0;
-      }
-      /* a negative or non-finite energy, a non-finite velocity or particle density factor
-         fails the step; the first such cell and what failed there are reported */
-      if (PetscUnlikely(!(e1 >= 0) || !PICIsFinite(e1) || !PICIsFinite(ST(i, PIC_F_U1)) || !(cf[l].rho > 0) || !PICIsFinite(cf[l].rho)) && bad < 0) {
-        bad  = i;
-        what = !PICIsFinite(ST(i, PIC_F_U1)) ? PIC_BAD_VELOCITY_NAN : (!PICIsFinite(e1) ? PIC_BAD_ENERGY_NAN : (!(e1 >= 0) ? PIC_BAD_ENERGY_NEGATIVE : PIC_BAD_DENSITY));
-      }
-      /* the floor is needed where a particle could go negative: e_k + de < 0, or with the volume
-         exchange keep rho_k e_k + dev < 0 (emin holds the smallest rho_k e_k then; keep >= 0) */
-      pic->kern.cflag[l] = (PetscBool)(emin[i - xs] * cf[l].keep + cf[l].dev < 0);
-      pic->kern.cs[l]    = 0;
-      if (exvol) S = Q; /* the sum of m_k (e_k + dev/rho_k) */
-      if (!pic->kern.cflag[l]) {
-        cf[l].a = S > 0 ? Q / S : 0.0;
-        cf[l].b = S > 0 ? 0.0 : e1;
-      } else cf[l].b = e1; /* finished by the floor pass in PICParticleStage */
-    }
+  if (bad >= 0) {
+    /* what failed in the first failed cell, as the kernel tested it */
+    const PetscInt  l  = bad - gxs;
+    const PetscReal e1 = ST(bad, PIC_F_E) - tau * (ST(bad, PIC_F_P) + ST(bad, PIC_F_W)) * (U[l] - U[l - 1]) / ST(bad, PIC_F_M);
+    what               = !PICIsFinite(ST(bad, PIC_F_U1)) ? PIC_BAD_VELOCITY_NAN : (!PICIsFinite(e1) ? PIC_BAD_ENERGY_NAN : (!(e1 >= 0) ? PIC_BAD_ENERGY_NEGATIVE : PIC_BAD_DENSITY));
   }
   PetscCall(VecRestoreArrayRead(pic->acc, &acc));
   PetscCall(VecRestoreArrayRead(pic->emin, &emin));
@@ -455,12 +347,7 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
   PetscCall(VecGetArray(pic->lstate, &st));
   PetscCall(VecGetArray(pic->state, &sg));
   /* (6): rho_i h_i = M_i, face pressures (9) */
-  for (PetscInt i = xs; i < xs + xm; i++) {
-    const PetscReal M = ST(i, PIC_F_M), P = ST(i, PIC_F_P) + ST(i, PIC_F_W);
-    const PetscReal Pl               = FacePressure(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_P) + ST(i - 1, PIC_F_W), P);
-    const PetscReal Pr               = FacePressure(M, ST(i + 1, PIC_F_M), P, ST(i + 1, PIC_F_P) + ST(i + 1, PIC_F_W));
-    sg[(i - xs) * PIC_NF + PIC_F_U1] = M > 0 ? ST(i, PIC_F_U) - tau * (Pr - Pl) / M : 0.0;
-  }
+  (*PICGridKernels(pic)->momentum)(xm, &ST(xs, 0), sg, tau);
   PetscCall(VecRestoreArray(pic->state, &sg));
   PetscCall(VecRestoreArray(pic->lstate, &st));
   PetscCall(StateToLocal(pic, &st));
@@ -468,14 +355,7 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
   /* (10) on the faces j+1/2 of the owned cells, j = xs-1 .. xs+xm-1 (index j - gxs): the work
      faces in U[], the move faces in cf[].face */
   {
-    PetscReal *U = pic->kern.ufc;
-    for (PetscInt j = xs - 1; j < xs + xm; j++) {
-      const PetscReal a0 = ST(j, PIC_F_U) + ST(j, PIC_F_U1), a1 = ST(j + 1, PIC_F_U) + ST(j + 1, PIC_F_U1);
-      const PetscReal M0 = ST(j, PIC_F_M), M1 = ST(j + 1, PIC_F_M);
-      const PetscReal v0 = avg ? 0.5 * a0 : ST(j, PIC_F_U1), v1 = avg ? 0.5 * a1 : ST(j + 1, PIC_F_U1);
-      U[j - gxs]       = FaceVelocity(M0, M1, 0.5 * a0, 0.5 * a1);
-      cf[j - gxs].face = FaceVelocity(M0, M1, v0, v1);
-    }
+    (*PICGridKernels(pic)->faces)(xm, &ST(xs, 0), pic->kern.ufc + (xs - gxs), cf + (xs - gxs), avg);
     EndFaces(pic, tau, st);
     PetscCall(EnergyAndCoefficients(pic, tau, st, &bad, &what));
   }
