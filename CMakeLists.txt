@@ -61,6 +61,7 @@ add_library(picgas
   src/riemann.c
   src/reference.c
   src/monitor.c
+  src/series.c
   src/balance.c
   src/grid.c
   ${PICGAS_PLUGIN_SOURCES})
@@ -119,6 +120,7 @@ int main(void) { double x[8] = {1, 2, 3, 4, 5, 6, 7, 8}; __builtin_cpu_init(); r
   endif()
 endif()
 set_target_properties(picgas PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_compile_definitions(picgas PRIVATE PICGAS_VERSION_STRING="${PROJECT_VERSION}")
 
 add_executable(picgas_cli src/cli/main.c src/cli/optfile.c)
 set_target_properties(picgas_cli PROPERTIES OUTPUT_NAME picgas)

@@ -70,8 +70,8 @@ trap 'on_error $? "$BASH_COMMAND"' ERR
 
 PACKAGES=(petsc-dev libhdf5-openmpi-dev python3-petsc4py python3-h5py-mpi python3-pytest
   python3-pytest-xdist python3-numpy python3-matplotlib openmpi-bin pkg-config cmake gcc make)
-# the format check (scripts/check-format.sh)
-[[ $mode == test ]] && PACKAGES+=(clang-format)
+# the format check (scripts/check-format.sh); venv for the test tools from pip (below)
+[[ $mode == test ]] && PACKAGES+=(clang-format python3-venv)
 
 # ---------------------------------------------------------------------------------------------
 phase "Checking Debian packages"
@@ -142,6 +142,16 @@ if [[ $mode == run ]]; then
   echo "  profile plot:   $ROOT/out/blastwave.png"
   echo "  program:        $ROOT/$BUILD_DIR/bin/picgas (-help lists the options; examples/*.opts are the scenes)"
 else
+  # Test tools from pip, not dependencies of picgas: the openPMD project's validator of the series
+  # files (tests/test_series.py), in a virtual environment of the build (Debian's numpy and h5py
+  # through --system-site-packages). Pinned, so that a new release cannot change what passes.
+  tools="$ROOT/$BUILD_DIR/test-tools"
+  if [[ ! -x "$tools/bin/openPMD_check_h5" ]]; then
+    echo "installing openPMD-validator into $tools (pip)"
+    "$PYTHON" -m venv --system-site-packages "$tools"
+    "$tools/bin/pip" install -q --disable-pip-version-check openPMD-validator==1.1.0.6
+  fi
+  export PICGAS_OPENPMD_CHECK="$tools/bin/openPMD_check_h5"
   phase "Running the tests (ctest)"
   # two test files at a time (JOBS): each runs small problems on 1-3 ranks, CI has 2 cores
   ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$JOBS"

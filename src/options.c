@@ -579,6 +579,7 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   /* after the ends: a scene with open ends keeps the ends the options chose (riemann) */
   if (pic->scene.setfromoptions) PetscCall((*pic->scene.setfromoptions)(pic, PetscOptionsObject, pic->scene.setfromoptionsctx));
   PetscCall(PICFilesSetFromOptions(pic, PetscOptionsObject));
+  PetscCall(PICSeriesSetFromOptions(pic, PetscOptionsObject));
   PetscCall(PICBalanceSetFromOptions(pic, PetscOptionsObject));
   if (pic->scheme.ops.setfromoptions) PetscCall((*pic->scheme.ops.setfromoptions)(pic, PetscOptionsObject));
   PetscCall(PICCheckpointSetFromOptions(pic, PetscOptionsObject));

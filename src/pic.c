@@ -225,6 +225,7 @@ PetscErrorCode PICDestroy(PIC *pic)
   if (p->interp.destroy) PetscCall((*p->interp.destroy)(p->interp.ctx));
   if (p->visc.destroy) PetscCall((*p->visc.destroy)(p->visc.ctx));
   if (p->dupd.destroy) PetscCall((*p->dupd.destroy)(p->dupd.ctx));
+  PetscCall(PICSeriesDestroy(p));
   PetscCall(PICMonitorDestroyAll(p));
   PetscCall(PetscFree(p->kern.cbuf));
   PetscCall(TSDestroy(&p->ts));
@@ -368,6 +369,7 @@ PetscErrorCode PICSetUp(PIC pic)
   pic->setupcalled = PETSC_TRUE;
   PetscCall(PetscObjectChangeTypeName((PetscObject)pic, pic->scheme.name));
   PetscCall(PICMonitorSetFromOptions(pic));
+  PetscCall(PICSeriesSetUp(pic)); /* its first iteration at the first monitor call, step 0 */
   PetscCall(PetscLogEventEnd(PIC_Setup, pic, 0, 0, 0));
   PetscCall(PICViewFromOptions(pic, NULL, "-pic_view"));
   PetscFunctionReturn(0);
@@ -411,9 +413,10 @@ PetscErrorCode PICSolve(PIC pic)
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
   PetscCall(PICSetUp(pic));
-  PetscCall(PICSolveBegin(pic)); /* checkpoints after steps; the signal handlers */
-  ierr = PICSolveRun(pic);       /* TSSolve(), a failed step or a signal, the final output */
-  PetscCall(PICSolveEnd(pic));   /* the previous handlers back, also after an error */
+  PetscCall(PICSolveBegin(pic));      /* checkpoints after steps; the signal handlers */
+  ierr = PICSolveRun(pic);            /* TSSolve(), a failed step or a signal, the final output */
+  PetscCall(PICSolveEnd(pic));        /* the previous handlers back, also after an error */
+  PetscCall(PICSeriesEnd(pic, ierr)); /* the series: its last state, the run's status (also after an error) */
   PetscCall(ierr);
   PetscFunctionReturn(0);
 }

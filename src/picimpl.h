@@ -73,6 +73,13 @@ PETSC_INTERN PetscErrorCode PICCheckpointWriteFile(PIC, const char[], const char
    file (a FIFO, a device, a directory) or larger than maxbytes (0: any size). Not collective. */
 PETSC_INTERN int PICFileOpenInput(const char[], const char[], long long, const char[], FILE **, char[], size_t);
 #define PIC_FACES_MAX_BYTES (1024LL * 1024 * 1024) /* the largest -pic_grid_faces table read */
+/* series.c: the time series (-pic_output_series), openPMD layout, with an XDMF file beside it */
+PETSC_INTERN PetscErrorCode PICSeriesSetFromOptions(PIC, PetscOptionItems *);
+PETSC_INTERN PetscErrorCode PICSeriesSetUp(PIC);
+PETSC_INTERN PetscErrorCode PICSeriesEnd(PIC, PetscErrorCode);
+PETSC_INTERN PetscErrorCode PICSeriesDestroy(PIC);
+PETSC_INTERN PetscErrorCode PICSeriesWriteXDMF(PIC);
+PETSC_INTERN PetscErrorCode PICSeriesVersion(const char **);
 /* -- end files -- */
 /* -- run bounds and signals (tspic.c, signals.c): prototypes -- */
 #define PIC_STEPS_PER_CELL 1e4 /* the default bound on the steps a run may need, per cell */

@@ -432,6 +432,9 @@ typedef struct {
   PetscBool nospacecheck; /* -pic_test_no_space_check: no size check before a write */
 } PICTestHooks;
 
+/* the time series of a run (src/series.c), opaque here */
+typedef struct _n_PICSeries *PICSeries;
+
 struct _p_PIC {
   PETSCHEADER(int);
   /* settings */
@@ -452,6 +455,7 @@ struct _p_PIC {
   PetscReal          inflow[2][3];           /* rho, u, p entering at the left and right end */
   PetscReal          inflowe[2], inflowc[2]; /* their specific internal energy and sound speed (set-up) */
   char               output[PETSC_MAX_PATH_LEN];
+  PICSeries          series;                        /* -pic_output_series (src/series.c); NULL: none */
   char               reference[PETSC_MAX_PATH_LEN]; /* "exact", "none" or a picgas HDF5 file */
   PetscBool          refdefault;                    /* reference chosen by default, not by the user */
   PetscReal          reftime;                       /* the time of a reference file */
