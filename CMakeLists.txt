@@ -10,12 +10,13 @@ set(CMAKE_C_STANDARD 99)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_FLAGS_RELEASE "-O3 -DNDEBUG")
 
-# PETSc's pkg-config file names mpicc as its compiler; use it unless the user chose one.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc>=3.18)
-# PETSc.pc does not carry HDF5's include path (petscviewerhdf5.h needs hdf5.h).
-pkg_check_modules(HDF5MPI REQUIRED IMPORTED_TARGET hdf5-openmpi)
+# MPI, then PETSc (PETSC_DIR/PETSC_ARCH, else pkg-config) as PkgConfig::PETSC and the HDF5 it was
+# configured with (else FindHDF5) as picgas_deps::HDF5: cmake/picgasDependencies.cmake, which
+# the installed package includes too
 find_package(MPI REQUIRED COMPONENTS C)
+set(PETSC_DIR "" CACHE PATH "PETSc's directory (else the environment's PETSC_DIR; empty: pkg-config)")
+set(PETSC_ARCH "" CACHE STRING "PETSc's build under PETSC_DIR (else the environment's PETSC_ARCH; empty for a --prefix install)")
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/picgasDependencies.cmake)
 
 # -DPICGAS_SANITIZE=ON: AddressSanitizer and UndefinedBehaviorSanitizer in everything built here
 # (a separate build directory; scripts/bootstrap.sh test runs the bad-input corpus and the
@@ -68,7 +69,7 @@ add_library(picgas::picgas ALIAS picgas)
 target_include_directories(picgas
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(picgas PUBLIC PkgConfig::PETSC PkgConfig::HDF5MPI MPI::MPI_C m)
+target_link_libraries(picgas PUBLIC PkgConfig::PETSC picgas_deps::HDF5 MPI::MPI_C m)
 # Warnings on every target built here (library, program, triad, test programs);
 # -DPICGAS_WERROR=ON makes them errors (scripts/bootstrap.sh sets it in CI)
 option(PICGAS_WERROR "Treat compiler warnings as errors (-Werror)" OFF)
@@ -153,9 +154,16 @@ include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/picgasConfig.cmake.in ${CMAKE_BINARY_DIR}/picgasConfig.cmake INSTALL_DESTINATION ${PICGAS_CMAKE_DIR}
   PATH_VARS PICGAS_IMPL_HEADER_DIR)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/picgasConfigVersion.cmake VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_BINARY_DIR}/picgasConfig.cmake ${CMAKE_BINARY_DIR}/picgasConfigVersion.cmake DESTINATION ${PICGAS_CMAKE_DIR})
-# picgas.pc: the paths are resolved at install time, so that cmake --install --prefix works
+install(FILES ${CMAKE_BINARY_DIR}/picgasConfig.cmake ${CMAKE_BINARY_DIR}/picgasConfigVersion.cmake cmake/picgasDependencies.cmake DESTINATION ${PICGAS_CMAKE_DIR})
+# picgas.pc: the paths are resolved at install time, so that cmake --install --prefix works;
+# PETSc by its pkg-config module, HDF5 by the flags found (cmake/picgasDependencies.cmake)
+list(TRANSFORM PICGAS_HDF5_INCLUDE_DIRS PREPEND "-I" OUTPUT_VARIABLE PICGAS_PC_HDF5_CFLAGS)
+list(JOIN PICGAS_PC_HDF5_CFLAGS " " PICGAS_PC_HDF5_CFLAGS)
+list(JOIN PICGAS_HDF5_LINK " " PICGAS_PC_HDF5_LIBS)
 install(CODE "
+  set(PICGAS_PC_PETSC_MODULE \"${PICGAS_PETSC_MODULE}\")
+  set(PICGAS_PC_HDF5_CFLAGS \"${PICGAS_PC_HDF5_CFLAGS}\")
+  set(PICGAS_PC_HDF5_LIBS \"${PICGAS_PC_HDF5_LIBS}\")
   set(PROJECT_VERSION ${PROJECT_VERSION})
   set(CMAKE_INSTALL_PREFIX \"\${CMAKE_INSTALL_PREFIX}\")
   set(PICGAS_PC_LIBDIR \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}\")

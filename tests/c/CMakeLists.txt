@@ -18,7 +18,7 @@ target_compile_options(picgas-test-plugins PRIVATE ${PICGAS_WARNING_FLAGS})
 # archive's copy of that file is then never taken.
 add_library(picgas-unit-objects STATIC $<TARGET_OBJECTS:picgas>)
 target_include_directories(picgas-unit-objects PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(picgas-unit-objects PUBLIC PkgConfig::PETSC PkgConfig::HDF5MPI MPI::MPI_C m)
+target_link_libraries(picgas-unit-objects PUBLIC PkgConfig::PETSC picgas_deps::HDF5 MPI::MPI_C m)
 
 # picgas_unit_test(name lib): the program picgas-unit-NAME from NAME.c (name unit_NAME), linked
 # with lib: the shared library (public API and the headers' inline functions) or the objects
