@@ -62,6 +62,7 @@ add_library(picgas
   src/riemann.c
   src/reference.c
   src/monitor.c
+  src/progress.c
   src/balance.c
   src/grid.c
   ${PICGAS_PLUGIN_SOURCES})

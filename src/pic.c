@@ -368,6 +368,7 @@ PetscErrorCode PICSetUp(PIC pic)
   pic->setupcalled = PETSC_TRUE;
   PetscCall(PetscObjectChangeTypeName((PetscObject)pic, pic->scheme.name));
   PetscCall(PICMonitorSetFromOptions(pic));
+  PetscCall(PICProgressSetFromOptions(pic)); /* -pic_progress (src/progress.c) */
   PetscCall(PetscLogEventEnd(PIC_Setup, pic, 0, 0, 0));
   PetscCall(PICViewFromOptions(pic, NULL, "-pic_view"));
   PetscFunctionReturn(0);

@@ -141,6 +141,7 @@ PETSC_INTERN PetscErrorCode PICDensityUpdateFactors(PIC, PetscInt, const PetscRe
 PETSC_INTERN PetscErrorCode PICMonitorSetFromOptions(PIC);
 PETSC_INTERN PetscErrorCode PICMonitorCall(PIC);
 PETSC_INTERN PetscErrorCode PICMonitorDestroyAll(PIC);
+PETSC_INTERN PetscErrorCode PICProgressSetFromOptions(PIC);
 
 PETSC_INTERN PetscErrorCode PICSceneCreate_Blastwave(PIC);
 PETSC_INTERN PetscErrorCode PICSceneCreate_Sod(PIC);
