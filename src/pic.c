@@ -369,7 +369,8 @@ PetscErrorCode PICSetUp(PIC pic)
   pic->setupcalled = PETSC_TRUE;
   PetscCall(PetscObjectChangeTypeName((PetscObject)pic, pic->scheme.name));
   PetscCall(PICMonitorSetFromOptions(pic));
-  PetscCall(PICSeriesSetUp(pic)); /* its first iteration at the first monitor call, step 0 */
+  PetscCall(PICSeriesSetUp(pic));            /* its first iteration at the first monitor call, step 0 */
+  PetscCall(PICProgressSetFromOptions(pic)); /* -pic_progress (src/progress.c) */
   PetscCall(PetscLogEventEnd(PIC_Setup, pic, 0, 0, 0));
   PetscCall(PICViewFromOptions(pic, NULL, "-pic_view"));
   PetscFunctionReturn(0);
