@@ -164,6 +164,7 @@ PETSC_INTERN PetscErrorCode PICSceneCreate_Noh(PIC);
 PETSC_INTERN PetscErrorCode PICSceneCreate_Sedov(PIC);
 PETSC_INTERN PetscErrorCode PICSceneCreate_ShuOsher(PIC);
 PETSC_INTERN PetscErrorCode PICSceneCreate_Water(PIC);
+PETSC_INTERN PetscErrorCode PICSceneCreate_Profile(PIC);
 
 /* ---- the particle method (src/schemes/pic/) ---- */
 /* Spare room of the swarm beyond its particles: DMSwarm zeroes all of it on every change of the

@@ -45,6 +45,7 @@ PetscErrorCode PICSceneRegisterAll(void)
   PetscCall(PetscFunctionListAdd(&PICSceneList, "sedov", PICSceneCreate_Sedov));
   PetscCall(PetscFunctionListAdd(&PICSceneList, "shuosher", PICSceneCreate_ShuOsher));
   PetscCall(PetscFunctionListAdd(&PICSceneList, "water", PICSceneCreate_Water));
+  PetscCall(PetscFunctionListAdd(&PICSceneList, "profile", PICSceneCreate_Profile));
   PetscFunctionReturn(0);
 }
 
