@@ -70,8 +70,9 @@ trap 'on_error $? "$BASH_COMMAND"' ERR
 
 PACKAGES=(petsc-dev libhdf5-openmpi-dev python3-petsc4py python3-h5py-mpi python3-pytest
   python3-pytest-xdist python3-numpy python3-matplotlib openmpi-bin pkg-config cmake gcc make)
-# the format check (scripts/check-format.sh); venv for the test tools from pip (below)
-[[ $mode == test ]] && PACKAGES+=(clang-format python3-venv)
+# the format check (scripts/check-format.sh); venv for the test tools from pip (below);
+# ParaView's reader for the series' XDMF files (tests/test_series.py: pvpython, reading only)
+[[ $mode == test ]] && PACKAGES+=(clang-format python3-venv python3-paraview)
 
 # ---------------------------------------------------------------------------------------------
 phase "Checking Debian packages"

@@ -367,6 +367,7 @@ PetscErrorCode PICSeriesWriteXDMF(PIC pic)
   const char *h5 = strrchr(s->file, '/') ? strrchr(s->file, '/') + 1 : s->file; /* beside it */
   FILE       *fp;
   PetscInt    N = pic->cells;
+  PetscReal   w = (pic->xmax - pic->xmin) / pic->cells; /* the thickness in y and z: a cell width */
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)pic), &rank));
@@ -379,15 +380,15 @@ PetscErrorCode PICSeriesWriteXDMF(PIC pic)
   for (PetscInt i = 0; i < s->nit; i++) {
     const PetscInt it = s->its[i];
     fprintf(fp, "   <Grid Name=\"cells_%" PetscInt_FMT "\" GridType=\"Uniform\">\n    <Time Value=\"%.17g\"/>\n", it, (double)s->itt[i]);
-    fprintf(fp, "    <Topology TopologyType=\"3DRectMesh\" Dimensions=\"1 1 %" PetscInt_FMT "\"/>\n", N + 1);
+    fprintf(fp, "    <Topology TopologyType=\"3DRectMesh\" Dimensions=\"2 2 %" PetscInt_FMT "\"/>\n", N + 1); /* one cell thick in y and z, so that the cells are cells */
     fprintf(fp, "    <Geometry GeometryType=\"VXVYVZ\">\n");
     fprintf(fp, "     <DataItem Dimensions=\"%" PetscInt_FMT "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/data/%" PetscInt_FMT "/picgas/faces</DataItem>\n", N + 1, h5, it);
-    fprintf(fp, "     <DataItem Dimensions=\"1\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">0</DataItem>\n");
-    fprintf(fp, "     <DataItem Dimensions=\"1\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">0</DataItem>\n    </Geometry>\n");
+    fprintf(fp, "     <DataItem Dimensions=\"2\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">0 %g</DataItem>\n", (double)w);
+    fprintf(fp, "     <DataItem Dimensions=\"2\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">0 %g</DataItem>\n    </Geometry>\n", (double)w);
     for (PetscInt q = 0; q < 4; q++) {
       static const char *const names[4] = {"rho", "u", "p", "e"};
       fprintf(fp, "    <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Cell\">\n", names[q]);
-      fprintf(fp, "     <DataItem Dimensions=\"%" PetscInt_FMT "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/data/%" PetscInt_FMT "/meshes/%s</DataItem>\n    </Attribute>\n", N, h5, it, names[q]);
+      fprintf(fp, "     <DataItem Dimensions=\"1 1 %" PetscInt_FMT "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/data/%" PetscInt_FMT "/meshes/%s</DataItem>\n    </Attribute>\n", N, h5, it, names[q]);
     }
     fprintf(fp, "   </Grid>\n");
   }

@@ -10,9 +10,12 @@ as the run goes, with an XDMF file beside it.
 - the same series on 1 and 2 ranks (to round-off, as tests/test_parallel.py);
 - the openPMD project's own validator (openPMD-validator, pip, installed by scripts/bootstrap.sh
   into BUILD_DIR/test-tools) finds no error in a series of 1 and of 2 ranks;
-- the XDMF file is well-formed and every dataset it names exists with the size it says;
+- the XDMF file is well-formed and every dataset it names exists with the size it says, and
+  ParaView's own XDMF reader (pvpython) reads every time step with the HDF5 file's values, on 1
+  and 2 ranks;
 - bad input is a clear error before the run.
 """
+import json
 import math
 import os
 import signal
@@ -208,6 +211,40 @@ def test_openpmd_validator_and_xdmf(tmp_path, ranks):
     root = check_xdmf(tmp_path / "s.xdmf")
     grids = [g for g in root.iter("Grid") if g.get("GridType") == "Uniform"]
     assert len(grids) == 2 * len(iterations(ser))  # the cells and the particles of each iteration
+
+
+PVPYTHON = os.environ.get("PICGAS_PVPYTHON", "/usr/bin/pvpython")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_paraview_reads_series(tmp_path, ranks):
+    """ParaView's own XDMF reader (pvpython, Debian's python3-paraview) opens the series: every
+    iteration as a time step at its time, the cells with rho, u, p, e and the particles with their
+    positions and u, m, e, rho, all equal to the HDF5 datasets."""
+    if not Path(PVPYTHON).exists():
+        msg = "pvpython not found at %s: bash scripts/bootstrap.sh test installs python3-paraview" % PVPYTHON
+        if os.environ.get("CI", "") not in ("", "0", "false"):
+            pytest.fail(msg)
+        pytest.skip(msg)
+    ser = tmp_path / "s.h5"
+    run(BASE + ["-pic_output_series", ser, "-pic_output_interval", 100], ranks=ranks, cwd=tmp_path)
+    p = subprocess.run([PVPYTHON, str(Path(__file__).with_name("pv_read_series.py")), str(tmp_path / "s.xdmf")],
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    got = json.loads(p.stdout.strip().splitlines()[-1])
+    with h5py.File(str(ser), "r") as f:
+        its = iterations(ser)
+        assert got["times"] == [f["data"][str(it)].attrs["time"] for it in its]
+        for it, step in zip(its, got["steps"]):
+            _, meshes, parts = iteration(f, it)
+            assert step["cells"]["cells"] == 60
+            for q in ("rho", "u", "p", "e"):
+                assert np.array_equal(np.array(step["cells"]["arrays"][q]), meshes[q]), (it, q)
+            assert step["particles"]["points"] == parts["x"].size
+            assert np.array_equal(np.array(step["particles"]["x"]), parts["x"])
+            for q in ("u", "m", "e", "rho"):
+                assert np.array_equal(np.array(step["particles"]["arrays"][q]), parts[q]), (it, q)
 
 
 @pytest.mark.parametrize("args, text", [
