@@ -2,12 +2,16 @@
 """Plot picgas profiles: velocity, density, specific internal energy and pressure against x.
 
     plot_profiles.py FILE.h5 [FILE2.h5 ...] -o OUT.png [--labels a,b] [--exact] [--particles]
+    plot_profiles.py --xt SERIES.h5 -o OUT.png [--field rho|u|p|e] [--linear]
 
 Reads /grid/x, /grid/u, /grid/rho, /grid/e, /grid/p of each picgas HDF5 file (and, with
 --particles, /particles/x and /particles/rho, drawn as small dots in the density panel) and the
 root attributes scene, scheme, interp, ppc, cells, time for the title and legend. --exact adds
 the exact solution of the scene's Riemann problem (sod, vacuum) at the file's time; the
-blastwave has none. Run with Debian's /usr/bin/python3 (h5py, numpy, matplotlib).
+blastwave has none. --xt draws an x-t diagram of one field (default rho, log colour scale unless
+--linear) from a time series (-pic_output_series: /data/<step>/meshes/<field> and
+/data/<step>/picgas/faces of every iteration). Run with Debian's /usr/bin/python3 (h5py, numpy,
+matplotlib).
 """
 import argparse
 import math
@@ -180,9 +184,43 @@ def read_file(path, want_particles):
     return d
 
 
+def plot_xt(series, field, out, log, dpi):
+    """x-t diagram of field from a picgas series: one row per iteration, on its own faces."""
+    with h5py.File(series, "r") as f:
+        if "data" not in f:
+            raise KeyError("%s is not a picgas series (no /data; write one with -pic_output_series)" % series)
+        its = sorted((int(k) for k in f["data"] if "time" in f["data"][k].attrs))
+        if len(its) < 2:
+            raise KeyError("%s holds %d complete iterations: an x-t diagram needs two or more" % (series, len(its)))
+        t = np.array([float(f["data"][str(i)].attrs["time"]) for i in its])
+        q = [f["data"][str(i)]["meshes"][field][...] for i in its]
+        faces = [f["data"][str(i)]["picgas"]["faces"][...] for i in its]
+        scene = _plain(f.attrs.get("picgas_scene", b"?"))
+    tedge = np.concatenate(([t[0] - 0.5 * (t[1] - t[0])], 0.5 * (t[1:] + t[:-1]), [t[-1] + 0.5 * (t[-1] - t[-2])]))
+    tedge = np.maximum(tedge, 0.0)
+    fig, ax = plt.subplots(figsize=(9, 6))
+    norm = matplotlib.colors.LogNorm() if log and min(v.min() for v in q) > 0 else None
+    vmin, vmax = min(v.min() for v in q), max(v.max() for v in q)
+    for k in range(len(its)):
+        X, T = np.meshgrid(faces[k], tedge[k:k + 2])
+        m = ax.pcolormesh(X, T, q[k][None, :], shading="flat", cmap="viridis",
+                          norm=matplotlib.colors.LogNorm(vmin, vmax) if norm is not None else None,
+                          vmin=None if norm is not None else vmin, vmax=None if norm is not None else vmax)
+    fig.colorbar(m, ax=ax, label=field)
+    ax.set_xlabel("x")
+    ax.set_ylabel("t")
+    ax.set_title("%s: %s over x and t (%d iterations)" % (scene, field, len(its)))
+    fig.tight_layout()
+    fig.savefig(out, dpi=dpi)
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser(description="Plot picgas profiles (u, rho, e, p against x) from HDF5 files.")
-    ap.add_argument("files", nargs="+", metavar="FILE.h5")
+    ap.add_argument("files", nargs="*", metavar="FILE.h5")
+    ap.add_argument("--xt", metavar="SERIES.h5", help="an x-t diagram of --field from a time series (-pic_output_series)")
+    ap.add_argument("--field", default="rho", choices=["rho", "u", "p", "e"], help="the field of --xt")
+    ap.add_argument("--linear", action="store_true", help="linear colour scale for --xt (default: log for positive fields)")
     ap.add_argument("-o", "--output", required=True, metavar="OUT.png")
     ap.add_argument("--labels", default=None, help="comma-separated legend labels, one per file")
     ap.add_argument("--exact", action="store_true", help="add the exact solution (sod, vacuum scenes)")
@@ -191,6 +229,18 @@ def main():
     ap.add_argument("--gamma", type=float, default=None, help="gamma for --exact (default: file attribute gamma, else 1.4)")
     ap.add_argument("--dpi", type=int, default=150)
     args = ap.parse_args()
+    if args.xt:
+        if args.files:
+            print("plot_profiles: error: --xt takes one series and no other files", file=sys.stderr)
+            return 2
+        try:
+            return plot_xt(args.xt, args.field, args.output, not args.linear, args.dpi)
+        except (OSError, KeyError) as exc:
+            print(f"plot_profiles: error: {exc}", file=sys.stderr)
+            return 1
+    if not args.files:
+        print("plot_profiles: error: no FILE.h5 given (or --xt SERIES.h5)", file=sys.stderr)
+        return 2
 
     labels = None
     if args.labels is not None:

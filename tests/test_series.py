@@ -20,6 +20,7 @@ import math
 import os
 import signal
 import subprocess
+import sys
 import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -245,6 +246,21 @@ def test_paraview_reads_series(tmp_path, ranks):
             assert np.array_equal(np.array(step["particles"]["x"]), parts["x"])
             for q in ("u", "m", "e", "rho"):
                 assert np.array_equal(np.array(step["particles"]["arrays"][q]), parts[q]), (it, q)
+
+
+@pytest.mark.slow
+def test_xt_diagram_needs_a_series(tmp_path):
+    """The plot script's --xt reads a series: given the final output (no /data) it says so and
+    fails; given a series it writes the picture."""
+    out, ser, png = tmp_path / "out.h5", tmp_path / "s.h5", tmp_path / "xt.png"
+    run(BASE + ["-pic_output", out, "-pic_output_series", ser, "-pic_output_interval", 50], cwd=tmp_path)
+    script = [sys.executable, str(Path(__file__).parents[1] / "scripts" / "plot_profiles.py")]
+    p = subprocess.run(script + ["--xt", str(out), "-o", str(png)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.returncode == 1 and "is not a picgas series (no /data" in p.stderr, p.stderr
+    assert not png.exists()
+    p = subprocess.run(script + ["--xt", str(ser), "-o", str(png)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.returncode == 0, p.stderr
+    assert png.stat().st_size > 10000
 
 
 @pytest.mark.parametrize("args, text", [
