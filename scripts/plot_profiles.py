@@ -7,8 +7,9 @@
 Reads /grid/x, /grid/u, /grid/rho, /grid/e, /grid/p of each picgas HDF5 file (and, with
 --particles, /particles/x and /particles/rho, drawn as small dots in the density panel) and the
 root attributes scene, scheme, interp, ppc, cells, time for the title and legend. --exact adds
-the exact solution of the scene's Riemann problem (sod, vacuum) at the file's time; the
-blastwave has none. --xt draws an x-t diagram of one field (default rho, log colour scale unless
+the exact solution: the file's /exact (its cell averages, which picgas writes for every scene
+that has one: sod, vacuum, riemann, toro1-5, leblanc, noh, sedov, water), else for an older file
+of sod or vacuum the Riemann solution computed here; the blastwave has none. --xt draws an x-t diagram of one field (default rho, log colour scale unless
 --linear) from a time series (-pic_output_series: /data/<step>/meshes/<field> and
 /data/<step>/picgas/faces of every iteration). Run with Debian's /usr/bin/python3 (h5py, numpy,
 matplotlib).
@@ -178,6 +179,8 @@ def read_file(path, want_particles):
         d["cells"] = as_int(attr(f, "cells"), len(d["x"]))
         d["steps"] = as_int(attr(f, "steps"))
         d["gamma"] = as_float(attr(f, "gamma"))
+        if "/exact/rho" in f:  # the exact solution's cell averages, written by picgas (src/io.c)
+            d["exact"] = {k: np.asarray(f[f"/exact/{k}"][...], dtype=float).reshape(-1) for k in ("rho", "u", "p", "e")}
         if want_particles and "/particles/x" in f and "/particles/rho" in f:
             d["px"] = np.asarray(f["/particles/x"][...], dtype=float).reshape(-1)
             d["prho"] = np.asarray(f["/particles/rho"][...], dtype=float).reshape(-1)
@@ -223,7 +226,7 @@ def main():
     ap.add_argument("--linear", action="store_true", help="linear colour scale for --xt (default: log for positive fields)")
     ap.add_argument("-o", "--output", required=True, metavar="OUT.png")
     ap.add_argument("--labels", default=None, help="comma-separated legend labels, one per file")
-    ap.add_argument("--exact", action="store_true", help="add the exact solution (sod, vacuum scenes)")
+    ap.add_argument("--exact", action="store_true", help="add the exact solution (the file's /exact where picgas wrote one)")
     ap.add_argument("--particles", action="store_true", help="draw the particles' density /particles/rho as dots")
     ap.add_argument("--max-particles", type=int, default=200000, help="subsample the particle dots to at most this many per file")
     ap.add_argument("--gamma", type=float, default=None, help="gamma for --exact (default: file attribute gamma, else 1.4)")
@@ -298,6 +301,12 @@ def main():
             if key in done:
                 continue
             done.add(key)
+            if "exact" in d:
+                # the file's own: the cell averages of the scene's exact solution (every scene that has one)
+                for ax, (k, _) in zip(axes.flat, panels):
+                    ax.step(d["x"], d["exact"][k], "k--", where="mid", lw=0.9, alpha=0.8, zorder=3,
+                            label=f"exact t={d['time']:.4g} (cell averages)")
+                continue
             if scene not in SCENE_RIEMANN or not (d["time"] > 0):
                 print(f"plot_profiles: no exact solution for scene '{scene}' at t={d['time']}, --exact ignored",
                       file=sys.stderr)

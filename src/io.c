@@ -8,10 +8,10 @@
 /* Everything the output holds, made before the file is opened: the collective work (vectors of
    the fields, totals, errors) is done while nothing can fail half-way on some ranks only. */
 typedef struct {
-  Vec       x, cell[4], faces;
+  Vec       x, cell[4], faces, exact[4];
   PetscReal t, mass, energy, in[2], err[4];
   PetscInt  steps, isize;
-  PetscBool has;
+  PetscBool has, hasexact;
   char     *opts;
 } PICOutputData;
 
@@ -34,7 +34,9 @@ static PetscErrorCode PICOutputPrepare(PIC pic, PICOutputData *d, PetscInt64 *by
     /* a failed run stops before the reference's time: no errors then */
     const PetscBool complete = (PetscBool)(strncmp(pic->status, "failed", 6) != 0);
     d->has                   = PETSC_FALSE;
+    d->hasexact              = PETSC_FALSE;
     if (complete) PetscCall(PICComputeErrors(pic, &d->has, d->err));
+    if (complete) PetscCall(PICExactCellAverages(pic, &d->hasexact, d->exact)); /* /exact: what the errors compare with */
   }
   PetscCall(DMGetCoordinates(pic->da, &d->x));
   PetscCall(PetscObjectReference((PetscObject)d->x));
@@ -43,8 +45,8 @@ static PetscErrorCode PICOutputPrepare(PIC pic, PICOutputData *d, PetscInt64 *by
   /* the faces: the owned cells' left faces, and xmax on the last rank */
   PetscCall(PICGridGetFacesVec(pic, &d->faces));
   PetscCall(PetscOptionsGetAll(((PetscObject)pic)->options, &d->opts));
-  *nd    = 6;
-  *bytes = 8 * ((PetscInt64)6 * pic->cells + 1);
+  *nd    = d->hasexact ? 10 : 6;
+  *bytes = 8 * ((PetscInt64)(d->hasexact ? 10 : 6) * pic->cells + 1);
   /* the scheme's datasets: the particles, the Lagrangian scheme's zones */
   if (pic->scheme.ops.outputsize) PetscCall((*pic->scheme.ops.outputsize)(pic, bytes, nd));
   *bytes += (PetscInt64)strlen(d->opts) + 4096; /* the attributes */
@@ -56,6 +58,7 @@ static PetscErrorCode PICOutputRelease(PIC pic, PICOutputData *d)
   PetscFunctionBegin;
   PetscCall(VecDestroy(&d->x));
   for (PetscInt q = 0; q < 4; q++) PetscCall(VecDestroy(&d->cell[q]));
+  for (PetscInt q = 0; q < 4 && d->hasexact; q++) PetscCall(VecDestroy(&d->exact[q]));
   PetscCall(VecDestroy(&d->faces));
   PetscCall(PetscFree(d->opts));
   PetscFunctionReturn(0);
@@ -70,6 +73,12 @@ static PetscErrorCode PICOutputWrite(PIC pic, PICOutputData *d, PetscViewer v)
   for (PetscInt q = 0; q < 4; q++) PetscCall(VecView(d->cell[q], v));
   PetscCall(VecView(d->faces, v));
   PetscCall(PetscViewerHDF5PopGroup(v));
+  if (d->hasexact) {
+    /* the exact solution's cell averages, the reference of the l1_* errors */
+    PetscCall(PetscViewerHDF5PushGroup(v, "/exact"));
+    for (PetscInt q = 0; q < 4; q++) PetscCall(VecView(d->exact[q], v));
+    PetscCall(PetscViewerHDF5PopGroup(v));
+  }
 
   if (pic->scheme.ops.viewhdf5) PetscCall((*pic->scheme.ops.viewhdf5)(pic, v));
 
@@ -105,6 +114,12 @@ static PetscErrorCode PICOutputWrite(PIC pic, PICOutputData *d, PetscViewer v)
     PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "l1_e", PETSC_REAL, &d->err[3]));
   }
   /* which run wrote the file */
+  {
+    const char *version;
+    PetscCall(PICSeriesVersion(&version));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "version", PETSC_STRING, version));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "units", PETSC_STRING, "the scene's own units, dimensionless; a slab of unit cross section (densities per length = per volume, particle masses per area)"));
+  }
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "run_id", PETSC_STRING, pic->runid));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "options", PETSC_STRING, d->opts));
   PetscCall(PICTestWriteHook(pic, "output"));
@@ -169,6 +184,8 @@ static PetscErrorCode OutputFailure(PIC pic, const char file[], PICFile *f, char
 $  /grid/x /grid/rho /grid/u /grid/e /grid/p      cell centres, global cell order
 $  /grid/faces                                    the cells+1 face positions
 $  /particles/x /particles/m /particles/u /particles/e [/particles/rho]
+$  /exact/rho /exact/u /exact/p /exact/e         the exact solution's cell averages (the reference of
+$                                                 the l1_* errors), where that is the reference
 $  attributes of /: scene scheme interp eos viscosity time steps cells ppc ranks
 $                   gamma [pinf] wall_time mass_initial mass_final energy_initial energy_final
 $                   run_id (16 hex digits, one per run) options (the options of the run)

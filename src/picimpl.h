@@ -80,6 +80,8 @@ PETSC_INTERN PetscErrorCode PICSeriesEnd(PIC, PetscErrorCode);
 PETSC_INTERN PetscErrorCode PICSeriesDestroy(PIC);
 PETSC_INTERN PetscErrorCode PICSeriesWriteXDMF(PIC);
 PETSC_INTERN PetscErrorCode PICSeriesVersion(const char **);
+/* reference.c: the exact solution's cell averages on the grid (io.c writes them to /exact) */
+PETSC_INTERN PetscErrorCode PICExactCellAverages(PIC, PetscBool *, Vec[4]);
 /* -- end files -- */
 /* -- run bounds and signals (tspic.c, signals.c): prototypes -- */
 #define PIC_STEPS_PER_CELL 1e4 /* the default bound on the steps a run may need, per cell */

@@ -287,6 +287,36 @@ PetscErrorCode PICComputeErrors(PIC pic, PetscBool *has, PetscReal err[4])
   PetscFunctionReturn(0);
 }
 
+/*
+   PICExactCellAverages - the exact solution's cell averages at the current time on the grid (the
+   ones the L1 errors use): four global Vecs on the one-field grid DM, named rho, u, p, e, or
+   *has false (and no Vecs) where the run's reference is not the exact solution. Collective.
+*/
+PetscErrorCode PICExactCellAverages(PIC pic, PetscBool *has, Vec v[4])
+{
+  static const char *const names[NREF] = {"rho", "u", "p", "e"};
+  PetscBool                exact;
+  PetscReal                t, *ref;
+
+  PetscFunctionBegin;
+  PetscCall(PetscStrcmp(pic->reference, "exact", &exact));
+  *has = (PetscBool)(exact && pic->scene.exact);
+  if (!*has) PetscFunctionReturn(0);
+  PetscCall(TSGetTime(pic->ts, &t));
+  PetscCall(PetscMalloc1(NREF * pic->xm, &ref));
+  PetscCall(ReferenceFromExact(pic, t, ref));
+  for (PetscInt q = 0; q < NREF; q++) {
+    PetscReal *a;
+    PetscCall(DMCreateGlobalVector(pic->da1, &v[q]));
+    PetscCall(PetscObjectSetName((PetscObject)v[q], names[q]));
+    PetscCall(VecGetArray(v[q], &a));
+    PetscCall(PetscArraycpy(a, ref + q * pic->xm, pic->xm));
+    PetscCall(VecRestoreArray(v[q], &a));
+  }
+  PetscCall(PetscFree(ref));
+  PetscFunctionReturn(0);
+}
+
 /*@
    PICComputeErrorL1 - L1 norm of the density error against the reference (see
    PICComputeErrors())
