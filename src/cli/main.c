@@ -350,6 +350,19 @@ static PetscErrorCode Run(void)
   PetscFunctionReturn(0);
 }
 
+/* The spellings a new user tries first: -h and --help are -help, --version is -version (PETSc
+   knows only the one-dash words; --help would be refused as an option with two dashes, -h
+   ignored) */
+static void CLIAliases(int argc, char **argv)
+{
+  static char helpword[] = "-help", versionword[] = "-version";
+
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) argv[i] = helpword;
+    else if (!strcmp(argv[i], "--version")) argv[i] = versionword;
+  }
+}
+
 int main(int argc, char **argv)
 {
   PetscErrorCode ierr;
@@ -366,6 +379,7 @@ int main(int argc, char **argv)
   }
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
+  CLIAliases(argc, argv);
   {
     static char msg[CLI_OPTIONS_MESSAGE_LEN];
     if (!rank) bad = CLICheckOptionSources(argc, argv, msg, sizeof(msg));

@@ -650,6 +650,15 @@ static int CheckEnvironment(Checker *c)
   return err;
 }
 
+/* a word that could be the name of a scene (letters, digits, '_', '-', '.'; a letter first) */
+static int IsName(const char *s)
+{
+  if (!isalpha((unsigned char)s[0]) || strlen(s) > 64) return 0;
+  for (; *s; s++)
+    if (!isalnum((unsigned char)*s) && *s != '_' && *s != '-' && *s != '.') return 0;
+  return 1;
+}
+
 /* PetscOptionsInsertArgs() on the command line */
 static int CheckArguments(Checker *c, int argc, char **argv)
 {
@@ -667,7 +676,9 @@ static int CheckArguments(Checker *c, int argc, char **argv)
       }
       return Fail(c, "'%s' on the command line is neither an option nor the value of one%s: options are '-name [value]'%s", TEXT(a),
                   lastkey && i >= 2 && argv[i - 1] == lastvalue ? Format(" (the value of %s is '%s')", TEXT(lastkey), TEXT(lastvalue)) : "",
-                  !stat(a, &st) && S_ISREG(st.st_mode) ? Format("; to read options from the file: -options_file %s", NAME(a)) : "; quote a value with blanks");
+                  !stat(a, &st) && S_ISREG(st.st_mode) ? Format("; to read options from the file: -options_file %s", NAME(a))
+                  : IsName(a)                          ? Format("; picgas takes no arguments: a scene is chosen with -pic_scene (-pic_scene %s), -help lists the options", a)
+                                                       : "; quote a value with blanks");
     }
     if (Is(a, "-options_file") || Is(a, "-options_file_yaml") || Is(a, "-options_string_yaml") || Is(a, "-prefix_push")) {
       const char *v = (i + 1 < argc && argv[i + 1][0] != '-') ? argv[i + 1] : NULL;

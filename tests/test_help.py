@@ -1,0 +1,59 @@
+"""What a new user meets first (issue 17, "Help"): the spellings of help and version, a
+positional argument, -help's listing, the TS monitor's frequency, options that reach nothing.
+
+Each test runs the program (or the library through petsc4py) in its own temporary directory and
+asserts on the exit status and the text printed.
+"""
+import re
+import subprocess
+
+import pytest
+
+from conftest import BINARY, MPI_ENV, command
+
+SMALL = ["-pic_scene", "sod", "-pic_da_grid_x", 20, "-pic_ppc", 4]
+TIMEOUT = 60
+
+
+def picgas(args, cwd):
+    """Runs picgas with args in cwd; the CompletedProcess (text)."""
+    assert BINARY.exists(), "program not found at %s (set PICGAS_BUILD_DIR)" % BINARY
+    env = dict(__import__("os").environ)
+    env.update(MPI_ENV)
+    env.pop("PETSC_OPTIONS", None)
+    return subprocess.run(command([str(a) for a in args]), cwd=str(cwd), env=env, stdin=subprocess.DEVNULL,
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=TIMEOUT)
+
+
+def ran(p):
+    """Whether the run went to its end (the summary line)."""
+    return any(ln.startswith("picgas: scene=") for ln in p.stdout.splitlines())
+
+
+def one_error_line(p):
+    """The single 'picgas: error:' line of a failed run"""
+    assert p.returncode != 0, "accepted:\n%s\n%s" % (p.stdout, p.stderr)
+    lines = [ln for ln in p.stderr.splitlines() if ln.startswith("picgas: error:")]
+    assert len(lines) == 1, p.stderr
+    assert "PETSC ERROR" not in p.stderr, p.stderr
+    assert not ran(p), p.stdout
+    return lines[0]
+
+
+@pytest.mark.parametrize("word", ["-help", "-h", "--help"])
+def test_help_spellings_list_the_options_and_do_not_run(tmp_path, word):
+    """-h and --help are -help: the options listed, no run (they used to run the blast wave, or
+    be refused as an option with two dashes)"""
+    p = picgas([word], tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert "-pic_scene" in p.stdout and "-pic_ppc" in p.stdout
+    assert "picgas: -help given: options listed above, not running" in p.stdout
+    assert not ran(p)
+
+
+@pytest.mark.parametrize("args,value", [(["sod"], "sod"), (["-pic_ppc", 4, "toro1"], "toro1")])
+def test_a_positional_argument_says_how_to_choose_a_scene(tmp_path, args, value):
+    """picgas sod used to run the default blast wave"""
+    line = one_error_line(picgas(args, tmp_path))
+    assert "'%s' on the command line is neither an option nor the value of one" % value in line
+    assert "-pic_scene %s" % value in line, line
