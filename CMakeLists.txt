@@ -119,6 +119,20 @@ int main(void) { double x[8] = {1, 2, 3, 4, 5, 6, 7, 8}; __builtin_cpu_init(); r
   endif()
 endif()
 set_target_properties(picgas PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+# The version PICGetVersion() and picgas -version report: the project's, and where the source is
+# a git checkout what git describe says of it at configure time (re-run cmake to refresh it)
+set(PICGAS_GIT_DESCRIBE "")
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/.git)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --tags --always --dirty
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} OUTPUT_VARIABLE PICGAS_GIT_DESCRIBE
+    RESULT_VARIABLE PICGAS_GIT_RESULT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(NOT PICGAS_GIT_RESULT EQUAL 0)
+    set(PICGAS_GIT_DESCRIBE "")
+  endif()
+endif()
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/version.h.in ${CMAKE_BINARY_DIR}/include-private/picgas_version.h @ONLY)
+target_include_directories(picgas PRIVATE ${CMAKE_BINARY_DIR}/include-private)
 
 add_executable(picgas_cli src/cli/main.c src/cli/optfile.c)
 set_target_properties(picgas_cli PROPERTIES OUTPUT_NAME picgas)

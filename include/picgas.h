@@ -153,6 +153,7 @@ PETSC_EXTERN const char *const PICGridTypes[];
 
 /* Package */
 PETSC_EXTERN PetscErrorCode PICInitializePackage(void);
+PETSC_EXTERN PetscErrorCode PICGetVersion(const char **);
 PETSC_EXTERN PetscErrorCode PICFinalizePackage(void);
 
 /* Life cycle */

@@ -4,6 +4,11 @@
 #include <errno.h>
 #include <signal.h>
 #include <sys/stat.h>
+#include "picgas_version.h"
+
+#if PICGAS_VERSION_MAJOR != PICGAS_CMAKE_VERSION_MAJOR || PICGAS_VERSION_MINOR != PICGAS_CMAKE_VERSION_MINOR
+  #error "PICGAS_VERSION_MAJOR/MINOR of include/picgas.h differ from the project version of CMakeLists.txt"
+#endif
 
 PetscClassId     PIC_CLASSID;
 PetscLogEvent    PIC_Regrid, PIC_Resample;
@@ -19,6 +24,34 @@ const char *const PICGridTypes[]        = {"uniform", "stretched", "adaptive", "
 const char *const PICDensityUpdates[]   = {"exp", "volume", "jacobian", "PICDensityUpdate", "PIC_DENSITY_", NULL};
 const char *const PICPressureAverages[] = {"mass", "volume", "PICPressureAverage", "PIC_PRESSURE_", NULL};
 const char *const PICEnergyExchanges[]  = {"mass", "volume", "relax", "PICEnergyExchange", "PIC_EXCHANGE_", NULL};
+
+/*@C
+   PICGetVersion - the version of the picgas library: "picgas X.Y.Z", followed where it was built
+   from a git checkout by what git describe said of the source at configure time, e.g.
+   "picgas 0.2.0 (git 15ef361-dirty)"
+
+   Not Collective
+
+   Output Parameter:
+.  version - a static string (do not free it)
+
+   Options Database Key:
+.  -version - the picgas program prints it, then PETSc's version, and does not run
+
+   Level: beginner
+
+.seealso: PetscGetVersion()
+@*/
+PetscErrorCode PICGetVersion(const char **version)
+{
+  static const char text[] = "picgas " PICGAS_CMAKE_VERSION;
+  static const char full[] = "picgas " PICGAS_CMAKE_VERSION " (git " PICGAS_GIT_DESCRIBE ")";
+
+  PetscFunctionBegin;
+  PetscValidPointer(version, 1);
+  *version = PICGAS_GIT_DESCRIBE[0] ? full : text;
+  PetscFunctionReturn(0);
+}
 
 /*@C
    PICFinalizePackage - frees the registries; called by PetscFinalize()

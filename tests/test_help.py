@@ -9,7 +9,7 @@ import subprocess
 
 import pytest
 
-from conftest import BINARY, MPI_ENV, command
+from conftest import BINARY, MPI_ENV, SOURCE_DIR, command
 
 SMALL = ["-pic_scene", "sod", "-pic_da_grid_x", 20, "-pic_ppc", 4]
 TIMEOUT = 60
@@ -57,3 +57,16 @@ def test_a_positional_argument_says_how_to_choose_a_scene(tmp_path, args, value)
     line = one_error_line(picgas(args, tmp_path))
     assert "'%s' on the command line is neither an option nor the value of one" % value in line
     assert "-pic_scene %s" % value in line, line
+
+
+@pytest.mark.parametrize("word", ["-version", "--version"])
+def test_version_names_picgas_then_petsc_and_does_not_run(tmp_path, word):
+    """picgas's version (the CMake project's, with git describe of a git checkout) first, then
+    PETSc's; no run"""
+    p = picgas([word] + SMALL, tmp_path)
+    assert p.returncode == 0, p.stderr
+    lines = [ln for ln in p.stdout.splitlines() if ln.strip() and not ln.startswith("---")]
+    version = re.search(r"project\(picgas VERSION ([0-9.]+)", (SOURCE_DIR / "CMakeLists.txt").read_text()).group(1)
+    assert re.match(r"picgas %s( \(git [^ ]+\))?$" % re.escape(version), lines[0]), p.stdout
+    assert any(ln.startswith("Petsc Release Version 3.") for ln in lines[1:]), p.stdout
+    assert not ran(p), p.stdout

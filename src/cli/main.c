@@ -367,6 +367,7 @@ int main(int argc, char **argv)
 {
   PetscErrorCode ierr;
   int            provided, rank, size, bad = 0;
+  PetscBool      versionshown = PETSC_FALSE, version = PETSC_FALSE;
 
   GuardStandardFiles();
 
@@ -389,6 +390,17 @@ int main(int argc, char **argv)
       MPI_Finalize();
       return 1;
     }
+  }
+  /* -version: picgas's version first; PetscInitialize() then prints PETSc's */
+  for (int i = 1; i < argc && !versionshown; i++) {
+    if (strcmp(argv[i], "-version")) continue;
+    if (!rank) {
+      const char *version = NULL;
+      (void)PICGetVersion(&version);
+      printf("%s\n", version ? version : "picgas");
+      fflush(stdout);
+    }
+    versionshown = PETSC_TRUE;
   }
   /* pushed before PetscInitialize(): what it refuses beyond the check above is one line too */
   PetscPushErrorHandler(RecordError, NULL);
@@ -413,6 +425,20 @@ int main(int argc, char **argv)
     if (catchsignals) CLICatchSignals();
   }
   ierr = AllocationWatch();
+  /* -version (also from an options file): the versions, and no run */
+  if (!ierr) ierr = PetscOptionsHasName(NULL, NULL, "-version", &version);
+  if (!ierr && version) {
+    if (!versionshown) {
+      const char *text;
+      ierr = PICGetVersion(&text);
+      if (!ierr) ierr = PetscPrintf(PETSC_COMM_WORLD, "%s\n", text);
+    }
+    if (!ierr) {
+      ierr = PetscFinalize();
+      MPI_Finalize();
+      return ierr ? 1 : 0;
+    }
+  }
   if (!ierr) ierr = Run();
   if (ierr) {
     int esize = 0, erank = 0;
