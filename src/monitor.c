@@ -79,7 +79,11 @@ PetscErrorCode PICMonitorCall(PIC pic)
   PetscCall(TSGetStepNumber(pic->ts, &step));
   if (step == pic->lastmonitored) PetscFunctionReturn(0);
   pic->lastmonitored = step;
-  for (PetscInt i = 0; i < pic->nmonitors; i++) PetscCall((*pic->monitor[i].fn)(pic, step, t, pic->monitor[i].ctx));
+  for (PetscInt i = 0; i < pic->nmonitors; i++) {
+    /* the built-in monitors of the options at -pic_ts_monitor_frequency; a host's at every step */
+    if ((pic->monitor[i].fn == PICMonitorTotals || pic->monitor[i].fn == PICMonitorExtrema) && !PICTSMonitorDue(pic->ts, step)) continue;
+    PetscCall((*pic->monitor[i].fn)(pic, step, t, pic->monitor[i].ctx));
+  }
   PetscFunctionReturn(0);
 }
 

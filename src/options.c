@@ -283,7 +283,7 @@ PetscErrorCode PICOptionsType(PetscOptionItems *PetscOptionsObject, const char o
    refused, naming the ones that are read. */
 static PetscErrorCode PICCheckPETScOptionNames(PIC pic, const char sub[])
 {
-  static const char *ts[] = {"max_time", "max_steps", "max_reject", "monitor", "view", "view_pre", "adapt_monitor", "adapt_dt_max", "adapt_dt_min", "type", "exact_final_time", "adapt_type", NULL};
+  static const char *ts[] = {"max_time", "max_steps", "max_reject", "monitor", "monitor_frequency", "view", "view_pre", "adapt_monitor", "adapt_dt_max", "adapt_dt_min", "type", "exact_final_time", "adapt_type", NULL};
   static const char *da[] = {"grid_x", "processors_x", "overlap", "view", NULL};
   static const char *dm[] = {"view", NULL};
   static const struct {
@@ -351,6 +351,7 @@ static PetscErrorCode PICCheckPETScOptions(PIC pic, const char sub[])
     {"-ts_max_time", PETSC_FALSE, 0, 0, "a number (the final time, > 0)"},
     {"-ts_max_steps", PETSC_TRUE, 0, PETSC_MAX_INT, "an integer, the most steps, 0 <= N <= 2147483647"},
     {"-ts_max_reject", PETSC_TRUE, 0, 60, "an integer, halvings of a failing step, 0 <= N <= 60"},
+    {"-ts_monitor_frequency", PETSC_TRUE, 1, PETSC_MAX_INT, "an integer, the steps between monitor lines, N >= 1"},
     {"-ts_adapt_dt_max", PETSC_FALSE, 0, 0, "a number (the largest time step)"},
     {"-ts_adapt_dt_min", PETSC_FALSE, 0, 0, "a number (the smallest time step)"},
     {"-da_overlap", PETSC_TRUE, 0, PETSC_MAX_INT, "an integer, >= 0"},
@@ -504,6 +505,7 @@ static PetscErrorCode PICTSSetFromOptions(PIC pic)
   }
   PetscCall(PICCheckPETScOptions(pic, sub));
   PetscCall(TSSetFromOptions(pic->ts));
+  PetscCall(PICTSMonitorFrequencySet(pic->ts)); /* -pic_ts_monitor_frequency */
   PetscCall(PetscObjectTypeCompare((PetscObject)pic->ts, TSPIC, &flg));
   PetscCheck(flg, comm, PETSC_ERR_ARG_WRONG, "-%sts_type must be '%s': the PIC step is not an ODE right-hand side", sub, TSPIC);
   PetscCall(TSGetMaxTime(pic->ts, &tmax));

@@ -293,6 +293,8 @@ PETSC_INTERN PetscErrorCode PICReferenceCheck(PIC);
 /* tspic.c */
 #define TSPIC "pic"
 PETSC_INTERN PetscErrorCode TSCreate_PIC(TS);
+PETSC_INTERN PetscErrorCode PICTSMonitorFrequencySet(TS);
+PETSC_INTERN PetscBool      PICTSMonitorDue(TS, PetscInt);
 
 /* -- options (helper options) -- */
 /* options.c: the object's option name opt with its prefix (for the setters' messages); a choice

@@ -272,6 +272,51 @@ static PetscErrorCode TSDestroy_PIC(TS ts)
   PetscFunctionReturn(0);
 }
 
+/* -pic_ts_monitor_frequency N. PETSc 3.18 reads it (ts->monitorFrequency) but its default
+   monitor (-pic_ts_monitor) prints every step all the same: the monitor lines of the options
+   (-pic_ts_monitor, -pic_monitor_totals, -pic_monitor_extrema) are due at every N-th step and at
+   the last one (TSStep() has set the reason then), monitors of a host's every step. */
+PetscBool PICTSMonitorDue(TS ts, PetscInt step)
+{
+  return (PetscBool)(ts->monitorFrequency <= 1 || step % ts->monitorFrequency == 0 || ts->reason != TS_CONVERGED_ITERATING);
+}
+
+static PetscErrorCode TSMonitorDefault_PIC(TS ts, PetscInt step, PetscReal t, Vec u, void *vf)
+{
+  PetscFunctionBegin;
+  if (PICTSMonitorDue(ts, step)) PetscCall(TSMonitorDefault(ts, step, t, u, (PetscViewerAndFormat *)vf));
+  PetscFunctionReturn(0);
+}
+
+/* After TSSetFromOptions(): PETSc's default monitor replaced by TSMonitorDefault_PIC, once (a
+   second TSSetFromOptions() adds the default monitor again: that copy is dropped, as TSMonitorSet()
+   drops a monitor identical to one it has) */
+PetscErrorCode PICTSMonitorFrequencySet(TS ts)
+{
+  PetscErrorCode (*const deflt)(TS, PetscInt, PetscReal, Vec, void *) = (PetscErrorCode(*)(TS, PetscInt, PetscReal, Vec, void *))TSMonitorDefault;
+
+  PetscFunctionBegin;
+  for (PetscInt i = 0; i < ts->numbermonitors; i++) {
+    PetscBool identical = PETSC_FALSE;
+    if (ts->monitor[i] != deflt) continue;
+    for (PetscInt j = 0; j < ts->numbermonitors && !identical; j++)
+      if (ts->monitor[j] == TSMonitorDefault_PIC) PetscCall(PetscMonitorCompare((PetscErrorCode(*)(void))(void (*)(void))deflt, ts->monitorcontext[i], ts->monitordestroy[i], (PetscErrorCode(*)(void))(void (*)(void))deflt, ts->monitorcontext[j], ts->monitordestroy[j], &identical));
+    if (!identical) {
+      ts->monitor[i] = TSMonitorDefault_PIC;
+      continue;
+    }
+    if (ts->monitordestroy[i]) PetscCall((*ts->monitordestroy[i])(&ts->monitorcontext[i]));
+    for (PetscInt k = i; k + 1 < ts->numbermonitors; k++) {
+      ts->monitor[k]        = ts->monitor[k + 1];
+      ts->monitorcontext[k] = ts->monitorcontext[k + 1];
+      ts->monitordestroy[k] = ts->monitordestroy[k + 1];
+    }
+    ts->numbermonitors--;
+    i--;
+  }
+  PetscFunctionReturn(0);
+}
+
 /*MC
    TSPIC - "pic": one particle-in-cell step of a PIC object per time step
 

@@ -70,3 +70,24 @@ def test_version_names_picgas_then_petsc_and_does_not_run(tmp_path, word):
     assert re.match(r"picgas %s( \(git [^ ]+\))?$" % re.escape(version), lines[0]), p.stdout
     assert any(ln.startswith("Petsc Release Version 3.") for ln in lines[1:]), p.stdout
     assert not ran(p), p.stdout
+
+
+def test_monitor_frequency_prints_every_nth_step_and_the_last(tmp_path):
+    """-pic_ts_monitor_frequency 10: the lines of -pic_ts_monitor and -pic_monitor_totals at steps
+    0, 10, 20, ... and at the last step (PETSc 3.18 read the option and printed every step)"""
+    p = picgas(SMALL + ["-pic_ts_monitor", "-pic_monitor_totals", "-pic_ts_monitor_frequency", 10], tmp_path)
+    assert p.returncode == 0, p.stderr
+    steps = int(re.search(r" steps=(\d+)", p.stdout).group(1))
+    assert steps > 25, p.stdout
+    expect = sorted(set(range(0, steps + 1, 10)) | {steps})
+    ts = [int(m.group(1)) for m in re.finditer(r"^(\d+) TS dt ", p.stdout, re.M)]
+    totals = [int(m.group(1)) for m in re.finditer(r"^pic step (\d+) time ", p.stdout, re.M)]
+    assert ts == expect, p.stdout
+    assert totals == expect, p.stdout
+    every = picgas(SMALL + ["-pic_ts_monitor"], tmp_path)
+    assert [int(m.group(1)) for m in re.finditer(r"^(\d+) TS dt ", every.stdout, re.M)] == list(range(steps + 1))
+
+
+def test_monitor_frequency_zero_is_refused(tmp_path):
+    line = one_error_line(picgas(SMALL + ["-pic_ts_monitor", "-pic_ts_monitor_frequency", 0], tmp_path))
+    assert "-pic_ts_monitor_frequency 0 is out of range" in line and "N >= 1" in line, line
