@@ -13,6 +13,7 @@
        than a rank may hold) is made once, where the last of them is known.
 */
 #include "picimpl.h"
+#include <petsc/private/tsimpl.h>
 #include <errno.h>
 #include <ctype.h>
 #include <limits.h>
@@ -156,8 +157,13 @@ PetscErrorCode PICOptionsRealArray(PetscOptionItems *PetscOptionsObject, const c
   PetscCall(PICOptionsGetValue(PetscOptionsObject, opt, allowed, &raw));
   *set = PETSC_FALSE;
   if (!raw) {
-    /* listed by -help */
-    PetscCall(PetscOptionsRealArray(opt, text, man, v, &m, NULL));
+    /* listed by -help with all its n values (PetscOptionsRealArray() would show the first only:
+       it takes the count of an option not given as 0) */
+    if (PetscOptionsObject->printhelp && PetscOptionsObject->count == 1 && !PetscOptionsObject->alreadyprinted) {
+      PetscCall((*PetscHelpPrintf)(PetscOptionsObject->comm, "  -%s%s <", PetscOptionsObject->prefix ? PetscOptionsObject->prefix : "", opt + 1));
+      for (PetscInt i = 0; i < n; i++) PetscCall((*PetscHelpPrintf)(PetscOptionsObject->comm, "%s%g", i ? "," : "", (double)v[i]));
+      PetscCall((*PetscHelpPrintf)(PetscOptionsObject->comm, ">: %s (%s)\n", text, man));
+    }
     PetscFunctionReturn(0);
   }
   PetscCall(PICOptionName(PetscOptionsObject->prefix, opt, name, sizeof(name)));
@@ -274,6 +280,45 @@ PetscErrorCode PICOptionsType(PetscOptionItems *PetscOptionsObject, const char o
   PetscFunctionReturn(0);
 }
 
+/* -help while PETSc's own set-from-options of the objects picgas owns run (its TS, with the
+   SNES and KSP TSSetOptionsPrefix() makes, the DMDAs and the swarm at set-up): muted. They would list every option of a
+   general TS and DMDA (700 lines, the DMDA's cell count twice, a time span of garbage), of
+   which picgas's explicit step reads a few; PICPETScOptionsView() lists those. Nested calls
+   nest. PICHelpUnmute() comes also after an error of the call between (then the error is
+   returned). */
+static int       PICHelpMuted;     /* nesting depth */
+static PetscBool PICHelpHidden;    /* -help was taken out of the database */
+static char      PICHelpValue[64]; /* its value ("intro", or none) */
+static PetscBool PICHelpHadValue;
+
+/* PETSc reads -help through PetscOptionsHasHelp(), also where it lists the types of a family
+   (PetscOptionsFList()): the option is taken out of the default database and put back */
+PetscErrorCode PICHelpMute(void)
+{
+  PetscBool   help;
+  const char *value;
+
+  PetscFunctionBegin;
+  if (PICHelpMuted++) PetscFunctionReturn(0);
+  PetscCall(PetscOptionsHasHelp(NULL, &help));
+  PICHelpHidden = help;
+  if (!help) PetscFunctionReturn(0);
+  PetscCall(PetscOptionsFindPair(NULL, NULL, "-help", &value, NULL));
+  PICHelpHadValue = (PetscBool)(value && value[0]);
+  PetscCall(PetscStrncpy(PICHelpValue, PICHelpHadValue ? value : "", sizeof(PICHelpValue)));
+  PetscCall(PetscOptionsClearValue(NULL, "-help"));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PICHelpUnmute(void)
+{
+  PetscFunctionBegin;
+  if (!PICHelpMuted || --PICHelpMuted) PetscFunctionReturn(0);
+  if (PICHelpHidden) PetscCall(PetscOptionsSetValue(NULL, "-help", PICHelpHadValue ? PICHelpValue : NULL));
+  PICHelpHidden = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
 /* The options of PETSc's TS and DMDA under the object's prefix that picgas's time stepper and
    grid use. The TS runs one whole PIC step with the CFL bound as its step (tspic.c) and the DMDA
    holds the cells the faces were built for: any other -pic_ts_, -pic_da_ or -pic_dm_ option would
@@ -281,18 +326,76 @@ PetscErrorCode PICOptionsType(PetscOptionItems *PetscOptionsObject, const char o
    errors refer to (-pic_ts_init_time, -pic_ts_time_span, -pic_ts_exact_final_time stepover), or
    crash inside PETSc (-pic_ts_rhs_jacobian_test_mult, -pic_ts_dmswarm_monitor_moments): each is
    refused, naming the ones that are read. */
+/* clang-format off */
+static const struct {
+  const char *name, *value, *help; /* value: how -help shows it (a format: the number read) */
+} PICPETScOptions[] = {
+  {"ts_max_time",         "<%g>",     "final time; the last step is shortened to land on it (TSSetMaxTime)"},
+  {"ts_max_steps",        "<%.0f>",     "stop after this many steps (TSSetMaxSteps)"},
+  {"ts_max_reject",       "<%.0f>",     "halvings of a failing step before the run stops, 0 to 60 (TSSetMaxStepRejections)"},
+  {"ts_monitor",          "[viewer]", "one line per step: step, dt, time (TSMonitorDefault)"},
+  {"ts_monitor_frequency", "<%.0f>",    "the monitor lines (-pic_ts_monitor, -pic_monitor_totals, -pic_monitor_extrema) every N steps and at the last"},
+  {"ts_adapt_monitor",    "[viewer]", "the step size chosen, and each retried step (TSAdaptSetMonitor)"},
+  {"ts_adapt_dt_min",     "<%g>",     "smallest time step TSAdapt may choose: above the CFL bound the run stops (TSAdaptSetStepLimits)"},
+  {"ts_adapt_dt_max",     "<%g>",     "largest time step (TSAdaptSetStepLimits)"},
+  {"ts_view",             "[viewer]", "the time stepper at the end of the run (TSView)"},
+  {"ts_view_pre",         "[viewer]", "the time stepper before the run (TSView)"},
+  {"ts_type",             "<pic>",    "only pic: one PIC step per time step"},
+  {"ts_exact_final_time", "<matchstep>", "only matchstep: the run lands on the final time"},
+  {"ts_adapt_type",       "<cfl>",    "only cfl: the step is the CFL bound of the state (-pic_cfl)"},
+  {"da_grid_x",           NULL,       NULL}, /* the object's own (PICSetCells()), listed in its block */
+  {"da_processors_x",     "<ranks>",  "ranks along x, the number of ranks (DMDASetNumProcs)"},
+  {"da_overlap",          "<0>",      "overlap of the ranks' cells (DMDASetOverlap)"},
+  {"da_view",             "[viewer]", "the grid's DMDA after set-up (DMView)"},
+  {"dm_view",             "[viewer]", "the grid's DM after set-up (DMView)"},
+};
+/* clang-format on */
+
+/* -help: the options of PETSc's TS and DMDA that picgas reads (the others are refused), with the
+   current values of the TS's */
+PetscErrorCode PICPETScOptionsView(PIC pic)
+{
+  MPI_Comm  comm = PetscObjectComm((PetscObject)pic);
+  char      sub[256];
+  PetscBool help;
+  TSAdapt   adapt;
+  PetscReal dtmin, dtmax, tmax;
+  PetscInt  maxsteps;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsHasHelp(((PetscObject)pic)->options, &help));
+  if (!help) PetscFunctionReturn(0);
+  PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
+  PetscCall(TSGetAdapt(pic->ts, &adapt));
+  PetscCall(TSAdaptGetStepLimits(adapt, &dtmin, &dtmax));
+  PetscCall(TSGetMaxTime(pic->ts, &tmax));
+  PetscCall(TSGetMaxSteps(pic->ts, &maxsteps));
+  PetscCall((*PetscHelpPrintf)(comm, "----------------------------------------\nTime stepper (TS) and grid (DMDA) options that picgas reads (its TS and DMDA take no other):\n"));
+  for (size_t q = 0; q < sizeof(PICPETScOptions) / sizeof(PICPETScOptions[0]); q++) {
+    const char *name = PICPETScOptions[q].name;
+    double      v    = 0;
+    char        value[64];
+    if (!PICPETScOptions[q].help) continue;
+    if (!strcmp(name, "ts_max_time")) v = (double)tmax;
+    else if (!strcmp(name, "ts_max_steps")) v = (double)maxsteps;
+    else if (!strcmp(name, "ts_max_reject")) v = (double)pic->ts->max_reject;
+    else if (!strcmp(name, "ts_monitor_frequency")) v = (double)PetscMax(pic->ts->monitorFrequency, 1); /* 0 and 1: every step */
+    else if (!strcmp(name, "ts_adapt_dt_min")) v = (double)dtmin;
+    else if (!strcmp(name, "ts_adapt_dt_max")) v = (double)dtmax;
+    PetscCall(PetscSNPrintf(value, sizeof(value), PICPETScOptions[q].value, v));
+    PetscCall((*PetscHelpPrintf)(comm, "  -%s%s %s: %s\n", sub, name, value, PICPETScOptions[q].help));
+  }
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode PICCheckPETScOptionNames(PIC pic, const char sub[])
 {
-  static const char *ts[] = {"max_time", "max_steps", "max_reject", "monitor", "monitor_frequency", "view", "view_pre", "adapt_monitor", "adapt_dt_max", "adapt_dt_min", "type", "exact_final_time", "adapt_type", NULL};
-  static const char *da[] = {"grid_x", "processors_x", "overlap", "view", NULL};
-  static const char *dm[] = {"view", NULL};
   static const struct {
-    const char  *family, *what;
-    const char **ok;
+    const char *family, *what;
   } fam[] = {
-    {"ts_", "time stepper (one PIC step, its dt the CFL bound)", ts},
-    {"da_", "grid", da},
-    {"dm_", "grid", dm},
+    {"ts_", "time stepper (one PIC step, its dt the CFL bound)"},
+    {"da_", "grid"},
+    {"dm_", "grid"},
   };
   MPI_Comm comm = PetscObjectComm((PetscObject)pic);
   size_t   lsub = strlen(sub);
@@ -309,14 +412,15 @@ static PetscErrorCode PICCheckPETScOptionNames(PIC pic, const char sub[])
       const size_t lf    = strlen(fam[f].family);
       PetscBool    found = PETSC_FALSE;
       if (strncasecmp(nm, fam[f].family, lf)) continue;
-      for (PetscInt k = 0; fam[f].ok[k]; k++)
-        if (!strcasecmp(nm + lf, fam[f].ok[k])) found = PETSC_TRUE;
+      for (size_t k = 0; k < sizeof(PICPETScOptions) / sizeof(PICPETScOptions[0]); k++)
+        if (!strcasecmp(nm, PICPETScOptions[k].name)) found = PETSC_TRUE;
       (void)PetscSNPrintf(bad, sizeof(bad), "-%s%s", sub, nm);
       if (!found) {
         kind = 1;
-        for (PetscInt k = 0; fam[f].ok[k]; k++) {
+        for (size_t k = 0; k < sizeof(PICPETScOptions) / sizeof(PICPETScOptions[0]); k++) {
           size_t l = strlen(list);
-          (void)PetscSNPrintf(list + l, sizeof(list) - l, "%s-%s%s%s", k ? ", " : "", sub, fam[f].family, fam[f].ok[k]);
+          if (strncmp(PICPETScOptions[k].name, fam[f].family, lf)) continue;
+          (void)PetscSNPrintf(list + l, sizeof(list) - l, "%s-%s%s", l ? ", " : "", sub, PICPETScOptions[k].name);
         }
         (void)PetscSNPrintf(badval, sizeof(badval), "%s", fam[f].what);
       } else if (!strcasecmp(nm, "ts_exact_final_time") && values[i] && strcasecmp(values[i], "matchstep")) {
@@ -492,7 +596,13 @@ static PetscErrorCode PICTSSetFromOptions(PIC pic)
     PetscCall(TSCreate(comm, &pic->ts));
     PetscCall(TSSetType(pic->ts, TSPIC));
   }
-  PetscCall(TSSetOptionsPrefix(pic->ts, sub));
+  {
+    PetscErrorCode ierr;
+    PetscCall(PICHelpMute()); /* it makes the SNES and its KSP */
+    ierr = TSSetOptionsPrefix(pic->ts, sub);
+    PetscCall(PICHelpUnmute());
+    PetscCall(ierr);
+  }
   PetscCall(TSSetApplicationContext(pic->ts, pic));
   PetscCall(TSSetMaxTime(pic->ts, pic->tfinal));
   PetscCall(TSSetExactFinalTime(pic->ts, TS_EXACTFINALTIME_MATCHSTEP));
@@ -504,8 +614,15 @@ static PetscErrorCode PICTSSetFromOptions(PIC pic)
     PetscCall(TSAdaptSetSafety(adapt, 1.0, 1.0));
   }
   PetscCall(PICCheckPETScOptions(pic, sub));
-  PetscCall(TSSetFromOptions(pic->ts));
+  {
+    PetscErrorCode ierr;
+    PetscCall(PICHelpMute()); /* PICPETScOptionsView() lists what picgas reads */
+    ierr = TSSetFromOptions(pic->ts);
+    PetscCall(PICHelpUnmute());
+    PetscCall(ierr);
+  }
   PetscCall(PICTSMonitorFrequencySet(pic->ts)); /* -pic_ts_monitor_frequency */
+  PetscCall(PICPETScOptionsView(pic));
   PetscCall(PetscObjectTypeCompare((PetscObject)pic->ts, TSPIC, &flg));
   PetscCheck(flg, comm, PETSC_ERR_ARG_WRONG, "-%sts_type must be '%s': the PIC step is not an ODE right-hand side", sub, TSPIC);
   PetscCall(TSGetMaxTime(pic->ts, &tmax));

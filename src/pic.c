@@ -356,7 +356,8 @@ static PetscErrorCode PICTSMonitor(TS ts, PetscInt step, PetscReal t, Vec u, voi
 @*/
 PetscErrorCode PICSetUp(PIC pic)
 {
-  MPI_Comm comm;
+  MPI_Comm       comm;
+  PetscErrorCode ierr;
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
@@ -369,7 +370,11 @@ PetscErrorCode PICSetUp(PIC pic)
   PetscCall(PICCheckpointCheckWritable(pic));
   PetscCall(PICReferenceCheck(pic));
 
-  PetscCall(PICGridCreate(pic, NULL));
+  /* the DMDAs and the swarm: PETSc's -help listing of them muted (PICHelpMute()) */
+  PetscCall(PICHelpMute());
+  ierr = PICGridCreate(pic, NULL);
+  PetscCall(PICHelpUnmute());
+  PetscCall(ierr);
 
   /* the inflow states' energies and sound speeds, by the EOS */
   for (PetscInt side = 0; side < 2; side++) {
@@ -383,7 +388,10 @@ PetscErrorCode PICSetUp(PIC pic)
   for (PetscInt side = 0; side < 2; side++) pic->ends.inshift[side] = 0.5 * pic->hw[side ? pic->cells - 1 : 0] / pic->ppc;
   if (pic->rs.file[0]) PetscCall(PICRestartLoad(pic)); /* the state and the run's totals of a checkpoint */
   else {
-    PetscCall((*pic->scheme.ops.setup)(pic));
+    PetscCall(PICHelpMute());
+    ierr = (*pic->scheme.ops.setup)(pic);
+    PetscCall(PICHelpUnmute());
+    PetscCall(ierr);
     PetscCall(PICComputeTotals(pic, &pic->diag.mass0, &pic->diag.energy0));
   }
 

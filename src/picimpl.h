@@ -294,6 +294,9 @@ PETSC_INTERN PetscErrorCode PICReferenceCheck(PIC);
 #define TSPIC "pic"
 PETSC_INTERN PetscErrorCode TSCreate_PIC(TS);
 PETSC_INTERN PetscErrorCode PICTSMonitorFrequencySet(TS);
+PETSC_INTERN PetscErrorCode PICHelpMute(void);
+PETSC_INTERN PetscErrorCode PICHelpUnmute(void);
+PETSC_INTERN PetscErrorCode PICPETScOptionsView(PIC);
 PETSC_INTERN PetscBool      PICTSMonitorDue(TS, PetscInt);
 
 /* -- options (helper options) -- */

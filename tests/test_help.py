@@ -91,3 +91,29 @@ def test_monitor_frequency_prints_every_nth_step_and_the_last(tmp_path):
 def test_monitor_frequency_zero_is_refused(tmp_path):
     line = one_error_line(picgas(SMALL + ["-pic_ts_monitor", "-pic_ts_monitor_frequency", 0], tmp_path))
     assert "-pic_ts_monitor_frequency 0 is out of range" in line and "N >= 1" in line, line
+
+
+def option_lines(text):
+    """The option names -help lists, one per line that starts with one (in its order)"""
+    return [m.group(1) for m in re.finditer(r"^\s+(-[a-z][a-z0-9_]*)[ :<\[]", text, re.M)]
+
+
+def test_help_lists_what_the_run_can_use_with_its_defaults(tmp_path):
+    """-help was 701 lines, 335 of them -pic_snes_*/-pic_ksp_* of solvers an explicit scheme never
+    makes; -pic_da_grid_x twice; -pic_domain <0.> and -pic_ts_time_span <6.95314e-310>. Now 158
+    lines (measured, blast wave): the PIC block, the few TS and DMDA options picgas reads (with
+    the TS's values), the viewers of picgas's monitors."""
+    p = picgas(["-help", "-pic_scene", "shuosher"], tmp_path)
+    assert p.returncode == 0, p.stderr
+    names = option_lines(p.stdout)
+    assert len(p.stdout.splitlines()) < 250, len(p.stdout.splitlines())
+    assert not [n for n in names if re.match(r"-pic_(snes|ksp|pc|sf)_", n)], names
+    assert not [n for n in names if re.match(r"-(snes|ksp|is|sf|dm)_", n)], names
+    assert "-pic_ts_time_span" not in names
+    for once in ("-pic_da_grid_x", "-pic_ts_max_time", "-pic_domain", "-pic_ts_monitor_frequency"):
+        assert names.count(once) == 1, (once, names.count(once))
+    assert re.search(r"^\s+-pic_domain <-5\.?,5\.?>", p.stdout, re.M), p.stdout
+    assert re.search(r"^\s+-pic_inflow_left <[^,>]+,[^,>]+,[^,>]+>", p.stdout, re.M), p.stdout
+    assert re.search(r"^\s+-pic_ts_max_time <1\.8>", p.stdout, re.M), p.stdout
+    assert re.search(r"^\s+-pic_ts_max_steps <2147483647>", p.stdout, re.M), p.stdout
+    assert not ran(p)
