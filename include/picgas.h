@@ -212,6 +212,8 @@ PETSC_EXTERN PetscErrorCode PICGetViscosity(PIC, PetscReal *, PetscReal *);
 
 /* Access */
 PETSC_EXTERN PetscErrorCode PICGetTS(PIC, TS *);
+PETSC_EXTERN PetscErrorCode PICSetCheckOptions(PIC, PetscBool);
+PETSC_EXTERN PetscErrorCode PICGetCheckOptions(PIC, PetscBool *);
 PETSC_EXTERN PetscErrorCode PICGetGridDM(PIC, DM *);
 PETSC_EXTERN PetscErrorCode PICGetSwarm(PIC, DM *);
 PETSC_EXTERN PetscErrorCode PICGetTime(PIC, PetscReal *, PetscInt *);

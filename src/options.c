@@ -64,6 +64,26 @@ PetscErrorCode PICGetOptionName(PIC pic, const char opt[], char name[], size_t l
    allowed, in the words of the setter's message.
 */
 
+/* Notes the name opt ("-pic_cfl", without the object's prefix) as one that a part of the run
+   reads: the candidates of "did you mean" (PICCheckOptionsLeft()) */
+PetscErrorCode PICOptionsNoteName(PIC pic, const char opt[])
+{
+  PetscBool same;
+
+  PetscFunctionBegin;
+  for (PetscInt i = 0; i < pic->nknownopts; i++) {
+    PetscCall(PetscStrcmp(pic->knownopts[i], opt, &same));
+    if (same) PetscFunctionReturn(0);
+  }
+  if (pic->nknownopts == pic->maxknownopts) {
+    PetscInt n = pic->maxknownopts ? 2 * pic->maxknownopts : 128;
+    PetscCall(PetscRealloc(n * sizeof(char *), &pic->knownopts));
+    pic->maxknownopts = n;
+  }
+  PetscCall(PetscStrallocpy(opt, &pic->knownopts[pic->nknownopts++]));
+  PetscFunctionReturn(0);
+}
+
 /* The value of option opt as given, NULL when the option is not set; an error when it is set
    without a value. what says what the value should be. */
 PetscErrorCode PICOptionsGetValue(PetscOptionItems *PetscOptionsObject, const char opt[], const char what[], const char **value)
@@ -73,6 +93,7 @@ PetscErrorCode PICOptionsGetValue(PetscOptionItems *PetscOptionsObject, const ch
 
   PetscFunctionBegin;
   *value = NULL;
+  if (PetscOptionsObject->object && PetscOptionsObject->object->classid == PIC_CLASSID) PetscCall(PICOptionsNoteName((PIC)PetscOptionsObject->object, opt));
   PetscCall(PetscOptionsFindPair(PetscOptionsObject->options, PetscOptionsObject->prefix, opt, value, &set));
   if (!set) {
     *value = NULL;
@@ -388,6 +409,24 @@ PetscErrorCode PICPETScOptionsView(PIC pic)
   PetscFunctionReturn(0);
 }
 
+static PetscInt PICEditDistance(const char *, const char *);
+
+/* The PETSc option picgas reads nearest to nm ("ts_max_tme"), within 2 edits, or NULL */
+static const char *PICNearestPETScOption(const char nm[])
+{
+  const char *best  = NULL;
+  PetscInt    bestd = 3;
+
+  for (size_t q = 0; q < sizeof(PICPETScOptions) / sizeof(PICPETScOptions[0]); q++) {
+    PetscInt d = PICEditDistance(nm, PICPETScOptions[q].name);
+    if (d < bestd) {
+      bestd = d;
+      best  = PICPETScOptions[q].name;
+    }
+  }
+  return best;
+}
+
 static PetscErrorCode PICCheckPETScOptionNames(PIC pic, const char sub[])
 {
   static const struct {
@@ -433,6 +472,10 @@ static PetscErrorCode PICCheckPETScOptionNames(PIC pic, const char sub[])
     }
   }
   PetscCall(PetscOptionsLeftRestore(((PetscObject)pic)->options, &n, &names, &values));
+  if (kind == 1) {
+    const char *near = PICNearestPETScOption(bad + 1 + lsub);
+    PetscCheck(!near, comm, PETSC_ERR_ARG_WRONG, "%s is not used by picgas's %s: did you mean -%s%s? (the options of it that are read are %s)", bad, badval, sub, near, list);
+  }
   PetscCheck(kind != 1, comm, PETSC_ERR_ARG_WRONG, "%s is not used by picgas's %s: the options of it that are read are %s", bad, badval, list);
   PetscCheck(kind != 2, comm, PETSC_ERR_ARG_WRONG, "%s %s", bad, badval);
   PetscFunctionReturn(0);
@@ -702,9 +745,137 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   if (pic->scheme.ops.setfromoptions) PetscCall((*pic->scheme.ops.setfromoptions)(pic, PetscOptionsObject));
   PetscCall(PICCheckpointSetFromOptions(pic, PetscOptionsObject));
   PetscCall(PICBoundsSetFromOptions(pic, PetscOptionsObject));
+  PetscCall(PetscOptionsBool("-pic_check_options", "Refuse the options that reach nothing (a typo, another scene's, -ts_* without -pic_) at set-up", "PICSetCheckOptions", pic->checkoptions, &pic->checkoptions, NULL));
   PetscOptionsEnd();
   pic->setfromoptionscalled = PETSC_TRUE;
 
   PetscCall(PICTSSetFromOptions(pic));
+  PetscFunctionReturn(0);
+}
+
+/* The edit distance of a and b (optimal string alignment: insertions, deletions, substitutions
+   and transpositions of neighbours count 1), or a large number for long names */
+static PetscInt PICEditDistance(const char *a, const char *b)
+{
+  PetscInt d[3][65], la = (PetscInt)strlen(a), lb = (PetscInt)strlen(b);
+
+  if (la > 64 || lb > 64) return PETSC_MAX_INT;
+  for (PetscInt j = 0; j <= lb; j++) d[0][j] = j;
+  for (PetscInt i = 1; i <= la; i++) {
+    PetscInt *cur = d[i % 3], *prev = d[(i + 2) % 3], *prev2 = d[(i + 1) % 3];
+    cur[0] = i;
+    for (PetscInt j = 1; j <= lb; j++) {
+      const PetscInt cost = a[i - 1] != b[j - 1];
+      cur[j]              = PetscMin(PetscMin(prev[j] + 1, cur[j - 1] + 1), prev[j - 1] + cost);
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) cur[j] = PetscMin(cur[j], prev2[j - 2] + 1);
+    }
+  }
+  return d[la % 3][lb];
+}
+
+/* The known name nearest to nm ("pic_ppcc": without the prefix and the dash), if near enough to
+   be a typo of it: at most 1 edit in a name of up to 8 characters after pic_, 2 up to 16, else 3 */
+static const char *PICNearestOption(PIC pic, const char nm[])
+{
+  static const char *others[] = {"-pic_scene", "-pic_view", "-pic_catch_signals", "-pic_lagrange_predictor", "-pic_monitor_totals", "-pic_monitor_extrema", "-pic_check_options", NULL};
+  const char        *best     = NULL;
+  PetscInt           bestd = PETSC_MAX_INT, len = (PetscInt)strlen(nm) - 4;
+  const PetscInt     limit = len <= 8 ? 1 : (len <= 16 ? 2 : 3);
+  static char        ts[64];
+
+  for (PetscInt i = 0; i < pic->nknownopts; i++) {
+    PetscInt d = PICEditDistance(nm, pic->knownopts[i] + 1);
+    if (d < bestd) {
+      bestd = d;
+      best  = pic->knownopts[i];
+    }
+  }
+  for (PetscInt i = 0; others[i]; i++) {
+    PetscInt d = PICEditDistance(nm, others[i] + 1);
+    if (d < bestd) {
+      bestd = d;
+      best  = others[i];
+    }
+  }
+  for (size_t q = 0; q < sizeof(PICPETScOptions) / sizeof(PICPETScOptions[0]); q++) {
+    char     name[64];
+    PetscInt d;
+    (void)PetscSNPrintf(name, sizeof(name), "pic_%s", PICPETScOptions[q].name);
+    d = PICEditDistance(nm, name);
+    if (d < bestd) {
+      bestd = d;
+      (void)PetscSNPrintf(ts, sizeof(ts), "-%s", name);
+      best = ts;
+    }
+  }
+  return bestd <= limit ? best : NULL;
+}
+
+/*
+   The options that reached nothing, after the set-up (PICSetUp(), unless -pic_check_options 0
+   or PICSetCheckOptions()): an option under the object's prefix and pic_ that nothing has read
+   is a typo (with "did you mean" the nearest name a part of the run reads) or belongs to another
+   scene or scheme: refused rather than run without it. So is an option of the objects picgas
+   owns without its pic_ (-ts_max_steps, -da_grid_x: they reach nothing), and one written with
+   two dashes. PETSc reads a few TS and DM viewing options only at the end of TSSolve(): they are
+   looked up here first. PETSc's own late-read options (-log_view, -malloc_*, -viewer_*,
+   -options_left, -info, -fp_trap, ...) are in none of these families. Not with -help (the run
+   does not go on).
+*/
+PetscErrorCode PICCheckOptionsLeft(PIC pic)
+{
+  const char  *late[] = {"-pic_ts_view", "-pic_ts_view_pre", "-pic_ts_view_solution", "-pic_ts_convergence_estimate", "-pic_ts_convergence_temporal", "-pic_ts_trajectory_type", "-pic_dm_view", "-pic_vec_view", "-pic_view"};
+  PetscOptions opts   = ((PetscObject)pic)->options;
+  MPI_Comm     comm   = PetscObjectComm((PetscObject)pic);
+  const char  *pre;
+  char         sub[256];
+  size_t       lpre, lsub;
+  PetscInt     n;
+  char       **names, **values;
+  PetscBool    has;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsHasHelp(opts, &has));
+  if (!pic->checkoptions || has) PetscFunctionReturn(0);
+  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
+  PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
+  lpre = pre ? strlen(pre) : 0;
+  lsub = strlen(sub);
+  for (size_t i = 0; i < sizeof(late) / sizeof(late[0]); i++) PetscCall(PetscOptionsHasName(opts, pre, late[i], &has));
+  PetscCall(PetscOptionsLeftGet(opts, &n, &names, &values));
+  for (PetscInt i = 0; i < n; i++) {
+    /* PETSc keeps the names without their dash: "--pic_cfl" is kept as "-pic_cfl" */
+    const PetscBool twodashes                            = (PetscBool)(names[i][0] == '-');
+    const char     *nm                                   = twodashes ? names[i] + 1 : names[i];
+    char            msg[2 * PETSC_MAX_OPTION_NAME + 512] = "";
+    /* the options of the objects picgas owns all start with <prefix>pic_ (its TS, DMDA,
+       vectors): without it they reach nothing */
+    const struct {
+      const char *pre, *what;
+    } owned[] = {
+      /* clang-format off */
+      {"ts_",   "the time stepper's"},
+      {"da_",   "the grid's (DMDA)"},
+      {"dm_",   "the grid's (DM)"},
+      {"vec_",  "the vectors'"},
+      {"snes_", "the solvers'"},
+      {"ksp_",  "the solvers'"}
+      /* clang-format on */
+    };
+    if (twodashes && (!lpre || !strncmp(nm, pre, lpre) || !strncmp(nm, sub, lsub))) PetscCall(PetscSNPrintf(msg, sizeof(msg), "--%s: options take one dash: -%s", nm, nm));
+    else if (twodashes) continue;
+    else if (!strncmp(nm, sub, lsub)) {
+      const char *near = PICNearestOption(pic, nm + lpre);
+      if (near) PetscCall(PetscSNPrintf(msg, sizeof(msg), "unknown option -%s: did you mean -%s%s? (no part of this run reads -%s; -help lists the options)", nm, pre ? pre : "", near + 1, nm));
+      else PetscCall(PetscSNPrintf(msg, sizeof(msg), "unknown option -%s: no part of this run (scene, scheme, grid, time stepper) reads it; -help lists the options", nm));
+    } else
+      for (size_t k = 0; k < sizeof(owned) / sizeof(owned[0]) && !msg[0]; k++)
+        if (!strncmp(nm, owned[k].pre, strlen(owned[k].pre))) PetscCall(PetscSNPrintf(msg, sizeof(msg), "-%s: %s options start with -%s: did you mean -%s%s?", nm, owned[k].what ? owned[k].what : "these", sub, sub, nm)); /* never NULL: GCC -O1 with the sanitizers cannot tell */
+    if (msg[0]) {
+      PetscCall(PetscOptionsLeftRestore(opts, &n, &names, &values));
+      SETERRQ(comm, PETSC_ERR_ARG_WRONG, "%s", msg);
+    }
+  }
+  PetscCall(PetscOptionsLeftRestore(opts, &n, &names, &values));
   PetscFunctionReturn(0);
 }

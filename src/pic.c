@@ -202,6 +202,7 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   p->ppc           = 100;
   p->cfl           = 0.5;
   p->lastmonitored = -1;
+  p->checkoptions  = PETSC_TRUE;
   PetscCall(PICSetSchemeType(p, "individual"));
   PetscCall(PICSetInterpolationType(p, "linear"));
   PetscCall(PICSetViscosityType(p, "standard"));
@@ -265,6 +266,8 @@ PetscErrorCode PICDestroy(PIC *pic)
   PetscCall(PICGridDestroy(p));
   PetscCall(PICGridFreeFaces(p));
   PetscCall(PetscFree(p->grid.userfaces));
+  for (PetscInt i = 0; i < p->nknownopts; i++) PetscCall(PetscFree(p->knownopts[i]));
+  PetscCall(PetscFree(p->knownopts));
   PetscCall(PetscHeaderDestroy(pic));
   PetscFunctionReturn(0);
 }
@@ -411,6 +414,8 @@ PetscErrorCode PICSetUp(PIC pic)
   PetscCall(PICMonitorSetFromOptions(pic));
   PetscCall(PetscLogEventEnd(PIC_Setup, pic, 0, 0, 0));
   PetscCall(PICViewFromOptions(pic, NULL, "-pic_view"));
+  /* before the first step: an option that reached nothing is an error (-pic_check_options) */
+  PetscCall(PICCheckOptionsLeft(pic));
   PetscFunctionReturn(0);
 }
 

@@ -297,6 +297,8 @@ PETSC_INTERN PetscErrorCode PICTSMonitorFrequencySet(TS);
 PETSC_INTERN PetscErrorCode PICHelpMute(void);
 PETSC_INTERN PetscErrorCode PICHelpUnmute(void);
 PETSC_INTERN PetscErrorCode PICPETScOptionsView(PIC);
+PETSC_INTERN PetscErrorCode PICCheckOptionsLeft(PIC);
+PETSC_INTERN PetscErrorCode PICOptionsNoteName(PIC, const char[]);
 PETSC_INTERN PetscBool      PICTSMonitorDue(TS, PetscInt);
 
 /* -- options (helper options) -- */

@@ -556,3 +556,55 @@ PetscErrorCode PICGetBoundaryTotals(PIC pic, PetscReal *mass_in, PetscReal *ener
   if (energy_in) *energy_in = glob[1];
   PetscFunctionReturn(0);
 }
+
+/*@
+   PICSetCheckOptions - whether PICSetUp() refuses the options that reached nothing: an option
+   under the object's prefix and pic_ that no part of the run read (a typo, with "did you mean"
+   the nearest known name, or an option of another scene or scheme), one of the families of the
+   objects the PIC owns without its pic_ (-ts_, -da_, -dm_, -vec_, -snes_, -ksp_: they reach
+   nothing), and one written with two dashes
+
+   Logically Collective
+
+   Input Parameters:
++  pic - the object
+-  check - PETSC_TRUE (the default) or PETSC_FALSE
+
+   Options Database Key:
+.  -pic_check_options <true> - the same
+
+   Notes:
+   PETSc's own options read at the end of the run (-log_view, -viewer_*, -malloc_*,
+   -options_left, -info, -fp_trap, ...) are in none of these families and always allowed. A host
+   whose own TS, DM or solvers (without a prefix) read their options only after PICSetUp(), or
+   that sets options for a PIC object it creates later, turns the check off.
+
+   Level: intermediate
+
+.seealso: PICSetUp(), PICSetFromOptions()
+@*/
+PetscErrorCode PICSetCheckOptions(PIC pic, PetscBool check)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  pic->checkoptions = check;
+  PetscFunctionReturn(0);
+}
+
+/*@
+   PICGetCheckOptions - whether PICSetUp() refuses the options that reached nothing
+
+   Not Collective
+
+   Level: intermediate
+
+.seealso: PICSetCheckOptions()
+@*/
+PetscErrorCode PICGetCheckOptions(PIC pic, PetscBool *check)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
+  PetscValidBoolPointer(check, 2);
+  *check = pic->checkoptions;
+  PetscFunctionReturn(0);
+}

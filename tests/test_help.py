@@ -117,3 +117,81 @@ def test_help_lists_what_the_run_can_use_with_its_defaults(tmp_path):
     assert re.search(r"^\s+-pic_ts_max_time <1\.8>", p.stdout, re.M), p.stdout
     assert re.search(r"^\s+-pic_ts_max_steps <2147483647>", p.stdout, re.M), p.stdout
     assert not ran(p)
+
+
+@pytest.mark.parametrize("args,fragments", [
+    (["-pic_ppcc", 5], ["unknown option -pic_ppcc: did you mean -pic_ppc?"]),
+    (["-pic_clf", 0.3], ["unknown option -pic_clf: did you mean -pic_cfl?"]),
+    (["-pic_ts_max_tme", 0.1], ["-pic_ts_max_tme is not used by picgas's time stepper", "did you mean -pic_ts_max_time?"]),
+    (["-pic_zzz", 1], ["unknown option -pic_zzz: no part of this run", "-help lists the options"]),
+    (["-ts_max_time", 0.1], ["-ts_max_time: the time stepper's options start with -pic_: did you mean -pic_ts_max_time?"]),
+    (["-ts_monitor"], ["did you mean -pic_ts_monitor?"]),
+    (["-snes_rtol", 1e-3], ["-snes_rtol: the solvers' options start with -pic_"]),
+])
+def test_options_that_reach_nothing_are_refused_with_a_near_name(tmp_path, args, fragments):
+    """-ts_max_time 0.1 used to be ignored (the run went to t = 0.2); a typo of a -pic_ option now
+    names the nearest option read (edit distance)"""
+    line = one_error_line(picgas(SMALL + args, tmp_path))
+    for f in fragments:
+        assert f in line, line
+
+
+def test_petsc_late_options_stay_allowed(tmp_path):
+    p = picgas(SMALL + ["-log_view", "ascii:log.txt", "-options_left", "0", "-malloc_dump", "-info", ":vec", "-fp_trap",
+                        "-viewer_hdf5_collective", "0", "-pic_output", "out.h5"], tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert ran(p)
+
+
+LIBRARY = r'''
+import ctypes, sys
+import petsc4py
+petsc4py.init(sys.argv[:1])
+from petsc4py import PETSc
+PETSc.Sys.pushErrorHandler("traceback")  # the message on stderr
+lib = ctypes.CDLL(sys.argv[1])
+c_void_p, byref = ctypes.c_void_p, ctypes.byref
+for name in ("PICCreate", "PICSetOptionsPrefix", "PICSetFromOptions", "PICSetUp", "PICDestroy", "PICSetCheckOptions", "PICGetVersion"):
+    getattr(lib, name).restype = ctypes.c_int
+comm = c_void_p.in_dll(lib, "PETSC_COMM_WORLD")
+version = ctypes.c_char_p()
+assert lib.PICGetVersion(byref(version)) == 0
+print("version", version.value.decode())
+opts = PETSc.Options()
+for k, v in [("pic_scene", "sod"), ("pic_da_grid_x", "20"), ("pic_ppc", "4"), ("pic_ppcc", "5")]:
+    opts["py_" + k] = v
+for how in sys.argv[2].split(","):
+    pic = c_void_p()
+    assert lib.PICCreate(comm, byref(pic)) == 0
+    assert lib.PICSetOptionsPrefix(pic, b"py_") == 0
+    if how == "option":
+        opts["py_pic_check_options"] = "0"
+    assert lib.PICSetFromOptions(pic) == 0
+    if how == "setter":
+        assert lib.PICSetCheckOptions(pic, 0) == 0
+    print(how, "setup", lib.PICSetUp(pic), flush=True)
+    assert lib.PICDestroy(byref(pic)) == 0
+    opts.delValue("py_pic_check_options") if how == "option" else None
+'''
+
+
+def test_the_library_refuses_unread_options_unless_the_host_turns_the_check_off(tmp_path):
+    """In a host program (here petsc4py and ctypes, the build's library) PICSetUp() refuses an
+    option of the object that nothing read, naming the near one with the object's prefix; a host
+    turns the check off with PICSetCheckOptions() or -<prefix>pic_check_options 0. PICGetVersion()
+    gives the version picgas -version prints."""
+    lib = BINARY.parent.parent / "lib" / "libpicgas.so"
+    script = tmp_path / "host.py"
+    script.write_text(LIBRARY)
+    env = dict(__import__("os").environ)
+    env.update(MPI_ENV)
+    env.pop("PETSC_OPTIONS", None)
+    p = subprocess.run(["/usr/bin/python3", str(script), str(lib), "default,setter,option"], cwd=str(tmp_path), env=env,
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=TIMEOUT)
+    assert p.returncode == 0, p.stdout + p.stderr
+    res = dict(ln.split(" ", 1) for ln in p.stdout.splitlines())
+    assert res["default"] != "setup 0", p.stdout
+    assert "unknown option -py_pic_ppcc: did you mean -py_pic_ppc?" in p.stderr, p.stderr
+    assert res["setter"] == "setup 0" and res["option"] == "setup 0", p.stdout + p.stderr
+    cli = picgas(["-version"], tmp_path).stdout.splitlines()[0]
+    assert res["version"] == cli, (res["version"], cli)

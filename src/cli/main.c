@@ -139,56 +139,6 @@ static PetscErrorCode AllocationWatch(void)
   PetscFunctionReturn(0);
 }
 
-/* A -pic_ option that nothing has read by the end of the set-up is a typo or belongs to another
-   scene or scheme: refuse it rather than run without it. So is an option of the objects picgas
-   owns without its -pic_ (-ts_max_steps, -da_grid_x: they reach nothing), and one written with
-   two dashes. PETSc reads a few TS viewing options only at the end of TSSolve(); they are looked
-   up here first. PETSc's own late-read options (-log_view, -malloc_*, -viewer_*, ...) are not
-   in these families. */
-static PetscErrorCode CheckUnusedOptions(void)
-{
-  const char *late[] = {"-pic_ts_view", "-pic_ts_view_pre", "-pic_ts_view_solution", "-pic_ts_convergence_estimate", "-pic_ts_convergence_temporal", "-pic_ts_trajectory_type", "-pic_dm_view", "-pic_vec_view"};
-  PetscInt    n;
-  char      **names, **values;
-  PetscBool   has;
-
-  PetscFunctionBegin;
-  for (size_t i = 0; i < sizeof(late) / sizeof(late[0]); i++) PetscCall(PetscOptionsHasName(NULL, NULL, late[i], &has));
-  PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
-  for (PetscInt i = 0; i < n; i++) {
-    /* PETSc keeps the names without their dash: "--pic_cfl" is kept as "-pic_cfl", which
-       nothing reads */
-    const PetscBool twodashes                            = (PetscBool)(names[i][0] == '-');
-    const char     *nm                                   = twodashes ? names[i] + 1 : names[i];
-    char            msg[2 * PETSC_MAX_OPTION_NAME + 256] = "";
-    /* the options of the objects picgas owns all start with -pic_ (its TS, DMDA, vectors):
-       without it they reach nothing */
-    const struct {
-      const char *pre, *what;
-    } owned[] = {
-      /* clang-format off */
-      {"ts_",   "the time stepper's"},
-      {"da_",   "the grid's (DMDA)"},
-      {"dm_",   "the grid's (DM)"},
-      {"vec_",  "the vectors'"},
-      {"snes_", "the solvers'"},
-      {"ksp_",  "the solvers'"}
-      /* clang-format on */
-    };
-    if (twodashes) PetscCall(PetscSNPrintf(msg, sizeof(msg), "--%s: options take one dash: -%s", nm, nm));
-    else if (!strncmp(nm, "pic_", 4)) PetscCall(PetscSNPrintf(msg, sizeof(msg), "unknown option -%s: no part of this run (scene, scheme, grid, time stepper) reads it; -help lists the options", nm));
-    else
-      for (size_t k = 0; k < sizeof(owned) / sizeof(owned[0]) && !msg[0]; k++)
-        if (!strncmp(nm, owned[k].pre, strlen(owned[k].pre))) PetscCall(PetscSNPrintf(msg, sizeof(msg), "-%s: %s options start with -pic_: did you mean -pic_%s?", nm, owned[k].what ? owned[k].what : "these", nm)); /* never NULL: GCC -O1 with the sanitizers cannot tell */
-    if (msg[0]) {
-      PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
-      SETERRQ(PETSC_COMM_WORLD, PETSC_ERR_ARG_WRONG, "%s", msg);
-    }
-  }
-  PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
-  PetscFunctionReturn(0);
-}
-
 /* Signals outside PICSolve(), which has handlers of its own (src/signals.c) for the run and its
    writes: a SIGINT, SIGTERM or SIGHUP during the set-up is noted and stops the program before
    the first step, one after the run is noted and said (the output is complete then). Without
@@ -333,8 +283,8 @@ static PetscErrorCode Run(void)
   PetscCall(PICSetUp(pic));
   PetscCall(CLISignalAgreed(&sig));
   PetscCheck(!sig, PETSC_COMM_WORLD, PETSC_ERR_SIG, "interrupted by %s during the set-up, before the first step: nothing was written", CLISignalName(sig));
+  /* an option that reached nothing has been refused by PICSetUp() (PICSetCheckOptions()) */
   PetscCall(PetscOptionsHasHelp(NULL, &help));
-  if (!help) PetscCall(CheckUnusedOptions());
   if (help) {
     /* every option has been listed by now (the grid's by PICSetUp()) */
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "picgas: -help given: options listed above, not running\n"));

@@ -506,6 +506,9 @@ struct _p_PIC {
   PICEnds        ends;
   PICDiagnostics diag;
   PetscBool      setupcalled;
+  PetscBool      checkoptions; /* -pic_check_options: refuse options that reach nothing (PICSetUp()) */
+  char         **knownopts;    /* the names the options readers were asked for, for "did you mean" */
+  PetscInt       nknownopts, maxknownopts;
   PetscBool      cellsstale; /* pic->state is behind the scheme's own state (PICUpdateCells()) */
 
   /* reliability: checkpoints, restart, signals, failed steps, test faults */
