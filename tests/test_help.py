@@ -100,7 +100,7 @@ def option_lines(text):
 
 def test_help_lists_what_the_run_can_use_with_its_defaults(tmp_path):
     """-help was 701 lines, 335 of them -pic_snes_*/-pic_ksp_* of solvers an explicit scheme never
-    makes; -pic_da_grid_x twice; -pic_domain <0.> and -pic_ts_time_span <6.95314e-310>. Now 158
+    makes; -pic_da_grid_x twice; -pic_domain <0.> and -pic_ts_time_span <6.95314e-310>. Now 159
     lines (measured, blast wave): the PIC block, the few TS and DMDA options picgas reads (with
     the TS's values), the viewers of picgas's monitors."""
     p = picgas(["-help", "-pic_scene", "shuosher"], tmp_path)
