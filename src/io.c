@@ -116,7 +116,7 @@ static PetscErrorCode PICOutputWrite(PIC pic, PICOutputData *d, PetscViewer v)
   /* which run wrote the file */
   {
     const char *version;
-    PetscCall(PICSeriesVersion(&version));
+    PetscCall(PICGetVersion(&version));
     PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "version", PETSC_STRING, version));
     PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "units", PETSC_STRING, "the scene's own units, dimensionless; a slab of unit cross section (densities per length = per volume, particle masses per area)"));
   }

@@ -13,6 +13,7 @@
        than a rank may hold) is made once, where the last of them is known.
 */
 #include "picimpl.h"
+#include <petsc/private/tsimpl.h>
 #include <errno.h>
 #include <ctype.h>
 #include <limits.h>
@@ -63,6 +64,26 @@ PetscErrorCode PICGetOptionName(PIC pic, const char opt[], char name[], size_t l
    allowed, in the words of the setter's message.
 */
 
+/* Notes the name opt ("-pic_cfl", without the object's prefix) as one that a part of the run
+   reads: the candidates of "did you mean" (PICCheckOptionsLeft()) */
+PetscErrorCode PICOptionsNoteName(PIC pic, const char opt[])
+{
+  PetscBool same;
+
+  PetscFunctionBegin;
+  for (PetscInt i = 0; i < pic->nknownopts; i++) {
+    PetscCall(PetscStrcmp(pic->knownopts[i], opt, &same));
+    if (same) PetscFunctionReturn(0);
+  }
+  if (pic->nknownopts == pic->maxknownopts) {
+    PetscInt n = pic->maxknownopts ? 2 * pic->maxknownopts : 128;
+    PetscCall(PetscRealloc(n * sizeof(char *), &pic->knownopts));
+    pic->maxknownopts = n;
+  }
+  PetscCall(PetscStrallocpy(opt, &pic->knownopts[pic->nknownopts++]));
+  PetscFunctionReturn(0);
+}
+
 /* The value of option opt as given, NULL when the option is not set; an error when it is set
    without a value. what says what the value should be. */
 PetscErrorCode PICOptionsGetValue(PetscOptionItems *PetscOptionsObject, const char opt[], const char what[], const char **value)
@@ -72,6 +93,7 @@ PetscErrorCode PICOptionsGetValue(PetscOptionItems *PetscOptionsObject, const ch
 
   PetscFunctionBegin;
   *value = NULL;
+  if (PetscOptionsObject->object && PetscOptionsObject->object->classid == PIC_CLASSID) PetscCall(PICOptionsNoteName((PIC)PetscOptionsObject->object, opt));
   PetscCall(PetscOptionsFindPair(PetscOptionsObject->options, PetscOptionsObject->prefix, opt, value, &set));
   if (!set) {
     *value = NULL;
@@ -156,8 +178,13 @@ PetscErrorCode PICOptionsRealArray(PetscOptionItems *PetscOptionsObject, const c
   PetscCall(PICOptionsGetValue(PetscOptionsObject, opt, allowed, &raw));
   *set = PETSC_FALSE;
   if (!raw) {
-    /* listed by -help */
-    PetscCall(PetscOptionsRealArray(opt, text, man, v, &m, NULL));
+    /* listed by -help with all its n values (PetscOptionsRealArray() would show the first only:
+       it takes the count of an option not given as 0) */
+    if (PetscOptionsObject->printhelp && PetscOptionsObject->count == 1 && !PetscOptionsObject->alreadyprinted) {
+      PetscCall((*PetscHelpPrintf)(PetscOptionsObject->comm, "  -%s%s <", PetscOptionsObject->prefix ? PetscOptionsObject->prefix : "", opt + 1));
+      for (PetscInt i = 0; i < n; i++) PetscCall((*PetscHelpPrintf)(PetscOptionsObject->comm, "%s%g", i ? "," : "", (double)v[i]));
+      PetscCall((*PetscHelpPrintf)(PetscOptionsObject->comm, ">: %s (%s)\n", text, man));
+    }
     PetscFunctionReturn(0);
   }
   PetscCall(PICOptionName(PetscOptionsObject->prefix, opt, name, sizeof(name)));
@@ -274,6 +301,45 @@ PetscErrorCode PICOptionsType(PetscOptionItems *PetscOptionsObject, const char o
   PetscFunctionReturn(0);
 }
 
+/* -help while PETSc's own set-from-options of the objects picgas owns run (its TS, with the
+   SNES and KSP TSSetOptionsPrefix() makes, the DMDAs and the swarm at set-up): muted. They would list every option of a
+   general TS and DMDA (700 lines, the DMDA's cell count twice, a time span of garbage), of
+   which picgas's explicit step reads a few; PICPETScOptionsView() lists those. Nested calls
+   nest. PICHelpUnmute() comes also after an error of the call between (then the error is
+   returned). */
+static int       PICHelpMuted;     /* nesting depth */
+static PetscBool PICHelpHidden;    /* -help was taken out of the database */
+static char      PICHelpValue[64]; /* its value ("intro", or none) */
+static PetscBool PICHelpHadValue;
+
+/* PETSc reads -help through PetscOptionsHasHelp(), also where it lists the types of a family
+   (PetscOptionsFList()): the option is taken out of the default database and put back */
+PetscErrorCode PICHelpMute(void)
+{
+  PetscBool   help;
+  const char *value;
+
+  PetscFunctionBegin;
+  if (PICHelpMuted++) PetscFunctionReturn(0);
+  PetscCall(PetscOptionsHasHelp(NULL, &help));
+  PICHelpHidden = help;
+  if (!help) PetscFunctionReturn(0);
+  PetscCall(PetscOptionsFindPair(NULL, NULL, "-help", &value, NULL));
+  PICHelpHadValue = (PetscBool)(value && value[0]);
+  PetscCall(PetscStrncpy(PICHelpValue, PICHelpHadValue ? value : "", sizeof(PICHelpValue)));
+  PetscCall(PetscOptionsClearValue(NULL, "-help"));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode PICHelpUnmute(void)
+{
+  PetscFunctionBegin;
+  if (!PICHelpMuted || --PICHelpMuted) PetscFunctionReturn(0);
+  if (PICHelpHidden) PetscCall(PetscOptionsSetValue(NULL, "-help", PICHelpHadValue ? PICHelpValue : NULL));
+  PICHelpHidden = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
 /* The options of PETSc's TS and DMDA under the object's prefix that picgas's time stepper and
    grid use. The TS runs one whole PIC step with the CFL bound as its step (tspic.c) and the DMDA
    holds the cells the faces were built for: any other -pic_ts_, -pic_da_ or -pic_dm_ option would
@@ -281,18 +347,94 @@ PetscErrorCode PICOptionsType(PetscOptionItems *PetscOptionsObject, const char o
    errors refer to (-pic_ts_init_time, -pic_ts_time_span, -pic_ts_exact_final_time stepover), or
    crash inside PETSc (-pic_ts_rhs_jacobian_test_mult, -pic_ts_dmswarm_monitor_moments): each is
    refused, naming the ones that are read. */
+/* clang-format off */
+static const struct {
+  const char *name, *value, *help; /* value: how -help shows it (a format: the number read) */
+} PICPETScOptions[] = {
+  {"ts_max_time",         "<%g>",     "final time; the last step is shortened to land on it (TSSetMaxTime)"},
+  {"ts_max_steps",        "<%.0f>",     "stop after this many steps (TSSetMaxSteps)"},
+  {"ts_max_reject",       "<%.0f>",     "halvings of a failing step before the run stops, 0 to 60 (TSSetMaxStepRejections)"},
+  {"ts_monitor",          "[viewer]", "one line per step: step, dt, time (TSMonitorDefault)"},
+  {"ts_monitor_frequency", "<%.0f>",    "the monitor lines (-pic_ts_monitor, -pic_monitor_totals, -pic_monitor_extrema) every N steps and at the last"},
+  {"ts_adapt_monitor",    "[viewer]", "the step size chosen, and each retried step (TSAdaptSetMonitor)"},
+  {"ts_adapt_dt_min",     "<%g>",     "smallest time step TSAdapt may choose: above the CFL bound the run stops (TSAdaptSetStepLimits)"},
+  {"ts_adapt_dt_max",     "<%g>",     "largest time step (TSAdaptSetStepLimits)"},
+  {"ts_view",             "[viewer]", "the time stepper at the end of the run (TSView)"},
+  {"ts_view_pre",         "[viewer]", "the time stepper before the run (TSView)"},
+  {"ts_type",             "<pic>",    "only pic: one PIC step per time step"},
+  {"ts_exact_final_time", "<matchstep>", "only matchstep: the run lands on the final time"},
+  {"ts_adapt_type",       "<cfl>",    "only cfl: the step is the CFL bound of the state (-pic_cfl)"},
+  {"da_grid_x",           NULL,       NULL}, /* the object's own (PICSetCells()), listed in its block */
+  {"da_processors_x",     "<ranks>",  "ranks along x, the number of ranks (DMDASetNumProcs)"},
+  {"da_overlap",          "<0>",      "overlap of the ranks' cells (DMDASetOverlap)"},
+  {"da_view",             "[viewer]", "the grid's DMDA after set-up (DMView)"},
+  {"dm_view",             "[viewer]", "the grid's DM after set-up (DMView)"},
+};
+/* clang-format on */
+
+/* -help: the options of PETSc's TS and DMDA that picgas reads (the others are refused), with the
+   current values of the TS's */
+PetscErrorCode PICPETScOptionsView(PIC pic)
+{
+  MPI_Comm  comm = PetscObjectComm((PetscObject)pic);
+  char      sub[256];
+  PetscBool help;
+  TSAdapt   adapt;
+  PetscReal dtmin, dtmax, tmax;
+  PetscInt  maxsteps;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsHasHelp(((PetscObject)pic)->options, &help));
+  if (!help) PetscFunctionReturn(0);
+  PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
+  PetscCall(TSGetAdapt(pic->ts, &adapt));
+  PetscCall(TSAdaptGetStepLimits(adapt, &dtmin, &dtmax));
+  PetscCall(TSGetMaxTime(pic->ts, &tmax));
+  PetscCall(TSGetMaxSteps(pic->ts, &maxsteps));
+  PetscCall((*PetscHelpPrintf)(comm, "----------------------------------------\nTime stepper (TS) and grid (DMDA) options that picgas reads (its TS and DMDA take no other):\n"));
+  for (size_t q = 0; q < sizeof(PICPETScOptions) / sizeof(PICPETScOptions[0]); q++) {
+    const char *name = PICPETScOptions[q].name;
+    double      v    = 0;
+    char        value[64];
+    if (!PICPETScOptions[q].help) continue;
+    if (!strcmp(name, "ts_max_time")) v = (double)tmax;
+    else if (!strcmp(name, "ts_max_steps")) v = (double)maxsteps;
+    else if (!strcmp(name, "ts_max_reject")) v = (double)pic->ts->max_reject;
+    else if (!strcmp(name, "ts_monitor_frequency")) v = (double)PetscMax(pic->ts->monitorFrequency, 1); /* 0 and 1: every step */
+    else if (!strcmp(name, "ts_adapt_dt_min")) v = (double)dtmin;
+    else if (!strcmp(name, "ts_adapt_dt_max")) v = (double)dtmax;
+    PetscCall(PetscSNPrintf(value, sizeof(value), PICPETScOptions[q].value, v));
+    PetscCall((*PetscHelpPrintf)(comm, "  -%s%s %s: %s\n", sub, name, value, PICPETScOptions[q].help));
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscInt PICEditDistance(const char *, const char *);
+
+/* The PETSc option picgas reads nearest to nm ("ts_max_tme"), within 2 edits, or NULL */
+static const char *PICNearestPETScOption(const char nm[])
+{
+  const char *best  = NULL;
+  PetscInt    bestd = 3;
+
+  for (size_t q = 0; q < sizeof(PICPETScOptions) / sizeof(PICPETScOptions[0]); q++) {
+    PetscInt d = PICEditDistance(nm, PICPETScOptions[q].name);
+    if (d < bestd) {
+      bestd = d;
+      best  = PICPETScOptions[q].name;
+    }
+  }
+  return best;
+}
+
 static PetscErrorCode PICCheckPETScOptionNames(PIC pic, const char sub[])
 {
-  static const char *ts[] = {"max_time", "max_steps", "max_reject", "monitor", "view", "view_pre", "adapt_monitor", "adapt_dt_max", "adapt_dt_min", "type", "exact_final_time", "adapt_type", NULL};
-  static const char *da[] = {"grid_x", "processors_x", "overlap", "view", NULL};
-  static const char *dm[] = {"view", NULL};
   static const struct {
-    const char  *family, *what;
-    const char **ok;
+    const char *family, *what;
   } fam[] = {
-    {"ts_", "time stepper (one PIC step, its dt the CFL bound)", ts},
-    {"da_", "grid", da},
-    {"dm_", "grid", dm},
+    {"ts_", "time stepper (one PIC step, its dt the CFL bound)"},
+    {"da_", "grid"},
+    {"dm_", "grid"},
   };
   MPI_Comm comm = PetscObjectComm((PetscObject)pic);
   size_t   lsub = strlen(sub);
@@ -309,14 +451,15 @@ static PetscErrorCode PICCheckPETScOptionNames(PIC pic, const char sub[])
       const size_t lf    = strlen(fam[f].family);
       PetscBool    found = PETSC_FALSE;
       if (strncasecmp(nm, fam[f].family, lf)) continue;
-      for (PetscInt k = 0; fam[f].ok[k]; k++)
-        if (!strcasecmp(nm + lf, fam[f].ok[k])) found = PETSC_TRUE;
+      for (size_t k = 0; k < sizeof(PICPETScOptions) / sizeof(PICPETScOptions[0]); k++)
+        if (!strcasecmp(nm, PICPETScOptions[k].name)) found = PETSC_TRUE;
       (void)PetscSNPrintf(bad, sizeof(bad), "-%s%s", sub, nm);
       if (!found) {
         kind = 1;
-        for (PetscInt k = 0; fam[f].ok[k]; k++) {
+        for (size_t k = 0; k < sizeof(PICPETScOptions) / sizeof(PICPETScOptions[0]); k++) {
           size_t l = strlen(list);
-          (void)PetscSNPrintf(list + l, sizeof(list) - l, "%s-%s%s%s", k ? ", " : "", sub, fam[f].family, fam[f].ok[k]);
+          if (strncmp(PICPETScOptions[k].name, fam[f].family, lf)) continue;
+          (void)PetscSNPrintf(list + l, sizeof(list) - l, "%s-%s%s", l ? ", " : "", sub, PICPETScOptions[k].name);
         }
         (void)PetscSNPrintf(badval, sizeof(badval), "%s", fam[f].what);
       } else if (!strcasecmp(nm, "ts_exact_final_time") && values[i] && strcasecmp(values[i], "matchstep")) {
@@ -329,6 +472,10 @@ static PetscErrorCode PICCheckPETScOptionNames(PIC pic, const char sub[])
     }
   }
   PetscCall(PetscOptionsLeftRestore(((PetscObject)pic)->options, &n, &names, &values));
+  if (kind == 1) {
+    const char *near = PICNearestPETScOption(bad + 1 + lsub);
+    PetscCheck(!near, comm, PETSC_ERR_ARG_WRONG, "%s is not used by picgas's %s: did you mean -%s%s? (the options of it that are read are %s)", bad, badval, sub, near, list);
+  }
   PetscCheck(kind != 1, comm, PETSC_ERR_ARG_WRONG, "%s is not used by picgas's %s: the options of it that are read are %s", bad, badval, list);
   PetscCheck(kind != 2, comm, PETSC_ERR_ARG_WRONG, "%s %s", bad, badval);
   PetscFunctionReturn(0);
@@ -351,6 +498,7 @@ static PetscErrorCode PICCheckPETScOptions(PIC pic, const char sub[])
     {"-ts_max_time", PETSC_FALSE, 0, 0, "a number (the final time, > 0)"},
     {"-ts_max_steps", PETSC_TRUE, 0, PETSC_MAX_INT, "an integer, the most steps, 0 <= N <= 2147483647"},
     {"-ts_max_reject", PETSC_TRUE, 0, 60, "an integer, halvings of a failing step, 0 <= N <= 60"},
+    {"-ts_monitor_frequency", PETSC_TRUE, 1, PETSC_MAX_INT, "an integer, the steps between monitor lines, N >= 1"},
     {"-ts_adapt_dt_max", PETSC_FALSE, 0, 0, "a number (the largest time step)"},
     {"-ts_adapt_dt_min", PETSC_FALSE, 0, 0, "a number (the smallest time step)"},
     {"-da_overlap", PETSC_TRUE, 0, PETSC_MAX_INT, "an integer, >= 0"},
@@ -491,7 +639,13 @@ static PetscErrorCode PICTSSetFromOptions(PIC pic)
     PetscCall(TSCreate(comm, &pic->ts));
     PetscCall(TSSetType(pic->ts, TSPIC));
   }
-  PetscCall(TSSetOptionsPrefix(pic->ts, sub));
+  {
+    PetscErrorCode ierr;
+    PetscCall(PICHelpMute()); /* it makes the SNES and its KSP */
+    ierr = TSSetOptionsPrefix(pic->ts, sub);
+    PetscCall(PICHelpUnmute());
+    PetscCall(ierr);
+  }
   PetscCall(TSSetApplicationContext(pic->ts, pic));
   PetscCall(TSSetMaxTime(pic->ts, pic->tfinal));
   PetscCall(TSSetExactFinalTime(pic->ts, TS_EXACTFINALTIME_MATCHSTEP));
@@ -503,7 +657,15 @@ static PetscErrorCode PICTSSetFromOptions(PIC pic)
     PetscCall(TSAdaptSetSafety(adapt, 1.0, 1.0));
   }
   PetscCall(PICCheckPETScOptions(pic, sub));
-  PetscCall(TSSetFromOptions(pic->ts));
+  {
+    PetscErrorCode ierr;
+    PetscCall(PICHelpMute()); /* PICPETScOptionsView() lists what picgas reads */
+    ierr = TSSetFromOptions(pic->ts);
+    PetscCall(PICHelpUnmute());
+    PetscCall(ierr);
+  }
+  PetscCall(PICTSMonitorFrequencySet(pic->ts)); /* -pic_ts_monitor_frequency */
+  PetscCall(PICPETScOptionsView(pic));
   PetscCall(PetscObjectTypeCompare((PetscObject)pic->ts, TSPIC, &flg));
   PetscCheck(flg, comm, PETSC_ERR_ARG_WRONG, "-%sts_type must be '%s': the PIC step is not an ODE right-hand side", sub, TSPIC);
   PetscCall(TSGetMaxTime(pic->ts, &tmax));
@@ -584,9 +746,137 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   if (pic->scheme.ops.setfromoptions) PetscCall((*pic->scheme.ops.setfromoptions)(pic, PetscOptionsObject));
   PetscCall(PICCheckpointSetFromOptions(pic, PetscOptionsObject));
   PetscCall(PICBoundsSetFromOptions(pic, PetscOptionsObject));
+  PetscCall(PetscOptionsBool("-pic_check_options", "Refuse the options that reach nothing (a typo, another scene's, -ts_* without -pic_) at set-up", "PICSetCheckOptions", pic->checkoptions, &pic->checkoptions, NULL));
   PetscOptionsEnd();
   pic->setfromoptionscalled = PETSC_TRUE;
 
   PetscCall(PICTSSetFromOptions(pic));
+  PetscFunctionReturn(0);
+}
+
+/* The edit distance of a and b (optimal string alignment: insertions, deletions, substitutions
+   and transpositions of neighbours count 1), or a large number for long names */
+static PetscInt PICEditDistance(const char *a, const char *b)
+{
+  PetscInt d[3][65], la = (PetscInt)strlen(a), lb = (PetscInt)strlen(b);
+
+  if (la > 64 || lb > 64) return PETSC_MAX_INT;
+  for (PetscInt j = 0; j <= lb; j++) d[0][j] = j;
+  for (PetscInt i = 1; i <= la; i++) {
+    PetscInt *cur = d[i % 3], *prev = d[(i + 2) % 3], *prev2 = d[(i + 1) % 3];
+    cur[0] = i;
+    for (PetscInt j = 1; j <= lb; j++) {
+      const PetscInt cost = a[i - 1] != b[j - 1];
+      cur[j]              = PetscMin(PetscMin(prev[j] + 1, cur[j - 1] + 1), prev[j - 1] + cost);
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) cur[j] = PetscMin(cur[j], prev2[j - 2] + 1);
+    }
+  }
+  return d[la % 3][lb];
+}
+
+/* The known name nearest to nm ("pic_ppcc": without the prefix and the dash), if near enough to
+   be a typo of it: at most 1 edit in a name of up to 8 characters after pic_, 2 up to 16, else 3 */
+static const char *PICNearestOption(PIC pic, const char nm[])
+{
+  static const char *others[] = {"-pic_scene", "-pic_view", "-pic_catch_signals", "-pic_lagrange_predictor", "-pic_monitor_totals", "-pic_monitor_extrema", "-pic_check_options", NULL};
+  const char        *best     = NULL;
+  PetscInt           bestd = PETSC_MAX_INT, len = (PetscInt)strlen(nm) - 4;
+  const PetscInt     limit = len <= 8 ? 1 : (len <= 16 ? 2 : 3);
+  static char        ts[64];
+
+  for (PetscInt i = 0; i < pic->nknownopts; i++) {
+    PetscInt d = PICEditDistance(nm, pic->knownopts[i] + 1);
+    if (d < bestd) {
+      bestd = d;
+      best  = pic->knownopts[i];
+    }
+  }
+  for (PetscInt i = 0; others[i]; i++) {
+    PetscInt d = PICEditDistance(nm, others[i] + 1);
+    if (d < bestd) {
+      bestd = d;
+      best  = others[i];
+    }
+  }
+  for (size_t q = 0; q < sizeof(PICPETScOptions) / sizeof(PICPETScOptions[0]); q++) {
+    char     name[64];
+    PetscInt d;
+    (void)PetscSNPrintf(name, sizeof(name), "pic_%s", PICPETScOptions[q].name);
+    d = PICEditDistance(nm, name);
+    if (d < bestd) {
+      bestd = d;
+      (void)PetscSNPrintf(ts, sizeof(ts), "-%s", name);
+      best = ts;
+    }
+  }
+  return bestd <= limit ? best : NULL;
+}
+
+/*
+   The options that reached nothing, after the set-up (PICSetUp(), unless -pic_check_options 0
+   or PICSetCheckOptions()): an option under the object's prefix and pic_ that nothing has read
+   is a typo (with "did you mean" the nearest name a part of the run reads) or belongs to another
+   scene or scheme: refused rather than run without it. So is an option of the objects picgas
+   owns without its pic_ (-ts_max_steps, -da_grid_x: they reach nothing), and one written with
+   two dashes. PETSc reads a few TS and DM viewing options only at the end of TSSolve(): they are
+   looked up here first. PETSc's own late-read options (-log_view, -malloc_*, -viewer_*,
+   -options_left, -info, -fp_trap, ...) are in none of these families. Not with -help (the run
+   does not go on).
+*/
+PetscErrorCode PICCheckOptionsLeft(PIC pic)
+{
+  const char  *late[] = {"-pic_ts_view", "-pic_ts_view_pre", "-pic_ts_view_solution", "-pic_ts_convergence_estimate", "-pic_ts_convergence_temporal", "-pic_ts_trajectory_type", "-pic_dm_view", "-pic_vec_view", "-pic_view"};
+  PetscOptions opts   = ((PetscObject)pic)->options;
+  MPI_Comm     comm   = PetscObjectComm((PetscObject)pic);
+  const char  *pre;
+  char         sub[256];
+  size_t       lpre, lsub;
+  PetscInt     n;
+  char       **names, **values;
+  PetscBool    has;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsHasHelp(opts, &has));
+  if (!pic->checkoptions || has) PetscFunctionReturn(0);
+  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
+  PetscCall(PICGetSubPrefix(pic, sub, sizeof(sub)));
+  lpre = pre ? strlen(pre) : 0;
+  lsub = strlen(sub);
+  for (size_t i = 0; i < sizeof(late) / sizeof(late[0]); i++) PetscCall(PetscOptionsHasName(opts, pre, late[i], &has));
+  PetscCall(PetscOptionsLeftGet(opts, &n, &names, &values));
+  for (PetscInt i = 0; i < n; i++) {
+    /* PETSc keeps the names without their dash: "--pic_cfl" is kept as "-pic_cfl" */
+    const PetscBool twodashes                            = (PetscBool)(names[i][0] == '-');
+    const char     *nm                                   = twodashes ? names[i] + 1 : names[i];
+    char            msg[2 * PETSC_MAX_OPTION_NAME + 512] = "";
+    /* the options of the objects picgas owns all start with <prefix>pic_ (its TS, DMDA,
+       vectors): without it they reach nothing */
+    const struct {
+      const char *pre, *what;
+    } owned[] = {
+      /* clang-format off */
+      {"ts_",   "the time stepper's"},
+      {"da_",   "the grid's (DMDA)"},
+      {"dm_",   "the grid's (DM)"},
+      {"vec_",  "the vectors'"},
+      {"snes_", "the solvers'"},
+      {"ksp_",  "the solvers'"}
+      /* clang-format on */
+    };
+    if (twodashes && (!lpre || !strncmp(nm, pre, lpre) || !strncmp(nm, sub, lsub))) PetscCall(PetscSNPrintf(msg, sizeof(msg), "--%s: options take one dash: -%s", nm, nm));
+    else if (twodashes) continue;
+    else if (!strncmp(nm, sub, lsub)) {
+      const char *near = PICNearestOption(pic, nm + lpre);
+      if (near) PetscCall(PetscSNPrintf(msg, sizeof(msg), "unknown option -%s: did you mean -%s%s? (no part of this run reads -%s; -help lists the options)", nm, pre ? pre : "", near + 1, nm));
+      else PetscCall(PetscSNPrintf(msg, sizeof(msg), "unknown option -%s: no part of this run (scene, scheme, grid, time stepper) reads it; -help lists the options", nm));
+    } else
+      for (size_t k = 0; k < sizeof(owned) / sizeof(owned[0]) && !msg[0]; k++)
+        if (!strncmp(nm, owned[k].pre, strlen(owned[k].pre))) PetscCall(PetscSNPrintf(msg, sizeof(msg), "-%s: %s options start with -%s: did you mean -%s%s?", nm, owned[k].what ? owned[k].what : "these", sub, sub, nm)); /* never NULL: GCC -O1 with the sanitizers cannot tell */
+    if (msg[0]) {
+      PetscCall(PetscOptionsLeftRestore(opts, &n, &names, &values));
+      SETERRQ(comm, PETSC_ERR_ARG_WRONG, "%s", msg);
+    }
+  }
+  PetscCall(PetscOptionsLeftRestore(opts, &n, &names, &values));
   PetscFunctionReturn(0);
 }

@@ -4,6 +4,11 @@
 #include <errno.h>
 #include <signal.h>
 #include <sys/stat.h>
+#include "picgas_version.h"
+
+#if PICGAS_VERSION_MAJOR != PICGAS_CMAKE_VERSION_MAJOR || PICGAS_VERSION_MINOR != PICGAS_CMAKE_VERSION_MINOR
+  #error "PICGAS_VERSION_MAJOR/MINOR of include/picgas.h differ from the project version of CMakeLists.txt"
+#endif
 
 PetscClassId     PIC_CLASSID;
 PetscLogEvent    PIC_Regrid, PIC_Resample;
@@ -19,6 +24,34 @@ const char *const PICGridTypes[]        = {"uniform", "stretched", "adaptive", "
 const char *const PICDensityUpdates[]   = {"exp", "volume", "jacobian", "PICDensityUpdate", "PIC_DENSITY_", NULL};
 const char *const PICPressureAverages[] = {"mass", "volume", "PICPressureAverage", "PIC_PRESSURE_", NULL};
 const char *const PICEnergyExchanges[]  = {"mass", "volume", "relax", "PICEnergyExchange", "PIC_EXCHANGE_", NULL};
+
+/*@C
+   PICGetVersion - the version of the picgas library: "picgas X.Y.Z", followed where it was built
+   from a git checkout by what git describe said of the source at configure time, e.g.
+   "picgas 0.2.0 (git 15ef361-dirty)"
+
+   Not Collective
+
+   Output Parameter:
+.  version - a static string (do not free it)
+
+   Options Database Key:
+.  -version - the picgas program prints it, then PETSc's version, and does not run
+
+   Level: beginner
+
+.seealso: PetscGetVersion()
+@*/
+PetscErrorCode PICGetVersion(const char **version)
+{
+  static const char text[] = "picgas " PICGAS_CMAKE_VERSION;
+  static const char full[] = "picgas " PICGAS_CMAKE_VERSION " (git " PICGAS_GIT_DESCRIBE ")";
+
+  PetscFunctionBegin;
+  PetscValidPointer(version, 1);
+  *version = PICGAS_GIT_DESCRIBE[0] ? full : text;
+  PetscFunctionReturn(0);
+}
 
 /*@C
    PICFinalizePackage - frees the registries; called by PetscFinalize()
@@ -169,6 +202,7 @@ PetscErrorCode PICCreate(MPI_Comm comm, PIC *pic)
   p->ppc           = 100;
   p->cfl           = 0.5;
   p->lastmonitored = -1;
+  p->checkoptions  = PETSC_TRUE;
   PetscCall(PICSetSchemeType(p, "individual"));
   PetscCall(PICSetInterpolationType(p, "linear"));
   PetscCall(PICSetViscosityType(p, "standard"));
@@ -233,6 +267,8 @@ PetscErrorCode PICDestroy(PIC *pic)
   PetscCall(PICGridDestroy(p));
   PetscCall(PICGridFreeFaces(p));
   PetscCall(PetscFree(p->grid.userfaces));
+  for (PetscInt i = 0; i < p->nknownopts; i++) PetscCall(PetscFree(p->knownopts[i]));
+  PetscCall(PetscFree(p->knownopts));
   PetscCall(PetscHeaderDestroy(pic));
   PetscFunctionReturn(0);
 }
@@ -324,7 +360,8 @@ static PetscErrorCode PICTSMonitor(TS ts, PetscInt step, PetscReal t, Vec u, voi
 @*/
 PetscErrorCode PICSetUp(PIC pic)
 {
-  MPI_Comm comm;
+  MPI_Comm       comm;
+  PetscErrorCode ierr;
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(pic, PIC_CLASSID, 1);
@@ -337,7 +374,11 @@ PetscErrorCode PICSetUp(PIC pic)
   PetscCall(PICCheckpointCheckWritable(pic));
   PetscCall(PICReferenceCheck(pic));
 
-  PetscCall(PICGridCreate(pic, NULL));
+  /* the DMDAs and the swarm: PETSc's -help listing of them muted (PICHelpMute()) */
+  PetscCall(PICHelpMute());
+  ierr = PICGridCreate(pic, NULL);
+  PetscCall(PICHelpUnmute());
+  PetscCall(ierr);
 
   /* the inflow states' energies and sound speeds, by the EOS */
   for (PetscInt side = 0; side < 2; side++) {
@@ -351,7 +392,10 @@ PetscErrorCode PICSetUp(PIC pic)
   for (PetscInt side = 0; side < 2; side++) pic->ends.inshift[side] = 0.5 * pic->hw[side ? pic->cells - 1 : 0] / pic->ppc;
   if (pic->rs.file[0]) PetscCall(PICRestartLoad(pic)); /* the state and the run's totals of a checkpoint */
   else {
-    PetscCall((*pic->scheme.ops.setup)(pic));
+    PetscCall(PICHelpMute());
+    ierr = (*pic->scheme.ops.setup)(pic);
+    PetscCall(PICHelpUnmute());
+    PetscCall(ierr);
     PetscCall(PICComputeTotals(pic, &pic->diag.mass0, &pic->diag.energy0));
   }
 
@@ -373,6 +417,8 @@ PetscErrorCode PICSetUp(PIC pic)
   PetscCall(PICProgressSetFromOptions(pic)); /* -pic_progress (src/progress.c) */
   PetscCall(PetscLogEventEnd(PIC_Setup, pic, 0, 0, 0));
   PetscCall(PICViewFromOptions(pic, NULL, "-pic_view"));
+  /* before the first step: an option that reached nothing is an error (-pic_check_options) */
+  PetscCall(PICCheckOptionsLeft(pic));
   PetscFunctionReturn(0);
 }
 

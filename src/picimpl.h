@@ -79,7 +79,6 @@ PETSC_INTERN PetscErrorCode PICSeriesSetUp(PIC);
 PETSC_INTERN PetscErrorCode PICSeriesEnd(PIC, PetscErrorCode);
 PETSC_INTERN PetscErrorCode PICSeriesDestroy(PIC);
 PETSC_INTERN PetscErrorCode PICSeriesWriteXDMF(PIC);
-PETSC_INTERN PetscErrorCode PICSeriesVersion(const char **);
 /* reference.c: the exact solution's cell averages on the grid (io.c writes them to /exact) */
 PETSC_INTERN PetscErrorCode PICExactCellAverages(PIC, PetscBool *, Vec[4]);
 /* -- end files -- */
@@ -304,6 +303,13 @@ PETSC_INTERN PetscErrorCode PICReferenceCheck(PIC);
 /* tspic.c */
 #define TSPIC "pic"
 PETSC_INTERN PetscErrorCode TSCreate_PIC(TS);
+PETSC_INTERN PetscErrorCode PICTSMonitorFrequencySet(TS);
+PETSC_INTERN PetscErrorCode PICHelpMute(void);
+PETSC_INTERN PetscErrorCode PICHelpUnmute(void);
+PETSC_INTERN PetscErrorCode PICPETScOptionsView(PIC);
+PETSC_INTERN PetscErrorCode PICCheckOptionsLeft(PIC);
+PETSC_INTERN PetscErrorCode PICOptionsNoteName(PIC, const char[]);
+PETSC_INTERN PetscBool      PICTSMonitorDue(TS, PetscInt);
 
 /* -- options (helper options) -- */
 /* options.c: the object's option name opt with its prefix (for the setters' messages); a choice

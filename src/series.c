@@ -153,7 +153,7 @@ static PetscErrorCode SeriesRootAttributes(PIC pic, PICSeries s, const char stat
   PetscCall(AttrString(root, "iterationEncoding", "groupBased"));
   PetscCall(AttrString(root, "iterationFormat", "/data/%T/"));
   PetscCall(AttrString(root, "software", "picgas"));
-  PetscCall(PICSeriesVersion(&version));
+  PetscCall(PICGetVersion(&version));
   PetscCall(AttrString(root, "softwareVersion", version));
   PetscCall(AttrString(root, "author", "picgas"));
   if (localtime_r(&now, &tmv)) (void)strftime(date, sizeof(date), "%Y-%m-%d %H:%M:%S %z", &tmv);
@@ -645,17 +645,5 @@ PetscErrorCode PICSeriesDestroy(PIC pic)
   PetscCall(PetscFree(s->itt));
   PetscCall(PetscFree(s->itn));
   PetscCall(PetscFree(pic->series));
-  PetscFunctionReturn(0);
-}
-
-/* picgas's version for the files' attributes */
-PetscErrorCode PICSeriesVersion(const char **v)
-{
-  PetscFunctionBegin;
-#if defined(PICGAS_VERSION_STRING)
-  *v = PICGAS_VERSION_STRING;
-#else
-  *v = "unknown";
-#endif
   PetscFunctionReturn(0);
 }
