@@ -64,6 +64,7 @@ add_library(picgas
   src/monitor.c
   src/series.c
   src/progress.c
+  src/history.c
   src/balance.c
   src/grid.c
   ${PICGAS_PLUGIN_SOURCES})

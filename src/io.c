@@ -47,7 +47,8 @@ static PetscErrorCode PICOutputPrepare(PIC pic, PICOutputData *d, PetscInt64 *by
   *bytes = 8 * ((PetscInt64)6 * pic->cells + 1);
   /* the scheme's datasets: the particles, the Lagrangian scheme's zones */
   if (pic->scheme.ops.outputsize) PetscCall((*pic->scheme.ops.outputsize)(pic, bytes, nd));
-  *bytes += (PetscInt64)strlen(d->opts) + 4096; /* the attributes */
+  PetscCall(PICHistoryPrepareOutput(pic, bytes, nd)); /* the current state recorded; /history */
+  *bytes += (PetscInt64)strlen(d->opts) + 4096;       /* the attributes */
   PetscFunctionReturn(0);
 }
 
@@ -72,6 +73,7 @@ static PetscErrorCode PICOutputWrite(PIC pic, PICOutputData *d, PetscViewer v)
   PetscCall(PetscViewerHDF5PopGroup(v));
 
   if (pic->scheme.ops.viewhdf5) PetscCall((*pic->scheme.ops.viewhdf5)(pic, v));
+  PetscCall(PICHistoryViewHDF5(pic, v, "/history"));
 
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scene", PETSC_STRING, pic->scene.name));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scheme", PETSC_STRING, pic->scheme.name));

@@ -580,6 +580,7 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   if (pic->scene.setfromoptions) PetscCall((*pic->scene.setfromoptions)(pic, PetscOptionsObject, pic->scene.setfromoptionsctx));
   PetscCall(PICFilesSetFromOptions(pic, PetscOptionsObject));
   PetscCall(PICSeriesSetFromOptions(pic, PetscOptionsObject));
+  PetscCall(PICHistorySetFromOptions(pic, PetscOptionsObject));
   PetscCall(PICBalanceSetFromOptions(pic, PetscOptionsObject));
   if (pic->scheme.ops.setfromoptions) PetscCall((*pic->scheme.ops.setfromoptions)(pic, PetscOptionsObject));
   PetscCall(PICCheckpointSetFromOptions(pic, PetscOptionsObject));

@@ -226,6 +226,7 @@ PetscErrorCode PICDestroy(PIC *pic)
   if (p->visc.destroy) PetscCall((*p->visc.destroy)(p->visc.ctx));
   if (p->dupd.destroy) PetscCall((*p->dupd.destroy)(p->dupd.ctx));
   PetscCall(PICSeriesDestroy(p));
+  PetscCall(PICHistoryDestroy(p));
   PetscCall(PICMonitorDestroyAll(p));
   PetscCall(PetscFree(p->kern.cbuf));
   PetscCall(TSDestroy(&p->ts));
@@ -370,6 +371,7 @@ PetscErrorCode PICSetUp(PIC pic)
   PetscCall(PetscObjectChangeTypeName((PetscObject)pic, pic->scheme.name));
   PetscCall(PICMonitorSetFromOptions(pic));
   PetscCall(PICSeriesSetUp(pic));            /* its first iteration at the first monitor call, step 0 */
+  PetscCall(PICHistorySetUp(pic));           /* -pic_history, -pic_history_csv (src/history.c) */
   PetscCall(PICProgressSetFromOptions(pic)); /* -pic_progress (src/progress.c) */
   PetscCall(PetscLogEventEnd(PIC_Setup, pic, 0, 0, 0));
   PetscCall(PICViewFromOptions(pic, NULL, "-pic_view"));

@@ -80,6 +80,14 @@ PETSC_INTERN PetscErrorCode PICSeriesEnd(PIC, PetscErrorCode);
 PETSC_INTERN PetscErrorCode PICSeriesDestroy(PIC);
 PETSC_INTERN PetscErrorCode PICSeriesWriteXDMF(PIC);
 PETSC_INTERN PetscErrorCode PICSeriesVersion(const char **);
+/* history.c: the history records (-pic_history, -pic_history_csv, -pic_history_interval); the
+   output's and the series' /history datasets */
+PETSC_INTERN PetscErrorCode PICHistorySetFromOptions(PIC, PetscOptionItems *);
+PETSC_INTERN PetscErrorCode PICHistorySetUp(PIC);
+PETSC_INTERN PetscErrorCode PICHistoryPrepareOutput(PIC, PetscInt64 *, PetscInt *);
+PETSC_INTERN PetscErrorCode PICHistoryViewHDF5(PIC, PetscViewer, const char[]);
+PETSC_INTERN PetscErrorCode PICHistoryViewSeries(PIC, PetscViewer);
+PETSC_INTERN PetscErrorCode PICHistoryDestroy(PIC);
 /* -- end files -- */
 /* -- run bounds and signals (tspic.c, signals.c): prototypes -- */
 #define PIC_STEPS_PER_CELL 1e4 /* the default bound on the steps a run may need, per cell */

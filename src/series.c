@@ -624,6 +624,7 @@ PetscErrorCode PICSeriesEnd(PIC pic, PetscErrorCode ierr)
     (void)PetscErrorMessage(ierr, NULL, &specific);
     PetscCall(PetscSNPrintf(status, sizeof(status), "failed: %s", specific && specific[0] ? specific : "the run stopped with an error"));
   } else PetscCall(PetscStrncpy(status, pic->status[0] ? pic->status : "complete", sizeof(status)));
+  if (!s->writing) PetscCall(PICHistoryViewSeries(pic, s->v)); /* /picgas/history (src/history.c) */
   PetscCall(SeriesRootAttributes(pic, s, status));
   PetscCall(PetscViewerDestroy(&s->v));
   PetscFunctionReturn(0);

@@ -434,6 +434,8 @@ typedef struct {
 
 /* the time series of a run (src/series.c), opaque here */
 typedef struct _n_PICSeries *PICSeries;
+/* the history of a run (src/history.c), opaque here */
+typedef struct _n_PICHistory *PICHistory;
 
 struct _p_PIC {
   PETSCHEADER(int);
@@ -456,6 +458,7 @@ struct _p_PIC {
   PetscReal          inflowe[2], inflowc[2]; /* their specific internal energy and sound speed (set-up) */
   char               output[PETSC_MAX_PATH_LEN];
   PICSeries          series;                        /* -pic_output_series (src/series.c); NULL: none */
+  PICHistory         history;                       /* -pic_history, -pic_history_csv (src/history.c); NULL: none */
   char               reference[PETSC_MAX_PATH_LEN]; /* "exact", "none" or a picgas HDF5 file */
   PetscBool          refdefault;                    /* reference chosen by default, not by the user */
   PetscReal          reftime;                       /* the time of a reference file */
