@@ -135,12 +135,22 @@ static PetscErrorCode HistoryRecord(PIC pic, PICHistory h)
     PetscCall(PetscArraycpy(h->rec + h->n * h->ncol, v, h->ncol));
     h->n++;
   }
-  if (h->fp) {
-    /* %.17g: the values read back are the doubles of the datasets, bit for bit */
-    fprintf(h->fp, "%" PetscInt_FMT, step);
-    for (PetscInt c = 1; c < h->ncol; c++) fprintf(h->fp, ",%.17g", (double)v[c]);
-    fprintf(h->fp, "\n");
-    PetscCheck(!ferror(h->fp) && !fflush(h->fp), PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot write -pic_history_csv '%s': %s", h->csv, strerror(errno));
+  if (h->csv[0]) {
+    /* rank 0 writes; a failed write (a full disk) stops the run on every rank */
+    PetscBool ok  = PETSC_TRUE;
+    int       err = 0;
+    if (h->fp) {
+      /* %.17g: the values read back are the doubles of the datasets, bit for bit */
+      fprintf(h->fp, "%" PetscInt_FMT, step);
+      for (PetscInt c = 1; c < h->ncol; c++) fprintf(h->fp, ",%.17g", (double)v[c]);
+      fprintf(h->fp, "\n");
+      if (ferror(h->fp) || fflush(h->fp)) {
+        ok  = PETSC_FALSE;
+        err = errno;
+      }
+    }
+    PetscCallMPI(MPI_Bcast(&ok, 1, MPIU_BOOL, 0, PetscObjectComm((PetscObject)pic)));
+    PetscCheck(ok, PetscObjectComm((PetscObject)pic), PETSC_ERR_FILE_WRITE, "cannot write -pic_history_csv '%s'%s%s", h->csv, err ? ": " : "", err ? strerror(err) : "");
   }
   PetscFunctionReturn(0);
 }
