@@ -2,8 +2,9 @@
 options.
 
 Documented layout (README "Output (HDF5)"): datasets /grid/{x,rho,u,e,p} of length cells,
-/grid/faces of length cells + 1 and /particles/{x,m,u,e} (+ /particles/rho with the individual scheme only) of the particle count;
-root attributes scene, scheme, interp, eos, viscosity, bc_left, bc_right (strings), time, gamma, pinf, wall_time,
+/grid/faces of length cells + 1 and /particles/{x,m,u,e} (+ /particles/rho with the individual scheme only) of the particle count,
+/exact/{rho,u,p,e} of length cells where the reference is the exact solution;
+root attributes scene, scheme, interp, eos, viscosity, bc_left, bc_right, version, units (strings), time, gamma, pinf, wall_time,
 mass_initial, mass_final, energy_initial, energy_final, mass_in, energy_in (reals), steps, cells,
 ppc, ranks, regrids (integers), grid (string).
 """
@@ -17,7 +18,8 @@ from conftest import load, run, run_and_load, slow_except
 
 GRID = {"x", "rho", "u", "e", "p"}
 PARTICLES = {"x", "m", "u", "e"}
-STRING_ATTRS = {"scene", "scheme", "interp", "eos", "viscosity", "bc_left", "bc_right", "status", "grid", "run_id", "options"}
+STRING_ATTRS = {"scene", "scheme", "interp", "eos", "viscosity", "bc_left", "bc_right", "status", "grid", "run_id", "options",
+                "version", "units"}
 # written when the run has a reference (-pic_reference; by default the exact solution where the
 # scene has one, as sod has)
 REFERENCE_ATTRS = {"reference", "l1_rho", "l1_u", "l1_p", "l1_e"}
@@ -50,7 +52,13 @@ def test_datasets_exactly_as_documented(written):
     opts, _, _, path = written
     individual = opts["-pic_scheme"] == "individual"
     with h5py.File(path, "r") as f:
-        assert set(f.keys()) == {"grid", "particles"}
+        # /exact: the exact solution's cell averages where the reference is the exact solution (sod)
+        exact = opts["-pic_scene"] == "sod"
+        assert set(f.keys()) == ({"grid", "particles", "exact"} if exact else {"grid", "particles"})
+        if exact:
+            assert set(f["exact"].keys()) == {"rho", "u", "p", "e"}
+            for k in f["exact"]:
+                assert f["exact"][k].shape == (CELLS,) and f["exact"][k].dtype == np.float64, k
         assert set(f["grid"].keys()) == GRID | {"faces"}
         faces = f["grid"]["faces"][()]
         assert faces.shape == (CELLS + 1,) and np.all(np.diff(faces) > 0)
