@@ -272,24 +272,27 @@ static PetscErrorCode WriteParticles(PIC pic, PetscViewer v, const char base[], 
     PetscCall(AttrDouble(obj, "unitSI", 1.0));
     PIC_H5CHECK(H5Oclose(obj), p);
   }
-  /* the records' attributes */
-  PetscCall(PetscSNPrintf(p, sizeof(p), "%s/position", g));
-  PetscCall(RecordAttributes(v, p, DimLength, PETSC_FALSE));
-  PetscCall(PetscSNPrintf(p, sizeof(p), "%s/position/x", g));
-  PetscCall(ComponentAttributes(v, p));
-  PetscCall(PetscSNPrintf(p, sizeof(p), "%s/positionOffset", g));
-  PetscCall(RecordAttributes(v, p, DimLength, PETSC_FALSE));
-  PetscCall(PetscSNPrintf(p, sizeof(p), "%s/velocity", g));
-  PetscCall(RecordAttributes(v, p, DimVelocity, PETSC_FALSE));
-  PetscCall(PetscSNPrintf(p, sizeof(p), "%s/velocity/x", g));
-  PetscCall(ComponentAttributes(v, p));
-  PetscCall(PetscSNPrintf(p, sizeof(p), "%s/mass", g));
-  PetscCall(RecordAttributes(v, p, DimAreaMass, PETSC_TRUE));
-  PetscCall(PetscSNPrintf(p, sizeof(p), "%s/internal_energy", g));
-  PetscCall(RecordAttributes(v, p, DimEnergy, PETSC_TRUE));
-  if (indiv) {
-    PetscCall(PetscSNPrintf(p, sizeof(p), "%s/density", g));
-    PetscCall(RecordAttributes(v, p, DimDensity, PETSC_TRUE));
+  /* the records' attributes: a record with its component x, or a scalar record (the dataset) */
+  {
+    static const struct {
+      const char   *name;
+      const double *dim;
+      PetscBool     scalar, has; /* has: written for this scheme (density: individual only) */
+    } rec[] = {
+      {"position", DimLength, PETSC_FALSE, PETSC_TRUE},
+      {"positionOffset", DimLength, PETSC_FALSE, PETSC_TRUE},
+      {"velocity", DimVelocity, PETSC_FALSE, PETSC_TRUE},
+      {"mass", DimAreaMass, PETSC_TRUE, PETSC_TRUE},
+      {"internal_energy", DimEnergy, PETSC_TRUE, PETSC_TRUE},
+      {"density", DimDensity, PETSC_TRUE, PETSC_FALSE}};
+    for (size_t r = 0; r < sizeof(rec) / sizeof(rec[0]); r++) {
+      if (!rec[r].has && !indiv) continue;
+      PetscCall(PetscSNPrintf(p, sizeof(p), "%s/%s", g, rec[r].name));
+      PetscCall(RecordAttributes(v, p, rec[r].dim, rec[r].scalar));
+      if (rec[r].scalar || !strcmp(rec[r].name, "positionOffset")) continue; /* positionOffset/x has its unitSI */
+      PetscCall(PetscSNPrintf(p, sizeof(p), "%s/%s/x", g, rec[r].name));
+      PetscCall(ComponentAttributes(v, p));
+    }
   }
   PetscFunctionReturn(0);
 }

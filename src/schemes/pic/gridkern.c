@@ -37,6 +37,14 @@ static PIC_ALWAYS_INLINE PetscReal KJump(const PetscReal *restrict m, const Pets
   return PICFaceVelocity(m[i], m[i + 1], u[i], u[i + 1]) - PICFaceVelocity(m[i - 1], m[i], u[i - 1], u[i]);
 }
 
+/* the fields f[0..nf-1] of the cells lo .. hi-1 of the state s0 into the contiguous arrays
+   out[q][lo .. hi-1] */
+static PIC_ALWAYS_INLINE void CopyFields(PetscInt lo, PetscInt hi, const PetscReal *restrict s0, int nf, const int f[], PetscReal *const out[])
+{
+  for (PetscInt j = lo; j < hi; j++)
+    for (int q = 0; q < nf; q++) out[q][j] = S(j, f[q]);
+}
+
 /*
    The cell state of the n owned cells (sg, stride PIC_NF) from their deposit sums (acc, stride
    PIC_NA); hiw the cells' inverse widths. Empty cells get the zero state. Returns the number of
@@ -95,13 +103,11 @@ static PIC_ALWAYS_INLINE PetscReal ViscTimeBody(PetscInt n, PetscReal *restrict 
   PetscReal *restrict m = scr + 1, *restrict u = m + n + 2, *restrict r = u + n + 2, *restrict c = r + n, *restrict w = c + n, *restrict b = w + n;
   PetscReal dt = PETSC_MAX_REAL;
 
-  for (PetscInt j = -1; j <= n; j++) {
-    m[j] = S(j, PIC_F_M);
-    u[j] = S(j, PIC_F_U);
-  }
-  for (PetscInt i = 0; i < n; i++) {
-    r[i] = S(i, PIC_F_RHO);
-    c[i] = S(i, PIC_F_C);
+  {
+    const int        fmu[2] = {PIC_F_M, PIC_F_U}, frc[2] = {PIC_F_RHO, PIC_F_C};
+    PetscReal *const mu[2] = {m, u}, *const rc[2] = {r, c};
+    CopyFields(-1, n + 1, s0, 2, fmu, mu);
+    CopyFields(0, n, s0, 2, frc, rc);
   }
 #pragma omp simd
   for (PetscInt i = 0; i < n; i++) {
@@ -168,16 +174,13 @@ static PIC_ALWAYS_INLINE PetscInt EnergyBody(PetscInt n, const PetscReal *restri
   PetscReal *restrict m = scr + 1, *restrict u = m + n + 2, *restrict e = u + n + 2, *restrict p = e + n, *restrict w = p + n, *restrict v1 = w + n, *restrict r = v1 + n, *restrict me = r + n, *restrict vv = me + n, *restrict fc = vv + n + 1;
   PetscInt bad = n;
 
-  for (PetscInt j = -1; j <= n; j++) {
-    m[j] = S(j, PIC_F_M);
-    u[j] = S(j, PIC_F_U);
+  {
+    const int        fmu[2] = {PIC_F_M, PIC_F_U}, fo[5] = {PIC_F_E, PIC_F_P, PIC_F_W, PIC_F_U1, PIC_F_RHO};
+    PetscReal *const mu[2] = {m, u}, *const o[5] = {e, p, w, v1, r};
+    CopyFields(-1, n + 1, s0, 2, fmu, mu);
+    CopyFields(0, n, s0, 5, fo, o);
   }
   for (PetscInt i = 0; i < n; i++) {
-    e[i]  = S(i, PIC_F_E);
-    p[i]  = S(i, PIC_F_P);
-    w[i]  = S(i, PIC_F_W);
-    v1[i] = S(i, PIC_F_U1);
-    r[i]  = S(i, PIC_F_RHO);
     me[i] = acc[i * PIC_NA + PIC_A_ME];
     vv[i] = acc[i * PIC_NA + PIC_A_MP];
   }
