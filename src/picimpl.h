@@ -79,6 +79,8 @@ PETSC_INTERN PetscErrorCode PICSeriesSetUp(PIC);
 PETSC_INTERN PetscErrorCode PICSeriesEnd(PIC, PetscErrorCode);
 PETSC_INTERN PetscErrorCode PICSeriesDestroy(PIC);
 PETSC_INTERN PetscErrorCode PICSeriesWriteXDMF(PIC);
+PETSC_INTERN PetscErrorCode PICSeriesClipStep(PIC, PetscReal, PetscReal *, PetscBool *);
+PETSC_INTERN void           PICSeriesLanded(PIC, PetscReal *);
 /* reference.c: the exact solution's cell averages on the grid (io.c writes them to /exact) */
 PETSC_INTERN PetscErrorCode PICExactCellAverages(PIC, PetscBool *, Vec[4]);
 /* history.c: the history records (-pic_history, -pic_history_csv, -pic_history_interval); the

@@ -46,6 +46,8 @@ struct _n_PICSeries {
   PetscReal  *itt;
   PetscInt   *itn;            /* their particle counts */
   PetscBool   ended, writing; /* writing: an iteration is being written (still set: its write failed) */
+  PetscBool   exact;          /* -pic_output_exact_times: steps shortened to land on the times */
+  PetscReal   landing;        /* the time the step being taken was shortened to end on (-1: none) */
 };
 
 /* -- HDF5 attributes (collective: the same call on every rank) -- */
@@ -541,16 +543,18 @@ static PetscErrorCode SeriesContinue(PIC pic, PICSeries s)
 PetscErrorCode PICSeriesSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObject)
 {
   char      file[PETSC_MAX_PATH_LEN] = "", text[4096] = "";
-  PetscBool set, tset;
+  PetscBool set, tset, exact = PETSC_FALSE, eset;
   PetscInt  interval = 0;
 
   PetscFunctionBegin;
   PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_output_series", "HDF5 file (openPMD layout) with the fields and particles at chosen steps, an XDMF file beside it", "PICSetFromOptions", pic->series ? pic->series->file : "", file, sizeof(file), &set, "an HDF5 file name"));
   PetscCall(PICOptionsInt(PetscOptionsObject, "-pic_output_interval", "write an iteration of the series every this many steps (0: only by -pic_output_times, the first and the last step)", "PICSetFromOptions", &interval, NULL, "need >= 0 steps"));
   PetscCall(PICOptionsString(PetscOptionsObject, "-pic_output_times", "write an iteration of the series at the first step at or after each of these times t1,t2,...", "PICSetFromOptions", "", text, sizeof(text), &tset, "increasing times t1,t2,..."));
+  PetscCall(PetscOptionsBool("-pic_output_exact_times", "shorten the steps that would pass a time of -pic_output_times so that they end on it (changes the steps, so the numerics, only when asked)", "PICSetFromOptions", exact, &exact, &eset));
   PetscCheck(interval >= 0, PetscOptionsObject->comm, PETSC_ERR_ARG_OUTOFRANGE, "-pic_output_interval %" PetscInt_FMT " is out of range: need >= 0 steps (0: none)", interval);
+  PetscCheck(!exact || tset, PetscOptionsObject->comm, PETSC_ERR_ARG_WRONGSTATE, "-pic_output_exact_times needs -pic_output_times t1,t2,... (the times to land on)");
   if (!set || !file[0] || !strcasecmp(file, "none")) {
-    PetscCheck(!tset && !interval, PetscOptionsObject->comm, PETSC_ERR_ARG_WRONGSTATE, "-pic_output_interval and -pic_output_times need -pic_output_series FILE");
+    PetscCheck(!tset && !interval && !exact, PetscOptionsObject->comm, PETSC_ERR_ARG_WRONGSTATE, "-pic_output_interval, -pic_output_times and -pic_output_exact_times need -pic_output_series FILE");
     PetscFunctionReturn(0);
   }
   if (!pic->series) PetscCall(PetscNew(&pic->series));
@@ -565,6 +569,8 @@ PetscErrorCode PICSeriesSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsOb
     s->interval = interval;
     s->ntimes   = 0;
     s->last     = -1;
+    s->exact    = exact;
+    s->landing  = -1;
     if (tset && text[0]) {
       char *p = text;
       while (*p) {
@@ -632,6 +638,38 @@ PetscErrorCode PICSeriesEnd(PIC pic, PetscErrorCode ierr)
   PetscCall(SeriesRootAttributes(pic, s, status));
   PetscCall(PetscViewerDestroy(&s->v));
   PetscFunctionReturn(0);
+}
+
+/* -pic_output_exact_times: before a step from t, the step h shortened to end on the next output
+   time if it would pass it (*landing: it was); TSStep_PIC() (tspic.c) calls it */
+PetscErrorCode PICSeriesClipStep(PIC pic, PetscReal t, PetscReal *h, PetscBool *landing)
+{
+  PICSeries s = pic->series;
+
+  PetscFunctionBegin;
+  *landing = PETSC_FALSE;
+  if (!s || !s->exact || s->nexttime >= s->ntimes) PetscFunctionReturn(0);
+  s->landing = -1;
+  {
+    const PetscReal tn = s->times[s->nexttime];
+    if (tn > t && t + *h > tn) {
+      *h         = tn - t;
+      *landing   = PETSC_TRUE;
+      s->landing = tn;
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+/* after the step: the time set to the output time the step was shortened to end on, despite the
+   round-off of t + (tn - t) (as the final time is) */
+void PICSeriesLanded(PIC pic, PetscReal *t)
+{
+  PICSeries s = pic->series;
+
+  if (!s || s->landing < 0) return;
+  if (PetscAbsReal(*t - s->landing) <= 4 * PETSC_MACHINE_EPSILON * PetscAbsReal(s->landing)) *t = s->landing;
+  s->landing = -1;
 }
 
 /* PICDestroy(): the file closed (a host that stepped the object itself: its status then) */

@@ -124,11 +124,12 @@ static PetscErrorCode CheckMaxReject(TS ts)
 
 /* Before a step (its first try h): the bounds of the comment above. Collective (h, the time and
    the options are the same on every rank); a stop after the first step is a failed step. */
-static PetscErrorCode CheckStepBounds(PIC pic, TS ts, PetscReal h)
+static PetscErrorCode CheckStepBounds(PIC pic, TS ts, PetscReal h, PetscBool landing)
 {
   MPI_Comm        comm = PetscObjectComm((PetscObject)ts);
   const PetscReal t = ts->ptime, tf = ts->max_time;
-  const PetscBool last = (PetscBool)(t + h >= tf - 4 * PETSC_MACHINE_EPSILON * PetscAbsReal(tf)); /* lands on the final time */
+  /* lands on the final time, or (landing) on an output time of -pic_output_exact_times */
+  const PetscBool last = (PetscBool)(landing || t + h >= tf - 4 * PETSC_MACHINE_EPSILON * PetscAbsReal(tf));
   char            hint[1024];
   PetscReal       need;
   /* the signal speed that gives the CFL bound h on the mean cell width */
@@ -177,7 +178,7 @@ static PetscErrorCode TSStep_PIC(TS ts)
 {
   PIC       pic;
   PetscReal h   = ts->time_step, next_h, hcfl;
-  PetscBool ok  = PETSC_FALSE, accept;
+  PetscBool ok  = PETSC_FALSE, accept, landing;
   PetscInt  bad = -1;
   int       sig = 0;
 
@@ -185,7 +186,8 @@ static PetscErrorCode TSStep_PIC(TS ts)
   PetscCall(TSGetApplicationContext(ts, &pic));
   /* TSAdapt matches the final time from the second step on; the first step is ours to clip */
   if (ts->exact_final_time == TS_EXACTFINALTIME_MATCHSTEP && ts->ptime + h > ts->max_time) h = ts->max_time - ts->ptime;
-  PetscCall(CheckStepBounds(pic, ts, h));
+  PetscCall(PICSeriesClipStep(pic, ts->ptime, &h, &landing)); /* -pic_output_exact_times */
+  PetscCall(CheckStepBounds(pic, ts, h, landing));
   for (PetscInt reject = 0;; reject++) {
     PetscCall((*pic->scheme.ops.trystep)(pic, h, &ok, &bad));
     PetscCall(PICTestFaultStep(pic, reject, &ok, &bad));
@@ -234,6 +236,7 @@ static PetscErrorCode TSStep_PIC(TS ts)
   if (PetscUnlikely(PetscIsInfOrNanReal(hcfl) || hcfl <= 0)) next_h = hcfl;
   else PetscCall(TSAdaptChoose(ts->adapt, ts, h, NULL, &next_h, &accept));
   ts->ptime += h;
+  PICSeriesLanded(pic, &ts->ptime); /* exactly on an output time it was shortened to end on */
   /* land exactly on the final time despite round-off in ptime + (max_time - ptime) */
   if (ts->exact_final_time == TS_EXACTFINALTIME_MATCHSTEP && PetscAbsReal(ts->ptime - ts->max_time) <= 4 * PETSC_MACHINE_EPSILON * PetscAbsReal(ts->max_time)) ts->ptime = ts->max_time;
   ts->time_step = next_h;

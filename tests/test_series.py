@@ -99,6 +99,28 @@ def test_times_first_step_at_or_after(tmp_path):
     assert len(want) == 5  # 0.003 and 0.00301 fall on one step: one iteration for both
 
 
+def test_exact_times_and_no_drift(tmp_path):
+    """-pic_output_exact_times: every requested time is an iteration's time exactly (the steps
+    that would pass one end on it); without it the series changes nothing: the final output of a
+    run with a series is the one of a run without, bit for bit."""
+    times = [0.003, 0.00301, 0.01, 0.0175]
+    ser, out, ref = tmp_path / "s.h5", tmp_path / "out.h5", tmp_path / "ref.h5"
+    run(BASE + ["-pic_output_series", ser, "-pic_output_times", ",".join(map(str, times)), "-pic_output_exact_times"],
+        cwd=tmp_path)
+    with h5py.File(str(ser), "r") as f:
+        got = [float(f["data"][str(it)].attrs["time"]) for it in iterations(ser)]
+    assert got[1:-1] == times and got[0] == 0.0
+    run(BASE + ["-pic_output_series", tmp_path / "s2.h5", "-pic_output_interval", 7, "-pic_output_times", "0.01",
+                "-pic_output", out], cwd=tmp_path)
+    run(BASE + ["-pic_output", ref], cwd=tmp_path)
+    a, b = load(out), load(ref)
+    assert a.attrs["steps"] == b.attrs["steps"]
+    for q in b.grid:
+        assert np.array_equal(a.grid[q], b.grid[q]), q
+    for q in b.particles:
+        assert np.array_equal(a.particles[q], b.particles[q]), q
+
+
 @pytest.mark.slow
 def test_restart_continues_series(tmp_path):
     """A run stopped at step 45 with a checkpoint at step 30, restarted to step 60: the series drops
@@ -268,6 +290,7 @@ def test_xt_diagram_needs_a_series(tmp_path):
     (["-pic_output_series", "S", "-pic_output_times", "0.2,0.1"], "0.1 is out of order"),
     (["-pic_output_series", "S", "-pic_output_times", "0.1,abc"], "'abc' is not a number"),
     (["-pic_output_interval", 5], "need -pic_output_series"),
+    (["-pic_output_series", "S", "-pic_output_exact_times"], "-pic_output_exact_times needs -pic_output_times"),
     (["-pic_output_series", "nodir/s.h5"], "-pic_output_series"),
 ])
 def test_bad_input(tmp_path, args, text):
