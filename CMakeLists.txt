@@ -161,6 +161,10 @@ install(TARGETS picgas EXPORT picgasTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS picgas_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES include/picgas.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# the Python package (python/picgas: readers of the outputs and series, the exact solutions) where
+# Debian's python3 finds it under the prefix (<prefix>/lib/python3/dist-packages; elsewhere add it
+# to PYTHONPATH)
+install(DIRECTORY python/picgas DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages FILES_MATCHING PATTERN "*.py")
 # the implementation header of plug-ins built out of the tree (examples/plugin-scheme/), as
 # PETSc installs petsc/private/*impl.h: #include <picgas/private/picimpl.h>
 set(PICGAS_IMPL_HEADER_DIR ${CMAKE_INSTALL_INCLUDEDIR}/picgas/private)

@@ -2,28 +2,22 @@
 distances, practical orders, total variation, the saturation fit of a fixed-grid sweep, the time
 needed to reach an error."""
 import math
+import sys
+from pathlib import Path
 
-import h5py
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
+from picgas.io import read_output  # noqa: E402  (the picgas package of this source tree)
 
 FIELDS = ("x", "rho", "u", "e", "p")
 
 
-def _plain(v):
-    if isinstance(v, np.ndarray) and v.size == 1:
-        v = v.reshape(-1)[0]
-    if isinstance(v, (bytes, np.bytes_)):
-        return bytes(v).decode().rstrip("\x00")
-    if isinstance(v, np.generic):
-        return v.item()
-    return v
-
-
 def read_grid(path):
-    """dict of /grid arrays (x, rho, u, e, p) and the root attributes (key 'attrs')."""
-    with h5py.File(path, "r") as f:
-        d = {k: np.asarray(f["grid"][k][...], dtype=float).reshape(-1) for k in FIELDS}
-        d["attrs"] = {k: _plain(v) for k, v in f.attrs.items()}
+    """dict of /grid arrays (x, rho, u, e, p) and the root attributes (key 'attrs'), by picgas.io."""
+    out = read_output(path)
+    d = {k: np.asarray(out.grid[k], dtype=float).reshape(-1) for k in FIELDS}
+    d["attrs"] = out.attrs
     return d
 
 

@@ -19,8 +19,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-import h5py
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
+from picgas.io import read_output  # noqa: E402  (the picgas package of this source tree)
 
 HERE = Path(__file__).resolve().parent
 BUILD = Path(os.environ.get("PICGAS_BUILD_DIR", HERE.parent / "build"))
@@ -51,8 +53,8 @@ def run(picgas, args, out):
 
 
 def pressure_tv(h5):
-    with h5py.File(h5, "r") as f:
-        x, p = f["grid/x"][()], f["grid/p"][()]
+    g = read_output(h5).grid
+    x, p = g["x"], g["p"]
     sel = (x > 0.3) & (x < 0.55)
     return float(np.abs(np.diff(p[sel])).sum())
 
