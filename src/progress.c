@@ -72,7 +72,11 @@ static PetscErrorCode PICProgressMonitor(PIC pic, PetscInt step, PetscReal t, vo
     left  = elapsed * (1 - frac) / frac;
   }
   PetscCall(PICProgressFormatLeft(known, left, lefts, sizeof(lefts)));
-  PetscCall(PetscSNPrintf(line, sizeof(line), "%sprogress: step %" PetscInt_FMT " t %.6g %.1f%% left %s", ctx->prefix, step, (double)t, (double)(tmax > 0 ? 100 * t / tmax : 0), lefts));
+  {
+    /* the percentage cut (not rounded) to a tenth, so that 100.0 % is shown at the end only */
+    const PetscReal pct = t >= tmax ? 100.0 : (tmax > 0 ? PetscFloorReal(1000 * t / tmax) / 10 : 0);
+    PetscCall(PetscSNPrintf(line, sizeof(line), "%sprogress: step %" PetscInt_FMT " t %.6g %.1f%% left %s", ctx->prefix, step, (double)t, (double)pct, lefts));
+  }
   PetscCall(PetscStrlen(line, &len));
   /* blanks over the rest of a longer previous line */
   PetscCall(PetscFPrintf(PETSC_COMM_SELF, PETSC_STDERR, "\r%s%*s%s", line, (int)(ctx->len > len ? ctx->len - len : 0), "", last ? "\n" : ""));

@@ -65,7 +65,8 @@ def test_progress_updates_and_estimate(tmp_path):
         middle = lines[1:-1]
         assert middle, lines
         for step, t, pct, left in middle:
-            assert 0 < pct < 100 and abs(pct - 100 * t / 0.2) <= 0.06 and left != "?"
+            # the percentage is cut to a tenth (100.0 % only at the end); t is printed to 6 digits
+            assert 0 <= pct < 100 and -0.01 <= 100 * t / 0.2 - pct <= 0.11 and left != "?", (step, t, pct)
             h, m, s = map(int, left.split(":"))
             assert 0 <= 3600 * h + 60 * m + s <= 10 * wall + 1, left
 
