@@ -151,7 +151,7 @@ static PetscErrorCode SeriesRootAttributes(PIC pic, PICSeries s, const char stat
   }
   PetscCall(AttrString(root, "basePath", "/data/%T/"));
   PetscCall(AttrString(root, "meshesPath", "meshes/"));
-  PetscCall(AttrString(root, "particlesPath", "particles/"));
+  if (pic->sw) PetscCall(AttrString(root, "particlesPath", "particles/")); /* a scheme without particles (lagrange): no particlesPath */
   PetscCall(AttrString(root, "iterationEncoding", "groupBased"));
   PetscCall(AttrString(root, "iterationFormat", "/data/%T/"));
   PetscCall(AttrString(root, "software", "picgas"));

@@ -18,9 +18,10 @@ for t in out["times"]:
     reader.UpdatePipeline(t)
     data = servermanager.Fetch(reader)
     step = {}
-    for b in range(data.GetNumberOfBlocks()):
-        blk = data.GetBlock(b)
-        name = data.GetMetaData(b).Get(data.NAME())
+    # the cells and the particles as two blocks; a series without particles (lagrange) as the grid
+    blocks = [(data.GetBlock(b), data.GetMetaData(b).Get(data.NAME())) for b in range(data.GetNumberOfBlocks())] \
+        if data.IsA("vtkMultiBlockDataSet") else [(data, "cells")]
+    for blk, name in blocks:
         arrays = blk.GetCellData() if name == "cells" else blk.GetPointData()
         step[name] = {"cells": blk.GetNumberOfCells(), "points": blk.GetNumberOfPoints(),
                       "arrays": {arrays.GetArrayName(i): vtk_to_numpy(arrays.GetArray(i)).tolist()

@@ -218,30 +218,32 @@ def check_xdmf(xdmf):
     return root
 
 
-@pytest.mark.parametrize("ranks", [1, 2])
-def test_openpmd_validator_and_xdmf(tmp_path, ranks):
-    """The openPMD project's validator reports 0 errors on a series (individual scheme, with
-    particle densities), and the XDMF file names existing datasets of the right sizes."""
+@pytest.mark.parametrize("ranks, scheme", [(1, "individual"), (2, "individual"), (1, "classic"), (1, "lagrange")])
+def test_openpmd_validator_and_xdmf(tmp_path, ranks, scheme):
+    """The openPMD project's validator reports 0 errors on a series (the individual scheme with
+    particle densities, classic without, lagrange without particles), and the XDMF file names
+    existing datasets of the right sizes."""
     if not VALIDATOR.exists():
         msg = "openPMD validator not found at %s: bash scripts/bootstrap.sh test installs it" % VALIDATOR
         if os.environ.get("CI", "") not in ("", "0", "false"):
             pytest.fail(msg)
         pytest.skip(msg)
     ser = tmp_path / "s.h5"
-    run(BASE + ["-pic_output_series", ser, "-pic_output_interval", 100], ranks=ranks, cwd=tmp_path)
+    run(BASE + ["-pic_scheme", scheme, "-pic_output_series", ser, "-pic_output_interval", 100], ranks=ranks, cwd=tmp_path)
     p = subprocess.run([str(VALIDATOR), "-i", str(ser)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     assert p.returncode == 0 and "Result: 0 Errors" in p.stdout, p.stdout
     root = check_xdmf(tmp_path / "s.xdmf")
     grids = [g for g in root.iter("Grid") if g.get("GridType") == "Uniform"]
-    assert len(grids) == 2 * len(iterations(ser))  # the cells and the particles of each iteration
+    # the cells and (but lagrange) the particles of each iteration
+    assert len(grids) == (1 if scheme == "lagrange" else 2) * len(iterations(ser))
 
 
 PVPYTHON = os.environ.get("PICGAS_PVPYTHON", "/usr/bin/pvpython")
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("ranks", [1, 2])
-def test_paraview_reads_series(tmp_path, ranks):
+@pytest.mark.parametrize("ranks, scheme", [(1, "individual"), (2, "individual"), (1, "lagrange")])
+def test_paraview_reads_series(tmp_path, ranks, scheme):
     """ParaView's own XDMF reader (pvpython, Debian's python3-paraview) opens the series: every
     iteration as a time step at its time, the cells with rho, u, p, e and the particles with their
     positions and u, m, e, rho, all equal to the HDF5 datasets."""
@@ -251,7 +253,7 @@ def test_paraview_reads_series(tmp_path, ranks):
             pytest.fail(msg)
         pytest.skip(msg)
     ser = tmp_path / "s.h5"
-    run(BASE + ["-pic_output_series", ser, "-pic_output_interval", 100], ranks=ranks, cwd=tmp_path)
+    run(BASE + ["-pic_scheme", scheme, "-pic_output_series", ser, "-pic_output_interval", 100], ranks=ranks, cwd=tmp_path)
     p = subprocess.run([PVPYTHON, str(Path(__file__).with_name("pv_read_series.py")), str(tmp_path / "s.xdmf")],
                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
@@ -264,6 +266,9 @@ def test_paraview_reads_series(tmp_path, ranks):
             assert step["cells"]["cells"] == 60
             for q in ("rho", "u", "p", "e"):
                 assert np.array_equal(np.array(step["cells"]["arrays"][q]), meshes[q]), (it, q)
+            if scheme == "lagrange":  # no particles: the cells only
+                assert "particles" not in step and not parts
+                continue
             assert step["particles"]["points"] == parts["x"].size
             assert np.array_equal(np.array(step["particles"]["x"]), parts["x"])
             for q in ("u", "m", "e", "rho"):
