@@ -159,8 +159,6 @@ static PetscErrorCode HistoryRecord(PIC pic, PICHistory h)
 static PetscErrorCode HistoryMonitor(PIC pic, PetscInt step, PetscReal t, void *ctx)
 {
   PICHistory h = (PICHistory)ctx;
-  PetscReal  tf;
-  PetscInt   maxsteps;
   PetscBool  last;
 
   PetscFunctionBegin;
@@ -169,9 +167,7 @@ static PetscErrorCode HistoryMonitor(PIC pic, PetscInt step, PetscReal t, void *
     h->tcur    = t;
     h->curstep = step;
   }
-  PetscCall(TSGetMaxTime(pic->ts, &tf));
-  PetscCall(TSGetMaxSteps(pic->ts, &maxsteps));
-  last = (PetscBool)(t >= tf * (1 - 1e-14) || step >= maxsteps);
+  PetscCall(PICMonitorIsLastStep(pic, step, t, &last));
   if (step != h->laststep && (h->laststep < 0 || step % h->interval == 0 || last)) PetscCall(HistoryRecord(pic, h));
   PetscFunctionReturn(0);
 }

@@ -87,6 +87,21 @@ PetscErrorCode PICMonitorCall(PIC pic)
   PetscFunctionReturn(0);
 }
 
+/* Whether the state after step (at t) is the run's last: the final time reached (to round-off;
+   TSStep_PIC() lands on it exactly) or the step limit. The monitors that always record the last
+   step (series.c, history.c, progress.c) ask this. */
+PetscErrorCode PICMonitorIsLastStep(PIC pic, PetscInt step, PetscReal t, PetscBool *last)
+{
+  PetscReal tf;
+  PetscInt  maxsteps;
+
+  PetscFunctionBegin;
+  PetscCall(TSGetMaxTime(pic->ts, &tf));
+  PetscCall(TSGetMaxSteps(pic->ts, &maxsteps));
+  *last = (PetscBool)(t >= tf * (1 - 1e-14) || step >= maxsteps);
+  PetscFunctionReturn(0);
+}
+
 /*@C
    PICMonitorTotals - prints the step, time, time step and the relative balance residuals of
    total mass and energy, (Q - Q_initial - Q_in)/Q_initial (as in the summary line; between

@@ -56,7 +56,7 @@ static PetscErrorCode PICProgressMonitor(PIC pic, PetscInt step, PetscReal t, vo
     ctx->t0      = t;
     ctx->step0   = step;
   }
-  last = (PetscBool)(t >= tmax || step >= maxsteps);
+  PetscCall(PICMonitorIsLastStep(pic, step, t, &last));
   if (!last && ctx->open && now - ctx->last < PIC_PROGRESS_INTERVAL) PetscFunctionReturn(0);
   ctx->last = now;
   /* the fraction of the run done: of the time to the final time, or of the steps to the step

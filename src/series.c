@@ -438,14 +438,10 @@ static PetscBool SeriesWants(PIC pic, PICSeries s, PetscInt step, PetscReal t, P
 static PetscErrorCode SeriesMonitor(PIC pic, PetscInt step, PetscReal t, void *ctx)
 {
   PICSeries s = (PICSeries)ctx;
-  PetscReal tf;
-  PetscInt  maxsteps;
   PetscBool last;
 
   PetscFunctionBegin;
-  PetscCall(TSGetMaxTime(pic->ts, &tf));
-  PetscCall(TSGetMaxSteps(pic->ts, &maxsteps));
-  last = (PetscBool)(t >= tf * (1 - 1e-14) || step >= maxsteps);
+  PetscCall(PICMonitorIsLastStep(pic, step, t, &last));
   if (SeriesWants(pic, s, step, t, last)) PetscCall(WriteIteration(pic, s));
   while (s->nexttime < s->ntimes && t >= s->times[s->nexttime]) s->nexttime++;
   PetscFunctionReturn(0);
