@@ -206,6 +206,17 @@ def run_and_load(args, tmpdir, name="out.h5", ranks=1, binary=None):
     return res.summary, load(out)
 
 
+def need_tool(path, name, what):
+    """A test tool (not a dependency of picgas) the test needs: in CI its absence fails the test,
+    elsewhere it skips it, saying where the tool was looked for."""
+    if Path(path).exists():
+        return
+    msg = "%s not found at %s: bash scripts/bootstrap.sh test installs %s" % (name, path, what)
+    if os.environ.get("CI", "") not in ("", "0", "false"):
+        pytest.fail(msg)
+    pytest.skip(msg)
+
+
 def start(args, ranks, cwd):
     """Starts picgas in the background (stdout and stderr piped, text; a session of its own;
     under the sanitizers' logging, as run() does); finished(p) checks the logs after it ended."""

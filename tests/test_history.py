@@ -21,7 +21,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import BUILD_DIR, load, run, slow_except, start
+from conftest import BUILD_DIR, load, need_tool, run, slow_except, start
 
 BLAST = ["-pic_scene", "blastwave", "-pic_da_grid_x", 100, "-pic_ppc", 10]
 OPEN = ["-pic_scene", "sod", "-pic_bc_left", "outflow", "-pic_bc_right", "outflow", "-pic_ts_max_time", 0.5,
@@ -119,8 +119,7 @@ def test_series_holds_the_history(closed):
     assert sorted(s) == sorted(h)
     for k in h:
         assert np.array_equal(s[k], h[k]), k
-    if not os.path.exists(VALIDATOR):
-        pytest.skip("openPMD validator not found at %s: bash scripts/bootstrap.sh test installs it" % VALIDATOR)
+    need_tool(VALIDATOR, "openPMD validator", "it")
     p = subprocess.run([VALIDATOR, "-i", str(d / "s.h5")], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     assert p.returncode == 0 and "Result: 0 Errors" in p.stdout, p.stdout
 

@@ -29,7 +29,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import BUILD_DIR, load, run, start
+from conftest import BUILD_DIR, load, need_tool, run, start
 
 BASE = ["-pic_scene", "blastwave", "-pic_da_grid_x", 60, "-pic_ppc", 10]
 VALIDATOR = Path(os.environ.get("PICGAS_OPENPMD_CHECK", BUILD_DIR / "test-tools" / "bin" / "openPMD_check_h5"))
@@ -223,11 +223,7 @@ def test_openpmd_validator_and_xdmf(tmp_path, ranks, scheme):
     """The openPMD project's validator reports 0 errors on a series (the individual scheme with
     particle densities, classic without, lagrange without particles), and the XDMF file names
     existing datasets of the right sizes."""
-    if not VALIDATOR.exists():
-        msg = "openPMD validator not found at %s: bash scripts/bootstrap.sh test installs it" % VALIDATOR
-        if os.environ.get("CI", "") not in ("", "0", "false"):
-            pytest.fail(msg)
-        pytest.skip(msg)
+    need_tool(VALIDATOR, "openPMD validator", "it")
     ser = tmp_path / "s.h5"
     run(BASE + ["-pic_scheme", scheme, "-pic_output_series", ser, "-pic_output_interval", 100], ranks=ranks, cwd=tmp_path)
     p = subprocess.run([str(VALIDATOR), "-i", str(ser)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -247,11 +243,7 @@ def test_paraview_reads_series(tmp_path, ranks, scheme):
     """ParaView's own XDMF reader (pvpython, Debian's python3-paraview) opens the series: every
     iteration as a time step at its time, the cells with rho, u, p, e and the particles with their
     positions and u, m, e, rho, all equal to the HDF5 datasets."""
-    if not Path(PVPYTHON).exists():
-        msg = "pvpython not found at %s: bash scripts/bootstrap.sh test installs python3-paraview" % PVPYTHON
-        if os.environ.get("CI", "") not in ("", "0", "false"):
-            pytest.fail(msg)
-        pytest.skip(msg)
+    need_tool(PVPYTHON, "pvpython", "python3-paraview")
     ser = tmp_path / "s.h5"
     run(BASE + ["-pic_scheme", scheme, "-pic_output_series", ser, "-pic_output_interval", 100], ranks=ranks, cwd=tmp_path)
     p = subprocess.run([PVPYTHON, str(Path(__file__).with_name("pv_read_series.py")), str(tmp_path / "s.xdmf")],
