@@ -72,90 +72,20 @@ def as_int(v, default=None):
 
 
 # ---------------------------------------------------------------------------------------------
-# Exact Riemann solver for an ideal gas, vacuum included (Toro, Riemann Solvers, ch. 4).
+# Files written before picgas wrote /exact: the Riemann solution of sod and vacuum from the picgas
+# package's solver (python/picgas/exact.py, vacuum on the right included).
 
-SCENE_RIEMANN = {
-    # name: (left (rho, u, p), right (rho, u, p), x0)
-    "sod": ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 0.5),
-    "vacuum": ((1.0, 0.0, 1.0), (0.0, 0.0, 0.0), 0.5),
-}
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from picgas.exact import SCENES, RiemannSolution  # noqa: E402
 
-
-def _fk(p, rk, pk, ck, g):
-    if p > pk:  # shock
-        a = 2.0 / ((g + 1.0) * rk)
-        b = (g - 1.0) / (g + 1.0) * pk
-        q = math.sqrt(a / (p + b))
-        return (p - pk) * q, q * (1.0 - 0.5 * (p - pk) / (b + p))
-    pr = p / pk  # rarefaction
-    return 2.0 * ck / (g - 1.0) * (pr ** ((g - 1.0) / (2.0 * g)) - 1.0), 1.0 / (rk * ck) * pr ** (-(g + 1.0) / (2.0 * g))
-
-
-def riemann_star(g, L, R):
-    rl, ul, pl = L
-    rr, ur, pr = R
-    cl, cr = math.sqrt(g * pl / rl), math.sqrt(g * pr / rr)
-    if 2.0 * (cl + cr) / (g - 1.0) <= ur - ul:
-        raise ValueError("the Riemann problem generates vacuum")
-    p = max(1e-12, 0.5 * (pl + pr) - 0.125 * (ur - ul) * (rl + rr) * (cl + cr))
-    for _ in range(100):
-        fl, dl = _fk(p, rl, pl, cl, g)
-        fr, dr = _fk(p, rr, pr, cr, g)
-        pn = max(1e-14, p - (fl + fr + ur - ul) / (dl + dr))
-        if abs(pn - p) <= 1e-14 * 0.5 * (pn + p):
-            p = pn
-            break
-        p = pn
-    fl, _ = _fk(p, rl, pl, cl, g)
-    fr, _ = _fk(p, rr, pr, cr, g)
-    return p, 0.5 * (ul + ur) + 0.5 * (fr - fl)
-
-
-def _sample_left(s, g, rl, ul, pl, cl, ps, us):
-    if ps > pl:  # left shock
-        sl = ul - cl * math.sqrt((g + 1.0) / (2.0 * g) * ps / pl + (g - 1.0) / (2.0 * g))
-        if s <= sl:
-            return rl, ul, pl
-        r = rl * (ps / pl + (g - 1.0) / (g + 1.0)) / ((g - 1.0) / (g + 1.0) * ps / pl + 1.0)
-        return r, us, ps
-    csl = cl * (ps / pl) ** ((g - 1.0) / (2.0 * g))  # left rarefaction
-    if s <= ul - cl:
-        return rl, ul, pl
-    if s >= us - csl:
-        return rl * (ps / pl) ** (1.0 / g), us, ps
-    u = 2.0 / (g + 1.0) * (cl + 0.5 * (g - 1.0) * ul + s)
-    c = 2.0 / (g + 1.0) * (cl + 0.5 * (g - 1.0) * (ul - s))
-    return rl * (c / cl) ** (2.0 / (g - 1.0)), u, pl * (c / cl) ** (2.0 * g / (g - 1.0))
+SCENE_RIEMANN = {name: SCENES[name][:3] for name in ("sod", "vacuum")}  # (left, right, x0)
 
 
 def riemann_sample(g, L, R, x0, t, x):
     """rho, u, p, e at positions x and time t > 0; u and e are NaN in vacuum."""
-    rl, ul, pl = L
-    rr, ur, pr = R
-    rho, u, p = (np.empty_like(x) for _ in range(3))
-    if rr == 0.0 and rl > 0.0:  # right vacuum: a left rarefaction into vacuum
-        cl = math.sqrt(g * pl / rl)
-        front = ul + 2.0 * cl / (g - 1.0)
-        for i, xi in enumerate(x):
-            s = (xi - x0) / t
-            if s >= front:
-                rho[i], u[i], p[i] = 0.0, np.nan, 0.0
-            else:
-                rho[i], u[i], p[i] = _sample_left(s, g, rl, ul, pl, cl, 0.0, front) if s > ul - cl else (rl, ul, pl)
-    elif rl == 0.0 and rr > 0.0:  # left vacuum: mirror
-        r2, u2, p2 = riemann_sample(g, (rr, -ur, pr), (0.0, 0.0, 0.0), -x0, t, -x)[:3]
-        rho, u, p = r2, -u2, p2
-    else:
-        ps, us = riemann_star(g, L, R)
-        cl, cr = math.sqrt(g * pl / rl), math.sqrt(g * pr / rr)
-        for i, xi in enumerate(x):
-            s = (xi - x0) / t
-            if s <= us:
-                rho[i], u[i], p[i] = _sample_left(s, g, rl, ul, pl, cl, ps, us)
-            else:  # mirror the right side onto the left-side sampler
-                r, v, q = _sample_left(-s, g, rr, -ur, pr, cr, ps, -us)
-                rho[i], u[i], p[i] = r, -v, q
+    rho, u, p = RiemannSolution(L, R, x0, g).sample(x, t)
     with np.errstate(invalid="ignore", divide="ignore"):
+        u = np.where(rho > 0, u, np.nan)
         e = np.where(rho > 0, p / ((g - 1.0) * np.where(rho > 0, rho, 1.0)), np.nan)
     return rho, u, p, e
 
