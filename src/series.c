@@ -299,6 +299,24 @@ static PetscErrorCode WriteParticles(PIC pic, PetscViewer v, const char base[], 
   PetscFunctionReturn(0);
 }
 
+/* the list of the iterations in the file (for the XDMF file): one more, step at time t with np
+   particles */
+static PetscErrorCode SeriesListIteration(PICSeries s, PetscInt step, PetscReal t, PetscInt np)
+{
+  PetscFunctionBegin;
+  if (s->nit == s->maxit) {
+    s->maxit = PetscMax(16, 2 * s->maxit);
+    PetscCall(PetscRealloc(s->maxit * sizeof(PetscInt), &s->its));
+    PetscCall(PetscRealloc(s->maxit * sizeof(PetscReal), &s->itt));
+    PetscCall(PetscRealloc(s->maxit * sizeof(PetscInt), &s->itn));
+  }
+  s->its[s->nit] = step;
+  s->itt[s->nit] = t;
+  s->itn[s->nit] = np;
+  s->nit++;
+  PetscFunctionReturn(0);
+}
+
 /* the iteration of the current step, complete, then the file flushed */
 static PetscErrorCode WriteIteration(PIC pic, PICSeries s)
 {
@@ -346,16 +364,7 @@ static PetscErrorCode WriteIteration(PIC pic, PICSeries s)
   PIC_H5CHECK(H5Oclose(it), base);
   PetscCall(PetscViewerHDF5GetFileId(s->v, &f));
   PIC_H5CHECK(H5Fflush(f, H5F_SCOPE_GLOBAL), "the series (flush)");
-  if (s->nit == s->maxit) {
-    s->maxit = PetscMax(16, 2 * s->maxit);
-    PetscCall(PetscRealloc(s->maxit * sizeof(PetscInt), &s->its));
-    PetscCall(PetscRealloc(s->maxit * sizeof(PetscReal), &s->itt));
-    PetscCall(PetscRealloc(s->maxit * sizeof(PetscInt), &s->itn));
-  }
-  s->its[s->nit] = step;
-  s->itt[s->nit] = t;
-  s->itn[s->nit] = np;
-  s->nit++;
+  PetscCall(SeriesListIteration(s, step, t, np));
   s->last = step;
   PetscCall(PICSeriesWriteXDMF(pic));
   s->writing = PETSC_FALSE;
@@ -515,16 +524,7 @@ static PetscErrorCode SeriesContinue(PIC pic, PICSeries s)
         H5Dclose(d);
       }
       H5Gclose(it);
-      if (s->nit == s->maxit) {
-        s->maxit = PetscMax(16, 2 * s->maxit);
-        PetscCall(PetscRealloc(s->maxit * sizeof(PetscInt), &s->its));
-        PetscCall(PetscRealloc(s->maxit * sizeof(PetscReal), &s->itt));
-        PetscCall(PetscRealloc(s->maxit * sizeof(PetscInt), &s->itn));
-      }
-      s->its[s->nit] = l.steps[i];
-      s->itt[s->nit] = t;
-      s->itn[s->nit] = np;
-      s->nit++;
+      PetscCall(SeriesListIteration(s, l.steps[i], t, np));
       s->last = l.steps[i];
     }
   }
