@@ -120,7 +120,7 @@ static PetscErrorCode PICOutputWrite(PIC pic, PICOutputData *d, PetscViewer v)
     const char *version;
     PetscCall(PICGetVersion(&version));
     PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "version", PETSC_STRING, version));
-    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "units", PETSC_STRING, "the scene's own units, dimensionless; a slab of unit cross section (densities per length = per volume, particle masses per area)"));
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "units", PETSC_STRING, PIC_UNITS_NOTE));
   }
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "run_id", PETSC_STRING, pic->runid));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "options", PETSC_STRING, d->opts));

@@ -74,6 +74,8 @@ PETSC_INTERN PetscErrorCode PICCheckpointWriteFile(PIC, const char[], const char
 PETSC_INTERN int PICFileOpenInput(const char[], const char[], long long, const char[], FILE **, char[], size_t);
 #define PIC_FACES_MAX_BYTES (1024LL * 1024 * 1024) /* the largest -pic_grid_faces table read */
 /* series.c: the time series (-pic_output_series), openPMD layout, with an XDMF file beside it */
+/* the units note of the output and the series (io.c, series.c) */
+#define PIC_UNITS_NOTE "the scene's own units, dimensionless (unitSI = 1 in a series); a slab of unit cross section (densities per length = per volume, particle masses per area)"
 /* monitor.c: the run's last step (the final time or the step limit) */
 PETSC_INTERN PetscErrorCode PICMonitorIsLastStep(PIC, PetscInt, PetscReal, PetscBool *);
 PETSC_INTERN PetscErrorCode PICSeriesSetFromOptions(PIC, PetscOptionItems *);

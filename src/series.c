@@ -160,7 +160,7 @@ static PetscErrorCode SeriesRootAttributes(PIC pic, PICSeries s, const char stat
   PetscCall(AttrString(root, "author", "picgas"));
   if (localtime_r(&now, &tmv)) (void)strftime(date, sizeof(date), "%Y-%m-%d %H:%M:%S %z", &tmv);
   PetscCall(AttrString(root, "date", date));
-  PetscCall(AttrString(root, "picgas_units", "the scene's own units, dimensionless (unitSI = 1); a slab of unit cross section"));
+  PetscCall(AttrString(root, "picgas_units", PIC_UNITS_NOTE));
   PetscCall(AttrString(root, "picgas_scene", pic->scene.name));
   PetscCall(AttrString(root, "picgas_scheme", pic->scheme.name));
   PetscCall(AttrString(root, "picgas_status", status));
