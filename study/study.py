@@ -953,10 +953,9 @@ def _lagrange_time(lag, E):
 def sod_plateaus():
     """(tail of the rarefaction, contact) and (contact, shock) of Sod at t = 0.2, where the exact
     solution is constant: the total variation there is noise"""
-    sys.path.insert(0, str(SOURCE_DIR / "scripts"))
-    import plot_profiles  # the exact Riemann solver of scripts/
+    from picgas.exact import riemann_star  # the picgas package's exact Riemann solver (analysis.py puts it on the path)
     g, L, R, x0, t = 1.4, (1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 0.5, 0.2
-    ps, us = plot_profiles.riemann_star(g, L, R)
+    ps, us = riemann_star(L, R, g)
     cl = math.sqrt(g * L[2] / L[0])
     cs = cl * (ps / L[2]) ** ((g - 1) / (2 * g))
     cr = math.sqrt(g * R[2] / R[0])
