@@ -642,11 +642,18 @@ static inline PetscReal PICViscosityQuadratic(PetscReal mu, PetscReal rho, Petsc
   return 0.5 * mu * rho * PetscAbsReal(D) * (PetscAbsReal(D) - D);
 }
 
+/* Cell of a position on the uniform grid from s = (x - xmin)/h: its integer part, clamped to
+   the domain (PICCellOf(); the particle pass has s already) */
+static inline PetscInt PICCellOfScaled(PetscReal s, PetscInt ncells)
+{
+  PetscInt c = (PetscInt)s;
+  return c < 0 ? 0 : (c >= ncells ? ncells - 1 : c);
+}
+
 /* Cell of a position on the uniform grid: floor((x - xmin)/h), clamped to the domain */
 static inline PetscInt PICCellOf(PetscReal x, PetscReal xmin, PetscReal hinv, PetscInt ncells)
 {
-  PetscInt c = (PetscInt)((x - xmin) * hinv);
-  return c < 0 ? 0 : (c >= ncells ? ncells - 1 : c);
+  return PICCellOfScaled((x - xmin) * hinv, ncells);
 }
 
 /* Cell of a position on the face table xf[0..N]: the c with xf[c] <= x < xf[c+1], clamped to

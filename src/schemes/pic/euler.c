@@ -143,7 +143,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
 {
   const PetscReal *acc;
   PetscReal       *sg, *st;
-  const PetscInt   xm = pic->xm, gxs = pic->gxs, xs = pic->xs;
+  const PetscInt   xm = pic->xm, xs = pic->xs;
   const PetscReal  gm1 = pic->gamma - 1.0, gpinf = pic->gamma * pic->eos.pinf;
   const PetscReal *hiw   = pic->hiw; /* local inverse widths (1/h on a uniform grid) */
   const PetscBool  indiv = PICGetParticleMethod(pic)->individual, stiff = pic->eos.stiffened, pvol = (PetscBool)(pic->pavg == PIC_PRESSURE_VOLUME);
@@ -167,13 +167,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   PetscCall(VecRestoreArray(pic->state, &sg));
 
   PetscCall(StateToLocal(pic, &st));
-  PetscCall(ViscosityAndTimeStep(pic, st, &dt));
-  {
-    PetscReal *sg2;
-    PetscCall(VecGetArray(pic->state, &sg2));
-    for (PetscInt i = 0; i < xm; i++) sg2[i * PIC_NF + PIC_F_W] = ST(xs + i, PIC_F_W);
-    PetscCall(VecRestoreArray(pic->state, &sg2));
-  }
+  PetscCall(ViscosityAndTimeStep(pic, st, &dt)); /* w into the owned cells of lstate: those are the global state's */
   PetscCall(VecRestoreArray(pic->lstate, &st));
   /* the momentum equation needs P = p + w of the neighbours */
   PetscCall(StateToLocal(pic, &st));

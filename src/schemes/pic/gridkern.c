@@ -37,12 +37,15 @@ static PIC_ALWAYS_INLINE PetscReal KJump(const PetscReal *restrict m, const Pets
   return PICFaceVelocity(m[i], m[i + 1], u[i], u[i + 1]) - PICFaceVelocity(m[i - 1], m[i], u[i - 1], u[i]);
 }
 
-/* the fields f[0..nf-1] of the cells lo .. hi-1 of the state s0 into the contiguous arrays
-   out[q][lo .. hi-1] */
-static PIC_ALWAYS_INLINE void CopyFields(PetscInt lo, PetscInt hi, const PetscReal *restrict s0, int nf, const int f[], PetscReal *const out[])
+/* the fields f0, f1 of the cells lo .. hi-1 of the state s0 into the contiguous arrays
+   o0[lo .. hi-1], o1[lo .. hi-1] (one loop, each field by name: a loop over a table of fields and
+   of output pointers took twice the instructions) */
+static PIC_ALWAYS_INLINE void CopyFields2(PetscInt lo, PetscInt hi, const PetscReal *restrict s0, int f0, int f1, PetscReal *restrict o0, PetscReal *restrict o1)
 {
-  for (PetscInt j = lo; j < hi; j++)
-    for (int q = 0; q < nf; q++) out[q][j] = S(j, f[q]);
+  for (PetscInt j = lo; j < hi; j++) {
+    o0[j] = S(j, f0);
+    o1[j] = S(j, f1);
+  }
 }
 
 /*
@@ -103,12 +106,8 @@ static PIC_ALWAYS_INLINE PetscReal ViscTimeBody(PetscInt n, PetscReal *restrict 
   PetscReal *restrict m = scr + 1, *restrict u = m + n + 2, *restrict r = u + n + 2, *restrict c = r + n, *restrict w = c + n, *restrict b = w + n;
   PetscReal dt = PETSC_MAX_REAL;
 
-  {
-    const int        fmu[2] = {PIC_F_M, PIC_F_U}, frc[2] = {PIC_F_RHO, PIC_F_C};
-    PetscReal *const mu[2] = {m, u}, *const rc[2] = {r, c};
-    CopyFields(-1, n + 1, s0, 2, fmu, mu);
-    CopyFields(0, n, s0, 2, frc, rc);
-  }
+  CopyFields2(-1, n + 1, s0, PIC_F_M, PIC_F_U, m, u);
+  CopyFields2(0, n, s0, PIC_F_RHO, PIC_F_C, r, c);
 #pragma omp simd
   for (PetscInt i = 0; i < n; i++) {
     const PetscReal D    = KJump(m, u, i);
@@ -174,15 +173,15 @@ static PIC_ALWAYS_INLINE PetscInt EnergyBody(PetscInt n, const PetscReal *restri
   PetscReal *restrict m = scr + 1, *restrict u = m + n + 2, *restrict e = u + n + 2, *restrict p = e + n, *restrict w = p + n, *restrict v1 = w + n, *restrict r = v1 + n, *restrict me = r + n, *restrict vv = me + n, *restrict fc = vv + n + 1;
   PetscInt bad = n;
 
-  {
-    const int        fmu[2] = {PIC_F_M, PIC_F_U}, fo[5] = {PIC_F_E, PIC_F_P, PIC_F_W, PIC_F_U1, PIC_F_RHO};
-    PetscReal *const mu[2] = {m, u}, *const o[5] = {e, p, w, v1, r};
-    CopyFields(-1, n + 1, s0, 2, fmu, mu);
-    CopyFields(0, n, s0, 5, fo, o);
-  }
-  for (PetscInt i = 0; i < n; i++) {
-    me[i] = acc[i * PIC_NA + PIC_A_ME];
-    vv[i] = acc[i * PIC_NA + PIC_A_MP];
+  CopyFields2(-1, n + 1, s0, PIC_F_M, PIC_F_U, m, u);
+  for (PetscInt j = 0; j < n; j++) {
+    e[j]  = S(j, PIC_F_E);
+    p[j]  = S(j, PIC_F_P);
+    w[j]  = S(j, PIC_F_W);
+    v1[j] = S(j, PIC_F_U1);
+    r[j]  = S(j, PIC_F_RHO);
+    me[j] = acc[j * PIC_NA + PIC_A_ME];
+    vv[j] = acc[j * PIC_NA + PIC_A_MP];
   }
   for (PetscInt j = -1; j < n; j++) fc[j] = cf[j].face;
 #pragma omp simd

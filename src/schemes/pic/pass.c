@@ -62,12 +62,23 @@ typedef struct {
 /* The destination run of the pass: its deposit sums (scalars after inlining), its cell cur
    (local index, -1: none) as a real curd with its faces [dxl, dxr) (an empty interval: no short
    path), the particles that move to a neighbour rank (nleave; -1 - k when particle k moved more
-   than a cell) and the count of run changes */
+   than a cell), the count of run changes, and zhi: the accumulators of the local cells below zhi
+   are cleared (the pass clears a cell's when a run first reaches it, and the rest at its end, so
+   that the accumulators are not cleared in a pass of their own before it) */
 typedef struct {
   PetscReal M, C, MU, MU2, ME, MP, Em;
   PetscReal curd, dxl, dxr;
-  PetscInt  cur, nleave, ndst;
+  PetscInt  cur, nleave, ndst, zhi;
 } PICDest;
+
+/* Clears the accumulators (zero sums, the largest minimum) of the local cells [lo, hi) */
+static PIC_ALWAYS_INLINE void AccClear(PetscInt lo, PetscInt hi, PetscReal *restrict A, PetscReal *restrict Em)
+{
+  for (PetscInt l = lo; l < hi; l++) {
+    for (PetscInt q = 0; q < PIC_NA; q++) A[l * PIC_NA + q] = 0;
+    Em[l] = PETSC_MAX_REAL;
+  }
+}
 
 static PIC_ALWAYS_INLINE void DestFlush(const PICDest *d, PetscReal *restrict A, PetscReal *restrict Em)
 {
@@ -88,7 +99,8 @@ static PIC_ALWAYS_INLINE PetscBool Deposit(PIC pic, const PICPassGrid *g, PICDes
   const PetscReal sn = nonu ? 0.0 : snabs - d->curd;
 
   if (PetscUnlikely(nonu ? !(xn >= d->dxl && xn < d->dxr) : !(sn >= 0 && sn < 1))) {
-    PetscInt ln = (nonu ? PICCellOfFacesNear(xn, g->xf, g->N, (PetscInt)d->curd) : PICCellOf(xn, g->xmin, g->hinv, g->N)) - g->gxs;
+    /* PICCellOf(xn, ...) from its (xn - xmin)/h, computed already */
+    PetscInt ln = (nonu ? PICCellOfFacesNear(xn, g->xf, g->N, (PetscInt)d->curd) : PICCellOfScaled(snabs, g->N)) - g->gxs;
     if (PetscUnlikely(xn < g->xmin || xn > g->xmax)) {
       const PetscInt side = xn > g->xmax;
       if (pic->bc[side] == PIC_BC_WALL) {
@@ -122,6 +134,11 @@ static PIC_ALWAYS_INLINE PetscBool Deposit(PIC pic, const PICPassGrid *g, PICDes
         return PETSC_FALSE;
       }
       DestFlush(d, A, Em);
+      if (ln >= d->zhi) { /* the first run in this cell (and any cells before it) */
+        if (PetscUnlikely(ln > d->zhi)) AccClear(d->zhi, ln, A, Em);
+        AccClear(ln, ln + 1, A, Em);
+        d->zhi = ln + 1;
+      }
       d->M = d->C = d->MU = d->MU2 = d->ME = d->MP = 0;
       d->Em                                        = PETSC_MAX_REAL;
       d->cur                                       = ln;
@@ -233,7 +250,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
   PetscInt          ncur = 0, nprev = PIC_CHUNK; /* particles done in this source cell, and in the one before */
   /* the destination run and the source cell (local structs: their members become registers
      after inlining) */
-  PICDest d  = {0, 0, 0, 0, 0, 0, PETSC_MAX_REAL, -PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, -1, 0, 0};
+  PICDest d  = {0, 0, 0, 0, 0, 0, PETSC_MAX_REAL, -PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, -1, 0, 0, 0};
   PICSrc  sc = {-PETSC_MAX_REAL, PETSC_MAX_REAL, -PETSC_MAX_REAL, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   /* phase A's results: in the source cell (1) or not (0), new position, energy, density,
      velocity (blend) */
@@ -267,34 +284,52 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
       }
     }
     /* phase A: the chunk from k computed as if all its particles were in this source cell */
-    /* as many as the cell should still hold (as the one before), else twice as many as it has */
-    len                = PetscMin(PetscMin(PIC_CHUNK, n - k), PetscMax(PIC_CHUNK_MIN, ncur < nprev ? nprev - ncur : ncur));
+    /* as many as the cell should still hold (as the one before), else twice as many as it has;
+       rounded up to a multiple of 4 (PIC_CHUNK and PIC_CHUNK_MIN are), so that the vector loop
+       has no remainder (a particle past the cell costs less than a scalar remainder) */
+    len                = (PetscMin(PIC_CHUNK, PetscMax(PIC_CHUNK_MIN, ncur < nprev ? nprev - ncur : ncur)) + 3) & ~(PetscInt)3;
     const PetscReal cd = sc.cd, sxl = sc.sxl, sxr = sc.sxr, shi = sc.shi;
     const PetscReal sde = sc.de, sdev = sc.dev, skeep = sc.keep, sa = sc.a, sb = sc.b, su1 = sc.u1, srho = sc.rho, sfl = sc.fl, sdf = sc.df, sq = sc.q, sal = sc.al, sui = sc.ui;
     PetscReal       in = 0; /* how many are in this cell: a sum of ones and zeros, exact in any order */
+#define PIC_PHASE_A(J) \
+  do { \
+    const PetscReal xk = x[k + (J)]; \
+    const PetscReal xj = nonu ? (xk - sxl) * shi : (xk - xmin) * hinv - cd; \
+    PetscReal       v; \
+    if (nonu) tok[J] = (xk >= sxl && xk < sxr) ? 1.0 : 0.0; \
+    else tok[J] = (xj >= 0 && xj < 1) ? 1.0 : 0.0; \
+    in += tok[J]; \
+    tek[J] = PetscMax(exvol ? e[k + (J)] * skeep + sdev / rho[k + (J)] : e[k + (J)] + sde, 0.0) * sa + sb; \
+    if (indiv) trk[J] = jac ? rho[k + (J)] / (1.0 + tau * PIC_DVDX(xj, sdf, sq, shi, k + (J))) : rho[k + (J)] * srho; \
+    if (blend) tuk[J] = su1 + sal * (u[k + (J)] - sui); \
+    if (vext) v = vext[k + (J)]; /* a registered whole-pass kernel filled them before the pass */ \
+    else v = PIC_VELOCITY(xj, sfl, sdf, sq); \
+    txn[J] = xk + tau * v; \
+    if (!nonu) tsn[J] = (txn[J] - xmin) * hinv; \
+  } while (0)
+    if (PetscLikely(len <= n - k)) {
+      const PetscInt nb = len >> 2;
 #pragma omp simd reduction(+ \
                            : in)
-    for (j = 0; j < len; j++) {
-      const PetscReal xk = x[k + j];
-      const PetscReal xj = nonu ? (xk - sxl) * shi : (xk - xmin) * hinv - cd;
-      PetscReal       v;
-      if (nonu) tok[j] = (xk >= sxl && xk < sxr) ? 1.0 : 0.0;
-      else tok[j] = (xj >= 0 && xj < 1) ? 1.0 : 0.0;
-      in += tok[j];
-      tek[j] = PetscMax(exvol ? e[k + j] * skeep + sdev / rho[k + j] : e[k + j] + sde, 0.0) * sa + sb;
-      if (indiv) trk[j] = jac ? rho[k + j] / (1.0 + tau * PIC_DVDX(xj, sdf, sq, shi, k + j)) : rho[k + j] * srho;
-      if (blend) tuk[j] = su1 + sal * (u[k + j] - sui);
-      if (vext) v = vext[k + j]; /* a registered whole-pass kernel filled them before the pass */
-      else v = PIC_VELOCITY(xj, sfl, sdf, sq);
-      txn[j] = xk + tau * v;
-      if (!nonu) tsn[j] = (txn[j] - xmin) * hinv;
+      for (j = 0; j < 4 * nb; j++) PIC_PHASE_A(j);
+    } else {
+      len = n - k; /* the last particles */
+#pragma omp simd reduction(+ \
+                           : in)
+      for (j = 0; j < len; j++) PIC_PHASE_A(j);
     }
+#undef PIC_PHASE_A
     /* phase B: in order, the particles of this source cell: the whole chunk (the usual case)
-       or up to the first particle of another cell (the first is of this one) */
+       or up to the first particle of another cell (the first is of this one). If the last
+       particle of the cell in the chunk is the in-th, the in are the first in and the next is of
+       another cell (the usual case: the chunk ran past the cell's end); else it is looked for */
     {
       PetscInt mm = len, k0 = k;
-      if (in != len)
-        for (mm = 1; mm < len && tok[mm] != 0;) mm++;
+      if (in != len) {
+        while (tok[mm - 1] == 0) mm--; /* tok[0] is 1 */
+        if (mm != (PetscInt)in)
+          for (mm = 1; mm < len && tok[mm] != 0;) mm++;
+      }
       for (j = 0; j < mm; j++) {
         const PetscReal mk = m[k0 + j], ek = tek[j], uk = blend ? tuk[j] : su1, rk = indiv ? trk[j] : 0;
         PetscReal       xn = txn[j];
@@ -310,6 +345,7 @@ static PIC_ALWAYS_INLINE PetscInt ParticleKernel(PIC pic, PetscReal tau, PetscIn
   }
 done:
   DestFlush(&d, A, Em);
+  AccClear(d.zhi, g.gxm, A, Em);
   out->nsrc = nsrc;
   out->ndst = d.ndst;
   return d.nleave;
@@ -541,8 +577,7 @@ PetscErrorCode PICParticleStage(PIC pic, PetscReal tau)
   PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
   PetscCall(PICParticlesGetFields(pic, &f));
   PetscCall(FloorPass(pic, n, &f));
-  PetscCall(VecSet(pic->lacc, 0.0));
-  PetscCall(VecSet(pic->lemin, PETSC_MAX_REAL));
+  /* the pass clears the accumulators as it reaches their cells (PICDest's zhi) */
   PetscCall(VecGetArray(pic->lacc, &A));
   PetscCall(VecGetArray(pic->lemin, &Em));
   /* the kernel is chosen once per pass: the built-in interpolations are instantiations of the
