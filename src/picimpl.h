@@ -103,8 +103,13 @@ PETSC_INTERN PetscErrorCode PICHistoryCheckpointPrepare(PIC, PetscInt64 *, Petsc
 PETSC_INTERN PetscErrorCode PICHistoryCheckpointWrite(PIC, PetscViewer);
 /* -- end files -- */
 /* -- run bounds and signals (tspic.c, signals.c): prototypes -- */
-#define PIC_STEPS_PER_CELL 1e4 /* the default bound on the steps a run may need, per cell */
-#define PIC_STEPS_MIN      1e5 /* ... and at least this many */
+/* A cell is compressed, for the viscous signal speed of the time step (11), where its velocity
+   jump D is below -PIC_COMPRESSION_EPS (|u| + c): above round-off, so that noise does not move
+   the step, and low, because the step without the viscous speed is unstable at low Mach numbers
+   and this is the amplitude at which a disturbance is stopped (docs/method.md, time step) */
+#define PIC_COMPRESSION_EPS 1e-14
+#define PIC_STEPS_PER_CELL  1e4 /* the default bound on the steps a run may need, per cell */
+#define PIC_STEPS_MIN       1e5 /* ... and at least this many */
 /* A test hook in the middle of each output and checkpoint write (what: "output" or
    "checkpoint"), after the datasets and before the file is closed: with the hidden
    -pic_test_raise_in_write output|checkpoint|both it raises SIGTERM there (or the signal of

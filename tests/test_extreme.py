@@ -22,7 +22,9 @@ Each case runs with its scene's cells (leblanc 400 instead of 900, sedov 200 ins
     build/bin/picgas -pic_scene toro5 -pic_ppc 20 -pic_ts_max_steps 4 -pic_ts_adapt_monitor
   and the same under mpirun -n 2 (line "step 1 accepted": dt=4.385e-05 against 2.647e-05), or
   examples/toro5.opts on 1 and 2 ranks (steps=343 against 375).
-  test_ranks_agree[toro5] fails until the bound is continuous in D.
+  Since then the bound counts a cell as compressed only where D < -PIC_COMPRESSION_EPS (|u| + c)
+  (first 1e-10, 1e-14 since test_low_mach_uniform_flow_stays_uniform; here D/(|u| + c) is -6e-17), and
+  test_ranks_agree[toro5] checks it.
 
 Failed runs: Noh's problem without artificial viscosity (-pic_visc_linear 0
 -pic_visc_quadratic 0, 100 cells x 20) makes the wall cell's energy negative from step 16 on,
@@ -33,7 +35,10 @@ stops it at step 0.
 """
 import re
 
+import numpy as np
 import pytest
+
+from picgas.io import read_output
 
 from conftest import (EXAMPLES_DIR, assert_physical, assert_runs_agree, balance_residuals, load, relmax, run,
                       run_and_load, runs_on_ranks, slow_except)
@@ -202,3 +207,25 @@ def test_failed_run_with_reference_file(tmp_path):
     assert re.search(r"\bstep 16\b", lines[0]) and re.search(r"\bcell 0\b", lines[0]), lines[0]
     assert out.exists(), "the last good state was not written"
     assert load(out).attrs["status"].startswith("failed: ")
+
+
+def test_low_mach_uniform_flow_stays_uniform(tmp_path):
+    """A uniform gas (rho 1e-3, p = 1: c = 37.4) moving with u = 1 round a periodic domain, 100
+    cells x 10 particles, 35000 steps: p and u must stay uniform to 1e-10 in every step. At a
+    Mach number of 0.03 the particles' transport damps almost nothing, and the Euler stage at CFL
+    0.5 is unstable without the viscous signal speed in the time step (without the linear
+    viscosity, -pic_visc_linear 0, the run's |u - 1| reaches 5 by t = 0.1 at 1600 cells; at CFL
+    0.25 it stays at round-off). The bound adds that speed where D < -PIC_COMPRESSION_EPS (|u| + c),
+    so a round-off disturbance grows only until it is that large: with the threshold at 1e-10 it
+    reached 6.7e-9 here (1.6e-9 at t = 3.1; the contact scene at 1600 cells: 4.7e-8), with 1e-14
+    it stays at 1e-11 (src/picimpl.h, docs/method.md "Time step")."""
+    s, o = run_and_load(["-pic_scene", "riemann", "-pic_riemann_left", "1e-3,1,1", "-pic_riemann_right", "1e-3,1,1",
+                         "-pic_bc_left", "periodic", "-pic_bc_right", "periodic", "-pic_scheme", "individual",
+                         "-pic_da_grid_x", "100", "-pic_ppc", "10", "-pic_ts_max_time", "4", "-pic_history",
+                         "-pic_history_interval", "100", "-pic_history_csv", "none"], tmp_path)
+    h = read_output(tmp_path / "out.h5").history
+    assert s["steps"] > 30000  # the run is long enough for the growth to show
+    for f in ("u_min", "u_max", "p_min", "p_max"):
+        assert np.abs(h[f] - 1.0).max() <= 1e-10, (f, np.abs(h[f] - 1.0).max())
+    assert s["mass_rel_change"] == 0.0
+    assert abs(s["energy_rel_change"]) <= 1e-12

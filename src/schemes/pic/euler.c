@@ -122,7 +122,7 @@ static PetscErrorCode ViscosityAndTimeStep(PIC pic, PetscReal *st, PetscReal *dt
       const PetscReal Di = D[i - xs], c = ST(i, PIC_F_C);
       ST(i, PIC_F_W) = w[i - xs];
       if (ST(i, PIC_F_M) > 0) {
-        const PetscReal visc = Di < -1e-10 * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? sp[i - xs] : 0.0;
+        const PetscReal visc = Di < -PIC_COMPRESSION_EPS * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? sp[i - xs] : 0.0;
         const PetscReal spd  = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
         if (spd > 0) dt = PetscMin(dt, pic->cfl * hw[i] / spd);
       }

@@ -97,7 +97,9 @@ static PIC_ALWAYS_INLINE PetscInt StateBody(PetscInt n, const PetscReal *restric
    owned cell), and their CFL bound (11) with the viscous signal speed: w acts as a diffusion of
    momentum with coefficient (nu c + mu |D|) h in compression, whose explicit limit is
    tau <= h / (2 (nu c + mu |D|)); the sum of speeds bounds both at once. Compression is D below a
-   round-off threshold: the bound must not jump on a D of 1e-15 that differs between rank counts.
+   threshold just above round-off (PIC_COMPRESSION_EPS, picimpl.h): the bound must not jump on a D
+   of 1e-15 that differs between rank counts, and at low Mach numbers the step without the viscous
+   speed is unstable, so a disturbance grows until its D crosses the threshold.
 */
 static PIC_ALWAYS_INLINE PetscReal ViscTimeBody(PetscInt n, PetscReal *restrict s0, const PetscReal *restrict hw, PetscReal nu, PetscReal mu, PetscReal cfl, PetscReal *restrict scr)
 {
@@ -112,7 +114,7 @@ static PIC_ALWAYS_INLINE PetscReal ViscTimeBody(PetscInt n, PetscReal *restrict 
   for (PetscInt i = 0; i < n; i++) {
     const PetscReal D    = KJump(m, u, i);
     const PetscReal au   = PetscAbsReal(u[i]);
-    const PetscReal visc = D < -1e-10 * (au + c[i]) ? 2.0 * (nu * c[i] + mu * PetscAbsReal(D)) : 0.0;
+    const PetscReal visc = D < -PIC_COMPRESSION_EPS * (au + c[i]) ? 2.0 * (nu * c[i] + mu * PetscAbsReal(D)) : 0.0;
     const PetscReal sp   = au + c[i] + visc;
     const int       use  = (m[i] > 0) & (sp > 0);
     const PetscReal bnd  = cfl * hw[i] / (use ? sp : 1.0);
