@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Profiles of runs with two materials, the cells coloured by the first material's mass fraction,
-the exact solution (the output's /exact) in black: the figure of the README's materials section.
+the exact solution (the output's /exact) in black: the figure of docs/materials.md, "Results at 400 cells".
 
     plot_materials.py OUT.h5 [OUT.h5 ...] [--labels a,b,...] [-o FIG.png] [--title TEXT]
 

@@ -30,6 +30,8 @@
 #include <petscviewerhdf5.h>
 #include <ctype.h>
 
+const char *const PICMaterialsStrainTypes[] = {"uniform", "bulk", "PICMaterialsStrain", "PIC_STRAIN_", NULL};
+
 /* a material's name: a letter, then letters, digits and '_', at most 31 characters, so that
    -pic_material_NAME_eos is an option name */
 static PetscErrorCode CheckName(PIC pic, const char name[])
@@ -300,6 +302,8 @@ PetscErrorCode PICMaterialsSetFromOptions(PIC pic, PetscOptionItems *PetscOption
     PetscCall(PICSetMaterials(pic, n, c));
   }
   if (pic->mat.n < 2) PetscFunctionReturn(0);
+  PetscCall(PICOptionsNoteName(pic, "-pic_materials_strain"));
+  PetscCall(PetscOptionsEnum("-pic_materials_strain", "individual densities: a mixed cell's volume change shared by its materials alike (uniform) or by their compressibility (bulk: material m's strain div u K_mix/K_m, K_m = rho_m c_m^2, Wood's K_mix)", "PICSetFromOptions", PICMaterialsStrainTypes, (PetscEnum)pic->mat.strain, (PetscEnum *)&pic->mat.strain, NULL));
   PetscCall(PICOptionsNoteName(pic, "-pic_materials_relax"));
   PetscCall(PetscOptionsBool("-pic_materials_relax", "individual densities: bring the materials of a mixed cell to one pressure after each step, exchanging volume at that pressure", "PICSetFromOptions", pic->mat.relax, &pic->mat.relax, NULL));
   /* the one gas's options would be silently ignored */
@@ -364,6 +368,7 @@ PetscErrorCode PICMaterialsCheck(PIC pic)
     }
   }
   PetscCall(PetscArrayzero(pic->mat.inmass, 2 * PIC_MAX_MATERIALS));
+  PetscCheck(pic->mat.strain == PIC_STRAIN_UNIFORM || (PICGetParticleMethod(pic) && PICGetParticleMethod(pic)->individual), comm, PETSC_ERR_ARG_INCOMP, "-pic_materials_strain %s needs particle densities (-pic_scheme individual): scheme '%s' has none to share a mixed cell's volume change by", PICMaterialsStrainTypes[pic->mat.strain], pic->scheme.name);
   if (pic->exch == PIC_EXCHANGE_RELAX) {
     /* relax drives the particles of a cell toward one energy per volume, which is one pressure
        only for one EOS */
@@ -550,17 +555,17 @@ static PetscBool RelaxPressure(PetscInt nm, const PetscReal *g, const PetscReal 
    infinite-rate limit of the pressure relaxation of two-phase models (Saurel and Abgrall). The
    smallest rho_k e_k of the relaxed cells lowers the deposit's minimum (the energy floor's
    test). A cell where a material's new volume or a particle's energy would not be positive is
-   left as it is. Returns the number of cells relaxed. Off by default: measured, it lowers
+   left as it is. Off by default: measured, it lowers
    helium_air's L1 errors by 1 % (rho) to 4 % (u, p), raises water_air's density error by 4 %
    and does not lift its negative pressures (p_min -0.128 against -0.100); docs/materials.md.
 */
-static PetscErrorCode RelaxMixedCells(PIC pic, PetscReal *S, PetscInt *nrelaxed)
+static PetscErrorCode ApplyMixedCellFactors(PIC, PetscReal *);
+
+static PetscErrorCode RelaxMixedCells(PIC pic, PetscReal *S)
 {
-  const PetscInt    nm = pic->mat.n, xm = pic->xm, xs = pic->xs;
-  PetscReal        *fac = pic->mat.frac, *emin; /* the fractions' room: (s_m, P) per cell and material */
-  PetscInt          n, nr = 0;
-  PICFields         f;
-  const PetscInt64 *pid;
+  const PetscInt nm = pic->mat.n, xm = pic->xm;
+  PetscReal     *fac = pic->mat.frac; /* the fractions' room: (s_m, P) per cell and material */
+  PetscInt       nr  = 0;
 
   PetscFunctionBegin;
   for (PetscInt i = 0; i < xm; i++) {
@@ -580,22 +585,42 @@ static PetscErrorCode RelaxMixedCells(PIC pic, PetscReal *S, PetscInt *nrelaxed)
       /* every material's new volume positive and finite, else the cell is left as it is */
       PetscBool ok = PETSC_TRUE;
       for (PetscInt m = 0; m < nm && ok; m++) {
-        const PetscReal sm = Vm[m] > 0 ? (pic->mat.gamma[m] - 1.0) * (E[m] + P * Vm[m]) / (pic->mat.gamma[m] * (P + pic->mat.pinf[m])) / Vm[m] : 1.0;
-        ok                 = (PetscBool)(sm > 0 && PICIsFinite(sm));
+        if (!(Vm[m] > 0)) continue;
+        const PetscReal sm        = (pic->mat.gamma[m] - 1.0) * (E[m] + P * Vm[m]) / (pic->mat.gamma[m] * (P + pic->mat.pinf[m])) / Vm[m];
+        ok                        = (PetscBool)(sm > 0 && PICIsFinite(sm));
+        fac[2 * (i * nm + m)]     = sm;
+        fac[2 * (i * nm + m) + 1] = P;
       }
-      if (!ok) continue;
+      if (!ok) {
+        for (PetscInt m = 0; m < nm; m++) fac[2 * (i * nm + m)] = 1.0;
+        continue;
+      }
     }
     nr++;
-    for (PetscInt m = 0; m < nm; m++) {
-      if (!(Vm[m] > 0)) continue;
-      fac[2 * (i * nm + m)]     = (pic->mat.gamma[m] - 1.0) * (E[m] + P * Vm[m]) / (pic->mat.gamma[m] * (P + pic->mat.pinf[m])) / Vm[m];
-      fac[2 * (i * nm + m) + 1] = P;
-    }
   }
-  if (!nr) {
-    *nrelaxed = 0;
-    PetscFunctionReturn(0);
-  }
+  if (nr) PetscCall(ApplyMixedCellFactors(pic, S));
+  PetscFunctionReturn(0);
+}
+
+/*
+   The volume exchange of the mixed cells (RelaxMixedCells(), PartitionMixedCells()): the
+   factors (s_m, P) per cell and material in the fractions' room, s_m = 1 where a material is
+   left as it is. Each particle of material m is compressed or expanded by s_m (rho_k <-
+   rho_k / s_m) and does the work P (s_m - 1) m_k/rho_k (e_k <- e_k - P (s_m - 1)/rho_k); with
+   sum_m s_m V_m = sum_m V_m the cell's volume and energy stay (to round-off). A cell where a
+   particle's energy would go negative is left as it is. The smallest
+   rho_k e_k of the changed cells lowers the deposit's minimum (the energy floor's test); the
+   sums S are recomputed.
+*/
+static PetscErrorCode ApplyMixedCellFactors(PIC pic, PetscReal *S)
+{
+  const PetscInt    nm = pic->mat.n, xs = pic->xs;
+  PetscReal        *fac = pic->mat.frac, *emin;
+  PetscInt          n;
+  PICFields         f;
+  const PetscInt64 *pid;
+
+  PetscFunctionBegin;
   PetscCall(DMSwarmGetLocalSize(pic->sw, &n));
   PetscCall(PICParticlesGetFields(pic, &f));
   PetscCall(DMSwarmGetField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
@@ -606,10 +631,8 @@ static PetscErrorCode RelaxMixedCells(PIC pic, PetscReal *S, PetscInt *nrelaxed)
     const PetscReal sm = fac[2 * (c * nm + m)];
     if (sm != 1.0 && !(f.e[k] - fac[2 * (c * nm + m) + 1] * (sm - 1.0) / f.rho[k] >= 0)) {
       for (PetscInt q = 0; q < nm; q++) fac[2 * (c * nm + q)] = 1.0;
-      nr--;
     }
   }
-  *nrelaxed = nr;
   PetscCall(VecGetArray(pic->emin, &emin));
   for (PetscInt k = 0, g = 0; k < n; k++) {
     const PetscInt  c = (g = PICCellOfGridNear(pic, f.x[k], g)) - xs, m = PICParticleMaterial(pid[k]);
@@ -623,6 +646,68 @@ static PetscErrorCode RelaxMixedCells(PIC pic, PetscReal *S, PetscInt *nrelaxed)
   PetscCall(DMSwarmRestoreField(pic->sw, DMSwarmField_pid, NULL, NULL, (void **)&pid));
   PetscCall(PICParticlesRestoreFields(pic, &f));
   PetscCall(MaterialSums(pic, S));
+  PetscFunctionReturn(0);
+}
+
+/*
+   -pic_materials_strain bulk (individual densities): the volume change of a mixed cell in the
+   step just taken partitioned among its materials by their compressibility. The particle pass
+   gives every particle of a cell the cell's one density factor, so each material's volume
+   changed by the cell's 1 + d (d = tau div u, 1 + d = 1/f with f the cell's density factor):
+   the stiff water as much as the soft air. The ALE mixed-cell rule gives material m the strain
+   d_m = d K_mix / K_m, K_m = rho_m c_m^2 = gamma_m (p_m + pinf_m) its bulk modulus in the cell,
+   1/K_mix = sum_m alpha_m / K_m (Wood's, alpha_m = V_m / V): sum_m alpha_m d_m = d, so the
+   volumes still fill the cell, and materials at one pressure stay at one pressure to first
+   order. Applied after the step as the exchange s_m = (1 + d_m)/(1 + d) of ApplyMixedCellFactors()
+   at the cell's pressure P (sum_m s_m V_m = V: the volume and the energy stay); d = 0 (a contact
+   at rest in the cell's frame) leaves the cell as it is. A cell with a material at K_m <= 0 is
+   left as it is.
+*/
+static PetscErrorCode PartitionMixedCells(PIC pic, PetscReal *S)
+{
+  const PetscInt nm = pic->mat.n, xm = pic->xm, xs = pic->xs, gxs = pic->gxs;
+  const PICCoef *cf  = pic->kern.coef;
+  PetscReal     *fac = pic->mat.frac;
+  PetscInt       nr  = 0;
+
+  PetscFunctionBegin;
+  for (PetscInt i = 0; i < xm; i++) {
+    const PetscReal *s = S + 4 * i * nm;
+    const PetscReal  f = cf[i + xs - gxs].rho;
+    PetscReal        K[PIC_MAX_MATERIALS], V = 0, num = 0, kmixinv = 0, d;
+    PetscInt         present = 0;
+    PetscBool        ok      = PETSC_TRUE;
+    for (PetscInt m = 0; m < nm; m++) {
+      const PetscReal Vm = s[4 * m] > 0 ? s[4 * m + 2] : 0.0, gm1 = pic->mat.gamma[m] - 1.0, gpinf = pic->mat.gamma[m] * pic->mat.pinf[m];
+      fac[2 * (i * nm + m)] = 1.0;
+      K[m]                  = 0;
+      if (!(Vm > 0)) continue;
+      present++;
+      V += Vm;
+      num += gm1 * s[4 * m + 1] - gpinf * Vm;
+      K[m] = pic->mat.gamma[m] * ((gm1 * s[4 * m + 1] - gpinf * Vm) / Vm + pic->mat.pinf[m]);
+      if (!(K[m] > 0) || !PICIsFinite(K[m])) ok = PETSC_FALSE;
+    }
+    if (present < 2 || !ok || !(f > 0) || f == 1.0) continue;
+    d = 1.0 / f - 1.0;
+    for (PetscInt m = 0; m < nm; m++)
+      if (K[m] > 0) kmixinv += s[4 * m + 2] / (V * K[m]);
+    for (PetscInt m = 0; m < nm && ok; m++) {
+      if (!(K[m] > 0)) continue;
+      {
+        const PetscReal sm        = (1.0 + d / (K[m] * kmixinv)) * f;
+        ok                        = (PetscBool)(sm > 0 && PICIsFinite(sm));
+        fac[2 * (i * nm + m)]     = sm;
+        fac[2 * (i * nm + m) + 1] = num / V;
+      }
+    }
+    if (!ok) {
+      for (PetscInt m = 0; m < nm; m++) fac[2 * (i * nm + m)] = 1.0;
+      continue;
+    }
+    nr++;
+  }
+  if (nr) PetscCall(ApplyMixedCellFactors(pic, S));
   PetscFunctionReturn(0);
 }
 
@@ -648,16 +733,16 @@ PetscErrorCode PICMaterialsCellState(PIC pic, PetscReal *sg)
   }
   S = pic->mat.sums;
   PetscCall(MaterialSums(pic, S));
+  if (indiv && pic->mat.strain == PIC_STRAIN_BULK && pic->mat.stepped) PetscCall(PartitionMixedCells(pic, S));
+  pic->mat.stepped = PETSC_FALSE;
   if (indiv && pic->mat.relax) {
-    PetscInt nr = 0;
-    PetscCall(RelaxMixedCells(pic, S, &nr));
-    pic->mat.nrelax += nr;
+    PetscCall(RelaxMixedCells(pic, S));
   }
   for (PetscInt i = 0; i < xm; i++) {
     PetscReal *restrict st = sg + i * PIC_NF, *restrict fr = pic->mat.frac + 2 * i * nm;
     const PetscReal *restrict s = S + 4 * i * nm;
     const PetscReal M = st[PIC_F_M], h = pic->hw[xs + i];
-    PetscReal       p = 0, compl = 0, vol[PIC_MAX_MATERIALS], a[PIC_MAX_MATERIALS], b[PIC_MAX_MATERIALS], V = 0;
+    PetscReal       p = 0, kmixinv = 0, vol[PIC_MAX_MATERIALS], a[PIC_MAX_MATERIALS], b[PIC_MAX_MATERIALS], V = 0;
     PetscBool       soft = PETSC_FALSE;
     if (!(M > 0)) {
       st[PIC_F_P] = st[PIC_F_C] = 0;
@@ -702,7 +787,7 @@ PetscErrorCode PICMaterialsCellState(PIC pic, PetscReal *sg)
         const PetscReal pm = indiv ? (pvol ? (gm1 * s[4 * m + 1] - gpinf * vol[m]) / vol[m] : (gm1 * s[4 * m + 3] - gpinf * Mm) / Mm) : p;
         const PetscReal K  = pic->mat.gamma[m] * (pm + pic->mat.pinf[m]);
         if (!(K > 0)) soft = PETSC_TRUE;
-        else compl += fr[2 * m + 1] / K;
+        else kmixinv += fr[2 * m + 1] / K;
       }
     }
     st[PIC_F_P] = p;
@@ -713,7 +798,7 @@ PetscErrorCode PICMaterialsCellState(PIC pic, PetscReal *sg)
        viscosity) a thousand times too large at an air-helium contact: the light neighbour
        cells then become unstable (measured on the contact scene). A pure cell gets its
        material's c^2 = gamma (p + pinf)/rho_i, as with one gas. */
-    st[PIC_F_C] = (!soft && compl > 0) ? PetscSqrtReal(1.0 / (st[PIC_F_RHO] * compl )) : 0.0;
+    st[PIC_F_C] = (!soft && kmixinv > 0) ? PetscSqrtReal(1.0 / (st[PIC_F_RHO] * kmixinv)) : 0.0;
   }
   PetscFunctionReturn(0);
 }

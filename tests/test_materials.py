@@ -15,7 +15,7 @@ def mat_summary(s, name):
 
 
 @pytest.mark.parametrize("scheme,extra", [
-    ("individual", []),
+    pytest.param("individual", [], marks=pytest.mark.slow),  # quick: tests/test_lagrange_materials.py's contact
     pytest.param("individual", ["-pic_pressure_average", "mass"], marks=pytest.mark.slow),
     pytest.param("individual", ["-pic_interp", "quadratic"], marks=pytest.mark.slow),
     pytest.param("classic", [], marks=pytest.mark.slow),
@@ -56,7 +56,7 @@ def test_contact_on_two_and_three_ranks_is_the_one_rank_run(tmp_path):
 
 
 @pytest.mark.parametrize("scene,scheme", [
-    ("water_air", "individual"),
+    pytest.param("water_air", "individual", marks=pytest.mark.slow),
     pytest.param("helium_air", "individual", marks=pytest.mark.slow),
     pytest.param("helium_air", "classic", marks=pytest.mark.slow),
     pytest.param("water_air", "classic", marks=pytest.mark.slow),
@@ -124,6 +124,7 @@ def test_merges_never_join_two_materials(tmp_path):
     assert o2.attrs["mass_helium"] == o1.attrs["mass_helium"]
 
 
+@pytest.mark.slow
 def test_materials_in_view_and_help(tmp_path):
     p = run(["-pic_scene", "water_air", "-pic_view", "-pic_ts_max_steps", "1"], cwd=tmp_path)
     assert "material 0 water: stiffened gas, gamma 4.4, p_inf 0.6" in p.stdout
@@ -161,10 +162,12 @@ BAD_INPUT = [
     (["-pic_scene", "contact", "-pic_gamma", "1.3"], ["-pic_gamma sets the one gas", "-pic_material_helium_gamma"]),
     (["-pic_scene", "sod", "-pic_materials", "a,b"], ["scene 'sod' does not say where its materials are"]),
     (["-pic_scene", "contact", "-pic_energy_exchange", "relax"], ["-pic_energy_exchange relax with -pic_materials"]),
+    (["-pic_scene", "water_air", "-pic_materials_strain", "foo"], ["Unknown option foo for -pic_materials_strain", "uniform bulk"]),
+    (["-pic_scene", "water_air", "-pic_scheme", "classic", "-pic_materials_strain", "bulk"], ["-pic_materials_strain bulk needs particle densities", "'classic'"]),
 ]
 
 
-@pytest.mark.parametrize("args,fragments", slow_except(BAD_INPUT, BAD_INPUT[0], BAD_INPUT[8], unpack=True))
+@pytest.mark.parametrize("args,fragments", slow_except(BAD_INPUT, BAD_INPUT[0], unpack=True))
 def test_bad_material_input_is_one_clear_error(tmp_path, args, fragments):
     p = run(args + ["-pic_output", tmp_path / "o.h5"], cwd=tmp_path, check=False)
     assert p.returncode != 0
@@ -190,7 +193,7 @@ def test_riemann_scene_with_materials_is_water_air(tmp_path):
     assert s["l1_rho"] == sw["l1_rho"]
 
 
-@pytest.mark.parametrize("column", ["names", pytest.param("indices", marks=pytest.mark.slow)])
+@pytest.mark.parametrize("column", [pytest.param("names", marks=pytest.mark.slow), pytest.param("indices", marks=pytest.mark.slow)])
 def test_profile_with_a_material_column_is_helium_air(tmp_path, column):
     """Initial data from a file with a material column (names or indices, CSV), cell averages of
     helium_air's states: the same run as -pic_scene helium_air, bit for bit."""
@@ -247,6 +250,7 @@ def test_restart_with_materials_continues_the_run(tmp_path, ranks):
     assert o.attrs["mass_helium"] == full.attrs["mass_helium"] and s2["mass_rel_change_helium"] == 0.0
 
 
+@pytest.mark.slow
 def test_damaged_materials_of_a_checkpoint_are_refused(tmp_path):
     """A material index out of range (with its checksum made to match) is refused before anything
     is loaded, naming the dataset; nothing is written."""
@@ -273,6 +277,7 @@ def test_damaged_materials_of_a_checkpoint_are_refused(tmp_path):
         assert not (tmp_path / "o.h5").exists()
 
 
+@pytest.mark.slow
 def test_open_ends_feed_each_end_its_material(tmp_path):
     """The riemann scene with materials moving at u = 0.5 through open ends (inflow left, outflow
     right): the helium that enters is helium (its own EOS: the inflow's energy by gamma 5/3; by the
@@ -314,3 +319,50 @@ def test_series_carries_the_materials(tmp_path):
     need_tool(VALIDATOR, "openPMD_check_h5", "the openPMD validator (pip, into build/test-tools)")
     p = subprocess.run([str(VALIDATOR), "-i", str(tmp_path / "s.h5")], capture_output=True, text=True)
     assert "0 Errors and 0 Warnings" in p.stdout, p.stdout
+
+
+def test_bulk_strain_keeps_the_contact_uniform(tmp_path):
+    """-pic_materials_strain bulk shares a mixed cell's volume change by the materials' bulk
+    moduli: with div u = 0 (the contact scene's cells move with the gas) it must leave the cells
+    as they are: p and u uniform to 1e-10 after one period, masses exact, energy to round-off."""
+    s, o = run_and_load(["-pic_scene", "contact", "-pic_materials_strain", "bulk"], tmp_path)
+    assert np.abs(o.grid["p"] - 1.0).max() <= 1e-10
+    assert np.abs(o.grid["u"] - 1.0).max() <= 1e-10
+    assert s["mass_rel_change"] == 0.0 and abs(s["energy_rel_change"]) <= 1e-11
+    for name in ("helium", "air"):
+        assert mat_summary(s, name)[0] == 0.0
+
+
+@pytest.mark.parametrize("ranks", [1, pytest.param(2, marks=pytest.mark.slow)])
+def test_bulk_strain_acts_and_conserves(tmp_path, ranks):
+    """On water_air the partition changes the run (a rule that did nothing would pass the other
+    tests), each material's mass stays exact and the total energy to round-off, the volume
+    fractions of every cell still add up to 1, and 2 ranks give the 1-rank run to round-off."""
+    args = ["-pic_scene", "water_air", "-pic_ts_max_steps", "60"]
+    s0, o0 = run_and_load(args, tmp_path, name="u.h5")
+    s, o = run_and_load(args + ["-pic_materials_strain", "bulk"], tmp_path, name="b.h5", ranks=ranks)
+    assert np.abs(o.grid["rho"] - o0.grid["rho"]).max() > 1e-6
+    assert s["mass_rel_change"] == 0.0 and abs(s["energy_rel_change"]) <= 1e-13
+    for name in ("water", "air"):
+        assert mat_summary(s, name)[0] == 0.0
+    vf = o.grid["volume_fraction_water"] + o.grid["volume_fraction_air"]
+    assert np.allclose(vf, 1.0, atol=1e-12)
+    if ranks > 1:
+        s1, o1 = run_and_load(args + ["-pic_materials_strain", "bulk"], tmp_path, name="b1.h5")
+        for f in ("rho", "u", "p"):
+            assert np.abs(o.grid[f] - o1.grid[f]).max() <= 1e-10, f
+
+
+@pytest.mark.parametrize("extra", [
+    pytest.param([], id="volume"),
+    pytest.param(["-pic_materials_strain", "bulk"], id="bulk", marks=pytest.mark.slow),
+])
+@pytest.mark.xfail(strict=True, reason="measured (200 x 100, docs/materials.md): p_min -0.100 at step 5 (uniform "
+                   "strain; the pure water cell next to the mixed one, its particles at rho 0.756 against the exact "
+                   "rho* = 0.804), -0.160 at step 31 with -pic_materials_strain bulk; exact p* = 0.0142")
+def test_water_pressure_stays_positive(tmp_path, extra):
+    """The issue's target for water_air in the individual scheme: no negative pressure in the
+    water at any step (the history's p_min: an air-only cell cannot go below 1e-4)."""
+    run_and_load(["-pic_scene", "water_air", "-pic_history"] + extra, tmp_path)
+    o = read_output(tmp_path / "out.h5")
+    assert o.history["p_min"].min() >= 0

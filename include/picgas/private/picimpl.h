@@ -322,6 +322,13 @@ typedef struct {
 #define PIC_MATERIAL_SHIFT 56
 #define PIC_ID_BITS        53
 #define PIC_ID_MASK        ((((PetscInt64)1) << PIC_ID_BITS) - 1)
+/* -pic_materials_strain: how a mixed cell's volume change is shared by its materials (individual densities) */
+typedef enum {
+  PIC_STRAIN_UNIFORM,
+  PIC_STRAIN_BULK
+} PICMaterialsStrain;
+PETSC_EXTERN const char *const PICMaterialsStrainTypes[];
+
 typedef struct {
   PetscInt  n;
   char      name[PIC_MAX_MATERIALS][32];
@@ -332,13 +339,14 @@ typedef struct {
   PetscInt        npoint;
   /* per owned cell and material (PICMaterialsCellState()): M, sum m e, V = sum m/rho (particle
      densities), sum m rho e; then the mass and volume fractions */
-  PetscReal *sums, *frac;
-  PetscInt   nsums;
-  PetscReal  mass0[PIC_MAX_MATERIALS];      /* each material's mass at the start of the run */
-  PetscBool  relax;                         /* -pic_materials_relax: mixed cells to one pressure (individual) */
-  PetscInt   inflow[2];                     /* the material entering at each open end (the scene's there) */
-  PetscReal  inmass[2 * PIC_MAX_MATERIALS]; /* this rank's mass in (+) and out (-) through the open ends, compensated */
-  PetscInt64 nrelax;                        /* cell relaxations done (this rank) */
+  PetscReal         *sums, *frac;
+  PetscInt           nsums;
+  PetscReal          mass0[PIC_MAX_MATERIALS];      /* each material's mass at the start of the run */
+  PetscBool          relax;                         /* -pic_materials_relax: mixed cells to one pressure (individual) */
+  PetscInt           inflow[2];                     /* the material entering at each open end (the scene's there) */
+  PetscReal          inmass[2 * PIC_MAX_MATERIALS]; /* this rank's mass in (+) and out (-) through the open ends, compensated */
+  PICMaterialsStrain strain;                        /* -pic_materials_strain: a mixed cell's volume change shared alike or by compressibility */
+  PetscBool          stepped;                       /* a particle step since the last cell state (the partition acts once per step) */
 } PICMaterials;
 
 /* The material of a particle from its DMSwarm pid */

@@ -341,6 +341,7 @@ static PetscErrorCode PICParticleSchemeFinish(PIC pic, PetscReal tau)
 {
   PetscFunctionBegin;
   PetscCall(PICParticleStage(pic, tau));
+  pic->mat.stepped = PETSC_TRUE; /* the cell state's mixed-cell rules that act once per step (materials.c) */
   PetscCall(PetscLogStagePush(PIC_StageDeposit));
   PetscCall(PICParticlesReduce(pic));
   PetscCall(PetscLogStagePop());
