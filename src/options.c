@@ -893,7 +893,9 @@ PetscErrorCode PICCheckOptionsLeft(PIC pic)
     else if (twodashes) continue;
     else if (!strncmp(nm, sub, lsub)) {
       const char *near = PICNearestOption(pic, nm + lpre);
-      if (near) PetscCall(PetscSNPrintf(msg, sizeof(msg), "unknown option -%s: did you mean -%s%s? (no part of this run reads -%s; -help lists the options)", nm, pre ? pre : "", near + 1, nm));
+      /* a name picgas knows (-pic_lagrange_predictor in a PIC run) is its own nearest name: not a typo */
+      if (near && !strcmp(near + 1, nm + lpre)) PetscCall(PetscSNPrintf(msg, sizeof(msg), "option -%s is not read by this run: it belongs to another scene or scheme; -help lists the options this run reads", nm));
+      else if (near) PetscCall(PetscSNPrintf(msg, sizeof(msg), "unknown option -%s: did you mean -%s%s? (no part of this run reads -%s; -help lists the options)", nm, pre ? pre : "", near + 1, nm));
       else PetscCall(PetscSNPrintf(msg, sizeof(msg), "unknown option -%s: no part of this run (scene, scheme, grid, time stepper) reads it; -help lists the options", nm));
     } else
       for (size_t k = 0; k < sizeof(owned) / sizeof(owned[0]) && !msg[0]; k++)

@@ -9,7 +9,7 @@ import subprocess
 
 import pytest
 
-from conftest import BINARY, MPI_ENV, SOURCE_DIR, command
+from conftest import BINARY, MPI_ENV, SLOW, SOURCE_DIR, command, slow_except
 
 SMALL = ["-pic_scene", "sod", "-pic_da_grid_x", 20, "-pic_ppc", 4]
 TIMEOUT = 60
@@ -40,7 +40,7 @@ def one_error_line(p):
     return lines[0]
 
 
-@pytest.mark.parametrize("word", ["-help", "-h", "--help"])
+@pytest.mark.parametrize("word", slow_except(["-help", "-h", "--help"], "-help"))
 def test_help_spellings_list_the_options_and_do_not_run(tmp_path, word):
     """-h and --help are -help: the options listed, no run (they used to run the blast wave, or
     be refused as an option with two dashes)"""
@@ -51,7 +51,7 @@ def test_help_spellings_list_the_options_and_do_not_run(tmp_path, word):
     assert not ran(p)
 
 
-@pytest.mark.parametrize("args,value", [(["sod"], "sod"), (["-pic_ppc", 4, "toro1"], "toro1")])
+@pytest.mark.parametrize("args,value", [(["sod"], "sod"), pytest.param(["-pic_ppc", 4, "toro1"], "toro1", marks=SLOW)])
 def test_a_positional_argument_says_how_to_choose_a_scene(tmp_path, args, value):
     """picgas sod used to run the default blast wave"""
     line = one_error_line(picgas(args, tmp_path))
@@ -59,7 +59,7 @@ def test_a_positional_argument_says_how_to_choose_a_scene(tmp_path, args, value)
     assert "-pic_scene %s" % value in line, line
 
 
-@pytest.mark.parametrize("word", ["-version", "--version"])
+@pytest.mark.parametrize("word", slow_except(["-version", "--version"], "-version"))
 def test_version_names_picgas_then_petsc_and_does_not_run(tmp_path, word):
     """picgas's version (the CMake project's, with git describe of a git checkout) first, then
     PETSc's; no run"""
@@ -72,6 +72,7 @@ def test_version_names_picgas_then_petsc_and_does_not_run(tmp_path, word):
     assert not ran(p), p.stdout
 
 
+@pytest.mark.slow
 def test_monitor_frequency_prints_every_nth_step_and_the_last(tmp_path):
     """-pic_ts_monitor_frequency 10: the lines of -pic_ts_monitor and -pic_monitor_totals at steps
     0, 10, 20, ... and at the last step (PETSc 3.18 read the option and printed every step)"""
@@ -119,6 +120,7 @@ def test_help_lists_what_the_run_can_use_with_its_defaults(tmp_path):
     assert not ran(p)
 
 
+@pytest.mark.slow
 def test_help_leaves_petscs_general_options_to_help_all(tmp_path):
     """-help began with about 70 lines of PETSc's options for all programs (debugger, malloc,
     devices) before picgas's own; they now come with -help all only, and -help intro is PETSc's."""
@@ -139,12 +141,17 @@ def test_help_leaves_petscs_general_options_to_help_all(tmp_path):
 
 @pytest.mark.parametrize("args,fragments", [
     (["-pic_ppcc", 5], ["unknown option -pic_ppcc: did you mean -pic_ppc?"]),
-    (["-pic_clf", 0.3], ["unknown option -pic_clf: did you mean -pic_cfl?"]),
-    (["-pic_ts_max_tme", 0.1], ["-pic_ts_max_tme is not used by picgas's time stepper", "did you mean -pic_ts_max_time?"]),
-    (["-pic_zzz", 1], ["unknown option -pic_zzz: no part of this run", "-help lists the options"]),
-    (["-ts_max_time", 0.1], ["-ts_max_time: the time stepper's options start with -pic_: did you mean -pic_ts_max_time?"]),
-    (["-ts_monitor"], ["did you mean -pic_ts_monitor?"]),
-    (["-snes_rtol", 1e-3], ["-snes_rtol: the solvers' options start with -pic_"]),
+    pytest.param(["-pic_clf", 0.3], ["unknown option -pic_clf: did you mean -pic_cfl?"], marks=SLOW),
+    pytest.param(["-pic_ts_max_tme", 0.1], ["-pic_ts_max_tme is not used by picgas's time stepper", "did you mean -pic_ts_max_time?"],
+                 marks=SLOW),
+    pytest.param(["-pic_zzz", 1], ["unknown option -pic_zzz: no part of this run", "-help lists the options"], marks=SLOW),
+    # an option of another scheme is not a typo of itself
+    pytest.param(["-pic_lagrange_predictor", 0], ["option -pic_lagrange_predictor is not read by this run: it belongs to another scene or scheme"],
+                 marks=SLOW),
+    pytest.param(["-ts_max_time", 0.1], ["-ts_max_time: the time stepper's options start with -pic_: did you mean -pic_ts_max_time?"],
+                 marks=SLOW),
+    pytest.param(["-ts_monitor"], ["did you mean -pic_ts_monitor?"], marks=SLOW),
+    pytest.param(["-snes_rtol", 1e-3], ["-snes_rtol: the solvers' options start with -pic_"], marks=SLOW),
 ])
 def test_options_that_reach_nothing_are_refused_with_a_near_name(tmp_path, args, fragments):
     """-ts_max_time 0.1 used to be ignored (the run went to t = 0.2); a typo of a -pic_ option now
@@ -193,6 +200,7 @@ for how in sys.argv[2].split(","):
 '''
 
 
+@pytest.mark.slow
 def test_the_library_refuses_unread_options_unless_the_host_turns_the_check_off(tmp_path):
     """In a host program (here petsc4py and ctypes, the build's library) PICSetUp() refuses an
     option of the object that nothing read, naming the near one with the object's prefix; a host
