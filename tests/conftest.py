@@ -34,6 +34,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+# Open MPI's start-up, for the test runs only (every picgas process here and the petsc4py of this
+# process inherit it; a value set in the environment wins): no probing for network transports
+# (the UCX pml and the tcp btl: ranks of a test share one machine). A run's start-up falls from
+# about 0.43 s to 0.18 s (one rank) and from 0.59 s to 0.39 s (mpirun, two ranks); the suite starts
+# a few thousand runs. The results do not depend on it (the collectives' algorithms are chosen by
+# message size and rank count, not by the transport). Not ess_singleton_isolated (one rank without
+# an orted, 0.06 s): such processes share one session directory in /tmp, and two of them starting
+# at once fail in orte_init ("A call to mkdir was unable to create the desired directory").
+for _k, _v in (("OMPI_MCA_pml", "ob1"), ("OMPI_MCA_btl", "self,vader")):
+    os.environ.setdefault(_k, _v)
+
 SOURCE_DIR = Path(os.environ.get("PICGAS_SOURCE_DIR", Path(__file__).resolve().parent.parent))
 BUILD_DIR = Path(os.environ.get("PICGAS_BUILD_DIR", SOURCE_DIR / "build"))
 # the picgas Python package of this source tree (python/picgas): the readers and the exact solutions
@@ -215,6 +226,17 @@ def need_tool(path, name, what):
     if os.environ.get("CI", "") not in ("", "0", "false"):
         pytest.fail(msg)
     pytest.skip(msg)
+
+
+# The run that test_checkpoint.py and test_signals.py stop from outside (a signal, SIGKILL): a blast
+# wave of about 510 steps that prints each step (-pic_ts_monitor), slowed by the hidden
+# -pic_test_sleep of SLOW_STEPS (12 ms after each step, not restored on a restart) so that it still
+# runs when it is stopped, whatever the machine's speed. The tests stop it early (after step 50 or
+# 60): the monitor lines reach the test through mpirun's forwarding, which lags on a loaded
+# machine; with 3 ms a step and a signal after step 200, one run in seven under load got it after
+# its last step, while writing the output.
+STOPPABLE_RUN = ["-pic_scene", "blastwave", "-pic_da_grid_x", 100, "-pic_ppc", 20, "-pic_ts_monitor"]
+SLOW_STEPS = ["-pic_test_sleep", 0.012]
 
 
 def start(args, ranks, cwd):

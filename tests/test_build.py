@@ -60,7 +60,8 @@ def layouts(prefix):
             "dir+arch": {"PETSC_DIR": str(prefix.parent), "PETSC_ARCH": prefix.name}}
 
 
-@pytest.mark.parametrize("layout", ["prefix", pytest.param("dir+arch", marks=pytest.mark.slow)])
+@pytest.mark.slow  # a cmake configure, over a second (quick: the other configure errors of this file)
+@pytest.mark.parametrize("layout", ["prefix", "dir+arch"])
 def test_petsc_dir_without_pkg_config_modules(petsc, layout, tmp_path):
     """PETSc from $PETSC_DIR/$PETSC_ARCH/lib/pkgconfig, HDF5 from PETSc's configuration: the same
     PETSc as the build's, though pkg-config's own search path has neither PETSc nor HDF5."""

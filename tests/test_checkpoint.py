@@ -24,8 +24,8 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import (SANITIZER, assert_runs_agree, finished, load, rank_pids, run, run_and_load, slow_except,
-                      start)
+from conftest import (SANITIZER, SLOW_STEPS, STOPPABLE_RUN, assert_runs_agree, finished, load, rank_pids, run,
+                      run_and_load, slow_except, start)
 
 TIMEOUT = 120
 VALGRIND = bool(os.environ.get("PICGAS_VALGRIND"))
@@ -187,24 +187,21 @@ def wait_for_step(proc, step, timeout=60):
     pytest.fail("the run ended before step %d:\n%s" % (step, "".join(lines[-5:])))
 
 
-# about 560 steps, slowed down by the hidden -pic_test_sleep (3 ms after each step, not restored on a
-# restart) so that the run is still going when it is stopped, whatever the machine's speed
-LONG = ["-pic_scene", "blastwave", "-pic_da_grid_x", 100, "-pic_ppc", 20, "-pic_ts_monitor"]
-SLOW = ["-pic_test_sleep", 0.003]
+LONG, SLOW = STOPPABLE_RUN, SLOW_STEPS  # tests/conftest.py says why 12 ms a step
 
 
 @pytest.mark.slow
 @pytest.mark.no_valgrind
 @pytest.mark.parametrize("ranks", [1, 2])
 def test_sigkill_then_restart(tmp_path, ranks):
-    """SIGKILL to the whole run (mpirun and every rank at once) after step 300, with a checkpoint every 100
-    steps: the last complete checkpoint (step 300 or a later hundred) restarts to the uninterrupted
-    run's final state, bit for bit on the same ranks."""
+    """SIGKILL to the whole run (mpirun and every rank at once) after step 60, with a checkpoint every 20
+    steps: the last complete checkpoint (step 20 or a later multiple of 20) restarts to the
+    uninterrupted run's final state, bit for bit on the same ranks."""
     ck = tmp_path / "ck.h5"
-    p = start(LONG + SLOW + ["-pic_checkpoint_interval", 100, "-pic_checkpoint_file", ck, "-pic_output", "out.h5"],
+    p = start(LONG + SLOW + ["-pic_checkpoint_interval", 20, "-pic_checkpoint_file", ck, "-pic_output", "out.h5"],
               ranks, tmp_path)
     try:
-        wait_for_step(p, 300)
+        wait_for_step(p, 60)
         # Open MPI puts the ranks in process groups of their own: kill them one by one
         victims = list(rank_pids(p.pid).values()) if ranks > 1 else []
         assert len(victims) == (ranks if ranks > 1 else 0)
@@ -218,7 +215,7 @@ def test_sigkill_then_restart(tmp_path, ranks):
     finished(p)
     assert not (tmp_path / "out.h5").exists(), "the killed run has no output"
     k = ck_attr(ck, "step")
-    assert k % 100 == 0 and 100 <= k
+    assert k % 20 == 0 and 20 <= k
     res = run(["-pic_restart", ck], ranks=ranks, cwd=tmp_path, timeout=TIMEOUT)
     assert res.summary["restart_step"] == k
     s_full, _ = run_and_load([a for a in LONG if a != "-pic_ts_monitor"], tmp_path, name="full.h5", ranks=ranks)
@@ -272,7 +269,7 @@ SIGNAL_CASES = {
 @pytest.mark.no_valgrind
 @pytest.mark.parametrize("name", list(SIGNAL_CASES))
 def test_signal_finishes_the_step_and_writes_a_checkpoint(tmp_path, name):
-    """After step 200 a signal arrives: the run stops after the step it is in (all ranks after the
+    """After step 50 a signal arrives: the run stops after the step it is in (all ranks after the
     same one, even if one rank only got the signal), writes the checkpoint of that step, writes no
     output, exits non-zero with one error line naming the signal, the step and the checkpoint;
     the checkpoint restarts to the uninterrupted result, bit for bit."""
@@ -280,7 +277,7 @@ def test_signal_finishes_the_step_and_writes_a_checkpoint(tmp_path, name):
     ck = tmp_path / "ck.h5"
     p = start(LONG + SLOW + ["-pic_checkpoint_file", ck, "-pic_output", "out.h5"], ranks, tmp_path)
     try:
-        wait_for_step(p, 200)
+        wait_for_step(p, 50)
         if whom == "run":
             os.kill(p.pid, sig)
         else:
@@ -300,7 +297,7 @@ def test_signal_finishes_the_step_and_writes_a_checkpoint(tmp_path, name):
     assert m, lines[0]
     assert m.group(1) == signal.Signals(sig).name and m.group(3) == str(ck)
     k = int(m.group(2))
-    assert k >= 200 and ck_attr(ck, "step") == k
+    assert k >= 50 and ck_attr(ck, "step") == k
     assert "steps=" not in out and not (tmp_path / "out.h5").exists()
     res = run(["-pic_restart", ck], ranks=ranks, cwd=tmp_path, timeout=TIMEOUT)
     s_full, _ = run_and_load([a for a in LONG if a != "-pic_ts_monitor"], tmp_path, name="full.h5", ranks=ranks)

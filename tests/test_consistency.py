@@ -35,6 +35,7 @@ def cells_of(x, faces):
     return np.clip(np.searchsorted(faces, x, side="right") - 1, 0, len(faces) - 2)
 
 
+@pytest.mark.slow
 def test_jacobian_is_volume_with_linear_interpolation(tmp_path):
     """For linear interpolation v' is the cell's div u: the same factor, the same bits."""
     _, a = run_and_load(SOD + ["-pic_density_update", "volume"], tmp_path, name="volume.h5")
@@ -45,8 +46,9 @@ def test_jacobian_is_volume_with_linear_interpolation(tmp_path):
     assert b.attrs["density_update"] == "jacobian" and a.attrs["density_update"] == "volume"
 
 
-@pytest.mark.parametrize("update,bound,move", [("jacobian", 1e-9, "average"), ("jacobian", 1e-9, "new"), ("volume", None, "average")],
-                         ids=["jacobian", "jacobian-new-velocity", "volume"])
+@pytest.mark.parametrize("update,bound,move", slow_except_ids([("jacobian", "jacobian", 1e-9, "average"),
+                                                               ("jacobian-new-velocity", "jacobian", 1e-9, "new"),
+                                                               ("volume", "volume", None, "average")], "jacobian"))
 def test_quadratic_density_factor_is_the_jacobian_of_the_move(tmp_path, update, bound, move):
     """One step of the quadratic kernel: the particle's density ratio rho^0/rho^1 equals the ratio
     of its neighbours' spacing after and before the move (the discrete Jacobian, exact to
@@ -75,7 +77,7 @@ def test_quadratic_density_factor_is_the_jacobian_of_the_move(tmp_path, update, 
         assert err > 1e-3, err
 
 
-@pytest.mark.parametrize("interp", slow_except(["linear", "quadratic"], "quadratic"))
+@pytest.mark.parametrize("interp", slow_except(["linear", "quadratic"]))
 def test_particle_volume_fills_the_domain(tmp_path, interp):
     s, o = run_and_load(BLAST + ["-pic_density_update", "jacobian", "-pic_interp", interp], tmp_path)
     assert abs(s["particle_volume_rel"]) < 1e-4, s["particle_volume_rel"]
@@ -141,12 +143,14 @@ def test_consistent_rules_conserve(tmp_path, rules, interp):
     assert abs(s["energy_rel_change"]) < 1e-12, s["energy_rel_change"]
 
 
-@pytest.mark.parametrize("rules,interp", slow_except([("volume", "linear"), ("volume", "quadratic"), ("relax", "linear"),
-                                                      ("relax", "quadratic")], ("relax", "quadratic"), unpack=True))
+@pytest.mark.slow  # three rank counts (quick: tests/test_parallel.py)
+@pytest.mark.parametrize("rules,interp", [("volume", "linear"), ("volume", "quadratic"), ("relax", "linear"),
+                                          ("relax", "quadratic")])
 def test_consistent_rules_same_on_any_rank_count(tmp_path, rules, interp):
     ranks_agree(SOD + {"volume": CONSISTENT, "relax": RELAX}[rules] + ["-pic_interp", interp], tmp_path, (1, 2, 3), rtol=1e-12)
 
 
+@pytest.mark.slow
 def test_relax_is_volume_without_viscosity(tmp_path):
     """relax acts only where the artificial viscosity works: without it, the volume exchange bit for bit."""
     base = SOD + ["-pic_visc_type", "none", "-pic_interp", "quadratic", "-pic_ts_max_time", 0.1]
@@ -158,6 +162,7 @@ def test_relax_is_volume_without_viscosity(tmp_path):
     assert b.attrs["energy_exchange"] == "relax"
 
 
+@pytest.mark.slow
 def test_relax_moves_energy_toward_one_pressure(tmp_path):
     """One step of relax against volume from the same state (step 1 is the same for both: the
     viscosity starts at step 2, when the gas has velocities): per source cell the particles' energy
@@ -224,20 +229,26 @@ def error_of(res):
     return " ".join(lines)
 
 
-@pytest.mark.parametrize("args,message,binary", [
-    (["-pic_density_update", "jacobian", "-pic_interp", "cell_average"],
+CLEAR_ERRORS = [
+    ("no-derivative", ["-pic_density_update", "jacobian", "-pic_interp", "cell_average"],
      r"-pic_density_update jacobian needs the derivative of the velocity that moves the particles, and the registered "
      r"interpolation -pic_interp cell_average has none", HOST),
-    (["-pic_pressure_average", "volume", "-pic_eos", "stiffened_arrays"],
+    ("general-eos", ["-pic_pressure_average", "volume", "-pic_eos", "stiffened_arrays"],
      r"-pic_pressure_average volume needs a stiffened-gas equation of state", HOST),
-    (["-pic_energy_exchange", "volume", "-pic_pressure_average", "mass"],
+    ("exchange-without-volume-average", ["-pic_energy_exchange", "volume", "-pic_pressure_average", "mass"],
      r"-pic_energy_exchange volume shares a cell's energy by the particle volumes.*it needs -pic_pressure_average volume", None),
-    (["-pic_energy_exchange", "relax", "-pic_pressure_average", "mass"],
+    ("relax-without-volume-average", ["-pic_energy_exchange", "relax", "-pic_pressure_average", "mass"],
      r"-pic_energy_exchange relax shares a cell's energy by the particle volumes.*it needs -pic_pressure_average volume", None),
-    (["-pic_pressure_average", "median"], r"unknown value 'median' for -pic_pressure_average: choose one of mass, volume", None),
-    (["-pic_energy_exchange", "heat"], r"unknown value 'heat' for -pic_energy_exchange: choose one of mass, volume, relax", None),
-    (["-pic_density_update", "jacobians"], r"unknown density update 'jacobians' for -pic_density_update: choose one of exp, volume, jacobian", None),
-], ids=["no-derivative", "general-eos", "exchange-without-volume-average", "relax-without-volume-average", "bad-average", "bad-exchange", "bad-update"])
+    ("bad-average", ["-pic_pressure_average", "median"],
+     r"unknown value 'median' for -pic_pressure_average: choose one of mass, volume", None),
+    ("bad-exchange", ["-pic_energy_exchange", "heat"],
+     r"unknown value 'heat' for -pic_energy_exchange: choose one of mass, volume, relax", None),
+    ("bad-update", ["-pic_density_update", "jacobians"],
+     r"unknown density update 'jacobians' for -pic_density_update: choose one of exp, volume, jacobian", None),
+]
+
+
+@pytest.mark.parametrize("args,message,binary", slow_except_ids(CLEAR_ERRORS, "no-derivative"))
 def test_clear_errors(tmp_path, args, message, binary):
     res = run(SOD + args + ["-pic_output", tmp_path / "o.h5"], cwd=tmp_path, check=False, binary=binary)
     assert res.returncode != 0 and "steps=" not in res.stdout

@@ -197,7 +197,7 @@ def listing(d):
     return sorted(str(p.relative_to(d)) for p in Path(d).rglob("*"))
 
 
-@pytest.mark.parametrize("args,ranks,fragments", slow_except_ids(CASES, "scene-unknown", "cfl-1.5"))
+@pytest.mark.parametrize("args,ranks,fragments", slow_except_ids(CASES, "scene-unknown"))
 def test_bad_input(tmp_path, args, ranks, fragments):
     out = tmp_path / "out.h5"
     res = run(SMALL + ["-pic_output", "out.h5"] + args, ranks=ranks, cwd=tmp_path, check=False, timeout=TIMEOUT)
@@ -570,7 +570,8 @@ def setter_messages(tmp_path_factory):
     return json.loads([ln for ln in p.stdout.splitlines() if ln.startswith("RESULT ")][0][7:])
 
 
-@pytest.mark.parametrize("name,args", slow_except_ids([(c[0], c[3]) for c in SETTER_CASES], "cfl", keep_id=True))
+# every row slow: the fixture (the library driven through ctypes) and the run take over a second
+@pytest.mark.parametrize("name,args", slow_except_ids([(c[0], c[3]) for c in SETTER_CASES], keep_id=True))
 def test_setter_and_option_give_the_same_message(tmp_path, setter_messages, name, args):
     res = run(SMALL + ["-pic_output", "out.h5"] + args, cwd=tmp_path, check=False, timeout=TIMEOUT)
     line = check_failed_cleanly(res, [args[-2]])  # the option of the value
@@ -688,6 +689,7 @@ def _as_format_3(src, dst):
         a["options_checksum"] = np.bytes_("%016x" % _checksum_string(opts))
 
 
+@pytest.mark.slow
 def test_format_3_checkpoint_restarts_with_the_paper_rules(tmp_path):
     base = SMALL + ["-pic_scene", "sod", "-pic_scheme", "individual"] + PAPER_RULES
     run(base + ["-pic_output", "full.h5"], cwd=tmp_path, timeout=TIMEOUT)
@@ -711,6 +713,7 @@ def test_format_3_checkpoint_restarts_with_the_paper_rules(tmp_path):
     assert not (tmp_path / "no.h5").exists()
 
 
+@pytest.mark.slow
 def test_checkpoint_with_an_unknown_rule_names_the_valid_ones(tmp_path):
     """A checkpoint whose energy_exchange is no rule (its checksum made to match) is refused with
     the rules there are, and no output is written."""

@@ -13,12 +13,12 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import riemann_solution, run_and_load
+from conftest import riemann_solution, run_and_load, slow_except
 
 ARGS = ["-pic_da_grid_x", 80, "-pic_ppc", 20]
 
 
-@pytest.mark.parametrize("scene", ["sod", "toro3", "water", "noh"])
+@pytest.mark.parametrize("scene", slow_except(["sod", "toro3", "water", "noh"], "sod"))
 def test_exact_is_the_errors_reference(tmp_path, scene):
     _, out = run_and_load(["-pic_scene", scene] + ARGS, tmp_path)
     faces = out.grid["faces"]
@@ -31,7 +31,7 @@ def test_exact_is_the_errors_reference(tmp_path, scene):
     assert out.attrs["version"] and "dimensionless" in out.attrs["units"]
 
 
-@pytest.mark.parametrize("scene", ["sod", "toro3"])
+@pytest.mark.parametrize("scene", slow_except(["sod", "toro3"], "sod"))
 def test_exact_matches_python_oracle(tmp_path, scene):
     sol, dom, t = riemann_solution(scene)
     _, out = run_and_load(["-pic_scene", scene] + ARGS, tmp_path)
@@ -44,7 +44,8 @@ def test_exact_matches_python_oracle(tmp_path, scene):
     assert np.median(np.abs(rho - want)) <= 1e-12 * np.abs(want).max()
 
 
-@pytest.mark.parametrize("args", [["-pic_scene", "blastwave"], ["-pic_scene", "sod", "-pic_reference", "none"]])
+@pytest.mark.parametrize("args", slow_except([["-pic_scene", "blastwave"], ["-pic_scene", "sod", "-pic_reference", "none"]],
+                                              ["-pic_scene", "blastwave"]))
 def test_no_exact_without_exact_reference(tmp_path, args):
     run_and_load(args + ARGS, tmp_path)
     with h5py.File(str(tmp_path / "out.h5"), "r") as f:

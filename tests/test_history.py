@@ -148,6 +148,7 @@ def test_open_ends_balance(tmp_path):
     assert (h["mass_in"][-1], h["energy_in"][-1]) == (a["mass_in"], a["energy_in"])
 
 
+@pytest.mark.slow
 def test_interval_and_csv_only(tmp_path):
     """-pic_history_interval 7 with the CSV file only: the records of steps 0, 7, 14, ... and the
     last, each equal to that step's record of an every-step history (the history changes no
@@ -240,7 +241,7 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize("args, text", slow_except(BAD, BAD[0], BAD[3], unpack=True))
+@pytest.mark.parametrize("args, text", slow_except(BAD, BAD[0], unpack=True))
 def test_bad_input(tmp_path, args, text):
     """One line 'picgas: error: ...' naming the option, before the run, and nothing written."""
     r = run(BLAST + args + ["-pic_output", "out.h5"], cwd=tmp_path, check=False)
@@ -300,7 +301,7 @@ def stopped(tmp_path_factory):
     return d, d / "ck.h5", (d / "h.csv").read_bytes()
 
 
-@pytest.mark.parametrize("interval", [1, 7])
+@pytest.mark.parametrize("interval", slow_except([1, 7]))  # three runs and the every-step fixture: over a second
 def test_restart_continues_the_history(tmp_path, every_step, interval):
     """Interval 1 and 7 on 1 rank: the checkpoint's records are the uninterrupted run's up to step
     40, then that step's own (with interval 7 a record of the checkpoint only, equal to the every-
@@ -324,7 +325,7 @@ def test_restart_continues_the_history(tmp_path, every_step, interval):
     assert not list(tmp_path.glob("*.tmp")), list(tmp_path.glob("*.tmp"))
 
 
-@pytest.mark.parametrize("ck_ranks,ranks", slow_except([(2, 1), (2, 2), (1, 2)], unpack=True))  # quick: test_restart_continues_the_history
+@pytest.mark.parametrize("ck_ranks,ranks", slow_except([(2, 1), (2, 2), (1, 2)], unpack=True))
 def test_restart_on_ranks(tmp_path, ck_ranks, ranks):
     """A checkpoint of ck_ranks ranks continued on ranks: the uninterrupted runs on both rank
     counts have the same history (the premise), and the restarted run's /history and CSV are it,
@@ -346,6 +347,7 @@ def test_restart_on_ranks(tmp_path, ck_ranks, ranks):
     assert (tmp_path / "h.csv").read_bytes() == ref_csv
 
 
+@pytest.mark.slow
 def test_restart_changes_the_interval(tmp_path, every_step):
     """A checkpoint of a CSV-only history every 7 steps (records 0, 7, ..., 35 and the
     checkpoint's step 40), restarted with -pic_history -pic_history_interval 8: the old records as
@@ -373,6 +375,7 @@ def test_restart_changes_the_interval(tmp_path, every_step):
     assert all(every[s] == r for s, r in records(h).items())
 
 
+@pytest.mark.slow
 def test_restart_without_history(tmp_path, stopped):
     """-pic_history 0 -pic_history_csv none on a checkpoint of a run with both: no /history, and
     the CSV file the checkpoint's run left is not touched. A checkpoint of a run with an interval
@@ -435,7 +438,8 @@ DAMAGED = [
 ]
 
 
-@pytest.mark.parametrize("make,fragments", slow_except_ids(DAMAGED, "bit-rot", "steps-not-increasing"))
+# every row slow: the stopped run, the refused restart and the restart without the history take over a second
+@pytest.mark.parametrize("make,fragments", slow_except_ids(DAMAGED))
 def test_damaged_history(tmp_path, stopped, make, fragments):
     """A damaged history in the checkpoint: one error line naming -pic_restart, the file and the
     dataset (and how to restart without the records), exit status non-zero, before anything is
@@ -456,6 +460,7 @@ def test_damaged_history(tmp_path, stopped, make, fragments):
     assert (tmp_path / "out.h5").exists() and (d / "h.csv").read_bytes() == csv_bytes
 
 
+@pytest.mark.slow
 def test_checkpoint_without_records(tmp_path, stopped, every_step):
     """The checkpoint as an older picgas wrote it (the same file without /checkpoint/history):
     the restart with the history options says so (PetscInfo) and starts the history at its step

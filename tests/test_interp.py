@@ -6,7 +6,7 @@ velocities, which at a shock is of the size of the jump. Particles then pile up 
 shocked cells and leave holes. On the blast wave at 800 cells x 100 particles per cell that version
 gave, with the classic scheme: 8259 steps against linear's 4447, 5 empty cells inside the gas,
 particle speeds up to 32.7 (linear: 14.0) and specific energies up to 22300 (linear: 1940).
-picgas's continuous quadratic (README, Interpolation) measured 4485 steps, no empty cell,
+picgas's continuous quadratic (docs/method.md, Interpolation) measured 4485 steps, no empty cell,
 max |u| 13.96, max e 2017. The bounds below sit between the two.
 
 The quick subset runs the same checks at 100 cells x 20 (individual scheme), where they hold by a

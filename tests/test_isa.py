@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import BUILD_DIR, SOURCE_DIR, run
+from conftest import BUILD_DIR, SLOW, SOURCE_DIR, run, slow_except
 
 sys.path.insert(0, str(SOURCE_DIR / "scripts"))
 import output_hashes as oh  # noqa: E402
@@ -65,7 +65,7 @@ def avx2_expected():
     return built and bool(flags) and "avx2" in flags[0].split()
 
 
-@pytest.mark.parametrize("isa", ["", "auto", "baseline"])
+@pytest.mark.parametrize("isa", slow_except(["", "auto", "baseline"], ""))
 def test_view_names_the_path(tmp_path, monkeypatch, isa):
     """-pic_view names the copy that runs: AVX2 by default exactly where build and processor have it."""
     monkeypatch.setenv("PICGAS_ISA", isa)
@@ -104,7 +104,8 @@ ERRORS = [
 ]
 
 
-@pytest.mark.parametrize("isa, ranks, fragments", ERRORS, ids=[e[0].strip() + "-%d" % e[1] for e in ERRORS])
+@pytest.mark.parametrize("isa, ranks, fragments", [pytest.param(*e, id=e[0].strip() + "-%d" % e[1],
+                                                              marks=[] if e[0] in ("foo", "avx2") else SLOW) for e in ERRORS])
 def test_bad_isa(tmp_path, monkeypatch, isa, ranks, fragments):
     """A PICGAS_ISA the build cannot run stops the run at set-up: one error line, nothing left."""
     if isa == "avx2" and avx2_expected():

@@ -14,7 +14,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import BINARY, SOURCE_DIR, run, run_and_load
+from conftest import BINARY, SLOW, SOURCE_DIR, run, run_and_load, slow_except
 from picgas.io import read_output
 from test_checkpoint import assert_identical_files, same_summary
 from test_errors import _checksum, check_failed_cleanly  # the checkpoint checksum (src/checkpoint.c)
@@ -75,6 +75,7 @@ def test_contact_keeps_pressure_and_velocity_uniform(tmp_path):
         assert np.abs(f - 1.0).max() <= 1e-12
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scene,extra", [("contact", ["-pic_ts_max_time", 0.3]), ("water_air", [])])
 def test_one_and_two_ranks_agree(tmp_path, scene, extra):
     """The same zones and cells on 1 and 2 ranks (to 1e-10; the scheme repeats the neighbour's
@@ -97,6 +98,7 @@ def test_one_and_two_ranks_agree(tmp_path, scene, extra):
 
 # measured relative L1 density errors (vs /exact) at 200 and 800 cells, and the orders:
 #   helium_air 4.66e-3, 1.11e-3 (order 1.03); water_air 2.91e-3, 7.32e-4 (order 1.00)
+@pytest.mark.slow
 @pytest.mark.parametrize("scene", ["helium_air", "water_air"])
 def test_two_material_shock_tube_converges(tmp_path, scene):
     """The L1 density error against the exact two-material Riemann solution (the output's
@@ -160,6 +162,7 @@ def test_water_pressure_after_start_up(tmp_path):
 # --- open ends --------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_open_ends_take_the_materials(tmp_path):
     """helium_air with an inflow end on the left (the helium's state moving in at u = 0.2) and
     an outflow end on the right: the inflow gas is helium, converted by helium's EOS (p = 1 and
@@ -201,6 +204,7 @@ def test_view_says_each_zone_is_one_material(tmp_path):
 WATER = ["-pic_scene", "water_air"] + LAG
 
 
+@pytest.mark.slow
 def test_restart_is_the_uninterrupted_run(tmp_path):
     """Checkpoint at step 200 of water_air (1 rank), restarted on 1 rank: the final file and
     summary are the uninterrupted run's bit for bit (zones, their materials, cells, fractions,
@@ -274,7 +278,7 @@ DAMAGED = [
 ]
 
 
-@pytest.mark.parametrize("make,fragments", [pytest.param(m, f, id=i) for i, m, f in DAMAGED])
+@pytest.mark.parametrize("make,fragments", [pytest.param(m, f, id=i, marks=SLOW) for i, m, f in DAMAGED])
 def test_damaged_zone_material_is_refused(tmp_path, water_checkpoint, make, fragments):
     """A damaged /checkpoint/zone_material: one error line naming -pic_restart and the dataset,
     non-zero exit, nothing written."""
@@ -293,7 +297,7 @@ def test_damaged_zone_material_is_refused(tmp_path, water_checkpoint, make, frag
 LAGRANGE_CONFIGS = [n for n in oh.CONFIGS if "lagrange" in n]
 
 
-@pytest.mark.parametrize("name", LAGRANGE_CONFIGS)
+@pytest.mark.parametrize("name", slow_except(LAGRANGE_CONFIGS, "sod-lagrange"))
 def test_single_material_lagrange_unchanged(tmp_path, name):
     """The lagrange configurations of scripts/output_hashes.py hash as stored (the
     single-material path is the one of before, bit for bit), and their outputs and checkpoints
@@ -360,6 +364,7 @@ def plateau_errors(path, ref_path):
     return err
 
 
+@pytest.mark.slow
 def test_helium_slab_reference_is_converged(slab):
     """The lagrange reference: 400 and 3200 cells agree (L1 of rho, the 3200-cell cells averaged
     to 400, measured 2.9e-3, against 6.4e-3 of the individual scheme at 400 cells; 800 cells
@@ -394,6 +399,7 @@ def test_helium_slab_reference_is_converged(slab):
 #   individual, -pic_pressure_average volume: p 1.14 % (air left of a), u 1.14 % (helium left of b)
 #   classic:                                  p 1.15 %, u 3.34 % (helium left of b, at x = 0.689)
 # (the plateau means are within 0.11 % for all three; lagrange at 400 cells: 0.02 %, 0.08 %)
+@pytest.mark.slow  # with the slab fixture (lagrange at 400 and 3200 cells): several seconds
 @pytest.mark.parametrize("scheme", [
     pytest.param(["individual", "-pic_pressure_average", "mass"], id="individual-mass"),
     pytest.param(["individual", "-pic_pressure_average", "volume"], id="individual-volume"),

@@ -101,6 +101,7 @@ def blast_runs(tmp_path_factory):
     return runs
 
 
+@pytest.mark.slow  # with blast_runs (1, 2 and 3 ranks); quick on 2 ranks: test_initial_ids_in_position_order
 def test_ids_follow_particles_through_migration(blast_runs):
     """At the end, the id order is still the position order (the 1D move keeps the order; a
     migration or a sort that lost the ids would scramble them), and particles did change ranks:
@@ -113,6 +114,7 @@ def test_ids_follow_particles_through_migration(blast_runs):
         assert np.any(np.floor(3 * x0) != np.floor(3 * x)), "no particle moved to another rank's third"
 
 
+@pytest.mark.slow
 def test_ranks_agree_by_id(blast_runs):
     """1, 2 and 3 ranks: the same ids, and the same state of each id to round-off (the masses,
     never summed, exactly)."""
@@ -168,7 +170,7 @@ def stream(u, t=0.3):
             "-pic_ppc", 5]
 
 
-@pytest.mark.parametrize("u", [1.0, pytest.param(-1.0, marks=SLOW)], ids=["left", "right"])
+@pytest.mark.parametrize("u", [pytest.param(1.0, marks=SLOW), pytest.param(-1.0, marks=SLOW)], ids=["left", "right"])
 def test_inflow_ids(tmp_path, u):
     """The particles that entered have the ids of their end's space, 0, 1, 2, ... in the order
     they entered (the latest nearest the end), those of the start keep theirs (the ones that left
@@ -209,7 +211,7 @@ def datasets(path):
     return out
 
 
-@pytest.mark.parametrize("case", [pytest.param(c, marks=[] if c == "toro1-inflow" else SLOW) for c in RESTART_CASES])
+@pytest.mark.parametrize("case", [pytest.param(c, marks=SLOW) for c in RESTART_CASES])  # three restarts of a 2-rank run
 def test_restart_continues_ids(tmp_path, case):
     """A run on 2 ranks stopped at a checkpoint (step 30) and restarted: on 2 ranks its final
     output is the uninterrupted run's bit for bit (the ids too); on 1 and 3 ranks the same ids
@@ -242,6 +244,7 @@ def plain_checkpoint(tmp_path_factory):
     return d / "ck.h5"
 
 
+@pytest.mark.slow
 def test_restart_without_ids_in_checkpoint(tmp_path, plain_checkpoint):
     """Without the option the checkpoint has no ids, and a restart with it numbers the particles
     afresh in the order of position (saying so with -info) while the run continues as without it:
@@ -307,7 +310,7 @@ def id_checkpoint(tmp_path_factory):
 
 
 @pytest.mark.parametrize("make,fragment", [
-    (_damaged_ids(_dup, True), "appears more than once"),
+    pytest.param(_damaged_ids(_dup, True), "appears more than once", marks=SLOW),
     pytest.param(_damaged_ids(_half, False), "is not a whole number", marks=SLOW),
     pytest.param(_damaged_ids(_beyond, False), "out of range", marks=SLOW),
     pytest.param(_damaged_ids(_unissued, True), "not below its space's counter", marks=SLOW),

@@ -136,9 +136,9 @@ def test_myindividual_is_the_builtin_individual(example, tmp_path, tmp_path_fact
     assert not differences(out, ref, s, s0), differences(out, ref, s, s0)
 
 
+# every row slow: three runs, over a second (quick: test_myindividual_is_the_builtin_individual, test_flip_*)
 @pytest.mark.parametrize("scheme,ranks,interp", slow_except(
-    [("myindividual", 1, "quadratic"), ("myindividual", 2, "linear"), ("flip", 2, "quadratic")],
-    ("myindividual", 1, "quadratic"), unpack=True))
+    [("myindividual", 1, "quadratic"), ("myindividual", 2, "linear"), ("flip", 2, "quadratic")], unpack=True))
 def test_restart_is_bit_for_bit(example, tmp_path, tmp_path_factory, scheme, ranks, interp):
     """Stopped after 45 steps with a checkpoint every 20 and restarted (nothing but -pic_restart:
     the scheme and -pic_flip_alpha come from the checkpoint): myindividual ends as the built-in

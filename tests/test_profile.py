@@ -11,7 +11,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import load, run
+from conftest import SLOW, load, run, slow_except
 
 SOD_ARGS = ["-pic_da_grid_x", 100, "-pic_ppc", 20, "-pic_reference", "none"]
 
@@ -33,6 +33,7 @@ def write_csv(path, header, cols, extra=""):
         f.write(extra)
 
 
+@pytest.mark.slow
 def test_averages_reproduce_sod_csv_and_hdf5(tmp_path):
     """Sod's states as averages over the 100 grid cells (CSV, columns in another order, and HDF5)
     run exactly as -pic_scene sod: every grid field and particle bit for bit."""
@@ -95,7 +96,7 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize("text, kind, msg", BAD)
+@pytest.mark.parametrize("text, kind, msg", slow_except(BAD, BAD[7], unpack=True))
 def test_bad_file(tmp_path, text, kind, msg):
     f = tmp_path / "bad.csv"
     f.write_text(text)
@@ -106,10 +107,12 @@ def test_bad_file(tmp_path, text, kind, msg):
 
 @pytest.mark.parametrize("args, msg", [
     ([], "-pic_scene profile needs -pic_profile FILE"),
-    (["-pic_profile", "GOOD"], "needs -pic_profile_values point|average"),
-    (["-pic_profile", "nofile.csv", "-pic_profile_values", "point"], "-pic_profile nofile.csv: no such readable file"),
-    (["-pic_profile", "GOOD", "-pic_profile_values", "point", "-pic_domain", "0,2"], "the profile must cover the domain"),
-    (["-pic_profile", "H5", "-pic_profile_values", "point"], "no dataset /x"),
+    pytest.param(["-pic_profile", "GOOD"], "needs -pic_profile_values point|average", marks=SLOW),
+    pytest.param(["-pic_profile", "nofile.csv", "-pic_profile_values", "point"], "-pic_profile nofile.csv: no such readable file",
+                 marks=SLOW),
+    pytest.param(["-pic_profile", "GOOD", "-pic_profile_values", "point", "-pic_domain", "0,2"], "the profile must cover the domain",
+                 marks=SLOW),
+    pytest.param(["-pic_profile", "H5", "-pic_profile_values", "point"], "no dataset /x", marks=SLOW),
 ])
 def test_bad_options(tmp_path, args, msg):
     good, h5 = tmp_path / "good.csv", tmp_path / "cells.h5"

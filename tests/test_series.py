@@ -30,7 +30,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import BUILD_DIR, load, need_tool, run, start
+from conftest import BUILD_DIR, SLOW, load, need_tool, run, start
 
 BASE = ["-pic_scene", "blastwave", "-pic_da_grid_x", 60, "-pic_ppc", 10]
 VALIDATOR = Path(os.environ.get("PICGAS_OPENPMD_CHECK", BUILD_DIR / "test-tools" / "bin" / "openPMD_check_h5"))
@@ -100,6 +100,7 @@ def test_times_first_step_at_or_after(tmp_path):
     assert len(want) == 5  # 0.003 and 0.00301 fall on one step: one iteration for both
 
 
+@pytest.mark.slow
 def test_exact_times_and_no_drift(tmp_path):
     """-pic_output_exact_times: every requested time is an iteration's time exactly (the steps
     that would pass one end on it); without it the series changes nothing: the final output of a
@@ -290,11 +291,11 @@ def test_xt_diagram_needs_a_series(tmp_path):
 
 @pytest.mark.parametrize("args, text", [
     (["-pic_output_series", "S", "-pic_output_interval", -3], "-pic_output_interval -3 is out of range"),
-    (["-pic_output_series", "S", "-pic_output_times", "0.2,0.1"], "0.1 is out of order"),
-    (["-pic_output_series", "S", "-pic_output_times", "0.1,abc"], "'abc' is not a number"),
-    (["-pic_output_interval", 5], "need -pic_output_series"),
-    (["-pic_output_series", "S", "-pic_output_exact_times"], "-pic_output_exact_times needs -pic_output_times"),
-    (["-pic_output_series", "nodir/s.h5"], "-pic_output_series"),
+    pytest.param(["-pic_output_series", "S", "-pic_output_times", "0.2,0.1"], "0.1 is out of order", marks=SLOW),
+    pytest.param(["-pic_output_series", "S", "-pic_output_times", "0.1,abc"], "'abc' is not a number", marks=SLOW),
+    pytest.param(["-pic_output_interval", 5], "need -pic_output_series", marks=SLOW),
+    pytest.param(["-pic_output_series", "S", "-pic_output_exact_times"], "-pic_output_exact_times needs -pic_output_times", marks=SLOW),
+    pytest.param(["-pic_output_series", "nodir/s.h5"], "-pic_output_series", marks=SLOW),
 ])
 def test_bad_input(tmp_path, args, text):
     """A clear error before the run, and no series file left."""

@@ -2,14 +2,14 @@
 default) leave either the complete output or a checkpoint to finish from, and say which.
 
 Each case is a signal at one point of the run, on 1 or 2 ranks:
-  steps             sent by the test after step 200 (steps slowed by the hidden -pic_test_sleep)
+  steps             sent by the test after step 50 (steps slowed by the hidden -pic_test_sleep)
   retries           sent by the test while step 5 is being retried (the hidden NaN fault of
                     -pic_test_fault_kind nan, each retry slowed by -pic_test_sleep)
   retries-hook      raised by the program in the 2nd retry of step 10 (-pic_test_raise_in_retry)
   periodic-checkpoint  raised inside the 2nd periodic checkpoint write, of step 200
                     (-pic_test_raise_in_write checkpoint -pic_test_raise_in_write_count 2)
   output            raised inside the final output write (-pic_test_raise_in_write output)
-  second-in-checkpoint  sent after step 200, and a second one raised inside the checkpoint
+  second-in-checkpoint  sent after step 50, and a second one raised inside the checkpoint
                     write that the first one started
   second-in-checkpoint-retries  raised in a retry, and again inside the checkpoint it started
 On 2 ranks the signal reaches one rank only (rank 1), so the ranks must agree.
@@ -32,14 +32,12 @@ from pathlib import Path
 import h5py
 import pytest
 
-from conftest import SANITIZER, finished, rank_pids, run, slow_except, start
+from conftest import SANITIZER, SLOW_STEPS, STOPPABLE_RUN, finished, rank_pids, run, slow_except, start
 
 pytestmark = pytest.mark.no_valgrind
 
 TIMEOUT = 120 if SANITIZER else 60
-# about 540 steps; -pic_ts_monitor lets the test see the steps
-LONG = ["-pic_scene", "blastwave", "-pic_da_grid_x", 100, "-pic_ppc", 20, "-pic_ts_monitor"]
-SLOW = ["-pic_test_sleep", 0.003]
+LONG, SLOW = STOPPABLE_RUN, SLOW_STEPS  # tests/conftest.py says why 12 ms a step
 NAN_SLOW = ["-pic_test_fault_kind", "nan", "-pic_test_fault_step", 5, "-pic_test_fault_retries", 20,
             "-pic_ts_max_reject", 30, "-pic_test_sleep", 0.2]
 NAN_HOOK = ["-pic_test_fault_kind", "nan", "-pic_test_fault_step", 10, "-pic_test_fault_retries", 3,
@@ -47,17 +45,17 @@ NAN_HOOK = ["-pic_test_fault_kind", "nan", "-pic_test_fault_step", 10, "-pic_tes
 SIGNALS = {"INT": signal.SIGINT, "TERM": signal.SIGTERM, "HUP": signal.SIGHUP}
 
 # point: (options, what the test waits for before it signals (None: the program raises it), the
-# words of the message before "after step", what holds the state, the step it must be (None: >= 200),
+# words of the message before "after step", what holds the state, the step it must be (None: >= 50),
 # whether a second signal is expected)
 POINTS = {
-    "steps": (LONG + SLOW, r"^(\d+) TS dt", 200, "", "checkpoint", None, False),
+    "steps": (LONG + SLOW, r"^(\d+) TS dt", 50, "", "checkpoint", None, False),
     "retries": (LONG + NAN_SLOW, r"^(\d+) TS step rejected", 5, "while retrying a failed step ", "checkpoint", 5, False),
     "retries-hook": (LONG + NAN_HOOK, None, None, "while retrying a failed step ", "checkpoint", 10, False),
     "periodic-checkpoint": (LONG + ["-pic_checkpoint_interval", 100, "-pic_test_raise_in_write", "checkpoint",
                                     "-pic_test_raise_in_write_count", 2], None, None, "while writing the checkpoint ",
                             "checkpoint", 200, False),
     "output": (LONG + ["-pic_test_raise_in_write", "output"], None, None, "while writing the output ", "output", None, False),
-    "second-in-checkpoint": (LONG + SLOW + ["-pic_test_raise_in_write", "checkpoint"], r"^(\d+) TS dt", 200, "",
+    "second-in-checkpoint": (LONG + SLOW + ["-pic_test_raise_in_write", "checkpoint"], r"^(\d+) TS dt", 50, "",
                              "checkpoint", None, True),
     "second-in-checkpoint-retries": (LONG + NAN_HOOK + ["-pic_test_raise_in_write", "checkpoint"], None, None,
                                      "while retrying a failed step ", "checkpoint", 10, True),
@@ -140,7 +138,7 @@ def full(tmp_path_factory):
     return get
 
 
-@pytest.mark.parametrize("point,sig,ranks", slow_except(CASES, ("retries-hook", "TERM", 1), unpack=True),
+@pytest.mark.parametrize("point,sig,ranks", slow_except(CASES, unpack=True),
                          ids=["%s-SIG%s-%drank" % c for c in CASES])
 def test_signal_leaves_the_output_or_a_checkpoint(tmp_path, full, point, sig, ranks):
     args, pattern, step, words, holder, kstep, second = POINTS[point]
@@ -174,7 +172,7 @@ def test_signal_leaves_the_output_or_a_checkpoint(tmp_path, full, point, sig, ra
     assert m, lines[0]
     assert m.group(1) == "SIG" + sig and m.group(3) == m.group(4) == str(ck)
     k = int(m.group(2))
-    assert k == kstep if kstep is not None else k >= 200
+    assert k == kstep if kstep is not None else k >= 50
     assert not (tmp_path / "out.h5").exists(), "a run stopped before its end has no output"
     with h5py.File(str(ck), "r") as f:
         assert int(f.attrs["step"]) == k
