@@ -115,7 +115,7 @@ class Params:
 # the paper's literal quadratic interpolation lost its time step on fine grids (800 cells x 1600
 # ppc: 6x the usual steps); picgas's continuous quadratic does not, but the refinement sweeps
 # still stop where a time step collapses (picrun.healthy_steps).
-# The fixed grid is the README's 400 cells.
+# The fixed grid is the blast wave's 400 cells of examples/blastwave.opts (docs/results.md).
 # The paper's individual scheme (PAPER, individual+paper linear) adds one configuration, 6 runs, to
 # each sweep, fixed-grid and refined, on the blast wave and on Sod (the refined sweep had the
 # volume variant in its place before, the fixed-grid sweep had none), and 3 runs to the CFL check;
