@@ -217,6 +217,45 @@ def shares(stages, events):
     return pct.get("PIC migrate", 0.0), pct.get("PIC balance", 0.0), 100.0 * ghost / total, pct
 
 
+def lagrange_pair(args, picgas, vnr, env):
+    """picgas's lagrange scheme and the plain C code picgas-vnr on the same zones, alternating,
+    best of --repeat each: the wall time of the solve (picgas's wall=, which leaves out set-up and
+    output; picgas-vnr's wall= times its time loop only), the steps and ns per zone-step."""
+    if not os.access(vnr, os.X_OK):
+        die(f"{vnr} not found or not executable (build first)")
+    n = args.lagrange
+    best = {"lagrange": None, "vnr": None}
+    for i in range(args.repeat):
+        # the same coefficients and CFL on both sides (the blast wave's defaults, spelled out)
+        p, _ = run(mpirun(1) + [picgas, "-pic_scene", "blastwave", "-pic_scheme", "lagrange", "-pic_da_grid_x", str(n),
+                                "-pic_cfl", "0.5", "-pic_visc_linear", "0.5", "-pic_visc_quadratic", "2", "-pic_output", "none"]
+                   + args.picgas_options, env, "picgas (lagrange)")
+        line = [ln for ln in p.stdout.splitlines() if ln.startswith("picgas:")]
+        if len(line) != 1:
+            die("picgas (lagrange) printed no summary line")
+        kv = parse_kv(line[0], "picgas:")
+        print(line[0], flush=True)
+        if best["lagrange"] is None or float(kv["wall"]) < float(best["lagrange"]["wall"]):
+            best["lagrange"] = kv
+        p, _ = run([vnr, "--cells", str(n), "--cfl", "0.5", "--nu", "0.5", "--mu", "2"], env, "picgas-vnr")
+        line = [ln for ln in p.stdout.splitlines() if ln.startswith("vnr:")]
+        if len(line) != 1:
+            die("picgas-vnr printed no summary line")
+        kv = parse_kv(line[0], "vnr:")
+        print(line[0], flush=True)
+        if best["vnr"] is None or float(kv["wall"]) < float(best["vnr"]["wall"]):
+            best["vnr"] = kv
+    lg, vn = best["lagrange"], best["vnr"]
+    tl, tv = float(lg["wall"]), float(vn["wall"])
+    print()
+    print(f"lagrange scheme against the plain C code, blast wave, {n} zones, one rank, best of {args.repeat} each:")
+    for name, kv, t in (("picgas lagrange", lg, tl), ("picgas-vnr", vn, tv)):
+        st = int(kv["steps"])
+        print(f"  {name:16s} steps {st:7d}  wall {t:8.3f} s  ns per zone-step {1e9 * t / (n * st):6.2f}")
+    print(f"  time ratio lagrange / plain C: {tl / tv:.2f}")
+    print()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  epilog="Extra picgas options may follow '--'.")
@@ -247,11 +286,17 @@ def main():
     ap.add_argument("--repeat", type=int, default=1, help="picgas runs per case and rank count; the fastest is kept (default 1)")
     ap.add_argument("--csv", default=None, metavar="FILE", help="also write the table as CSV")
     ap.add_argument("--log-dir", default=None, metavar="DIR", help="keep the -log_view files here (default: a temporary directory)")
+    ap.add_argument("--lagrange", type=int, default=0, metavar="ZONES",
+                    help="also the lagrange scheme on ZONES zones (one rank, to t = 0.038) beside build/bin/picgas-vnr, "
+                         "the plain C code of the same scheme, viscosity and time-step rule, alternating, best of --repeat "
+                         "each, and their ratio (0: off, the default; 3200 is issue 16's case)")
     ap.add_argument("picgas_options", nargs="*", help=argparse.SUPPRESS)
     args = ap.parse_args()
 
     if args.repeat < 1 or args.balance_interval < 0 or args.balance_threshold < 1:
         die("--repeat must be >= 1, --balance-interval >= 0, --balance-threshold >= 1", 2)
+    if args.lagrange != 0 and args.lagrange < 2:
+        die("--lagrange needs at least 2 zones (0: off)", 2)
     if args.bytes_per_particle is None:
         args.bytes_per_particle = 52.0 if args.scheme == "individual" else 44.0
     if args.bytes_per_step is None:
@@ -336,6 +381,10 @@ def main():
             "grid_ns_per_cell_step": 1e9 * grid_s * P / (cells * nsteps),
         })
 
+    if args.lagrange:
+        lagrange_pair(args, picgas, os.path.join(build, "bin", "picgas-vnr"), env)
+        if not rows:
+            return 0
     if not rows:
         die("nothing was run")
     for r in rows:

@@ -1,6 +1,6 @@
 /*
    picgas-vnr: the blast wave by a plain C von Neumann-Richtmyer code (no PETSc, no MPI), the
-   baseline that bench/bench.py --lagrange runs beside picgas's lagrange scheme in the same run.
+   baseline that bench/bench.py --lagrange ZONES runs beside picgas's lagrange scheme in the same run.
 
    The same scheme as src/schemes/lagrange/lagrange.c, written as a plain loop over arrays: a
    staggered Lagrangian grid, zone masses m_i, node velocities v and positions X, the viscosity
@@ -14,13 +14,16 @@
    Woodward-Colella blast wave on [0, 1]: rho = 1, u = 0, p = 1000 below 0.1, 0.01 between, 100
    above 0.9, to t = 0.038.
 
-   The time step (--rule): "picgas" is lagrange.c's, tau = CFL min dx / (|u| + c + s) with the
-   viscous signal speed s = 2 (nu c + mu |D|) in compression; "lagrangian" leaves out |u| (the grid
-   moves with the gas: only c and the viscosity limit the step); the last step lands on t = 0.038.
+   The time step (--rule): "picgas" is lagrange.c's, tau = CFL min dx / (c + s) with the viscous
+   signal speed s = 2 (nu c + mu |D|) in compression (the grid moves with the gas: only the sound
+   and the viscosity limit the step); "flow" adds |u| to the speed, as the PIC schemes' bound (11)
+   does and lagrange.c's did before 2026-12-25; the last step lands on t = 0.038.
 
-   Usage: picgas-vnr [--cells N] [--cfl C] [--nu NU] [--mu MU] [--rule picgas|lagrangian]
+   Usage: picgas-vnr [--cells N] [--cfl C] [--nu NU] [--mu MU] [--rule picgas|flow]
                      [--out FILE]
-   Defaults: 3200 cells, CFL 0.5, nu 0.5, mu 1 (picgas's defaults). One line on stdout:
+   Defaults: 3200 cells, CFL 0.5, nu 0.5, mu 2 (picgas's for the blast wave: -pic_cfl 0.5
+   -pic_visc_linear 0.5 -pic_visc_quadratic 2; with them picgas's lagrange scheme and this code
+   take the same steps, 35585 at 3200 zones). One line on stdout:
 
      vnr: cells=N steps=S wall=SECONDS ns_per_zone_step=... energy_rel_change=...
 
@@ -43,9 +46,9 @@ static double now(void)
 int main(int argc, char **argv)
 {
   long        n   = 3200;
-  double      cfl = 0.5, nu = 0.5, mu = 1.0, tf = 0.038;
+  double      cfl = 0.5, nu = 0.5, mu = 2.0, tf = 0.038;
   const char *out  = NULL;
-  int         lagr = 0;
+  int         flow = 0;
   for (int a = 1; a < argc; a++) {
     if (!strcmp(argv[a], "--cells") && a + 1 < argc) n = atol(argv[++a]);
     else if (!strcmp(argv[a], "--cfl") && a + 1 < argc) cfl = atof(argv[++a]);
@@ -54,14 +57,14 @@ int main(int argc, char **argv)
     else if (!strcmp(argv[a], "--out") && a + 1 < argc) out = argv[++a];
     else if (!strcmp(argv[a], "--rule") && a + 1 < argc) {
       a++;
-      if (!strcmp(argv[a], "picgas")) lagr = 0;
-      else if (!strcmp(argv[a], "lagrangian")) lagr = 1;
+      if (!strcmp(argv[a], "picgas")) flow = 0;
+      else if (!strcmp(argv[a], "flow")) flow = 1;
       else {
-        fprintf(stderr, "picgas-vnr: unknown --rule '%s': choose picgas or lagrangian\n", argv[a]);
+        fprintf(stderr, "picgas-vnr: unknown --rule '%s': choose picgas or flow\n", argv[a]);
         return 1;
       }
     } else {
-      fprintf(stderr, "usage: picgas-vnr [--cells N] [--cfl C] [--nu NU] [--mu MU] [--rule picgas|lagrangian] [--out FILE]\n");
+      fprintf(stderr, "usage: picgas-vnr [--cells N] [--cfl C] [--nu NU] [--mu MU] [--rule picgas|flow] [--out FILE]\n");
       return 1;
     }
   }
@@ -99,7 +102,7 @@ int main(int argc, char **argv)
     for (long i = 0; i < n; i++) {
       const double dx = X[i + 1] - X[i], rho = m[i] / dx, p = (g - 1.0) * rho * e[i], cc = sqrt(g * p / rho), D = v[i + 1] - v[i];
       const double q = fabs(D) - D, w = 0.5 * nu * rho * cc * q + 0.5 * mu * rho * fabs(D) * q;
-      const double sp = (lagr ? 0.0 : fabs(0.5 * (v[i + 1] + v[i]))) + cc + (D < 0 ? 2.0 * (nu * cc + mu * fabs(D)) : 0.0);
+      const double sp = (flow ? fabs(0.5 * (v[i + 1] + v[i])) : 0.0) + cc + (D < 0 ? 2.0 * (nu * cc + mu * fabs(D)) : 0.0);
       P[i]            = p + w;
       c[i]            = cc;
       if (sp > 0 && cfl * dx / sp < dt) dt = cfl * dx / sp;

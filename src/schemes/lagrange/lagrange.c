@@ -154,7 +154,9 @@ PetscErrorCode PICLagrangeZonesToLocal(PIC pic, PICLag *lag)
 
 /* P = p + w of the owned zones into g (the owned part of G) from the node positions X and
    velocities v (index j - xs + 1 for node j+1/2) and the energies in g; *dtcfl = the local CFL
-   bound: the PIC's (11) with the zone width and the viscous signal speed. */
+   bound: the PIC's (11) with the zone width and the viscous signal speed, without the flow speed
+   |u|: a zone moves with the gas, so only the sound and the viscous diffusion cross it (the
+   predictor-corrector is stable for tau <= h/c in the zone's frame; docs/method.md). */
 static PetscErrorCode ZonePressure(PIC pic, PICLag *lag, const PetscReal *X, const PetscReal *v, PetscReal *g, PetscReal *dtcfl)
 {
   const PetscInt xm = pic->xm;
@@ -172,7 +174,7 @@ static PetscErrorCode ZonePressure(PIC pic, PICLag *lag, const PetscReal *X, con
     PetscReal      *z  = g + (k - 1) * LF_N;
     const PetscReal dx = X[k] - X[k - 1], D = lag->zD[k - 1], c = lag->zc[k - 1];
     const PetscReal visc = D < 0 ? lag->zs[k - 1] : 0.0;
-    const PetscReal sp   = PetscAbsReal(0.5 * (v[k] + v[k - 1])) + c + visc;
+    const PetscReal sp   = c + visc;
     z[LF_P]              = P[k - 1];
     if (sp > 0) dt = PetscMin(dt, pic->cfl * dx / sp);
   }
