@@ -224,27 +224,22 @@ def lagrange_pair(args, picgas, vnr, env):
     if not os.access(vnr, os.X_OK):
         die(f"{vnr} not found or not executable (build first)")
     n = args.lagrange
-    best = {"lagrange": None, "vnr": None}
+    # the same coefficients and CFL on both sides (the blast wave's defaults, spelled out)
+    cmds = {"lagrange": (mpirun(1) + [picgas, "-pic_scene", "blastwave", "-pic_scheme", "lagrange", "-pic_da_grid_x", str(n),
+                                      "-pic_cfl", "0.5", "-pic_visc_linear", "0.5", "-pic_visc_quadratic", "2",
+                                      "-pic_output", "none"] + args.picgas_options, "picgas:"),
+            "vnr": ([vnr, "--cells", str(n), "--cfl", "0.5", "--nu", "0.5", "--mu", "2"], "vnr:")}
+    best = {k: None for k in cmds}
     for i in range(args.repeat):
-        # the same coefficients and CFL on both sides (the blast wave's defaults, spelled out)
-        p, _ = run(mpirun(1) + [picgas, "-pic_scene", "blastwave", "-pic_scheme", "lagrange", "-pic_da_grid_x", str(n),
-                                "-pic_cfl", "0.5", "-pic_visc_linear", "0.5", "-pic_visc_quadratic", "2", "-pic_output", "none"]
-                   + args.picgas_options, env, "picgas (lagrange)")
-        line = [ln for ln in p.stdout.splitlines() if ln.startswith("picgas:")]
-        if len(line) != 1:
-            die("picgas (lagrange) printed no summary line")
-        kv = parse_kv(line[0], "picgas:")
-        print(line[0], flush=True)
-        if best["lagrange"] is None or float(kv["wall"]) < float(best["lagrange"]["wall"]):
-            best["lagrange"] = kv
-        p, _ = run([vnr, "--cells", str(n), "--cfl", "0.5", "--nu", "0.5", "--mu", "2"], env, "picgas-vnr")
-        line = [ln for ln in p.stdout.splitlines() if ln.startswith("vnr:")]
-        if len(line) != 1:
-            die("picgas-vnr printed no summary line")
-        kv = parse_kv(line[0], "vnr:")
-        print(line[0], flush=True)
-        if best["vnr"] is None or float(kv["wall"]) < float(best["vnr"]["wall"]):
-            best["vnr"] = kv
+        for k, (cmd, prefix) in cmds.items():  # alternating
+            p, _ = run(cmd, env, k)
+            line = [ln for ln in p.stdout.splitlines() if ln.startswith(prefix)]
+            if len(line) != 1:
+                die(f"{k} printed {len(line)} summary lines, expected exactly one")
+            kv = parse_kv(line[0], prefix)
+            print(line[0], flush=True)
+            if best[k] is None or float(kv["wall"]) < float(best[k]["wall"]):
+                best[k] = kv
     lg, vn = best["lagrange"], best["vnr"]
     tl, tv = float(lg["wall"]), float(vn["wall"])
     print()
