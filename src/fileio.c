@@ -338,6 +338,115 @@ static void ViewerFile(const char value[], char file[], size_t len)
   }
 }
 
+/* the options of viewers that a run may open on a file, "TYPE:FILE[:FORMAT]" */
+static const char *const ViewerOptions[] = {"-pic_monitor_totals", "-pic_monitor_extrema", "-pic_ts_monitor", "-pic_ts_adapt_monitor", "-pic_view", "-pic_ts_view"};
+
+/*
+   PICFileCheckViewerOptions - before any viewer of the options is opened (PETSc opens
+   -pic_ts_monitor's in TSSetFromOptions()): the file of a viewer option must not be a FIFO
+   (opening it for writing waits for a reader, for ever if there is none, and a signal cannot
+   end that wait, as the handlers only set a flag), a block device, a directory or a socket. A
+   character device (/dev/null, a terminal) and the standard output or error as a path
+   (/dev/stdout in a pipeline) are fine. Collective.
+*/
+PetscErrorCode PICFileCheckViewerOptions(PIC pic)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt rank;
+  char        msg[3 * PETSC_MAX_PATH_LEN] = "";
+  const char *pre;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
+  for (size_t v = 0; !rank && v < sizeof(ViewerOptions) / sizeof(ViewerOptions[0]) && !msg[0]; v++) {
+    char        value[PETSC_MAX_PATH_LEN + 64] = "", file[PETSC_MAX_PATH_LEN];
+    PetscBool   set;
+    struct stat st;
+    PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, pre, ViewerOptions[v], value, sizeof(value), &set));
+    if (!set) continue;
+    ViewerFile(value, file, sizeof(file));
+    if (!file[0] || stat(file, &st)) continue; /* no file, or a new one */
+    if (S_ISFIFO(st.st_mode)) {
+      /* the standard output or error (/dev/stdout in a pipeline) is open already; another FIFO
+         would make the open wait for a reader (probing it with a non-blocking open would end
+         the input of a reader there is) */
+      struct stat so;
+      PetscBool   std = PETSC_FALSE;
+      for (int fd = 1; fd <= 2; fd++)
+        if (!fstat(fd, &so) && so.st_dev == st.st_dev && so.st_ino == st.st_ino) std = PETSC_TRUE;
+      if (!std) (void)snprintf(msg, sizeof(msg), "%s '%s' is a FIFO (named pipe): opening it would wait for a reader; give a regular file, or no file for the standard output", ViewerOptions[v], file);
+    } else if (S_ISBLK(st.st_mode) || S_ISDIR(st.st_mode) || S_ISSOCK(st.st_mode)) {
+      (void)snprintf(msg, sizeof(msg), "%s '%s' is %s: give a file name (or no file: the viewer writes to the standard output)", ViewerOptions[v], file, PICFileKindName(st.st_mode));
+    }
+  }
+  PetscCallMPI(MPI_Bcast(msg, sizeof(msg), MPI_CHAR, 0, comm));
+  PetscCheck(!msg[0], comm, PETSC_ERR_FILE_OPEN, "%s", msg);
+  PetscFunctionReturn(0);
+}
+
+/*
+   At set-up: no two of the files a run writes are the same file, as one would replace the other
+   without a word: the output, the time series, the history's CSV file and the monitors' files,
+   each by the file its name leads to (symbolic links followed, the same name in the same
+   directory); two monitors too, as each opens the file on its own and they overwrite each
+   other's lines. The checkpoint file against the output is PICCheckpointCheckWritable()'s. Refused
+   in one line naming both options. Collective.
+*/
+static PetscErrorCode CheckOutputsDistinct(PIC pic)
+{
+  MPI_Comm     comm = PetscObjectComm((PetscObject)pic);
+  PetscMPIInt  rank;
+  char         msg[3 * PETSC_MAX_PATH_LEN] = "";
+  PICNamedFile out[8];
+  char         tgt[8][PETSC_MAX_PATH_LEN];
+  int          nout = 0;
+  const char  *pre, *f;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank) goto agree;
+  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
+  if (pic->output[0]) {
+    out[nout].opt = "-pic_output";
+    PetscCall(PetscStrncpy(out[nout++].file, pic->output, sizeof(out[0].file)));
+  }
+  if ((f = PICSeriesFile(pic)) && f[0]) {
+    out[nout].opt = "-pic_output_series";
+    PetscCall(PetscStrncpy(out[nout++].file, f, sizeof(out[0].file)));
+  }
+  if ((f = PICHistoryCSVFile(pic)) && f[0]) {
+    out[nout].opt = "-pic_history_csv";
+    PetscCall(PetscStrncpy(out[nout++].file, f, sizeof(out[0].file)));
+  }
+  for (size_t v = 0; v < sizeof(ViewerOptions) / sizeof(ViewerOptions[0]) && nout < 8; v++) {
+    char      value[PETSC_MAX_PATH_LEN + 64] = "";
+    PetscBool set;
+    PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, pre, ViewerOptions[v], value, sizeof(value), &set));
+    if (!set) continue;
+    ViewerFile(value, out[nout].file, sizeof(out[0].file));
+    if (out[nout].file[0]) out[nout++].opt = ViewerOptions[v];
+  }
+  for (int o = 0; o < nout; o++) {
+    PetscBool existed;
+    char      m[8];
+    PICFileCheckTarget(NULL, out[o].file, tgt[o], sizeof(tgt[o]), &existed, m, sizeof(m));
+    if (m[0]) tgt[o][0] = 0; /* unresolvable or not a regular file: the file's own check says so */
+  }
+  for (int o = 0; o < nout && !msg[0]; o++)
+    for (int q = o + 1; q < nout && !msg[0]; q++) {
+      struct stat so, sq;
+      if (!tgt[o][0] || !tgt[q][0] || strcmp(BaseName(tgt[o]), BaseName(tgt[q])) || !PICFileSameDirectory(tgt[o], tgt[q], PETSC_FALSE)) continue;
+      if (!stat(tgt[o], &so) && S_ISCHR(so.st_mode) && !stat(tgt[q], &sq) && S_ISCHR(sq.st_mode)) continue; /* /dev/null twice */
+      (void)snprintf(msg, sizeof(msg), "%s '%s' is also the %s file%s%s%s: one would replace the other; give them different names", out[q].opt, out[q].file, out[o].opt, strcmp(out[o].file, out[q].file) ? " '" : "", strcmp(out[o].file, out[q].file) ? out[o].file : "",
+                     strcmp(out[o].file, out[q].file) ? "' (the same file through a symbolic link or another path)" : "");
+    }
+agree:
+  PetscCallMPI(MPI_Bcast(msg, sizeof(msg), MPI_CHAR, 0, comm));
+  PetscCheck(!msg[0], comm, PETSC_ERR_ARG_INCOMP, "%s", msg);
+  PetscFunctionReturn(0);
+}
+
 /*
    At set-up: no file that the run writes is one that it reads. The output, the checkpoint file
    (when asked for) and the monitors' files (-pic_monitor_totals ascii:FILE, ...) are compared,
@@ -354,7 +463,6 @@ static PetscErrorCode CheckInputsNotWritten(PIC pic)
   PICNamedFile out[8], in[3];
   int          nout = 0, nin = 0;
   const char  *pre;
-  const char  *vopts[] = {"-pic_monitor_totals", "-pic_monitor_extrema", "-pic_ts_monitor"};
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -368,13 +476,13 @@ static PetscErrorCode CheckInputsNotWritten(PIC pic)
     out[nout].opt = "-pic_checkpoint_file";
     PetscCall(PetscStrncpy(out[nout++].file, pic->ck.file, sizeof(out[0].file)));
   }
-  for (size_t v = 0; v < sizeof(vopts) / sizeof(vopts[0]); v++) {
+  for (size_t v = 0; v < sizeof(ViewerOptions) / sizeof(ViewerOptions[0]) && nout < 8; v++) {
     char      value[PETSC_MAX_PATH_LEN + 64] = "";
     PetscBool set;
-    PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, pre, vopts[v], value, sizeof(value), &set));
+    PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, pre, ViewerOptions[v], value, sizeof(value), &set));
     if (!set) continue;
     ViewerFile(value, out[nout].file, sizeof(out[0].file));
-    if (out[nout].file[0]) out[nout++].opt = vopts[v];
+    if (out[nout].file[0]) out[nout++].opt = ViewerOptions[v];
   }
   if (pic->reference[0] && strcmp(pic->reference, "exact") && strcmp(pic->reference, "none")) {
     in[nin].opt = "-pic_reference";
@@ -472,7 +580,10 @@ PetscErrorCode PICFileSetUp(PIC pic)
     PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
     PetscCall(PetscOptionsGetBool(((PetscObject)pic)->options, pre, "-pic_test_no_space_check", &pic->test.nospacecheck, NULL));
   }
-  if (!pic->setupcalled) PetscCall(CheckInputsNotWritten(pic));
+  if (!pic->setupcalled) {
+    PetscCall(CheckInputsNotWritten(pic));
+    PetscCall(CheckOutputsDistinct(pic));
+  }
   if (pic->runid[0]) goto ckname;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (!rank) {

@@ -294,6 +294,12 @@ PetscErrorCode PICGridBuildFaces(PIC pic)
   const PetscReal L = pic->xmax - pic->xmin;
 
   PetscFunctionBegin;
+  /* a cell must hold many distinct positions: at 1e-10 of |x| a cell is about 4.5e5 doubles wide
+     (a domain [1e16, 1e16 + 2] of 20 cells had cells narrower than the spacing of doubles there,
+     faces that coincide and a run that ended with nonsense and exit status 0) */
+  PetscCheck(L / N >= 1e-10 * PetscMax(PetscAbsReal(pic->xmin), PetscAbsReal(pic->xmax)), PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_OUTOFRANGE,
+             "the domain [%.17g, %.17g] with %" PetscInt_FMT " cells has cells %g wide, below 1e-10 of the domain's |x| (%g): positions there cannot resolve a cell; shift the domain (-pic_domain) toward 0 or use fewer cells",
+             (double)pic->xmin, (double)pic->xmax, N, (double)(L / N), (double)PetscMax(PetscAbsReal(pic->xmin), PetscAbsReal(pic->xmax)));
   pic->h       = L / N;
   pic->hinv    = 1.0 / pic->h;
   pic->uniform = (PetscBool)(pic->gridtype == PIC_GRID_UNIFORM);

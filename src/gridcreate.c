@@ -105,7 +105,10 @@ static const GridParameter GridParameters[] = {
   {"-pic_grid_max_width", "adaptive grid: largest width over the uniform width (xmax - xmin)/cells, > 1", offsetof(PICGridSettings, maxwidth), PETSC_FALSE, 1, PETSC_INFINITY, PETSC_FALSE, PETSC_FALSE, "need > 1 (a multiple of the uniform width)"},
   {"-pic_grid_relax", "adaptive grid: fraction of the way to the new position each face moves per regrid, 0 < f <= 1", offsetof(PICGridSettings, relax), PETSC_FALSE, 0, 1, PETSC_FALSE, PETSC_TRUE, "need 0 < f <= 1"},
   {"-pic_grid_noise", "adaptive grid: relative jumps of density and pressure between neighbour cells below this times the mean of 1/(particle count) of the two cells are counting noise, not seen by the monitor, >= 0", offsetof(PICGridSettings, noise), PETSC_FALSE, 0, PETSC_INFINITY, PETSC_TRUE, PETSC_FALSE, "need >= 0"},
-  {"-pic_grid_smooth", "adaptive grid: smoothing passes of the monitor function, >= 0", offsetof(PICGridSettings, smooth), PETSC_TRUE, 0, PETSC_INFINITY, PETSC_TRUE, PETSC_FALSE, "need >= 0 passes"},
+  /* at most 1000 passes: k passes of (1 2 1)/4 smooth over about sqrt(k/2) cells
+     (1000: 22 cells), and each costs a pass over the cells at every regrid, so a value of 1e9
+     took minutes of set-up for nothing a grid can show */
+  {"-pic_grid_smooth", "adaptive grid: smoothing passes of the monitor function, 0 ... 1000", offsetof(PICGridSettings, smooth), PETSC_TRUE, 0, 1000, PETSC_TRUE, PETSC_TRUE, "need 0 <= passes <= 1000 (1000 passes smooth over about 22 cells)"},
 };
 
 /* Sets the grid parameter p to v after checking its range (the message names the option) */

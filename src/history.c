@@ -517,3 +517,9 @@ PetscErrorCode PICHistoryDestroy(PIC pic)
   PetscCall(PetscFree(pic->history));
   PetscFunctionReturn(0);
 }
+
+/* the history's CSV file ("": none), NULL without a history */
+const char *PICHistoryCSVFile(PIC pic)
+{
+  return pic->history ? pic->history->csv : NULL;
+}

@@ -776,6 +776,7 @@ PetscErrorCode PICSetFromOptions(PIC pic)
   PetscOptionsEnd();
   pic->setfromoptionscalled = PETSC_TRUE;
 
+  PetscCall(PICFileCheckViewerOptions(pic)); /* before TSSetFromOptions() opens -pic_ts_monitor's file */
   PetscCall(PICTSSetFromOptions(pic));
   PetscFunctionReturn(0);
 }

@@ -51,6 +51,7 @@ PETSC_INTERN PetscErrorCode PICFileClose(PICFile *, PetscErrorCode);
 PETSC_INTERN PetscErrorCode PICFileFailure(PICFile *, const char[], char[], size_t, PetscBool *);
 PETSC_INTERN PetscBool      PICFileSpaceRelated(PICFile *);
 PETSC_INTERN PetscBool      PICFileSameDirectory(const char[], const char[], PetscBool);
+PETSC_INTERN PetscErrorCode PICFileCheckViewerOptions(PIC);
 PETSC_INTERN PetscErrorCode PICFileReadIntAttribute(MPI_Comm, const char[], const char[], PetscInt *, PetscBool *);
 static inline PetscBool     PICFileWritable(PICFile *f)
 {
@@ -85,12 +86,14 @@ PETSC_INTERN PetscErrorCode PICSeriesDestroy(PIC);
 PETSC_INTERN PetscErrorCode PICSeriesWriteXDMF(PIC);
 PETSC_INTERN PetscErrorCode PICSeriesClipStep(PIC, PetscReal, PetscReal *, PetscBool *);
 PETSC_INTERN void           PICSeriesLanded(PIC, PetscReal *);
+PETSC_INTERN const char    *PICSeriesFile(PIC); /* -pic_output_series, NULL: none */
 /* reference.c: the exact solution's cell averages on the grid (io.c writes them to /exact) */
 PETSC_INTERN PetscErrorCode PICExactCellAverages(PIC, PetscBool *, Vec[4]);
 /* history.c: the history records (-pic_history, -pic_history_csv, -pic_history_interval); the
    output's and the series' /history datasets */
 PETSC_INTERN PetscErrorCode PICHistorySetFromOptions(PIC, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode PICHistorySetUp(PIC);
+PETSC_INTERN const char    *PICHistoryCSVFile(PIC); /* -pic_history_csv, NULL or "": none */
 PETSC_INTERN PetscErrorCode PICHistoryPrepareOutput(PIC, PetscInt64 *, PetscInt *);
 PETSC_INTERN PetscErrorCode PICHistoryViewHDF5(PIC, PetscViewer, const char[]);
 PETSC_INTERN PetscErrorCode PICHistoryViewSeries(PIC, PetscViewer);

@@ -762,3 +762,9 @@ PetscErrorCode PICSeriesDestroy(PIC pic)
   PetscCall(PetscFree(pic->series));
   PetscFunctionReturn(0);
 }
+
+/* the series' file, NULL without a series */
+const char *PICSeriesFile(PIC pic)
+{
+  return pic->series ? pic->series->file : NULL;
+}

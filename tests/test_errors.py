@@ -112,7 +112,12 @@ CASES = [
     ("grid-interval-0", ["-pic_grid", "adaptive", "-pic_grid_interval", 0], 1, ["-pic_grid_interval", "at least 1"]),
     ("grid-relax-0", ["-pic_grid", "adaptive", "-pic_grid_relax", 0], 1, ["-pic_grid_relax", "0 < f <= 1"]),
     ("grid-alpha-negative", ["-pic_grid", "adaptive", "-pic_grid_alpha", -1], 1, ["-pic_grid_alpha", ">= 0"]),
-    ("grid-smooth-negative", ["-pic_grid", "adaptive", "-pic_grid_smooth", -1], 1, ["-pic_grid_smooth", ">= 0"]),
+    ("grid-smooth-negative", ["-pic_grid", "adaptive", "-pic_grid_smooth", -1], 1, ["-pic_grid_smooth", "0 <= passes <= 1000"]),
+    # 1e9 passes ran for minutes in the set-up (a pass over the cells each)
+    ("grid-smooth-huge", ["-pic_grid", "adaptive", "-pic_grid_smooth", 1000000000], 1, ["-pic_grid_smooth 1000000000 is out of range", "<= 1000"]),
+    # cells narrower than the spacing of doubles there: the faces coincided and the run ended with
+    # nonsense (particle volume 18 times the domain's) and exit status 0
+    ("domain-below-the-resolution-of-x", ["-pic_domain", "1e16,10000000000000002"], 1, ["domain [10000000000000000, 10000000000000002]", "20 cells", "below 1e-10", "-pic_domain"]),
     ("grid-adaptive-with-lagrange", ["-pic_scene", "sod", "-pic_grid", "adaptive", "-pic_scheme", "lagrange"], 1,
      ["-pic_grid adaptive", "particle scheme", "'lagrange'"]),
     ("ppc-max-below-twice-min", ["-pic_ppc_max", 3, "-pic_ppc_min", 2], 1, ["-pic_ppc_max 3", "twice -pic_ppc_min (2)"]),

@@ -31,7 +31,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import MPI_ENV, SANITIZER, check_sanitizer_logs, command, load, run, sanitizer_env, slow_except_ids
+from conftest import MPI_ENV, SANITIZER, check_sanitizer_logs, command, load, run, sanitizer_env, slow_except, slow_except_ids
 
 TIMEOUT = 120
 SMALL = ["-pic_da_grid_x", 20, "-pic_ppc", 5]
@@ -648,3 +648,74 @@ def test_final_output_failure_leaves_a_rescue_checkpoint(tmp_path, fault, cause)
     run(["-pic_restart", rescues[0], "-pic_output", "restarted.h5"], cwd=tmp_path, timeout=TIMEOUT)
     run(SMALL + ["-pic_output", "alone.h5"], cwd=tmp_path, timeout=TIMEOUT)
     assert_same_data(tmp_path / "restarted.h5", tmp_path / "alone.h5")
+
+
+# ---------------------------------------------------------------------------------------------
+# the files of viewer options (-pic_monitor_totals ascii:FILE, ...), and two outputs on one file
+
+@pytest.mark.parametrize("option", slow_except(["-pic_monitor_totals", "-pic_monitor_extrema", "-pic_view", "-pic_ts_monitor"], "-pic_ts_monitor"))
+def test_viewer_on_a_fifo_is_refused_at_once(tmp_path, option):
+    """Opening a FIFO for writing waits for a reader: the run used to hang in its set-up, and a
+    SIGTERM did not end it (the handler only sets a flag). -pic_ts_monitor's file is opened by
+    PETSc's TSSetFromOptions(), so the check comes before it."""
+    os.mkfifo(str(tmp_path / "fifo"))
+    res = run(SMALL + [option, "ascii:fifo", "-pic_output", "out.h5"], cwd=tmp_path, check=False, timeout=30)
+    line = error_line(res)
+    assert "%s 'fifo' is a FIFO (named pipe)" % option in line and "give a regular file" in line, line
+    assert listing(tmp_path) == ["fifo"]
+
+
+def test_viewer_on_a_block_device_is_refused_and_left_alone(tmp_path):
+    """As root a viewer would write over a disk: a block device (made here, a loop device number)
+    is refused; a character device such as /dev/null stays allowed (test below)."""
+    if not ROOT:
+        pytest.skip("mknod of a block device needs root")
+    os.mknod(str(tmp_path / "bdev"), stat.S_IFBLK | 0o600, os.makedev(7, 250))
+    res = run(SMALL + ["-pic_view", "ascii:bdev", "-pic_output", "out.h5"], cwd=tmp_path, check=False, timeout=30)
+    line = error_line(res)
+    assert "-pic_view 'bdev' is a block device" in line, line
+    assert stat.S_ISBLK(os.lstat(str(tmp_path / "bdev")).st_mode) and listing(tmp_path) == ["bdev"]
+
+
+def test_viewer_on_a_character_device_runs(tmp_path):
+    """-pic_monitor_totals ascii:NODE with a null device (made here: tests never touch /dev)"""
+    if not ROOT:
+        pytest.skip("mknod of a character device needs root")
+    os.mknod(str(tmp_path / "null"), stat.S_IFCHR | 0o666, os.makedev(1, 3))
+    res = run(SMALL + ["-pic_monitor_totals", "ascii:null", "-pic_monitor_extrema", "ascii:null", "-pic_output", "out.h5"], cwd=tmp_path, timeout=60)
+    assert res.summary["mass_rel_change"] == 0.0 and (tmp_path / "out.h5").exists()
+    assert stat.S_ISCHR(os.lstat(str(tmp_path / "null")).st_mode)
+
+
+SAME_FILE = [
+    # (id, options, the option named first in the message, the other)
+    ("output-and-series", ["-pic_output", "o.h5", "-pic_output_series", "o.h5"], "-pic_output_series 'o.h5'", "-pic_output file"),
+    ("output-and-history-csv", ["-pic_output", "o.h5", "-pic_history", "-pic_history_csv", "o.h5"], "-pic_history_csv 'o.h5'", "-pic_output file"),
+    ("series-and-history-csv-other-path", ["-pic_output", "none", "-pic_output_series", "s.h5", "-pic_history", "-pic_history_csv", "./s.h5"],
+     "-pic_history_csv './s.h5'", "-pic_output_series file 's.h5' (the same file through a symbolic link or another path)"),
+    ("output-and-monitor", ["-pic_output", "o.h5", "-pic_monitor_totals", "ascii:o.h5"], "-pic_monitor_totals 'o.h5'", "-pic_output file"),
+    ("two-monitors", ["-pic_output", "o.h5", "-pic_monitor_totals", "ascii:m.txt", "-pic_monitor_extrema", "ascii:m.txt"],
+     "-pic_monitor_extrema 'm.txt'", "-pic_monitor_totals file"),
+]
+
+
+@pytest.mark.parametrize("args,first,second", slow_except_ids(SAME_FILE, "output-and-series"))
+def test_two_outputs_on_one_file_are_refused(tmp_path, args, first, second):
+    """One file for two of the run's outputs: the last one written used to replace the other
+    without a word (exit status 0; a series' XDMF then pointed at data that was gone; two
+    monitors overwrote each other's lines)."""
+    res = run(SMALL + args, cwd=tmp_path, check=False, timeout=30)
+    line = error_line(res)
+    assert "%s is also the %s" % (first, second) in line and "give them different names" in line, line
+    assert listing(tmp_path) == []
+
+
+def test_profile_that_is_not_hdf5_is_refused_in_one_line(tmp_path):
+    """A .h5 profile that is not HDF5 printed HDF5's 11-line error stack before picgas's line."""
+    (tmp_path / "p.h5").write_bytes(bytes(range(256)) * 12)
+    res = run(SMALL + ["-pic_scene", "profile", "-pic_profile_values", "point", "-pic_profile", "p.h5", "-pic_output", "out.h5"],
+              cwd=tmp_path, check=False, timeout=30)
+    line = error_line(res)
+    assert "-pic_profile 'p.h5' is not an HDF5 file" in line, line
+    assert "HDF5-DIAG" not in res.stderr and len(res.stderr.strip().splitlines()) == 1, res.stderr
+    assert listing(tmp_path) == ["p.h5"]

@@ -188,6 +188,24 @@ static PetscErrorCode ProfileReadHDF5(MPI_Comm comm, ProfileCtx *pc)
   PetscViewer        v;
 
   PetscFunctionBegin;
+  {
+    /* a regular file (a FIFO would block HDF5's open) that is HDF5 (else HDF5's open prints its
+       error stack): checked first, with HDF5's messages off; every rank reads the same file */
+    FILE       *fp = NULL;
+    char        why[2 * PETSC_MAX_PATH_LEN];
+    int         err = PICFileOpenInput("-pic_profile", pc->file, 0, "a CSV or HDF5 file", &fp, why, sizeof(why));
+    H5E_auto2_t func;
+    void       *data;
+    htri_t      is;
+    if (fp) (void)fclose(fp);
+    PetscCheck(err >= 0, comm, PETSC_ERR_FILE_OPEN, "%s", why);
+    PetscCheck(!err, comm, PETSC_ERR_FILE_OPEN, "cannot read -pic_profile '%s': %s", pc->file, strerror(err));
+    H5Eget_auto2(H5E_DEFAULT, &func, &data);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    is = H5Fis_hdf5(pc->file);
+    H5Eset_auto2(H5E_DEFAULT, func, data);
+    PetscCheck(is > 0, comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_profile '%s' is not an HDF5 file (its name ends in .h5 or .hdf5): give an HDF5 file with a 1D dataset per column, or a CSV file", pc->file);
+  }
   PetscCall(PetscViewerHDF5Open(PETSC_COMM_SELF, pc->file, FILE_MODE_READ, &v));
   for (int c = 0; c < nw; c++) {
     char             path[64];
