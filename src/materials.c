@@ -303,7 +303,12 @@ PetscErrorCode PICMaterialsSetFromOptions(PIC pic, PetscOptionItems *PetscOption
   }
   if (pic->mat.n < 2) PetscFunctionReturn(0);
   PetscCall(PICOptionsNoteName(pic, "-pic_materials_strain"));
-  PetscCall(PetscOptionsEnum("-pic_materials_strain", "individual densities: a mixed cell's volume change shared by its materials alike (uniform) or by their compressibility (bulk: material m's strain div u K_mix/K_m, K_m = rho_m c_m^2, Wood's K_mix)", "PICSetFromOptions", PICMaterialsStrainTypes, (PetscEnum)pic->mat.strain, (PetscEnum *)&pic->mat.strain, NULL));
+  {
+    /* the project's choice reader: an empty value is an error (PetscOptionsEnum() took '' as no change) */
+    PetscInt strain = (PetscInt)pic->mat.strain;
+    PetscCall(PICOptionsChoice(PetscOptionsObject, "-pic_materials_strain", "individual densities: a mixed cell's volume change shared by its materials alike (uniform) or by their compressibility (bulk: material m's strain div u K_mix/K_m, K_m = rho_m c_m^2, Wood's K_mix)", "PICSetFromOptions", PICMaterialsStrainTypes, &strain));
+    pic->mat.strain = (PICMaterialsStrain)strain;
+  }
   PetscCall(PICOptionsNoteName(pic, "-pic_materials_relax"));
   PetscCall(PetscOptionsBool("-pic_materials_relax", "individual densities: bring the materials of a mixed cell to one pressure after each step, exchanging volume at that pressure", "PICSetFromOptions", pic->mat.relax, &pic->mat.relax, NULL));
   /* the one gas's options would be silently ignored */

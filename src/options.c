@@ -548,6 +548,31 @@ static PetscErrorCode PICCheckPETScOptions(PIC pic, const char sub[])
     PetscCall(PetscPopErrorHandler());
     PetscCheck(!ierr, comm, PETSC_ERR_ARG_WRONG, "-%s%s '%s' is not %s", sub, opts[q].name + 1, raw, opts[q].what);
   }
+  {
+    /* the DMDA's layout is picgas's own (every rank along x, its ghost cells exchanged by
+       picgas): values that ask for another one were range-checked and then ignored */
+    PetscInt    v;
+    PetscBool   set;
+    PetscMPIInt size;
+    PetscCallMPI(MPI_Comm_size(comm, &size));
+    PetscCall(PetscOptionsGetInt(((PetscObject)pic)->options, sub, "-da_processors_x", &v, &set));
+    PetscCheck(!set || v == size, comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sda_processors_x %" PetscInt_FMT " is out of range: the grid is split along x over all the ranks, so it must be the number of ranks, %d (or left out)", sub, v, size);
+    PetscCall(PetscOptionsGetInt(((PetscObject)pic)->options, sub, "-da_overlap", &v, &set));
+    PetscCheck(!set || v == 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sda_overlap %" PetscInt_FMT " is out of range: the ranks' cells do not overlap (picgas exchanges its own ghost cells), so it must be 0 (or left out)", sub, v);
+  }
+  {
+    /* the time stepper and its adaptor are picgas's: PETSc's own message on another name
+       ("Unknown TS type: bogus") named neither the option nor the one choice */
+    static const char *const types[][3] = {
+      {"-ts_type", TSPIC, "the PIC step is not an ODE right-hand side"},
+      {"-ts_adapt_type", TSADAPTCFL, "the time step is the CFL bound (11) of the scheme"}};
+    for (size_t q = 0; q < sizeof(types) / sizeof(types[0]); q++) {
+      char      value[256] = "";
+      PetscBool set;
+      PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, sub, types[q][0], value, sizeof(value), &set));
+      PetscCheck(!set || !strcmp(value, types[q][1]), comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "-%s%s %s%s%s: it must be '%s' (%s), or left out", sub, types[q][0] + 1, value[0] ? "'" : "needs a value", value, value[0] ? "' is not picgas's" : "", types[q][1], types[q][2]);
+    }
+  }
   PetscFunctionReturn(0);
 }
 

@@ -55,7 +55,11 @@ CASES = [
     ("ppc-not-a-number", ["-pic_ppc", "abc"], 1, ["-pic_ppc", "abc"]),
     ("cfl-not-a-number", ["-pic_cfl", "x"], 1, ["-pic_cfl", "'x'"]),
     ("options-file-missing", ["-options_file", "no-such-file.opts"], 1, ["-options_file", "no-such-file.opts"]),
-    ("ts-type-euler", ["-pic_ts_type", "euler"], 1, ["-pic_ts_type"]),
+    ("ts-type-euler", ["-pic_ts_type", "euler"], 1, ["-pic_ts_type 'euler' is not picgas's", "it must be 'pic'"]),
+    # PETSc's own message named neither the option nor the one choice: "Unknown TS type: bogus"
+    ("ts-type-unknown", ["-pic_ts_type", "bogus"], 1, ["-pic_ts_type 'bogus' is not picgas's", "it must be 'pic'"]),
+    ("ts-type-empty", ["-pic_ts_type", ""], 1, ["-pic_ts_type needs a value", "it must be 'pic'"]),
+    ("ts-adapt-type-empty", ["-pic_ts_adapt_type", ""], 1, ["-pic_ts_adapt_type needs a value", "it must be 'cfl'"]),
     ("scene-unknown-on-2-ranks", ["-pic_scene", "foo"], 2, ["-pic_scene", "blastwave, sod, vacuum"]),
     ("eos-unknown", ["-pic_eos", "vdw"], 1, ["'vdw'", "-pic_eos", "ideal, stiffened"]),
     ("visc-type-unknown", ["-pic_visc_type", "foo"], 1, ["'foo'", "-pic_visc_type", "standard, none"]),
@@ -141,6 +145,12 @@ CASES = [
     ("grid-smooth-wraps", ["-pic_grid", "adaptive", "-pic_grid_smooth", 4294967296], 1, ["-pic_grid_smooth 4294967296 is out of range"]),
     ("da-refine-refused", ["-pic_da_refine", 1], 1, ["-pic_da_refine is not used by picgas's grid", "-pic_da_grid_x"]),
     ("da-processors-wraps", ["-pic_da_processors_x", 4294967297], 1, ["-pic_da_processors_x 4294967297 is out of range"]),
+    # the DMDA's layout is picgas's own: other values were range-checked, then ignored (exit status 0)
+    ("da-processors-not-the-ranks", ["-pic_da_processors_x", 7], 1, ["-pic_da_processors_x 7 is out of range", "number of ranks, 1"]),
+    ("da-processors-not-the-ranks-on-2-ranks", ["-pic_da_processors_x", 5], 2, ["-pic_da_processors_x 5 is out of range", "number of ranks, 2"]),
+    ("da-overlap-nonzero", ["-pic_da_overlap", 3], 1, ["-pic_da_overlap 3 is out of range", "must be 0"]),
+    # PetscOptionsEnum() took an empty value as no change
+    ("materials-strain-empty", ["-pic_scene", "helium_air", "-pic_materials_strain", ""], 1, ["-pic_materials_strain needs a value", "uniform bulk"]),
     ("ts-init-time-refused", ["-pic_ts_init_time", 0.1], 1, ["-pic_ts_init_time is not used", "-pic_ts_max_time"]),
     ("ts-dt-refused", ["-pic_ts_dt", 1e-3], 1, ["-pic_ts_dt is not used", "the CFL bound"]),
     ("ts-time-span-refused", ["-pic_ts_time_span", "0,0.1,0.2"], 1, ["-pic_ts_time_span is not used"]),

@@ -162,7 +162,7 @@ BAD_INPUT = [
     (["-pic_scene", "contact", "-pic_gamma", "1.3"], ["-pic_gamma sets the one gas", "-pic_material_helium_gamma"]),
     (["-pic_scene", "sod", "-pic_materials", "a,b"], ["scene 'sod' does not say where its materials are"]),
     (["-pic_scene", "contact", "-pic_energy_exchange", "relax"], ["-pic_energy_exchange relax with -pic_materials"]),
-    (["-pic_scene", "water_air", "-pic_materials_strain", "foo"], ["Unknown option foo for -pic_materials_strain", "uniform bulk"]),
+    (["-pic_scene", "water_air", "-pic_materials_strain", "foo"], ["unknown value 'foo' for -pic_materials_strain", "choose one of uniform, bulk"]),
     (["-pic_scene", "water_air", "-pic_scheme", "classic", "-pic_materials_strain", "bulk"], ["-pic_materials_strain bulk needs particle densities", "'classic'"]),
 ]
 
