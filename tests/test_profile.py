@@ -93,6 +93,8 @@ BAD = [
     ("x,rho,u,p\n0,1,0,1\n1,1,0,1\n", "average", "no column x_left in the header"),
     ("x,rho,u,p\n0,1,0,1\n1,1,0,1\n", "sideways", "unknown value 'sideways' for -pic_profile_values: choose one of point, average"),
     ("", "point", "the file is empty"),
+    # a row that began with a NUL byte read as a blank line and was dropped without a word (its rho 2 lost)
+    ("x,rho,u,p\n0,1,0,1\n\x000.5,2,0,1\n1,1,0,1\n", "point", "byte 19 is a NUL (a binary file?)"),
 ]
 
 

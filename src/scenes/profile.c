@@ -97,6 +97,22 @@ static PetscErrorCode ProfileReadCSV(MPI_Comm comm, ProfileCtx *pc)
   PetscFunctionBegin;
   fp = fopen(pc->file, "r");
   PetscCheck(fp, comm, PETSC_ERR_FILE_OPEN, "-pic_profile %s: cannot open the file (%s)", pc->file, strerror(errno));
+  {
+    /* no NUL byte: the C strings of the lines below end at one, so a row that begins with it
+       read as a blank line and was dropped without a word */
+    char      buf[4096];
+    size_t    n;
+    long long at = 0;
+    while ((n = fread(buf, 1, sizeof(buf), fp)) > 0) {
+      const char *z = memchr(buf, 0, n);
+      if (z) {
+        fclose(fp);
+        SETERRQ(comm, PETSC_ERR_FILE_UNEXPECTED, "-pic_profile %s: byte %lld is a NUL (a binary file?): give a CSV text file, or an HDF5 file named .h5", pc->file, at + (long long)(z - buf) + 1);
+      }
+      at += (long long)n;
+    }
+    rewind(fp);
+  }
   /* the header: the names of the columns, in any order, each needed one once */
   for (int c = 0; c < nw; c++) where[c] = -1;
   while (fgets(line, sizeof(line), fp)) {
