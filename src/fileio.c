@@ -385,6 +385,46 @@ PetscErrorCode PICFileCheckViewerOptions(PIC pic)
   PetscFunctionReturn(0);
 }
 
+#define PIC_MAX_WRITTEN 10 /* the output, the checkpoint, the series, the history's CSV file, six viewers */
+
+/* the files the run writes, by the options naming them (rank 0): the output, the checkpoint
+   file (when asked for and checkpoint is true), the time series, the history's CSV file and the
+   viewers' files */
+static PetscErrorCode WrittenFiles(PIC pic, PetscBool checkpoint, PICNamedFile out[PIC_MAX_WRITTEN], int *nout)
+{
+  const char *pre, *f;
+  int         n = 0;
+
+  PetscFunctionBegin;
+  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
+  if (pic->output[0]) {
+    out[n].opt = "-pic_output";
+    PetscCall(PetscStrncpy(out[n++].file, pic->output, sizeof(out[0].file)));
+  }
+  if (checkpoint && pic->ck.requested && pic->ck.file[0]) {
+    out[n].opt = "-pic_checkpoint_file";
+    PetscCall(PetscStrncpy(out[n++].file, pic->ck.file, sizeof(out[0].file)));
+  }
+  if ((f = PICSeriesFile(pic)) && f[0]) {
+    out[n].opt = "-pic_output_series";
+    PetscCall(PetscStrncpy(out[n++].file, f, sizeof(out[0].file)));
+  }
+  if ((f = PICHistoryCSVFile(pic)) && f[0]) {
+    out[n].opt = "-pic_history_csv";
+    PetscCall(PetscStrncpy(out[n++].file, f, sizeof(out[0].file)));
+  }
+  for (size_t v = 0; v < sizeof(ViewerOptions) / sizeof(ViewerOptions[0]) && n < PIC_MAX_WRITTEN; v++) {
+    char      value[PETSC_MAX_PATH_LEN + 64] = "";
+    PetscBool set;
+    PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, pre, ViewerOptions[v], value, sizeof(value), &set));
+    if (!set) continue;
+    ViewerFile(value, out[n].file, sizeof(out[0].file));
+    if (out[n].file[0]) out[n++].opt = ViewerOptions[v];
+  }
+  *nout = n;
+  PetscFunctionReturn(0);
+}
+
 /*
    At set-up: no two of the files a run writes are the same file, as one would replace the other
    without a word: the output, the time series, the history's CSV file and the monitors' files,
@@ -398,35 +438,14 @@ static PetscErrorCode CheckOutputsDistinct(PIC pic)
   MPI_Comm     comm = PetscObjectComm((PetscObject)pic);
   PetscMPIInt  rank;
   char         msg[3 * PETSC_MAX_PATH_LEN] = "";
-  PICNamedFile out[8];
-  char         tgt[8][PETSC_MAX_PATH_LEN];
+  PICNamedFile out[PIC_MAX_WRITTEN];
+  char         tgt[PIC_MAX_WRITTEN][PETSC_MAX_PATH_LEN];
   int          nout = 0;
-  const char  *pre, *f;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank) goto agree;
-  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
-  if (pic->output[0]) {
-    out[nout].opt = "-pic_output";
-    PetscCall(PetscStrncpy(out[nout++].file, pic->output, sizeof(out[0].file)));
-  }
-  if ((f = PICSeriesFile(pic)) && f[0]) {
-    out[nout].opt = "-pic_output_series";
-    PetscCall(PetscStrncpy(out[nout++].file, f, sizeof(out[0].file)));
-  }
-  if ((f = PICHistoryCSVFile(pic)) && f[0]) {
-    out[nout].opt = "-pic_history_csv";
-    PetscCall(PetscStrncpy(out[nout++].file, f, sizeof(out[0].file)));
-  }
-  for (size_t v = 0; v < sizeof(ViewerOptions) / sizeof(ViewerOptions[0]) && nout < 8; v++) {
-    char      value[PETSC_MAX_PATH_LEN + 64] = "";
-    PetscBool set;
-    PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, pre, ViewerOptions[v], value, sizeof(value), &set));
-    if (!set) continue;
-    ViewerFile(value, out[nout].file, sizeof(out[0].file));
-    if (out[nout].file[0]) out[nout++].opt = ViewerOptions[v];
-  }
+  PetscCall(WrittenFiles(pic, PETSC_FALSE, out, &nout));
   for (int o = 0; o < nout; o++) {
     PetscBool existed;
     char      m[8];
@@ -448,8 +467,8 @@ agree:
 }
 
 /*
-   At set-up: no file that the run writes is one that it reads. The output, the checkpoint file
-   (when asked for) and the monitors' files (-pic_monitor_totals ascii:FILE, ...) are compared,
+   At set-up: no file that the run writes is one that it reads. The files of WrittenFiles() (the
+   output, the checkpoint file, the series, the history's CSV file, the viewers' files) are compared,
    by device and inode of the files their names lead to (symbolic links followed), with the
    reference, the face table and the restart file (a checkpoint file that is the restart file is
    allowed: a run continues its own checkpoint). Refused in one line naming both options and the
@@ -460,30 +479,13 @@ static PetscErrorCode CheckInputsNotWritten(PIC pic)
   MPI_Comm     comm = PetscObjectComm((PetscObject)pic);
   PetscMPIInt  rank;
   char         msg[4 * PETSC_MAX_PATH_LEN] = "";
-  PICNamedFile out[8], in[3];
+  PICNamedFile out[PIC_MAX_WRITTEN], in[3];
   int          nout = 0, nin = 0;
-  const char  *pre;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank) goto agree;
-  PetscCall(PetscObjectGetOptionsPrefix((PetscObject)pic, &pre));
-  if (pic->output[0]) {
-    out[nout].opt = "-pic_output";
-    PetscCall(PetscStrncpy(out[nout++].file, pic->output, sizeof(out[0].file)));
-  }
-  if (pic->ck.requested && pic->ck.file[0]) {
-    out[nout].opt = "-pic_checkpoint_file";
-    PetscCall(PetscStrncpy(out[nout++].file, pic->ck.file, sizeof(out[0].file)));
-  }
-  for (size_t v = 0; v < sizeof(ViewerOptions) / sizeof(ViewerOptions[0]) && nout < 8; v++) {
-    char      value[PETSC_MAX_PATH_LEN + 64] = "";
-    PetscBool set;
-    PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, pre, ViewerOptions[v], value, sizeof(value), &set));
-    if (!set) continue;
-    ViewerFile(value, out[nout].file, sizeof(out[0].file));
-    if (out[nout].file[0]) out[nout++].opt = ViewerOptions[v];
-  }
+  PetscCall(WrittenFiles(pic, PETSC_TRUE, out, &nout));
   if (pic->reference[0] && strcmp(pic->reference, "exact") && strcmp(pic->reference, "none")) {
     in[nin].opt = "-pic_reference";
     PetscCall(PetscStrncpy(in[nin++].file, pic->reference, sizeof(in[0].file)));
