@@ -564,6 +564,13 @@ static PetscBool RelaxPressure(PetscInt nm, const PetscReal *g, const PetscReal 
    helium_air's L1 errors by 1 % (rho) to 4 % (u, p), raises water_air's density error by 4 %
    and does not lift its negative pressures (p_min -0.128 against -0.100); docs/materials.md.
 */
+/* the factors (s_m, P) of cell c in the fractions' room fac: every material's s_m = 1, the cell
+   is left as it is by ApplyMixedCellFactors() */
+static inline void LeaveCellAsIs(PetscReal *fac, PetscInt c, PetscInt nm)
+{
+  for (PetscInt m = 0; m < nm; m++) fac[2 * (c * nm + m)] = 1.0;
+}
+
 static PetscErrorCode ApplyMixedCellFactors(PIC, PetscReal *);
 
 static PetscErrorCode RelaxMixedCells(PIC pic, PetscReal *S)
@@ -597,7 +604,7 @@ static PetscErrorCode RelaxMixedCells(PIC pic, PetscReal *S)
         fac[2 * (i * nm + m) + 1] = P;
       }
       if (!ok) {
-        for (PetscInt m = 0; m < nm; m++) fac[2 * (i * nm + m)] = 1.0;
+        LeaveCellAsIs(fac, i, nm);
         continue;
       }
     }
@@ -635,7 +642,7 @@ static PetscErrorCode ApplyMixedCellFactors(PIC pic, PetscReal *S)
     const PetscInt  c = (g = PICCellOfGridNear(pic, f.x[k], g)) - xs, m = PICParticleMaterial(pid[k]);
     const PetscReal sm = fac[2 * (c * nm + m)];
     if (sm != 1.0 && !(f.e[k] - fac[2 * (c * nm + m) + 1] * (sm - 1.0) / f.rho[k] >= 0)) {
-      for (PetscInt q = 0; q < nm; q++) fac[2 * (c * nm + q)] = 1.0;
+      LeaveCellAsIs(fac, c, nm);
     }
   }
   PetscCall(VecGetArray(pic->emin, &emin));
@@ -699,15 +706,13 @@ static PetscErrorCode PartitionMixedCells(PIC pic, PetscReal *S)
       if (K[m] > 0) kmixinv += s[4 * m + 2] / (V * K[m]);
     for (PetscInt m = 0; m < nm && ok; m++) {
       if (!(K[m] > 0)) continue;
-      {
-        const PetscReal sm        = (1.0 + d / (K[m] * kmixinv)) * f;
-        ok                        = (PetscBool)(sm > 0 && PICIsFinite(sm));
-        fac[2 * (i * nm + m)]     = sm;
-        fac[2 * (i * nm + m) + 1] = num / V;
-      }
+      const PetscReal sm        = (1.0 + d / (K[m] * kmixinv)) * f;
+      ok                        = (PetscBool)(sm > 0 && PICIsFinite(sm));
+      fac[2 * (i * nm + m)]     = sm;
+      fac[2 * (i * nm + m) + 1] = num / V;
     }
     if (!ok) {
-      for (PetscInt m = 0; m < nm; m++) fac[2 * (i * nm + m)] = 1.0;
+      LeaveCellAsIs(fac, i, nm);
       continue;
     }
     nr++;
