@@ -460,23 +460,12 @@ PetscErrorCode PICCheckpointWrite(PIC pic, const char file[])
 /* options                                                                                   */
 
 /* At set-up: the checkpoint file can be written (a temporary is created and removed beside
-   it), is a regular file if it exists (symbolic links followed) and is not the output file.
-   Collective. */
+   it) and is a regular file if it exists (symbolic links followed). That it is not the output
+   file (nor another file the run writes) is PICFileSetUp()'s check of all of them. Collective. */
 PetscErrorCode PICCheckpointCheckWritable(PIC pic)
 {
-  MPI_Comm  comm = PetscObjectComm((PetscObject)pic);
-  char      ck[PETSC_MAX_PATH_LEN], out[PETSC_MAX_PATH_LEN];
-  PetscBool same;
-
   PetscFunctionBegin;
   if (!pic->ck.requested) PetscFunctionReturn(0);
-  PetscCall(PetscStrcmp(pic->ck.file, pic->output, &same));
-  PetscCheck(!same, comm, PETSC_ERR_ARG_INCOMP, "-pic_checkpoint_file '%s' is also the -pic_output file: give them different names", pic->ck.file);
-  PetscCall(PICFileCheckWritable(pic, "-pic_checkpoint_file", pic->ck.file, ck, sizeof(ck)));
-  if (pic->output[0]) {
-    PetscCall(PICFileCheckWritable(pic, "-pic_output", pic->output, out, sizeof(out)));
-    PetscCall(PetscStrcmp(strrchr(ck, '/') ? strrchr(ck, '/') + 1 : ck, strrchr(out, '/') ? strrchr(out, '/') + 1 : out, &same));
-    PetscCheck(!same || !PICFileSameDirectory(ck, out, PETSC_FALSE), comm, PETSC_ERR_ARG_INCOMP, "-pic_checkpoint_file '%s' is also the -pic_output file '%s' (the same file through a symbolic link or another path): give them different names", pic->ck.file, pic->output);
-  }
+  PetscCall(PICFileCheckWritable(pic, "-pic_checkpoint_file", pic->ck.file, NULL, 0));
   PetscFunctionReturn(0);
 }

@@ -388,9 +388,8 @@ PetscErrorCode PICFileCheckViewerOptions(PIC pic)
 #define PIC_MAX_WRITTEN 10 /* the output, the checkpoint, the series, the history's CSV file, six viewers */
 
 /* the files the run writes, by the options naming them (rank 0): the output, the checkpoint
-   file (when asked for and checkpoint is true), the time series, the history's CSV file and the
-   viewers' files */
-static PetscErrorCode WrittenFiles(PIC pic, PetscBool checkpoint, PICNamedFile out[PIC_MAX_WRITTEN], int *nout)
+   file (when asked for), the time series, the history's CSV file and the viewers' files */
+static PetscErrorCode WrittenFiles(PIC pic, PICNamedFile out[PIC_MAX_WRITTEN], int *nout)
 {
   const char *pre, *f;
   int         n = 0;
@@ -401,7 +400,7 @@ static PetscErrorCode WrittenFiles(PIC pic, PetscBool checkpoint, PICNamedFile o
     out[n].opt = "-pic_output";
     PetscCall(PetscStrncpy(out[n++].file, pic->output, sizeof(out[0].file)));
   }
-  if (checkpoint && pic->ck.requested && pic->ck.file[0]) {
+  if (pic->ck.requested && pic->ck.file[0]) {
     out[n].opt = "-pic_checkpoint_file";
     PetscCall(PetscStrncpy(out[n++].file, pic->ck.file, sizeof(out[0].file)));
   }
@@ -427,11 +426,10 @@ static PetscErrorCode WrittenFiles(PIC pic, PetscBool checkpoint, PICNamedFile o
 
 /*
    At set-up: no two of the files a run writes are the same file, as one would replace the other
-   without a word: the output, the time series, the history's CSV file and the monitors' files,
-   each by the file its name leads to (symbolic links followed, the same name in the same
-   directory); two monitors too, as each opens the file on its own and they overwrite each
-   other's lines. The checkpoint file against the output is PICCheckpointCheckWritable()'s. Refused
-   in one line naming both options. Collective.
+   without a word: the files of WrittenFiles(), each by the name given or the file it leads to
+   (symbolic links followed, the same name in the same directory); two monitors too, as each
+   opens the file on its own and they overwrite each other's lines. Refused in one line naming
+   both options. Collective.
 */
 static PetscErrorCode CheckOutputsDistinct(PIC pic)
 {
@@ -445,7 +443,7 @@ static PetscErrorCode CheckOutputsDistinct(PIC pic)
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank) goto agree;
-  PetscCall(WrittenFiles(pic, PETSC_FALSE, out, &nout));
+  PetscCall(WrittenFiles(pic, out, &nout));
   for (int o = 0; o < nout; o++) {
     PetscBool existed;
     char      m[8];
@@ -454,9 +452,10 @@ static PetscErrorCode CheckOutputsDistinct(PIC pic)
   }
   for (int o = 0; o < nout && !msg[0]; o++)
     for (int q = o + 1; q < nout && !msg[0]; q++) {
-      struct stat so, sq;
-      if (!tgt[o][0] || !tgt[q][0] || strcmp(BaseName(tgt[o]), BaseName(tgt[q])) || !PICFileSameDirectory(tgt[o], tgt[q], PETSC_FALSE)) continue;
-      if (!stat(tgt[o], &so) && S_ISCHR(so.st_mode) && !stat(tgt[q], &sq) && S_ISCHR(sq.st_mode)) continue; /* /dev/null twice */
+      struct stat     so, sq;
+      const PetscBool samename = (PetscBool)!strcmp(out[o].file, out[q].file); /* even where its directory is missing */
+      if (!samename && (!tgt[o][0] || !tgt[q][0] || strcmp(BaseName(tgt[o]), BaseName(tgt[q])) || !PICFileSameDirectory(tgt[o], tgt[q], PETSC_FALSE))) continue;
+      if (!stat(out[o].file, &so) && S_ISCHR(so.st_mode) && !stat(out[q].file, &sq) && S_ISCHR(sq.st_mode)) continue; /* /dev/null twice */
       (void)snprintf(msg, sizeof(msg), "%s '%s' is also the %s file%s%s%s: one would replace the other; give them different names", out[q].opt, out[q].file, out[o].opt, strcmp(out[o].file, out[q].file) ? " '" : "", strcmp(out[o].file, out[q].file) ? out[o].file : "",
                      strcmp(out[o].file, out[q].file) ? "' (the same file through a symbolic link or another path)" : "");
     }
@@ -485,7 +484,7 @@ static PetscErrorCode CheckInputsNotWritten(PIC pic)
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank) goto agree;
-  PetscCall(WrittenFiles(pic, PETSC_TRUE, out, &nout));
+  PetscCall(WrittenFiles(pic, out, &nout));
   if (pic->reference[0] && strcmp(pic->reference, "exact") && strcmp(pic->reference, "none")) {
     in[nin].opt = "-pic_reference";
     PetscCall(PetscStrncpy(in[nin++].file, pic->reference, sizeof(in[0].file)));

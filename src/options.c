@@ -484,12 +484,23 @@ static PetscErrorCode PICCheckPETScOptionNames(PIC pic, const char sub[])
           (void)PetscSNPrintf(list + l, sizeof(list) - l, "%s-%s%s", l ? ", " : "", sub, PICPETScOptions[k].name);
         }
         (void)PetscSNPrintf(badval, sizeof(badval), "%s", fam[f].what);
-      } else if (!strcasecmp(nm, "ts_exact_final_time") && values[i] && strcasecmp(values[i], "matchstep")) {
-        kind = 2;
-        (void)PetscSNPrintf(badval, sizeof(badval), "%s: the run lands on the final time (matchstep), which the errors and the summary refer to", values[i]);
-      } else if (!strcasecmp(nm, "ts_adapt_type") && values[i] && strcasecmp(values[i], "cfl")) {
-        kind = 2;
-        (void)PetscSNPrintf(badval, sizeof(badval), "%s: the step is the CFL bound of the state (cfl; set -pic_cfl)", values[i]);
+      } else {
+        /* the options whose value picgas fixes: another value, or none, is refused here with the
+           reason (PETSc said "Unknown TS type: bogus", or took an empty value as no change) */
+        static const struct {
+          const char *name, *value, *why;
+          PetscBool   anycase; /* an enum of PETSc's (any case), else a type name */
+        } fixed[] = {
+          {"ts_type", TSPIC, "it must be 'pic': the PIC step is not an ODE right-hand side", PETSC_FALSE},
+          {"ts_adapt_type", TSADAPTCFL, "it must be 'cfl': the step is the CFL bound of the state (set -pic_cfl)", PETSC_FALSE},
+          {"ts_exact_final_time", "matchstep", "the run lands on the final time (matchstep), which the errors and the summary refer to", PETSC_TRUE},
+        };
+        for (size_t q = 0; q < sizeof(fixed) / sizeof(fixed[0]) && !kind; q++) {
+          const char *v = values[i] ? values[i] : "";
+          if (strcasecmp(nm, fixed[q].name) || !(v[0] ? (fixed[q].anycase ? strcasecmp(v, fixed[q].value) : strcmp(v, fixed[q].value)) : 1)) continue;
+          kind = 2;
+          (void)PetscSNPrintf(badval, sizeof(badval), "%s: %s", v[0] ? v : "needs a value", fixed[q].why);
+        }
       }
     }
   }
@@ -559,19 +570,6 @@ static PetscErrorCode PICCheckPETScOptions(PIC pic, const char sub[])
     PetscCheck(!set || v == size, comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sda_processors_x %" PetscInt_FMT " is out of range: the grid is split along x over all the ranks, so it must be the number of ranks, %d (or left out)", sub, v, size);
     PetscCall(PetscOptionsGetInt(((PetscObject)pic)->options, sub, "-da_overlap", &v, &set));
     PetscCheck(!set || v == 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-%sda_overlap %" PetscInt_FMT " is out of range: the ranks' cells do not overlap (picgas exchanges its own ghost cells), so it must be 0 (or left out)", sub, v);
-  }
-  {
-    /* the time stepper and its adaptor are picgas's: PETSc's own message on another name
-       ("Unknown TS type: bogus") named neither the option nor the one choice */
-    static const char *const types[][3] = {
-      {"-ts_type", TSPIC, "the PIC step is not an ODE right-hand side"},
-      {"-ts_adapt_type", TSADAPTCFL, "the time step is the CFL bound (11) of the scheme"}};
-    for (size_t q = 0; q < sizeof(types) / sizeof(types[0]); q++) {
-      char      value[256] = "";
-      PetscBool set;
-      PetscCall(PetscOptionsGetString(((PetscObject)pic)->options, sub, types[q][0], value, sizeof(value), &set));
-      PetscCheck(!set || !strcmp(value, types[q][1]), comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "-%s%s %s%s%s: it must be '%s' (%s), or left out", sub, types[q][0] + 1, value[0] ? "'" : "needs a value", value, value[0] ? "' is not picgas's" : "", types[q][1], types[q][2]);
-    }
   }
   PetscFunctionReturn(0);
 }

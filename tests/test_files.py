@@ -694,6 +694,8 @@ SAME_FILE = [
     ("series-and-history-csv-other-path", ["-pic_output", "none", "-pic_output_series", "s.h5", "-pic_history", "-pic_history_csv", "./s.h5"],
      "-pic_history_csv './s.h5'", "-pic_output_series file 's.h5' (the same file through a symbolic link or another path)"),
     ("output-and-monitor", ["-pic_output", "o.h5", "-pic_monitor_totals", "ascii:o.h5"], "-pic_monitor_totals 'o.h5'", "-pic_output file"),
+    ("checkpoint-and-series", ["-pic_output", "none", "-pic_checkpoint_file", "c.h5", "-pic_checkpoint_interval", 10, "-pic_output_series", "c.h5"],
+     "-pic_output_series 'c.h5'", "-pic_checkpoint_file file"),
     ("two-monitors", ["-pic_output", "o.h5", "-pic_monitor_totals", "ascii:m.txt", "-pic_monitor_extrema", "ascii:m.txt"],
      "-pic_monitor_extrema 'm.txt'", "-pic_monitor_totals file"),
 ]
