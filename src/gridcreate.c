@@ -352,6 +352,7 @@ PetscErrorCode PICGridCreate(PIC pic, const PetscInt lx[])
   pic->kern.nfaces = pic->gxm + 1;
   PetscCall(PetscCalloc1(pic->kern.nfaces, &pic->kern.faces));
   PetscCall(PetscCalloc1(14 * pic->gxm, &pic->kern.cellscratch));
+  PetscCall(PetscCalloc1(PIC_NK * pic->gxm, &pic->kern.fields));
   PetscFunctionReturn(0);
 }
 
@@ -379,5 +380,6 @@ PetscErrorCode PICGridDestroy(PIC pic)
   pic->kern.coef = NULL;
   PetscCall(PetscFree(pic->kern.faces));
   PetscCall(PetscFree(pic->kern.cellscratch));
+  PetscCall(PetscFree(pic->kern.fields));
   PetscFunctionReturn(0);
 }

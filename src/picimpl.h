@@ -284,17 +284,21 @@ static PIC_ALWAYS_INLINE PetscReal PICFaceVelocity(PetscReal M0, PetscReal M1, P
 
 /* gridkern.c: the cell loops of a step (euler.c), vectorised, one copy per instruction set of
    the particle pass. state: the cell state from the deposit sums (mode: 1 individual, 2
-   stiffened, 4 volume average; returns the empty cells); visctime: the standard viscosity and the
+   stiffened, 4 volume average; returns the empty cells) into the field arrays; pack: the state
+   from them, with a stiffened gas's EOS (eos: 2 p and c, 1 c, 0 none, 3 none and c kept); visctime: the standard viscosity and the
    CFL bound; momentum: u^{n+1}; faces: the work and move faces; energy: (7) and the coefficients
    (mode: 1 volume exchange, 2 relax, 4 standard viscosity; fac: 0 factor 1, 1 volume ratio, 2
-   dfac; returns the first failed cell, n if none). Arrays at the first owned cell; visctime
-   and energy use the scratch pic->kern.cellscratch (12 gxm). */
+   dfac; returns the first failed cell, n if none). Arrays at the first owned cell; the loops
+   read the cell state from its field arrays pic->kern.fields (f, leading dimension ld = gxm:
+   field q of owned cell i at f[q ld + i]), which they write along with the state; visctime
+   and energy use the scratch pic->kern.cellscratch (14 gxm). */
 typedef struct {
-  PetscInt (*state)(PetscInt, const PetscReal *, PetscReal *, const PetscReal *, PetscReal, PetscReal, int);
-  PetscReal (*visctime)(PetscInt, PetscReal *, const PetscReal *, PetscReal, PetscReal, PetscReal, PetscReal *);
-  void (*momentum)(PetscInt, const PetscReal *, PetscReal *, PetscReal);
-  void (*faces)(PetscInt, const PetscReal *, PetscReal *, PICCoef *, PetscBool);
-  PetscInt (*energy)(PetscInt, const PetscReal *, const PetscReal *, const PetscReal *, const PetscReal *, PICCoef *, PetscBool *, PetscReal *, const PetscReal *, const PetscReal *, PetscReal, PetscReal, int, int, PetscReal *);
+  PetscInt (*state)(PetscInt, const PetscReal *, PetscReal *, PetscInt, const PetscReal *, PetscReal, PetscReal, int);
+  void (*pack)(PetscInt, PetscReal *, PetscInt, PetscReal *, PetscReal, PetscReal, int);
+  PetscReal (*visctime)(PetscInt, PetscReal *, PetscReal *, PetscInt, const PetscReal *, PetscReal, PetscReal, PetscReal, PetscReal *);
+  void (*momentum)(PetscInt, PetscReal *, PetscInt, PetscReal *, PetscReal);
+  void (*faces)(PetscInt, const PetscReal *, PetscInt, PetscReal *, PICCoef *, PetscReal *, PetscBool);
+  PetscInt (*energy)(PetscInt, const PetscReal *, PetscInt, const PetscReal *, const PetscReal *, PICCoef *, const PetscReal *, PetscBool *, PetscReal *, const PetscReal *, const PetscReal *, PetscReal, PetscReal, int, int, PetscReal *);
 } PICGridKernelTable;
 PETSC_INTERN const PICGridKernelTable *PICGridKernels(PIC);
 
@@ -401,6 +405,7 @@ PETSC_INTERN PetscErrorCode PICOptionsType(PetscOptionItems *, const char[], con
 PETSC_INTERN PetscErrorCode PICSceneSetFromOptions(PIC, PetscOptionItems *);         /* scenes/scenereg.c */
 PETSC_INTERN PetscErrorCode PICInterpolationSetFromOptions(PIC, PetscOptionItems *); /* interp/interpreg.c */
 PETSC_INTERN PetscErrorCode PICDensityUpdateSetFromOptions(PIC, PetscOptionItems *); /* density/densityreg.c */
+PETSC_INTERN PetscErrorCode PICDensityRulesCheckUnused(PIC, const char[]);           /* density/densityreg.c */
 PETSC_INTERN PetscErrorCode PICGridSetFromOptions(PIC, PetscOptionItems *);          /* gridcreate.c */
 PETSC_INTERN PetscErrorCode PICViscositySetFromOptions(PIC, PetscOptionItems *);     /* viscosity/viscreg.c */
 PETSC_INTERN PetscErrorCode PICEOSSetFromOptions(PIC, PetscOptionItems *);           /* eos/eosreg.c */

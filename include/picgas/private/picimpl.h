@@ -29,6 +29,10 @@ enum {
   PIC_F_FR,  /* velocity of the right face that moves the particles */
   PIC_NF
 };
+#define PIC_NKF  (PIC_F_U1 + 1) /* the fields M ... U1 that the cell loops keep in field arrays too */
+#define PIC_K_ME (PIC_NKF)      /* and two of the deposit's sums, PIC_A_ME and PIC_A_MP */
+#define PIC_K_MP (PIC_NKF + 1)
+#define PIC_NK   (PIC_NKF + 2)
 
 /* Deposit accumulators (dof = PIC_NA), summed over the particles of a cell */
 enum {
@@ -446,7 +450,8 @@ typedef struct {
   PetscReal *cbuf; /* cell arrays, PIC_NCBUF of length ncbuf each */
   PetscInt   ncbuf;
   PetscReal *faces;       /* contiguous face velocities for a registered kernel */
-  PetscReal *cellscratch; /* 14 gxm: D, w, s of a registered viscosity; the density factors; the cell loops' contiguous fields (gridkern.c) */
+  PetscReal *cellscratch; /* 14 gxm: D, w, s of a registered viscosity; the density factors; the cell loops' bounds, move faces and deposit sums (gridkern.c) */
+  PetscReal *fields;      /* PIC_NK gxm: the fields M ... u_new of the local cell state and the deposit's sums m e and MP, one array each (field q of local cell l at q gxm + l), which the cell loops read (gridkern.c) */
   PetscInt   nfaces;
 } PICKernelScratch;
 

@@ -79,7 +79,33 @@ static inline PetscReal VelocityJump(const PetscReal *st, PetscInt gxs, PetscInt
   return PICFaceVelocity(M, ST(i + 1, PIC_F_M), ST(i, PIC_F_U), ST(i + 1, PIC_F_U)) - PICFaceVelocity(ST(i - 1, PIC_F_M), M, ST(i - 1, PIC_F_U), ST(i, PIC_F_U));
 }
 
-/* Ghost update of the whole cell state, then the wall mirrors. */
+/* The fields M ... U1 of n local cells of the state, from s (interleaved, PIC_NF per cell) at
+   local cell l0, into the field arrays of the cell loops (pic->kern.fields) */
+static void FieldsFromState(PIC pic, const PetscReal *s, PetscInt l0, PetscInt n)
+{
+  PetscReal     *F  = pic->kern.fields + l0;
+  const PetscInt ld = pic->gxm;
+
+  for (PetscInt q = 0; q < PIC_NKF; q++)
+    for (PetscInt l = 0; l < n; l++) F[q * ld + l] = s[l * PIC_NF + q];
+}
+
+/* The field arrays at the first owned cell (field q of owned cell i at f[q gxm + i - xs]) */
+static inline PetscReal *OwnedFields(PIC pic)
+{
+  return pic->kern.fields + (pic->xs - pic->gxs);
+}
+
+/* The move faces of the step, contiguous, from the left face of the first owned cell (index -1),
+   in the cell loops' scratch (after the density factors of a registered update, before the
+   energy stage's own scratch, gridkern.c) */
+static inline PetscReal *MoveFaces(PIC pic)
+{
+  return pic->kern.cellscratch + 2 * pic->xm + 1;
+}
+
+/* Ghost update of the whole cell state, then the wall mirrors; the ghost cells' field arrays
+   with them (the owned cells' are written by the loops that write the state). */
 static PetscErrorCode StateToLocal(PIC pic, PetscReal **st)
 {
   PetscFunctionBegin;
@@ -87,18 +113,33 @@ static PetscErrorCode StateToLocal(PIC pic, PetscReal **st)
   PetscCall(VecGetArray(pic->lstate, st));
   PetscCall(PICGhostExchange(pic, *st, PIC_NF, PIC_GHOST_INSERT));
   FillBoundaries(pic, *st);
+  FieldsFromState(pic, *st, 0, 1);
+  FieldsFromState(pic, *st + (pic->gxm - 1) * PIC_NF, pic->gxm - 1, 1);
   PetscFunctionReturn(0);
 }
 
-/* The ghost cells of the local cell state brought up to date from the global one (after a
-   repartition of the grid). Collective. */
+/* The ghost cells of the local cell state brought up to date from the global one, and the field
+   arrays of every cell (after a repartition of the grid: the state and the deposit sums copied
+   to the new layout). Collective. */
 PetscErrorCode PICStateGhostUpdate(PIC pic)
 {
   PetscReal *st;
 
   PetscFunctionBegin;
   PetscCall(StateToLocal(pic, &st));
+  FieldsFromState(pic, st, 0, pic->gxm);
   PetscCall(VecRestoreArray(pic->lstate, &st));
+  {
+    /* and the deposit's sums that the energy stage reads (StateBody() wrote them) */
+    const PetscReal *acc;
+    PetscReal       *F = pic->kern.fields + (pic->xs - pic->gxs);
+    PetscCall(VecGetArrayRead(pic->acc, &acc));
+    for (PetscInt i = 0; i < pic->xm; i++) {
+      F[PIC_K_ME * pic->gxm + i] = acc[i * PIC_NA + PIC_A_ME];
+      F[PIC_K_MP * pic->gxm + i] = acc[i * PIC_NA + PIC_A_MP];
+    }
+    PetscCall(VecRestoreArrayRead(pic->acc, &acc));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -117,17 +158,18 @@ static PetscErrorCode ViscosityAndTimeStep(PIC pic, PetscReal *st, PetscReal *dt
     /* a registered viscosity: D, rho and c of the owned cells into arrays, one call */
     PetscReal *D = pic->kern.cellscratch, *w = D + xm, *sp = w + xm;
     for (PetscInt i = xs; i < xs + xm; i++) D[i - xs] = VelocityJump(st, gxs, i);
+    PetscReal *fw = OwnedFields(pic) + PIC_F_W * pic->gxm;
     PetscCall(PICViscosityStrided(pic, xm, PIC_NF, &ST(xs, PIC_F_RHO), &ST(xs, PIC_F_C), 1, D, w, sp));
     for (PetscInt i = xs; i < xs + xm; i++) {
       const PetscReal Di = D[i - xs], c = ST(i, PIC_F_C);
-      ST(i, PIC_F_W) = w[i - xs];
+      ST(i, PIC_F_W) = fw[i - xs] = w[i - xs];
       if (ST(i, PIC_F_M) > 0) {
         const PetscReal visc = Di < -PIC_COMPRESSION_EPS * (PetscAbsReal(ST(i, PIC_F_U)) + c) ? sp[i - xs] : 0.0;
         const PetscReal spd  = PetscAbsReal(ST(i, PIC_F_U)) + c + visc;
         if (spd > 0) dt = PetscMin(dt, pic->cfl * hw[i] / spd);
       }
     }
-  } else dt = (*PICGridKernels(pic)->visctime)(xm, &ST(xs, 0), hw + xs, nu, mu, pic->cfl, pic->kern.cellscratch); /* (13)-(15), gridkern.c */
+  } else dt = (*PICGridKernels(pic)->visctime)(xm, &ST(xs, 0), OwnedFields(pic), pic->gxm, hw + xs, nu, mu, pic->cfl, pic->kern.cellscratch); /* (13)-(15), gridkern.c */
   *dtout = dt;
   PetscFunctionReturn(0);
 }
@@ -155,14 +197,24 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   PetscCall(PetscLogEventBegin(PIC_Deposit, 0, 0, 0, 0));
   PetscCall(VecGetArrayRead(pic->acc, &acc));
   PetscCall(VecGetArray(pic->state, &sg));
-  nempty = (*PICGridKernels(pic)->state)(xm, acc, sg, hiw + xs, gm1, gpinf, (indiv ? 1 : 0) + (stiff ? 2 : 0) + (pvol ? 4 : 0));
-  PetscCall(VecRestoreArrayRead(pic->acc, &acc));
-  /* the equation of state over the owned cells, once: classic p(rho_i, e_i); the sound speed
-     c(rho_i, p_i) for both */
-  if (pic->mat.n >= 2) PetscCall(PICMaterialsCellState(pic, sg)); /* mixed cells: materials.c */
-  else {
-    if (!indiv) PetscCall(PICEOSPressureStrided(pic, xm, PIC_NF, sg + PIC_F_RHO, sg + PIC_F_E, sg + PIC_F_P));
-    PetscCall(PICEOSSoundSpeedStrided(pic, xm, PIC_NF, sg + PIC_F_RHO, sg + PIC_F_P, sg + PIC_F_C));
+  {
+    PetscReal     *f  = OwnedFields(pic);
+    const PetscInt ld = pic->gxm;
+    nempty            = (*PICGridKernels(pic)->state)(xm, acc, f, ld, hiw + xs, gm1, gpinf, (indiv ? 1 : 0) + (stiff ? 2 : 0) + (pvol ? 4 : 0));
+    PetscCall(VecRestoreArrayRead(pic->acc, &acc));
+    /* the equation of state over the owned cells, once: classic p(rho_i, e_i); the sound speed
+       c(rho_i, p_i) for both: a stiffened gas's in the loop that writes the state, a registered
+       EOS's on the field arrays before it */
+    if (pic->mat.n >= 2) {
+      (*PICGridKernels(pic)->pack)(xm, f, ld, sg, pic->gamma, pic->eos.pinf, 3);
+      PetscCall(PICMaterialsCellState(pic, sg)); /* mixed cells: materials.c */
+      FieldsFromState(pic, sg, xs - pic->gxs, xm);
+    } else if (stiff) (*PICGridKernels(pic)->pack)(xm, f, ld, sg, pic->gamma, pic->eos.pinf, indiv ? 1 : 2);
+    else {
+      if (!indiv) PetscCall(PICEOSPressureStrided(pic, xm, 1, f + PIC_F_RHO * ld, f + PIC_F_E * ld, f + PIC_F_P * ld));
+      PetscCall(PICEOSSoundSpeedStrided(pic, xm, 1, f + PIC_F_RHO * ld, f + PIC_F_P * ld, f + PIC_F_C * ld));
+      (*PICGridKernels(pic)->pack)(xm, f, ld, sg, pic->gamma, pic->eos.pinf, 0);
+    }
   }
   PetscCall(VecRestoreArray(pic->state, &sg));
 
@@ -211,7 +263,7 @@ static void EndFaces(PIC pic, PetscReal tau, const PetscReal *st)
 static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscReal *st, PetscInt *badout, PetscInt *whatout)
 {
   PetscInt             bad = -1, what = 0;
-  const PetscReal     *acc, *emin;
+  const PetscReal     *emin;
   const PetscInt       xs = pic->xs, xm = pic->xm, gxs = pic->gxs;
   const PetscReal     *hiw = pic->hiw, *U = pic->kern.ufc;
   PICCoef             *cf    = pic->kern.coef;
@@ -231,12 +283,11 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
   /* (7), the transfer coefficients (17)-(18) and the density factor (25): one vectorised loop
      (gridkern.c); the paper's exp(-tau D) here, a scalar loop (a vector exp would not give the
      scalar one's bits) */
-  PetscCall(VecGetArrayRead(pic->acc, &acc));
   PetscCall(VecGetArrayRead(pic->emin, &emin));
   {
     const int      mode  = (exvol ? 1 : 0) + (relax ? 2 : 0) + (pic->visc.standard ? 4 : 0);
     const int      fac   = (dk == PIC_DUPD_VOLUME || dk == PIC_DUPD_JACOBIAN) ? 1 : (dfac ? 2 : 0);
-    const PetscInt first = (*PICGridKernels(pic)->energy)(xm, &ST(xs, 0), acc, emin, U + (xs - gxs), cf + (xs - gxs), pic->kern.cflag + (xs - gxs), pic->kern.cs + (xs - gxs), hiw + xs, dfac, tau, pic->mu, mode, fac, pic->kern.cellscratch + 2 * xm);
+    const PetscInt first = (*PICGridKernels(pic)->energy)(xm, OwnedFields(pic), pic->gxm, emin, U + (xs - gxs), cf + (xs - gxs), MoveFaces(pic), pic->kern.cflag + (xs - gxs), pic->kern.cs + (xs - gxs), hiw + xs, dfac, tau, pic->mu, mode, fac, MoveFaces(pic) + xm + 1);
     if (first < xm) bad = xs + first;
   }
   if (dk == PIC_DUPD_EXP)
@@ -252,7 +303,6 @@ static PetscErrorCode EnergyAndCoefficients(PIC pic, PetscReal tau, const PetscR
     const PetscReal e1 = ST(bad, PIC_F_E) - tau * (ST(bad, PIC_F_P) + ST(bad, PIC_F_W)) * (U[l] - U[l - 1]) / ST(bad, PIC_F_M);
     what               = !PICIsFinite(ST(bad, PIC_F_U1)) ? PIC_BAD_VELOCITY_NAN : (!PICIsFinite(e1) ? PIC_BAD_ENERGY_NAN : (!(e1 >= 0) ? PIC_BAD_ENERGY_NEGATIVE : PIC_BAD_DENSITY));
   }
-  PetscCall(VecRestoreArrayRead(pic->acc, &acc));
   PetscCall(VecRestoreArrayRead(pic->emin, &emin));
   *badout  = bad;
   *whatout = what;
@@ -341,18 +391,16 @@ PetscErrorCode PICEulerStage(PIC pic, PetscReal tau, PetscBool *ok, PetscInt *ba
   PetscFunctionBegin;
   PetscCall(PetscLogStagePush(PIC_StageEuler));
   PetscCall(PetscLogEventBegin(PIC_Euler, 0, 0, 0, 0));
-  PetscCall(VecGetArray(pic->lstate, &st));
   PetscCall(VecGetArray(pic->state, &sg));
   /* (6): rho_i h_i = M_i, face pressures (9) */
-  (*PICGridKernels(pic)->momentum)(xm, &ST(xs, 0), sg, tau);
+  (*PICGridKernels(pic)->momentum)(xm, OwnedFields(pic), pic->gxm, sg, tau);
   PetscCall(VecRestoreArray(pic->state, &sg));
-  PetscCall(VecRestoreArray(pic->lstate, &st));
   PetscCall(StateToLocal(pic, &st));
 
   /* (10) on the faces j+1/2 of the owned cells, j = xs-1 .. xs+xm-1 (index j - gxs): the work
      faces in U[], the move faces in cf[].face */
   {
-    (*PICGridKernels(pic)->faces)(xm, &ST(xs, 0), pic->kern.ufc + (xs - gxs), cf + (xs - gxs), avg);
+    (*PICGridKernels(pic)->faces)(xm, OwnedFields(pic), pic->gxm, pic->kern.ufc + (xs - gxs), cf + (xs - gxs), MoveFaces(pic), avg);
     EndFaces(pic, tau, st);
     PetscCall(EnergyAndCoefficients(pic, tau, st, &bad, &what));
   }

@@ -14,11 +14,14 @@
    the first flagged one.
 
    GCC 12 vectorises no loop that reads two or more fields of the cell state's 10-value cells
-   (it needs a power-of-two stride for interleaved loads), so the two loops with the most
-   divisions, the viscosity with the time step and the energy stage, first copy the fields they
-   read into contiguous scratch arrays (pic->kern.cellscratch). Measured at 1600 cells: the grid's
-   instructions per cell-step went from about 305 to 232; the time gain is a few per cent, within
-   the noise of the 2-core machines here (docs/performance.md).
+   (it needs a power-of-two stride for interleaved loads), so the loops read the state from field
+   arrays, one contiguous array per field (pic->kern.fields, the fields M ... u_new of every local
+   cell), which the loop that computes a field writes along with the state: StateBody() the field
+   arrays from the deposit sums, PackBody() the state from them with the EOS, ViscTimeBody() w,
+   MomentumBody() u_new, and euler.c the ghost cells after each exchange. Measured at 1600 x 10
+   (callgrind, instructions per cell-step of the grid): 305 with the scalar loops, 232 with the
+   fields copied into scratch arrays by the two loops with the most divisions, 185 with the field
+   arrays (docs/performance.md).
 
    The loops over the options (the rules of the individual scheme, the density update, the
    energy exchange) are instantiated with those as constants. Like the particle pass they are
@@ -37,32 +40,24 @@ static PIC_ALWAYS_INLINE PetscReal KJump(const PetscReal *restrict m, const Pets
   return PICFaceVelocity(m[i], m[i + 1], u[i], u[i + 1]) - PICFaceVelocity(m[i - 1], m[i], u[i - 1], u[i]);
 }
 
-/* the fields f0, f1 of the cells lo .. hi-1 of the state s0 into the contiguous arrays
-   o0[lo .. hi-1], o1[lo .. hi-1] (one loop, each field by name: a loop over a table of fields and
-   of output pointers took twice the instructions) */
-static PIC_ALWAYS_INLINE void CopyFields2(PetscInt lo, PetscInt hi, const PetscReal *restrict s0, int f0, int f1, PetscReal *restrict o0, PetscReal *restrict o1)
-{
-  for (PetscInt j = lo; j < hi; j++) {
-    o0[j] = S(j, f0);
-    o1[j] = S(j, f1);
-  }
-}
-
 /*
-   The cell state of the n owned cells (sg, stride PIC_NF) from their deposit sums (acc, stride
-   PIC_NA); hiw the cells' inverse widths. Empty cells get the zero state. Returns the number of
-   empty cells. indiv, stiff, pvol: the individual scheme's pressure average (21) of the particles'
-   pressures, for a stiffened gas, the volume average.
+   The cell state of the n owned cells from their deposit sums (acc, stride PIC_NA) into the field
+   arrays f (leading dimension ld; PackBody() writes the state itself); hiw the cells' inverse
+   widths. Empty cells get the zero state. Returns the number of empty cells. indiv, stiff, pvol:
+   the individual scheme's pressure average (21) of the particles' pressures, for a stiffened gas,
+   the volume average. (With the state's 10-value cells as its output GCC 12 did not vectorise it.)
 */
-static PIC_ALWAYS_INLINE PetscInt StateBody(PetscInt n, const PetscReal *restrict acc, PetscReal *restrict sg, const PetscReal *restrict hiw, PetscReal gm1, PetscReal gpinf, const PetscBool indiv, const PetscBool stiff, const PetscBool pvol)
+static PIC_ALWAYS_INLINE PetscInt StateBody(PetscInt n, const PetscReal *restrict acc, PetscReal *restrict f, PetscInt ld, const PetscReal *restrict hiw, PetscReal gm1, PetscReal gpinf, const PetscBool indiv, const PetscBool stiff, const PetscBool pvol)
 {
+  PetscReal *restrict fm = f + PIC_F_M * ld, *restrict fr = f + PIC_F_RHO * ld, *restrict fu = f + PIC_F_U * ld, *restrict fe = f + PIC_F_E * ld;
+  PetscReal *restrict fp = f + PIC_F_P * ld, *restrict fw = f + PIC_F_W * ld, *restrict fu1 = f + PIC_F_U1 * ld;
+  PetscReal *restrict fme = f + PIC_K_ME * ld, *restrict fmp = f + PIC_K_MP * ld;
   PetscInt nempty = 0;
 
 #pragma omp simd reduction(+ \
                            : nempty)
   for (PetscInt i = 0; i < n; i++) {
     const PetscReal *restrict a = acc + i * PIC_NA;
-    PetscReal *restrict s       = sg + i * PIC_NF;
     const PetscReal M           = a[PIC_A_M] + a[PIC_A_MC];
     const int       gas         = M > 0;
     const PetscReal Md = gas ? M : 1.0, Vd = gas ? a[PIC_A_MP] : 1.0; /* divisors: 1 in an empty cell */
@@ -77,19 +72,51 @@ static PIC_ALWAYS_INLINE PetscInt StateBody(PetscInt n, const PetscReal *restric
        average sum V_k p_k / sum V_k, for a stiffened gas (gamma - 1) sum m_k e_k / sum V_k -
        gamma pinf with the deposit's sum V_k = m_k/rho_k */
     const PetscReal p = indiv ? (pvol ? gm1 * a[PIC_A_ME] / Vd - gpinf : (stiff ? gm1 * a[PIC_A_MP] / Md - gpinf : a[PIC_A_MP] / Md)) : 0.0;
-    s[PIC_F_M]        = gas ? M : 0.0;
-    s[PIC_F_RHO]      = gas ? rho : 0.0;
-    s[PIC_F_U]        = gas ? u : 0.0;
-    s[PIC_F_E]        = gas ? e : 0.0;
-    s[PIC_F_P]        = gas ? p : 0.0;
-    s[PIC_F_C]        = gas ? s[PIC_F_C] : 0.0; /* the sound speed follows (the EOS) */
-    s[PIC_F_FL]       = gas ? s[PIC_F_FL] : 0.0;
-    s[PIC_F_FR]       = gas ? s[PIC_F_FR] : 0.0;
-    s[PIC_F_W]        = 0;
-    s[PIC_F_U1]       = gas ? u : 0.0;
+    fm[i]             = gas ? M : 0.0;
+    fr[i]             = gas ? rho : 0.0;
+    fu[i]             = gas ? u : 0.0;
+    fe[i]             = gas ? e : 0.0;
+    fp[i]             = gas ? p : 0.0;
+    fw[i]             = 0;
+    fu1[i]            = gas ? u : 0.0;
+    fme[i]            = a[PIC_A_ME]; /* for the energy stage (EnergyBody()) */
+    fmp[i]            = a[PIC_A_MP];
     nempty += !gas;
   }
   return nempty;
+}
+
+/*
+   The state of the n owned cells (sg, stride PIC_NF) from the field arrays f that StateBody()
+   wrote, with the equation of state: eos 2 a stiffened gas's pressure p(rho, e) and sound speed
+   c(rho, p) (the classic scheme), 1 its sound speed only (the individual scheme's p is the
+   particles' average), 0 none (a registered EOS has filled f's p and c), 3 none and the state's
+   own c kept in gas cells (the materials' rules follow, materials.c). The formulas are those of
+   the EOS's loops (src/eos/eosreg.c), operation for operation. Empty cells: the zero state.
+*/
+static PIC_ALWAYS_INLINE void PackBody(PetscInt n, PetscReal *restrict f, PetscInt ld, PetscReal *restrict sg, PetscReal g, PetscReal pinf, PetscReal gm1, PetscReal gpinf, const int eos)
+{
+  PetscReal *restrict fm = f + PIC_F_M * ld, *restrict fr = f + PIC_F_RHO * ld, *restrict fe = f + PIC_F_E * ld, *restrict fp = f + PIC_F_P * ld, *restrict fc = f + PIC_F_C * ld;
+
+  if (eos == 1 || eos == 2) {
+#pragma omp simd
+    for (PetscInt i = 0; i < n; i++) {
+      const PetscReal rho = fr[i];
+      const int       gas = rho > 0;
+      const PetscReal p   = eos == 2 ? (gas ? gm1 * rho * fe[i] - gpinf : 0.0) : fp[i];
+      const PetscReal q = g * (p + pinf) / (gas ? rho : 1.0), sq = PetscSqrtReal(PetscMax(q, 0.0));
+      fp[i] = p;
+      fc[i] = gas ? sq : 0.0;
+    }
+  }
+  for (PetscInt i = 0; i < n; i++) {
+    PetscReal *restrict s = sg + i * PIC_NF;
+    const int gas         = fm[i] > 0;
+    for (int q = 0; q < PIC_NKF; q++) s[q] = f[q * ld + i];
+    if (eos == 3) s[PIC_F_C] = gas ? s[PIC_F_C] : 0.0;
+    s[PIC_F_FL] = gas ? s[PIC_F_FL] : 0.0;
+    s[PIC_F_FR] = gas ? s[PIC_F_FR] : 0.0;
+  }
 }
 
 /*
@@ -101,15 +128,13 @@ static PIC_ALWAYS_INLINE PetscInt StateBody(PetscInt n, const PetscReal *restric
    of 1e-15 that differs between rank counts, and at low Mach numbers the step without the viscous
    speed is unstable, so a disturbance grows until its D crosses the threshold.
 */
-static PIC_ALWAYS_INLINE PetscReal ViscTimeBody(PetscInt n, PetscReal *restrict s0, const PetscReal *restrict hw, PetscReal nu, PetscReal mu, PetscReal cfl, PetscReal *restrict scr)
+static PIC_ALWAYS_INLINE PetscReal ViscTimeBody(PetscInt n, PetscReal *restrict s0, PetscReal *restrict f, PetscInt ld, const PetscReal *restrict hw, PetscReal nu, PetscReal mu, PetscReal cfl, PetscReal *restrict b)
 {
-  /* the fields it reads, contiguous (GCC 12 vectorises no loop that reads two fields of the
-     state's 10-value cells), the cells -1 .. n: M, u; 0 .. n-1: rho, c; out: w, the bounds */
-  PetscReal *restrict m = scr + 1, *restrict u = m + n + 2, *restrict r = u + n + 2, *restrict c = r + n, *restrict w = c + n, *restrict b = w + n;
-  PetscReal dt = PETSC_MAX_REAL;
+  /* the field arrays: M, u of the cells -1 .. n, rho, c of 0 .. n-1; out: w, the bounds b */
+  const PetscReal *restrict m = f + PIC_F_M * ld, *restrict u = f + PIC_F_U * ld, *restrict r = f + PIC_F_RHO * ld, *restrict c = f + PIC_F_C * ld;
+  PetscReal *restrict w = f + PIC_F_W * ld;
+  PetscReal dt          = PETSC_MAX_REAL;
 
-  CopyFields2(-1, n + 1, s0, PIC_F_M, PIC_F_U, m, u);
-  CopyFields2(0, n, s0, PIC_F_RHO, PIC_F_C, r, c);
 #pragma omp simd
   for (PetscInt i = 0; i < n; i++) {
     const PetscReal D    = KJump(m, u, i);
@@ -128,35 +153,43 @@ static PIC_ALWAYS_INLINE PetscReal ViscTimeBody(PetscInt n, PetscReal *restrict 
   return dt;
 }
 
-/* (6): u^{n+1} of the n owned cells into sg (stride PIC_NF) from the ghosted state s0, with the
-   face pressures (9) (zero on a free surface) */
-static PIC_ALWAYS_INLINE void MomentumBody(PetscInt n, const PetscReal *restrict s0, PetscReal *restrict sg, PetscReal tau)
+/* (6): u^{n+1} of the n owned cells into sg (stride PIC_NF) and the field array, from the field
+   arrays of the cells -1 .. n, with the face pressures (9) (zero on a free surface) */
+static PIC_ALWAYS_INLINE void MomentumBody(PetscInt n, PetscReal *restrict f, PetscInt ld, PetscReal *restrict sg, PetscReal tau)
 {
+  const PetscReal *restrict m = f + PIC_F_M * ld, *restrict u = f + PIC_F_U * ld, *restrict p = f + PIC_F_P * ld, *restrict w = f + PIC_F_W * ld;
+  PetscReal *restrict u1 = f + PIC_F_U1 * ld;
+
 #pragma omp simd
   for (PetscInt i = 0; i < n; i++) {
-    const PetscReal M = S(i, PIC_F_M), Ml = S(i - 1, PIC_F_M), Mr = S(i + 1, PIC_F_M);
+    const PetscReal M = m[i], Ml = m[i - 1], Mr = m[i + 1];
     const PetscReal Md = M > 0 ? M : 1.0;
-    const PetscReal P = S(i, PIC_F_P) + S(i, PIC_F_W), Pl = S(i - 1, PIC_F_P) + S(i - 1, PIC_F_W), Pr = S(i + 1, PIC_F_P) + S(i + 1, PIC_F_W);
+    const PetscReal P = p[i] + w[i], Pl = p[i - 1] + w[i - 1], Pr = p[i + 1] + w[i + 1];
     const PetscReal hl = 0.5 * (Pl + P), hr = 0.5 * (P + Pr);
     const PetscReal fl = Ml > 0 ? (M > 0 ? hl : 0.0) : 0.0, fr = Mr > 0 ? (M > 0 ? hr : 0.0) : 0.0;
-    const PetscReal u1        = S(i, PIC_F_U) - tau * (fr - fl) / Md;
-    sg[i * PIC_NF + PIC_F_U1] = M > 0 ? u1 : 0.0;
+    const PetscReal v = u[i] - tau * (fr - fl) / Md;
+    u1[i]             = M > 0 ? v : 0.0;
   }
+  for (PetscInt i = 0; i < n; i++) sg[i * PIC_NF + PIC_F_U1] = u1[i];
 }
 
-/* (10) on the n + 1 faces from the left face of the first owned cell: the work faces U (time
-   averaged velocities), the move faces cf[].face (of the time average, avg, or of u^{n+1});
-   U and cf at the left face of the first owned cell */
-static PIC_ALWAYS_INLINE void FacesBody(PetscInt n, const PetscReal *restrict s0, PetscReal *restrict U, PICCoef *restrict cf, const PetscBool avg)
+/* (10) on the n + 1 faces from the left face of the first owned cell, from the field arrays of
+   the cells -1 .. n: the work faces U (time averaged velocities), the move faces cf[].face (of
+   the time average, avg, or of u^{n+1}) and their copy mf; U, cf and mf at the left face of the
+   first owned cell */
+static PIC_ALWAYS_INLINE void FacesBody(PetscInt n, const PetscReal *restrict f, PetscInt ld, PetscReal *restrict U, PICCoef *restrict cf, PetscReal *restrict mf, const PetscBool avg)
 {
+  const PetscReal *restrict m = f + PIC_F_M * ld, *restrict u = f + PIC_F_U * ld, *restrict u1 = f + PIC_F_U1 * ld;
+
 #pragma omp simd
   for (PetscInt j = -1; j < n; j++) {
-    const PetscReal a0 = S(j, PIC_F_U) + S(j, PIC_F_U1), a1 = S(j + 1, PIC_F_U) + S(j + 1, PIC_F_U1);
-    const PetscReal M0 = S(j, PIC_F_M), M1 = S(j + 1, PIC_F_M);
-    const PetscReal v0 = avg ? 0.5 * a0 : S(j, PIC_F_U1), v1 = avg ? 0.5 * a1 : S(j + 1, PIC_F_U1);
-    U[j]       = PICFaceVelocity(M0, M1, 0.5 * a0, 0.5 * a1);
-    cf[j].face = PICFaceVelocity(M0, M1, v0, v1);
+    const PetscReal a0 = u[j] + u1[j], a1 = u[j + 1] + u1[j + 1];
+    const PetscReal M0 = m[j], M1 = m[j + 1];
+    const PetscReal v0 = avg ? 0.5 * a0 : u1[j], v1 = avg ? 0.5 * a1 : u1[j + 1];
+    U[j]  = PICFaceVelocity(M0, M1, 0.5 * a0, 0.5 * a1);
+    mf[j] = PICFaceVelocity(M0, M1, v0, v1);
   }
+  for (PetscInt j = -1; j < n; j++) cf[j].face = mf[j];
 }
 
 /*
@@ -168,25 +201,18 @@ static PIC_ALWAYS_INLINE void FacesBody(PetscInt n, const PetscReal *restrict s0
    viscosity's quadratic part), fac the density factor: 0 none here (1, or exp(-tau D) set by the
    caller), 1 the cell's volume ratio 1/(1 + tau D), 2 a registered update's factors dfac.
 */
-static PIC_ALWAYS_INLINE PetscInt EnergyBody(PetscInt n, const PetscReal *restrict s0, const PetscReal *restrict acc, const PetscReal *restrict emin, const PetscReal *restrict U, PICCoef *restrict cf, PetscBool *restrict cflag, PetscReal *restrict cs, const PetscReal *restrict hiw, const PetscReal *restrict dfac, PetscReal tau, PetscReal mu, const PetscBool exvol, const PetscBool relax, const PetscBool standard, const int fac, PetscReal *restrict scr)
+static PIC_ALWAYS_INLINE PetscInt EnergyBody(PetscInt n, const PetscReal *restrict f, PetscInt ld, const PetscReal *restrict emin, const PetscReal *restrict U, PICCoef *restrict cf, const PetscReal *restrict fc, PetscBool *restrict cflag, PetscReal *restrict cs, const PetscReal *restrict hiw, const PetscReal *restrict dfac, PetscReal tau, PetscReal mu, const PetscBool exvol, const PetscBool relax, const PetscBool standard, const int fac, PetscReal *restrict scr)
 {
-  /* the fields it reads, contiguous (see ViscTimeBody()): M and u of the cells -1 .. n, the rest
-     of the cells 0 .. n-1; bc: the failed cells */
-  PetscReal *restrict m = scr + 1, *restrict u = m + n + 2, *restrict e = u + n + 2, *restrict p = e + n, *restrict w = p + n, *restrict v1 = w + n, *restrict r = v1 + n, *restrict me = r + n, *restrict vv = me + n, *restrict fc = vv + n + 1;
-  PetscInt bad = n;
-
-  CopyFields2(-1, n + 1, s0, PIC_F_M, PIC_F_U, m, u);
-  for (PetscInt j = 0; j < n; j++) {
-    e[j]  = S(j, PIC_F_E);
-    p[j]  = S(j, PIC_F_P);
-    w[j]  = S(j, PIC_F_W);
-    v1[j] = S(j, PIC_F_U1);
-    r[j]  = S(j, PIC_F_RHO);
-    me[j] = acc[j * PIC_NA + PIC_A_ME];
-    vv[j] = acc[j * PIC_NA + PIC_A_MP];
-  }
-  for (PetscInt j = -1; j < n; j++) fc[j] = cf[j].face;
-#pragma omp simd
+  /* the field arrays (M and u of the cells -1 .. n, the rest and the deposit's sums m e and MP
+     of the cells 0 .. n-1), the move faces fc (-1 .. n-1); bcf: the failed cells */
+  const PetscReal *restrict m = f + PIC_F_M * ld, *restrict u = f + PIC_F_U * ld, *restrict e = f + PIC_F_E * ld, *restrict p = f + PIC_F_P * ld;
+  const PetscReal *restrict w = f + PIC_F_W * ld, *restrict v1 = f + PIC_F_U1 * ld, *restrict r = f + PIC_F_RHO * ld;
+  const PetscReal *restrict me = f + PIC_K_ME * ld, *restrict vv = f + PIC_K_MP * ld;
+  PetscReal *restrict bcf = scr;
+  PetscInt bad            = n;
+  int      nbad           = 0;
+#pragma omp simd reduction(| \
+                           : nbad)
   for (PetscInt i = 0; i < n; i++) {
     const PetscReal M   = m[i];
     const int       gas = M > 0;
@@ -245,72 +271,91 @@ static PIC_ALWAYS_INLINE PetscInt EnergyBody(PetscInt n, const PetscReal *restri
       }
       cflag[i] = flag ? PETSC_TRUE : PETSC_FALSE;
       cs[i]    = 0;
-      e[i]     = (gas & bc) ? 1.0 : 0.0; /* the failed cells (e[i] is not read again) */
+      bcf[i]   = (gas & bc) ? 1.0 : 0.0; /* the failed cells */
+      nbad |= gas & bc;
     }
   }
-  for (PetscInt i = 0; i < n; i++)
-    if (e[i] != 0) {
-      bad = i;
-      break;
-    }
+  if (nbad)
+    for (PetscInt i = 0; i < n; i++)
+      if (bcf[i] != 0) {
+        bad = i;
+        break;
+      }
   return bad;
 }
 #undef S
 
 /* The entry points of one instruction set: the bodies above with their constants */
 #define PIC_GRID_ENTRIES(SUF, ATTR) \
-  ATTR static PetscInt State##SUF(PetscInt n, const PetscReal *acc, PetscReal *sg, const PetscReal *hiw, PetscReal gm1, PetscReal gpinf, int mode) \
+  ATTR static PetscInt State##SUF(PetscInt n, const PetscReal *acc, PetscReal *f, PetscInt ld, const PetscReal *hiw, PetscReal gm1, PetscReal gpinf, int mode) \
   { \
     switch (mode) { \
     case 0: \
     case 2: \
     case 4: \
     case 6: \
-      return StateBody(n, acc, sg, hiw, gm1, gpinf, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE); \
+      return StateBody(n, acc, f, ld, hiw, gm1, gpinf, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE); \
     case 1: \
-      return StateBody(n, acc, sg, hiw, gm1, gpinf, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE); \
+      return StateBody(n, acc, f, ld, hiw, gm1, gpinf, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE); \
     case 3: \
-      return StateBody(n, acc, sg, hiw, gm1, gpinf, PETSC_TRUE, PETSC_TRUE, PETSC_FALSE); \
+      return StateBody(n, acc, f, ld, hiw, gm1, gpinf, PETSC_TRUE, PETSC_TRUE, PETSC_FALSE); \
     default: \
-      return StateBody(n, acc, sg, hiw, gm1, gpinf, PETSC_TRUE, PETSC_FALSE, PETSC_TRUE); \
+      return StateBody(n, acc, f, ld, hiw, gm1, gpinf, PETSC_TRUE, PETSC_FALSE, PETSC_TRUE); \
     } \
   } \
-  ATTR static PetscReal ViscTime##SUF(PetscInt n, PetscReal *s0, const PetscReal *hw, PetscReal nu, PetscReal mu, PetscReal cfl, PetscReal *scr) \
+  ATTR static void Pack##SUF(PetscInt n, PetscReal *f, PetscInt ld, PetscReal *sg, PetscReal g, PetscReal pinf, int eos) \
   { \
-    return ViscTimeBody(n, s0, hw, nu, mu, cfl, scr); \
+    const PetscReal gm1 = g - 1.0, gpinf = g * pinf; \
+    switch (eos) { \
+    case 1: \
+      PackBody(n, f, ld, sg, g, pinf, gm1, gpinf, 1); \
+      break; \
+    case 2: \
+      PackBody(n, f, ld, sg, g, pinf, gm1, gpinf, 2); \
+      break; \
+    case 3: \
+      PackBody(n, f, ld, sg, g, pinf, gm1, gpinf, 3); \
+      break; \
+    default: \
+      PackBody(n, f, ld, sg, g, pinf, gm1, gpinf, 0); \
+    } \
   } \
-  ATTR static void Momentum##SUF(PetscInt n, const PetscReal *s0, PetscReal *sg, PetscReal tau) \
+  ATTR static PetscReal ViscTime##SUF(PetscInt n, PetscReal *s0, PetscReal *f, PetscInt ld, const PetscReal *hw, PetscReal nu, PetscReal mu, PetscReal cfl, PetscReal *scr) \
   { \
-    MomentumBody(n, s0, sg, tau); \
+    return ViscTimeBody(n, s0, f, ld, hw, nu, mu, cfl, scr); \
   } \
-  ATTR static void Faces##SUF(PetscInt n, const PetscReal *s0, PetscReal *U, PICCoef *cf, PetscBool avg) \
+  ATTR static void Momentum##SUF(PetscInt n, PetscReal *f, PetscInt ld, PetscReal *sg, PetscReal tau) \
   { \
-    if (avg) FacesBody(n, s0, U, cf, PETSC_TRUE); \
-    else FacesBody(n, s0, U, cf, PETSC_FALSE); \
+    MomentumBody(n, f, ld, sg, tau); \
   } \
-  ATTR static PetscInt Energy##SUF(PetscInt n, const PetscReal *s0, const PetscReal *acc, const PetscReal *emin, const PetscReal *U, PICCoef *cf, PetscBool *cflag, PetscReal *cs, const PetscReal *hiw, const PetscReal *dfac, PetscReal tau, PetscReal mu, int mode, int fac, PetscReal *scr) \
+  ATTR static void Faces##SUF(PetscInt n, const PetscReal *f, PetscInt ld, PetscReal *U, PICCoef *cf, PetscReal *mf, PetscBool avg) \
+  { \
+    if (avg) FacesBody(n, f, ld, U, cf, mf, PETSC_TRUE); \
+    else FacesBody(n, f, ld, U, cf, mf, PETSC_FALSE); \
+  } \
+  ATTR static PetscInt Energy##SUF(PetscInt n, const PetscReal *f, PetscInt ld, const PetscReal *emin, const PetscReal *U, PICCoef *cf, const PetscReal *mf, PetscBool *cflag, PetscReal *cs, const PetscReal *hiw, const PetscReal *dfac, PetscReal tau, PetscReal mu, int mode, int fac, PetscReal *scr) \
   { \
     const PetscBool exvol = (PetscBool)(mode & 1), relax = (PetscBool)(mode & 2), standard = (PetscBool)(mode & 4); \
     if (!exvol) { \
-      if (fac == 1) return EnergyBody(n, s0, acc, emin, U, cf, cflag, cs, hiw, dfac, tau, mu, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE, 1, scr); \
-      if (fac == 2) return EnergyBody(n, s0, acc, emin, U, cf, cflag, cs, hiw, dfac, tau, mu, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE, 2, scr); \
-      return EnergyBody(n, s0, acc, emin, U, cf, cflag, cs, hiw, dfac, tau, mu, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE, 0, scr); \
+      if (fac == 1) return EnergyBody(n, f, ld, emin, U, cf, mf, cflag, cs, hiw, dfac, tau, mu, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE, 1, scr); \
+      if (fac == 2) return EnergyBody(n, f, ld, emin, U, cf, mf, cflag, cs, hiw, dfac, tau, mu, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE, 2, scr); \
+      return EnergyBody(n, f, ld, emin, U, cf, mf, cflag, cs, hiw, dfac, tau, mu, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE, 0, scr); \
     } \
     if (!relax) { \
-      if (fac == 1) return EnergyBody(n, s0, acc, emin, U, cf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE, 1, scr); \
-      if (fac == 2) return EnergyBody(n, s0, acc, emin, U, cf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE, 2, scr); \
-      return EnergyBody(n, s0, acc, emin, U, cf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE, 0, scr); \
+      if (fac == 1) return EnergyBody(n, f, ld, emin, U, cf, mf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE, 1, scr); \
+      if (fac == 2) return EnergyBody(n, f, ld, emin, U, cf, mf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE, 2, scr); \
+      return EnergyBody(n, f, ld, emin, U, cf, mf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE, 0, scr); \
     } \
     if (standard) { \
-      if (fac == 1) return EnergyBody(n, s0, acc, emin, U, cf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_TRUE, PETSC_TRUE, 1, scr); \
-      if (fac == 2) return EnergyBody(n, s0, acc, emin, U, cf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_TRUE, PETSC_TRUE, 2, scr); \
-      return EnergyBody(n, s0, acc, emin, U, cf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_TRUE, PETSC_TRUE, 0, scr); \
+      if (fac == 1) return EnergyBody(n, f, ld, emin, U, cf, mf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_TRUE, PETSC_TRUE, 1, scr); \
+      if (fac == 2) return EnergyBody(n, f, ld, emin, U, cf, mf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_TRUE, PETSC_TRUE, 2, scr); \
+      return EnergyBody(n, f, ld, emin, U, cf, mf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_TRUE, PETSC_TRUE, 0, scr); \
     } \
-    if (fac == 1) return EnergyBody(n, s0, acc, emin, U, cf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_TRUE, PETSC_FALSE, 1, scr); \
-    if (fac == 2) return EnergyBody(n, s0, acc, emin, U, cf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_TRUE, PETSC_FALSE, 2, scr); \
-    return EnergyBody(n, s0, acc, emin, U, cf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_TRUE, PETSC_FALSE, 0, scr); \
+    if (fac == 1) return EnergyBody(n, f, ld, emin, U, cf, mf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_TRUE, PETSC_FALSE, 1, scr); \
+    if (fac == 2) return EnergyBody(n, f, ld, emin, U, cf, mf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_TRUE, PETSC_FALSE, 2, scr); \
+    return EnergyBody(n, f, ld, emin, U, cf, mf, cflag, cs, hiw, dfac, tau, mu, PETSC_TRUE, PETSC_TRUE, PETSC_FALSE, 0, scr); \
   } \
-  static const PICGridKernelTable GridKernels##SUF = {State##SUF, ViscTime##SUF, Momentum##SUF, Faces##SUF, Energy##SUF};
+  static const PICGridKernelTable GridKernels##SUF = {State##SUF, Pack##SUF, ViscTime##SUF, Momentum##SUF, Faces##SUF, Energy##SUF};
 
 PIC_GRID_ENTRIES(Baseline, )
 #if defined(PICGAS_AVX2_CLONE)
