@@ -446,6 +446,7 @@ PetscErrorCode PICSetUp(PIC pic)
     char name[256];
     PetscCall(PICGetOptionName(pic, "-pic_particle_ids", name, sizeof(name)));
     PetscCheck(!pic->particleids || pic->sw, comm, PETSC_ERR_ARG_INCOMP, "%s writes the particles' ids: scheme '%s' has no particles (use it with a particle scheme: classic or individual)", name, pic->scheme.name);
+    if (!pic->sw) PetscCall(PICDensityRulesCheckUnused(pic, "no particles"));
   }
 
   PetscCall(TSSetDM(pic->ts, pic->da));

@@ -256,6 +256,20 @@ def test_clear_errors(tmp_path, args, message, binary):
     assert not list(tmp_path.glob("o.h5*"))
 
 
+@pytest.mark.parametrize("scheme,rule,value,has", [
+    ("classic", "-pic_density_update", "exp", "one density per cell"),
+    ("classic", "-pic_energy_exchange", "mass", "one density per cell"),
+    ("lagrange", "-pic_pressure_average", "mass", "no particles"),
+])
+def test_rules_refused_where_they_would_be_ignored(tmp_path, scheme, rule, value, has):
+    """The individual scheme's rules named with a scheme that has no particle densities would be
+    ignored: an error naming the rule and the scheme, non-zero exit, no output."""
+    res = run(SOD + ["-pic_scheme", scheme, rule, value, "-pic_output", tmp_path / "o.h5"], cwd=tmp_path, check=False)
+    assert res.returncode != 0 and "steps=" not in res.stdout
+    assert re.search(r"%s is a rule of the individual scheme.*scheme '%s' has %s" % (rule, scheme, has), error_of(res)), res.stderr[-2000:]
+    assert not list(tmp_path.glob("o.h5*"))
+
+
 def test_view_reports_the_rules_and_volumes(tmp_path):
     res = run(SOD + CONSISTENT + ["-pic_view", "-pic_ts_max_steps", 3, "-pic_output", tmp_path / "o.h5"], cwd=tmp_path)
     assert "(jacobian); cell pressure the volume average of the particles' (sum V_k p_k / sum V_k" in res.stdout

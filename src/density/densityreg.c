@@ -115,6 +115,25 @@ PetscErrorCode PICDensityUpdateSetFromOptions(PIC pic, PetscOptionItems *PetscOp
   PetscFunctionReturn(0);
 }
 
+/* PICDensityRulesCheckUnused - the individual scheme's rules (the density update, the pressure
+   average, the energy exchange) named for a scheme without particle densities (classic, lagrange,
+   a registered one) would be ignored: an error at set-up instead; has: what the scheme has
+   instead. Collective. */
+PetscErrorCode PICDensityRulesCheckUnused(PIC pic, const char has[])
+{
+  const char *const names[3] = {"-pic_density_update", "-pic_pressure_average", "-pic_energy_exchange"};
+  const PetscBool   set[3]   = {pic->dupdset, pic->pavgset, pic->exchset};
+  char              opt[256], sch[256];
+
+  PetscFunctionBegin;
+  PetscCall(PICGetOptionName(pic, "-pic_scheme", sch, sizeof(sch)));
+  for (int q = 0; q < 3; q++) {
+    PetscCall(PICGetOptionName(pic, names[q], opt, sizeof(opt)));
+    PetscCheck(!set[q], PetscObjectComm((PetscObject)pic), PETSC_ERR_ARG_INCOMP, "%s is a rule of the individual scheme, whose particles carry their own densities: scheme '%s' has %s, so it would be ignored (use it with %s individual, or leave it out)", opt, pic->scheme.name, has, sch);
+  }
+  PetscFunctionReturn(0);
+}
+
 /*@C
    PICGetDensityUpdateType - the name of the particle density update. Not Collective.
 

@@ -310,7 +310,7 @@ PetscErrorCode PICParticleRulesCheck(PIC pic)
       PetscCheck(pic->exch == PIC_EXCHANGE_MASS || pic->pavg == PIC_PRESSURE_VOLUME, comm, PETSC_ERR_ARG_INCOMP, "%s %s shares a cell's energy by the particle volumes, whose sum per cell the deposit keeps for the volume average of the pressures only: it needs %s volume (or use %s mass)", ex, PICEnergyExchanges[pic->exch], opt, ex);
     }
     PetscCheck(pic->pavg == PIC_PRESSURE_MASS || pic->eos.stiffened, comm, PETSC_ERR_SUP, "%s volume needs a stiffened-gas equation of state (%s ideal or stiffened), whose volume average is (gamma - 1) sum m_k e_k / sum V_k - gamma pinf; %s %s is a registered one: use %s mass", opt, opt2, opt2, pic->eos.name, opt);
-  }
+  } else PetscCall(PICDensityRulesCheckUnused(pic, "one density per cell")); /* the classic scheme */
   PetscFunctionReturn(0);
 }
 
