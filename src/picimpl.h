@@ -293,7 +293,7 @@ static PIC_ALWAYS_INLINE PetscReal PICFaceVelocity(PetscReal M0, PetscReal M1, P
    field q of owned cell i at f[q ld + i]), which they write along with the state; visctime
    and energy use the scratch pic->kern.cellscratch (14 gxm). */
 typedef struct {
-  PetscInt (*state)(PetscInt, const PetscReal *, PetscReal *, PetscInt, const PetscReal *, PetscReal, PetscReal, int);
+  PetscInt (*state)(PetscInt, const PetscReal *, PetscReal *, PetscInt, const PetscReal *, PetscReal, PetscReal, int, PetscReal *);
   void (*pack)(PetscInt, PetscReal *, PetscInt, PetscReal *, PetscReal, PetscReal, int);
   PetscReal (*visctime)(PetscInt, PetscReal *, PetscReal *, PetscInt, const PetscReal *, PetscReal, PetscReal, PetscReal, PetscReal *);
   void (*momentum)(PetscInt, PetscReal *, PetscInt, PetscReal *, PetscReal);

@@ -200,7 +200,7 @@ PetscErrorCode PICStateFromAccumulators(PIC pic)
   {
     PetscReal     *f  = OwnedFields(pic);
     const PetscInt ld = pic->gxm;
-    nempty            = (*PICGridKernels(pic)->state)(xm, acc, f, ld, hiw + xs, gm1, gpinf, (indiv ? 1 : 0) + (stiff ? 2 : 0) + (pvol ? 4 : 0));
+    nempty            = (*PICGridKernels(pic)->state)(xm, acc, f, ld, hiw + xs, gm1, gpinf, (indiv ? 1 : 0) + (stiff ? 2 : 0) + (pvol ? 4 : 0), pic->kern.cellscratch);
     PetscCall(VecRestoreArrayRead(pic->acc, &acc));
     /* the equation of state over the owned cells, once: classic p(rho_i, e_i); the sound speed
        c(rho_i, p_i) for both: a stiffened gas's in the loop that writes the state, a registered

@@ -20,7 +20,7 @@
    arrays from the deposit sums, PackBody() the state from them with the EOS, ViscTimeBody() w,
    MomentumBody() u_new, and euler.c the ghost cells after each exchange. Measured at 1600 x 10
    (callgrind, instructions per cell-step of the grid): 305 with the scalar loops, 232 with the
-   fields copied into scratch arrays by the two loops with the most divisions, 185 with the field
+   fields copied into scratch arrays by the two loops with the most divisions, 157 with the field
    arrays (docs/performance.md).
 
    The loops over the options (the rules of the individual scheme, the density update, the
@@ -43,35 +43,46 @@ static PIC_ALWAYS_INLINE PetscReal KJump(const PetscReal *restrict m, const Pets
 /*
    The cell state of the n owned cells from their deposit sums (acc, stride PIC_NA) into the field
    arrays f (leading dimension ld; PackBody() writes the state itself); hiw the cells' inverse
-   widths. Empty cells get the zero state. Returns the number of empty cells. indiv, stiff, pvol:
-   the individual scheme's pressure average (21) of the particles' pressures, for a stiffened gas,
-   the volume average. (With the state's 10-value cells as its output GCC 12 did not vectorise it.)
+   widths; scr scratch of 4 n. Empty cells get the zero state. Returns the number of empty cells.
+   indiv, stiff, pvol: the individual scheme's pressure average (21) of the particles' pressures,
+   for a stiffened gas, the volume average. GCC 12 vectorises no loop that loads the deposit's
+   6-value cells (with 8 it does), so a first loop copies them into arrays, one per sum (the
+   sums m e and MP into the field arrays, where the energy stage reads them too).
 */
-static PIC_ALWAYS_INLINE PetscInt StateBody(PetscInt n, const PetscReal *restrict acc, PetscReal *restrict f, PetscInt ld, const PetscReal *restrict hiw, PetscReal gm1, PetscReal gpinf, const PetscBool indiv, const PetscBool stiff, const PetscBool pvol)
+static PIC_ALWAYS_INLINE PetscInt StateBody(PetscInt n, const PetscReal *restrict acc, PetscReal *restrict f, PetscInt ld, const PetscReal *restrict hiw, PetscReal gm1, PetscReal gpinf, const PetscBool indiv, const PetscBool stiff, const PetscBool pvol, PetscReal *restrict scr)
 {
   PetscReal *restrict fm = f + PIC_F_M * ld, *restrict fr = f + PIC_F_RHO * ld, *restrict fu = f + PIC_F_U * ld, *restrict fe = f + PIC_F_E * ld;
   PetscReal *restrict fp = f + PIC_F_P * ld, *restrict fw = f + PIC_F_W * ld, *restrict fu1 = f + PIC_F_U1 * ld;
-  PetscReal *restrict fme = f + PIC_K_ME * ld, *restrict fmp = f + PIC_K_MP * ld;
+  PetscReal *restrict me = f + PIC_K_ME * ld, *restrict mp = f + PIC_K_MP * ld;
+  PetscReal *restrict am = scr, *restrict amc = am + n, *restrict amu = amc + n, *restrict amu2 = amu + n;
   PetscInt nempty = 0;
 
+  for (PetscInt i = 0; i < n; i++) {
+    const PetscReal *restrict a = acc + i * PIC_NA;
+    am[i]                       = a[PIC_A_M];
+    amc[i]                      = a[PIC_A_MC];
+    amu[i]                      = a[PIC_A_MU];
+    amu2[i]                     = a[PIC_A_MU2];
+    me[i]                       = a[PIC_A_ME];
+    mp[i]                       = a[PIC_A_MP];
+  }
 #pragma omp simd reduction(+ \
                            : nempty)
   for (PetscInt i = 0; i < n; i++) {
-    const PetscReal *restrict a = acc + i * PIC_NA;
-    const PetscReal M           = a[PIC_A_M] + a[PIC_A_MC];
-    const int       gas         = M > 0;
-    const PetscReal Md = gas ? M : 1.0, Vd = gas ? a[PIC_A_MP] : 1.0; /* divisors: 1 in an empty cell */
-    const PetscReal u = a[PIC_A_MU] / Md;
+    const PetscReal M   = am[i] + amc[i];
+    const int       gas = M > 0;
+    const PetscReal Md = gas ? M : 1.0, Vd = gas ? mp[i] : 1.0; /* divisors: 1 in an empty cell */
+    const PetscReal u = amu[i] / Md;
     /* (22): the kinetic energy of the velocity spread inside the cell becomes internal energy.
        The spread sum m u^2 - M u^2 is >= 0; clip the round-off below zero. */
-    const PetscReal spread = PetscMax(0.5 * (a[PIC_A_MU2] - a[PIC_A_MU] * u), 0.0);
-    const PetscReal e      = (a[PIC_A_ME] + spread) / Md;
+    const PetscReal spread = PetscMax(0.5 * (amu2[i] - amu[i] * u), 0.0);
+    const PetscReal e      = (me[i] + spread) / Md;
     const PetscReal rho    = M * hiw[i]; /* (8): rho_i = M_i/h_i */
     /* (21): the mass average of the particle pressures; for a stiffened gas from the sum of
        m rho_k e_k, otherwise the deposit holds the sum of m p_k itself (pass.c); or their volume
        average sum V_k p_k / sum V_k, for a stiffened gas (gamma - 1) sum m_k e_k / sum V_k -
        gamma pinf with the deposit's sum V_k = m_k/rho_k */
-    const PetscReal p = indiv ? (pvol ? gm1 * a[PIC_A_ME] / Vd - gpinf : (stiff ? gm1 * a[PIC_A_MP] / Md - gpinf : a[PIC_A_MP] / Md)) : 0.0;
+    const PetscReal p = indiv ? (pvol ? gm1 * me[i] / Vd - gpinf : (stiff ? gm1 * mp[i] / Md - gpinf : mp[i] / Md)) : 0.0;
     fm[i]             = gas ? M : 0.0;
     fr[i]             = gas ? rho : 0.0;
     fu[i]             = gas ? u : 0.0;
@@ -79,8 +90,6 @@ static PIC_ALWAYS_INLINE PetscInt StateBody(PetscInt n, const PetscReal *restric
     fp[i]             = gas ? p : 0.0;
     fw[i]             = 0;
     fu1[i]            = gas ? u : 0.0;
-    fme[i]            = a[PIC_A_ME]; /* for the energy stage (EnergyBody()) */
-    fmp[i]            = a[PIC_A_MP];
     nempty += !gas;
   }
   return nempty;
@@ -287,20 +296,20 @@ static PIC_ALWAYS_INLINE PetscInt EnergyBody(PetscInt n, const PetscReal *restri
 
 /* The entry points of one instruction set: the bodies above with their constants */
 #define PIC_GRID_ENTRIES(SUF, ATTR) \
-  ATTR static PetscInt State##SUF(PetscInt n, const PetscReal *acc, PetscReal *f, PetscInt ld, const PetscReal *hiw, PetscReal gm1, PetscReal gpinf, int mode) \
+  ATTR static PetscInt State##SUF(PetscInt n, const PetscReal *acc, PetscReal *f, PetscInt ld, const PetscReal *hiw, PetscReal gm1, PetscReal gpinf, int mode, PetscReal *scr) \
   { \
     switch (mode) { \
     case 0: \
     case 2: \
     case 4: \
     case 6: \
-      return StateBody(n, acc, f, ld, hiw, gm1, gpinf, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE); \
+      return StateBody(n, acc, f, ld, hiw, gm1, gpinf, PETSC_FALSE, PETSC_FALSE, PETSC_FALSE, scr); \
     case 1: \
-      return StateBody(n, acc, f, ld, hiw, gm1, gpinf, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE); \
+      return StateBody(n, acc, f, ld, hiw, gm1, gpinf, PETSC_TRUE, PETSC_FALSE, PETSC_FALSE, scr); \
     case 3: \
-      return StateBody(n, acc, f, ld, hiw, gm1, gpinf, PETSC_TRUE, PETSC_TRUE, PETSC_FALSE); \
+      return StateBody(n, acc, f, ld, hiw, gm1, gpinf, PETSC_TRUE, PETSC_TRUE, PETSC_FALSE, scr); \
     default: \
-      return StateBody(n, acc, f, ld, hiw, gm1, gpinf, PETSC_TRUE, PETSC_FALSE, PETSC_TRUE); \
+      return StateBody(n, acc, f, ld, hiw, gm1, gpinf, PETSC_TRUE, PETSC_FALSE, PETSC_TRUE, scr); \
     } \
   } \
   ATTR static void Pack##SUF(PetscInt n, PetscReal *f, PetscInt ld, PetscReal *sg, PetscReal g, PetscReal pinf, int eos) \
