@@ -171,6 +171,18 @@ PetscErrorCode PICGridSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObje
   PetscCall(PICOptionsPath(PetscOptionsObject, "-pic_grid_faces", "stretched grid: a text file of the face positions, xmin first and xmax last, increasing", "PICSetGridFaces", pic->grid.file, pic->grid.file, sizeof(pic->grid.file), &set, "a text file of the cells + 1 face positions"));
   if (set && pic->grid.file[0]) PetscCall(GridReadFaceTable(pic, PetscOptionsObject));
   for (size_t q = 1; q < np; q++) PetscCall(GridParameterFromOptions(pic, PetscOptionsObject, &GridParameters[q]));
+  /* a parameter of another grid type than this run's would be ignored: an error (the stretch is
+     the stretched grid's, the rest the adaptive grid's; the interval is also the resampling's) */
+  for (size_t q = 0; q < np; q++) {
+    const PICGridType need = q == 0 ? PIC_GRID_STRETCHED : PIC_GRID_ADAPTIVE;
+    char              opt[256], gopt[256];
+    if (!strcmp(GridParameters[q].opt, "-pic_grid_interval")) continue;
+    PetscCall(PetscOptionsHasName(PetscOptionsObject->options, PetscOptionsObject->prefix, GridParameters[q].opt, &set));
+    if (!set || pic->gridtype == need) continue;
+    PetscCall(PICGetOptionName(pic, GridParameters[q].opt, opt, sizeof(opt)));
+    PetscCall(PICGetOptionName(pic, "-pic_grid", gopt, sizeof(gopt)));
+    SETERRQ(PetscOptionsObject->comm, PETSC_ERR_ARG_INCOMP, "%s is a parameter of %s %s, and this run's grid is %s: it would be ignored (give %s %s, or leave it out)", opt, gopt, PICGridTypes[need], PICGridTypes[pic->gridtype], gopt, PICGridTypes[need]);
+  }
   PetscFunctionReturn(0);
 }
 

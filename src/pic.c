@@ -448,6 +448,18 @@ PetscErrorCode PICSetUp(PIC pic)
     PetscCheck(!pic->particleids || pic->sw, comm, PETSC_ERR_ARG_INCOMP, "%s writes the particles' ids: scheme '%s' has no particles (use it with a particle scheme: classic or individual)", name, pic->scheme.name);
     if (!pic->sw) PetscCall(PICDensityRulesCheckUnused(pic, "no particles"));
   }
+  for (PetscInt side = 0; side < 2; side++) {
+    /* an inflow state given for an end that is not an inflow end (the scene has chosen the ends
+       by now) would be ignored: an error */
+    const char *iopt = side ? "-pic_inflow_right" : "-pic_inflow_left", *bopt = side ? "-pic_bc_right" : "-pic_bc_left";
+    char        iname[256], bname[256];
+    PetscBool   set;
+    PetscCall(PetscOptionsHasName(((PetscObject)pic)->options, ((PetscObject)pic)->prefix, iopt, &set));
+    if (!set || pic->bc[side] == PIC_BC_INFLOW) continue;
+    PetscCall(PICGetOptionName(pic, iopt, iname, sizeof(iname)));
+    PetscCall(PICGetOptionName(pic, bopt, bname, sizeof(bname)));
+    SETERRQ(comm, PETSC_ERR_ARG_INCOMP, "%s is the state that enters at an inflow end, and the %s end of this run is %s: it would be ignored (give %s inflow, or leave it out)", iname, side ? "right" : "left", PICBCTypes[pic->bc[side]], bname);
+  }
 
   PetscCall(TSSetDM(pic->ts, pic->da));
   PetscCall(TSSetSolution(pic->ts, pic->state));
