@@ -27,6 +27,8 @@ SMALL = ["-left_pic_da_grid_x", 100, "-left_pic_ppc", 20, "-left_pic_eos_covolum
 # and the mass exchange (the volume rules are a stiffened gas's): the CLI's sod with the same rules
 CLI_LEFT = ["-pic_scene", "sod", "-pic_da_grid_x", 100, "-pic_ppc", 20, "-pic_pressure_average", "mass",
             "-pic_energy_exchange", "mass"]
+# the classic scheme has no such rules (naming them with it is an error)
+CLI_LEFT_CLASSIC = ["-pic_scene", "sod", "-pic_da_grid_x", 100, "-pic_ppc", 20, "-pic_scheme", "classic"]
 CLI_RIGHT = ["-pic_scene", "water", "-pic_da_grid_x", 100, "-pic_ppc", 20]
 
 
@@ -97,7 +99,7 @@ def two(host, tmp_path_factory):
     d = tmp_path_factory.mktemp("two")
     p, lines = run_host(host, SMALL + ["-embed_output_left", "left.h5", "-embed_output_right", "right.h5"], d)
     run_and_load(CLI_LEFT, d, name="cli_left.h5")
-    run_and_load(CLI_LEFT + ["-pic_scheme", "classic"], d, name="cli_left_classic.h5")
+    run_and_load(CLI_LEFT_CLASSIC, d, name="cli_left_classic.h5")
     run_and_load(CLI_RIGHT, d, name="cli_right.h5")
     return dict(dir=d, lines=lines, stdout=p.stdout)
 
