@@ -138,7 +138,7 @@ static PetscErrorCode PICOutputWrite(PIC pic, PICOutputData *d, PetscViewer v)
 
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scene", PETSC_STRING, pic->scene.name));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "scheme", PETSC_STRING, pic->scheme.name));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "interp", PETSC_STRING, pic->interp.name));
+  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "interp", PETSC_STRING, pic->sw ? pic->interp.name : "none")); /* a scheme without particles: none, and ppc 0 */
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "eos", PETSC_STRING, pic->eos.name));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "viscosity", PETSC_STRING, pic->visc.name));
   PetscCall(PICEOSViewHDF5(pic, v)); /* the EOS's own attributes (a stiffened gas: pinf) */
@@ -147,7 +147,10 @@ static PetscErrorCode PICOutputWrite(PIC pic, PICOutputData *d, PetscViewer v)
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "cells", PETSC_INT, &pic->cells));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "grid", PETSC_STRING, PICGridTypes[pic->gridtype]));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "regrids", PETSC_INT, &pic->diag.nregrid));
-  PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "ppc", PETSC_INT, &pic->ppc));
+  {
+    const PetscInt ppc = pic->sw ? pic->ppc : 0;
+    PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "ppc", PETSC_INT, &ppc));
+  }
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "ranks", PETSC_INT, &d->isize));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "gamma", PETSC_REAL, &pic->gamma));
   PetscCall(PetscViewerHDF5WriteAttribute(v, "/", "wall_time", PETSC_REAL, &pic->diag.wall));

@@ -152,7 +152,7 @@ PetscErrorCode PICPrintSummary(PIC pic, PetscViewer viewer)
     PetscCall(PetscSNPrintf(errstr + len, sizeof(errstr) - len, "%s", mat));
   }
   PetscCall(PetscViewerASCIIPrintf(viewer, "picgas: scene=%s scheme=%s interp=%s cells=%" PetscInt_FMT " ppc=%" PetscInt_FMT " ranks=%d steps=%" PetscInt_FMT " time=%.10g wall=%.4f particle_steps_per_s=%.4e%s mass_rel_change=%.3e energy_rel_change=%.3e retries=%" PetscInt_FMT "%s\n",
-                                   pic->scene.name, pic->scheme.name, pic->interp.name, pic->cells, pic->ppc, size, steps, (double)t, (double)pic->diag.wall, pic->diag.wall > 0 ? (double)ps / pic->diag.wall : 0.0, rss,
+                                   pic->scene.name, pic->scheme.name, pic->sw ? pic->interp.name : "none", pic->cells, pic->sw ? pic->ppc : 0, size, /* a scheme without particles: interp=none ppc=0 */ steps, (double)t, (double)pic->diag.wall, pic->diag.wall > 0 ? (double)ps / pic->diag.wall : 0.0, rss,
                                    (double)((mass - pic->diag.mass0 - in[0]) / pic->diag.mass0), (double)((energy - pic->diag.energy0 - in[1]) / pic->diag.energy0), pic->diag.nretry, errstr));
   PetscFunctionReturn(0);
 }
