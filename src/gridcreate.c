@@ -172,8 +172,9 @@ PetscErrorCode PICGridSetFromOptions(PIC pic, PetscOptionItems *PetscOptionsObje
   if (set && pic->grid.file[0]) PetscCall(GridReadFaceTable(pic, PetscOptionsObject));
   for (size_t q = 1; q < np; q++) PetscCall(GridParameterFromOptions(pic, PetscOptionsObject, &GridParameters[q]));
   /* a parameter of another grid type than this run's would be ignored: an error (the stretch is
-     the stretched grid's, the rest the adaptive grid's; the interval is also the resampling's) */
-  for (size_t q = 0; q < np; q++) {
+     the stretched grid's, the rest the adaptive grid's; the interval is also the resampling's);
+     not on a restart, whose options are the checkpoint's, accepted when it was written */
+  for (size_t q = 0; q < np && !pic->rs.file[0]; q++) {
     const PICGridType need = q == 0 ? PIC_GRID_STRETCHED : PIC_GRID_ADAPTIVE;
     char              opt[256], gopt[256];
     if (!strcmp(GridParameters[q].opt, "-pic_grid_interval")) continue;

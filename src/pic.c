@@ -450,12 +450,12 @@ PetscErrorCode PICSetUp(PIC pic)
   }
   for (PetscInt side = 0; side < 2; side++) {
     /* an inflow state given for an end that is not an inflow end (the scene has chosen the ends
-       by now) would be ignored: an error */
+       by now) would be ignored: an error (not on a restart: its options are the checkpoint's) */
     const char *iopt = side ? "-pic_inflow_right" : "-pic_inflow_left", *bopt = side ? "-pic_bc_right" : "-pic_bc_left";
     char        iname[256], bname[256];
     PetscBool   set;
     PetscCall(PetscOptionsHasName(((PetscObject)pic)->options, ((PetscObject)pic)->prefix, iopt, &set));
-    if (!set || pic->bc[side] == PIC_BC_INFLOW) continue;
+    if (!set || pic->bc[side] == PIC_BC_INFLOW || pic->rs.file[0]) continue;
     PetscCall(PICGetOptionName(pic, iopt, iname, sizeof(iname)));
     PetscCall(PICGetOptionName(pic, bopt, bname, sizeof(bname)));
     SETERRQ(comm, PETSC_ERR_ARG_INCOMP, "%s is the state that enters at an inflow end, and the %s end of this run is %s: it would be ignored (give %s inflow, or leave it out)", iname, side ? "right" : "left", PICBCTypes[pic->bc[side]], bname);

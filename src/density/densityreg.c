@@ -118,7 +118,8 @@ PetscErrorCode PICDensityUpdateSetFromOptions(PIC pic, PetscOptionItems *PetscOp
 /* PICDensityRulesCheckUnused - the individual scheme's rules (the density update, the pressure
    average, the energy exchange) named for a scheme without particle densities (classic, lagrange,
    a registered one) would be ignored: an error at set-up instead; has: what the scheme has
-   instead. Collective. */
+   instead. Not on a restart: it continues the checkpoint's run, whose options are the defaults
+   and were accepted when it was written. Collective. */
 PetscErrorCode PICDensityRulesCheckUnused(PIC pic, const char has[])
 {
   const char *const names[3] = {"-pic_density_update", "-pic_pressure_average", "-pic_energy_exchange"};
@@ -126,6 +127,7 @@ PetscErrorCode PICDensityRulesCheckUnused(PIC pic, const char has[])
   char              opt[256], sch[256];
 
   PetscFunctionBegin;
+  if (pic->rs.file[0]) PetscFunctionReturn(0);
   PetscCall(PICGetOptionName(pic, "-pic_scheme", sch, sizeof(sch)));
   for (int q = 0; q < 3; q++) {
     PetscCall(PICGetOptionName(pic, names[q], opt, sizeof(opt)));
