@@ -532,8 +532,8 @@ static PetscErrorCode PICCheckPETScOptions(PIC pic, const char sub[])
     {"-ts_max_steps", PETSC_TRUE, 0, PETSC_MAX_INT, "an integer, the most steps, 0 <= N <= 2147483647"},
     {"-ts_max_reject", PETSC_TRUE, 0, 60, "an integer, halvings of a failing step, 0 <= N <= 60"},
     {"-ts_monitor_frequency", PETSC_TRUE, 1, PETSC_MAX_INT, "an integer, the steps between monitor lines, N >= 1"},
-    {"-ts_adapt_dt_max", PETSC_FALSE, 0, 0, "a number (the largest time step)"},
-    {"-ts_adapt_dt_min", PETSC_FALSE, 0, 0, "a number (the smallest time step)"},
+    {"-ts_adapt_dt_max", PETSC_FALSE, 1, 0, "a finite number, the largest time step, > 0"},
+    {"-ts_adapt_dt_min", PETSC_FALSE, 0, 0, "a finite number, the smallest time step, >= 0"},
     {"-da_overlap", PETSC_TRUE, 0, PETSC_MAX_INT, "an integer, >= 0"},
     {"-da_processors_x", PETSC_TRUE, 1, PETSC_MAX_INT, "an integer, the number of ranks along x"},
   };
@@ -558,6 +558,10 @@ static PetscErrorCode PICCheckPETScOptions(PIC pic, const char sub[])
     ierr = PetscOptionsStringToReal(raw, &r);
     PetscCall(PetscPopErrorHandler());
     PetscCheck(!ierr, comm, PETSC_ERR_ARG_WRONG, "-%s%s '%s' is not %s", sub, opts[q].name + 1, raw, opts[q].what);
+    /* a real: finite (1e400 reads as inf) and, for the step limits, in range (lo 1: > 0, else >= 0);
+       the final time's range is PICSetFinalTime()'s */
+    PetscCheck(PICIsFinite(r), comm, PETSC_ERR_ARG_OUTOFRANGE, "-%s%s '%s' is out of range: need %s", sub, opts[q].name + 1, raw, opts[q].what);
+    if (strcmp(opts[q].name, "-ts_max_time")) PetscCheck(opts[q].lo ? r > 0 : r >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-%s%s '%s' is out of range: need %s", sub, opts[q].name + 1, raw, opts[q].what);
   }
   {
     /* the DMDA's layout is picgas's own (every rank along x, its ghost cells exchanged by
